@@ -1,0 +1,242 @@
+//! The trace of a checked file: everything a renderer needs, with nothing left to compute.
+
+use serde::Serialize;
+
+/// The verdict on one step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Verdict {
+    /// The relation holds.
+    Verified,
+    /// The relation does not hold.
+    Refuted,
+    /// Marked `erratum` and refuted, as the file expects.
+    Erratum,
+    /// Marked `erratum` but the relation holds.
+    ErratumHolds,
+    /// The step could not be decided: a type error, a sign ambiguity, a violated side condition.
+    Error,
+}
+
+impl Verdict {
+    /// The verdict as the reports spell it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Verdict::Verified => "verified",
+            Verdict::Refuted => "refuted",
+            Verdict::Erratum => "erratum",
+            Verdict::ErratumHolds => "erratum-holds",
+            Verdict::Error => "error",
+        }
+    }
+
+    /// Whether the verdict makes `quatlab check` exit 1.
+    pub fn is_failure(self) -> bool {
+        matches!(
+            self,
+            Verdict::Refuted | Verdict::ErratumHolds | Verdict::Error
+        )
+    }
+}
+
+/// A side condition a step relies on.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SideCondition {
+    /// The condition, as `q_w ≠ 0`.
+    pub text: String,
+    /// Whether an `assume … ≠ 0` in force states it.
+    pub assumed: bool,
+}
+
+/// An exact point where the two sides differ (or, for `≠`, the point that shows it).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Witness {
+    /// The values of the symbols, as `(name, value)`.
+    pub point: Vec<(String, String)>,
+    /// The left side's exact value there.
+    pub lhs: String,
+    /// The right side's exact value there.
+    pub rhs: String,
+    /// `lhs - rhs` there (for `~`, also `lhs + rhs`).
+    pub residual: String,
+}
+
+/// Both sides evaluated in `f64` at the same point as the exact check.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FloatEval {
+    /// Which point: `witness` or `sample`.
+    pub at: String,
+    /// The left side in `f64`.
+    pub lhs: String,
+    /// The right side in `f64`.
+    pub rhs: String,
+    /// The largest absolute difference of components (for `~`, the smaller of `lhs - rhs`
+    /// and `lhs + rhs`).
+    pub diff: f64,
+}
+
+/// One checked step (or a statement that failed to evaluate).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct StepTrace {
+    /// The 1-based line.
+    pub line: usize,
+    /// The relation (`=`, `≠`, `~`), or the statement keyword for a failed statement.
+    pub relation: String,
+    /// The verdict.
+    pub verdict: Verdict,
+    /// A one-line summary.
+    pub message: String,
+    /// The left side's source (the last step that held).
+    pub lhs: String,
+    /// The right side's source.
+    pub rhs: String,
+    /// The line of the left side.
+    pub against_line: usize,
+    /// Refuted lines between the left side and this step (the step was checked across them).
+    pub across: Vec<usize>,
+    /// `by "…"`.
+    pub by: Option<String>,
+    /// `erratum "…"`.
+    pub erratum: Option<String>,
+    /// Side conditions the step relies on.
+    pub side_conditions: Vec<SideCondition>,
+    /// For a refuted step (and a `≠` that holds): the exact witness.
+    pub witness: Option<Witness>,
+    /// The usual slips that would make a refuted step hold.
+    pub hints: Vec<String>,
+    /// For a refuted step: whether the chain recovers after it.
+    pub recovery: Option<String>,
+    /// The `f64` evaluation beside the exact verdict.
+    pub float: Option<FloatEval>,
+    /// For an error: the diagnostic, rendered with the source line and a caret.
+    pub diagnostic: Option<String>,
+}
+
+/// The value of a `show` statement.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ShowTrace {
+    /// The 1-based line.
+    pub line: usize,
+    /// The expression's source.
+    pub expr: String,
+    /// The exact value (radical form, or a normal form for symbolic values).
+    pub exact: String,
+    /// The `f64` evaluation (at the sample point for symbolic values).
+    pub float: String,
+    /// The `f64` evaluation minus the correctly rounded exact value, for numbers.
+    pub float_error: Option<String>,
+}
+
+/// A syntax error.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SyntaxError {
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column (in characters).
+    pub column: usize,
+    /// The message.
+    pub message: String,
+    /// `FILE:LINE:COL: message` with the source line and a caret.
+    pub rendered: String,
+}
+
+/// An entry of a file's trace, in source order.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum Item {
+    /// A `section:` heading.
+    Section {
+        /// The heading.
+        title: String,
+    },
+    /// The first line of a claim.
+    Claim {
+        /// Its line.
+        line: usize,
+        /// The first expression's source.
+        expr: String,
+    },
+    /// A checked step.
+    Step(StepTrace),
+    /// A `show`.
+    Show(ShowTrace),
+}
+
+/// The trace of one file.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FileTrace {
+    /// The path as given.
+    pub path: String,
+    /// `title:`.
+    pub title: Option<String>,
+    /// `source:`.
+    pub source: Option<String>,
+    /// Syntax errors.
+    pub syntax_errors: Vec<SyntaxError>,
+    /// Whether the file could not be read.
+    pub unreadable: Option<String>,
+    /// The entries.
+    pub items: Vec<Item>,
+}
+
+impl FileTrace {
+    /// The steps, in order.
+    pub fn steps(&self) -> impl Iterator<Item = &StepTrace> {
+        self.items.iter().filter_map(|i| match i {
+            Item::Step(s) => Some(s),
+            _ => None,
+        })
+    }
+}
+
+/// Counts of verdicts.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct Summary {
+    /// Verified steps.
+    pub verified: usize,
+    /// Refuted steps.
+    pub refuted: usize,
+    /// Errata refuted as expected.
+    pub erratum: usize,
+    /// Errata that hold.
+    pub erratum_holds: usize,
+    /// Errors.
+    pub error: usize,
+}
+
+impl Summary {
+    /// Counts the verdicts of some files.
+    pub fn of(files: &[FileTrace]) -> Summary {
+        let mut s = Summary::default();
+        for f in files {
+            for st in f.steps() {
+                match st.verdict {
+                    Verdict::Verified => s.verified += 1,
+                    Verdict::Refuted => s.refuted += 1,
+                    Verdict::Erratum => s.erratum += 1,
+                    Verdict::ErratumHolds => s.erratum_holds += 1,
+                    Verdict::Error => s.error += 1,
+                }
+            }
+        }
+        s
+    }
+}
+
+/// The exit status of `quatlab check`: 2 when a file could not be read or parsed, else 1 when
+/// any step is refuted, erratum-holds or error, else 0.
+pub fn exit_code(files: &[FileTrace]) -> i32 {
+    if files
+        .iter()
+        .any(|f| f.unreadable.is_some() || !f.syntax_errors.is_empty())
+    {
+        return 2;
+    }
+    if files
+        .iter()
+        .any(|f| f.steps().any(|s| s.verdict.is_failure()))
+    {
+        return 1;
+    }
+    0
+}

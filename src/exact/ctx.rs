@@ -1,0 +1,1016 @@
+//! Generators, their relations, and the normal form modulo those relations.
+//!
+//! Every generator that has a relation has one of the form `g² = r`, where `r` mentions only
+//! generators created before `g`. Reducing every `g²` by its rule, from the last generator down,
+//! gives a unique normal form that is multilinear in the eliminated generators (the leading
+//! monomials `g²` are pairwise coprime, so the relations form a Gröbner basis).
+//!
+//! **Invariant (soundness):** the quotient ring stays an integral domain except for sign
+//! generators `σ² = 1`, which the decision procedures eliminate by substituting `±1`. A square
+//! root whose radicand is already a square in the current ring never creates a generator.
+
+use super::coeff::Q;
+use super::poly::{Poly, PolyError, Var};
+use num_bigint::BigInt;
+use num_traits::{One, Signed, Zero};
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::fmt;
+
+/// The most generators one context may hold.
+pub const MAX_GENERATORS: usize = 128;
+/// The most numeric radicals a tower may hold.
+pub const MAX_RADICALS: usize = 24;
+
+/// What a generator stands for.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum GenKind {
+    /// A free real symbol (a component of a declared scalar, vector or quaternion).
+    Free,
+    /// `cos(θ/d)` of an angle's base; free.
+    Cos {
+        /// The angle's name.
+        angle: String,
+        /// The base denominator `d`.
+        den: u32,
+    },
+    /// `sin(θ/d)`, with `s² = 1 - c²`.
+    Sin {
+        /// The angle's name.
+        angle: String,
+        /// The base denominator `d`.
+        den: u32,
+        /// The matching cosine generator.
+        cos: Var,
+    },
+    /// The last component of a unit vector or quaternion, with `x_n² = 1 - x_1² - …`.
+    Unit {
+        /// The other components of the same unit constraint.
+        others: Vec<Var>,
+    },
+    /// A positive square root of a number (its radicand involves only earlier radicals).
+    NumRadical,
+    /// A non-negative square root of a symbolic value that is not a square.
+    SymRadical,
+    /// An unknown sign `σ` with `σ² = 1`, from the square root of a symbolic perfect square.
+    Sign,
+    /// An angle used as a plain real number (independent of its cosine and sine).
+    AngleValue {
+        /// The angle's name.
+        angle: String,
+    },
+}
+
+/// One generator.
+#[derive(Clone, Debug)]
+pub struct Gen {
+    /// The display name.
+    pub name: String,
+    /// What it stands for.
+    pub kind: GenKind,
+    /// `Some(r)` for the relation `g² = r`.
+    pub rel: Option<Poly>,
+}
+
+/// Errors of exact arithmetic.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ExactError {
+    /// A polynomial limit.
+    Limit(PolyError),
+    /// Too many generators or radicals.
+    TooManyGenerators,
+    /// Division by a value that is exactly zero.
+    DivisionByZero,
+    /// The square root of a negative number.
+    NegativeSqrt(String),
+    /// An angle whose sine and cosine are not expressible by square roots here.
+    UnsupportedAngle(String),
+    /// The sign of a number could not be decided within the precision limit.
+    SignUndecided,
+    /// A denominator that vanishes for one choice of an unknown sign.
+    SignDependentDenominator,
+    /// Anything else, with a message.
+    Other(String),
+}
+
+impl fmt::Display for ExactError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ExactError::Limit(e) => write!(f, "{e}"),
+            ExactError::TooManyGenerators => {
+                write!(f, "too many symbols and radicals in one context")
+            }
+            ExactError::DivisionByZero => write!(f, "division by zero"),
+            ExactError::NegativeSqrt(s) => write!(f, "square root of a negative number: {s}"),
+            ExactError::UnsupportedAngle(s) => write!(f, "{s}"),
+            ExactError::SignUndecided => write!(f, "the sign of a number could not be decided"),
+            ExactError::SignDependentDenominator => {
+                write!(
+                    f,
+                    "a denominator vanishes for one choice of an unknown sign"
+                )
+            }
+            ExactError::Other(s) => write!(f, "{s}"),
+        }
+    }
+}
+
+impl From<PolyError> for ExactError {
+    fn from(e: PolyError) -> Self {
+        ExactError::Limit(e)
+    }
+}
+
+/// A result of exact arithmetic.
+pub type XResult<T> = Result<T, ExactError>;
+
+/// A context: the generators and relations that polynomials refer to. Generators are only
+/// ever appended, so a polynomial stays meaningful for the life of its context.
+#[derive(Default)]
+pub struct Ctx {
+    data: RefCell<CtxData>,
+}
+
+#[derive(Default)]
+struct CtxData {
+    gens: Vec<Gen>,
+    by_name: HashMap<String, Var>,
+    radicals: HashMap<Poly, Var>,
+    signs: HashMap<Poly, Var>,
+}
+
+impl fmt::Debug for Ctx {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "Ctx({} generators)", self.data.borrow().gens.len())
+    }
+}
+
+impl Ctx {
+    /// An empty context.
+    pub fn new() -> Ctx {
+        Ctx::default()
+    }
+
+    /// The number of generators.
+    pub fn len(&self) -> usize {
+        self.data.borrow().gens.len()
+    }
+
+    /// Whether there are no generators.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// A copy of generator `v`.
+    pub fn gen(&self, v: Var) -> Option<Gen> {
+        self.data.borrow().gens.get(v as usize).cloned()
+    }
+
+    /// All generators.
+    pub fn gens(&self) -> Vec<Gen> {
+        self.data.borrow().gens.clone()
+    }
+
+    /// The generator with a given display name.
+    pub fn lookup(&self, name: &str) -> Option<Var> {
+        self.data.borrow().by_name.get(name).copied()
+    }
+
+    fn push(&self, g: Gen) -> XResult<Var> {
+        let mut d = self.data.borrow_mut();
+        if d.gens.len() >= MAX_GENERATORS {
+            return Err(ExactError::TooManyGenerators);
+        }
+        let v = d.gens.len() as Var;
+        d.by_name.entry(g.name.clone()).or_insert(v);
+        d.gens.push(g);
+        Ok(v)
+    }
+
+    /// A new free symbol (or the existing one of that name).
+    pub fn free(&self, name: &str) -> XResult<Var> {
+        if let Some(v) = self.lookup(name) {
+            return Ok(v);
+        }
+        self.push(Gen {
+            name: name.to_string(),
+            kind: GenKind::Free,
+            rel: None,
+        })
+    }
+
+    /// A new real value standing for an angle used outside trigonometry.
+    pub fn angle_value(&self, angle: &str) -> XResult<Var> {
+        if let Some(v) = self.lookup(angle) {
+            return Ok(v);
+        }
+        self.push(Gen {
+            name: angle.to_string(),
+            kind: GenKind::AngleValue {
+                angle: angle.to_string(),
+            },
+            rel: None,
+        })
+    }
+
+    /// The cosine and sine generators of `angle/den` (created on first use).
+    pub fn angle_base(&self, angle: &str, den: u32) -> XResult<(Var, Var)> {
+        let cname = base_name("cos", angle, den);
+        let sname = base_name("sin", angle, den);
+        if let (Some(c), Some(s)) = (self.lookup(&cname), self.lookup(&sname)) {
+            return Ok((c, s));
+        }
+        let c = self.push(Gen {
+            name: cname,
+            kind: GenKind::Cos {
+                angle: angle.to_string(),
+                den,
+            },
+            rel: None,
+        })?;
+        let rel = Poly::one().sub(&Poly::var(c).pow(2)?);
+        let s = self.push(Gen {
+            name: sname,
+            kind: GenKind::Sin {
+                angle: angle.to_string(),
+                den,
+                cos: c,
+            },
+            rel: Some(rel),
+        })?;
+        Ok((c, s))
+    }
+
+    /// Imposes `Σ v² = 1` on free generators `vars` by eliminating the last one. Returns false
+    /// when a generator already has a relation (the constraint is then not imposed).
+    pub fn impose_unit(&self, vars: &[Var]) -> XResult<bool> {
+        let Some((&last, others)) = vars.split_last() else {
+            return Ok(false);
+        };
+        let mut d = self.data.borrow_mut();
+        for v in vars {
+            match d.gens.get(*v as usize) {
+                Some(g) if g.kind == GenKind::Free => {}
+                _ => return Ok(false),
+            }
+        }
+        let mut rel = Poly::one();
+        for o in others {
+            if *o > last {
+                return Ok(false);
+            }
+            rel = rel.sub(&Poly::var(*o).pow(2)?);
+        }
+        if let Some(g) = d.gens.get_mut(last as usize) {
+            g.kind = GenKind::Unit {
+                others: others.to_vec(),
+            };
+            g.rel = Some(rel);
+        }
+        Ok(true)
+    }
+
+    /// A new unknown sign `σ`.
+    pub fn new_sign(&self) -> XResult<Var> {
+        let n = self
+            .data
+            .borrow()
+            .gens
+            .iter()
+            .filter(|g| g.kind == GenKind::Sign)
+            .count();
+        self.push(Gen {
+            name: format!("σ{}", subscript(n + 1)),
+            kind: GenKind::Sign,
+            rel: Some(Poly::one()),
+        })
+    }
+
+    /// The unknown sign of the square root of `radicand`: the same radicand always gets the
+    /// same sign generator, because `√r` is one fixed value however often it is written.
+    pub fn sign_for(&self, radicand: &Poly) -> XResult<Var> {
+        if let Some(v) = self.data.borrow().signs.get(radicand) {
+            return Ok(*v);
+        }
+        let v = self.new_sign()?;
+        self.data.borrow_mut().signs.insert(radicand.clone(), v);
+        Ok(v)
+    }
+
+    /// Reduces `p` to normal form.
+    pub fn reduce(&self, p: &Poly) -> XResult<Poly> {
+        let d = self.data.borrow();
+        reduce_with(&d.gens, p)
+    }
+
+    /// `a · b` in normal form.
+    pub fn mul(&self, a: &Poly, b: &Poly) -> XResult<Poly> {
+        self.reduce(&a.mul(b)?)
+    }
+
+    /// Whether every generator of `p` is a numeric radical (so `p` is a number).
+    pub fn is_numeric(&self, p: &Poly) -> bool {
+        let d = self.data.borrow();
+        p.vars()
+            .iter()
+            .all(|v| matches!(d.gens.get(*v as usize), Some(g) if g.kind == GenKind::NumRadical))
+    }
+
+    /// The sign generators that occur in `p`.
+    pub fn signs_in(&self, p: &Poly) -> Vec<Var> {
+        let d = self.data.borrow();
+        p.vars()
+            .into_iter()
+            .filter(|v| matches!(d.gens.get(*v as usize), Some(g) if g.kind == GenKind::Sign))
+            .collect()
+    }
+
+    /// Substitutes `σ = ±1` for the given sign generators and reduces.
+    pub fn assign_signs(&self, p: &Poly, assignment: &[(Var, i64)]) -> XResult<Poly> {
+        let q = p.substitute(&|v| {
+            assignment
+                .iter()
+                .find(|(w, _)| *w == v)
+                .map(|(_, s)| Poly::int(*s))
+        })?;
+        self.reduce(&q)
+    }
+
+    // ----- the numeric tower -----
+
+    /// The inverse of a nonzero number in the tower.
+    pub fn inv_numeric(&self, x: &Poly) -> XResult<Poly> {
+        if let Some(c) = x.as_constant() {
+            return c
+                .inv()
+                .map(Poly::constant)
+                .ok_or(ExactError::DivisionByZero);
+        }
+        let Some(beta) = x.max_var() else {
+            return Err(ExactError::DivisionByZero);
+        };
+        let b = self.rel_of(beta)?;
+        let parts = x.split_var(beta);
+        let u = parts.first().cloned().unwrap_or_default();
+        let v = parts.get(1).cloned().unwrap_or_default();
+        // (u + vβ)(u - vβ) = u² - b v², which lies lower in the tower.
+        let n = self.reduce(&u.mul(&u)?.sub(&b.mul(&v.mul(&v)?)?))?;
+        if n.is_zero() {
+            return Err(ExactError::DivisionByZero);
+        }
+        let ninv = self.inv_numeric(&n)?;
+        let conj = u.sub(&v.mul(&Poly::var(beta))?);
+        self.mul(&conj, &ninv)
+    }
+
+    fn rel_of(&self, v: Var) -> XResult<Poly> {
+        self.gen(v)
+            .and_then(|g| g.rel)
+            .ok_or_else(|| ExactError::Other("internal: generator without relation".into()))
+    }
+
+    /// Exact quotient `u / b` in the ring, when it can be found.
+    fn div_in_ring(&self, u: &Poly, b: &Poly) -> XResult<Option<Poly>> {
+        if b.is_zero() {
+            return Ok(None);
+        }
+        if self.is_numeric(b) {
+            let bi = self.inv_numeric(b)?;
+            return Ok(Some(self.mul(u, &bi)?));
+        }
+        match u.div_exact(b) {
+            Some(q) => Ok(Some(self.reduce(&q)?)),
+            None => Ok(None),
+        }
+    }
+
+    /// The eliminated generators (excluding signs) below `limit`, ascending.
+    fn tower_levels(&self) -> Vec<(Var, Poly, bool)> {
+        let d = self.data.borrow();
+        d.gens
+            .iter()
+            .enumerate()
+            .filter_map(|(i, g)| match (&g.kind, &g.rel) {
+                (GenKind::Sign, _) => None,
+                (k, Some(r)) => Some((i as Var, r.clone(), *k == GenKind::NumRadical)),
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// A square root of `x` (normal form) in the current ring, up to sign, if one exists.
+    /// Every root returned has been verified by squaring.
+    pub fn sqrt_in_ring(&self, x: &Poly) -> XResult<Option<Poly>> {
+        let numeric = self.is_numeric(x);
+        let levels: Vec<(Var, Poly, bool)> = self
+            .tower_levels()
+            .into_iter()
+            .filter(|(_, _, is_num)| !numeric || *is_num)
+            .collect();
+        let mut budget = 4096usize;
+        let r = self.sqrt_rec(x, &levels, &mut budget)?;
+        if let Some(r) = &r {
+            let sq = self.mul(r, r)?;
+            if &sq != x {
+                return Ok(None);
+            }
+        }
+        Ok(r)
+    }
+
+    fn sqrt_rec(
+        &self,
+        x: &Poly,
+        levels: &[(Var, Poly, bool)],
+        budget: &mut usize,
+    ) -> XResult<Option<Poly>> {
+        if *budget == 0 {
+            return Ok(None);
+        }
+        *budget -= 1;
+        if x.is_zero() {
+            return Ok(Some(Poly::zero()));
+        }
+        let Some(((beta, b, is_num), lower)) = levels.split_last() else {
+            return Ok(x.sqrt_exact());
+        };
+        let beta = *beta;
+        if !x.contains(beta) {
+            // A symbolic level that shares no variable with x cannot help.
+            if !*is_num {
+                let bv = b.vars();
+                let relevant = x.vars().iter().any(|v| bv.contains(v));
+                if !relevant {
+                    return self.sqrt_rec(x, lower, budget);
+                }
+            }
+            if let Some(r) = self.sqrt_rec(x, lower, budget)? {
+                return Ok(Some(r));
+            }
+            if let Some(w) = self.div_in_ring(x, b)? {
+                if let Some(r) = self.sqrt_rec(&w, lower, budget)? {
+                    return Ok(Some(self.mul(&r, &Poly::var(beta))?));
+                }
+            }
+            return Ok(None);
+        }
+        let parts = x.split_var(beta);
+        let u = parts.first().cloned().unwrap_or_default();
+        let v = parts.get(1).cloned().unwrap_or_default();
+        let n2 = self.reduce(&u.mul(&u)?.sub(&b.mul(&v.mul(&v)?)?))?;
+        let Some(n) = self.sqrt_rec(&n2, lower, budget)? else {
+            return Ok(None);
+        };
+        let half = Q::ratio(1, 2);
+        for sign in [1i64, -1] {
+            let t = u.add(&n.scale(&Q::int(sign))).scale(&half);
+            if t.is_zero() {
+                continue;
+            }
+            if let Some(a1) = self.sqrt_rec(&t, lower, budget)? {
+                if a1.is_zero() {
+                    continue;
+                }
+                if let Some(a2) = self.div_in_ring(&v, &a1.scale(&Q::int(2)))? {
+                    let cand = a1.add(&self.mul(&a2, &Poly::var(beta))?);
+                    if self.mul(&cand, &cand)? == *x {
+                        return Ok(Some(cand));
+                    }
+                }
+            }
+        }
+        Ok(None)
+    }
+
+    /// A new radical generator `√r` (the caller has checked that `r` is not a square).
+    fn new_radical(&self, r: Poly, numeric: bool) -> XResult<Var> {
+        if let Some(v) = self.data.borrow().radicals.get(&r) {
+            return Ok(*v);
+        }
+        if numeric {
+            let count = self
+                .data
+                .borrow()
+                .gens
+                .iter()
+                .filter(|g| g.kind == GenKind::NumRadical)
+                .count();
+            if count >= MAX_RADICALS {
+                return Err(ExactError::TooManyGenerators);
+            }
+        }
+        let shown = self.display(&r);
+        let name = if r.as_constant().is_some_and(|c| c.is_integer()) {
+            format!("√{shown}")
+        } else {
+            format!("√({shown})")
+        };
+        let kind = if numeric {
+            GenKind::NumRadical
+        } else {
+            GenKind::SymRadical
+        };
+        let v = self.push(Gen {
+            name,
+            kind,
+            rel: Some(r.clone()),
+        })?;
+        self.data.borrow_mut().radicals.insert(r, v);
+        Ok(v)
+    }
+
+    /// The principal square root of a non-negative number, in radical form.
+    pub fn sqrt_numeric(&self, x: &Poly) -> XResult<Poly> {
+        let s = self.sign(x)?;
+        if s < 0 {
+            return Err(ExactError::NegativeSqrt(self.display(x)));
+        }
+        if s == 0 {
+            return Ok(Poly::zero());
+        }
+        if let Some(r) = self.sqrt_in_ring(x)? {
+            return if self.sign(&r)? < 0 {
+                Ok(r.neg())
+            } else {
+                Ok(r)
+            };
+        }
+        // x = a² y with a rational and y a primitive radicand with square-free content.
+        let (a, y) = self.split_square_content(x)?;
+        if let Some(r) = self.sqrt_in_ring(&y)? {
+            let r = if self.sign(&r)? < 0 { r.neg() } else { r };
+            return Ok(r.scale(&a));
+        }
+        let g = self.new_radical(y, true)?;
+        Ok(Poly::var(g).scale(&a))
+    }
+
+    /// The square root of a symbolic value: `Ok((root, exact_sign))` where `exact_sign` is
+    /// false when the root is only known up to sign.
+    pub fn sqrt_symbolic(&self, x: &Poly) -> XResult<(Poly, bool)> {
+        if let Some(r) = self.sqrt_in_ring(x)? {
+            if self.is_numeric(&r) {
+                let r = if self.sign(&r)? < 0 { r.neg() } else { r };
+                return Ok((r, true));
+            }
+            return Ok((r, false));
+        }
+        let (a, y) = self.split_square_content(x)?;
+        let g = self.new_radical(y, false)?;
+        Ok((Poly::var(g).scale(&a), true))
+    }
+
+    /// Writes `x = a² y` with `a` a positive rational and `y` having integer coefficients
+    /// whose content is square-free (as far as trial division finds).
+    fn split_square_content(&self, x: &Poly) -> XResult<(Q, Poly)> {
+        // Make the coefficients integers: x = y0 / D² with y0 = x D².
+        let mut den = BigInt::one();
+        for c in x.coeffs() {
+            den = Q::lcm_denoms(&den, &c.denom());
+        }
+        let d2 = Q::from_big(num_rational::BigRational::from_integer(&den * &den));
+        let y0 = x.scale(&d2);
+        let mut g = BigInt::zero();
+        for c in y0.coeffs() {
+            g = num_integer::Integer::gcd(&g, &c.numer());
+        }
+        let g = g.abs();
+        let (sq, _rest) = square_part(&g);
+        // x = (sq / D)² · (y0 / sq²)
+        let sq2 = Q::from_big(num_rational::BigRational::from_integer(&sq * &sq));
+        let y = y0.scale(&sq2.inv().unwrap_or(Q::ONE));
+        let a = Q::from_big(num_rational::BigRational::new(sq, den));
+        Ok((a, y))
+    }
+
+    // ----- signs and floats -----
+
+    /// The sign (-1, 0, 1) of a number in the tower.
+    pub fn sign(&self, x: &Poly) -> XResult<i32> {
+        if let Some(c) = x.as_constant() {
+            return Ok(c.signum());
+        }
+        if !self.is_numeric(x) {
+            return Err(ExactError::Other(
+                "internal: sign of a symbolic value".into(),
+            ));
+        }
+        let mut prec = 64u32;
+        while prec <= 1 << 15 {
+            let iv = self.interval(x, prec)?;
+            if iv.lo > BigInt::zero() {
+                return Ok(1);
+            }
+            if iv.hi < BigInt::zero() {
+                return Ok(-1);
+            }
+            prec *= 2;
+        }
+        Err(ExactError::SignUndecided)
+    }
+
+    /// The correctly rounded `f64` value of a number in the tower.
+    pub fn to_f64(&self, x: &Poly) -> f64 {
+        if let Some(c) = x.as_constant() {
+            return super::float::rational_to_f64(&c.to_big());
+        }
+        if !self.is_numeric(x) {
+            return f64::NAN;
+        }
+        let mut prec = 64u32;
+        while prec <= 1 << 14 {
+            let Ok(iv) = self.interval(x, prec) else {
+                return f64::NAN;
+            };
+            let scale = BigInt::one() << (prec as usize);
+            let lo = super::float::ratio_to_f64(&iv.lo, &scale);
+            let hi = super::float::ratio_to_f64(&iv.hi, &scale);
+            if lo == hi {
+                return lo;
+            }
+            prec *= 2;
+        }
+        f64::NAN
+    }
+
+    /// An enclosing interval of a numeric polynomial, with endpoints scaled by `2^prec`.
+    fn interval(&self, x: &Poly, prec: u32) -> XResult<Interval> {
+        let d = self.data.borrow();
+        let mut cache: HashMap<Var, Interval> = HashMap::new();
+        for v in x.vars() {
+            radical_interval(&d.gens, v, prec, &mut cache)?;
+        }
+        Ok(poly_interval(x, prec, &cache))
+    }
+
+    // ----- display -----
+
+    /// Human-readable form of a polynomial, with radicals and symbol names.
+    pub fn display(&self, p: &Poly) -> String {
+        let d = self.data.borrow();
+        display_poly(&d.gens, p)
+    }
+}
+
+fn base_name(f: &str, angle: &str, den: u32) -> String {
+    if den == 1 {
+        format!("{f} {angle}")
+    } else {
+        format!("{f}({angle}/{den})")
+    }
+}
+
+fn subscript(n: usize) -> String {
+    n.to_string()
+        .chars()
+        .map(|c| match c {
+            '0' => '₀',
+            '1' => '₁',
+            '2' => '₂',
+            '3' => '₃',
+            '4' => '₄',
+            '5' => '₅',
+            '6' => '₆',
+            '7' => '₇',
+            '8' => '₈',
+            _ => '₉',
+        })
+        .collect()
+}
+
+/// The largest `s` with `s² | n` found by trial division up to 10⁴, and `n / s²`.
+fn square_part(n: &BigInt) -> (BigInt, BigInt) {
+    let mut s = BigInt::one();
+    let mut rest = n.clone();
+    if rest.is_zero() {
+        return (s, rest);
+    }
+    let mut p = 2u32;
+    while p < 10_000 {
+        let pp = BigInt::from(p) * BigInt::from(p);
+        if pp > rest {
+            break;
+        }
+        while (&rest % &pp).is_zero() {
+            rest /= &pp;
+            s *= p;
+        }
+        p += if p == 2 { 1 } else { 2 };
+    }
+    (s, rest)
+}
+
+fn reduce_with(gens: &[Gen], p: &Poly) -> XResult<Poly> {
+    let mut cur = p.clone();
+    let Some(top) = cur.max_var() else {
+        return Ok(cur);
+    };
+    for v in (0..=top).rev() {
+        let Some(g) = gens.get(v as usize) else {
+            continue;
+        };
+        let Some(rel) = &g.rel else {
+            continue;
+        };
+        if cur.degree(v) < 2 {
+            continue;
+        }
+        let parts = cur.split_var(v);
+        let mut acc = Poly::zero();
+        let mut rel_pow = Poly::one();
+        for (k, c) in parts.iter().enumerate() {
+            if k >= 2 && k % 2 == 0 {
+                rel_pow = rel_pow.mul(rel)?;
+            }
+            if c.is_zero() {
+                continue;
+            }
+            let mut t = c.mul(&rel_pow)?;
+            if k % 2 == 1 {
+                t = t.mul(&Poly::var(v))?;
+            }
+            acc = acc.add(&t);
+        }
+        cur = acc;
+    }
+    Ok(cur)
+}
+
+/// A closed interval `[lo, hi] / 2^prec`.
+#[derive(Clone, Debug)]
+struct Interval {
+    lo: BigInt,
+    hi: BigInt,
+}
+
+fn floor_div_pow2(x: &BigInt, k: u32) -> BigInt {
+    // Arithmetic shift right floors for negative numbers in num-bigint.
+    x >> (k as usize)
+}
+
+fn ceil_div_pow2(x: &BigInt, k: u32) -> BigInt {
+    -((-x) >> (k as usize))
+}
+
+fn iv_mul(a: &Interval, b: &Interval, prec: u32) -> Interval {
+    let ps = [&a.lo * &b.lo, &a.lo * &b.hi, &a.hi * &b.lo, &a.hi * &b.hi];
+    let mut lo = ps[0].clone();
+    let mut hi = ps[0].clone();
+    for p in &ps[1..] {
+        if *p < lo {
+            lo = p.clone();
+        }
+        if *p > hi {
+            hi = p.clone();
+        }
+    }
+    Interval {
+        lo: floor_div_pow2(&lo, prec),
+        hi: ceil_div_pow2(&hi, prec),
+    }
+}
+
+fn q_interval(c: &Q, prec: u32) -> Interval {
+    let n = c.numer() << (prec as usize);
+    let d = c.denom();
+    let fl = num_integer::Integer::div_floor(&n, &d);
+    let ce = -num_integer::Integer::div_floor(&(-&n), &d);
+    Interval { lo: fl, hi: ce }
+}
+
+fn poly_interval(x: &Poly, prec: u32, vals: &HashMap<Var, Interval>) -> Interval {
+    let mut lo = BigInt::zero();
+    let mut hi = BigInt::zero();
+    for t in x.terms() {
+        let mut acc = q_interval(t.coeff, prec);
+        for (v, e) in t.vars() {
+            if let Some(iv) = vals.get(&v) {
+                for _ in 0..e {
+                    acc = iv_mul(&acc, iv, prec);
+                }
+            }
+        }
+        lo += acc.lo;
+        hi += acc.hi;
+    }
+    Interval { lo, hi }
+}
+
+fn radical_interval(
+    gens: &[Gen],
+    v: Var,
+    prec: u32,
+    cache: &mut HashMap<Var, Interval>,
+) -> XResult<()> {
+    if cache.contains_key(&v) {
+        return Ok(());
+    }
+    let Some(g) = gens.get(v as usize) else {
+        return Err(ExactError::Other("internal: unknown generator".into()));
+    };
+    let Some(rel) = &g.rel else {
+        return Err(ExactError::Other(
+            "internal: radical without radicand".into(),
+        ));
+    };
+    // Evaluate the radicand a little more precisely, then take integer square roots.
+    let mut sub: HashMap<Var, Interval> = HashMap::new();
+    for w in rel.vars() {
+        radical_interval(gens, w, prec + 8, &mut sub)?;
+    }
+    let r = poly_interval(rel, prec + 8, &sub);
+    // value·2^prec = sqrt(r/2^(prec+8)) · 2^prec = sqrt(r · 2^(prec-8)).
+    let lo_r = if r.lo.is_negative() {
+        BigInt::zero()
+    } else {
+        r.lo.clone()
+    };
+    let hi_r = if r.hi.is_negative() {
+        BigInt::zero()
+    } else {
+        r.hi.clone()
+    };
+    let shift = prec as i64 - 8;
+    let (lo_s, hi_s) = if shift >= 0 {
+        (&lo_r << (shift as usize), &hi_r << (shift as usize))
+    } else {
+        (
+            floor_div_pow2(&lo_r, (-shift) as u32),
+            ceil_div_pow2(&hi_r, (-shift) as u32),
+        )
+    };
+    let lo = lo_s.sqrt();
+    let hi_root = hi_s.sqrt();
+    let hi = if &hi_root * &hi_root == hi_s {
+        hi_root
+    } else {
+        hi_root + 1
+    };
+    cache.insert(v, Interval { lo, hi });
+    Ok(())
+}
+
+fn display_poly(gens: &[Gen], p: &Poly) -> String {
+    if p.is_zero() {
+        return "0".to_string();
+    }
+    let mut out = String::new();
+    // The constant term first, as in `1 + √2` and `1 - cos θ`.
+    let mut order: Vec<super::poly::Term<'_>> = p.terms().filter(|t| t.is_constant()).collect();
+    order.extend(p.terms().filter(|t| !t.is_constant()));
+    for (i, t) in order.into_iter().enumerate() {
+        let mut c = t.coeff.clone();
+        let neg = c.signum() < 0;
+        if neg {
+            c = c.neg();
+        }
+        if i == 0 {
+            if neg {
+                out.push('-');
+            }
+        } else {
+            out.push_str(if neg { " - " } else { " + " });
+        }
+        let mut vars = t.vars();
+        let mut factors: Vec<String> = Vec::new();
+        // Products of square roots of integers are shown merged: √2 √3 as √6.
+        let int_radicand = |v: Var| -> Option<BigInt> {
+            let g = gens.get(v as usize)?;
+            if g.kind != GenKind::NumRadical {
+                return None;
+            }
+            let c = g.rel.as_ref()?.as_constant()?;
+            c.is_integer().then(|| c.numer())
+        };
+        let merged: Vec<(Var, BigInt)> = vars
+            .iter()
+            .filter_map(|(v, _)| int_radicand(*v).map(|r| (*v, r)))
+            .collect();
+        if merged.len() >= 2 {
+            let mut prod = BigInt::one();
+            for (_, r) in &merged {
+                prod *= r;
+            }
+            let (sq, rest) = square_part(&prod);
+            c = c.mul(&Q::from_big(num_rational::BigRational::from_integer(sq)));
+            vars.retain(|(v, _)| !merged.iter().any(|(w, _)| w == v));
+            if !rest.is_one() {
+                factors.push(format!("√{rest}"));
+            }
+        }
+        let vars_empty = vars.is_empty() && factors.is_empty();
+        for (v, e) in &vars {
+            let name = gens
+                .get(*v as usize)
+                .map_or_else(|| format!("x{v}"), |g| g.name.clone());
+            factors.push(match e {
+                1 => name,
+                2 => format!("{name}²"),
+                3 => format!("{name}³"),
+                _ => format!("{name}^{e}"),
+            });
+        }
+        let body = factors.join(" ");
+        if vars_empty {
+            out.push_str(&c.to_string());
+        } else if c.is_one() {
+            out.push_str(&body);
+        } else if c.is_integer() {
+            out.push_str(&format!("{c} {body}"));
+        } else {
+            // a/b x is written (a/b) x, but 1/b x as x/b.
+            let n = c.numer();
+            let d = c.denom();
+            if n.is_one() {
+                out.push_str(&format!("{body}/{d}"));
+            } else {
+                out.push_str(&format!("{n} {body}/{d}"));
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn num(ctx: &Ctx, n: i64) -> Poly {
+        let _ = ctx;
+        Poly::int(n)
+    }
+
+    #[test]
+    fn numeric_square_roots_denest() {
+        let ctx = Ctx::new();
+        let r8 = ctx.sqrt_numeric(&num(&ctx, 8)).unwrap();
+        let r2 = ctx.sqrt_numeric(&num(&ctx, 2)).unwrap();
+        assert_eq!(r8, r2.scale(&Q::int(2)));
+        let r3 = ctx.sqrt_numeric(&num(&ctx, 3)).unwrap();
+        let r6 = ctx.sqrt_numeric(&num(&ctx, 6)).unwrap();
+        assert_eq!(ctx.mul(&r2, &r3).unwrap(), r6);
+        // √(3 + 2√2) = 1 + √2
+        let x = Poly::int(3).add(&r2.scale(&Q::int(2)));
+        assert_eq!(ctx.sqrt_numeric(&x).unwrap(), Poly::one().add(&r2));
+        // √(2 + √3) = (√6 + √2)/2
+        let y = Poly::int(2).add(&r3);
+        let expect = r6.add(&r2).scale(&Q::ratio(1, 2));
+        assert_eq!(ctx.sqrt_numeric(&y).unwrap(), expect);
+        assert_eq!(ctx.len(), 2, "no generator beyond √2 and √3");
+    }
+
+    #[test]
+    fn nested_radical_found_in_tower() {
+        let ctx = Ctx::new();
+        let r2 = ctx.sqrt_numeric(&Poly::int(2)).unwrap();
+        let a = ctx.sqrt_numeric(&Poly::int(2).add(&r2)).unwrap();
+        let n = ctx.len();
+        let b = ctx.sqrt_numeric(&Poly::int(2).sub(&r2)).unwrap();
+        assert_eq!(ctx.len(), n, "√(2 - √2) lies in ℚ(√2, √(2 + √2))");
+        // b² = 2 - √2 and b > 0
+        assert_eq!(ctx.mul(&b, &b).unwrap(), Poly::int(2).sub(&r2));
+        assert_eq!(ctx.sign(&b).unwrap(), 1);
+        // a b = √2
+        assert_eq!(ctx.mul(&a, &b).unwrap(), r2);
+    }
+
+    #[test]
+    fn floats_are_correctly_rounded() {
+        let ctx = Ctx::new();
+        let r2 = ctx.sqrt_numeric(&Poly::int(2)).unwrap();
+        assert_eq!(ctx.to_f64(&r2), std::f64::consts::SQRT_2);
+        let x = r2.scale(&Q::ratio(1, 2));
+        assert_eq!(ctx.to_f64(&x), std::f64::consts::FRAC_1_SQRT_2);
+        assert_eq!(
+            ctx.sign(&r2.sub(&Poly::constant(Q::ratio(14142, 10000))))
+                .unwrap(),
+            1
+        );
+        assert!(ctx.sqrt_numeric(&Poly::int(-1)).is_err());
+    }
+
+    #[test]
+    fn circle_relation_and_symbolic_roots() {
+        let ctx = Ctx::new();
+        let (c, s) = ctx.angle_base("θ", 2).unwrap();
+        let cp = Poly::var(c);
+        let sp = Poly::var(s);
+        // c² + s² reduces to 1
+        let sum = ctx
+            .reduce(&cp.pow(2).unwrap().add(&sp.pow(2).unwrap()))
+            .unwrap();
+        assert_eq!(sum, Poly::one());
+        // √(1 - c²) = ±s
+        let (r, exact) = ctx
+            .sqrt_symbolic(&Poly::one().sub(&cp.pow(2).unwrap()))
+            .unwrap();
+        assert!(!exact);
+        assert!(r == sp || r == sp.neg());
+        // √(4 q_w²) = ±2 q_w
+        let w = ctx.free("q_w").unwrap();
+        let x = Poly::var(w).pow(2).unwrap().scale(&Q::int(4));
+        let (r, exact) = ctx.sqrt_symbolic(&x).unwrap();
+        assert!(!exact);
+        assert_eq!(ctx.mul(&r, &r).unwrap(), x);
+    }
+}

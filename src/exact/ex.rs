@@ -1,0 +1,676 @@
+//! `Ex`, the exact scalar: a fraction of normal-form polynomials in a shared context, with the
+//! side conditions it was built under.
+//!
+//! Errors (division by an exact zero, a limit exceeded) travel inside the value, the way NaN
+//! does in `f64`, so `geom` can use plain operators. Constants carry no context; the first
+//! operation with a contextual value adopts its context.
+
+use super::coeff::Q;
+use super::ctx::{Ctx, ExactError, GenKind, XResult};
+use super::poly::{Poly, Var};
+use crate::scalar::Scalar;
+use num_rational::BigRational;
+use std::cmp::Ordering;
+use std::fmt;
+use std::ops::{Add, Mul, Neg, Sub};
+use std::rc::Rc;
+
+/// An exact real value.
+#[derive(Clone)]
+pub struct Ex {
+    ctx: Option<Rc<Ctx>>,
+    val: Result<Frac, Rc<ExactError>>,
+}
+
+/// `num / den` with side conditions `conds ≠ 0`.
+#[derive(Clone, Debug, PartialEq)]
+struct Frac {
+    num: Poly,
+    /// One for every value whose denominator is a nonzero number; otherwise free of
+    /// eliminated generators, with a positive leading coefficient.
+    den: Poly,
+    conds: Vec<Poly>,
+}
+
+fn merge_conds(a: &[Poly], b: &[Poly]) -> Vec<Poly> {
+    let mut out = a.to_vec();
+    for c in b {
+        if !out.contains(c) {
+            out.push(c.clone());
+        }
+    }
+    out
+}
+
+impl Ex {
+    /// A constant.
+    pub fn rational(q: Q) -> Ex {
+        Ex {
+            ctx: None,
+            val: Ok(Frac {
+                num: Poly::constant(q),
+                den: Poly::one(),
+                conds: Vec::new(),
+            }),
+        }
+    }
+
+    /// A polynomial value in a context (reduced to normal form).
+    pub fn poly(ctx: &Rc<Ctx>, p: Poly) -> Ex {
+        match ctx.reduce(&p) {
+            Ok(num) => Ex {
+                ctx: Some(ctx.clone()),
+                val: Ok(Frac {
+                    num,
+                    den: Poly::one(),
+                    conds: Vec::new(),
+                }),
+            },
+            Err(e) => Ex::error_in(Some(ctx.clone()), e),
+        }
+    }
+
+    /// The generator `v`.
+    pub fn gen(ctx: &Rc<Ctx>, v: Var) -> Ex {
+        Ex::poly(ctx, Poly::var(v))
+    }
+
+    /// An error value.
+    pub fn error(e: ExactError) -> Ex {
+        Ex {
+            ctx: None,
+            val: Err(Rc::new(e)),
+        }
+    }
+
+    fn error_in(ctx: Option<Rc<Ctx>>, e: ExactError) -> Ex {
+        Ex {
+            ctx,
+            val: Err(Rc::new(e)),
+        }
+    }
+
+    /// The error this value carries, if any.
+    pub fn err(&self) -> Option<&ExactError> {
+        self.val.as_ref().err().map(|e| &**e)
+    }
+
+    /// The context, if the value has one.
+    pub fn ctx(&self) -> Option<&Rc<Ctx>> {
+        self.ctx.as_ref()
+    }
+
+    /// The numerator (normal form), if the value is not an error.
+    pub fn num(&self) -> Option<&Poly> {
+        self.val.as_ref().ok().map(|f| &f.num)
+    }
+
+    /// The denominator, if the value is not an error.
+    pub fn den(&self) -> Option<&Poly> {
+        self.val.as_ref().ok().map(|f| &f.den)
+    }
+
+    /// The side conditions `c ≠ 0` this value relies on.
+    pub fn conds(&self) -> &[Poly] {
+        match &self.val {
+            Ok(f) => &f.conds,
+            Err(_) => &[],
+        }
+    }
+
+    /// Adds side conditions.
+    pub fn with_conds(mut self, conds: &[Poly]) -> Ex {
+        if let Ok(f) = &mut self.val {
+            f.conds = merge_conds(&f.conds, conds);
+        }
+        self
+    }
+
+    /// The constant value, when the value is a rational number.
+    pub fn as_rational(&self) -> Option<Q> {
+        let f = self.val.as_ref().ok()?;
+        let n = f.num.as_constant()?;
+        let d = f.den.as_constant()?;
+        n.div(&d)
+    }
+
+    fn pick_ctx(a: &Ex, b: &Ex) -> Option<Rc<Ctx>> {
+        a.ctx.clone().or_else(|| b.ctx.clone())
+    }
+
+    fn same_ctx(a: &Ex, b: &Ex) -> bool {
+        match (&a.ctx, &b.ctx) {
+            (Some(x), Some(y)) => Rc::ptr_eq(x, y),
+            _ => true,
+        }
+    }
+
+    fn reduce_in(ctx: &Option<Rc<Ctx>>, p: Poly) -> XResult<Poly> {
+        match ctx {
+            Some(c) => c.reduce(&p),
+            None => Ok(p),
+        }
+    }
+
+    fn mul_in(ctx: &Option<Rc<Ctx>>, a: &Poly, b: &Poly) -> XResult<Poly> {
+        Ex::reduce_in(ctx, a.mul(b)?)
+    }
+
+    /// Builds `num / den`, rationalising the denominator and cancelling what divides exactly.
+    fn make(ctx: Option<Rc<Ctx>>, num: Poly, den: Poly, conds: Vec<Poly>) -> Ex {
+        match Ex::normalize(&ctx, num, den) {
+            Ok((num, den)) => Ex {
+                ctx,
+                val: Ok(Frac { num, den, conds }),
+            },
+            Err(e) => Ex::error_in(ctx, e),
+        }
+    }
+
+    fn normalize(ctx: &Option<Rc<Ctx>>, mut num: Poly, mut den: Poly) -> XResult<(Poly, Poly)> {
+        if den.is_zero() {
+            return Err(ExactError::DivisionByZero);
+        }
+        if num.is_zero() {
+            return Ok((Poly::zero(), Poly::one()));
+        }
+        if let Some(c) = ctx {
+            // Multiply by conjugates until the denominator has no eliminated generator.
+            let mut guard = 0;
+            loop {
+                guard += 1;
+                if guard > 64 {
+                    return Err(ExactError::Other(
+                        "denominator could not be rationalised".into(),
+                    ));
+                }
+                let elim = den
+                    .vars()
+                    .into_iter()
+                    .rev()
+                    .find(|v| c.gen(*v).is_some_and(|g| g.rel.is_some()));
+                let Some(beta) = elim else { break };
+                let Some(b) = c.gen(beta).and_then(|g| g.rel) else {
+                    break;
+                };
+                let parts = den.split_var(beta);
+                let u = parts.first().cloned().unwrap_or_default();
+                let v = parts.get(1).cloned().unwrap_or_default();
+                let conj = u.sub(&v.mul(&Poly::var(beta))?);
+                let nd = c.reduce(&u.mul(&u)?.sub(&b.mul(&v.mul(&v)?)?))?;
+                if nd.is_zero() {
+                    let is_sign = c.gen(beta).is_some_and(|g| g.kind == GenKind::Sign);
+                    return Err(if is_sign {
+                        ExactError::SignDependentDenominator
+                    } else {
+                        ExactError::DivisionByZero
+                    });
+                }
+                num = c.mul(&num, &conj)?;
+                den = nd;
+            }
+        }
+        if let Some(k) = den.as_constant() {
+            let inv = k.inv().ok_or(ExactError::DivisionByZero)?;
+            return Ok((num.scale(&inv), Poly::one()));
+        }
+        if let Some(q) = num.div_exact(&den) {
+            return Ok((Ex::reduce_in(ctx, q)?, Poly::one()));
+        }
+        // Make the denominator's leading coefficient one.
+        if let Some(lc) = den.leading().map(|t| t.coeff.clone()) {
+            if let Some(inv) = lc.inv() {
+                num = num.scale(&inv);
+                den = den.scale(&inv);
+            }
+        }
+        Ok((num, den))
+    }
+
+    fn binary(
+        self,
+        o: Ex,
+        f: impl FnOnce(&Option<Rc<Ctx>>, Frac, Frac) -> XResult<(Poly, Poly, Vec<Poly>)>,
+    ) -> Ex {
+        let ctx = Ex::pick_ctx(&self, &o);
+        if !Ex::same_ctx(&self, &o) {
+            return Ex::error_in(
+                ctx,
+                ExactError::Other("internal: values from different contexts".into()),
+            );
+        }
+        match (self.val, o.val) {
+            (Err(e), _) | (_, Err(e)) => Ex { ctx, val: Err(e) },
+            (Ok(a), Ok(b)) => match f(&ctx, a, b) {
+                Ok((n, d, conds)) => Ex::make(ctx, n, d, conds),
+                Err(e) => Ex::error_in(ctx, e),
+            },
+        }
+    }
+
+    /// Whether the value is identically zero for every choice of unknown signs, with the
+    /// sign assignments under which it is zero when that depends on them.
+    pub fn zero_decision(&self) -> XResult<ZeroDecision> {
+        let f = self.val.as_ref().map_err(|e| (**e).clone())?;
+        if f.num.is_zero() {
+            return Ok(ZeroDecision::Zero);
+        }
+        let Some(ctx) = &self.ctx else {
+            return Ok(ZeroDecision::NonZero);
+        };
+        let signs = ctx.signs_in(&f.num);
+        if signs.is_empty() {
+            return Ok(ZeroDecision::NonZero);
+        }
+        if signs.len() > 12 {
+            return Err(ExactError::Other("too many unknown signs".into()));
+        }
+        let mut zero_for = Vec::new();
+        let mut nonzero_for = Vec::new();
+        for mask in 0..(1u32 << signs.len()) {
+            let assignment: Vec<(Var, i64)> = signs
+                .iter()
+                .enumerate()
+                .map(|(i, v)| (*v, if mask >> i & 1 == 1 { -1 } else { 1 }))
+                .collect();
+            let p = ctx.assign_signs(&f.num, &assignment)?;
+            if p.is_zero() {
+                zero_for.push(assignment);
+            } else {
+                nonzero_for.push(assignment);
+            }
+        }
+        Ok(if nonzero_for.is_empty() {
+            ZeroDecision::Zero
+        } else if zero_for.is_empty() {
+            ZeroDecision::NonZero
+        } else {
+            ZeroDecision::SignDependent {
+                zero_for,
+                nonzero_for,
+            }
+        })
+    }
+
+    /// Whether the value is a number (no free symbols, signs or symbolic radicals).
+    pub fn is_numeric(&self) -> bool {
+        match (&self.val, &self.ctx) {
+            (Ok(f), Some(c)) => c.is_numeric(&f.num) && c.is_numeric(&f.den),
+            (Ok(f), None) => f.num.as_constant().is_some() && f.den.as_constant().is_some(),
+            _ => false,
+        }
+    }
+
+    /// The sign of a number.
+    pub fn sign(&self) -> XResult<i32> {
+        let f = self.val.as_ref().map_err(|e| (**e).clone())?;
+        if !self.is_numeric() {
+            return Err(ExactError::Other(
+                "the sign of a symbolic value is not decided".into(),
+            ));
+        }
+        let n = match &self.ctx {
+            Some(c) => c.sign(&f.num)?,
+            None => f.num.as_constant().map_or(0, |q| q.signum()),
+        };
+        // Numeric denominators are always one.
+        Ok(n)
+    }
+
+    /// Substitutes polynomials for generators (the images must be in the same context) and
+    /// renormalises.
+    pub fn substitute(&self, img: &dyn Fn(Var) -> Option<Poly>) -> Ex {
+        let f = match &self.val {
+            Ok(f) => f,
+            Err(_) => return self.clone(),
+        };
+        let run = || -> XResult<(Poly, Poly)> {
+            let n = Ex::reduce_in(&self.ctx, f.num.substitute(img)?)?;
+            let d = Ex::reduce_in(&self.ctx, f.den.substitute(img)?)?;
+            Ok((n, d))
+        };
+        match run() {
+            Ok((n, d)) => {
+                if d.is_zero() {
+                    return Ex::error_in(self.ctx.clone(), ExactError::DivisionByZero);
+                }
+                Ex::make(self.ctx.clone(), n, d, f.conds.clone())
+            }
+            Err(e) => Ex::error_in(self.ctx.clone(), e),
+        }
+    }
+
+    /// The value in radical or symbolic form, as a reader would write it.
+    pub fn display(&self) -> String {
+        let f = match &self.val {
+            Ok(f) => f,
+            Err(e) => return format!("error: {e}"),
+        };
+        let show = |p: &Poly| match &self.ctx {
+            Some(c) => c.display(p),
+            None => format!("{}", p.as_constant().unwrap_or(Q::ZERO)),
+        };
+        if f.den.as_constant().is_some() {
+            // Pull a common denominator out of the coefficients: (√6 + √2)/4.
+            let mut lcm = num_bigint::BigInt::from(1);
+            for c in f.num.coeffs() {
+                lcm = Q::lcm_denoms(&lcm, &c.denom());
+            }
+            if lcm == num_bigint::BigInt::from(1) || f.num.len() <= 1 {
+                return show(&f.num);
+            }
+            let k = Q::from_big(BigRational::from_integer(lcm.clone()));
+            let scaled = f.num.scale(&k);
+            return format!("({})/{}", show(&scaled), lcm);
+        }
+        let wrap = |s: String, p: &Poly| if p.len() > 1 { format!("({s})") } else { s };
+        format!(
+            "{}/{}",
+            wrap(show(&f.num), &f.num),
+            wrap(show(&f.den), &f.den)
+        )
+    }
+
+    /// The square root: principal for numbers, `±` (a new sign generator) for symbolic perfect
+    /// squares, and a new non-negative radical otherwise.
+    pub fn sqrt_ex(self) -> Ex {
+        let ctx = self.ctx.clone();
+        let f = match self.val {
+            Ok(f) => f,
+            Err(e) => return Ex { ctx, val: Err(e) },
+        };
+        let run = || -> XResult<Ex> {
+            let Some(c) = &ctx else {
+                // A rational constant.
+                let q = f.num.as_constant().unwrap_or(Q::ZERO);
+                if q.signum() < 0 {
+                    return Err(ExactError::NegativeSqrt(q.to_string()));
+                }
+                if let Some(r) = q.sqrt_exact() {
+                    return Ok(Ex::rational(r));
+                }
+                let local = current_ctx();
+                let r = local.sqrt_numeric(&f.num)?;
+                return Ok(Ex {
+                    ctx: Some(local),
+                    val: Ok(Frac {
+                        num: r,
+                        den: Poly::one(),
+                        conds: f.conds.clone(),
+                    }),
+                });
+            };
+            // √(n/d) = √(n d) / d up to the sign of d.
+            let (radicand, den) = if f.den.as_constant().is_some() {
+                (f.num.clone(), None)
+            } else {
+                (c.mul(&f.num, &f.den)?, Some(f.den.clone()))
+            };
+            let (root, exact) = if c.is_numeric(&radicand) {
+                (c.sqrt_numeric(&radicand)?, true)
+            } else {
+                c.sqrt_symbolic(&radicand)?
+            };
+            let mut root = root;
+            if !exact || den.is_some() {
+                let key = match &den {
+                    Some(d) => radicand.mul(d)?,
+                    None => radicand.clone(),
+                };
+                let s = c.sign_for(&key)?;
+                root = c.mul(&root, &Poly::var(s))?;
+            }
+            let out = Ex::make(
+                ctx.clone(),
+                root,
+                den.unwrap_or_else(Poly::one),
+                f.conds.clone(),
+            );
+            Ok(out)
+        };
+        match run() {
+            Ok(x) => x,
+            Err(e) => Ex::error_in(ctx, e),
+        }
+    }
+}
+
+thread_local! {
+    static CURRENT: std::cell::RefCell<Vec<Rc<Ctx>>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// Runs `f` with `ctx` as the context that constants adopt when an operation (a square root
+/// of a rational that is not a square) needs one.
+pub fn with_ctx<R>(ctx: &Rc<Ctx>, f: impl FnOnce() -> R) -> R {
+    CURRENT.with(|c| c.borrow_mut().push(ctx.clone()));
+    let r = f();
+    CURRENT.with(|c| c.borrow_mut().pop());
+    r
+}
+
+/// The innermost context set by [`with_ctx`], or a fresh one.
+fn current_ctx() -> Rc<Ctx> {
+    CURRENT
+        .with(|c| c.borrow().last().cloned())
+        .unwrap_or_else(|| Rc::new(Ctx::new()))
+}
+
+/// Whether a value is zero.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ZeroDecision {
+    /// Identically zero.
+    Zero,
+    /// Not identically zero.
+    NonZero,
+    /// Zero for some choices of the unknown signs and not for others.
+    SignDependent {
+        /// The sign assignments under which it is zero.
+        zero_for: Vec<Vec<(Var, i64)>>,
+        /// The sign assignments under which it is not.
+        nonzero_for: Vec<Vec<(Var, i64)>>,
+    },
+}
+
+impl fmt::Debug for Ex {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.display())
+    }
+}
+
+impl PartialEq for Ex {
+    fn eq(&self, other: &Self) -> bool {
+        match (&self.val, &other.val) {
+            (Ok(a), Ok(b)) => a.num == b.num && a.den == b.den,
+            _ => false,
+        }
+    }
+}
+
+impl Add for Ex {
+    type Output = Ex;
+    /// `a/b + c/d = (a d + c b) / (b d)`, or `(a + c)/b` when `b = d`.
+    fn add(self, o: Ex) -> Ex {
+        self.binary(o, |ctx, a, b| {
+            let conds = merge_conds(&a.conds, &b.conds);
+            if a.den == b.den {
+                return Ok((a.num.add(&b.num), a.den, conds));
+            }
+            let n = Ex::mul_in(ctx, &a.num, &b.den)?.add(&Ex::mul_in(ctx, &b.num, &a.den)?);
+            Ok((n, Ex::mul_in(ctx, &a.den, &b.den)?, conds))
+        })
+    }
+}
+
+impl Sub for Ex {
+    type Output = Ex;
+    fn sub(self, o: Ex) -> Ex {
+        self + (-o)
+    }
+}
+
+impl Neg for Ex {
+    type Output = Ex;
+    fn neg(self) -> Ex {
+        match self.val {
+            Ok(f) => Ex {
+                ctx: self.ctx,
+                val: Ok(Frac {
+                    num: f.num.neg(),
+                    den: f.den,
+                    conds: f.conds,
+                }),
+            },
+            Err(e) => Ex {
+                ctx: self.ctx,
+                val: Err(e),
+            },
+        }
+    }
+}
+
+impl Mul for Ex {
+    type Output = Ex;
+    /// `(a/b)(c/d) = (a c)/(b d)`.
+    fn mul(self, o: Ex) -> Ex {
+        self.binary(o, |ctx, a, b| {
+            let conds = merge_conds(&a.conds, &b.conds);
+            Ok((
+                Ex::mul_in(ctx, &a.num, &b.num)?,
+                Ex::mul_in(ctx, &a.den, &b.den)?,
+                conds,
+            ))
+        })
+    }
+}
+
+impl Scalar for Ex {
+    fn zero() -> Self {
+        Ex::rational(Q::ZERO)
+    }
+    fn one() -> Self {
+        Ex::rational(Q::ONE)
+    }
+    fn from_int(n: i64) -> Self {
+        Ex::rational(Q::int(n))
+    }
+    fn from_ratio(num: i64, den: i64) -> Self {
+        if den == 0 {
+            return Ex::error(ExactError::DivisionByZero);
+        }
+        Ex::rational(Q::ratio(num, den))
+    }
+    fn from_rational(q: &BigRational) -> Self {
+        Ex::rational(Q::from_big(q.clone()))
+    }
+    /// `(a/b) / (c/d) = (a d)/(b c)`, recording `c ≠ 0` unless `c` is a nonzero number.
+    fn div(self, d: Self) -> Self {
+        match d.zero_status() {
+            Some(true) => return Ex::error_in(Ex::pick_ctx(&self, &d), ExactError::DivisionByZero),
+            None if d.err().is_none() => {
+                if let Ok(ZeroDecision::Zero) = d.zero_decision() {
+                    return Ex::error_in(Ex::pick_ctx(&self, &d), ExactError::DivisionByZero);
+                }
+            }
+            _ => {}
+        }
+        let record = d.zero_status().is_none();
+        self.binary(d, |ctx, a, b| {
+            let mut conds = merge_conds(&a.conds, &b.conds);
+            if record && !conds.contains(&b.num) {
+                conds.push(b.num.clone());
+            }
+            Ok((
+                Ex::mul_in(ctx, &a.num, &b.den)?,
+                Ex::mul_in(ctx, &a.den, &b.num)?,
+                conds,
+            ))
+        })
+    }
+    fn sqrt(self) -> Self {
+        self.sqrt_ex()
+    }
+    fn zero_status(&self) -> Option<bool> {
+        let f = self.val.as_ref().ok()?;
+        if f.num.is_zero() {
+            return Some(true);
+        }
+        if self.is_numeric() {
+            return Some(false);
+        }
+        None
+    }
+    fn compare(&self, other: &Self) -> Option<Ordering> {
+        let d = self.clone() - other.clone();
+        if !d.is_numeric() {
+            return None;
+        }
+        match d.sign().ok()? {
+            s if s < 0 => Some(Ordering::Less),
+            0 => Some(Ordering::Equal),
+            _ => Some(Ordering::Greater),
+        }
+    }
+    fn to_f64(&self) -> f64 {
+        let Ok(f) = &self.val else { return f64::NAN };
+        if !self.is_numeric() {
+            return f64::NAN;
+        }
+        match &self.ctx {
+            Some(c) => c.to_f64(&f.num),
+            None => f
+                .num
+                .as_constant()
+                .map_or(f64::NAN, |q| super::float::rational_to_f64(&q.to_big())),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fractions_and_side_conditions() {
+        let ctx = Rc::new(Ctx::new());
+        let w = Ex::gen(&ctx, ctx.free("q_w").unwrap());
+        let z = Ex::gen(&ctx, ctx.free("q_z").unwrap());
+        let four = Ex::from_int(4);
+        let m = four.clone() * w.clone() * z.clone();
+        let q = m.div(four * w.clone());
+        assert_eq!(q, z);
+        assert_eq!(q.conds().len(), 1);
+        let bad = z.clone().div(w.clone() - w.clone());
+        assert_eq!(bad.err(), Some(&ExactError::DivisionByZero));
+        let half = Ex::from_int(1).div(Ex::from_int(2));
+        assert!(half.conds().is_empty());
+        assert_eq!(half.as_rational(), Some(Q::ratio(1, 2)));
+    }
+
+    #[test]
+    fn sign_ambiguous_roots() {
+        let ctx = Rc::new(Ctx::new());
+        let w = Ex::gen(&ctx, ctx.free("q_w").unwrap());
+        let r = (Ex::from_int(4) * w.clone() * w.clone()).sqrt();
+        let d = r.clone() - Ex::from_int(2) * w.clone();
+        assert!(matches!(
+            d.zero_decision().unwrap(),
+            ZeroDecision::SignDependent { .. }
+        ));
+        let sq = r.clone() * r - Ex::from_int(4) * w.clone() * w;
+        assert_eq!(sq.zero_decision().unwrap(), ZeroDecision::Zero);
+    }
+
+    #[test]
+    fn numeric_radicals_rationalise() {
+        let two = Ex::from_int(2).sqrt();
+        let ctx = two.ctx().cloned().unwrap();
+        let inv = Ex::from_int(1).div(two.clone());
+        assert_eq!(inv.clone() * Ex::from_int(2), two);
+        assert_eq!(inv.display(), "√2/2");
+        let three = Ex::poly(&ctx, Poly::int(3)).sqrt();
+        let six = Ex::poly(&ctx, Poly::int(6)).sqrt();
+        let x = (six + two).div(Ex::from_int(4));
+        assert_eq!(x.display(), "(√6 + √2)/4");
+        assert_eq!(three.to_f64(), 3f64.sqrt());
+    }
+}

@@ -1,0 +1,197 @@
+//! Rational points on the assumption set, for witnesses and sample evaluations.
+//!
+//! Free symbols take small rationals; an angle's base `(cos, sin)` takes the rational point
+//! `((1 - t²)/(1 + t²), 2t/(1 + t²))` of the circle; a unit vector or quaternion takes the
+//! inverse stereographic projection of a rational point, which reaches every rational point of
+//! `S²` and `S³`. Numeric radicals keep their exact values; a symbolic radical takes the exact
+//! square root of its radicand's value. A nonzero polynomial vanishes on few such points
+//! (Schwartz–Zippel), so a handful of tries finds a witness, which is then checked exactly.
+
+use super::coeff::Q;
+use super::ctx::{Ctx, ExactError, GenKind, XResult};
+use super::ex::Ex;
+use super::poly::{Poly, Var};
+use std::collections::HashMap;
+use std::rc::Rc;
+
+/// A point: exact numeric values of generators, plus what an `f64` evaluation needs.
+#[derive(Clone, Debug, Default)]
+pub struct Point {
+    /// The exact image of each assigned generator (numbers in the context's tower).
+    pub images: HashMap<Var, Poly>,
+    /// The real value of each angle's base parameter, for `f64` trigonometry: angle name →
+    /// `(den, value of the angle itself in radians)`.
+    pub angles: HashMap<String, f64>,
+    /// Readable assignments, in generator order: `(name, value)`.
+    pub shown: Vec<(String, String)>,
+}
+
+/// A small deterministic generator, so that traces are the same on every machine.
+#[derive(Clone, Debug)]
+pub struct Rng(u64);
+
+impl Rng {
+    /// A generator from a seed.
+    pub fn new(seed: u64) -> Rng {
+        Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ 0xD1B5_4A32_D192_ED03)
+    }
+
+    /// The next raw value.
+    pub fn next_u64(&mut self) -> u64 {
+        // splitmix64
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// A value in `lo..=hi`.
+    pub fn range(&mut self, lo: i64, hi: i64) -> i64 {
+        let span = (hi - lo + 1).max(1) as u64;
+        lo + (self.next_u64() % span) as i64
+    }
+
+    /// A small nonzero rational, pleasant by hand (`2`, `-1/3`, `3/2` …).
+    pub fn small_rational(&mut self, spread: i64) -> Q {
+        loop {
+            let n = self.range(-spread, spread);
+            let d = self.range(1, 3);
+            if n != 0 {
+                return Q::ratio(n, d);
+            }
+        }
+    }
+}
+
+fn q_to_f64(q: &Q) -> f64 {
+    super::float::rational_to_f64(&q.to_big())
+}
+
+/// Chooses a point for every generator of `ctx` (unknown signs take `signs`, default `+1`).
+/// `attempt` varies the point; attempt 0 uses the smallest values.
+pub fn choose_point(ctx: &Rc<Ctx>, attempt: u64, signs: &[(Var, i64)]) -> XResult<Point> {
+    let mut rng = Rng::new(attempt.wrapping_add(1));
+    let spread = 2 + (attempt as i64) / 3;
+    let gens = ctx.gens();
+    let mut pt = Point::default();
+    let mut done: Vec<bool> = vec![false; gens.len()];
+    for (i, g) in gens.iter().enumerate() {
+        let v = i as Var;
+        if done[i] {
+            continue;
+        }
+        match &g.kind {
+            GenKind::Free | GenKind::AngleValue { .. } => {
+                let q = rng.small_rational(spread);
+                pt.images.insert(v, Poly::constant(q));
+            }
+            GenKind::Cos { angle, den } => {
+                let t = rng.small_rational(spread);
+                let t2 = t.mul(&t);
+                let d = Q::ONE.add(&t2);
+                let c = Q::ONE.sub(&t2).div(&d).unwrap_or(Q::ONE);
+                let s = Q::int(2).mul(&t).div(&d).unwrap_or(Q::ZERO);
+                pt.images.insert(v, Poly::constant(c.clone()));
+                if let Some(sv) = gens
+                    .iter()
+                    .position(|h| matches!(&h.kind, GenKind::Sin { cos, .. } if *cos == v))
+                {
+                    pt.images.insert(sv as Var, Poly::constant(s.clone()));
+                    done[sv] = true;
+                }
+                let base = q_to_f64(&s).atan2(q_to_f64(&c));
+                pt.angles.insert(angle.clone(), base * *den as f64);
+            }
+            GenKind::Sin { .. } => {
+                // Reached only if the cosine was not created first, which cannot happen.
+                return Err(ExactError::Other(
+                    "internal: sine without its cosine".into(),
+                ));
+            }
+            GenKind::Unit { others } => {
+                let n = others.len();
+                let a: Vec<Q> = (0..n).map(|_| rng.small_rational(spread)).collect();
+                let mut s2 = Q::ZERO;
+                for x in &a {
+                    s2 = s2.add(&x.mul(x));
+                }
+                let d = Q::ONE.add(&s2);
+                for (k, o) in others.iter().enumerate() {
+                    let val = Q::int(2).mul(&a[k]).div(&d).unwrap_or(Q::ZERO);
+                    pt.images.insert(*o, Poly::constant(val));
+                }
+                let last = Q::ONE.sub(&s2).div(&d).unwrap_or(Q::ZERO);
+                pt.images.insert(v, Poly::constant(last));
+            }
+            GenKind::NumRadical => {}
+            GenKind::SymRadical => {
+                let r = g.rel.clone().unwrap_or_default();
+                let val = r.substitute(&|w| pt.images.get(&w).cloned())?;
+                let val = ctx.reduce(&val)?;
+                if ctx.sign(&val)? < 0 {
+                    return Err(ExactError::Other(
+                        "a radicand is negative at this point".into(),
+                    ));
+                }
+                let root = ctx.sqrt_numeric(&val)?;
+                pt.images.insert(v, root);
+            }
+            GenKind::Sign => {
+                let s = signs.iter().find(|(w, _)| *w == v).map_or(1, |(_, s)| *s);
+                pt.images.insert(v, Poly::int(s));
+            }
+        }
+        done[i] = true;
+    }
+    for (i, g) in gens.iter().enumerate() {
+        if let Some(p) = pt.images.get(&(i as Var)) {
+            if matches!(g.kind, GenKind::Sign | GenKind::SymRadical) {
+                continue;
+            }
+            pt.shown.push((g.name.clone(), ctx.display(p)));
+        }
+    }
+    Ok(pt)
+}
+
+impl Point {
+    /// The exact value of `x` at this point.
+    pub fn eval(&self, x: &Ex) -> Ex {
+        x.substitute(&|v| self.images.get(&v).cloned())
+    }
+
+    /// The `f64` value of generator `v` at this point.
+    pub fn f64_of(&self, ctx: &Ctx, v: Var) -> f64 {
+        self.images.get(&v).map_or(f64::NAN, |p| ctx.to_f64(p))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scalar::Scalar;
+
+    #[test]
+    fn points_satisfy_the_relations() {
+        let ctx = Rc::new(Ctx::new());
+        let (c, s) = ctx.angle_base("θ", 2).unwrap();
+        let u: Vec<Var> = ["u_x", "u_y", "u_z"]
+            .iter()
+            .map(|n| ctx.free(n).unwrap())
+            .collect();
+        assert!(ctx.impose_unit(&u).unwrap());
+        for attempt in 0..10 {
+            let pt = choose_point(&ctx, attempt, &[]).unwrap();
+            let one = Ex::gen(&ctx, c) * Ex::gen(&ctx, c) + Ex::gen(&ctx, s) * Ex::gen(&ctx, s);
+            assert_eq!(pt.eval(&one).as_rational(), Some(Q::ONE));
+            let mut n = Ex::zero();
+            for v in &u {
+                // Evaluate the squares through the free images, not the relation.
+                let x = Ex::poly(&ctx, pt.images[v].clone());
+                n = n + x.clone() * x;
+            }
+            assert_eq!(n.as_rational(), Some(Q::ONE));
+        }
+    }
+}

@@ -1,0 +1,966 @@
+//! Sparse multivariate polynomials over ℚ with packed monomials.
+//!
+//! A monomial is an exponent vector packed eight variables to a `u64` word, one byte per
+//! variable with the top bit of each byte kept clear as an overflow guard, so exponents go up to
+//! 127 and the product of two monomials is a word-wise integer addition. Variable `v` lives in
+//! word `v / 8`, byte `7 - v % 8`, so comparing the words as integers, first word first, is the
+//! lexicographic order with variable 0 the most significant.
+//!
+//! **Invariant (canonical form):** terms are sorted strictly descending, no coefficient is zero,
+//! and the number of words per monomial is the least that holds every exponent (zero for a
+//! constant polynomial). Equal polynomials therefore have identical representations and
+//! `Eq`/`Hash` are structural.
+
+use super::coeff::Q;
+use std::cmp::Ordering;
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+
+/// A variable (generator) index.
+pub type Var = u32;
+
+/// The largest exponent a variable may reach in one monomial.
+pub const MAX_EXPONENT: u32 = 127;
+/// The largest number of terms a polynomial may have.
+pub const MAX_TERMS: usize = 4_000_000;
+
+const GUARD: u64 = 0x8080_8080_8080_8080;
+
+/// A polynomial operation that would exceed a limit.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum PolyError {
+    /// An exponent above [`MAX_EXPONENT`].
+    DegreeLimit,
+    /// More than [`MAX_TERMS`] terms.
+    TermLimit,
+}
+
+impl std::fmt::Display for PolyError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            PolyError::DegreeLimit => write!(f, "a degree exceeds the limit of {MAX_EXPONENT}"),
+            PolyError::TermLimit => {
+                write!(f, "a polynomial exceeds the limit of {MAX_TERMS} terms")
+            }
+        }
+    }
+}
+
+/// A polynomial with rational coefficients in canonical form.
+#[derive(Clone, PartialEq, Eq, Hash, Default)]
+pub struct Poly {
+    nw: usize,
+    exps: Vec<u64>,
+    coeffs: Vec<Q>,
+}
+
+/// A borrowed term of a polynomial.
+#[derive(Clone, Copy, Debug)]
+pub struct Term<'a> {
+    words: &'a [u64],
+    /// The coefficient.
+    pub coeff: &'a Q,
+}
+
+fn word_of(v: Var) -> usize {
+    (v / 8) as usize
+}
+
+fn shift_of(v: Var) -> u32 {
+    8 * (7 - v % 8)
+}
+
+impl<'a> Term<'a> {
+    /// The exponent of variable `v`.
+    pub fn exp(&self, v: Var) -> u32 {
+        self.words
+            .get(word_of(v))
+            .map_or(0, |w| ((w >> shift_of(v)) & 0x7f) as u32)
+    }
+
+    /// The packed exponent words.
+    pub fn words(&self) -> &'a [u64] {
+        self.words
+    }
+
+    /// The variables with nonzero exponents, with their exponents, in increasing order.
+    pub fn vars(&self) -> Vec<(Var, u32)> {
+        let mut out = Vec::new();
+        for (wi, w) in self.words.iter().enumerate() {
+            if *w == 0 {
+                continue;
+            }
+            for b in 0..8u32 {
+                let e = ((w >> (8 * (7 - b))) & 0x7f) as u32;
+                if e != 0 {
+                    out.push((wi as Var * 8 + b, e));
+                }
+            }
+        }
+        out
+    }
+
+    /// Whether the monomial is 1.
+    pub fn is_constant(&self) -> bool {
+        self.words.iter().all(|w| *w == 0)
+    }
+}
+
+/// Packs an exponent list into words.
+pub fn pack(vars: &[(Var, u32)]) -> Result<Vec<u64>, PolyError> {
+    let nw = vars
+        .iter()
+        .filter(|(_, e)| *e > 0)
+        .map(|(v, _)| word_of(*v) + 1)
+        .max()
+        .unwrap_or(0);
+    let mut words = vec![0u64; nw];
+    for &(v, e) in vars {
+        if e == 0 {
+            continue;
+        }
+        let w = &mut words[word_of(v)];
+        let cur = ((*w >> shift_of(v)) & 0x7f) as u32;
+        let total = cur + e;
+        if total > MAX_EXPONENT {
+            return Err(PolyError::DegreeLimit);
+        }
+        *w = (*w & !(0x7f << shift_of(v))) | ((total as u64) << shift_of(v));
+    }
+    Ok(words)
+}
+
+fn cmp_words(a: &[u64], b: &[u64]) -> Ordering {
+    // Both slices have the same length inside one operation; a shorter one is padded with zeros.
+    let n = a.len().max(b.len());
+    for i in 0..n {
+        let x = a.get(i).copied().unwrap_or(0);
+        let y = b.get(i).copied().unwrap_or(0);
+        match x.cmp(&y) {
+            Ordering::Equal => {}
+            o => return o,
+        }
+    }
+    Ordering::Equal
+}
+
+/// A small fast hasher for packed monomials.
+#[derive(Default, Clone, Copy)]
+struct MonoHasher(u64);
+
+impl Hasher for MonoHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.0 = (self.0.rotate_left(5) ^ *b as u64).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+        }
+    }
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+    fn write_usize(&mut self, x: usize) {
+        self.write_u64(x as u64);
+    }
+}
+
+type MonoMap<K, V> = HashMap<K, V, BuildHasherDefault<MonoHasher>>;
+
+/// A fixed-width monomial key for the multiplication accumulator.
+trait Key: Copy + Eq + std::hash::Hash + Ord {
+    fn load(words: &[u64]) -> Self;
+    fn add(self, o: Self) -> Self;
+    fn overflowed(&self) -> bool;
+    fn store(&self, out: &mut Vec<u64>, nw: usize);
+}
+
+impl<const N: usize> Key for [u64; N] {
+    #[inline]
+    fn load(words: &[u64]) -> Self {
+        let mut k = [0u64; N];
+        for (d, s) in k.iter_mut().zip(words) {
+            *d = *s;
+        }
+        k
+    }
+    #[inline]
+    fn add(self, o: Self) -> Self {
+        let mut k = self;
+        for i in 0..N {
+            k[i] = k[i].wrapping_add(o[i]);
+        }
+        k
+    }
+    #[inline]
+    fn overflowed(&self) -> bool {
+        self.iter().any(|w| w & GUARD != 0)
+    }
+    fn store(&self, out: &mut Vec<u64>, nw: usize) {
+        out.extend_from_slice(&self[..nw]);
+    }
+}
+
+impl Poly {
+    /// The zero polynomial.
+    pub fn zero() -> Poly {
+        Poly::default()
+    }
+
+    /// The constant `c`.
+    pub fn constant(c: Q) -> Poly {
+        if c.is_zero() {
+            return Poly::zero();
+        }
+        Poly {
+            nw: 0,
+            exps: Vec::new(),
+            coeffs: vec![c],
+        }
+    }
+
+    /// The constant one.
+    pub fn one() -> Poly {
+        Poly::constant(Q::ONE)
+    }
+
+    /// The integer `n`.
+    pub fn int(n: i64) -> Poly {
+        Poly::constant(Q::int(n))
+    }
+
+    /// The variable `v`.
+    pub fn var(v: Var) -> Poly {
+        Poly::monomial(Q::ONE, &[(v, 1)]).unwrap_or_default()
+    }
+
+    /// `c · Π v^e`.
+    pub fn monomial(c: Q, vars: &[(Var, u32)]) -> Result<Poly, PolyError> {
+        if c.is_zero() {
+            return Ok(Poly::zero());
+        }
+        let words = pack(vars)?;
+        Ok(Poly {
+            nw: words.len(),
+            exps: words,
+            coeffs: vec![c],
+        })
+    }
+
+    /// Builds a polynomial from arbitrary terms (unsorted, possibly repeated or zero).
+    pub fn from_terms(terms: Vec<(Vec<(Var, u32)>, Q)>) -> Result<Poly, PolyError> {
+        let mut acc = Poly::zero();
+        for (m, c) in terms {
+            acc = acc.add(&Poly::monomial(c, &m)?);
+        }
+        Ok(acc)
+    }
+
+    /// Builds from packed words (each of length `nw`) and coefficients, sorting and
+    /// combining as needed.
+    fn from_raw(nw: usize, mut items: Vec<(Vec<u64>, Q)>) -> Poly {
+        items.sort_by(|a, b| cmp_words(&b.0, &a.0));
+        let mut exps = Vec::with_capacity(items.len() * nw);
+        let mut coeffs: Vec<Q> = Vec::with_capacity(items.len());
+        let mut last: Option<Vec<u64>> = None;
+        for (w, c) in items {
+            if last.as_ref() == Some(&w) {
+                if let Some(lc) = coeffs.last_mut() {
+                    *lc = lc.add(&c);
+                }
+                continue;
+            }
+            if let Some(lc) = coeffs.last() {
+                if lc.is_zero() {
+                    coeffs.pop();
+                    exps.truncate(exps.len() - nw);
+                }
+            }
+            exps.extend_from_slice(&w);
+            coeffs.push(c);
+            last = Some(w);
+        }
+        if let Some(lc) = coeffs.last() {
+            if lc.is_zero() {
+                coeffs.pop();
+                exps.truncate(exps.len() - nw);
+            }
+        }
+        let mut p = Poly { nw, exps, coeffs };
+        p.trim();
+        p
+    }
+
+    /// Restores the least word count after an operation.
+    fn trim(&mut self) {
+        while self.nw > 0 {
+            let last = self.nw - 1;
+            let any = (0..self.coeffs.len()).any(|i| self.exps[i * self.nw + last] != 0);
+            if any {
+                break;
+            }
+            let nw = self.nw;
+            let mut out = Vec::with_capacity(self.coeffs.len() * (nw - 1));
+            for i in 0..self.coeffs.len() {
+                out.extend_from_slice(&self.exps[i * nw..i * nw + nw - 1]);
+            }
+            self.exps = out;
+            self.nw -= 1;
+        }
+        if self.coeffs.is_empty() {
+            self.nw = 0;
+            self.exps.clear();
+        }
+    }
+
+    /// The number of terms.
+    pub fn len(&self) -> usize {
+        self.coeffs.len()
+    }
+
+    /// Whether this is the zero polynomial.
+    pub fn is_zero(&self) -> bool {
+        self.coeffs.is_empty()
+    }
+
+    /// The constant value when the polynomial is constant.
+    pub fn as_constant(&self) -> Option<Q> {
+        match self.coeffs.len() {
+            0 => Some(Q::ZERO),
+            1 if self.nw == 0 => Some(self.coeffs[0].clone()),
+            _ => None,
+        }
+    }
+
+    /// The `i`-th term (in descending order).
+    pub fn term(&self, i: usize) -> Option<Term<'_>> {
+        let c = self.coeffs.get(i)?;
+        Some(Term {
+            words: &self.exps[i * self.nw..(i + 1) * self.nw],
+            coeff: c,
+        })
+    }
+
+    /// The terms in descending order.
+    pub fn terms(&self) -> impl Iterator<Item = Term<'_>> + '_ {
+        (0..self.coeffs.len()).filter_map(move |i| self.term(i))
+    }
+
+    /// The leading (greatest) term.
+    pub fn leading(&self) -> Option<Term<'_>> {
+        self.term(0)
+    }
+
+    /// The highest-indexed variable that occurs.
+    pub fn max_var(&self) -> Option<Var> {
+        let mut best: Option<Var> = None;
+        for t in self.terms() {
+            if let Some((v, _)) = t.vars().last() {
+                best = Some(best.map_or(*v, |b: Var| b.max(*v)));
+            }
+        }
+        best
+    }
+
+    /// Whether variable `v` occurs.
+    pub fn contains(&self, v: Var) -> bool {
+        self.terms().any(|t| t.exp(v) > 0)
+    }
+
+    /// The set of variables that occur, ascending.
+    pub fn vars(&self) -> Vec<Var> {
+        let mut mask = vec![0u64; self.nw];
+        for i in 0..self.coeffs.len() {
+            for (m, w) in mask
+                .iter_mut()
+                .zip(&self.exps[i * self.nw..(i + 1) * self.nw])
+            {
+                *m |= *w;
+            }
+        }
+        let mut out = Vec::new();
+        for (wi, w) in mask.iter().enumerate() {
+            for b in 0..8u32 {
+                if (w >> (8 * (7 - b))) & 0x7f != 0 {
+                    out.push(wi as Var * 8 + b);
+                }
+            }
+        }
+        out
+    }
+
+    /// The degree in variable `v`.
+    pub fn degree(&self, v: Var) -> u32 {
+        self.terms().map(|t| t.exp(v)).max().unwrap_or(0)
+    }
+
+    /// The total degree.
+    pub fn total_degree(&self) -> u32 {
+        self.terms()
+            .map(|t| t.vars().iter().map(|(_, e)| e).sum())
+            .max()
+            .unwrap_or(0)
+    }
+
+    /// The sum.
+    pub fn add(&self, o: &Poly) -> Poly {
+        self.merge(o, false)
+    }
+
+    /// The difference.
+    pub fn sub(&self, o: &Poly) -> Poly {
+        self.merge(o, true)
+    }
+
+    fn merge(&self, o: &Poly, negate: bool) -> Poly {
+        let nw = self.nw.max(o.nw);
+        let mut exps = Vec::with_capacity((self.len() + o.len()) * nw);
+        let mut coeffs = Vec::with_capacity(self.len() + o.len());
+        let (mut i, mut j) = (0, 0);
+        let push = |exps: &mut Vec<u64>, src: &[u64]| {
+            exps.extend_from_slice(src);
+            exps.extend(std::iter::repeat_n(0u64, nw - src.len()));
+        };
+        while i < self.len() || j < o.len() {
+            let a = (i < self.len()).then(|| &self.exps[i * self.nw..(i + 1) * self.nw]);
+            let b = (j < o.len()).then(|| &o.exps[j * o.nw..(j + 1) * o.nw]);
+            let ord = match (a, b) {
+                (Some(a), Some(b)) => cmp_words(a, b),
+                (Some(_), None) => Ordering::Greater,
+                _ => Ordering::Less,
+            };
+            match ord {
+                Ordering::Greater => {
+                    if let Some(a) = a {
+                        push(&mut exps, a);
+                    }
+                    coeffs.push(self.coeffs[i].clone());
+                    i += 1;
+                }
+                Ordering::Less => {
+                    if let Some(b) = b {
+                        push(&mut exps, b);
+                    }
+                    let c = &o.coeffs[j];
+                    coeffs.push(if negate { c.neg() } else { c.clone() });
+                    j += 1;
+                }
+                Ordering::Equal => {
+                    let c = if negate {
+                        self.coeffs[i].sub(&o.coeffs[j])
+                    } else {
+                        self.coeffs[i].add(&o.coeffs[j])
+                    };
+                    if !c.is_zero() {
+                        if let Some(a) = a {
+                            push(&mut exps, a);
+                        }
+                        coeffs.push(c);
+                    }
+                    i += 1;
+                    j += 1;
+                }
+            }
+        }
+        let mut p = Poly { nw, exps, coeffs };
+        p.trim();
+        p
+    }
+
+    /// The negation.
+    pub fn neg(&self) -> Poly {
+        Poly {
+            nw: self.nw,
+            exps: self.exps.clone(),
+            coeffs: self.coeffs.iter().map(Q::neg).collect(),
+        }
+    }
+
+    /// The product with a constant.
+    pub fn scale(&self, c: &Q) -> Poly {
+        if c.is_zero() {
+            return Poly::zero();
+        }
+        Poly {
+            nw: self.nw,
+            exps: self.exps.clone(),
+            coeffs: self.coeffs.iter().map(|x| x.mul(c)).collect(),
+        }
+    }
+
+    /// The product.
+    pub fn mul(&self, o: &Poly) -> Result<Poly, PolyError> {
+        if self.is_zero() || o.is_zero() {
+            return Ok(Poly::zero());
+        }
+        if let Some(c) = self.as_constant() {
+            return Ok(o.scale(&c));
+        }
+        if let Some(c) = o.as_constant() {
+            return Ok(self.scale(&c));
+        }
+        let nw = self.nw.max(o.nw);
+        // Multiply the longer polynomial by each term of the shorter one.
+        let (a, b) = if self.len() <= o.len() {
+            (self, o)
+        } else {
+            (o, self)
+        };
+        match nw {
+            1 => mul_keyed::<[u64; 1]>(a, b, nw),
+            2 => mul_keyed::<[u64; 2]>(a, b, nw),
+            3 | 4 => mul_keyed::<[u64; 4]>(a, b, nw),
+            5..=8 => mul_keyed::<[u64; 8]>(a, b, nw),
+            9..=16 => mul_keyed::<[u64; 16]>(a, b, nw),
+            _ => mul_generic(a, b, nw),
+        }
+    }
+
+    /// `self^e`.
+    pub fn pow(&self, e: u32) -> Result<Poly, PolyError> {
+        let mut acc = Poly::one();
+        let mut base = self.clone();
+        let mut e = e;
+        while e > 0 {
+            if e & 1 == 1 {
+                acc = acc.mul(&base)?;
+            }
+            e >>= 1;
+            if e > 0 {
+                base = base.mul(&base)?;
+            }
+        }
+        Ok(acc)
+    }
+
+    /// Writes `self = Σ_k v^k · c_k` and returns the `c_k` (free of `v`), index `k`.
+    pub fn split_var(&self, v: Var) -> Vec<Poly> {
+        let deg = self.degree(v) as usize;
+        let mut parts: Vec<Vec<(Vec<u64>, Q)>> = vec![Vec::new(); deg + 1];
+        let wi = word_of(v);
+        let sh = shift_of(v);
+        for t in self.terms() {
+            let e = t.exp(v) as usize;
+            let mut w = t.words.to_vec();
+            if let Some(x) = w.get_mut(wi) {
+                *x &= !(0x7f << sh);
+            }
+            parts[e].push((w, t.coeff.clone()));
+        }
+        parts
+            .into_iter()
+            .map(|items| {
+                // Removing one variable keeps the relative order of the terms.
+                let mut exps = Vec::with_capacity(items.len() * self.nw);
+                let mut coeffs = Vec::with_capacity(items.len());
+                for (w, c) in items {
+                    exps.extend_from_slice(&w);
+                    coeffs.push(c);
+                }
+                let mut p = Poly {
+                    nw: self.nw,
+                    exps,
+                    coeffs,
+                };
+                p.trim();
+                p
+            })
+            .collect()
+    }
+
+    /// Multiplies by the monomial `Π v^e`.
+    pub fn mul_monomial(&self, vars: &[(Var, u32)]) -> Result<Poly, PolyError> {
+        self.mul(&Poly::monomial(Q::ONE, vars)?)
+    }
+
+    /// Substitutes for every variable: each `v` for which `img(v)` is `Some` is replaced by
+    /// that polynomial; the others stay. Powers of images are cached per variable.
+    pub fn substitute(&self, img: &dyn Fn(Var) -> Option<Poly>) -> Result<Poly, PolyError> {
+        let vars = self.vars();
+        let mut images: HashMap<Var, Poly> = HashMap::new();
+        for v in &vars {
+            if let Some(p) = img(*v) {
+                images.insert(*v, p);
+            }
+        }
+        if images.is_empty() {
+            return Ok(self.clone());
+        }
+        let mut cache: HashMap<(Var, u32), Poly> = HashMap::new();
+        let mut acc = Poly::zero();
+        for t in self.terms() {
+            let mut keep = Vec::new();
+            let mut factor = Poly::constant(t.coeff.clone());
+            for (v, e) in t.vars() {
+                if let Some(p) = images.get(&v) {
+                    let pe = match cache.get(&(v, e)) {
+                        Some(x) => x.clone(),
+                        None => {
+                            let x = p.pow(e)?;
+                            cache.insert((v, e), x.clone());
+                            x
+                        }
+                    };
+                    factor = factor.mul(&pe)?;
+                } else {
+                    keep.push((v, e));
+                }
+            }
+            acc = acc.add(&factor.mul_monomial(&keep)?);
+            if acc.len() > MAX_TERMS {
+                return Err(PolyError::TermLimit);
+            }
+        }
+        Ok(acc)
+    }
+
+    /// Exact division: `Some(q)` with `self = q · d` when `d` divides `self` in ℚ[vars].
+    pub fn div_exact(&self, d: &Poly) -> Option<Poly> {
+        if d.is_zero() {
+            return None;
+        }
+        if let Some(c) = d.as_constant() {
+            return c.inv().map(|i| self.scale(&i));
+        }
+        let lead = d.leading()?;
+        let lead_vars = lead.vars();
+        let mut rem = self.clone();
+        let mut quot = Poly::zero();
+        let mut steps = 0usize;
+        let bound = self.len().saturating_mul(4).saturating_add(64);
+        while !rem.is_zero() {
+            steps += 1;
+            if steps > bound {
+                return None;
+            }
+            let lt = rem.leading()?;
+            // The leading monomial of the remainder must be divisible by that of `d`.
+            let mut qv = Vec::new();
+            for (v, e) in lt.vars() {
+                qv.push((v, e));
+            }
+            for (v, e) in &lead_vars {
+                let have = lt.exp(*v);
+                if have < *e {
+                    return None;
+                }
+                if let Some(x) = qv.iter_mut().find(|(w, _)| w == v) {
+                    x.1 -= e;
+                }
+            }
+            let c = lt.coeff.div(lead.coeff)?;
+            let t = Poly::monomial(c, &qv).ok()?;
+            rem = rem.sub(&t.mul(d).ok()?);
+            quot = quot.add(&t);
+        }
+        Some(quot)
+    }
+
+    /// The exact square root in ℚ[vars] (up to sign: the root returned has a positive leading
+    /// coefficient), when `self` is a perfect square.
+    pub fn sqrt_exact(&self) -> Option<Poly> {
+        if self.is_zero() {
+            return Some(Poly::zero());
+        }
+        let lt = self.leading()?;
+        let lc = lt.coeff.sqrt_exact()?;
+        let mut lv = Vec::new();
+        for (v, e) in lt.vars() {
+            if e % 2 != 0 {
+                return None;
+            }
+            lv.push((v, e / 2));
+        }
+        let r0 = Poly::monomial(lc.clone(), &lv).ok()?;
+        let two_r0 = r0.scale(&Q::int(2));
+        let mut root = r0.clone();
+        let mut rem = self.sub(&r0.mul(&r0).ok()?);
+        let mut steps = 0usize;
+        let bound = self.len() + 8;
+        while !rem.is_zero() {
+            steps += 1;
+            if steps > bound {
+                return None;
+            }
+            let t = rem.leading_poly().div_exact(&two_r0)?;
+            if t.is_zero() {
+                return None;
+            }
+            // rem -= 2 root t + t², the change in root².
+            let delta = root.scale(&Q::int(2)).add(&t).mul(&t).ok()?;
+            rem = rem.sub(&delta);
+            root = root.add(&t);
+            // The leading term of the remainder must keep decreasing below the root's square.
+            if let (Some(rl), Some(sl)) = (rem.leading(), self.leading()) {
+                if cmp_words(rl.words, sl.words) == Ordering::Greater {
+                    return None;
+                }
+            }
+        }
+        Some(root)
+    }
+
+    /// The leading term as a polynomial.
+    pub fn leading_poly(&self) -> Poly {
+        match self.leading() {
+            Some(t) => Poly {
+                nw: self.nw,
+                exps: t.words.to_vec(),
+                coeffs: vec![t.coeff.clone()],
+            }
+            .trimmed(),
+            None => Poly::zero(),
+        }
+    }
+
+    fn trimmed(mut self) -> Poly {
+        self.trim();
+        self
+    }
+
+    /// The coefficients, in term order.
+    pub fn coeffs(&self) -> &[Q] {
+        &self.coeffs
+    }
+
+    /// The constant term.
+    pub fn constant_term(&self) -> Q {
+        match self.terms().last() {
+            Some(t) if t.is_constant() => t.coeff.clone(),
+            _ => Q::ZERO,
+        }
+    }
+
+    /// Maps every coefficient.
+    pub fn map_coeffs(&self, f: impl Fn(&Q) -> Q) -> Poly {
+        let items: Vec<(Vec<u64>, Q)> = self
+            .terms()
+            .map(|t| (t.words.to_vec(), f(t.coeff)))
+            .collect();
+        Poly::from_raw(self.nw, items)
+    }
+}
+
+fn mul_keyed<K: Key>(a: &Poly, b: &Poly, nw: usize) -> Result<Poly, PolyError> {
+    let ka: Vec<K> = (0..a.len())
+        .map(|i| K::load(&a.exps[i * a.nw..(i + 1) * a.nw]))
+        .collect();
+    let kb: Vec<K> = (0..b.len())
+        .map(|i| K::load(&b.exps[i * b.nw..(i + 1) * b.nw]))
+        .collect();
+    let cap = (a.len() * b.len()).min(1 << 16);
+    let small_ints = |p: &Poly| p.coeffs.iter().all(|c| matches!(c, Q::Small(_, 1)));
+    if small_ints(a) && small_ints(b) {
+        let ia: Vec<i64> = a
+            .coeffs
+            .iter()
+            .map(|c| if let Q::Small(n, _) = c { *n } else { 0 })
+            .collect();
+        let ib: Vec<i64> = b
+            .coeffs
+            .iter()
+            .map(|c| if let Q::Small(n, _) = c { *n } else { 0 })
+            .collect();
+        let mut acc: MonoMap<K, i128> = MonoMap::with_capacity_and_hasher(cap, Default::default());
+        let mut ok = true;
+        'outer: for (x, cx) in ka.iter().zip(&ia) {
+            for (y, cy) in kb.iter().zip(&ib) {
+                let m = x.add(*y);
+                if m.overflowed() {
+                    return Err(PolyError::DegreeLimit);
+                }
+                let p = *cx as i128 * *cy as i128;
+                let e = acc.entry(m).or_insert(0);
+                match e.checked_add(p) {
+                    Some(s) => *e = s,
+                    None => {
+                        ok = false;
+                        break 'outer;
+                    }
+                }
+            }
+            if acc.len() > MAX_TERMS {
+                return Err(PolyError::TermLimit);
+            }
+        }
+        if ok {
+            let mut items: Vec<(K, i128)> = acc.into_iter().filter(|(_, c)| *c != 0).collect();
+            items.sort_unstable_by(|x, y| y.0.cmp(&x.0));
+            let mut exps = Vec::with_capacity(items.len() * nw);
+            let mut coeffs = Vec::with_capacity(items.len());
+            for (k, c) in items {
+                k.store(&mut exps, nw);
+                coeffs.push(match i64::try_from(c) {
+                    Ok(c) => Q::Small(c, 1),
+                    Err(_) => Q::from_big(num_rational::BigRational::from_integer(c.into())),
+                });
+            }
+            let mut p = Poly { nw, exps, coeffs };
+            p.trim();
+            return Ok(p);
+        }
+    }
+    let mut acc: MonoMap<K, Q> = MonoMap::with_capacity_and_hasher(cap, Default::default());
+    for (x, cx) in ka.iter().zip(&a.coeffs) {
+        for (y, cy) in kb.iter().zip(&b.coeffs) {
+            let m = x.add(*y);
+            if m.overflowed() {
+                return Err(PolyError::DegreeLimit);
+            }
+            let p = cx.mul(cy);
+            let e = acc.entry(m).or_insert(Q::ZERO);
+            *e = e.add(&p);
+        }
+        if acc.len() > MAX_TERMS {
+            return Err(PolyError::TermLimit);
+        }
+    }
+    let mut items: Vec<(K, Q)> = acc.into_iter().filter(|(_, c)| !c.is_zero()).collect();
+    items.sort_unstable_by(|x, y| y.0.cmp(&x.0));
+    let mut exps = Vec::with_capacity(items.len() * nw);
+    let mut coeffs = Vec::with_capacity(items.len());
+    for (k, c) in items {
+        k.store(&mut exps, nw);
+        coeffs.push(c);
+    }
+    let mut p = Poly { nw, exps, coeffs };
+    p.trim();
+    Ok(p)
+}
+
+fn mul_generic(a: &Poly, b: &Poly, nw: usize) -> Result<Poly, PolyError> {
+    let pad = |p: &Poly, i: usize| {
+        let mut w = p.exps[i * p.nw..(i + 1) * p.nw].to_vec();
+        w.resize(nw, 0);
+        w
+    };
+    let mut acc: MonoMap<Vec<u64>, Q> = MonoMap::default();
+    for i in 0..a.len() {
+        let wa = pad(a, i);
+        for j in 0..b.len() {
+            let wb = pad(b, j);
+            let m: Vec<u64> = wa
+                .iter()
+                .zip(&wb)
+                .map(|(x, y)| x.wrapping_add(*y))
+                .collect();
+            if m.iter().any(|w| w & GUARD != 0) {
+                return Err(PolyError::DegreeLimit);
+            }
+            let e = acc.entry(m).or_insert(Q::ZERO);
+            *e = e.add(&a.coeffs[i].mul(&b.coeffs[j]));
+        }
+        if acc.len() > MAX_TERMS {
+            return Err(PolyError::TermLimit);
+        }
+    }
+    let items: Vec<(Vec<u64>, Q)> = acc.into_iter().filter(|(_, c)| !c.is_zero()).collect();
+    Ok(Poly::from_raw(nw, items))
+}
+
+impl std::fmt::Debug for Poly {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.is_zero() {
+            return write!(f, "0");
+        }
+        for (i, t) in self.terms().enumerate() {
+            if i > 0 {
+                write!(f, " + ")?;
+            }
+            write!(f, "{}", t.coeff)?;
+            for (v, e) in t.vars() {
+                if e == 1 {
+                    write!(f, "·x{v}")?;
+                } else {
+                    write!(f, "·x{v}^{e}")?;
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn x(v: Var) -> Poly {
+        Poly::var(v)
+    }
+
+    #[test]
+    fn canonical_form_is_structural() {
+        let a = x(0).add(&x(9)).add(&Poly::int(1));
+        let b = Poly::int(1).add(&x(9)).add(&x(0));
+        assert_eq!(a, b);
+        let c = a.sub(&x(9));
+        assert_eq!(c, x(0).add(&Poly::int(1)));
+        assert_eq!(c.nw, 1);
+        assert!(a.sub(&b).is_zero());
+        assert_eq!(a.sub(&b), Poly::zero());
+    }
+
+    #[test]
+    fn multiplication_expands_and_cancels() {
+        // (x + y)(x - y) = x² - y²
+        let p = x(0).add(&x(1)).mul(&x(0).sub(&x(1))).unwrap();
+        let q = x(0).mul(&x(0)).unwrap().sub(&x(1).mul(&x(1)).unwrap());
+        assert_eq!(p, q);
+        // across words: variables 3 and 20
+        let p = x(3).add(&x(20)).pow(3).unwrap();
+        assert_eq!(p.len(), 4);
+        assert_eq!(p.degree(20), 3);
+    }
+
+    #[test]
+    fn degree_limit_is_an_error() {
+        let p = Poly::monomial(Q::ONE, &[(2, 100)]).unwrap();
+        assert_eq!(p.mul(&p), Err(PolyError::DegreeLimit));
+    }
+
+    #[test]
+    fn rational_and_big_coefficients() {
+        let half = Poly::constant(Q::ratio(1, 2));
+        let p = x(0)
+            .scale(&Q::int(i64::MAX))
+            .mul(&x(0).scale(&Q::int(i64::MAX)))
+            .unwrap();
+        assert!(matches!(p.coeffs()[0], Q::Big(_)));
+        let r = p.mul(&half).unwrap().mul(&Poly::int(2)).unwrap();
+        assert_eq!(r, p);
+    }
+
+    #[test]
+    fn exact_division_and_square_root() {
+        let a = x(0).add(&x(1)).add(&Poly::constant(Q::ratio(1, 3)));
+        let b = x(2).sub(&x(0));
+        let ab = a.mul(&b).unwrap();
+        assert_eq!(ab.div_exact(&b), Some(a.clone()));
+        assert_eq!(ab.add(&Poly::int(1)).div_exact(&b), None);
+        let sq = a.mul(&a).unwrap();
+        let r = sq.sqrt_exact().unwrap();
+        assert!(r == a || r == a.neg());
+        assert_eq!(sq.add(&x(5)).sqrt_exact(), None);
+        assert_eq!(Poly::int(2).sqrt_exact(), None);
+        assert_eq!(
+            Poly::constant(Q::ratio(9, 4)).sqrt_exact(),
+            Some(Poly::constant(Q::ratio(3, 2)))
+        );
+    }
+
+    #[test]
+    fn split_and_substitute() {
+        // p = 3 x0² x1 + x0 + 5
+        let p = Poly::monomial(Q::int(3), &[(0, 2), (1, 1)])
+            .unwrap()
+            .add(&x(0))
+            .add(&Poly::int(5));
+        let parts = p.split_var(0);
+        assert_eq!(parts.len(), 3);
+        assert_eq!(parts[0], Poly::int(5));
+        assert_eq!(parts[1], Poly::one());
+        assert_eq!(parts[2], x(1).scale(&Q::int(3)));
+        let s = p.substitute(&|v| (v == 0).then(|| Poly::int(2))).unwrap();
+        assert_eq!(s, x(1).scale(&Q::int(12)).add(&Poly::int(7)));
+    }
+}

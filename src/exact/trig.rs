@@ -1,0 +1,214 @@
+//! Exact cosines and sines of special angles.
+//!
+//! Every multiple of 3° is reached from 18° and 15° by the addition formulas; each halving of
+//! such an angle (22.5°, 7.5°, …) by `cos(x/2) = ±√((1 + cos x)/2)` with the sign from the
+//! quadrant. Anything else (1°, 1 rad) is not expressible by real square roots and is an error.
+
+use super::coeff::Q;
+use super::ctx::{Ctx, ExactError, XResult};
+use super::poly::Poly;
+use num_bigint::BigInt;
+use num_integer::Integer;
+use num_rational::BigRational;
+use num_traits::{One, Signed, ToPrimitive, Zero};
+
+/// The most halvings of a multiple of 3° that are expanded.
+pub const MAX_HALVINGS: u32 = 8;
+
+/// Exact `(cos, sin)` of an angle given in degrees.
+pub fn cos_sin_degrees(ctx: &Ctx, deg: &BigRational) -> XResult<(Poly, Poly)> {
+    let full = BigRational::from_integer(BigInt::from(360));
+    // Reduce into [0, 360).
+    let mut a = deg % &full;
+    if a.is_negative() {
+        a += &full;
+    }
+    // Find m with a · 2^m / 3 an integer.
+    let three = BigRational::from_integer(BigInt::from(3));
+    let mut m = 0u32;
+    let mut scaled = &a / &three;
+    while !scaled.is_integer() {
+        m += 1;
+        if m > MAX_HALVINGS {
+            return Err(ExactError::UnsupportedAngle(format!(
+                "the sine and cosine of {}° are not expressible by square roots (supported: multiples of 3° and their halvings, such as 22.5° and 7.5°)",
+                show_deg(deg)
+            )));
+        }
+        scaled *= BigRational::from_integer(BigInt::from(2));
+    }
+    if m == 0 {
+        let k = scaled.to_integer().to_i64().unwrap_or(0);
+        return cos_sin_multiple_of_3(ctx, k);
+    }
+    // cos a and sin a from the doubled angle.
+    let doubled = &a * BigRational::from_integer(BigInt::from(2));
+    let (c2, _) = cos_sin_degrees(ctx, &doubled)?;
+    let half = Q::ratio(1, 2);
+    let cos_abs = ctx.sqrt_numeric(&Poly::one().add(&c2).scale(&half))?;
+    let sin_abs = ctx.sqrt_numeric(&Poly::one().sub(&c2).scale(&half))?;
+    let ninety = BigRational::from_integer(BigInt::from(90));
+    let quadrant = (&a / &ninety).floor().to_integer().to_i64().unwrap_or(0);
+    let (cs, ss) = match quadrant {
+        0 => (1, 1),
+        1 => (-1, 1),
+        2 => (-1, -1),
+        _ => (1, -1),
+    };
+    Ok((signed(cos_abs, cs), signed(sin_abs, ss)))
+}
+
+fn signed(p: Poly, s: i32) -> Poly {
+    if s < 0 {
+        p.neg()
+    } else {
+        p
+    }
+}
+
+fn show_deg(d: &BigRational) -> String {
+    if d.is_integer() {
+        d.numer().to_string()
+    } else {
+        format!("{}/{}", d.numer(), d.denom())
+    }
+}
+
+/// `(cos 3k°, sin 3k°)`.
+fn cos_sin_multiple_of_3(ctx: &Ctx, k: i64) -> XResult<(Poly, Poly)> {
+    let k = k.mod_floor(&120);
+    let deg = 3 * k;
+    // Reduce to the first octant: a = 90 q + r, r in [0, 90).
+    let q = deg / 90;
+    let r = deg % 90;
+    let (cr, sr) = if r > 45 {
+        let (c, s) = first_octant(ctx, 90 - r)?;
+        (s, c)
+    } else {
+        first_octant(ctx, r)?
+    };
+    Ok(match q {
+        0 => (cr, sr),
+        1 => (sr.neg(), cr),
+        2 => (cr.neg(), sr.neg()),
+        _ => (sr, cr.neg()),
+    })
+}
+
+/// `(cos r°, sin r°)` for `r` a multiple of 3 in `[0, 45]`.
+fn first_octant(ctx: &Ctx, r: i64) -> XResult<(Poly, Poly)> {
+    let half = Q::ratio(1, 2);
+    let quarter = Q::ratio(1, 4);
+    let sqrt = |n: i64| ctx.sqrt_numeric(&Poly::int(n));
+    match r {
+        0 => Ok((Poly::one(), Poly::zero())),
+        30 => Ok((sqrt(3)?.scale(&half), Poly::constant(half))),
+        45 => {
+            let h = sqrt(2)?.scale(&half);
+            Ok((h.clone(), h))
+        }
+        15 => {
+            let s6 = sqrt(6)?;
+            let s2 = sqrt(2)?;
+            Ok((s6.add(&s2).scale(&quarter), s6.sub(&s2).scale(&quarter)))
+        }
+        18 => {
+            let s5 = sqrt(5)?;
+            let c = ctx
+                .sqrt_numeric(&Poly::int(10).add(&s5.scale(&Q::int(2))))?
+                .scale(&quarter);
+            Ok((c, s5.sub(&Poly::one()).scale(&quarter)))
+        }
+        36 => {
+            let (c18, s18) = first_octant(ctx, 18)?;
+            // cos 36 = 1 - 2 sin² 18, sin 36 = 2 sin 18 cos 18.
+            let c = ctx.reduce(&Poly::one().sub(&ctx.mul(&s18, &s18)?.scale(&Q::int(2))))?;
+            let s = ctx.mul(&s18, &c18)?.scale(&Q::int(2));
+            Ok((c, s))
+        }
+        _ => {
+            // (cos 3° + i sin 3°)^(r/3), with 3° = 18° - 15°.
+            let (c18, s18) = first_octant(ctx, 18)?;
+            let (c15, s15) = first_octant(ctx, 15)?;
+            let c3 = ctx.reduce(&ctx.mul(&c18, &c15)?.add(&ctx.mul(&s18, &s15)?))?;
+            let s3 = ctx.reduce(&ctx.mul(&s18, &c15)?.sub(&ctx.mul(&c18, &s15)?))?;
+            let mut acc = (Poly::one(), Poly::zero());
+            for _ in 0..(r / 3) {
+                acc = complex_mul(ctx, &acc, &(c3.clone(), s3.clone()))?;
+            }
+            Ok(acc)
+        }
+    }
+}
+
+/// `(a + b i)(c + d i)` on pairs of polynomials, reduced.
+pub fn complex_mul(ctx: &Ctx, x: &(Poly, Poly), y: &(Poly, Poly)) -> XResult<(Poly, Poly)> {
+    let re = ctx.mul(&x.0, &y.0)?.sub(&ctx.mul(&x.1, &y.1)?);
+    let im = ctx.mul(&x.0, &y.1)?.add(&ctx.mul(&x.1, &y.0)?);
+    Ok((re, im))
+}
+
+/// `π · r` in degrees.
+pub fn pi_multiple_to_degrees(r: &BigRational) -> BigRational {
+    r * BigRational::from_integer(BigInt::from(180))
+}
+
+/// Whether `x` is an integer multiple of `1 / 2^k` for some small k (used by callers that
+/// accept dyadic parameters).
+pub fn is_dyadic(x: &BigRational) -> bool {
+    let d = x.denom();
+    !d.is_zero() && (d & (d - BigInt::one())).is_zero()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn deg(n: i64, d: i64) -> BigRational {
+        BigRational::new(BigInt::from(n), BigInt::from(d))
+    }
+
+    fn check_unit(ctx: &Ctx, c: &Poly, s: &Poly) {
+        let n = ctx
+            .reduce(&ctx.mul(c, c).unwrap().add(&ctx.mul(s, s).unwrap()))
+            .unwrap();
+        assert_eq!(n, Poly::one());
+    }
+
+    #[test]
+    fn every_multiple_of_three_degrees_is_exact_and_accurate() {
+        let ctx = Ctx::new();
+        for k in 0..120 {
+            let (c, s) = cos_sin_degrees(&ctx, &deg(3 * k, 1)).unwrap();
+            check_unit(&ctx, &c, &s);
+            let x = (3 * k) as f64 * std::f64::consts::PI / 180.0;
+            assert!((ctx.to_f64(&c) - x.cos()).abs() < 1e-15, "cos {}°", 3 * k);
+            assert!((ctx.to_f64(&s) - x.sin()).abs() < 1e-15, "sin {}°", 3 * k);
+        }
+    }
+
+    #[test]
+    fn halvings_are_exact() {
+        let ctx = Ctx::new();
+        for (n, d) in [(45, 2), (15, 2), (-45, 2), (675, 2), (3, 4)] {
+            let (c, s) = cos_sin_degrees(&ctx, &deg(n, d)).unwrap();
+            check_unit(&ctx, &c, &s);
+            let x = n as f64 / d as f64 * std::f64::consts::PI / 180.0;
+            assert!((ctx.to_f64(&c) - x.cos()).abs() < 1e-15);
+            assert!((ctx.to_f64(&s) - x.sin()).abs() < 1e-15);
+        }
+        let (c, _) = cos_sin_degrees(&ctx, &deg(45, 2)).unwrap();
+        assert_eq!(ctx.display(&c), "√(2 + √2)/2");
+        let (_, s) = cos_sin_degrees(&ctx, &deg(15, 2)).unwrap();
+        eprintln!("sin 7.5° = {}", ctx.display(&s));
+    }
+
+    #[test]
+    fn unsupported_angles_are_errors() {
+        let ctx = Ctx::new();
+        assert!(matches!(
+            cos_sin_degrees(&ctx, &deg(1, 1)),
+            Err(ExactError::UnsupportedAngle(_))
+        ));
+    }
+}

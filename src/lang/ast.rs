@@ -1,0 +1,528 @@
+//! The syntax tree of a proof file.
+//!
+//! Every statement records its span and its 1-based line; every expression node records its
+//! span. Names are stored normalised: the ASCII spellings of the Greek letters (`theta`, `phi`,
+//! `alpha`, `beta`, `gamma`, `psi`) are stored as the letters themselves (`θ`, `φ`, …), so
+//! `theta_1` and `θ_1` are the same symbol. Parentheses used for grouping leave no node; the
+//! span of the grouped expression then includes them.
+
+use super::diag::Span;
+use num_rational::BigRational;
+
+/// A parsed proof file: its statements in source order.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct File {
+    /// The statements that parsed, in source order (lines with syntax errors are left out).
+    pub stmts: Vec<Stmt>,
+}
+
+/// One statement, with the span of its text (for a claim: from `claim` to its last step) and
+/// the 1-based line on which it starts.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stmt {
+    /// What the statement says.
+    pub kind: StmtKind,
+    /// The statement's text, without comments.
+    pub span: Span,
+    /// The 1-based line on which the statement starts.
+    pub line: usize,
+}
+
+/// The kinds of statement.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StmtKind {
+    /// `title: TEXT`, `source: TEXT` or `section: TEXT`.
+    Meta(Meta),
+    /// `scalar a, b`, `vector u`, `quaternion p, q`, `angle θ`, `matrix M`.
+    Decl(Decl),
+    /// `let NAME = EXPR`.
+    Let(Let),
+    /// `assume …` in one of its three forms.
+    Assume(Assume),
+    /// `claim EXPR` and its steps.
+    Claim(Claim),
+    /// `show EXPR`.
+    Show(Expr),
+}
+
+/// A metadata line.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Meta {
+    /// Which key.
+    pub key: MetaKey,
+    /// The text after the colon, trimmed, with a trailing comment removed; a text written as
+    /// one quoted string is unquoted.
+    pub text: String,
+}
+
+/// The metadata keys.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum MetaKey {
+    /// `title:`.
+    Title,
+    /// `source:`.
+    Source,
+    /// `section:` (a heading; assumptions made after it end at the next `section:`).
+    Section,
+}
+
+impl MetaKey {
+    /// The key as written, without the colon.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            MetaKey::Title => "title",
+            MetaKey::Source => "source",
+            MetaKey::Section => "section",
+        }
+    }
+}
+
+/// A declaration of free symbols.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Decl {
+    /// The kind of every declared symbol.
+    pub kind: DeclKind,
+    /// The declared names, in order.
+    pub names: Vec<Ident>,
+}
+
+/// The kinds of free symbol.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum DeclKind {
+    /// `scalar`.
+    Scalar,
+    /// `vector` (a 3-vector).
+    Vector,
+    /// `quaternion`.
+    Quaternion,
+    /// `angle`.
+    Angle,
+    /// `matrix` (an extension: a free matrix; its size is for the evaluator to decide).
+    Matrix,
+}
+
+impl DeclKind {
+    /// The keyword that declares this kind.
+    pub fn keyword(self) -> &'static str {
+        match self {
+            DeclKind::Scalar => "scalar",
+            DeclKind::Vector => "vector",
+            DeclKind::Quaternion => "quaternion",
+            DeclKind::Angle => "angle",
+            DeclKind::Matrix => "matrix",
+        }
+    }
+
+    /// The kind declared by `keyword`, if it is a declaration keyword.
+    pub fn from_keyword(keyword: &str) -> Option<DeclKind> {
+        Some(match keyword {
+            "scalar" => DeclKind::Scalar,
+            "vector" => DeclKind::Vector,
+            "quaternion" => DeclKind::Quaternion,
+            "angle" => DeclKind::Angle,
+            "matrix" => DeclKind::Matrix,
+            _ => return None,
+        })
+    }
+}
+
+/// A name with its span (normalised as described in the module documentation).
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Ident {
+    /// The normalised name.
+    pub name: String,
+    /// Where it is written.
+    pub span: Span,
+}
+
+/// `let NAME = EXPR`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Let {
+    /// The defined name.
+    pub name: Ident,
+    /// Its definition.
+    pub value: Expr,
+}
+
+/// The three forms of `assume`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Assume {
+    /// `assume SYM = EXPR`: replace a declared scalar, component or vector part by `EXPR`.
+    Subst(Subst),
+    /// `assume |x| = 1` or `assume ‖x‖ = 1` (also `|x|² = 1`): `arg` is the `x` inside the bars.
+    Unit {
+        /// The expression whose norm is 1.
+        arg: Expr,
+    },
+    /// `assume EXPR ≠ 0`: a side condition that allows division by `expr`. `assume a ≠ b` is
+    /// stored as `expr = a - b` (a synthesised subtraction spanning the whole condition).
+    NonZero {
+        /// The expression that is not zero.
+        expr: Expr,
+    },
+}
+
+/// A substitution `TARGET = EXPR`, in `assume` and in `with` lines.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Subst {
+    /// The replaced symbol (`p_w`, `q_v`, `a`, `θ`).
+    pub target: Ident,
+    /// What replaces it.
+    pub value: Expr,
+    /// The whole `TARGET = EXPR`.
+    pub span: Span,
+}
+
+/// A relation between two sides of a step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Rel {
+    /// `=`: identically equal.
+    Eq,
+    /// `≠` or `!=`: not identically equal.
+    Ne,
+    /// `~`: equal up to sign.
+    Sim,
+}
+
+impl Rel {
+    /// The relation as the report prints it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Rel::Eq => "=",
+            Rel::Ne => "≠",
+            Rel::Sim => "~",
+        }
+    }
+}
+
+/// A claim: a first expression followed by steps and `with` lines, in source order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Claim {
+    /// The expression after `claim`.
+    pub first: Expr,
+    /// The steps and `with` lines (a one-line `claim A = B` has the single step `= B`).
+    pub items: Vec<ChainItem>,
+}
+
+/// One line of a chain after its first expression.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ChainItem {
+    /// `REL EXPR [by "…"] [erratum "…"]`.
+    Step(Step),
+    /// `with SUBST, SUBST…`.
+    With(With),
+    /// A step or `with` line that had a syntax error (reported as a diagnostic). It is kept
+    /// so that the checker knows a step is missing and does not compare across it silently.
+    Invalid {
+        /// The text of the line.
+        span: Span,
+        /// Its 1-based line number.
+        line: usize,
+    },
+}
+
+/// A step of a chain.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Step {
+    /// The relation to the last step that held.
+    pub rel: Rel,
+    /// Where the relation is written.
+    pub rel_span: Span,
+    /// The new expression.
+    pub expr: Expr,
+    /// `by "JUSTIFICATION"`.
+    pub by: Option<Note>,
+    /// `erratum "NOTE"`: the step is expected not to hold.
+    pub erratum: Option<Note>,
+    /// From the relation to the end of the step's text.
+    pub span: Span,
+    /// The 1-based line of the step.
+    pub line: usize,
+}
+
+/// The text of a `by` or `erratum` string, unquoted, with the span of the string literal.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Note {
+    /// The unquoted text.
+    pub text: String,
+    /// The string literal, quotes included.
+    pub span: Span,
+}
+
+/// `with SUBST, SUBST…` inside a chain.
+#[derive(Clone, Debug, PartialEq)]
+pub struct With {
+    /// The substitutions, in order.
+    pub substs: Vec<Subst>,
+    /// The whole line.
+    pub span: Span,
+    /// Its 1-based line number.
+    pub line: usize,
+}
+
+/// An expression with its span.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Expr {
+    /// What the expression is.
+    pub kind: ExprKind,
+    /// Its text (for a grouped expression, including the parentheses).
+    pub span: Span,
+}
+
+impl Expr {
+    /// An expression node.
+    pub fn new(kind: ExprKind, span: Span) -> Expr {
+        Expr { kind, span }
+    }
+}
+
+/// The kinds of expression.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ExprKind {
+    /// An exact non-negative rational literal: `3`, `0.25` (a leading `-` is [`ExprKind::Neg`]).
+    Number(BigRational),
+    /// `π` or `pi`.
+    Pi,
+    /// A quaternion unit `i`, `j` or `k`.
+    Unit(QuatUnit),
+    /// A name: a declared symbol, a component or part (`p_w`, `q_v`, `u_x`) or a `let` name.
+    Name(String),
+    /// Unary minus.
+    Neg(Box<Expr>),
+    /// A binary operation; [`BinOp::Mul`] is juxtaposition.
+    Binary {
+        /// The operator.
+        op: BinOp,
+        /// The left operand.
+        lhs: Box<Expr>,
+        /// The right operand.
+        rhs: Box<Expr>,
+    },
+    /// `x^n`, `x²`, `x³`, `x⁻¹`: an integer power (possibly negative or zero).
+    Pow {
+        /// The base.
+        base: Box<Expr>,
+        /// The exponent.
+        exp: i64,
+    },
+    /// The postfix conjugate `q*`.
+    Conj(Box<Expr>),
+    /// The postfix transpose `M^T` (or `Mᵀ`).
+    Transpose(Box<Expr>),
+    /// A value in degrees: `45°`, `45deg`.
+    Degrees(Box<Expr>),
+    /// `M[r, c]` (a matrix entry) or `v[i]` (a vector component), 1-based.
+    Index {
+        /// The indexed value.
+        base: Box<Expr>,
+        /// One or two indices.
+        indices: Vec<Expr>,
+    },
+    /// `|x|` or `‖x‖` (also `||x||`): the norm, or the absolute value of a scalar.
+    Norm {
+        /// The expression between the bars.
+        arg: Box<Expr>,
+        /// How the bars were written.
+        style: NormStyle,
+    },
+    /// A builtin function applied to its arguments (`√x` is `Call { func: Sqrt, .. }`).
+    Call {
+        /// The function.
+        func: Func,
+        /// Its arguments; their number is the function's arity.
+        args: Vec<Expr>,
+    },
+    /// `(x, y, z, w)`: a quaternion from its components, vector first and scalar last.
+    Quat(Box<[Expr; 4]>),
+    /// `(v, w)`: a quaternion from a vector part and a scalar part.
+    QuatParts {
+        /// The vector part.
+        vector: Box<Expr>,
+        /// The scalar part.
+        scalar: Box<Expr>,
+    },
+    /// `[a, b, c]`: a vector (the parser accepts any length of at least one).
+    Vector(Vec<Expr>),
+    /// `[[a, b], [c, d]]`: a matrix, row by row; every row has the same, nonzero length.
+    Matrix(Vec<Vec<Expr>>),
+}
+
+/// The quaternion units.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum QuatUnit {
+    /// `i`.
+    I,
+    /// `j`.
+    J,
+    /// `k`.
+    K,
+}
+
+impl QuatUnit {
+    /// The unit's name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            QuatUnit::I => "i",
+            QuatUnit::J => "j",
+            QuatUnit::K => "k",
+        }
+    }
+}
+
+/// Binary operators.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum BinOp {
+    /// `+`.
+    Add,
+    /// `-`.
+    Sub,
+    /// Juxtaposition: the product of the context (scalar, Hamilton, matrix).
+    Mul,
+    /// `/` (by a scalar).
+    Div,
+    /// `·` or infix `dot`.
+    Dot,
+    /// `×` or infix `cross`.
+    Cross,
+}
+
+/// How a norm's bars were written.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum NormStyle {
+    /// `|x|`.
+    Single,
+    /// `‖x‖` or `||x||`.
+    Double,
+}
+
+/// The builtin functions. Their names are reserved.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Func {
+    /// `sin`.
+    Sin,
+    /// `cos`.
+    Cos,
+    /// `tan`.
+    Tan,
+    /// `sqrt` or `√`.
+    Sqrt,
+    /// `conj`.
+    Conj,
+    /// `dot(a, b)`.
+    Dot,
+    /// `cross(a, b)`.
+    Cross,
+    /// `vector(q)`: the vector part.
+    Vector,
+    /// `scalar(q)`: the scalar part.
+    Scalar,
+    /// `trace(M)`.
+    Trace,
+    /// `det(M)`.
+    Det,
+    /// `transpose(M)`.
+    Transpose,
+    /// `R_x(θ)`.
+    RotX,
+    /// `R_y(θ)`.
+    RotY,
+    /// `R_z(θ)`.
+    RotZ,
+    /// `homogeneous(M)`.
+    Homogeneous,
+    /// `axis_angle(u, θ)`.
+    AxisAngle,
+    /// `matrix(q)`.
+    Matrix,
+    /// `quat_from_matrix(M)`.
+    QuatFromMatrix,
+    /// `quat_from_matrix_robust(M)`.
+    QuatFromMatrixRobust,
+    /// `lerp(a, b, t)`.
+    Lerp,
+    /// `slerp(q0, q1, t)`.
+    Slerp,
+    /// `inverse(q)`.
+    Inverse,
+    /// `norm(x)`.
+    Norm,
+}
+
+impl Func {
+    /// Every builtin function.
+    pub const ALL: [Func; 24] = [
+        Func::Sin,
+        Func::Cos,
+        Func::Tan,
+        Func::Sqrt,
+        Func::Conj,
+        Func::Dot,
+        Func::Cross,
+        Func::Vector,
+        Func::Scalar,
+        Func::Trace,
+        Func::Det,
+        Func::Transpose,
+        Func::RotX,
+        Func::RotY,
+        Func::RotZ,
+        Func::Homogeneous,
+        Func::AxisAngle,
+        Func::Matrix,
+        Func::QuatFromMatrix,
+        Func::QuatFromMatrixRobust,
+        Func::Lerp,
+        Func::Slerp,
+        Func::Inverse,
+        Func::Norm,
+    ];
+
+    /// The function's name as written in source.
+    pub fn name(self) -> &'static str {
+        match self {
+            Func::Sin => "sin",
+            Func::Cos => "cos",
+            Func::Tan => "tan",
+            Func::Sqrt => "sqrt",
+            Func::Conj => "conj",
+            Func::Dot => "dot",
+            Func::Cross => "cross",
+            Func::Vector => "vector",
+            Func::Scalar => "scalar",
+            Func::Trace => "trace",
+            Func::Det => "det",
+            Func::Transpose => "transpose",
+            Func::RotX => "R_x",
+            Func::RotY => "R_y",
+            Func::RotZ => "R_z",
+            Func::Homogeneous => "homogeneous",
+            Func::AxisAngle => "axis_angle",
+            Func::Matrix => "matrix",
+            Func::QuatFromMatrix => "quat_from_matrix",
+            Func::QuatFromMatrixRobust => "quat_from_matrix_robust",
+            Func::Lerp => "lerp",
+            Func::Slerp => "slerp",
+            Func::Inverse => "inverse",
+            Func::Norm => "norm",
+        }
+    }
+
+    /// The builtin function called `name`, if any.
+    pub fn from_name(name: &str) -> Option<Func> {
+        Func::ALL.into_iter().find(|f| f.name() == name)
+    }
+
+    /// The number of arguments the function takes.
+    pub fn arity(self) -> usize {
+        match self {
+            Func::Dot | Func::Cross | Func::AxisAngle => 2,
+            Func::Lerp | Func::Slerp => 3,
+            _ => 1,
+        }
+    }
+
+    /// Whether the function is `sin`, `cos` or `tan` (printed `sin θ`, `sin²θ`).
+    pub fn is_trig(self) -> bool {
+        matches!(self, Func::Sin | Func::Cos | Func::Tan)
+    }
+}

@@ -1,0 +1,192 @@
+//! Byte spans, diagnostics and their `file:line:col` rendering.
+//!
+//! Spans are byte offsets into the source text. Lines are 1-based; columns are 1-based and
+//! counted in characters (not bytes), so a caret lands under the right character of a line
+//! that contains `θ` or `×`.
+
+use std::fmt;
+
+/// A half-open range of byte offsets `start..end` into the source text.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub struct Span {
+    /// The offset of the first byte.
+    pub start: usize,
+    /// The offset one past the last byte.
+    pub end: usize,
+}
+
+impl Span {
+    /// The span `start..end`.
+    pub fn new(start: usize, end: usize) -> Span {
+        Span { start, end }
+    }
+
+    /// The empty span at `offset`, used for "something is missing here".
+    pub fn point(offset: usize) -> Span {
+        Span {
+            start: offset,
+            end: offset,
+        }
+    }
+
+    /// The smallest span that covers both `self` and `other`.
+    pub fn to(self, other: Span) -> Span {
+        Span {
+            start: self.start.min(other.start),
+            end: self.end.max(other.end),
+        }
+    }
+
+    /// The length in bytes.
+    pub fn len(self) -> usize {
+        self.end.saturating_sub(self.start)
+    }
+
+    /// Whether the span covers no bytes.
+    pub fn is_empty(self) -> bool {
+        self.len() == 0
+    }
+}
+
+impl fmt::Display for Span {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}..{}", self.start, self.end)
+    }
+}
+
+/// A message about a span of the source: a syntax error or, later in the pipeline, a type
+/// error. Messages are lowercase and have no final period.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Diagnostic {
+    /// The offending text.
+    pub span: Span,
+    /// What is wrong, and where possible how to fix it.
+    pub message: String,
+}
+
+impl Diagnostic {
+    /// A diagnostic with the given span and message.
+    pub fn new(span: Span, message: impl Into<String>) -> Diagnostic {
+        Diagnostic {
+            span,
+            message: message.into(),
+        }
+    }
+}
+
+/// A 1-based line and a 1-based column counted in characters.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LineCol {
+    /// The line number, starting at 1.
+    pub line: usize,
+    /// The column, starting at 1, counted in characters.
+    pub col: usize,
+}
+
+/// Turns byte offsets of one source text into lines and columns.
+#[derive(Clone, Debug)]
+pub struct SourceMap<'a> {
+    src: &'a str,
+    line_starts: Vec<usize>,
+}
+
+impl<'a> SourceMap<'a> {
+    /// Indexes the line starts of `src`.
+    pub fn new(src: &'a str) -> SourceMap<'a> {
+        let mut line_starts = vec![0];
+        for (i, b) in src.bytes().enumerate() {
+            if b == b'\n' {
+                line_starts.push(i + 1);
+            }
+        }
+        SourceMap { src, line_starts }
+    }
+
+    /// The source text.
+    pub fn src(&self) -> &'a str {
+        self.src
+    }
+
+    /// The number of lines (a text without a final newline still has its last line).
+    pub fn line_count(&self) -> usize {
+        self.line_starts.len()
+    }
+
+    /// Clamps `offset` into the text and down to a character boundary.
+    fn clamp(&self, offset: usize) -> usize {
+        let mut o = offset.min(self.src.len());
+        while o > 0 && !self.src.is_char_boundary(o) {
+            o -= 1;
+        }
+        o
+    }
+
+    /// The 0-based index of the line that contains `offset`.
+    fn line_index(&self, offset: usize) -> usize {
+        match self.line_starts.binary_search(&offset) {
+            Ok(i) => i,
+            Err(i) => i.saturating_sub(1),
+        }
+    }
+
+    /// The line and column of a byte offset (offsets past the end map to the end).
+    pub fn line_col(&self, offset: usize) -> LineCol {
+        let o = self.clamp(offset);
+        let li = self.line_index(o);
+        let start = self.line_starts.get(li).copied().unwrap_or(0);
+        let col = self.src.get(start..o).map_or(0, |s| s.chars().count()) + 1;
+        LineCol { line: li + 1, col }
+    }
+
+    /// The byte range of a 1-based line, without its line terminator (`\n` or `\r\n`).
+    pub fn line_span(&self, line: usize) -> Span {
+        let li = line.saturating_sub(1);
+        let Some(&start) = self.line_starts.get(li) else {
+            return Span::point(self.src.len());
+        };
+        let mut end = self
+            .line_starts
+            .get(li + 1)
+            .map_or(self.src.len(), |&next| next.saturating_sub(1));
+        if end > start && self.src.as_bytes().get(end - 1) == Some(&b'\r') {
+            end -= 1;
+        }
+        Span::new(start, end)
+    }
+
+    /// The text of a 1-based line, without its line terminator.
+    pub fn line_text(&self, line: usize) -> &'a str {
+        let s = self.line_span(line);
+        self.src.get(s.start..s.end).unwrap_or("")
+    }
+}
+
+/// Renders a diagnostic as three lines (no final newline):
+///
+/// ```text
+/// FILE:LINE:COL: message
+///   <the source line>
+///   <spaces>^^^
+/// ```
+///
+/// The carets cover the part of the span that lies on its first line, at least one caret.
+/// Tabs before the span are kept as tabs so the caret stays aligned.
+pub fn render_diagnostic(path: &str, src: &str, d: &Diagnostic) -> String {
+    let map = SourceMap::new(src);
+    let lc = map.line_col(d.span.start);
+    let line_span = map.line_span(lc.line);
+    let text = map.line_text(lc.line);
+    let start = map.clamp(d.span.start).max(line_span.start);
+    let end = map.clamp(d.span.end).min(line_span.end).max(start);
+    let before = src.get(line_span.start..start).unwrap_or("");
+    let under = src.get(start..end).unwrap_or("");
+    let pad: String = before
+        .chars()
+        .map(|c| if c == '\t' { '\t' } else { ' ' })
+        .collect();
+    let carets = "^".repeat(under.chars().count().max(1));
+    format!(
+        "{path}:{}:{}: {}\n  {text}\n  {pad}{carets}",
+        lc.line, lc.col, d.message
+    )
+}

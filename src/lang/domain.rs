@@ -1,0 +1,194 @@
+//! The two evaluation domains: exact (generators of a context) and `f64` (values at a point).
+
+use super::eval::{AngleVal, Domain, Value};
+use crate::exact::coeff::Q;
+use crate::exact::ctx::Ctx;
+use crate::exact::ex::Ex;
+use crate::exact::point::Point;
+use crate::exact::poly::Poly;
+use crate::exact::trig;
+use crate::geom::{self, GeomError, Mat, Quat};
+use crate::scalar::Scalar;
+use num_bigint::BigInt;
+use num_rational::BigRational;
+use num_traits::{ToPrimitive, Zero};
+use std::collections::HashMap;
+use std::rc::Rc;
+
+/// Exact evaluation in a context.
+pub struct ExactDomain {
+    /// The context that generators live in.
+    pub ctx: Rc<Ctx>,
+    /// The base denominator of each angle: `cos(θ/d)` and `sin(θ/d)` are its generators.
+    pub dens: HashMap<String, u32>,
+}
+
+impl ExactDomain {
+    /// A domain over `ctx`.
+    pub fn new(ctx: Rc<Ctx>, dens: HashMap<String, u32>) -> Self {
+        ExactDomain { ctx, dens }
+    }
+}
+
+fn cmul(a: (Ex, Ex), b: (Ex, Ex)) -> (Ex, Ex) {
+    let re = a.0.clone() * b.0.clone() - a.1.clone() * b.1.clone();
+    let im = a.0 * b.1 + a.1 * b.0;
+    (re, im)
+}
+
+impl Domain for ExactDomain {
+    type S = Ex;
+
+    fn component(&mut self, name: &str, group: &[String]) -> Result<Ex, String> {
+        for g in group {
+            self.ctx.free(g).map_err(|e| e.to_string())?;
+        }
+        let v = self.ctx.free(name).map_err(|e| e.to_string())?;
+        Ok(Ex::gen(&self.ctx, v))
+    }
+
+    fn trig(&mut self, a: &AngleVal) -> Result<(Ex, Ex), String> {
+        let mut z = (Ex::one(), Ex::zero());
+        for (name, c) in &a.terms {
+            let d = self.dens.get(name).copied().unwrap_or(1);
+            let k = c * BigRational::from_integer(BigInt::from(d));
+            if !k.is_integer() {
+                return Err(format!(
+                    "internal: the angle {name} needs a base finer than {name}/{d}"
+                ));
+            }
+            let k = k
+                .to_integer()
+                .to_i64()
+                .ok_or("an angle multiple is too large")?;
+            if k.unsigned_abs() > 64 {
+                return Err("an angle multiple above 64 is not supported".into());
+            }
+            let (cv, sv) = self.ctx.angle_base(name, d).map_err(|e| e.to_string())?;
+            let base = (
+                Ex::gen(&self.ctx, cv),
+                if k < 0 {
+                    -Ex::gen(&self.ctx, sv)
+                } else {
+                    Ex::gen(&self.ctx, sv)
+                },
+            );
+            for _ in 0..k.unsigned_abs() {
+                z = cmul(z, base.clone());
+            }
+        }
+        if !a.pi.is_zero() {
+            let deg = trig::pi_multiple_to_degrees(&a.pi);
+            let (c, s) = trig::cos_sin_degrees(&self.ctx, &deg).map_err(|e| e.to_string())?;
+            z = cmul(z, (Ex::poly(&self.ctx, c), Ex::poly(&self.ctx, s)));
+        }
+        Ok(z)
+    }
+
+    fn angle_scalar(&mut self, a: &AngleVal) -> Result<Ex, String> {
+        if !a.pi.is_zero() {
+            return Err("π and degrees are angles here; exact arithmetic uses them inside sin, cos and R_x/R_y/R_z, not as plain numbers".into());
+        }
+        let mut acc = Ex::zero();
+        for (name, c) in &a.terms {
+            let v = self.ctx.angle_value(name).map_err(|e| e.to_string())?;
+            acc = acc + Ex::rational(Q::from_big(c.clone())) * Ex::gen(&self.ctx, v);
+        }
+        Ok(acc)
+    }
+
+    fn failure(&self, x: &Ex) -> Option<String> {
+        x.err().map(|e| e.to_string())
+    }
+
+    fn slerp(&mut self, q0: &Quat<Ex>, q1: &Quat<Ex>, t: &Ex) -> Result<Quat<Ex>, String> {
+        geom::slerp(q0, q1, t).map_err(|e| e.to_string())
+    }
+
+    fn robust(&mut self, m: &Mat<Ex>) -> Result<Value<Ex>, GeomError> {
+        match geom::quat_from_matrix_robust(m) {
+            Ok(q) => Ok(Value::Quat(q)),
+            Err(GeomError::BranchUndecided) => {
+                let branches = geom::robust_branches(m)?;
+                Ok(Value::Branches(
+                    branches
+                        .into_iter()
+                        .map(|b| {
+                            (
+                                format!(
+                                    "the branch on q_{} (largest)",
+                                    format!("{:?}", b.largest).to_lowercase()
+                                ),
+                                Value::Quat(b.q),
+                            )
+                        })
+                        .collect(),
+                ))
+            }
+            Err(e) => Err(e),
+        }
+    }
+}
+
+/// `f64` evaluation at a point.
+pub struct F64Domain {
+    /// Component values by generator name.
+    pub values: HashMap<String, f64>,
+    /// Each angle's value in radians, consistent with its exact cosine and sine at the point.
+    pub angles: HashMap<String, f64>,
+}
+
+impl F64Domain {
+    /// The domain at an exact point of `ctx`.
+    pub fn at(ctx: &Ctx, pt: &Point) -> F64Domain {
+        let mut values = HashMap::new();
+        for (i, g) in ctx.gens().iter().enumerate() {
+            if let Some(p) = pt.images.get(&(i as u32)) {
+                values.insert(g.name.clone(), ctx.to_f64(p));
+            }
+        }
+        F64Domain {
+            values,
+            angles: pt.angles.clone(),
+        }
+    }
+}
+
+impl Domain for F64Domain {
+    type S = f64;
+
+    fn component(&mut self, name: &str, _group: &[String]) -> Result<f64, String> {
+        // A symbol the exact evaluation never created has no value at the point: it does not
+        // occur in the exact values, so any value serves; zero is used.
+        Ok(self.values.get(name).copied().unwrap_or(0.0))
+    }
+
+    fn trig(&mut self, a: &AngleVal) -> Result<(f64, f64), String> {
+        let mut v = a.pi.to_f64().unwrap_or(f64::NAN) * std::f64::consts::PI;
+        for (name, c) in &a.terms {
+            v += c.to_f64().unwrap_or(f64::NAN) * self.angles.get(name).copied().unwrap_or(0.0);
+        }
+        Ok((v.cos(), v.sin()))
+    }
+
+    fn angle_scalar(&mut self, a: &AngleVal) -> Result<f64, String> {
+        let mut v = a.pi.to_f64().unwrap_or(f64::NAN) * std::f64::consts::PI;
+        for (name, c) in &a.terms {
+            v += c.to_f64().unwrap_or(f64::NAN) * self.values.get(name).copied().unwrap_or(0.0);
+        }
+        Ok(v)
+    }
+
+    fn failure(&self, _x: &f64) -> Option<String> {
+        None
+    }
+
+    fn slerp(&mut self, q0: &Quat<f64>, q1: &Quat<f64>, t: &f64) -> Result<Quat<f64>, String> {
+        Ok(geom::slerp_f64(q0, q1, *t))
+    }
+}
+
+/// A polynomial as an exact value in `ctx`.
+pub fn ex_of(ctx: &Rc<Ctx>, p: &Poly) -> Ex {
+    Ex::poly(ctx, p.clone())
+}

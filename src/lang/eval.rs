@@ -1,0 +1,1635 @@
+//! Evaluation of expressions, written once over a [`Domain`]: the exact domain (generators in a
+//! context) and the `f64` domain (values at a point) run the same code.
+
+use super::ast::{BinOp, DeclKind, Expr, ExprKind, Func, NormStyle, QuatUnit};
+use super::diag::Span;
+use crate::geom::{self, GeomError, Mat, Quat, Vec3};
+use crate::scalar::Scalar;
+use num_bigint::BigInt;
+use num_rational::BigRational;
+use num_traits::{One, Signed, ToPrimitive, Zero};
+use std::collections::{BTreeMap, HashMap};
+
+/// A value of the language.
+#[derive(Clone, Debug)]
+pub enum Value<T> {
+    /// A real scalar.
+    Scalar(T),
+    /// A 3-vector.
+    Vector(Vec3<T>),
+    /// A quaternion.
+    Quat(Quat<T>),
+    /// An m×n matrix.
+    Matrix(Mat<T>),
+    /// An angle: a rational combination of declared angles and π, kept symbolic so that its
+    /// sine and cosine are exact.
+    Angle(AngleVal),
+    /// The branches of a case split (the robust extraction on a symbolic matrix), each with a
+    /// label; a relation holds when it holds on every branch.
+    Branches(Vec<(String, Value<T>)>),
+}
+
+/// `Σ cᵢ θᵢ + r π`.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct AngleVal {
+    /// The coefficient of each declared angle.
+    pub terms: BTreeMap<String, BigRational>,
+    /// The multiple of π.
+    pub pi: BigRational,
+}
+
+impl AngleVal {
+    fn scale(&self, k: &BigRational) -> AngleVal {
+        AngleVal {
+            terms: self
+                .terms
+                .iter()
+                .map(|(n, c)| (n.clone(), c * k))
+                .filter(|(_, c)| !c.is_zero())
+                .collect(),
+            pi: &self.pi * k,
+        }
+    }
+
+    fn add(&self, o: &AngleVal) -> AngleVal {
+        let mut terms = self.terms.clone();
+        for (n, c) in &o.terms {
+            let e = terms.entry(n.clone()).or_insert_with(BigRational::zero);
+            *e += c;
+        }
+        terms.retain(|_, c| !c.is_zero());
+        AngleVal {
+            terms,
+            pi: &self.pi + &o.pi,
+        }
+    }
+
+    /// Whether the angle is a constant multiple of π.
+    pub fn is_constant(&self) -> bool {
+        self.terms.is_empty()
+    }
+}
+
+/// The kind of a value, for messages.
+pub fn kind_name<T>(v: &Value<T>) -> String {
+    match v {
+        Value::Scalar(_) => "a scalar".into(),
+        Value::Vector(_) => "a vector".into(),
+        Value::Quat(_) => "a quaternion".into(),
+        Value::Matrix(m) => format!("a {}×{} matrix", m.rows(), m.cols()),
+        Value::Angle(_) => "an angle".into(),
+        Value::Branches(_) => "a case split".into(),
+    }
+}
+
+/// An evaluation error at a place in the source.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EvalError {
+    /// Where.
+    pub span: Span,
+    /// What (lowercase, no final period).
+    pub message: String,
+    /// What kind of failure.
+    pub kind: ErrorKind,
+}
+
+/// The kinds of evaluation failure.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ErrorKind {
+    /// A type error: kinds that do not fit.
+    Type,
+    /// An undeclared name.
+    Undeclared,
+    /// An angle whose sine and cosine are not exact.
+    UnsupportedAngle,
+    /// A case an operation does not cover (the lecture's extraction on a half turn).
+    SideCondition,
+    /// An exact-arithmetic failure (division by zero, a limit).
+    Arithmetic,
+}
+
+fn err(span: Span, kind: ErrorKind, message: impl Into<String>) -> EvalError {
+    EvalError {
+        span,
+        message: message.into(),
+        kind,
+    }
+}
+
+/// Where values of symbols come from.
+pub trait Domain {
+    /// The scalar type.
+    type S: Scalar;
+    /// The value of a free scalar generator, such as `q_x` or `a`. `group` lists every
+    /// component of the same declared symbol, in order, so they can be created together.
+    fn component(&mut self, name: &str, group: &[String]) -> Result<Self::S, String>;
+    /// `(cos a, sin a)`.
+    fn trig(&mut self, a: &AngleVal) -> Result<(Self::S, Self::S), String>;
+    /// An angle used as a plain real number.
+    fn angle_scalar(&mut self, a: &AngleVal) -> Result<Self::S, String>;
+    /// A failure carried inside a scalar, if any.
+    fn failure(&self, x: &Self::S) -> Option<String>;
+    /// Spherical interpolation.
+    fn slerp(
+        &mut self,
+        q0: &Quat<Self::S>,
+        q1: &Quat<Self::S>,
+        t: &Self::S,
+    ) -> Result<Quat<Self::S>, String>;
+    /// Whether the robust extraction must split into its four branches (symbolic matrices).
+    fn robust(&mut self, m: &Mat<Self::S>) -> Result<Value<Self::S>, GeomError> {
+        geom::quat_from_matrix_robust(m).map(Value::Quat)
+    }
+}
+
+/// The symbols of a file and the substitutions in force.
+#[derive(Clone, Debug, Default)]
+pub struct Env {
+    /// Declared symbols.
+    pub decls: HashMap<String, DeclKind>,
+    /// The order of declaration, for suggestions.
+    pub order: Vec<String>,
+    /// `let` definitions.
+    pub lets: HashMap<String, Expr>,
+    /// Substitutions in force, later ones first in priority.
+    pub substs: Vec<(String, Expr)>,
+}
+
+impl Env {
+    /// Declares a symbol.
+    pub fn declare(&mut self, name: &str, kind: DeclKind) {
+        if !self.decls.contains_key(name) {
+            self.order.push(name.to_string());
+        }
+        self.decls.insert(name.to_string(), kind);
+    }
+
+    /// The components of a declared vector or quaternion.
+    pub fn components(&self, base: &str) -> Vec<String> {
+        match self.decls.get(base) {
+            Some(DeclKind::Vector) => ["x", "y", "z"]
+                .iter()
+                .map(|c| format!("{base}_{c}"))
+                .collect(),
+            Some(DeclKind::Quaternion) => ["x", "y", "z", "w"]
+                .iter()
+                .map(|c| format!("{base}_{c}"))
+                .collect(),
+            Some(DeclKind::Matrix) => {
+                let mut v = Vec::new();
+                for r in 1..=3 {
+                    for c in 1..=3 {
+                        v.push(format!("{base}_{r}{c}"));
+                    }
+                }
+                v
+            }
+            _ => vec![base.to_string()],
+        }
+    }
+
+    fn subst(&self, name: &str, blocked: &[String]) -> Option<&Expr> {
+        self.substs
+            .iter()
+            .rev()
+            .find(|(n, _)| n == name && !blocked.iter().any(|b| b == name))
+            .map(|(_, e)| e)
+    }
+
+    /// Every name a user can write: declared symbols, their parts and `let` names.
+    pub fn known_names(&self) -> Vec<String> {
+        let mut out: Vec<String> = Vec::new();
+        for n in &self.order {
+            out.push(n.clone());
+            match self.decls.get(n) {
+                Some(DeclKind::Vector) => out.extend(self.components(n)),
+                Some(DeclKind::Quaternion) => {
+                    out.extend(self.components(n));
+                    out.push(format!("{n}_v"));
+                }
+                _ => {}
+            }
+        }
+        out.extend(self.lets.keys().cloned());
+        out
+    }
+}
+
+/// The evaluator of one expression in one domain.
+pub struct Evaluator<'a, D: Domain> {
+    env: &'a Env,
+    dom: &'a mut D,
+    blocked: Vec<String>,
+    depth: usize,
+}
+
+const MAX_DEPTH: usize = 64;
+
+fn rat(n: i64) -> BigRational {
+    BigRational::from_integer(BigInt::from(n))
+}
+
+impl<'a, D: Domain> Evaluator<'a, D> {
+    /// An evaluator over `env` in domain `dom`.
+    pub fn new(env: &'a Env, dom: &'a mut D) -> Self {
+        Evaluator {
+            env,
+            dom,
+            blocked: Vec::new(),
+            depth: 0,
+        }
+    }
+
+    fn scalar_checked(&self, x: D::S, span: Span) -> Result<D::S, EvalError> {
+        match self.dom.failure(&x) {
+            Some(m) => Err(err(span, ErrorKind::Arithmetic, m)),
+            None => Ok(x),
+        }
+    }
+
+    fn check_value(&self, v: Value<D::S>, span: Span) -> Result<Value<D::S>, EvalError> {
+        let mut first: Option<String> = None;
+        visit_scalars(&v, &mut |x| {
+            if first.is_none() {
+                first = self.dom.failure(x);
+            }
+        });
+        match first {
+            Some(m) => {
+                let kind = if m.contains("division by zero") {
+                    ErrorKind::Arithmetic
+                } else {
+                    ErrorKind::Arithmetic
+                };
+                Err(err(span, kind, m))
+            }
+            None => Ok(v),
+        }
+    }
+
+    /// Evaluates an expression.
+    pub fn eval(&mut self, e: &Expr) -> Result<Value<D::S>, EvalError> {
+        self.depth += 1;
+        if self.depth > MAX_DEPTH {
+            self.depth -= 1;
+            return Err(err(e.span, ErrorKind::Type, "definitions nest too deeply (is a `let` or substitution defined in terms of itself?)"));
+        }
+        let r = self.eval_inner(e).and_then(|v| self.check_value(v, e.span));
+        self.depth -= 1;
+        r
+    }
+
+    fn as_scalar(&mut self, v: Value<D::S>, span: Span, what: &str) -> Result<D::S, EvalError> {
+        match v {
+            Value::Scalar(s) => Ok(s),
+            Value::Angle(a) => self
+                .dom
+                .angle_scalar(&a)
+                .map_err(|m| err(span, ErrorKind::UnsupportedAngle, m)),
+            other => Err(err(
+                span,
+                ErrorKind::Type,
+                format!(
+                    "type error: {what} must be a scalar, not {}",
+                    kind_name(&other)
+                ),
+            )),
+        }
+    }
+
+    fn as_angle(&mut self, v: Value<D::S>, span: Span, f: &str) -> Result<AngleVal, EvalError> {
+        match v {
+            Value::Angle(a) => Ok(a),
+            Value::Scalar(s) if s.zero_status() == Some(true) => Ok(AngleVal::default()),
+            Value::Scalar(_) => Err(err(
+                span,
+                ErrorKind::UnsupportedAngle,
+                format!("{f} needs an angle: a rational combination of declared angles, degrees and π (a plain number such as 1 is 1 radian, whose sine and cosine are not exact)"),
+            )),
+            other => Err(err(span, ErrorKind::Type, format!("type error: {f} needs an angle, not {}", kind_name(&other)))),
+        }
+    }
+
+    fn rational_const(&self, v: &Value<D::S>) -> Option<BigRational> {
+        // A scalar whose f64 value is an exactly representable rational with small denominator
+        // is not enough: only literal rationals are accepted, recognised through `compare`.
+        if let Value::Scalar(s) = v {
+            let f = s.to_f64();
+            if !f.is_finite() {
+                return None;
+            }
+            for den in [
+                1i64, 2, 3, 4, 5, 6, 8, 9, 10, 12, 16, 18, 20, 24, 30, 32, 36, 45, 60, 64, 90, 180,
+                360,
+            ] {
+                let n = (f * den as f64).round();
+                if n.abs() > 1e12 {
+                    continue;
+                }
+                let cand = D::S::from_ratio(n as i64, den);
+                if s.compare(&cand) == Some(std::cmp::Ordering::Equal) {
+                    return Some(BigRational::new(BigInt::from(n as i64), BigInt::from(den)));
+                }
+            }
+        }
+        None
+    }
+
+    fn eval_inner(&mut self, e: &Expr) -> Result<Value<D::S>, EvalError> {
+        let span = e.span;
+        match &e.kind {
+            ExprKind::Number(q) => Ok(Value::Scalar(D::S::from_rational(q))),
+            ExprKind::Pi => Ok(Value::Angle(AngleVal {
+                terms: BTreeMap::new(),
+                pi: BigRational::one(),
+            })),
+            ExprKind::Unit(u) => {
+                let (o, z) = (D::S::one, D::S::zero);
+                Ok(Value::Quat(match u {
+                    QuatUnit::I => Quat::new(o(), z(), z(), z()),
+                    QuatUnit::J => Quat::new(z(), o(), z(), z()),
+                    QuatUnit::K => Quat::new(z(), z(), o(), z()),
+                }))
+            }
+            ExprKind::Name(n) => self.name(n, span),
+            ExprKind::Neg(x) => {
+                let v = self.eval(x)?;
+                neg(v, span)
+            }
+            ExprKind::Binary { op, lhs, rhs } => {
+                let a = self.eval(lhs)?;
+                let b = self.eval(rhs)?;
+                self.binary(*op, a, b, span, lhs.span, rhs.span)
+            }
+            ExprKind::Pow { base, exp } => {
+                // |x|² is the squared norm, a polynomial, not the square of a square root.
+                if *exp == 2 {
+                    if let ExprKind::Norm { arg, .. } = &base.kind {
+                        let v = self.eval(arg)?;
+                        return self.norm2(v, arg.span).map(Value::Scalar);
+                    }
+                }
+                let v = self.eval(base)?;
+                self.pow(v, *exp, span)
+            }
+            ExprKind::Conj(x) => {
+                let v = self.eval(x)?;
+                self.conj(v, span)
+            }
+            ExprKind::Transpose(x) => {
+                let v = self.eval(x)?;
+                transpose(v, span)
+            }
+            ExprKind::Degrees(x) => {
+                let v = self.eval(x)?;
+                match self.rational_const(&v) {
+                    Some(q) => Ok(Value::Angle(AngleVal {
+                        terms: BTreeMap::new(),
+                        pi: q / rat(180),
+                    })),
+                    None => Err(err(
+                        span,
+                        ErrorKind::Type,
+                        "degrees apply to a number, as in `45°`",
+                    )),
+                }
+            }
+            ExprKind::Index { base, indices } => {
+                let v = self.eval(base)?;
+                let mut idx = Vec::new();
+                for i in indices {
+                    let iv = self.eval(i)?;
+                    match self
+                        .rational_const(&iv)
+                        .and_then(|q| q.is_integer().then(|| q.to_integer()))
+                        .and_then(|z| z.to_usize())
+                    {
+                        Some(k) => idx.push(k),
+                        None => {
+                            return Err(err(
+                                i.span,
+                                ErrorKind::Type,
+                                "an index must be a positive integer",
+                            ))
+                        }
+                    }
+                }
+                index(v, &idx, span)
+            }
+            ExprKind::Norm { arg, style } => {
+                let _ = style == &NormStyle::Double;
+                let v = self.eval(arg)?;
+                let n2 = self.norm2(v, arg.span)?;
+                Ok(Value::Scalar(self.scalar_checked(n2.sqrt(), span)?))
+            }
+            ExprKind::Call { func, args } => self.call(*func, args, span),
+            ExprKind::Quat(parts) => {
+                let mut c = Vec::new();
+                for p in parts.iter() {
+                    let v = self.eval(p)?;
+                    c.push(self.as_scalar(v, p.span, "a quaternion component")?);
+                }
+                let mut it = c.into_iter();
+                match (it.next(), it.next(), it.next(), it.next()) {
+                    (Some(x), Some(y), Some(z), Some(w)) => Ok(Value::Quat(Quat::new(x, y, z, w))),
+                    _ => Err(err(
+                        span,
+                        ErrorKind::Type,
+                        "a quaternion has four components",
+                    )),
+                }
+            }
+            ExprKind::QuatParts { vector, scalar } => {
+                let v = self.eval(vector)?;
+                let w = self.eval(scalar)?;
+                let v =
+                    match v {
+                        Value::Vector(v) => v,
+                        Value::Scalar(s) if s.zero_status() == Some(true) => Vec3::zero(),
+                        other => return Err(err(
+                            vector.span,
+                            ErrorKind::Type,
+                            format!(
+                                "type error: the vector part of `(v, w)` must be a vector, not {}",
+                                kind_name(&other)
+                            ),
+                        )),
+                    };
+                let w =
+                    match w {
+                        Value::Scalar(s) => s,
+                        Value::Angle(a) => self
+                            .dom
+                            .angle_scalar(&a)
+                            .map_err(|m| err(scalar.span, ErrorKind::UnsupportedAngle, m))?,
+                        other => return Err(err(
+                            scalar.span,
+                            ErrorKind::Type,
+                            format!(
+                                "type error: the scalar part of `(v, w)` must be a scalar, not {}",
+                                kind_name(&other)
+                            ),
+                        )),
+                    };
+                Ok(Value::Quat(Quat::from_parts(v, w)))
+            }
+            ExprKind::Vector(items) => {
+                let mut c = Vec::new();
+                for p in items {
+                    let v = self.eval(p)?;
+                    c.push(self.as_scalar(v, p.span, "a vector component")?);
+                }
+                if c.len() == 3 {
+                    let mut it = c.into_iter();
+                    if let (Some(x), Some(y), Some(z)) = (it.next(), it.next(), it.next()) {
+                        return Ok(Value::Vector(Vec3::new(x, y, z)));
+                    }
+                    return Err(err(span, ErrorKind::Type, "internal: vector"));
+                }
+                let n = c.len();
+                Mat::new(n, 1, c)
+                    .map(Value::Matrix)
+                    .map_err(|g| geom_err(g, span))
+            }
+            ExprKind::Matrix(rows) => {
+                let mut out = Vec::new();
+                for r in rows {
+                    let mut row = Vec::new();
+                    for x in r {
+                        let v = self.eval(x)?;
+                        row.push(self.as_scalar(v, x.span, "a matrix entry")?);
+                    }
+                    out.push(row);
+                }
+                Mat::from_rows(out)
+                    .map(Value::Matrix)
+                    .map_err(|g| geom_err(g, span))
+            }
+        }
+    }
+
+    fn with_blocked<R>(&mut self, name: &str, f: impl FnOnce(&mut Self) -> R) -> R {
+        self.blocked.push(name.to_string());
+        let r = f(self);
+        self.blocked.pop();
+        r
+    }
+
+    fn subst_value(&mut self, name: &str, span: Span) -> Option<Result<Value<D::S>, EvalError>> {
+        let e = self.env.subst(name, &self.blocked)?.clone();
+        Some(self.with_blocked(name, |me| me.eval(&e)).map_err(|mut x| {
+            if x.span == e.span || true {
+                // Keep the span inside the substituted expression; the caller's text is `span`.
+                let _ = span;
+            }
+            x.message = x.message.to_string();
+            x
+        }))
+    }
+
+    fn scalar_component(&mut self, base: &str, comp: &str, span: Span) -> Result<D::S, EvalError> {
+        let full = format!("{base}_{comp}");
+        if let Some(v) = self.subst_value(&full, span) {
+            let v = v?;
+            return match v {
+                Value::Scalar(s) => Ok(s),
+                other => Err(err(
+                    span,
+                    ErrorKind::Type,
+                    format!(
+                        "type error: `{full}` is a scalar, but it is replaced by {}",
+                        kind_name(&other)
+                    ),
+                )),
+            };
+        }
+        let kind = self.env.decls.get(base).copied();
+        if kind == Some(DeclKind::Quaternion) && comp != "w" {
+            let vname = format!("{base}_v");
+            if let Some(v) = self.subst_value(&vname, span) {
+                return match v? {
+                    Value::Vector(v) => Ok(match comp {
+                        "x" => v.x,
+                        "y" => v.y,
+                        _ => v.z,
+                    }),
+                    other => Err(err(
+                        span,
+                        ErrorKind::Type,
+                        format!(
+                            "type error: `{vname}` is a vector, but it is replaced by {}",
+                            kind_name(&other)
+                        ),
+                    )),
+                };
+            }
+        }
+        if let Some(v) = self.subst_value(base, span) {
+            let v = v?;
+            let got = match (&v, comp) {
+                (Value::Quat(q), "x") => Some(q.x.clone()),
+                (Value::Quat(q), "y") => Some(q.y.clone()),
+                (Value::Quat(q), "z") => Some(q.z.clone()),
+                (Value::Quat(q), "w") => Some(q.w.clone()),
+                (Value::Vector(q), "x") => Some(q.x.clone()),
+                (Value::Vector(q), "y") => Some(q.y.clone()),
+                (Value::Vector(q), "z") => Some(q.z.clone()),
+                _ => None,
+            };
+            return got.ok_or_else(|| {
+                err(
+                    span,
+                    ErrorKind::Type,
+                    format!("type error: `{base}` is replaced by {}", kind_name(&v)),
+                )
+            });
+        }
+        let group = self.env.components(base);
+        self.dom
+            .component(&full, &group)
+            .map_err(|m| err(span, ErrorKind::Arithmetic, m))
+    }
+
+    fn name(&mut self, n: &str, span: Span) -> Result<Value<D::S>, EvalError> {
+        if let Some(e) = self.env.lets.get(n).cloned() {
+            if !self.blocked.iter().any(|b| b == n) {
+                return self.with_blocked(n, |me| me.eval(&e));
+            }
+        }
+        if let Some(kind) = self.env.decls.get(n).copied() {
+            if let Some(v) = self.subst_value(n, span) {
+                let v = v?;
+                let ok = matches!(
+                    (kind, &v),
+                    (DeclKind::Scalar, Value::Scalar(_))
+                        | (DeclKind::Vector, Value::Vector(_))
+                        | (
+                            DeclKind::Quaternion,
+                            Value::Quat(_) | Value::Scalar(_) | Value::Vector(_)
+                        )
+                        | (DeclKind::Angle, Value::Angle(_) | Value::Scalar(_))
+                        | (DeclKind::Matrix, Value::Matrix(_))
+                );
+                if !ok {
+                    return Err(err(
+                        span,
+                        ErrorKind::Type,
+                        format!(
+                            "type error: `{n}` is a {}, but it is replaced by {}",
+                            kind.keyword(),
+                            kind_name(&v)
+                        ),
+                    ));
+                }
+                return Ok(v);
+            }
+            return match kind {
+                DeclKind::Scalar => {
+                    let g = vec![n.to_string()];
+                    self.dom
+                        .component(n, &g)
+                        .map(Value::Scalar)
+                        .map_err(|m| err(span, ErrorKind::Arithmetic, m))
+                }
+                DeclKind::Angle => Ok(Value::Angle(AngleVal {
+                    terms: [(n.to_string(), BigRational::one())].into_iter().collect(),
+                    pi: BigRational::zero(),
+                })),
+                DeclKind::Vector => {
+                    let x = self.scalar_component(n, "x", span)?;
+                    let y = self.scalar_component(n, "y", span)?;
+                    let z = self.scalar_component(n, "z", span)?;
+                    Ok(Value::Vector(Vec3::new(x, y, z)))
+                }
+                DeclKind::Quaternion => {
+                    let v = self.vector_part(n, span)?;
+                    let w = self.scalar_component(n, "w", span)?;
+                    Ok(Value::Quat(Quat::from_parts(v, w)))
+                }
+                DeclKind::Matrix => {
+                    let mut rows = Vec::new();
+                    for r in 1..=3 {
+                        let mut row = Vec::new();
+                        for c in 1..=3 {
+                            row.push(self.scalar_component(n, &format!("{r}{c}"), span)?);
+                        }
+                        rows.push(row);
+                    }
+                    Mat::from_rows(rows)
+                        .map(Value::Matrix)
+                        .map_err(|g| geom_err(g, span))
+                }
+            };
+        }
+        // A part of a declared symbol: `q_v`, `q_w`, `u_x`.
+        if let Some((base, comp)) = n.rsplit_once('_') {
+            match (self.env.decls.get(base).copied(), comp) {
+                (Some(DeclKind::Quaternion), "v") => {
+                    return self.vector_part(base, span).map(Value::Vector)
+                }
+                (Some(DeclKind::Quaternion), "x" | "y" | "z" | "w")
+                | (Some(DeclKind::Vector), "x" | "y" | "z") => {
+                    return self.scalar_component(base, comp, span).map(Value::Scalar)
+                }
+                _ => {}
+            }
+        }
+        let known = self.env.known_names();
+        let refs: Vec<&str> = known.iter().map(|s| s.as_str()).collect();
+        let hint = match suggest_split(n, &refs) {
+            Some(s) => format!("; write a product with a space: `{s}`"),
+            None => String::new(),
+        };
+        Err(err(
+            span,
+            ErrorKind::Undeclared,
+            format!("undeclared name `{n}`{hint}"),
+        ))
+    }
+
+    fn vector_part(&mut self, base: &str, span: Span) -> Result<Vec3<D::S>, EvalError> {
+        let vname = format!("{base}_v");
+        if let Some(v) = self.subst_value(&vname, span) {
+            return match v? {
+                Value::Vector(v) => Ok(v),
+                Value::Scalar(s) if s.zero_status() == Some(true) => Ok(Vec3::zero()),
+                other => Err(err(
+                    span,
+                    ErrorKind::Type,
+                    format!(
+                        "type error: `{vname}` is a vector, but it is replaced by {}",
+                        kind_name(&other)
+                    ),
+                )),
+            };
+        }
+        let x = self.scalar_component(base, "x", span)?;
+        let y = self.scalar_component(base, "y", span)?;
+        let z = self.scalar_component(base, "z", span)?;
+        Ok(Vec3::new(x, y, z))
+    }
+
+    fn norm2(&mut self, v: Value<D::S>, span: Span) -> Result<D::S, EvalError> {
+        match v {
+            Value::Scalar(s) => Ok(s.square()),
+            Value::Vector(v) => Ok(v.norm2()),
+            Value::Quat(q) => Ok(q.norm2()),
+            Value::Angle(a) => {
+                let s = self
+                    .dom
+                    .angle_scalar(&a)
+                    .map_err(|m| err(span, ErrorKind::UnsupportedAngle, m))?;
+                Ok(s.square())
+            }
+            other => Err(err(
+                span,
+                ErrorKind::Type,
+                format!(
+                    "type error: the norm of {} is not defined",
+                    kind_name(&other)
+                ),
+            )),
+        }
+    }
+
+    fn conj(&mut self, v: Value<D::S>, span: Span) -> Result<Value<D::S>, EvalError> {
+        match v {
+            Value::Quat(q) => Ok(Value::Quat(q.conj())),
+            Value::Vector(v) => Ok(Value::Quat(Quat::from_vector(v).conj())),
+            Value::Scalar(s) => Ok(Value::Scalar(s)),
+            Value::Branches(bs) => map_branches(bs, |v| self.conj(v, span)),
+            other => Err(err(span, ErrorKind::Type, format!("type error: the conjugate of {} is not defined (for a matrix, use `transpose`)", kind_name(&other)))),
+        }
+    }
+
+    fn pow(&mut self, v: Value<D::S>, n: i64, span: Span) -> Result<Value<D::S>, EvalError> {
+        if n.unsigned_abs() > 64 {
+            return Err(err(
+                span,
+                ErrorKind::Arithmetic,
+                "exponents above 64 are not supported",
+            ));
+        }
+        match v {
+            Value::Scalar(s) => {
+                let mut acc = D::S::one();
+                for _ in 0..n.unsigned_abs() {
+                    acc = acc * s.clone();
+                }
+                if n < 0 {
+                    acc = D::S::one().div(acc);
+                }
+                Ok(Value::Scalar(acc))
+            }
+            Value::Angle(a) => {
+                let s = self
+                    .dom
+                    .angle_scalar(&a)
+                    .map_err(|m| err(span, ErrorKind::UnsupportedAngle, m))?;
+                self.pow(Value::Scalar(s), n, span)
+            }
+            Value::Quat(q) => Ok(Value::Quat(q.pow(n))),
+            Value::Vector(v) => Ok(Value::Quat(Quat::from_vector(v).pow(n))),
+            Value::Matrix(m) => m.pow(n).map(Value::Matrix).map_err(|g| geom_err(g, span)),
+            Value::Branches(bs) => map_branches(bs, |v| self.pow(v, n, span)),
+        }
+    }
+
+    fn binary(
+        &mut self,
+        op: BinOp,
+        a: Value<D::S>,
+        b: Value<D::S>,
+        span: Span,
+        ls: Span,
+        rs: Span,
+    ) -> Result<Value<D::S>, EvalError> {
+        if let Value::Branches(bs) = a {
+            return map_branches(bs, |x| self.binary(op, x, b.clone(), span, ls, rs));
+        }
+        if let Value::Branches(bs) = b {
+            return map_branches(bs, |y| self.binary(op, a.clone(), y, span, ls, rs));
+        }
+        match op {
+            BinOp::Add | BinOp::Sub => self.add_sub(op == BinOp::Sub, a, b, span),
+            BinOp::Mul => self.mul(a, b, span, ls, rs),
+            BinOp::Div => self.div(a, b, span, rs),
+            BinOp::Dot => match (a, b) {
+                (Value::Vector(x), Value::Vector(y)) => Ok(Value::Scalar(x.dot(&y))),
+                (Value::Quat(x), Value::Quat(y)) => Ok(Value::Scalar(x.dot(&y))),
+                (x, y) => Err(err(
+                    span,
+                    ErrorKind::Type,
+                    format!(
+                        "type error: the dot product needs two vectors, not {} and {}",
+                        kind_name(&x),
+                        kind_name(&y)
+                    ),
+                )),
+            },
+            BinOp::Cross => match (a, b) {
+                (Value::Vector(x), Value::Vector(y)) => Ok(Value::Vector(x.cross(&y))),
+                (x, y) => Err(err(
+                    span,
+                    ErrorKind::Type,
+                    format!(
+                        "type error: the cross product needs two vectors, not {} and {}",
+                        kind_name(&x),
+                        kind_name(&y)
+                    ),
+                )),
+            },
+        }
+    }
+
+    fn add_sub(
+        &mut self,
+        sub: bool,
+        a: Value<D::S>,
+        b: Value<D::S>,
+        span: Span,
+    ) -> Result<Value<D::S>, EvalError> {
+        let b = if sub { neg(b, span)? } else { b };
+        match (a, b) {
+            (Value::Angle(x), Value::Angle(y)) => Ok(Value::Angle(x.add(&y))),
+            (Value::Angle(x), Value::Scalar(s)) | (Value::Scalar(s), Value::Angle(x)) => {
+                if s.zero_status() == Some(true) {
+                    return Ok(Value::Angle(x));
+                }
+                let xs = self
+                    .dom
+                    .angle_scalar(&x)
+                    .map_err(|m| err(span, ErrorKind::UnsupportedAngle, m))?;
+                Ok(Value::Scalar(xs + s))
+            }
+            (Value::Angle(x), other) | (other, Value::Angle(x)) => {
+                let xs = self
+                    .dom
+                    .angle_scalar(&x)
+                    .map_err(|m| err(span, ErrorKind::UnsupportedAngle, m))?;
+                self.add_sub(false, Value::Scalar(xs), other, span)
+            }
+            (Value::Scalar(x), Value::Scalar(y)) => Ok(Value::Scalar(x + y)),
+            (Value::Vector(x), Value::Vector(y)) => Ok(Value::Vector(x + y)),
+            (Value::Matrix(x), Value::Matrix(y)) => {
+                x.add(&y).map(Value::Matrix).map_err(|g| geom_err(g, span))
+            }
+            (
+                x @ (Value::Quat(_) | Value::Scalar(_) | Value::Vector(_)),
+                y @ (Value::Quat(_) | Value::Scalar(_) | Value::Vector(_)),
+            ) => {
+                // Mixed with a quaternion, a scalar is (0, s) and a vector is (v, 0).
+                let has_quat = matches!(x, Value::Quat(_)) || matches!(y, Value::Quat(_));
+                if !has_quat {
+                    return Err(err(
+                        span,
+                        ErrorKind::Type,
+                        format!(
+                            "type error: cannot add {} and {}",
+                            kind_name(&x),
+                            kind_name(&y)
+                        ),
+                    ));
+                }
+                match (to_quat(x), to_quat(y)) {
+                    (Some(p), Some(q)) => Ok(Value::Quat(p + q)),
+                    _ => Err(err(span, ErrorKind::Type, "type error: cannot add these")),
+                }
+            }
+            (x, y) => Err(err(
+                span,
+                ErrorKind::Type,
+                format!(
+                    "type error: cannot add {} and {}",
+                    kind_name(&x),
+                    kind_name(&y)
+                ),
+            )),
+        }
+    }
+
+    fn mul(
+        &mut self,
+        a: Value<D::S>,
+        b: Value<D::S>,
+        span: Span,
+        ls: Span,
+        rs: Span,
+    ) -> Result<Value<D::S>, EvalError> {
+        match (a, b) {
+            (Value::Angle(x), Value::Angle(y)) => {
+                let xs = self
+                    .dom
+                    .angle_scalar(&x)
+                    .map_err(|m| err(ls, ErrorKind::UnsupportedAngle, m))?;
+                let ys = self
+                    .dom
+                    .angle_scalar(&y)
+                    .map_err(|m| err(rs, ErrorKind::UnsupportedAngle, m))?;
+                Ok(Value::Scalar(xs * ys))
+            }
+            (Value::Angle(x), Value::Scalar(s)) | (Value::Scalar(s), Value::Angle(x)) => {
+                if let Some(k) = self.rational_const(&Value::Scalar(s.clone())) {
+                    return Ok(Value::Angle(x.scale(&k)));
+                }
+                let xs = self
+                    .dom
+                    .angle_scalar(&x)
+                    .map_err(|m| err(span, ErrorKind::UnsupportedAngle, m))?;
+                Ok(Value::Scalar(xs * s))
+            }
+            (Value::Angle(x), other) => {
+                let xs = self
+                    .dom
+                    .angle_scalar(&x)
+                    .map_err(|m| err(ls, ErrorKind::UnsupportedAngle, m))?;
+                self.mul(Value::Scalar(xs), other, span, ls, rs)
+            }
+            (other, Value::Angle(x)) => {
+                let xs = self
+                    .dom
+                    .angle_scalar(&x)
+                    .map_err(|m| err(rs, ErrorKind::UnsupportedAngle, m))?;
+                self.mul(other, Value::Scalar(xs), span, ls, rs)
+            }
+            (Value::Scalar(x), Value::Scalar(y)) => Ok(Value::Scalar(x * y)),
+            (Value::Scalar(s), Value::Vector(v)) | (Value::Vector(v), Value::Scalar(s)) => {
+                Ok(Value::Vector(v.scale(&s)))
+            }
+            (Value::Scalar(s), Value::Quat(q)) | (Value::Quat(q), Value::Scalar(s)) => {
+                Ok(Value::Quat(q.scale(&s)))
+            }
+            (Value::Scalar(s), Value::Matrix(m)) | (Value::Matrix(m), Value::Scalar(s)) => {
+                Ok(Value::Matrix(m.scale(&s)))
+            }
+            (Value::Matrix(m), Value::Vector(v)) => {
+                if m.cols() == 3 && m.rows() == 3 {
+                    m.mul_vec3(&v)
+                        .map(Value::Vector)
+                        .map_err(|g| geom_err(g, span))
+                } else {
+                    m.mul(&Mat::column(&v))
+                        .map(Value::Matrix)
+                        .map_err(|g| geom_err(g, span))
+                }
+            }
+            (Value::Matrix(x), Value::Matrix(y)) => {
+                let r = x.mul(&y).map_err(|g| geom_err(g, span))?;
+                Ok(Value::Matrix(r))
+            }
+            (x @ (Value::Quat(_) | Value::Vector(_)), y @ (Value::Quat(_) | Value::Vector(_))) => {
+                match (to_quat(x), to_quat(y)) {
+                    (Some(p), Some(q)) => Ok(Value::Quat(p * q)),
+                    _ => Err(err(
+                        span,
+                        ErrorKind::Type,
+                        "type error: cannot multiply these",
+                    )),
+                }
+            }
+            (x, y) => Err(err(
+                span,
+                ErrorKind::Type,
+                format!(
+                    "type error: cannot multiply {} by {}",
+                    kind_name(&x),
+                    kind_name(&y)
+                ),
+            )),
+        }
+    }
+
+    fn div(
+        &mut self,
+        a: Value<D::S>,
+        b: Value<D::S>,
+        span: Span,
+        rs: Span,
+    ) -> Result<Value<D::S>, EvalError> {
+        let d = match b {
+            Value::Scalar(s) => s,
+            Value::Angle(x) => {
+                if let Value::Angle(y) = &a {
+                    // θ/θ and similar: as plain numbers.
+                    let ys = self
+                        .dom
+                        .angle_scalar(y)
+                        .map_err(|m| err(span, ErrorKind::UnsupportedAngle, m))?;
+                    let xs = self
+                        .dom
+                        .angle_scalar(&x)
+                        .map_err(|m| err(span, ErrorKind::UnsupportedAngle, m))?;
+                    return Ok(Value::Scalar(self.scalar_checked(ys.div(xs), span)?));
+                }
+                self.dom
+                    .angle_scalar(&x)
+                    .map_err(|m| err(rs, ErrorKind::UnsupportedAngle, m))?
+            }
+            other => {
+                return Err(err(
+                    rs,
+                    ErrorKind::Type,
+                    format!(
+                        "type error: division is by a scalar only, not by {}",
+                        kind_name(&other)
+                    ),
+                ))
+            }
+        };
+        if d.zero_status() == Some(true) {
+            return Err(err(rs, ErrorKind::Arithmetic, "division by zero"));
+        }
+        match a {
+            Value::Angle(x) => {
+                if let Some(k) = self.rational_const(&Value::Scalar(d.clone())) {
+                    if !k.is_zero() {
+                        return Ok(Value::Angle(x.scale(&k.recip())));
+                    }
+                }
+                let xs = self
+                    .dom
+                    .angle_scalar(&x)
+                    .map_err(|m| err(span, ErrorKind::UnsupportedAngle, m))?;
+                Ok(Value::Scalar(xs.div(d)))
+            }
+            Value::Scalar(x) => Ok(Value::Scalar(x.div(d))),
+            Value::Vector(v) => Ok(Value::Vector(v.map(|x| x.clone().div(d.clone())))),
+            Value::Quat(q) => Ok(Value::Quat(q.map(|x| x.clone().div(d.clone())))),
+            Value::Matrix(m) => Ok(Value::Matrix(m.map(|x| x.clone().div(d.clone())))),
+            Value::Branches(bs) => {
+                map_branches(bs, |v| self.div(v, Value::Scalar(d.clone()), span, rs))
+            }
+        }
+    }
+
+    fn call(&mut self, f: Func, args: &[Expr], span: Span) -> Result<Value<D::S>, EvalError> {
+        if args.len() != f.arity() {
+            return Err(err(
+                span,
+                ErrorKind::Type,
+                format!(
+                    "`{}` takes {} argument{}, not {}",
+                    f.name(),
+                    f.arity(),
+                    if f.arity() == 1 { "" } else { "s" },
+                    args.len()
+                ),
+            ));
+        }
+        let a0 = &args[0];
+        match f {
+            Func::Sin | Func::Cos | Func::Tan => {
+                let v = self.eval(a0)?;
+                let ang = self.as_angle(v, a0.span, f.name())?;
+                let (c, s) = self
+                    .dom
+                    .trig(&ang)
+                    .map_err(|m| err(a0.span, ErrorKind::UnsupportedAngle, m))?;
+                let out = match f {
+                    Func::Sin => s,
+                    Func::Cos => c,
+                    _ => {
+                        if c.zero_status() == Some(true) {
+                            return Err(err(
+                                span,
+                                ErrorKind::Arithmetic,
+                                "tan is undefined here: the cosine is zero",
+                            ));
+                        }
+                        s.div(c)
+                    }
+                };
+                Ok(Value::Scalar(self.scalar_checked(out, span)?))
+            }
+            Func::Sqrt => {
+                let v = self.eval(a0)?;
+                let s = self.as_scalar(v, a0.span, "the argument of sqrt")?;
+                Ok(Value::Scalar(self.scalar_checked(s.sqrt(), span)?))
+            }
+            Func::Conj => {
+                let v = self.eval(a0)?;
+                self.conj(v, span)
+            }
+            Func::Dot | Func::Cross => {
+                let a = self.eval(a0)?;
+                let b = self.eval(&args[1])?;
+                let op = if f == Func::Dot {
+                    BinOp::Dot
+                } else {
+                    BinOp::Cross
+                };
+                self.binary(op, a, b, span, a0.span, args[1].span)
+            }
+            Func::Vector | Func::Scalar => {
+                let v = self.eval(a0)?;
+                let q = match v {
+                    Value::Quat(q) => q,
+                    Value::Vector(v) => Quat::from_vector(v),
+                    Value::Scalar(s) => Quat::from_scalar(s),
+                    other => {
+                        return Err(err(
+                            a0.span,
+                            ErrorKind::Type,
+                            format!(
+                                "type error: `{}` needs a quaternion, not {}",
+                                f.name(),
+                                kind_name(&other)
+                            ),
+                        ))
+                    }
+                };
+                Ok(if f == Func::Vector {
+                    Value::Vector(q.vector())
+                } else {
+                    Value::Scalar(q.scalar())
+                })
+            }
+            Func::Trace | Func::Det | Func::Transpose | Func::Homogeneous => {
+                let v = self.eval(a0)?;
+                let m = match v {
+                    Value::Matrix(m) => m,
+                    Value::Branches(bs) => return map_branches(bs, |v| self.matrix_fn(f, v, span)),
+                    other => {
+                        return Err(err(
+                            a0.span,
+                            ErrorKind::Type,
+                            format!(
+                                "type error: `{}` needs a matrix, not {}",
+                                f.name(),
+                                kind_name(&other)
+                            ),
+                        ))
+                    }
+                };
+                self.matrix_fn(f, Value::Matrix(m), span)
+            }
+            Func::RotX | Func::RotY | Func::RotZ => {
+                let v = self.eval(a0)?;
+                let ang = self.as_angle(v, a0.span, f.name())?;
+                let (c, s) = self
+                    .dom
+                    .trig(&ang)
+                    .map_err(|m| err(a0.span, ErrorKind::UnsupportedAngle, m))?;
+                Ok(Value::Matrix(match f {
+                    Func::RotX => geom::rot_x(c, s),
+                    Func::RotY => geom::rot_y(c, s),
+                    _ => geom::rot_z(c, s),
+                }))
+            }
+            Func::AxisAngle => {
+                let u = self.eval(a0)?;
+                let u = match u {
+                    Value::Vector(u) => u,
+                    other => {
+                        return Err(err(
+                            a0.span,
+                            ErrorKind::Type,
+                            format!(
+                                "type error: the axis of `axis_angle` must be a vector, not {}",
+                                kind_name(&other)
+                            ),
+                        ))
+                    }
+                };
+                let t = self.eval(&args[1])?;
+                let ang = self.as_angle(t, args[1].span, "axis_angle")?;
+                let half = ang.scale(&BigRational::new(BigInt::from(1), BigInt::from(2)));
+                let (c, s) = self
+                    .dom
+                    .trig(&half)
+                    .map_err(|m| err(args[1].span, ErrorKind::UnsupportedAngle, m))?;
+                Ok(Value::Quat(geom::axis_angle(&u, c, s)))
+            }
+            Func::Matrix => {
+                let v = self.eval(a0)?;
+                match v {
+                    Value::Quat(q) => Ok(Value::Matrix(geom::matrix(&q))),
+                    Value::Branches(bs) => map_branches(bs, |v| match v {
+                        Value::Quat(q) => Ok(Value::Matrix(geom::matrix(&q))),
+                        other => Err(err(
+                            a0.span,
+                            ErrorKind::Type,
+                            format!(
+                                "type error: `matrix` needs a quaternion, not {}",
+                                kind_name(&other)
+                            ),
+                        )),
+                    }),
+                    other => Err(err(
+                        a0.span,
+                        ErrorKind::Type,
+                        format!(
+                            "type error: `matrix` needs a quaternion, not {}",
+                            kind_name(&other)
+                        ),
+                    )),
+                }
+            }
+            Func::QuatFromMatrix => {
+                let v = self.eval(a0)?;
+                let Value::Matrix(m) = v else {
+                    return Err(err(
+                        a0.span,
+                        ErrorKind::Type,
+                        format!(
+                            "type error: `quat_from_matrix` needs a matrix, not {}",
+                            kind_name(&v)
+                        ),
+                    ));
+                };
+                match geom::quat_from_matrix(&m) {
+                    Ok(x) => Ok(Value::Quat(x.q)),
+                    Err(GeomError::HalfTurn) => Err(err(
+                        span,
+                        ErrorKind::SideCondition,
+                        "side condition q_w ≠ 0 violated: the lecture's extraction divides by 4 q_w, and q_w = 0 for this matrix (a half turn); use quat_from_matrix_robust",
+                    )),
+                    Err(g) => Err(geom_err(g, span)),
+                }
+            }
+            Func::QuatFromMatrixRobust => {
+                let v = self.eval(a0)?;
+                let Value::Matrix(m) = v else {
+                    return Err(err(
+                        a0.span,
+                        ErrorKind::Type,
+                        format!(
+                            "type error: `quat_from_matrix_robust` needs a matrix, not {}",
+                            kind_name(&v)
+                        ),
+                    ));
+                };
+                self.dom.robust(&m).map_err(|g| geom_err(g, span))
+            }
+            Func::Lerp => {
+                let a = self.eval(a0)?;
+                let b = self.eval(&args[1])?;
+                let tv = self.eval(&args[2])?;
+                let t = self.as_scalar(tv, args[2].span, "the parameter of lerp")?;
+                // (1 - t) a + t b, through the same operations as the source would use.
+                let one_minus = Value::Scalar(D::S::one() - t.clone());
+                let l = self.mul(one_minus, a, span, a0.span, a0.span)?;
+                let r = self.mul(Value::Scalar(t), b, span, args[1].span, args[1].span)?;
+                self.add_sub(false, l, r, span)
+            }
+            Func::Slerp => {
+                let a = self.eval(a0)?;
+                let b = self.eval(&args[1])?;
+                let tv = self.eval(&args[2])?;
+                let t = self.as_scalar(tv, args[2].span, "the parameter of slerp")?;
+                match (a, b) {
+                    (Value::Quat(p), Value::Quat(q)) => self
+                        .dom
+                        .slerp(&p, &q, &t)
+                        .map(Value::Quat)
+                        .map_err(|m| err(span, ErrorKind::Arithmetic, m)),
+                    (x, y) => Err(err(
+                        span,
+                        ErrorKind::Type,
+                        format!(
+                            "type error: `slerp` needs two quaternions, not {} and {}",
+                            kind_name(&x),
+                            kind_name(&y)
+                        ),
+                    )),
+                }
+            }
+            Func::Inverse => {
+                let v = self.eval(a0)?;
+                match v {
+                    Value::Quat(q) => Ok(Value::Quat(q.inverse())),
+                    Value::Scalar(s) => Ok(Value::Scalar(D::S::one().div(s))),
+                    Value::Matrix(m) => m
+                        .inverse()
+                        .map(Value::Matrix)
+                        .map_err(|g| geom_err(g, span)),
+                    other => Err(err(
+                        a0.span,
+                        ErrorKind::Type,
+                        format!(
+                            "type error: `inverse` of {} is not defined",
+                            kind_name(&other)
+                        ),
+                    )),
+                }
+            }
+            Func::Norm => {
+                let v = self.eval(a0)?;
+                let n2 = self.norm2(v, a0.span)?;
+                Ok(Value::Scalar(self.scalar_checked(n2.sqrt(), span)?))
+            }
+        }
+    }
+
+    fn matrix_fn(&mut self, f: Func, v: Value<D::S>, span: Span) -> Result<Value<D::S>, EvalError> {
+        let Value::Matrix(m) = v else {
+            return Err(err(
+                span,
+                ErrorKind::Type,
+                format!(
+                    "type error: `{}` needs a matrix, not {}",
+                    f.name(),
+                    kind_name(&v)
+                ),
+            ));
+        };
+        match f {
+            Func::Trace => m.trace().map(Value::Scalar).map_err(|g| geom_err(g, span)),
+            Func::Det => m.det().map(Value::Scalar).map_err(|g| geom_err(g, span)),
+            Func::Transpose => Ok(Value::Matrix(m.transpose())),
+            _ => geom::homogeneous(&m)
+                .map(Value::Matrix)
+                .map_err(|g| geom_err(g, span)),
+        }
+    }
+}
+
+fn map_branches<T, F>(bs: Vec<(String, Value<T>)>, mut f: F) -> Result<Value<T>, EvalError>
+where
+    F: FnMut(Value<T>) -> Result<Value<T>, EvalError>,
+{
+    let mut out = Vec::new();
+    for (l, v) in bs {
+        out.push((l, f(v)?));
+    }
+    Ok(Value::Branches(out))
+}
+
+/// Calls `f` on every scalar inside a value.
+pub fn visit_scalars<T>(v: &Value<T>, f: &mut dyn FnMut(&T)) {
+    match v {
+        Value::Scalar(s) => f(s),
+        Value::Vector(v) => {
+            f(&v.x);
+            f(&v.y);
+            f(&v.z);
+        }
+        Value::Quat(q) => {
+            f(&q.x);
+            f(&q.y);
+            f(&q.z);
+            f(&q.w);
+        }
+        Value::Matrix(m) => m.entries().iter().for_each(f),
+        Value::Angle(_) => {}
+        Value::Branches(bs) => bs.iter().for_each(|(_, v)| visit_scalars(v, f)),
+    }
+}
+
+fn to_quat<T: Scalar>(v: Value<T>) -> Option<Quat<T>> {
+    match v {
+        Value::Quat(q) => Some(q),
+        Value::Scalar(s) => Some(Quat::from_scalar(s)),
+        Value::Vector(v) => Some(Quat::from_vector(v)),
+        _ => None,
+    }
+}
+
+fn neg<T: Scalar>(v: Value<T>, span: Span) -> Result<Value<T>, EvalError> {
+    Ok(match v {
+        Value::Scalar(s) => Value::Scalar(-s),
+        Value::Vector(v) => Value::Vector(-v),
+        Value::Quat(q) => Value::Quat(-q),
+        Value::Matrix(m) => Value::Matrix(m.neg()),
+        Value::Angle(a) => Value::Angle(a.scale(&rat(-1))),
+        Value::Branches(bs) => return map_branches(bs, |v| neg(v, span)),
+    })
+}
+
+fn transpose<T: Scalar>(v: Value<T>, span: Span) -> Result<Value<T>, EvalError> {
+    match v {
+        Value::Matrix(m) => Ok(Value::Matrix(m.transpose())),
+        Value::Scalar(s) => Ok(Value::Scalar(s)),
+        Value::Branches(bs) => map_branches(bs, |v| transpose(v, span)),
+        other => Err(err(
+            span,
+            ErrorKind::Type,
+            format!(
+                "type error: the transpose of {} is not defined",
+                kind_name(&other)
+            ),
+        )),
+    }
+}
+
+fn index<T: Scalar>(v: Value<T>, idx: &[usize], span: Span) -> Result<Value<T>, EvalError> {
+    let bad = |what: String| err(span, ErrorKind::Type, what);
+    match (v, idx) {
+        (Value::Matrix(m), [r, c]) => m.get(*r, *c).cloned().map(Value::Scalar).ok_or_else(|| {
+            bad(format!(
+                "index [{r}, {c}] is outside a {}×{} matrix",
+                m.rows(),
+                m.cols()
+            ))
+        }),
+        (Value::Matrix(m), [r]) if m.cols() == 1 => m
+            .get(*r, 1)
+            .cloned()
+            .map(Value::Scalar)
+            .ok_or_else(|| bad(format!("index [{r}] is outside the column"))),
+        (Value::Vector(v), [i]) => match i {
+            1 => Ok(Value::Scalar(v.x)),
+            2 => Ok(Value::Scalar(v.y)),
+            3 => Ok(Value::Scalar(v.z)),
+            _ => Err(bad(format!("index [{i}] is outside a 3-vector"))),
+        },
+        (other, _) => Err(bad(format!(
+            "type error: cannot index {} this way",
+            kind_name(&other)
+        ))),
+    }
+}
+
+fn geom_err(g: GeomError, span: Span) -> EvalError {
+    let kind = match g {
+        GeomError::HalfTurn => ErrorKind::SideCondition,
+        _ => ErrorKind::Type,
+    };
+    err(span, kind, g.to_string())
+}
+
+/// For an undeclared name such as `qp` made of declared names written without a space,
+/// the names separated: `q p`.
+pub fn suggest_split(name: &str, known: &[&str]) -> Option<String> {
+    fn go(rest: &str, known: &[&str], depth: usize) -> Option<Vec<String>> {
+        if rest.is_empty() {
+            return Some(Vec::new());
+        }
+        if depth > 8 {
+            return None;
+        }
+        let mut cands: Vec<&&str> = known
+            .iter()
+            .filter(|k| !k.is_empty() && rest.starts_with(**k))
+            .collect();
+        cands.sort_by_key(|k| std::cmp::Reverse(k.len()));
+        for k in cands {
+            if let Some(mut tail) = go(&rest[k.len()..], known, depth + 1) {
+                tail.insert(0, k.to_string());
+                return Some(tail);
+            }
+        }
+        None
+    }
+    let parts = go(name, known, 0)?;
+    (parts.len() >= 2).then(|| parts.join(" "))
+}
+
+/// Syntactic scan of an angle expression: the coefficient of each angle name when the
+/// expression is a rational combination of names, numbers and π (`θ/2`, `α + γ`, `2θ`).
+pub fn angle_coefficients(
+    e: &Expr,
+    env: &Env,
+    depth: usize,
+) -> Option<BTreeMap<String, BigRational>> {
+    if depth > 16 {
+        return None;
+    }
+    let num = |e: &Expr| -> Option<BigRational> {
+        match &e.kind {
+            ExprKind::Number(q) => Some(q.clone()),
+            ExprKind::Neg(x) => match &x.kind {
+                ExprKind::Number(q) => Some(-q.clone()),
+                _ => None,
+            },
+            _ => None,
+        }
+    };
+    match &e.kind {
+        ExprKind::Name(n) => {
+            if let Some(l) = env.lets.get(n) {
+                return angle_coefficients(l, env, depth + 1);
+            }
+            if let Some((_, s)) = env.substs.iter().rev().find(|(k, _)| k == n) {
+                return angle_coefficients(s, env, depth + 1);
+            }
+            if env.decls.get(n) == Some(&DeclKind::Angle) {
+                return Some([(n.clone(), BigRational::one())].into_iter().collect());
+            }
+            Some(BTreeMap::new())
+        }
+        ExprKind::Number(_) | ExprKind::Pi | ExprKind::Degrees(_) => Some(BTreeMap::new()),
+        ExprKind::Neg(x) => angle_coefficients(x, env, depth + 1)
+            .map(|m| m.into_iter().map(|(k, v)| (k, -v)).collect()),
+        ExprKind::Binary {
+            op: BinOp::Add | BinOp::Sub,
+            lhs,
+            rhs,
+        } => {
+            let mut a = angle_coefficients(lhs, env, depth + 1)?;
+            let b = angle_coefficients(rhs, env, depth + 1)?;
+            let sub = matches!(e.kind, ExprKind::Binary { op: BinOp::Sub, .. });
+            for (k, v) in b {
+                let x = a.entry(k).or_insert_with(BigRational::zero);
+                if sub {
+                    *x -= v;
+                } else {
+                    *x += v;
+                }
+            }
+            Some(a)
+        }
+        ExprKind::Binary {
+            op: BinOp::Mul,
+            lhs,
+            rhs,
+        } => {
+            if let Some(k) = num(lhs) {
+                return angle_coefficients(rhs, env, depth + 1)
+                    .map(|m| m.into_iter().map(|(n, v)| (n, v * &k)).collect());
+            }
+            if let Some(k) = num(rhs) {
+                return angle_coefficients(lhs, env, depth + 1)
+                    .map(|m| m.into_iter().map(|(n, v)| (n, v * &k)).collect());
+            }
+            // A product of two rationals or a numeric ratio such as (1/2) θ.
+            let a = angle_coefficients(lhs, env, depth + 1)?;
+            let b = angle_coefficients(rhs, env, depth + 1)?;
+            if a.is_empty() {
+                let k = rational_literal(lhs)?;
+                return Some(b.into_iter().map(|(n, v)| (n, v * &k)).collect());
+            }
+            if b.is_empty() {
+                let k = rational_literal(rhs)?;
+                return Some(a.into_iter().map(|(n, v)| (n, v * &k)).collect());
+            }
+            None
+        }
+        ExprKind::Binary {
+            op: BinOp::Div,
+            lhs,
+            rhs,
+        } => {
+            let k = rational_literal(rhs)?;
+            if k.is_zero() {
+                return None;
+            }
+            angle_coefficients(lhs, env, depth + 1)
+                .map(|m| m.into_iter().map(|(n, v)| (n, v / &k)).collect())
+        }
+        _ => None,
+    }
+}
+
+fn rational_literal(e: &Expr) -> Option<BigRational> {
+    match &e.kind {
+        ExprKind::Number(q) => Some(q.clone()),
+        ExprKind::Neg(x) => rational_literal(x).map(|q| -q),
+        ExprKind::Binary {
+            op: BinOp::Div,
+            lhs,
+            rhs,
+        } => {
+            let a = rational_literal(lhs)?;
+            let b = rational_literal(rhs)?;
+            (!b.is_zero()).then(|| a / b)
+        }
+        ExprKind::Binary {
+            op: BinOp::Mul,
+            lhs,
+            rhs,
+        } => Some(rational_literal(lhs)? * rational_literal(rhs)?),
+        _ => None,
+    }
+}
+
+/// Collects, for every angle, the least common multiple of the denominators of its
+/// coefficients in trigonometric arguments (halved inside `axis_angle`).
+pub fn scan_angle_denominators(e: &Expr, env: &Env, out: &mut HashMap<String, BigInt>) {
+    let mut record = |m: &BTreeMap<String, BigRational>, half: bool| {
+        for (n, c) in m {
+            let c = if half { c / rat(2) } else { c.clone() };
+            let d = c.denom().abs();
+            let e = out.entry(n.clone()).or_insert_with(BigInt::one);
+            *e = num_integer::Integer::lcm(&*e, &d);
+        }
+    };
+    match &e.kind {
+        ExprKind::Call { func, args } => {
+            let angle_arg = match func {
+                Func::Sin | Func::Cos | Func::Tan | Func::RotX | Func::RotY | Func::RotZ => {
+                    args.first().map(|a| (a, false))
+                }
+                Func::AxisAngle => args.get(1).map(|a| (a, true)),
+                _ => None,
+            };
+            if let Some((a, half)) = angle_arg {
+                if let Some(m) = angle_coefficients(a, env, 0) {
+                    record(&m, half);
+                }
+            }
+            for a in args {
+                scan_angle_denominators(a, env, out);
+            }
+        }
+        _ => for_each_child(e, &mut |c| scan_angle_denominators(c, env, out)),
+    }
+}
+
+/// Calls `f` on each direct subexpression.
+pub fn for_each_child(e: &Expr, f: &mut dyn FnMut(&Expr)) {
+    match &e.kind {
+        ExprKind::Number(_) | ExprKind::Pi | ExprKind::Unit(_) | ExprKind::Name(_) => {}
+        ExprKind::Neg(x) | ExprKind::Conj(x) | ExprKind::Transpose(x) | ExprKind::Degrees(x) => {
+            f(x)
+        }
+        ExprKind::Pow { base, .. } => f(base),
+        ExprKind::Norm { arg, .. } => f(arg),
+        ExprKind::Binary { lhs, rhs, .. } => {
+            f(lhs);
+            f(rhs);
+        }
+        ExprKind::Index { base, indices } => {
+            f(base);
+            indices.iter().for_each(f);
+        }
+        ExprKind::Call { args, .. } => args.iter().for_each(f),
+        ExprKind::Quat(parts) => parts.iter().for_each(f),
+        ExprKind::QuatParts { vector, scalar } => {
+            f(vector);
+            f(scalar);
+        }
+        ExprKind::Vector(items) => items.iter().for_each(f),
+        ExprKind::Matrix(rows) => rows.iter().flatten().for_each(f),
+    }
+}

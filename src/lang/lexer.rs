@@ -1,0 +1,496 @@
+//! The lexer: source text to tokens with byte spans.
+//!
+//! The lexer never fails and never panics. A character or sequence it cannot make sense of
+//! becomes a [`TokenKind::Error`] token carrying the message; the parser reports it. Unicode
+//! and ASCII spellings give the same tokens: `×` and `·` are operators (`cross` and `dot` are
+//! names that the parser reads as infix operators or as functions), `≠` and `!=`, `π` and
+//! `pi`, `°` and `deg`, `−` (U+2212) and `-`, `‖` and `∥`. Superscript digits (`²`, `³`, `⁻¹`)
+//! form one [`TokenKind::Sup`] token. Comments (`#` to the end of the line) produce no token.
+
+use super::diag::Span;
+use num_bigint::BigInt;
+use num_rational::BigRational;
+use num_traits::{One, Zero};
+
+/// A token with its span.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Token {
+    /// What the token is.
+    pub kind: TokenKind,
+    /// Where it is written.
+    pub span: Span,
+}
+
+/// The statement keywords that are reserved everywhere.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Keyword {
+    /// `let`.
+    Let,
+    /// `assume`.
+    Assume,
+    /// `claim`.
+    Claim,
+    /// `show`.
+    Show,
+    /// `with`.
+    With,
+    /// `by`.
+    By,
+    /// `erratum`.
+    Erratum,
+}
+
+impl Keyword {
+    /// The keyword as written.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Keyword::Let => "let",
+            Keyword::Assume => "assume",
+            Keyword::Claim => "claim",
+            Keyword::Show => "show",
+            Keyword::With => "with",
+            Keyword::By => "by",
+            Keyword::Erratum => "erratum",
+        }
+    }
+
+    fn from_word(word: &str) -> Option<Keyword> {
+        Some(match word {
+            "let" => Keyword::Let,
+            "assume" => Keyword::Assume,
+            "claim" => Keyword::Claim,
+            "show" => Keyword::Show,
+            "with" => Keyword::With,
+            "by" => Keyword::By,
+            "erratum" => Keyword::Erratum,
+            _ => return None,
+        })
+    }
+}
+
+/// The kinds of token.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TokenKind {
+    /// An exact non-negative number: `3`, `0.25` (as 1/4).
+    Number(BigRational),
+    /// A name, normalised (`theta_1` is `θ_1`); builtin function names are names too.
+    Name(String),
+    /// A reserved statement keyword.
+    Keyword(Keyword),
+    /// A string literal, unquoted (`"…"` or `“…”`; `\"` and `\\` are escapes).
+    Str(String),
+    /// `π` or `pi`.
+    Pi,
+    /// `°` or `deg`.
+    Degree,
+    /// `√`.
+    Sqrt,
+    /// `+`.
+    Plus,
+    /// `-` or `−`.
+    Minus,
+    /// `/`.
+    Slash,
+    /// `*`.
+    Star,
+    /// `^`.
+    Caret,
+    /// `·` or `⋅`.
+    Dot,
+    /// `×`.
+    Cross,
+    /// `=`.
+    Eq,
+    /// `≠` or `!=`.
+    Ne,
+    /// `~`.
+    Tilde,
+    /// `,`.
+    Comma,
+    /// `:`.
+    Colon,
+    /// `(`.
+    LParen,
+    /// `)`.
+    RParen,
+    /// `[`.
+    LBracket,
+    /// `]`.
+    RBracket,
+    /// `|`.
+    Bar,
+    /// `‖` or `∥`.
+    DoubleBar,
+    /// A run of superscript digits, possibly with a leading `⁻`: `²` is `Sup(2)`.
+    Sup(i64),
+    /// `ᵀ`, the superscript transpose.
+    SupT,
+    /// The end of a line.
+    Newline,
+    /// Something that is not a token; the message says why.
+    Error(String),
+}
+
+/// The six Greek letters that have ASCII spellings, and `pi`'s letter.
+const GREEK: [(&str, &str); 6] = [
+    ("theta", "θ"),
+    ("phi", "φ"),
+    ("alpha", "α"),
+    ("beta", "β"),
+    ("gamma", "γ"),
+    ("psi", "ψ"),
+];
+
+/// Replaces an ASCII Greek spelling at the start of a name (`theta`, `theta1`, `theta_1`,
+/// `theta'`) by the letter; other names are returned unchanged.
+pub fn normalize_name(name: &str) -> String {
+    let base_end = name.find(['_', '\'']).unwrap_or(name.len());
+    let base = name.get(..base_end).unwrap_or(name);
+    let rest = name.get(base_end..).unwrap_or("");
+    let letters_end = base
+        .find(|c: char| c.is_ascii_digit())
+        .unwrap_or(base.len());
+    let letters = base.get(..letters_end).unwrap_or(base);
+    let digits = base.get(letters_end..).unwrap_or("");
+    if digits.chars().all(|c| c.is_ascii_digit()) {
+        for (ascii, greek) in GREEK {
+            if letters == ascii {
+                return format!("{greek}{digits}{rest}");
+            }
+        }
+    }
+    name.to_string()
+}
+
+/// Whether `c` can start a name: a letter, except `π` and the superscript `ᵀ`.
+fn is_name_start(c: char) -> bool {
+    c.is_alphabetic() && c != 'π' && c != 'ᵀ'
+}
+
+/// Whether `c` can continue a name (or a subscript): a letter or an ASCII digit.
+fn is_name_char(c: char) -> bool {
+    is_name_start(c) || c.is_ascii_digit()
+}
+
+/// The value of a superscript digit.
+fn sup_digit(c: char) -> Option<u32> {
+    match c {
+        '⁰' => Some(0),
+        '¹' => Some(1),
+        '²' => Some(2),
+        '³' => Some(3),
+        '⁴' => Some(4),
+        '⁵' => Some(5),
+        '⁶' => Some(6),
+        '⁷' => Some(7),
+        '⁸' => Some(8),
+        '⁹' => Some(9),
+        _ => None,
+    }
+}
+
+/// The value of a subscript digit (`θ₁` is `θ_1`).
+fn sub_digit(c: char) -> Option<char> {
+    let d = (c as u32).checked_sub('₀' as u32)?;
+    if d <= 9 {
+        char::from_digit(d, 10)
+    } else {
+        None
+    }
+}
+
+/// What to write instead of a few LaTeX commands.
+fn latex_hint(cmd: &str) -> Option<&'static str> {
+    Some(match cmd {
+        "cdot" => "`·` or `dot`",
+        "times" => "`×` or `cross`",
+        "theta" => "`θ` or `theta`",
+        "phi" => "`φ` or `phi`",
+        "alpha" => "`α` or `alpha`",
+        "beta" => "`β` or `beta`",
+        "gamma" => "`γ` or `gamma`",
+        "psi" => "`ψ` or `psi`",
+        "pi" => "`π` or `pi`",
+        "sqrt" => "`√` or `sqrt`",
+        "sin" => "`sin`",
+        "cos" => "`cos`",
+        "tan" => "`tan`",
+        "neq" | "ne" => "`≠` or `!=`",
+        "frac" => "`a/b`",
+        "circ" => "`°` or `deg`",
+        _ => return None,
+    })
+}
+
+/// Lexes a whole text. Each line break gives a [`TokenKind::Newline`] token.
+pub fn lex(src: &str) -> Vec<Token> {
+    lex_at(src, 0)
+}
+
+/// Lexes `text`, which starts at byte offset `base` of the file; spans are file offsets.
+pub fn lex_at(text: &str, base: usize) -> Vec<Token> {
+    let mut lx = Lexer {
+        text,
+        base,
+        pos: 0,
+        out: Vec::new(),
+    };
+    lx.run();
+    lx.out
+}
+
+struct Lexer<'a> {
+    text: &'a str,
+    base: usize,
+    pos: usize,
+    out: Vec<Token>,
+}
+
+impl Lexer<'_> {
+    fn peek(&self) -> Option<char> {
+        self.text.get(self.pos..).and_then(|s| s.chars().next())
+    }
+
+    fn peek2(&self) -> Option<char> {
+        let mut it = self.text.get(self.pos..)?.chars();
+        it.next();
+        it.next()
+    }
+
+    fn bump(&mut self) -> Option<char> {
+        let c = self.peek()?;
+        self.pos += c.len_utf8();
+        Some(c)
+    }
+
+    fn push(&mut self, kind: TokenKind, start: usize) {
+        self.out.push(Token {
+            kind,
+            span: Span::new(self.base + start, self.base + self.pos),
+        });
+    }
+
+    fn run(&mut self) {
+        while let Some(c) = self.peek() {
+            let start = self.pos;
+            if c == '\n' {
+                self.bump();
+                self.push(TokenKind::Newline, start);
+            } else if c.is_whitespace() {
+                self.bump();
+            } else if c == '#' {
+                while let Some(c) = self.peek() {
+                    if c == '\n' {
+                        break;
+                    }
+                    self.bump();
+                }
+            } else if c == '"' || c == '“' {
+                self.string(start);
+            } else if c.is_ascii_digit() {
+                self.number(start);
+            } else if is_name_start(c) {
+                self.name(start);
+            } else if sup_digit(c).is_some() || c == '⁻' {
+                self.superscript(start);
+            } else {
+                self.bump();
+                let kind = self.punct(c);
+                self.push(kind, start);
+            }
+        }
+    }
+
+    /// A single-character (or `!=`, `==`) token, `c` already consumed.
+    fn punct(&mut self, c: char) -> TokenKind {
+        use TokenKind as T;
+        match c {
+            '+' => T::Plus,
+            '-' | '−' => T::Minus,
+            '/' => T::Slash,
+            '*' => T::Star,
+            '^' => T::Caret,
+            '·' | '⋅' => T::Dot,
+            '×' => T::Cross,
+            '=' if self.peek() == Some('=') => {
+                self.bump();
+                T::Error("write `=` for equality, not `==`".into())
+            }
+            '=' => T::Eq,
+            '≠' => T::Ne,
+            '!' if self.peek() == Some('=') => {
+                self.bump();
+                T::Ne
+            }
+            '~' => T::Tilde,
+            ',' => T::Comma,
+            ':' => T::Colon,
+            '(' => T::LParen,
+            ')' => T::RParen,
+            '[' => T::LBracket,
+            ']' => T::RBracket,
+            '|' => T::Bar,
+            '‖' | '∥' => T::DoubleBar,
+            '√' => T::Sqrt,
+            '°' => T::Degree,
+            'π' => T::Pi,
+            'ᵀ' => T::SupT,
+            '\\' => {
+                let start = self.pos;
+                while self.peek().is_some_and(|c| c.is_ascii_alphabetic()) {
+                    self.bump();
+                }
+                let cmd = self.text.get(start..self.pos).unwrap_or("");
+                match latex_hint(cmd) {
+                    Some(hint) => T::Error(format!(
+                        "latex command `\\{cmd}` is not supported; write {hint}"
+                    )),
+                    None if cmd.is_empty() => T::Error("unexpected character `\\`".into()),
+                    None => T::Error(format!("latex command `\\{cmd}` is not supported")),
+                }
+            }
+            '{' | '}' => T::Error(format!(
+                "unexpected `{c}`; write a vector as `[a, b, c]` and group with `( )`"
+            )),
+            '<' | '>' | '≤' | '≥' | '≈' => T::Error(format!(
+                "`{c}` is not a relation; the relations are `=`, `≠` and `~`"
+            )),
+            ';' => T::Error("unexpected `;`; a statement ends at the end of its line".into()),
+            '_' => T::Error("unexpected `_`; a name starts with a letter".into()),
+            '.' => T::Error("unexpected `.`; write a decimal as `0.5`".into()),
+            '”' => T::Error("unexpected closing quote `”`".into()),
+            _ => T::Error(format!("unexpected character `{}`", c.escape_debug())),
+        }
+    }
+
+    fn string(&mut self, start: usize) {
+        let open = self.bump();
+        let close = if open == Some('“') { '”' } else { '"' };
+        let mut text = String::new();
+        loop {
+            match self.peek() {
+                None | Some('\n') => {
+                    self.push(TokenKind::Error("unterminated string".into()), start);
+                    return;
+                }
+                Some('\\') if matches!(self.peek2(), Some('"' | '\\' | '”')) => {
+                    self.bump();
+                    if let Some(c) = self.bump() {
+                        text.push(c);
+                    }
+                }
+                Some(c) if c == close => {
+                    self.bump();
+                    self.push(TokenKind::Str(text), start);
+                    return;
+                }
+                Some(c) => {
+                    self.bump();
+                    text.push(c);
+                }
+            }
+        }
+    }
+
+    fn digits(&mut self) -> &str {
+        let start = self.pos;
+        while self.peek().is_some_and(|c| c.is_ascii_digit()) {
+            self.bump();
+        }
+        self.text.get(start..self.pos).unwrap_or("")
+    }
+
+    fn number(&mut self, start: usize) {
+        let int = self.digits().to_string();
+        let mut frac = String::new();
+        if self.peek() == Some('.') && self.peek2().is_some_and(|c| c.is_ascii_digit()) {
+            self.bump();
+            frac = self.digits().to_string();
+        }
+        let all = format!("{int}{frac}");
+        let kind = match BigInt::parse_bytes(all.as_bytes(), 10) {
+            Some(numer) => {
+                let mut denom = BigInt::one();
+                for _ in 0..frac.len() {
+                    denom *= 10;
+                }
+                if denom.is_zero() {
+                    TokenKind::Error("invalid number".into())
+                } else {
+                    TokenKind::Number(BigRational::new(numer, denom))
+                }
+            }
+            None => TokenKind::Error("invalid number".into()),
+        };
+        self.push(kind, start);
+    }
+
+    fn name(&mut self, start: usize) {
+        while self.peek().is_some_and(is_name_char) {
+            self.bump();
+        }
+        let mut name = self.text.get(start..self.pos).unwrap_or("").to_string();
+        // Subscripts: `_` followed by letters or digits, possibly several (`quat_from_matrix`).
+        while self.peek() == Some('_') {
+            if !self.peek2().is_some_and(is_name_char) {
+                self.bump();
+                let msg = format!("expected a subscript after `{name}_`");
+                self.push(TokenKind::Error(msg), start);
+                return;
+            }
+            self.bump();
+            name.push('_');
+            while let Some(c) = self.peek().filter(|&c| is_name_char(c)) {
+                self.bump();
+                name.push(c);
+            }
+        }
+        // Unicode subscript digits: `θ₁` is `θ_1`.
+        if self.peek().and_then(sub_digit).is_some() {
+            if !name.contains('_') {
+                name.push('_');
+            }
+            while let Some(d) = self.peek().and_then(sub_digit) {
+                self.bump();
+                name.push(d);
+            }
+        }
+        // Primes: `p'`, `q''`.
+        while self.peek() == Some('\'') {
+            self.bump();
+            name.push('\'');
+        }
+        let kind = if let Some(kw) = Keyword::from_word(&name) {
+            TokenKind::Keyword(kw)
+        } else if name == "pi" {
+            TokenKind::Pi
+        } else if name == "deg" {
+            TokenKind::Degree
+        } else {
+            TokenKind::Name(normalize_name(&name))
+        };
+        self.push(kind, start);
+    }
+
+    fn superscript(&mut self, start: usize) {
+        let negative = self.peek() == Some('⁻');
+        if negative {
+            self.bump();
+        }
+        let mut value: Option<i64> = Some(0);
+        let mut any = false;
+        while let Some(d) = self.peek().and_then(sup_digit) {
+            self.bump();
+            any = true;
+            value = value
+                .and_then(|v| v.checked_mul(10))
+                .and_then(|v| v.checked_add(i64::from(d)));
+        }
+        let kind = match (any, value) {
+            (false, _) => TokenKind::Error("expected superscript digits after `⁻`".into()),
+            (true, None) => TokenKind::Error("exponent is too large".into()),
+            (true, Some(v)) => TokenKind::Sup(if negative { -v } else { v }),
+        };
+        self.push(kind, start);
+    }
+}

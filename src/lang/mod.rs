@@ -1,0 +1,36 @@
+//! The proof language: lexer, parser, syntax tree, diagnostics, printing and evaluation.
+//!
+//! [`parse`] never fails: it returns the statements that parsed and every diagnostic (with
+//! byte spans), and [`render_diagnostic`] prints one as `file:line:col: message` with the
+//! source line and carets. [`to_source`] prints an expression back in the file's notation.
+//! [`eval`] evaluates expressions over any [`eval::Domain`]; [`domain`] has the exact and the
+//! `f64` domains, so both run the same code.
+//!
+//! ```
+//! use quatlab::lang::{parse, to_source, StmtKind};
+//!
+//! let (file, diags) = parse("quaternion p, q\nclaim (p q)* = q* p*\n");
+//! assert!(diags.is_empty());
+//! let StmtKind::Claim(claim) = &file.stmts[1].kind else { panic!() };
+//! assert_eq!(to_source(&claim.first), "(p q)*");
+//! ```
+
+pub mod ast;
+pub mod diag;
+pub mod domain;
+pub mod eval;
+mod lexer;
+mod parser;
+mod print;
+
+#[cfg(test)]
+mod tests;
+
+pub use ast::{
+    Assume, BinOp, ChainItem, Claim, Decl, DeclKind, Expr, ExprKind, File, Func, Ident, Let, Meta,
+    MetaKey, NormStyle, Note, QuatUnit, Rel, Step, Stmt, StmtKind, Subst, With,
+};
+pub use diag::{render_diagnostic, Diagnostic, LineCol, SourceMap, Span};
+pub use lexer::{lex, lex_at, normalize_name, Keyword, Token, TokenKind};
+pub use parser::{parse, parse_expr, suggest_split, MAX_DEPTH, MAX_LINE_TOKENS};
+pub use print::{number_text, to_source};

@@ -1,0 +1,7 @@
+//! quatlab: exact verification of 3D rotation mathematics.
+pub mod check;
+pub mod exact;
+pub mod geom;
+pub mod lang;
+pub mod render;
+pub mod scalar;

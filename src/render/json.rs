@@ -1,0 +1,103 @@
+//! The JSON report of `quatlab check --format json`.
+//!
+//! The shape is a contract: `{"files": [{"path", "title", "steps": [{"line", "relation",
+//! "verdict", "message", …}]}], "summary": {"verified", "refuted", "erratum",
+//! "erratum_holds", "error"}}`. Fields beyond those are additions (witnesses, hints, floats,
+//! side conditions, syntax errors, shows).
+
+use crate::check::{FileTrace, Item, Summary};
+use serde_json::{json, Value};
+
+/// The whole report as one JSON value.
+pub fn json_report(files: &[FileTrace]) -> Value {
+    let summary = summary_json(&Summary::of(files));
+    let files: Vec<Value> = files.iter().map(file).collect();
+    json!({ "files": files, "summary": summary })
+}
+
+fn file(f: &FileTrace) -> Value {
+    let steps: Vec<Value> = f
+        .steps()
+        .map(|s| {
+            let mut v = json!({
+                "line": s.line,
+                "relation": s.relation,
+                "verdict": s.verdict.as_str(),
+                "message": s.message,
+                "lhs": s.lhs,
+                "rhs": s.rhs,
+                "against_line": s.against_line,
+                "side_conditions": s.side_conditions,
+            });
+            if let Some(m) = v.as_object_mut() {
+                if !s.across.is_empty() {
+                    m.insert("across".into(), json!(s.across));
+                }
+                if let Some(b) = &s.by {
+                    m.insert("by".into(), json!(b));
+                }
+                if let Some(e) = &s.erratum {
+                    m.insert("erratum".into(), json!(e));
+                }
+                if let Some(w) = &s.witness {
+                    let point: serde_json::Map<String, Value> =
+                        w.point.iter().map(|(k, v)| (k.clone(), json!(v))).collect();
+                    m.insert(
+                        "witness".into(),
+                        json!({"point": point, "lhs": w.lhs, "rhs": w.rhs, "residual": w.residual}),
+                    );
+                }
+                if !s.hints.is_empty() {
+                    m.insert("hints".into(), json!(s.hints));
+                }
+                if let Some(r) = &s.recovery {
+                    m.insert("recovery".into(), json!(r));
+                }
+                if let Some(fl) = &s.float {
+                    m.insert(
+                        "f64".into(),
+                        json!({"at": fl.at, "lhs": fl.lhs, "rhs": fl.rhs, "diff": fl.diff}),
+                    );
+                }
+                if let Some(d) = &s.diagnostic {
+                    m.insert("diagnostic".into(), json!(d));
+                }
+            }
+            v
+        })
+        .collect();
+    let shows: Vec<Value> = f
+        .items
+        .iter()
+        .filter_map(|i| match i {
+            Item::Show(s) => Some(json!({"line": s.line, "expr": s.expr, "exact": s.exact, "f64": s.float, "f64_error": s.float_error})),
+            _ => None,
+        })
+        .collect();
+    let mut v = json!({ "path": f.path, "title": f.title, "steps": steps });
+    if let Some(m) = v.as_object_mut() {
+        if let Some(s) = &f.source {
+            m.insert("source".into(), json!(s));
+        }
+        if !shows.is_empty() {
+            m.insert("shows".into(), json!(shows));
+        }
+        if !f.syntax_errors.is_empty() {
+            let errs: Vec<Value> = f
+                .syntax_errors
+                .iter()
+                .map(|e| json!({"line": e.line, "column": e.column, "message": e.message}))
+                .collect();
+            m.insert("syntax_errors".into(), json!(errs));
+        }
+        if let Some(u) = &f.unreadable {
+            m.insert("unreadable".into(), json!(u));
+        }
+    }
+    v
+}
+
+/// The summary object.
+pub fn summary_json(s: &Summary) -> Value {
+    json!({"verified": s.verified, "refuted": s.refuted, "erratum": s.erratum, "erratum_holds": s.erratum_holds, "error": s.error})
+}
