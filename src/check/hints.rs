@@ -97,14 +97,18 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<String> 
                     let idx = if *func == Func::AxisAngle { 1 } else { 0 };
                     if let Some(a) = args.get_mut(idx) {
                         let orig = ck_text(ck, a);
-                        *a = wrap(ExprKind::Neg(Box::new(a.clone())), a);
+                        *a = match &a.kind {
+                            ExprKind::Neg(inner) => (**inner).clone(),
+                            _ => wrap(ExprKind::Neg(Box::new(a.clone())), a),
+                        };
+                        let shown = crate::lang::to_source(a);
                         let name = func.name();
                         let conv = if matches!(func, Func::RotX | Func::RotY | Func::RotZ) {
                             " (a matrix in the row-vector convention is the rotation by the negated angle in the column-vector one)"
                         } else {
                             ""
                         };
-                        desc = format!("`{name}(-{orig})` in place of `{name}({orig})`{conv}");
+                        desc = format!("`{name}({shown})` in place of `{name}({orig})`{conv}");
                     }
                     return wrap(ExprKind::Call { func: *func, args }, e);
                 }

@@ -112,6 +112,9 @@ enum Outcome {
     SignAmbiguous,
 }
 
+/// A failing branch: its label, its sides and the sign assignment under which it fails.
+type Failing = (String, Sides, Vec<(Var, i64)>);
+
 /// Both sides flattened to components, with their shape for display.
 struct Sides {
     lhs: Vec<Ex>,
@@ -601,7 +604,7 @@ impl<'a> Checker<'a> {
         // A case split holds when every branch does.
         let pairs = branch_pairs(lv, rv);
         let mut all_conds: Vec<Poly> = Vec::new();
-        let mut failing: Option<(String, Sides, Vec<(Var, i64)>)> = None;
+        let mut failing: Option<Failing> = None;
         let mut ambiguous = false;
         let mut sides_for_float: Option<Sides> = None;
         for (label, a, b) in pairs {
@@ -678,8 +681,8 @@ impl<'a> Checker<'a> {
             (Rel::Ne, None) => {
                 tr.verdict = Verdict::Refuted;
                 tr.message = "the two sides are identically equal".into();
-                if let Some(s) = sides_for_float {
-                    tr.float = self.float_at(lhs_e, rhs_e, &s, &nonzero, &[], "sample", rel);
+                if sides_for_float.is_some() {
+                    tr.float = self.float_at(lhs_e, rhs_e, &nonzero, "sample", rel);
                 }
             }
             (Rel::Ne, Some((label, sides, signs))) => {
@@ -706,8 +709,8 @@ impl<'a> Checker<'a> {
                     Rel::Sim => "equal up to sign, identically".into(),
                     _ => "identically equal".into(),
                 };
-                if let Some(s) = sides_for_float {
-                    tr.float = self.float_at(lhs_e, rhs_e, &s, &nonzero, &[], "sample", rel);
+                if sides_for_float.is_some() {
+                    tr.float = self.float_at(lhs_e, rhs_e, &nonzero, "sample", rel);
                 }
             }
             (_, Some((label, sides, signs))) => {
@@ -744,17 +747,36 @@ impl<'a> Checker<'a> {
         conds
             .iter()
             .map(|c| {
-                let assumed = self
-                    .sec
-                    .nonzero
-                    .iter()
-                    .any(|(_, p)| c.div_exact(p).is_some_and(|q| q.as_constant().is_some()));
+                let c = self.simplify_condition(c);
+                let assumed = self.sec.nonzero.iter().any(|(_, p)| {
+                    let p = self.simplify_condition(p);
+                    c.div_exact(&p).is_some_and(|q| q.as_constant().is_some())
+                });
                 SideCondition {
-                    text: format!("{} ≠ 0", self.sec.ctx.display(c)),
+                    text: format!("{} ≠ 0", self.sec.ctx.display(&c)),
                     assumed,
                 }
             })
             .collect()
+    }
+
+    /// A side condition `c ≠ 0` without the factors that never vanish: unknown signs (`σ = ±1`)
+    /// and the constant content, so `4 q_w σ₁ ≠ 0` reads `q_w ≠ 0`.
+    fn simplify_condition(&self, c: &Poly) -> Poly {
+        let mut c = c.clone();
+        for v in self.sec.ctx.signs_in(&c) {
+            if c.terms().all(|t| t.exp(v) == 1) {
+                if let Some(q) = c.div_exact(&Poly::var(v)) {
+                    c = q;
+                }
+            }
+        }
+        if let Some(lc) = c.leading().map(|t| t.coeff.clone()) {
+            if let Some(inv) = lc.inv() {
+                c = c.scale(&inv);
+            }
+        }
+        c
     }
 
     /// Decides the relation on flattened sides: `=` (and `≠`) need every difference to vanish,
@@ -969,13 +991,11 @@ impl<'a> Checker<'a> {
         &self,
         lhs_e: &Expr,
         rhs_e: &Expr,
-        _s: &Sides,
         nonzero: &[Poly],
-        signs: &[(Var, i64)],
         at: &str,
         rel: Rel,
     ) -> Option<FloatEval> {
-        let pt = self.good_point(signs, nonzero, 0, &|_| true)?;
+        let pt = self.good_point(&[], nonzero, 0, &|_| true)?;
         self.float_at_point(lhs_e, rhs_e, &pt, at, rel)
     }
 

@@ -143,6 +143,7 @@ pub struct SyntaxError {
 /// An entry of a file's trace, in source order.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "lowercase")]
+#[allow(clippy::large_enum_variant)] // Steps dominate a trace; boxing them buys nothing.
 pub enum Item {
     /// A `section:` heading.
     Section {

@@ -255,14 +255,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
             }
         });
         match first {
-            Some(m) => {
-                let kind = if m.contains("division by zero") {
-                    ErrorKind::Arithmetic
-                } else {
-                    ErrorKind::Arithmetic
-                };
-                Err(err(span, kind, m))
-            }
+            Some(m) => Err(err(span, ErrorKind::Arithmetic, m)),
             None => Ok(v),
         }
     }
@@ -354,7 +347,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
             ExprKind::Name(n) => self.name(n, span),
             ExprKind::Neg(x) => {
                 let v = self.eval(x)?;
-                neg(v, span)
+                neg(v)
             }
             ExprKind::Binary { op, lhs, rhs } => {
                 let a = self.eval(lhs)?;
@@ -442,35 +435,37 @@ impl<'a, D: Domain> Evaluator<'a, D> {
             ExprKind::QuatParts { vector, scalar } => {
                 let v = self.eval(vector)?;
                 let w = self.eval(scalar)?;
-                let v =
-                    match v {
-                        Value::Vector(v) => v,
-                        Value::Scalar(s) if s.zero_status() == Some(true) => Vec3::zero(),
-                        other => return Err(err(
+                let v = match v {
+                    Value::Vector(v) => v,
+                    Value::Scalar(s) if s.zero_status() == Some(true) => Vec3::zero(),
+                    other => {
+                        return Err(err(
                             vector.span,
                             ErrorKind::Type,
                             format!(
                                 "type error: the vector part of `(v, w)` must be a vector, not {}",
                                 kind_name(&other)
                             ),
-                        )),
-                    };
-                let w =
-                    match w {
-                        Value::Scalar(s) => s,
-                        Value::Angle(a) => self
-                            .dom
-                            .angle_scalar(&a)
-                            .map_err(|m| err(scalar.span, ErrorKind::UnsupportedAngle, m))?,
-                        other => return Err(err(
+                        ))
+                    }
+                };
+                let w = match w {
+                    Value::Scalar(s) => s,
+                    Value::Angle(a) => self
+                        .dom
+                        .angle_scalar(&a)
+                        .map_err(|m| err(scalar.span, ErrorKind::UnsupportedAngle, m))?,
+                    other => {
+                        return Err(err(
                             scalar.span,
                             ErrorKind::Type,
                             format!(
                                 "type error: the scalar part of `(v, w)` must be a scalar, not {}",
                                 kind_name(&other)
                             ),
-                        )),
-                    };
+                        ))
+                    }
+                };
                 Ok(Value::Quat(Quat::from_parts(v, w)))
             }
             ExprKind::Vector(items) => {
@@ -517,14 +512,9 @@ impl<'a, D: Domain> Evaluator<'a, D> {
 
     fn subst_value(&mut self, name: &str, span: Span) -> Option<Result<Value<D::S>, EvalError>> {
         let e = self.env.subst(name, &self.blocked)?.clone();
-        Some(self.with_blocked(name, |me| me.eval(&e)).map_err(|mut x| {
-            if x.span == e.span || true {
-                // Keep the span inside the substituted expression; the caller's text is `span`.
-                let _ = span;
-            }
-            x.message = x.message.to_string();
-            x
-        }))
+        // Errors keep the span inside the substituted expression: that is the offending text.
+        let _ = span;
+        Some(self.with_blocked(name, |me| me.eval(&e)))
     }
 
     fn scalar_component(&mut self, base: &str, comp: &str, span: Span) -> Result<D::S, EvalError> {
@@ -829,7 +819,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
         b: Value<D::S>,
         span: Span,
     ) -> Result<Value<D::S>, EvalError> {
-        let b = if sub { neg(b, span)? } else { b };
+        let b = if sub { neg(b)? } else { b };
         match (a, b) {
             (Value::Angle(x), Value::Angle(y)) => Ok(Value::Angle(x.add(&y))),
             (Value::Angle(x), Value::Scalar(s)) | (Value::Scalar(s), Value::Angle(x)) => {
@@ -1365,14 +1355,14 @@ fn to_quat<T: Scalar>(v: Value<T>) -> Option<Quat<T>> {
     }
 }
 
-fn neg<T: Scalar>(v: Value<T>, span: Span) -> Result<Value<T>, EvalError> {
+fn neg<T: Scalar>(v: Value<T>) -> Result<Value<T>, EvalError> {
     Ok(match v {
         Value::Scalar(s) => Value::Scalar(-s),
         Value::Vector(v) => Value::Vector(-v),
         Value::Quat(q) => Value::Quat(-q),
         Value::Matrix(m) => Value::Matrix(m.neg()),
         Value::Angle(a) => Value::Angle(a.scale(&rat(-1))),
-        Value::Branches(bs) => return map_branches(bs, |v| neg(v, span)),
+        Value::Branches(bs) => return map_branches(bs, neg),
     })
 }
 

@@ -57,7 +57,16 @@ fn step(out: &mut String, s: &StepTrace) {
     if claimish {
         let _ = writeln!(out, "{:>4} |   {} {}", s.line, s.relation, s.rhs);
     } else {
-        let _ = writeln!(out, "{:>4} | {} {}", s.line, s.relation, s.lhs);
+        match s.relation.as_str() {
+            "show" => {
+                let _ = writeln!(out, "\n{:>4} | show {}", s.line, s.lhs);
+            }
+            // The claim's first line is already printed.
+            "claim" => {}
+            _ => {
+                let _ = writeln!(out, "{:>4} | {}", s.line, s.lhs);
+            }
+        }
     }
     let mark = match s.verdict {
         Verdict::Verified => "✓ verified",

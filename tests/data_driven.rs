@@ -1,0 +1,93 @@
+//! Data-driven tests over folders of good and bad inputs. Each file's first line says what
+//! the checker must conclude (`# expect: ok | refuted | error | erratum-holds | syntax`), and
+//! its whole text report is pinned by a snapshot.
+
+use quatlab::check::{check_path, exit_code, Verdict};
+use quatlab::render::text_file;
+use std::path::Path;
+
+fn rel(path: &Path) -> String {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    path.strip_prefix(root)
+        .unwrap_or(path)
+        .display()
+        .to_string()
+}
+
+fn expectation(path: &Path) -> String {
+    let src = std::fs::read_to_string(path).unwrap_or_default();
+    src.lines()
+        .next()
+        .and_then(|l| l.strip_prefix("# expect: "))
+        .unwrap_or("")
+        .trim()
+        .to_string()
+}
+
+fn check_one(path: &Path) -> String {
+    let expect = expectation(path);
+    let t = check_path(Path::new(&rel(path)));
+    let code = exit_code(std::slice::from_ref(&t));
+    let has = |v: Verdict| t.steps().any(|s| s.verdict == v);
+    match expect.as_str() {
+        "ok" => assert_eq!(code, 0, "{}", text_file(&t)),
+        "syntax" => {
+            assert_eq!(code, 2);
+            assert!(!t.syntax_errors.is_empty());
+            for e in &t.syntax_errors {
+                assert!(
+                    e.rendered.contains(&format!(":{}:{}: ", e.line, e.column)),
+                    "{}",
+                    e.rendered
+                );
+                assert!(e.rendered.contains('^'), "{}", e.rendered);
+            }
+        }
+        "refuted" => {
+            assert_eq!(code, 1);
+            assert!(has(Verdict::Refuted), "{}", text_file(&t));
+            for s in t.steps().filter(|s| s.verdict == Verdict::Refuted) {
+                assert!(
+                    s.witness.is_some(),
+                    "a refuted step has a witness: {}",
+                    text_file(&t)
+                );
+            }
+        }
+        "error" => {
+            assert_eq!(code, 1);
+            assert!(has(Verdict::Error), "{}", text_file(&t));
+        }
+        "erratum-holds" => {
+            assert_eq!(code, 1);
+            assert!(has(Verdict::ErratumHolds));
+        }
+        other => panic!("{}: unknown expectation {other:?}", path.display()),
+    }
+    text_file(&t)
+}
+
+fn settings() -> insta::Settings {
+    let mut settings = insta::Settings::clone_current();
+    settings.set_snapshot_path("../snapshots");
+    settings.set_prepend_module_to_snapshot(false);
+    settings
+}
+
+#[test]
+fn good_inputs() {
+    settings().bind(|| {
+        insta::glob!("data/ok", "*.proof", |path| insta::assert_snapshot!(
+            check_one(path)
+        ))
+    });
+}
+
+#[test]
+fn bad_inputs() {
+    settings().bind(|| {
+        insta::glob!("data/err", "*.proof", |path| insta::assert_snapshot!(
+            check_one(path)
+        ))
+    });
+}

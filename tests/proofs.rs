@@ -1,0 +1,81 @@
+//! The lecture as executable proofs: every file in `proofs/` checks with exit status 0, every
+//! step marked `erratum` is refuted and every other step verified, and the text trace of each
+//! file is pinned by a snapshot in the top-level `snapshots/`.
+
+use quatlab::check::{check_path, exit_code, Verdict};
+use quatlab::render::text_file;
+use std::path::Path;
+
+fn rel(path: &Path) -> String {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    path.strip_prefix(root)
+        .unwrap_or(path)
+        .display()
+        .to_string()
+}
+
+#[test]
+fn every_lecture_proof_checks() {
+    let mut settings = insta::Settings::clone_current();
+    settings.set_snapshot_path("../snapshots");
+    settings.set_prepend_module_to_snapshot(false);
+    settings.bind(|| {
+        insta::glob!("../proofs", "*.proof", |path| {
+            let trace = check_path(Path::new(&rel(path)));
+            assert!(
+                trace.syntax_errors.is_empty(),
+                "{}: {:?}",
+                trace.path,
+                trace.syntax_errors
+            );
+            assert_eq!(
+                exit_code(std::slice::from_ref(&trace)),
+                0,
+                "{}",
+                text_file(&trace)
+            );
+            let mut steps = 0;
+            for s in trace.steps() {
+                steps += 1;
+                if s.erratum.is_some() {
+                    assert_eq!(
+                        s.verdict,
+                        Verdict::Erratum,
+                        "{}:{} is marked erratum",
+                        trace.path,
+                        s.line
+                    );
+                } else {
+                    assert_eq!(
+                        s.verdict,
+                        Verdict::Verified,
+                        "{}:{}: {}",
+                        trace.path,
+                        s.line,
+                        s.message
+                    );
+                }
+            }
+            assert!(steps > 0, "{} has no steps", trace.path);
+            insta::assert_snapshot!(text_file(&trace));
+        });
+    });
+}
+
+#[test]
+fn the_lecture_has_its_errata() {
+    // The slides' mistakes that the checker confirms, by file: three transposed Euler
+    // matrices and their product, the 2π periodicity, the vector-part variable, and the
+    // slips of the q p q* proof.
+    let expect = [
+        ("proofs/01-euler-transforms.proof", 4),
+        ("proofs/04-quaternion-basis-and-hamilton-product.proof", 1),
+        ("proofs/05-conjugate.proof", 1),
+        ("proofs/08-qpq-rotation.proof", 4),
+    ];
+    for (file, n) in expect {
+        let t = check_path(Path::new(file));
+        let errata = t.steps().filter(|s| s.verdict == Verdict::Erratum).count();
+        assert_eq!(errata, n, "{file}");
+    }
+}
