@@ -448,11 +448,14 @@ pub fn with_ctx<R>(ctx: &Rc<Ctx>, f: impl FnOnce() -> R) -> R {
     r
 }
 
-/// The innermost context set by [`with_ctx`], or a fresh one.
+/// The innermost context set by [`with_ctx`], or the thread's default context.
 fn current_ctx() -> Rc<Ctx> {
-    CURRENT
-        .with(|c| c.borrow().last().cloned())
-        .unwrap_or_else(|| Rc::new(Ctx::new()))
+    CURRENT.with(|c| c.borrow().last().cloned()).unwrap_or_else(|| DEFAULT.with(|d| d.clone()))
+}
+
+thread_local! {
+    /// The context of numbers built without an explicit one, so that they share one tower.
+    static DEFAULT: Rc<Ctx> = Rc::new(Ctx::new());
 }
 
 /// Whether a value is zero.
