@@ -9,7 +9,9 @@ use proptest::prelude::*;
 use quatlab::check::{check_source, Verdict};
 use quatlab::exact::coeff::Q;
 use quatlab::exact::ex::Ex;
-use quatlab::geom::{matrix, quat_from_matrix, quat_from_matrix_robust, rot_x, GeomError, Mat, Quat, Vec3};
+use quatlab::geom::{
+    matrix, quat_from_matrix, quat_from_matrix_robust, rot_x, GeomError, Mat, Quat, Vec3,
+};
 use quatlab::scalar::Scalar;
 
 fn ex(n: i64, d: i64) -> Ex {
@@ -52,7 +54,12 @@ fn half_turn() -> impl Strategy<Value = Quat<Ex>> {
         let s = a.clone() * a.clone() + b.clone() * b.clone();
         let d = Ex::one() + s.clone();
         let two = Ex::from_int(2);
-        Quat::new((two.clone() * a).div(d.clone()), (two * b).div(d.clone()), (Ex::one() - s).div(d), Ex::zero())
+        Quat::new(
+            (two.clone() * a).div(d.clone()),
+            (two * b).div(d.clone()),
+            (Ex::one() - s).div(d),
+            Ex::zero(),
+        )
     })
 }
 
@@ -65,7 +72,11 @@ fn same_up_to_sign(a: &Quat<Ex>, b: &Quat<Ex>) -> bool {
 }
 
 fn mat_eq(a: &Mat<Ex>, b: &Mat<Ex>) -> bool {
-    a.shape() == b.shape() && a.entries().iter().zip(b.entries()).all(|(x, y)| (x.clone() - y.clone()).zero_status() == Some(true))
+    a.shape() == b.shape()
+        && a.entries()
+            .iter()
+            .zip(b.entries())
+            .all(|(x, y)| (x.clone() - y.clone()).zero_status() == Some(true))
 }
 
 proptest! {
@@ -162,18 +173,37 @@ fn verdicts(src: &str) -> Vec<Verdict> {
 fn symbolic_identities_hold_and_false_variants_fail() {
     let hamilton = "quaternion p, q\nclaim p q = (p_x q_w + p_y q_z - p_z q_y + p_w q_x) i + (-p_x q_z + p_y q_w + p_z q_x + p_w q_y) j + (p_x q_y - p_y q_x + p_z q_w + p_w q_z) k + (-p_x q_x - p_y q_y - p_z q_z + p_w q_w)\n";
     assert_eq!(verdicts(hamilton), [Verdict::Verified]);
-    assert_eq!(verdicts(&hamilton.replace("+ p_y q_z", "- p_y q_z")), [Verdict::Refuted]);
+    assert_eq!(
+        verdicts(&hamilton.replace("+ p_y q_z", "- p_y q_z")),
+        [Verdict::Refuted]
+    );
 
     let rodrigues = "quaternion p, q\nvector u\nangle θ\nassume p_w = 0\nassume |u| = 1\nassume q = axis_angle(u, θ)\nclaim q p q* = ((1 - cos θ)(u · p_v) u + cos θ p_v + sin θ (u × p_v), 0)\n";
     assert_eq!(verdicts(rodrigues), [Verdict::Verified]);
-    assert_eq!(verdicts(&rodrigues.replace("+ sin θ", "- sin θ")), [Verdict::Refuted]);
-    assert_eq!(verdicts(&rodrigues.replace("assume |u| = 1\n", "")), [Verdict::Refuted], "the unit constraint is needed");
+    assert_eq!(
+        verdicts(&rodrigues.replace("+ sin θ", "- sin θ")),
+        [Verdict::Refuted]
+    );
+    assert_eq!(
+        verdicts(&rodrigues.replace("assume |u| = 1\n", "")),
+        [Verdict::Refuted],
+        "the unit constraint is needed"
+    );
 
     let trace = "quaternion q\nassume |q| = 1\nclaim trace(homogeneous(matrix(q))) = 4 q_w²\nclaim matrix(q)[2, 1] - matrix(q)[1, 2] = 4 q_w q_z\n";
     assert_eq!(verdicts(trace), [Verdict::Verified, Verdict::Verified]);
-    assert_eq!(verdicts(&trace.replace("homogeneous(matrix(q))", "matrix(q)")), [Verdict::Refuted, Verdict::Verified]);
-    assert_eq!(verdicts(&trace.replace("= 4 q_w q_z", "= 4 q_w q_x")), [Verdict::Verified, Verdict::Refuted]);
-    assert_eq!(verdicts(&trace.replace("assume |q| = 1\n", "")), [Verdict::Refuted, Verdict::Verified]);
+    assert_eq!(
+        verdicts(&trace.replace("homogeneous(matrix(q))", "matrix(q)")),
+        [Verdict::Refuted, Verdict::Verified]
+    );
+    assert_eq!(
+        verdicts(&trace.replace("= 4 q_w q_z", "= 4 q_w q_x")),
+        [Verdict::Verified, Verdict::Refuted]
+    );
+    assert_eq!(
+        verdicts(&trace.replace("assume |q| = 1\n", "")),
+        [Verdict::Refuted, Verdict::Verified]
+    );
 }
 
 #[test]
@@ -181,22 +211,31 @@ fn half_and_double_angle_formulas_are_normal_form_identities() {
     let src = "angle θ, α, γ\nclaim sin²(θ/2) = (1 - cos θ)/2\nclaim 2 sin(θ/2) cos(θ/2) = sin θ\nclaim cos(2θ) = cos²θ - sin²θ\nclaim sin(α + γ) = sin α cos γ + cos α sin γ\nclaim cos(θ + 2π) = cos θ\nclaim sin(θ/2 + π) = -sin(θ/2)\nclaim sqrt(1 - cos²(θ/2)) ~ sin(θ/2)\nclaim sqrt(1 - cos²(θ/2)) = sin(θ/2)\n";
     let v = verdicts(src);
     assert_eq!(&v[..7], &[Verdict::Verified; 7]);
-    assert_eq!(v[7], Verdict::Error, "a symbolic square root is only known up to sign");
+    assert_eq!(
+        v[7],
+        Verdict::Error,
+        "a symbolic square root is only known up to sign"
+    );
 }
 
 #[test]
 fn radical_identities() {
     let src = "claim sqrt(8) = 2 √2\nclaim √2 √3 = √6\nclaim sqrt(3 + 2√2) = 1 + √2\nclaim sqrt(2 + √3) = (√6 + √2)/2\nclaim sqrt(2 - √2) = √2/sqrt(2 + √2)\nclaim cos(15°) = (√6 + √2)/4\nclaim cos(22.5°) = sqrt(2 + √2)/2\nclaim sin(7.5°) ≠ 0\nclaim sqrt(2) ≠ 1.4142\n";
     assert_eq!(verdicts(src), vec![Verdict::Verified; 9]);
-    // The radicand 2 - √2 creates no generator: it is a square in ℚ(√2, √(2 + √2)).
     let t = check_source("t.proof", "show sqrt(2 + √2)\nshow sqrt(2 - √2)\n");
-    let shown: Vec<String> = t.items.iter().filter_map(|i| match i {
-        quatlab::check::Item::Show(s) => Some(s.exact.clone()),
-        _ => None,
-    }).collect();
+    let shown: Vec<String> = t
+        .items
+        .iter()
+        .filter_map(|i| match i {
+            quatlab::check::Item::Show(s) => Some(s.exact.clone()),
+            _ => None,
+        })
+        .collect();
     assert_eq!(shown.len(), 2);
     assert!(shown[0].contains("√(2 + √2)"), "{shown:?}");
-    assert!(!shown[1].contains("√(2 - √2)") && shown[1].contains("√(2 + √2)"), "{shown:?}");
+    // Displayed as a root again, though it is computed inside ℚ(√2, √(2 + √2)) (see the
+    // unit test `nested_radical_found_in_tower` for the generator count).
+    assert_eq!(shown[1], "√(2 - √2)");
 }
 
 #[test]
@@ -204,12 +243,21 @@ fn exact_half_turn_extraction_is_not_the_zero_quaternion() {
     // R_x(180°) = diag(1, -1, -1).
     let m = rot_x(Ex::from_int(-1), Ex::zero());
     let q = quat_from_matrix_robust(&m).expect("decided");
-    assert!(same_up_to_sign(&q, &Quat::new(Ex::one(), Ex::zero(), Ex::zero(), Ex::zero())), "{q:?}");
+    assert!(
+        same_up_to_sign(
+            &q,
+            &Quat::new(Ex::one(), Ex::zero(), Ex::zero(), Ex::zero())
+        ),
+        "{q:?}"
+    );
     assert!(matches!(quat_from_matrix(&m), Err(GeomError::HalfTurn)));
     let t = check_source("t.proof", "claim quat_from_matrix_robust(R_x(180°)) ~ (1, 0, 0, 0)\nclaim quat_from_matrix(R_x(180°)) ~ (1, 0, 0, 0)\n");
     let v: Vec<Verdict> = t.steps().map(|s| s.verdict).collect();
     assert_eq!(v, [Verdict::Verified, Verdict::Error]);
-    assert!(t.steps().nth(1).is_some_and(|s| s.message.contains("q_w ≠ 0")));
+    assert!(t
+        .steps()
+        .nth(1)
+        .is_some_and(|s| s.message.contains("q_w ≠ 0")));
 }
 
 #[test]
@@ -217,7 +265,15 @@ fn failures_are_values_not_panics() {
     let z = Ex::from_int(3).div(Ex::zero());
     assert!(z.err().is_some());
     let v = verdicts("claim cos(1°) = 1\nclaim sin(1) = 0\nscalar a\nclaim 1/(a - a) = 0\nclaim a^60 a^60 a^60 = a^180\n");
-    assert_eq!(v, [Verdict::Error, Verdict::Error, Verdict::Error, Verdict::Error]);
+    assert_eq!(
+        v,
+        [
+            Verdict::Error,
+            Verdict::Error,
+            Verdict::Error,
+            Verdict::Error
+        ]
+    );
 }
 
 #[test]
@@ -226,4 +282,47 @@ fn exact_values_round_to_f64_correctly() {
     assert_eq!(two.to_f64(), std::f64::consts::SQRT_2);
     let third = Ex::from_rational(&BigRational::new(BigInt::from(1), BigInt::from(3)));
     assert_eq!(third.to_f64(), 1.0 / 3.0);
+}
+
+#[test]
+fn special_angles_pi_over_n_and_their_halvings_are_exact() {
+    // π/n is a multiple of 3° (or a halving of one) for these n.
+    let mut src = String::new();
+    let ns = [1, 2, 3, 4, 5, 6, 8, 10, 12, 15, 16, 20, 24, 30, 40, 60, 120];
+    for n in ns {
+        src.push_str(&format!(
+            "claim cos(π/{n})² + sin(π/{n})² = 1\nshow cos(π/{n})\n"
+        ));
+    }
+    let t = check_source("t.proof", &src);
+    assert!(
+        t.steps().all(|s| s.verdict == Verdict::Verified),
+        "{}",
+        quatlab::render::text_file(&t)
+    );
+    let shows: Vec<(String, String)> = t
+        .items
+        .iter()
+        .filter_map(|i| match i {
+            quatlab::check::Item::Show(s) => {
+                Some((s.float.clone(), s.float_error.clone().unwrap_or_default()))
+            }
+            _ => None,
+        })
+        .collect();
+    assert_eq!(shows.len(), ns.len());
+    for (n, (f, err)) in ns.iter().zip(&shows) {
+        let expect = (std::f64::consts::PI / *n as f64).cos();
+        let got: f64 = f.parse().unwrap_or(f64::NAN);
+        assert!((got - expect).abs() < 1e-6, "π/{n}: {f}");
+        assert!(
+            err == "0" || err.ends_with("e-16") || err.ends_with("e-17"),
+            "π/{n}: f64 - exact = {err}"
+        );
+    }
+    assert_eq!(
+        verdicts("claim cos(π/7) = 0\n"),
+        [Verdict::Error],
+        "π/7 is not constructible"
+    );
 }

@@ -562,7 +562,8 @@ impl Ctx {
 
     /// Writes `x = a² y` with `a` a positive rational and `y` having integer coefficients
     /// whose content is square-free (as far as trial division finds).
-    fn split_square_content(&self, x: &Poly) -> XResult<(Q, Poly)> {
+    /// (Public for display: `x = a² y`.)
+    pub fn split_square_content(&self, x: &Poly) -> XResult<(Q, Poly)> {
         // Make the coefficients integers: x = y0 / D² with y0 = x D².
         let mut den = BigInt::one();
         for c in x.coeffs() {

@@ -350,6 +350,9 @@ impl Ex {
             Some(c) => c.display(p),
             None => format!("{}", p.as_constant().unwrap_or(Q::ZERO)),
         };
+        if let Some(shown) = self.display_as_root() {
+            return shown;
+        }
         if f.den.as_constant().is_some() {
             // Pull a common denominator out of the coefficients: (√6 + √2)/4.
             let mut lcm = num_bigint::BigInt::from(1);
@@ -369,6 +372,53 @@ impl Ex {
             wrap(show(&f.num), &f.num),
             wrap(show(&f.den), &f.den)
         )
+    }
+
+    /// A number whose square needs fewer radicals is shown as the root of its square:
+    /// `√(2 - √2)/2` rather than `(√2 √(2 + √2) - √(2 + √2))/2`.
+    fn display_as_root(&self) -> Option<String> {
+        let f = self.val.as_ref().ok()?;
+        let c = self.ctx.as_ref()?;
+        if f.num.len() < 2 || !self.is_numeric() {
+            return None;
+        }
+        let sq = c.mul(&f.num, &f.num).ok()?;
+        // Only nested radicals (radicands that are not rational) count as simplified away.
+        let nested = |p: &Poly| {
+            p.vars()
+                .into_iter()
+                .filter(|v| {
+                    c.gen(*v)
+                        .and_then(|g| g.rel)
+                        .is_some_and(|r| r.as_constant().is_none())
+                })
+                .count()
+        };
+        if nested(&sq) >= nested(&f.num) || sq.len() > 3 {
+            return None;
+        }
+        let sign = c.sign(&f.num).ok()?;
+        let (a, y) = c.split_square_content(&sq).ok()?;
+        let inner = c.display(&y);
+        let root = if y.len() > 1 {
+            format!("√({inner})")
+        } else {
+            format!("√{inner}")
+        };
+        let (n, d) = (a.numer(), a.denom());
+        let mut out = if sign < 0 {
+            "-".to_string()
+        } else {
+            String::new()
+        };
+        if n != num_bigint::BigInt::from(1) {
+            out.push_str(&format!("{n} "));
+        }
+        out.push_str(&root);
+        if d != num_bigint::BigInt::from(1) {
+            out.push_str(&format!("/{d}"));
+        }
+        Some(out)
     }
 
     /// The square root: principal for numbers, `±` (a new sign generator) for symbolic perfect
@@ -450,7 +500,9 @@ pub fn with_ctx<R>(ctx: &Rc<Ctx>, f: impl FnOnce() -> R) -> R {
 
 /// The innermost context set by [`with_ctx`], or the thread's default context.
 fn current_ctx() -> Rc<Ctx> {
-    CURRENT.with(|c| c.borrow().last().cloned()).unwrap_or_else(|| DEFAULT.with(|d| d.clone()))
+    CURRENT
+        .with(|c| c.borrow().last().cloned())
+        .unwrap_or_else(|| DEFAULT.with(|d| d.clone()))
 }
 
 thread_local! {
