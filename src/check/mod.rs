@@ -83,6 +83,8 @@ struct Section {
     ctx: Rc<Ctx>,
     /// Side conditions `e ≠ 0` in force.
     nonzero: Vec<(Expr, Poly)>,
+    /// Unit constraints in force: the constrained symbol and its components.
+    units: Vec<(String, Vec<String>)>,
 }
 
 impl Section {
@@ -90,6 +92,7 @@ impl Section {
         Section {
             ctx: Rc::new(Ctx::new()),
             nonzero: Vec::new(),
+            units: Vec::new(),
         }
     }
 }
@@ -450,7 +453,9 @@ impl<'a> Checker<'a> {
                     }
                 }
                 match self.sec.ctx.impose_unit(&vars) {
-                    Ok(true) => {}
+                    Ok(true) => {
+                        self.sec.units.push((self.text(arg.span), group.clone()));
+                    }
                     _ => {
                         let e = EvalError {
                             span: arg.span,
@@ -593,6 +598,14 @@ impl<'a> Checker<'a> {
             float: None,
             diagnostic: None,
         };
+        if let Some(m) = self.unit_conflict() {
+            let e = EvalError {
+                span: rhs_e.span,
+                message: m,
+                kind: crate::lang::eval::ErrorKind::Type,
+            };
+            return self.fail(tr, &e);
+        }
         let lv = match self.eval_exact(lhs_e) {
             Ok(v) => v,
             Err(e) => return self.fail(tr, &e),
@@ -758,6 +771,33 @@ impl<'a> Checker<'a> {
                 }
             })
             .collect()
+    }
+
+    /// A substitution that replaces some but not all components of a unit-constrained symbol
+    /// would leave the others constrained by a relation that mentions the replaced one, which
+    /// the normal form cannot see; such a step is an error rather than a wrong verdict.
+    fn unit_conflict(&self) -> Option<String> {
+        let active = |n: &str| self.env.substs.iter().any(|(k, _)| k == n);
+        for (shown, comps) in &self.sec.units {
+            let covered = comps
+                .iter()
+                .filter(|c| {
+                    active(c)
+                        || c.rsplit_once('_').is_some_and(|(b, k)| {
+                            active(b)
+                                || (k != "w"
+                                    && self.env.decls.get(b) == Some(&DeclKind::Quaternion)
+                                    && active(&format!("{b}_v")))
+                        })
+                })
+                .count();
+            if covered > 0 && covered < comps.len() {
+                return Some(format!(
+                    "the unit constraint |{shown}| = 1 and a substitution for only some of its components cannot be combined; substitute all of its components, or state the constraint on the remaining ones"
+                ));
+            }
+        }
+        None
     }
 
     /// A side condition `c ≠ 0` without the factors that never vanish: unknown signs (`σ = ±1`)
