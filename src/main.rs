@@ -1,4 +1,4 @@
-//! The `quatlab` command line: `check`, `show`.
+//! The `quatlab` command line: `check`, `show`, `handout`, `exercises`.
 
 use clap::{Parser, Subcommand, ValueEnum};
 use quatlab::check::{check_paths, exit_code};
@@ -36,6 +36,59 @@ enum Cmd {
         #[arg(long)]
         decl: Vec<String>,
     },
+    /// Turn checked proof files into a worked-example handout (directories are searched).
+    Handout {
+        /// Files or directories.
+        #[arg(required = true)]
+        paths: Vec<PathBuf>,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = DocFormat::Html)]
+        format: DocFormat,
+        /// The file to write (atomically); standard output if absent.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// The document title.
+        #[arg(long)]
+        title: Option<String>,
+        /// Leave out the figures.
+        #[arg(long)]
+        no_figures: bool,
+    },
+    /// Generate a practice sheet with an exactly checked answer key.
+    Exercises {
+        /// Topics: hamilton, conjugate-norm, rotate, to-matrix, from-matrix, compose, euler, all.
+        #[arg(long, default_value = "all")]
+        topic: Vec<String>,
+        /// The number of questions.
+        #[arg(long, default_value_t = 8)]
+        count: usize,
+        /// The seed: the same seed gives the same sheet.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = DocFormat::Html)]
+        format: DocFormat,
+        /// The file to write (atomically); standard output if absent.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum DocFormat {
+    Html,
+    Md,
+    Tex,
+}
+
+impl From<DocFormat> for quatlab::handout::Format {
+    fn from(f: DocFormat) -> Self {
+        match f {
+            DocFormat::Html => quatlab::handout::Format::Html,
+            DocFormat::Md => quatlab::handout::Format::Md,
+            DocFormat::Tex => quatlab::handout::Format::Tex,
+        }
+    }
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -73,6 +126,50 @@ fn main() -> ExitCode {
             let f = quatlab::check::check_source("<command line>", &src);
             print!("{}", quatlab::render::text_file(&f));
             ExitCode::from(exit_code(std::slice::from_ref(&f)) as u8)
+        }
+        Cmd::Handout {
+            paths,
+            format,
+            output,
+            title,
+            no_figures,
+        } => {
+            let opts = quatlab::handout::Options { title, no_figures };
+            finish(quatlab::handout::run_handout(
+                &paths,
+                format.into(),
+                output.as_deref(),
+                &opts,
+            ))
+        }
+        Cmd::Exercises {
+            topic,
+            count,
+            seed,
+            format,
+            output,
+        } => finish(quatlab::handout::run_exercises(
+            &topic,
+            count,
+            seed,
+            format.into(),
+            output.as_deref(),
+        )),
+    }
+}
+
+/// Prints the document (or the note that it was written) and exits 0, or prints the error
+/// and exits 2.
+fn finish(result: Result<(String, String), String>) -> ExitCode {
+    match result {
+        Ok((stdout, note)) => {
+            print!("{stdout}");
+            eprintln!("{note}");
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
         }
     }
 }

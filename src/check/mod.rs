@@ -106,6 +106,11 @@ struct Checker<'a> {
     title: Option<String>,
     source: Option<String>,
     items: Vec<Item>,
+    /// Within one claim: the last expression of the chain that was evaluated (the first
+    /// expression, then each step's right side), the number of substitutions in force and the
+    /// number of generators before it was evaluated, and its value, so that the next step's
+    /// left side is not evaluated again when that would give the same value.
+    last_eval: Option<(Expr, usize, usize, Value<Ex>)>,
 }
 
 /// The outcome of comparing two exact values.
@@ -229,6 +234,7 @@ impl<'a> Checker<'a> {
             title: None,
             source: None,
             items: Vec::new(),
+            last_eval: None,
         };
         ck.dens = ck.prescan(file);
         ck
@@ -319,6 +325,12 @@ impl<'a> Checker<'a> {
         let mut dom = ExactDomain::new(self.sec.ctx.clone(), self.dens.clone());
         let env = &self.env;
         with_ctx(&self.sec.ctx, || Evaluator::new(env, &mut dom).eval(e))
+    }
+
+    /// Whether every generator created after the first `n` is a free symbol.
+    fn only_free_since(&self, n: usize) -> bool {
+        let ctx = &self.sec.ctx;
+        (n..ctx.len()).all(|v| ctx.gen(v as Var).is_some_and(|g| g.kind == GenKind::Free))
     }
 
     fn eval_f64(&self, e: &Expr, pt: &Point) -> Result<Value<f64>, EvalError> {
@@ -503,10 +515,16 @@ impl<'a> Checker<'a> {
         let mut across: Vec<usize> = Vec::new();
         let first_index = self.items.len();
         // The first expression must evaluate.
-        if let Err(e) = self.eval_exact(&c.first) {
-            self.error_item(st.line, "claim", &e, self.text(c.first.span));
-            self.env.substs.truncate(saved);
-            return;
+        let gens_before = self.sec.ctx.len();
+        match self.eval_exact(&c.first) {
+            Ok(v) => {
+                self.last_eval = Some((c.first.clone(), self.env.substs.len(), gens_before, v))
+            }
+            Err(e) => {
+                self.error_item(st.line, "claim", &e, self.text(c.first.span));
+                self.env.substs.truncate(saved);
+                return;
+            }
         }
         for item in &c.items {
             match item {
@@ -546,6 +564,7 @@ impl<'a> Checker<'a> {
                 }
             }
         }
+        self.last_eval = None;
         self.env.substs.truncate(saved);
         // Whether the chain recovers after each refuted step.
         let steps: Vec<(usize, Verdict, Vec<usize>)> = self.items[first_index..]
@@ -606,14 +625,35 @@ impl<'a> Checker<'a> {
             };
             return self.fail(tr, &e);
         }
-        let lv = match self.eval_exact(lhs_e) {
-            Ok(v) => v,
-            Err(e) => return self.fail(tr, &e),
+        // The left side is the previous expression of the chain: reuse its value when nothing
+        // it depends on has changed since: the same substitutions, and no generator but free
+        // symbols created since (a new radical or sign would change what a square root gives).
+        let cached = match self.last_eval.take() {
+            Some((e, n, g, v))
+                if e == *lhs_e && n == self.env.substs.len() && self.only_free_since(g) =>
+            {
+                Some(v)
+            }
+            _ => None,
         };
+        let lv = match cached {
+            Some(v) => v,
+            None => match self.eval_exact(lhs_e) {
+                Ok(v) => v,
+                Err(e) => return self.fail(tr, &e),
+            },
+        };
+        let gens_before = self.sec.ctx.len();
         let rv = match self.eval_exact(rhs_e) {
             Ok(v) => v,
             Err(e) => return self.fail(tr, &e),
         };
+        self.last_eval = Some((
+            rhs_e.clone(),
+            self.env.substs.len(),
+            gens_before,
+            rv.clone(),
+        ));
         // A case split holds when every branch does.
         let pairs = branch_pairs(lv, rv);
         let mut all_conds: Vec<Poly> = Vec::new();

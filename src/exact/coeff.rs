@@ -46,7 +46,7 @@ impl Q {
     }
 
     /// Builds the canonical form of `num / den` from 128-bit parts.
-    fn from_i128(num: i128, den: i128) -> Q {
+    pub(crate) fn from_i128(num: i128, den: i128) -> Q {
         if den == 0 {
             return Q::ZERO;
         }

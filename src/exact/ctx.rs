@@ -20,7 +20,10 @@ use std::fmt;
 /// The most generators one context may hold.
 pub const MAX_GENERATORS: usize = 128;
 /// The most numeric radicals a tower may hold.
-pub const MAX_RADICALS: usize = 24;
+pub const MAX_RADICALS: usize = 16;
+/// The most term operations (products of terms, terms reduced) one context may perform: a
+/// blow-up becomes an error after a few seconds instead of running on.
+pub const WORK_LIMIT: u64 = 2_000_000_000;
 
 /// What a generator stands for.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -129,6 +132,8 @@ pub type XResult<T> = Result<T, ExactError>;
 #[derive(Default)]
 pub struct Ctx {
     data: RefCell<CtxData>,
+    /// Term operations performed so far, against [`WORK_LIMIT`].
+    work: std::cell::Cell<u64>,
 }
 
 #[derive(Default)]
@@ -300,12 +305,37 @@ impl Ctx {
     /// Reduces `p` to normal form.
     pub fn reduce(&self, p: &Poly) -> XResult<Poly> {
         let d = self.data.borrow();
+        if !needs_reduction(&d.gens, p) {
+            return Ok(p.clone());
+        }
+        reduce_with(&d.gens, p.clone())
+    }
+
+    /// Reduces an owned `p` to normal form (no copy when it is already reduced).
+    pub(crate) fn reduce_owned(&self, p: Poly) -> XResult<Poly> {
+        let d = self.data.borrow();
+        if !needs_reduction(&d.gens, &p) {
+            return Ok(p);
+        }
         reduce_with(&d.gens, p)
     }
 
     /// `a · b` in normal form.
     pub fn mul(&self, a: &Poly, b: &Poly) -> XResult<Poly> {
-        self.reduce(&a.mul(b)?)
+        self.charge((a.len() as u64).saturating_mul(b.len() as u64))?;
+        self.reduce_owned(a.mul(b)?)
+    }
+
+    /// Counts `n` term operations against [`WORK_LIMIT`].
+    pub fn charge(&self, n: u64) -> XResult<()> {
+        let w = self.work.get().saturating_add(n);
+        self.work.set(w);
+        if w > WORK_LIMIT {
+            return Err(ExactError::Other(format!(
+                "the computation exceeds the work limit of {WORK_LIMIT} term operations"
+            )));
+        }
+        Ok(())
     }
 
     /// Whether every generator of `p` is a numeric radical (so `p` is a number).
@@ -548,6 +578,11 @@ impl Ctx {
     /// The square root of a symbolic value: `Ok((root, exact_sign))` where `exact_sign` is
     /// false when the root is only known up to sign.
     pub fn sqrt_symbolic(&self, x: &Poly) -> XResult<(Poly, bool)> {
+        // The same radicand gives the same non-negative radical every time it is written.
+        let (a, y) = self.split_square_content(x)?;
+        if let Some(g) = self.data.borrow().radicals.get(&y) {
+            return Ok((Poly::var(*g).scale(&a), true));
+        }
         if let Some(r) = self.sqrt_in_ring(x)? {
             if self.is_numeric(&r) {
                 let r = if self.sign(&r)? < 0 { r.neg() } else { r };
@@ -555,7 +590,6 @@ impl Ctx {
             }
             return Ok((r, false));
         }
-        let (a, y) = self.split_square_content(x)?;
         let g = self.new_radical(y, false)?;
         Ok((Poly::var(g).scale(&a), true))
     }
@@ -637,7 +671,7 @@ impl Ctx {
     /// An enclosing interval of a numeric polynomial, with endpoints scaled by `2^prec`.
     fn interval(&self, x: &Poly, prec: u32) -> XResult<Interval> {
         let d = self.data.borrow();
-        let mut cache: HashMap<Var, Interval> = HashMap::new();
+        let mut cache: HashMap<(Var, u32), Interval> = HashMap::new();
         for v in x.vars() {
             radical_interval(&d.gens, v, prec, &mut cache)?;
         }
@@ -701,8 +735,19 @@ fn square_part(n: &BigInt) -> (BigInt, BigInt) {
     (s, rest)
 }
 
-fn reduce_with(gens: &[Gen], p: &Poly) -> XResult<Poly> {
-    let mut cur = p.clone();
+/// Whether some generator of `p` that has a relation occurs squared (otherwise `p` is already
+/// in normal form).
+fn needs_reduction(gens: &[Gen], p: &Poly) -> bool {
+    if p.len() <= 1 && p.as_constant().is_some() || !gens.iter().any(|g| g.rel.is_some()) {
+        return false;
+    }
+    p.vars()
+        .into_iter()
+        .any(|v| gens.get(v as usize).is_some_and(|g| g.rel.is_some()) && p.degree(v) >= 2)
+}
+
+fn reduce_with(gens: &[Gen], p: Poly) -> XResult<Poly> {
+    let mut cur = p;
     let Some(top) = cur.max_var() else {
         return Ok(cur);
     };
@@ -779,13 +824,13 @@ fn q_interval(c: &Q, prec: u32) -> Interval {
     Interval { lo: fl, hi: ce }
 }
 
-fn poly_interval(x: &Poly, prec: u32, vals: &HashMap<Var, Interval>) -> Interval {
+fn poly_interval(x: &Poly, prec: u32, vals: &HashMap<(Var, u32), Interval>) -> Interval {
     let mut lo = BigInt::zero();
     let mut hi = BigInt::zero();
     for t in x.terms() {
         let mut acc = q_interval(t.coeff, prec);
         for (v, e) in t.vars() {
-            if let Some(iv) = vals.get(&v) {
+            if let Some(iv) = vals.get(&(v, prec)) {
                 for _ in 0..e {
                     acc = iv_mul(&acc, iv, prec);
                 }
@@ -801,9 +846,9 @@ fn radical_interval(
     gens: &[Gen],
     v: Var,
     prec: u32,
-    cache: &mut HashMap<Var, Interval>,
+    cache: &mut HashMap<(Var, u32), Interval>,
 ) -> XResult<()> {
-    if cache.contains_key(&v) {
+    if cache.contains_key(&(v, prec)) {
         return Ok(());
     }
     let Some(g) = gens.get(v as usize) else {
@@ -814,12 +859,13 @@ fn radical_interval(
             "internal: radical without radicand".into(),
         ));
     };
-    // Evaluate the radicand a little more precisely, then take integer square roots.
-    let mut sub: HashMap<Var, Interval> = HashMap::new();
+    // Evaluate the radicand a little more precisely, then take integer square roots. The
+    // cache is keyed by precision too, so a radical shared by several radicands is computed
+    // once per precision.
     for w in rel.vars() {
-        radical_interval(gens, w, prec + 8, &mut sub)?;
+        radical_interval(gens, w, prec + 8, cache)?;
     }
-    let r = poly_interval(rel, prec + 8, &sub);
+    let r = poly_interval(rel, prec + 8, cache);
     // value·2^prec = sqrt(r/2^(prec+8)) · 2^prec = sqrt(r · 2^(prec-8)).
     let lo_r = if r.lo.is_negative() {
         BigInt::zero()
@@ -847,7 +893,7 @@ fn radical_interval(
     } else {
         hi_root + 1
     };
-    cache.insert(v, Interval { lo, hi });
+    cache.insert((v, prec), Interval { lo, hi });
     Ok(())
 }
 

@@ -57,7 +57,7 @@ impl Ex {
 
     /// A polynomial value in a context (reduced to normal form).
     pub fn poly(ctx: &Rc<Ctx>, p: Poly) -> Ex {
-        match ctx.reduce(&p) {
+        match ctx.reduce_owned(p) {
             Ok(num) => Ex {
                 ctx: Some(ctx.clone()),
                 val: Ok(Frac {
@@ -147,13 +147,23 @@ impl Ex {
 
     fn reduce_in(ctx: &Option<Rc<Ctx>>, p: Poly) -> XResult<Poly> {
         match ctx {
-            Some(c) => c.reduce(&p),
+            Some(c) => c.reduce_owned(p),
             None => Ok(p),
         }
     }
 
     fn mul_in(ctx: &Option<Rc<Ctx>>, a: &Poly, b: &Poly) -> XResult<Poly> {
+        if let Some(c) = ctx {
+            c.charge((a.len() as u64).saturating_mul(b.len() as u64))?;
+        }
         Ex::reduce_in(ctx, a.mul(b)?)
+    }
+
+    fn mul_owned_in(ctx: &Option<Rc<Ctx>>, a: Poly, b: Poly) -> XResult<Poly> {
+        if let Some(c) = ctx {
+            c.charge((a.len() as u64).saturating_mul(b.len() as u64))?;
+        }
+        Ex::reduce_in(ctx, a.mul_owned(b)?)
     }
 
     /// Builds `num / den`, rationalising the denominator and cancelling what divides exactly.
@@ -211,6 +221,9 @@ impl Ex {
             }
         }
         if let Some(k) = den.as_constant() {
+            if k.is_one() {
+                return Ok((num, den));
+            }
             let inv = k.inv().ok_or(ExactError::DivisionByZero)?;
             return Ok((num.scale(&inv), Poly::one()));
         }
@@ -570,7 +583,7 @@ impl Neg for Ex {
             Ok(f) => Ex {
                 ctx: self.ctx,
                 val: Ok(Frac {
-                    num: f.num.neg(),
+                    num: f.num.negated(),
                     den: f.den,
                     conds: f.conds,
                 }),
@@ -590,8 +603,8 @@ impl Mul for Ex {
         self.binary(o, |ctx, a, b| {
             let conds = merge_conds(&a.conds, &b.conds);
             Ok((
-                Ex::mul_in(ctx, &a.num, &b.num)?,
-                Ex::mul_in(ctx, &a.den, &b.den)?,
+                Ex::mul_owned_in(ctx, a.num, b.num)?,
+                Ex::mul_owned_in(ctx, a.den, b.den)?,
                 conds,
             ))
         })

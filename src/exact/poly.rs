@@ -15,6 +15,7 @@ use super::coeff::Q;
 use std::cmp::Ordering;
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
+use std::sync::Arc;
 
 /// A variable (generator) index.
 pub type Var = u32;
@@ -50,8 +51,10 @@ impl std::fmt::Display for PolyError {
 #[derive(Clone, PartialEq, Eq, Hash, Default)]
 pub struct Poly {
     nw: usize,
-    exps: Vec<u64>,
-    coeffs: Vec<Q>,
+    // Shared storage: a clone is two reference-count increments, and `neg`/`scale` keep the
+    // exponents of their operand. Mutation goes through `Arc::make_mut` (copy on write).
+    exps: Arc<Vec<u64>>,
+    coeffs: Arc<Vec<Q>>,
 }
 
 /// A borrowed term of a polynomial.
@@ -202,6 +205,14 @@ impl<const N: usize> Key for [u64; N] {
 }
 
 impl Poly {
+    fn raw(nw: usize, exps: Vec<u64>, coeffs: Vec<Q>) -> Poly {
+        Poly {
+            nw,
+            exps: Arc::new(exps),
+            coeffs: Arc::new(coeffs),
+        }
+    }
+
     /// The zero polynomial.
     pub fn zero() -> Poly {
         Poly::default()
@@ -212,11 +223,7 @@ impl Poly {
         if c.is_zero() {
             return Poly::zero();
         }
-        Poly {
-            nw: 0,
-            exps: Vec::new(),
-            coeffs: vec![c],
-        }
+        Poly::raw(0, Vec::new(), vec![c])
     }
 
     /// The constant one.
@@ -240,11 +247,7 @@ impl Poly {
             return Ok(Poly::zero());
         }
         let words = pack(vars)?;
-        Ok(Poly {
-            nw: words.len(),
-            exps: words,
-            coeffs: vec![c],
-        })
+        Ok(Poly::raw(words.len(), words, vec![c]))
     }
 
     /// Builds a polynomial from arbitrary terms (unsorted, possibly repeated or zero).
@@ -286,7 +289,7 @@ impl Poly {
                 exps.truncate(exps.len() - nw);
             }
         }
-        let mut p = Poly { nw, exps, coeffs };
+        let mut p = Poly::raw(nw, exps, coeffs);
         p.trim();
         p
     }
@@ -304,18 +307,23 @@ impl Poly {
             for i in 0..self.coeffs.len() {
                 out.extend_from_slice(&self.exps[i * nw..i * nw + nw - 1]);
             }
-            self.exps = out;
+            self.exps = Arc::new(out);
             self.nw -= 1;
         }
         if self.coeffs.is_empty() {
             self.nw = 0;
-            self.exps.clear();
+            self.exps = Arc::new(Vec::new());
         }
     }
 
     /// The number of terms.
     pub fn len(&self) -> usize {
         self.coeffs.len()
+    }
+
+    /// Whether there are no terms (the zero polynomial).
+    pub fn is_empty(&self) -> bool {
+        self.coeffs.is_empty()
     }
 
     /// Whether this is the zero polynomial.
@@ -353,13 +361,7 @@ impl Poly {
 
     /// The highest-indexed variable that occurs.
     pub fn max_var(&self) -> Option<Var> {
-        let mut best: Option<Var> = None;
-        for t in self.terms() {
-            if let Some((v, _)) = t.vars().last() {
-                best = Some(best.map_or(*v, |b: Var| b.max(*v)));
-            }
-        }
-        best
+        self.vars().last().copied()
     }
 
     /// Whether variable `v` occurs.
@@ -413,34 +415,28 @@ impl Poly {
     }
 
     fn merge(&self, o: &Poly, negate: bool) -> Poly {
-        let nw = self.nw.max(o.nw);
-        let mut exps = Vec::with_capacity((self.len() + o.len()) * nw);
-        let mut coeffs = Vec::with_capacity(self.len() + o.len());
+        if self.nw < o.nw {
+            return self.widened(o.nw).merge(o, negate);
+        }
+        if o.nw < self.nw {
+            return self.merge(&o.widened(self.nw), negate);
+        }
+        let nw = self.nw;
+        let (na, nb) = (self.len(), o.len());
+        let mut exps = Vec::with_capacity((na + nb) * nw);
+        let mut coeffs = Vec::with_capacity(na + nb);
         let (mut i, mut j) = (0, 0);
-        let push = |exps: &mut Vec<u64>, src: &[u64]| {
-            exps.extend_from_slice(src);
-            exps.extend(std::iter::repeat_n(0u64, nw - src.len()));
-        };
-        while i < self.len() || j < o.len() {
-            let a = (i < self.len()).then(|| &self.exps[i * self.nw..(i + 1) * self.nw]);
-            let b = (j < o.len()).then(|| &o.exps[j * o.nw..(j + 1) * o.nw]);
-            let ord = match (a, b) {
-                (Some(a), Some(b)) => cmp_words(a, b),
-                (Some(_), None) => Ordering::Greater,
-                _ => Ordering::Less,
-            };
-            match ord {
+        while i < na && j < nb {
+            let a = &self.exps[i * nw..(i + 1) * nw];
+            let b = &o.exps[j * nw..(j + 1) * nw];
+            match a.cmp(b) {
                 Ordering::Greater => {
-                    if let Some(a) = a {
-                        push(&mut exps, a);
-                    }
+                    exps.extend_from_slice(a);
                     coeffs.push(self.coeffs[i].clone());
                     i += 1;
                 }
                 Ordering::Less => {
-                    if let Some(b) = b {
-                        push(&mut exps, b);
-                    }
+                    exps.extend_from_slice(b);
                     let c = &o.coeffs[j];
                     coeffs.push(if negate { c.neg() } else { c.clone() });
                     j += 1;
@@ -452,9 +448,7 @@ impl Poly {
                         self.coeffs[i].add(&o.coeffs[j])
                     };
                     if !c.is_zero() {
-                        if let Some(a) = a {
-                            push(&mut exps, a);
-                        }
+                        exps.extend_from_slice(a);
                         coeffs.push(c);
                     }
                     i += 1;
@@ -462,9 +456,35 @@ impl Poly {
                 }
             }
         }
-        let mut p = Poly { nw, exps, coeffs };
+        if i < na {
+            exps.extend_from_slice(&self.exps[i * nw..]);
+            coeffs.extend_from_slice(&self.coeffs[i..]);
+        }
+        if j < nb {
+            exps.extend_from_slice(&o.exps[j * nw..]);
+            if negate {
+                coeffs.extend(o.coeffs[j..].iter().map(Q::neg));
+            } else {
+                coeffs.extend_from_slice(&o.coeffs[j..]);
+            }
+        }
+        let mut p = Poly::raw(nw, exps, coeffs);
         p.trim();
         p
+    }
+
+    /// The same terms with `nw` words per monomial (not canonical unless `nw` is the least).
+    fn widened(&self, nw: usize) -> Poly {
+        let mut exps = Vec::with_capacity(self.len() * nw);
+        for i in 0..self.len() {
+            exps.extend_from_slice(&self.exps[i * self.nw..(i + 1) * self.nw]);
+            exps.extend(std::iter::repeat_n(0u64, nw - self.nw));
+        }
+        Poly {
+            nw,
+            exps: Arc::new(exps),
+            coeffs: self.coeffs.clone(),
+        }
     }
 
     /// The negation.
@@ -472,7 +492,7 @@ impl Poly {
         Poly {
             nw: self.nw,
             exps: self.exps.clone(),
-            coeffs: self.coeffs.iter().map(Q::neg).collect(),
+            coeffs: Arc::new(self.coeffs.iter().map(Q::neg).collect()),
         }
     }
 
@@ -484,7 +504,7 @@ impl Poly {
         Poly {
             nw: self.nw,
             exps: self.exps.clone(),
-            coeffs: self.coeffs.iter().map(|x| x.mul(c)).collect(),
+            coeffs: Arc::new(self.coeffs.iter().map(|x| x.mul(c)).collect()),
         }
     }
 
@@ -506,6 +526,12 @@ impl Poly {
         } else {
             (o, self)
         };
+        if a.len() == 1 {
+            return mul_by_term(b, a, nw);
+        }
+        if let Some(r) = mul_compressed(a, b, nw) {
+            return r;
+        }
         match nw {
             1 => mul_keyed::<[u64; 1]>(a, b, nw),
             2 => mul_keyed::<[u64; 2]>(a, b, nw),
@@ -514,6 +540,58 @@ impl Poly {
             9..=16 => mul_keyed::<[u64; 16]>(a, b, nw),
             _ => mul_generic(a, b, nw),
         }
+    }
+
+    /// The product of owned operands: when one is a single term the other's storage is
+    /// reused (the terms keep their order), otherwise as [`Poly::mul`].
+    pub(crate) fn mul_owned(self, o: Poly) -> Result<Poly, PolyError> {
+        if self.is_zero() || o.is_zero() {
+            return Ok(Poly::zero());
+        }
+        if o.len() == 1 && self.nw >= o.nw {
+            let mut p = self;
+            p.mul_term_in_place(&o)?;
+            return Ok(p);
+        }
+        if self.len() == 1 && o.nw >= self.nw {
+            let mut p = o;
+            p.mul_term_in_place(&self)?;
+            return Ok(p);
+        }
+        self.mul(&o)
+    }
+
+    /// Multiplies in place by the one-term `t`, which has no more words than `self`.
+    fn mul_term_in_place(&mut self, t: &Poly) -> Result<(), PolyError> {
+        let nw = self.nw;
+        if t.nw > 0 {
+            let tw = &t.exps[..t.nw];
+            let mut bad = 0u64;
+            for chunk in Arc::make_mut(&mut self.exps).chunks_exact_mut(nw) {
+                for (w, x) in chunk.iter_mut().zip(tw) {
+                    *w = w.wrapping_add(*x);
+                    bad |= *w;
+                }
+            }
+            if bad & GUARD != 0 {
+                return Err(PolyError::DegreeLimit);
+            }
+        }
+        let c = &t.coeffs[0];
+        if !c.is_one() {
+            for x in Arc::make_mut(&mut self.coeffs).iter_mut() {
+                *x = x.mul(c);
+            }
+        }
+        Ok(())
+    }
+
+    /// The negation, in place.
+    pub(crate) fn negated(mut self) -> Poly {
+        for c in Arc::make_mut(&mut self.coeffs).iter_mut() {
+            *c = c.neg();
+        }
+        self
     }
 
     /// `self^e`.
@@ -557,11 +635,7 @@ impl Poly {
                     exps.extend_from_slice(&w);
                     coeffs.push(c);
                 }
-                let mut p = Poly {
-                    nw: self.nw,
-                    exps,
-                    coeffs,
-                };
+                let mut p = Poly::raw(self.nw, exps, coeffs);
                 p.trim();
                 p
             })
@@ -703,12 +777,7 @@ impl Poly {
     /// The leading term as a polynomial.
     pub fn leading_poly(&self) -> Poly {
         match self.leading() {
-            Some(t) => Poly {
-                nw: self.nw,
-                exps: t.words.to_vec(),
-                coeffs: vec![t.coeff.clone()],
-            }
-            .trimmed(),
+            Some(t) => Poly::raw(self.nw, t.words.to_vec(), vec![t.coeff.clone()]).trimmed(),
             None => Poly::zero(),
         }
     }
@@ -785,7 +854,7 @@ fn mul_keyed<K: Key>(a: &Poly, b: &Poly, nw: usize) -> Result<Poly, PolyError> {
         }
         if ok {
             let mut items: Vec<(K, i128)> = acc.into_iter().filter(|(_, c)| *c != 0).collect();
-            items.sort_unstable_by(|x, y| y.0.cmp(&x.0));
+            items.sort_unstable_by_key(|x| std::cmp::Reverse(x.0));
             let mut exps = Vec::with_capacity(items.len() * nw);
             let mut coeffs = Vec::with_capacity(items.len());
             for (k, c) in items {
@@ -795,14 +864,14 @@ fn mul_keyed<K: Key>(a: &Poly, b: &Poly, nw: usize) -> Result<Poly, PolyError> {
                     Err(_) => Q::from_big(num_rational::BigRational::from_integer(c.into())),
                 });
             }
-            let mut p = Poly { nw, exps, coeffs };
+            let mut p = Poly::raw(nw, exps, coeffs);
             p.trim();
             return Ok(p);
         }
     }
     let mut acc: MonoMap<K, Q> = MonoMap::with_capacity_and_hasher(cap, Default::default());
-    for (x, cx) in ka.iter().zip(&a.coeffs) {
-        for (y, cy) in kb.iter().zip(&b.coeffs) {
+    for (x, cx) in ka.iter().zip(a.coeffs.iter()) {
+        for (y, cy) in kb.iter().zip(b.coeffs.iter()) {
             let m = x.add(*y);
             if m.overflowed() {
                 return Err(PolyError::DegreeLimit);
@@ -816,16 +885,456 @@ fn mul_keyed<K: Key>(a: &Poly, b: &Poly, nw: usize) -> Result<Poly, PolyError> {
         }
     }
     let mut items: Vec<(K, Q)> = acc.into_iter().filter(|(_, c)| !c.is_zero()).collect();
-    items.sort_unstable_by(|x, y| y.0.cmp(&x.0));
+    items.sort_unstable_by_key(|x| std::cmp::Reverse(x.0));
     let mut exps = Vec::with_capacity(items.len() * nw);
     let mut coeffs = Vec::with_capacity(items.len());
     for (k, c) in items {
         k.store(&mut exps, nw);
         coeffs.push(c);
     }
-    let mut p = Poly { nw, exps, coeffs };
+    let mut p = Poly::raw(nw, exps, coeffs);
     p.trim();
     Ok(p)
+}
+
+// ----- multiplication on compressed monomials -----
+//
+// For one product `a · b` every variable `v` gets a field of just enough bits to hold
+// `deg_a(v) + deg_b(v)`, var 0 in the most significant field, so that a monomial of the
+// product fits one `u64` (or `u128`) whose integer order is the lexicographic order of the
+// packed words. Products of such keys are carry-free additions. The terms of the product are
+// produced in descending order by a heap merge of the rows `a_i · b` (Johnson; Monagan and
+// Pearce), so the inner loop allocates nothing, needs no hashing and no final sort.
+
+/// An unsigned integer holding a compressed monomial.
+trait CKey: Copy + Ord + Eq + std::ops::Add<Output = Self> {
+    const BITS: u32;
+    const ZERO: Self;
+    fn from_field(e: u64, shift: u32) -> Self;
+    fn field(self, shift: u32, mask: u64) -> u64;
+}
+
+impl CKey for u64 {
+    const BITS: u32 = 64;
+    const ZERO: Self = 0;
+    #[inline(always)]
+    fn from_field(e: u64, shift: u32) -> Self {
+        e << shift
+    }
+    #[inline(always)]
+    fn field(self, shift: u32, mask: u64) -> u64 {
+        (self >> shift) & mask
+    }
+}
+
+impl CKey for u128 {
+    const BITS: u32 = 128;
+    const ZERO: Self = 0;
+    #[inline(always)]
+    fn from_field(e: u64, shift: u32) -> Self {
+        (e as u128) << shift
+    }
+    #[inline(always)]
+    fn field(self, shift: u32, mask: u64) -> u64 {
+        ((self >> shift) as u64) & mask
+    }
+}
+
+/// One variable's place in the packed words and in the compressed key.
+#[derive(Clone, Copy)]
+struct Field {
+    word: usize,
+    byte_shift: u32,
+    key_shift: u32,
+    mask: u64,
+}
+
+/// The largest exponent of each variable (`nw * 8` entries).
+fn degree_bounds(p: &Poly, nw: usize) -> Vec<u8> {
+    let mut out = vec![0u8; nw * 8];
+    for i in 0..p.len() {
+        for (wi, w) in p.exps[i * p.nw..(i + 1) * p.nw].iter().enumerate() {
+            if *w == 0 {
+                continue;
+            }
+            let bytes = w.to_be_bytes();
+            let dst = &mut out[wi * 8..wi * 8 + 8];
+            for (d, b) in dst.iter_mut().zip(bytes) {
+                *d = (*d).max(b);
+            }
+        }
+    }
+    out
+}
+
+/// The fields for the product of polynomials with these degree bounds, and the number of
+/// key bits, or `None` when an exponent could pass [`MAX_EXPONENT`] (the general path then
+/// reports it exactly).
+fn plan_fields(da: &[u8], db: &[u8]) -> Option<(Vec<Field>, u32)> {
+    let mut widths = Vec::new();
+    let mut total = 0u32;
+    for (v, (x, y)) in da.iter().zip(db).enumerate() {
+        let d = *x as u32 + *y as u32;
+        if d == 0 {
+            continue;
+        }
+        if d > MAX_EXPONENT {
+            return None;
+        }
+        let bits = 32 - d.leading_zeros();
+        widths.push((v, bits));
+        total += bits;
+    }
+    let mut fields = Vec::with_capacity(widths.len());
+    let mut used = 0u32;
+    for (v, bits) in widths {
+        used += bits;
+        fields.push(Field {
+            word: v / 8,
+            byte_shift: 8 * (7 - (v % 8) as u32),
+            key_shift: total - used,
+            mask: (1u64 << bits) - 1,
+        });
+    }
+    Some((fields, total))
+}
+
+fn compress<K: CKey>(p: &Poly, fields: &[Field]) -> Vec<K> {
+    let mut out = Vec::with_capacity(p.len());
+    for i in 0..p.len() {
+        let t = &p.exps[i * p.nw..(i + 1) * p.nw];
+        let mut k = K::ZERO;
+        for f in fields {
+            if let Some(w) = t.get(f.word) {
+                let e = (w >> f.byte_shift) & 0x7f;
+                k = k + K::from_field(e, f.key_shift);
+            }
+        }
+        out.push(k);
+    }
+    out
+}
+
+/// A heap entry: the product of term `i` of the row polynomial and term `j` of the other.
+#[derive(Clone, Copy)]
+struct HeapEntry<K> {
+    key: K,
+    i: u32,
+    j: u32,
+}
+
+impl<K: Ord> PartialEq for HeapEntry<K> {
+    fn eq(&self, o: &Self) -> bool {
+        self.key == o.key
+    }
+}
+impl<K: Ord> Eq for HeapEntry<K> {}
+impl<K: Ord> PartialOrd for HeapEntry<K> {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl<K: Ord> Ord for HeapEntry<K> {
+    #[inline(always)]
+    fn cmp(&self, o: &Self) -> Ordering {
+        self.key.cmp(&o.key)
+    }
+}
+
+/// Receives the products grouped by monomial, in descending order.
+trait Sink<K> {
+    /// Adds `c_i c_j` (twice that when `double`).
+    fn term(&mut self, i: usize, j: usize, double: bool);
+    /// Ends the group of monomial `k`; `false` stops the multiplication.
+    fn flush(&mut self, k: K) -> bool;
+}
+
+/// Runs the heap merge of `a · b` (`square`: `a · a` over the pairs `i ≤ j`, each off-diagonal
+/// pair counted twice). Returns `false` when the sink stopped it.
+fn heap_mul<K: CKey, S: Sink<K>>(ka: &[K], kb: &[K], square: bool, sink: &mut S) -> bool {
+    let n = ka.len();
+    let m = kb.len();
+    if n == 0 || m == 0 {
+        return true;
+    }
+    let mut heap: std::collections::BinaryHeap<HeapEntry<K>> =
+        std::collections::BinaryHeap::with_capacity(n.min(1 << 16));
+    heap.push(HeapEntry {
+        key: ka[0] + kb[0],
+        i: 0,
+        j: 0,
+    });
+    while let Some(top) = heap.peek() {
+        let k = top.key;
+        loop {
+            let next_row = {
+                let Some(mut t) = heap.peek_mut() else { break };
+                if t.key != k {
+                    break;
+                }
+                let (i, j) = (t.i as usize, t.j as usize);
+                sink.term(i, j, square && i != j);
+                if j + 1 < m {
+                    t.j += 1;
+                    t.key = ka[i] + kb[j + 1];
+                } else {
+                    std::collections::binary_heap::PeekMut::pop(t);
+                }
+                // Row i + 1 starts once the entry that dominates its first product is taken.
+                let start = if square {
+                    j == i + 1
+                } else {
+                    j == 0 && i + 1 < n
+                };
+                start.then_some(i + 1)
+            };
+            if let Some(r) = next_row {
+                let c = if square { r } else { 0 };
+                heap.push(HeapEntry {
+                    key: ka[r] + kb[c],
+                    i: r as u32,
+                    j: c as u32,
+                });
+            }
+        }
+        if !sink.flush(k) {
+            return false;
+        }
+    }
+    true
+}
+
+/// Why a sink stopped.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Stop {
+    None,
+    Overflow,
+    Terms,
+}
+
+/// Integer coefficients accumulated exactly in `i128`.
+struct IntSink<'a, K> {
+    ca: &'a [i64],
+    cb: &'a [i64],
+    sum: i128,
+    ok: bool,
+    distinct: usize,
+    keys: Vec<K>,
+    sums: Vec<i128>,
+    stop: Stop,
+}
+
+impl<K: CKey> Sink<K> for IntSink<'_, K> {
+    #[inline(always)]
+    fn term(&mut self, i: usize, j: usize, double: bool) {
+        let p = self.ca[i] as i128 * self.cb[j] as i128;
+        let p = if double { p.checked_mul(2) } else { Some(p) };
+        match p.and_then(|p| self.sum.checked_add(p)) {
+            Some(s) => self.sum = s,
+            None => self.ok = false,
+        }
+    }
+    #[inline(always)]
+    fn flush(&mut self, k: K) -> bool {
+        if !self.ok {
+            self.stop = Stop::Overflow;
+            return false;
+        }
+        self.distinct += 1;
+        if self.distinct > MAX_TERMS {
+            self.stop = Stop::Terms;
+            return false;
+        }
+        if self.sum != 0 {
+            self.keys.push(k);
+            self.sums.push(self.sum);
+        }
+        self.sum = 0;
+        true
+    }
+}
+
+/// General rational coefficients.
+struct QSink<'a, K> {
+    ca: &'a [Q],
+    cb: &'a [Q],
+    sum: Q,
+    distinct: usize,
+    keys: Vec<K>,
+    coeffs: Vec<Q>,
+}
+
+impl<K: CKey> Sink<K> for QSink<'_, K> {
+    fn term(&mut self, i: usize, j: usize, double: bool) {
+        let p = self.ca[i].mul(&self.cb[j]);
+        self.sum = self.sum.add(&p);
+        if double {
+            self.sum = self.sum.add(&p);
+        }
+    }
+    fn flush(&mut self, k: K) -> bool {
+        self.distinct += 1;
+        if self.distinct > MAX_TERMS {
+            return false;
+        }
+        let s = std::mem::replace(&mut self.sum, Q::ZERO);
+        if !s.is_zero() {
+            self.keys.push(k);
+            self.coeffs.push(s);
+        }
+        true
+    }
+}
+
+/// `p = P / d` with integer `P` in `i64` and `d` in `i64`, when the coefficients are small.
+fn integer_form(p: &Poly) -> Option<(Vec<i64>, i64)> {
+    let mut den: i64 = 1;
+    for c in p.coeffs.iter() {
+        let Q::Small(_, d) = c else { return None };
+        if *d != 1 {
+            let g = num_integer::Integer::gcd(&den, d);
+            den = (den / g).checked_mul(*d)?;
+        }
+    }
+    let mut out = Vec::with_capacity(p.len());
+    for c in p.coeffs.iter() {
+        let Q::Small(n, d) = c else { return None };
+        out.push(n.checked_mul(den / d)?);
+    }
+    Some((out, den))
+}
+
+fn expand_keys<K: CKey>(keys: &[K], fields: &[Field], nw: usize) -> Vec<u64> {
+    let mut exps = vec![0u64; keys.len() * nw];
+    for (k, dst) in keys.iter().zip(exps.chunks_exact_mut(nw.max(1))) {
+        for f in fields {
+            dst[f.word] |= k.field(f.key_shift, f.mask) << f.byte_shift;
+        }
+    }
+    exps
+}
+
+/// The product through compressed keys, or `None` when they do not apply.
+fn mul_compressed(a: &Poly, b: &Poly, nw: usize) -> Option<Result<Poly, PolyError>> {
+    let square = a == b;
+    let da = degree_bounds(a, nw);
+    let db = if square {
+        da.clone()
+    } else {
+        degree_bounds(b, nw)
+    };
+    let (fields, bits) = plan_fields(&da, &db)?;
+    if bits <= 64 {
+        Some(mul_compressed_k::<u64>(a, b, nw, &fields, square))
+    } else if bits <= 128 {
+        Some(mul_compressed_k::<u128>(a, b, nw, &fields, square))
+    } else {
+        None
+    }
+}
+
+fn mul_compressed_k<K: CKey>(
+    a: &Poly,
+    b: &Poly,
+    nw: usize,
+    fields: &[Field],
+    square: bool,
+) -> Result<Poly, PolyError> {
+    debug_assert!(fields.iter().all(|f| f.key_shift < K::BITS));
+    let ka: Vec<K> = compress(a, fields);
+    let kb: Vec<K> = if square {
+        ka.clone()
+    } else {
+        compress(b, fields)
+    };
+    let finish = |keys: Vec<K>, coeffs: Vec<Q>| {
+        let exps = expand_keys(&keys, fields, nw);
+        let mut p = Poly::raw(nw, exps, coeffs);
+        p.trim();
+        p
+    };
+    let ia = integer_form(a);
+    let ib = if square { ia.clone() } else { integer_form(b) };
+    if let (Some((ia, dena)), Some((ib, denb))) = (ia, ib) {
+        let mut sink = IntSink {
+            ca: &ia,
+            cb: &ib,
+            sum: 0,
+            ok: true,
+            distinct: 0,
+            keys: Vec::new(),
+            sums: Vec::new(),
+            stop: Stop::None,
+        };
+        let done = heap_mul(&ka, &kb, square, &mut sink);
+        if done {
+            let den = dena as i128 * denb as i128;
+            let coeffs: Vec<Q> = sink
+                .sums
+                .iter()
+                .map(|s| {
+                    if den == 1 {
+                        match i64::try_from(*s) {
+                            Ok(c) => Q::Small(c, 1),
+                            Err(_) => {
+                                Q::from_big(num_rational::BigRational::from_integer((*s).into()))
+                            }
+                        }
+                    } else {
+                        Q::from_i128(*s, den)
+                    }
+                })
+                .collect();
+            return Ok(finish(sink.keys, coeffs));
+        }
+        if sink.stop == Stop::Terms {
+            return Err(PolyError::TermLimit);
+        }
+    }
+    let mut sink = QSink {
+        ca: &a.coeffs,
+        cb: &b.coeffs,
+        sum: Q::ZERO,
+        distinct: 0,
+        keys: Vec::new(),
+        coeffs: Vec::new(),
+    };
+    if !heap_mul(&ka, &kb, square, &mut sink) {
+        return Err(PolyError::TermLimit);
+    }
+    Ok(finish(sink.keys, sink.coeffs))
+}
+
+/// `p · t` for a one-term `t`: the order of the terms is kept and nothing combines.
+fn mul_by_term(p: &Poly, t: &Poly, nw: usize) -> Result<Poly, PolyError> {
+    let mut tw = vec![0u64; nw];
+    tw[..t.nw].copy_from_slice(&t.exps[..t.nw]);
+    let mut exps = Vec::with_capacity(p.len() * nw);
+    let mut bad = 0u64;
+    for i in 0..p.len() {
+        let src = &p.exps[i * p.nw..(i + 1) * p.nw];
+        for (w, x) in tw.iter().enumerate() {
+            let y = src.get(w).copied().unwrap_or(0).wrapping_add(*x);
+            bad |= y;
+            exps.push(y);
+        }
+    }
+    if bad & GUARD != 0 {
+        return Err(PolyError::DegreeLimit);
+    }
+    let c = &t.coeffs[0];
+    let coeffs = if c.is_one() {
+        p.coeffs.clone()
+    } else {
+        Arc::new(p.coeffs.iter().map(|x| x.mul(c)).collect())
+    };
+    let mut out = Poly {
+        nw,
+        exps: Arc::new(exps),
+        coeffs,
+    };
+    out.trim();
+    Ok(out)
 }
 
 fn mul_generic(a: &Poly, b: &Poly, nw: usize) -> Result<Poly, PolyError> {
@@ -946,6 +1455,54 @@ mod tests {
             Poly::constant(Q::ratio(9, 4)).sqrt_exact(),
             Some(Poly::constant(Q::ratio(3, 2)))
         );
+    }
+
+    /// The heap product on compressed keys agrees with the general hash-map product, for
+    /// squares and products, integer, rational and big coefficients, across words.
+    #[test]
+    fn heap_product_matches_general_product() {
+        let mut s = 0x1234_5678_9abc_def0u64;
+        let mut rnd = |m: u64| {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 33) % m
+        };
+        for round in 0..200 {
+            let mut mk = |terms: usize| {
+                let mut p = Poly::zero();
+                for _ in 0..terms {
+                    let vars: Vec<(Var, u32)> =
+                        (0..3).map(|_| (rnd(20) as Var, rnd(4) as u32)).collect();
+                    let c = match round % 4 {
+                        0 => Q::int(rnd(7) as i64 - 3),
+                        1 => Q::ratio(rnd(9) as i64 - 4, rnd(5) as i64 + 1),
+                        2 => Q::int(i64::MAX - rnd(3) as i64),
+                        _ => Q::from_big(num_rational::BigRational::from_integer(
+                            num_bigint::BigInt::from(rnd(1000)) << 80,
+                        )),
+                    };
+                    p = p.add(&Poly::monomial(c, &vars).unwrap());
+                }
+                p
+            };
+            let (na, nb) = (1 + (round * 7) % 30, 1 + (round * 13) % 30);
+            let a = mk(na);
+            let b = mk(nb);
+            for (x, y) in [(&a, &b), (&a, &a), (&b, &b)] {
+                let nw = x.nw.max(y.nw);
+                let (x, y) = if x.len() <= y.len() { (x, y) } else { (y, x) };
+                let want = mul_generic(x, y, nw).unwrap();
+                let got = x.mul(y).unwrap();
+                assert_eq!(got, want, "round {round}");
+                assert_eq!(x.clone().mul_owned(y.clone()).unwrap(), want);
+            }
+        }
+        // An exponent that would pass the limit in the product is still an error.
+        let p = Poly::monomial(Q::ONE, &[(2, 64)]).unwrap().add(&x(3));
+        assert_eq!(p.mul(&p), Err(PolyError::DegreeLimit));
+        let q = Poly::monomial(Q::ONE, &[(2, 63)]).unwrap().add(&x(3));
+        assert_eq!(q.mul(&q).unwrap().degree(2), 126);
     }
 
     #[test]

@@ -5,3 +5,8 @@ mod text;
 
 pub use json::json_report;
 pub use text::{text_file, text_report};
+pub mod figures;
+pub mod html;
+pub mod math;
+pub mod md;
+pub mod tex;

@@ -1,0 +1,228 @@
+#!/usr/bin/env python3
+"""quatlab against SymPy and python-flint on W1 and W2, in one run.
+
+W1: |q1 q2 ... qn|^2 = |q1|^2 |q2|^2 ... |qn|^2       (n = 3 ... 7)
+W2: (q1 q2 ... qn)*  = qn* ... q1*                     (n = 4 ... 9)
+
+Every peer builds the quaternion product component by component with its own polynomials
+(the lecture's Hamilton product formula), expands, and compares the two sides the way its users
+would: SymPy `expand(lhs - rhs) == 0` on expressions, SymPy sparse `ring()` polynomials over QQ
+and python-flint `fmpq_mpoly` over QQ with `lhs == rhs`. quatlab is timed as a whole process:
+`target/release/quatlab check benches/workloads/w1-nN.proof` (parse, exact evaluation,
+comparison, f64 sample and report included).
+
+Each measurement runs in its own subprocess with a timeout; a fast one is repeated and the best
+time kept. The ratio column is quatlab time / peer time (below 1 means quatlab is faster).
+
+    pip install sympy python-flint
+    cargo build --release
+    python3 benches/peers.py                 # everything (SymPy expand only for W1 n <= 5)
+    python3 benches/peers.py --quick         # W1 n <= 6, W2 n <= 8, shorter timeouts
+    python3 benches/peers.py --timeout 300   # per-measurement timeout in seconds
+"""
+
+import argparse
+import os
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+QUATLAB = os.path.join(ROOT, "target", "release", "quatlab")
+WORKLOADS = os.path.join(ROOT, "benches", "workloads")
+
+
+# ----- the identities, written once over any polynomial type -----
+
+def hamilton(p, q):
+    """The lecture's Hamilton product; quaternions are (x, y, z, w)."""
+    px, py, pz, pw = p
+    qx, qy, qz, qw = q
+    return (
+        px * qw + py * qz - pz * qy + pw * qx,
+        -px * qz + py * qw + pz * qx + pw * qy,
+        px * qy - py * qx + pz * qw + pw * qz,
+        -px * qx - py * qy - pz * qz + pw * qw,
+    )
+
+
+def conj(q):
+    return (-q[0], -q[1], -q[2], q[3])
+
+
+def norm2(q):
+    return q[0] ** 2 + q[1] ** 2 + q[2] ** 2 + q[3] ** 2
+
+
+def product(qs):
+    acc = qs[0]
+    for q in qs[1:]:
+        acc = hamilton(acc, q)
+    return acc
+
+
+def names(n):
+    return [f"q{i}_{c}" for i in range(1, n + 1) for c in "xyzw"]
+
+
+def quats(gens):
+    return [tuple(gens[4 * i: 4 * i + 4]) for i in range(len(gens) // 4)]
+
+
+def sides(work, qs):
+    if work == "w1":
+        lhs = norm2(product(qs))
+        rhs = norm2(qs[0])
+        for q in qs[1:]:
+            rhs = rhs * norm2(q)
+        return lhs, rhs
+    lhs = conj(product(qs))
+    rhs = product([conj(q) for q in reversed(qs)])
+    return lhs, rhs
+
+
+def terms_of(x):
+    if isinstance(x, tuple):
+        return sum(terms_of(c) for c in x)
+    return len(x)
+
+
+# ----- one measurement (run in a subprocess) -----
+
+def run_flint(work, n):
+    import flint
+
+    t0 = time.perf_counter()
+    ctx = flint.fmpq_mpoly_ctx.get(tuple(names(n)), "lex")
+    lhs, rhs = sides(work, quats(list(ctx.gens())))
+    ok = lhs == rhs
+    t = time.perf_counter() - t0
+    return t, ok, terms_of(lhs)
+
+
+def run_ring(work, n):
+    from sympy import QQ
+    from sympy.polys.rings import ring
+
+    t0 = time.perf_counter()
+    _, *gens = ring(",".join(names(n)), QQ)
+    lhs, rhs = sides(work, quats(gens))
+    ok = lhs == rhs
+    t = time.perf_counter() - t0
+    return t, ok, terms_of(lhs)
+
+
+def run_expand(work, n):
+    import sympy
+
+    t0 = time.perf_counter()
+    gens = sympy.symbols(" ".join(names(n)), real=True)
+    lhs, rhs = sides(work, quats(list(gens)))
+    if work == "w1":
+        d = sympy.expand(lhs - rhs)
+        ok = d == 0
+        terms = len(sympy.Add.make_args(sympy.expand(lhs)))
+    else:
+        ds = [sympy.expand(a - b) for a, b in zip(lhs, rhs)]
+        ok = all(d == 0 for d in ds)
+        terms = sum(len(sympy.Add.make_args(sympy.expand(a))) for a in lhs)
+    t = time.perf_counter() - t0
+    return t, ok, terms
+
+
+def run_quatlab(work, n):
+    path = os.path.join(WORKLOADS, f"{work}-n{n}.proof")
+    t0 = time.perf_counter()
+    out = subprocess.run([QUATLAB, "check", path], capture_output=True, text=True)
+    t = time.perf_counter() - t0
+    ok = out.returncode == 0 and "1 verified, 0 refuted" in out.stdout
+    return t, ok, None
+
+
+RUNNERS = {"quatlab": run_quatlab, "flint": run_flint, "ring": run_ring, "expand": run_expand}
+
+
+def measure(peer, work, n, timeout, repeat):
+    """Best of up to `repeat` runs (a run above 1 s is not repeated); None on timeout."""
+    best = None
+    terms = None
+    for _ in range(repeat):
+        try:
+            out = subprocess.run(
+                [sys.executable, __file__, "--one", peer, work, str(n)],
+                capture_output=True, text=True, timeout=timeout,
+            )
+        except subprocess.TimeoutExpired:
+            return None, None, f">{timeout:g}s"
+        if out.returncode != 0:
+            return None, None, "failed: " + out.stderr.strip().splitlines()[-1]
+        t, ok, tm = out.stdout.split()
+        if ok != "True":
+            return None, None, "WRONG ANSWER"
+        t = float(t)
+        terms = None if tm == "None" else int(tm)
+        best = t if best is None else min(best, t)
+        if t > 1.0:
+            break
+    return best, terms, None
+
+
+def fmt_t(t, note):
+    if t is None:
+        return note or "skipped"
+    if t < 0.01:
+        return f"{t * 1000:.2f} ms"
+    return f"{t:.3f} s"
+
+
+def fmt_r(q, p):
+    if q is None or p is None:
+        return "-"
+    r = q / p
+    return f"{r:.3g}" if r >= 0.01 else f"{r:.2e}"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--one", nargs=3, metavar=("PEER", "WORK", "N"), help=argparse.SUPPRESS)
+    ap.add_argument("--quick", action="store_true", help="W1 n <= 6, W2 n <= 8, timeout 60 s")
+    ap.add_argument("--timeout", type=float, default=None, help="per-measurement timeout (default 180 s)")
+    ap.add_argument("--repeat", type=int, default=5, help="runs per fast measurement (best kept)")
+    ap.add_argument("--expand-max", type=int, default=5, help="largest W1 n for SymPy expand")
+    ap.add_argument("--ring-max-w1", type=int, default=6, help="largest W1 n for SymPy ring()")
+    args = ap.parse_args()
+    if args.one:
+        peer, work, n = args.one
+        t, ok, terms = RUNNERS[peer](work, int(n))
+        print(t, ok, terms)
+        return
+    if not os.path.exists(QUATLAB):
+        sys.exit("build first: cargo build --release")
+    timeout = args.timeout or (60.0 if args.quick else 180.0)
+    w1 = range(3, 7 if args.quick else 8)
+    w2 = range(4, 9 if args.quick else 10)
+    header = ("work", "n", "terms", "quatlab", "sympy expand", "q/expand", "sympy ring", "q/ring", "flint", "q/flint")
+    rows = []
+    print("  ".join(f"{h:>12}" for h in header), flush=True)
+    for work, ns in (("w1", w1), ("w2", w2)):
+        for n in ns:
+            q, _, qn = measure("quatlab", work, n, timeout, args.repeat)
+            f, terms, fn = measure("flint", work, n, timeout, args.repeat)
+            if work == "w1" and n > args.ring_max_w1:
+                r, rn = None, f"skipped (n > {args.ring_max_w1})"
+            else:
+                r, _, rn = measure("ring", work, n, timeout, args.repeat)
+            if work == "w1" and n <= args.expand_max:
+                e, _, en = measure("expand", work, n, timeout, 1)
+            else:
+                e, en = None, "skipped"
+            row = (work, str(n), str(terms or "?"), fmt_t(q, qn), fmt_t(e, en), fmt_r(q, e), fmt_t(r, rn), fmt_r(q, r), fmt_t(f, fn), fmt_r(q, f))
+            rows.append(row)
+            print("  ".join(f"{c:>12}" for c in row), flush=True)
+    print()
+    print("terms: terms of the expanded left side (W1: the sum of the four squares after cancellation;")
+    print("W2: all four components). Ratios are quatlab / peer: 0.01 means quatlab is 100x faster.")
+
+
+if __name__ == "__main__":
+    main()
