@@ -204,9 +204,17 @@ pub fn verdict_label(v: Verdict) -> (&'static str, &'static str) {
 
 /// The text with its first letter in upper case.
 pub fn capitalise(s: &str) -> String {
+    // Only an English word is capitalised: a note that starts with a symbol (`q_v × …`,
+    // `sin θ …`, `p q`) keeps its notation.
+    let first: String = s.chars().take_while(|c| !c.is_whitespace()).collect();
+    let word = first.trim_end_matches([',', ':', ';', '.']);
+    let plain = word.len() >= 2
+        && word.chars().all(|c| c.is_ascii_lowercase())
+        && crate::lang::Func::from_name(word).is_none();
     let mut c = s.chars();
     match c.next() {
-        Some(f) => f.to_uppercase().chain(c).collect(),
+        Some(f) if plain => f.to_uppercase().chain(c).collect(),
+        Some(_) => s.to_string(),
         None => String::new(),
     }
 }

@@ -96,7 +96,10 @@ struct Gen(u64);
 
 impl Gen {
     fn next(&mut self, n: usize) -> usize {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         ((self.0 >> 33) as usize) % n.max(1)
     }
 
@@ -108,10 +111,44 @@ impl Gen {
     fn expr(&mut self, kind: char, depth: u32) -> String {
         if depth == 0 || self.next(3) == 0 {
             return match kind {
-                's' => self.pick(&["a", "q_w", "u_x", "1", "2", "1/2", "√2", "cos θ", "sin(θ/2)", "cos(45°)", "0"]).into(),
-                'v' => self.pick(&["u", "p_v", "q_v", "[1, 0, 0]", "[a, 1, 2]"]).into(),
-                'q' => self.pick(&["p", "q", "i", "j", "k", "axis_angle(u, θ)", "(1, 2, 2, 0)/3"]).into(),
-                _ => self.pick(&["R_x(θ)", "R_z(45°)", "R_y(180°)", "matrix(q)", "[[1, 0, 0], [0, 0, -1], [0, 1, 0]]"]).into(),
+                's' => self
+                    .pick(&[
+                        "a",
+                        "q_w",
+                        "u_x",
+                        "1",
+                        "2",
+                        "1/2",
+                        "√2",
+                        "cos θ",
+                        "sin(θ/2)",
+                        "cos(45°)",
+                        "0",
+                    ])
+                    .into(),
+                'v' => self
+                    .pick(&["u", "p_v", "q_v", "[1, 0, 0]", "[a, 1, 2]"])
+                    .into(),
+                'q' => self
+                    .pick(&[
+                        "p",
+                        "q",
+                        "i",
+                        "j",
+                        "k",
+                        "axis_angle(u, θ)",
+                        "(1, 2, 2, 0)/3",
+                    ])
+                    .into(),
+                _ => self
+                    .pick(&[
+                        "R_x(θ)",
+                        "R_z(45°)",
+                        "R_y(180°)",
+                        "matrix(q)",
+                        "[[1, 0, 0], [0, 0, -1], [0, 1, 0]]",
+                    ])
+                    .into(),
             };
         }
         let d = depth - 1;
@@ -145,11 +182,22 @@ impl Gen {
 
     fn file(&mut self) -> String {
         let mut s = String::from("quaternion p, q\nvector u\nangle θ\nscalar a\n");
-        s.push_str(self.pick(&["", "assume |q| = 1\n", "assume |u| = 1\n", "assume p_w = 0\n", "assume q_w ≠ 0\n", "assume |u| = 1\nassume q = axis_angle(u, θ)\n"]));
+        s.push_str(self.pick(&[
+            "",
+            "assume |q| = 1\n",
+            "assume |u| = 1\n",
+            "assume p_w = 0\n",
+            "assume q_w ≠ 0\n",
+            "assume |u| = 1\nassume q = axis_angle(u, θ)\n",
+        ]));
         for _ in 0..1 + self.next(3) {
             let kind = ['s', 'v', 'q', 'm'][self.next(4)];
             let rel = self.pick(&["=", "=", "~", "≠"]);
-            s.push_str(&format!("claim {} {rel} {}\n", self.expr(kind, 3), self.expr(kind, 3)));
+            s.push_str(&format!(
+                "claim {} {rel} {}\n",
+                self.expr(kind, 3),
+                self.expr(kind, 3)
+            ));
         }
         let kind = ['s', 'v', 'q', 'm'][self.next(4)];
         s.push_str(&format!("show {}\n", self.expr(kind, 2)));
@@ -197,16 +245,26 @@ proptest! {
 fn generated_files_reach_the_decision_procedure() {
     use proptest::strategy::ValueTree;
     use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
-    let mut runner = TestRunner::new_with_rng(Config::default(), TestRng::from_seed(RngAlgorithm::ChaCha, &[7; 32]));
+    let mut runner = TestRunner::new_with_rng(
+        Config::default(),
+        TestRng::from_seed(RngAlgorithm::ChaCha, &[7; 32]),
+    );
     let strategy = file();
     let (mut decided, total) = (0, 200);
     for _ in 0..total {
-        let Ok(tree) = strategy.new_tree(&mut runner) else { continue };
+        let Ok(tree) = strategy.new_tree(&mut runner) else {
+            continue;
+        };
         let t = check_source("fuzz.proof", &tree.current());
-        if t.steps().any(|s| s.verdict != quatlab::check::Verdict::Error) {
+        if t.steps()
+            .any(|s| s.verdict != quatlab::check::Verdict::Error)
+        {
             decided += 1;
         }
     }
     eprintln!("{decided} of {total} generated files had a decided step");
-    assert!(decided * 2 >= total, "only {decided} of {total} generated files had a decided step");
+    assert!(
+        decided * 2 >= total,
+        "only {decided} of {total} generated files had a decided step"
+    );
 }

@@ -8,6 +8,18 @@ use crate::lang::eval::Value;
 
 /// The most rewritten forms tried for one step.
 const MAX_VARIANTS: usize = 40;
+/// The most variable-slip variants tried for one step.
+const MAX_SLIP_VARIANTS: usize = 48;
+
+/// The distinct names (symbols, parts, `let` names) of an expression, in order.
+fn collect_names(e: &Expr, out: &mut Vec<String>) {
+    if let ExprKind::Name(n) = &e.kind {
+        if !out.contains(n) {
+            out.push(n.clone());
+        }
+    }
+    crate::lang::eval::for_each_child(e, &mut |c| collect_names(c, out));
+}
 
 /// What a rewrite did, for the hint's wording.
 struct Variant {
@@ -174,6 +186,43 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<String> 
         });
     }
     variants.truncate(MAX_VARIANTS);
+    // A variable slip: one occurrence of a symbol in the right side written for another
+    // symbol of the step (`(q_v · p_v) p_v` for `(q_v · q_v) p_v`). Tried only when no other
+    // slip explains the step, since it has the most variants.
+    let mut slips: Vec<Variant> = Vec::new();
+    let mut names: Vec<String> = Vec::new();
+    collect_names(lhs, &mut names);
+    collect_names(rhs, &mut names);
+    let is_name = |e: &Expr| matches!(e.kind, ExprKind::Name(_));
+    let map = crate::lang::SourceMap::new(ck.src);
+    let n = count(rhs, &is_name);
+    'outer: for k in 0..n.min(16) {
+        for other in &names {
+            let mut desc = String::new();
+            let e = rewrite_nth(rhs, k, &is_name, &mut |e| match &e.kind {
+                ExprKind::Name(old) if old != other => {
+                    let lc = map.line_col(e.span.start);
+                    desc = format!(
+                        "`{other}` in place of `{old}` (line {}, column {})",
+                        lc.line, lc.col
+                    );
+                    wrap(ExprKind::Name(other.clone()), e)
+                }
+                _ => e.clone(),
+            });
+            if desc.is_empty() {
+                continue;
+            }
+            slips.push(Variant {
+                expr: e,
+                on_left: false,
+                hint: format!("a variable slip: the step holds with {desc}"),
+            });
+            if slips.len() >= MAX_SLIP_VARIANTS {
+                break 'outer;
+            }
+        }
+    }
     let mut out: Vec<String> = Vec::new();
     for v in variants {
         let (l, r) = if v.on_left {
@@ -183,6 +232,13 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<String> 
         };
         if holds(ck, l, r) && !out.contains(&v.hint) {
             out.push(v.hint);
+        }
+    }
+    if out.is_empty() {
+        for v in slips {
+            if holds(ck, lhs, &v.expr) && !out.contains(&v.hint) {
+                out.push(v.hint);
+            }
         }
     }
     out
