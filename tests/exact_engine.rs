@@ -326,3 +326,22 @@ fn special_angles_pi_over_n_and_their_halvings_are_exact() {
         "π/7 is not constructible"
     );
 }
+
+#[test]
+fn many_radicals_never_make_an_identity_false() {
+    // Eleven independent square roots, then √2 √3 against √6: the tower search may give up
+    // (an error), but it must never decide the identity wrongly.
+    let src = "show √5 + √7 + √11 + √13 + √17 + √19 + √23 + √29 + √31 + √37 + √41\nclaim √2 √3 ≠ √6\nclaim √2 √3 = √6\n";
+    let t = check_source("t.proof", src);
+    let v: Vec<Verdict> = t.steps().map(|s| s.verdict).collect();
+    assert!(
+        v[0] != Verdict::Verified,
+        "{}",
+        quatlab::render::text_file(&t)
+    );
+    assert!(
+        v[1] != Verdict::Refuted,
+        "{}",
+        quatlab::render::text_file(&t)
+    );
+}

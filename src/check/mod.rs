@@ -43,7 +43,7 @@ pub fn check_source(path: &str, src: &str) -> FileTrace {
             }
         })
         .collect();
-    let mut ck = Checker::new(path, src, &file);
+    let mut ck = Checker::new(path, src);
     ck.run(&file);
     FileTrace {
         path: path.to_string(),
@@ -224,8 +224,8 @@ pub fn fmt_diff(x: f64) -> String {
 }
 
 impl<'a> Checker<'a> {
-    fn new(path: &'a str, src: &'a str, file: &File) -> Self {
-        let mut ck = Checker {
+    fn new(path: &'a str, src: &'a str) -> Self {
+        Checker {
             path,
             src,
             env: Env::default(),
@@ -235,50 +235,7 @@ impl<'a> Checker<'a> {
             source: None,
             items: Vec::new(),
             last_eval: None,
-        };
-        ck.dens = ck.prescan(file);
-        ck
-    }
-
-    /// The base denominator of every angle, from a scan of the whole file.
-    fn prescan(&self, file: &File) -> HashMap<String, u32> {
-        let mut env = Env::default();
-        let mut out: HashMap<String, BigInt> = HashMap::new();
-        let mut scan = |e: &Expr, env: &Env| scan_angle_denominators(e, env, &mut out);
-        for st in &file.stmts {
-            match &st.kind {
-                StmtKind::Decl(d) => d.names.iter().for_each(|n| env.declare(&n.name, d.kind)),
-                StmtKind::Let(l) => {
-                    env.lets.insert(l.name.name.clone(), l.value.clone());
-                    scan(&l.value, &env);
-                }
-                StmtKind::Assume(Assume::Subst(s)) => {
-                    env.substs.push((s.target.name.clone(), s.value.clone()));
-                    scan(&s.value, &env);
-                }
-                StmtKind::Assume(Assume::NonZero { expr }) => scan(expr, &env),
-                StmtKind::Show(e) => scan(e, &env),
-                StmtKind::Claim(c) => {
-                    scan(&c.first, &env);
-                    for it in &c.items {
-                        match it {
-                            ChainItem::Step(s) => scan(&s.expr, &env),
-                            ChainItem::With(w) => {
-                                for s in &w.substs {
-                                    env.substs.push((s.target.name.clone(), s.value.clone()));
-                                    scan(&s.value, &env);
-                                }
-                            }
-                            ChainItem::Invalid { .. } => {}
-                        }
-                    }
-                }
-                _ => {}
-            }
         }
-        out.into_iter()
-            .map(|(k, v)| (k, v.to_u32().unwrap_or(1).clamp(1, 64)))
-            .collect()
     }
 
     fn text(&self, span: Span) -> String {
@@ -335,10 +292,62 @@ impl<'a> Checker<'a> {
 
     fn eval_f64(&self, e: &Expr, pt: &Point) -> Result<Value<f64>, EvalError> {
         let mut dom = F64Domain::at(&self.sec.ctx, pt);
+        dom.dens = self.dens.clone();
         Evaluator::new(&self.env, &mut dom).eval(e)
     }
 
+    /// The base denominator of every angle for one statement: the least common multiple of
+    /// the denominators its trigonometric arguments use, through the `let`s it refers to and
+    /// the substitutions in force. Each statement is decided on its own, so one statement's
+    /// `θ/64` does not make another's `cos θ` a polynomial of degree 64.
+    fn dens_for(&self, st: &Stmt) -> HashMap<String, u32> {
+        let mut exprs: Vec<&Expr> = Vec::new();
+        match &st.kind {
+            StmtKind::Let(l) => exprs.push(&l.value),
+            StmtKind::Assume(Assume::Subst(s)) => exprs.push(&s.value),
+            StmtKind::Assume(Assume::NonZero { expr }) => exprs.push(expr),
+            StmtKind::Show(e) => exprs.push(e),
+            StmtKind::Claim(c) => {
+                exprs.push(&c.first);
+                for it in &c.items {
+                    match it {
+                        ChainItem::Step(s) => exprs.push(&s.expr),
+                        ChainItem::With(w) => exprs.extend(w.substs.iter().map(|s| &s.value)),
+                        ChainItem::Invalid { .. } => {}
+                    }
+                }
+            }
+            _ => {}
+        }
+        exprs.extend(self.env.substs.iter().map(|(_, e)| e));
+        // The `let`s reachable from these expressions.
+        let mut seen: Vec<String> = Vec::new();
+        let mut i = 0;
+        while i < exprs.len() {
+            let mut names = Vec::new();
+            collect_names(exprs[i], &mut names);
+            for n in names {
+                if !seen.contains(&n) {
+                    if let Some(e) = self.env.lets.get(&n) {
+                        exprs.push(e);
+                    }
+                    seen.push(n);
+                }
+            }
+            i += 1;
+        }
+        let mut out: HashMap<String, BigInt> = HashMap::new();
+        for e in exprs {
+            scan_angle_denominators(e, &self.env, &mut out);
+        }
+        out.into_iter()
+            .map(|(k, v)| (k, v.to_u32().unwrap_or(u32::MAX).max(1)))
+            .collect()
+    }
+
     fn stmt(&mut self, st: &Stmt) {
+        self.dens = self.dens_for(st);
+        self.sec.ctx.reset_work();
         match &st.kind {
             StmtKind::Meta(m) => match m.key {
                 MetaKey::Title => self.title = Some(m.text.clone()),
@@ -816,9 +825,11 @@ impl<'a> Checker<'a> {
     /// A substitution that replaces some but not all components of a unit-constrained symbol
     /// would leave the others constrained by a relation that mentions the replaced one, which
     /// the normal form cannot see; such a step is an error rather than a wrong verdict.
-    fn unit_conflict(&self) -> Option<String> {
+    fn unit_conflict(&mut self) -> Option<String> {
+        let units = self.sec.units.clone();
         let active = |n: &str| self.env.substs.iter().any(|(k, _)| k == n);
-        for (shown, comps) in &self.sec.units {
+        let mut full: Vec<(String, Vec<String>)> = Vec::new();
+        for (shown, comps) in &units {
             let covered = comps
                 .iter()
                 .filter(|c| {
@@ -834,6 +845,32 @@ impl<'a> Checker<'a> {
             if covered > 0 && covered < comps.len() {
                 return Some(format!(
                     "the unit constraint |{shown}| = 1 and a substitution for only some of its components cannot be combined; substitute all of its components, or state the constraint on the remaining ones"
+                ));
+            }
+            if covered == comps.len() {
+                full.push((shown.clone(), comps.clone()));
+            }
+        }
+        // When every component is substituted, the substituted values must themselves satisfy
+        // the constraint, or the claim would be decided off the assumption set.
+        for (shown, comps) in full {
+            let mut sum = Ex::zero();
+            for c in &comps {
+                let e = Expr::new(ExprKind::Name(c.clone()), Span::new(0, 0));
+                match self.eval_exact(&e) {
+                    Ok(Value::Scalar(x)) => sum = sum + x.clone() * x,
+                    _ => {
+                        return Some(format!(
+                            "the substitution for the components of {shown} cannot be evaluated"
+                        ))
+                    }
+                }
+            }
+            let d = sum.clone() - Ex::one();
+            if !matches!(d.zero_decision(), Ok(crate::exact::ex::ZeroDecision::Zero)) {
+                return Some(format!(
+                    "the substitution for {shown} does not keep the unit constraint |{shown}| = 1 (under it |{shown}|² = {}); the step would be decided off the assumptions",
+                    sum.display()
                 ));
             }
         }
@@ -1028,6 +1065,34 @@ impl<'a> Checker<'a> {
             }
         }
         let gens = self.sec.ctx.gens();
+        // The symbols under a symbolic square root (and under the root an unknown sign stands
+        // for) occur too, through it.
+        let mut i = 0;
+        while i < used.len() {
+            let v = used[i];
+            let mut more: Vec<Var> = Vec::new();
+            if let Some(g) = gens.get(v as usize) {
+                if g.kind == GenKind::SymRadical {
+                    if let Some(r) = &g.rel {
+                        more.extend(r.vars());
+                    }
+                }
+                if g.kind == GenKind::Sign {
+                    if let Some((r, d)) = self.sec.ctx.sign_root(v) {
+                        more.extend(r.vars());
+                        if let Some(d) = d {
+                            more.extend(d.vars());
+                        }
+                    }
+                }
+            }
+            for m in more {
+                if !used.contains(&m) {
+                    used.push(m);
+                }
+            }
+            i += 1;
+        }
         // A unit constraint's eliminated component is shown with the others.
         let mut extra = Vec::new();
         for v in &used {
@@ -1172,12 +1237,21 @@ impl<'a> Checker<'a> {
             Some((fs, _)) => {
                 let f = show_components(&fs.iter().map(|v| fmt_f64(*v)).collect::<Vec<_>>(), shape);
                 let err = if numeric {
-                    let d = fs
-                        .iter()
-                        .zip(&vals)
-                        .map(|(a, b)| (a - b.to_f64()).abs())
-                        .fold(0.0, f64::max);
-                    Some(fmt_diff(d))
+                    // f64 − exact, computed exactly (the f64 value is a rational) and then
+                    // rounded: the signed rounding error of the largest magnitude.
+                    let mut worst = 0.0f64;
+                    for (a, b) in fs.iter().zip(&vals) {
+                        let Some(fa) = num_rational::BigRational::from_float(*a) else {
+                            continue;
+                        };
+                        let d = with_ctx(&self.sec.ctx, || {
+                            (Ex::from_rational(&fa) - b.clone()).to_f64()
+                        });
+                        if d.abs() > worst.abs() {
+                            worst = d;
+                        }
+                    }
+                    Some(fmt_diff(worst))
                 } else {
                     None
                 };
@@ -1193,6 +1267,14 @@ impl<'a> Checker<'a> {
             float_error,
         }));
     }
+}
+
+/// The names in an expression.
+fn collect_names(e: &Expr, out: &mut Vec<String>) {
+    if let ExprKind::Name(n) = &e.kind {
+        out.push(n.clone());
+    }
+    crate::lang::eval::for_each_child(e, &mut |c| collect_names(c, out));
 }
 
 /// Pairs up the branches of a case split (or the single values).

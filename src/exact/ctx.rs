@@ -21,9 +21,31 @@ use std::fmt;
 pub const MAX_GENERATORS: usize = 128;
 /// The most numeric radicals a tower may hold.
 pub const MAX_RADICALS: usize = 16;
-/// The most term operations (products of terms, terms reduced) one context may perform: a
-/// blow-up becomes an error after a few seconds instead of running on.
-pub const WORK_LIMIT: u64 = 2_000_000_000;
+/// The most recursive steps of one square-root search in a tower.
+pub const SQRT_SEARCH_BUDGET: usize = 1 << 15;
+/// The most terms of a radicand whose square root is searched for.
+pub const MAX_SQRT_TERMS: usize = 2000;
+/// The most term operations (products of terms weighted by coefficient size) one statement
+/// may perform: a blow-up becomes an error after a few seconds instead of running on.
+pub const WORK_LIMIT: u64 = 200_000_000;
+
+/// The cost of `a · b` in term operations, weighted by the size of the coefficients (a product
+/// of two big integers of k words each costs about k² word products).
+pub fn mul_cost(a: &Poly, b: &Poly) -> u64 {
+    let words = |p: &Poly| -> u64 {
+        p.coeffs()
+            .iter()
+            .map(|c| match c {
+                Q::Small(..) => 1,
+                // Big-integer arithmetic costs far more than the inline fast path.
+                Q::Big(r) => 8 * (1 + (r.numer().bits() + r.denom().bits()) / 64),
+            })
+            .max()
+            .unwrap_or(1)
+    };
+    let terms = (a.len() as u64).saturating_mul(b.len() as u64);
+    terms.saturating_mul(words(a).saturating_mul(words(b)))
+}
 
 /// What a generator stands for.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -132,16 +154,22 @@ pub type XResult<T> = Result<T, ExactError>;
 #[derive(Default)]
 pub struct Ctx {
     data: RefCell<CtxData>,
-    /// Term operations performed so far, against [`WORK_LIMIT`].
-    work: std::cell::Cell<u64>,
+    /// Term operations performed so far, against [`WORK_LIMIT`]; shared with forks, so that
+    /// evaluating at witness points counts against the same budget.
+    work: std::rc::Rc<std::cell::Cell<u64>>,
+    /// A scratch copy for evaluating at points (see [`Ctx::fork`]).
+    point_mode: bool,
 }
 
-#[derive(Default)]
+#[derive(Default, Clone)]
 struct CtxData {
     gens: Vec<Gen>,
     by_name: HashMap<String, Var>,
     radicals: HashMap<Poly, Var>,
     signs: HashMap<Poly, Var>,
+    /// For each sign generator σ: the value `r` (and the denominator `d`, if any) such that
+    /// the principal root it stands for is `|r / d|`, so that σ = sign(r / d) at a point.
+    sign_roots: HashMap<Var, (Poly, Option<Poly>)>,
 }
 
 impl fmt::Debug for Ctx {
@@ -154,6 +182,17 @@ impl Ctx {
     /// An empty context.
     pub fn new() -> Ctx {
         Ctx::default()
+    }
+
+    /// A scratch copy for evaluating at a point: the numeric radicals that the point's values
+    /// need are added to the copy, never to the context the claims are decided in. At a point
+    /// every value is a number, so only the numeric tower (a field) matters there.
+    pub fn fork(&self) -> Ctx {
+        Ctx {
+            data: RefCell::new(self.data.borrow().clone()),
+            work: self.work.clone(),
+            point_mode: true,
+        }
     }
 
     /// The number of generators.
@@ -293,13 +332,20 @@ impl Ctx {
 
     /// The unknown sign of the square root of `radicand`: the same radicand always gets the
     /// same sign generator, because `√r` is one fixed value however often it is written.
-    pub fn sign_for(&self, radicand: &Poly) -> XResult<Var> {
+    pub fn sign_for(&self, radicand: &Poly, root: &Poly, den: Option<&Poly>) -> XResult<Var> {
         if let Some(v) = self.data.borrow().signs.get(radicand) {
             return Ok(*v);
         }
         let v = self.new_sign()?;
-        self.data.borrow_mut().signs.insert(radicand.clone(), v);
+        let mut d = self.data.borrow_mut();
+        d.signs.insert(radicand.clone(), v);
+        d.sign_roots.insert(v, (root.clone(), den.cloned()));
         Ok(v)
+    }
+
+    /// What sign generator `v` is the sign of: `(r, d)` with σ = sign(r / d).
+    pub fn sign_root(&self, v: Var) -> Option<(Poly, Option<Poly>)> {
+        self.data.borrow().sign_roots.get(&v).cloned()
     }
 
     /// Reduces `p` to normal form.
@@ -322,8 +368,13 @@ impl Ctx {
 
     /// `a · b` in normal form.
     pub fn mul(&self, a: &Poly, b: &Poly) -> XResult<Poly> {
-        self.charge((a.len() as u64).saturating_mul(b.len() as u64))?;
+        self.charge(mul_cost(a, b))?;
         self.reduce_owned(a.mul(b)?)
+    }
+
+    /// Starts a new work budget (the checker gives each statement its own).
+    pub fn reset_work(&self) {
+        self.work.set(0);
     }
 
     /// Counts `n` term operations against [`WORK_LIMIT`].
@@ -431,13 +482,23 @@ impl Ctx {
     /// A square root of `x` (normal form) in the current ring, up to sign, if one exists.
     /// Every root returned has been verified by squaring.
     pub fn sqrt_in_ring(&self, x: &Poly) -> XResult<Option<Poly>> {
+        // Deciding whether a large polynomial is a square costs about the square of its size;
+        // beyond the limit the root is an error, never a guess (a missed square would make
+        // zero tests unsound).
+        if x.len() > MAX_SQRT_TERMS {
+            return Err(ExactError::Other(format!(
+                "the square root of a polynomial with {} terms exceeds the limit of {MAX_SQRT_TERMS} terms",
+                x.len()
+            )));
+        }
+        self.charge((x.len() as u64).saturating_mul(x.len() as u64))?;
         let numeric = self.is_numeric(x);
         let levels: Vec<(Var, Poly, bool)> = self
             .tower_levels()
             .into_iter()
             .filter(|(_, _, is_num)| !numeric || *is_num)
             .collect();
-        let mut budget = 4096usize;
+        let mut budget = SQRT_SEARCH_BUDGET;
         let r = self.sqrt_rec(x, &levels, &mut budget)?;
         if let Some(r) = &r {
             let sq = self.mul(r, r)?;
@@ -455,7 +516,11 @@ impl Ctx {
         budget: &mut usize,
     ) -> XResult<Option<Poly>> {
         if *budget == 0 {
-            return Ok(None);
+            // Giving up must not read as "not a square": that would let a new radical make the
+            // ring a non-domain and zero tests unsound.
+            return Err(ExactError::Other(format!(
+                "the square-root search exceeds its limit of {SQRT_SEARCH_BUDGET} steps (too many independent square roots in one section)"
+            )));
         }
         *budget -= 1;
         if x.is_zero() {
@@ -512,11 +577,59 @@ impl Ctx {
         Ok(None)
     }
 
+    /// In a multiquadratic extension, `y` is a square exactly when `y` times the product of
+    /// some of the symbolic radicands already adjoined is one. Such a `y` must not get a
+    /// generator of its own (the ring would stop being a domain); that case is reported as an
+    /// error instead of guessed.
+    fn check_independent(&self, y: &Poly) -> XResult<()> {
+        if self.point_mode && self.is_numeric(y) {
+            return Ok(());
+        }
+        let existing: Vec<(Var, Poly)> = {
+            let d = self.data.borrow();
+            d.gens
+                .iter()
+                .enumerate()
+                .filter(|(_, g)| g.kind == GenKind::SymRadical)
+                .filter_map(|(i, g)| g.rel.clone().map(|r| (i as Var, r)))
+                .collect()
+        };
+        if existing.len() > 10 {
+            return Err(ExactError::Other(
+                "too many symbolic square roots in one section".into(),
+            ));
+        }
+        for mask in 1u32..(1 << existing.len()) {
+            let mut p = y.clone();
+            let mut names = Vec::new();
+            for (k, (v, r)) in existing.iter().enumerate() {
+                if mask >> k & 1 == 1 {
+                    p = self.mul(&p, r)?;
+                    names.push(self.display(&Poly::var(*v)));
+                }
+            }
+            if self.sqrt_in_ring(&p)?.is_some() {
+                let shown = self.display(y);
+                let root = if y.len() > 1 {
+                    format!("√({shown})")
+                } else {
+                    format!("√{shown}")
+                };
+                return Err(ExactError::Other(format!(
+                    "{root} is determined by the square roots already in use ({}); write it in terms of them",
+                    names.join(", ")
+                )));
+            }
+        }
+        Ok(())
+    }
+
     /// A new radical generator `√r` (the caller has checked that `r` is not a square).
     fn new_radical(&self, r: Poly, numeric: bool) -> XResult<Var> {
         if let Some(v) = self.data.borrow().radicals.get(&r) {
             return Ok(*v);
         }
+        self.check_independent(&r)?;
         if numeric {
             let count = self
                 .data
@@ -588,10 +701,39 @@ impl Ctx {
                 let r = if self.sign(&r)? < 0 { r.neg() } else { r };
                 return Ok((r, true));
             }
+            // A root that is one term with even powers of the free symbols and any powers of
+            // (non-negative) radicals has a known sign: x², √2 √(x² + 1).
+            if let Some(sign) = self.monomial_sign(&r) {
+                return Ok((if sign < 0 { r.neg() } else { r }, true));
+            }
             return Ok((r, false));
         }
         let g = self.new_radical(y, false)?;
         Ok((Poly::var(g).scale(&a), true))
+    }
+
+    /// The sign of a one-term polynomial whose free symbols all have even exponents and whose
+    /// other generators are non-negative radicals; `None` otherwise.
+    fn monomial_sign(&self, r: &Poly) -> Option<i32> {
+        if r.len() != 1 {
+            return None;
+        }
+        let t = r.leading()?;
+        let d = self.data.borrow();
+        for (v, e) in t.vars() {
+            match d.gens.get(v as usize).map(|g| &g.kind) {
+                Some(GenKind::NumRadical | GenKind::SymRadical) => {}
+                Some(
+                    GenKind::Free
+                    | GenKind::Cos { .. }
+                    | GenKind::Sin { .. }
+                    | GenKind::Unit { .. }
+                    | GenKind::AngleValue { .. },
+                ) if e % 2 == 0 => {}
+                _ => return None,
+            }
+        }
+        Some(t.coeff.signum())
     }
 
     /// Writes `x = a² y` with `a` a positive rational and `y` having integer coefficients

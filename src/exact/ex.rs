@@ -90,6 +90,15 @@ impl Ex {
         }
     }
 
+    /// The same value in another context that holds at least this value's generators (a
+    /// [`Ctx::fork`] of its own).
+    pub fn rehome(&self, ctx: &Rc<Ctx>) -> Ex {
+        Ex {
+            ctx: Some(ctx.clone()),
+            val: self.val.clone(),
+        }
+    }
+
     /// The error this value carries, if any.
     pub fn err(&self) -> Option<&ExactError> {
         self.val.as_ref().err().map(|e| &**e)
@@ -154,14 +163,14 @@ impl Ex {
 
     fn mul_in(ctx: &Option<Rc<Ctx>>, a: &Poly, b: &Poly) -> XResult<Poly> {
         if let Some(c) = ctx {
-            c.charge((a.len() as u64).saturating_mul(b.len() as u64))?;
+            c.charge(super::ctx::mul_cost(a, b))?;
         }
         Ex::reduce_in(ctx, a.mul(b)?)
     }
 
     fn mul_owned_in(ctx: &Option<Rc<Ctx>>, a: Poly, b: Poly) -> XResult<Poly> {
         if let Some(c) = ctx {
-            c.charge((a.len() as u64).saturating_mul(b.len() as u64))?;
+            c.charge(super::ctx::mul_cost(&a, &b))?;
         }
         Ex::reduce_in(ctx, a.mul_owned(b)?)
     }
@@ -338,6 +347,10 @@ impl Ex {
             Err(_) => return self.clone(),
         };
         let run = || -> XResult<(Poly, Poly)> {
+            if let Some(c) = &self.ctx {
+                // Each term becomes a product of powers of the images.
+                c.charge(16 * (f.num.len() + f.den.len()) as u64)?;
+            }
             let n = Ex::reduce_in(&self.ctx, f.num.substitute(img)?)?;
             let d = Ex::reduce_in(&self.ctx, f.den.substitute(img)?)?;
             Ok((n, d))
@@ -480,7 +493,7 @@ impl Ex {
                     Some(d) => radicand.mul(d)?,
                     None => radicand.clone(),
                 };
-                let s = c.sign_for(&key)?;
+                let s = c.sign_for(&key, &root, den.as_ref())?;
                 root = c.mul(&root, &Poly::var(s))?;
             }
             let out = Ex::make(

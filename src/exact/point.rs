@@ -19,11 +19,14 @@ use std::rc::Rc;
 pub struct Point {
     /// The exact image of each assigned generator (numbers in the context's tower).
     pub images: HashMap<Var, Poly>,
-    /// The real value of each angle's base parameter, for `f64` trigonometry: angle name →
-    /// `(den, value of the angle itself in radians)`.
-    pub angles: HashMap<String, f64>,
+    /// The real value of each angle, for `f64` trigonometry, keyed by the angle's name and the
+    /// denominator of its base (`θ` with base `θ/2`): the angle in radians consistent with the
+    /// exact cosine and sine of that base at the point.
+    pub angles: HashMap<(String, u32), f64>,
     /// Readable assignments, in generator order: `(name, value)`.
     pub shown: Vec<(String, String)>,
+    /// The scratch context the images live in (a fork of the claim's context).
+    pub ctx: Option<Rc<Ctx>>,
 }
 
 /// A small deterministic generator, so that traces are the same on every machine.
@@ -70,7 +73,12 @@ fn q_to_f64(q: &Q) -> f64 {
 
 /// Chooses a point for every generator of `ctx` (unknown signs take `signs`, default `+1`).
 /// `attempt` varies the point; attempt 0 uses the smallest values.
-pub fn choose_point(ctx: &Rc<Ctx>, attempt: u64, signs: &[(Var, i64)]) -> XResult<Point> {
+pub fn choose_point(base: &Rc<Ctx>, attempt: u64, signs: &[(Var, i64)]) -> XResult<Point> {
+    let ctx = &Rc::new(base.fork());
+    super::ex::with_ctx(ctx, || choose_in(ctx, attempt, signs))
+}
+
+fn choose_in(ctx: &Rc<Ctx>, attempt: u64, signs: &[(Var, i64)]) -> XResult<Point> {
     let mut rng = Rng::new(attempt.wrapping_add(1));
     let spread = 2 + (attempt as i64) / 3;
     let gens = ctx.gens();
@@ -87,7 +95,11 @@ pub fn choose_point(ctx: &Rc<Ctx>, attempt: u64, signs: &[(Var, i64)]) -> XResul
                 pt.images.insert(v, Poly::constant(q));
             }
             GenKind::Cos { angle, den } => {
-                let t = rng.small_rational(spread);
+                // t = ±1 is a quarter turn of the base (cos = 0), a degenerate sample.
+                let mut t = rng.small_rational(spread);
+                while t.mul(&t).is_one() {
+                    t = rng.small_rational(spread);
+                }
                 let t2 = t.mul(&t);
                 let d = Q::ONE.add(&t2);
                 let c = Q::ONE.sub(&t2).div(&d).unwrap_or(Q::ONE);
@@ -101,7 +113,7 @@ pub fn choose_point(ctx: &Rc<Ctx>, attempt: u64, signs: &[(Var, i64)]) -> XResul
                     done[sv] = true;
                 }
                 let base = q_to_f64(&s).atan2(q_to_f64(&c));
-                pt.angles.insert(angle.clone(), base * *den as f64);
+                pt.angles.insert((angle.clone(), *den), base * *den as f64);
             }
             GenKind::Sin { .. } => {
                 // Reached only if the cosine was not created first, which cannot happen.
@@ -138,7 +150,26 @@ pub fn choose_point(ctx: &Rc<Ctx>, attempt: u64, signs: &[(Var, i64)]) -> XResul
                 pt.images.insert(v, root);
             }
             GenKind::Sign => {
-                let s = signs.iter().find(|(w, _)| *w == v).map_or(1, |(_, s)| *s);
+                // An unknown sign is the sign of the root it was written for, evaluated at the
+                // point, so the exact values at a witness are the principal roots (as in f64).
+                let actual = match ctx.sign_root(v) {
+                    Some((root, den)) => {
+                        let at = |p: &Poly| -> XResult<i32> {
+                            let val =
+                                ctx.reduce(&p.substitute(&|w| pt.images.get(&w).cloned())?)?;
+                            ctx.sign(&val)
+                        };
+                        let sr = at(&root)?;
+                        let sd = match &den {
+                            Some(d) => at(d)?,
+                            None => 1,
+                        };
+                        Some(if sr * sd < 0 { -1 } else { 1 })
+                    }
+                    None => None,
+                };
+                let s = actual
+                    .unwrap_or_else(|| signs.iter().find(|(w, _)| *w == v).map_or(1, |(_, s)| *s));
                 pt.images.insert(v, Poly::int(s));
             }
         }
@@ -152,13 +183,19 @@ pub fn choose_point(ctx: &Rc<Ctx>, attempt: u64, signs: &[(Var, i64)]) -> XResul
             pt.shown.push((g.name.clone(), ctx.display(p)));
         }
     }
+    pt.ctx = Some(ctx.clone());
     Ok(pt)
 }
 
 impl Point {
     /// The exact value of `x` at this point.
     pub fn eval(&self, x: &Ex) -> Ex {
-        x.substitute(&|v| self.images.get(&v).cloned())
+        match &self.ctx {
+            Some(c) => super::ex::with_ctx(c, || {
+                x.rehome(c).substitute(&|v| self.images.get(&v).cloned())
+            }),
+            None => x.substitute(&|v| self.images.get(&v).cloned()),
+        }
     }
 
     /// The `f64` value of generator `v` at this point.

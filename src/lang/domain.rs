@@ -51,10 +51,15 @@ impl Domain for ExactDomain {
         let mut z = (Ex::one(), Ex::zero());
         for (name, c) in &a.terms {
             let d = self.dens.get(name).copied().unwrap_or(1);
+            if d > 64 {
+                return Err(format!(
+                    "the angle {name} appears with denominators whose least common multiple is {d}; at most 64 is supported in one statement"
+                ));
+            }
             let k = c * BigRational::from_integer(BigInt::from(d));
             if !k.is_integer() {
                 return Err(format!(
-                    "internal: the angle {name} needs a base finer than {name}/{d}"
+                    "the angle {name} is used with a denominator that the statement's scan did not see (its base is {name}/{d}); write that angle out in the statement"
                 ));
             }
             let k = k
@@ -102,6 +107,23 @@ impl Domain for ExactDomain {
     }
 
     fn slerp(&mut self, q0: &Quat<Ex>, q1: &Quat<Ex>, t: &Ex) -> Result<Quat<Ex>, String> {
+        for (name, q) in [("first", q0), ("second", q1)] {
+            let n2 = q.norm2();
+            if !matches!(
+                (n2.clone() - Ex::one()).zero_decision(),
+                Ok(crate::exact::ex::ZeroDecision::Zero)
+            ) {
+                return Err(format!(
+                    "slerp interpolates unit quaternions, but the {name} has |q|² = {}",
+                    n2.display()
+                ));
+            }
+        }
+        if !t.is_numeric() {
+            return Err(
+                "exact slerp needs a numeric parameter t = k/2^m (such as 1/2 or 3/8)".into(),
+            );
+        }
         geom::slerp(q0, q1, t).map_err(|e| e.to_string())
     }
 
@@ -110,9 +132,18 @@ impl Domain for ExactDomain {
             Ok(q) => Ok(Value::Quat(q)),
             Err(GeomError::BranchUndecided) => {
                 let branches = geom::robust_branches(m)?;
+                // A branch whose selector 4 q_c² is identically zero is never the largest (the
+                // four selectors add up to 4), so it is not part of the case split.
+                let live = |b: &geom::Branch<Ex>| {
+                    !matches!(
+                        b.selector.zero_decision(),
+                        Ok(crate::exact::ex::ZeroDecision::Zero)
+                    )
+                };
                 Ok(Value::Branches(
                     branches
                         .into_iter()
+                        .filter(live)
                         .map(|b| {
                             (
                                 format!(
@@ -135,12 +166,16 @@ pub struct F64Domain {
     /// Component values by generator name.
     pub values: HashMap<String, f64>,
     /// Each angle's value in radians, consistent with its exact cosine and sine at the point.
-    pub angles: HashMap<String, f64>,
+    pub angles: HashMap<(String, u32), f64>,
+    /// The base denominator of each angle in the statement being evaluated.
+    pub dens: HashMap<String, u32>,
 }
 
 impl F64Domain {
     /// The domain at an exact point of `ctx`.
     pub fn at(ctx: &Ctx, pt: &Point) -> F64Domain {
+        // The point's images live in its own scratch context when it has one.
+        let ctx: &Ctx = pt.ctx.as_deref().unwrap_or(ctx);
         let mut values = HashMap::new();
         for (i, g) in ctx.gens().iter().enumerate() {
             if let Some(p) = pt.images.get(&(i as u32)) {
@@ -150,6 +185,7 @@ impl F64Domain {
         F64Domain {
             values,
             angles: pt.angles.clone(),
+            dens: HashMap::new(),
         }
     }
 }
@@ -166,7 +202,9 @@ impl Domain for F64Domain {
     fn trig(&mut self, a: &AngleVal) -> Result<(f64, f64), String> {
         let mut v = a.pi.to_f64().unwrap_or(f64::NAN) * std::f64::consts::PI;
         for (name, c) in &a.terms {
-            v += c.to_f64().unwrap_or(f64::NAN) * self.angles.get(name).copied().unwrap_or(0.0);
+            let d = self.dens.get(name).copied().unwrap_or(1);
+            v += c.to_f64().unwrap_or(f64::NAN)
+                * self.angles.get(&(name.clone(), d)).copied().unwrap_or(0.0);
         }
         Ok((v.cos(), v.sin()))
     }

@@ -1247,7 +1247,14 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                 let b = self.eval(&args[1])?;
                 let tv = self.eval(&args[2])?;
                 let t = self.as_scalar(tv, args[2].span, "the parameter of slerp")?;
-                match (a, b) {
+                // A scalar or a vector meets slerp as a quaternion, as everywhere.
+                let promote = |v: Value<D::S>| match v {
+                    v @ (Value::Scalar(_) | Value::Vector(_)) => to_quat(v)
+                        .map(Value::Quat)
+                        .unwrap_or(Value::Scalar(D::S::zero())),
+                    v => v,
+                };
+                match (promote(a), promote(b)) {
                     (Value::Quat(p), Value::Quat(q)) => self
                         .dom
                         .slerp(&p, &q, &t)
