@@ -108,21 +108,23 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<String> 
                     let mut args = args.clone();
                     let idx = if *func == Func::AxisAngle { 1 } else { 0 };
                     if let Some(a) = args.get_mut(idx) {
-                        let orig = ck_text(ck, a);
                         *a = match &a.kind {
                             ExprKind::Neg(inner) => (**inner).clone(),
                             _ => wrap(ExprKind::Neg(Box::new(a.clone())), a),
                         };
-                        let shown = crate::lang::to_source(a);
-                        let name = func.name();
-                        let conv = if matches!(func, Func::RotX | Func::RotY | Func::RotZ) {
-                            " (a matrix in the row-vector convention is the rotation by the negated angle in the column-vector one)"
-                        } else {
-                            ""
-                        };
-                        desc = format!("`{name}({shown})` in place of `{name}({orig})`{conv}");
                     }
-                    return wrap(ExprKind::Call { func: *func, args }, e);
+                    let call = wrap(ExprKind::Call { func: *func, args }, e);
+                    let conv = if matches!(func, Func::RotX | Func::RotY | Func::RotZ) {
+                        " (a matrix in the row-vector convention is the rotation by the negated angle in the column-vector one)"
+                    } else {
+                        ""
+                    };
+                    desc = format!(
+                        "`{}` in place of `{}`{conv}",
+                        crate::lang::to_source(&call),
+                        ck_text(ck, e)
+                    );
+                    return call;
                 }
                 e.clone()
             });

@@ -822,6 +822,23 @@ impl Ctx {
 
     // ----- display -----
 
+    /// A number shown over the common denominator of its (displayed) coefficients, as
+    /// `(√6 + √2)/4`; a single term or integer coefficients are shown as they are.
+    pub fn display_over_denominator(&self, p: &Poly) -> String {
+        let d = self.data.borrow();
+        let terms = display_terms(&d.gens, p);
+        let mut lcm = BigInt::one();
+        for (c, _) in &terms {
+            lcm = Q::lcm_denoms(&lcm, &c.denom());
+        }
+        if lcm.is_one() || terms.len() <= 1 {
+            return format_terms(&terms);
+        }
+        let k = Q::from_big(num_rational::BigRational::from_integer(lcm.clone()));
+        let scaled: Vec<(Q, String)> = terms.into_iter().map(|(c, b)| (c.mul(&k), b)).collect();
+        format!("({})/{}", format_terms(&scaled), lcm)
+    }
+
     /// Human-readable form of a polynomial, with radicals and symbol names.
     pub fn display(&self, p: &Poly) -> String {
         let d = self.data.borrow();
@@ -1040,37 +1057,28 @@ fn radical_interval(
 }
 
 fn display_poly(gens: &[Gen], p: &Poly) -> String {
-    if p.is_zero() {
-        return "0".to_string();
-    }
-    let mut out = String::new();
-    // The constant term first, as in `1 + √2` and `1 - cos θ`.
+    format_terms(&display_terms(gens, p))
+}
+
+/// The terms of `p` as shown: the constant term first (as in `1 + √2` and `1 - cos θ`), each
+/// with its coefficient and its product of symbols, products of square roots of integers
+/// merged (`√2 √3` as `√6`, `√2 √6` as `2 √3`).
+fn display_terms(gens: &[Gen], p: &Poly) -> Vec<(Q, String)> {
     let mut order: Vec<super::poly::Term<'_>> = p.terms().filter(|t| t.is_constant()).collect();
     order.extend(p.terms().filter(|t| !t.is_constant()));
-    for (i, t) in order.into_iter().enumerate() {
+    let int_radicand = |v: Var| -> Option<BigInt> {
+        let g = gens.get(v as usize)?;
+        if g.kind != GenKind::NumRadical {
+            return None;
+        }
+        let c = g.rel.as_ref()?.as_constant()?;
+        c.is_integer().then(|| c.numer())
+    };
+    let mut out = Vec::new();
+    for t in order {
         let mut c = t.coeff.clone();
-        let neg = c.signum() < 0;
-        if neg {
-            c = c.neg();
-        }
-        if i == 0 {
-            if neg {
-                out.push('-');
-            }
-        } else {
-            out.push_str(if neg { " - " } else { " + " });
-        }
         let mut vars = t.vars();
         let mut factors: Vec<String> = Vec::new();
-        // Products of square roots of integers are shown merged: √2 √3 as √6.
-        let int_radicand = |v: Var| -> Option<BigInt> {
-            let g = gens.get(v as usize)?;
-            if g.kind != GenKind::NumRadical {
-                return None;
-            }
-            let c = g.rel.as_ref()?.as_constant()?;
-            c.is_integer().then(|| c.numer())
-        };
         let merged: Vec<(Var, BigInt)> = vars
             .iter()
             .filter_map(|(v, _)| int_radicand(*v).map(|r| (*v, r)))
@@ -1087,7 +1095,6 @@ fn display_poly(gens: &[Gen], p: &Poly) -> String {
                 factors.push(format!("√{rest}"));
             }
         }
-        let vars_empty = vars.is_empty() && factors.is_empty();
         for (v, e) in &vars {
             let name = gens
                 .get(*v as usize)
@@ -1099,15 +1106,34 @@ fn display_poly(gens: &[Gen], p: &Poly) -> String {
                 _ => format!("{name}^{e}"),
             });
         }
-        let body = factors.join(" ");
-        if vars_empty {
+        out.push((c, factors.join(" ")));
+    }
+    out
+}
+
+fn format_terms(terms: &[(Q, String)]) -> String {
+    if terms.is_empty() {
+        return "0".to_string();
+    }
+    let mut out = String::new();
+    for (i, (c, body)) in terms.iter().enumerate() {
+        let neg = c.signum() < 0;
+        let c = if neg { c.neg() } else { c.clone() };
+        if i == 0 {
+            if neg {
+                out.push('-');
+            }
+        } else {
+            out.push_str(if neg { " - " } else { " + " });
+        }
+        if body.is_empty() {
             out.push_str(&c.to_string());
         } else if c.is_one() {
-            out.push_str(&body);
+            out.push_str(body);
         } else if c.is_integer() {
             out.push_str(&format!("{c} {body}"));
         } else {
-            // a/b x is written (a/b) x, but 1/b x as x/b.
+            // a/b x is written a x/b, and 1/b x as x/b.
             let n = c.numer();
             let d = c.denom();
             if n.is_one() {

@@ -380,17 +380,11 @@ impl Ex {
             return shown;
         }
         if f.den.as_constant().is_some() {
-            // Pull a common denominator out of the coefficients: (√6 + √2)/4.
-            let mut lcm = num_bigint::BigInt::from(1);
-            for c in f.num.coeffs() {
-                lcm = Q::lcm_denoms(&lcm, &c.denom());
-            }
-            if lcm == num_bigint::BigInt::from(1) || f.num.len() <= 1 {
-                return show(&f.num);
-            }
-            let k = Q::from_big(BigRational::from_integer(lcm.clone()));
-            let scaled = f.num.scale(&k);
-            return format!("({})/{}", show(&scaled), lcm);
+            // A common denominator pulled out of the coefficients: (√6 + √2)/4.
+            return match &self.ctx {
+                Some(c) => c.display_over_denominator(&f.num),
+                None => show(&f.num),
+            };
         }
         let wrap = |s: String, p: &Poly| if p.len() > 1 { format!("({s})") } else { s };
         format!(

@@ -294,7 +294,7 @@ fn step(out: &mut String, file: usize, s: &StepTrace) {
         let lines: Vec<String> = s.across.iter().map(|l| l.to_string()).collect();
         let _ = write!(
             out,
-            "<p class=\"meta\">Checked against line {}, across refuted line {}.</p>",
+            "<p class=\"meta\">Checked against line {}, across failed line {}.</p>",
             s.against_line,
             lines.join(", ")
         );

@@ -227,7 +227,7 @@ fn step(out: &mut String, file: usize, s: &StepTrace) {
         line(
             out,
             format!(
-                "Checked against line {}, across refuted line {}.",
+                "Checked against line {}, across failed line {}.",
                 s.against_line,
                 lines.join(", ")
             ),

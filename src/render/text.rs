@@ -86,7 +86,7 @@ fn step(out: &mut String, s: &StepTrace) {
         let lines: Vec<String> = s.across.iter().map(|l| l.to_string()).collect();
         let _ = writeln!(
             out,
-            "     |     checked against line {} (across refuted line {})",
+            "     |     checked against line {} (across failed line {})",
             s.against_line,
             lines.join(", ")
         );
