@@ -345,3 +345,13 @@ fn many_radicals_never_make_an_identity_false() {
         quatlab::render::text_file(&t)
     );
 }
+
+#[test]
+fn a_byte_order_mark_is_not_text() {
+    let t = check_source("t.proof", "\u{feff}quaternion p, q\nclaim (p q)* = q* p*\n");
+    assert!(t.syntax_errors.is_empty());
+    assert_eq!(
+        t.steps().map(|s| s.verdict).collect::<Vec<_>>(),
+        [Verdict::Verified]
+    );
+}

@@ -29,6 +29,8 @@ const WITNESS_TRIES: u64 = 40;
 
 /// Checks the source of one proof file.
 pub fn check_source(path: &str, src: &str) -> FileTrace {
+    // A byte-order mark is not part of the text.
+    let src = src.strip_prefix('\u{feff}').unwrap_or(src);
     let (file, diags) = crate::lang::parse(src);
     let map = SourceMap::new(src);
     let syntax_errors = diags
