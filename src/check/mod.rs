@@ -810,6 +810,7 @@ impl<'a> Checker<'a> {
     fn side_conditions(&self, conds: &[Poly]) -> Vec<SideCondition> {
         conds
             .iter()
+            .filter(|c| !self.never_zero(c))
             .map(|c| {
                 let c = self.simplify_condition(c);
                 let assumed = self.sec.nonzero.iter().any(|(_, p)| {
@@ -877,6 +878,30 @@ impl<'a> Checker<'a> {
             }
         }
         None
+    }
+
+    /// Whether `c` is visibly positive for every real value: a positive constant plus terms
+    /// with positive coefficients and even powers only (`1 + a²`). Such a condition is not a
+    /// condition and is not reported.
+    fn never_zero(&self, c: &Poly) -> bool {
+        let c = self.simplify_condition(c);
+        let gens = self.sec.ctx.gens();
+        let real = |v: Var| {
+            matches!(
+                gens.get(v as usize).map(|g| &g.kind),
+                Some(
+                    GenKind::Free
+                        | GenKind::Cos { .. }
+                        | GenKind::Sin { .. }
+                        | GenKind::Unit { .. }
+                        | GenKind::AngleValue { .. }
+                )
+            )
+        };
+        c.constant_term().signum() > 0
+            && c.terms().all(|t| {
+                t.coeff.signum() > 0 && t.vars().iter().all(|(v, e)| e % 2 == 0 && real(*v))
+            })
     }
 
     /// A side condition `c ≠ 0` without the factors that never vanish: unknown signs (`σ = ±1`)
@@ -1204,6 +1229,30 @@ impl<'a> Checker<'a> {
                     line: st.line,
                     expr: self.text(e.span),
                     exact: txt,
+                    float: String::new(),
+                    float_error: None,
+                }));
+                return;
+            }
+            Value::Branches(bs) => {
+                // A case split is shown branch by branch, each under its own side condition.
+                let parts: Vec<String> = bs
+                    .iter()
+                    .filter_map(|(label, b)| {
+                        let (vals, shape) = flatten(b)?;
+                        let shown = with_ctx(&self.sec.ctx, || {
+                            show_components(
+                                &vals.iter().map(|x| x.display()).collect::<Vec<_>>(),
+                                shape,
+                            )
+                        });
+                        Some(format!("{label}: {shown}"))
+                    })
+                    .collect();
+                self.items.push(Item::Show(ShowTrace {
+                    line: st.line,
+                    expr: self.text(e.span),
+                    exact: parts.join("; "),
                     float: String::new(),
                     float_error: None,
                 }));

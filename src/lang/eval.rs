@@ -1573,9 +1573,19 @@ fn rational_literal(e: &Expr) -> Option<BigRational> {
 /// Collects, for every angle, the least common multiple of the denominators of its
 /// coefficients in trigonometric arguments (halved inside `axis_angle`).
 pub fn scan_angle_denominators(e: &Expr, env: &Env, out: &mut HashMap<String, BigInt>) {
-    let mut record = |m: &BTreeMap<String, BigRational>, half: bool| {
+    scan_dens(e, env, out, false, 0);
+}
+
+/// The scan, `half` inside a square root or an extraction from a matrix (whose square roots of
+/// `1 + cos θ`-like values are exact only with the half angle as base), following `let`s there.
+fn scan_dens(e: &Expr, env: &Env, out: &mut HashMap<String, BigInt>, half: bool, depth: u32) {
+    // `depth` counts the `let`s followed, so a definition in terms of itself ends.
+    if depth > 16 {
+        return;
+    }
+    let mut record = |m: &BTreeMap<String, BigRational>, halve: bool| {
         for (n, c) in m {
-            let c = if half { c / rat(2) } else { c.clone() };
+            let c = if halve { c / rat(2) } else { c.clone() };
             let d = c.denom().abs();
             let e = out.entry(n.clone()).or_insert_with(BigInt::one);
             *e = num_integer::Integer::lcm(&*e, &d);
@@ -1585,21 +1595,32 @@ pub fn scan_angle_denominators(e: &Expr, env: &Env, out: &mut HashMap<String, Bi
         ExprKind::Call { func, args } => {
             let angle_arg = match func {
                 Func::Sin | Func::Cos | Func::Tan | Func::RotX | Func::RotY | Func::RotZ => {
-                    args.first().map(|a| (a, false))
+                    args.first().map(|a| (a, half))
                 }
                 Func::AxisAngle => args.get(1).map(|a| (a, true)),
                 _ => None,
             };
-            if let Some((a, half)) = angle_arg {
+            if let Some((a, halve)) = angle_arg {
                 if let Some(m) = angle_coefficients(a, env, 0) {
-                    record(&m, half);
+                    record(&m, halve);
                 }
             }
+            let inner_half = half
+                || matches!(
+                    func,
+                    Func::Sqrt | Func::QuatFromMatrix | Func::QuatFromMatrixRobust | Func::Norm
+                );
             for a in args {
-                scan_angle_denominators(a, env, out);
+                scan_dens(a, env, out, inner_half, depth);
             }
         }
-        _ => for_each_child(e, &mut |c| scan_angle_denominators(c, env, out)),
+        ExprKind::Norm { arg, .. } => scan_dens(arg, env, out, true, depth),
+        ExprKind::Name(n) if half => {
+            if let Some(l) = env.lets.get(n) {
+                scan_dens(l, env, out, true, depth + 1);
+            }
+        }
+        _ => for_each_child(e, &mut |c| scan_dens(c, env, out, half, depth)),
     }
 }
 
