@@ -668,6 +668,7 @@ impl<'a> Checker<'a> {
         // A case split holds when every branch does.
         let pairs = branch_pairs(lv, rv);
         let mut all_conds: Vec<Poly> = Vec::new();
+        let mut labelled: Vec<(String, Poly)> = Vec::new();
         let mut failing: Option<Failing> = None;
         let mut ambiguous = false;
         let mut sides_for_float: Option<Sides> = None;
@@ -701,6 +702,9 @@ impl<'a> Checker<'a> {
                     if !all_conds.contains(c) {
                         all_conds.push(c.clone());
                     }
+                    if !labelled.iter().any(|(l, p)| *l == label && p == c) {
+                        labelled.push((label.clone(), c.clone()));
+                    }
                 }
             }
             match self.compare(&sides, rel) {
@@ -725,7 +729,7 @@ impl<'a> Checker<'a> {
                 }
             }
         }
-        tr.side_conditions = self.side_conditions(&all_conds);
+        tr.side_conditions = self.side_conditions(&labelled);
         let nonzero: Vec<Poly> = all_conds
             .iter()
             .cloned()
@@ -807,22 +811,30 @@ impl<'a> Checker<'a> {
         tr
     }
 
-    fn side_conditions(&self, conds: &[Poly]) -> Vec<SideCondition> {
-        conds
+    fn side_conditions(&self, conds: &[(String, Poly)]) -> Vec<SideCondition> {
+        let mut out: Vec<SideCondition> = conds
             .iter()
-            .filter(|c| !self.never_zero(c))
-            .map(|c| {
+            .filter(|(_, c)| !self.never_zero(c))
+            .map(|(label, c)| {
                 let c = self.simplify_condition(c);
                 let assumed = self.sec.nonzero.iter().any(|(_, p)| {
                     let p = self.simplify_condition(p);
                     c.div_exact(&p).is_some_and(|q| q.as_constant().is_some())
                 });
+                // In a case split, each branch has its own condition.
+                let within = if label.is_empty() {
+                    String::new()
+                } else {
+                    format!(", in {label}")
+                };
                 SideCondition {
-                    text: format!("{} ≠ 0", self.sec.ctx.display(&c)),
+                    text: format!("{} ≠ 0{within}", self.sec.ctx.display(&c)),
                     assumed,
                 }
             })
-            .collect()
+            .collect();
+        out.dedup();
+        out
     }
 
     /// A substitution that replaces some but not all components of a unit-constrained symbol

@@ -147,7 +147,7 @@ impl Domain for ExactDomain {
                         .map(|b| {
                             (
                                 format!(
-                                    "the branch on q_{} (largest)",
+                                    "the branch where q_{}² is largest",
                                     format!("{:?}", b.largest).to_lowercase()
                                 ),
                                 Value::Quat(b.q),
