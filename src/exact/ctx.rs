@@ -455,6 +455,7 @@ impl Ctx {
         if b.is_zero() {
             return Ok(None);
         }
+        self.charge(mul_cost(u, b))?;
         if self.is_numeric(b) {
             let bi = self.inv_numeric(b)?;
             return Ok(Some(self.mul(u, &bi)?));
@@ -515,6 +516,8 @@ impl Ctx {
         levels: &[(Var, Poly, bool)],
         budget: &mut usize,
     ) -> XResult<Option<Poly>> {
+        // Each step squares, divides and takes polynomial roots of polynomials of this size.
+        self.charge((x.len() as u64).saturating_mul(x.len() as u64).saturating_mul(4).max(1))?;
         if *budget == 0 {
             // Giving up must not read as "not a square": that would let a new radical make the
             // ring a non-domain and zero tests unsound.
