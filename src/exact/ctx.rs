@@ -517,7 +517,12 @@ impl Ctx {
         budget: &mut usize,
     ) -> XResult<Option<Poly>> {
         // Each step squares, divides and takes polynomial roots of polynomials of this size.
-        self.charge((x.len() as u64).saturating_mul(x.len() as u64).saturating_mul(4).max(1))?;
+        self.charge(
+            (x.len() as u64)
+                .saturating_mul(x.len() as u64)
+                .saturating_mul(4)
+                .max(1),
+        )?;
         if *budget == 0 {
             // Giving up must not read as "not a square": that would let a new radical make the
             // ring a non-domain and zero tests unsound.
