@@ -11,16 +11,6 @@ const MAX_VARIANTS: usize = 40;
 /// The most variable-slip variants tried for one step.
 const MAX_SLIP_VARIANTS: usize = 48;
 
-/// The distinct names (symbols, parts, `let` names) of an expression, in order.
-fn collect_names(e: &Expr, out: &mut Vec<String>) {
-    if let ExprKind::Name(n) = &e.kind {
-        if !out.contains(n) {
-            out.push(n.clone());
-        }
-    }
-    crate::lang::eval::for_each_child(e, &mut |c| collect_names(c, out));
-}
-
 /// What a rewrite did, for the hint's wording.
 struct Variant {
     expr: Expr,
@@ -65,10 +55,10 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<String> 
                     {
                         desc = format!(
                             "`{} {}` in place of `{} {}`",
-                            ck_text(ck, b),
-                            ck_text(ck, a),
-                            ck_text(ck, a),
-                            ck_text(ck, b)
+                            crate::lang::to_source(b),
+                            crate::lang::to_source(a),
+                            crate::lang::to_source(a),
+                            crate::lang::to_source(b)
                         );
                         return wrap(
                             ExprKind::Binary {
@@ -122,7 +112,7 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<String> 
                     desc = format!(
                         "`{}` in place of `{}`{conv}",
                         crate::lang::to_source(&call),
-                        ck_text(ck, e)
+                        crate::lang::to_source(e)
                     );
                     return call;
                 }
@@ -151,7 +141,11 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<String> 
         let mut desc = String::new();
         let e = rewrite_nth(rhs, k, &is_sign, &mut |e| match &e.kind {
             ExprKind::Neg(x) => {
-                desc = format!("`{}` in place of `-{}`", ck_text(ck, x), ck_text(ck, x));
+                desc = format!(
+                    "`{}` in place of `-{}`",
+                    crate::lang::to_source(x),
+                    crate::lang::to_source(x)
+                );
                 (**x).clone()
             }
             ExprKind::Binary { op, lhs: a, rhs: b } => {
@@ -167,8 +161,8 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<String> 
                 };
                 desc = format!(
                     "`{f} {}` in place of `{o} {}`",
-                    ck_text(ck, b),
-                    ck_text(ck, b)
+                    crate::lang::to_source(b),
+                    crate::lang::to_source(b)
                 );
                 wrap(
                     ExprKind::Binary {
@@ -193,8 +187,8 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<String> 
     // slip explains the step, since it has the most variants.
     let mut slips: Vec<Variant> = Vec::new();
     let mut names: Vec<String> = Vec::new();
-    collect_names(lhs, &mut names);
-    collect_names(rhs, &mut names);
+    crate::lang::eval::collect_names(lhs, &mut names);
+    crate::lang::eval::collect_names(rhs, &mut names);
     let is_name = |e: &Expr| matches!(e.kind, ExprKind::Name(_));
     let map = crate::lang::SourceMap::new(ck.src);
     let n = count(rhs, &is_name);
@@ -244,10 +238,6 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<String> 
         }
     }
     out
-}
-
-fn ck_text(_ck: &Checker<'_>, e: &Expr) -> String {
-    crate::lang::to_source(e)
 }
 
 fn holds(ck: &mut Checker<'_>, l: &Expr, r: &Expr) -> bool {

@@ -8,15 +8,13 @@ use crate::exact::ctx::{Ctx, GenKind};
 use crate::exact::ex::{with_ctx, Ex};
 use crate::exact::point::{choose_point, Point};
 use crate::exact::poly::{Poly, Var};
-use crate::geom::{Mat, Quat, Vec3};
+use crate::geom::Quat;
 use crate::lang::ast::{
     Assume, ChainItem, Claim, DeclKind, Expr, ExprKind, File, MetaKey, Rel, Stmt, StmtKind, Subst,
 };
 use crate::lang::diag::{render_diagnostic, Diagnostic, SourceMap, Span};
 use crate::lang::domain::{ExactDomain, F64Domain};
-use crate::lang::eval::{
-    kind_name, scan_angle_denominators, visit_scalars, Env, EvalError, Evaluator, Value,
-};
+use crate::lang::eval::{kind_name, scan_angle_denominators, Env, EvalError, Evaluator, Value};
 use crate::scalar::Scalar;
 use num_bigint::BigInt;
 use num_traits::ToPrimitive;
@@ -327,7 +325,7 @@ impl<'a> Checker<'a> {
         let mut i = 0;
         while i < exprs.len() {
             let mut names = Vec::new();
-            collect_names(exprs[i], &mut names);
+            crate::lang::eval::collect_names(exprs[i], &mut names);
             for n in names {
                 if !seen.contains(&n) {
                     if let Some(e) = self.env.lets.get(&n) {
@@ -1332,14 +1330,6 @@ impl<'a> Checker<'a> {
     }
 }
 
-/// The names in an expression.
-fn collect_names(e: &Expr, out: &mut Vec<String>) {
-    if let ExprKind::Name(n) = &e.kind {
-        out.push(n.clone());
-    }
-    crate::lang::eval::for_each_child(e, &mut |c| collect_names(c, out));
-}
-
 /// Pairs up the branches of a case split (or the single values).
 fn branch_pairs(a: Value<Ex>, b: Value<Ex>) -> Vec<(String, Value<Ex>, Value<Ex>)> {
     match (a, b) {
@@ -1391,9 +1381,4 @@ fn collect_proofs(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
             out.push(p);
         }
     }
-}
-
-#[allow(dead_code)]
-fn unused(_: Vec3<f64>, _: Mat<f64>, _: &dyn Fn(&f64)) {
-    let _ = visit_scalars::<f64>;
 }

@@ -7,7 +7,7 @@
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_rational::BigRational;
-use num_traits::{One, Signed, ToPrimitive, Zero};
+use num_traits::{Signed, ToPrimitive};
 use std::cmp::Ordering;
 use std::fmt;
 
@@ -283,14 +283,4 @@ impl Default for Q {
     fn default() -> Self {
         Q::ZERO
     }
-}
-
-/// `true` when `b` is the integer one.
-pub fn big_is_one(b: &BigInt) -> bool {
-    b.is_one()
-}
-
-/// `true` when `b` is zero.
-pub fn big_is_zero(b: &BigInt) -> bool {
-    b.is_zero()
 }

@@ -10,7 +10,7 @@ use super::poly::Poly;
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_rational::BigRational;
-use num_traits::{One, Signed, ToPrimitive, Zero};
+use num_traits::{Signed, ToPrimitive};
 
 /// The most halvings of a multiple of 3° that are expanded.
 pub const MAX_HALVINGS: u32 = 8;
@@ -151,13 +151,6 @@ pub fn complex_mul(ctx: &Ctx, x: &(Poly, Poly), y: &(Poly, Poly)) -> XResult<(Po
 /// `π · r` in degrees.
 pub fn pi_multiple_to_degrees(r: &BigRational) -> BigRational {
     r * BigRational::from_integer(BigInt::from(180))
-}
-
-/// Whether `x` is an integer multiple of `1 / 2^k` for some small k (used by callers that
-/// accept dyadic parameters).
-pub fn is_dyadic(x: &BigRational) -> bool {
-    let d = x.denom();
-    !d.is_zero() && (d & (d - BigInt::one())).is_zero()
 }
 
 #[cfg(test)]

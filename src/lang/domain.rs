@@ -5,7 +5,6 @@ use crate::exact::coeff::Q;
 use crate::exact::ctx::Ctx;
 use crate::exact::ex::Ex;
 use crate::exact::point::Point;
-use crate::exact::poly::Poly;
 use crate::exact::trig;
 use crate::geom::{self, GeomError, Mat, Quat};
 use crate::scalar::Scalar;
@@ -224,9 +223,4 @@ impl Domain for F64Domain {
     fn slerp(&mut self, q0: &Quat<f64>, q1: &Quat<f64>, t: &f64) -> Result<Quat<f64>, String> {
         Ok(geom::slerp_f64(q0, q1, *t))
     }
-}
-
-/// A polynomial as an exact value in `ctx`.
-pub fn ex_of(ctx: &Rc<Ctx>, p: &Poly) -> Ex {
-    Ex::poly(ctx, p.clone())
 }

@@ -666,7 +666,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
         }
         let known = self.env.known_names();
         let refs: Vec<&str> = known.iter().map(|s| s.as_str()).collect();
-        let hint = match suggest_split(n, &refs) {
+        let hint = match super::suggest_split(n, &refs) {
             Some(s) => format!("; write a product with a space: `{s}`"),
             None => String::new(),
         };
@@ -1425,33 +1425,6 @@ fn geom_err(g: GeomError, span: Span) -> EvalError {
     err(span, kind, g.to_string())
 }
 
-/// For an undeclared name such as `qp` made of declared names written without a space,
-/// the names separated: `q p`.
-pub fn suggest_split(name: &str, known: &[&str]) -> Option<String> {
-    fn go(rest: &str, known: &[&str], depth: usize) -> Option<Vec<String>> {
-        if rest.is_empty() {
-            return Some(Vec::new());
-        }
-        if depth > 8 {
-            return None;
-        }
-        let mut cands: Vec<&&str> = known
-            .iter()
-            .filter(|k| !k.is_empty() && rest.starts_with(**k))
-            .collect();
-        cands.sort_by_key(|k| std::cmp::Reverse(k.len()));
-        for k in cands {
-            if let Some(mut tail) = go(&rest[k.len()..], known, depth + 1) {
-                tail.insert(0, k.to_string());
-                return Some(tail);
-            }
-        }
-        None
-    }
-    let parts = go(name, known, 0)?;
-    (parts.len() >= 2).then(|| parts.join(" "))
-}
-
 /// Syntactic scan of an angle expression: the coefficient of each angle name when the
 /// expression is a rational combination of names, numbers and π (`θ/2`, `α + γ`, `2θ`).
 pub fn angle_coefficients(
@@ -1622,6 +1595,16 @@ fn scan_dens(e: &Expr, env: &Env, out: &mut HashMap<String, BigInt>, half: bool,
         }
         _ => for_each_child(e, &mut |c| scan_dens(c, env, out, half, depth)),
     }
+}
+
+/// The distinct names (symbols, parts, `let` names) of an expression, in order.
+pub fn collect_names(e: &Expr, out: &mut Vec<String>) {
+    if let ExprKind::Name(n) = &e.kind {
+        if !out.contains(n) {
+            out.push(n.clone());
+        }
+    }
+    for_each_child(e, &mut |c| collect_names(c, out));
 }
 
 /// Calls `f` on each direct subexpression.
