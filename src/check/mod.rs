@@ -943,12 +943,16 @@ impl<'a> Checker<'a> {
             .zip(&s.rhs)
             .map(|(a, b)| a.clone() - b.clone())
             .collect();
-        let sums: Vec<Ex> = s
-            .lhs
-            .iter()
-            .zip(&s.rhs)
-            .map(|(a, b)| a.clone() + b.clone())
-            .collect();
+        // The sums are needed only for `~`; `=` and `≠` depend on the differences alone.
+        let sums: Vec<Ex> = if rel == Rel::Sim {
+            s.lhs
+                .iter()
+                .zip(&s.rhs)
+                .map(|(a, b)| a.clone() + b.clone())
+                .collect()
+        } else {
+            Vec::new()
+        };
         let mut signs: Vec<Var> = Vec::new();
         for d in diffs.iter().chain(sums.iter()) {
             if let Some(e) = d.err() {
