@@ -6,13 +6,8 @@ use quatlab::check::{check_path, exit_code, Verdict};
 use quatlab::render::text_file;
 use std::path::Path;
 
-fn rel(path: &Path) -> String {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    path.strip_prefix(root)
-        .unwrap_or(path)
-        .display()
-        .to_string()
-}
+mod common;
+use common::{rel, snapshot_settings};
 
 fn expectation(path: &Path) -> String {
     let src = std::fs::read_to_string(path).unwrap_or_default();
@@ -67,16 +62,9 @@ fn check_one(path: &Path) -> String {
     text_file(&t)
 }
 
-fn settings() -> insta::Settings {
-    let mut settings = insta::Settings::clone_current();
-    settings.set_snapshot_path("../snapshots");
-    settings.set_prepend_module_to_snapshot(false);
-    settings
-}
-
 #[test]
 fn good_inputs() {
-    settings().bind(|| {
+    snapshot_settings().bind(|| {
         insta::glob!("data/ok", "*.proof", |path| insta::assert_snapshot!(
             check_one(path)
         ))
@@ -85,7 +73,7 @@ fn good_inputs() {
 
 #[test]
 fn bad_inputs() {
-    settings().bind(|| {
+    snapshot_settings().bind(|| {
         insta::glob!("data/err", "*.proof", |path| insta::assert_snapshot!(
             check_one(path)
         ))

@@ -6,20 +6,12 @@ use quatlab::check::{check_path, exit_code, Verdict};
 use quatlab::render::text_file;
 use std::path::Path;
 
-fn rel(path: &Path) -> String {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    path.strip_prefix(root)
-        .unwrap_or(path)
-        .display()
-        .to_string()
-}
+mod common;
+use common::{rel, snapshot_settings};
 
 #[test]
 fn every_lecture_proof_checks() {
-    let mut settings = insta::Settings::clone_current();
-    settings.set_snapshot_path("../snapshots");
-    settings.set_prepend_module_to_snapshot(false);
-    settings.bind(|| {
+    snapshot_settings().bind(|| {
         insta::glob!("../proofs", "*.proof", |path| {
             let trace = check_path(Path::new(&rel(path)));
             assert!(
