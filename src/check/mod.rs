@@ -6,7 +6,7 @@ pub mod trace;
 
 use crate::exact::ctx::{Ctx, GenKind};
 use crate::exact::ex::{with_ctx, Ex};
-use crate::exact::point::{choose_point, Point};
+use crate::exact::point::{choose_point, Point, Sample};
 use crate::exact::poly::{Poly, Var};
 use crate::geom::Quat;
 use crate::lang::ast::{
@@ -22,8 +22,16 @@ use std::collections::HashMap;
 use std::rc::Rc;
 pub use trace::*;
 
-/// How many points are tried for a witness.
+/// How many random points are tried for a witness before the systematic search.
 const WITNESS_TRIES: u64 = 40;
+/// How many points of the systematic search (small integers and halves, zero first) follow.
+const GRID_TRIES: u64 = 80;
+/// How many further random points, with larger values, follow the systematic search.
+const WIDE_TRIES: u64 = 40;
+
+/// The message of a step whose sides differ as normal forms but for which no point of the
+/// assumption set separating them was found: it is not refuted without a witness.
+const NO_WITNESS: &str = "undecided: the two sides differ as normal forms, but no point satisfying every assumption where they differ was found (small integers, halves and random rationals were tried); no verdict is given without a witness";
 
 /// Checks the source of one proof file.
 pub fn check_source(path: &str, src: &str) -> FileTrace {
@@ -80,8 +88,15 @@ fn unreadable(path: &str, why: &str) -> FileTrace {
 
 /// The state of one section: its context and assumptions.
 struct Section {
+    /// The section's context: the unit constraints in force and nothing else.
+    base: Rc<Ctx>,
+    /// The context of the statement being checked, a [`Ctx::child`] of `base`: the radicals,
+    /// signs and angle bases one statement adjoins are gone before the next one, so that every
+    /// statement is decided as if it were alone in its section.
     ctx: Rc<Ctx>,
-    /// Side conditions `e ≠ 0` in force.
+    /// The side conditions `e ≠ 0` assumed in this section, with their lines.
+    nonzero_src: Vec<(Expr, usize)>,
+    /// The side conditions as polynomials in the current statement's context.
     nonzero: Vec<(Expr, Poly)>,
     /// Unit constraints in force: the constrained symbol and its components.
     units: Vec<(String, Vec<String>)>,
@@ -89,11 +104,46 @@ struct Section {
 
 impl Section {
     fn new() -> Section {
+        let base = Rc::new(Ctx::new());
         Section {
-            ctx: Rc::new(Ctx::new()),
+            ctx: Rc::new(base.child()),
+            base,
+            nonzero_src: Vec::new(),
             nonzero: Vec::new(),
             units: Vec::new(),
         }
+    }
+}
+
+/// A definition or assumption that could not be used: the statements after it that depend on
+/// `name` are not judged as if it were absent, but reported as depending on it.
+struct Failed {
+    /// The name it defines or substitutes.
+    name: String,
+    /// Its line.
+    line: usize,
+    /// What it was (`let`, `assume`, `with`).
+    what: &'static str,
+    /// Whether it ends with the section (assumptions) or persists (definitions).
+    scoped: bool,
+}
+
+/// Whether two substitution targets overlap: the same symbol, or one a part of the other
+/// (`q` and `q_w`, `q_v` and `q_x`).
+fn overlaps(a: &str, b: &str) -> bool {
+    if a == b {
+        return true;
+    }
+    let part = |p: &str, whole: &str| p.rsplit_once('_').is_some_and(|(base, _)| base == whole);
+    if part(a, b) || part(b, a) {
+        return true;
+    }
+    match (a.rsplit_once('_'), b.rsplit_once('_')) {
+        (Some((ba, ca)), Some((bb, cb))) if ba == bb => {
+            let in_v = |c: &str| matches!(c, "x" | "y" | "z");
+            (ca == "v" && in_v(cb)) || (cb == "v" && in_v(ca))
+        }
+        _ => false,
     }
 }
 
@@ -111,6 +161,10 @@ struct Checker<'a> {
     /// number of generators before it was evaluated, and its value, so that the next step's
     /// left side is not evaluated again when that would give the same value.
     last_eval: Option<(Expr, usize, usize, Value<Ex>)>,
+    /// The line of each substitution in `env.substs`.
+    subst_lines: Vec<usize>,
+    /// Definitions and assumptions that failed.
+    failed: Vec<Failed>,
 }
 
 /// The outcome of comparing two exact values.
@@ -235,6 +289,8 @@ impl<'a> Checker<'a> {
             source: None,
             items: Vec::new(),
             last_eval: None,
+            subst_lines: Vec::new(),
+            failed: Vec::new(),
         }
     }
 
@@ -347,13 +403,21 @@ impl<'a> Checker<'a> {
 
     fn stmt(&mut self, st: &Stmt) {
         self.dens = self.dens_for(st);
+        // Every statement starts from the section's context alone.
+        self.sec.ctx = Rc::new(self.sec.base.child());
         self.sec.ctx.reset_work();
+        self.refresh_nonzero();
+        if self.depends_on_failure(st) {
+            return;
+        }
         match &st.kind {
             StmtKind::Meta(m) => match m.key {
                 MetaKey::Title => self.title = Some(m.text.clone()),
                 MetaKey::Source => self.source = Some(m.text.clone()),
                 MetaKey::Section => {
                     self.env.substs.clear();
+                    self.subst_lines.clear();
+                    self.failed.retain(|f| !f.scoped);
                     self.sec = Section::new();
                     self.items.push(Item::Section {
                         title: m.text.clone(),
@@ -366,15 +430,204 @@ impl<'a> Checker<'a> {
                 }
             }
             StmtKind::Let(l) => {
-                self.env.lets.insert(l.name.name.clone(), l.value.clone());
+                let name = l.name.name.clone();
+                self.env.lets.insert(name.clone(), l.value.clone());
+                self.failed.retain(|f| f.name != name);
                 if let Err(e) = self.eval_exact(&l.value) {
                     self.error_item(st.line, "let", &e, self.text(st.span));
+                    self.fail_name(&name, st.line, "let", false);
                 }
             }
             StmtKind::Assume(a) => self.assume(st, a),
             StmtKind::Claim(c) => self.claim(st, c),
             StmtKind::Show(e) => self.show(st, e),
         }
+    }
+
+    fn fail_name(&mut self, name: &str, line: usize, what: &'static str, scoped: bool) {
+        self.failed.push(Failed {
+            name: name.to_string(),
+            line,
+            what,
+            scoped,
+        });
+    }
+
+    /// Every name `e` refers to, directly or through the `let`s and substitutions in force.
+    fn reachable_names(&self, exprs: &[&Expr]) -> Vec<String> {
+        let mut names: Vec<String> = Vec::new();
+        for e in exprs {
+            crate::lang::eval::collect_names(e, &mut names);
+        }
+        let mut i = 0;
+        while i < names.len() && names.len() < 10_000 {
+            let n = names[i].clone();
+            let mut more = Vec::new();
+            if let Some(le) = self.env.lets.get(&n) {
+                crate::lang::eval::collect_names(le, &mut more);
+            }
+            for (t, v) in &self.env.substs {
+                if overlaps(t, &n) {
+                    crate::lang::eval::collect_names(v, &mut more);
+                }
+            }
+            for m in more {
+                if !names.contains(&m) {
+                    names.push(m);
+                }
+            }
+            i += 1;
+        }
+        names
+    }
+
+    /// The expressions a statement evaluates.
+    fn stmt_exprs(st: &Stmt) -> Vec<&Expr> {
+        let mut exprs: Vec<&Expr> = Vec::new();
+        match &st.kind {
+            StmtKind::Let(l) => exprs.push(&l.value),
+            StmtKind::Assume(Assume::Subst(s)) => exprs.push(&s.value),
+            StmtKind::Assume(Assume::NonZero { expr }) => exprs.push(expr),
+            StmtKind::Assume(Assume::Unit { arg }) => exprs.push(arg),
+            StmtKind::Show(e) => exprs.push(e),
+            StmtKind::Claim(c) => {
+                exprs.push(&c.first);
+                for it in &c.items {
+                    match it {
+                        ChainItem::Step(s) => exprs.push(&s.expr),
+                        ChainItem::With(w) => exprs.extend(w.substs.iter().map(|s| &s.value)),
+                        ChainItem::Invalid { .. } => {}
+                    }
+                }
+            }
+            _ => {}
+        }
+        exprs
+    }
+
+    /// When a statement uses a name whose definition or assumption failed, reports each of its
+    /// steps as an error that says so (rather than judging it without that line) and returns
+    /// true.
+    fn depends_on_failure(&mut self, st: &Stmt) -> bool {
+        if self.failed.is_empty() {
+            return false;
+        }
+        let mut exprs = Self::stmt_exprs(st);
+        let target;
+        if let StmtKind::Assume(Assume::Subst(s)) = &st.kind {
+            target = Expr::new(ExprKind::Name(s.target.name.clone()), s.target.span);
+            exprs.push(&target);
+        }
+        if exprs.is_empty() {
+            return false;
+        }
+        let names = self.reachable_names(&exprs);
+        let Some(f) = self
+            .failed
+            .iter()
+            .find(|f| names.iter().any(|n| overlaps(n, &f.name)))
+        else {
+            return false;
+        };
+        let message = format!(
+            "this depends on `{}`, whose {} on line {} could not be used; it is not judged without it",
+            f.name, f.what, f.line
+        );
+        let span = exprs.first().map_or(st.span, |e| e.span);
+        let e = EvalError {
+            span,
+            message,
+            kind: crate::lang::eval::ErrorKind::Undeclared,
+        };
+        match &st.kind {
+            StmtKind::Claim(c) => {
+                self.items.push(Item::Claim {
+                    line: st.line,
+                    expr: self.text(c.first.span),
+                });
+                let steps: Vec<(usize, Rel, Span)> = c
+                    .items
+                    .iter()
+                    .filter_map(|it| match it {
+                        ChainItem::Step(s) => Some((s.line, s.rel, s.expr.span)),
+                        _ => None,
+                    })
+                    .collect();
+                for (line, rel, sp) in steps {
+                    let mut tr = self.empty_trace(line, rel.as_str(), &c.first, sp);
+                    tr.against_line = st.line;
+                    let tr = self.fail(tr, &e);
+                    self.items.push(Item::Step(tr));
+                }
+            }
+            StmtKind::Let(l) => {
+                self.error_item(st.line, "let", &e, self.text(st.span));
+                let name = l.name.name.clone();
+                self.env.lets.insert(name.clone(), l.value.clone());
+                self.fail_name(&name, st.line, "let", false);
+            }
+            StmtKind::Assume(a) => {
+                self.error_item(st.line, "assume", &e, self.text(st.span));
+                if let Assume::Subst(s) = a {
+                    self.fail_name(&s.target.name.clone(), st.line, "assume", true);
+                }
+            }
+            StmtKind::Show(x) => self.error_item(st.line, "show", &e, self.text(x.span)),
+            _ => {}
+        }
+        true
+    }
+
+    /// A trace for a step that has not been decided yet.
+    fn empty_trace(&self, line: usize, relation: &str, lhs: &Expr, rhs: Span) -> StepTrace {
+        StepTrace {
+            line,
+            relation: relation.into(),
+            verdict: Verdict::Error,
+            message: String::new(),
+            lhs: self.text(lhs.span),
+            rhs: self.text(rhs),
+            against_line: line,
+            across: Vec::new(),
+            by: None,
+            erratum: None,
+            side_conditions: Vec::new(),
+            witness: None,
+            hints: Vec::new(),
+            recovery: None,
+            float: None,
+            diagnostic: None,
+        }
+    }
+
+    /// Evaluates the side conditions in force in the current statement's context (after the
+    /// substitutions in force).
+    fn refresh_nonzero(&mut self) {
+        let src = self.sec.nonzero_src.clone();
+        let mut out = Vec::new();
+        for (e, _) in src {
+            if let Ok(Value::Scalar(x)) = self.eval_exact(&e) {
+                if let Some(n) = x.num() {
+                    if !n.is_zero() {
+                        out.push((e.clone(), n.clone()));
+                    }
+                }
+            }
+        }
+        self.sec.nonzero = out;
+    }
+
+    /// A side condition in force that the substitutions in force make identically zero.
+    fn vanishing_condition(&mut self) -> Option<(String, usize)> {
+        let src = self.sec.nonzero_src.clone();
+        for (e, line) in src {
+            if let Ok(Value::Scalar(x)) = self.eval_exact(&e) {
+                if x.num().is_some_and(|n| n.is_zero()) {
+                    return Some((self.text(e.span), line));
+                }
+            }
+        }
+        None
     }
 
     fn check_target(&self, s: &Subst) -> Result<(), EvalError> {
@@ -396,9 +649,49 @@ impl<'a> Checker<'a> {
         Ok(())
     }
 
-    /// Pushes a substitution after checking that its value has the kind of its target.
-    fn push_subst(&mut self, s: &Subst) -> Result<(), EvalError> {
+    /// Pushes a substitution after checking that its value has the kind of its target, that it
+    /// is a substitution at all (its right side does not mention its own symbol), that no
+    /// substitution for the same symbol is in force, and that it does not make a side condition
+    /// in force identically zero.
+    fn push_subst(&mut self, s: &Subst, line: usize) -> Result<(), EvalError> {
         self.check_target(s)?;
+        let n = s.target.name.clone();
+        if let Some(i) = self.env.substs.iter().rposition(|(t, _)| overlaps(t, &n)) {
+            let (t, _) = &self.env.substs[i];
+            let other = self.subst_lines.get(i).copied().unwrap_or(line);
+            let same = if *t == n {
+                format!("`{n}`")
+            } else {
+                format!("`{t}`, which overlaps `{n}`")
+            };
+            return Err(EvalError {
+                span: s.target.span,
+                message: format!(
+                    "a second substitution: line {other} already substitutes {same}; assumptions hold together, so one symbol has one substitution (start a new `section:` for another)"
+                ),
+                kind: crate::lang::eval::ErrorKind::Type,
+            });
+        }
+        let mut direct = Vec::new();
+        crate::lang::eval::collect_names(&s.value, &mut direct);
+        let through = |me: &Self, d: &str| {
+            let e = Expr::new(ExprKind::Name(d.to_string()), s.value.span);
+            me.reachable_names(&[&e]).iter().any(|m| overlaps(m, &n))
+        };
+        if let Some(m) = direct.iter().find(|m| through(self, m)) {
+            let via = if overlaps(m, &n) {
+                String::new()
+            } else {
+                format!(" (through `{m}`)")
+            };
+            return Err(EvalError {
+                span: s.value.span,
+                message: format!(
+                    "the right side mentions `{n}` itself{via}: this is an equation, not a substitution; solve it for `{n}` and substitute the solution"
+                ),
+                kind: crate::lang::eval::ErrorKind::Type,
+            });
+        }
         // The target's kind without the substitution, and the value's kind.
         let target_expr = Expr::new(ExprKind::Name(s.target.name.clone()), s.target.span);
         let before = self.eval_exact(&target_expr)?;
@@ -430,14 +723,28 @@ impl<'a> Checker<'a> {
         self.env
             .substs
             .push((s.target.name.clone(), s.value.clone()));
+        self.subst_lines.push(line);
+        if let Some((cond, cline)) = self.vanishing_condition() {
+            self.env.substs.pop();
+            self.subst_lines.pop();
+            return Err(EvalError {
+                span: s.span,
+                message: format!(
+                    "the assumptions contradict each other: with this substitution the side condition `{cond} ≠ 0` of line {cline} is identically zero"
+                ),
+                kind: crate::lang::eval::ErrorKind::Arithmetic,
+            });
+        }
+        self.refresh_nonzero();
         Ok(())
     }
 
     fn assume(&mut self, st: &Stmt, a: &Assume) {
         match a {
             Assume::Subst(s) => {
-                if let Err(e) = self.push_subst(s) {
+                if let Err(e) = self.push_subst(s, st.line) {
                     self.error_item(st.line, "assume", &e, self.text(st.span));
+                    self.fail_name(&s.target.name, st.line, "assume", true);
                 }
             }
             Assume::Unit { arg } => {
@@ -468,12 +775,12 @@ impl<'a> Checker<'a> {
                 };
                 let mut vars = Vec::new();
                 for g in &group {
-                    match self.sec.ctx.free(g) {
+                    match self.sec.base.free(g) {
                         Ok(v) => vars.push(v),
                         Err(_) => return,
                     }
                 }
-                match self.sec.ctx.impose_unit(&vars) {
+                match self.sec.base.impose_unit(&vars) {
                     Ok(true) => {
                         self.sec.units.push((self.text(arg.span), group.clone()));
                     }
@@ -484,33 +791,59 @@ impl<'a> Checker<'a> {
                             kind: crate::lang::eval::ErrorKind::Type,
                         };
                         self.error_item(st.line, "assume", &e, self.text(st.span));
+                        for g in &group {
+                            self.fail_name(g, st.line, "assume", true);
+                        }
                     }
                 }
             }
-            Assume::NonZero { expr } => {
-                match self.eval_exact(expr) {
-                    Ok(Value::Scalar(x)) => match x.num() {
-                        Some(n) if n.is_zero() => {
-                            let e = EvalError { span: expr.span, message: "this side condition is false: the expression is identically zero".into(), kind: crate::lang::eval::ErrorKind::Arithmetic };
-                            self.error_item(st.line, "assume", &e, self.text(st.span));
-                        }
-                        Some(n) => self.sec.nonzero.push((expr.clone(), n.clone())),
-                        None => {}
-                    },
-                    Ok(other) => {
+            Assume::NonZero { expr } => match self.eval_exact(expr) {
+                Ok(Value::Scalar(x)) => match x.num() {
+                    Some(n) if n.is_zero() => {
+                        let mut names = Vec::new();
+                        crate::lang::eval::collect_names(expr, &mut names);
+                        let by: Vec<usize> = self
+                            .env
+                            .substs
+                            .iter()
+                            .zip(&self.subst_lines)
+                            .filter(|((t, _), _)| names.iter().any(|m| overlaps(m, t)))
+                            .map(|(_, l)| *l)
+                            .collect();
+                        let message = match by.as_slice() {
+                                [] => "this side condition is false: the expression is identically zero".to_string(),
+                                [l] => format!("the assumptions contradict each other: under the substitution of line {l} this side condition is identically zero"),
+                                ls => format!("the assumptions contradict each other: under the substitutions of lines {} this side condition is identically zero", ls.iter().map(|l| l.to_string()).collect::<Vec<_>>().join(", ")),
+                            };
                         let e = EvalError {
                             span: expr.span,
-                            message: format!(
-                                "type error: a side condition is a scalar, not {}",
-                                kind_name(&other)
-                            ),
-                            kind: crate::lang::eval::ErrorKind::Type,
+                            message,
+                            kind: crate::lang::eval::ErrorKind::Arithmetic,
                         };
                         self.error_item(st.line, "assume", &e, self.text(st.span));
+                        for m in names {
+                            self.fail_name(&m, st.line, "assume", true);
+                        }
                     }
-                    Err(e) => self.error_item(st.line, "assume", &e, self.text(st.span)),
+                    Some(n) => {
+                        self.sec.nonzero_src.push((expr.clone(), st.line));
+                        self.sec.nonzero.push((expr.clone(), n.clone()));
+                    }
+                    None => {}
+                },
+                Ok(other) => {
+                    let e = EvalError {
+                        span: expr.span,
+                        message: format!(
+                            "type error: a side condition is a scalar, not {}",
+                            kind_name(&other)
+                        ),
+                        kind: crate::lang::eval::ErrorKind::Type,
+                    };
+                    self.error_item(st.line, "assume", &e, self.text(st.span));
                 }
-            }
+                Err(e) => self.error_item(st.line, "assume", &e, self.text(st.span)),
+            },
         }
     }
 
@@ -532,19 +865,40 @@ impl<'a> Checker<'a> {
             Err(e) => {
                 self.error_item(st.line, "claim", &e, self.text(c.first.span));
                 self.env.substs.truncate(saved);
+                self.subst_lines.truncate(saved);
                 return;
             }
         }
+        // A `with` that could not be used: the steps after it depend on it.
+        let mut failed_with: Option<(usize, String)> = None;
         for item in &c.items {
             match item {
                 ChainItem::With(w) => {
                     for s in &w.substs {
-                        if let Err(e) = self.push_subst(s) {
+                        if let Err(e) = self.push_subst(s, w.line) {
                             self.error_item(w.line, "with", &e, self.text(w.span));
+                            if failed_with.is_none() {
+                                failed_with = Some((w.line, s.target.name.clone()));
+                            }
                         }
                     }
+                    self.refresh_nonzero();
                 }
                 ChainItem::Invalid { line, .. } => across.push(*line),
+                ChainItem::Step(step) if failed_with.is_some() => {
+                    let (wl, wn) = failed_with.clone().unwrap_or_default();
+                    let mut tr =
+                        self.empty_trace(step.line, step.rel.as_str(), &base.0, step.expr.span);
+                    tr.against_line = base.1;
+                    let e = EvalError {
+                        span: step.expr.span,
+                        message: format!("this step depends on the substitution for `{wn}` on line {wl}, which could not be used; it is not judged without it"),
+                        kind: crate::lang::eval::ErrorKind::Undeclared,
+                    };
+                    let tr = self.fail(tr, &e);
+                    across.push(step.line);
+                    self.items.push(Item::Step(tr));
+                }
                 ChainItem::Step(step) => {
                     let mut tr = self.decide(&base.0, &step.expr, step.rel, step.line);
                     tr.against_line = base.1;
@@ -575,6 +929,8 @@ impl<'a> Checker<'a> {
         }
         self.last_eval = None;
         self.env.substs.truncate(saved);
+        self.subst_lines.truncate(saved);
+        self.refresh_nonzero();
         // Whether the chain recovers after each refuted step.
         let steps: Vec<(usize, Verdict, Vec<usize>)> = self.items[first_index..]
             .iter()
@@ -669,6 +1025,7 @@ impl<'a> Checker<'a> {
         let mut labelled: Vec<(String, Poly)> = Vec::new();
         let mut failing: Option<Failing> = None;
         let mut ambiguous = false;
+        let mut ambiguous_sides: Option<(String, Sides)> = None;
         let mut sides_for_float: Option<Sides> = None;
         for (label, a, b) in pairs {
             let (x, y, shape) = match align(a, b) {
@@ -711,7 +1068,12 @@ impl<'a> Checker<'a> {
                         sides_for_float = Some(sides);
                     }
                 }
-                Ok(Outcome::SignAmbiguous) => ambiguous = true,
+                Ok(Outcome::SignAmbiguous) => {
+                    ambiguous = true;
+                    if ambiguous_sides.is_none() {
+                        ambiguous_sides = Some((label, sides));
+                    }
+                }
                 Ok(Outcome::Fails { signs }) => {
                     if failing.is_none() {
                         failing = Some((label, sides, signs));
@@ -733,6 +1095,17 @@ impl<'a> Checker<'a> {
             .cloned()
             .chain(self.sec.nonzero.iter().map(|(_, p)| p.clone()))
             .collect();
+        // With a `±` root, `≠` and `~` are still decided by a point where the principal roots
+        // make the sides differ: there the sides are not equal (and not opposite) whatever the
+        // sign stands for.
+        if ambiguous && failing.is_none() && matches!(rel, Rel::Ne | Rel::Sim) {
+            if let Some((label, sides)) = ambiguous_sides.take() {
+                if self.witness(&sides, &[], &nonzero, rel).is_some() {
+                    failing = Some((label, sides, Vec::new()));
+                    ambiguous = false;
+                }
+            }
+        }
         if ambiguous && failing.is_none() {
             tr.verdict = Verdict::Error;
             tr.message = match rel {
@@ -752,14 +1125,13 @@ impl<'a> Checker<'a> {
                 }
             }
             (Rel::Ne, Some((label, sides, signs))) => {
-                tr.verdict = Verdict::Verified;
                 let w = self.witness(&sides, &signs, &nonzero, rel);
-                tr.message = match &w {
-                    Some(_) => "the two sides differ at the witness point".into(),
-                    None => {
-                        "the two sides are not identically equal (no rational witness point found)"
-                            .into()
-                    }
+                (tr.verdict, tr.message) = match &w {
+                    Some(_) => (
+                        Verdict::Verified,
+                        "the two sides differ at the witness point".into(),
+                    ),
+                    None => (Verdict::Error, NO_WITNESS.into()),
                 };
                 if !label.is_empty() {
                     tr.message = format!("{} ({label})", tr.message);
@@ -780,12 +1152,16 @@ impl<'a> Checker<'a> {
                 }
             }
             (_, Some((label, sides, signs))) => {
-                tr.verdict = Verdict::Refuted;
                 let w = self.witness(&sides, &signs, &nonzero, rel);
+                tr.verdict = if w.is_some() {
+                    Verdict::Refuted
+                } else {
+                    Verdict::Error
+                };
                 tr.message = match (&w, rel) {
                     (Some(_), Rel::Sim) => "not equal up to sign: the sides differ at the witness point, also after negating one".into(),
                     (Some(_), _) => "the two sides differ at the witness point".into(),
-                    (None, _) => "not identically equal (no rational witness point found within the tries)".into(),
+                    (None, _) => NO_WITNESS.into(),
                 };
                 if !label.is_empty() {
                     tr.message = format!("{} ({label})", tr.message);
@@ -794,7 +1170,7 @@ impl<'a> Checker<'a> {
                     tr.float = self.float_at_point(lhs_e, rhs_e, &pt, "witness", rel);
                     tr.witness = Some(w);
                 }
-                if rel == Rel::Eq {
+                if rel == Rel::Eq && tr.verdict == Verdict::Refuted {
                     tr.hints = hints::find(self, lhs_e, rhs_e);
                 }
             }
@@ -1025,8 +1401,14 @@ impl<'a> Checker<'a> {
         accept: &dyn Fn(&Point) -> bool,
     ) -> Option<Point> {
         let ctx = &self.sec.ctx;
-        for attempt in start..start + WITNESS_TRIES {
-            let Ok(pt) = with_ctx(ctx, || choose_point(ctx, attempt, signs)) else {
+        // Random small rationals first (the points traces have always shown), then a
+        // systematic search over small integers and halves with zero first (a trivial witness
+        // such as `u = 0` is found there), then random rationals of growing size.
+        let random = (start..start + WITNESS_TRIES).map(Sample::Random);
+        let grid = (0..GRID_TRIES).map(Sample::Grid);
+        let wide = (start + WITNESS_TRIES..start + WITNESS_TRIES + WIDE_TRIES).map(Sample::Random);
+        for sample in random.chain(grid).chain(wide) {
+            let Ok(pt) = with_ctx(ctx, || choose_point(ctx, sample, signs)) else {
                 continue;
             };
             let ok_conds = nonzero.iter().all(|c| {

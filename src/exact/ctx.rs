@@ -195,6 +195,17 @@ impl Ctx {
         }
     }
 
+    /// A copy for deciding one statement: generators that the statement adjoins (radicals,
+    /// signs, angle bases) stay in the copy, so that one statement never changes how another
+    /// is decided. Unlike [`Ctx::fork`] it is not a point context.
+    pub fn child(&self) -> Ctx {
+        Ctx {
+            data: RefCell::new(self.data.borrow().clone()),
+            work: self.work.clone(),
+            point_mode: self.point_mode,
+        }
+    }
+
     /// The number of generators.
     pub fn len(&self) -> usize {
         self.data.borrow().gens.len()
@@ -330,17 +341,103 @@ impl Ctx {
         })
     }
 
-    /// The unknown sign of the square root of `radicand`: the same radicand always gets the
-    /// same sign generator, because `√r` is one fixed value however often it is written.
-    pub fn sign_for(&self, radicand: &Poly, root: &Poly, den: Option<&Poly>) -> XResult<Var> {
-        if let Some(v) = self.data.borrow().signs.get(radicand) {
+    /// The unknown sign of the factor `f` (normalised to a positive leading coefficient): the
+    /// same factor always gets the same sign generator, because `sign(f)` is one fixed value
+    /// however often it is needed.
+    fn sign_of_factor(&self, f: &Poly) -> XResult<Var> {
+        if let Some(v) = self.data.borrow().signs.get(f) {
             return Ok(*v);
         }
         let v = self.new_sign()?;
         let mut d = self.data.borrow_mut();
-        d.signs.insert(radicand.clone(), v);
-        d.sign_roots.insert(v, (root.clone(), den.cloned()));
+        d.signs.insert(f.clone(), v);
+        d.sign_roots.insert(v, (f.clone(), None));
         Ok(v)
+    }
+
+    /// The sign of `p` wherever `p ≠ 0`, as a product of `±1` and unknown sign generators:
+    /// `sign(c · m · r) = sign(c) · Π sign(v)^e · sign(r)` for the constant `c`, the monomial
+    /// factor `m = Π v^e` and the rest `r`. A non-negative radical has sign 1, an unknown sign
+    /// is its own sign, a number has its exact sign, and a rest that is visibly positive (a
+    /// positive constant plus non-negative terms, `x² + 1`) has sign 1; every other factor gets
+    /// the one sign generator of that factor. So `|x y| = |x| |y|` and `√((x² + 1)²) = x² + 1`
+    /// hold without any unknown sign left over.
+    pub fn sign_poly(&self, p: &Poly) -> XResult<Poly> {
+        if p.is_zero() {
+            return Ok(Poly::one());
+        }
+        // The monomial factor: the least exponent of each generator over all terms.
+        let mut mono: Vec<(Var, u32)> = Vec::new();
+        for v in p.vars() {
+            let e = p.terms().map(|t| t.exp(v)).min().unwrap_or(0);
+            if e > 0 {
+                mono.push((v, e));
+            }
+        }
+        let rest = if mono.is_empty() {
+            p.clone()
+        } else {
+            p.div_exact(&Poly::monomial(Q::ONE, &mono)?)
+                .unwrap_or_else(|| p.clone())
+        };
+        let mut out = Poly::one();
+        for (v, e) in mono {
+            if e % 2 == 0 {
+                continue;
+            }
+            let kind = self.gen(v).map(|g| g.kind);
+            match kind {
+                Some(GenKind::NumRadical | GenKind::SymRadical) => {}
+                Some(GenKind::Sign) => out = self.mul(&out, &Poly::var(v))?,
+                _ => {
+                    let s = self.sign_of_factor(&Poly::var(v))?;
+                    out = self.mul(&out, &Poly::var(s))?;
+                }
+            }
+        }
+        // The rest, with a positive leading coefficient.
+        let lc = rest.leading().map(|t| t.coeff.clone()).unwrap_or(Q::ONE);
+        let rest = match lc.inv() {
+            Some(inv) if !rest.is_zero() => rest.scale(&inv),
+            _ => rest,
+        };
+        if lc.signum() < 0 {
+            out = out.neg();
+        }
+        if rest.as_constant().is_some() || self.visibly_positive(&rest) {
+            return Ok(out);
+        }
+        if self.is_numeric(&rest) {
+            if self.sign(&rest)? < 0 {
+                out = out.neg();
+            }
+            return Ok(out);
+        }
+        let s = self.sign_of_factor(&rest)?;
+        self.mul(&out, &Poly::var(s))
+    }
+
+    /// Whether `p` is positive for every real value of its generators: a positive constant
+    /// term and every other term non-negative (a positive coefficient, even powers of real
+    /// generators, any powers of non-negative radicals).
+    pub fn visibly_positive(&self, p: &Poly) -> bool {
+        if p.constant_term().signum() <= 0 {
+            return false;
+        }
+        let d = self.data.borrow();
+        p.terms().all(|t| {
+            t.coeff.signum() > 0
+                && t.vars().iter().all(|(v, e)| {
+                    matches!(
+                        d.gens.get(*v as usize).map(|g| &g.kind),
+                        Some(GenKind::NumRadical | GenKind::SymRadical)
+                    ) || (e % 2 == 0
+                        && !matches!(
+                            d.gens.get(*v as usize).map(|g| &g.kind),
+                            Some(GenKind::Sign) | None
+                        ))
+                })
+        })
     }
 
     /// What sign generator `v` is the sign of: `(r, d)` with σ = sign(r / d).

@@ -481,14 +481,15 @@ impl Ex {
             } else {
                 c.sqrt_symbolic(&radicand)?
             };
+            // √(n/d) = |r| / |d| = sign(r) sign(d) r / d for the root r of n d.
             let mut root = root;
-            if !exact || den.is_some() {
-                let key = match &den {
-                    Some(d) => radicand.mul(d)?,
-                    None => radicand.clone(),
-                };
-                let s = c.sign_for(&key, &root, den.as_ref())?;
-                root = c.mul(&root, &Poly::var(s))?;
+            if !exact {
+                let s = c.sign_poly(&root)?;
+                root = c.mul(&root, &s)?;
+            }
+            if let Some(d) = &den {
+                let s = c.sign_poly(d)?;
+                root = c.mul(&root, &s)?;
             }
             let out = Ex::make(
                 ctx.clone(),

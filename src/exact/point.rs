@@ -71,16 +71,84 @@ fn q_to_f64(q: &Q) -> f64 {
     super::float::rational_to_f64(&q.to_big())
 }
 
-/// Chooses a point for every generator of `ctx` (unknown signs take `signs`, default `+1`).
-/// `attempt` varies the point; attempt 0 uses the smallest values.
-pub fn choose_point(base: &Rc<Ctx>, attempt: u64, signs: &[(Var, i64)]) -> XResult<Point> {
-    let ctx = &Rc::new(base.fork());
-    super::ex::with_ctx(ctx, || choose_in(ctx, attempt, signs))
+/// Which point to choose.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Sample {
+    /// Random small nonzero rationals; the spread grows with the attempt.
+    Random(u64),
+    /// The systematic search: every value from `0, ±1, ±2, ±1/2, 3, …`, zero everywhere first.
+    Grid(u64),
 }
 
-fn choose_in(ctx: &Rc<Ctx>, attempt: u64, signs: &[(Var, i64)]) -> XResult<Point> {
-    let mut rng = Rng::new(attempt.wrapping_add(1));
-    let spread = 2 + (attempt as i64) / 3;
+/// The values of the systematic search, zero first.
+const GRID: [(i64, i64); 9] = [
+    (0, 1),
+    (1, 1),
+    (-1, 1),
+    (2, 1),
+    (-2, 1),
+    (1, 2),
+    (-1, 2),
+    (3, 1),
+    (-3, 1),
+];
+
+/// Chooses a point for every generator of `ctx` (unknown signs take the actual sign of their
+/// root at the point, else `signs`, default `+1`). `Sample::Random(0)` uses small values.
+pub fn choose_point(base: &Rc<Ctx>, sample: Sample, signs: &[(Var, i64)]) -> XResult<Point> {
+    let ctx = &Rc::new(base.fork());
+    super::ex::with_ctx(ctx, || choose_in(ctx, sample, signs))
+}
+
+/// Draws the values of one point.
+struct Draw {
+    rng: Rng,
+    sample: Sample,
+    spread: i64,
+}
+
+impl Draw {
+    fn value(&mut self) -> Q {
+        match self.sample {
+            Sample::Random(_) => self.rng.small_rational(self.spread),
+            Sample::Grid(0) => Q::ZERO,
+            Sample::Grid(k) => {
+                // Mostly small values, with zero often, so that few coordinates are nonzero.
+                let i = self
+                    .rng
+                    .range(0, (GRID.len() as i64 - 1).min(1 + k as i64 / 4));
+                let (n, d) = GRID[i as usize];
+                Q::ratio(n, d)
+            }
+        }
+    }
+
+    /// The stereographic parameter of a point on the circle (`t = ±1` is a quarter turn of
+    /// the base, avoided in random samples; the systematic search takes it too).
+    fn circle(&mut self) -> Q {
+        match self.sample {
+            Sample::Random(_) => {
+                let mut t = self.value();
+                while t.mul(&t).is_one() {
+                    t = self.value();
+                }
+                t
+            }
+            Sample::Grid(_) => self.value(),
+        }
+    }
+}
+
+fn choose_in(ctx: &Rc<Ctx>, sample: Sample, signs: &[(Var, i64)]) -> XResult<Point> {
+    let (seed, spread) = match sample {
+        Sample::Random(a) => (a.wrapping_add(1), 2 + (a as i64) / 3),
+        Sample::Grid(k) => (k.wrapping_add(1) ^ 0x6772_6964, 1),
+    };
+    let mut draw = Draw {
+        rng: Rng::new(seed),
+        sample,
+        spread,
+    };
     let gens = ctx.gens();
     let mut pt = Point::default();
     let mut done: Vec<bool> = vec![false; gens.len()];
@@ -91,15 +159,11 @@ fn choose_in(ctx: &Rc<Ctx>, attempt: u64, signs: &[(Var, i64)]) -> XResult<Point
         }
         match &g.kind {
             GenKind::Free | GenKind::AngleValue { .. } => {
-                let q = rng.small_rational(spread);
+                let q = draw.value();
                 pt.images.insert(v, Poly::constant(q));
             }
             GenKind::Cos { angle, den } => {
-                // t = ±1 is a quarter turn of the base (cos = 0), a degenerate sample.
-                let mut t = rng.small_rational(spread);
-                while t.mul(&t).is_one() {
-                    t = rng.small_rational(spread);
-                }
+                let t = draw.circle();
                 let t2 = t.mul(&t);
                 let d = Q::ONE.add(&t2);
                 let c = Q::ONE.sub(&t2).div(&d).unwrap_or(Q::ONE);
@@ -123,7 +187,7 @@ fn choose_in(ctx: &Rc<Ctx>, attempt: u64, signs: &[(Var, i64)]) -> XResult<Point
             }
             GenKind::Unit { others } => {
                 let n = others.len();
-                let a: Vec<Q> = (0..n).map(|_| rng.small_rational(spread)).collect();
+                let a: Vec<Q> = (0..n).map(|_| draw.value()).collect();
                 let mut s2 = Q::ZERO;
                 for x in &a {
                     s2 = s2.add(&x.mul(x));
@@ -219,7 +283,7 @@ mod tests {
             .collect();
         assert!(ctx.impose_unit(&u).unwrap());
         for attempt in 0..10 {
-            let pt = choose_point(&ctx, attempt, &[]).unwrap();
+            let pt = choose_point(&ctx, Sample::Random(attempt), &[]).unwrap();
             let one = Ex::gen(&ctx, c) * Ex::gen(&ctx, c) + Ex::gen(&ctx, s) * Ex::gen(&ctx, s);
             assert_eq!(pt.eval(&one).as_rational(), Some(Q::ONE));
             let mut n = Ex::zero();

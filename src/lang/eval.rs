@@ -215,12 +215,19 @@ impl Env {
     }
 }
 
+/// A `let` name and the names blocked where it is evaluated.
+type LetKey = (String, Vec<String>);
+
 /// The evaluator of one expression in one domain.
 pub struct Evaluator<'a, D: Domain> {
     env: &'a Env,
     dom: &'a mut D,
     blocked: Vec<String>,
     depth: usize,
+    /// The values of the `let`s evaluated so far, keyed by the name and the names blocked
+    /// where it was evaluated: a definition used twice (`let a1 = a0 a0`) is evaluated once,
+    /// so a chain of doublings costs its length, not two to its length.
+    lets_seen: HashMap<LetKey, Result<Value<D::S>, EvalError>>,
 }
 
 const MAX_DEPTH: usize = 64;
@@ -237,6 +244,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
             dom,
             blocked: Vec::new(),
             depth: 0,
+            lets_seen: HashMap::new(),
         }
     }
 
@@ -583,7 +591,13 @@ impl<'a, D: Domain> Evaluator<'a, D> {
     fn name(&mut self, n: &str, span: Span) -> Result<Value<D::S>, EvalError> {
         if let Some(e) = self.env.lets.get(n).cloned() {
             if !self.blocked.iter().any(|b| b == n) {
-                return self.with_blocked(n, |me| me.eval(&e));
+                let key = (n.to_string(), self.blocked.clone());
+                if let Some(v) = self.lets_seen.get(&key) {
+                    return v.clone();
+                }
+                let v = self.with_blocked(n, |me| me.eval(&e));
+                self.lets_seen.insert(key, v.clone());
+                return v;
             }
         }
         if let Some(kind) = self.env.decls.get(n).copied() {
