@@ -4,16 +4,18 @@
 mod hints;
 pub mod trace;
 
+use crate::exact::ctx::WORK_LIMIT;
 use crate::exact::ctx::{Ctx, GenKind};
 use crate::exact::ex::{with_ctx, Ex};
 use crate::exact::point::{choose_point, Point, Sample};
 use crate::exact::poly::{Poly, Var};
 use crate::geom::Quat;
 use crate::lang::ast::{
-    Assume, ChainItem, Claim, DeclKind, Expr, ExprKind, File, MetaKey, Rel, Stmt, StmtKind, Subst,
+    Assume, ChainItem, Claim, DeclKind, Expr, ExprKind, File, Func, MetaKey, Rel, Stmt, StmtKind,
+    Subst,
 };
 use crate::lang::diag::{render_diagnostic, Diagnostic, SourceMap, Span};
-use crate::lang::domain::{ExactDomain, F64Domain};
+use crate::lang::domain::{ExactDomain, F64Domain, PointDomain};
 use crate::lang::eval::{kind_name, scan_angle_denominators, Env, EvalError, Evaluator, Value};
 use crate::scalar::Scalar;
 use num_bigint::BigInt;
@@ -21,6 +23,17 @@ use num_traits::ToPrimitive;
 use std::collections::HashMap;
 use std::rc::Rc;
 pub use trace::*;
+
+/// The work budget of the first attempt at a step; a step that needs more is first evaluated
+/// at rational points (see `Checker::decide`).
+const FIRST_TRY_WORK: u64 = 1_000_000;
+/// How many rational points are tried before a large step is expanded.
+const POINT_TRIES: u64 = 6;
+
+/// Whether a message reports the work limit.
+fn is_work_limit(message: &str) -> bool {
+    message.contains("work limit")
+}
 
 /// How many random points are tried for a witness before the systematic search.
 const WITNESS_TRIES: u64 = 40;
@@ -856,12 +869,20 @@ impl<'a> Checker<'a> {
         let mut base: (Expr, usize) = (c.first.clone(), st.line);
         let mut across: Vec<usize> = Vec::new();
         let first_index = self.items.len();
-        // The first expression must evaluate.
+        // The first expression must evaluate (with the small budget of a first attempt: one
+        // too large to expand is left to the steps, which evaluate it at points first).
         let gens_before = self.sec.ctx.len();
-        match self.eval_exact(&c.first) {
+        let used = self.sec.ctx.work_used();
+        self.sec
+            .ctx
+            .set_work_used(used.max(WORK_LIMIT.saturating_sub(FIRST_TRY_WORK)));
+        let first = self.eval_exact(&c.first);
+        self.sec.ctx.set_work_used(used);
+        match first {
             Ok(v) => {
                 self.last_eval = Some((c.first.clone(), self.env.substs.len(), gens_before, v))
             }
+            Err(e) if is_work_limit(&e.message) => self.last_eval = None,
             Err(e) => {
                 self.error_item(st.line, "claim", &e, self.text(c.first.span));
                 self.env.substs.truncate(saved);
@@ -962,8 +983,191 @@ impl<'a> Checker<'a> {
         }
     }
 
-    /// Decides `lhs REL rhs`.
+    /// Decides `lhs REL rhs`: first with a small work budget; a step that needs more is first
+    /// evaluated at rational points of the assumption set, so that a false claim is refuted
+    /// there without expanding it, and only a claim that agrees at the points is expanded with
+    /// the full budget.
     fn decide(&mut self, lhs_e: &Expr, rhs_e: &Expr, rel: Rel, line: usize) -> StepTrace {
+        let ctx = self.sec.ctx.clone();
+        let used = ctx.work_used();
+        ctx.set_work_used(used.max(WORK_LIMIT.saturating_sub(FIRST_TRY_WORK)));
+        let tr = self.decide_expanded(lhs_e, rhs_e, rel, line);
+        if !(tr.verdict == Verdict::Error && is_work_limit(&tr.message)) {
+            ctx.set_work_used(
+                used.saturating_add(
+                    ctx.work_used()
+                        .saturating_sub(used.max(WORK_LIMIT.saturating_sub(FIRST_TRY_WORK))),
+                ),
+            );
+            return tr;
+        }
+        ctx.set_work_used(used);
+        self.last_eval = None;
+        if let Some(tr) = self.refute_at_points(lhs_e, rhs_e, rel, line) {
+            return tr;
+        }
+        self.decide_expanded(lhs_e, rhs_e, rel, line)
+    }
+
+    /// Looks for a rational point of the assumption set where the two sides differ, evaluating
+    /// them there without normal forms. A refuted `=` or `~` (or a verified `≠`) with that point
+    /// as its witness, or `None`. A `=` whose sides take square roots is left to the normal
+    /// forms, which tell a sign ambiguity from a refutation.
+    fn refute_at_points(
+        &mut self,
+        lhs_e: &Expr,
+        rhs_e: &Expr,
+        rel: Rel,
+        line: usize,
+    ) -> Option<StepTrace> {
+        if rel == Rel::Eq && self.takes_roots(&[lhs_e, rhs_e]) {
+            return None;
+        }
+        let units: Vec<Vec<String>> = self.sec.units.iter().map(|(_, g)| g.clone()).collect();
+        for sample in 0..POINT_TRIES {
+            let mut dom = PointDomain::new(self.dens.clone(), units.clone(), sample);
+            let pctx = dom.ctx.clone();
+            let env = &self.env;
+            let conds_hold = self.sec.nonzero_src.iter().all(|(e, _)| {
+                with_ctx(&pctx, || match Evaluator::new(env, &mut dom).eval(e) {
+                    Ok(Value::Scalar(x)) => x.zero_status() == Some(false),
+                    _ => false,
+                })
+            });
+            if !conds_hold {
+                continue;
+            }
+            let sides = with_ctx(&pctx, || {
+                let l = Evaluator::new(env, &mut dom).eval(lhs_e);
+                let r = Evaluator::new(env, &mut dom).eval(rhs_e);
+                (l, r)
+            });
+            let (Ok(l), Ok(r)) = sides else {
+                continue;
+            };
+            if matches!(l, Value::Branches(_)) || matches!(r, Value::Branches(_)) {
+                return None;
+            }
+            let Ok((x, y, shape)) = align(l, r) else {
+                return None;
+            };
+            let verdict = with_ctx(&pctx, || {
+                let nonzero = |v: Ex| v.zero_status();
+                let d: Vec<Option<bool>> = x
+                    .iter()
+                    .zip(&y)
+                    .map(|(a, b)| nonzero(a.clone() - b.clone()))
+                    .collect();
+                let p: Vec<Option<bool>> = x
+                    .iter()
+                    .zip(&y)
+                    .map(|(a, b)| nonzero(a.clone() + b.clone()))
+                    .collect();
+                if d.iter().chain(p.iter()).any(|z| z.is_none()) {
+                    return None;
+                }
+                let differs = d.contains(&Some(false));
+                let opposite = p.iter().all(|z| *z == Some(true));
+                Some(match rel {
+                    Rel::Sim => differs && !opposite,
+                    _ => differs,
+                })
+            });
+            match verdict {
+                None => return None,
+                Some(false) => continue,
+                Some(true) => {}
+            }
+            let mut tr = self.empty_trace(line, rel.as_str(), lhs_e, rhs_e.span);
+            let w = with_ctx(&pctx, || {
+                let show = |v: &[Ex]| {
+                    show_components(&v.iter().map(|x| x.display()).collect::<Vec<_>>(), shape)
+                };
+                let d: Vec<Ex> = x
+                    .iter()
+                    .zip(&y)
+                    .map(|(a, b)| a.clone() - b.clone())
+                    .collect();
+                let mut residual = show(&d);
+                if rel == Rel::Sim {
+                    let p: Vec<Ex> = x
+                        .iter()
+                        .zip(&y)
+                        .map(|(a, b)| a.clone() + b.clone())
+                        .collect();
+                    residual = format!("{residual}; lhs + rhs = {}", show(&p));
+                }
+                Witness {
+                    point: dom.shown(),
+                    lhs: show(&x),
+                    rhs: show(&y),
+                    residual,
+                }
+            });
+            tr.float = self.float_in(lhs_e, rhs_e, dom.f64_domain(), "witness", rel);
+            tr.witness = Some(w);
+            (tr.verdict, tr.message) = match rel {
+                Rel::Ne => (
+                    Verdict::Verified,
+                    "the two sides differ at the witness point (found before expanding them)"
+                        .into(),
+                ),
+                Rel::Sim => (Verdict::Refuted, "not equal up to sign: the sides differ at the witness point, also after negating one (found before expanding them)".into()),
+                Rel::Eq => (
+                    Verdict::Refuted,
+                    "the two sides differ at the witness point (found before expanding them)"
+                        .into(),
+                ),
+            };
+            return Some(tr);
+        }
+        None
+    }
+
+    /// Whether the expressions (through their `let`s and the substitutions in force) take a
+    /// square root of something that is not a number.
+    fn takes_roots(&self, exprs: &[&Expr]) -> bool {
+        let mut all: Vec<Expr> = exprs.iter().map(|e| (*e).clone()).collect();
+        for n in self.reachable_names(exprs) {
+            if let Some(e) = self.env.lets.get(&n) {
+                all.push(e.clone());
+            }
+            for (t, v) in &self.env.substs {
+                if overlaps(t, &n) {
+                    all.push(v.clone());
+                }
+            }
+        }
+        fn roots(e: &Expr) -> bool {
+            // An even power of a norm is a polynomial: `|q|²`.
+            if let ExprKind::Pow { base, exp } = &e.kind {
+                if let ExprKind::Norm { arg, .. } = &base.kind {
+                    if exp % 2 == 0 {
+                        return roots(arg);
+                    }
+                }
+            }
+            let own = match &e.kind {
+                ExprKind::Call { func, .. } => matches!(
+                    func,
+                    Func::Sqrt
+                        | Func::Norm
+                        | Func::QuatFromMatrix
+                        | Func::QuatFromMatrixRobust
+                        | Func::Slerp
+                ),
+                ExprKind::Norm { .. } => true,
+                _ => false,
+            };
+            let mut child = false;
+            crate::lang::eval::for_each_child(e, &mut |c| child = child || roots(c));
+            own || child
+        }
+        all.iter().any(roots)
+    }
+
+    /// Decides `lhs REL rhs` by normal forms.
+    fn decide_expanded(&mut self, lhs_e: &Expr, rhs_e: &Expr, rel: Rel, line: usize) -> StepTrace {
         let mut tr = StepTrace {
             line,
             relation: rel.as_str().into(),
@@ -1575,8 +1779,22 @@ impl<'a> Checker<'a> {
         at: &str,
         rel: Rel,
     ) -> Option<FloatEval> {
-        let l = self.eval_f64(lhs_e, pt).ok()?;
-        let r = self.eval_f64(rhs_e, pt).ok()?;
+        let mut dom = F64Domain::at(&self.sec.ctx, pt);
+        dom.dens = self.dens.clone();
+        self.float_in(lhs_e, rhs_e, dom, at, rel)
+    }
+
+    /// Both sides in `f64` in the domain `dom`, and the largest difference.
+    fn float_in(
+        &self,
+        lhs_e: &Expr,
+        rhs_e: &Expr,
+        mut dom: F64Domain,
+        at: &str,
+        rel: Rel,
+    ) -> Option<FloatEval> {
+        let l = Evaluator::new(&self.env, &mut dom).eval(lhs_e).ok()?;
+        let r = Evaluator::new(&self.env, &mut dom).eval(rhs_e).ok()?;
         let (l, r) = match (l, r) {
             (Value::Branches(a), Value::Branches(b)) => {
                 (a.into_iter().next()?.1, b.into_iter().next()?.1)

@@ -474,6 +474,18 @@ impl Ctx {
         self.work.set(0);
     }
 
+    /// The term operations counted so far.
+    pub fn work_used(&self) -> u64 {
+        self.work.get()
+    }
+
+    /// Sets the term operations counted so far: `set_work_used(WORK_LIMIT - n)` leaves a
+    /// budget of `n` for a first, cheap attempt, and restoring the earlier count afterwards
+    /// gives the rest of the statement its full budget back.
+    pub fn set_work_used(&self, n: u64) {
+        self.work.set(n);
+    }
+
     /// Counts `n` term operations against [`WORK_LIMIT`].
     pub fn charge(&self, n: u64) -> XResult<()> {
         let w = self.work.get().saturating_add(n);
@@ -951,7 +963,8 @@ impl Ctx {
     }
 }
 
-fn base_name(f: &str, angle: &str, den: u32) -> String {
+/// The display name of an angle base generator: `cos θ`, `sin(θ/2)`.
+pub fn base_name(f: &str, angle: &str, den: u32) -> String {
     if den == 1 {
         format!("{f} {angle}")
     } else {

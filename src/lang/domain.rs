@@ -224,3 +224,223 @@ impl Domain for F64Domain {
         Ok(geom::slerp_f64(q0, q1, *t))
     }
 }
+
+/// Exact evaluation at one rational point of the assumption set, without normal forms: every
+/// free component takes a small rational, each unit-constrained group a rational point of its
+/// sphere, each angle base a rational point of the circle. Values are plain numbers (numeric
+/// radicals live in a scratch context), so a false claim is refuted without expanding it.
+pub struct PointDomain {
+    /// The scratch context numeric radicals live in.
+    pub ctx: Rc<Ctx>,
+    /// The base denominator of each angle.
+    pub dens: HashMap<String, u32>,
+    /// The component groups under a unit constraint.
+    pub units: Vec<Vec<String>>,
+    /// Which point.
+    pub sample: u64,
+    /// The value given to each component (and angle used as a number), by name.
+    pub values: HashMap<String, Q>,
+    /// The cosine and sine given to each angle base `(angle, den)`.
+    pub bases: HashMap<(String, u32), (Q, Q)>,
+    /// The names in the order they were given values, for display.
+    pub order: Vec<String>,
+}
+
+impl PointDomain {
+    /// The point `sample` for a statement with base denominators `dens` and unit groups `units`.
+    pub fn new(dens: HashMap<String, u32>, units: Vec<Vec<String>>, sample: u64) -> Self {
+        PointDomain {
+            ctx: Rc::new(Ctx::new()),
+            dens,
+            units,
+            sample,
+            values: HashMap::new(),
+            bases: HashMap::new(),
+            order: Vec::new(),
+        }
+    }
+
+    /// A generator of small values that depends on the sample and on `key` only, so that a
+    /// symbol's value does not depend on the order in which symbols are met.
+    fn rng(&self, key: &str) -> crate::exact::point::Rng {
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for b in key.bytes() {
+            h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
+        }
+        crate::exact::point::Rng::new(h ^ self.sample.wrapping_mul(0x9E37_79B9_7F4A_7C15))
+    }
+
+    fn spread(&self) -> i64 {
+        2 + (self.sample as i64) / 3
+    }
+
+    fn value_of(&mut self, name: &str) -> Q {
+        if let Some(q) = self.values.get(name) {
+            return q.clone();
+        }
+        if let Some(group) = self
+            .units
+            .iter()
+            .find(|g| g.iter().any(|c| c == name))
+            .cloned()
+        {
+            // Inverse stereographic projection of a rational point: every rational point of
+            // the sphere, and only such points.
+            let mut rng = self.rng(&group.join(","));
+            let spread = self.spread();
+            let a: Vec<Q> = (1..group.len())
+                .map(|_| rng.small_rational(spread))
+                .collect();
+            let mut s2 = Q::ZERO;
+            for x in &a {
+                s2 = s2.add(&x.mul(x));
+            }
+            let d = Q::ONE.add(&s2);
+            for (k, c) in group.iter().enumerate() {
+                let v = match a.get(k) {
+                    Some(x) => Q::int(2).mul(x).div(&d).unwrap_or(Q::ZERO),
+                    None => Q::ONE.sub(&s2).div(&d).unwrap_or(Q::ZERO),
+                };
+                self.values.insert(c.clone(), v);
+                self.order.push(c.clone());
+            }
+            return self.values.get(name).cloned().unwrap_or(Q::ZERO);
+        }
+        let spread = self.spread();
+        let q = self.rng(name).small_rational(spread);
+        self.values.insert(name.to_string(), q.clone());
+        self.order.push(name.to_string());
+        q
+    }
+
+    fn base_of(&mut self, angle: &str, den: u32) -> (Q, Q) {
+        let key = (angle.to_string(), den);
+        if let Some(b) = self.bases.get(&key) {
+            return b.clone();
+        }
+        let spread = self.spread();
+        let mut rng = self.rng(&format!("{angle}/{den}"));
+        let mut t = rng.small_rational(spread);
+        while t.mul(&t).is_one() {
+            t = rng.small_rational(spread);
+        }
+        let t2 = t.mul(&t);
+        let d = Q::ONE.add(&t2);
+        let c = Q::ONE.sub(&t2).div(&d).unwrap_or(Q::ONE);
+        let s = Q::int(2).mul(&t).div(&d).unwrap_or(Q::ZERO);
+        self.bases.insert(key, (c.clone(), s.clone()));
+        self.order
+            .push(crate::exact::ctx::base_name("cos", angle, den));
+        (c, s)
+    }
+
+    /// The readable assignments of the point, in the order the symbols were met.
+    pub fn shown(&self) -> Vec<(String, String)> {
+        let mut out = Vec::new();
+        for n in &self.order {
+            if let Some(q) = self.values.get(n) {
+                out.push((n.clone(), q.to_string()));
+                continue;
+            }
+            for ((angle, den), (c, s)) in &self.bases {
+                if crate::exact::ctx::base_name("cos", angle, *den) == *n {
+                    out.push((n.clone(), c.to_string()));
+                    out.push((
+                        crate::exact::ctx::base_name("sin", angle, *den),
+                        s.to_string(),
+                    ));
+                }
+            }
+        }
+        out
+    }
+
+    /// The `f64` domain at the same point.
+    pub fn f64_domain(&self) -> F64Domain {
+        let to = |q: &Q| crate::exact::float::rational_to_f64(&q.to_big());
+        let values = self
+            .values
+            .iter()
+            .map(|(k, q)| (k.clone(), to(q)))
+            .collect();
+        let angles = self
+            .bases
+            .iter()
+            .map(|((a, d), (c, s))| ((a.clone(), *d), to(s).atan2(to(c)) * f64::from(*d)))
+            .collect();
+        F64Domain {
+            values,
+            angles,
+            dens: self.dens.clone(),
+        }
+    }
+}
+
+impl Domain for PointDomain {
+    type S = Ex;
+
+    fn component(&mut self, name: &str, _group: &[String]) -> Result<Ex, String> {
+        Ok(Ex::rational(self.value_of(name)))
+    }
+
+    fn trig(&mut self, a: &AngleVal) -> Result<(Ex, Ex), String> {
+        let mut z = (Ex::one(), Ex::zero());
+        for (name, c) in &a.terms {
+            let d = self.dens.get(name).copied().unwrap_or(1);
+            let k = c * BigRational::from_integer(BigInt::from(d));
+            if !k.is_integer() {
+                return Err(format!("the angle {name} is used with a denominator that the statement's scan did not see"));
+            }
+            let k = k
+                .to_integer()
+                .to_i64()
+                .ok_or("an angle multiple is too large")?;
+            if k.unsigned_abs() > 64 {
+                return Err("an angle multiple above 64 is not supported".into());
+            }
+            let (cq, sq) = self.base_of(name, d);
+            let base = (
+                Ex::rational(cq),
+                if k < 0 {
+                    -Ex::rational(sq)
+                } else {
+                    Ex::rational(sq)
+                },
+            );
+            for _ in 0..k.unsigned_abs() {
+                z = cmul(z, base.clone());
+            }
+        }
+        if !a.pi.is_zero() {
+            let deg = trig::pi_multiple_to_degrees(&a.pi);
+            let (c, s) = trig::cos_sin_degrees(&self.ctx, &deg).map_err(|e| e.to_string())?;
+            z = cmul(z, (Ex::poly(&self.ctx, c), Ex::poly(&self.ctx, s)));
+        }
+        Ok(z)
+    }
+
+    fn angle_scalar(&mut self, a: &AngleVal) -> Result<Ex, String> {
+        if !a.pi.is_zero() {
+            return Err("π and degrees are angles here; exact arithmetic uses them inside sin, cos and R_x/R_y/R_z, not as plain numbers".into());
+        }
+        let mut acc = Ex::zero();
+        for (name, c) in &a.terms {
+            let v = self.value_of(name);
+            acc = acc + Ex::rational(Q::from_big(c.clone())) * Ex::rational(v);
+        }
+        Ok(acc)
+    }
+
+    fn failure(&self, x: &Ex) -> Option<String> {
+        x.err().map(|e| e.to_string())
+    }
+
+    fn slerp(&mut self, q0: &Quat<Ex>, q1: &Quat<Ex>, t: &Ex) -> Result<Quat<Ex>, String> {
+        let mut exact = ExactDomain::new(self.ctx.clone(), self.dens.clone());
+        exact.slerp(q0, q1, t)
+    }
+
+    fn robust(&mut self, m: &Mat<Ex>) -> Result<Value<Ex>, GeomError> {
+        geom::quat_from_matrix_robust(m).map(Value::Quat)
+    }
+}
