@@ -260,6 +260,15 @@ pub struct With {
     pub line: usize,
 }
 
+/// A formula of prose math: one expression, or a chain of relations `A = B ~ C`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Formula {
+    /// The first (or only) expression.
+    pub first: Expr,
+    /// Each further relation with the expression after it, in order.
+    pub rest: Vec<(Rel, Expr)>,
+}
+
 /// An expression with its span.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Expr {

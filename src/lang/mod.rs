@@ -27,10 +27,10 @@ mod print;
 mod tests;
 
 pub use ast::{
-    Assume, BinOp, ChainItem, Claim, Decl, DeclKind, Expr, ExprKind, File, Func, Ident, Let, Meta,
-    MetaKey, NormStyle, Note, QuatUnit, Rel, Step, Stmt, StmtKind, Subst, With,
+    Assume, BinOp, ChainItem, Claim, Decl, DeclKind, Expr, ExprKind, File, Formula, Func, Ident,
+    Let, Meta, MetaKey, NormStyle, Note, QuatUnit, Rel, Step, Stmt, StmtKind, Subst, With,
 };
 pub use diag::{render_diagnostic, Diagnostic, LineCol, SourceMap, Span};
 pub use lexer::{lex, lex_at, normalize_name, Keyword, Token, TokenKind};
-pub use parser::{parse, parse_expr, suggest_split, MAX_DEPTH, MAX_LINE_TOKENS};
+pub use parser::{parse, parse_expr, parse_formula, suggest_split, MAX_DEPTH, MAX_LINE_TOKENS};
 pub use print::{number_text, to_source};

@@ -72,6 +72,47 @@ pub fn parse_expr(src: &str) -> (Option<Expr>, Vec<Diagnostic>) {
     }
 }
 
+/// Parses the prose math `src[span]`: one expression, or a chain of relations between
+/// expressions (`|u| = 1`, `(p q)* = q* p*`), with the same syntax as in a proof. Line
+/// breaks inside it count as spaces. Spans, of the result and of the diagnostics, are
+/// offsets into `src`; bytes of `src[span]` that are not part of the math (the markers of an
+/// enclosing block quote on a continuation line) must have been blanked to spaces.
+pub fn parse_formula(src: &str, span: Span) -> (Option<Formula>, Vec<Diagnostic>) {
+    let Some(text) = src.get(span.start..span.end) else {
+        return (
+            None,
+            vec![Diagnostic::new(span, "the formula is not part of the text")],
+        );
+    };
+    let mut toks = lex_at(text, span.start);
+    toks.retain(|t| t.kind != TokenKind::Newline);
+    if let Some(d) = token_error(&toks) {
+        return (None, vec![d]);
+    }
+    if toks.is_empty() {
+        return (None, vec![Diagnostic::new(span, "expected an expression")]);
+    }
+    let mut lp = LineParser::new(src, &toks);
+    let r = (|| {
+        let first = lp.expr()?;
+        let mut rest = Vec::new();
+        while let Some(rel) = lp.peek_kind().and_then(rel_of) {
+            lp.bump();
+            rest.push((rel, lp.expr()?));
+        }
+        lp.end()?;
+        Ok(Formula { first, rest })
+    })();
+    let mut diags = std::mem::take(&mut lp.soft);
+    match r {
+        Ok(f) => (Some(f), diags),
+        Err(d) => {
+            diags.push(d);
+            (None, diags)
+        }
+    }
+}
+
 /// The first lexer error of a line, or an over-long line.
 fn token_error(toks: &[Token]) -> Option<Diagnostic> {
     let err = toks.iter().find_map(|t| match &t.kind {
