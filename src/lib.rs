@@ -5,5 +5,6 @@ pub mod exercises;
 pub mod geom;
 pub mod handout;
 pub mod lang;
+pub mod literate;
 pub mod render;
 pub mod scalar;
