@@ -285,12 +285,16 @@ impl std::error::Error for WriteError {}
 /// Writes `contents` to `path` atomically: into a temporary file in the same directory, which
 /// is flushed to disk and then renamed over `path`, so that a failed run leaves either the old
 /// file or nothing, never half a file. It refuses to write over a directory, over a `*.proof`
-/// file, or over any of `inputs`.
+/// file or a literate proof document (a `*.md` file with a `quatlab` block), or over any of
+/// `inputs`.
 pub fn write_atomic(path: &Path, contents: &str, inputs: &[PathBuf]) -> Result<(), WriteError> {
     if path.is_dir() {
         return Err(WriteError::IsDirectory(path.to_path_buf()));
     }
-    if path.extension().is_some_and(|e| e == "proof") {
+    if path.extension().is_some_and(|e| e == "proof")
+        || (crate::literate::is_markdown_path(path)
+            && crate::literate::is_proof_document_file(path))
+    {
         return Err(WriteError::IsProof(path.to_path_buf()));
     }
     if let Ok(target) = path.canonicalize() {

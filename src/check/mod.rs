@@ -55,11 +55,15 @@ pub fn check_source(path: &str, src: &str) -> FileTrace {
     }
 }
 
-/// Checks a file on disk.
+/// Checks a file on disk: a `*.md` file as a literate document (see [`crate::literate`]),
+/// any other file as a proof file.
 pub fn check_path(path: &std::path::Path) -> FileTrace {
     let shown = path.display().to_string();
     match std::fs::read(path) {
         Ok(bytes) => match String::from_utf8(bytes) {
+            Ok(src) if crate::literate::is_markdown_path(path) => {
+                crate::literate::check(&shown, &src)
+            }
             Ok(src) => check_source(&shown, &src),
             Err(_) => unreadable(&shown, "the file is not valid UTF-8"),
         },
@@ -1373,6 +1377,8 @@ pub fn check_paths(paths: &[std::path::PathBuf]) -> Vec<FileTrace> {
     out
 }
 
+/// Collects the `*.proof` files under `dir`, and the `*.md` files that are proof documents
+/// (other Markdown files are skipped).
 fn collect_proofs(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
     let Ok(rd) = std::fs::read_dir(dir) else {
         return;
@@ -1381,7 +1387,10 @@ fn collect_proofs(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
         let p = e.path();
         if p.is_dir() {
             collect_proofs(&p, out);
-        } else if p.extension().is_some_and(|x| x == "proof") {
+        } else if p.extension().is_some_and(|x| x == "proof")
+            || (crate::literate::is_markdown_path(&p)
+                && crate::literate::is_proof_document_file(&p))
+        {
             out.push(p);
         }
     }
