@@ -1,6 +1,8 @@
-//! Data-driven tests over folders of good and bad inputs. Each file's first line says what
-//! the checker must conclude (`# expect: ok | refuted | error | erratum-holds | syntax`), and
-//! its whole text report is pinned by a snapshot.
+//! Data-driven tests over folders of good and bad inputs: `*.proof` files and literate
+//! `*.md` documents. Each file's first line says what the checker must conclude: in a proof
+//! file the comment `# expect: ok | refuted | error | erratum-holds | syntax`, in a Markdown
+//! file the HTML comment `<!-- expect: … -->` (which a Markdown viewer does not show). Its
+//! whole text report is pinned by a snapshot.
 
 use quatlab::check::{check_path, exit_code, Verdict};
 use quatlab::render::text_file;
@@ -11,9 +13,14 @@ use common::{rel, snapshot_settings};
 
 fn expectation(path: &Path) -> String {
     let src = std::fs::read_to_string(path).unwrap_or_default();
-    src.lines()
-        .next()
-        .and_then(|l| l.strip_prefix("# expect: "))
+    let first = src.lines().next().unwrap_or("");
+    first
+        .strip_prefix("# expect: ")
+        .or_else(|| {
+            first
+                .strip_prefix("<!-- expect: ")
+                .and_then(|l| l.trim_end().strip_suffix("-->"))
+        })
         .unwrap_or("")
         .trim()
         .to_string()
@@ -65,7 +72,7 @@ fn check_one(path: &Path) -> String {
 #[test]
 fn good_inputs() {
     snapshot_settings().bind(|| {
-        insta::glob!("data/ok", "*.proof", |path| insta::assert_snapshot!(
+        insta::glob!("data/ok", "*.{proof,md}", |path| insta::assert_snapshot!(
             check_one(path)
         ))
     });
@@ -74,7 +81,7 @@ fn good_inputs() {
 #[test]
 fn bad_inputs() {
     snapshot_settings().bind(|| {
-        insta::glob!("data/err", "*.proof", |path| insta::assert_snapshot!(
+        insta::glob!("data/err", "*.{proof,md}", |path| insta::assert_snapshot!(
             check_one(path)
         ))
     });

@@ -1,0 +1,329 @@
+//! Literate documents: Markdown files whose `quatlab` blocks are a proof. Line numbers are the
+//! `.md` file's everywhere, prose math is parsed but not checked, and a directory scan takes
+//! only the Markdown files that have a `quatlab` block.
+
+use quatlab::check::{check_path, check_paths, exit_code, FileTrace, Item, Verdict};
+use quatlab::literate::{self, Block, Document};
+use quatlab::render::json_report;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn data(rel: &str) -> PathBuf {
+    root().join("tests/data").join(rel)
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap_or_else(|e| panic!("cannot create {}: {e}", d.display()));
+    d
+}
+
+fn write(path: &Path, text: &str) {
+    if let Some(parent) = path.parent() {
+        std::fs::create_dir_all(parent).ok();
+    }
+    std::fs::write(path, text).unwrap_or_else(|e| panic!("cannot write {}: {e}", path.display()));
+}
+
+fn step_lines(t: &FileTrace) -> Vec<usize> {
+    t.steps().map(|s| s.line).collect()
+}
+
+fn md_line(path: &Path, line: usize) -> String {
+    let src = std::fs::read_to_string(path).unwrap_or_default();
+    src.lines().nth(line - 1).unwrap_or("").to_string()
+}
+
+#[test]
+fn steps_are_reported_at_their_lines_in_the_md_file() {
+    let path = data("ok/literate-conjugate.md");
+    let t = check_path(&path);
+    assert_eq!(exit_code(std::slice::from_ref(&t)), 0);
+    assert_eq!(step_lines(&t), [11, 12, 20, 21, 22]);
+    for s in t.steps() {
+        let text = md_line(&path, s.line);
+        let text = text.trim_start();
+        assert!(
+            text.starts_with("claim") || text.starts_with('='),
+            "line {}: {text}",
+            s.line
+        );
+    }
+    let claims: Vec<usize> = t
+        .items
+        .iter()
+        .filter_map(|i| match i {
+            Item::Claim { line, .. } => Some(*line),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(claims, [11, 12, 19]);
+    assert_eq!(
+        t.title.as_deref(),
+        Some("Conjugating a product swaps its factors")
+    );
+    assert_eq!(
+        t.source.as_deref(),
+        Some("Lecture 10, \"Quaternion — Conjugation of the quaternion\"")
+    );
+    let verdicts: Vec<Verdict> = t.steps().map(|s| s.verdict).collect();
+    assert_eq!(
+        verdicts,
+        [
+            Verdict::Verified,
+            Verdict::Erratum,
+            Verdict::Verified,
+            Verdict::Verified,
+            Verdict::Verified
+        ]
+    );
+}
+
+#[test]
+fn prose_math_syntax_errors_have_md_line_column_and_caret() {
+    let path = data("err/literate-prose-math.md");
+    let t = check_path(&path);
+    assert_eq!(exit_code(std::slice::from_ref(&t)), 2);
+    let at: Vec<(usize, usize)> = t.syntax_errors.iter().map(|e| (e.line, e.column)).collect();
+    assert_eq!(at, [(4, 38), (5, 17), (9, 15)]);
+    for e in &t.syntax_errors {
+        let text = md_line(&path, e.line);
+        let mut lines = e.rendered.lines();
+        let head = lines.next().unwrap_or("");
+        assert!(
+            head.contains(&format!("literate-prose-math.md:{}:{}: ", e.line, e.column)),
+            "{head}"
+        );
+        // The source line is the `.md` line itself (a quote marker included), and the
+        // caret stands under the column.
+        assert_eq!(lines.next(), Some(format!("  {text}").as_str()));
+        let caret = lines.next().unwrap_or("");
+        assert_eq!(caret.find('^'), Some(e.column + 1), "{}", e.rendered);
+    }
+    let chars: Vec<char> = md_line(&path, 4).chars().collect();
+    assert_eq!(chars.get(37), Some(&'('));
+    assert_eq!(t.syntax_errors[0].message, "unclosed `(`");
+    assert!(t.syntax_errors[1].message.contains("juxtaposition"));
+    // The valid block is still checked.
+    assert_eq!(step_lines(&t), [15]);
+}
+
+#[test]
+fn json_reports_md_line_numbers() {
+    let files = check_paths(&[
+        data("ok/literate-conjugate.md"),
+        data("err/literate-prose-math.md"),
+    ]);
+    let j = json_report(&files);
+    let lines: Vec<u64> = j["files"][0]["steps"]
+        .as_array()
+        .map(|a| a.iter().filter_map(|s| s["line"].as_u64()).collect())
+        .unwrap_or_default();
+    assert_eq!(lines, [11, 12, 20, 21, 22], "{j}");
+    assert_eq!(
+        j["files"][0]["title"].as_str(),
+        Some("Conjugating a product swaps its factors")
+    );
+    let errs = &j["files"][1]["syntax_errors"];
+    assert_eq!(errs[0]["line"].as_u64(), Some(4), "{j}");
+    assert_eq!(errs[0]["column"].as_u64(), Some(38), "{j}");
+    assert_eq!(errs[2]["line"].as_u64(), Some(9), "{j}");
+}
+
+#[test]
+fn a_directory_scan_takes_only_markdown_with_quatlab_blocks() {
+    let d = scratch("literate-scan");
+    write(&d.join("a.proof"), "claim 1 + 1 = 2\n");
+    write(&d.join("b.md"), "# B\n\n```quatlab\nclaim 2 + 2 = 4\n```\n");
+    write(
+        &d.join("notes.md"),
+        "# Notes\n\nNothing to check, $x + y$.\n",
+    );
+    write(
+        &d.join("mentions.md"),
+        "# About quatlab\n\nRun `quatlab check`:\n\n```text\nquatlab check proofs\n```\n\n    ```quatlab\n    indented, so code\n",
+    );
+    write(&d.join("sub/c.md"), "~~~quatlab\nclaim 3 = 3\n~~~\n");
+    write(&d.join("sub/readme.txt"), "```quatlab\nclaim 1 = 2\n```\n");
+    let files = check_paths(std::slice::from_ref(&d));
+    let mut names: Vec<String> = files
+        .iter()
+        .map(|f| {
+            Path::new(&f.path)
+                .strip_prefix(&d)
+                .map_or(f.path.clone(), |p| p.display().to_string())
+        })
+        .collect();
+    names.sort();
+    assert_eq!(names, ["a.proof", "b.md", "sub/c.md"]);
+    assert_eq!(exit_code(&files), 0);
+    assert!(files.iter().all(|f| f.unreadable.is_none()));
+}
+
+#[test]
+fn a_markdown_file_without_blocks_named_on_the_command_line_is_refused() {
+    let d = scratch("literate-not-a-document");
+    let p = d.join("notes.md");
+    write(&p, "# Notes\n\nNo blocks here.\n");
+    let t = check_path(&p);
+    assert!(
+        t.unreadable
+            .as_deref()
+            .is_some_and(|u| u.contains("not a proof document")),
+        "{:?}",
+        t.unreadable
+    );
+    assert_eq!(exit_code(std::slice::from_ref(&t)), 2);
+}
+
+#[test]
+fn blocks_read_as_one_file_even_across_prose() {
+    // Declarations, lets and assumptions carry over, and even a chain may go on in the next
+    // block, exactly as if the blocks were concatenated.
+    let md = "# Carry over\n\n```quatlab\nquaternion p, q\nlet r = p q\nclaim r*\n```\n\nThe chain goes on:\n\n```quatlab\n  = q* p*\n  = (p q)*\n```\n";
+    let t = literate::check("carry.md", md);
+    assert_eq!(step_lines(&t), [12, 13]);
+    assert!(t.steps().all(|s| s.verdict == Verdict::Verified));
+    assert!(t.syntax_errors.is_empty());
+}
+
+#[test]
+fn prose_math_need_not_use_declared_names_and_is_not_checked() {
+    let md = "# Prose\n\nWith $x y + z$ and $a = b$ (false, but not checked) and $R_x(45°)$.\n\n```quatlab\nclaim 1 = 1\n```\n";
+    let t = literate::check("prose.md", md);
+    assert!(t.syntax_errors.is_empty(), "{:?}", t.syntax_errors);
+    assert_eq!(step_lines(&t), [6]);
+    assert_eq!(exit_code(std::slice::from_ref(&t)), 0);
+}
+
+#[test]
+fn crlf_and_a_byte_order_mark_keep_the_lines() {
+    let md = "\u{feff}# Windows\r\n\r\nBad $(x$ math.\r\n\r\n```quatlab\r\nquaternion p\r\nclaim p** = p\r\n```\r\n";
+    let t = literate::check("crlf.md", md);
+    assert_eq!(step_lines(&t), [7]);
+    assert!(t.steps().all(|s| s.verdict == Verdict::Verified));
+    let at: Vec<(usize, usize)> = t.syntax_errors.iter().map(|e| (e.line, e.column)).collect();
+    assert_eq!(at, [(3, 6)]);
+    assert_eq!(t.title.as_deref(), Some("Windows"));
+}
+
+#[test]
+fn an_unclosed_fence_runs_to_the_end() {
+    let md = "# Open\n\n```quatlab\nclaim 2 = 2\n\nclaim 3 ≠ 4\n";
+    let t = literate::check("open.md", md);
+    assert_eq!(step_lines(&t), [4, 6]);
+    let doc = Document::parse(md);
+    let blocks = doc.proof_blocks();
+    assert_eq!(blocks.len(), 1);
+    assert_eq!((blocks[0].start_line, blocks[0].end_line), (3, 6));
+    assert_eq!(blocks[0].lines, 4..7);
+}
+
+#[test]
+fn the_document_model_interleaves_prose_and_blocks() {
+    let src = std::fs::read_to_string(data("ok/literate-conjugate.md")).unwrap_or_default();
+    let doc = Document::parse(&src);
+    let kinds: Vec<&str> = doc
+        .blocks
+        .iter()
+        .map(|b| match b {
+            Block::Html { .. } => "html",
+            Block::Paragraph { .. } => "paragraph",
+            Block::Proof(_) => "proof",
+            _ => "other",
+        })
+        .collect();
+    assert_eq!(kinds, ["html", "paragraph", "proof", "paragraph", "proof"]);
+    let t = check_path(&data("ok/literate-conjugate.md"));
+    let blocks = doc.proof_blocks();
+    let per_block: Vec<usize> = blocks
+        .iter()
+        .map(|b| t.steps().filter(|s| b.contains_line(s.line)).count())
+        .collect();
+    assert_eq!(per_block, [2, 3]);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The command line.
+
+fn quatlab(args: &[&str], dir: &Path) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_quatlab"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run quatlab: {e}"))
+}
+
+#[test]
+fn the_cli_checks_and_hands_out_a_markdown_document() {
+    let root = root();
+    let out = quatlab(&["check", "tests/data/ok/literate-conjugate.md"], &root);
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("  20 |   = (p q)(p q)*"), "{text}");
+
+    let out = quatlab(&["check", "tests/data/err/literate-prose-math.md"], &root);
+    assert_eq!(out.status.code(), Some(2));
+
+    // A handout shows the document's checked steps (the prose is not yet part of it).
+    let out = quatlab(&["handout", "tests/data/ok/literate-conjugate.md"], &root);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let html = String::from_utf8_lossy(&out.stdout);
+    assert!(html.contains("Conjugating a product swaps its factors"));
+    for line in [11, 12, 20, 21, 22] {
+        assert!(html.contains(&format!("id=\"f1-l{line}\"")), "line {line}");
+    }
+    let out = quatlab(
+        &[
+            "handout",
+            "tests/data/ok/literate-conjugate.md",
+            "--format",
+            "md",
+        ],
+        &root,
+    );
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stdout).contains("line 12"));
+}
+
+#[test]
+fn a_handout_never_overwrites_a_literate_document() {
+    let d = scratch("literate-handout-target");
+    let doc = "# Keep me\n\n```quatlab\nclaim 1 = 1\n```\n";
+    write(&d.join("keep.md"), doc);
+    write(
+        &d.join("other.md"),
+        "# Other\n\n```quatlab\nclaim 2 = 2\n```\n",
+    );
+    let out = quatlab(
+        &["handout", "other.md", "--format", "md", "-o", "keep.md"],
+        &d,
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("refusing to overwrite"));
+    assert_eq!(
+        std::fs::read_to_string(d.join("keep.md")).ok().as_deref(),
+        Some(doc)
+    );
+    // A Markdown handout may replace an earlier handout (which has no `quatlab` block).
+    let out = quatlab(
+        &["handout", "other.md", "--format", "md", "-o", "handout.md"],
+        &d,
+    );
+    assert!(out.status.success());
+    let out = quatlab(
+        &["handout", "other.md", "--format", "md", "-o", "handout.md"],
+        &d,
+    );
+    assert!(out.status.success());
+    assert!(!literate::is_proof_document_file(&d.join("handout.md")));
+}
