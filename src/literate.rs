@@ -30,6 +30,8 @@
 //!   is not a block.
 //! - The info string's first word must be exactly `quatlab` (```` ```quatlab {.numbered} ````
 //!   counts; ```` ```Quatlab ```` and ```` ```quatlab-example ```` do not).
+//! - The blocks read as one file even across the prose between them, so a claim's chain may
+//!   go on in the next block.
 //! - A Markdown heading does not start a section; `section:` in a block does.
 //! - Headings, lists and block quotes nested more than [`MAX_NESTING`] deep are flattened into
 //!   the deepest container kept, so no input can exhaust the stack.
@@ -379,6 +381,8 @@ struct Builder<'s> {
     stack: Vec<Frame>,
     /// How many frames of the stack are transparent.
     transparent: usize,
+    /// Where the current event starts.
+    offset: usize,
     /// The proof text, as bytes.
     proof: Vec<u8>,
     proof_blocks: usize,
@@ -424,9 +428,10 @@ impl<'s> Builder<'s> {
                 | Frame::Image(_, _, c),
             ) => c.push(i),
             Some(Frame::Root(_) | Frame::Quote(..) | Frame::List { .. }) => {
+                let line = self.line(self.offset);
                 self.block(Block::Paragraph {
                     content: vec![i],
-                    line: 0,
+                    line,
                 });
             }
             _ => {}
@@ -725,12 +730,14 @@ impl Document {
             map: SourceMap::new(src),
             stack: vec![Frame::Root(Vec::new())],
             transparent: 0,
+            offset: 0,
             proof: blank(src),
             proof_blocks: 0,
             math: None,
             pending: Vec::new(),
         };
         for (ev, range) in Parser::new_ext(src, markdown_options()).into_offset_iter() {
+            b.offset = range.start;
             match ev {
                 Event::Start(tag) => b.start(tag, &range),
                 Event::End(tag) => b.end(tag, &range),

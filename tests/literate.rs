@@ -327,3 +327,85 @@ fn a_handout_never_overwrites_a_literate_document() {
     assert!(out.status.success());
     assert!(!literate::is_proof_document_file(&d.join("handout.md")));
 }
+
+// ---------------------------------------------------------------------------------------------
+// Robustness: any text is a document, and its proof text keeps the `.md`'s lines and bytes.
+
+mod robustness {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn piece() -> impl Strategy<Value = &'static str> {
+        prop::sample::select(vec![
+            "```quatlab\n",
+            "~~~ quatlab\n",
+            "```\n",
+            "~~~\n",
+            "> ",
+            "- ",
+            "1. ",
+            "    ",
+            "\t",
+            "\n",
+            "\r\n",
+            "$",
+            "$$",
+            "`",
+            "*",
+            "|",
+            "---\n",
+            "# ",
+            "source: ",
+            "quaternion p, q\n",
+            "claim (p q)* = q* p*\n",
+            "  = p q\n",
+            "(",
+            "θ",
+            "×",
+            "<!-- ",
+            " -->",
+            "x + y",
+            "text ",
+        ])
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(1000))]
+
+        #[test]
+        fn parsing_never_fails_and_keeps_the_lines(pieces in prop::collection::vec(piece(), 0..40)) {
+            let md: String = pieces.concat();
+            let doc = Document::parse(&md);
+            prop_assert_eq!(doc.proof.len(), md.len());
+            let md_lines: Vec<&str> = md.split('\n').collect();
+            let proof_lines: Vec<&str> = doc.proof.split('\n').collect();
+            prop_assert_eq!(md_lines.len(), proof_lines.len());
+            for (m, p) in md_lines.iter().zip(&proof_lines) {
+                // A line of the proof text is blank, or the `.md` line with a prefix blanked.
+                let kept = p.trim_start();
+                prop_assert!(kept.is_empty() || m.ends_with(kept), "{:?} / {:?}", m, p);
+            }
+            let map = quatlab::lang::SourceMap::new(&md);
+            for e in &doc.errors {
+                prop_assert!(e.span.end <= md.len());
+                prop_assert!(map.line_col(e.span.start).line <= md_lines.len());
+            }
+            prop_assert_eq!(doc.proof_blocks().len(), doc.proof_blocks);
+            prop_assert_eq!(literate::is_proof_document(&md), doc.proof_blocks > 0);
+        }
+
+        #[test]
+        fn checking_never_fails_and_reports_md_positions(pieces in prop::collection::vec(piece(), 0..30)) {
+            let md: String = pieces.concat();
+            let t = literate::check("fuzz.md", &md);
+            let n = md.split('\n').count();
+            for e in &t.syntax_errors {
+                prop_assert!(e.line >= 1 && e.line <= n, "{:?}", e);
+                prop_assert!(e.rendered.contains('^'));
+            }
+            for s in t.steps() {
+                prop_assert!(s.line >= 1 && s.line <= n);
+            }
+        }
+    }
+}
