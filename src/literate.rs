@@ -377,7 +377,8 @@ fn level_of(l: HeadingLevel) -> u8 {
 /// Builds the document tree from the events, iteratively.
 struct Builder<'s> {
     src: &'s str,
-    map: SourceMap<'s>,
+    /// The byte offset where each line starts.
+    line_starts: Vec<usize>,
     stack: Vec<Frame>,
     /// How many frames of the stack are transparent.
     transparent: usize,
@@ -392,6 +393,15 @@ struct Builder<'s> {
     pending: Vec<Math>,
 }
 
+/// The 1-based line of a byte offset, given the offsets where lines start (a binary search:
+/// no column is counted, so a very long line costs nothing more).
+fn line_of(line_starts: &[usize], offset: usize) -> usize {
+    match line_starts.binary_search(&offset) {
+        Ok(i) => i + 1,
+        Err(i) => i.max(1),
+    }
+}
+
 /// `src` with every byte but line breaks replaced by a space.
 fn blank(src: &str) -> Vec<u8> {
     src.bytes()
@@ -401,7 +411,7 @@ fn blank(src: &str) -> Vec<u8> {
 
 impl<'s> Builder<'s> {
     fn line(&self, offset: usize) -> usize {
-        self.map.line_col(offset).line
+        line_of(&self.line_starts, offset)
     }
 
     /// The innermost frame that is not transparent.
@@ -668,8 +678,9 @@ impl<'s> Builder<'s> {
             if !body.is_empty() {
                 let a = range.start + (s.len() - s.trim_start().len());
                 let b = a + body.len() - 1;
-                first.get_or_insert(self.map.line_col(a).line);
-                *last = self.map.line_col(b).line;
+                let (la, lb) = (line_of(&self.line_starts, a), line_of(&self.line_starts, b));
+                first.get_or_insert(la);
+                *last = lb;
             }
         }
         true
@@ -727,7 +738,9 @@ impl Document {
     pub fn parse(src: &str) -> Document {
         let mut b = Builder {
             src,
-            map: SourceMap::new(src),
+            line_starts: std::iter::once(0)
+                .chain(src.match_indices('\n').map(|(i, _)| i + 1))
+                .collect(),
             stack: vec![Frame::Root(Vec::new())],
             transparent: 0,
             offset: 0,
