@@ -33,6 +33,9 @@
 //! - The blocks read as one file even across the prose between them, so a claim's chain may
 //!   go on in the next block.
 //! - A Markdown heading does not start a section; `section:` in a block does.
+//! - Math follows `pulldown-cmark`: `$` opens only before a non-space and closes only after
+//!   one, and a closing `$` may not be followed by a digit (so `$5 and $6` is text); a literal
+//!   dollar is written `\$`. A `#` inside math is an error rather than the start of a comment.
 //! - Headings, lists and block quotes nested more than [`MAX_NESTING`] deep are flattened into
 //!   the deepest container kept, so no input can exhaust the stack.
 //!
@@ -1167,8 +1170,18 @@ mod tests {
     }
 
     #[test]
+    fn a_hash_in_prose_math_is_an_error() {
+        let md = "A $a # b$ c.\n";
+        let d = Document::parse(md);
+        assert_eq!(d.errors.len(), 1);
+        assert_eq!(&md[d.errors[0].span.start..d.errors[0].span.end], "#");
+    }
+
+    #[test]
     fn dollars_that_are_not_math() {
-        let d = Document::parse("It costs $5 and $6.\n\nA code span `$x + $` is not math.\n");
+        let d = Document::parse(
+            "It costs $5 and $6.\n\nA code span `$x + $` is not math, nor is \\$6, `$y$`.\n",
+        );
         assert!(d.errors.is_empty(), "{:?}", d.errors);
     }
 

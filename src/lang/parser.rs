@@ -84,6 +84,17 @@ pub fn parse_formula(src: &str, span: Span) -> (Option<Formula>, Vec<Diagnostic>
             vec![Diagnostic::new(span, "the formula is not part of the text")],
         );
     };
+    // In a proof `#` starts a comment; inside a formula it would silently cut it short.
+    if let Some(i) = text.find('#') {
+        let at = span.start + i;
+        return (
+            None,
+            vec![Diagnostic::new(
+                Span::new(at, at + 1),
+                "`#` cannot stand in a formula (in a proof it starts a comment)",
+            )],
+        );
+    }
     let mut toks = lex_at(text, span.start);
     toks.retain(|t| t.kind != TokenKind::Newline);
     if let Some(d) = token_error(&toks) {
