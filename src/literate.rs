@@ -33,8 +33,8 @@
 //! - The blocks read as one file even across the prose between them, so a claim's chain may
 //!   go on in the next block.
 //! - A Markdown heading does not start a section; `section:` in a block does.
-//! - Math follows `pulldown-cmark`: `$` opens only before a non-space and closes only after
-//!   one, and a closing `$` may not be followed by a digit (so `$5 and $6` is text); a literal
+//! - Math follows `pulldown-cmark`: a `$` opens math only before a non-space and closes it
+//!   only after one (so `$5 and $6` is text: the second `$` follows a space); a literal
 //!   dollar is written `\$`. A `#` inside math is an error rather than the start of a comment.
 //! - Headings, lists and block quotes nested more than [`MAX_NESTING`] deep are flattened into
 //!   the deepest container kept, so no input can exhaust the stack.
