@@ -15,7 +15,8 @@ use quatlab::exact::rational_to_f64;
 use quatlab::geom::{
     axis_angle, axis_angle_from_quat, homogeneous, lerp, lerp_scalar, matrix, quat_from_matrix,
     quat_from_matrix_robust, robust_branches, robust_choice, rot_x, rot_y, rot_z, slerp,
-    slerp_dyadic, slerp_f64, Component, GeomError, Mat, Quat, Scal, Vec3,
+    slerp_dyadic, slerp_f64, slerp_shortest, slerp_shortest_f64, Component, GeomError, Mat, Quat,
+    Scal, Vec3,
 };
 use quatlab::scalar::Scalar;
 use std::cmp::Ordering;
@@ -445,8 +446,47 @@ proptest! {
         prop_assert_eq!(slerp(&q0, &q1, &Rat::ratio(3, 4)), Ok(&(&q0 * &h2) * &h));
         prop_assert_eq!(slerp(&q0, &q1, &Rat::zero()), Ok(q0.clone()));
         prop_assert_eq!(slerp(&q0, &q1, &Rat::one()), Ok(q1.clone()));
-        // The far end is replaced by its negation when that is the shorter way.
-        prop_assert_eq!(slerp_dyadic(&q0, &-&q1, 1, 1), Ok(&q0 * &h2));
+        // slerp never negates an end; the shortest-arc variant replaces the far end by its
+        // negation when that is the shorter way.
+        let far = -&q1;
+        prop_assert_eq!(slerp(&q0, &far, &Rat::one()), Ok(far.clone()));
+        prop_assert_eq!(slerp_shortest(&q0, &far, &Rat::ratio(1, 2)), Ok(&q0 * &h2));
+        prop_assert_eq!(slerp_shortest(&q0, &far, &Rat::one()), Ok(q1.clone()));
+        prop_assert_eq!(slerp_shortest(&q0, &q1, &Rat::ratio(1, 4)), Ok(&q0 * &h));
+        // The arc from q0 to -q1 is the other way round the great circle through q0 and q1:
+        // its midpoint is orthogonal to the midpoint of the arc to q1 (when both are defined).
+        let (f0, f1) = (qf(&q0), qf(&far));
+        if (&f0 + &f1).norm() > 1e-6 {
+            let other = slerp(&f0, &f1, &0.5).expect("not antipodal");
+            prop_assert!(other.dot(&qf(&(&q0 * &h2))).abs() <= 1e-9);
+        }
+    }
+
+    #[test]
+    fn slerp_is_shoemakes_formula(q0 in unit_rat(), q1 in unit_rat(), k in 0u64..=16) {
+        // For every pair of ends, also with q0 · q1 < 0, the halving (generic, in f64) and the
+        // sine formula agree; the ends are reproduced exactly, and the result is unit.
+        let (a, b) = (qf(&q0), qf(&q1));
+        let t = k as f64 / 16.0;
+        if (&a + &b).norm() > 1e-3 {
+            let ours = slerp(&a, &b, &t).expect("dyadic t, ends not antipodal");
+            let sine = slerp_f64(&a, &b, t);
+            prop_assert!(max_abs_diff(&ours.to_array(), &sine.to_array()) <= 1e-9);
+            prop_assert!((ours.norm2() - 1.0).abs() <= 1e-12);
+            // q0 (q0* q1)^t stays on the arc: the angle to q0 is t times the whole angle.
+            let omega = 2.0 * (&a - &b).norm().atan2((&a + &b).norm());
+            let part = 2.0 * (&a - &ours).norm().atan2((&a + &ours).norm());
+            prop_assert!((part - t * omega).abs() <= 1e-9);
+        }
+        prop_assert_eq!(slerp_f64(&a, &b, 0.0), a.clone());
+        prop_assert_eq!(slerp_f64(&a, &b, 1.0), b.clone());
+        prop_assert_eq!(slerp(&q0, &q1, &Rat::zero()), Ok(q0.clone()));
+        prop_assert_eq!(slerp(&q0, &q1, &Rat::one()), Ok(q1.clone()));
+        // The shortest-arc variant is slerp to ±q1 with a non-negative dot product.
+        let end = if a.dot(&b) < 0.0 { -&b } else { b.clone() };
+        prop_assert_eq!(slerp_shortest_f64(&a, &b, t), slerp_f64(&a, &end, t));
+        let exact_end = if q0.dot(&q1).compare(&Rat::zero()) == Some(Ordering::Less) { -&q1 } else { q1.clone() };
+        prop_assert_eq!(slerp_shortest(&q0, &q1, &Rat::one()), Ok(exact_end));
     }
 }
 
@@ -643,16 +683,17 @@ proptest! {
     fn slerp_matches_nalgebra(p in unit_f64(), q in unit_f64(), t in 0.0f64..=1.0, k in 0u64..=64) {
         let (pq, qq) = (Quat::from_unit_quaternion(&p), Quat::from_unit_quaternion(&q));
         // nalgebra refuses (or panics) when the ends are nearly equal or opposite.
+        // nalgebra's slerp takes the shortest arc, like `slerp_shortest`.
         if let Some(theirs) = p.try_slerp(&q, t, 1e-6) {
             let theirs = Quat::from_unit_quaternion(&theirs);
-            prop_assert!(max_abs_diff(&slerp_f64(&pq, &qq, t).to_array(), &theirs.to_array()) <= NALGEBRA_TOL);
+            prop_assert!(max_abs_diff(&slerp_shortest_f64(&pq, &qq, t).to_array(), &theirs.to_array()) <= NALGEBRA_TOL);
         }
         let td = k as f64 / 64.0;
         if let Some(theirs) = p.try_slerp(&q, td, 1e-6) {
-            let ours = slerp(&pq, &qq, &td).expect("dyadic t");
+            let ours = slerp_shortest(&pq, &qq, &td).expect("dyadic t");
             let theirs = Quat::from_unit_quaternion(&theirs);
             prop_assert!(max_abs_diff(&ours.to_array(), &theirs.to_array()) <= NALGEBRA_TOL);
-            prop_assert!(max_abs_diff(&ours.to_array(), &slerp_f64(&pq, &qq, td).to_array()) <= NALGEBRA_TOL);
+            prop_assert!(max_abs_diff(&ours.to_array(), &slerp_shortest_f64(&pq, &qq, td).to_array()) <= NALGEBRA_TOL);
         }
     }
 
@@ -876,6 +917,7 @@ fn error_messages_are_lowercase_without_a_final_period() {
         GeomError::HalfTurn,
         GeomError::BranchUndecided,
         GeomError::SlerpSignUndecided,
+        GeomError::SlerpAntipodal,
         GeomError::SlerpParameter { t: 0.3 },
         GeomError::NoAxis,
     ];
@@ -928,6 +970,67 @@ fn slerp_parameters_and_ends() {
     }
     // Equal ends give that end, also in the sine formula.
     assert_eq!(slerp_f64(&a, &a, 0.3), a);
+    // With q0 · q1 < 0 slerp still ends at q1, and only slerp_shortest ends at -q1.
+    let q2 = Quat::new(
+        Rat::zero(),
+        Rat::zero(),
+        Rat::ratio(3, 5),
+        Rat::ratio(-4, 5),
+    );
+    assert_eq!(slerp(&q0, &q2, &Rat::one()), Ok(q2.clone()));
+    assert_eq!(slerp_shortest(&q0, &q2, &Rat::one()), Ok(-&q2));
+    assert_eq!(slerp_shortest(&q0, &q2, &Rat::zero()), Ok(q0.clone()));
+    // The midpoint of the arc from 1 to (0, 0, 24/25, -7/25) is (0, 0, 4/5, 3/5), the rotation
+    // by more than 90° about z; the shortest arc goes to (0, 0, -24/25, 7/25) instead.
+    let q3 = Quat::new(
+        Rat::zero(),
+        Rat::zero(),
+        Rat::ratio(24, 25),
+        Rat::ratio(-7, 25),
+    );
+    let long_half = Quat::new(Rat::zero(), Rat::zero(), Rat::ratio(4, 5), Rat::ratio(3, 5));
+    let short_half = Quat::new(
+        Rat::zero(),
+        Rat::zero(),
+        Rat::ratio(-3, 5),
+        Rat::ratio(4, 5),
+    );
+    assert_eq!(slerp(&q0, &q3, &Rat::ratio(1, 2)), Ok(long_half.clone()));
+    assert_eq!(
+        slerp_shortest(&q0, &q3, &Rat::ratio(1, 2)),
+        Ok(short_half.clone())
+    );
+    let f = slerp_f64(&qf(&q0), &qf(&q3), 0.5);
+    assert!(max_abs_diff(&f.to_array(), &qf(&long_half).to_array()) <= 1e-15);
+    let f = slerp_shortest_f64(&qf(&q0), &qf(&q3), 0.5);
+    assert!(max_abs_diff(&f.to_array(), &qf(&short_half).to_array()) <= 1e-15);
+    // A dot product of zero keeps q1.
+    let qx = Quat::new(Rat::one(), Rat::zero(), Rat::zero(), Rat::zero());
+    assert_eq!(slerp_shortest(&q0, &qx, &Rat::one()), Ok(qx.clone()));
+    // Antipodal ends: only t = 0 and t = 1 are defined.
+    let anti = -&q0;
+    assert_eq!(slerp(&q0, &anti, &Rat::zero()), Ok(q0.clone()));
+    assert_eq!(slerp(&q0, &anti, &Rat::one()), Ok(anti.clone()));
+    assert_eq!(
+        slerp(&q0, &anti, &Rat::ratio(1, 2)),
+        Err(GeomError::SlerpAntipodal)
+    );
+    assert_eq!(
+        slerp_dyadic(&q0, &anti, 3, 3),
+        Err(GeomError::SlerpAntipodal)
+    );
+    assert_eq!(
+        slerp_shortest(&q0, &anti, &Rat::ratio(1, 2)),
+        Ok(q0.clone())
+    );
+    let (fa, fb) = (qf(&q0), qf(&anti));
+    assert!(slerp_f64(&fa, &fb, 0.5)
+        .to_array()
+        .iter()
+        .all(|c| c.is_nan()));
+    assert_eq!(slerp_f64(&fa, &fb, 0.0), fa);
+    assert_eq!(slerp_f64(&fa, &fb, 1.0), fb);
+    assert_eq!(slerp_shortest_f64(&fa, &fb, 0.5), fa);
 }
 
 #[test]
@@ -995,7 +1098,9 @@ fn symbolic_like_values_leave_branches_undecided() {
     assert!(robust_branches(&m).is_ok());
     let q = Quat::new(bad.clone(), Rat::zero(), Rat::zero(), Rat::one());
     assert_eq!(
-        slerp(&Quat::one(), &q, &Rat::ratio(1, 2)),
+        slerp_shortest(&Quat::one(), &q, &Rat::ratio(1, 2)),
         Err(GeomError::SlerpSignUndecided)
     );
+    // slerp itself needs no sign: the undecided value travels into the result.
+    assert!(slerp(&Quat::one(), &q, &Rat::ratio(1, 2)).is_ok());
 }

@@ -53,8 +53,12 @@ pub enum GeomError {
     /// The robust extraction cannot tell which of `q_w², q_x², q_y², q_z²` is largest, because
     /// the comparison depends on free symbols.
     BranchUndecided,
-    /// The sign of `q0 · q1`, which decides the shortest path of `slerp`, is not decided.
+    /// The sign of `q0 · q1`, which decides which end `slerp_shortest` interpolates to, is not
+    /// decided.
     SlerpSignUndecided,
+    /// `slerp` between antipodal ends `q1 = -q0` at a parameter other than 0 and 1: no arc
+    /// joins them.
+    SlerpAntipodal,
     /// The exact `slerp` needs a dyadic parameter `t = k / 2^m` in `[0, 1]` with a bounded `m`.
     SlerpParameter {
         /// The nearest `f64` of the parameter that was given.
@@ -104,7 +108,11 @@ impl fmt::Display for GeomError {
             ),
             GeomError::SlerpSignUndecided => write!(
                 f,
-                "the sign of q0 · q1 is not decided, so the shortest path of slerp is not known"
+                "the sign of q0 · q1 is not decided, so slerp_shortest cannot choose between q1 and -q1"
+            ),
+            GeomError::SlerpAntipodal => write!(
+                f,
+                "slerp is not defined between antipodal ends q1 = -q0: no great arc joins them; only t = 0 and t = 1 are defined"
             ),
             GeomError::SlerpParameter { t } => write!(
                 f,

@@ -30,7 +30,8 @@ pub use extract::{
     Component, Extraction,
 };
 pub use interp::{
-    lerp, lerp_scalar, slerp, slerp_dyadic, slerp_f64, Linear, Scal, MAX_SLERP_HALVINGS,
+    lerp, lerp_scalar, shortest_end, slerp, slerp_dyadic, slerp_f64, slerp_shortest,
+    slerp_shortest_f64, Linear, Scal, MAX_SLERP_HALVINGS,
 };
 pub use matrix::{homogeneous, rot_x, rot_y, rot_z, Mat};
 pub use quat::{axis_angle, axis_angle_from_quat, Quat};

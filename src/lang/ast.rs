@@ -440,8 +440,11 @@ pub enum Func {
     QuatFromMatrixRobust,
     /// `lerp(a, b, t)`.
     Lerp,
-    /// `slerp(q0, q1, t)`.
+    /// `slerp(q0, q1, t)`: Shoemake's `q0 (q0* q1)^t`.
     Slerp,
+    /// `slerp_shortest(q0, q1, t)`: `slerp` to `±q1`, with the sign that makes the dot product
+    /// with `q0` non-negative.
+    SlerpShortest,
     /// `inverse(q)`.
     Inverse,
     /// `norm(x)`.
@@ -450,7 +453,7 @@ pub enum Func {
 
 impl Func {
     /// Every builtin function.
-    pub const ALL: [Func; 24] = [
+    pub const ALL: [Func; 25] = [
         Func::Sin,
         Func::Cos,
         Func::Tan,
@@ -473,6 +476,7 @@ impl Func {
         Func::QuatFromMatrixRobust,
         Func::Lerp,
         Func::Slerp,
+        Func::SlerpShortest,
         Func::Inverse,
         Func::Norm,
     ];
@@ -502,6 +506,7 @@ impl Func {
             Func::QuatFromMatrixRobust => "quat_from_matrix_robust",
             Func::Lerp => "lerp",
             Func::Slerp => "slerp",
+            Func::SlerpShortest => "slerp_shortest",
             Func::Inverse => "inverse",
             Func::Norm => "norm",
         }
@@ -516,7 +521,7 @@ impl Func {
     pub fn arity(self) -> usize {
         match self {
             Func::Dot | Func::Cross | Func::AxisAngle => 2,
-            Func::Lerp | Func::Slerp => 3,
+            Func::Lerp | Func::Slerp | Func::SlerpShortest => 3,
             _ => 1,
         }
     }

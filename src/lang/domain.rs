@@ -105,25 +105,62 @@ impl Domain for ExactDomain {
         x.err().map(|e| e.to_string())
     }
 
-    fn slerp(&mut self, q0: &Quat<Ex>, q1: &Quat<Ex>, t: &Ex) -> Result<Quat<Ex>, String> {
+    fn slerp(
+        &mut self,
+        q0: &Quat<Ex>,
+        q1: &Quat<Ex>,
+        t: &Ex,
+        shortest: bool,
+    ) -> Result<Quat<Ex>, String> {
+        use crate::exact::ex::ZeroDecision;
+        let fname = if shortest { "slerp_shortest" } else { "slerp" };
         for (name, q) in [("first", q0), ("second", q1)] {
             let n2 = q.norm2();
             if !matches!(
                 (n2.clone() - Ex::one()).zero_decision(),
-                Ok(crate::exact::ex::ZeroDecision::Zero)
+                Ok(ZeroDecision::Zero)
             ) {
                 return Err(format!(
-                    "slerp interpolates unit quaternions, but the {name} has |q|² = {}",
+                    "{fname} interpolates unit quaternions, but the {name} end has |q|² = {}",
                     n2.display()
                 ));
             }
         }
         if !t.is_numeric() {
-            return Err(
-                "exact slerp needs a numeric parameter t = k/2^m (such as 1/2 or 3/8)".into(),
-            );
+            return Err(format!(
+                "exact {fname} needs a numeric parameter t = k/2^m (such as 1/2 or 3/8)"
+            ));
         }
-        geom::slerp(q0, q1, t).map_err(|e| e.to_string())
+        let interior = !matches!(t.zero_status(), Some(true))
+            && !matches!((t.clone() - Ex::one()).zero_status(), Some(true));
+        if shortest {
+            if q0.dot(q1).compare(&Ex::zero()).is_none() {
+                return Err(format!(
+                    "the sign of q0 · q1 = {} is not decided, so slerp_shortest cannot choose between q1 and -q1 (use slerp for the arc from q0 to q1 itself)",
+                    q0.dot(q1).display()
+                ));
+            }
+        } else if interior {
+            // Antipodal ends have no arc between them. Where q0 + q1 vanishes only on part of
+            // the assumption set, the division by |q0 + q1| in the halving records the side
+            // condition |q0 + q1| ≠ 0 instead.
+            match (q0 + q1).norm2().zero_decision() {
+                Ok(ZeroDecision::Zero) => return Err(GeomError::SlerpAntipodal.to_string()),
+                Ok(ZeroDecision::SignDependent { .. }) => {
+                    return Err(
+                        "slerp is not defined between antipodal ends q1 = -q0, and these ends are antipodal for some choices of the unknown signs ±".into(),
+                    )
+                }
+                Ok(ZeroDecision::NonZero) => {}
+                Err(e) => return Err(e.to_string()),
+            }
+        }
+        let r = if shortest {
+            geom::slerp_shortest(q0, q1, t)
+        } else {
+            geom::slerp(q0, q1, t)
+        };
+        r.map_err(|e| e.to_string())
     }
 
     fn robust(&mut self, m: &Mat<Ex>) -> Result<Value<Ex>, GeomError> {
@@ -220,7 +257,17 @@ impl Domain for F64Domain {
         None
     }
 
-    fn slerp(&mut self, q0: &Quat<f64>, q1: &Quat<f64>, t: &f64) -> Result<Quat<f64>, String> {
-        Ok(geom::slerp_f64(q0, q1, *t))
+    fn slerp(
+        &mut self,
+        q0: &Quat<f64>,
+        q1: &Quat<f64>,
+        t: &f64,
+        shortest: bool,
+    ) -> Result<Quat<f64>, String> {
+        Ok(if shortest {
+            geom::slerp_shortest_f64(q0, q1, *t)
+        } else {
+            geom::slerp_f64(q0, q1, *t)
+        })
     }
 }

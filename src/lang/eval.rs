@@ -129,12 +129,14 @@ pub trait Domain {
     fn angle_scalar(&mut self, a: &AngleVal) -> Result<Self::S, String>;
     /// A failure carried inside a scalar, if any.
     fn failure(&self, x: &Self::S) -> Option<String>;
-    /// Spherical interpolation.
+    /// Spherical interpolation: Shoemake's `q0 (q0* q1)^t`, or with `shortest` the
+    /// shortest-arc variant that interpolates to `-q1` when `q0 · q1 < 0`.
     fn slerp(
         &mut self,
         q0: &Quat<Self::S>,
         q1: &Quat<Self::S>,
         t: &Self::S,
+        shortest: bool,
     ) -> Result<Quat<Self::S>, String>;
     /// Whether the robust extraction must split into its four branches (symbolic matrices).
     fn robust(&mut self, m: &Mat<Self::S>) -> Result<Value<Self::S>, GeomError> {
@@ -1242,11 +1244,13 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                 let r = self.mul(Value::Scalar(t), b, span, args[1].span, args[1].span)?;
                 self.add_sub(false, l, r, span)
             }
-            Func::Slerp => {
+            Func::Slerp | Func::SlerpShortest => {
+                let shortest = f == Func::SlerpShortest;
+                let name = f.name();
                 let a = self.eval(a0)?;
                 let b = self.eval(&args[1])?;
                 let tv = self.eval(&args[2])?;
-                let t = self.as_scalar(tv, args[2].span, "the parameter of slerp")?;
+                let t = self.as_scalar(tv, args[2].span, &format!("the parameter of {name}"))?;
                 // A scalar or a vector meets slerp as a quaternion, as everywhere.
                 let promote = |v: Value<D::S>| match v {
                     v @ (Value::Scalar(_) | Value::Vector(_)) => to_quat(v)
@@ -1257,14 +1261,14 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                 match (promote(a), promote(b)) {
                     (Value::Quat(p), Value::Quat(q)) => self
                         .dom
-                        .slerp(&p, &q, &t)
+                        .slerp(&p, &q, &t, shortest)
                         .map(Value::Quat)
                         .map_err(|m| err(span, ErrorKind::Arithmetic, m)),
                     (x, y) => Err(err(
                         span,
                         ErrorKind::Type,
                         format!(
-                            "type error: `slerp` needs two quaternions, not {} and {}",
+                            "type error: `{name}` needs two quaternions, not {} and {}",
                             kind_name(&x),
                             kind_name(&y)
                         ),
