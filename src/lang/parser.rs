@@ -1077,12 +1077,13 @@ impl<'t> LineParser<'t> {
                 }
                 TokenKind::Sup(n) => {
                     self.bump();
+                    let (exp, span) = self.exponent_tail(*n, tok.span)?;
                     e = Expr::new(
                         ExprKind::Pow {
                             base: boxed(e),
-                            exp: *n,
+                            exp,
                         },
-                        start.to(tok.span),
+                        start.to(span),
                     );
                 }
                 TokenKind::SupT => {
@@ -1119,45 +1120,89 @@ impl<'t> LineParser<'t> {
         Ok(e)
     }
 
-    /// An integer exponent after `^`: `2`, `-1`, `(-1)`.
+    /// An integer exponent after `^`: `2`, `-1`, `(-1)`, or a tower of them. `^` groups from
+    /// the right, so `2^3^2` is `2^(3^2) = 2^9`, and the exponent of an exponent is folded to
+    /// its integer value here (`3^2` is 9); a unary minus is looser than `^`, so `x^-1^2` is
+    /// `x^(-(1^2))`. Superscripts continue a tower like `^` does: `x^3²` is `x^9`.
     fn int_exponent(&mut self) -> PResult<(i64, Span)> {
+        self.enter()?;
+        let r = self.int_exponent_inner();
+        self.leave();
+        r
+    }
+
+    fn int_exponent_inner(&mut self) -> PResult<(i64, Span)> {
         let start = self.peek().map_or(self.missing_span(), |t| t.span);
-        let paren = self.at(&TokenKind::LParen);
-        if paren {
+        if self.at(&TokenKind::Minus) {
             self.bump();
+            let (v, span) = self.int_exponent()?;
+            let span = start.to(span);
+            let v = v
+                .checked_neg()
+                .ok_or_else(|| Diagnostic::new(span, "exponent is too large"))?;
+            return Ok((v, span));
         }
-        let negative = self.at(&TokenKind::Minus);
-        if negative {
+        let (v, span) = if self.at(&TokenKind::LParen) {
             self.bump();
-        }
-        let Some(Token {
-            kind: TokenKind::Number(n),
-            span,
-        }) = self.peek()
-        else {
-            return Err(self.error_here(format!(
-                "expected an integer exponent or `T` after `^`, found {}",
-                self.found()
-            )));
-        };
-        self.bump();
-        if !n.is_integer() {
-            return Err(Diagnostic::new(*span, "an exponent must be an integer"));
-        }
-        let Some(v) = n.to_integer().to_i64() else {
-            return Err(Diagnostic::new(*span, "exponent is too large"));
-        };
-        let mut end = *span;
-        if paren {
+            let (v, _) = self.int_exponent()?;
             if !self.at(&TokenKind::RParen) {
                 return Err(self.error_here(format!(
                     "expected `)` after the exponent, found {}",
                     self.found()
                 )));
             }
-            end = self.bump().map_or(end, |t| t.span);
-        }
-        Ok((if negative { -v } else { v }, start.to(end)))
+            let end = self.bump().map_or(start, |t| t.span);
+            (v, start.to(end))
+        } else {
+            let Some(Token {
+                kind: TokenKind::Number(n),
+                span,
+            }) = self.peek()
+            else {
+                return Err(self.error_here(format!(
+                    "expected an integer exponent or `T` after `^`, found {}",
+                    self.found()
+                )));
+            };
+            self.bump();
+            if !n.is_integer() {
+                return Err(Diagnostic::new(*span, "an exponent must be an integer"));
+            }
+            let Some(v) = n.to_integer().to_i64() else {
+                return Err(Diagnostic::new(*span, "exponent is too large"));
+            };
+            (v, *span)
+        };
+        self.exponent_tail(v, span)
+    }
+
+    /// The rest of a tower of exponents after a base `base` written at `span`: `^e` (not
+    /// `^T`) or a superscript raises `base` to the power of everything after it (`^` groups
+    /// from the right), folded to an integer. Without either, `base` itself.
+    fn exponent_tail(&mut self, base: i64, span: Span) -> PResult<(i64, Span)> {
+        let (e, end) = match self.peek() {
+            Some(Token {
+                kind: TokenKind::Caret,
+                ..
+            }) if !matches!(self.nth(1), Some(t) if t.kind == TokenKind::Name("T".into())) => {
+                self.bump();
+                self.int_exponent()?
+            }
+            Some(Token {
+                kind: TokenKind::Sup(n),
+                span: sup,
+            }) => {
+                self.bump();
+                self.enter()?;
+                let r = self.exponent_tail(*n, *sup);
+                self.leave();
+                r?
+            }
+            _ => return Ok((base, span)),
+        };
+        let span = span.to(end);
+        let v = fold_power(base, e).map_err(|m| Diagnostic::new(span, m))?;
+        Ok((v, span))
     }
 
     fn primary(&mut self) -> PResult<Expr> {
@@ -1350,7 +1395,7 @@ impl<'t> LineParser<'t> {
                 span,
             }) => {
                 self.bump();
-                power = Some((*n, *span));
+                power = Some(self.exponent_tail(*n, *span)?);
             }
             Some(Token {
                 kind: TokenKind::Caret,
@@ -1413,6 +1458,24 @@ impl<'t> LineParser<'t> {
         }
         self.leave();
         Ok(e)
+    }
+}
+
+/// `base^exp` for the integers of an exponent tower, or why it is not an integer that fits.
+/// `0^0` is 1, as for integer powers everywhere.
+fn fold_power(base: i64, exp: i64) -> Result<i64, String> {
+    match (base, exp) {
+        (_, 0) | (1, _) => Ok(1),
+        (-1, e) => Ok(if e % 2 == 0 { 1 } else { -1 }),
+        (0, e) if e > 0 => Ok(0),
+        (0, _) => Err(format!("the exponent 0^{exp} divides by zero")),
+        (_, e) if e < 0 => Err(format!(
+            "an exponent must be an integer, but {base}^{exp} is not"
+        )),
+        _ => u32::try_from(exp)
+            .ok()
+            .and_then(|e| base.checked_pow(e))
+            .ok_or_else(|| format!("the exponent {base}^{exp} is too large")),
     }
 }
 
