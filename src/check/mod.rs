@@ -1349,28 +1349,44 @@ fn branch_pairs(a: Value<Ex>, b: Value<Ex>) -> Vec<(String, Value<Ex>, Value<Ex>
 }
 
 /// Checks a whole list of paths: files are checked, directories searched for `*.proof` files
-/// (sorted by path).
+/// (sorted by path). The traces come in that order, the paths in the order given.
+///
+/// Files are checked in parallel, one whole file per task, on as many threads as the process
+/// may use (`RAYON_NUM_THREADS` overrides it). Every exact value of a file (its contexts are
+/// `Rc`s, and constants use a thread-local default context) lives and dies on the thread that
+/// checks it; only the finished [`FileTrace`], plain data, crosses threads.
 pub fn check_paths(paths: &[std::path::PathBuf]) -> Vec<FileTrace> {
-    let mut out = Vec::new();
+    use rayon::prelude::*;
+    /// One entry of the report: a file to check, or a directory without proof files.
+    enum Job {
+        File(std::path::PathBuf),
+        Empty(String),
+    }
+    let mut jobs = Vec::new();
     for p in paths {
         if p.is_dir() {
             let mut files = Vec::new();
             collect_proofs(p, &mut files);
             files.sort();
             if files.is_empty() {
-                out.push(unreadable(
-                    &p.display().to_string(),
-                    "the directory holds no *.proof files",
-                ));
+                jobs.push(Job::Empty(p.display().to_string()));
             }
-            for f in files {
-                out.push(check_path(&f));
-            }
+            jobs.extend(files.into_iter().map(Job::File));
         } else {
-            out.push(check_path(p));
+            jobs.push(Job::File(p.clone()));
         }
     }
-    out
+    let run = |j: &Job| match j {
+        Job::File(f) => check_path(f),
+        Job::Empty(d) => unreadable(d, "the directory holds no *.proof files"),
+    };
+    // The workers get the stack of a main thread, since checking recurses as deep as the
+    // expressions nest. An indexed parallel iterator collects in the order of `jobs`, whichever
+    // thread finishes first. Without a pool the files are checked here, one after another.
+    match rayon::ThreadPoolBuilder::new().stack_size(8 << 20).build() {
+        Ok(pool) => pool.install(|| jobs.par_iter().map(run).collect()),
+        Err(_) => jobs.iter().map(run).collect(),
+    }
 }
 
 fn collect_proofs(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
