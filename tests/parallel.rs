@@ -12,7 +12,8 @@ fn sorted_proofs(dir: &Path) -> Vec<PathBuf> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
         .map(|rd| rd.flatten().map(|e| e.path()).collect())
         .unwrap_or_default();
-    files.retain(|p| p.extension().is_some_and(|x| x == "proof"));
+    // Proof files and literate documents (every `.md` in these folders has a quatlab block).
+    files.retain(|p| p.extension().is_some_and(|x| x == "proof" || x == "md"));
     files.sort();
     files
 }
