@@ -49,6 +49,29 @@ pub struct Options {
     pub title: Option<String>,
     /// Leave the figures out.
     pub no_figures: bool,
+    /// Write the handout even when steps fail (they are marked); by default a handout with a
+    /// refuted, erratum-holds or error step, or a file that cannot be read or parsed, is not
+    /// written.
+    pub allow_failures: bool,
+}
+
+/// Why a command of the command line did not do its job, with its exit status.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CliError {
+    /// The exit status: 1 when the inputs fail their checks, 2 when a command or file is wrong.
+    pub code: u8,
+    /// What to print on standard error.
+    pub message: String,
+}
+
+impl CliError {
+    /// A usage or input error (exit status 2).
+    pub fn usage(message: impl Into<String>) -> CliError {
+        CliError {
+            code: 2,
+            message: message.into(),
+        }
+    }
 }
 
 /// An erratum (or any failed step) listed at the front of the handout.
@@ -351,8 +374,53 @@ pub fn run_handout(
     format: Format,
     out: Option<&Path>,
     opts: &Options,
-) -> Result<(String, String), String> {
+) -> Result<(String, String), CliError> {
     let files = crate::check::check_paths(paths);
+    // The publishing policy: a handout whose steps fail is not handed out by accident.
+    if !opts.allow_failures {
+        let mut failing: Vec<String> = Vec::new();
+        for f in &files {
+            if let Some(u) = &f.unreadable {
+                failing.push(format!("{}: {u}", f.path));
+            }
+            for e in &f.syntax_errors {
+                failing.push(format!("{}:{}:{}: {}", f.path, e.line, e.column, e.message));
+            }
+            for st in f.steps() {
+                if matches!(
+                    st.verdict,
+                    Verdict::Refuted | Verdict::ErratumHolds | Verdict::Error
+                ) {
+                    failing.push(format!(
+                        "{}:{}: {} ({}): {}",
+                        f.path,
+                        st.line,
+                        verdict_label(st.verdict).1,
+                        st.relation,
+                        st.message
+                    ));
+                }
+            }
+        }
+        if !failing.is_empty() {
+            let code = if files
+                .iter()
+                .any(|f| f.unreadable.is_some() || !f.syntax_errors.is_empty())
+            {
+                2
+            } else {
+                1
+            };
+            return Err(CliError {
+                code,
+                message: format!(
+                    "nothing written: {} step(s) or file(s) fail their checks (use --allow-failures to write the handout with them marked):\n  {}",
+                    failing.len(),
+                    failing.join("\n  ")
+                ),
+            });
+        }
+    }
     let problems: Vec<String> = files
         .iter()
         .filter_map(|f| f.unreadable.as_ref().map(|u| format!("{}: {u}", f.path)))
@@ -382,7 +450,7 @@ pub fn run_handout(
     }
     match out {
         Some(path) => {
-            write_atomic(path, &doc, paths).map_err(|e| e.to_string())?;
+            write_atomic(path, &doc, paths).map_err(|e| CliError::usage(e.to_string()))?;
             note.push_str(&format!("\nwrote {}", path.display()));
             Ok((String::new(), note))
         }

@@ -53,6 +53,10 @@ enum Cmd {
         /// Leave out the figures.
         #[arg(long)]
         no_figures: bool,
+        /// Write the handout even when steps are refuted or fail (they are marked in it);
+        /// without it nothing is written and the exit status is 1.
+        #[arg(long)]
+        allow_failures: bool,
     },
     /// Generate a practice sheet with an exactly checked answer key.
     Exercises {
@@ -133,8 +137,13 @@ fn main() -> ExitCode {
             output,
             title,
             no_figures,
+            allow_failures,
         } => {
-            let opts = quatlab::handout::Options { title, no_figures };
+            let opts = quatlab::handout::Options {
+                title,
+                no_figures,
+                allow_failures,
+            };
             finish(quatlab::handout::run_handout(
                 &paths,
                 format.into(),
@@ -148,19 +157,16 @@ fn main() -> ExitCode {
             seed,
             format,
             output,
-        } => finish(quatlab::handout::run_exercises(
-            &topic,
-            count,
-            seed,
-            format.into(),
-            output.as_deref(),
-        )),
+        } => finish(
+            quatlab::handout::run_exercises(&topic, count, seed, format.into(), output.as_deref())
+                .map_err(quatlab::handout::CliError::usage),
+        ),
     }
 }
 
 /// Prints the document (or the note that it was written) and exits 0, or prints the error
-/// and exits 2.
-fn finish(result: Result<(String, String), String>) -> ExitCode {
+/// and exits with its status.
+fn finish(result: Result<(String, String), quatlab::handout::CliError>) -> ExitCode {
     match result {
         Ok((stdout, note)) => {
             print!("{stdout}");
@@ -168,8 +174,8 @@ fn finish(result: Result<(String, String), String>) -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(2)
+            eprintln!("error: {}", e.message);
+            ExitCode::from(e.code)
         }
     }
 }

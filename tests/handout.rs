@@ -183,6 +183,50 @@ fn the_cli_writes_atomically_and_never_over_a_directory_or_a_proof() {
     assert!(String::from_utf8_lossy(&out.stdout).contains("$$ = 1 $$"));
 }
 
+#[test]
+fn a_handout_with_failing_steps_is_not_written_unless_allowed() {
+    let d = scratch("cli-publishing");
+    std::fs::write(
+        d.join("slip.proof"),
+        "quaternion p, q\nclaim (p q)* = q* p*\nclaim (p q)* = p* q*\n",
+    )
+    .ok();
+    // A refuted step: nothing is written, the failing step is listed, exit status 1.
+    let out = quatlab(&["handout", "slip.proof", "-o", "slip.html"], &d);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("nothing written"), "{err}");
+    assert!(err.contains("slip.proof:3: refuted"), "{err}");
+    assert!(!d.join("slip.html").exists());
+    // Nor on standard output.
+    let out = quatlab(&["handout", "slip.proof", "--format", "md"], &d);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(out.stdout.is_empty());
+    // With --allow-failures the handout is written with the step marked, and exits 0.
+    let out = quatlab(
+        &[
+            "handout",
+            "slip.proof",
+            "-o",
+            "slip.html",
+            "--allow-failures",
+        ],
+        &d,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let written = std::fs::read_to_string(d.join("slip.html")).unwrap_or_default();
+    assert!(written.contains("refuted"), "{written}");
+    // A file with a syntax error is refused with exit status 2.
+    std::fs::write(d.join("bad.proof"), "claim p * q = 1\n").ok();
+    let out = quatlab(&["handout", "bad.proof", "-o", "bad.html"], &d);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(!d.join("bad.html").exists());
+}
+
 // ---------------------------------------------------------------------------------------------
 // External tools.
 
