@@ -1,4 +1,5 @@
 //! quatlab: exact verification of 3D rotation mathematics.
+pub mod budget;
 pub mod check;
 pub mod exact;
 pub mod exercises;

@@ -5,6 +5,31 @@ use quatlab::check::{check_paths, exit_code};
 use quatlab::render::{json_report, text_report};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::Duration;
+
+// Every allocation is counted, so that the memory limit of a statement sees all of it.
+#[global_allocator]
+static ALLOC: quatlab::budget::CountingAlloc = quatlab::budget::CountingAlloc;
+
+/// The memory and time limits of every statement.
+#[derive(clap::Args)]
+struct LimitArgs {
+    /// The memory one statement may use: bytes, or a number with K, M, G or T (512M, 2G).
+    #[arg(long, value_name = "SIZE", default_value = "1G", value_parser = quatlab::budget::parse_size)]
+    max_memory: u64,
+    /// The time one statement may run, in seconds.
+    #[arg(long, value_name = "SECONDS", default_value = "10", value_parser = quatlab::budget::parse_seconds)]
+    max_seconds: Duration,
+}
+
+impl LimitArgs {
+    fn apply(&self) {
+        quatlab::budget::set_default_limits(quatlab::budget::Limits {
+            max_memory: self.max_memory,
+            max_time: self.max_seconds,
+        });
+    }
+}
 
 #[derive(Parser)]
 #[command(
@@ -27,6 +52,8 @@ enum Cmd {
         /// Output format.
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
+        #[command(flatten)]
+        limits: LimitArgs,
     },
     /// Evaluate one expression: exact value, f64 value and rounding error.
     Show {
@@ -35,6 +62,8 @@ enum Cmd {
         /// Declarations, e.g. "quaternion q" or "angle θ" (repeatable).
         #[arg(long)]
         decl: Vec<String>,
+        #[command(flatten)]
+        limits: LimitArgs,
     },
     /// Turn checked proof files into a worked-example handout (directories are searched).
     Handout {
@@ -53,6 +82,8 @@ enum Cmd {
         /// Leave out the figures.
         #[arg(long)]
         no_figures: bool,
+        #[command(flatten)]
+        limits: LimitArgs,
     },
     /// Generate a practice sheet with an exactly checked answer key.
     Exercises {
@@ -106,7 +137,12 @@ fn main() -> ExitCode {
         }
     };
     match cli.cmd {
-        Cmd::Check { paths, format } => {
+        Cmd::Check {
+            paths,
+            format,
+            limits,
+        } => {
+            limits.apply();
             let files = check_paths(&paths);
             match format {
                 Format::Text => print!("{}", text_report(&files)),
@@ -114,7 +150,8 @@ fn main() -> ExitCode {
             }
             ExitCode::from(exit_code(&files) as u8)
         }
-        Cmd::Show { expr, decl } => {
+        Cmd::Show { expr, decl, limits } => {
+            limits.apply();
             let mut src = String::new();
             for d in &decl {
                 src.push_str(d);
@@ -133,7 +170,9 @@ fn main() -> ExitCode {
             output,
             title,
             no_figures,
+            limits,
         } => {
+            limits.apply();
             let opts = quatlab::handout::Options { title, no_figures };
             finish(quatlab::handout::run_handout(
                 &paths,

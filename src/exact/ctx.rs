@@ -11,6 +11,7 @@
 
 use super::coeff::Q;
 use super::poly::{Poly, PolyError, Var};
+use crate::budget::{self, Exceeded};
 use num_bigint::BigInt;
 use num_traits::{One, Signed, Zero};
 use std::cell::RefCell;
@@ -114,6 +115,10 @@ pub enum ExactError {
     SignUndecided,
     /// A denominator that vanishes for one choice of an unknown sign.
     SignDependentDenominator,
+    /// The statement exceeds its memory limit (in bytes; see [`crate::budget`]).
+    MemoryLimit(u64),
+    /// The statement exceeds its time limit.
+    TimeLimit(std::time::Duration),
     /// Anything else, with a message.
     Other(String),
 }
@@ -135,6 +140,8 @@ impl fmt::Display for ExactError {
                     "a denominator vanishes for one choice of an unknown sign"
                 )
             }
+            ExactError::MemoryLimit(b) => write!(f, "{}", Exceeded::Memory(*b)),
+            ExactError::TimeLimit(t) => write!(f, "{}", Exceeded::Time(*t)),
             ExactError::Other(s) => write!(f, "{s}"),
         }
     }
@@ -142,7 +149,19 @@ impl fmt::Display for ExactError {
 
 impl From<PolyError> for ExactError {
     fn from(e: PolyError) -> Self {
-        ExactError::Limit(e)
+        match e {
+            PolyError::Budget(x) => x.into(),
+            e => ExactError::Limit(e),
+        }
+    }
+}
+
+impl From<Exceeded> for ExactError {
+    fn from(e: Exceeded) -> Self {
+        match e {
+            Exceeded::Memory(b) => ExactError::MemoryLimit(b),
+            Exceeded::Time(t) => ExactError::TimeLimit(t),
+        }
     }
 }
 
@@ -372,12 +391,15 @@ impl Ctx {
         self.reduce_owned(a.mul(b)?)
     }
 
-    /// Starts a new work budget (the checker gives each statement its own).
+    /// Starts a new work budget (the checker gives each statement its own), and with it the
+    /// statement's memory and time limits on this thread ([`budget::start_statement`]).
     pub fn reset_work(&self) {
         self.work.set(0);
+        budget::start_statement();
     }
 
-    /// Counts `n` term operations against [`WORK_LIMIT`].
+    /// Counts `n` term operations against [`WORK_LIMIT`], and checks that the statement is
+    /// within its memory and time limits.
     pub fn charge(&self, n: u64) -> XResult<()> {
         let w = self.work.get().saturating_add(n);
         self.work.set(w);
@@ -386,6 +408,7 @@ impl Ctx {
                 "the computation exceeds the work limit of {WORK_LIMIT} term operations"
             )));
         }
+        budget::check()?;
         Ok(())
     }
 
@@ -460,7 +483,8 @@ impl Ctx {
             let bi = self.inv_numeric(b)?;
             return Ok(Some(self.mul(u, &bi)?));
         }
-        match u.div_exact(b) {
+        // A division stopped by a limit is an error, never "does not divide".
+        match u.try_div_exact(b)? {
             Some(q) => Ok(Some(self.reduce(&q)?)),
             None => Ok(None),
         }
@@ -535,7 +559,7 @@ impl Ctx {
             return Ok(Some(Poly::zero()));
         }
         let Some(((beta, b, is_num), lower)) = levels.split_last() else {
-            return Ok(x.sqrt_exact());
+            return Ok(x.try_sqrt_exact()?);
         };
         let beta = *beta;
         if !x.contains(beta) {
@@ -782,6 +806,7 @@ impl Ctx {
         }
         let mut prec = 64u32;
         while prec <= 1 << 15 {
+            budget::check()?;
             let iv = self.interval(x, prec)?;
             if iv.lo > BigInt::zero() {
                 return Ok(1);
@@ -804,6 +829,9 @@ impl Ctx {
         }
         let mut prec = 64u32;
         while prec <= 1 << 14 {
+            if budget::check().is_err() {
+                return f64::NAN;
+            }
             let Ok(iv) = self.interval(x, prec) else {
                 return f64::NAN;
             };
@@ -942,7 +970,7 @@ fn reduce_with(gens: &[Gen], p: Poly) -> XResult<Poly> {
             if k % 2 == 1 {
                 t = t.mul(&Poly::var(v))?;
             }
-            acc = acc.add(&t);
+            acc = acc.try_add(&t)?;
         }
         cur = acc;
     }

@@ -568,9 +568,9 @@ impl Add for Ex {
         self.binary(o, |ctx, a, b| {
             let conds = merge_conds(&a.conds, &b.conds);
             if a.den == b.den {
-                return Ok((a.num.add(&b.num), a.den, conds));
+                return Ok((a.num.try_add(&b.num)?, a.den, conds));
             }
-            let n = Ex::mul_in(ctx, &a.num, &b.den)?.add(&Ex::mul_in(ctx, &b.num, &a.den)?);
+            let n = Ex::mul_in(ctx, &a.num, &b.den)?.try_add(&Ex::mul_in(ctx, &b.num, &a.den)?)?;
             Ok((n, Ex::mul_in(ctx, &a.den, &b.den)?, conds))
         })
     }

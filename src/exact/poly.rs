@@ -12,6 +12,7 @@
 //! `Eq`/`Hash` are structural.
 
 use super::coeff::Q;
+use crate::budget::{self, Exceeded};
 use std::cmp::Ordering;
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
@@ -34,6 +35,14 @@ pub enum PolyError {
     DegreeLimit,
     /// More than [`MAX_TERMS`] terms.
     TermLimit,
+    /// The memory or time limit of the statement ([`crate::budget`]).
+    Budget(Exceeded),
+}
+
+impl From<Exceeded> for PolyError {
+    fn from(e: Exceeded) -> Self {
+        PolyError::Budget(e)
+    }
 }
 
 impl std::fmt::Display for PolyError {
@@ -43,6 +52,7 @@ impl std::fmt::Display for PolyError {
             PolyError::TermLimit => {
                 write!(f, "a polynomial exceeds the limit of {MAX_TERMS} terms")
             }
+            PolyError::Budget(e) => write!(f, "{e}"),
         }
     }
 }
@@ -53,8 +63,106 @@ pub struct Poly {
     nw: usize,
     // Shared storage: a clone is two reference-count increments, and `neg`/`scale` keep the
     // exponents of their operand. Mutation goes through `Arc::make_mut` (copy on write).
-    exps: Arc<Vec<u64>>,
-    coeffs: Arc<Vec<Q>>,
+    exps: Arc<Store<u64>>,
+    coeffs: Arc<Store<Q>>,
+}
+
+/// The storage of a polynomial's exponents or coefficients, counted against the memory budget
+/// of the thread ([`crate::budget`]) for as long as it lives. Its length and capacity never
+/// change (it is only mutated through slices), so what is counted when it is made is what is
+/// given back when it is dropped.
+#[derive(Default)]
+struct Store<T: Weigh> {
+    v: Vec<T>,
+    counted: usize,
+}
+
+/// The heap bytes a value holds besides its own size.
+trait Weigh: Sized {
+    fn heap_bytes(&self) -> usize {
+        0
+    }
+}
+
+impl Weigh for u64 {}
+
+impl Weigh for Q {
+    fn heap_bytes(&self) -> usize {
+        match self {
+            Q::Small(..) => 0,
+            Q::Big(r) => {
+                std::mem::size_of::<num_rational::BigRational>()
+                    + ((r.numer().bits() + r.denom().bits()) / 8) as usize
+                    + 16
+            }
+        }
+    }
+}
+
+/// The bytes polynomial storage of `n` elements of type `T` takes, at least.
+fn store_bytes<T>(n: usize) -> usize {
+    n.saturating_mul(std::mem::size_of::<T>())
+}
+
+impl<T: Weigh> Store<T> {
+    fn new(v: Vec<T>) -> Store<T> {
+        let mut counted = store_bytes::<T>(v.capacity());
+        if std::mem::needs_drop::<T>() {
+            counted = v
+                .iter()
+                .fold(counted, |acc, x| acc.saturating_add(x.heap_bytes()));
+        }
+        crate::budget::note_poly(counted as isize);
+        Store { v, counted }
+    }
+}
+
+/// The bytes `n` terms with `nw` words per monomial take, at least.
+fn term_bytes(n: usize, nw: usize) -> usize {
+    n.saturating_mul(nw * 8 + std::mem::size_of::<Q>())
+}
+
+fn store<T: Weigh>(v: Vec<T>) -> Arc<Store<T>> {
+    Arc::new(Store::new(v))
+}
+
+impl<T: Weigh> Drop for Store<T> {
+    fn drop(&mut self) {
+        crate::budget::note_poly(-(self.counted as isize));
+    }
+}
+
+impl<T: Weigh + Clone> Clone for Store<T> {
+    fn clone(&self) -> Self {
+        Store::new(self.v.clone())
+    }
+}
+
+impl<T: Weigh + PartialEq> PartialEq for Store<T> {
+    fn eq(&self, o: &Self) -> bool {
+        self.v == o.v
+    }
+}
+
+impl<T: Weigh + Eq> Eq for Store<T> {}
+
+impl<T: Weigh + std::hash::Hash> std::hash::Hash for Store<T> {
+    fn hash<H: Hasher>(&self, h: &mut H) {
+        self.v.hash(h);
+    }
+}
+
+impl<T: Weigh> std::ops::Deref for Store<T> {
+    type Target = [T];
+    fn deref(&self) -> &[T] {
+        &self.v
+    }
+}
+
+impl<T: Weigh> std::ops::DerefMut for Store<T> {
+    fn deref_mut(&mut self) -> &mut [T] {
+        &mut self.v
+    }
 }
 
 /// A borrowed term of a polynomial.
@@ -208,8 +316,8 @@ impl Poly {
     fn raw(nw: usize, exps: Vec<u64>, coeffs: Vec<Q>) -> Poly {
         Poly {
             nw,
-            exps: Arc::new(exps),
-            coeffs: Arc::new(coeffs),
+            exps: store(exps),
+            coeffs: store(coeffs),
         }
     }
 
@@ -307,12 +415,12 @@ impl Poly {
             for i in 0..self.coeffs.len() {
                 out.extend_from_slice(&self.exps[i * nw..i * nw + nw - 1]);
             }
-            self.exps = Arc::new(out);
+            self.exps = store(out);
             self.nw -= 1;
         }
         if self.coeffs.is_empty() {
             self.nw = 0;
-            self.exps = Arc::new(Vec::new());
+            self.exps = Arc::default();
         }
     }
 
@@ -414,6 +522,26 @@ impl Poly {
         self.merge(o, true)
     }
 
+    /// The sum, within the memory and time limits of the statement ([`crate::budget`]).
+    pub fn try_add(&self, o: &Poly) -> Result<Poly, PolyError> {
+        Poly::merge_fits(self, o)?;
+        Ok(self.merge(o, false))
+    }
+
+    /// The difference, within the memory and time limits of the statement.
+    pub fn try_sub(&self, o: &Poly) -> Result<Poly, PolyError> {
+        Poly::merge_fits(self, o)?;
+        Ok(self.merge(o, true))
+    }
+
+    /// Whether a sum of `a` and `b` fits the budget.
+    fn merge_fits(a: &Poly, b: &Poly) -> Result<(), PolyError> {
+        let nw = a.nw.max(b.nw);
+        budget::reserve(term_bytes(a.len().saturating_add(b.len()), nw))?;
+        budget::check_time()?;
+        Ok(())
+    }
+
     fn merge(&self, o: &Poly, negate: bool) -> Poly {
         if self.nw < o.nw {
             return self.widened(o.nw).merge(o, negate);
@@ -482,7 +610,7 @@ impl Poly {
         }
         Poly {
             nw,
-            exps: Arc::new(exps),
+            exps: store(exps),
             coeffs: self.coeffs.clone(),
         }
     }
@@ -492,7 +620,7 @@ impl Poly {
         Poly {
             nw: self.nw,
             exps: self.exps.clone(),
-            coeffs: Arc::new(self.coeffs.iter().map(Q::neg).collect()),
+            coeffs: store(self.coeffs.iter().map(Q::neg).collect()),
         }
     }
 
@@ -504,7 +632,7 @@ impl Poly {
         Poly {
             nw: self.nw,
             exps: self.exps.clone(),
-            coeffs: Arc::new(self.coeffs.iter().map(|x| x.mul(c)).collect()),
+            coeffs: store(self.coeffs.iter().map(|x| x.mul(c)).collect()),
         }
     }
 
@@ -519,6 +647,7 @@ impl Poly {
         if let Some(c) = o.as_constant() {
             return Ok(self.scale(&c));
         }
+        budget::check_time()?;
         let nw = self.nw.max(o.nw);
         // Multiply the longer polynomial by each term of the shorter one.
         let (a, b) = if self.len() <= o.len() {
@@ -529,6 +658,13 @@ impl Poly {
         if a.len() == 1 {
             return mul_by_term(b, a, nw);
         }
+        // The operands' keys and the heap of rows; the product's own storage is checked as it
+        // grows (see `grow_fits`).
+        budget::reserve(
+            (a.len() + b.len())
+                .saturating_mul(16)
+                .saturating_add(a.len().min(1 << 16).saturating_mul(32)),
+        )?;
         if let Some(r) = mul_compressed(a, b, nw) {
             return r;
         }
@@ -564,6 +700,8 @@ impl Poly {
     /// Multiplies in place by the one-term `t`, which has no more words than `self`.
     fn mul_term_in_place(&mut self, t: &Poly) -> Result<(), PolyError> {
         let nw = self.nw;
+        // Shared storage is copied before it is changed.
+        budget::reserve(term_bytes(self.len(), nw))?;
         if t.nw > 0 {
             let tw = &t.exps[..t.nw];
             let mut bad = 0u64;
@@ -614,27 +752,23 @@ impl Poly {
     /// Writes `self = Σ_k v^k · c_k` and returns the `c_k` (free of `v`), index `k`.
     pub fn split_var(&self, v: Var) -> Vec<Poly> {
         let deg = self.degree(v) as usize;
-        let mut parts: Vec<Vec<(Vec<u64>, Q)>> = vec![Vec::new(); deg + 1];
+        let mut parts: Vec<(Vec<u64>, Vec<Q>)> = vec![(Vec::new(), Vec::new()); deg + 1];
         let wi = word_of(v);
         let sh = shift_of(v);
         for t in self.terms() {
             let e = t.exp(v) as usize;
-            let mut w = t.words.to_vec();
-            if let Some(x) = w.get_mut(wi) {
+            let (exps, coeffs) = &mut parts[e];
+            let start = exps.len();
+            exps.extend_from_slice(t.words);
+            if let Some(x) = exps.get_mut(start + wi) {
                 *x &= !(0x7f << sh);
             }
-            parts[e].push((w, t.coeff.clone()));
+            coeffs.push(t.coeff.clone());
         }
         parts
             .into_iter()
-            .map(|items| {
+            .map(|(exps, coeffs)| {
                 // Removing one variable keeps the relative order of the terms.
-                let mut exps = Vec::with_capacity(items.len() * self.nw);
-                let mut coeffs = Vec::with_capacity(items.len());
-                for (w, c) in items {
-                    exps.extend_from_slice(&w);
-                    coeffs.push(c);
-                }
                 let mut p = Poly::raw(self.nw, exps, coeffs);
                 p.trim();
                 p
@@ -680,7 +814,7 @@ impl Poly {
                     keep.push((v, e));
                 }
             }
-            acc = acc.add(&factor.mul_monomial(&keep)?);
+            acc = acc.try_add(&factor.mul_monomial(&keep)?)?;
             if acc.len() > MAX_TERMS {
                 return Err(PolyError::TermLimit);
             }
@@ -689,14 +823,25 @@ impl Poly {
     }
 
     /// Exact division: `Some(q)` with `self = q · d` when `d` divides `self` in ℚ[vars].
+    /// A limit reads as `None` here; a caller whose decision rests on the answer must use
+    /// [`Poly::try_div_exact`].
     pub fn div_exact(&self, d: &Poly) -> Option<Poly> {
+        self.try_div_exact(d).ok().flatten()
+    }
+
+    /// Exact division: `Ok(Some(q))` with `self = q · d` when `d` divides `self` in ℚ[vars],
+    /// `Ok(None)` when it does not, and an error when a limit stopped the division (which then
+    /// says nothing about divisibility).
+    pub fn try_div_exact(&self, d: &Poly) -> Result<Option<Poly>, PolyError> {
         if d.is_zero() {
-            return None;
+            return Ok(None);
         }
         if let Some(c) = d.as_constant() {
-            return c.inv().map(|i| self.scale(&i));
+            return Ok(c.inv().map(|i| self.scale(&i)));
         }
-        let lead = d.leading()?;
+        let Some(lead) = d.leading() else {
+            return Ok(None);
+        };
         let lead_vars = lead.vars();
         let mut rem = self.clone();
         let mut quot = Poly::zero();
@@ -705,9 +850,11 @@ impl Poly {
         while !rem.is_zero() {
             steps += 1;
             if steps > bound {
-                return None;
+                return Ok(None);
             }
-            let lt = rem.leading()?;
+            let Some(lt) = rem.leading() else {
+                return Ok(None);
+            };
             // The leading monomial of the remainder must be divisible by that of `d`.
             let mut qv = Vec::new();
             for (v, e) in lt.vars() {
@@ -716,62 +863,78 @@ impl Poly {
             for (v, e) in &lead_vars {
                 let have = lt.exp(*v);
                 if have < *e {
-                    return None;
+                    return Ok(None);
                 }
                 if let Some(x) = qv.iter_mut().find(|(w, _)| w == v) {
                     x.1 -= e;
                 }
             }
-            let c = lt.coeff.div(lead.coeff)?;
-            let t = Poly::monomial(c, &qv).ok()?;
-            rem = rem.sub(&t.mul(d).ok()?);
-            quot = quot.add(&t);
+            let Some(c) = lt.coeff.div(lead.coeff) else {
+                return Ok(None);
+            };
+            let t = Poly::monomial(c, &qv)?;
+            rem = rem.try_sub(&t.mul(d)?)?;
+            quot = quot.try_add(&t)?;
         }
-        Some(quot)
+        Ok(Some(quot))
     }
 
     /// The exact square root in ℚ[vars] (up to sign: the root returned has a positive leading
-    /// coefficient), when `self` is a perfect square.
+    /// coefficient), when `self` is a perfect square. A limit reads as `None` here; a caller
+    /// whose decision rests on the answer must use [`Poly::try_sqrt_exact`].
     pub fn sqrt_exact(&self) -> Option<Poly> {
+        self.try_sqrt_exact().ok().flatten()
+    }
+
+    /// The exact square root in ℚ[vars] (up to sign): `Ok(Some(r))` when `self` is a perfect
+    /// square, `Ok(None)` when it is not, and an error when a limit stopped the search (which
+    /// then says nothing about squareness).
+    pub fn try_sqrt_exact(&self) -> Result<Option<Poly>, PolyError> {
         if self.is_zero() {
-            return Some(Poly::zero());
+            return Ok(Some(Poly::zero()));
         }
-        let lt = self.leading()?;
-        let lc = lt.coeff.sqrt_exact()?;
+        let Some(lt) = self.leading() else {
+            return Ok(None);
+        };
+        let Some(lc) = lt.coeff.sqrt_exact() else {
+            return Ok(None);
+        };
         let mut lv = Vec::new();
         for (v, e) in lt.vars() {
             if e % 2 != 0 {
-                return None;
+                return Ok(None);
             }
             lv.push((v, e / 2));
         }
-        let r0 = Poly::monomial(lc.clone(), &lv).ok()?;
+        let r0 = Poly::monomial(lc.clone(), &lv)?;
         let two_r0 = r0.scale(&Q::int(2));
         let mut root = r0.clone();
-        let mut rem = self.sub(&r0.mul(&r0).ok()?);
+        let mut rem = self.try_sub(&r0.mul(&r0)?)?;
         let mut steps = 0usize;
         let bound = self.len() + 8;
         while !rem.is_zero() {
             steps += 1;
             if steps > bound {
-                return None;
+                return Ok(None);
             }
-            let t = rem.leading_poly().div_exact(&two_r0)?;
+            let Some(t) = rem.leading_poly().try_div_exact(&two_r0)? else {
+                return Ok(None);
+            };
             if t.is_zero() {
-                return None;
+                return Ok(None);
             }
             // rem -= 2 root t + t², the change in root².
-            let delta = root.scale(&Q::int(2)).add(&t).mul(&t).ok()?;
-            rem = rem.sub(&delta);
-            root = root.add(&t);
+            let delta = root.scale(&Q::int(2)).try_add(&t)?.mul(&t)?;
+            rem = rem.try_sub(&delta)?;
+            root = root.try_add(&t)?;
             // The leading term of the remainder must keep decreasing below the root's square.
             if let (Some(rl), Some(sl)) = (rem.leading(), self.leading()) {
                 if cmp_words(rl.words, sl.words) == Ordering::Greater {
-                    return None;
+                    return Ok(None);
                 }
             }
         }
-        Some(root)
+        Ok(Some(root))
     }
 
     /// The leading term as a polynomial.
@@ -808,6 +971,38 @@ impl Poly {
             .collect();
         Poly::from_raw(self.nw, items)
     }
+}
+
+/// The bytes one entry of a hash map takes (its key, its value and a control byte).
+fn map_entry<K, V>() -> usize {
+    std::mem::size_of::<(K, V)>() + 1
+}
+
+/// Whether a hash-map accumulator of `len` entries (room for `cap`) may take the `row` entries
+/// of the next row: the table doubled if it must grow, and the polynomial it becomes; and
+/// whether the statement has time left.
+fn table_fits(
+    len: usize,
+    cap: usize,
+    row: usize,
+    entry: usize,
+    nw: usize,
+) -> Result<(), PolyError> {
+    let after = len.saturating_add(row);
+    let table = if after > cap {
+        after.max(cap.saturating_mul(2))
+    } else {
+        0
+    };
+    budget::reserve(
+        table
+            .saturating_mul(entry)
+            .saturating_mul(8)
+            .saturating_div(7)
+            .saturating_add(term_bytes(after, nw)),
+    )?;
+    budget::check_time()?;
+    Ok(())
 }
 
 fn mul_keyed<K: Key>(a: &Poly, b: &Poly, nw: usize) -> Result<Poly, PolyError> {
@@ -851,6 +1046,13 @@ fn mul_keyed<K: Key>(a: &Poly, b: &Poly, nw: usize) -> Result<Poly, PolyError> {
             if acc.len() > MAX_TERMS {
                 return Err(PolyError::TermLimit);
             }
+            table_fits(
+                acc.len(),
+                acc.capacity(),
+                kb.len(),
+                map_entry::<K, i128>(),
+                nw,
+            )?;
         }
         if ok {
             let mut items: Vec<(K, i128)> = acc.into_iter().filter(|(_, c)| *c != 0).collect();
@@ -883,6 +1085,7 @@ fn mul_keyed<K: Key>(a: &Poly, b: &Poly, nw: usize) -> Result<Poly, PolyError> {
         if acc.len() > MAX_TERMS {
             return Err(PolyError::TermLimit);
         }
+        table_fits(acc.len(), acc.capacity(), kb.len(), map_entry::<K, Q>(), nw)?;
     }
     let mut items: Vec<(K, Q)> = acc.into_iter().filter(|(_, c)| !c.is_zero()).collect();
     items.sort_unstable_by_key(|x| std::cmp::Reverse(x.0));
@@ -1047,6 +1250,21 @@ trait Sink<K> {
     fn term(&mut self, i: usize, j: usize, double: bool);
     /// Ends the group of monomial `k`; `false` stops the multiplication.
     fn flush(&mut self, k: K) -> bool;
+    /// Stops the multiplication because the statement exceeded a limit.
+    fn interrupt(&mut self, e: Exceeded);
+}
+
+/// How many monomials of a product are produced between two checks of the budget.
+const POLL_EVERY: usize = 1 << 12;
+
+/// Whether the storage of a product may grow from `cap` terms to twice that: the sink's
+/// buffers (`sink_bytes` a term) and the polynomial they become.
+fn grow_fits(cap: usize, sink_bytes: usize, nw: usize) -> Result<(), Exceeded> {
+    let n = cap.max(64).saturating_mul(2);
+    budget::reserve(
+        n.saturating_mul(sink_bytes)
+            .saturating_add(term_bytes(n, nw)),
+    )
 }
 
 /// Runs the heap merge of `a · b` (`square`: `a · a` over the pairs `i ≤ j`, each off-diagonal
@@ -1064,8 +1282,16 @@ fn heap_mul<K: CKey, S: Sink<K>>(ka: &[K], kb: &[K], square: bool, sink: &mut S)
         i: 0,
         j: 0,
     });
+    let mut groups = 0usize;
     while let Some(top) = heap.peek() {
         let k = top.key;
+        groups += 1;
+        if groups.is_multiple_of(POLL_EVERY) {
+            if let Err(e) = budget::check() {
+                sink.interrupt(e);
+                return false;
+            }
+        }
         loop {
             let next_row = {
                 let Some(mut t) = heap.peek_mut() else { break };
@@ -1110,6 +1336,7 @@ enum Stop {
     None,
     Overflow,
     Terms,
+    Budget(Exceeded),
 }
 
 /// Integer coefficients accumulated exactly in `i128`.
@@ -1122,6 +1349,7 @@ struct IntSink<'a, K> {
     keys: Vec<K>,
     sums: Vec<i128>,
     stop: Stop,
+    nw: usize,
 }
 
 impl<K: CKey> Sink<K> for IntSink<'_, K> {
@@ -1146,11 +1374,21 @@ impl<K: CKey> Sink<K> for IntSink<'_, K> {
             return false;
         }
         if self.sum != 0 {
+            if self.keys.len() == self.keys.capacity() {
+                let per = std::mem::size_of::<K>() + std::mem::size_of::<i128>();
+                if let Err(e) = grow_fits(self.keys.capacity(), per, self.nw) {
+                    self.stop = Stop::Budget(e);
+                    return false;
+                }
+            }
             self.keys.push(k);
             self.sums.push(self.sum);
         }
         self.sum = 0;
         true
+    }
+    fn interrupt(&mut self, e: Exceeded) {
+        self.stop = Stop::Budget(e);
     }
 }
 
@@ -1162,6 +1400,8 @@ struct QSink<'a, K> {
     distinct: usize,
     keys: Vec<K>,
     coeffs: Vec<Q>,
+    stop: Stop,
+    nw: usize,
 }
 
 impl<K: CKey> Sink<K> for QSink<'_, K> {
@@ -1175,14 +1415,25 @@ impl<K: CKey> Sink<K> for QSink<'_, K> {
     fn flush(&mut self, k: K) -> bool {
         self.distinct += 1;
         if self.distinct > MAX_TERMS {
+            self.stop = Stop::Terms;
             return false;
         }
         let s = std::mem::replace(&mut self.sum, Q::ZERO);
         if !s.is_zero() {
+            if self.keys.len() == self.keys.capacity() {
+                let per = std::mem::size_of::<K>() + std::mem::size_of::<Q>();
+                if let Err(e) = grow_fits(self.keys.capacity(), per, self.nw) {
+                    self.stop = Stop::Budget(e);
+                    return false;
+                }
+            }
             self.keys.push(k);
             self.coeffs.push(s);
         }
         true
+    }
+    fn interrupt(&mut self, e: Exceeded) {
+        self.stop = Stop::Budget(e);
     }
 }
 
@@ -1265,6 +1516,7 @@ fn mul_compressed_k<K: CKey>(
             keys: Vec::new(),
             sums: Vec::new(),
             stop: Stop::None,
+            nw,
         };
         let done = heap_mul(&ka, &kb, square, &mut sink);
         if done {
@@ -1287,8 +1539,10 @@ fn mul_compressed_k<K: CKey>(
                 .collect();
             return Ok(finish(sink.keys, coeffs));
         }
-        if sink.stop == Stop::Terms {
-            return Err(PolyError::TermLimit);
+        match sink.stop {
+            Stop::Terms => return Err(PolyError::TermLimit),
+            Stop::Budget(e) => return Err(e.into()),
+            Stop::None | Stop::Overflow => {}
         }
     }
     let mut sink = QSink {
@@ -1298,15 +1552,21 @@ fn mul_compressed_k<K: CKey>(
         distinct: 0,
         keys: Vec::new(),
         coeffs: Vec::new(),
+        stop: Stop::None,
+        nw,
     };
     if !heap_mul(&ka, &kb, square, &mut sink) {
-        return Err(PolyError::TermLimit);
+        return Err(match sink.stop {
+            Stop::Budget(e) => e.into(),
+            _ => PolyError::TermLimit,
+        });
     }
     Ok(finish(sink.keys, sink.coeffs))
 }
 
 /// `p · t` for a one-term `t`: the order of the terms is kept and nothing combines.
 fn mul_by_term(p: &Poly, t: &Poly, nw: usize) -> Result<Poly, PolyError> {
+    budget::reserve(term_bytes(p.len(), nw))?;
     let mut tw = vec![0u64; nw];
     tw[..t.nw].copy_from_slice(&t.exps[..t.nw]);
     let mut exps = Vec::with_capacity(p.len() * nw);
@@ -1326,11 +1586,11 @@ fn mul_by_term(p: &Poly, t: &Poly, nw: usize) -> Result<Poly, PolyError> {
     let coeffs = if c.is_one() {
         p.coeffs.clone()
     } else {
-        Arc::new(p.coeffs.iter().map(|x| x.mul(c)).collect())
+        store(p.coeffs.iter().map(|x| x.mul(c)).collect())
     };
     let mut out = Poly {
         nw,
-        exps: Arc::new(exps),
+        exps: store(exps),
         coeffs,
     };
     out.trim();
@@ -1362,6 +1622,9 @@ fn mul_generic(a: &Poly, b: &Poly, nw: usize) -> Result<Poly, PolyError> {
         if acc.len() > MAX_TERMS {
             return Err(PolyError::TermLimit);
         }
+        // Each key is a vector of its own.
+        let entry = map_entry::<Vec<u64>, Q>() + nw * 8 + 16;
+        table_fits(acc.len(), acc.capacity(), b.len(), entry, nw)?;
     }
     let items: Vec<(Vec<u64>, Q)> = acc.into_iter().filter(|(_, c)| !c.is_zero()).collect();
     Ok(Poly::from_raw(nw, items))
