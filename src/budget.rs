@@ -242,6 +242,8 @@ pub fn thread_poly_bytes() -> isize {
 
 #[derive(Clone, Copy)]
 struct Statement {
+    /// The statement's number on this thread (zero outside statements).
+    id: u64,
     /// The limits of the statement (`None` before the first statement of the thread: then
     /// the limits in force are read at each check).
     limits: Option<Limits>,
@@ -253,6 +255,7 @@ struct Statement {
 thread_local! {
     static STATEMENT: Cell<Statement> = const {
         Cell::new(Statement {
+            id: 0,
             limits: None,
             deadline: None,
             heap_base: 0,
@@ -261,26 +264,45 @@ thread_local! {
     };
 }
 
-/// Starts the budget of a new statement on this thread: its clock starts now, and the memory
-/// it may use is counted from what the thread holds now.
-pub fn start_statement() {
+thread_local! {
+    static LAST_ID: Cell<u64> = const { Cell::new(0) };
+}
+
+/// Starts the budget of a new statement on this thread (ending the one before): its clock
+/// starts now, and the memory it may use is counted from what the thread holds now. Returns
+/// the statement's number, for [`end_statement`].
+pub fn start_statement() -> u64 {
+    let id = LAST_ID.with(|n| {
+        let id = n.get().wrapping_add(1).max(1);
+        n.set(id);
+        id
+    });
     let limits = limits();
     let deadline = Instant::now().checked_add(limits.max_time);
     let st = Statement {
+        id,
         limits: Some(limits),
         deadline,
         heap_base: HEAP.with(|h| h.get()),
         poly_base: thread_poly_bytes(),
     };
     STATEMENT.with(|s| s.set(st));
+    id
 }
 
-/// Ends the statement's time limit (memory stays counted against the limits in force).
-pub fn end_statement() {
+/// Ends statement `id` if it is the current one: computations after it have no deadline, and
+/// their memory is counted from what the thread holds now.
+pub fn end_statement(id: u64) {
     STATEMENT.with(|s| {
-        let mut st = s.get();
-        st.deadline = None;
-        s.set(st);
+        if id != 0 && s.get().id == id {
+            s.set(Statement {
+                id: 0,
+                limits: None,
+                deadline: None,
+                heap_base: HEAP.with(|h| h.get()),
+                poly_base: thread_poly_bytes(),
+            });
+        }
     });
 }
 
@@ -463,7 +485,7 @@ mod tests {
             max_time: Duration::from_millis(30),
         };
         with_limits(l, || {
-            start_statement();
+            let first = start_statement();
             assert_eq!(check(), Ok(()));
             assert_eq!(reserve(1 << 20), Ok(()));
             assert_eq!(reserve(3 << 20), Err(Exceeded::Memory(2 << 20)));
@@ -474,10 +496,16 @@ mod tests {
             assert_eq!(check(), Ok(()));
             std::thread::sleep(Duration::from_millis(40));
             assert_eq!(check(), Err(Exceeded::Time(Duration::from_millis(30))));
-            // The next statement starts afresh.
-            start_statement();
+            // The next statement starts afresh; ending a statement that is over already
+            // changes nothing.
+            let second = start_statement();
             assert_eq!(check(), Ok(()));
-            end_statement();
+            end_statement(first);
+            std::thread::sleep(Duration::from_millis(40));
+            assert_eq!(check(), Err(Exceeded::Time(Duration::from_millis(30))));
+            // Outside a statement there is no deadline.
+            end_statement(second);
+            assert_eq!(check(), Ok(()));
         });
         assert_eq!(limits(), Limits::DEFAULT);
     }

@@ -178,6 +178,65 @@ pub struct Ctx {
     work: std::rc::Rc<std::cell::Cell<u64>>,
     /// A scratch copy for evaluating at points (see [`Ctx::fork`]).
     point_mode: bool,
+    /// Large products already computed; shared with forks.
+    products: std::rc::Rc<RefCell<ProductCache>>,
+    /// The statement this context started last ([`Ctx::reset_work`]); it ends when the
+    /// context is dropped, so that nothing computed after the checker is done runs against a
+    /// statement's deadline.
+    statement: std::cell::Cell<u64>,
+}
+
+impl Drop for Ctx {
+    fn drop(&mut self) {
+        if !self.point_mode {
+            budget::end_statement(self.statement.get());
+        }
+    }
+}
+
+/// The least cost (see [`mul_cost`]) of a product worth remembering.
+const CACHE_MIN_COST: u64 = 1 << 16;
+/// The most bytes of operands and products the product cache of a context holds.
+const CACHE_MAX_BYTES: usize = 64 << 20;
+
+/// Products of large polynomials already computed, before reduction (so that they stay valid
+/// whatever relations are imposed later). A `let` is evaluated again wherever it is used, so
+/// the same large products recur; remembering them keeps a definition built by repeated
+/// doubling from costing its full price at every use. Each product is still charged in full,
+/// so the work count, and with it every trace, is the same as without the cache.
+#[derive(Default)]
+struct ProductCache {
+    map: HashMap<(Poly, Poly), Poly>,
+    order: std::collections::VecDeque<(Poly, Poly)>,
+    bytes: usize,
+}
+
+impl ProductCache {
+    fn get(&self, a: &Poly, b: &Poly) -> Option<Poly> {
+        // The key is built from cheap clones (shared storage).
+        self.map.get(&(a.clone(), b.clone())).cloned()
+    }
+
+    fn insert(&mut self, a: &Poly, b: &Poly, p: &Poly) {
+        let size = a.approx_bytes() + b.approx_bytes() + p.approx_bytes();
+        if size > CACHE_MAX_BYTES / 4 {
+            return;
+        }
+        while self.bytes + size > CACHE_MAX_BYTES {
+            let Some(k) = self.order.pop_front() else {
+                break;
+            };
+            if let Some(v) = self.map.remove(&k) {
+                let freed = k.0.approx_bytes() + k.1.approx_bytes() + v.approx_bytes();
+                self.bytes = self.bytes.saturating_sub(freed);
+            }
+        }
+        let key = (a.clone(), b.clone());
+        if self.map.insert(key.clone(), p.clone()).is_none() {
+            self.order.push_back(key);
+            self.bytes += size;
+        }
+    }
 }
 
 #[derive(Default, Clone)]
@@ -211,6 +270,8 @@ impl Ctx {
             data: RefCell::new(self.data.borrow().clone()),
             work: self.work.clone(),
             point_mode: true,
+            products: self.products.clone(),
+            statement: std::cell::Cell::new(0),
         }
     }
 
@@ -387,15 +448,42 @@ impl Ctx {
 
     /// `a · b` in normal form.
     pub fn mul(&self, a: &Poly, b: &Poly) -> XResult<Poly> {
-        self.charge(mul_cost(a, b))?;
-        self.reduce_owned(a.mul(b)?)
+        let p = self.product(a, b)?;
+        self.reduce_owned(p)
+    }
+
+    /// `a · b` as polynomials (not reduced), charged against the work limit; large products
+    /// are remembered (see [`ProductCache`]).
+    pub fn product(&self, a: &Poly, b: &Poly) -> XResult<Poly> {
+        let cost = mul_cost(a, b);
+        self.charge(cost)?;
+        if cost < CACHE_MIN_COST {
+            return Ok(a.mul(b)?);
+        }
+        if let Some(p) = self.products.borrow().get(a, b) {
+            return Ok(p);
+        }
+        let p = a.mul(b)?;
+        self.products.borrow_mut().insert(a, b, &p);
+        Ok(p)
+    }
+
+    /// `a · b` of owned operands as polynomials (not reduced), charged against the work
+    /// limit; see [`Ctx::product`].
+    pub(crate) fn product_owned(&self, a: Poly, b: Poly) -> XResult<Poly> {
+        let cost = mul_cost(&a, &b);
+        if cost < CACHE_MIN_COST || a.len() == 1 || b.len() == 1 {
+            self.charge(cost)?;
+            return Ok(a.mul_owned(b)?);
+        }
+        self.product(&a, &b)
     }
 
     /// Starts a new work budget (the checker gives each statement its own), and with it the
     /// statement's memory and time limits on this thread ([`budget::start_statement`]).
     pub fn reset_work(&self) {
         self.work.set(0);
-        budget::start_statement();
+        self.statement.set(budget::start_statement());
     }
 
     /// Counts `n` term operations against [`WORK_LIMIT`], and checks that the statement is

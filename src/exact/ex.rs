@@ -162,17 +162,17 @@ impl Ex {
     }
 
     fn mul_in(ctx: &Option<Rc<Ctx>>, a: &Poly, b: &Poly) -> XResult<Poly> {
-        if let Some(c) = ctx {
-            c.charge(super::ctx::mul_cost(a, b))?;
+        match ctx {
+            Some(c) => c.reduce_owned(c.product(a, b)?),
+            None => Ok(a.mul(b)?),
         }
-        Ex::reduce_in(ctx, a.mul(b)?)
     }
 
     fn mul_owned_in(ctx: &Option<Rc<Ctx>>, a: Poly, b: Poly) -> XResult<Poly> {
-        if let Some(c) = ctx {
-            c.charge(super::ctx::mul_cost(&a, &b))?;
+        match ctx {
+            Some(c) => c.reduce_owned(c.product_owned(a, b)?),
+            None => Ok(a.mul_owned(b)?),
         }
-        Ex::reduce_in(ctx, a.mul_owned(b)?)
     }
 
     /// Builds `num / den`, rationalising the denominator and cancelling what divides exactly.

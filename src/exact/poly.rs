@@ -424,6 +424,11 @@ impl Poly {
         }
     }
 
+    /// The bytes the terms take, at least (not counting big coefficients).
+    pub fn approx_bytes(&self) -> usize {
+        term_bytes(self.len(), self.nw)
+    }
+
     /// The number of terms.
     pub fn len(&self) -> usize {
         self.coeffs.len()
