@@ -130,6 +130,10 @@ impl Q {
                     None => Q::from_big(self.to_big() + o.to_big()),
                 }
             }
+            // Integers need no greatest common divisor (which `BigRational` would compute).
+            _ if self.is_integer() && o.is_integer() => {
+                Q::from_big(BigRational::from_integer(self.numer() + o.numer()))
+            }
             _ => Q::from_big(self.to_big() + o.to_big()),
         }
     }
@@ -164,6 +168,9 @@ impl Q {
                 let (a, d) = (*a as i128 / g1 as i128, *d as i128 / g1 as i128);
                 let (c, b) = (*c as i128 / g2 as i128, *b as i128 / g2 as i128);
                 Q::from_i128(a * c, b * d)
+            }
+            _ if self.is_integer() && o.is_integer() => {
+                Q::from_big(BigRational::from_integer(self.numer() * o.numer()))
             }
             _ => Q::from_big(self.to_big() * o.to_big()),
         }
