@@ -346,6 +346,27 @@ pub fn check() -> Result<(), Exceeded> {
     check_time()
 }
 
+thread_local! {
+    static TICKS: Cell<u32> = const { Cell::new(0) };
+}
+
+/// Whether the statement is still within its time limit, read from the clock at every 64th
+/// call: for operations too cheap to read it each time, but which a file can ask for without
+/// end (arithmetic on constants in a definition doubled thirty times).
+#[inline]
+pub fn tick() -> Result<(), Exceeded> {
+    let n = TICKS.with(|t| {
+        let n = t.get().wrapping_add(1);
+        t.set(n);
+        n
+    });
+    if n.is_multiple_of(64) {
+        check_time()
+    } else {
+        Ok(())
+    }
+}
+
 /// Whether the statement is still within its time limit.
 pub fn check_time() -> Result<(), Exceeded> {
     let st = STATEMENT.with(|s| s.get());

@@ -314,6 +314,43 @@ fn large_symbolic_determinants_end_within_the_limits() {
 }
 
 #[test]
+fn doubled_definitions_of_constants_end_within_the_time_limit() {
+    // Arithmetic on constants costs no work and allocates almost nothing; only the clock
+    // stops a24 = 1^(2^24), evaluated as a tree of 2^24 products. Each statement from about
+    // a20 on runs into the time limit, set low so that the five of them take seconds.
+    let mut text = String::from("let a0 = 1\n");
+    for i in 1..=24 {
+        text.push_str(&format!("let a{i} = a{} a{}\n", i - 1, i - 1));
+    }
+    let json = check_explosive(
+        &write("constant-doubling.proof", &text),
+        &["--max-seconds", "0.5"],
+    );
+    let errors = error_messages(&json);
+    assert!(!errors.is_empty(), "{json}");
+    assert!(
+        errors.iter().all(|m| m.contains("time limit of 0.5 s")),
+        "{json}"
+    );
+}
+
+#[test]
+fn a_huge_value_is_shown_abbreviated() {
+    let q = names("q", 10);
+    let text = format!("quaternion {}\nshow {}\n", q.join(", "), q.join(" "));
+    let path = write("show-10.proof", &text);
+    let run = quatlab("show-10", &["check", &path.display().to_string()]);
+    assert_eq!(run.code, Some(0), "{}", run.describe());
+    assert!(run.wall < WALL, "{}", run.describe());
+    assert!(
+        run.stdout.contains("… (262144 terms in all)"),
+        "{}",
+        run.describe()
+    );
+    assert!(run.stdout.len() < 4 << 20, "{} bytes", run.stdout.len());
+}
+
+#[test]
 fn a_file_of_three_thousand_claims_ends_quickly() {
     let mut text = String::from("scalar a, b\nquaternion p, q\n");
     for _ in 0..1000 {

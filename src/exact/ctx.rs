@@ -956,11 +956,11 @@ impl Ctx {
             lcm = Q::lcm_denoms(&lcm, &c.denom());
         }
         if lcm.is_one() || terms.len() <= 1 {
-            return format_terms(&terms);
+            return format_terms(&terms) + &elided(p);
         }
         let k = Q::from_big(num_rational::BigRational::from_integer(lcm.clone()));
         let scaled: Vec<(Q, String)> = terms.into_iter().map(|(c, b)| (c.mul(&k), b)).collect();
-        format!("({})/{}", format_terms(&scaled), lcm)
+        format!("({}{})/{}", format_terms(&scaled), elided(p), lcm)
     }
 
     /// Human-readable form of a polynomial, with radicals and symbol names.
@@ -1180,8 +1180,22 @@ fn radical_interval(
     Ok(())
 }
 
+/// The most terms of a polynomial that are shown; a report of a larger one ends with the
+/// number of its terms (a value with millions of terms is not worth its text, which would take
+/// several times the memory of the value itself).
+pub const MAX_SHOWN_TERMS: usize = 10_000;
+
 fn display_poly(gens: &[Gen], p: &Poly) -> String {
-    format_terms(&display_terms(gens, p))
+    format_terms(&display_terms(gens, p)) + &elided(p)
+}
+
+/// What stands for the terms beyond [`MAX_SHOWN_TERMS`]: ` + … (N terms in all)`.
+fn elided(p: &Poly) -> String {
+    if p.len() > MAX_SHOWN_TERMS {
+        format!(" + … ({} terms in all)", p.len())
+    } else {
+        String::new()
+    }
 }
 
 /// The terms of `p` as shown: the constant term first (as in `1 + √2` and `1 - cos θ`), each
@@ -1190,6 +1204,7 @@ fn display_poly(gens: &[Gen], p: &Poly) -> String {
 fn display_terms(gens: &[Gen], p: &Poly) -> Vec<(Q, String)> {
     let mut order: Vec<super::poly::Term<'_>> = p.terms().filter(|t| t.is_constant()).collect();
     order.extend(p.terms().filter(|t| !t.is_constant()));
+    order.truncate(MAX_SHOWN_TERMS);
     let int_radicand = |v: Var| -> Option<BigInt> {
         let g = gens.get(v as usize)?;
         if g.kind != GenKind::NumRadical {
@@ -1326,6 +1341,30 @@ mod tests {
             1
         );
         assert!(ctx.sqrt_numeric(&Poly::int(-1)).is_err());
+    }
+
+    #[test]
+    fn huge_values_are_shown_abbreviated() {
+        let ctx = Ctx::new();
+        let x = Poly::var(ctx.free("x").unwrap());
+        let y = Poly::var(ctx.free("y").unwrap());
+        // (1 + x)^100 (1 + y)^100 has 101² terms.
+        let p = Poly::one()
+            .add(&x)
+            .pow(100)
+            .unwrap()
+            .mul(&Poly::one().add(&y).pow(100).unwrap())
+            .unwrap();
+        assert_eq!(p.len(), 10_201);
+        let shown = ctx.display(&p);
+        assert!(shown.starts_with("1 + "), "{}", &shown[..40]);
+        assert!(shown.ends_with(" + … (10201 terms in all)"));
+        assert_eq!(
+            shown.matches(" + ").count() + shown.matches(" - ").count(),
+            10_000
+        );
+        let small = Poly::one().add(&x);
+        assert_eq!(ctx.display(&small), "1 + x");
     }
 
     #[test]

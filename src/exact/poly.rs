@@ -542,8 +542,13 @@ impl Poly {
     /// Whether a sum of `a` and `b` fits the budget.
     fn merge_fits(a: &Poly, b: &Poly) -> Result<(), PolyError> {
         let nw = a.nw.max(b.nw);
-        budget::reserve(term_bytes(a.len().saturating_add(b.len()), nw))?;
-        budget::check_time()?;
+        let n = a.len().saturating_add(b.len());
+        budget::reserve(term_bytes(n, nw))?;
+        if n > 256 {
+            budget::check_time()?;
+        } else {
+            budget::tick()?;
+        }
         Ok(())
     }
 
@@ -643,6 +648,7 @@ impl Poly {
 
     /// The product.
     pub fn mul(&self, o: &Poly) -> Result<Poly, PolyError> {
+        budget::tick()?;
         if self.is_zero() || o.is_zero() {
             return Ok(Poly::zero());
         }
@@ -686,6 +692,7 @@ impl Poly {
     /// The product of owned operands: when one is a single term the other's storage is
     /// reused (the terms keep their order), otherwise as [`Poly::mul`].
     pub(crate) fn mul_owned(self, o: Poly) -> Result<Poly, PolyError> {
+        budget::tick()?;
         if self.is_zero() || o.is_zero() {
             return Ok(Poly::zero());
         }
