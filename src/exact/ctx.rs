@@ -1181,9 +1181,10 @@ fn radical_interval(
 }
 
 /// The most terms of a polynomial that are shown; a report of a larger one ends with the
-/// number of its terms (a value with millions of terms is not worth its text, which would take
-/// several times the memory of the value itself).
-pub const MAX_SHOWN_TERMS: usize = 10_000;
+/// number of its terms. Nobody reads a value with thousands of terms, and the text of one with
+/// millions would take several times the memory of the value itself (and every report keeps
+/// the text of every statement).
+pub const MAX_SHOWN_TERMS: usize = 1000;
 
 fn display_poly(gens: &[Gen], p: &Poly) -> String {
     format_terms(&display_terms(gens, p)) + &elided(p)
@@ -1361,7 +1362,7 @@ mod tests {
         assert!(shown.ends_with(" + … (10201 terms in all)"));
         assert_eq!(
             shown.matches(" + ").count() + shown.matches(" - ").count(),
-            10_000
+            1000
         );
         let small = Poly::one().add(&x);
         assert_eq!(ctx.display(&small), "1 + x");
