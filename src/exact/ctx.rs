@@ -11,6 +11,7 @@
 
 use super::coeff::Q;
 use super::poly::{Poly, PolyError, Var};
+use crate::budget::{self, Exceeded};
 use num_bigint::BigInt;
 use num_traits::{One, Signed, Zero};
 use std::cell::RefCell;
@@ -114,6 +115,10 @@ pub enum ExactError {
     SignUndecided,
     /// A denominator that vanishes for one choice of an unknown sign.
     SignDependentDenominator,
+    /// The statement exceeds its memory limit (in bytes; see [`crate::budget`]).
+    MemoryLimit(u64),
+    /// The statement exceeds its time limit.
+    TimeLimit(std::time::Duration),
     /// Anything else, with a message.
     Other(String),
 }
@@ -135,6 +140,8 @@ impl fmt::Display for ExactError {
                     "a denominator vanishes for one choice of an unknown sign"
                 )
             }
+            ExactError::MemoryLimit(b) => write!(f, "{}", Exceeded::Memory(*b)),
+            ExactError::TimeLimit(t) => write!(f, "{}", Exceeded::Time(*t)),
             ExactError::Other(s) => write!(f, "{s}"),
         }
     }
@@ -142,7 +149,19 @@ impl fmt::Display for ExactError {
 
 impl From<PolyError> for ExactError {
     fn from(e: PolyError) -> Self {
-        ExactError::Limit(e)
+        match e {
+            PolyError::Budget(x) => x.into(),
+            e => ExactError::Limit(e),
+        }
+    }
+}
+
+impl From<Exceeded> for ExactError {
+    fn from(e: Exceeded) -> Self {
+        match e {
+            Exceeded::Memory(b) => ExactError::MemoryLimit(b),
+            Exceeded::Time(t) => ExactError::TimeLimit(t),
+        }
     }
 }
 
@@ -159,6 +178,65 @@ pub struct Ctx {
     work: std::rc::Rc<std::cell::Cell<u64>>,
     /// A scratch copy for evaluating at points (see [`Ctx::fork`]).
     point_mode: bool,
+    /// Large products already computed; shared with forks.
+    products: std::rc::Rc<RefCell<ProductCache>>,
+    /// The statement this context started last ([`Ctx::reset_work`]); it ends when the
+    /// context is dropped, so that nothing computed after the checker is done runs against a
+    /// statement's deadline.
+    statement: std::cell::Cell<u64>,
+}
+
+impl Drop for Ctx {
+    fn drop(&mut self) {
+        if !self.point_mode {
+            budget::end_statement(self.statement.get());
+        }
+    }
+}
+
+/// The least cost (see [`mul_cost`]) of a product worth remembering.
+const CACHE_MIN_COST: u64 = 1 << 16;
+/// The most bytes of operands and products the product cache of a context holds.
+const CACHE_MAX_BYTES: usize = 64 << 20;
+
+/// Products of large polynomials already computed, before reduction (so that they stay valid
+/// whatever relations are imposed later). A `let` is evaluated again wherever it is used, so
+/// the same large products recur; remembering them keeps a definition built by repeated
+/// doubling from costing its full price at every use. Each product is still charged in full,
+/// so the work count, and with it every trace, is the same as without the cache.
+#[derive(Default)]
+struct ProductCache {
+    map: HashMap<(Poly, Poly), Poly>,
+    order: std::collections::VecDeque<(Poly, Poly)>,
+    bytes: usize,
+}
+
+impl ProductCache {
+    fn get(&self, a: &Poly, b: &Poly) -> Option<Poly> {
+        // The key is built from cheap clones (shared storage).
+        self.map.get(&(a.clone(), b.clone())).cloned()
+    }
+
+    fn insert(&mut self, a: &Poly, b: &Poly, p: &Poly) {
+        let size = a.approx_bytes() + b.approx_bytes() + p.approx_bytes();
+        if size > CACHE_MAX_BYTES / 4 {
+            return;
+        }
+        while self.bytes + size > CACHE_MAX_BYTES {
+            let Some(k) = self.order.pop_front() else {
+                break;
+            };
+            if let Some(v) = self.map.remove(&k) {
+                let freed = k.0.approx_bytes() + k.1.approx_bytes() + v.approx_bytes();
+                self.bytes = self.bytes.saturating_sub(freed);
+            }
+        }
+        let key = (a.clone(), b.clone());
+        if self.map.insert(key.clone(), p.clone()).is_none() {
+            self.order.push_back(key);
+            self.bytes += size;
+        }
+    }
 }
 
 #[derive(Default, Clone)]
@@ -192,6 +270,8 @@ impl Ctx {
             data: RefCell::new(self.data.borrow().clone()),
             work: self.work.clone(),
             point_mode: true,
+            products: self.products.clone(),
+            statement: std::cell::Cell::new(0),
         }
     }
 
@@ -203,6 +283,10 @@ impl Ctx {
             data: RefCell::new(self.data.borrow().clone()),
             work: self.work.clone(),
             point_mode: self.point_mode,
+            // Products are pure polynomial arithmetic, whatever the generators stand for, so
+            // the memo of large ones may serve every statement of the section.
+            products: self.products.clone(),
+            statement: std::cell::Cell::new(0),
         }
     }
 
@@ -465,13 +549,42 @@ impl Ctx {
 
     /// `a · b` in normal form.
     pub fn mul(&self, a: &Poly, b: &Poly) -> XResult<Poly> {
-        self.charge(mul_cost(a, b))?;
-        self.reduce_owned(a.mul(b)?)
+        let p = self.product(a, b)?;
+        self.reduce_owned(p)
     }
 
-    /// Starts a new work budget (the checker gives each statement its own).
+    /// `a · b` as polynomials (not reduced), charged against the work limit; large products
+    /// are remembered (see [`ProductCache`]).
+    pub fn product(&self, a: &Poly, b: &Poly) -> XResult<Poly> {
+        let cost = mul_cost(a, b);
+        self.charge(cost)?;
+        if cost < CACHE_MIN_COST {
+            return Ok(a.mul(b)?);
+        }
+        if let Some(p) = self.products.borrow().get(a, b) {
+            return Ok(p);
+        }
+        let p = a.mul(b)?;
+        self.products.borrow_mut().insert(a, b, &p);
+        Ok(p)
+    }
+
+    /// `a · b` of owned operands as polynomials (not reduced), charged against the work
+    /// limit; see [`Ctx::product`].
+    pub(crate) fn product_owned(&self, a: Poly, b: Poly) -> XResult<Poly> {
+        let cost = mul_cost(&a, &b);
+        if cost < CACHE_MIN_COST || a.len() == 1 || b.len() == 1 {
+            self.charge(cost)?;
+            return Ok(a.mul_owned(b)?);
+        }
+        self.product(&a, &b)
+    }
+
+    /// Starts a new work budget (the checker gives each statement its own), and with it the
+    /// statement's memory and time limits on this thread ([`budget::start_statement`]).
     pub fn reset_work(&self) {
         self.work.set(0);
+        self.statement.set(budget::start_statement());
     }
 
     /// The term operations counted so far.
@@ -486,7 +599,8 @@ impl Ctx {
         self.work.set(n);
     }
 
-    /// Counts `n` term operations against [`WORK_LIMIT`].
+    /// Counts `n` term operations against [`WORK_LIMIT`], and checks that the statement is
+    /// within its memory and time limits.
     pub fn charge(&self, n: u64) -> XResult<()> {
         let w = self.work.get().saturating_add(n);
         self.work.set(w);
@@ -495,6 +609,7 @@ impl Ctx {
                 "the computation exceeds the work limit of {WORK_LIMIT} term operations"
             )));
         }
+        budget::check()?;
         Ok(())
     }
 
@@ -569,7 +684,8 @@ impl Ctx {
             let bi = self.inv_numeric(b)?;
             return Ok(Some(self.mul(u, &bi)?));
         }
-        match u.div_exact(b) {
+        // A division stopped by a limit is an error, never "does not divide".
+        match u.try_div_exact(b)? {
             Some(q) => Ok(Some(self.reduce(&q)?)),
             None => Ok(None),
         }
@@ -644,7 +760,7 @@ impl Ctx {
             return Ok(Some(Poly::zero()));
         }
         let Some(((beta, b, is_num), lower)) = levels.split_last() else {
-            return Ok(x.sqrt_exact());
+            return Ok(x.try_sqrt_exact()?);
         };
         let beta = *beta;
         if !x.contains(beta) {
@@ -891,6 +1007,7 @@ impl Ctx {
         }
         let mut prec = 64u32;
         while prec <= 1 << 15 {
+            budget::check()?;
             let iv = self.interval(x, prec)?;
             if iv.lo > BigInt::zero() {
                 return Ok(1);
@@ -913,6 +1030,9 @@ impl Ctx {
         }
         let mut prec = 64u32;
         while prec <= 1 << 14 {
+            if budget::check().is_err() {
+                return f64::NAN;
+            }
             let Ok(iv) = self.interval(x, prec) else {
                 return f64::NAN;
             };
@@ -949,11 +1069,11 @@ impl Ctx {
             lcm = Q::lcm_denoms(&lcm, &c.denom());
         }
         if lcm.is_one() || terms.len() <= 1 {
-            return format_terms(&terms);
+            return format_terms(&terms) + &elided(p);
         }
         let k = Q::from_big(num_rational::BigRational::from_integer(lcm.clone()));
         let scaled: Vec<(Q, String)> = terms.into_iter().map(|(c, b)| (c.mul(&k), b)).collect();
-        format!("({})/{}", format_terms(&scaled), lcm)
+        format!("({}{})/{}", format_terms(&scaled), elided(p), lcm)
     }
 
     /// Human-readable form of a polynomial, with radicals and symbol names.
@@ -1052,7 +1172,7 @@ fn reduce_with(gens: &[Gen], p: Poly) -> XResult<Poly> {
             if k % 2 == 1 {
                 t = t.mul(&Poly::var(v))?;
             }
-            acc = acc.add(&t);
+            acc = acc.try_add(&t)?;
         }
         cur = acc;
     }
@@ -1174,8 +1294,23 @@ fn radical_interval(
     Ok(())
 }
 
+/// The most terms of a polynomial that are shown; a report of a larger one ends with the
+/// number of its terms. Nobody reads a value with thousands of terms, and the text of one with
+/// millions would take several times the memory of the value itself (and every report keeps
+/// the text of every statement).
+pub const MAX_SHOWN_TERMS: usize = 1000;
+
 fn display_poly(gens: &[Gen], p: &Poly) -> String {
-    format_terms(&display_terms(gens, p))
+    format_terms(&display_terms(gens, p)) + &elided(p)
+}
+
+/// What stands for the terms beyond [`MAX_SHOWN_TERMS`]: ` + … (N terms in all)`.
+fn elided(p: &Poly) -> String {
+    if p.len() > MAX_SHOWN_TERMS {
+        format!(" + … ({} terms in all)", p.len())
+    } else {
+        String::new()
+    }
 }
 
 /// The terms of `p` as shown: the constant term first (as in `1 + √2` and `1 - cos θ`), each
@@ -1184,6 +1319,7 @@ fn display_poly(gens: &[Gen], p: &Poly) -> String {
 fn display_terms(gens: &[Gen], p: &Poly) -> Vec<(Q, String)> {
     let mut order: Vec<super::poly::Term<'_>> = p.terms().filter(|t| t.is_constant()).collect();
     order.extend(p.terms().filter(|t| !t.is_constant()));
+    order.truncate(MAX_SHOWN_TERMS);
     let int_radicand = |v: Var| -> Option<BigInt> {
         let g = gens.get(v as usize)?;
         if g.kind != GenKind::NumRadical {
@@ -1320,6 +1456,30 @@ mod tests {
             1
         );
         assert!(ctx.sqrt_numeric(&Poly::int(-1)).is_err());
+    }
+
+    #[test]
+    fn huge_values_are_shown_abbreviated() {
+        let ctx = Ctx::new();
+        let x = Poly::var(ctx.free("x").unwrap());
+        let y = Poly::var(ctx.free("y").unwrap());
+        // (1 + x)^100 (1 + y)^100 has 101² terms.
+        let p = Poly::one()
+            .add(&x)
+            .pow(100)
+            .unwrap()
+            .mul(&Poly::one().add(&y).pow(100).unwrap())
+            .unwrap();
+        assert_eq!(p.len(), 10_201);
+        let shown = ctx.display(&p);
+        assert!(shown.starts_with("1 + "), "{}", &shown[..40]);
+        assert!(shown.ends_with(" + … (10201 terms in all)"));
+        assert_eq!(
+            shown.matches(" + ").count() + shown.matches(" - ").count(),
+            1000
+        );
+        let small = Poly::one().add(&x);
+        assert_eq!(ctx.display(&small), "1 + x");
     }
 
     #[test]
