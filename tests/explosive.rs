@@ -133,6 +133,8 @@ fn names_a_limit(m: &str) -> bool {
         || m.contains("exceeds the limit of")
         || m.contains("exceeds its limit of")
         || m.contains("too many")
+        // A definition that hit a limit makes the statements that use it errors too.
+        || m.contains("could not be used")
 }
 
 /// Checks `path` (with extra arguments) and asserts the contract: status 1 or 2, within
@@ -314,24 +316,23 @@ fn large_symbolic_determinants_end_within_the_limits() {
 }
 
 #[test]
-fn doubled_definitions_of_constants_end_within_the_time_limit() {
-    // Arithmetic on constants costs no work and allocates almost nothing; only the clock
-    // stops a24 = 1^(2^24), evaluated as a tree of 2^24 products. Each statement from about
-    // a20 on runs into the time limit, set low so that the five of them take seconds.
+fn doubled_definitions_cost_their_length() {
+    // Each definition is evaluated once where it is used, so a24 = a23 a23 = 1^(2^24) is 24
+    // products, not 2^24: the chain and a claim about it end at once.
     let mut text = String::from("let a0 = 1\n");
     for i in 1..=24 {
         text.push_str(&format!("let a{i} = a{} a{}\n", i - 1, i - 1));
     }
-    let json = check_explosive(
-        &write("constant-doubling.proof", &text),
-        &["--max-seconds", "0.5"],
+    text.push_str("claim a24 = 1\n");
+    let path = write("constant-doubling.proof", &text);
+    let shown = path.display().to_string();
+    let run = quatlab(
+        "constant-doubling",
+        &["check", "--format", "json", "--max-seconds", "0.5", &shown],
     );
-    let errors = error_messages(&json);
-    assert!(!errors.is_empty(), "{json}");
-    assert!(
-        errors.iter().all(|m| m.contains("time limit of 0.5 s")),
-        "{json}"
-    );
+    assert_eq!(run.code, Some(0), "{}", run.describe());
+    assert_eq!(summary(&run.stdout, "verified"), 1, "{}", run.stdout);
+    assert!(run.wall < WALL, "{}", run.describe());
 }
 
 #[test]
@@ -440,6 +441,7 @@ fn show_and_handout_take_the_limits_too() {
             "--max-seconds",
             "5",
             "--no-figures",
+            "--allow-failures",
             "-o",
             &out.display().to_string(),
             "tests/data/err/explosive-power.proof",

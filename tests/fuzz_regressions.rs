@@ -43,17 +43,26 @@ fn two_deep_halvings_in_one_context() {
     eprintln!("two angles: {:?}", t.elapsed());
 }
 
-/// With a third angle the same search takes about 20 s (and as a claim, `claim
-/// cos(7935°/32) + cos(13449°/64) + cos(33°/128) = 0`, about 21 s before it ends at the
-/// work limit): far beyond the few seconds a limit is meant to allow.
+/// With a third angle the same search takes about 20 s; as a claim it now ends at the
+/// statement's time limit (here set to 1 s) with an error that names the limit.
 #[test]
-#[ignore = "takes about 20 s until square-root searches in deep towers are bounded in time"]
-fn three_deep_halvings_finish_within_ten_seconds() {
+fn three_deep_halvings_end_at_the_time_limit() {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("fuzz-halvings");
+    std::fs::create_dir_all(&dir).ok();
+    let file = dir.join("halvings.proof");
+    std::fs::write(
+        &file,
+        "claim cos(7935°/32) + cos(13449°/64) + cos(33°/128) = 0\n",
+    )
+    .ok();
     let t = Instant::now();
-    special_angles(&[(7935, 32), (13449, 64), (33, 128)]);
-    assert!(
-        t.elapsed() < Duration::from_secs(10),
-        "three special angles took {:?}",
-        t.elapsed()
-    );
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_quatlab"))
+        .args(["check", "--max-seconds", "1"])
+        .arg(&file)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run quatlab: {e}"));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{text}");
+    assert!(text.contains("time limit of 1 s"), "{text}");
+    assert!(t.elapsed() < Duration::from_secs(10), "{:?}", t.elapsed());
 }
