@@ -1,4 +1,4 @@
-//! The `quatlab` command line: `check`, `show`, `handout`, `exercises`.
+//! The `quatlab` command line: `check`, `show`, `handout`, `exercises`, `reference`.
 
 use clap::{Parser, Subcommand, ValueEnum};
 use quatlab::check::{check_paths, exit_code};
@@ -72,7 +72,12 @@ enum Cmd {
         #[arg(short, long)]
         output: Option<PathBuf>,
     },
+    /// Print the language reference (Markdown; itself a checked proof document).
+    Reference,
 }
+
+/// The language reference, `docs/reference.md`.
+const REFERENCE: &str = include_str!("../docs/reference.md");
 
 #[derive(Clone, Copy, ValueEnum)]
 enum DocFormat {
@@ -155,6 +160,14 @@ fn main() -> ExitCode {
             format.into(),
             output.as_deref(),
         )),
+        Cmd::Reference => {
+            use std::io::Write;
+            // A closed pipe (`quatlab reference | head`) ends the output with status 2, not a panic.
+            match std::io::stdout().lock().write_all(REFERENCE.as_bytes()) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(_) => ExitCode::from(2),
+            }
+        }
     }
 }
 
