@@ -829,7 +829,7 @@ impl Ctx {
         };
         if existing.len() > 10 {
             return Err(ExactError::Other(
-                "too many symbolic square roots in one section".into(),
+                "too many symbolic square roots in one statement (at most 11)".into(),
             ));
         }
         for mask in 1u32..(1 << existing.len()) {
