@@ -554,7 +554,7 @@ impl Ctx {
     }
 
     /// `a · b` as polynomials (not reduced), charged against the work limit; large products
-    /// are remembered (see [`ProductCache`]).
+    /// are remembered (in a per-context cache of products).
     pub fn product(&self, a: &Poly, b: &Poly) -> XResult<Poly> {
         let cost = mul_cost(a, b);
         self.charge(cost)?;

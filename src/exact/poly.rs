@@ -834,14 +834,14 @@ impl Poly {
         Ok(acc)
     }
 
-    /// Exact division: `Some(q)` with `self = q · d` when `d` divides `self` in ℚ[vars].
+    /// Exact division: `Some(q)` with `self = q · d` when `d` divides `self` in ℚ\[vars\].
     /// A limit reads as `None` here; a caller whose decision rests on the answer must use
     /// [`Poly::try_div_exact`].
     pub fn div_exact(&self, d: &Poly) -> Option<Poly> {
         self.try_div_exact(d).ok().flatten()
     }
 
-    /// Exact division: `Ok(Some(q))` with `self = q · d` when `d` divides `self` in ℚ[vars],
+    /// Exact division: `Ok(Some(q))` with `self = q · d` when `d` divides `self` in ℚ\[vars\],
     /// `Ok(None)` when it does not, and an error when a limit stopped the division (which then
     /// says nothing about divisibility).
     pub fn try_div_exact(&self, d: &Poly) -> Result<Option<Poly>, PolyError> {
@@ -891,14 +891,14 @@ impl Poly {
         Ok(Some(quot))
     }
 
-    /// The exact square root in ℚ[vars] (up to sign: the root returned has a positive leading
+    /// The exact square root in ℚ\[vars\] (up to sign: the root returned has a positive leading
     /// coefficient), when `self` is a perfect square. A limit reads as `None` here; a caller
     /// whose decision rests on the answer must use [`Poly::try_sqrt_exact`].
     pub fn sqrt_exact(&self) -> Option<Poly> {
         self.try_sqrt_exact().ok().flatten()
     }
 
-    /// The exact square root in ℚ[vars] (up to sign): `Ok(Some(r))` when `self` is a perfect
+    /// The exact square root in ℚ\[vars\] (up to sign): `Ok(Some(r))` when `self` is a perfect
     /// square, `Ok(None)` when it is not, and an error when a limit stopped the search (which
     /// then says nothing about squareness).
     pub fn try_sqrt_exact(&self) -> Result<Option<Poly>, PolyError> {
