@@ -154,8 +154,8 @@ fn main() -> ExitCode {
             limits.apply();
             let files = check_paths(&paths);
             match format {
-                Format::Text => print!("{}", text_report(&files)),
-                Format::Json => println!("{}", json_report(&files)),
+                Format::Text => out(&text_report(&files)),
+                Format::Json => out(&format!("{}\n", json_report(&files))),
             }
             ExitCode::from(exit_code(&files) as u8)
         }
@@ -170,7 +170,7 @@ fn main() -> ExitCode {
             src.push_str(&expr);
             src.push('\n');
             let f = quatlab::check::check_source("<command line>", &src);
-            print!("{}", quatlab::render::text_file(&f));
+            out(&quatlab::render::text_file(&f));
             ExitCode::from(exit_code(std::slice::from_ref(&f)) as u8)
         }
         Cmd::Handout {
@@ -216,12 +216,19 @@ fn main() -> ExitCode {
     }
 }
 
+/// Writes `text` to standard output; a reader that has gone away (`quatlab check … | head`)
+/// is not an error worth a panic.
+fn out(text: &str) {
+    use std::io::Write;
+    let _ = std::io::stdout().lock().write_all(text.as_bytes());
+}
+
 /// Prints the document (or the note that it was written) and exits 0, or prints the error
 /// and exits with its status.
 fn finish(result: Result<(String, String), quatlab::handout::CliError>) -> ExitCode {
     match result {
         Ok((stdout, note)) => {
-            print!("{stdout}");
+            out(&stdout);
             eprintln!("{note}");
             ExitCode::SUCCESS
         }

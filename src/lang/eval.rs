@@ -275,7 +275,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
         self.depth += 1;
         if self.depth > MAX_DEPTH {
             self.depth -= 1;
-            return Err(err(e.span, ErrorKind::Type, "definitions nest too deeply (is a `let` or substitution defined in terms of itself?)"));
+            return Err(err(e.span, ErrorKind::Type, "the expression nests too deeply: more than 64 levels of operators and definitions (split a long sum or product into `let`s)"));
         }
         let r = self.eval_inner(e).and_then(|v| self.check_value(v, e.span));
         self.depth -= 1;
