@@ -374,24 +374,7 @@ impl<'a> Checker<'a> {
     /// the substitutions in force. Each statement is decided on its own, so one statement's
     /// `θ/64` does not make another's `cos θ` a polynomial of degree 64.
     fn dens_for(&self, st: &Stmt) -> HashMap<String, u32> {
-        let mut exprs: Vec<&Expr> = Vec::new();
-        match &st.kind {
-            StmtKind::Let(l) => exprs.push(&l.value),
-            StmtKind::Assume(Assume::Subst(s)) => exprs.push(&s.value),
-            StmtKind::Assume(Assume::NonZero { expr }) => exprs.push(expr),
-            StmtKind::Show(e) => exprs.push(e),
-            StmtKind::Claim(c) => {
-                exprs.push(&c.first);
-                for it in &c.items {
-                    match it {
-                        ChainItem::Step(s) => exprs.push(&s.expr),
-                        ChainItem::With(w) => exprs.extend(w.substs.iter().map(|s| &s.value)),
-                        ChainItem::Invalid { .. } => {}
-                    }
-                }
-            }
-            _ => {}
-        }
+        let mut exprs = Self::stmt_exprs(st);
         exprs.extend(self.env.substs.iter().map(|(_, e)| e));
         // The `let`s reachable from these expressions.
         let mut seen: Vec<String> = Vec::new();

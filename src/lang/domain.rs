@@ -35,6 +35,53 @@ fn cmul(a: (Ex, Ex), b: (Ex, Ex)) -> (Ex, Ex) {
     (re, im)
 }
 
+/// The cosine and sine of an angle's base `θ/d`.
+type BaseOf<'a> = dyn FnMut(&str, u32) -> Result<(Ex, Ex), String> + 'a;
+
+/// `(cos, sin)` of an angle `Σ cᵢ θᵢ + r π` exactly: each declared angle through its base
+/// `θ/d` (`base(θ, d)` gives the base's cosine and sine), `cos(kθ/d) + i sin(kθ/d) = (c + i s)^k`,
+/// and the constant part through the exact special values in `ctx`.
+fn trig_of(
+    a: &AngleVal,
+    dens: &HashMap<String, u32>,
+    ctx: &Rc<Ctx>,
+    base: &mut BaseOf<'_>,
+) -> Result<(Ex, Ex), String> {
+    let mut z = (Ex::one(), Ex::zero());
+    for (name, c) in &a.terms {
+        let d = dens.get(name).copied().unwrap_or(1);
+        if d > 64 {
+            return Err(format!(
+                "the angle {name} appears with denominators whose least common multiple is {d}; at most 64 is supported in one statement"
+            ));
+        }
+        let k = c * BigRational::from_integer(BigInt::from(d));
+        if !k.is_integer() {
+            return Err(format!(
+                "the angle {name} is used with a denominator that the statement's scan did not see (its base is {name}/{d}); write that angle out in the statement"
+            ));
+        }
+        let k = k
+            .to_integer()
+            .to_i64()
+            .ok_or("an angle multiple is too large")?;
+        if k.unsigned_abs() > 64 {
+            return Err("an angle multiple above 64 is not supported".into());
+        }
+        let (cb, sb) = base(name, d)?;
+        let b = (cb, if k < 0 { -sb } else { sb });
+        for _ in 0..k.unsigned_abs() {
+            z = cmul(z, b.clone());
+        }
+    }
+    if !a.pi.is_zero() {
+        let deg = trig::pi_multiple_to_degrees(&a.pi);
+        let (c, s) = trig::cos_sin_degrees(ctx, &deg).map_err(|e| e.to_string())?;
+        z = cmul(z, (Ex::poly(ctx, c), Ex::poly(ctx, s)));
+    }
+    Ok(z)
+}
+
 impl Domain for ExactDomain {
     type S = Ex;
 
@@ -47,46 +94,11 @@ impl Domain for ExactDomain {
     }
 
     fn trig(&mut self, a: &AngleVal) -> Result<(Ex, Ex), String> {
-        let mut z = (Ex::one(), Ex::zero());
-        for (name, c) in &a.terms {
-            let d = self.dens.get(name).copied().unwrap_or(1);
-            if d > 64 {
-                return Err(format!(
-                    "the angle {name} appears with denominators whose least common multiple is {d}; at most 64 is supported in one statement"
-                ));
-            }
-            let k = c * BigRational::from_integer(BigInt::from(d));
-            if !k.is_integer() {
-                return Err(format!(
-                    "the angle {name} is used with a denominator that the statement's scan did not see (its base is {name}/{d}); write that angle out in the statement"
-                ));
-            }
-            let k = k
-                .to_integer()
-                .to_i64()
-                .ok_or("an angle multiple is too large")?;
-            if k.unsigned_abs() > 64 {
-                return Err("an angle multiple above 64 is not supported".into());
-            }
-            let (cv, sv) = self.ctx.angle_base(name, d).map_err(|e| e.to_string())?;
-            let base = (
-                Ex::gen(&self.ctx, cv),
-                if k < 0 {
-                    -Ex::gen(&self.ctx, sv)
-                } else {
-                    Ex::gen(&self.ctx, sv)
-                },
-            );
-            for _ in 0..k.unsigned_abs() {
-                z = cmul(z, base.clone());
-            }
-        }
-        if !a.pi.is_zero() {
-            let deg = trig::pi_multiple_to_degrees(&a.pi);
-            let (c, s) = trig::cos_sin_degrees(&self.ctx, &deg).map_err(|e| e.to_string())?;
-            z = cmul(z, (Ex::poly(&self.ctx, c), Ex::poly(&self.ctx, s)));
-        }
-        Ok(z)
+        let ctx = self.ctx.clone();
+        trig_of(a, &self.dens, &ctx, &mut |name, d| {
+            let (cv, sv) = ctx.angle_base(name, d).map_err(|e| e.to_string())?;
+            Ok((Ex::gen(&ctx, cv), Ex::gen(&ctx, sv)))
+        })
     }
 
     fn angle_scalar(&mut self, a: &AngleVal) -> Result<Ex, String> {
@@ -431,39 +443,12 @@ impl Domain for PointDomain {
     }
 
     fn trig(&mut self, a: &AngleVal) -> Result<(Ex, Ex), String> {
-        let mut z = (Ex::one(), Ex::zero());
-        for (name, c) in &a.terms {
-            let d = self.dens.get(name).copied().unwrap_or(1);
-            let k = c * BigRational::from_integer(BigInt::from(d));
-            if !k.is_integer() {
-                return Err(format!("the angle {name} is used with a denominator that the statement's scan did not see"));
-            }
-            let k = k
-                .to_integer()
-                .to_i64()
-                .ok_or("an angle multiple is too large")?;
-            if k.unsigned_abs() > 64 {
-                return Err("an angle multiple above 64 is not supported".into());
-            }
-            let (cq, sq) = self.base_of(name, d);
-            let base = (
-                Ex::rational(cq),
-                if k < 0 {
-                    -Ex::rational(sq)
-                } else {
-                    Ex::rational(sq)
-                },
-            );
-            for _ in 0..k.unsigned_abs() {
-                z = cmul(z, base.clone());
-            }
-        }
-        if !a.pi.is_zero() {
-            let deg = trig::pi_multiple_to_degrees(&a.pi);
-            let (c, s) = trig::cos_sin_degrees(&self.ctx, &deg).map_err(|e| e.to_string())?;
-            z = cmul(z, (Ex::poly(&self.ctx, c), Ex::poly(&self.ctx, s)));
-        }
-        Ok(z)
+        let ctx = self.ctx.clone();
+        let dens = self.dens.clone();
+        trig_of(a, &dens, &ctx, &mut |name, d| {
+            let (c, s) = self.base_of(name, d);
+            Ok((Ex::rational(c), Ex::rational(s)))
+        })
     }
 
     fn angle_scalar(&mut self, a: &AngleVal) -> Result<Ex, String> {
