@@ -2,12 +2,18 @@
 //! refuted, and every witness must separate the two sides when this file re-evaluates them
 //! itself.
 //!
-//! True identities are instances of laws (ring, conjugate, norm and vector laws, and the
-//! lecture's `q p q*` identities) applied to random sub-expressions over scalars, 3-vectors and
-//! quaternions, under random extra assumptions (unit constraints, substitutions, side
-//! conditions), printed as proof-file text in randomly chosen spellings. False identities are
-//! one mutation of a true one: a coefficient changed, a sign flipped, the factors of a product
-//! swapped, a conjugate dropped or added, an exponent changed, a variable slip.
+//! True identities are instances of laws (ring, conjugate, norm, inverse and vector laws, and
+//! the lecture's identities: Eq. 1, `q p q*` of a pure `p`, the rotation formula, `matrix(q)`
+//! of a unit `q`) applied to random sub-expressions over scalars, 3-vectors and quaternions,
+//! under random extra assumptions (up to two unit constraints, substitutions by `assume` or in
+//! a `with` line, side conditions), with parts named by `let`s, sometimes after a decoy section
+//! whose assumptions must not leak, printed as proof-file text in randomly chosen spellings.
+//! Each is checked with `=` (verified), `≠` (refuted), `~` against both signs (verified) and
+//! as an `erratum` (erratum-holds). False identities are one mutation of a true one: a
+//! coefficient changed, a sign flipped, the factors of a product swapped, a conjugate dropped
+//! or added, an exponent changed, a variable slip. Each is checked with `=` (refuted), `≠`
+//! (verified), `~` (as our own arithmetic decides it) and as an `erratum` inside a chain whose
+//! next step is the law (erratum, then verified across it); every witness is re-evaluated.
 //!
 //! Nothing here asks the engine what is true. The expressions are evaluated by the small
 //! evaluator below, in plain `BigRational` arithmetic (extended by the square roots that a
@@ -757,6 +763,29 @@ impl E {
             | E::Parts(a, b) => vec![a, b],
             E::QLit(c) => c.iter_mut().collect(),
             E::VLit(c) => c.iter_mut().collect(),
+        }
+    }
+
+    /// A bound on the degree of the expression's components as polynomials in the free
+    /// symbols, counting a quotient's numerator and denominator together (for the sizes the
+    /// tests keep to).
+    fn degree(&self) -> u32 {
+        let d = |e: &E| e.degree();
+        match self {
+            E::Num(..) | E::Unit(_) => 0,
+            E::Sym(..) | E::Comp(..) | E::VPart(_) => 1,
+            E::Add(a, b) | E::Sub(a, b) | E::Parts(a, b) => d(a).max(d(b)),
+            E::Mul(a, b) | E::Div(a, b) | E::Dot(a, b) | E::Cross(a, b) => d(a) + d(b),
+            E::Neg(a) | E::Conj(a) | E::ScalarOf(a) | E::VectorOf(a) | E::Let(_, a) => d(a),
+            E::NormSq(a) => 2 * d(a),
+            E::Inverse(a) => 3 * d(a),
+            E::Pow(a, n) if *n < 0 => 3 * d(a) * n.unsigned_abs(),
+            E::Pow(a, n) => d(a) * n.unsigned_abs(),
+            E::QLit(c) => c.iter().map(E::degree).max().unwrap_or(0),
+            E::VLit(c) => c.iter().map(E::degree).max().unwrap_or(0),
+            E::MatVec(_, _, w) => 2 + d(w),
+            E::MatTrace(_) => 2,
+            E::MatDet(_) => 6,
         }
     }
 
@@ -2083,6 +2112,10 @@ fn extra_subst(g: &Gen) -> BoxedStrategy<Assume> {
 /// A true case: a law instance under perhaps more assumptions (a law stays true under more
 /// assumptions): up to two unit constraints, a substitution, a side condition. Also a spelling
 /// and a seed for the ground-truth points.
+/// The largest degree (see [`E::degree`]) of a side: larger cases take the engine seconds,
+/// and are left out to keep the test fast.
+const MAX_DEGREE: u32 = 16;
+
 fn true_case() -> impl Strategy<Value = Case> {
     let extra_unit = prop_oneof![
         4 => Just(None),
@@ -2132,8 +2165,11 @@ fn true_case() -> impl Strategy<Value = Case> {
                 let q_free = case
                     .nonzero()
                     .all(|d| !d.symbols().iter().any(|c| c.starts_with("q_")));
+                // Its components become quotients of degree 2 in `a` and `β`.
+                let small = case.lhs.degree().max(case.rhs.degree()) <= MAX_DEGREE / 3;
                 if case.unit_symbols().contains(&"q")
                     && q_free
+                    && small
                     && case.with == 0
                     && case.substs().next().is_none()
                     && layout & 16 != 0
@@ -2155,6 +2191,9 @@ fn true_case() -> impl Strategy<Value = Case> {
                 case
             },
         )
+        .prop_filter("a side of too high a degree", |c| {
+            c.lhs.degree().max(c.rhs.degree()) <= MAX_DEGREE
+        })
 }
 
 /// Up to four candidate mutations of a true case: which side, which node, which mutation.
@@ -2438,6 +2477,11 @@ fn false_identities_are_refuted_with_separating_witnesses() {
         // is probably true (swapping a scalar factor, negating a zero, mutating a factor of
         // `a · (a × b)`, …) and the next candidate mutation is tried; when none is false, the
         // case is skipped.
+        if ground_truth(&original).is_none() {
+            // The law's instance is undefined (see `true_identities_are_verified`).
+            undefined.set(undefined.get() + 1);
+            return Ok(());
+        }
         let mut found = None;
         for m in &mutations {
             let (case, what) = apply(&original, m);
