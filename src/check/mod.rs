@@ -977,15 +977,12 @@ impl<'a> Checker<'a> {
     fn decide(&mut self, lhs_e: &Expr, rhs_e: &Expr, rel: Rel, line: usize) -> StepTrace {
         let ctx = self.sec.ctx.clone();
         let used = ctx.work_used();
-        ctx.set_work_used(used.max(WORK_LIMIT.saturating_sub(FIRST_TRY_WORK)));
+        let start = used.max(WORK_LIMIT.saturating_sub(FIRST_TRY_WORK));
+        ctx.set_work_used(start);
         let tr = self.decide_expanded(lhs_e, rhs_e, rel, line);
         if !(tr.verdict == Verdict::Error && is_work_limit(&tr.message)) {
-            ctx.set_work_used(
-                used.saturating_add(
-                    ctx.work_used()
-                        .saturating_sub(used.max(WORK_LIMIT.saturating_sub(FIRST_TRY_WORK))),
-                ),
-            );
+            // The statement is charged what the first attempt spent.
+            ctx.set_work_used(used.saturating_add(ctx.work_used().saturating_sub(start)));
             return tr;
         }
         ctx.set_work_used(used);
@@ -1155,24 +1152,7 @@ impl<'a> Checker<'a> {
 
     /// Decides `lhs REL rhs` by normal forms.
     fn decide_expanded(&mut self, lhs_e: &Expr, rhs_e: &Expr, rel: Rel, line: usize) -> StepTrace {
-        let mut tr = StepTrace {
-            line,
-            relation: rel.as_str().into(),
-            verdict: Verdict::Error,
-            message: String::new(),
-            lhs: self.text(lhs_e.span),
-            rhs: self.text(rhs_e.span),
-            against_line: line,
-            across: Vec::new(),
-            by: None,
-            erratum: None,
-            side_conditions: Vec::new(),
-            witness: None,
-            hints: Vec::new(),
-            recovery: None,
-            float: None,
-            diagnostic: None,
-        };
+        let mut tr = self.empty_trace(line, rel.as_str(), lhs_e, rhs_e.span);
         if let Some(m) = self.unit_conflict() {
             let e = EvalError {
                 span: rhs_e.span,

@@ -35,6 +35,9 @@ fn cmul(a: (Ex, Ex), b: (Ex, Ex)) -> (Ex, Ex) {
     (re, im)
 }
 
+/// Why π and degrees cannot be used as plain numbers in exact arithmetic.
+const ANGLE_AS_NUMBER: &str = "π and degrees are angles here; exact arithmetic uses them inside sin, cos and R_x/R_y/R_z, not as plain numbers";
+
 /// The cosine and sine of an angle's base `θ/d`.
 type BaseOf<'a> = dyn FnMut(&str, u32) -> Result<(Ex, Ex), String> + 'a;
 
@@ -103,7 +106,7 @@ impl Domain for ExactDomain {
 
     fn angle_scalar(&mut self, a: &AngleVal) -> Result<Ex, String> {
         if !a.pi.is_zero() {
-            return Err("π and degrees are angles here; exact arithmetic uses them inside sin, cos and R_x/R_y/R_z, not as plain numbers".into());
+            return Err(ANGLE_AS_NUMBER.into());
         }
         let mut acc = Ex::zero();
         for (name, c) in &a.terms {
@@ -453,7 +456,7 @@ impl Domain for PointDomain {
 
     fn angle_scalar(&mut self, a: &AngleVal) -> Result<Ex, String> {
         if !a.pi.is_zero() {
-            return Err("π and degrees are angles here; exact arithmetic uses them inside sin, cos and R_x/R_y/R_z, not as plain numbers".into());
+            return Err(ANGLE_AS_NUMBER.into());
         }
         let mut acc = Ex::zero();
         for (name, c) in &a.terms {
