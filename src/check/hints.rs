@@ -2,7 +2,8 @@
 //! make the step hold (factors in the other order, a transposed matrix, a conjugated or negated
 //! side, a negated angle, a flipped sign).
 
-use super::{align, Checker, Outcome, Sides};
+use super::checker::Checker;
+use super::decide::{align, Outcome, Sides};
 use crate::lang::ast::{BinOp, Expr, ExprKind, Func, Rel};
 use crate::lang::eval::Value;
 

@@ -1,0 +1,902 @@
+//! The statement machine: sections, assumptions and substitutions, failed definitions and
+//! what depends on them, claims and `show`s, each turned into trace items.
+
+use super::decide::{flatten, is_work_limit, FIRST_TRY_WORK};
+use super::fmt::{fmt_diff, fmt_f64, show_components};
+use super::trace::*;
+use crate::exact::ctx::WORK_LIMIT;
+use crate::exact::ctx::{Ctx, GenKind};
+use crate::exact::ex::{with_ctx, Ex};
+use crate::exact::point::Point;
+use crate::exact::poly::{Poly, Var};
+use crate::lang::ast::{
+    Assume, ChainItem, Claim, DeclKind, Expr, ExprKind, File, MetaKey, Rel, Stmt, StmtKind, Subst,
+};
+use crate::lang::diag::{render_diagnostic, Diagnostic, Span};
+use crate::lang::domain::{ExactDomain, F64Domain};
+use crate::lang::eval::{kind_name, scan_angle_denominators, Env, EvalError, Evaluator, Value};
+use crate::scalar::Scalar;
+use num_bigint::BigInt;
+use num_traits::ToPrimitive;
+use std::collections::HashMap;
+use std::rc::Rc;
+
+/// The state of one section: its context and assumptions.
+pub(super) struct Section {
+    /// The section's context: the unit constraints in force and nothing else.
+    pub(super) base: Rc<Ctx>,
+    /// The context of the statement being checked, a [`Ctx::child`] of `base`: the radicals,
+    /// signs and angle bases one statement adjoins are gone before the next one, so that every
+    /// statement is decided as if it were alone in its section.
+    pub(super) ctx: Rc<Ctx>,
+    /// The side conditions `e ≠ 0` assumed in this section, with their lines.
+    pub(super) nonzero_src: Vec<(Expr, usize)>,
+    /// The side conditions as polynomials in the current statement's context.
+    pub(super) nonzero: Vec<(Expr, Poly)>,
+    /// Unit constraints in force: the constrained symbol and its components.
+    pub(super) units: Vec<(String, Vec<String>)>,
+}
+
+impl Section {
+    pub(super) fn new() -> Section {
+        let base = Rc::new(Ctx::new());
+        Section {
+            ctx: Rc::new(base.child()),
+            base,
+            nonzero_src: Vec::new(),
+            nonzero: Vec::new(),
+            units: Vec::new(),
+        }
+    }
+}
+
+/// A definition or assumption that could not be used: the statements after it that depend on
+/// `name` are not judged as if it were absent, but reported as depending on it.
+pub(super) struct Failed {
+    /// The name it defines or substitutes.
+    pub(super) name: String,
+    /// Its line.
+    pub(super) line: usize,
+    /// What it was (`let`, `assume`, `with`).
+    pub(super) what: &'static str,
+    /// Whether it ends with the section (assumptions) or persists (definitions).
+    pub(super) scoped: bool,
+}
+
+/// Whether two substitution targets overlap: the same symbol, or one a part of the other
+/// (`q` and `q_w`, `q_v` and `q_x`).
+pub(super) fn overlaps(a: &str, b: &str) -> bool {
+    if a == b {
+        return true;
+    }
+    let part = |p: &str, whole: &str| p.rsplit_once('_').is_some_and(|(base, _)| base == whole);
+    if part(a, b) || part(b, a) {
+        return true;
+    }
+    match (a.rsplit_once('_'), b.rsplit_once('_')) {
+        (Some((ba, ca)), Some((bb, cb))) if ba == bb => {
+            let in_v = |c: &str| matches!(c, "x" | "y" | "z");
+            (ca == "v" && in_v(cb)) || (cb == "v" && in_v(ca))
+        }
+        _ => false,
+    }
+}
+
+pub(super) struct Checker<'a> {
+    pub(super) path: &'a str,
+    pub(super) src: &'a str,
+    pub(super) env: Env,
+    pub(super) dens: HashMap<String, u32>,
+    pub(super) sec: Section,
+    pub(super) title: Option<String>,
+    pub(super) source: Option<String>,
+    pub(super) items: Vec<Item>,
+    /// Within one claim: the last expression of the chain that was evaluated (the first
+    /// expression, then each step's right side), the number of substitutions in force and the
+    /// number of generators before it was evaluated, and its value, so that the next step's
+    /// left side is not evaluated again when that would give the same value.
+    pub(super) last_eval: Option<(Expr, usize, usize, Value<Ex>)>,
+    /// The line of each substitution in `env.substs`.
+    pub(super) subst_lines: Vec<usize>,
+    /// Definitions and assumptions that failed.
+    pub(super) failed: Vec<Failed>,
+}
+
+impl<'a> Checker<'a> {
+    pub(super) fn new(path: &'a str, src: &'a str) -> Self {
+        Checker {
+            path,
+            src,
+            env: Env::default(),
+            dens: HashMap::new(),
+            sec: Section::new(),
+            title: None,
+            source: None,
+            items: Vec::new(),
+            last_eval: None,
+            subst_lines: Vec::new(),
+            failed: Vec::new(),
+        }
+    }
+
+    pub(super) fn text(&self, span: Span) -> String {
+        self.src
+            .get(span.start..span.end)
+            .unwrap_or("")
+            .trim()
+            .to_string()
+    }
+
+    pub(super) fn render(&self, span: Span, message: &str) -> String {
+        render_diagnostic(self.path, self.src, &Diagnostic::new(span, message))
+    }
+
+    pub(super) fn run(&mut self, file: &File) {
+        for st in &file.stmts {
+            self.stmt(st);
+        }
+    }
+
+    pub(super) fn error_item(
+        &mut self,
+        st_line: usize,
+        relation: &str,
+        e: &EvalError,
+        lhs: String,
+    ) {
+        let diagnostic = Some(self.render(e.span, &e.message));
+        self.items.push(Item::Step(StepTrace {
+            line: st_line,
+            relation: relation.into(),
+            verdict: Verdict::Error,
+            message: e.message.clone(),
+            lhs,
+            rhs: String::new(),
+            against_line: st_line,
+            across: Vec::new(),
+            by: None,
+            erratum: None,
+            side_conditions: Vec::new(),
+            witness: None,
+            hints: Vec::new(),
+            recovery: None,
+            float: None,
+            diagnostic,
+        }));
+    }
+
+    pub(super) fn eval_exact(&mut self, e: &Expr) -> Result<Value<Ex>, EvalError> {
+        let mut dom = ExactDomain::new(self.sec.ctx.clone(), self.dens.clone());
+        let env = &self.env;
+        with_ctx(&self.sec.ctx, || Evaluator::new(env, &mut dom).eval(e))
+    }
+
+    /// Whether every generator created after the first `n` is a free symbol.
+    pub(super) fn only_free_since(&self, n: usize) -> bool {
+        let ctx = &self.sec.ctx;
+        (n..ctx.len()).all(|v| ctx.gen(v as Var).is_some_and(|g| g.kind == GenKind::Free))
+    }
+
+    pub(super) fn eval_f64(&self, e: &Expr, pt: &Point) -> Result<Value<f64>, EvalError> {
+        let mut dom = F64Domain::at(&self.sec.ctx, pt);
+        dom.dens = self.dens.clone();
+        Evaluator::new(&self.env, &mut dom).eval(e)
+    }
+
+    /// The base denominator of every angle for one statement: the least common multiple of
+    /// the denominators its trigonometric arguments use, through the `let`s it refers to and
+    /// the substitutions in force. Each statement is decided on its own, so one statement's
+    /// `θ/64` does not make another's `cos θ` a polynomial of degree 64.
+    pub(super) fn dens_for(&self, st: &Stmt) -> HashMap<String, u32> {
+        let mut exprs = Self::stmt_exprs(st);
+        exprs.extend(self.env.substs.iter().map(|(_, e)| e));
+        // The `let`s reachable from these expressions.
+        let mut seen: Vec<String> = Vec::new();
+        let mut i = 0;
+        while i < exprs.len() {
+            let mut names = Vec::new();
+            crate::lang::eval::collect_names(exprs[i], &mut names);
+            for n in names {
+                if !seen.contains(&n) {
+                    if let Some(e) = self.env.lets.get(&n) {
+                        exprs.push(e);
+                    }
+                    seen.push(n);
+                }
+            }
+            i += 1;
+        }
+        let mut out: HashMap<String, BigInt> = HashMap::new();
+        for e in exprs {
+            scan_angle_denominators(e, &self.env, &mut out);
+        }
+        out.into_iter()
+            .map(|(k, v)| (k, v.to_u32().unwrap_or(u32::MAX).max(1)))
+            .collect()
+    }
+
+    pub(super) fn stmt(&mut self, st: &Stmt) {
+        self.dens = self.dens_for(st);
+        // Every statement starts from the section's context alone.
+        self.sec.ctx = Rc::new(self.sec.base.child());
+        self.sec.ctx.reset_work();
+        self.refresh_nonzero();
+        if self.depends_on_failure(st) {
+            return;
+        }
+        match &st.kind {
+            StmtKind::Meta(m) => match m.key {
+                MetaKey::Title => self.title = Some(m.text.clone()),
+                MetaKey::Source => self.source = Some(m.text.clone()),
+                MetaKey::Section => {
+                    self.env.substs.clear();
+                    self.subst_lines.clear();
+                    self.failed.retain(|f| !f.scoped);
+                    self.sec = Section::new();
+                    self.items.push(Item::Section {
+                        title: m.text.clone(),
+                    });
+                }
+            },
+            StmtKind::Decl(d) => {
+                for n in &d.names {
+                    self.env.declare(&n.name, d.kind);
+                }
+            }
+            StmtKind::Let(l) => {
+                let name = l.name.name.clone();
+                self.env.lets.insert(name.clone(), l.value.clone());
+                self.failed.retain(|f| f.name != name);
+                if let Err(e) = self.eval_exact(&l.value) {
+                    self.error_item(st.line, "let", &e, self.text(st.span));
+                    self.fail_name(&name, st.line, "let", false);
+                }
+            }
+            StmtKind::Assume(a) => self.assume(st, a),
+            StmtKind::Claim(c) => self.claim(st, c),
+            StmtKind::Show(e) => self.show(st, e),
+        }
+    }
+
+    pub(super) fn fail_name(&mut self, name: &str, line: usize, what: &'static str, scoped: bool) {
+        self.failed.push(Failed {
+            name: name.to_string(),
+            line,
+            what,
+            scoped,
+        });
+    }
+
+    /// Every name `e` refers to, directly or through the `let`s and substitutions in force.
+    pub(super) fn reachable_names(&self, exprs: &[&Expr]) -> Vec<String> {
+        let mut names: Vec<String> = Vec::new();
+        for e in exprs {
+            crate::lang::eval::collect_names(e, &mut names);
+        }
+        let mut i = 0;
+        while i < names.len() && names.len() < 10_000 {
+            let n = names[i].clone();
+            let mut more = Vec::new();
+            if let Some(le) = self.env.lets.get(&n) {
+                crate::lang::eval::collect_names(le, &mut more);
+            }
+            for (t, v) in &self.env.substs {
+                if overlaps(t, &n) {
+                    crate::lang::eval::collect_names(v, &mut more);
+                }
+            }
+            for m in more {
+                if !names.contains(&m) {
+                    names.push(m);
+                }
+            }
+            i += 1;
+        }
+        names
+    }
+
+    /// The expressions a statement evaluates.
+    pub(super) fn stmt_exprs(st: &Stmt) -> Vec<&Expr> {
+        let mut exprs: Vec<&Expr> = Vec::new();
+        match &st.kind {
+            StmtKind::Let(l) => exprs.push(&l.value),
+            StmtKind::Assume(Assume::Subst(s)) => exprs.push(&s.value),
+            StmtKind::Assume(Assume::NonZero { expr }) => exprs.push(expr),
+            StmtKind::Assume(Assume::Unit { arg }) => exprs.push(arg),
+            StmtKind::Show(e) => exprs.push(e),
+            StmtKind::Claim(c) => {
+                exprs.push(&c.first);
+                for it in &c.items {
+                    match it {
+                        ChainItem::Step(s) => exprs.push(&s.expr),
+                        ChainItem::With(w) => exprs.extend(w.substs.iter().map(|s| &s.value)),
+                        ChainItem::Invalid { .. } => {}
+                    }
+                }
+            }
+            _ => {}
+        }
+        exprs
+    }
+
+    /// When a statement uses a name whose definition or assumption failed, reports each of its
+    /// steps as an error that says so (rather than judging it without that line) and returns
+    /// true.
+    pub(super) fn depends_on_failure(&mut self, st: &Stmt) -> bool {
+        if self.failed.is_empty() {
+            return false;
+        }
+        let mut exprs = Self::stmt_exprs(st);
+        let target;
+        if let StmtKind::Assume(Assume::Subst(s)) = &st.kind {
+            target = Expr::new(ExprKind::Name(s.target.name.clone()), s.target.span);
+            exprs.push(&target);
+        }
+        if exprs.is_empty() {
+            return false;
+        }
+        let names = self.reachable_names(&exprs);
+        let Some(f) = self
+            .failed
+            .iter()
+            .find(|f| names.iter().any(|n| overlaps(n, &f.name)))
+        else {
+            return false;
+        };
+        let message = format!(
+            "this depends on `{}`, whose {} on line {} could not be used; it is not judged without it",
+            f.name, f.what, f.line
+        );
+        let span = exprs.first().map_or(st.span, |e| e.span);
+        let e = EvalError {
+            span,
+            message,
+            kind: crate::lang::eval::ErrorKind::Undeclared,
+        };
+        match &st.kind {
+            StmtKind::Claim(c) => {
+                self.items.push(Item::Claim {
+                    line: st.line,
+                    expr: self.text(c.first.span),
+                });
+                let steps: Vec<(usize, Rel, Span)> = c
+                    .items
+                    .iter()
+                    .filter_map(|it| match it {
+                        ChainItem::Step(s) => Some((s.line, s.rel, s.expr.span)),
+                        _ => None,
+                    })
+                    .collect();
+                for (line, rel, sp) in steps {
+                    let mut tr = self.empty_trace(line, rel.as_str(), &c.first, sp);
+                    tr.against_line = st.line;
+                    let tr = self.fail(tr, &e);
+                    self.items.push(Item::Step(tr));
+                }
+            }
+            StmtKind::Let(l) => {
+                self.error_item(st.line, "let", &e, self.text(st.span));
+                let name = l.name.name.clone();
+                self.env.lets.insert(name.clone(), l.value.clone());
+                self.fail_name(&name, st.line, "let", false);
+            }
+            StmtKind::Assume(a) => {
+                self.error_item(st.line, "assume", &e, self.text(st.span));
+                if let Assume::Subst(s) = a {
+                    self.fail_name(&s.target.name.clone(), st.line, "assume", true);
+                }
+            }
+            StmtKind::Show(x) => self.error_item(st.line, "show", &e, self.text(x.span)),
+            _ => {}
+        }
+        true
+    }
+
+    /// A trace for a step that has not been decided yet.
+    pub(super) fn empty_trace(
+        &self,
+        line: usize,
+        relation: &str,
+        lhs: &Expr,
+        rhs: Span,
+    ) -> StepTrace {
+        StepTrace {
+            line,
+            relation: relation.into(),
+            verdict: Verdict::Error,
+            message: String::new(),
+            lhs: self.text(lhs.span),
+            rhs: self.text(rhs),
+            against_line: line,
+            across: Vec::new(),
+            by: None,
+            erratum: None,
+            side_conditions: Vec::new(),
+            witness: None,
+            hints: Vec::new(),
+            recovery: None,
+            float: None,
+            diagnostic: None,
+        }
+    }
+
+    /// Evaluates the side conditions in force in the current statement's context (after the
+    /// substitutions in force).
+    pub(super) fn refresh_nonzero(&mut self) {
+        let src = self.sec.nonzero_src.clone();
+        let mut out = Vec::new();
+        for (e, _) in src {
+            if let Ok(Value::Scalar(x)) = self.eval_exact(&e) {
+                if let Some(n) = x.num() {
+                    if !n.is_zero() {
+                        out.push((e.clone(), n.clone()));
+                    }
+                }
+            }
+        }
+        self.sec.nonzero = out;
+    }
+
+    /// A side condition in force that the substitutions in force make identically zero.
+    pub(super) fn vanishing_condition(&mut self) -> Option<(String, usize)> {
+        let src = self.sec.nonzero_src.clone();
+        for (e, line) in src {
+            if let Ok(Value::Scalar(x)) = self.eval_exact(&e) {
+                if x.num().is_some_and(|n| n.is_zero()) {
+                    return Some((self.text(e.span), line));
+                }
+            }
+        }
+        None
+    }
+
+    pub(super) fn check_target(&self, s: &Subst) -> Result<(), EvalError> {
+        let n = &s.target.name;
+        let declared = self.env.decls.contains_key(n)
+            || n.rsplit_once('_')
+                .is_some_and(|(b, c)| match self.env.decls.get(b) {
+                    Some(DeclKind::Quaternion) => matches!(c, "x" | "y" | "z" | "w" | "v"),
+                    Some(DeclKind::Vector) => matches!(c, "x" | "y" | "z"),
+                    _ => false,
+                });
+        if !declared {
+            return Err(EvalError {
+                span: s.target.span,
+                message: format!("`{n}` is not a declared symbol or part of one; only declared scalars, components and vector parts can be substituted"),
+                kind: crate::lang::eval::ErrorKind::Undeclared,
+            });
+        }
+        Ok(())
+    }
+
+    /// Pushes a substitution after checking that its value has the kind of its target, that it
+    /// is a substitution at all (its right side does not mention its own symbol), that no
+    /// substitution for the same symbol is in force, and that it does not make a side condition
+    /// in force identically zero.
+    pub(super) fn push_subst(&mut self, s: &Subst, line: usize) -> Result<(), EvalError> {
+        self.check_target(s)?;
+        let n = s.target.name.clone();
+        if let Some(i) = self.env.substs.iter().rposition(|(t, _)| overlaps(t, &n)) {
+            let (t, _) = &self.env.substs[i];
+            let other = self.subst_lines.get(i).copied().unwrap_or(line);
+            let same = if *t == n {
+                format!("`{n}`")
+            } else {
+                format!("`{t}`, which overlaps `{n}`")
+            };
+            return Err(EvalError {
+                span: s.target.span,
+                message: format!(
+                    "a second substitution: line {other} already substitutes {same}; assumptions hold together, so one symbol has one substitution (start a new `section:` for another)"
+                ),
+                kind: crate::lang::eval::ErrorKind::Type,
+            });
+        }
+        let mut direct = Vec::new();
+        crate::lang::eval::collect_names(&s.value, &mut direct);
+        let through = |me: &Self, d: &str| {
+            let e = Expr::new(ExprKind::Name(d.to_string()), s.value.span);
+            me.reachable_names(&[&e]).iter().any(|m| overlaps(m, &n))
+        };
+        if let Some(m) = direct.iter().find(|m| through(self, m)) {
+            let via = if overlaps(m, &n) {
+                String::new()
+            } else {
+                format!(" (through `{m}`)")
+            };
+            return Err(EvalError {
+                span: s.value.span,
+                message: format!(
+                    "the right side mentions `{n}` itself{via}: this is an equation, not a substitution; solve it for `{n}` and substitute the solution"
+                ),
+                kind: crate::lang::eval::ErrorKind::Type,
+            });
+        }
+        // The target's kind without the substitution, and the value's kind.
+        let target_expr = Expr::new(ExprKind::Name(s.target.name.clone()), s.target.span);
+        let before = self.eval_exact(&target_expr)?;
+        let value = self.eval_exact(&s.value)?;
+        let fits = matches!(
+            (&before, &value),
+            (Value::Scalar(_), Value::Scalar(_))
+                | (Value::Vector(_), Value::Vector(_))
+                | (
+                    Value::Quat(_),
+                    Value::Quat(_) | Value::Vector(_) | Value::Scalar(_)
+                )
+                | (Value::Angle(_), Value::Angle(_) | Value::Scalar(_))
+                | (Value::Matrix(_), Value::Matrix(_))
+        );
+        if !fits {
+            return Err(EvalError {
+                span: s.value.span,
+                message: format!(
+                    "type error: `{}` is {}, but `{}` is {}",
+                    s.target.name,
+                    kind_name(&before),
+                    self.text(s.value.span),
+                    kind_name(&value)
+                ),
+                kind: crate::lang::eval::ErrorKind::Type,
+            });
+        }
+        self.env
+            .substs
+            .push((s.target.name.clone(), s.value.clone()));
+        self.subst_lines.push(line);
+        if let Some((cond, cline)) = self.vanishing_condition() {
+            self.env.substs.pop();
+            self.subst_lines.pop();
+            return Err(EvalError {
+                span: s.span,
+                message: format!(
+                    "the assumptions contradict each other: with this substitution the side condition `{cond} ≠ 0` of line {cline} is identically zero"
+                ),
+                kind: crate::lang::eval::ErrorKind::Arithmetic,
+            });
+        }
+        self.refresh_nonzero();
+        Ok(())
+    }
+
+    pub(super) fn assume(&mut self, st: &Stmt, a: &Assume) {
+        match a {
+            Assume::Subst(s) => {
+                if let Err(e) = self.push_subst(s, st.line) {
+                    self.error_item(st.line, "assume", &e, self.text(st.span));
+                    self.fail_name(&s.target.name, st.line, "assume", true);
+                }
+            }
+            Assume::Unit { arg } => {
+                let group = match &arg.kind {
+                    ExprKind::Name(n) => match self.env.decls.get(n) {
+                        Some(DeclKind::Vector | DeclKind::Quaternion) => {
+                            Some(self.env.components(n))
+                        }
+                        _ => n
+                            .strip_suffix("_v")
+                            .filter(|b| self.env.decls.get(*b) == Some(&DeclKind::Quaternion))
+                            .map(|b| {
+                                let mut c = self.env.components(b);
+                                c.pop();
+                                c
+                            }),
+                    },
+                    _ => None,
+                };
+                let Some(group) = group else {
+                    let e = EvalError {
+                        span: arg.span,
+                        message: "a unit constraint names a declared vector or quaternion (or a vector part), as in `assume |u| = 1`".into(),
+                        kind: crate::lang::eval::ErrorKind::Type,
+                    };
+                    self.error_item(st.line, "assume", &e, self.text(st.span));
+                    return;
+                };
+                let mut vars = Vec::new();
+                for g in &group {
+                    match self.sec.base.free(g) {
+                        Ok(v) => vars.push(v),
+                        Err(_) => return,
+                    }
+                }
+                match self.sec.base.impose_unit(&vars) {
+                    Ok(true) => {
+                        self.sec.units.push((self.text(arg.span), group.clone()));
+                    }
+                    _ => {
+                        let e = EvalError {
+                            span: arg.span,
+                            message: "this unit constraint cannot be imposed: a component already has a constraint".into(),
+                            kind: crate::lang::eval::ErrorKind::Type,
+                        };
+                        self.error_item(st.line, "assume", &e, self.text(st.span));
+                        for g in &group {
+                            self.fail_name(g, st.line, "assume", true);
+                        }
+                    }
+                }
+            }
+            Assume::NonZero { expr } => match self.eval_exact(expr) {
+                Ok(Value::Scalar(x)) => match x.num() {
+                    Some(n) if n.is_zero() => {
+                        let mut names = Vec::new();
+                        crate::lang::eval::collect_names(expr, &mut names);
+                        let by: Vec<usize> = self
+                            .env
+                            .substs
+                            .iter()
+                            .zip(&self.subst_lines)
+                            .filter(|((t, _), _)| names.iter().any(|m| overlaps(m, t)))
+                            .map(|(_, l)| *l)
+                            .collect();
+                        let message = match by.as_slice() {
+                                [] => "this side condition is false: the expression is identically zero".to_string(),
+                                [l] => format!("the assumptions contradict each other: under the substitution of line {l} this side condition is identically zero"),
+                                ls => format!("the assumptions contradict each other: under the substitutions of lines {} this side condition is identically zero", ls.iter().map(|l| l.to_string()).collect::<Vec<_>>().join(", ")),
+                            };
+                        let e = EvalError {
+                            span: expr.span,
+                            message,
+                            kind: crate::lang::eval::ErrorKind::Arithmetic,
+                        };
+                        self.error_item(st.line, "assume", &e, self.text(st.span));
+                        for m in names {
+                            self.fail_name(&m, st.line, "assume", true);
+                        }
+                    }
+                    Some(n) => {
+                        self.sec.nonzero_src.push((expr.clone(), st.line));
+                        self.sec.nonzero.push((expr.clone(), n.clone()));
+                    }
+                    None => {}
+                },
+                Ok(other) => {
+                    let e = EvalError {
+                        span: expr.span,
+                        message: format!(
+                            "type error: a side condition is a scalar, not {}",
+                            kind_name(&other)
+                        ),
+                        kind: crate::lang::eval::ErrorKind::Type,
+                    };
+                    self.error_item(st.line, "assume", &e, self.text(st.span));
+                }
+                Err(e) => self.error_item(st.line, "assume", &e, self.text(st.span)),
+            },
+        }
+    }
+
+    pub(super) fn claim(&mut self, st: &Stmt, c: &Claim) {
+        self.items.push(Item::Claim {
+            line: st.line,
+            expr: self.text(c.first.span),
+        });
+        let saved = self.env.substs.len();
+        let mut base: (Expr, usize) = (c.first.clone(), st.line);
+        let mut across: Vec<usize> = Vec::new();
+        let first_index = self.items.len();
+        // The first expression must evaluate (with the small budget of a first attempt: one
+        // too large to expand is left to the steps, which evaluate it at points first).
+        let gens_before = self.sec.ctx.len();
+        let used = self.sec.ctx.work_used();
+        self.sec
+            .ctx
+            .set_work_used(used.max(WORK_LIMIT.saturating_sub(FIRST_TRY_WORK)));
+        let first = self.eval_exact(&c.first);
+        self.sec.ctx.set_work_used(used);
+        match first {
+            Ok(v) => {
+                self.last_eval = Some((c.first.clone(), self.env.substs.len(), gens_before, v))
+            }
+            Err(e) if is_work_limit(&e.message) => self.last_eval = None,
+            Err(e) => {
+                self.error_item(st.line, "claim", &e, self.text(c.first.span));
+                self.env.substs.truncate(saved);
+                self.subst_lines.truncate(saved);
+                return;
+            }
+        }
+        // A `with` that could not be used: the steps after it depend on it.
+        let mut failed_with: Option<(usize, String)> = None;
+        for item in &c.items {
+            match item {
+                ChainItem::With(w) => {
+                    for s in &w.substs {
+                        if let Err(e) = self.push_subst(s, w.line) {
+                            self.error_item(w.line, "with", &e, self.text(w.span));
+                            if failed_with.is_none() {
+                                failed_with = Some((w.line, s.target.name.clone()));
+                            }
+                        }
+                    }
+                    self.refresh_nonzero();
+                }
+                ChainItem::Invalid { line, .. } => across.push(*line),
+                ChainItem::Step(step) if failed_with.is_some() => {
+                    let (wl, wn) = failed_with.clone().unwrap_or_default();
+                    let mut tr =
+                        self.empty_trace(step.line, step.rel.as_str(), &base.0, step.expr.span);
+                    tr.against_line = base.1;
+                    let e = EvalError {
+                        span: step.expr.span,
+                        message: format!("this step depends on the substitution for `{wn}` on line {wl}, which could not be used; it is not judged without it"),
+                        kind: crate::lang::eval::ErrorKind::Undeclared,
+                    };
+                    let tr = self.fail(tr, &e);
+                    across.push(step.line);
+                    self.items.push(Item::Step(tr));
+                }
+                ChainItem::Step(step) => {
+                    let mut tr = self.decide(&base.0, &step.expr, step.rel, step.line);
+                    tr.against_line = base.1;
+                    tr.across = across.clone();
+                    tr.by = step.by.as_ref().map(|n| n.text.clone());
+                    tr.erratum = step.erratum.as_ref().map(|n| n.text.clone());
+                    if step.erratum.is_some() {
+                        tr.verdict = match tr.verdict {
+                            Verdict::Verified => Verdict::ErratumHolds,
+                            Verdict::Refuted => Verdict::Erratum,
+                            v => v,
+                        };
+                        if tr.verdict == Verdict::ErratumHolds {
+                            tr.message =
+                                format!("marked erratum, but the step holds: {}", tr.message);
+                        }
+                    }
+                    let holds = tr.verdict == Verdict::Verified;
+                    if holds && step.rel != Rel::Ne {
+                        base = (step.expr.clone(), step.line);
+                        across.clear();
+                    } else if !holds {
+                        across.push(step.line);
+                    }
+                    self.items.push(Item::Step(tr));
+                }
+            }
+        }
+        self.last_eval = None;
+        self.env.substs.truncate(saved);
+        self.subst_lines.truncate(saved);
+        self.refresh_nonzero();
+        // Whether the chain recovers after each refuted step.
+        let steps: Vec<(usize, Verdict, Vec<usize>)> = self.items[first_index..]
+            .iter()
+            .filter_map(|i| match i {
+                Item::Step(s) => Some((s.line, s.verdict, s.across.clone())),
+                _ => None,
+            })
+            .collect();
+        for it in self.items[first_index..].iter_mut() {
+            if let Item::Step(s) = it {
+                if !matches!(s.verdict, Verdict::Refuted | Verdict::Erratum) {
+                    continue;
+                }
+                let later: Vec<&(usize, Verdict, Vec<usize>)> =
+                    steps.iter().filter(|(l, _, _)| *l > s.line).collect();
+                if later.is_empty() {
+                    continue;
+                }
+                let rec = later
+                    .iter()
+                    .find(|(_, v, acr)| *v == Verdict::Verified && acr.contains(&s.line));
+                s.recovery = Some(match rec {
+                    Some((l, _, _)) => {
+                        format!("the chain recovers at line {l}: the failure is local to this step")
+                    }
+                    None => "the chain does not recover after this step".into(),
+                });
+            }
+        }
+    }
+
+    pub(super) fn show(&mut self, st: &Stmt, e: &Expr) {
+        let v = match self.eval_exact(e) {
+            Ok(v) => v,
+            Err(err) => {
+                self.error_item(st.line, "show", &err, self.text(e.span));
+                return;
+            }
+        };
+        let (vals, shape) = match &v {
+            Value::Angle(a) => {
+                let deg = &a.pi * num_rational::BigRational::from_integer(BigInt::from(180));
+                let txt = if a.terms.is_empty() {
+                    format!("{}°", deg)
+                } else {
+                    self.text(e.span)
+                };
+                self.items.push(Item::Show(ShowTrace {
+                    line: st.line,
+                    expr: self.text(e.span),
+                    exact: txt,
+                    float: String::new(),
+                    float_error: None,
+                }));
+                return;
+            }
+            Value::Branches(bs) => {
+                // A case split is shown branch by branch, each under its own side condition.
+                let parts: Vec<String> = bs
+                    .iter()
+                    .filter_map(|(label, b)| {
+                        let (vals, shape) = flatten(b)?;
+                        let shown = with_ctx(&self.sec.ctx, || {
+                            show_components(
+                                &vals.iter().map(|x| x.display()).collect::<Vec<_>>(),
+                                shape,
+                            )
+                        });
+                        Some(format!("{label}: {shown}"))
+                    })
+                    .collect();
+                self.items.push(Item::Show(ShowTrace {
+                    line: st.line,
+                    expr: self.text(e.span),
+                    exact: parts.join("; "),
+                    float: String::new(),
+                    float_error: None,
+                }));
+                return;
+            }
+            other => match flatten(other) {
+                Some(t) => t,
+                None => {
+                    let err = EvalError {
+                        span: e.span,
+                        message: format!("cannot show {}", kind_name(other)),
+                        kind: crate::lang::eval::ErrorKind::Type,
+                    };
+                    self.error_item(st.line, "show", &err, self.text(e.span));
+                    return;
+                }
+            },
+        };
+        let exact = with_ctx(&self.sec.ctx, || {
+            show_components(&vals.iter().map(|x| x.display()).collect::<Vec<_>>(), shape)
+        });
+        let numeric = vals.iter().all(|x| x.is_numeric());
+        let mut conds = Vec::new();
+        for x in &vals {
+            conds.extend(x.conds().iter().cloned());
+        }
+        let pt = self.good_point(&[], &conds, 0, &|_| true);
+        let fl = pt
+            .as_ref()
+            .and_then(|p| self.eval_f64(e, p).ok())
+            .and_then(|fv| flatten(&fv));
+        let (float, float_error) = match fl {
+            Some((fs, _)) => {
+                let f = show_components(&fs.iter().map(|v| fmt_f64(*v)).collect::<Vec<_>>(), shape);
+                let err = if numeric {
+                    // f64 − exact, computed exactly (the f64 value is a rational) and then
+                    // rounded: the signed rounding error of the largest magnitude.
+                    let mut worst = 0.0f64;
+                    for (a, b) in fs.iter().zip(&vals) {
+                        let Some(fa) = num_rational::BigRational::from_float(*a) else {
+                            continue;
+                        };
+                        let d = with_ctx(&self.sec.ctx, || {
+                            (Ex::from_rational(&fa) - b.clone()).to_f64()
+                        });
+                        if d.abs() > worst.abs() {
+                            worst = d;
+                        }
+                    }
+                    Some(fmt_diff(worst))
+                } else {
+                    None
+                };
+                (f, err)
+            }
+            None => (String::new(), None),
+        };
+        self.items.push(Item::Show(ShowTrace {
+            line: st.line,
+            expr: self.text(e.span),
+            exact,
+            float,
+            float_error,
+        }));
+    }
+}

@@ -1,0 +1,720 @@
+//! Deciding one step exactly: the first attempt with a small budget, refutation at rational
+//! points before expansion, the comparison of normal forms and the side conditions of a verdict.
+
+use super::checker::{overlaps, Checker};
+use super::fmt::show_components;
+use super::hints;
+use super::trace::*;
+use crate::exact::ctx::GenKind;
+use crate::exact::ctx::WORK_LIMIT;
+use crate::exact::ex::{with_ctx, Ex};
+use crate::exact::poly::{Poly, Var};
+use crate::geom::Quat;
+use crate::lang::ast::{DeclKind, Expr, ExprKind, Func, Rel};
+use crate::lang::diag::Span;
+use crate::lang::domain::PointDomain;
+use crate::lang::eval::{kind_name, EvalError, Evaluator, Value};
+use crate::scalar::Scalar;
+
+/// The work budget of the first attempt at a step; a step that needs more is first evaluated
+/// at rational points (see `Checker::decide`).
+pub(super) const FIRST_TRY_WORK: u64 = 1_000_000;
+/// How many rational points are tried before a large step is expanded.
+pub(super) const POINT_TRIES: u64 = 6;
+
+/// Whether a message reports the work limit.
+pub(super) fn is_work_limit(message: &str) -> bool {
+    message.contains("work limit")
+}
+
+/// The message of a step whose sides differ as normal forms but for which no point of the
+/// assumption set separating them was found: it is not refuted without a witness.
+pub(super) const NO_WITNESS: &str = "undecided: the two sides differ as normal forms, but no point satisfying every assumption where they differ was found (small integers, halves and random rationals were tried); no verdict is given without a witness";
+
+/// The outcome of comparing two exact values.
+pub(super) enum Outcome {
+    Holds,
+    Fails { signs: Vec<(Var, i64)> },
+    SignAmbiguous,
+}
+
+/// A failing branch: its label, its sides and the sign assignment under which it fails.
+pub(super) type Failing = (String, Sides, Vec<(Var, i64)>);
+
+/// Both sides flattened to components, with their shape for display.
+pub(super) struct Sides {
+    pub(super) lhs: Vec<Ex>,
+    pub(super) rhs: Vec<Ex>,
+    pub(super) shape: Shape,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) enum Shape {
+    Scalar,
+    Vector,
+    Quat,
+    Matrix(usize, usize),
+}
+
+pub(super) fn flatten<T: Scalar>(v: &Value<T>) -> Option<(Vec<T>, Shape)> {
+    match v {
+        Value::Scalar(s) => Some((vec![s.clone()], Shape::Scalar)),
+        Value::Vector(v) => Some((vec![v.x.clone(), v.y.clone(), v.z.clone()], Shape::Vector)),
+        Value::Quat(q) => Some((
+            vec![q.x.clone(), q.y.clone(), q.z.clone(), q.w.clone()],
+            Shape::Quat,
+        )),
+        Value::Matrix(m) => Some((m.entries().to_vec(), Shape::Matrix(m.rows(), m.cols()))),
+        _ => None,
+    }
+}
+
+/// Brings two values to a common kind: a scalar or vector meeting a quaternion is embedded.
+pub(super) fn align<T: Scalar>(
+    a: Value<T>,
+    b: Value<T>,
+) -> Result<(Vec<T>, Vec<T>, Shape), String> {
+    let embed = |v: Value<T>| -> Value<T> {
+        match v {
+            Value::Scalar(s) => Value::Quat(Quat::from_scalar(s)),
+            Value::Vector(x) => Value::Quat(Quat::from_vector(x)),
+            o => o,
+        }
+    };
+    let (a, b) = match (&a, &b) {
+        (Value::Quat(_), Value::Scalar(_) | Value::Vector(_)) => (a, embed(b)),
+        (Value::Scalar(_) | Value::Vector(_), Value::Quat(_)) => (embed(a), b),
+        _ => (a, b),
+    };
+    let (x, sa) = flatten(&a).ok_or_else(|| format!("cannot compare {}", kind_name(&a)))?;
+    let (y, sb) = flatten(&b).ok_or_else(|| format!("cannot compare {}", kind_name(&b)))?;
+    if sa != sb {
+        return Err(format!(
+            "type error: the two sides are {} and {}",
+            kind_name(&a),
+            kind_name(&b)
+        ));
+    }
+    Ok((x, y, sa))
+}
+
+impl Checker<'_> {
+    /// Decides `lhs REL rhs`: first with a small work budget; a step that needs more is first
+    /// evaluated at rational points of the assumption set, so that a false claim is refuted
+    /// there without expanding it, and only a claim that agrees at the points is expanded with
+    /// the full budget.
+    pub(super) fn decide(
+        &mut self,
+        lhs_e: &Expr,
+        rhs_e: &Expr,
+        rel: Rel,
+        line: usize,
+    ) -> StepTrace {
+        let ctx = self.sec.ctx.clone();
+        let used = ctx.work_used();
+        let start = used.max(WORK_LIMIT.saturating_sub(FIRST_TRY_WORK));
+        ctx.set_work_used(start);
+        let tr = self.decide_expanded(lhs_e, rhs_e, rel, line);
+        if !(tr.verdict == Verdict::Error && is_work_limit(&tr.message)) {
+            // The statement is charged what the first attempt spent.
+            ctx.set_work_used(used.saturating_add(ctx.work_used().saturating_sub(start)));
+            return tr;
+        }
+        ctx.set_work_used(used);
+        self.last_eval = None;
+        if let Some(tr) = self.refute_at_points(lhs_e, rhs_e, rel, line) {
+            return tr;
+        }
+        self.decide_expanded(lhs_e, rhs_e, rel, line)
+    }
+
+    /// Looks for a rational point of the assumption set where the two sides differ, evaluating
+    /// them there without normal forms. A refuted `=` or `~` (or a verified `≠`) with that point
+    /// as its witness, or `None`. A `=` whose sides take square roots is left to the normal
+    /// forms, which tell a sign ambiguity from a refutation.
+    pub(super) fn refute_at_points(
+        &mut self,
+        lhs_e: &Expr,
+        rhs_e: &Expr,
+        rel: Rel,
+        line: usize,
+    ) -> Option<StepTrace> {
+        if rel == Rel::Eq && self.takes_roots(&[lhs_e, rhs_e]) {
+            return None;
+        }
+        let units: Vec<Vec<String>> = self.sec.units.iter().map(|(_, g)| g.clone()).collect();
+        for sample in 0..POINT_TRIES {
+            let mut dom = PointDomain::new(self.dens.clone(), units.clone(), sample);
+            let pctx = dom.ctx.clone();
+            let env = &self.env;
+            let conds_hold = self.sec.nonzero_src.iter().all(|(e, _)| {
+                with_ctx(&pctx, || match Evaluator::new(env, &mut dom).eval(e) {
+                    Ok(Value::Scalar(x)) => x.zero_status() == Some(false),
+                    _ => false,
+                })
+            });
+            if !conds_hold {
+                continue;
+            }
+            let sides = with_ctx(&pctx, || {
+                let l = Evaluator::new(env, &mut dom).eval(lhs_e);
+                let r = Evaluator::new(env, &mut dom).eval(rhs_e);
+                (l, r)
+            });
+            let (Ok(l), Ok(r)) = sides else {
+                continue;
+            };
+            if matches!(l, Value::Branches(_)) || matches!(r, Value::Branches(_)) {
+                return None;
+            }
+            let Ok((x, y, shape)) = align(l, r) else {
+                return None;
+            };
+            let verdict = with_ctx(&pctx, || {
+                let nonzero = |v: Ex| v.zero_status();
+                let d: Vec<Option<bool>> = x
+                    .iter()
+                    .zip(&y)
+                    .map(|(a, b)| nonzero(a.clone() - b.clone()))
+                    .collect();
+                let p: Vec<Option<bool>> = x
+                    .iter()
+                    .zip(&y)
+                    .map(|(a, b)| nonzero(a.clone() + b.clone()))
+                    .collect();
+                if d.iter().chain(p.iter()).any(|z| z.is_none()) {
+                    return None;
+                }
+                let differs = d.contains(&Some(false));
+                let opposite = p.iter().all(|z| *z == Some(true));
+                Some(match rel {
+                    Rel::Sim => differs && !opposite,
+                    _ => differs,
+                })
+            });
+            match verdict {
+                None => return None,
+                Some(false) => continue,
+                Some(true) => {}
+            }
+            let mut tr = self.empty_trace(line, rel.as_str(), lhs_e, rhs_e.span);
+            let w = with_ctx(&pctx, || {
+                let show = |v: &[Ex]| {
+                    show_components(&v.iter().map(|x| x.display()).collect::<Vec<_>>(), shape)
+                };
+                let d: Vec<Ex> = x
+                    .iter()
+                    .zip(&y)
+                    .map(|(a, b)| a.clone() - b.clone())
+                    .collect();
+                let mut residual = show(&d);
+                if rel == Rel::Sim {
+                    let p: Vec<Ex> = x
+                        .iter()
+                        .zip(&y)
+                        .map(|(a, b)| a.clone() + b.clone())
+                        .collect();
+                    residual = format!("{residual}; lhs + rhs = {}", show(&p));
+                }
+                Witness {
+                    point: dom.shown(),
+                    lhs: show(&x),
+                    rhs: show(&y),
+                    residual,
+                }
+            });
+            tr.float = self.float_in(lhs_e, rhs_e, dom.f64_domain(), "witness", rel);
+            tr.witness = Some(w);
+            (tr.verdict, tr.message) = match rel {
+                Rel::Ne => (
+                    Verdict::Verified,
+                    "the two sides differ at the witness point (found before expanding them)"
+                        .into(),
+                ),
+                Rel::Sim => (Verdict::Refuted, "not equal up to sign: the sides differ at the witness point, also after negating one (found before expanding them)".into()),
+                Rel::Eq => (
+                    Verdict::Refuted,
+                    "the two sides differ at the witness point (found before expanding them)"
+                        .into(),
+                ),
+            };
+            return Some(tr);
+        }
+        None
+    }
+
+    /// Whether the expressions (through their `let`s and the substitutions in force) take a
+    /// square root of something that is not a number.
+    pub(super) fn takes_roots(&self, exprs: &[&Expr]) -> bool {
+        let mut all: Vec<Expr> = exprs.iter().map(|e| (*e).clone()).collect();
+        for n in self.reachable_names(exprs) {
+            if let Some(e) = self.env.lets.get(&n) {
+                all.push(e.clone());
+            }
+            for (t, v) in &self.env.substs {
+                if overlaps(t, &n) {
+                    all.push(v.clone());
+                }
+            }
+        }
+        fn roots(e: &Expr) -> bool {
+            // An even power of a norm is a polynomial: `|q|²`.
+            if let ExprKind::Pow { base, exp } = &e.kind {
+                if let ExprKind::Norm { arg, .. } = &base.kind {
+                    if exp % 2 == 0 {
+                        return roots(arg);
+                    }
+                }
+            }
+            let own = match &e.kind {
+                ExprKind::Call { func, .. } => matches!(
+                    func,
+                    Func::Sqrt
+                        | Func::Norm
+                        | Func::QuatFromMatrix
+                        | Func::QuatFromMatrixRobust
+                        | Func::Slerp
+                ),
+                ExprKind::Norm { .. } => true,
+                _ => false,
+            };
+            let mut child = false;
+            crate::lang::eval::for_each_child(e, &mut |c| child = child || roots(c));
+            own || child
+        }
+        all.iter().any(roots)
+    }
+
+    /// Decides `lhs REL rhs` by normal forms.
+    pub(super) fn decide_expanded(
+        &mut self,
+        lhs_e: &Expr,
+        rhs_e: &Expr,
+        rel: Rel,
+        line: usize,
+    ) -> StepTrace {
+        let mut tr = self.empty_trace(line, rel.as_str(), lhs_e, rhs_e.span);
+        if let Some(m) = self.unit_conflict() {
+            let e = EvalError {
+                span: rhs_e.span,
+                message: m,
+                kind: crate::lang::eval::ErrorKind::Type,
+            };
+            return self.fail(tr, &e);
+        }
+        // The left side is the previous expression of the chain: reuse its value when nothing
+        // it depends on has changed since: the same substitutions, and no generator but free
+        // symbols created since (a new radical or sign would change what a square root gives).
+        let cached = match self.last_eval.take() {
+            Some((e, n, g, v))
+                if e == *lhs_e && n == self.env.substs.len() && self.only_free_since(g) =>
+            {
+                Some(v)
+            }
+            _ => None,
+        };
+        let lv = match cached {
+            Some(v) => v,
+            None => match self.eval_exact(lhs_e) {
+                Ok(v) => v,
+                Err(e) => return self.fail(tr, &e),
+            },
+        };
+        let gens_before = self.sec.ctx.len();
+        let rv = match self.eval_exact(rhs_e) {
+            Ok(v) => v,
+            Err(e) => return self.fail(tr, &e),
+        };
+        self.last_eval = Some((
+            rhs_e.clone(),
+            self.env.substs.len(),
+            gens_before,
+            rv.clone(),
+        ));
+        // A case split holds when every branch does.
+        let pairs = branch_pairs(lv, rv);
+        let mut all_conds: Vec<Poly> = Vec::new();
+        let mut labelled: Vec<(String, Poly)> = Vec::new();
+        let mut failing: Option<Failing> = None;
+        let mut ambiguous = false;
+        let mut ambiguous_sides: Option<(String, Sides)> = None;
+        let mut sides_for_float: Option<Sides> = None;
+        for (label, a, b) in pairs {
+            let (x, y, shape) = match align(a, b) {
+                Ok(t) => t,
+                Err(m) => {
+                    let e = EvalError {
+                        span: rhs_e.span,
+                        message: m,
+                        kind: crate::lang::eval::ErrorKind::Type,
+                    };
+                    return self.fail(tr, &e);
+                }
+            };
+            let sides = Sides {
+                lhs: x,
+                rhs: y,
+                shape,
+            };
+            for v in sides.lhs.iter().chain(sides.rhs.iter()) {
+                if let Some(e) = v.err() {
+                    let e = EvalError {
+                        span: rhs_e.span,
+                        message: e.to_string(),
+                        kind: crate::lang::eval::ErrorKind::Arithmetic,
+                    };
+                    return self.fail(tr, &e);
+                }
+                for c in v.conds() {
+                    if !all_conds.contains(c) {
+                        all_conds.push(c.clone());
+                    }
+                    if !labelled.iter().any(|(l, p)| *l == label && p == c) {
+                        labelled.push((label.clone(), c.clone()));
+                    }
+                }
+            }
+            match self.compare(&sides, rel) {
+                Ok(Outcome::Holds) => {
+                    if sides_for_float.is_none() {
+                        sides_for_float = Some(sides);
+                    }
+                }
+                Ok(Outcome::SignAmbiguous) => {
+                    ambiguous = true;
+                    if ambiguous_sides.is_none() {
+                        ambiguous_sides = Some((label, sides));
+                    }
+                }
+                Ok(Outcome::Fails { signs }) => {
+                    if failing.is_none() {
+                        failing = Some((label, sides, signs));
+                    }
+                }
+                Err(m) => {
+                    let e = EvalError {
+                        span: rhs_e.span,
+                        message: m,
+                        kind: crate::lang::eval::ErrorKind::Arithmetic,
+                    };
+                    return self.fail(tr, &e);
+                }
+            }
+        }
+        tr.side_conditions = self.side_conditions(&labelled);
+        let nonzero: Vec<Poly> = all_conds
+            .iter()
+            .cloned()
+            .chain(self.sec.nonzero.iter().map(|(_, p)| p.clone()))
+            .collect();
+        // With a `±` root, `≠` and `~` are still decided by a point where the principal roots
+        // make the sides differ: there the sides are not equal (and not opposite) whatever the
+        // sign stands for.
+        if ambiguous && failing.is_none() && matches!(rel, Rel::Ne | Rel::Sim) {
+            if let Some((label, sides)) = ambiguous_sides.take() {
+                if self.witness(&sides, &[], &nonzero, rel).is_some() {
+                    failing = Some((label, sides, Vec::new()));
+                    ambiguous = false;
+                }
+            }
+        }
+        if ambiguous && failing.is_none() {
+            tr.verdict = Verdict::Error;
+            tr.message = match rel {
+                Rel::Eq => "sign ambiguity: the two sides agree only for one choice of the sign of a square root; write `~` to compare up to sign".into(),
+                _ => "sign ambiguity: the relation depends on the sign of a square root of a symbolic value".into(),
+            };
+            let span = rhs_e.span;
+            tr.diagnostic = Some(self.render(span, &tr.message));
+            return tr;
+        }
+        match (rel, failing) {
+            (Rel::Ne, None) => {
+                tr.verdict = Verdict::Refuted;
+                tr.message = "the two sides are identically equal".into();
+                if sides_for_float.is_some() {
+                    tr.float = self.float_at(lhs_e, rhs_e, &nonzero, "sample", rel);
+                }
+            }
+            (Rel::Ne, Some((label, sides, signs))) => {
+                let w = self.witness(&sides, &signs, &nonzero, rel);
+                (tr.verdict, tr.message) = match &w {
+                    Some(_) => (
+                        Verdict::Verified,
+                        "the two sides differ at the witness point".into(),
+                    ),
+                    None => (Verdict::Error, NO_WITNESS.into()),
+                };
+                if !label.is_empty() {
+                    tr.message = format!("{} ({label})", tr.message);
+                }
+                if let Some((w, pt)) = w {
+                    tr.float = self.float_at_point(lhs_e, rhs_e, &pt, "witness", rel);
+                    tr.witness = Some(w);
+                }
+            }
+            (_, None) => {
+                tr.verdict = Verdict::Verified;
+                tr.message = match rel {
+                    Rel::Sim => "equal up to sign, identically".into(),
+                    _ => "identically equal".into(),
+                };
+                if sides_for_float.is_some() {
+                    tr.float = self.float_at(lhs_e, rhs_e, &nonzero, "sample", rel);
+                }
+            }
+            (_, Some((label, sides, signs))) => {
+                let w = self.witness(&sides, &signs, &nonzero, rel);
+                tr.verdict = if w.is_some() {
+                    Verdict::Refuted
+                } else {
+                    Verdict::Error
+                };
+                tr.message = match (&w, rel) {
+                    (Some(_), Rel::Sim) => "not equal up to sign: the sides differ at the witness point, also after negating one".into(),
+                    (Some(_), _) => "the two sides differ at the witness point".into(),
+                    (None, _) => NO_WITNESS.into(),
+                };
+                if !label.is_empty() {
+                    tr.message = format!("{} ({label})", tr.message);
+                }
+                if let Some((w, pt)) = w {
+                    tr.float = self.float_at_point(lhs_e, rhs_e, &pt, "witness", rel);
+                    tr.witness = Some(w);
+                }
+                if rel == Rel::Eq && tr.verdict == Verdict::Refuted {
+                    tr.hints = hints::find(self, lhs_e, rhs_e);
+                }
+            }
+        }
+        tr
+    }
+
+    pub(super) fn fail(&self, mut tr: StepTrace, e: &EvalError) -> StepTrace {
+        tr.verdict = Verdict::Error;
+        tr.message = e.message.clone();
+        tr.diagnostic = Some(self.render(e.span, &e.message));
+        tr
+    }
+
+    pub(super) fn side_conditions(&self, conds: &[(String, Poly)]) -> Vec<SideCondition> {
+        let mut out: Vec<SideCondition> = conds
+            .iter()
+            .filter(|(_, c)| !self.never_zero(c))
+            .map(|(label, c)| {
+                let c = self.simplify_condition(c);
+                let assumed = self.sec.nonzero.iter().any(|(_, p)| {
+                    let p = self.simplify_condition(p);
+                    c.div_exact(&p).is_some_and(|q| q.as_constant().is_some())
+                });
+                // In a case split, each branch has its own condition.
+                let within = if label.is_empty() {
+                    String::new()
+                } else {
+                    format!(", in {label}")
+                };
+                SideCondition {
+                    text: format!("{} ≠ 0{within}", self.sec.ctx.display(&c)),
+                    assumed,
+                }
+            })
+            .collect();
+        out.dedup();
+        out
+    }
+
+    /// A substitution that replaces some but not all components of a unit-constrained symbol
+    /// would leave the others constrained by a relation that mentions the replaced one, which
+    /// the normal form cannot see; such a step is an error rather than a wrong verdict.
+    pub(super) fn unit_conflict(&mut self) -> Option<String> {
+        let units = self.sec.units.clone();
+        let active = |n: &str| self.env.substs.iter().any(|(k, _)| k == n);
+        let mut full: Vec<(String, Vec<String>)> = Vec::new();
+        for (shown, comps) in &units {
+            let covered = comps
+                .iter()
+                .filter(|c| {
+                    active(c)
+                        || c.rsplit_once('_').is_some_and(|(b, k)| {
+                            active(b)
+                                || (k != "w"
+                                    && self.env.decls.get(b) == Some(&DeclKind::Quaternion)
+                                    && active(&format!("{b}_v")))
+                        })
+                })
+                .count();
+            if covered > 0 && covered < comps.len() {
+                return Some(format!(
+                    "the unit constraint |{shown}| = 1 and a substitution for only some of its components cannot be combined; substitute all of its components, or state the constraint on the remaining ones"
+                ));
+            }
+            if covered == comps.len() {
+                full.push((shown.clone(), comps.clone()));
+            }
+        }
+        // When every component is substituted, the substituted values must themselves satisfy
+        // the constraint, or the claim would be decided off the assumption set.
+        for (shown, comps) in full {
+            let mut sum = Ex::zero();
+            for c in &comps {
+                let e = Expr::new(ExprKind::Name(c.clone()), Span::new(0, 0));
+                match self.eval_exact(&e) {
+                    Ok(Value::Scalar(x)) => sum = sum + x.clone() * x,
+                    _ => {
+                        return Some(format!(
+                            "the substitution for the components of {shown} cannot be evaluated"
+                        ))
+                    }
+                }
+            }
+            let d = sum.clone() - Ex::one();
+            if !matches!(d.zero_decision(), Ok(crate::exact::ex::ZeroDecision::Zero)) {
+                return Some(format!(
+                    "the substitution for {shown} does not keep the unit constraint |{shown}| = 1 (under it |{shown}|² = {}); the step would be decided off the assumptions",
+                    sum.display()
+                ));
+            }
+        }
+        None
+    }
+
+    /// Whether `c` is visibly positive for every real value: a positive constant plus terms
+    /// with positive coefficients and even powers only (`1 + a²`). Such a condition is not a
+    /// condition and is not reported.
+    pub(super) fn never_zero(&self, c: &Poly) -> bool {
+        let c = self.simplify_condition(c);
+        let gens = self.sec.ctx.gens();
+        let real = |v: Var| {
+            matches!(
+                gens.get(v as usize).map(|g| &g.kind),
+                Some(
+                    GenKind::Free
+                        | GenKind::Cos { .. }
+                        | GenKind::Sin { .. }
+                        | GenKind::Unit { .. }
+                        | GenKind::AngleValue { .. }
+                )
+            )
+        };
+        c.constant_term().signum() > 0
+            && c.terms().all(|t| {
+                t.coeff.signum() > 0 && t.vars().iter().all(|(v, e)| e % 2 == 0 && real(*v))
+            })
+    }
+
+    /// A side condition `c ≠ 0` without the factors that never vanish: unknown signs (`σ = ±1`)
+    /// and the constant content, so `4 q_w σ₁ ≠ 0` reads `q_w ≠ 0`.
+    pub(super) fn simplify_condition(&self, c: &Poly) -> Poly {
+        let mut c = c.clone();
+        for v in self.sec.ctx.signs_in(&c) {
+            if c.terms().all(|t| t.exp(v) == 1) {
+                if let Some(q) = c.div_exact(&Poly::var(v)) {
+                    c = q;
+                }
+            }
+        }
+        if let Some(lc) = c.leading().map(|t| t.coeff.clone()) {
+            if let Some(inv) = lc.inv() {
+                c = c.scale(&inv);
+            }
+        }
+        c
+    }
+
+    /// Decides the relation on flattened sides: `=` (and `≠`) need every difference to vanish,
+    /// `~` every difference or every sum, for each choice of the unknown signs.
+    pub(super) fn compare(&self, s: &Sides, rel: Rel) -> Result<Outcome, String> {
+        let ctx = &self.sec.ctx;
+        let diffs: Vec<Ex> = s
+            .lhs
+            .iter()
+            .zip(&s.rhs)
+            .map(|(a, b)| a.clone() - b.clone())
+            .collect();
+        // The sums are needed only for `~`; `=` and `≠` depend on the differences alone.
+        let sums: Vec<Ex> = if rel == Rel::Sim {
+            s.lhs
+                .iter()
+                .zip(&s.rhs)
+                .map(|(a, b)| a.clone() + b.clone())
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let mut signs: Vec<Var> = Vec::new();
+        for d in diffs.iter().chain(sums.iter()) {
+            if let Some(e) = d.err() {
+                return Err(e.to_string());
+            }
+            if let Some(n) = d.num() {
+                for v in ctx.signs_in(n) {
+                    if !signs.contains(&v) {
+                        signs.push(v);
+                    }
+                }
+            }
+        }
+        if signs.len() > 10 {
+            return Err("too many unknown signs in one step".into());
+        }
+        let zero_under = |xs: &[Ex], asg: &[(Var, i64)]| -> Result<bool, String> {
+            for x in xs {
+                let Some(n) = x.num() else {
+                    return Err("internal: error value".into());
+                };
+                let p = if asg.is_empty() {
+                    n.clone()
+                } else {
+                    ctx.assign_signs(n, asg).map_err(|e| e.to_string())?
+                };
+                if !p.is_zero() {
+                    return Ok(false);
+                }
+            }
+            Ok(true)
+        };
+        let mut holds_for = 0usize;
+        let mut first_fail: Option<Vec<(Var, i64)>> = None;
+        let total = 1usize << signs.len();
+        for mask in 0..total {
+            let asg: Vec<(Var, i64)> = signs
+                .iter()
+                .enumerate()
+                .map(|(i, v)| (*v, if mask >> i & 1 == 1 { -1 } else { 1 }))
+                .collect();
+            let eq = zero_under(&diffs, &asg)?;
+            let ok = match rel {
+                Rel::Sim => eq || zero_under(&sums, &asg)?,
+                _ => eq,
+            };
+            if ok {
+                holds_for += 1;
+            } else if first_fail.is_none() {
+                first_fail = Some(asg);
+            }
+        }
+        Ok(if holds_for == total {
+            Outcome::Holds
+        } else if holds_for == 0 {
+            Outcome::Fails {
+                signs: first_fail.unwrap_or_default(),
+            }
+        } else {
+            Outcome::SignAmbiguous
+        })
+    }
+}
+
+/// Pairs up the branches of a case split (or the single values).
+pub(super) fn branch_pairs(a: Value<Ex>, b: Value<Ex>) -> Vec<(String, Value<Ex>, Value<Ex>)> {
+    match (a, b) {
+        (Value::Branches(xs), Value::Branches(ys)) if xs.len() == ys.len() => xs
+            .into_iter()
+            .zip(ys)
+            .map(|((l, x), (_, y))| (l, x, y))
+            .collect(),
+        (Value::Branches(xs), y) => xs.into_iter().map(|(l, x)| (l, x, y.clone())).collect(),
+        (x, Value::Branches(ys)) => ys.into_iter().map(|(l, y)| (l, x.clone(), y)).collect(),
+        (x, y) => vec![(String::new(), x, y)],
+    }
+}

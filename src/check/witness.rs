@@ -1,0 +1,251 @@
+//! Witnesses and floats: points of the assumption set, the exact witness of a refutation with
+//! its residual, and the `f64` evaluation reported beside every verdict.
+
+use super::checker::Checker;
+use super::decide::{align, Sides};
+use super::fmt::{fmt_f64, show_components};
+use super::trace::*;
+use crate::exact::ctx::GenKind;
+use crate::exact::ex::{with_ctx, Ex};
+use crate::exact::point::{choose_point, Point, Sample};
+use crate::exact::poly::{Poly, Var};
+use crate::lang::ast::{Expr, Rel};
+use crate::lang::domain::F64Domain;
+use crate::lang::eval::{Evaluator, Value};
+use crate::scalar::Scalar;
+
+/// How many random points are tried for a witness before the systematic search.
+pub(super) const WITNESS_TRIES: u64 = 40;
+/// How many points of the systematic search (small integers and halves, zero first) follow.
+pub(super) const GRID_TRIES: u64 = 80;
+/// How many further random points, with larger values, follow the systematic search.
+pub(super) const WIDE_TRIES: u64 = 40;
+
+impl Checker<'_> {
+    /// A point satisfying the assumptions (and the nonzero conditions), with its attempt.
+    pub(super) fn good_point(
+        &self,
+        signs: &[(Var, i64)],
+        nonzero: &[Poly],
+        start: u64,
+        accept: &dyn Fn(&Point) -> bool,
+    ) -> Option<Point> {
+        let ctx = &self.sec.ctx;
+        // Random small rationals first (the points traces have always shown), then a
+        // systematic search over small integers and halves with zero first (a trivial witness
+        // such as `u = 0` is found there), then random rationals of growing size.
+        let random = (start..start + WITNESS_TRIES).map(Sample::Random);
+        let grid = (0..GRID_TRIES).map(Sample::Grid);
+        let wide = (start + WITNESS_TRIES..start + WITNESS_TRIES + WIDE_TRIES).map(Sample::Random);
+        for sample in random.chain(grid).chain(wide) {
+            let Ok(pt) = with_ctx(ctx, || choose_point(ctx, sample, signs)) else {
+                continue;
+            };
+            let ok_conds = nonzero.iter().all(|c| {
+                let v = with_ctx(ctx, || pt.eval(&Ex::poly(ctx, c.clone())));
+                v.zero_status() == Some(false)
+            });
+            if ok_conds && accept(&pt) {
+                return Some(pt);
+            }
+        }
+        None
+    }
+
+    pub(super) fn witness(
+        &self,
+        s: &Sides,
+        signs: &[(Var, i64)],
+        nonzero: &[Poly],
+        rel: Rel,
+    ) -> Option<(Witness, Point)> {
+        let ctx = self.sec.ctx.clone();
+        let differs = |pt: &Point| -> bool {
+            with_ctx(&ctx, || {
+                let d_nonzero =
+                    s.lhs.iter().zip(&s.rhs).any(|(a, b)| {
+                        pt.eval(&(a.clone() - b.clone())).zero_status() == Some(false)
+                    });
+                match rel {
+                    Rel::Sim => {
+                        d_nonzero
+                            && s.lhs.iter().zip(&s.rhs).any(|(a, b)| {
+                                pt.eval(&(a.clone() + b.clone())).zero_status() == Some(false)
+                            })
+                    }
+                    _ => d_nonzero,
+                }
+            })
+        };
+        let pt = self.good_point(signs, nonzero, 0, &differs)?;
+        let w = with_ctx(&ctx, || {
+            let l: Vec<Ex> = s.lhs.iter().map(|a| pt.eval(a)).collect();
+            let r: Vec<Ex> = s.rhs.iter().map(|a| pt.eval(a)).collect();
+            let d: Vec<String> = l
+                .iter()
+                .zip(&r)
+                .map(|(a, b)| (a.clone() - b.clone()).display())
+                .collect();
+            let mut residual = show_components(&d, s.shape);
+            if rel == Rel::Sim {
+                let p: Vec<String> = l
+                    .iter()
+                    .zip(&r)
+                    .map(|(a, b)| (a.clone() + b.clone()).display())
+                    .collect();
+                residual = format!("{residual}; lhs + rhs = {}", show_components(&p, s.shape));
+            }
+            Witness {
+                point: self.relevant_point(&pt, s),
+                lhs: show_components(&l.iter().map(|x| x.display()).collect::<Vec<_>>(), s.shape),
+                rhs: show_components(&r.iter().map(|x| x.display()).collect::<Vec<_>>(), s.shape),
+                residual,
+            }
+        });
+        Some((w, pt))
+    }
+
+    /// The point's assignments restricted to the generators that occur in the two sides.
+    pub(super) fn relevant_point(&self, pt: &Point, s: &Sides) -> Vec<(String, String)> {
+        let mut used: Vec<Var> = Vec::new();
+        for v in s.lhs.iter().chain(s.rhs.iter()) {
+            for p in [v.num(), v.den()].into_iter().flatten() {
+                for x in p.vars() {
+                    if !used.contains(&x) {
+                        used.push(x);
+                    }
+                }
+            }
+        }
+        let gens = self.sec.ctx.gens();
+        // The symbols under a symbolic square root (and under the root an unknown sign stands
+        // for) occur too, through it.
+        let mut i = 0;
+        while i < used.len() {
+            let v = used[i];
+            let mut more: Vec<Var> = Vec::new();
+            if let Some(g) = gens.get(v as usize) {
+                if g.kind == GenKind::SymRadical {
+                    if let Some(r) = &g.rel {
+                        more.extend(r.vars());
+                    }
+                }
+                if g.kind == GenKind::Sign {
+                    if let Some((r, d)) = self.sec.ctx.sign_root(v) {
+                        more.extend(r.vars());
+                        if let Some(d) = d {
+                            more.extend(d.vars());
+                        }
+                    }
+                }
+            }
+            for m in more {
+                if !used.contains(&m) {
+                    used.push(m);
+                }
+            }
+            i += 1;
+        }
+        // A unit constraint's eliminated component is shown with the others.
+        let mut extra = Vec::new();
+        for v in &used {
+            if let Some(GenKind::Unit { others }) = gens.get(*v as usize).map(|g| &g.kind) {
+                extra.extend(others.iter().copied());
+            }
+            if let Some(GenKind::Sin { cos, .. }) = gens.get(*v as usize).map(|g| &g.kind) {
+                extra.push(*cos);
+            }
+        }
+        used.extend(extra);
+        let names: Vec<String> = used
+            .iter()
+            .filter_map(|v| gens.get(*v as usize))
+            .filter(|g| {
+                !matches!(
+                    g.kind,
+                    GenKind::NumRadical | GenKind::SymRadical | GenKind::Sign
+                )
+            })
+            .map(|g| g.name.clone())
+            .collect();
+        let mut out: Vec<(String, String)> = pt
+            .shown
+            .iter()
+            .filter(|(n, _)| names.contains(n))
+            .cloned()
+            .collect();
+        // Unknown signs are shown with their chosen value.
+        for (i, g) in gens.iter().enumerate() {
+            if g.kind == GenKind::Sign && used.contains(&(i as Var)) {
+                if let Some(p) = pt.images.get(&(i as Var)) {
+                    out.push((g.name.clone(), self.sec.ctx.display(p)));
+                }
+            }
+        }
+        out
+    }
+
+    pub(super) fn float_at(
+        &self,
+        lhs_e: &Expr,
+        rhs_e: &Expr,
+        nonzero: &[Poly],
+        at: &str,
+        rel: Rel,
+    ) -> Option<FloatEval> {
+        let pt = self.good_point(&[], nonzero, 0, &|_| true)?;
+        self.float_at_point(lhs_e, rhs_e, &pt, at, rel)
+    }
+
+    pub(super) fn float_at_point(
+        &self,
+        lhs_e: &Expr,
+        rhs_e: &Expr,
+        pt: &Point,
+        at: &str,
+        rel: Rel,
+    ) -> Option<FloatEval> {
+        let mut dom = F64Domain::at(&self.sec.ctx, pt);
+        dom.dens = self.dens.clone();
+        self.float_in(lhs_e, rhs_e, dom, at, rel)
+    }
+
+    /// Both sides in `f64` in the domain `dom`, and the largest difference.
+    pub(super) fn float_in(
+        &self,
+        lhs_e: &Expr,
+        rhs_e: &Expr,
+        mut dom: F64Domain,
+        at: &str,
+        rel: Rel,
+    ) -> Option<FloatEval> {
+        let l = Evaluator::new(&self.env, &mut dom).eval(lhs_e).ok()?;
+        let r = Evaluator::new(&self.env, &mut dom).eval(rhs_e).ok()?;
+        let (l, r) = match (l, r) {
+            (Value::Branches(a), Value::Branches(b)) => {
+                (a.into_iter().next()?.1, b.into_iter().next()?.1)
+            }
+            (Value::Branches(a), r) => (a.into_iter().next()?.1, r),
+            (l, Value::Branches(b)) => (l, b.into_iter().next()?.1),
+            (l, r) => (l, r),
+        };
+        let (x, y, shape) = align(l, r).ok()?;
+        let dm = x
+            .iter()
+            .zip(&y)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        let dp = x
+            .iter()
+            .zip(&y)
+            .map(|(a, b)| (a + b).abs())
+            .fold(0.0, f64::max);
+        let diff = if rel == Rel::Sim { dm.min(dp) } else { dm };
+        Some(FloatEval {
+            at: at.into(),
+            lhs: show_components(&x.iter().map(|v| fmt_f64(*v)).collect::<Vec<_>>(), shape),
+            rhs: show_components(&y.iter().map(|v| fmt_f64(*v)).collect::<Vec<_>>(), shape),
+            diff,
+        })
+    }
+}
