@@ -1,86 +1,20 @@
 //! Evaluation of expressions, written once over a [`Domain`]: the exact domain (generators in a
 //! context) and the `f64` domain (values at a point) run the same code.
 
+pub use super::angles::{
+    angle_coefficients, collect_names, for_each_child, scan_angle_denominators,
+};
 use super::ast::{BinOp, DeclKind, Expr, ExprKind, Func, NormStyle, QuatUnit};
 use super::diag::Span;
+pub use super::env::Env;
+use super::value::{index, map_branches, neg, to_quat, transpose};
+pub use super::value::{kind_name, visit_scalars, AngleVal, Value};
 use crate::geom::{self, GeomError, Mat, Quat, Vec3};
 use crate::scalar::Scalar;
 use num_bigint::BigInt;
 use num_rational::BigRational;
-use num_traits::{One, Signed, ToPrimitive, Zero};
+use num_traits::{One, ToPrimitive, Zero};
 use std::collections::{BTreeMap, HashMap};
-
-/// A value of the language.
-#[derive(Clone, Debug)]
-pub enum Value<T> {
-    /// A real scalar.
-    Scalar(T),
-    /// A 3-vector.
-    Vector(Vec3<T>),
-    /// A quaternion.
-    Quat(Quat<T>),
-    /// An m×n matrix.
-    Matrix(Mat<T>),
-    /// An angle: a rational combination of declared angles and π, kept symbolic so that its
-    /// sine and cosine are exact.
-    Angle(AngleVal),
-    /// The branches of a case split (the robust extraction on a symbolic matrix), each with a
-    /// label; a relation holds when it holds on every branch.
-    Branches(Vec<(String, Value<T>)>),
-}
-
-/// `Σ cᵢ θᵢ + r π`.
-#[derive(Clone, Debug, PartialEq, Default)]
-pub struct AngleVal {
-    /// The coefficient of each declared angle.
-    pub terms: BTreeMap<String, BigRational>,
-    /// The multiple of π.
-    pub pi: BigRational,
-}
-
-impl AngleVal {
-    fn scale(&self, k: &BigRational) -> AngleVal {
-        AngleVal {
-            terms: self
-                .terms
-                .iter()
-                .map(|(n, c)| (n.clone(), c * k))
-                .filter(|(_, c)| !c.is_zero())
-                .collect(),
-            pi: &self.pi * k,
-        }
-    }
-
-    fn add(&self, o: &AngleVal) -> AngleVal {
-        let mut terms = self.terms.clone();
-        for (n, c) in &o.terms {
-            let e = terms.entry(n.clone()).or_insert_with(BigRational::zero);
-            *e += c;
-        }
-        terms.retain(|_, c| !c.is_zero());
-        AngleVal {
-            terms,
-            pi: &self.pi + &o.pi,
-        }
-    }
-
-    /// Whether the angle is a constant multiple of π.
-    pub fn is_constant(&self) -> bool {
-        self.terms.is_empty()
-    }
-}
-
-/// The kind of a value, for messages.
-pub fn kind_name<T>(v: &Value<T>) -> String {
-    match v {
-        Value::Scalar(_) => "a scalar".into(),
-        Value::Vector(_) => "a vector".into(),
-        Value::Quat(_) => "a quaternion".into(),
-        Value::Matrix(m) => format!("a {}×{} matrix", m.rows(), m.cols()),
-        Value::Angle(_) => "an angle".into(),
-        Value::Branches(_) => "a case split".into(),
-    }
-}
 
 /// An evaluation error at a place in the source.
 #[derive(Clone, Debug, PartialEq)]
@@ -108,7 +42,7 @@ pub enum ErrorKind {
     Arithmetic,
 }
 
-fn err(span: Span, kind: ErrorKind, message: impl Into<String>) -> EvalError {
+pub(super) fn err(span: Span, kind: ErrorKind, message: impl Into<String>) -> EvalError {
     EvalError {
         span,
         message: message.into(),
@@ -144,79 +78,6 @@ pub trait Domain {
     }
 }
 
-/// The symbols of a file and the substitutions in force.
-#[derive(Clone, Debug, Default)]
-pub struct Env {
-    /// Declared symbols.
-    pub decls: HashMap<String, DeclKind>,
-    /// The order of declaration, for suggestions.
-    pub order: Vec<String>,
-    /// `let` definitions.
-    pub lets: HashMap<String, Expr>,
-    /// Substitutions in force, later ones first in priority.
-    pub substs: Vec<(String, Expr)>,
-}
-
-impl Env {
-    /// Declares a symbol.
-    pub fn declare(&mut self, name: &str, kind: DeclKind) {
-        if !self.decls.contains_key(name) {
-            self.order.push(name.to_string());
-        }
-        self.decls.insert(name.to_string(), kind);
-    }
-
-    /// The components of a declared vector or quaternion.
-    pub fn components(&self, base: &str) -> Vec<String> {
-        match self.decls.get(base) {
-            Some(DeclKind::Vector) => ["x", "y", "z"]
-                .iter()
-                .map(|c| format!("{base}_{c}"))
-                .collect(),
-            Some(DeclKind::Quaternion) => ["x", "y", "z", "w"]
-                .iter()
-                .map(|c| format!("{base}_{c}"))
-                .collect(),
-            Some(DeclKind::Matrix) => {
-                let mut v = Vec::new();
-                for r in 1..=3 {
-                    for c in 1..=3 {
-                        v.push(format!("{base}_{r}{c}"));
-                    }
-                }
-                v
-            }
-            _ => vec![base.to_string()],
-        }
-    }
-
-    fn subst(&self, name: &str, blocked: &[String]) -> Option<&Expr> {
-        self.substs
-            .iter()
-            .rev()
-            .find(|(n, _)| n == name && !blocked.iter().any(|b| b == name))
-            .map(|(_, e)| e)
-    }
-
-    /// Every name a user can write: declared symbols, their parts and `let` names.
-    pub fn known_names(&self) -> Vec<String> {
-        let mut out: Vec<String> = Vec::new();
-        for n in &self.order {
-            out.push(n.clone());
-            match self.decls.get(n) {
-                Some(DeclKind::Vector) => out.extend(self.components(n)),
-                Some(DeclKind::Quaternion) => {
-                    out.extend(self.components(n));
-                    out.push(format!("{n}_v"));
-                }
-                _ => {}
-            }
-        }
-        out.extend(self.lets.keys().cloned());
-        out
-    }
-}
-
 /// A `let` name and the names blocked where it is evaluated.
 type LetKey = (String, Vec<String>);
 
@@ -234,7 +95,7 @@ pub struct Evaluator<'a, D: Domain> {
 
 const MAX_DEPTH: usize = 64;
 
-fn rat(n: i64) -> BigRational {
+pub(super) fn rat(n: i64) -> BigRational {
     BigRational::from_integer(BigInt::from(n))
 }
 
@@ -1339,316 +1200,10 @@ impl<'a, D: Domain> Evaluator<'a, D> {
     }
 }
 
-fn map_branches<T, F>(bs: Vec<(String, Value<T>)>, mut f: F) -> Result<Value<T>, EvalError>
-where
-    F: FnMut(Value<T>) -> Result<Value<T>, EvalError>,
-{
-    let mut out = Vec::new();
-    for (l, v) in bs {
-        out.push((l, f(v)?));
-    }
-    Ok(Value::Branches(out))
-}
-
-/// Calls `f` on every scalar inside a value.
-pub fn visit_scalars<T>(v: &Value<T>, f: &mut dyn FnMut(&T)) {
-    match v {
-        Value::Scalar(s) => f(s),
-        Value::Vector(v) => {
-            f(&v.x);
-            f(&v.y);
-            f(&v.z);
-        }
-        Value::Quat(q) => {
-            f(&q.x);
-            f(&q.y);
-            f(&q.z);
-            f(&q.w);
-        }
-        Value::Matrix(m) => m.entries().iter().for_each(f),
-        Value::Angle(_) => {}
-        Value::Branches(bs) => bs.iter().for_each(|(_, v)| visit_scalars(v, f)),
-    }
-}
-
-fn to_quat<T: Scalar>(v: Value<T>) -> Option<Quat<T>> {
-    match v {
-        Value::Quat(q) => Some(q),
-        Value::Scalar(s) => Some(Quat::from_scalar(s)),
-        Value::Vector(v) => Some(Quat::from_vector(v)),
-        _ => None,
-    }
-}
-
-fn neg<T: Scalar>(v: Value<T>) -> Result<Value<T>, EvalError> {
-    Ok(match v {
-        Value::Scalar(s) => Value::Scalar(-s),
-        Value::Vector(v) => Value::Vector(-v),
-        Value::Quat(q) => Value::Quat(-q),
-        Value::Matrix(m) => Value::Matrix(m.neg()),
-        Value::Angle(a) => Value::Angle(a.scale(&rat(-1))),
-        Value::Branches(bs) => return map_branches(bs, neg),
-    })
-}
-
-fn transpose<T: Scalar>(v: Value<T>, span: Span) -> Result<Value<T>, EvalError> {
-    match v {
-        Value::Matrix(m) => Ok(Value::Matrix(m.transpose())),
-        Value::Scalar(s) => Ok(Value::Scalar(s)),
-        Value::Branches(bs) => map_branches(bs, |v| transpose(v, span)),
-        other => Err(err(
-            span,
-            ErrorKind::Type,
-            format!(
-                "type error: the transpose of {} is not defined",
-                kind_name(&other)
-            ),
-        )),
-    }
-}
-
-fn index<T: Scalar>(v: Value<T>, idx: &[usize], span: Span) -> Result<Value<T>, EvalError> {
-    let bad = |what: String| err(span, ErrorKind::Type, what);
-    match (v, idx) {
-        (Value::Matrix(m), [r, c]) => m.get(*r, *c).cloned().map(Value::Scalar).ok_or_else(|| {
-            bad(format!(
-                "index [{r}, {c}] is outside a {}×{} matrix",
-                m.rows(),
-                m.cols()
-            ))
-        }),
-        (Value::Matrix(m), [r]) if m.cols() == 1 => m
-            .get(*r, 1)
-            .cloned()
-            .map(Value::Scalar)
-            .ok_or_else(|| bad(format!("index [{r}] is outside the column"))),
-        (Value::Vector(v), [i]) => match i {
-            1 => Ok(Value::Scalar(v.x)),
-            2 => Ok(Value::Scalar(v.y)),
-            3 => Ok(Value::Scalar(v.z)),
-            _ => Err(bad(format!("index [{i}] is outside a 3-vector"))),
-        },
-        (other, _) => Err(bad(format!(
-            "type error: cannot index {} this way",
-            kind_name(&other)
-        ))),
-    }
-}
-
 fn geom_err(g: GeomError, span: Span) -> EvalError {
     let kind = match g {
         GeomError::HalfTurn => ErrorKind::SideCondition,
         _ => ErrorKind::Type,
     };
     err(span, kind, g.to_string())
-}
-
-/// Syntactic scan of an angle expression: the coefficient of each angle name when the
-/// expression is a rational combination of names, numbers and π (`θ/2`, `α + γ`, `2θ`).
-pub fn angle_coefficients(
-    e: &Expr,
-    env: &Env,
-    depth: usize,
-) -> Option<BTreeMap<String, BigRational>> {
-    if depth > 16 {
-        return None;
-    }
-    let num = |e: &Expr| -> Option<BigRational> {
-        match &e.kind {
-            ExprKind::Number(q) => Some(q.clone()),
-            ExprKind::Neg(x) => match &x.kind {
-                ExprKind::Number(q) => Some(-q.clone()),
-                _ => None,
-            },
-            _ => None,
-        }
-    };
-    match &e.kind {
-        ExprKind::Name(n) => {
-            if let Some(l) = env.lets.get(n) {
-                return angle_coefficients(l, env, depth + 1);
-            }
-            if let Some((_, s)) = env.substs.iter().rev().find(|(k, _)| k == n) {
-                return angle_coefficients(s, env, depth + 1);
-            }
-            if env.decls.get(n) == Some(&DeclKind::Angle) {
-                return Some([(n.clone(), BigRational::one())].into_iter().collect());
-            }
-            Some(BTreeMap::new())
-        }
-        ExprKind::Number(_) | ExprKind::Pi | ExprKind::Degrees(_) => Some(BTreeMap::new()),
-        ExprKind::Neg(x) => angle_coefficients(x, env, depth + 1)
-            .map(|m| m.into_iter().map(|(k, v)| (k, -v)).collect()),
-        ExprKind::Binary {
-            op: BinOp::Add | BinOp::Sub,
-            lhs,
-            rhs,
-        } => {
-            let mut a = angle_coefficients(lhs, env, depth + 1)?;
-            let b = angle_coefficients(rhs, env, depth + 1)?;
-            let sub = matches!(e.kind, ExprKind::Binary { op: BinOp::Sub, .. });
-            for (k, v) in b {
-                let x = a.entry(k).or_insert_with(BigRational::zero);
-                if sub {
-                    *x -= v;
-                } else {
-                    *x += v;
-                }
-            }
-            Some(a)
-        }
-        ExprKind::Binary {
-            op: BinOp::Mul,
-            lhs,
-            rhs,
-        } => {
-            if let Some(k) = num(lhs) {
-                return angle_coefficients(rhs, env, depth + 1)
-                    .map(|m| m.into_iter().map(|(n, v)| (n, v * &k)).collect());
-            }
-            if let Some(k) = num(rhs) {
-                return angle_coefficients(lhs, env, depth + 1)
-                    .map(|m| m.into_iter().map(|(n, v)| (n, v * &k)).collect());
-            }
-            // A product of two rationals or a numeric ratio such as (1/2) θ.
-            let a = angle_coefficients(lhs, env, depth + 1)?;
-            let b = angle_coefficients(rhs, env, depth + 1)?;
-            if a.is_empty() {
-                let k = rational_literal(lhs)?;
-                return Some(b.into_iter().map(|(n, v)| (n, v * &k)).collect());
-            }
-            if b.is_empty() {
-                let k = rational_literal(rhs)?;
-                return Some(a.into_iter().map(|(n, v)| (n, v * &k)).collect());
-            }
-            None
-        }
-        ExprKind::Binary {
-            op: BinOp::Div,
-            lhs,
-            rhs,
-        } => {
-            let k = rational_literal(rhs)?;
-            if k.is_zero() {
-                return None;
-            }
-            angle_coefficients(lhs, env, depth + 1)
-                .map(|m| m.into_iter().map(|(n, v)| (n, v / &k)).collect())
-        }
-        _ => None,
-    }
-}
-
-fn rational_literal(e: &Expr) -> Option<BigRational> {
-    match &e.kind {
-        ExprKind::Number(q) => Some(q.clone()),
-        ExprKind::Neg(x) => rational_literal(x).map(|q| -q),
-        ExprKind::Binary {
-            op: BinOp::Div,
-            lhs,
-            rhs,
-        } => {
-            let a = rational_literal(lhs)?;
-            let b = rational_literal(rhs)?;
-            (!b.is_zero()).then(|| a / b)
-        }
-        ExprKind::Binary {
-            op: BinOp::Mul,
-            lhs,
-            rhs,
-        } => Some(rational_literal(lhs)? * rational_literal(rhs)?),
-        _ => None,
-    }
-}
-
-/// Collects, for every angle, the least common multiple of the denominators of its
-/// coefficients in trigonometric arguments (halved inside `axis_angle`).
-pub fn scan_angle_denominators(e: &Expr, env: &Env, out: &mut HashMap<String, BigInt>) {
-    scan_dens(e, env, out, false, 0);
-}
-
-/// The scan, `half` inside a square root or an extraction from a matrix (whose square roots of
-/// `1 + cos θ`-like values are exact only with the half angle as base), following `let`s there.
-fn scan_dens(e: &Expr, env: &Env, out: &mut HashMap<String, BigInt>, half: bool, depth: u32) {
-    // `depth` counts the `let`s followed, so a definition in terms of itself ends.
-    if depth > 16 {
-        return;
-    }
-    let mut record = |m: &BTreeMap<String, BigRational>, halve: bool| {
-        for (n, c) in m {
-            let c = if halve { c / rat(2) } else { c.clone() };
-            let d = c.denom().abs();
-            let e = out.entry(n.clone()).or_insert_with(BigInt::one);
-            *e = num_integer::Integer::lcm(&*e, &d);
-        }
-    };
-    match &e.kind {
-        ExprKind::Call { func, args } => {
-            let angle_arg = match func {
-                Func::Sin | Func::Cos | Func::Tan | Func::RotX | Func::RotY | Func::RotZ => {
-                    args.first().map(|a| (a, half))
-                }
-                Func::AxisAngle => args.get(1).map(|a| (a, true)),
-                _ => None,
-            };
-            if let Some((a, halve)) = angle_arg {
-                if let Some(m) = angle_coefficients(a, env, 0) {
-                    record(&m, halve);
-                }
-            }
-            let inner_half = half
-                || matches!(
-                    func,
-                    Func::Sqrt | Func::QuatFromMatrix | Func::QuatFromMatrixRobust | Func::Norm
-                );
-            for a in args {
-                scan_dens(a, env, out, inner_half, depth);
-            }
-        }
-        ExprKind::Norm { arg, .. } => scan_dens(arg, env, out, true, depth),
-        ExprKind::Name(n) if half => {
-            if let Some(l) = env.lets.get(n) {
-                scan_dens(l, env, out, true, depth + 1);
-            }
-        }
-        _ => for_each_child(e, &mut |c| scan_dens(c, env, out, half, depth)),
-    }
-}
-
-/// The distinct names (symbols, parts, `let` names) of an expression, in order.
-pub fn collect_names(e: &Expr, out: &mut Vec<String>) {
-    if let ExprKind::Name(n) = &e.kind {
-        if !out.contains(n) {
-            out.push(n.clone());
-        }
-    }
-    for_each_child(e, &mut |c| collect_names(c, out));
-}
-
-/// Calls `f` on each direct subexpression.
-pub fn for_each_child(e: &Expr, f: &mut dyn FnMut(&Expr)) {
-    match &e.kind {
-        ExprKind::Number(_) | ExprKind::Pi | ExprKind::Unit(_) | ExprKind::Name(_) => {}
-        ExprKind::Neg(x) | ExprKind::Conj(x) | ExprKind::Transpose(x) | ExprKind::Degrees(x) => {
-            f(x)
-        }
-        ExprKind::Pow { base, .. } => f(base),
-        ExprKind::Norm { arg, .. } => f(arg),
-        ExprKind::Binary { lhs, rhs, .. } => {
-            f(lhs);
-            f(rhs);
-        }
-        ExprKind::Index { base, indices } => {
-            f(base);
-            indices.iter().for_each(f);
-        }
-        ExprKind::Call { args, .. } => args.iter().for_each(f),
-        ExprKind::Quat(parts) => parts.iter().for_each(f),
-        ExprKind::QuatParts { vector, scalar } => {
-            f(vector);
-            f(scalar);
-        }
-        ExprKind::Vector(items) => items.iter().for_each(f),
-        ExprKind::Matrix(rows) => rows.iter().flatten().for_each(f),
-    }
 }

@@ -15,13 +15,16 @@
 //! assert_eq!(to_source(&claim.first), "(p q)*");
 //! ```
 
+mod angles;
 pub mod ast;
 pub mod diag;
 pub mod domain;
+mod env;
 pub mod eval;
 mod lexer;
 mod parser;
 mod print;
+mod value;
 
 #[cfg(test)]
 mod tests;

@@ -1,0 +1,220 @@
+//! Static analysis of expressions: the angle coefficients of a trigonometric argument, the
+//! denominators that fix each angle's base, and the names an expression mentions.
+
+use super::ast::{BinOp, DeclKind, Expr, ExprKind, Func};
+use super::env::Env;
+use super::eval::rat;
+use num_bigint::BigInt;
+use num_rational::BigRational;
+use num_traits::{One, Signed, Zero};
+use std::collections::{BTreeMap, HashMap};
+
+/// Syntactic scan of an angle expression: the coefficient of each angle name when the
+/// expression is a rational combination of names, numbers and π (`θ/2`, `α + γ`, `2θ`).
+pub fn angle_coefficients(
+    e: &Expr,
+    env: &Env,
+    depth: usize,
+) -> Option<BTreeMap<String, BigRational>> {
+    if depth > 16 {
+        return None;
+    }
+    let num = |e: &Expr| -> Option<BigRational> {
+        match &e.kind {
+            ExprKind::Number(q) => Some(q.clone()),
+            ExprKind::Neg(x) => match &x.kind {
+                ExprKind::Number(q) => Some(-q.clone()),
+                _ => None,
+            },
+            _ => None,
+        }
+    };
+    match &e.kind {
+        ExprKind::Name(n) => {
+            if let Some(l) = env.lets.get(n) {
+                return angle_coefficients(l, env, depth + 1);
+            }
+            if let Some((_, s)) = env.substs.iter().rev().find(|(k, _)| k == n) {
+                return angle_coefficients(s, env, depth + 1);
+            }
+            if env.decls.get(n) == Some(&DeclKind::Angle) {
+                return Some([(n.clone(), BigRational::one())].into_iter().collect());
+            }
+            Some(BTreeMap::new())
+        }
+        ExprKind::Number(_) | ExprKind::Pi | ExprKind::Degrees(_) => Some(BTreeMap::new()),
+        ExprKind::Neg(x) => angle_coefficients(x, env, depth + 1)
+            .map(|m| m.into_iter().map(|(k, v)| (k, -v)).collect()),
+        ExprKind::Binary {
+            op: BinOp::Add | BinOp::Sub,
+            lhs,
+            rhs,
+        } => {
+            let mut a = angle_coefficients(lhs, env, depth + 1)?;
+            let b = angle_coefficients(rhs, env, depth + 1)?;
+            let sub = matches!(e.kind, ExprKind::Binary { op: BinOp::Sub, .. });
+            for (k, v) in b {
+                let x = a.entry(k).or_insert_with(BigRational::zero);
+                if sub {
+                    *x -= v;
+                } else {
+                    *x += v;
+                }
+            }
+            Some(a)
+        }
+        ExprKind::Binary {
+            op: BinOp::Mul,
+            lhs,
+            rhs,
+        } => {
+            if let Some(k) = num(lhs) {
+                return angle_coefficients(rhs, env, depth + 1)
+                    .map(|m| m.into_iter().map(|(n, v)| (n, v * &k)).collect());
+            }
+            if let Some(k) = num(rhs) {
+                return angle_coefficients(lhs, env, depth + 1)
+                    .map(|m| m.into_iter().map(|(n, v)| (n, v * &k)).collect());
+            }
+            // A product of two rationals or a numeric ratio such as (1/2) θ.
+            let a = angle_coefficients(lhs, env, depth + 1)?;
+            let b = angle_coefficients(rhs, env, depth + 1)?;
+            if a.is_empty() {
+                let k = rational_literal(lhs)?;
+                return Some(b.into_iter().map(|(n, v)| (n, v * &k)).collect());
+            }
+            if b.is_empty() {
+                let k = rational_literal(rhs)?;
+                return Some(a.into_iter().map(|(n, v)| (n, v * &k)).collect());
+            }
+            None
+        }
+        ExprKind::Binary {
+            op: BinOp::Div,
+            lhs,
+            rhs,
+        } => {
+            let k = rational_literal(rhs)?;
+            if k.is_zero() {
+                return None;
+            }
+            angle_coefficients(lhs, env, depth + 1)
+                .map(|m| m.into_iter().map(|(n, v)| (n, v / &k)).collect())
+        }
+        _ => None,
+    }
+}
+
+fn rational_literal(e: &Expr) -> Option<BigRational> {
+    match &e.kind {
+        ExprKind::Number(q) => Some(q.clone()),
+        ExprKind::Neg(x) => rational_literal(x).map(|q| -q),
+        ExprKind::Binary {
+            op: BinOp::Div,
+            lhs,
+            rhs,
+        } => {
+            let a = rational_literal(lhs)?;
+            let b = rational_literal(rhs)?;
+            (!b.is_zero()).then(|| a / b)
+        }
+        ExprKind::Binary {
+            op: BinOp::Mul,
+            lhs,
+            rhs,
+        } => Some(rational_literal(lhs)? * rational_literal(rhs)?),
+        _ => None,
+    }
+}
+
+/// Collects, for every angle, the least common multiple of the denominators of its
+/// coefficients in trigonometric arguments (halved inside `axis_angle`).
+pub fn scan_angle_denominators(e: &Expr, env: &Env, out: &mut HashMap<String, BigInt>) {
+    scan_dens(e, env, out, false, 0);
+}
+
+/// The scan, `half` inside a square root or an extraction from a matrix (whose square roots of
+/// `1 + cos θ`-like values are exact only with the half angle as base), following `let`s there.
+fn scan_dens(e: &Expr, env: &Env, out: &mut HashMap<String, BigInt>, half: bool, depth: u32) {
+    // `depth` counts the `let`s followed, so a definition in terms of itself ends.
+    if depth > 16 {
+        return;
+    }
+    let mut record = |m: &BTreeMap<String, BigRational>, halve: bool| {
+        for (n, c) in m {
+            let c = if halve { c / rat(2) } else { c.clone() };
+            let d = c.denom().abs();
+            let e = out.entry(n.clone()).or_insert_with(BigInt::one);
+            *e = num_integer::Integer::lcm(&*e, &d);
+        }
+    };
+    match &e.kind {
+        ExprKind::Call { func, args } => {
+            let angle_arg = match func {
+                Func::Sin | Func::Cos | Func::Tan | Func::RotX | Func::RotY | Func::RotZ => {
+                    args.first().map(|a| (a, half))
+                }
+                Func::AxisAngle => args.get(1).map(|a| (a, true)),
+                _ => None,
+            };
+            if let Some((a, halve)) = angle_arg {
+                if let Some(m) = angle_coefficients(a, env, 0) {
+                    record(&m, halve);
+                }
+            }
+            let inner_half = half
+                || matches!(
+                    func,
+                    Func::Sqrt | Func::QuatFromMatrix | Func::QuatFromMatrixRobust | Func::Norm
+                );
+            for a in args {
+                scan_dens(a, env, out, inner_half, depth);
+            }
+        }
+        ExprKind::Norm { arg, .. } => scan_dens(arg, env, out, true, depth),
+        ExprKind::Name(n) if half => {
+            if let Some(l) = env.lets.get(n) {
+                scan_dens(l, env, out, true, depth + 1);
+            }
+        }
+        _ => for_each_child(e, &mut |c| scan_dens(c, env, out, half, depth)),
+    }
+}
+
+/// The distinct names (symbols, parts, `let` names) of an expression, in order.
+pub fn collect_names(e: &Expr, out: &mut Vec<String>) {
+    if let ExprKind::Name(n) = &e.kind {
+        if !out.contains(n) {
+            out.push(n.clone());
+        }
+    }
+    for_each_child(e, &mut |c| collect_names(c, out));
+}
+
+/// Calls `f` on each direct subexpression.
+pub fn for_each_child(e: &Expr, f: &mut dyn FnMut(&Expr)) {
+    match &e.kind {
+        ExprKind::Number(_) | ExprKind::Pi | ExprKind::Unit(_) | ExprKind::Name(_) => {}
+        ExprKind::Neg(x) | ExprKind::Conj(x) | ExprKind::Transpose(x) | ExprKind::Degrees(x) => {
+            f(x)
+        }
+        ExprKind::Pow { base, .. } => f(base),
+        ExprKind::Norm { arg, .. } => f(arg),
+        ExprKind::Binary { lhs, rhs, .. } => {
+            f(lhs);
+            f(rhs);
+        }
+        ExprKind::Index { base, indices } => {
+            f(base);
+            indices.iter().for_each(f);
+        }
+        ExprKind::Call { args, .. } => args.iter().for_each(f),
+        ExprKind::Quat(parts) => parts.iter().for_each(f),
+        ExprKind::QuatParts { vector, scalar } => {
+            f(vector);
+            f(scalar);
+        }
+        ExprKind::Vector(items) => items.iter().for_each(f),
+        ExprKind::Matrix(rows) => rows.iter().flatten().for_each(f),
+    }
+}

@@ -1,0 +1,78 @@
+//! The environment of an evaluation: declared symbols, `let` definitions and the
+//! substitutions in force.
+
+use super::ast::{DeclKind, Expr};
+use std::collections::HashMap;
+
+/// The symbols of a file and the substitutions in force.
+#[derive(Clone, Debug, Default)]
+pub struct Env {
+    /// Declared symbols.
+    pub decls: HashMap<String, DeclKind>,
+    /// The order of declaration, for suggestions.
+    pub order: Vec<String>,
+    /// `let` definitions.
+    pub lets: HashMap<String, Expr>,
+    /// Substitutions in force, later ones first in priority.
+    pub substs: Vec<(String, Expr)>,
+}
+
+impl Env {
+    /// Declares a symbol.
+    pub fn declare(&mut self, name: &str, kind: DeclKind) {
+        if !self.decls.contains_key(name) {
+            self.order.push(name.to_string());
+        }
+        self.decls.insert(name.to_string(), kind);
+    }
+
+    /// The components of a declared vector or quaternion.
+    pub fn components(&self, base: &str) -> Vec<String> {
+        match self.decls.get(base) {
+            Some(DeclKind::Vector) => ["x", "y", "z"]
+                .iter()
+                .map(|c| format!("{base}_{c}"))
+                .collect(),
+            Some(DeclKind::Quaternion) => ["x", "y", "z", "w"]
+                .iter()
+                .map(|c| format!("{base}_{c}"))
+                .collect(),
+            Some(DeclKind::Matrix) => {
+                let mut v = Vec::new();
+                for r in 1..=3 {
+                    for c in 1..=3 {
+                        v.push(format!("{base}_{r}{c}"));
+                    }
+                }
+                v
+            }
+            _ => vec![base.to_string()],
+        }
+    }
+
+    pub(super) fn subst(&self, name: &str, blocked: &[String]) -> Option<&Expr> {
+        self.substs
+            .iter()
+            .rev()
+            .find(|(n, _)| n == name && !blocked.iter().any(|b| b == name))
+            .map(|(_, e)| e)
+    }
+
+    /// Every name a user can write: declared symbols, their parts and `let` names.
+    pub fn known_names(&self) -> Vec<String> {
+        let mut out: Vec<String> = Vec::new();
+        for n in &self.order {
+            out.push(n.clone());
+            match self.decls.get(n) {
+                Some(DeclKind::Vector) => out.extend(self.components(n)),
+                Some(DeclKind::Quaternion) => {
+                    out.extend(self.components(n));
+                    out.push(format!("{n}_v"));
+                }
+                _ => {}
+            }
+        }
+        out.extend(self.lets.keys().cloned());
+        out
+    }
+}
