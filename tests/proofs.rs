@@ -1,6 +1,6 @@
-//! The lecture as executable proofs: every file in `proofs/` checks with exit status 0, every
-//! step marked `erratum` is refuted and every other step verified, and the text trace of each
-//! file is pinned by a snapshot in the top-level `snapshots/`.
+//! The lecture as executable proofs: every literate document (`*.md`) in `proofs/` checks with
+//! exit status 0, every step marked `erratum` is refuted and every other step verified, and the
+//! text trace of each file is pinned by a snapshot in the top-level `snapshots/`.
 
 use quatlab::check::{check_path, exit_code, Verdict};
 use quatlab::render::text_file;
@@ -12,7 +12,7 @@ use common::{rel, snapshot_settings};
 #[test]
 fn every_lecture_proof_checks() {
     snapshot_settings().bind(|| {
-        insta::glob!("../proofs", "*.proof", |path| {
+        insta::glob!("../proofs", "*.md", |path| {
             let trace = check_path(Path::new(&rel(path)));
             assert!(
                 trace.syntax_errors.is_empty(),
@@ -60,14 +60,49 @@ fn the_lecture_has_its_errata() {
     // matrices and their product, the 2π periodicity, the vector-part variable, and the
     // slips of the q p q* proof.
     let expect = [
-        ("proofs/01-euler-transforms.proof", 4),
-        ("proofs/04-quaternion-basis-and-hamilton-product.proof", 1),
-        ("proofs/05-conjugate.proof", 1),
-        ("proofs/08-qpq-rotation.proof", 4),
+        ("proofs/01-euler-transforms.md", 4),
+        ("proofs/04-quaternion-basis-and-hamilton-product.md", 1),
+        ("proofs/05-conjugate.md", 1),
+        ("proofs/08-qpq-rotation.md", 4),
     ];
     for (file, n) in expect {
         let t = check_path(Path::new(file));
         let errata = t.steps().filter(|s| s.verdict == Verdict::Erratum).count();
         assert_eq!(errata, n, "{file}");
     }
+}
+
+#[test]
+fn the_whole_lecture_is_literate_and_complete() {
+    // The lecture is written as literate documents only, and together they keep every check
+    // of the lecture: at least 201 verified steps and exactly the 10 errata above.
+    let mut docs = Vec::new();
+    for entry in std::fs::read_dir("proofs").expect("proofs/ is readable") {
+        let path = entry.expect("a directory entry").path();
+        assert_ne!(
+            path.extension().and_then(|x| x.to_str()),
+            Some("proof"),
+            "{} is not a literate document",
+            path.display()
+        );
+        if path.extension().is_some_and(|x| x == "md") {
+            docs.push(path);
+        }
+    }
+    assert_eq!(docs.len(), 10, "one document per part of the lecture");
+    let traces: Vec<_> = docs.iter().map(|p| check_path(p)).collect();
+    assert_eq!(exit_code(&traces), 0);
+    let count = |v: Verdict| {
+        traces
+            .iter()
+            .flat_map(|t| t.steps())
+            .filter(|s| s.verdict == v)
+            .count()
+    };
+    assert!(
+        count(Verdict::Verified) >= 201,
+        "{}",
+        count(Verdict::Verified)
+    );
+    assert_eq!(count(Verdict::Erratum), 10);
 }
