@@ -28,10 +28,20 @@ fn workload(name: &str) -> (String, String) {
     (path.display().to_string(), src)
 }
 
-/// Checks a source and insists that nothing is refuted or in error (errata are expected in W3
-/// and W4 and count as checked).
+/// Checks a source (a literate document when the path ends in `.md`, as the lecture's files of
+/// W4 do) and insists that nothing is refuted or in error (errata are expected in W3 and W4 and
+/// count as checked).
 fn check_ok(path: &str, src: &str) -> usize {
-    let tr = check_source(path, src);
+    let tr = if path.ends_with(".md") {
+        quatlab::literate::check(path, src)
+    } else {
+        check_source(path, src)
+    };
+    assert!(
+        tr.syntax_errors.is_empty(),
+        "{path}: {:?}",
+        tr.syntax_errors
+    );
     let mut steps = 0;
     for it in &tr.items {
         if let quatlab::check::Item::Step(s) = it {
@@ -105,7 +115,7 @@ fn w4(c: &mut Criterion) {
         .expect("proofs/")
         .flatten()
         .map(|e| e.path())
-        .filter(|p| p.extension().is_some_and(|x| x == "proof"))
+        .filter(|p| p.extension().is_some_and(|x| x == "md"))
         .collect();
     files.sort();
     let sources: Vec<(String, String)> = files

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Parallel checking of a directory: `quatlab check DIR` on one core and on two.
 #
-# Builds a temporary directory of 600 lecture files (copies of proofs/*.proof under distinct
+# Builds a temporary directory of 600 lecture files (copies of proofs/*.md under distinct
 # names), times the release binary on it with `taskset -c 0` (one core) and without (all the
 # cores the process may use; two on the reference machine), three times each, and prints each
 # run, the medians and the ratio two-core / one-core of the medians (and of the best runs).
@@ -23,7 +23,7 @@ bin=target/release/quatlab
 dir=$(mktemp -d "${TMPDIR:-/tmp}/quatlab-parallel.XXXXXX")
 trap 'rm -rf "$dir" "$dir.one" "$dir.two"' EXIT
 
-sources=(proofs/*.proof)
+sources=(proofs/*.md)
 n=${#sources[@]}
 for ((i = 0; i < total; i++)); do
     src=${sources[i % n]}

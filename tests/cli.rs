@@ -60,7 +60,7 @@ fn json_has_the_contract_shape() {
         "check",
         "--format",
         "json",
-        "proofs/10-quaternion-matrix.proof",
+        "proofs/10-quaternion-matrix.md",
         "tests/data/err/product-order.proof",
     ]);
     assert_eq!(code, 1);
