@@ -10,6 +10,7 @@
 //! root whose radicand is already a square in the current ring never creates a generator.
 
 use super::coeff::Q;
+use super::cyclo;
 use super::poly::{Poly, PolyError, Var};
 use crate::budget::{self, Exceeded};
 use num_bigint::BigInt;
@@ -85,6 +86,24 @@ pub enum GenKind {
         /// The angle's name.
         angle: String,
     },
+    /// `c = cos(2π/n)`, with the relation `c^deg = r(c)` of its minimal polynomial
+    /// (`deg = φ(n)/2`); the generator of the real cyclotomic field of a statement whose
+    /// angles are not all multiples of 3° and their halvings (see [`super::cyclo`]).
+    Cyclo {
+        /// The field's `N` (a multiple of 4).
+        n: u64,
+        /// The degree of the relation.
+        deg: u32,
+    },
+}
+
+/// The degree of the leading power in generator `g`'s relation: 2 for `g² = r`, `φ(N)/2` for
+/// the cyclotomic generator.
+fn rel_degree(g: &Gen) -> u32 {
+    match g.kind {
+        GenKind::Cyclo { deg, .. } => deg,
+        _ => 2,
+    }
 }
 
 /// One generator.
@@ -94,7 +113,7 @@ pub struct Gen {
     pub name: String,
     /// What it stands for.
     pub kind: GenKind,
-    /// `Some(r)` for the relation `g² = r`.
+    /// `Some(r)` for the relation `g² = r` (`g^d = r` for the cyclotomic generator).
     pub rel: Option<Poly>,
 }
 
@@ -248,6 +267,8 @@ struct CtxData {
     /// For each sign generator σ: the value `r` (and the denominator `d`, if any) such that
     /// the principal root it stands for is `|r / d|`, so that σ = sign(r / d) at a point.
     sign_roots: HashMap<Var, (Poly, Option<Poly>)>,
+    /// The cyclotomic generator, its `N` and the minimal polynomial of `cos(2π/N)`.
+    cyclo: Option<(Var, u64, std::rc::Rc<cyclo::UPoly>)>,
 }
 
 impl fmt::Debug for Ctx {
@@ -380,6 +401,126 @@ impl Ctx {
         Ok((c, s))
     }
 
+    /// The cyclotomic generator `c = cos(2π/N)`, its `N` and the minimal polynomial of `c`,
+    /// if the context has one.
+    pub fn cyclo(&self) -> Option<(Var, u64, std::rc::Rc<cyclo::UPoly>)> {
+        self.data.borrow().cyclo.clone()
+    }
+
+    /// Adjoins `c = cos(2π/n)` (`4 | n`) with its minimal polynomial. A context has at most
+    /// one such generator, and it must come before every numeric radical (a radical adjoined
+    /// below it might lie in the field, which would give the ring zero divisors); otherwise
+    /// this is an error.
+    pub fn adjoin_cyclo(&self, n: u64) -> XResult<Var> {
+        if let Some((v, m, _)) = self.cyclo() {
+            if m == n {
+                return Ok(v);
+            }
+            return Err(ExactError::UnsupportedAngle(format!(
+                "this statement's exact numbers lie in ℚ(cos(2π/{m})), which does not hold the cosines of the angles of one {n}-th of a turn; write every angle of the statement out in it"
+            )));
+        }
+        if n < 4 || n % 4 != 0 {
+            return Err(ExactError::Other(format!(
+                "internal: cyclotomic field of order {n}"
+            )));
+        }
+        let deg = cyclo::euler_phi(n) / 2;
+        if deg > cyclo::MAX_DEGREE {
+            return Err(ExactError::UnsupportedAngle(format!(
+                "the angles of this statement need the field ℚ(cos(2π/{n})) of degree {deg}; at most degree {} is supported (φ(N)/2 for angles of 1/N of a turn)",
+                cyclo::MAX_DEGREE
+            )));
+        }
+        if self
+            .data
+            .borrow()
+            .gens
+            .iter()
+            .any(|g| g.kind == GenKind::NumRadical)
+        {
+            return Err(ExactError::UnsupportedAngle(
+                "this angle needs the cyclotomic field, but square roots of numbers were taken before it in the statement; write the angle out in the statement".into(),
+            ));
+        }
+        let m = cyclo::cos_min_poly(n);
+        let d = m.len() - 1;
+        let tmp_var = self.len() as Var;
+        // c^d = -(m_0 + m_1 c + … + m_{d-1} c^{d-1}).
+        let lower: Vec<Q> = m[..d].iter().map(|c| c.neg()).collect();
+        let rel = upoly_to_poly(&lower, tmp_var)?;
+        let turn = num_rational::BigRational::new(BigInt::from(360), BigInt::from(n));
+        let v = self.push(Gen {
+            name: format!("cos({})", show_turn(&turn, 1)),
+            kind: GenKind::Cyclo {
+                n,
+                deg: d as u32,
+            },
+            rel: Some(rel),
+        })?;
+        self.data.borrow_mut().cyclo = Some((v, n, std::rc::Rc::new(m)));
+        Ok(v)
+    }
+
+    /// `cos(2πk/N)` in the cyclotomic field (`T_k(c)`).
+    pub fn cyclo_cos(&self, k: i64) -> XResult<Poly> {
+        let Some((v, n, m)) = self.cyclo() else {
+            return Err(ExactError::Other("internal: no cyclotomic field".into()));
+        };
+        let n = n as i64;
+        let mut k = k.rem_euclid(n);
+        if k > n / 2 {
+            k = n - k;
+        }
+        self.charge(m.len() as u64 * k as u64)?;
+        upoly_to_poly(&cyclo::chebyshev(k as u64, &m), v)
+    }
+
+    /// The minimal polynomial over ℚ of a number of the cyclotomic field, written in `x`;
+    /// `None` when `p` involves anything but the cyclotomic generator.
+    pub fn minimal_polynomial(&self, p: &Poly) -> Option<String> {
+        let (v, _, m) = self.cyclo()?;
+        if !p.contains(v) {
+            return None;
+        }
+        let u = poly_to_upoly(p, v)?;
+        let mp = cyclo::element_min_poly(&u, &m);
+        if mp.is_empty() {
+            return None;
+        }
+        // Integer coefficients: scale by the common denominator and the content.
+        let mut den = BigInt::one();
+        for c in &mp {
+            den = Q::lcm_denoms(&den, &c.denom());
+        }
+        let k = Q::from_big(num_rational::BigRational::from_integer(den));
+        let ints: Vec<Q> = mp.iter().map(|c| c.mul(&k)).collect();
+        let mut g = BigInt::zero();
+        for c in &ints {
+            g = num_integer::Integer::gcd(&g, &c.numer());
+        }
+        let g = Q::from_big(num_rational::BigRational::from_integer(g));
+        let x = self.len() as Var;
+        let terms: Vec<(Q, String)> = ints
+            .iter()
+            .enumerate()
+            .rev()
+            .filter(|(_, c)| !c.is_zero())
+            .map(|(e, c)| {
+                let body = match e {
+                    0 => String::new(),
+                    1 => "x".to_string(),
+                    2 => "x²".to_string(),
+                    3 => "x³".to_string(),
+                    _ => format!("x^{e}"),
+                };
+                (c.div(&g).unwrap_or_else(|| c.clone()), body)
+            })
+            .collect();
+        let _ = x;
+        Some(format_terms(&terms))
+    }
+
     /// Imposes `Σ v² = 1` on free generators `vars` by eliminating the last one. Returns false
     /// when a generator already has a relation (the constraint is then not imposed).
     pub fn impose_unit(&self, vars: &[Var]) -> XResult<bool> {
@@ -471,7 +612,7 @@ impl Ctx {
             }
             let kind = self.gen(v).map(|g| g.kind);
             match kind {
-                Some(GenKind::NumRadical | GenKind::SymRadical) => {}
+                Some(GenKind::NumRadical | GenKind::SymRadical | GenKind::Cyclo { .. }) => {}
                 Some(GenKind::Sign) => out = self.mul(&out, &Poly::var(v))?,
                 _ => {
                     let s = self.sign_of_factor(&Poly::var(v))?;
@@ -514,7 +655,7 @@ impl Ctx {
                 && t.vars().iter().all(|(v, e)| {
                     matches!(
                         d.gens.get(*v as usize).map(|g| &g.kind),
-                        Some(GenKind::NumRadical | GenKind::SymRadical)
+                        Some(GenKind::NumRadical | GenKind::SymRadical | GenKind::Cyclo { .. })
                     ) || (e % 2 == 0
                         && !matches!(
                             d.gens.get(*v as usize).map(|g| &g.kind),
@@ -618,7 +759,7 @@ impl Ctx {
         let d = self.data.borrow();
         p.vars()
             .iter()
-            .all(|v| matches!(d.gens.get(*v as usize), Some(g) if g.kind == GenKind::NumRadical))
+            .all(|v| matches!(d.gens.get(*v as usize), Some(g) if matches!(g.kind, GenKind::NumRadical | GenKind::Cyclo { .. })))
     }
 
     /// The sign generators that occur in `p`.
@@ -654,6 +795,14 @@ impl Ctx {
         let Some(beta) = x.max_var() else {
             return Err(ExactError::DivisionByZero);
         };
+        if let Some((cv, _, m)) = self.cyclo() {
+            if cv == beta {
+                let u = poly_to_upoly(x, cv).ok_or(ExactError::DivisionByZero)?;
+                self.charge((m.len() * m.len()) as u64)?;
+                let inv = cyclo::uinv(&u, &m).ok_or(ExactError::DivisionByZero)?;
+                return upoly_to_poly(&inv, cv);
+            }
+        }
         let b = self.rel_of(beta)?;
         let parts = x.split_var(beta);
         let u = parts.first().cloned().unwrap_or_default();
@@ -698,7 +847,7 @@ impl Ctx {
             .iter()
             .enumerate()
             .filter_map(|(i, g)| match (&g.kind, &g.rel) {
-                (GenKind::Sign, _) => None,
+                (GenKind::Sign | GenKind::Cyclo { .. }, _) => None,
                 (k, Some(r)) => Some((i as Var, r.clone(), *k == GenKind::NumRadical)),
                 _ => None,
             })
@@ -760,6 +909,9 @@ impl Ctx {
             return Ok(Some(Poly::zero()));
         }
         let Some(((beta, b, is_num), lower)) = levels.split_last() else {
+            if self.cyclo().is_some() {
+                return self.sqrt_over_cyclo(x);
+            }
             return Ok(x.try_sqrt_exact()?);
         };
         let beta = *beta;
@@ -808,6 +960,111 @@ impl Ctx {
             }
         }
         Ok(None)
+    }
+
+    /// A square root of `x` in `ℚ(c)[free symbols]`, `c` the cyclotomic generator, up to sign:
+    /// exact for rationals (`√s` lies in `ℚ(cos 2π/N)` exactly when `√p` does for every prime
+    /// `p` of the square-free part of `s`: `8 | N` for 2, `p | N` for odd `p`), for
+    /// polynomials over ℚ (a monic polynomial over ℚ that is a square over the field is a
+    /// square over ℚ, its root being fixed by every automorphism), and for numbers of the
+    /// field: proven not a square when their norm is not a rational square, found when they
+    /// are a rational multiple of the square of one cosine `cos(2πk/N)`. Anything else is an
+    /// error rather than a guess.
+    fn sqrt_over_cyclo(&self, x: &Poly) -> XResult<Option<Poly>> {
+        let Some((cv, n, m)) = self.cyclo() else {
+            return Ok(x.try_sqrt_exact()?);
+        };
+        if x.is_zero() {
+            return Ok(Some(Poly::zero()));
+        }
+        if let Some(q) = x.as_constant() {
+            return self.sqrt_rational_in_cyclo(&q, n);
+        }
+        if !x.contains(cv) {
+            // x = l · m with m monic: a square over the field iff m is one over ℚ and l is a
+            // square in the field.
+            let Some(l) = x.leading().map(|t| t.coeff.clone()) else {
+                return Ok(None);
+            };
+            let Some(inv) = l.inv() else {
+                return Ok(None);
+            };
+            let Some(r) = x.scale(&inv).try_sqrt_exact()? else {
+                return Ok(None);
+            };
+            let Some(sl) = self.sqrt_rational_in_cyclo(&l, n)? else {
+                return Ok(None);
+            };
+            return Ok(Some(self.mul(&r, &sl)?));
+        }
+        if let Some(r) = x.try_sqrt_exact()? {
+            let r = self.reduce(&r)?;
+            if self.mul(&r, &r)? == *x {
+                return Ok(Some(r));
+            }
+        }
+        if let Some(u) = poly_to_upoly(x, cv) {
+            // A number of the field.
+            let norm = cyclo::resultant(&m, &u);
+            if norm.signum() < 0 || norm.sqrt_exact().is_none() {
+                return Ok(None);
+            }
+            let half = n / 2;
+            for k in 0..=half {
+                let t = self.cyclo_cos(k as i64)?;
+                if t.is_zero() {
+                    continue;
+                }
+                let t2 = self.mul(&t, &t)?;
+                // x = q t² for a rational q?
+                let (Some(lx), Some(lt)) = (x.leading(), t2.leading()) else {
+                    continue;
+                };
+                let Some(q) = lx.coeff.div(lt.coeff) else {
+                    continue;
+                };
+                if t2.scale(&q) != *x {
+                    continue;
+                }
+                if let Some(sq) = self.sqrt_rational_in_cyclo(&q, n)? {
+                    return Ok(Some(self.mul(&sq, &t)?));
+                }
+            }
+        }
+        Err(ExactError::Other(format!(
+            "the square root of {} in ℚ(cos(2π/{n})) is not supported (it is not a rational multiple of the square of a cosine of the field)",
+            self.display(x)
+        )))
+    }
+
+    /// `√q` in `ℚ(cos 2π/n)`, if it lies there (up to sign).
+    fn sqrt_rational_in_cyclo(&self, q: &Q, n: u64) -> XResult<Option<Poly>> {
+        if q.signum() < 0 {
+            return Ok(None);
+        }
+        if q.is_zero() {
+            return Ok(Some(Poly::zero()));
+        }
+        // q = (num · den) / den².
+        let s = q.numer() * q.denom();
+        let Some((root, primes)) = cyclo::squarefree_primes(&s) else {
+            return Ok(None);
+        };
+        if !primes.iter().all(|p| cyclo::prime_root_in_field(*p, n)) {
+            return Ok(None);
+        }
+        let mut acc = Poly::constant(Q::from_big(num_rational::BigRational::new(
+            root,
+            q.denom(),
+        )));
+        for p in primes {
+            let mut r = Poly::zero();
+            for (w, k) in cyclo::prime_root_as_cosines(p, n) {
+                r = r.add(&self.cyclo_cos(k as i64)?.scale(&w));
+            }
+            acc = self.mul(&acc, &r)?;
+        }
+        Ok(Some(acc))
     }
 
     /// In a multiquadratic extension, `y` is a square exactly when `y` times the product of
@@ -955,7 +1212,7 @@ impl Ctx {
         let d = self.data.borrow();
         for (v, e) in t.vars() {
             match d.gens.get(v as usize).map(|g| &g.kind) {
-                Some(GenKind::NumRadical | GenKind::SymRadical) => {}
+                Some(GenKind::NumRadical | GenKind::SymRadical | GenKind::Cyclo { .. }) => {}
                 Some(
                     GenKind::Free
                     | GenKind::Cos { .. }
@@ -1063,7 +1320,7 @@ impl Ctx {
     /// `(√6 + √2)/4`; a single term or integer coefficients are shown as they are.
     pub fn display_over_denominator(&self, p: &Poly) -> String {
         let d = self.data.borrow();
-        let terms = display_terms(&d.gens, p);
+        let terms = display_terms_cyclo(&d.gens, d.cyclo.as_ref(), p);
         let mut lcm = BigInt::one();
         for (c, _) in &terms {
             lcm = Q::lcm_denoms(&lcm, &c.denom());
@@ -1079,8 +1336,95 @@ impl Ctx {
     /// Human-readable form of a polynomial, with radicals and symbol names.
     pub fn display(&self, p: &Poly) -> String {
         let d = self.data.borrow();
+        if d.cyclo.is_some() {
+            return format_terms(&display_terms_cyclo(&d.gens, d.cyclo.as_ref(), p)) + &elided(p);
+        }
         display_poly(&d.gens, p)
     }
+}
+
+/// An angle of `k · deg` degrees as written: `20°` when a whole number of degrees, else as a
+/// multiple of π (`π/7`, `3π/7`, `45/2°` for halves of degrees stays in π form: `π/8`).
+pub fn show_turn(deg: &num_rational::BigRational, k: i64) -> String {
+    let a = deg * num_rational::BigRational::from_integer(BigInt::from(k));
+    if a.is_integer() {
+        return format!("{}°", a.numer());
+    }
+    let r = a / num_rational::BigRational::from_integer(BigInt::from(180));
+    let (nu, de) = (r.numer().clone(), r.denom().clone());
+    let num = if nu.is_one() {
+        "π".to_string()
+    } else if (-&nu).is_one() {
+        "-π".to_string()
+    } else {
+        format!("{nu}π")
+    };
+    if de.is_one() {
+        num
+    } else {
+        format!("{num}/{de}")
+    }
+}
+
+/// The terms of `p` as shown, with the powers of the cyclotomic generator `c = cos θ`
+/// rewritten in the basis `1, cos θ, cos 2θ, …` (so `2c² - 1` is shown as `cos(2θ)`).
+fn display_terms_cyclo(
+    gens: &[Gen],
+    cyc: Option<&(Var, u64, std::rc::Rc<cyclo::UPoly>)>,
+    p: &Poly,
+) -> Vec<(Q, String)> {
+    let Some((cv, n, _)) = cyc else {
+        return display_terms(gens, p);
+    };
+    let cv = *cv;
+    if !p.contains(cv) {
+        return display_terms(gens, p);
+    }
+    // Group the terms by the rest of their monomial.
+    let mut groups: Vec<(Vec<(Var, u32)>, cyclo::UPoly)> = Vec::new();
+    for t in p.terms().take(MAX_SHOWN_TERMS) {
+        let e = t.exp(cv) as usize;
+        let rest: Vec<(Var, u32)> = t.vars().into_iter().filter(|(v, _)| *v != cv).collect();
+        let idx = match groups.iter().position(|(r, _)| *r == rest) {
+            Some(i) => i,
+            None => {
+                groups.push((rest, Vec::new()));
+                groups.len() - 1
+            }
+        };
+        let u = &mut groups[idx].1;
+        if u.len() <= e {
+            u.resize(e + 1, Q::ZERO);
+        }
+        u[e] = u[e].add(t.coeff);
+    }
+    // The constant rest first.
+    groups.sort_by_key(|(r, _)| !r.is_empty());
+    let deg = num_rational::BigRational::new(BigInt::from(360), BigInt::from(*n));
+    let mut out = Vec::new();
+    for (rest, u) in groups {
+        let (rc, rbody) = match Poly::monomial(Q::ONE, &rest) {
+            Ok(m) if !rest.is_empty() => display_terms(gens, &m)
+                .into_iter()
+                .next()
+                .unwrap_or((Q::ONE, String::new())),
+            _ => (Q::ONE, String::new()),
+        };
+        for (j, b) in cyclo::to_chebyshev(&u).into_iter().enumerate() {
+            if b.is_zero() {
+                continue;
+            }
+            let mut body = Vec::new();
+            if j > 0 {
+                body.push(format!("cos({})", show_turn(&deg, j as i64)));
+            }
+            if !rbody.is_empty() {
+                body.push(rbody.clone());
+            }
+            out.push((b.mul(&rc), body.join(" ")));
+        }
+    }
+    out
 }
 
 /// The display name of an angle base generator: `cos θ`, `sin(θ/2)`.
@@ -1138,9 +1482,10 @@ fn needs_reduction(gens: &[Gen], p: &Poly) -> bool {
     if p.len() <= 1 && p.as_constant().is_some() || !gens.iter().any(|g| g.rel.is_some()) {
         return false;
     }
-    p.vars()
-        .into_iter()
-        .any(|v| gens.get(v as usize).is_some_and(|g| g.rel.is_some()) && p.degree(v) >= 2)
+    p.vars().into_iter().any(|v| {
+        gens.get(v as usize)
+            .is_some_and(|g| g.rel.is_some() && p.degree(v) >= rel_degree(g))
+    })
 }
 
 fn reduce_with(gens: &[Gen], p: Poly) -> XResult<Poly> {
@@ -1155,10 +1500,14 @@ fn reduce_with(gens: &[Gen], p: Poly) -> XResult<Poly> {
         let Some(rel) = &g.rel else {
             continue;
         };
-        if cur.degree(v) < 2 {
+        if cur.degree(v) < rel_degree(g) {
             continue;
         }
         let parts = cur.split_var(v);
+        if let GenKind::Cyclo { deg, .. } = g.kind {
+            cur = reduce_cyclo(v, deg, rel, &parts)?;
+            continue;
+        }
         let mut acc = Poly::zero();
         let mut rel_pow = Poly::one();
         for (k, c) in parts.iter().enumerate() {
@@ -1177,6 +1526,76 @@ fn reduce_with(gens: &[Gen], p: Poly) -> XResult<Poly> {
         cur = acc;
     }
     Ok(cur)
+}
+
+/// `Σ parts[k] c^k` with every `c^k`, `k ≥ deg`, replaced by its remainder modulo the
+/// relation `c^deg = rel(c)`.
+fn reduce_cyclo(v: Var, deg: u32, rel: &Poly, parts: &[Poly]) -> XResult<Poly> {
+    let d = deg as usize;
+    // rel as a dense polynomial in c; the minimal polynomial is c^d - rel.
+    let mut m: cyclo::UPoly = vec![Q::ZERO; d + 1];
+    for t in rel.terms() {
+        let e = t.exp(v) as usize;
+        if let Some(slot) = m.get_mut(e) {
+            *slot = t.coeff.neg();
+        }
+    }
+    m[d] = Q::ONE;
+    let mut acc = Poly::zero();
+    // c^k mod m, for k from d on.
+    let mut pow: cyclo::UPoly = Vec::new();
+    for (k, c) in parts.iter().enumerate() {
+        if k < d {
+            if !c.is_zero() {
+                acc = acc.try_add(&c.mul(&Poly::var(v).pow(k as u32)?)?)?;
+            }
+            continue;
+        }
+        pow = if k == d {
+            cyclo::urem(&{
+                let mut x = vec![Q::ZERO; d];
+                x.push(Q::ONE);
+                x
+            }, &m)
+        } else {
+            let mut x = vec![Q::ZERO];
+            x.extend(pow.iter().cloned());
+            cyclo::urem(&x, &m)
+        };
+        if c.is_zero() {
+            continue;
+        }
+        acc = acc.try_add(&c.mul(&upoly_to_poly(&pow, v)?)?)?;
+    }
+    Ok(acc)
+}
+
+/// A dense polynomial in `c` as a polynomial in generator `v`.
+pub(crate) fn upoly_to_poly(p: &[Q], v: Var) -> XResult<Poly> {
+    let mut terms = Vec::new();
+    for (k, c) in p.iter().enumerate() {
+        if !c.is_zero() {
+            terms.push((if k == 0 { vec![] } else { vec![(v, k as u32)] }, c.clone()));
+        }
+    }
+    Ok(Poly::from_terms(terms)?)
+}
+
+/// `p` as a dense polynomial in `v`, if `v` is its only generator.
+pub(crate) fn poly_to_upoly(p: &Poly, v: Var) -> Option<cyclo::UPoly> {
+    let mut out: cyclo::UPoly = Vec::new();
+    for t in p.terms() {
+        let vars = t.vars();
+        if vars.iter().any(|(w, _)| *w != v) {
+            return None;
+        }
+        let e = t.exp(v) as usize;
+        if out.len() <= e {
+            out.resize(e + 1, Q::ZERO);
+        }
+        out[e] = out[e].add(t.coeff);
+    }
+    Some(cyclo::trim(out))
 }
 
 /// A closed interval `[lo, hi] / 2^prec`.
@@ -1251,6 +1670,11 @@ fn radical_interval(
     let Some(g) = gens.get(v as usize) else {
         return Err(ExactError::Other("internal: unknown generator".into()));
     };
+    if let GenKind::Cyclo { n, .. } = g.kind {
+        let (lo, hi) = cyclo::cos_interval(n, prec);
+        cache.insert((v, prec), Interval { lo, hi });
+        return Ok(());
+    }
     let Some(rel) = &g.rel else {
         return Err(ExactError::Other(
             "internal: radical without radicand".into(),

@@ -1,8 +1,10 @@
-//! Exact cosines and sines of special angles.
+//! Exact cosines and sines of every rational multiple of π.
 //!
 //! Every multiple of 3° is reached from 18° and 15° by the addition formulas; each halving of
 //! such an angle (22.5°, 7.5°, …) by `cos(x/2) = ±√((1 + cos x)/2)` with the sign from the
-//! quadrant. Anything else (1°, 1 rad) is not expressible by real square roots and is an error.
+//! quadrant: these are shown in radical form. Every other rational angle (20°, 1°, π/7) lies in
+//! the real cyclotomic field `ℚ(cos 2π/N)` ([`super::cyclo`]), which a statement adjoins when
+//! it needs it, with `N` covering all of its angles ([`prepare_field`]).
 
 use super::coeff::Q;
 use super::ctx::{Ctx, ExactError, XResult};
@@ -15,6 +17,27 @@ use num_traits::{Signed, ToPrimitive};
 /// The most halvings of a multiple of 3° that are expanded.
 pub const MAX_HALVINGS: u32 = 8;
 
+/// The largest denominator of the π-coefficients of a statement's angles whose angles are all
+/// multiples of 3° or their halvings (at most [`MAX_HALVINGS`]): `60 · 2^8`.
+const FAMILY_DENOMINATORS: u64 = 60 << MAX_HALVINGS;
+
+/// The largest `N` considered for a field `ℚ(cos 2π/N)`.
+const MAX_ORDER: u64 = 1 << 20;
+
+/// Prepares a statement's context for its angles: `den` is the least common multiple of the
+/// denominators of the π-coefficients (`r` in `r π`) of the angles the statement writes out.
+/// When they are all multiples of 3° and their halvings nothing happens (their values are
+/// radicals); otherwise the cyclotomic field holding all of them is adjoined before anything
+/// else, so that every numeric square root of the statement is taken inside it. A field too
+/// large is not adjoined here; the angles that need it are errors where they are used.
+pub fn prepare_field(ctx: &Ctx, den: u64) {
+    if den == 0 || FAMILY_DENOMINATORS % den == 0 || den > MAX_ORDER {
+        return;
+    }
+    // r π is (r/2) of a turn.
+    let _ = ctx.adjoin_cyclo(super::cyclo::field_for(2 * den));
+}
+
 /// Exact `(cos, sin)` of an angle given in degrees.
 pub fn cos_sin_degrees(ctx: &Ctx, deg: &BigRational) -> XResult<(Poly, Poly)> {
     let full = BigRational::from_integer(BigInt::from(360));
@@ -23,6 +46,56 @@ pub fn cos_sin_degrees(ctx: &Ctx, deg: &BigRational) -> XResult<(Poly, Poly)> {
     if a.is_negative() {
         a += &full;
     }
+    let turn = &a / &full;
+    let m = turn.denom().to_u64().filter(|m| *m <= MAX_ORDER);
+    // In the statement's cyclotomic field when it holds the angle.
+    if let (Some((_, n, _)), Some(m)) = (ctx.cyclo(), m) {
+        if n % m == 0 {
+            return cyclo_cos_sin(ctx, &turn, n);
+        }
+    }
+    if !in_radical_family(&a) {
+        let Some(m) = m else {
+            return Err(ExactError::UnsupportedAngle(format!(
+                "the angle {}° is {} of a turn; angles with a denominator above {MAX_ORDER} are not supported",
+                show_deg(deg),
+                show_deg(&turn)
+            )));
+        };
+        let n = super::cyclo::field_for(m);
+        ctx.adjoin_cyclo(n)?;
+        return cyclo_cos_sin(ctx, &turn, n);
+    }
+    radical_cos_sin(ctx, deg, &a)
+}
+
+/// Whether `a` degrees is a multiple of 3° halved at most [`MAX_HALVINGS`] times.
+fn in_radical_family(a: &BigRational) -> bool {
+    let mut scaled = a / BigRational::from_integer(BigInt::from(3));
+    for _ in 0..=MAX_HALVINGS {
+        if scaled.is_integer() {
+            return true;
+        }
+        scaled *= BigRational::from_integer(BigInt::from(2));
+    }
+    false
+}
+
+/// `(cos, sin)` of `turn` of a full turn in `ℚ(cos 2π/n)`: `cos(2πk/n) = T_k(c)` and
+/// `sin(2πk/n) = cos(2π(n/4 - k)/n)`.
+fn cyclo_cos_sin(ctx: &Ctx, turn: &BigRational, n: u64) -> XResult<(Poly, Poly)> {
+    let k = turn * BigRational::from_integer(BigInt::from(n));
+    let k = k
+        .to_integer()
+        .to_i64()
+        .ok_or_else(|| ExactError::Other("internal: angle index".into()))?;
+    let q = (n / 4) as i64;
+    Ok((ctx.cyclo_cos(k)?, ctx.cyclo_cos(q - k)?))
+}
+
+/// `(cos, sin)` in radical form of `deg` degrees, `a` its value in `[0, 360)`.
+fn radical_cos_sin(ctx: &Ctx, deg: &BigRational, a: &BigRational) -> XResult<(Poly, Poly)> {
+    let a = a.clone();
     // Find m with a · 2^m / 3 an integer.
     let three = BigRational::from_integer(BigInt::from(3));
     let mut m = 0u32;
@@ -43,7 +116,7 @@ pub fn cos_sin_degrees(ctx: &Ctx, deg: &BigRational) -> XResult<(Poly, Poly)> {
     }
     // cos a and sin a from the doubled angle.
     let doubled = &a * BigRational::from_integer(BigInt::from(2));
-    let (c2, _) = cos_sin_degrees(ctx, &doubled)?;
+    let (c2, _) = radical_cos_sin(ctx, &doubled, &(&doubled % BigRational::from_integer(BigInt::from(360))))?;
     let half = Q::ratio(1, 2);
     let cos_abs = ctx.sqrt_numeric(&Poly::one().add(&c2).scale(&half))?;
     let sin_abs = ctx.sqrt_numeric(&Poly::one().sub(&c2).scale(&half))?;
