@@ -220,6 +220,11 @@ impl<'a> Checker<'a> {
         // Every statement starts from the section's context alone.
         self.sec.ctx = Rc::new(self.sec.base.child());
         self.sec.ctx.reset_work();
+        // Angles that are not multiples of 3° (nor halvings of one) put the statement's
+        // numbers into one cyclotomic field, adjoined before anything else.
+        if let Some(d) = self.dens.get(crate::lang::eval::PI_KEY) {
+            crate::exact::trig::prepare_field(&self.sec.ctx, u64::from(*d));
+        }
         self.refresh_nonzero();
         if self.depends_on_failure(st) {
             return;
@@ -852,9 +857,15 @@ impl<'a> Checker<'a> {
                 }
             },
         };
-        let exact = with_ctx(&self.sec.ctx, || {
+        let mut exact = with_ctx(&self.sec.ctx, || {
             show_components(&vals.iter().map(|x| x.display()).collect::<Vec<_>>(), shape)
         });
+        // A number of a cyclotomic field is also given by its minimal polynomial.
+        if let [x] = vals.as_slice() {
+            if let Some(mp) = x.minimal_polynomial() {
+                exact = format!("{exact}, a root of {mp}");
+            }
+        }
         let numeric = vals.iter().all(|x| x.is_numeric());
         let mut conds = Vec::new();
         for x in &vals {

@@ -452,10 +452,7 @@ impl Ctx {
         let turn = num_rational::BigRational::new(BigInt::from(360), BigInt::from(n));
         let v = self.push(Gen {
             name: format!("cos({})", show_turn(&turn, 1)),
-            kind: GenKind::Cyclo {
-                n,
-                deg: d as u32,
-            },
+            kind: GenKind::Cyclo { n, deg: d as u32 },
             rel: Some(rel),
         })?;
         self.data.borrow_mut().cyclo = Some((v, n, std::rc::Rc::new(m)));
@@ -1053,10 +1050,7 @@ impl Ctx {
         if !primes.iter().all(|p| cyclo::prime_root_in_field(*p, n)) {
             return Ok(None);
         }
-        let mut acc = Poly::constant(Q::from_big(num_rational::BigRational::new(
-            root,
-            q.denom(),
-        )));
+        let mut acc = Poly::constant(Q::from_big(num_rational::BigRational::new(root, q.denom())));
         for p in primes {
             let mut r = Poly::zero();
             for (w, k) in cyclo::prime_root_as_cosines(p, n) {
@@ -1366,6 +1360,25 @@ pub fn show_turn(deg: &num_rational::BigRational, k: i64) -> String {
     }
 }
 
+/// `cos(kθ)`, `θ = deg` degrees and `0 ≤ kθ ≤ 180°`, by the smaller of its angles as a cosine
+/// or a sine: `cos(20°)`, `sin(20°)` for `cos(70°)`, `-cos(20°)` for `cos(160°)`.
+fn trig_name(deg: &num_rational::BigRational, k: i64) -> String {
+    let a = deg * num_rational::BigRational::from_integer(BigInt::from(k));
+    let r = |x: i64| num_rational::BigRational::from_integer(BigInt::from(x));
+    let one = num_rational::BigRational::one();
+    let show = |x: &num_rational::BigRational| show_turn(x, 1);
+    if a <= r(60) {
+        format!("cos({})", show(&a))
+    } else if a <= r(90) {
+        format!("sin({})", show(&(r(90) - &a)))
+    } else if a < r(120) {
+        format!("-sin({})", show(&(&a - r(90))))
+    } else {
+        let _ = one;
+        format!("-cos({})", show(&(r(180) - &a)))
+    }
+}
+
 /// The terms of `p` as shown, with the powers of the cyclotomic generator `c = cos θ`
 /// rewritten in the basis `1, cos θ, cos 2θ, …` (so `2c² - 1` is shown as `cos(2θ)`).
 fn display_terms_cyclo(
@@ -1401,6 +1414,30 @@ fn display_terms_cyclo(
     // The constant rest first.
     groups.sort_by_key(|(r, _)| !r.is_empty());
     let deg = num_rational::BigRational::new(BigInt::from(360), BigInt::from(*n));
+    if let [(rest, u)] = groups.as_slice() {
+        // ±cos(2πk/N) itself is shown as the cosine or sine of its angle.
+        if rest.is_empty() && p.len() > 1 {
+            let m = match gens.get(cv as usize).and_then(|g| g.rel.clone()) {
+                Some(_) => cyc.map(|c| c.2.clone()),
+                None => None,
+            };
+            if let Some(m) = m {
+                let b = cyclo::to_chebyshev(u);
+                let nb: cyclo::UPoly = b.iter().map(|x| x.neg()).collect();
+                let table = cyclo::cos_table(*n, &m);
+                for (k, t) in table.iter().enumerate() {
+                    let sign = if *t == b {
+                        1
+                    } else if *t == nb {
+                        -1
+                    } else {
+                        continue;
+                    };
+                    return vec![(Q::int(sign), trig_name(&deg, k as i64))];
+                }
+            }
+        }
+    }
     let mut out = Vec::new();
     for (rest, u) in groups {
         let (rc, rbody) = match Poly::monomial(Q::ONE, &rest) {
@@ -1552,11 +1589,14 @@ fn reduce_cyclo(v: Var, deg: u32, rel: &Poly, parts: &[Poly]) -> XResult<Poly> {
             continue;
         }
         pow = if k == d {
-            cyclo::urem(&{
-                let mut x = vec![Q::ZERO; d];
-                x.push(Q::ONE);
-                x
-            }, &m)
+            cyclo::urem(
+                &{
+                    let mut x = vec![Q::ZERO; d];
+                    x.push(Q::ONE);
+                    x
+                },
+                &m,
+            )
         } else {
             let mut x = vec![Q::ZERO];
             x.extend(pow.iter().cloned());

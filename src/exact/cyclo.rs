@@ -289,6 +289,36 @@ pub fn to_chebyshev(p: &[Q]) -> UPoly {
     out
 }
 
+thread_local! {
+    static COS_TABLES: RefCell<HashMap<u64, std::rc::Rc<Vec<UPoly>>>> = RefCell::new(HashMap::new());
+}
+
+/// `cos(2πk/n)` for `k = 0 … n/2` in the Chebyshev basis of `ℚ(cos 2π/n)` (`m` the minimal
+/// polynomial), remembered per `n`.
+pub fn cos_table(n: u64, m: &[Q]) -> std::rc::Rc<Vec<UPoly>> {
+    if let Some(t) = COS_TABLES.with(|c| c.borrow().get(&n).cloned()) {
+        return t;
+    }
+    let mut out = Vec::new();
+    let mut t0: UPoly = vec![Q::ONE];
+    let mut t1: UPoly = urem(&[Q::ZERO, Q::ONE], m);
+    out.push(to_chebyshev(&urem(&t0, m)));
+    for _ in 1..=n / 2 {
+        out.push(to_chebyshev(&t1));
+        let t2 = urem(
+            &uadd(&umul(&[Q::ZERO, Q::int(2)], &t1), &uscale(&t0, &Q::int(-1))),
+            m,
+        );
+        t0 = t1;
+        t1 = t2;
+    }
+    let t = std::rc::Rc::new(out);
+    COS_TABLES.with(|c| {
+        c.borrow_mut().insert(n, t.clone());
+    });
+    t
+}
+
 /// The minimal polynomial over ℚ of `a` in `ℚ[c]/(m)` (monic, lowest degree first): the first
 /// linear dependency among `1, a, a², …`.
 pub fn element_min_poly(a: &[Q], m: &[Q]) -> UPoly {
@@ -545,7 +575,11 @@ mod tests {
         // cos(2π/8) = √2/2: c² = 1/2.
         assert_eq!(cos_min_poly(8), vec![Q::ratio(-1, 2), Q::ZERO, Q::ONE]);
         for n in [5u64, 7, 12, 36, 360, 28] {
-            assert_eq!(cos_min_poly(n).len() as u64 - 1, euler_phi(n) / 2, "n = {n}");
+            assert_eq!(
+                cos_min_poly(n).len() as u64 - 1,
+                euler_phi(n) / 2,
+                "n = {n}"
+            );
         }
     }
 

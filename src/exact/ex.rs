@@ -212,6 +212,21 @@ impl Ex {
                 let Some(b) = c.gen(beta).and_then(|g| g.rel) else {
                     break;
                 };
+                if c.gen(beta)
+                    .is_some_and(|g| matches!(g.kind, GenKind::Cyclo { .. }))
+                {
+                    // The cyclotomic generator has a relation of higher degree: a denominator
+                    // in the field alone is inverted there.
+                    if !c.is_numeric(&den) {
+                        return Err(ExactError::Other(
+                            "a denominator that mixes the cosine of an angle that is not a multiple of 3° with symbols is not supported".into(),
+                        ));
+                    }
+                    let inv = c.inv_numeric(&den)?;
+                    num = c.mul(&num, &inv)?;
+                    den = Poly::one();
+                    break;
+                }
                 let parts = den.split_var(beta);
                 let u = parts.first().cloned().unwrap_or_default();
                 let v = parts.get(1).cloned().unwrap_or_default();
@@ -392,6 +407,15 @@ impl Ex {
             wrap(show(&f.num), &f.num),
             wrap(show(&f.den), &f.den)
         )
+    }
+
+    /// The minimal polynomial over ℚ of a number of a statement's cyclotomic field (see
+    /// [`Ctx::minimal_polynomial`]); `None` for anything else.
+    pub fn minimal_polynomial(&self) -> Option<String> {
+        let f = self.val.as_ref().ok()?;
+        let c = self.ctx.as_ref()?;
+        let k = f.den.as_constant()?.inv()?;
+        c.minimal_polynomial(&f.num.scale(&k))
     }
 
     /// A number whose square needs fewer radicals is shown as the root of its square:

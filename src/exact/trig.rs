@@ -116,7 +116,11 @@ fn radical_cos_sin(ctx: &Ctx, deg: &BigRational, a: &BigRational) -> XResult<(Po
     }
     // cos a and sin a from the doubled angle.
     let doubled = &a * BigRational::from_integer(BigInt::from(2));
-    let (c2, _) = radical_cos_sin(ctx, &doubled, &(&doubled % BigRational::from_integer(BigInt::from(360))))?;
+    let (c2, _) = radical_cos_sin(
+        ctx,
+        &doubled,
+        &(&doubled % BigRational::from_integer(BigInt::from(360))),
+    )?;
     let half = Q::ratio(1, 2);
     let cos_abs = ctx.sqrt_numeric(&Poly::one().add(&c2).scale(&half))?;
     let sin_abs = ctx.sqrt_numeric(&Poly::one().sub(&c2).scale(&half))?;
@@ -270,11 +274,38 @@ mod tests {
     }
 
     #[test]
-    fn unsupported_angles_are_errors() {
+    fn angles_beyond_the_largest_field_are_errors() {
         let ctx = Ctx::new();
+        // 1/7° is 1/2520 of a turn: degree φ(2520)/2 = 288.
         assert!(matches!(
-            cos_sin_degrees(&ctx, &deg(1, 1)),
+            cos_sin_degrees(&ctx, &deg(1, 7)),
             Err(ExactError::UnsupportedAngle(_))
         ));
+    }
+
+    #[test]
+    fn one_degree_is_exact_in_the_cyclotomic_field() {
+        let ctx = Ctx::new();
+        let (c, s) = cos_sin_degrees(&ctx, &deg(1, 1)).unwrap();
+        check_unit(&ctx, &c, &s);
+        assert_eq!(ctx.to_f64(&c), 1f64.to_radians().cos());
+        // cos 20° = 4 cos³ 20°... : 8 cos³(20°) - 6 cos(20°) - 1 = 0.
+        let (c20, _) = cos_sin_degrees(&ctx, &deg(20, 1)).unwrap();
+        let c3 = ctx.mul(&ctx.mul(&c20, &c20).unwrap(), &c20).unwrap();
+        let z = c3
+            .scale(&Q::int(8))
+            .sub(&c20.scale(&Q::int(6)))
+            .sub(&Poly::one());
+        assert!(ctx.reduce(&z).unwrap().is_zero());
+        assert_eq!(ctx.display(&c20), "cos(20°)");
+        assert_eq!(ctx.minimal_polynomial(&c20).unwrap(), "8 x³ - 6 x - 1");
+        // The 3° family in the same field: cos 30° = √3/2, and √3 taken in the field.
+        let (c30, _) = cos_sin_degrees(&ctx, &deg(30, 1)).unwrap();
+        let r3 = ctx.sqrt_numeric(&Poly::int(3)).unwrap();
+        assert_eq!(c30.scale(&Q::int(2)), r3);
+        // √7 is not in ℚ(cos 2π/360): a radical above the field, positive.
+        let r7 = ctx.sqrt_numeric(&Poly::int(7)).unwrap();
+        assert_eq!(ctx.sign(&r7.sub(&c20)).unwrap(), 1);
+        assert_eq!(ctx.mul(&r7, &r7).unwrap(), Poly::int(7));
     }
 }

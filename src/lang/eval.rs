@@ -1443,6 +1443,10 @@ fn geom_err(g: GeomError, span: Span) -> EvalError {
     err(span, kind, g.to_string())
 }
 
+/// The key under which [`angle_coefficients`] (and so the statement's angle scan) records
+/// the coefficient of π of an angle's constant part; no name can be written so.
+pub const PI_KEY: &str = "π";
+
 /// Syntactic scan of an angle expression: the coefficient of each angle name when the
 /// expression is a rational combination of names, numbers and π (`θ/2`, `α + γ`, `2θ`).
 pub fn angle_coefficients(
@@ -1476,7 +1480,18 @@ pub fn angle_coefficients(
             }
             Some(BTreeMap::new())
         }
-        ExprKind::Number(_) | ExprKind::Pi | ExprKind::Degrees(_) => Some(BTreeMap::new()),
+        // The constant part is recorded under [`PI_KEY`] as its coefficient of π, so that the
+        // scan also sees the denominators of numeric angles.
+        ExprKind::Pi => Some(
+            [(PI_KEY.to_string(), BigRational::one())]
+                .into_iter()
+                .collect(),
+        ),
+        ExprKind::Degrees(x) => Some(match rational_literal(x) {
+            Some(q) if !q.is_zero() => [(PI_KEY.to_string(), q / rat(180))].into_iter().collect(),
+            _ => BTreeMap::new(),
+        }),
+        ExprKind::Number(_) => Some(BTreeMap::new()),
         ExprKind::Neg(x) => angle_coefficients(x, env, depth + 1)
             .map(|m| m.into_iter().map(|(k, v)| (k, -v)).collect()),
         ExprKind::Binary {
