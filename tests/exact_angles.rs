@@ -1,0 +1,168 @@
+//! Exact cosines and sines of rational-degree angles against an independent reference: for
+//! random angles `p/q` degrees (`q ≤ 360`), the exact `cos` and `sin` (in the 3° family's
+//! radicals or in a cyclotomic field) must round to the same `f64` as a 70-digit decimal
+//! fixed-point evaluation (π by Machin's formula, then the Taylor series, both with explicit
+//! error bounds), whenever that reference is not within its error of a rounding boundary.
+//! Angles whose field is larger than the supported degree must be errors, never panics.
+
+use num_bigint::BigInt;
+use num_integer::Integer;
+use num_rational::BigRational;
+use num_traits::{One, Signed, Zero};
+use quatlab::exact::ctx::{Ctx, ExactError};
+use quatlab::exact::cyclo::{euler_phi, MAX_DEGREE};
+use quatlab::exact::trig::cos_sin_degrees;
+
+const DIGITS: u32 = 70;
+
+fn scale() -> BigInt {
+    BigInt::from(10).pow(DIGITS)
+}
+
+/// `atan(1/x) · 10^DIGITS`, each term truncated (error below one unit per term).
+fn atan_inv(x: i64) -> (BigInt, i64) {
+    let s = scale();
+    let x2 = BigInt::from(x * x);
+    let mut p = &s / BigInt::from(x);
+    let mut sum = BigInt::zero();
+    let mut k = 0i64;
+    while !p.is_zero() {
+        let t = &p / BigInt::from(2 * k + 1);
+        if k % 2 == 0 {
+            sum += t;
+        } else {
+            sum -= t;
+        }
+        p /= &x2;
+        k += 1;
+    }
+    (sum, 2 * k + 2)
+}
+
+/// `(cos, sin)` of `deg` degrees as `10^DIGITS`-scaled integers with an error bound.
+fn reference(deg: &BigRational) -> (BigInt, BigInt, BigInt) {
+    let s = scale();
+    let (a, ea) = atan_inv(5);
+    let (b, eb) = atan_inv(239);
+    let pi = a * 16 - b * 4;
+    let epi = 16 * ea + 4 * eb;
+    // Reduce into [0, 360).
+    let full = BigRational::from_integer(BigInt::from(360));
+    let mut d = deg % &full;
+    if d.is_negative() {
+        d += &full;
+    }
+    // x = d π / 180 in fixed point.
+    let num: BigInt = &pi * d.numer();
+    let x = Integer::div_floor(&num, &(d.denom() * BigInt::from(180)));
+    let ex = BigInt::from(epi) * 2 + 2;
+    // Taylor series of cos and sin at x (x < 7); terms truncated.
+    let mut term = s.clone();
+    let mut cos = BigInt::zero();
+    let mut sin = BigInt::zero();
+    let mut k = 0u32;
+    while !term.is_zero() || k < 4 {
+        match k % 4 {
+            0 => cos += &term,
+            1 => sin += &term,
+            2 => cos -= &term,
+            _ => sin -= &term,
+        }
+        k += 1;
+        term = &term * &x / &s / BigInt::from(k);
+    }
+    // The truncation errors (one unit per term, growing through the recurrence by at most the
+    // largest x^k/k!, below 1000) and the error in x (|d cos/dx| ≤ 1).
+    let err = BigInt::from(1000 * (k as i64 + 10)) + ex;
+    (cos, sin, err)
+}
+
+/// The correctly rounded `f64` of `v · 10^-DIGITS`, if `v ± err` round the same way.
+fn rounded(v: &BigInt, err: &BigInt) -> Option<f64> {
+    let show = |x: &BigInt| -> f64 {
+        let neg = x.is_negative();
+        let digits = x.abs().to_string();
+        let d = DIGITS as usize;
+        let txt = if digits.len() > d {
+            format!("{}.{}", &digits[..digits.len() - d], &digits[digits.len() - d..])
+        } else {
+            format!("0.{}{}", "0".repeat(d - digits.len()), digits)
+        };
+        let f: f64 = txt.parse().unwrap_or(f64::NAN);
+        if neg {
+            -f
+        } else {
+            f
+        }
+    };
+    let lo = show(&(v - err));
+    let hi = show(&(v + err));
+    (lo == hi).then_some(lo)
+}
+
+/// The degree of the field an angle of `deg` degrees needs.
+fn field_degree(deg: &BigRational) -> u64 {
+    let turn = deg / BigRational::from_integer(BigInt::from(360));
+    let m: u64 = turn.denom().try_into().unwrap_or(u64::MAX);
+    let n = m.lcm(&4);
+    euler_phi(n) / 2
+}
+
+#[test]
+fn exact_cosines_round_like_a_70_digit_reference() {
+    let mut seed: u64 = 0x5eed_a9_1e5;
+    let mut next = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        seed >> 33
+    };
+    let mut checked = 0;
+    let mut too_large = 0;
+    let mut exact_ties = 0;
+    while checked < 120 {
+        let q = (next() % 360 + 1) as i64;
+        let p = (next() % 2000) as i64 - 1000;
+        let deg = BigRational::new(BigInt::from(p), BigInt::from(q));
+        let ctx = Ctx::new();
+        let got = cos_sin_degrees(&ctx, &deg);
+        if field_degree(&deg) > MAX_DEGREE {
+            // Unless the angle is in the 3° family (radicals need no field).
+            if let Err(e) = &got {
+                assert!(matches!(e, ExactError::UnsupportedAngle(_)), "{e}");
+                too_large += 1;
+                continue;
+            }
+        }
+        let (c, s) = got.unwrap_or_else(|e| panic!("{p}/{q}°: {e}"));
+        let (rc, rs, err) = reference(&deg);
+        for (name, exact, r) in [("cos", &c, &rc), ("sin", &s, &rs)] {
+            let Some(want) = rounded(r, &err) else {
+                exact_ties += 1;
+                continue;
+            };
+            let have = ctx.to_f64(exact);
+            // -0.0 and 0.0 are the same value.
+            assert!(
+                have == want,
+                "{name}({p}/{q}°): exact rounds to {have:e}, the reference to {want:e}"
+            );
+        }
+        checked += 1;
+    }
+    assert!(too_large > 0, "some sampled angles need fields above the limit");
+    eprintln!("{checked} angles checked, {too_large} beyond the field limit, {exact_ties} values at a rounding tie of the reference");
+}
+
+#[test]
+fn the_reference_is_accurate() {
+    // cos 60° = 1/2 exactly, sin 30° = 1/2.
+    let (c, _, err) = reference(&BigRational::from_integer(BigInt::from(60)));
+    let half = scale() / 2;
+    let d: BigInt = &c - &half;
+    assert!(d.abs() <= err);
+    let (_, s, err) = reference(&BigRational::from_integer(BigInt::from(30)));
+    let d: BigInt = &s - &half;
+    assert!(d.abs() <= err);
+    assert!(err < BigInt::from(10).pow(10) && err > BigInt::one());
+}
