@@ -19,6 +19,7 @@ time kept. The ratio column is quatlab time / peer time (below 1 means quatlab i
     python3 benches/peers.py                 # everything (SymPy expand only for W1 n <= 5)
     python3 benches/peers.py --quick         # W1 n <= 6, W2 n <= 8, shorter timeouts
     python3 benches/peers.py --timeout 300   # per-measurement timeout in seconds
+    python3 benches/peers.py --cyclo         # SymPy on the cyclotomic values of W6/W7
 """
 
 import argparse
@@ -182,7 +183,46 @@ def fmt_r(q, p):
     return f"{r:.3g}" if r >= 0.01 else f"{r:.2e}"
 
 
+def cyclo_peers():
+    """SymPy on the values of W6/W7: minimal_polynomial and nsimplify of the same identities."""
+    import sympy as sp
+    x = sp.Symbol("x")
+    d = sp.pi / 180
+    c = lambda a: sp.cos(a * d)
+    s = lambda a: sp.sin(a * d)
+    t = lambda a: sp.tan(a * d)
+    w7 = [
+        c(20) * c(40) * c(80) - sp.Rational(1, 8),
+        8 * c(20) ** 3 - 6 * c(20) - 1,
+        t(20) * t(40) * t(80) - sp.sqrt(3),
+        s(10) * s(50) * s(70) - sp.Rational(1, 8),
+        c(20) - c(40) - c(80),
+        s(20) * s(40) * s(80) - sp.sqrt(3) / 8,
+        1 / c(10) ** 2 + 1 / c(50) ** 2 + 1 / c(70) ** 2 - 12,
+    ]
+    t0 = time.perf_counter()
+    mp = sp.minimal_polynomial(sp.cos(sp.pi / 9), x)
+    t1 = time.perf_counter()
+    print(f"sympy minimal_polynomial(cos(pi/9)) = {mp}: {t1 - t0:.3f} s")
+    t0 = time.perf_counter()
+    ok = [sp.minimal_polynomial(e, x) == x for e in w7]
+    t1 = time.perf_counter()
+    print(f"sympy minimal_polynomial(lhs - rhs) == x on {len(w7)} W7 identities: {sum(ok)} decided zero, {t1 - t0:.3f} s")
+    t0 = time.perf_counter()
+    ns = [sp.nsimplify(sp.N(e, 50), tolerance=1e-40) == 0 for e in w7]
+    t1 = time.perf_counter()
+    print(f"sympy nsimplify (50 digits, numeric only) on {len(w7)} W7 identities: {sum(ns)} zero, {t1 - t0:.3f} s")
+    rz = sp.Matrix([[c(1), -s(1), 0], [s(1), c(1), 0], [0, 0, 1]])
+    t0 = time.perf_counter()
+    e = sp.minimal_polynomial((rz ** 360)[0, 0] - 1, x)
+    t1 = time.perf_counter()
+    print(f"sympy minimal_polynomial(R_z(1°)^360[0,0] - 1) = {e}: {t1 - t0:.3f} s")
+
+
 def main():
+    if "--cyclo" in sys.argv:
+        cyclo_peers()
+        return
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--one", nargs=3, metavar=("PEER", "WORK", "N"), help=argparse.SUPPRESS)
     ap.add_argument("--quick", action="store_true", help="W1 n <= 6, W2 n <= 8, timeout 60 s")

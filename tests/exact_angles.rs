@@ -84,7 +84,11 @@ fn rounded(v: &BigInt, err: &BigInt) -> Option<f64> {
         let digits = x.abs().to_string();
         let d = DIGITS as usize;
         let txt = if digits.len() > d {
-            format!("{}.{}", &digits[..digits.len() - d], &digits[digits.len() - d..])
+            format!(
+                "{}.{}",
+                &digits[..digits.len() - d],
+                &digits[digits.len() - d..]
+            )
         } else {
             format!("0.{}{}", "0".repeat(d - digits.len()), digits)
         };
@@ -150,7 +154,10 @@ fn exact_cosines_round_like_a_70_digit_reference() {
         }
         checked += 1;
     }
-    assert!(too_large > 0, "some sampled angles need fields above the limit");
+    assert!(
+        too_large > 0,
+        "some sampled angles need fields above the limit"
+    );
     eprintln!("{checked} angles checked, {too_large} beyond the field limit, {exact_ties} values at a rounding tie of the reference");
 }
 
