@@ -2,7 +2,7 @@
 //! context) and the `f64` domain (values at a point) run the same code.
 
 pub use super::angles::{
-    angle_coefficients, collect_names, for_each_child, scan_angle_denominators,
+    angle_coefficients, collect_names, for_each_child, scan_angle_denominators, PI_KEY,
 };
 use super::ast::{BinOp, DeclKind, Expr, ExprKind, Func, NormStyle, QuatUnit};
 use super::diag::Span;
