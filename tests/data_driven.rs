@@ -28,7 +28,14 @@ fn expectation(path: &Path) -> String {
 
 fn check_one(path: &Path) -> String {
     let expect = expectation(path);
-    let t = check_path(Path::new(&rel(path)));
+    // The snapshots pin what stops a runaway statement. The work and memory limits are
+    // deterministic; the clock is not (a loaded machine reaches 10 s first), so the time limit
+    // is raised here, and a statement the snapshot shows stopped by memory stays so.
+    let limits = quatlab::budget::Limits {
+        max_time: std::time::Duration::from_secs(120),
+        ..quatlab::budget::limits()
+    };
+    let t = quatlab::budget::with_limits(limits, || check_path(Path::new(&rel(path))));
     let code = exit_code(std::slice::from_ref(&t));
     let has = |v: Verdict| t.steps().any(|s| s.verdict == v);
     match expect.as_str() {

@@ -1,6 +1,7 @@
 //! Exact numbers: polynomials over ℚ modulo relations, square roots in towers, signs.
 pub mod coeff;
 pub mod ctx;
+pub mod diff;
 pub mod ex;
 pub mod float;
 pub mod point;

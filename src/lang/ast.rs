@@ -458,11 +458,17 @@ pub enum Func {
     Inverse,
     /// `norm(x)`.
     Norm,
+    /// `diff(E, x)`: the derivative with respect to a declared scalar or angle (radians).
+    Diff,
+    /// `jacobian(V, [x1, …])`: the matrix of partial derivatives.
+    Jacobian,
+    /// `rank(M)`: the rank of a matrix on the assumption set.
+    Rank,
 }
 
 impl Func {
     /// Every builtin function.
-    pub const ALL: [Func; 25] = [
+    pub const ALL: [Func; 28] = [
         Func::Sin,
         Func::Cos,
         Func::Tan,
@@ -488,6 +494,9 @@ impl Func {
         Func::SlerpShortest,
         Func::Inverse,
         Func::Norm,
+        Func::Diff,
+        Func::Jacobian,
+        Func::Rank,
     ];
 
     /// The function's name as written in source.
@@ -518,6 +527,9 @@ impl Func {
             Func::SlerpShortest => "slerp_shortest",
             Func::Inverse => "inverse",
             Func::Norm => "norm",
+            Func::Diff => "diff",
+            Func::Jacobian => "jacobian",
+            Func::Rank => "rank",
         }
     }
 
@@ -529,7 +541,7 @@ impl Func {
     /// The number of arguments the function takes.
     pub fn arity(self) -> usize {
         match self {
-            Func::Dot | Func::Cross | Func::AxisAngle => 2,
+            Func::Dot | Func::Cross | Func::AxisAngle | Func::Diff | Func::Jacobian => 2,
             Func::Lerp | Func::Slerp | Func::SlerpShortest => 3,
             _ => 1,
         }

@@ -1,6 +1,6 @@
 //! The two evaluation domains: exact (generators of a context) and `f64` (values at a point).
 
-use super::eval::{AngleVal, Domain, Value};
+use super::eval::{AngleVal, DiffMode, DiffVar, Domain, Value};
 use crate::exact::coeff::Q;
 use crate::exact::ctx::Ctx;
 use crate::exact::ex::Ex;
@@ -87,6 +87,144 @@ fn trig_of(
 
 impl Domain for ExactDomain {
     type S = Ex;
+
+    fn diff_mode(&self) -> DiffMode {
+        DiffMode::Exact
+    }
+
+    fn diff(&mut self, x: &Ex, var: &DiffVar) -> Result<Ex, String> {
+        let wrt = if var.angle {
+            crate::exact::diff::Wrt::Angle(&var.name)
+        } else {
+            crate::exact::diff::Wrt::Symbol(&var.name)
+        };
+        let d = crate::exact::diff::derivative(x, wrt);
+        match d.err() {
+            Some(e) => Err(e.to_string()),
+            None => Ok(d),
+        }
+    }
+
+    fn subst_var(&mut self, x: &Ex, var: &DiffVar, img: &Value<Ex>) -> Result<Ex, String> {
+        use crate::exact::ctx::GenKind;
+        let as_poly = |e: &Ex| -> Result<crate::exact::poly::Poly, String> {
+            if let Some(m) = e.err() {
+                return Err(m.to_string());
+            }
+            let (Some(n), Some(d)) = (e.num(), e.den()) else {
+                return Err("no value".into());
+            };
+            match d.as_constant().and_then(|c| c.inv()) {
+                Some(ic) => Ok(n.scale(&ic)),
+                None => Err(format!(
+                    "the value substituted for {} after differentiating is not a polynomial",
+                    var.name
+                )),
+            }
+        };
+        let mut images = HashMap::new();
+        for (i, g) in self.ctx.gens().iter().enumerate() {
+            let v = i as crate::exact::poly::Var;
+            let image = match (&g.kind, img) {
+                (GenKind::Free, Value::Scalar(s)) if !var.angle && g.name == var.name => {
+                    as_poly(s)?
+                }
+                (GenKind::Cos { angle, den }, Value::Angle(a)) if var.angle && *angle == var.name => {
+                    let part = a.scale(&BigRational::new(1.into(), BigInt::from(*den)));
+                    as_poly(&self.trig(&part)?.0)?
+                }
+                (GenKind::Sin { angle, den, .. }, Value::Angle(a))
+                    if var.angle && *angle == var.name =>
+                {
+                    let part = a.scale(&BigRational::new(1.into(), BigInt::from(*den)));
+                    as_poly(&self.trig(&part)?.1)?
+                }
+                (GenKind::AngleValue { angle }, Value::Angle(a)) if var.angle && *angle == var.name => {
+                    as_poly(&self.angle_scalar(a)?)?
+                }
+                (GenKind::Free | GenKind::Cos { .. } | GenKind::Sin { .. } | GenKind::AngleValue { .. }, _)
+                    if g.name == var.name
+                        || matches!(&g.kind, GenKind::Cos { angle, .. } | GenKind::Sin { angle, .. } | GenKind::AngleValue { angle } if *angle == var.name) =>
+                {
+                    return Err(format!(
+                        "{} is replaced by a value of another kind; it cannot be substituted after differentiating",
+                        var.name
+                    ))
+                }
+                _ => continue,
+            };
+            images.insert(v, image);
+        }
+        let out = x.substitute(&|v| images.get(&v).cloned());
+        match out.err() {
+            Some(e) => Err(e.to_string()),
+            None => Ok(out),
+        }
+    }
+
+    fn rank(&mut self, m: &Mat<Ex>) -> Result<Ex, String> {
+        use crate::exact::ex::ZeroDecision;
+        let (rows, cols) = m.shape();
+        let mut a: Vec<Vec<Ex>> = m.row_slices().map(<[Ex]>::to_vec).collect();
+        let mut rank = 0usize;
+        let mut conds: Vec<crate::exact::poly::Poly> = Vec::new();
+        for col in 0..cols {
+            let mut pivot = None;
+            for (r, row) in a.iter().enumerate().skip(rank) {
+                match row[col].zero_decision() {
+                    Ok(ZeroDecision::Zero) => {}
+                    Ok(ZeroDecision::NonZero) => {
+                        pivot = Some(r);
+                        break;
+                    }
+                    Ok(ZeroDecision::SignDependent { .. }) => {
+                        return Err("the rank depends on the sign of a square root".into())
+                    }
+                    Err(e) => return Err(e.to_string()),
+                }
+            }
+            let Some(p) = pivot else { continue };
+            a.swap(rank, p);
+            let pv = a[rank][col].clone();
+            if !pv.is_numeric() {
+                if let Some(n) = pv.num() {
+                    if !conds.contains(n) {
+                        conds.push(n.clone());
+                    }
+                }
+                for c in pv.conds() {
+                    if !conds.contains(c) {
+                        conds.push(c.clone());
+                    }
+                }
+            }
+            for r in rank + 1..rows {
+                let f = a[r][col].clone().div(pv.clone());
+                for c in col..cols {
+                    let v = a[r][c].clone() - f.clone() * a[rank][c].clone();
+                    a[r][c] = v;
+                }
+            }
+            rank += 1;
+        }
+        // The rank is `rank` exactly where some `rank`-minor is nonzero, that is where the sum
+        // of the squares of the minors is; a single nonzero minor is the condition itself, and
+        // a nonzero numeric minor means the rank holds everywhere. Large matrices keep the
+        // pivots as the (sufficient) condition.
+        let mc = minor_condition(m, rank);
+        if let Some(minor_cond) = mc {
+            conds = minor_cond;
+        }
+        for x in m.entries() {
+            for c in x.conds() {
+                if !conds.contains(c) {
+                    conds.push(c.clone());
+                }
+            }
+        }
+        let r = Ex::poly(&self.ctx, crate::exact::poly::Poly::int(rank as i64));
+        Ok(r.with_conds(&conds))
+    }
 
     fn component(&mut self, name: &str, group: &[String]) -> Result<Ex, String> {
         for g in group {
@@ -212,6 +350,89 @@ impl Domain for ExactDomain {
     }
 }
 
+/// The index sets of size `k` of `0..n`, in order.
+fn subsets(n: usize, k: usize) -> Vec<Vec<usize>> {
+    let mut out = Vec::new();
+    let mut cur = Vec::new();
+    fn go(start: usize, n: usize, k: usize, cur: &mut Vec<usize>, out: &mut Vec<Vec<usize>>) {
+        if cur.len() == k {
+            out.push(cur.clone());
+            return;
+        }
+        for i in start..n {
+            cur.push(i);
+            go(i + 1, n, k, cur, out);
+            cur.pop();
+        }
+    }
+    go(0, n, k, &mut cur, &mut out);
+    out
+}
+
+/// The determinant of the submatrix of `m` on `rows` × `cols`, by expansion along the first row.
+fn minor(m: &Mat<Ex>, rows: &[usize], cols: &[usize]) -> Ex {
+    let entry = |r: usize, c: usize| m.get(r + 1, c + 1).cloned().unwrap_or_else(Ex::zero);
+    match (rows.split_first(), cols.len()) {
+        (None, _) => Ex::one(),
+        (Some((&r, _)), 1) => entry(r, cols[0]),
+        (Some((&r, rest)), _) => {
+            let mut acc = Ex::zero();
+            for (j, &c) in cols.iter().enumerate() {
+                let a = entry(r, c);
+                if a.num().is_some_and(crate::exact::poly::Poly::is_zero) {
+                    continue;
+                }
+                let others: Vec<usize> = cols.iter().copied().filter(|&x| x != c).collect();
+                let t = a * minor(m, rest, &others);
+                acc = if j % 2 == 0 { acc + t } else { acc - t };
+            }
+            acc
+        }
+    }
+}
+
+/// The exact condition under which a matrix of generic rank `rank` has that rank (`None` when
+/// there are too many minors to list, or a minor cannot be computed).
+fn minor_condition(m: &Mat<Ex>, rank: usize) -> Option<Vec<crate::exact::poly::Poly>> {
+    use crate::exact::ex::ZeroDecision;
+    if rank == 0 {
+        return Some(Vec::new());
+    }
+    let (rows, cols) = m.shape();
+    let rs = subsets(rows, rank);
+    let cs = subsets(cols, rank);
+    if rank > 4 || rs.len() * cs.len() > 400 {
+        return None;
+    }
+    let mut nonzero = Vec::new();
+    for r in &rs {
+        for c in &cs {
+            let d = minor(m, r, c);
+            match d.zero_decision() {
+                Ok(ZeroDecision::Zero) => {}
+                Ok(ZeroDecision::NonZero) => {
+                    if d.is_numeric() {
+                        return Some(Vec::new());
+                    }
+                    nonzero.push(d);
+                }
+                _ => return None,
+            }
+        }
+    }
+    let cond = match nonzero.len() {
+        0 => return None,
+        1 => nonzero.pop()?,
+        _ => nonzero
+            .iter()
+            .fold(Ex::zero(), |acc, d| acc + d.clone() * d.clone()),
+    };
+    if cond.is_numeric() {
+        return Some(Vec::new());
+    }
+    Some(cond.num().cloned().into_iter().collect())
+}
+
 /// `f64` evaluation at a point.
 pub struct F64Domain {
     /// Component values by generator name.
@@ -243,6 +464,42 @@ impl F64Domain {
 
 impl Domain for F64Domain {
     type S = f64;
+
+    fn diff_mode(&self) -> DiffMode {
+        DiffMode::Numeric
+    }
+
+    fn var_value(&self, var: &DiffVar) -> Option<f64> {
+        if var.angle {
+            let d = self.dens.get(&var.name).copied().unwrap_or(1);
+            self.angles
+                .get(&(var.name.clone(), d))
+                .or_else(|| self.values.get(&var.name))
+                .copied()
+        } else {
+            self.values.get(&var.name).copied()
+        }
+    }
+
+    fn set_var_value(&mut self, var: &DiffVar, v: f64) {
+        if var.angle {
+            let d = self.dens.get(&var.name).copied().unwrap_or(1);
+            for ((a, _), x) in self.angles.iter_mut() {
+                if *a == var.name {
+                    *x = v;
+                }
+            }
+            self.angles.insert((var.name.clone(), d), v);
+        }
+        self.values.insert(var.name.clone(), v);
+    }
+
+    fn rank(&mut self, m: &Mat<f64>) -> Result<f64, String> {
+        let (r, c) = m.shape();
+        let a = nalgebra::DMatrix::from_row_slice(r, c, m.entries());
+        let scale = m.entries().iter().fold(1.0f64, |acc, x| acc.max(x.abs()));
+        Ok(a.rank(1e-9 * scale) as f64)
+    }
 
     fn component(&mut self, name: &str, _group: &[String]) -> Result<f64, String> {
         // A symbol the exact evaluation never created has no value at the point: it does not

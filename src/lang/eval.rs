@@ -6,6 +6,9 @@ pub use super::angles::{
 };
 use super::ast::{BinOp, DeclKind, Expr, ExprKind, Func, NormStyle, QuatUnit};
 use super::diag::Span;
+pub use calculus::{DiffMode, DiffVar};
+
+mod calculus;
 pub use super::env::Env;
 use super::value::{index, map_branches, neg, to_quat, transpose};
 pub use super::value::{kind_name, visit_scalars, AngleVal, Value};
@@ -75,6 +78,33 @@ pub trait Domain {
     /// Whether the robust extraction must split into its four branches (symbolic matrices).
     fn robust(&mut self, m: &Mat<Self::S>) -> Result<Value<Self::S>, GeomError> {
         geom::quat_from_matrix_robust(m).map(Value::Quat)
+    }
+    /// How this domain takes derivatives.
+    fn diff_mode(&self) -> DiffMode {
+        DiffMode::Unsupported
+    }
+    /// The exact derivative of `x` with respect to `var` ([`DiffMode::Exact`]).
+    fn diff(&mut self, _x: &Self::S, _var: &DiffVar) -> Result<Self::S, String> {
+        Err("derivatives are not taken in this domain".into())
+    }
+    /// `x` with `var` replaced by `img`, after differentiation ([`DiffMode::Exact`]).
+    fn subst_var(
+        &mut self,
+        _x: &Self::S,
+        _var: &DiffVar,
+        _img: &Value<Self::S>,
+    ) -> Result<Self::S, String> {
+        Err("derivatives are not taken in this domain".into())
+    }
+    /// The value of a variable at the point ([`DiffMode::Numeric`]).
+    fn var_value(&self, _var: &DiffVar) -> Option<f64> {
+        None
+    }
+    /// Moves a variable to another value ([`DiffMode::Numeric`]).
+    fn set_var_value(&mut self, _var: &DiffVar, _v: f64) {}
+    /// The rank of a matrix, carrying the conditions under which it holds.
+    fn rank(&mut self, _m: &Mat<Self::S>) -> Result<Self::S, String> {
+        Err("the rank is not computed in this domain".into())
     }
 }
 
@@ -1169,6 +1199,9 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                     )),
                 }
             }
+            Func::Diff => self.diff_call(a0, &args[1], span),
+            Func::Jacobian => self.jacobian_call(a0, &args[1], span),
+            Func::Rank => self.rank_call(a0, span),
             Func::Norm => {
                 let v = self.eval(a0)?;
                 let n2 = self.norm2(v, a0.span)?;

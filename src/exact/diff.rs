@@ -1,0 +1,163 @@
+//! Derivatives of exact values.
+//!
+//! Differentiation with respect to a free symbol or an angle is a derivation `D` of the tower:
+//! it is fixed by its values on the generators, and it is well defined on the quotient ring
+//! because it maps every relation `g² = r` into the ideal (`D(g² - r) = 2 g D(g) - D(r)`, which
+//! vanishes for the values below). For an angle θ with base `c = cos(θ/d)`, `s = sin(θ/d)`:
+//! `D(c) = -s/d`, `D(s) = c/d`, and the angle used as a plain number has `D = 1`. A symbolic
+//! radical `g = √r` has `D(g) = D(r) / (2 g)` (with the side condition `r ≠ 0` the division
+//! records), the last component of a unit vector `x_n` has `D(x_n) = -Σ x_i D(x_i) / x_n`, and
+//! numeric radicals and unknown signs are constants.
+
+use super::coeff::Q;
+use super::ctx::{Ctx, ExactError, GenKind};
+use super::ex::Ex;
+use super::poly::{Poly, Var};
+use crate::scalar::Scalar;
+use std::collections::HashMap;
+use std::rc::Rc;
+
+/// What a derivative is taken with respect to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Wrt<'a> {
+    /// A free real symbol (the name of a declared scalar).
+    Symbol(&'a str),
+    /// A declared angle (in radians).
+    Angle(&'a str),
+}
+
+/// The derivation on one context, with the derivatives of generators memoised.
+struct Derivation<'a> {
+    ctx: Rc<Ctx>,
+    wrt: Wrt<'a>,
+    memo: HashMap<Var, Ex>,
+}
+
+impl Derivation<'_> {
+    /// `D(g)` for the generator `v`.
+    fn gen(&mut self, v: Var) -> Ex {
+        if let Some(d) = self.memo.get(&v) {
+            return d.clone();
+        }
+        let d = self.gen_uncached(v);
+        self.memo.insert(v, d.clone());
+        d
+    }
+
+    fn gen_uncached(&mut self, v: Var) -> Ex {
+        let Some(g) = self.ctx.gen(v) else {
+            return Ex::zero();
+        };
+        match (&g.kind, self.wrt) {
+            (GenKind::Free, Wrt::Symbol(x)) if g.name == x => Ex::one(),
+            (GenKind::AngleValue { angle }, Wrt::Angle(a)) if angle == a => Ex::one(),
+            (GenKind::Cos { angle, den }, Wrt::Angle(a)) if angle == a => {
+                match self.ctx.angle_base(angle, *den) {
+                    Ok((_, s)) => -(Ex::gen(&self.ctx, s).div(Ex::from_int(i64::from(*den)))),
+                    Err(e) => Ex::error(e),
+                }
+            }
+            (GenKind::Sin { angle, den, cos }, Wrt::Angle(a)) if angle == a => {
+                Ex::gen(&self.ctx, *cos).div(Ex::from_int(i64::from(*den)))
+            }
+            (GenKind::Unit { others }, _) => {
+                let others = others.clone();
+                let mut acc = Ex::zero();
+                for o in others {
+                    let d = self.gen(o);
+                    if d.num().is_some_and(Poly::is_zero) {
+                        continue;
+                    }
+                    acc = acc + Ex::gen(&self.ctx, o) * d;
+                }
+                if acc.num().is_some_and(Poly::is_zero) {
+                    acc
+                } else {
+                    -(acc.div(Ex::gen(&self.ctx, v)))
+                }
+            }
+            (GenKind::SymRadical, _) => match &g.rel {
+                Some(r) => {
+                    let dr = self.poly(r);
+                    if dr.num().is_some_and(Poly::is_zero) {
+                        dr
+                    } else {
+                        dr.div(Ex::from_int(2) * Ex::gen(&self.ctx, v))
+                    }
+                }
+                None => Ex::error(ExactError::Other(
+                    "a square root without its radicand cannot be differentiated".into(),
+                )),
+            },
+            _ => Ex::zero(),
+        }
+    }
+
+    /// `D(p)` for a polynomial over the context's generators: `Σ_v ∂p/∂v · D(v)`.
+    fn poly(&mut self, p: &Poly) -> Ex {
+        let mut acc = Ex::zero();
+        for v in p.vars() {
+            let dv = self.gen(v);
+            if dv.num().is_some_and(Poly::is_zero) {
+                continue;
+            }
+            let part = match partial(p, v) {
+                Ok(q) => q,
+                Err(e) => return Ex::error(e),
+            };
+            acc = acc + Ex::poly(&self.ctx, part) * dv;
+        }
+        acc
+    }
+}
+
+/// The formal partial derivative `∂p/∂v`.
+fn partial(p: &Poly, v: Var) -> Result<Poly, ExactError> {
+    let mut terms = Vec::new();
+    for t in p.terms() {
+        let e = t.exp(v);
+        if e == 0 {
+            continue;
+        }
+        let vars: Vec<(Var, u32)> = t
+            .vars()
+            .into_iter()
+            .map(|(w, k)| if w == v { (w, k - 1) } else { (w, k) })
+            .filter(|&(_, k)| k > 0)
+            .collect();
+        terms.push((vars, t.coeff.mul(&Q::int(i64::from(e)))));
+    }
+    Poly::from_terms(terms).map_err(ExactError::Limit)
+}
+
+/// The derivative of `x` with respect to `wrt`, with `x`'s side conditions.
+pub fn derivative(x: &Ex, wrt: Wrt<'_>) -> Ex {
+    if let Some(e) = x.err() {
+        return Ex::error(e.clone());
+    }
+    let Some(ctx) = x.ctx().cloned() else {
+        // A constant.
+        return Ex::zero();
+    };
+    let (Some(num), Some(den)) = (x.num().cloned(), x.den().cloned()) else {
+        return Ex::zero();
+    };
+    let mut d = Derivation {
+        ctx: ctx.clone(),
+        wrt,
+        memo: HashMap::new(),
+    };
+    let dn = d.poly(&num);
+    let out = if den.as_constant().is_some() {
+        match den.as_constant() {
+            Some(c) if c.is_one() => dn,
+            _ => dn.div(Ex::poly(&ctx, den)),
+        }
+    } else {
+        let dd = d.poly(&den);
+        let n = Ex::poly(&ctx, num);
+        let de = Ex::poly(&ctx, den);
+        (dn * de.clone() - n * dd).div(de.clone() * de)
+    };
+    out.with_conds(x.conds())
+}
