@@ -198,11 +198,11 @@ impl Domain for ExactDomain {
                     }
                 }
             }
-            for r in rank + 1..rows {
-                let f = a[r][col].clone().div(pv.clone());
-                for c in col..cols {
-                    let v = a[r][c].clone() - f.clone() * a[rank][c].clone();
-                    a[r][c] = v;
+            let prow = a[rank].clone();
+            for row in a.iter_mut().take(rows).skip(rank + 1) {
+                let f = row[col].clone().div(pv.clone());
+                for (x, p) in row.iter_mut().zip(&prow).skip(col) {
+                    *x = x.clone() - f.clone() * p.clone();
                 }
             }
             rank += 1;
