@@ -2,6 +2,7 @@
 pub mod coeff;
 pub mod ctx;
 pub mod cyclo;
+pub mod diff;
 pub mod ex;
 pub mod float;
 pub mod point;
