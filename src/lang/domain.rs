@@ -85,6 +85,84 @@ fn trig_of(
     Ok(z)
 }
 
+impl ExactDomain {
+    /// `q0 (q0* q1)^t` for numeric unit ends whose relative rotation `q0* q1 = (sin(Ω/2) û,
+    /// cos(Ω/2))` has an angle that is a rational multiple of π, at any rational `t`: the
+    /// result is `q0 (sin(tΩ/2) û, cos(tΩ/2))`. The angle is guessed from the cosine in `f64`
+    /// (a rational multiple of π with a small denominator) and accepted only when its exact
+    /// cosine equals the exact scalar part.
+    fn slerp_exact_angle(
+        &mut self,
+        q0: &Quat<Ex>,
+        q1: &Quat<Ex>,
+        t: &Ex,
+        fname: &str,
+    ) -> Result<Quat<Ex>, String> {
+        let not_exact = || {
+            format!(
+                "exact {fname} at a parameter t that is not k/2^m needs numeric ends whose relative angle is a rational number of degrees"
+            )
+        };
+        let Some(tq) = t.as_rational() else {
+            return Err(not_exact());
+        };
+        let r = q0.conj() * q1.clone();
+        let w = r.w.clone();
+        if !w.is_numeric() || !r.x.is_numeric() || !r.y.is_numeric() || !r.z.is_numeric() {
+            return Err(not_exact());
+        }
+        let wf = w.to_f64();
+        if !wf.is_finite() {
+            return Err(not_exact());
+        }
+        // Ω/2 = a π with a in [0, 1]; a rational with denominator at most 720 (quarter
+        // degrees) is tried, nearest first.
+        let a = wf.clamp(-1.0, 1.0).acos() / std::f64::consts::PI;
+        let mut half: Option<(AngleVal, Ex)> = None;
+        for den in 1..=720i64 {
+            let num = (a * den as f64).round() as i64;
+            if ((num as f64) / (den as f64) - a).abs() > 1e-9 {
+                continue;
+            }
+            let ang = AngleVal {
+                terms: Default::default(),
+                pi: BigRational::new(num.into(), den.into()),
+            };
+            let Ok((c, s)) = self.trig(&ang) else {
+                continue;
+            };
+            if matches!((c.clone() - w.clone()).zero_status(), Some(true)) {
+                half = Some((ang, s));
+                break;
+            }
+        }
+        let Some((ang, s)) = half else {
+            return Err(not_exact());
+        };
+        match s.zero_status() {
+            Some(false) => {}
+            // q0* q1 = 1: equal ends.
+            _ if matches!((w.clone() - Ex::one()).zero_status(), Some(true)) => {
+                return Ok(q0.clone())
+            }
+            _ => return Err(GeomError::SlerpAntipodal.to_string()),
+        }
+        let part = AngleVal {
+            terms: Default::default(),
+            pi: ang.pi.clone() * tq.to_big(),
+        };
+        let (ct, st) = self.trig(&part)?;
+        let k = st.div(s);
+        let turn = Quat::new(
+            r.x.clone() * k.clone(),
+            r.y.clone() * k.clone(),
+            r.z.clone() * k,
+            ct,
+        );
+        Ok(q0.clone() * turn)
+    }
+}
+
 impl Domain for ExactDomain {
     type S = Ex;
 
@@ -313,7 +391,21 @@ impl Domain for ExactDomain {
         } else {
             geom::slerp(q0, q1, t)
         };
-        r.map_err(|e| e.to_string())
+        match r {
+            // Not a dyadic t: between numeric ends whose relative angle is an exact angle, the
+            // arc is turned by t times that angle.
+            Err(GeomError::SlerpParameter { .. }) if interior => {
+                let end = if shortest
+                    && q0.dot(q1).compare(&Ex::zero()) == Some(std::cmp::Ordering::Less)
+                {
+                    -q1.clone()
+                } else {
+                    q1.clone()
+                };
+                self.slerp_exact_angle(q0, &end, t, fname)
+            }
+            r => r.map_err(|e| e.to_string()),
+        }
     }
 
     fn robust(&mut self, m: &Mat<Ex>) -> Result<Value<Ex>, GeomError> {
