@@ -114,7 +114,7 @@ fn field_degree(deg: &BigRational) -> u64 {
 
 #[test]
 fn exact_cosines_round_like_a_70_digit_reference() {
-    let mut seed: u64 = 0x5eed_a9_1e5;
+    let mut seed: u64 = 0x0005_eeda_91e5;
     let mut next = || {
         seed = seed
             .wrapping_mul(6364136223846793005)

@@ -20,6 +20,14 @@ fn sorted_proofs(dir: &Path) -> Vec<PathBuf> {
 
 #[test]
 fn parallel_traces_are_the_sequential_ones_in_order() {
+    // The traces are compared exactly, so what stops a runaway statement must not depend on
+    // the clock: on a loaded machine the 10 s time limit may come before the memory limit in
+    // one run and not in the other. The default time limit (of every thread, rayon's too) is
+    // raised; the memory and work limits are deterministic.
+    quatlab::budget::set_default_limits(quatlab::budget::Limits {
+        max_time: std::time::Duration::from_secs(300),
+        ..quatlab::budget::limits()
+    });
     let dirs = [
         root().join("tests/data/ok"),
         root().join("proofs"),

@@ -420,7 +420,7 @@ impl Ctx {
                 "this statement's exact numbers lie in ℚ(cos(2π/{m})), which does not hold the cosines of the angles of one {n}-th of a turn; write every angle of the statement out in it"
             )));
         }
-        if n < 4 || n % 4 != 0 {
+        if n < 4 || !n.is_multiple_of(4) {
             return Err(ExactError::Other(format!(
                 "internal: cyclotomic field of order {n}"
             )));

@@ -156,8 +156,8 @@ pub fn euler_phi(n: u64) -> u64 {
     let mut out = n;
     let mut p = 2;
     while p * p <= m {
-        if m % p == 0 {
-            while m % p == 0 {
+        if m.is_multiple_of(p) {
+            while m.is_multiple_of(p) {
                 m /= p;
             }
             out -= out / p;
@@ -175,9 +175,9 @@ fn mobius(n: u64) -> i32 {
     let mut k = 0;
     let mut p = 2;
     while p * p <= m {
-        if m % p == 0 {
+        if m.is_multiple_of(p) {
             m /= p;
-            if m % p == 0 {
+            if m.is_multiple_of(p) {
                 return 0;
             }
             k += 1;
@@ -199,7 +199,7 @@ fn cyclotomic(n: u64) -> UPoly {
     let mut num: UPoly = vec![Q::ONE];
     let mut den: UPoly = vec![Q::ONE];
     for d in 1..=n {
-        if n % d != 0 {
+        if !n.is_multiple_of(d) {
             continue;
         }
         let mut f = vec![Q::ZERO; d as usize + 1];
@@ -368,7 +368,7 @@ fn atan_inv(x: u64, p: u32) -> (BigInt, BigInt) {
     let mut k: u64 = 0;
     while !s.is_zero() {
         let u = &s / BigInt::from(2 * k + 1);
-        if k % 2 == 0 {
+        if k.is_multiple_of(2) {
             sum += u;
         } else {
             sum -= u;
@@ -397,7 +397,7 @@ fn cos_fixed(xf: &BigInt, p: u32) -> (BigInt, BigInt) {
     let mut sum = one;
     let mut k: u64 = 1;
     loop {
-        t = (&t * &x2 >> (p as usize)) / BigInt::from((2 * k - 1) * (2 * k));
+        t = ((&t * &x2) >> (p as usize)) / BigInt::from((2 * k - 1) * (2 * k));
         if t.is_zero() {
             break;
         }
@@ -494,9 +494,9 @@ pub fn squarefree_primes(s: &BigInt) -> Option<(BigInt, Vec<u64>)> {
 /// Whether `√p` (p prime) lies in `ℚ(cos 2π/n)` for `4 | n`.
 pub fn prime_root_in_field(p: u64, n: u64) -> bool {
     if p == 2 {
-        n % 8 == 0
+        n.is_multiple_of(8)
     } else {
-        p != u64::MAX && n % p == 0
+        p != u64::MAX && n.is_multiple_of(p)
     }
 }
 

@@ -31,7 +31,7 @@ const MAX_ORDER: u64 = 1 << 20;
 /// else, so that every numeric square root of the statement is taken inside it. A field too
 /// large is not adjoined here; the angles that need it are errors where they are used.
 pub fn prepare_field(ctx: &Ctx, den: u64) {
-    if den == 0 || FAMILY_DENOMINATORS % den == 0 || den > MAX_ORDER {
+    if den == 0 || FAMILY_DENOMINATORS.is_multiple_of(den) || den > MAX_ORDER {
         return;
     }
     // r π is (r/2) of a turn.
