@@ -1,7 +1,14 @@
 //! The HTML handout and exercise sheet: one self-contained file, with every formula in native
 //! MathML and the figures as inline SVG. There are no scripts and nothing is fetched.
 
-use super::math::{formula, mathml, node_or_text, relation, xml_escape};
+use super::math::{
+    formula, mathml, mathml_broken, node_or_text, relation, step_mathml, xml_escape,
+};
+
+/// The widths, in em of the math font, that formulas are broken to fit at a 1000 px window:
+/// a step's formula column, and the full width of a claim, value or erratum.
+const STEP_EM: f32 = 27.0;
+const WIDE_EM: f32 = 40.0;
 use crate::check::{fmt_diff, Item, ShowTrace, StepTrace, Verdict};
 use crate::exercises::{Piece, Sheet};
 use crate::handout::{
@@ -54,13 +61,14 @@ ol.parts { list-style: lower-alpha; }
 fn head(out: &mut String, title: &str) {
     let _ = write!(
         out,
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<link rel=\"icon\" href=\"data:,\">\n<title>{}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n",
-        xml_escape(title)
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<link rel=\"icon\" href=\"data:,\">\n<title>{}</title>\n<style>{STYLE}{}</style>\n</head>\n<body>\n",
+        xml_escape(title),
+        super::font::style()
     );
 }
 
 fn m(text: &str) -> String {
-    mathml(&node_or_text(text), false)
+    mathml_broken(&node_or_text(text), WIDE_EM)
 }
 
 fn esc(s: &str) -> String {
@@ -116,7 +124,7 @@ pub fn handout(h: &Handout) -> String {
                 let _ = write!(
                     out,
                     "<div class=\"formula\">As written: {} <span class=\"verdict {}\">{mark} {}</span></div>",
-                    mathml(&relation(&e.step.lhs, &e.step.relation, &e.step.rhs), false),
+                    mathml_broken(&relation(&e.step.lhs, &e.step.relation, &e.step.rhs), WIDE_EM),
                     verdict_class(e.step.verdict),
                     esc(words)
                 );
@@ -126,7 +134,7 @@ pub fn handout(h: &Handout) -> String {
                     out,
                     "<div class=\"formula\">Corrected (line {}): {} <span class=\"verdict ok\">✓ verified</span></div>",
                     c.line,
-                    mathml(&relation(&c.lhs, &c.relation, &c.rhs), false)
+                    mathml_broken(&relation(&c.lhs, &c.relation, &c.rhs), WIDE_EM)
                 );
             }
             out.push_str("</li>\n");
@@ -168,7 +176,7 @@ pub fn handout(h: &Handout) -> String {
                     let _ = writeln!(
                         out,
                         "<div class=\"claim\">\n<p class=\"claim-head\"><span class=\"line\">{line}</span>Claim: {}</p>",
-                        mathml(&node_or_text(expr), false)
+                        mathml_broken(&node_or_text(expr), WIDE_EM)
                     );
                 }
                 Item::Step(s) => step(&mut out, i, s),
@@ -210,7 +218,7 @@ fn show(out: &mut String, s: &ShowTrace) {
         out,
         "<div class=\"show\"><span class=\"line\">{}</span>Value: {}",
         s.line,
-        mathml(&relation(&s.expr, "=", &s.exact), false)
+        mathml_broken(&relation(&s.expr, "=", &s.exact), WIDE_EM)
     );
     if !s.float.is_empty() {
         match &s.float_error {
@@ -242,16 +250,7 @@ fn step(out: &mut String, file: usize, s: &StepTrace) {
         anchor(file, s.line)
     );
     let formula = if is_relation(s) {
-        let rel = if s.relation == "~" {
-            "∼"
-        } else {
-            &s.relation
-        };
-        format!(
-            "<math><mrow><mo>{}</mo>{}</mrow></math>",
-            esc(rel),
-            inner(&s.rhs)
-        )
+        step_mathml(&s.relation, &s.rhs, STEP_EM)
     } else {
         format!("<code>{} {}</code>", esc(&s.relation), esc(&s.lhs))
     };
@@ -335,15 +334,6 @@ fn step(out: &mut String, file: usize, s: &StepTrace) {
         let _ = write!(out, "<pre class=\"error\">{}</pre>", esc(d.trim_end()));
     }
     out.push_str("</div>\n</div>\n");
-}
-
-/// The MathML of an expression without the `<math>` wrapper.
-fn inner(text: &str) -> String {
-    let full = m(text);
-    full.strip_prefix("<math>")
-        .and_then(|x| x.strip_suffix("</math>"))
-        .map(str::to_string)
-        .unwrap_or(full)
 }
 
 fn pieces(ps: &[Piece]) -> String {

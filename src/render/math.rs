@@ -35,6 +35,15 @@ pub enum Node {
     Op(String),
     /// An upright function name (`sin`, `trace`, `axis_angle`).
     Func(String),
+    /// A function applied to its argument: `sin θ`, `sin²(θ/2)`, `R_x(α)`, `matrix(q)`. The
+    /// head is a [`Node::Func`], a power of one, or an identifier; MathML marks the application
+    /// with U+2061 and sets a thin space before a bare argument.
+    Apply {
+        /// The function.
+        head: Box<Node>,
+        /// Its argument (parenthesised unless it is a name or a number).
+        arg: Box<Node>,
+    },
     /// Upright text.
     Text(String),
     /// Juxtaposition of two factors (an invisible product).
@@ -365,7 +374,7 @@ fn build(e: &Expr) -> Node {
             if let ExprKind::Call { func, args } = &base.kind {
                 if let (true, true, [arg]) = (func.is_trig(), *exp > 0, args.as_slice()) {
                     let head = Node::Sup(bx(Node::Func(func.name().to_string())), bx(sup));
-                    return Node::Row(vec![head, trig_arg(arg)]);
+                    return apply(head, trig_arg(arg));
                 }
             }
             Node::Sup(bx(go(base, ATOM)), bx(sup))
@@ -431,7 +440,7 @@ fn trig_arg(arg: &Expr) -> Node {
 fn call(func: Func, args: &[Expr]) -> Node {
     match (func, args) {
         (Func::Sqrt, [a]) => Node::Sqrt(bx(go(a, 0))),
-        (f, [a]) if f.is_trig() => Node::Row(vec![Node::Func(f.name().to_string()), trig_arg(a)]),
+        (f, [a]) if f.is_trig() => apply(Node::Func(f.name().to_string()), trig_arg(a)),
         (Func::RotX | Func::RotY | Func::RotZ, _) => {
             let axis = match func {
                 Func::RotX => "x",
@@ -442,9 +451,16 @@ fn call(func: Func, args: &[Expr]) -> Node {
                 base: "R".to_string(),
                 sub: Some(axis.to_string()),
             };
-            Node::Row(vec![head, paren(list(args))])
+            apply(head, paren(list(args)))
         }
-        _ => Node::Row(vec![Node::Func(func.name().to_string()), paren(list(args))]),
+        _ => apply(Node::Func(func.name().to_string()), paren(list(args))),
+    }
+}
+
+fn apply(head: Node, arg: Node) -> Node {
+    Node::Apply {
+        head: bx(head),
+        arg: bx(arg),
     }
 }
 
@@ -480,12 +496,26 @@ pub fn mathml(n: &Node, block: bool) -> String {
     out
 }
 
+/// A letter as its mathematical italic form (U+1D434…, U+1D6FC…): MathML Core draws a
+/// one-letter `<mi>` so by itself, and a name of several letters is set in the same letters.
+fn math_italic(c: char) -> char {
+    let shifted = match c {
+        'h' => Some(0x210E),
+        'A'..='Z' => Some(0x1D434 + (c as u32 - 'A' as u32)),
+        'a'..='z' => Some(0x1D44E + (c as u32 - 'a' as u32)),
+        'Α'..='Ω' if c != '\u{3A2}' => Some(0x1D6E2 + (c as u32 - 'Α' as u32)),
+        'α'..='ω' => Some(0x1D6FC + (c as u32 - 'α' as u32)),
+        _ => None,
+    };
+    shifted.and_then(char::from_u32).unwrap_or(c)
+}
+
 fn mml_ident(base: &str, out: &mut String) {
     if base.chars().count() > 1 {
-        out.push_str(&format!(
-            "<mi mathvariant=\"italic\">{}</mi>",
-            xml_escape(base)
-        ));
+        // One identifier, in italic letters (MathML Core sets a name of several letters
+        // upright and has no `mathvariant="italic"`).
+        let italic: String = base.chars().map(math_italic).collect();
+        out.push_str(&format!("<mi>{}</mi>", xml_escape(&italic)));
     } else {
         out.push_str(&format!("<mi>{}</mi>", xml_escape(base)));
     }
@@ -496,6 +526,98 @@ fn mml_sub_text(s: &str, out: &mut String) {
         out.push_str(&format!("<mn>{s}</mn>"));
     } else {
         mml_ident(s, out);
+    }
+}
+
+/// Whether the formula is taller than a line of text: it has a fraction or a matrix.
+fn tall(n: &Node) -> bool {
+    match n {
+        Node::Frac(..) | Node::Matrix(_) => true,
+        Node::Sqrt(a) | Node::Sup(a, _) | Node::Sub(a, _) => tall(a),
+        Node::Fenced { inner, .. } => tall(inner),
+        Node::Apply { head, arg } => tall(head) || tall(arg),
+        Node::Row(items) => items.iter().any(tall),
+        Node::Ident { .. }
+        | Node::Num(_)
+        | Node::Op(_)
+        | Node::Func(_)
+        | Node::Text(_)
+        | Node::Times => false,
+    }
+}
+
+/// Whether the formula ends in a sub- or superscript (`q_z`, `x²`, `sin α` ending in `α` does
+/// not): a factor after it is set a thin space apart, so that `q_z q_x` does not run together.
+fn ends_scripted(n: &Node) -> bool {
+    match n {
+        Node::Ident { sub, .. } => sub.is_some(),
+        Node::Sup(..) | Node::Sub(..) => true,
+        Node::Row(items) => items.last().is_some_and(ends_scripted),
+        Node::Apply { arg, .. } => ends_scripted(arg),
+        _ => false,
+    }
+}
+
+/// Whether the formula starts with a letter, a number or a function (not a fence, an operator
+/// or a fraction).
+fn starts_letter(n: &Node) -> bool {
+    match n {
+        Node::Ident { .. } | Node::Num(_) | Node::Func(_) | Node::Apply { .. } => true,
+        Node::Sup(a, _) | Node::Sub(a, _) => starts_letter(a),
+        Node::Row(items) => items.first().is_some_and(starts_letter),
+        _ => false,
+    }
+}
+
+/// Whether the formula starts with a named function (`sin`, `cos`, `trace`): as in TeX, a
+/// thin space separates it from the factor before.
+fn starts_function(n: &Node) -> bool {
+    match n {
+        Node::Func(_) => true,
+        Node::Apply { head, .. } => starts_function(head),
+        Node::Sup(a, _) => starts_function(a),
+        Node::Row(items) => items.first().is_some_and(starts_function),
+        _ => false,
+    }
+}
+
+/// Whether the formula ends in a function applied to a bare argument (`cos θ`).
+fn ends_bare_apply(n: &Node) -> bool {
+    match n {
+        Node::Apply { arg, .. } => !matches!(arg.as_ref(), Node::Fenced { .. }),
+        Node::Row(items) => items.last().is_some_and(ends_bare_apply),
+        _ => false,
+    }
+}
+
+/// Whether juxtaposed `left right` are set a thin space apart: before a function (`2 sin θ`),
+/// after a function of a bare argument (`cos θ p_v`, which would otherwise read as
+/// `cos(θ p_v)`), and between a scripted factor and a letter (`q_z q_x`).
+fn spaced_product(left: &Node, right: &Node) -> bool {
+    starts_function(right) || ends_bare_apply(left) || (ends_scripted(left) && starts_letter(right))
+}
+
+/// The thin space (a sixth of an em) of TeX's `\,`.
+const THIN: &str = "0.1667em";
+
+fn mml_row(items: &[Node], out: &mut String) {
+    for (i, item) in items.iter().enumerate() {
+        if *item == Node::Times {
+            let spaced = match (
+                i.checked_sub(1).and_then(|j| items.get(j)),
+                items.get(i + 1),
+            ) {
+                (Some(l), Some(r)) => spaced_product(l, r),
+                _ => false,
+            };
+            if spaced {
+                out.push_str(&format!("<mo rspace=\"{THIN}\">&#x2062;</mo>"));
+            } else {
+                out.push_str("<mo>&#x2062;</mo>");
+            }
+        } else {
+            mml(item, out);
+        }
     }
 }
 
@@ -514,29 +636,46 @@ fn mml(n: &Node, out: &mut String) {
         Node::Op(s) => {
             if s == "*" {
                 out.push_str("<mo>∗</mo>");
+            } else if matches!(s.as_str(), "(" | ")") {
+                // A parenthesis of a formula broken over lines: one line high.
+                out.push_str(&format!("<mo stretchy=\"false\">{s}</mo>"));
             } else if s == "°" {
                 out.push_str("<mo lspace=\"0\" rspace=\"0\">°</mo>");
             } else {
                 out.push_str(&format!("<mo>{}</mo>", xml_escape(s)));
             }
         }
-        Node::Func(s) => out.push_str(&format!(
-            "<mi mathvariant=\"normal\">{}</mi><mo>&#x2061;</mo>",
-            xml_escape(s)
-        )),
+        Node::Func(s) => out.push_str(&format!("<mi>{}</mi>", xml_escape(s))),
+        Node::Apply { head, arg } => {
+            out.push_str("<mrow>");
+            mml(head, out);
+            if matches!(arg.as_ref(), Node::Fenced { .. }) {
+                out.push_str("<mo>&#x2061;</mo>");
+            } else {
+                out.push_str(&format!("<mo rspace=\"{THIN}\">&#x2061;</mo>"));
+            }
+            mml(arg, out);
+            out.push_str("</mrow>");
+        }
         Node::Text(s) => out.push_str(&format!("<mtext>{}</mtext>", xml_escape(s))),
         Node::Times => out.push_str("<mo>&#x2062;</mo>"),
         Node::Row(items) => {
             out.push_str("<mrow>");
-            for i in items {
-                mml(i, out);
-            }
+            mml_row(items, out);
             out.push_str("</mrow>");
         }
         Node::Fenced { open, close, inner } => {
-            out.push_str(&format!("<mrow><mo fence=\"true\">{open}</mo>"));
+            // Fences grow with content taller than a line (a fraction, a matrix), as TeX's
+            // `\left( … \right)`; around one line they keep their size, since Chromium sets a
+            // stretchy fence as wide as its widest variant.
+            let attrs = if tall(inner) {
+                "fence=\"true\""
+            } else {
+                "fence=\"true\" stretchy=\"false\""
+            };
+            out.push_str(&format!("<mrow><mo {attrs}>{open}</mo>"));
             mml(inner, out);
-            out.push_str(&format!("<mo fence=\"true\">{close}</mo></mrow>"));
+            out.push_str(&format!("<mo {attrs}>{close}</mo></mrow>"));
         }
         Node::Frac(a, b) => {
             out.push_str("<mfrac>");
@@ -549,12 +688,25 @@ fn mml(n: &Node, out: &mut String) {
             mml(a, out);
             out.push_str("</msqrt>");
         }
-        Node::Sup(a, b) => {
-            out.push_str("<msup>");
-            mml(a, out);
-            mml(b, out);
-            out.push_str("</msup>");
-        }
+        Node::Sup(a, b) => match a.as_ref() {
+            // `q_y²`: the exponent above the subscript, not after it.
+            Node::Ident {
+                base,
+                sub: Some(sub),
+            } => {
+                out.push_str("<msubsup>");
+                mml_ident(base, out);
+                mml_sub_text(sub, out);
+                mml(b, out);
+                out.push_str("</msubsup>");
+            }
+            _ => {
+                out.push_str("<msup>");
+                mml(a, out);
+                mml(b, out);
+                out.push_str("</msup>");
+            }
+        },
         Node::Sub(a, b) => {
             out.push_str("<msub>");
             mml(a, out);
@@ -562,7 +714,11 @@ fn mml(n: &Node, out: &mut String) {
             out.push_str("</msub>");
         }
         Node::Matrix(rows) => {
-            out.push_str("<mrow><mo fence=\"true\">[</mo><mtable>");
+            // The brackets stretch to the table (symmetrically about the math axis) with the
+            // embedded math font's glyph variants and assemblies.
+            out.push_str(
+                "<mrow><mo fence=\"true\" stretchy=\"true\" symmetric=\"true\">[</mo><mtable>",
+            );
             for r in rows {
                 out.push_str("<mtr>");
                 for c in r {
@@ -572,20 +728,358 @@ fn mml(n: &Node, out: &mut String) {
                 }
                 out.push_str("</mtr>");
             }
-            out.push_str("</mtable><mo fence=\"true\">]</mo></mrow>");
+            out.push_str(
+                "</mtable><mo fence=\"true\" stretchy=\"true\" symmetric=\"true\">]</mo></mrow>",
+            );
         }
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Long formulas, broken over lines.
+
+/// The scale of sub- and superscripts and of inline fractions' parts.
+const SCRIPT: f32 = 0.71;
+
+fn char_em(c: char) -> f32 {
+    match c {
+        'i' | 'j' | 'l' | '.' | ',' | ':' | ';' | '\'' | '!' | '|' => 0.3,
+        'f' | 't' | 'r' | '(' | ')' | '[' | ']' => 0.4,
+        'm' | 'w' | 'M' | 'W' => 0.85,
+        'A'..='Z' => 0.72,
+        '0'..='9' => 0.5,
+        'α'..='ω' => 0.58,
+        'Α'..='Ω' => 0.72,
+        c if c.is_ascii() => 0.52,
+        _ => 0.78,
+    }
+}
+
+fn text_em(s: &str) -> f32 {
+    s.chars().map(char_em).sum()
+}
+
+/// An estimate of the width of a formula in em of its font, from the widths of Latin Modern
+/// Math's glyphs (letters about half an em, operators 0.78 em) and MathML Core's operator
+/// spacing (a binary operator 2 × 0.22 em, a relation 2 × 0.28 em); fractions in running math
+/// set their parts at script size.
+pub fn width_em(n: &Node) -> f32 {
+    match n {
+        Node::Ident { base, sub } => {
+            text_em(base) + sub.as_deref().map_or(0.0, |s| SCRIPT * text_em(s) + 0.05)
+        }
+        Node::Num(s) => text_em(s),
+        Node::Op(s) => match s.as_str() {
+            "=" | "≠" | "∼" | "<" | ">" | "≤" | "≥" => 0.78 + 0.56,
+            "+" | "−" | "·" | "×" | "±" | "∓" => 0.78 + 0.44,
+            "," => 0.28 + 0.17,
+            "*" | "°" => 0.5,
+            other => text_em(other),
+        },
+        Node::Func(s) => s.chars().count() as f32 * 0.5,
+        Node::Apply { head, arg } => {
+            width_em(head)
+                + width_em(arg)
+                + if matches!(arg.as_ref(), Node::Fenced { .. }) {
+                    0.0
+                } else {
+                    0.17
+                }
+        }
+        Node::Text(s) => text_em(s),
+        Node::Times => 0.17,
+        Node::Row(items) => items.iter().map(width_em).sum(),
+        Node::Fenced { inner, .. } => width_em(inner) + 0.8,
+        Node::Frac(a, b) => SCRIPT * width_em(a).max(width_em(b)) + 0.3,
+        Node::Sqrt(a) => width_em(a) + 0.9,
+        Node::Sup(a, b) | Node::Sub(a, b) => width_em(a) + SCRIPT * width_em(b) + 0.05,
+        Node::Matrix(rows) => {
+            let cols = rows.iter().map(Vec::len).max().unwrap_or(0);
+            let col_width = |j: usize| {
+                rows.iter()
+                    .filter_map(|r| r.get(j))
+                    .map(width_em)
+                    .fold(0.0f32, f32::max)
+            };
+            (0..cols).map(|j| col_width(j) + 0.8).sum::<f32>() + 1.0
+        }
+    }
+}
+
+/// One piece of a formula that is laid out on one line.
+#[derive(Clone, Debug)]
+struct Piece {
+    node: Node,
+    width: f32,
+    /// The penalty of a line break before this piece, if one is allowed (lower is better).
+    brk: Option<u32>,
+    /// How deep inside opened parentheses the piece is.
+    depth: u32,
+}
+
+fn is_relation_op(n: &Node) -> bool {
+    matches!(n, Node::Op(s) if matches!(s.as_str(), "=" | "≠" | "∼" | "<" | ">" | "≤" | "≥"))
+}
+
+fn flatten_row(n: &Node, out: &mut Vec<Node>) {
+    match n {
+        Node::Row(items) => items.iter().for_each(|i| flatten_row(i, out)),
+        other => out.push(other.clone()),
+    }
+}
+
+/// The pieces of `n`: its items at the top level, with the places where a line may break
+/// (before a relation, before a `+` or `−`, before `·` or `×`, after a comma, between factors,
+/// in that order of preference); parentheses wider than `open_at` em are opened, and their
+/// contents broken one level deeper.
+fn pieces(n: &Node, depth: u32, open_at: f32, out: &mut Vec<Piece>) {
+    let mut items = Vec::new();
+    flatten_row(n, &mut items);
+    let mut pending: Option<u32> = None;
+    for item in items {
+        let level = depth * 10;
+        let prev_is_op = out
+            .last()
+            .is_none_or(|p: &Piece| matches!(p.node, Node::Op(_)) || p.node == Node::Times);
+        let here = match &item {
+            _ if is_relation_op(&item) => Some(level),
+            Node::Op(s) if (s == "+" || s == "−") && !prev_is_op => Some(level + 1),
+            Node::Op(s) if s == "·" || s == "×" => Some(level + 2),
+            _ => pending,
+        };
+        pending = None;
+        match &item {
+            Node::Op(s) if s == "," => pending = Some(level + 1),
+            Node::Times => pending = Some(level + 3),
+            _ => {}
+        }
+        match &item {
+            Node::Fenced { open, close, inner } if width_em(&item) > open_at && *open == "(" => {
+                let o = Node::Op((*open).to_string());
+                out.push(Piece {
+                    width: 0.4,
+                    node: o,
+                    brk: here,
+                    depth,
+                });
+                pieces(inner, depth + 1, open_at, out);
+                out.push(Piece {
+                    width: 0.4,
+                    node: Node::Op((*close).to_string()),
+                    brk: None,
+                    depth,
+                });
+            }
+            _ => out.push(Piece {
+                width: width_em(&item),
+                node: item,
+                brk: here,
+                depth,
+            }),
+        }
+    }
+}
+
+/// The indent of a continuation line, in em.
+fn indent_em(first: &Piece) -> f32 {
+    if is_relation_op(&first.node) && first.depth == 0 {
+        0.0
+    } else {
+        1.5 + 0.75 * first.depth as f32
+    }
+}
+
+/// `n` broken into lines no wider than `max_em` (as far as its break points allow): the first
+/// line, then continuation lines, each beginning with its relation, operator or factor.
+/// A formula that fits is one line.
+pub fn break_lines(n: &Node, max_em: f32) -> Vec<Node> {
+    if width_em(n) <= max_em {
+        return vec![n.clone()];
+    }
+    let mut ps = Vec::new();
+    pieces(n, 0, max_em * 0.6, &mut ps);
+    // The width from each piece to the end, so that a break never leaves a stub of a last line.
+    let mut tail = vec![0.0f32; ps.len() + 1];
+    for (i, p) in ps.iter().enumerate().rev() {
+        tail[i] = tail[i + 1] + p.width;
+    }
+    let mut lines: Vec<Vec<Piece>> = Vec::new();
+    let mut cur: Vec<Piece> = Vec::new();
+    for (k, p) in ps.into_iter().enumerate() {
+        let limit = match (lines.is_empty(), cur.first()) {
+            (false, Some(f)) => max_em - indent_em(f),
+            _ => max_em,
+        };
+        let w: f32 = cur.iter().map(|q| q.width).sum();
+        if !cur.is_empty() && w + p.width > limit {
+            // The best place to break: the lowest penalty among the places that leave the line
+            // at least half full (else among all), the latest of equals.
+            let mut candidates: Vec<(usize, u32, f32)> = Vec::new();
+            let mut acc = 0.0;
+            let start = k - cur.len();
+            let stub = |j: usize, b: u32| {
+                if tail[start + j] < 0.25 * max_em {
+                    b + 5
+                } else {
+                    b
+                }
+            };
+            for (j, q) in cur.iter().enumerate() {
+                if let (true, Some(b)) = (j > 0, q.brk) {
+                    candidates.push((j, stub(j, b), acc));
+                }
+                acc += q.width;
+            }
+            if let Some(b) = p.brk {
+                candidates.push((cur.len(), stub(cur.len(), b), acc));
+            }
+            let full: Vec<_> = candidates
+                .iter()
+                .filter(|c| c.2 >= limit * 0.5)
+                .copied()
+                .collect();
+            let pool = if full.is_empty() { &candidates } else { &full };
+            let best = pool
+                .iter()
+                .min_by(|a, b| a.1.cmp(&b.1).then(b.0.cmp(&a.0)))
+                .map(|c| c.0);
+            if let Some(j) = best {
+                let rest = cur.split_off(j);
+                lines.push(std::mem::replace(&mut cur, rest));
+            }
+        }
+        cur.push(p);
+    }
+    if !cur.is_empty() {
+        lines.push(cur);
+    }
+    lines
+        .into_iter()
+        .map(|l| Node::Row(l.into_iter().map(|p| p.node).collect()))
+        .collect()
+}
+
+fn line_indent(line: &Node) -> f32 {
+    let first = match line {
+        Node::Row(items) => items.first(),
+        other => Some(other),
+    };
+    match first {
+        Some(n) if is_relation_op(n) => 0.0,
+        _ => 1.5,
+    }
+}
+
+/// A formula as an inline `<math>` element no wider than `max_em` where its break points allow:
+/// a formula that fits is [`mathml`]'s; a longer one is a left-aligned table of lines broken at
+/// relations, then at `+` and `−`, then between factors (inside wide parentheses if need be),
+/// continuation lines indented. The HTML writer calls it with the width of the formula's box.
+pub fn mathml_broken(n: &Node, max_em: f32) -> String {
+    let lines = break_lines(n, max_em);
+    if lines.len() < 2 {
+        return mathml(n, false);
+    }
+    let mut out = String::from(
+        "<math><mtable columnalign=\"left\" rowspacing=\"0.3em\" style=\"vertical-align: top\">",
+    );
+    for (i, line) in lines.iter().enumerate() {
+        out.push_str(
+            "<mtr><mtd columnalign=\"left\" style=\"text-align: left; padding: 0.1em 0\">",
+        );
+        if i > 0 && line_indent(line) > 0.0 {
+            out.push_str(&format!(
+                "<mspace width=\"{}em\"></mspace>",
+                line_indent(line)
+            ));
+        }
+        match line {
+            // A continuation line's leading `+` keeps the spacing of a binary operator.
+            Node::Row(items) if i > 0 => {
+                out.push_str("<mrow>");
+                match items.split_first() {
+                    Some((Node::Op(op), rest)) if matches!(op.as_str(), "+" | "−" | "·" | "×") =>
+                    {
+                        out.push_str(&format!("<mo form=\"infix\">{op}</mo>"));
+                        mml_row(rest, &mut out);
+                    }
+                    _ => mml_row(items, &mut out),
+                }
+                out.push_str("</mrow>");
+            }
+            other => mml(other, &mut out),
+        }
+        out.push_str("</mtd></mtr>");
+    }
+    out.push_str("</mtable></math>");
+    out
+}
+
+/// A formula in LaTeX math mode, broken as [`mathml_broken`] breaks it: one that fits is
+/// [`latex`]'s, a longer one an `aligned` environment of its lines (for display math).
+pub fn latex_broken(n: &Node, max_em: f32) -> String {
+    let lines = break_lines(n, max_em);
+    if lines.len() < 2 {
+        return latex(n);
+    }
+    let mut out = String::from("\\begin{aligned}");
+    for (i, line) in lines.iter().enumerate() {
+        if i > 0 {
+            out.push_str(" \\\\ ");
+            if line_indent(line) > 0.0 {
+                out.push_str("&\\quad ");
+            } else {
+                out.push('&');
+            }
+        } else {
+            out.push('&');
+        }
+        let mut l = String::new();
+        tex(line, &mut l);
+        // A line that begins with a binary operator keeps its spacing (`{} + x`).
+        let l = l.trim();
+        if l.starts_with('+')
+            || l.starts_with('-')
+            || l.starts_with("\\cdot")
+            || l.starts_with("\\times")
+        {
+            out.push_str("{} ");
+        }
+        out.push_str(l);
+    }
+    out.push_str("\\end{aligned}");
+    out
+}
+
+/// A step of a chain, `REL rhs` (the left side is the line before), as [`latex_broken`].
+pub fn step_latex(rel: &str, rhs: &str, max_em: f32) -> String {
+    latex_broken(&step_node(rel, rhs), max_em)
+}
+
+fn step_node(rel: &str, rhs: &str) -> Node {
+    let op = match rel {
+        "~" => "∼",
+        other => other,
+    };
+    Node::Row(vec![Node::Op(op.to_string()), node_or_text(rhs)])
+}
+
+/// A step of a chain, `REL rhs` (the left side is the line before), as [`mathml_broken`].
+pub fn step_mathml(rel: &str, rhs: &str, max_em: f32) -> String {
+    mathml_broken(&step_node(rel, rhs), max_em)
 }
 
 // ---------------------------------------------------------------------------------------------
 // LaTeX.
 
 /// Escapes text for LaTeX's text mode in the default OT1 encoding (which has no `|`, `<`, `>`
-/// or straight quotes, so those are set in math mode or as closing quotes); non-ASCII symbols
+/// or straight quotes, so those are set in math mode or as TeX's opening and closing quotes); non-ASCII symbols
 /// the reports use become their math-mode forms, and any other becomes `[U+XXXX]`.
 pub fn tex_escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
+    let mut prev: Option<char> = None;
     for c in s.chars() {
+        let opening = prev.is_none_or(|p| p.is_whitespace() || "([{—–-/".contains(p));
+        prev = Some(c);
         match c {
             '\\' => out.push_str("\\ensuremath{\\backslash}"),
             '{' | '}' | '$' | '&' | '#' | '%' | '_' => {
@@ -597,7 +1091,10 @@ pub fn tex_escape(s: &str) -> String {
             '<' => out.push_str("\\ensuremath{<}"),
             '>' => out.push_str("\\ensuremath{>}"),
             '|' => out.push_str("\\ensuremath{|}"),
+            // A straight double quote opens (``) at the start of a word and closes ('') after one.
+            '"' if opening => out.push_str("``"),
             '"' => out.push_str("''"),
+            '\'' if opening => out.push('`'),
             c if c.is_ascii() => out.push(c),
             c => match tex_symbol(c) {
                 Some(m) => {
@@ -608,7 +1105,8 @@ pub fn tex_escape(s: &str) -> String {
                 None => match c {
                     '—' => out.push_str("---"),
                     '–' => out.push_str("--"),
-                    '‘' | '’' => out.push('\''),
+                    '‘' => out.push('`'),
+                    '’' => out.push('\''),
                     '“' => out.push_str("``"),
                     '”' => out.push_str("''"),
                     'é' => out.push_str("\\'e"),
@@ -736,11 +1234,30 @@ fn tex(n: &Node, out: &mut String) {
                 out.push_str(&format!("\\operatorname{{{}}}", s.replace('_', "\\_")));
             }
         }
+        Node::Apply { head, arg } => {
+            tex(head, out);
+            if !matches!(arg.as_ref(), Node::Fenced { .. }) && !out.ends_with(' ') {
+                out.push(' ');
+            }
+            tex(arg, out);
+        }
         Node::Text(s) => out.push_str(&format!("\\text{{{}}}", tex_escape(s))),
-        Node::Times => out.push_str("\\,"),
+        Node::Times => out.push(' '),
         Node::Row(items) => {
-            for i in items {
-                tex(i, out);
+            for (i, item) in items.iter().enumerate() {
+                if *item == Node::Times {
+                    let spaced = match (
+                        i.checked_sub(1).and_then(|j| items.get(j)),
+                        items.get(i + 1),
+                    ) {
+                        (Some(l), Some(r)) => spaced_product(l, r) && !starts_function(r),
+                        _ => false,
+                    };
+                    // TeX spaces a function from the factor before by itself.
+                    out.push_str(if spaced { "\\," } else { " " });
+                } else {
+                    tex(item, out);
+                }
             }
         }
         Node::Fenced { open, close, inner } => {
@@ -771,6 +1288,9 @@ fn tex(n: &Node, out: &mut String) {
                 tex(a, out);
                 let t = out.trim_end().len();
                 out.truncate(t);
+                out.push_str("^{");
+            } else if let Node::Ident { sub: Some(_), .. } = a.as_ref() {
+                tex(a, out);
                 out.push_str("^{");
             } else {
                 out.push('{');
@@ -818,7 +1338,7 @@ mod tests {
 
     #[test]
     fn products_conjugates_and_fractions() {
-        assert_eq!(tex_of("q p q*"), "q\\,p\\,{q}^{*}");
+        assert_eq!(tex_of("q p q*"), "q p {q}^{*}");
         assert_eq!(tex_of("(√6 + √2)/4"), "\\frac{\\sqrt{6} + \\sqrt{2}}{4}");
         assert_eq!(tex_of("-7/25"), "- \\frac{7}{25}");
         assert_eq!(tex_of("(1, 2, 2, 0)/3"), "\\left(1, 2, 2, 0\\right)/3");
@@ -835,6 +1355,156 @@ mod tests {
         let m = mathml(&node_or_text("[[1, 0], [0, 1]]"), false);
         assert!(m.contains("<mtable><mtr><mtd><mn>1</mn></mtd>"), "{m}");
         assert!(tex_of("[[1, 0], [0, 1]]").starts_with("\\begin{bmatrix}1 & 0 \\\\ 0 & 1"));
+    }
+
+    /// The characters a reader sees: the text of the MathML without its tags.
+    fn visible(mathml: &str) -> String {
+        let mut out = String::new();
+        let mut in_tag = false;
+        for c in mathml.chars() {
+            match c {
+                '<' => in_tag = true,
+                '>' => in_tag = false,
+                c if !in_tag && !c.is_whitespace() => out.push(c),
+                _ => {}
+            }
+        }
+        out.replace("&#x2061;", "").replace("&#x2062;", "")
+    }
+
+    #[test]
+    fn functions_are_applied_and_factors_spaced() {
+        let m = mathml(&node_or_text("sin α cos β"), false);
+        // sin, U+2061 with a thin space before the bare argument, then a thin space before cos.
+        assert!(
+            m.contains("<mi>sin</mi><mo rspace=\"0.1667em\">&#x2061;</mo><mi>α</mi>"),
+            "{m}"
+        );
+        assert!(
+            m.contains("</mrow><mo rspace=\"0.1667em\">&#x2062;</mo><mrow><mi>cos</mi>"),
+            "{m}"
+        );
+        let m = mathml(&node_or_text("q_z q_x"), false);
+        assert!(
+            m.contains("</msub><mo rspace=\"0.1667em\">&#x2062;</mo><msub>"),
+            "{m}"
+        );
+        // Plain letters are juxtaposed without a space, as in print.
+        let m = mathml(&node_or_text("q p"), false);
+        assert!(m.contains("<mi>q</mi><mo>&#x2062;</mo><mi>p</mi>"), "{m}");
+        // A parenthesised argument: U+2061 without a space; `R_x` is applied too.
+        let m = mathml(&node_or_text("R_x(θ)"), false);
+        assert!(m.contains("</msub><mo>&#x2061;</mo><mrow><mo fence"), "{m}");
+        // A power of a function: the exponent on the name, U+2061 outside the msup.
+        let m = mathml(&node_or_text("sin²(θ/2)"), false);
+        assert!(
+            m.contains("<msup><mi>sin</mi><mn>2</mn></msup><mo>&#x2061;</mo>"),
+            "{m}"
+        );
+        assert_eq!(tex_of("sin α cos β"), "\\sin \\alpha \\cos \\beta");
+        assert_eq!(tex_of("q_z q_x"), "q_{z}\\,q_{x}");
+        // After a function of a bare argument, a thin space ends the argument.
+        assert_eq!(tex_of("cos θ p_v"), "\\cos \\theta\\,p_{v}");
+    }
+
+    #[test]
+    fn names_of_several_letters_are_one_italic_identifier() {
+        let m = mathml(&node_or_text("speed"), false);
+        assert_eq!(m, "<math><mi>𝑠𝑝𝑒𝑒𝑑</mi></math>");
+        assert_eq!(tex_of("speed"), "\\mathit{speed}");
+    }
+
+    #[test]
+    fn subscripted_powers_stack() {
+        let m = mathml(&node_or_text("q_y²"), false);
+        assert_eq!(
+            m,
+            "<math><msubsup><mi>q</mi><mi>y</mi><mn>2</mn></msubsup></math>"
+        );
+        assert_eq!(tex_of("q_y²"), "q_{y}^{2}");
+    }
+
+    #[test]
+    fn fences_stretch_only_around_tall_content() {
+        let m = mathml(&node_or_text("(a + b) c"), false);
+        assert!(
+            m.contains("<mo fence=\"true\" stretchy=\"false\">(</mo>"),
+            "{m}"
+        );
+        let m = mathml(&node_or_text("(a/2 + b) c"), false);
+        assert!(m.contains("<mo fence=\"true\">(</mo>"), "{m}");
+        let m = mathml(&node_or_text("[[1, 0], [0, 1]]"), false);
+        assert!(
+            m.contains("<mo fence=\"true\" stretchy=\"true\" symmetric=\"true\">[</mo><mtable>"),
+            "{m}"
+        );
+    }
+
+    const LONG: [&str; 4] = [
+        "(q_w p_w - q_x p_x - q_y p_y - q_z p_z)² + (q_w p_x + q_x p_w + q_y p_z - q_z p_y)² + (q_w p_y - q_x p_z + q_y p_w + q_z p_x)²",
+        "(p_x q_w + p_y q_z - p_z q_y + p_w q_x) i + (-p_x q_z + p_y q_w + p_z q_x + p_w q_y) j + (p_x q_y - p_y q_x + p_z q_w + p_w q_z) k",
+        "((q_v × p_v + q_w p_v) × (-q_v) + q_w (q_v × p_v + q_w p_v) + (-q_v · p_v) (-q_v), (-q_v · p_v) q_w - (q_v × p_v + q_w p_v) · (-q_v))",
+        "[[1, 0, 0], [0, 1, 0], [0, 0, 1]] [[cos α, -sin α, 0], [sin α, cos α, 0], [0, 0, 1]] [[cos β, -sin β, 0], [sin β, cos β, 0], [0, 0, 1]]",
+    ];
+
+    #[test]
+    fn long_formulas_break_into_lines_that_fit() {
+        for src in LONG {
+            let n = node_or_text(src);
+            assert!(!matches!(n, Node::Text(_)), "{src}");
+            let max = 24.0;
+            assert!(width_em(&n) > max, "{src} is long");
+            let lines = break_lines(&n, max);
+            assert!(lines.len() >= 2, "{src}: {lines:?}");
+            for l in &lines {
+                assert!(width_em(l) <= max, "{src}: a line of {} em", width_em(l));
+            }
+            // Nothing is lost or reordered: the broken formula shows the same characters.
+            let broken = mathml_broken(&n, max);
+            assert!(broken.starts_with("<math><mtable"), "{broken}");
+            assert_eq!(visible(&broken), visible(&mathml(&n, false)), "{src}");
+            let tex = latex_broken(&n, max);
+            assert!(
+                tex.starts_with("\\begin{aligned}") && tex.contains(" \\\\ "),
+                "{tex}"
+            );
+        }
+        // A formula that fits is left alone.
+        let n = node_or_text("q p q*");
+        assert_eq!(mathml_broken(&n, 24.0), mathml(&n, false));
+        assert_eq!(latex_broken(&n, 24.0), latex(&n));
+    }
+
+    #[test]
+    fn a_chain_breaks_before_its_relations_and_sums_before_their_signs() {
+        let lines = break_lines(
+            &formula("a + b + c + d = e + f + g + h = x y z w + x y z w + x y z w"),
+            18.0,
+        );
+        let texts: Vec<String> = lines.iter().map(latex).collect();
+        assert!(
+            texts
+                .iter()
+                .skip(1)
+                .all(|t| t.starts_with('=') || t.starts_with('+')),
+            "{texts:?}"
+        );
+        // The second line starts at the relation (the lowest penalty), not at a nearer `+`.
+        assert_eq!(texts.len(), 2, "{texts:?}");
+        assert!(texts[1].starts_with("= x y z w"), "{texts:?}");
+        // The step form `= rhs`: the leading relation is never a line by itself.
+        let m = step_mathml("=", LONG[1], 24.0);
+        assert!(!m.contains("<mtd columnalign=\"left\" style=\"text-align: left; padding: 0.1em 0\"><mrow><mo>=</mo></mrow></mtd>"), "{m}");
+        assert!(m.contains("<mo form=\"infix\">+</mo>"), "{m}");
+    }
+
+    #[test]
+    fn latex_quotes_open_and_close() {
+        assert_eq!(
+            tex_escape("see \"2D rotation\" and 'q p q*' (\"here\")"),
+            "see ``2D rotation'' and `q p q*' (``here'')"
+        );
+        assert_eq!(tex_escape("don't"), "don't");
     }
 
     #[test]

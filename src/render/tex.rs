@@ -2,7 +2,10 @@
 //! (packages from TeX Live's `latex-base`, `latex-recommended` and `pictures` collections), with
 //! the figures as TikZ pictures drawn by the same code as the SVG ones.
 
-use super::math::{formula, latex, node_or_text, relation, tex_escape};
+use super::math::{formula, latex, latex_broken, node_or_text, relation, step_latex, tex_escape};
+
+/// The width, in em, that display formulas are broken to fit (the text width at 11 pt).
+const TEX_EM: f32 = 34.0;
 use crate::check::{fmt_diff, Item, ShowTrace, StepTrace, Verdict};
 use crate::exercises::{Piece, Sheet};
 use crate::handout::{anchor, is_relation, sentence, verdict_label, Handout};
@@ -158,7 +161,7 @@ fn show(out: &mut String, s: &ShowTrace) {
     let _ = writeln!(
         out,
         "\\fitmath{{{}}}",
-        latex(&relation(&s.expr, "=", &s.exact))
+        latex_broken(&relation(&s.expr, "=", &s.exact), TEX_EM)
     );
     if !s.float.is_empty() {
         match &s.float_error {
@@ -184,12 +187,11 @@ fn show(out: &mut String, s: &ShowTrace) {
 fn step(out: &mut String, file: usize, s: &StepTrace) {
     let _ = writeln!(out, "\\phantomsection\\label{{{}}}", anchor(file, s.line));
     if is_relation(s) {
-        let r = match s.relation.as_str() {
-            "~" => "\\sim",
-            "≠" => "\\neq",
-            _ => "=",
-        };
-        let _ = writeln!(out, "\\fitmath{{{r} {}}}", latex(&node_or_text(&s.rhs)));
+        let _ = writeln!(
+            out,
+            "\\fitmath{{{}}}",
+            step_latex(&s.relation, &s.rhs, TEX_EM)
+        );
     } else {
         let _ = writeln!(out, "\\texttt{{{} {}}}\\par", t(&s.relation), t(&s.lhs));
     }
