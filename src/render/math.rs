@@ -529,10 +529,14 @@ fn mml_sub_text(s: &str, out: &mut String) {
     }
 }
 
-/// Whether the formula is taller than a line of text: it has a fraction or a matrix.
+/// Whether the formula is much taller than a line of text: it has a matrix or a fraction of
+/// fractions. (A fraction in running math has its parts at script size, and one-line fences
+/// cover most of it; Chromium sets a stretchy fence as wide as its widest variant, which
+/// would leave wide gaps around it.)
 fn tall(n: &Node) -> bool {
     match n {
-        Node::Frac(..) | Node::Matrix(_) => true,
+        Node::Matrix(_) => true,
+        Node::Frac(a, b) => tall(a) || tall(b) || has_frac(a) || has_frac(b),
         Node::Sqrt(a) | Node::Sup(a, _) | Node::Sub(a, _) => tall(a),
         Node::Fenced { inner, .. } => tall(inner),
         Node::Apply { head, arg } => tall(head) || tall(arg),
@@ -543,6 +547,17 @@ fn tall(n: &Node) -> bool {
         | Node::Func(_)
         | Node::Text(_)
         | Node::Times => false,
+    }
+}
+
+fn has_frac(n: &Node) -> bool {
+    match n {
+        Node::Frac(..) => true,
+        Node::Sqrt(a) | Node::Sup(a, _) | Node::Sub(a, _) => has_frac(a),
+        Node::Fenced { inner, .. } => has_frac(inner),
+        Node::Apply { head, arg } => has_frac(head) || has_frac(arg),
+        Node::Row(items) => items.iter().any(has_frac),
+        _ => false,
     }
 }
 
@@ -665,9 +680,8 @@ fn mml(n: &Node, out: &mut String) {
             out.push_str("</mrow>");
         }
         Node::Fenced { open, close, inner } => {
-            // Fences grow with content taller than a line (a fraction, a matrix), as TeX's
-            // `\left( … \right)`; around one line they keep their size, since Chromium sets a
-            // stretchy fence as wide as its widest variant.
+            // Fences grow with content much taller than a line (a matrix, a fraction of
+            // fractions), as TeX's `\left( … \right)`; around one line they keep their size.
             let attrs = if tall(inner) {
                 "fence=\"true\""
             } else {
@@ -980,7 +994,7 @@ pub fn mathml_broken(n: &Node, max_em: f32) -> String {
         return mathml(n, false);
     }
     let mut out = String::from(
-        "<math><mtable columnalign=\"left\" rowspacing=\"0.3em\" style=\"vertical-align: top\">",
+        "<math style=\"vertical-align: top\"><mtable columnalign=\"left\" rowspacing=\"0.3em\">",
     );
     for (i, line) in lines.iter().enumerate() {
         out.push_str(
@@ -1432,6 +1446,16 @@ mod tests {
             "{m}"
         );
         let m = mathml(&node_or_text("(a/2 + b) c"), false);
+        assert!(
+            m.contains("<mo fence=\"true\" stretchy=\"false\">(</mo>"),
+            "{m}"
+        );
+        let m = mathml(&node_or_text("((1/2)/3 + b) c"), false);
+        assert!(m.contains("<mo fence=\"true\">(</mo>"), "{m}");
+        let m = mathml(
+            &node_or_text("2 ([[1, 0], [0, 1]] + [[1, 0], [0, 1]])"),
+            false,
+        );
         assert!(m.contains("<mo fence=\"true\">(</mo>"), "{m}");
         let m = mathml(&node_or_text("[[1, 0], [0, 1]]"), false);
         assert!(
@@ -1461,7 +1485,10 @@ mod tests {
             }
             // Nothing is lost or reordered: the broken formula shows the same characters.
             let broken = mathml_broken(&n, max);
-            assert!(broken.starts_with("<math><mtable"), "{broken}");
+            assert!(
+                broken.starts_with("<math style=\"vertical-align: top\"><mtable"),
+                "{broken}"
+            );
             assert_eq!(visible(&broken), visible(&mathml(&n, false)), "{src}");
             let tex = latex_broken(&n, max);
             assert!(
