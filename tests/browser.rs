@@ -216,10 +216,12 @@ fn tempdir(dir: &Path, prefix: &str) -> PathBuf {
 fn fonts_without_math(dir: &Path) -> PathBuf {
     let fonts = dir.join("fonts");
     std::fs::create_dir_all(&fonts).unwrap_or_else(|e| panic!("{e}"));
+    let mut copied = 0;
     for name in ["DejaVuSans.ttf", "DejaVuSerif.ttf", "DejaVuSansMono.ttf"] {
         let src = Path::new("/usr/share/fonts/truetype/dejavu").join(name);
         if src.is_file() {
             std::fs::copy(&src, fonts.join(name)).unwrap_or_else(|e| panic!("{e}"));
+            copied += 1;
         }
     }
     let conf = dir.join("fonts.conf");
@@ -240,7 +242,10 @@ fn fonts_without_math(dir: &Path) -> PathBuf {
             .output()
             .unwrap_or_else(|e| panic!("{e}"));
         let list = String::from_utf8_lossy(&out.stdout).to_lowercase();
-        assert!(list.contains("dejavu"), "the fonts are offered: {list}");
+        assert!(
+            copied == 0 || list.contains("dejavu"),
+            "the fonts are offered: {list}"
+        );
         assert!(!list.contains("math"), "a math font is offered: {list}");
     }
     conf
