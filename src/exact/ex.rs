@@ -519,16 +519,55 @@ pub fn with_ctx<R>(ctx: &Rc<Ctx>, f: impl FnOnce() -> R) -> R {
     r
 }
 
+/// Runs `f` in a fresh context of its own: the radicals that the constants inside `f` adjoin
+/// (`√2`, `√3`, …) go into that context and are gone when `f` returns, so a long-lived caller
+/// never fills the thread's default context. Values built inside must not be mixed with values
+/// from another context (the result would be an error value); convert them to what outlives
+/// `f` (`f64`, text, a verdict) before returning.
+///
+/// ```
+/// use quatlab::exact::ex::{with_fresh_ctx, Ex};
+/// use quatlab::scalar::Scalar;
+///
+/// // Twenty distinct radicals, more than one context holds, each in a call of its own.
+/// for n in [2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53, 59, 61, 67, 71] {
+///     let squared = with_fresh_ctx(|| {
+///         let r = Ex::from_int(n).sqrt();
+///         (r.clone() * r).as_rational()
+///     });
+///     assert_eq!(squared, Some(quatlab::exact::coeff::Q::int(n)));
+/// }
+/// ```
+pub fn with_fresh_ctx<R>(f: impl FnOnce() -> R) -> R {
+    with_ctx(&Rc::new(Ctx::new()), f)
+}
+
+/// The thread's default context: the one constants adopt outside [`with_ctx`].
+pub fn default_ctx() -> Rc<Ctx> {
+    DEFAULT.with(|d| d.borrow().clone())
+}
+
+/// Replaces the thread's default context with an empty one. The default context collects the
+/// numeric radicals of every constant built outside [`with_ctx`] on this thread, and one
+/// context holds a limited number of them (16): a long-lived caller that builds constants
+/// outside `with_ctx` calls this between independent computations (or uses
+/// [`with_fresh_ctx`]). Values built before the reset keep their context and stay valid among
+/// themselves; combining one with a value built after it gives an error value, never a wrong
+/// number.
+pub fn reset_default_ctx() {
+    DEFAULT.with(|d| *d.borrow_mut() = Rc::new(Ctx::new()));
+}
+
 /// The innermost context set by [`with_ctx`], or the thread's default context.
 fn current_ctx() -> Rc<Ctx> {
     CURRENT
         .with(|c| c.borrow().last().cloned())
-        .unwrap_or_else(|| DEFAULT.with(|d| d.clone()))
+        .unwrap_or_else(default_ctx)
 }
 
 thread_local! {
     /// The context of numbers built without an explicit one, so that they share one tower.
-    static DEFAULT: Rc<Ctx> = Rc::new(Ctx::new());
+    static DEFAULT: std::cell::RefCell<Rc<Ctx>> = std::cell::RefCell::new(Rc::new(Ctx::new()));
 }
 
 /// Whether a value is zero.
@@ -704,6 +743,59 @@ impl Scalar for Ex {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    const PRIMES: [i64; 24] = [
+        2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53, 59, 61, 67, 71, 73, 79, 83, 89,
+    ];
+
+    /// `√p · √p` built from constants, so in the current (here: default) context.
+    fn root_squared(p: i64) -> Ex {
+        let r = Ex::from_int(p).sqrt();
+        r.clone() * r
+    }
+
+    #[test]
+    fn the_default_context_fills_up_without_a_reset() {
+        // A thread of its own, so that its default context is new.
+        let errors = std::thread::spawn(|| {
+            PRIMES
+                .iter()
+                .map(|&p| root_squared(p).err().map(|e| e.to_string()))
+                .collect::<Vec<_>>()
+        })
+        .join()
+        .unwrap_or_default();
+        assert_eq!(errors.len(), PRIMES.len());
+        // The first radicals fit; the context holds only so many independent ones (the
+        // numeric-radical limit, or the square-root search before it), so the last fail.
+        assert!(errors[..8].iter().all(Option::is_none), "{errors:?}");
+        assert!(errors[PRIMES.len() - 1].is_some(), "{errors:?}");
+    }
+
+    #[test]
+    fn many_radicals_across_calls_with_a_reset_or_a_fresh_context() {
+        std::thread::spawn(|| {
+            for round in 0..3 {
+                for &p in &PRIMES {
+                    reset_default_ctx();
+                    let x = root_squared(p);
+                    assert_eq!(x.as_rational(), Some(Q::int(p)), "round {round}: {x:?}");
+                    let y = with_fresh_ctx(|| root_squared(p).as_rational());
+                    assert_eq!(y, Some(Q::int(p)));
+                }
+            }
+            // Values from before a reset keep their context; mixing them with later ones is
+            // an error value, not a number read in the wrong tower.
+            reset_default_ctx();
+            let old = Ex::from_int(2).sqrt();
+            reset_default_ctx();
+            let new = Ex::from_int(3).sqrt();
+            assert!((old.clone() * old.clone()).as_rational() == Some(Q::int(2)));
+            assert!((old * new).err().is_some());
+        })
+        .join()
+        .expect("the radicals fit when the context is reset");
+    }
 
     #[test]
     fn fractions_and_side_conditions() {
