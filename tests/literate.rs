@@ -6,7 +6,8 @@ use quatlab::check::{check_path, check_paths, exit_code, FileTrace, Item, Verdic
 use quatlab::literate::{self, Block, Document};
 use quatlab::render::json_report;
 use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
+use common::{quatlab, scratch};
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -14,13 +15,6 @@ fn root() -> PathBuf {
 
 fn data(rel: &str) -> PathBuf {
     root().join("tests/data").join(rel)
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap_or_else(|e| panic!("cannot create {}: {e}", d.display()));
-    d
 }
 
 fn write(path: &Path, text: &str) {
@@ -250,14 +244,6 @@ fn the_document_model_interleaves_prose_and_blocks() {
 
 // ---------------------------------------------------------------------------------------------
 // The command line.
-
-fn quatlab(args: &[&str], dir: &Path) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_quatlab"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap_or_else(|e| panic!("cannot run quatlab: {e}"))
-}
 
 #[test]
 fn the_cli_checks_and_hands_out_a_markdown_document() {
