@@ -144,25 +144,10 @@ impl<'a> Checker<'a> {
         e: &EvalError,
         lhs: String,
     ) {
-        let diagnostic = Some(self.render(e.span, &e.message));
-        self.items.push(Item::Step(StepTrace {
-            line: st_line,
-            relation: relation.into(),
-            verdict: Verdict::Error,
-            message: e.message.clone(),
-            lhs,
-            rhs: String::new(),
-            against_line: st_line,
-            across: Vec::new(),
-            by: None,
-            erratum: None,
-            side_conditions: Vec::new(),
-            witness: None,
-            hints: Vec::new(),
-            recovery: None,
-            float: None,
-            diagnostic,
-        }));
+        let mut tr = StepTrace::undecided(st_line, relation, lhs, String::new());
+        tr.message = e.message.clone();
+        tr.diagnostic = Some(self.render(e.span, &e.message));
+        self.items.push(Item::Step(tr));
     }
 
     pub(super) fn eval_exact(&mut self, e: &Expr) -> Result<Value<Ex>, EvalError> {
@@ -400,24 +385,7 @@ impl<'a> Checker<'a> {
         lhs: &Expr,
         rhs: Span,
     ) -> StepTrace {
-        StepTrace {
-            line,
-            relation: relation.into(),
-            verdict: Verdict::Error,
-            message: String::new(),
-            lhs: self.text(lhs.span),
-            rhs: self.text(rhs),
-            against_line: line,
-            across: Vec::new(),
-            by: None,
-            erratum: None,
-            side_conditions: Vec::new(),
-            witness: None,
-            hints: Vec::new(),
-            recovery: None,
-            float: None,
-            diagnostic: None,
-        }
+        StepTrace::undecided(line, relation, self.text(lhs.span), self.text(rhs))
     }
 
     /// Evaluates the side conditions in force in the current statement's context (after the

@@ -112,6 +112,31 @@ pub struct StepTrace {
     pub diagnostic: Option<String>,
 }
 
+impl StepTrace {
+    /// The trace of a step on `line` not decided yet: an `error` with no message, judged
+    /// against its own line, with nothing else filled in. Every step trace starts here.
+    pub fn undecided(line: usize, relation: &str, lhs: String, rhs: String) -> StepTrace {
+        StepTrace {
+            line,
+            relation: relation.into(),
+            verdict: Verdict::Error,
+            message: String::new(),
+            lhs,
+            rhs,
+            against_line: line,
+            across: Vec::new(),
+            by: None,
+            erratum: None,
+            side_conditions: Vec::new(),
+            witness: None,
+            hints: Vec::new(),
+            recovery: None,
+            float: None,
+            diagnostic: None,
+        }
+    }
+}
+
 /// The value of a `show` statement.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ShowTrace {
