@@ -947,6 +947,7 @@ pub fn check(path: &str, src: &str) -> FileTrace {
                 "not a proof document: the file has no ```{INFO} block"
             )),
             items: Vec::new(),
+            context: Vec::new(),
         };
     }
     let mut t = check_source(path, &doc.proof);

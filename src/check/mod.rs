@@ -73,6 +73,7 @@ pub fn check_source(path: &str, src: &str) -> FileTrace {
         syntax_errors,
         unreadable: None,
         items: ck.items,
+        context: ck.context,
     }
 }
 
@@ -100,6 +101,7 @@ fn unreadable(path: &str, why: &str) -> FileTrace {
         syntax_errors: Vec::new(),
         unreadable: Some(why.to_string()),
         items: Vec::new(),
+        context: Vec::new(),
     }
 }
 
@@ -182,6 +184,8 @@ struct Checker<'a> {
     subst_lines: Vec<usize>,
     /// Definitions and assumptions that failed.
     failed: Vec<Failed>,
+    /// The scene-setting statements, for handouts.
+    context: Vec<Context>,
 }
 
 /// The outcome of comparing two exact values.
@@ -308,6 +312,7 @@ impl<'a> Checker<'a> {
             last_eval: None,
             subst_lines: Vec::new(),
             failed: Vec::new(),
+            context: Vec::new(),
         }
     }
 
@@ -407,6 +412,8 @@ impl<'a> Checker<'a> {
         self.sec.ctx = Rc::new(self.sec.base.child());
         self.sec.ctx.reset_work();
         self.refresh_nonzero();
+        self.context
+            .extend(Context::of_stmt(st, self.src, self.items.len()));
         if self.depends_on_failure(st) {
             return;
         }
@@ -882,6 +889,8 @@ impl<'a> Checker<'a> {
         for item in &c.items {
             match item {
                 ChainItem::With(w) => {
+                    let at = self.items.len();
+                    self.context.push(Context::of_with(w, self.src, at));
                     for s in &w.substs {
                         if let Err(e) = self.push_subst(s, w.line) {
                             self.error_item(w.line, "with", &e, self.text(w.span));

@@ -178,6 +178,121 @@ pub struct FileTrace {
     pub unreadable: Option<String>,
     /// The entries.
     pub items: Vec<Item>,
+    /// The statements that set the scene (declarations, `let`s, assumptions, `with` lines,
+    /// sections), in source order, for handouts to state in words. Not part of the JSON report.
+    #[serde(skip)]
+    pub context: Vec<Context>,
+}
+
+/// A statement that sets the scene for what follows it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Context {
+    /// Its 1-based line.
+    pub line: usize,
+    /// The index in [`FileTrace::items`] of the first entry after it.
+    pub at: usize,
+    /// What it says.
+    pub kind: ContextKind,
+}
+
+/// What a scene-setting statement says; expressions are source text.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ContextKind {
+    /// `quaternion p, q`: the keyword and the names.
+    Declare {
+        /// `scalar`, `vector`, `quaternion`, `angle` or `matrix`.
+        keyword: String,
+        /// The declared names.
+        names: Vec<String>,
+    },
+    /// `let name = value`.
+    Let {
+        /// The name.
+        name: String,
+        /// Its definition.
+        value: String,
+    },
+    /// `assume …`, in force until the next section.
+    Assume {
+        /// The condition as written (`|q| = 1`, `q_w ≠ 0`, `a = 2`).
+        condition: String,
+        /// Which kind of assumption.
+        what: AssumeKind,
+    },
+    /// A `with` line of a chain, in force for the rest of the chain.
+    With {
+        /// The substitutions as written (`q_w = cos(θ/2)`).
+        substitutions: Vec<String>,
+    },
+    /// A `section:` line.
+    Section {
+        /// The heading.
+        title: String,
+    },
+}
+
+/// The kinds of assumption.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AssumeKind {
+    /// `|x| = 1`.
+    Unit,
+    /// `x = value`.
+    Subst,
+    /// `e ≠ 0`.
+    NonZero,
+}
+
+impl Context {
+    /// The scene a statement sets, if it sets one; `src` is the text its spans point into and
+    /// `at` the number of trace entries before it.
+    pub fn of_stmt(st: &crate::lang::ast::Stmt, src: &str, at: usize) -> Option<Context> {
+        use crate::lang::ast::{Assume, MetaKey, StmtKind};
+        let text = |span: crate::lang::Span| src.get(span.start..span.end).unwrap_or("").trim();
+        let kind = match &st.kind {
+            StmtKind::Decl(d) => ContextKind::Declare {
+                keyword: d.kind.keyword().to_string(),
+                names: d.names.iter().map(|n| n.name.clone()).collect(),
+            },
+            StmtKind::Let(l) => ContextKind::Let {
+                name: l.name.name.clone(),
+                value: text(l.value.span).to_string(),
+            },
+            StmtKind::Assume(a) => {
+                let what = match a {
+                    Assume::Unit { .. } => AssumeKind::Unit,
+                    Assume::Subst(_) => AssumeKind::Subst,
+                    Assume::NonZero { .. } => AssumeKind::NonZero,
+                };
+                let whole = text(st.span);
+                let condition = whole.strip_prefix("assume").unwrap_or(whole).trim();
+                ContextKind::Assume {
+                    condition: condition.to_string(),
+                    what,
+                }
+            }
+            StmtKind::Meta(m) if m.key == MetaKey::Section => ContextKind::Section {
+                title: m.text.clone(),
+            },
+            _ => return None,
+        };
+        Some(Context {
+            line: st.line,
+            at,
+            kind,
+        })
+    }
+
+    /// The scene a `with` line sets.
+    pub fn of_with(w: &crate::lang::ast::With, src: &str, at: usize) -> Context {
+        let text = |span: crate::lang::Span| src.get(span.start..span.end).unwrap_or("").trim();
+        Context {
+            line: w.line,
+            at,
+            kind: ContextKind::With {
+                substitutions: w.substs.iter().map(|s| text(s.span).to_string()).collect(),
+            },
+        }
+    }
 }
 
 impl FileTrace {
