@@ -280,16 +280,6 @@ pub fn generate(opts: &SheetOptions) -> Result<Sheet, ExerciseError> {
     })
 }
 
-/// Renders a sheet.
-pub fn render(s: &Sheet, format: crate::handout::Format) -> String {
-    use crate::handout::Format;
-    match format {
-        Format::Html => crate::render::html::sheet(s),
-        Format::Md => crate::render::md::sheet(s),
-        Format::Tex => crate::render::tex::sheet(s),
-    }
-}
-
 // ---------------------------------------------------------------------------------------------
 // The exact engine, through generated proof files.
 

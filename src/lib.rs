@@ -8,6 +8,8 @@
 #![doc = include_str!("../docs/reference.md")]
 pub mod budget;
 pub mod check;
+pub mod cli;
+pub mod doc;
 pub mod exact;
 pub mod exercises;
 pub mod geom;

@@ -86,6 +86,10 @@ enum Cmd {
         /// without it nothing is written and the exit status is 1.
         #[arg(long)]
         allow_failures: bool,
+        /// Who the handout is for: students (the derivation, justifications and errata), or
+        /// their instructor (also each step's line, f64 evaluation, witness and residual).
+        #[arg(long, value_enum, default_value_t = EditionArg::Student)]
+        edition: EditionArg,
         #[command(flatten)]
         limits: LimitArgs,
     },
@@ -115,18 +119,33 @@ enum Cmd {
 const REFERENCE: &str = include_str!("../docs/reference.md");
 
 #[derive(Clone, Copy, ValueEnum)]
+enum EditionArg {
+    Student,
+    Instructor,
+}
+
+impl From<EditionArg> for quatlab::doc::Edition {
+    fn from(e: EditionArg) -> Self {
+        match e {
+            EditionArg::Student => quatlab::doc::Edition::Student,
+            EditionArg::Instructor => quatlab::doc::Edition::Instructor,
+        }
+    }
+}
+
+#[derive(Clone, Copy, ValueEnum)]
 enum DocFormat {
     Html,
     Md,
     Tex,
 }
 
-impl From<DocFormat> for quatlab::handout::Format {
+impl From<DocFormat> for quatlab::doc::Format {
     fn from(f: DocFormat) -> Self {
         match f {
-            DocFormat::Html => quatlab::handout::Format::Html,
-            DocFormat::Md => quatlab::handout::Format::Md,
-            DocFormat::Tex => quatlab::handout::Format::Tex,
+            DocFormat::Html => quatlab::doc::Format::Html,
+            DocFormat::Md => quatlab::doc::Format::Md,
+            DocFormat::Tex => quatlab::doc::Format::Tex,
         }
     }
 }
@@ -180,15 +199,17 @@ fn main() -> ExitCode {
             title,
             no_figures,
             allow_failures,
+            edition,
             limits,
         } => {
             limits.apply();
-            let opts = quatlab::handout::Options {
+            let opts = quatlab::doc::Options {
                 title,
                 no_figures,
                 allow_failures,
+                edition: edition.into(),
             };
-            finish(quatlab::handout::run_handout(
+            finish(quatlab::cli::run_handout(
                 &paths,
                 format.into(),
                 output.as_deref(),
@@ -202,8 +223,8 @@ fn main() -> ExitCode {
             format,
             output,
         } => finish(
-            quatlab::handout::run_exercises(&topic, count, seed, format.into(), output.as_deref())
-                .map_err(quatlab::handout::CliError::usage),
+            quatlab::cli::run_exercises(&topic, count, seed, format.into(), output.as_deref())
+                .map_err(quatlab::cli::CliError::usage),
         ),
         Cmd::Reference => {
             use std::io::Write;
@@ -225,7 +246,7 @@ fn out(text: &str) {
 
 /// Prints the document (or the note that it was written) and exits 0, or prints the error
 /// and exits with its status.
-fn finish(result: Result<(String, String), quatlab::handout::CliError>) -> ExitCode {
+fn finish(result: Result<(String, String), quatlab::cli::CliError>) -> ExitCode {
     match result {
         Ok((stdout, note)) => {
             out(&stdout);

@@ -1,8 +1,12 @@
 //! Exercise sheets: snapshots of one sheet in each format, determinism, the topics, and an
 //! independent exact re-check of every answer in the key.
 
+#[allow(dead_code)] // `rel` is for the tests that check files.
+mod common;
+
 use quatlab::check::{check_source, Verdict};
-use quatlab::exercises::{generate, render, Piece, Sheet, SheetOptions, Topic};
+use quatlab::exercises::{generate, Piece, Sheet, SheetOptions, Topic};
+use quatlab::handout::render_sheet as render;
 use quatlab::handout::Format;
 
 fn sheet(seed: u64) -> Sheet {
@@ -16,9 +20,7 @@ fn sheet(seed: u64) -> Sheet {
 
 macro_rules! snap {
     ($name:expr, $value:expr) => {
-        insta::with_settings!({ snapshot_path => "../snapshots", prepend_module_to_snapshot => false }, {
-            insta::assert_snapshot!($name, $value);
-        })
+        common::snapshot_settings().bind(|| insta::assert_snapshot!($name, $value))
     };
 }
 

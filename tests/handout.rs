@@ -5,8 +5,10 @@
 //! The browser and LaTeX tests skip with a message when the tool is not installed, and fail
 //! when `CI=true`, where `.ci/run` installs it.
 
+mod common;
+
 use quatlab::check::{check_paths, check_source};
-use quatlab::handout::{render, Format, Handout, Options};
+use quatlab::handout::{check_documents, render, Edition, Format, Handout, Options};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -14,49 +16,270 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
+fn opts(edition: Edition) -> Options {
+    Options {
+        edition,
+        ..Options::default()
+    }
+}
+
 /// The handout of one proof file, checked under its path relative to the crate.
-fn handout_of(rel: &str, format: Format) -> String {
-    let src = std::fs::read_to_string(root().join(rel))
-        .unwrap_or_else(|e| panic!("cannot read {rel}: {e}"));
-    let f = check_source(rel, &src);
-    render(&Handout::new(vec![f], &Options::default()), format)
+fn handout_of(path: &str, format: Format, edition: Edition) -> String {
+    let path = root().join(path);
+    let src = std::fs::read_to_string(&path)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    let f = check_source(&common::rel(&path), &src);
+    render(&Handout::new(vec![f], &opts(edition)), format)
+}
+
+/// The handout of a literate document, with its prose, without figures.
+fn literate_of(path: &str, format: Format, edition: Edition) -> String {
+    let (files, docs) = check_documents(&[PathBuf::from(path)]);
+    let o = Options {
+        no_figures: true,
+        ..opts(edition)
+    };
+    render(&Handout::with_prose(files, docs, &o), format)
 }
 
 fn lecture(format: Format) -> String {
+    lecture_edition(format, Edition::Student)
+}
+
+fn lecture_edition(format: Format, edition: Edition) -> String {
     let files = check_paths(&[root().join("proofs")]);
-    render(&Handout::new(files, &Options::default()), format)
+    render(&Handout::new(files, &opts(edition)), format)
 }
 
 macro_rules! snap {
     ($name:expr, $value:expr) => {
-        insta::with_settings!({ snapshot_path => "../snapshots", prepend_module_to_snapshot => false }, {
-            insta::assert_snapshot!($name, $value);
-        })
+        common::snapshot_settings().bind(|| insta::assert_snapshot!($name, $value))
     };
 }
 
+const QPQ: &str = "proofs/08-qpq-rotation.proof";
+const LITERATE: &str = "tests/data/ok/literate-unit-matrix.md";
+
 #[test]
-fn qpq_handout_html() {
-    snap!(
-        "handout_qpq_html",
-        handout_of("proofs/08-qpq-rotation.proof", Format::Html)
-    );
+fn qpq_handout_student() {
+    for (f, name) in [
+        (Format::Html, "html"),
+        (Format::Md, "md"),
+        (Format::Tex, "tex"),
+    ] {
+        snap!(
+            format!("handout_qpq_student_{name}"),
+            handout_of(QPQ, f, Edition::Student)
+        );
+    }
 }
 
 #[test]
-fn qpq_handout_md() {
-    snap!(
-        "handout_qpq_md",
-        handout_of("proofs/08-qpq-rotation.proof", Format::Md)
-    );
+fn qpq_handout_instructor() {
+    for (f, name) in [
+        (Format::Html, "html"),
+        (Format::Md, "md"),
+        (Format::Tex, "tex"),
+    ] {
+        snap!(
+            format!("handout_qpq_instructor_{name}"),
+            handout_of(QPQ, f, Edition::Instructor)
+        );
+    }
 }
 
 #[test]
-fn qpq_handout_tex() {
-    snap!(
-        "handout_qpq_tex",
-        handout_of("proofs/08-qpq-rotation.proof", Format::Tex)
+fn literate_handout_student() {
+    for (f, name) in [
+        (Format::Html, "html"),
+        (Format::Md, "md"),
+        (Format::Tex, "tex"),
+    ] {
+        snap!(
+            format!("handout_literate_student_{name}"),
+            literate_of(LITERATE, f, Edition::Student)
+        );
+    }
+}
+
+#[test]
+fn literate_handout_instructor() {
+    for (f, name) in [
+        (Format::Html, "html"),
+        (Format::Md, "md"),
+        (Format::Tex, "tex"),
+    ] {
+        snap!(
+            format!("handout_literate_instructor_{name}"),
+            literate_of(LITERATE, f, Edition::Instructor)
+        );
+    }
+}
+
+/// The words of a laid-out document, each formula written `$`, so that what is said can be
+/// asserted without depending on how the mathematics is typeset.
+fn words(d: &quatlab::doc::Document) -> String {
+    use quatlab::doc::{Block, Inline};
+    fn inl(out: &mut String, c: &[Inline]) {
+        for i in c {
+            match i {
+                Inline::Text(t) | Inline::Num(t) | Inline::Code(t) => out.push_str(t),
+                Inline::Math(_) => out.push('$'),
+                Inline::Emph(c) | Inline::Strong(c) | Inline::Link { content: c, .. } => {
+                    inl(out, c)
+                }
+                Inline::Mark { mark, words, .. } => {
+                    out.push_str(mark);
+                    out.push(' ');
+                    out.push_str(words);
+                }
+                _ => {}
+            }
+        }
+    }
+    fn blk(out: &mut String, bs: &[Block]) {
+        for b in bs {
+            match b {
+                Block::Heading { content: c, .. } | Block::Para(c) | Block::Note(c) => inl(out, c),
+                Block::Display(_) => out.push('$'),
+                Block::List { items, .. } => items.iter().for_each(|i| blk(out, i)),
+                Block::Quote(bs) | Block::Group { blocks: bs, .. } => blk(out, bs),
+                Block::Step(s) => {
+                    out.push_str("[step] ");
+                    inl(out, &s.verdict);
+                    for n in &s.notes {
+                        out.push_str(" | ");
+                        inl(out, n);
+                    }
+                    if let Some(d) = &s.detail {
+                        out.push_str(" | ");
+                        out.push_str(&d.summary);
+                        for (l, v) in &d.rows {
+                            out.push_str(&format!(" | {l}: "));
+                            inl(out, v);
+                        }
+                    }
+                }
+                Block::Detail(d) => out.push_str(&d.summary),
+                _ => {}
+            }
+            out.push('\n');
+        }
+    }
+    let mut out = String::new();
+    blk(&mut out, &d.blocks);
+    out
+}
+
+fn laid_out(src: &str, edition: Edition) -> String {
+    let f = check_source("ctx.proof", src);
+    words(&quatlab::doc::layout::handout(
+        &Handout::new(vec![f], &opts(edition)),
+        edition,
+    ))
+}
+
+#[test]
+fn the_handout_states_the_context_of_every_step() {
+    let src = "quaternion q\nvector u\nangle θ\nassume |q| = 1\nlet K = matrix(q)\nclaim det(K) = 1\n\
+               section: Away from half turns\nassume |q| = 1\nassume q_w ≠ 0\nclaim quat_from_matrix(K) ~ q\n\
+               section: Half angles\nassume |u| = 1\nclaim q q*\n  with q_v = sin(θ/2) u, q_w = cos(θ/2)\n  = 1\n";
+    let w = laid_out(src, Edition::Student);
+    // The declaration takes its unit constraint, with the scope the checker gives it.
+    assert!(
+        w.contains("Let $ be a quaternion with $ until the first section."),
+        "{w}"
     );
+    assert!(w.contains("Let $ be a vector."), "{w}");
+    assert!(w.contains("Let $ be an angle."), "{w}");
+    assert!(w.contains("Let $."), "the let is defined: {w}");
+    // Assumptions inside a section hold for the rest of it.
+    assert!(
+        w.contains("Assume $ for the rest of this section. Assume $ for the rest of this section."),
+        "{w}"
+    );
+    // The side condition is stated at the step that relies on it.
+    assert!(w.contains("| Provided $, as assumed."), "{w}");
+    // A `with` line is stated inside its chain, before the steps it applies to.
+    let with = w
+        .find("Substituting $ and $ for the rest of this chain:")
+        .unwrap_or_else(|| panic!("{w}"));
+    let last_step = w.rfind("[step]").unwrap_or(0);
+    assert!(with < last_step, "{w}");
+    // The order of the text is the order of the file.
+    let decl = w.find("Let $ be a quaternion").unwrap_or(usize::MAX);
+    let first_claim = w.find("Claim:").unwrap_or(0);
+    assert!(decl < first_claim, "{w}");
+}
+
+#[test]
+fn the_instructor_edition_adds_floats_witnesses_and_residuals() {
+    let src = "quaternion p, q\nclaim (p q)* = q* p*\nclaim (p q)* = p* q*  erratum \"the order must swap\"\n";
+    let student = laid_out(src, Edition::Student);
+    let instructor = laid_out(src, Edition::Instructor);
+    for w in [&student, &instructor] {
+        // Both explain the erratum.
+        assert!(w.contains("Erratum: The order must swap."), "{w}");
+        assert!(w.contains("✗ erratum: refuted, as the file says"), "{w}");
+    }
+    for absent in ["witness", "residual", "f64"] {
+        assert!(
+            !student.contains(absent),
+            "{absent} in the student edition: {student}"
+        );
+        assert!(
+            instructor.contains(absent),
+            "no {absent} in the instructor edition: {instructor}"
+        );
+    }
+    // In HTML the detail is collapsed, and numbers do not wrap.
+    let f = check_source("e.proof", src);
+    let html = render(
+        &Handout::new(vec![f.clone()], &opts(Edition::Instructor)),
+        Format::Html,
+    );
+    assert!(
+        html.contains("<details class=\"detail\"><summary>"),
+        "{html}"
+    );
+    assert!(html.contains("<span class=\"num\">"), "{html}");
+    assert!(html.contains(".num {") && html.contains("white-space: nowrap"));
+    let html = render(
+        &Handout::new(vec![f], &opts(Edition::Student)),
+        Format::Html,
+    );
+    assert!(!html.contains("<details"), "{html}");
+}
+
+#[test]
+fn a_literate_handout_is_its_prose_with_the_steps_in_place() {
+    let md = literate_of(LITERATE, Format::Md, Edition::Student);
+    let at = |s: &str| md.find(s).unwrap_or_else(|| panic!("no {s:?} in\n{md}"));
+    // The prose, its headings and table, in the document's order, with each block's steps
+    // between the paragraphs around it.
+    let order = [
+        at("A unit quaternion"),
+        at("**Claim:** $\\det"),
+        at("## Reading the quaternion back"),
+        at("The formula divides by"),
+        at("### Away from half turns"),
+        at("**Claim:** $\\operatorname{quat\\_from\\_matrix}"),
+        at("| symbol | meaning |"),
+        at("Substituting"),
+    ];
+    assert!(order.windows(2).all(|w| w[0] < w[1]), "{order:?}\n{md}");
+    // Prose math is typeset, not left as source.
+    assert!(md.contains("$M = \\operatorname{matrix}"), "{md}");
+    // The title's math is typeset too.
+    let html = literate_of(LITERATE, Format::Html, Edition::Student);
+    assert!(
+        html.contains("<h1>The matrix of a unit quaternion <math>"),
+        "{html}"
+    );
+    // Every step is there with its mark.
+    let checked = check_paths(&[PathBuf::from(LITERATE)]);
+    let steps = checked[0].steps().count();
+    assert_eq!(html.matches("<div class=\"step ok\"").count(), steps);
 }
 
 #[test]
@@ -113,6 +336,15 @@ fn markdown_and_latex_carry_the_figures() {
     assert_eq!(tex.matches("\\begin{tikzpicture}").count(), 2);
     assert!(tex.starts_with("\\documentclass"));
     assert!(tex.trim_end().ends_with("\\end{document}"));
+}
+
+#[test]
+fn figures_in_markdown_are_base64_as_in_the_rfc() {
+    use quatlab::render::md::base64;
+    assert_eq!(base64(b"foobar"), "Zm9vYmFy");
+    assert_eq!(base64(b"fooba"), "Zm9vYmE=");
+    assert_eq!(base64(b"foob"), "Zm9vYg==");
+    assert_eq!(base64(b"f"), "Zg==");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -443,7 +675,23 @@ fn the_latex_handout_and_sheet_compile_with_pdflatex() {
         return;
     };
     let d = scratch("pdflatex");
+    // Both editions of the lecture, and a literate document with its prose (headings with
+    // math, a table, quotes).
     pdflatex(&bin, &d, "lecture", &lecture(Format::Tex));
+    pdflatex(
+        &bin,
+        &d,
+        "lecture-instructor",
+        &lecture_edition(Format::Tex, Edition::Instructor),
+    );
+    for edition in [Edition::Student, Edition::Instructor] {
+        pdflatex(
+            &bin,
+            &d,
+            &format!("literate-{}", edition.name()),
+            &literate_of(LITERATE, Format::Tex, edition),
+        );
+    }
     let sheet = quatlab::exercises::generate(&quatlab::exercises::SheetOptions {
         topics: quatlab::exercises::Topic::ALL.to_vec(),
         count: 14,
@@ -454,6 +702,6 @@ fn the_latex_handout_and_sheet_compile_with_pdflatex() {
         &bin,
         &d,
         "sheet",
-        &quatlab::exercises::render(&sheet, Format::Tex),
+        &quatlab::handout::render_sheet(&sheet, Format::Tex),
     );
 }

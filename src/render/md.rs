@@ -1,20 +1,9 @@
-//! The Markdown handout and exercise sheet: text with `$…$` and `$$…$$` math (LaTeX inside),
-//! as GitHub and pandoc render it, and the figures as SVG images in `data:` URLs.
+//! The Markdown writer: text with `$…$` and `$$…$$` math (LaTeX inside), as GitHub and
+//! pandoc render it, and the figures as SVG images in `data:` URLs.
 
-use super::math::{formula, latex, node_or_text, relation};
-use crate::check::{fmt_diff, Item, ShowTrace, StepTrace, Verdict};
-use crate::exercises::{Piece, Sheet};
-use crate::handout::{is_relation, sentence, verdict_label, Handout};
-use crate::render::figures::Figure;
+use super::math::latex;
+use crate::doc::{Block, Detail, Document, GroupKind, Inline, ListStyle, Step, Tone};
 use std::fmt::Write;
-
-fn m(text: &str) -> String {
-    format!("${}$", latex(&node_or_text(text)))
-}
-
-fn rel(lhs: &str, r: &str, rhs: &str) -> String {
-    format!("${}$", latex(&relation(lhs, r, rhs)))
-}
 
 /// Escapes the characters Markdown would read as markup in running text.
 fn esc(s: &str) -> String {
@@ -38,261 +27,198 @@ fn code(s: &str) -> String {
     format!("{fence} {s} {fence}")
 }
 
-/// The handout as Markdown.
-pub fn handout(h: &Handout) -> String {
+/// The document as Markdown.
+pub fn write(d: &Document) -> String {
+    let mut out = format!("# {}\n\n", inlines(&d.heading));
+    if !d.subtitle.is_empty() {
+        let _ = writeln!(out, "{}\n", inlines(&d.subtitle));
+    }
+    blocks(&mut out, &d.blocks);
+    out
+}
+
+fn inlines(content: &[Inline]) -> String {
     let mut out = String::new();
-    let s = h.summary();
-    let _ = writeln!(out, "# {}\n", esc(&h.title));
-    let _ = writeln!(
-        out,
-        "Every step below was checked exactly by quatlab: {} steps verified, {} errata in the source confirmed. \
-         Beside each step are both sides evaluated in f64 and their difference.\n",
-        s.verified, s.erratum
-    );
-    if !h.errata.is_empty() {
-        out.push_str("## Errata found in the source\n\n");
-        for (n, e) in h.errata.iter().enumerate() {
-            let f = &h.files[e.file];
-            let what = f.title.as_deref().unwrap_or(&f.path);
-            let _ = write!(out, "{}. {}, line {}: ", n + 1, esc(what), e.step.line);
-            if is_relation(&e.step) {
-                let _ = write!(out, "{} ", rel(&e.step.lhs, &e.step.relation, &e.step.rhs));
+    for i in content {
+        match i {
+            Inline::Text(t) => out.push_str(&esc(t)),
+            Inline::Math(n) => {
+                let _ = write!(out, "${}$", latex(n));
             }
-            let (mark, words) = verdict_label(e.step.verdict);
-            let _ = write!(
+            Inline::Num(t) | Inline::Code(t) => out.push_str(&code(t)),
+            Inline::Emph(c) => {
+                let _ = write!(out, "*{}*", inlines(c));
+            }
+            Inline::Strong(c) => {
+                let _ = write!(out, "**{}**", inlines(c));
+            }
+            // Anchors inside the document do not survive every Markdown renderer: the text
+            // alone says where to look.
+            Inline::Link { url, content } if url.starts_with('#') => {
+                out.push_str(&inlines(content))
+            }
+            Inline::Link { url, content } => {
+                let _ = write!(out, "[{}](<{url}>)", inlines(content));
+            }
+            Inline::Image { url, alt } => {
+                let _ = write!(out, "![{}](<{url}>)", esc(alt));
+            }
+            Inline::Mark { tone, mark, words } => {
+                if *tone == Tone::Ok {
+                    out.push_str(mark);
+                } else {
+                    let _ = write!(out, "**{mark} {}**", esc(words));
+                }
+            }
+            Inline::Break => out.push_str("\\\n"),
+            Inline::Html(h) => out.push_str(h),
+        }
+    }
+    out
+}
+
+/// `text` with every line after the first indented by `n` spaces.
+fn hang(text: &str, n: usize) -> String {
+    let pad = " ".repeat(n);
+    let mut out = String::new();
+    for (k, l) in text.trim_end().split('\n').enumerate() {
+        if k > 0 {
+            out.push('\n');
+            if !l.is_empty() {
+                out.push_str(&pad);
+            }
+        }
+        out.push_str(l);
+    }
+    out
+}
+
+fn blocks(out: &mut String, bs: &[Block]) {
+    for b in bs {
+        block(out, b);
+    }
+}
+
+fn render(bs: &[Block]) -> String {
+    let mut s = String::new();
+    blocks(&mut s, bs);
+    s
+}
+
+fn block(out: &mut String, b: &Block) {
+    match b {
+        Block::Heading { level, content } => {
+            let _ = writeln!(
                 out,
-                "({mark} {words}). {}",
-                esc(&sentence(
-                    e.step.erratum.as_deref().unwrap_or(&e.step.message)
-                ))
+                "{} {}\n",
+                "#".repeat(*level as usize),
+                inlines(content)
             );
-            if let Some(c) = &e.correction {
-                let _ = write!(
-                    out,
-                    " Corrected (line {}): {}",
-                    c.line,
-                    rel(&c.lhs, &c.relation, &c.rhs)
-                );
+        }
+        Block::Para(c) | Block::Note(c) => {
+            let _ = writeln!(out, "{}\n", inlines(c));
+        }
+        Block::Display(n) => {
+            let _ = writeln!(out, "$$ {} $$\n", latex(n));
+        }
+        Block::List { style, items } => {
+            for (k, item) in items.iter().enumerate() {
+                let marker = match style {
+                    ListStyle::Bullet => "-".to_string(),
+                    ListStyle::Numbered(n) => format!("{}.", n + k as u64),
+                    ListStyle::Letters => format!("({})", (b'a' + (k % 26) as u8) as char),
+                };
+                let body = render(item);
+                let _ = writeln!(out, "{marker} {}\n", hang(&body, marker.len() + 1));
+            }
+        }
+        Block::Quote(bs) => {
+            for l in render(bs).trim_end().split('\n') {
+                let _ = writeln!(out, ">{}{l}", if l.is_empty() { "" } else { " " });
             }
             out.push('\n');
         }
-        out.push('\n');
-    }
-    for (i, f) in h.files.iter().enumerate() {
-        let _ = writeln!(out, "## {}\n", esc(f.title.as_deref().unwrap_or(&f.path)));
-        match &f.source {
-            Some(src) => {
-                let _ = writeln!(out, "*{}* · {}\n", esc(src), code(&f.path));
+        Block::Table { align, head, rows } => {
+            let row = |cells: &[Vec<Inline>]| {
+                let c: Vec<String> = cells.iter().map(|c| inlines(c)).collect();
+                format!("| {} |\n", c.join(" | "))
+            };
+            out.push_str(&row(head));
+            let rules: Vec<&str> = (0..head.len())
+                .map(|k| match align.get(k) {
+                    Some(crate::doc::Align::Left) => ":---",
+                    Some(crate::doc::Align::Center) => ":---:",
+                    Some(crate::doc::Align::Right) => "---:",
+                    _ => "---",
+                })
+                .collect();
+            let _ = writeln!(out, "| {} |", rules.join(" | "));
+            for r in rows {
+                out.push_str(&row(r));
             }
-            None => {
-                let _ = writeln!(out, "{}\n", code(&f.path));
+            out.push('\n');
+        }
+        Block::Code { text, .. } => {
+            let longest = text.split(|c| c != '`').map(str::len).max().unwrap_or(0);
+            let fence = "`".repeat(longest.max(2) + 1);
+            let _ = writeln!(out, "{fence}text\n{}\n{fence}\n", text.trim_end());
+        }
+        Block::Html(h) => {
+            let _ = writeln!(out, "{}\n", h.trim_end());
+        }
+        Block::Rule => out.push_str("---\n\n"),
+        Block::Step(s) => step(out, s),
+        Block::Group {
+            kind, blocks: bs, ..
+        } => {
+            if *kind == GroupKind::Key {
+                out.push_str("<div style=\"page-break-before: always\"></div>\n\n");
             }
+            blocks(out, bs);
         }
-        if let Some(u) = &f.unreadable {
-            let _ = writeln!(out, "**Error:** {}\n", esc(u));
+        Block::Figure(f) => {
+            let _ = writeln!(
+                out,
+                "![{}](data:image/svg+xml;base64,{})\n\n*{}*\n",
+                esc(f.id),
+                base64(f.svg.as_bytes()),
+                esc(&f.caption)
+            );
         }
-        for e in &f.syntax_errors {
-            let _ = writeln!(out, "```text\n{}\n```\n", e.rendered.trim_end());
-        }
-        for item in &f.items {
-            match item {
-                Item::Section { title } => {
-                    let _ = writeln!(out, "### {}\n", esc(title));
-                }
-                Item::Claim { line, expr } => {
-                    let _ = writeln!(out, "**Claim** (line {line}): {}\n", m(expr));
-                }
-                Item::Step(s) => step(&mut out, s),
-                Item::Show(s) => show(&mut out, s),
-            }
-        }
-        for fig in h.figures_after(i) {
-            figure(&mut out, fig);
-        }
-    }
-    out
-}
-
-fn figure(out: &mut String, f: &Figure) {
-    let _ = writeln!(
-        out,
-        "![{}](data:image/svg+xml;base64,{})\n\n*{}*\n",
-        esc(f.id),
-        base64(f.svg.as_bytes()),
-        esc(&f.caption)
-    );
-}
-
-fn show(out: &mut String, s: &ShowTrace) {
-    let _ = writeln!(
-        out,
-        "**Value** (line {}): {}\n",
-        s.line,
-        rel(&s.expr, "=", &s.exact)
-    );
-    if !s.float.is_empty() {
-        match &s.float_error {
-            Some(e) => {
-                let _ = writeln!(
-                    out,
-                    "- f64: {} (f64 − exact: {})\n",
-                    code(&s.float),
-                    code(e)
-                );
-            }
-            None => {
-                let _ = writeln!(out, "- f64 at the sample point: {}\n", code(&s.float));
-            }
-        }
+        Block::Detail(d) => detail(out, d),
     }
 }
 
-fn step(out: &mut String, s: &StepTrace) {
-    let (mark, words) = verdict_label(s.verdict);
-    if is_relation(s) {
-        let r = if s.relation == "~" {
-            "\\sim"
-        } else if s.relation == "≠" {
-            "\\neq"
-        } else {
-            "="
-        };
-        let _ = writeln!(out, "$$ {r} {} $$\n", latex(&node_or_text(&s.rhs)));
-    } else {
-        let _ = writeln!(out, "{}\n", code(&format!("{} {}", s.relation, s.lhs)));
+fn step(out: &mut String, s: &Step) {
+    match (&s.formula, &s.code) {
+        (Some(n), _) => {
+            let _ = writeln!(out, "$$ {} $$\n", latex(n));
+        }
+        (None, Some(c)) => {
+            let _ = writeln!(out, "{}\n", code(c));
+        }
+        (None, None) => {}
     }
-    let _ = write!(out, "- line {}: **{mark} {words}**", s.line);
-    if let Some(b) = &s.by {
-        let _ = write!(out, ", by {}", esc(b));
+    let line = s.line.map(|l| format!("line {l}: ")).unwrap_or_default();
+    let _ = writeln!(out, "- {line}{}", inlines(&s.verdict));
+    for n in &s.notes {
+        let _ = writeln!(out, "- {}", inlines(n));
     }
     out.push('\n');
-    if let Some(e) = &s.erratum {
-        let _ = writeln!(out, "- erratum: {}", esc(e));
-    }
-    if s.verdict != Verdict::Verified && !s.message.is_empty() {
-        let _ = writeln!(out, "- {}", esc(&sentence(&s.message)));
-    }
-    if !s.across.is_empty() {
-        let lines: Vec<String> = s.across.iter().map(|l| l.to_string()).collect();
-        let _ = writeln!(
-            out,
-            "- checked against line {}, across failed line {}",
-            s.against_line,
-            lines.join(", ")
-        );
-    }
-    for c in &s.side_conditions {
-        let tag = if c.assumed { " (assumed)" } else { "" };
-        let _ = writeln!(out, "- side condition: {}{tag}", m(&c.text));
-    }
-    if let Some(w) = &s.witness {
-        let pts: Vec<String> = w.point.iter().map(|(k, v)| rel(k, "=", v)).collect();
-        let at = if pts.is_empty() {
-            "no free symbols".to_string()
-        } else {
-            pts.join(", ")
-        };
-        let _ = writeln!(out, "- witness: {at}");
-        let _ = writeln!(out, "  - left side {}", m(&w.lhs));
-        let _ = writeln!(out, "  - right side {}", m(&w.rhs));
-        let _ = writeln!(out, "  - left − right {}", m(&w.residual));
-    }
-    for h in &s.hints {
-        let _ = writeln!(out, "- hint: {}", esc(h));
-    }
-    if let Some(r) = &s.recovery {
-        let _ = writeln!(out, "- {}", esc(r));
-    }
-    if let Some(f) = &s.float {
-        let _ = writeln!(
-            out,
-            "- f64 at the {} point: lhs {}, rhs {}, |difference| {}",
-            f.at,
-            code(&f.lhs),
-            code(&f.rhs),
-            code(&fmt_diff(f.diff))
-        );
-    }
     if let Some(d) = &s.diagnostic {
-        let _ = writeln!(out, "\n```text\n{}\n```", d.trim_end());
+        let _ = writeln!(out, "```text\n{d}\n```\n");
+    }
+    if let Some(d) = &s.detail {
+        detail(out, d);
+    }
+}
+
+fn detail(out: &mut String, d: &Detail) {
+    let _ = writeln!(out, "- {}:", esc(&d.summary));
+    for (label, value) in &d.rows {
+        let _ = writeln!(out, "  - {}: {}", esc(label), inlines(value));
     }
     out.push('\n');
-}
-
-fn pieces(ps: &[Piece]) -> String {
-    let mut out = String::new();
-    for p in ps {
-        match p {
-            Piece::Text(t) => out.push_str(&esc(t)),
-            Piece::Math(src) => out.push_str(&format!("${}$", latex(&formula(src)))),
-            Piece::Display(src) => {
-                let _ = write!(out, "\n\n$$ {} $$\n\n", latex(&formula(src)));
-            }
-        }
-    }
-    out
-}
-
-fn indent(s: &str) -> String {
-    s.lines()
-        .map(|l| {
-            if l.is_empty() {
-                String::new()
-            } else {
-                format!("   {l}")
-            }
-        })
-        .collect::<Vec<_>>()
-        .join("\n")
-}
-
-/// An exercise sheet, with its answer key after a page break.
-pub fn sheet(s: &Sheet) -> String {
-    let mut out = String::new();
-    let _ = writeln!(out, "# {}\n\n{}\n", esc(&s.title), pieces(&s.preamble));
-    for (n, q) in s.questions.iter().enumerate() {
-        let intro = pieces(&q.intro);
-        let (first, rest) = intro.trim().split_once('\n').unwrap_or((intro.trim(), ""));
-        let _ = writeln!(out, "{}. {}", n + 1, first.trim_end());
-        if !rest.is_empty() {
-            let _ = writeln!(out, "{}", indent(rest));
-        }
-        out.push('\n');
-        for (k, p) in q.parts.iter().enumerate() {
-            let label = if q.parts.len() > 1 {
-                format!("({}) ", (b'a' + k as u8) as char)
-            } else {
-                String::new()
-            };
-            let _ = writeln!(
-                out,
-                "{}\n",
-                indent(&format!("{label}{}", pieces(&p.ask).trim()))
-            );
-        }
-    }
-    out.push_str("<div style=\"page-break-before: always\"></div>\n\n## Answer key\n\n");
-    for (n, q) in s.questions.iter().enumerate() {
-        let _ = writeln!(
-            out,
-            "{}. Checked exactly: {} claims verified.\n",
-            n + 1,
-            q.checked.len()
-        );
-        for (k, p) in q.parts.iter().enumerate() {
-            let label = if q.parts.len() > 1 {
-                format!("({}) ", (b'a' + k as u8) as char)
-            } else {
-                String::new()
-            };
-            let _ = writeln!(
-                out,
-                "{}\n",
-                indent(&format!("{label}{}", pieces(&p.answer).trim()))
-            );
-        }
-    }
-    out
 }
 
 /// Standard base64 with padding.
@@ -306,28 +232,13 @@ pub fn base64(data: &[u8]) -> String {
             *chunk.get(2).unwrap_or(&0),
         ];
         let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
-        out.push(T[(n >> 18) as usize & 63] as char);
-        out.push(T[(n >> 12) as usize & 63] as char);
-        out.push(if chunk.len() > 1 {
-            T[(n >> 6) as usize & 63] as char
-        } else {
-            '='
-        });
-        out.push(if chunk.len() > 2 {
-            T[n as usize & 63] as char
-        } else {
-            '='
-        });
+        for (k, shift) in [18, 12, 6, 0].into_iter().enumerate() {
+            out.push(if k <= chunk.len() {
+                T[(n >> shift) as usize & 63] as char
+            } else {
+                '='
+            });
+        }
     }
     out
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn base64_matches_the_rfc_examples() {
-        assert_eq!(super::base64(b"foobar"), "Zm9vYmFy");
-        assert_eq!(super::base64(b"fooba"), "Zm9vYmE=");
-        assert_eq!(super::base64(b"foob"), "Zm9vYg==");
-    }
 }

@@ -1,0 +1,271 @@
+//! The command line's `handout` and `exercises`: checking the inputs, the publishing policy,
+//! and atomic writing (never over a directory or a proof file).
+
+use crate::check::Verdict;
+use crate::doc::Format;
+use crate::handout::{check_documents, render, render_sheet, verdict_label, Handout, Options};
+use std::fmt;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Why a command of the command line did not do its job, with its exit status.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CliError {
+    /// The exit status: 1 when the inputs fail their checks, 2 when a command or file is wrong.
+    pub code: u8,
+    /// What to print on standard error.
+    pub message: String,
+}
+
+impl CliError {
+    /// A usage or input error (exit status 2).
+    pub fn usage(message: impl Into<String>) -> CliError {
+        CliError {
+            code: 2,
+            message: message.into(),
+        }
+    }
+}
+
+/// Why an output could not be written.
+#[derive(Debug)]
+pub enum WriteError {
+    /// The target is a directory.
+    IsDirectory(PathBuf),
+    /// The target is a proof file (by its extension, or because it is one of the inputs).
+    IsProof(PathBuf),
+    /// An I/O error, with what was being done.
+    Io(String, std::io::Error),
+}
+
+impl fmt::Display for WriteError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            WriteError::IsDirectory(p) => write!(
+                f,
+                "{} is a directory; give a file name with -o",
+                p.display()
+            ),
+            WriteError::IsProof(p) => {
+                write!(f, "refusing to overwrite the proof file {}", p.display())
+            }
+            WriteError::Io(what, e) => write!(f, "{what}: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for WriteError {}
+
+/// Writes `contents` to `path` atomically: into a temporary file in the same directory, which
+/// is flushed to disk and then renamed over `path`, so that a failed run leaves either the old
+/// file or nothing, never half a file. It refuses to write over a directory, over a `*.proof`
+/// file or a literate proof document (a `*.md` file with a `quatlab` block), or over any of
+/// `inputs`.
+pub fn write_atomic(path: &Path, contents: &str, inputs: &[PathBuf]) -> Result<(), WriteError> {
+    if path.is_dir() {
+        return Err(WriteError::IsDirectory(path.to_path_buf()));
+    }
+    if path.extension().is_some_and(|e| e == "proof")
+        || (crate::literate::is_markdown_path(path)
+            && crate::literate::is_proof_document_file(path))
+    {
+        return Err(WriteError::IsProof(path.to_path_buf()));
+    }
+    if let Ok(target) = path.canonicalize() {
+        for i in inputs {
+            if i.canonicalize().is_ok_and(|c| c == target) {
+                return Err(WriteError::IsProof(path.to_path_buf()));
+            }
+        }
+    }
+    let name = path.file_name().ok_or_else(|| {
+        WriteError::Io(
+            format!("cannot write {}", path.display()),
+            std::io::Error::other("the path has no file name"),
+        )
+    })?;
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let tmp = dir.join(format!(
+        ".{}.tmp-{}",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    let io = |what: &str| {
+        let what = what.to_string();
+        move |e| WriteError::Io(what, e)
+    };
+    let result = (|| {
+        let mut f =
+            std::fs::File::create(&tmp).map_err(io(&format!("cannot create {}", tmp.display())))?;
+        f.write_all(contents.as_bytes())
+            .map_err(io(&format!("cannot write {}", tmp.display())))?;
+        f.sync_all()
+            .map_err(io(&format!("cannot flush {}", tmp.display())))?;
+        drop(f);
+        std::fs::rename(&tmp, path).map_err(io(&format!(
+            "cannot rename {} to {}",
+            tmp.display(),
+            path.display()
+        )))
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
+/// `quatlab handout`: checks `paths`, renders the handout and writes it to `out` (or returns
+/// it for standard output when `out` is `None`). Returns the text to print on standard output
+/// and a note for standard error.
+pub fn run_handout(
+    paths: &[PathBuf],
+    format: Format,
+    out: Option<&Path>,
+    opts: &Options,
+) -> Result<(String, String), CliError> {
+    let (files, documents) = check_documents(paths);
+    // The publishing policy: a handout whose steps fail is not handed out by accident.
+    if !opts.allow_failures {
+        let mut failing: Vec<String> = Vec::new();
+        for f in &files {
+            if let Some(u) = &f.unreadable {
+                failing.push(format!("{}: {u}", f.path));
+            }
+            for e in &f.syntax_errors {
+                failing.push(format!("{}:{}:{}: {}", f.path, e.line, e.column, e.message));
+            }
+            for st in f.steps() {
+                if matches!(
+                    st.verdict,
+                    Verdict::Refuted | Verdict::ErratumHolds | Verdict::Error
+                ) {
+                    failing.push(format!(
+                        "{}:{}: {} ({}): {}",
+                        f.path,
+                        st.line,
+                        verdict_label(st.verdict).1,
+                        st.relation,
+                        st.message
+                    ));
+                }
+            }
+        }
+        if !failing.is_empty() {
+            let code = if files
+                .iter()
+                .any(|f| f.unreadable.is_some() || !f.syntax_errors.is_empty())
+            {
+                2
+            } else {
+                1
+            };
+            return Err(CliError {
+                code,
+                message: format!(
+                    "nothing written: {} step(s) or file(s) fail their checks (use --allow-failures to write the handout with them marked):\n  {}",
+                    failing.len(),
+                    failing.join("\n  ")
+                ),
+            });
+        }
+    }
+    let problems: Vec<String> = files
+        .iter()
+        .filter_map(|f| f.unreadable.as_ref().map(|u| format!("{}: {u}", f.path)))
+        .chain(files.iter().flat_map(|f| {
+            f.syntax_errors
+                .iter()
+                .map(|e| e.rendered.trim_end().to_string())
+        }))
+        .collect();
+    let h = Handout::with_prose(files, documents, opts);
+    let doc = render(&h, format);
+    let s = h.summary();
+    let mut note = format!(
+        "handout ({} edition): {} file(s), {} steps verified, {} errata, {} refuted, {} erratum-holds, {} errors",
+        h.edition.name(),
+        h.files.len(),
+        s.verified,
+        s.erratum,
+        s.refuted,
+        s.erratum_holds,
+        s.error
+    );
+    for p in &problems {
+        note.push_str(&format!("\nwarning: {p}"));
+    }
+    for e in &h.figure_errors {
+        note.push_str(&format!("\nwarning: {e}"));
+    }
+    match out {
+        Some(path) => {
+            write_atomic(path, &doc, paths).map_err(|e| CliError::usage(e.to_string()))?;
+            note.push_str(&format!("\nwrote {}", path.display()));
+            Ok((String::new(), note))
+        }
+        None => Ok((doc, note)),
+    }
+}
+
+/// `quatlab exercises`: generates a sheet and writes it to `out` (or returns it for standard
+/// output). Returns the text to print on standard output and a note for standard error.
+pub fn run_exercises(
+    topics: &[String],
+    count: usize,
+    seed: u64,
+    format: Format,
+    out: Option<&Path>,
+) -> Result<(String, String), String> {
+    use crate::exercises::{generate, SheetOptions, Topic};
+    let topics = Topic::parse_list(topics).map_err(|e| e.to_string())?;
+    let sheet = generate(&SheetOptions {
+        topics,
+        count,
+        seed,
+    })
+    .map_err(|e| e.to_string())?;
+    let doc = render_sheet(&sheet, format);
+    let claims: usize = sheet.questions.iter().map(|q| q.checked.len()).sum();
+    let mut note = format!(
+        "exercises: {} questions, seed {seed}, {claims} answer claims verified exactly",
+        sheet.questions.len()
+    );
+    match out {
+        Some(path) => {
+            write_atomic(path, &doc, &[]).map_err(|e| e.to_string())?;
+            note.push_str(&format!("\nwrote {}", path.display()));
+            Ok((String::new(), note))
+        }
+        None => Ok((doc, note)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn refuses_directories_and_proofs() {
+        let dir = std::env::temp_dir().join(format!("quatlab-atomic-{}", std::process::id()));
+        let _ = std::fs::create_dir_all(&dir);
+        assert!(matches!(
+            write_atomic(&dir, "x", &[]),
+            Err(WriteError::IsDirectory(_))
+        ));
+        assert!(matches!(
+            write_atomic(&dir.join("a.proof"), "x", &[]),
+            Err(WriteError::IsProof(_))
+        ));
+        let out = dir.join("out.html");
+        assert!(write_atomic(&out, "hello", &[]).is_ok());
+        assert_eq!(std::fs::read_to_string(&out).ok().as_deref(), Some("hello"));
+        assert!(matches!(
+            write_atomic(&out, "x", std::slice::from_ref(&out)),
+            Err(WriteError::IsProof(_))
+        ));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

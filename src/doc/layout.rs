@@ -1,0 +1,919 @@
+//! The layout pass: checked files (traces, and the prose of literate documents) to the
+//! document tree.
+//!
+//! Each file becomes an article. A proof file's entries are laid out in source order: the
+//! statements that set the scene become sentences ("Let q be a quaternion with |q| = 1 for the
+//! rest of this section."), each claim a group of steps. A literate document is its prose with
+//! the entries of each `quatlab` block in the block's place.
+
+use super::{Block, Detail, Document, Edition, GroupKind, Inline, ListStyle, Step, Tone};
+use crate::check::{fmt_diff, AssumeKind, Context, ContextKind, FileTrace, Item, StepTrace};
+use crate::check::{ShowTrace, Summary, Verdict};
+use crate::lang::{parse_formula, Span};
+use crate::literate::{self, ProofBlock};
+use crate::render::figures::{self, Figure};
+use crate::render::math::{node, node_or_text, relation, Node};
+
+/// How a handout is built.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Options {
+    /// The document title; by default the file's title, or one made from the files' sources.
+    pub title: Option<String>,
+    /// Leave the figures out.
+    pub no_figures: bool,
+    /// Write the handout even when steps fail (they are marked); by default a handout with a
+    /// refuted, erratum-holds or error step, or a file that cannot be read or parsed, is not
+    /// written.
+    pub allow_failures: bool,
+    /// Who the handout is for.
+    pub edition: Edition,
+}
+
+/// An erratum (or any failed step) listed at the front of the handout.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ErratumEntry {
+    /// The index of the file in [`Handout::files`].
+    pub file: usize,
+    /// The step.
+    pub step: StepTrace,
+    /// The step that checks the corrected form across it, if any.
+    pub correction: Option<StepTrace>,
+}
+
+/// A figure placed after a file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Placed {
+    /// The index of the file it follows.
+    pub file: usize,
+    /// The figure.
+    pub figure: Figure,
+}
+
+/// A handout, ready to lay out.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Handout {
+    /// The document title.
+    pub title: String,
+    /// The checked files, in order.
+    pub files: Vec<FileTrace>,
+    /// For each file, its literate document (its prose), if it is one.
+    pub documents: Vec<Option<literate::Document>>,
+    /// Errata and failures, in order.
+    pub errata: Vec<ErratumEntry>,
+    /// The figures.
+    pub figures: Vec<Placed>,
+    /// Figures that could not be drawn, with the reason.
+    pub figure_errors: Vec<String>,
+    /// Who it is for.
+    pub edition: Edition,
+}
+
+impl Handout {
+    /// Builds a handout from checked proof files (without prose).
+    pub fn new(files: Vec<FileTrace>, opts: &Options) -> Handout {
+        let n = files.len();
+        Handout::with_prose(files, vec![None; n], opts)
+    }
+
+    /// Builds a handout from checked files and, for each literate one, its document.
+    pub fn with_prose(
+        files: Vec<FileTrace>,
+        mut documents: Vec<Option<literate::Document>>,
+        opts: &Options,
+    ) -> Handout {
+        documents.resize(files.len(), None);
+        let title = opts.title.clone().unwrap_or_else(|| default_title(&files));
+        let mut errata = Vec::new();
+        for (i, f) in files.iter().enumerate() {
+            for s in f.steps().filter(|s| s.verdict != Verdict::Verified) {
+                let correction = f
+                    .steps()
+                    .find(|c| c.across.contains(&s.line) && c.verdict == Verdict::Verified)
+                    .cloned();
+                errata.push(ErratumEntry {
+                    file: i,
+                    step: s.clone(),
+                    correction,
+                });
+            }
+        }
+        let mut figures = Vec::new();
+        let mut figure_errors = Vec::new();
+        if !opts.no_figures {
+            let (mut extraction_done, mut paths_done) = (false, false);
+            for (i, f) in files.iter().enumerate() {
+                let uses = |name: &str| file_mentions(f, name);
+                let mut add = |r: Result<Figure, String>| match r {
+                    Ok(figure) => figures.push(Placed { file: i, figure }),
+                    Err(e) => figure_errors.push(e),
+                };
+                if !extraction_done && uses("quat_from_matrix") {
+                    extraction_done = true;
+                    add(figures::extraction_error());
+                }
+                if !paths_done && uses("slerp") && uses("R_x") {
+                    paths_done = true;
+                    add(figures::interpolation_paths());
+                }
+            }
+        }
+        Handout {
+            title,
+            files,
+            documents,
+            errata,
+            figures,
+            figure_errors,
+            edition: opts.edition,
+        }
+    }
+
+    /// The verdict counts over all files.
+    pub fn summary(&self) -> Summary {
+        Summary::of(&self.files)
+    }
+}
+
+/// Whether any expression of the file contains `name`.
+fn file_mentions(f: &FileTrace, name: &str) -> bool {
+    f.items.iter().any(|i| match i {
+        Item::Claim { expr, .. } => expr.contains(name),
+        Item::Step(s) => s.lhs.contains(name) || s.rhs.contains(name),
+        Item::Show(s) => s.expr.contains(name),
+        Item::Section { .. } => false,
+    })
+}
+
+/// The title of one file, or for several files one made from the part of their `source:`
+/// lines before the first comma when they share it (`Lecture 10: worked examples`).
+fn default_title(files: &[FileTrace]) -> String {
+    if let [f] = files {
+        return f.title.clone().unwrap_or_else(|| f.path.clone());
+    }
+    let heads: Vec<&str> = files
+        .iter()
+        .filter_map(|f| f.source.as_deref())
+        .map(|s| s.split(',').next().unwrap_or(s).trim())
+        .collect();
+    match heads.first() {
+        Some(h) if !h.is_empty() && heads.iter().all(|x| x == h) && heads.len() == files.len() => {
+            format!("{h}: worked examples, checked exactly")
+        }
+        _ => "Worked examples, checked exactly".to_string(),
+    }
+}
+
+/// The anchor of a step: `f3-l20` for line 20 of the third file.
+pub fn anchor(file: usize, line: usize) -> String {
+    format!("f{}-l{line}", file + 1)
+}
+
+/// The anchor of a file.
+pub fn file_anchor(file: usize) -> String {
+    format!("f{}", file + 1)
+}
+
+/// The mark and words of a verdict, as the handout prints them.
+pub fn verdict_label(v: Verdict) -> (&'static str, &'static str) {
+    match v {
+        Verdict::Verified => ("✓", "verified"),
+        Verdict::Refuted => ("✗", "refuted"),
+        Verdict::Erratum => ("✗", "erratum: refuted, as the file says"),
+        Verdict::ErratumHolds => ("!", "marked erratum, but the step holds"),
+        Verdict::Error => ("!", "error"),
+    }
+}
+
+/// The colour of a verdict.
+pub fn tone(v: Verdict) -> Tone {
+    match v {
+        Verdict::Verified => Tone::Ok,
+        Verdict::Erratum => Tone::Erratum,
+        _ => Tone::Bad,
+    }
+}
+
+/// The text with its first letter in upper case.
+pub fn capitalise(s: &str) -> String {
+    // Only an English word is capitalised: a note that starts with a symbol (`q_v × …`,
+    // `sin θ …`, `p q`) keeps its notation.
+    let first: String = s.chars().take_while(|c| !c.is_whitespace()).collect();
+    let word = first.trim_end_matches([',', ':', ';', '.']);
+    let plain = word.len() >= 2
+        && word.chars().all(|c| c.is_ascii_lowercase())
+        && crate::lang::Func::from_name(word).is_none();
+    let mut c = s.chars();
+    match c.next() {
+        Some(f) if plain => f.to_uppercase().chain(c).collect(),
+        Some(_) => s.to_string(),
+        None => String::new(),
+    }
+}
+
+/// The text as a sentence: capitalised, and ending with a full stop unless it ends with
+/// other punctuation.
+pub fn sentence(s: &str) -> String {
+    let mut out = capitalise(s.trim());
+    if !out.ends_with(['.', '!', '?', ':']) {
+        out.push('.');
+    }
+    out
+}
+
+/// Whether a step's relation is a relation (`=`, `≠`, `~`) rather than the keyword of a
+/// statement that failed to evaluate.
+pub fn is_relation(s: &StepTrace) -> bool {
+    matches!(s.relation.as_str(), "=" | "≠" | "~")
+}
+
+fn text(s: impl Into<String>) -> Inline {
+    Inline::Text(s.into())
+}
+
+fn math(src: &str) -> Inline {
+    Inline::Math(formula(src))
+}
+
+/// A formula of source text: an expression or a chain of relations (`|q| = 1`); text that
+/// does not parse is upright text.
+pub fn formula(src: &str) -> Node {
+    match parse_formula(src, Span::new(0, src.len())) {
+        (Some(f), d) if d.is_empty() => formula_node(&f),
+        _ => node_or_text(src),
+    }
+}
+
+fn formula_node(f: &crate::lang::Formula) -> Node {
+    if f.rest.is_empty() {
+        return node(&f.first);
+    }
+    let mut row = vec![node(&f.first)];
+    for (r, e) in &f.rest {
+        row.push(Node::Op(
+            if r.as_str() == "~" { "∼" } else { r.as_str() }.into(),
+        ));
+        row.push(node(e));
+    }
+    Node::Row(row)
+}
+
+fn mark(v: Verdict) -> Inline {
+    let (mark, words) = verdict_label(v);
+    Inline::Mark {
+        tone: tone(v),
+        mark: mark.into(),
+        words: words.into(),
+    }
+}
+
+/// Lays out a handout.
+pub fn handout(h: &Handout, edition: Edition) -> Document {
+    let s = h.summary();
+    let failing = s.refuted + s.erratum_holds + s.error;
+    let mut sub = format!(
+        "Every step below was checked exactly by quatlab: {} steps verified, {} errata in the source confirmed",
+        s.verified, s.erratum
+    );
+    if failing > 0 {
+        sub.push_str(&format!(", {failing} steps failing"));
+    }
+    sub.push('.');
+    if edition == Edition::Instructor {
+        sub.push_str(" Instructor edition: each step gives its source line, both sides evaluated in f64 and their difference, and for a refuted step the exact witness and residual.");
+    }
+    let heading = match (&h.documents[..], &h.files[..]) {
+        ([Some(d)], [f]) if f.title.as_deref() == Some(h.title.as_str()) => d
+            .title
+            .as_ref()
+            .map_or_else(|| vec![text(&h.title)], |t| prose_inlines(&t.content)),
+        _ => vec![text(&h.title)],
+    };
+    let mut blocks = Vec::new();
+    if h.files.len() > 1 {
+        let items = (0..h.files.len())
+            .map(|i| {
+                vec![Block::Para(vec![Inline::Link {
+                    url: format!("#{}", file_anchor(i)),
+                    content: file_heading(h, i),
+                }])]
+            })
+            .collect();
+        blocks.push(Block::Heading {
+            level: 2,
+            content: vec![text("Contents")],
+        });
+        blocks.push(Block::List {
+            style: ListStyle::Numbered(1),
+            items,
+        });
+    }
+    if !h.errata.is_empty() {
+        blocks.push(errata(h));
+    }
+    for i in 0..h.files.len() {
+        blocks.push(article(h, i, edition));
+    }
+    Document {
+        title: h.title.clone(),
+        heading,
+        subtitle: vec![text(sub)],
+        blocks,
+    }
+}
+
+/// A file's heading: a literate document's typeset title, else its title or path.
+fn file_heading(h: &Handout, i: usize) -> Vec<Inline> {
+    match h.documents.get(i).and_then(|d| d.as_ref()?.title.as_ref()) {
+        Some(t) => prose_inlines(&t.content),
+        None => {
+            let f = &h.files[i];
+            vec![text(f.title.as_deref().unwrap_or(&f.path))]
+        }
+    }
+}
+
+fn errata(h: &Handout) -> Block {
+    let mut items = Vec::new();
+    for e in &h.errata {
+        let f = &h.files[e.file];
+        let what = match h.files.len() {
+            1 => "Line".to_string(),
+            _ => format!("{}, line", f.title.as_deref().unwrap_or(&f.path)),
+        };
+        let note = e.step.erratum.as_deref().unwrap_or(&e.step.message);
+        let mut item = vec![
+            Block::Para(vec![Inline::Link {
+                url: format!("#{}", anchor(e.file, e.step.line)),
+                content: vec![text(format!("{what} {}", e.step.line))],
+            }]),
+            Block::Para(vec![text(sentence(note))]),
+        ];
+        if is_relation(&e.step) {
+            item.push(Block::Para(vec![
+                text("As written: "),
+                mark(e.step.verdict),
+            ]));
+            let r = relation(&e.step.lhs, &e.step.relation, &e.step.rhs);
+            item.push(Block::Display(r));
+        }
+        if let Some(c) = &e.correction {
+            let head = text(format!("Corrected (line {}): ", c.line));
+            item.push(Block::Para(vec![head, mark(c.verdict)]));
+            item.push(Block::Display(relation(&c.lhs, &c.relation, &c.rhs)));
+        }
+        items.push(item);
+    }
+    Block::Group {
+        kind: GroupKind::Errata,
+        id: None,
+        blocks: vec![
+            Block::Heading {
+                level: 2,
+                content: vec![text("Errata found in the source")],
+            },
+            Block::List {
+                style: ListStyle::Numbered(1),
+                items,
+            },
+        ],
+    }
+}
+
+/// One entry of a file in source order: a scene-setting statement or a trace item, with its
+/// line.
+enum Entry<'a> {
+    Context(&'a Context),
+    Item(&'a Item),
+}
+
+/// The entries of a file in order, each with its line (a section's line is its context's).
+fn entries(f: &FileTrace) -> Vec<(usize, Entry<'_>)> {
+    let mut out = Vec::new();
+    let mut ctx = f.context.iter().peekable();
+    for (i, item) in f.items.iter().enumerate() {
+        while let Some(c) = ctx.next_if(|c| c.at <= i) {
+            if !matches!(c.kind, ContextKind::Section { .. }) {
+                out.push((c.line, Entry::Context(c)));
+            }
+        }
+        let line = match item {
+            Item::Claim { line, .. } => *line,
+            Item::Step(s) => s.line,
+            Item::Show(s) => s.line,
+            Item::Section { .. } => f
+                .context
+                .iter()
+                .find(|c| c.at == i && matches!(c.kind, ContextKind::Section { .. }))
+                .map_or(0, |c| c.line),
+        };
+        out.push((line, Entry::Item(item)));
+    }
+    for c in ctx.filter(|c| !matches!(c.kind, ContextKind::Section { .. })) {
+        out.push((c.line, Entry::Context(c)));
+    }
+    out
+}
+
+/// The state of laying out one file.
+struct FileLayout {
+    file: usize,
+    edition: Edition,
+    /// The heading level of a `section:`.
+    section_level: u8,
+    /// The lines of the file's `section:` lines, for the scope of assumptions.
+    section_lines: Vec<usize>,
+}
+
+fn article(h: &Handout, i: usize, edition: Edition) -> Block {
+    let f = &h.files[i];
+    let single = h.files.len() == 1;
+    let mut blocks = Vec::new();
+    if !single || f.title.as_deref().unwrap_or(&f.path) != h.title {
+        blocks.push(Block::Heading {
+            level: 2,
+            content: file_heading(h, i),
+        });
+    }
+    let mut note = Vec::new();
+    if let Some(src) = &f.source {
+        note.push(text(format!("{src} · ")));
+    }
+    note.push(Inline::Code(f.path.clone()));
+    blocks.push(Block::Note(note));
+    if let Some(u) = &f.unreadable {
+        blocks.push(Block::Code {
+            text: u.clone(),
+            error: true,
+        });
+    }
+    for e in &f.syntax_errors {
+        blocks.push(Block::Code {
+            text: e.rendered.trim_end().to_string(),
+            error: true,
+        });
+    }
+    let top = if single { 2 } else { 3 };
+    let prose = h.documents.get(i).and_then(Option::as_ref);
+    let fl = FileLayout {
+        file: i,
+        edition,
+        // In a literate document a `section:` sits under the prose headings around it.
+        section_level: if prose.is_some() { top + 1 } else { top },
+        section_lines: f
+            .context
+            .iter()
+            .filter(|c| matches!(c.kind, ContextKind::Section { .. }))
+            .map(|c| c.line)
+            .collect(),
+    };
+    let all = entries(f);
+    match prose {
+        Some(d) => {
+            let mut used = vec![false; all.len()];
+            blocks.extend(fl.prose(&d.blocks, &all, &mut used, top - 2));
+            let rest: Vec<&(usize, Entry)> = all
+                .iter()
+                .zip(&used)
+                .filter(|(_, u)| !**u)
+                .map(|(e, _)| e)
+                .collect();
+            blocks.extend(fl.entries(&rest));
+        }
+        None => blocks.extend(fl.entries(&all.iter().collect::<Vec<_>>())),
+    }
+    for p in h.figures.iter().filter(|p| p.file == i) {
+        blocks.push(Block::Figure(p.figure.clone()));
+    }
+    Block::Group {
+        kind: GroupKind::Article,
+        id: Some(file_anchor(i)),
+        blocks,
+    }
+}
+
+impl FileLayout {
+    /// The prose of a literate document with each proof block's entries in its place;
+    /// headings move down by `shift` levels.
+    fn prose(
+        &self,
+        blocks: &[literate::Block],
+        all: &[(usize, Entry)],
+        used: &mut [bool],
+        shift: u8,
+    ) -> Vec<Block> {
+        use literate::Block as B;
+        let mut out = Vec::new();
+        for b in blocks {
+            match b {
+                B::Heading { level, content, .. } => out.push(Block::Heading {
+                    level: level.saturating_add(shift).clamp(2, 6),
+                    content: prose_inlines(content),
+                }),
+                B::Paragraph { content, .. } => out.push(Block::Para(prose_inlines(content))),
+                B::DisplayMath(m) => out.push(Block::Display(prose_math(m))),
+                B::List { start, items, .. } => out.push(Block::List {
+                    style: start.map_or(ListStyle::Bullet, ListStyle::Numbered),
+                    items: items
+                        .iter()
+                        .map(|it| self.prose(it, all, used, shift))
+                        .collect(),
+                }),
+                B::Quote { blocks, .. } => {
+                    out.push(Block::Quote(self.prose(blocks, all, used, shift)))
+                }
+                B::Table {
+                    align, head, rows, ..
+                } => out.push(Block::Table {
+                    align: align.clone(),
+                    head: head.iter().map(|c| prose_inlines(c)).collect(),
+                    rows: rows
+                        .iter()
+                        .map(|r| r.iter().map(|c| prose_inlines(c)).collect())
+                        .collect(),
+                }),
+                B::Code { text, .. } => out.push(Block::Code {
+                    text: text.clone(),
+                    error: false,
+                }),
+                B::Html { html, .. } => out.push(Block::Html(html.clone())),
+                B::Rule { .. } => out.push(Block::Rule),
+                B::Proof(pb) => out.extend(self.proof_block(pb, all, used)),
+            }
+        }
+        out
+    }
+
+    fn proof_block(
+        &self,
+        pb: &ProofBlock,
+        all: &[(usize, Entry)],
+        used: &mut [bool],
+    ) -> Vec<Block> {
+        let mut mine = Vec::new();
+        for (k, e) in all.iter().enumerate() {
+            if !used[k] && pb.contains_line(e.0) {
+                used[k] = true;
+                mine.push(e);
+            }
+        }
+        self.entries(&mine)
+    }
+
+    /// Lays out entries in order: context sentences, claims with their steps, values.
+    fn entries(&self, entries: &[&(usize, Entry)]) -> Vec<Block> {
+        let mut out = Vec::new();
+        let mut claim: Option<Vec<Block>> = None;
+        let mut scene: Vec<Inline> = Vec::new();
+        let close = |out: &mut Vec<Block>, claim: &mut Option<Vec<Block>>| {
+            if let Some(blocks) = claim.take() {
+                out.push(Block::Group {
+                    kind: GroupKind::Claim,
+                    id: None,
+                    blocks,
+                });
+            }
+        };
+        let flush = |out: &mut Vec<Block>, scene: &mut Vec<Inline>| {
+            if !scene.is_empty() {
+                out.push(Block::Group {
+                    kind: GroupKind::Context,
+                    id: None,
+                    blocks: vec![Block::Para(std::mem::take(scene))],
+                });
+            }
+        };
+        let mut taken: Vec<usize> = Vec::new();
+        let mut k = 0;
+        while k < entries.len() {
+            let (line, e) = entries[k];
+            k += 1;
+            match e {
+                Entry::Context(c) => {
+                    if let (ContextKind::With { substitutions }, Some(blocks)) =
+                        (&c.kind, claim.as_mut())
+                    {
+                        blocks.push(Block::Note(with_sentence(substitutions)));
+                        continue;
+                    }
+                    close(&mut out, &mut claim);
+                    if taken.contains(&(k - 1)) {
+                        continue;
+                    }
+                    // A declaration takes the unit constraints on its names among the
+                    // statements that follow it before the next step.
+                    let mut units = Vec::new();
+                    if let ContextKind::Declare { names, .. } = &c.kind {
+                        for (j, (_, e)) in entries.iter().enumerate().skip(k) {
+                            let Entry::Context(n) = e else { break };
+                            if let ContextKind::Assume {
+                                condition,
+                                what: AssumeKind::Unit,
+                            } = &n.kind
+                            {
+                                if names.iter().any(|x| unit_of(condition) == Some(x)) {
+                                    units.push(condition.clone());
+                                    taken.push(j);
+                                }
+                            }
+                        }
+                    }
+                    if !scene.is_empty() {
+                        scene.push(text(" "));
+                    }
+                    scene.extend(self.context_sentence(c, &units));
+                }
+                Entry::Item(item) => {
+                    flush(&mut out, &mut scene);
+                    match item {
+                        Item::Section { title } => {
+                            close(&mut out, &mut claim);
+                            out.push(Block::Heading {
+                                level: self.section_level,
+                                content: vec![text(title)],
+                            });
+                        }
+                        Item::Claim { expr, .. } => {
+                            close(&mut out, &mut claim);
+                            let mut head = Vec::new();
+                            if self.edition == Edition::Instructor {
+                                head.push(Inline::Num(format!("{line}")));
+                                head.push(text(" "));
+                            }
+                            head.push(Inline::Strong(vec![text("Claim:")]));
+                            head.push(text(" "));
+                            head.push(Inline::Math(node_or_text(expr)));
+                            claim = Some(vec![Block::Para(head)]);
+                        }
+                        Item::Step(s) => {
+                            let b = Block::Step(self.step(s));
+                            match claim.as_mut() {
+                                Some(blocks) => blocks.push(b),
+                                None => out.push(b),
+                            }
+                        }
+                        Item::Show(s) => {
+                            close(&mut out, &mut claim);
+                            out.push(self.show(s));
+                        }
+                    }
+                }
+            }
+        }
+        flush(&mut out, &mut scene);
+        close(&mut out, &mut claim);
+        out
+    }
+
+    /// Where an assumption on `line` stops holding, in words.
+    fn scope(&self, line: usize) -> &'static str {
+        if self.section_lines.iter().any(|l| *l < line) {
+            " for the rest of this section"
+        } else if self.section_lines.iter().any(|l| *l > line) {
+            " until the first section"
+        } else {
+            " from here on"
+        }
+    }
+
+    fn context_sentence(&self, c: &Context, units: &[String]) -> Vec<Inline> {
+        let mut out = vec![];
+        match &c.kind {
+            ContextKind::Declare { keyword, names } => {
+                out.push(text("Let "));
+                push_names(&mut out, names);
+                let article = if keyword.starts_with(['a', 'e', 'i', 'o', 'u']) {
+                    "an"
+                } else {
+                    "a"
+                };
+                out.push(text(if names.len() == 1 {
+                    format!(" be {article} {keyword}")
+                } else {
+                    format!(" be {keyword}s")
+                }));
+                for (n, u) in units.iter().enumerate() {
+                    out.push(text(if n == 0 { " with " } else { " and " }));
+                    out.push(math(u));
+                }
+                if !units.is_empty() {
+                    out.push(text(self.scope(c.line)));
+                }
+                out.push(text("."));
+            }
+            ContextKind::Let { name, value } => {
+                out.push(text("Let "));
+                out.push(Inline::Math(relation(name, "=", value)));
+                out.push(text("."));
+            }
+            ContextKind::Assume { condition, what } => {
+                out.push(text(match what {
+                    AssumeKind::Subst => "Take ",
+                    _ => "Assume ",
+                }));
+                out.push(math(condition));
+                out.push(text(format!("{}.", self.scope(c.line))));
+            }
+            ContextKind::With { substitutions } => out = with_sentence(substitutions),
+            ContextKind::Section { title } => out.push(text(title)),
+        }
+        if self.edition == Edition::Instructor {
+            out.insert(0, Inline::Num(format!("{}", c.line)));
+            out.insert(1, text(" "));
+        }
+        out
+    }
+
+    fn step(&self, s: &StepTrace) -> Step {
+        let mut verdict = vec![mark(s.verdict)];
+        if let Some(b) = &s.by {
+            verdict.push(text(format!(" by {b}")));
+        }
+        let mut notes = Vec::new();
+        if let Some(e) = &s.erratum {
+            notes.push(vec![text(format!("Erratum: {}", sentence(e)))]);
+        }
+        // An erratum's own note explains it to students; the checker's message (which speaks
+        // of the witness) is for the instructor, and for every failing step.
+        let instructor = self.edition == Edition::Instructor;
+        let explain = s.verdict.is_failure() || (instructor && s.verdict != Verdict::Verified);
+        if explain && !s.message.is_empty() {
+            notes.push(vec![text(sentence(&s.message))]);
+        }
+        for c in &s.side_conditions {
+            let mut n = vec![text("Provided "), math(&c.text)];
+            n.push(text(if c.assumed { ", as assumed." } else { "." }));
+            notes.push(n);
+        }
+        for h in &s.hints {
+            notes.push(vec![text(format!("Hint: {}", sentence(h)))]);
+        }
+        let mut rows = Vec::new();
+        if instructor {
+            if !s.across.is_empty() {
+                let lines: Vec<String> = s.across.iter().map(|l| l.to_string()).collect();
+                rows.push((
+                    "checked".into(),
+                    vec![text(format!(
+                        "against line {}, across failed line {}",
+                        s.against_line,
+                        lines.join(", ")
+                    ))],
+                ));
+            }
+            if let Some(w) = &s.witness {
+                let mut at = Vec::new();
+                for (n, (k, v)) in w.point.iter().enumerate() {
+                    if n > 0 {
+                        at.push(text(", "));
+                    }
+                    at.push(Inline::Math(relation(k, "=", v)));
+                }
+                if at.is_empty() {
+                    at.push(text("no free symbols"));
+                }
+                rows.push(("witness".into(), at));
+                rows.push(("left side there".into(), vec![math(&w.lhs)]));
+                rows.push(("right side there".into(), vec![math(&w.rhs)]));
+                rows.push(("residual (left − right)".into(), vec![math(&w.residual)]));
+            }
+            if let Some(r) = &s.recovery {
+                rows.push(("recovery".into(), vec![text(sentence(r))]));
+            }
+            if let Some(f) = &s.float {
+                rows.push(("f64 left side".into(), vec![Inline::Num(f.lhs.clone())]));
+                rows.push(("f64 right side".into(), vec![Inline::Num(f.rhs.clone())]));
+                rows.push(("|difference|".into(), vec![Inline::Num(fmt_diff(f.diff))]));
+            }
+        }
+        let detail = (!rows.is_empty()).then(|| Detail {
+            summary: match &s.float {
+                Some(f) => format!("f64 at the {} point", f.at),
+                None => "details".into(),
+            } + if s.witness.is_some() { ", witness" } else { "" },
+            rows,
+        });
+        let (formula, code) = if is_relation(s) {
+            let rel = if s.relation == "~" {
+                "∼"
+            } else {
+                &s.relation
+            };
+            let f = Node::Row(vec![Node::Op(rel.to_string()), node_or_text(&s.rhs)]);
+            (Some(f), None)
+        } else {
+            (None, Some(format!("{} {}", s.relation, s.lhs)))
+        };
+        Step {
+            id: anchor(self.file, s.line),
+            line: instructor.then_some(s.line),
+            tone: tone(s.verdict),
+            formula,
+            code,
+            verdict,
+            notes,
+            diagnostic: s.diagnostic.as_ref().map(|d| d.trim_end().to_string()),
+            detail,
+        }
+    }
+
+    fn show(&self, s: &ShowTrace) -> Block {
+        let mut head = Vec::new();
+        if self.edition == Edition::Instructor {
+            head.push(Inline::Num(format!("{}", s.line)));
+            head.push(text(" "));
+        }
+        head.push(Inline::Strong(vec![text("Value:")]));
+        let mut blocks = vec![
+            Block::Para(head),
+            Block::Display(relation(&s.expr, "=", &s.exact)),
+        ];
+        if self.edition == Edition::Instructor && !s.float.is_empty() {
+            let mut rows = vec![("f64".to_string(), vec![Inline::Num(s.float.clone())])];
+            let summary = match &s.float_error {
+                Some(e) => {
+                    rows.push(("f64 − exact".into(), vec![Inline::Num(e.clone())]));
+                    "f64 value"
+                }
+                None => "f64 at the sample point",
+            };
+            blocks.push(Block::Detail(Detail {
+                summary: summary.into(),
+                rows,
+            }));
+        }
+        Block::Group {
+            kind: GroupKind::Show,
+            id: None,
+            blocks,
+        }
+    }
+}
+
+/// The symbol `x` of a unit constraint `|x| = 1` (or `‖x‖ = 1`, `|x|² = 1`).
+fn unit_of(condition: &str) -> Option<&str> {
+    let c = condition.trim();
+    let inner = c
+        .strip_prefix('|')
+        .and_then(|r| r.split_once('|'))
+        .or_else(|| c.strip_prefix('‖').and_then(|r| r.split_once('‖')))?;
+    Some(inner.0.trim())
+}
+
+fn push_names(out: &mut Vec<Inline>, names: &[String]) {
+    for (n, name) in names.iter().enumerate() {
+        if n > 0 {
+            out.push(text(if n + 1 == names.len() { " and " } else { ", " }));
+        }
+        out.push(Inline::Math(node_or_text(name)));
+    }
+}
+
+fn with_sentence(substitutions: &[String]) -> Vec<Inline> {
+    let mut out = vec![text("Substituting ")];
+    for (n, s) in substitutions.iter().enumerate() {
+        if n > 0 {
+            out.push(text(if n + 1 == substitutions.len() {
+                " and "
+            } else {
+                ", "
+            }));
+        }
+        out.push(math(s));
+    }
+    out.push(text(" for the rest of this chain:"));
+    out
+}
+
+/// Prose math: the parsed formula, or the text as written when it did not parse.
+fn prose_math(m: &literate::Math) -> Node {
+    match &m.formula {
+        Some(f) => formula_node(f),
+        None => Node::Text(m.text.clone()),
+    }
+}
+
+/// Inline prose of a literate document.
+pub fn prose_inlines(content: &[literate::Inline]) -> Vec<Inline> {
+    use literate::Inline as I;
+    content
+        .iter()
+        .map(|i| match i {
+            I::Text(t) => text(t),
+            I::Code(c) => Inline::Code(c.clone()),
+            I::Emphasis(c) => Inline::Emph(prose_inlines(c)),
+            I::Strong(c) => Inline::Strong(prose_inlines(c)),
+            I::Link { url, content, .. } => Inline::Link {
+                url: url.clone(),
+                content: prose_inlines(content),
+            },
+            I::Image { url, alt, .. } => Inline::Image {
+                url: url.clone(),
+                alt: literate::plain_text(alt),
+            },
+            I::Math(m) => Inline::Math(prose_math(m)),
+            I::SoftBreak => text(" "),
+            I::HardBreak => Inline::Break,
+            I::Html(h) => Inline::Html(h.clone()),
+        })
+        .collect()
+}
