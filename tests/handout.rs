@@ -459,6 +459,45 @@ fn a_handout_with_failing_steps_is_not_written_unless_allowed() {
     assert!(!d.join("bad.html").exists());
 }
 
+#[test]
+fn the_cli_writes_either_edition_of_a_literate_document() {
+    let d = scratch("cli-editions");
+    let md = std::fs::read_to_string(root().join(LITERATE)).unwrap_or_default();
+    std::fs::write(d.join("notes.md"), &md).unwrap_or_else(|e| panic!("{e}"));
+    let run = |edition: &str, out: &str| {
+        let o = quatlab(
+            &["handout", "notes.md", "--edition", edition, "-o", out],
+            &d,
+        );
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        assert!(String::from_utf8_lossy(&o.stderr).contains(&format!("({edition} edition)")));
+        std::fs::read_to_string(d.join(out)).unwrap_or_default()
+    };
+    let student = run("student", "student.html");
+    let instructor = run("instructor", "instructor.html");
+    for html in [&student, &instructor] {
+        assert!(
+            html.contains("<p>A unit quaternion <math>"),
+            "the prose is there: {html}"
+        );
+        assert!(
+            html.contains("<h2>Reading the quaternion back</h2>"),
+            "{html}"
+        );
+    }
+    assert!(!student.contains("<details"));
+    assert_eq!(instructor.matches("<details class=\"detail\">").count(), 4);
+    // The default is the student edition; an unknown edition is a usage error.
+    let o = quatlab(&["handout", "notes.md", "-o", "default.html"], &d);
+    assert!(o.status.success());
+    assert_eq!(
+        std::fs::read_to_string(d.join("default.html")).unwrap_or_default(),
+        student
+    );
+    let o = quatlab(&["handout", "notes.md", "--edition", "teacher"], &d);
+    assert_eq!(o.status.code(), Some(2));
+}
+
 // ---------------------------------------------------------------------------------------------
 // External tools.
 
