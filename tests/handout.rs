@@ -676,6 +676,64 @@ fn the_lecture_handout_renders_in_a_headless_browser() {
     );
 }
 
+#[test]
+fn the_instructor_detail_never_breaks_a_number_across_lines() {
+    let Some(bin) = require(&["chromium", "chromium-browser"], "chromium") else {
+        return;
+    };
+    let d = scratch("browser-instructor");
+    // Every detail opened, in a narrow window, with a probe that counts the numbers laid out
+    // on more than one line (an inline box that wraps has several client rectangles).
+    let html = lecture_edition(Format::Html, Edition::Instructor).replace(
+        "<details class=\"detail\">",
+        "<details class=\"detail\" open>",
+    );
+    let probe = r#"<script>
+window.addEventListener('load', function () {
+  var nums = Array.prototype.slice.call(document.querySelectorAll('details .num'));
+  var broken = nums.filter(function (n) { return n.getClientRects().length > 1; }).length;
+  var shown = nums.filter(function (n) { return n.getBoundingClientRect().width > 0; }).length;
+  var pre = document.createElement('pre');
+  pre.id = 'quatlab-probe';
+  pre.textContent = JSON.stringify({ nums: nums.length, shown: shown, broken: broken });
+  document.body.appendChild(pre);
+});
+</script>"#;
+    let page = d.join("instructor.html");
+    std::fs::write(
+        &page,
+        html.replacen("<head>", &format!("<head>\n{probe}"), 1),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let out = chromium(
+        &bin,
+        &[
+            "--window-size=420,900",
+            "--virtual-time-budget=5000",
+            "--dump-dom",
+            &format!("file://{}", page.display()),
+        ],
+    );
+    let dom = String::from_utf8_lossy(&out.stdout);
+    let json = dom
+        .split_once("<pre id=\"quatlab-probe\">")
+        .and_then(|(_, rest)| rest.split_once("</pre>"))
+        .map(|(j, _)| j.to_string())
+        .unwrap_or_else(|| {
+            panic!(
+                "the probe did not run: {}",
+                String::from_utf8_lossy(&out.stderr)
+            )
+        });
+    let v: serde_json::Value =
+        serde_json::from_str(&json).unwrap_or_else(|e| panic!("{e}: {json}"));
+    println!("instructor probe: {v}");
+    let nums = v["nums"].as_u64().unwrap_or(0);
+    assert!(nums > 100, "{v}");
+    assert_eq!(v["shown"].as_u64(), Some(nums), "{v}");
+    assert_eq!(v["broken"].as_u64(), Some(0), "{v}");
+}
+
 fn pdflatex(bin: &Path, dir: &Path, name: &str, tex: &str) {
     let file = dir.join(format!("{name}.tex"));
     std::fs::write(&file, tex).unwrap_or_else(|e| panic!("{e}"));

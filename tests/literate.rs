@@ -270,7 +270,7 @@ fn the_cli_checks_and_hands_out_a_markdown_document() {
     let out = quatlab(&["check", "tests/data/err/literate-prose-math.md"], &root);
     assert_eq!(out.status.code(), Some(2));
 
-    // A handout shows the document's checked steps (the prose is not yet part of it).
+    // A handout shows the document's prose with its checked steps in place.
     let out = quatlab(&["handout", "tests/data/ok/literate-conjugate.md"], &root);
     assert!(
         out.status.success(),
@@ -292,7 +292,12 @@ fn the_cli_checks_and_hands_out_a_markdown_document() {
         &root,
     );
     assert!(out.status.success());
-    assert!(String::from_utf8_lossy(&out.stdout).contains("line 12"));
+    let md = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        md.contains("Line 12"),
+        "the erratum on line 12 is listed: {md}"
+    );
+    assert!(md.contains("Take any two quaternions"), "{md}");
 }
 
 #[test]
