@@ -60,7 +60,7 @@ fn json_has_the_contract_shape() {
         "check",
         "--format",
         "json",
-        "proofs/10-quaternion-matrix.proof",
+        "proofs/10-quaternion-matrix.md",
         "tests/data/err/product-order.proof",
     ]);
     assert_eq!(code, 1);
@@ -99,7 +99,15 @@ fn show_evaluates_an_expression() {
     assert_eq!(code, 0, "{out}");
     assert!(out.contains("√(2 + √2)/2"), "{out}");
     assert!(out.contains("0.92388"), "{out}");
+    // Every rational number of degrees is exact; one radian is not.
     let (code, out, _) = quatlab(&["show", "cos(1°)"]);
+    assert_eq!(code, 0, "{out}");
+    assert!(
+        out.contains("cos(1°), a root of 281474976710656 x^48"),
+        "{out}"
+    );
+    assert!(out.contains("(degree 48)"), "{out}");
+    let (code, out, _) = quatlab(&["show", "cos(1)"]);
     assert_eq!(code, 1, "{out}");
     let (code, _, _) = quatlab(&["show", "a * b"]);
     assert_eq!(code, 2);

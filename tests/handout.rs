@@ -1,4 +1,4 @@
-//! Handouts: snapshots of each format for the `q p q*` proof, the whole lecture in a real
+//! Handouts: snapshots of each format and edition for a proof file and a literate document, the whole lecture in a real
 //! headless browser (Debian's `chromium`) and through `pdflatex`, and the atomic writing of
 //! the command line.
 //!
@@ -47,8 +47,8 @@ fn lecture(format: Format) -> String {
 }
 
 fn lecture_edition(format: Format, edition: Edition) -> String {
-    let files = check_paths(&[root().join("proofs")]);
-    render(&Handout::new(files, &opts(edition)), format)
+    let (files, docs) = check_documents(&[root().join("proofs")]);
+    render(&Handout::with_prose(files, docs, &opts(edition)), format)
 }
 
 macro_rules! snap {
@@ -57,33 +57,33 @@ macro_rules! snap {
     };
 }
 
-const QPQ: &str = "proofs/08-qpq-rotation.proof";
+const PROOF: &str = "tests/data/ok/unit-preserving-substitution.proof";
 const LITERATE: &str = "tests/data/ok/literate-unit-matrix.md";
 
 #[test]
-fn qpq_handout_student() {
+fn proof_handout_student() {
     for (f, name) in [
         (Format::Html, "html"),
         (Format::Md, "md"),
         (Format::Tex, "tex"),
     ] {
         snap!(
-            format!("handout_qpq_student_{name}"),
-            handout_of(QPQ, f, Edition::Student)
+            format!("handout_proof_student_{name}"),
+            handout_of(PROOF, f, Edition::Student)
         );
     }
 }
 
 #[test]
-fn qpq_handout_instructor() {
+fn proof_handout_instructor() {
     for (f, name) in [
         (Format::Html, "html"),
         (Format::Md, "md"),
         (Format::Tex, "tex"),
     ] {
         snap!(
-            format!("handout_qpq_instructor_{name}"),
-            handout_of(QPQ, f, Edition::Instructor)
+            format!("handout_proof_instructor_{name}"),
+            handout_of(PROOF, f, Edition::Instructor)
         );
     }
 }
@@ -291,19 +291,17 @@ fn the_lecture_handout_reads_as_a_document() {
         .unwrap_or(usize::MAX);
     let first = html.find("<article id=\"f1\"").unwrap_or(0);
     assert!(errata < first, "the errata come before the first section");
+    // The files' headings, with their mathematics typeset (as MathML).
     let titles = [
-        "Euler transform R_x(45°)",
-        "Gimbal lock",
-        "Keyframe interpolation",
-        "Quaternions — basis",
-        "q p q* rotates p",
+        "<h2>Euler transform <math>",
+        "<h2>Gimbal lock",
+        "<h2>Keyframe interpolation",
+        "<h2>Quaternions — basis",
+        "<h2><math><mrow><mrow><mi>q</mi>",
     ];
     let pos: Vec<usize> = titles
         .iter()
-        .map(|t| {
-            html.find(&format!("<h2>{t}"))
-                .unwrap_or_else(|| panic!("no section {t}"))
-        })
+        .map(|t| html.find(t).unwrap_or_else(|| panic!("no section {t}")))
         .collect();
     assert!(
         pos.windows(2).all(|w| w[0] < w[1]),

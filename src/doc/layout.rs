@@ -740,7 +740,19 @@ impl FileLayout {
             notes.push(vec![text(sentence(&s.message))]);
         }
         for c in &s.side_conditions {
-            let mut n = vec![text("Provided "), math(&c.text)];
+            // A condition may carry words after its formula ("…, in the branch where …").
+            let mut n = vec![text("Provided ")];
+            match c.text.split_once(", ") {
+                Some((f, rest))
+                    if parse_formula(&c.text, Span::new(0, c.text.len()))
+                        .0
+                        .is_none() =>
+                {
+                    n.push(math(f));
+                    n.push(text(format!(", {rest}")));
+                }
+                _ => n.push(math(&c.text)),
+            }
             n.push(text(if c.assumed { ", as assumed." } else { "." }));
             notes.push(n);
         }
