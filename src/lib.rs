@@ -73,6 +73,8 @@
 #![warn(missing_docs)]
 pub mod budget;
 pub mod check;
+pub mod cli;
+pub mod doc;
 pub mod exact;
 pub mod exercises;
 pub mod geom;

@@ -1,12 +1,14 @@
-//! Handouts: snapshots of each format for the `q p q*` proof, the whole lecture in a real
+//! Handouts: snapshots of each format and edition for a proof file and a literate document, the whole lecture in a real
 //! headless browser (Debian's `chromium`) and through `pdflatex`, and the atomic writing of
 //! the command line.
 //!
 //! The browser and LaTeX tests skip with a message when the tool is not installed, and fail
 //! when `CI=true`, where `.ci/run` installs it.
 
+mod common;
+
 use quatlab::check::{check_paths, check_source};
-use quatlab::handout::{render, Format, Handout, Options};
+use quatlab::handout::{check_documents, render, Edition, Format, Handout, Options};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -14,53 +16,270 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
+fn opts(edition: Edition) -> Options {
+    Options {
+        edition,
+        ..Options::default()
+    }
+}
+
 /// The handout of one proof file, checked under its path relative to the crate.
-fn handout_of(rel: &str, format: Format) -> String {
-    let src = std::fs::read_to_string(root().join(rel))
-        .unwrap_or_else(|e| panic!("cannot read {rel}: {e}"));
-    let f = if rel.ends_with(".md") {
-        quatlab::literate::check(rel, &src)
-    } else {
-        check_source(rel, &src)
+fn handout_of(path: &str, format: Format, edition: Edition) -> String {
+    let path = root().join(path);
+    let src = std::fs::read_to_string(&path)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    let f = check_source(&common::rel(&path), &src);
+    render(&Handout::new(vec![f], &opts(edition)), format)
+}
+
+/// The handout of a literate document, with its prose, without figures.
+fn literate_of(path: &str, format: Format, edition: Edition) -> String {
+    let (files, docs) = check_documents(&[PathBuf::from(path)]);
+    let o = Options {
+        no_figures: true,
+        ..opts(edition)
     };
-    render(&Handout::new(vec![f], &Options::default()), format)
+    render(&Handout::with_prose(files, docs, &o), format)
 }
 
 fn lecture(format: Format) -> String {
-    let files = check_paths(&[root().join("proofs")]);
-    render(&Handout::new(files, &Options::default()), format)
+    lecture_edition(format, Edition::Student)
+}
+
+fn lecture_edition(format: Format, edition: Edition) -> String {
+    let (files, docs) = check_documents(&[root().join("proofs")]);
+    render(&Handout::with_prose(files, docs, &opts(edition)), format)
 }
 
 macro_rules! snap {
     ($name:expr, $value:expr) => {
-        insta::with_settings!({ snapshot_path => "../snapshots", prepend_module_to_snapshot => false }, {
-            insta::assert_snapshot!($name, $value);
-        })
+        common::snapshot_settings().bind(|| insta::assert_snapshot!($name, $value))
     };
 }
 
+const PROOF: &str = "tests/data/ok/unit-preserving-substitution.proof";
+const LITERATE: &str = "tests/data/ok/literate-unit-matrix.md";
+
 #[test]
-fn qpq_handout_html() {
-    snap!(
-        "handout_qpq_html",
-        handout_of("proofs/08-qpq-rotation.md", Format::Html)
-    );
+fn proof_handout_student() {
+    for (f, name) in [
+        (Format::Html, "html"),
+        (Format::Md, "md"),
+        (Format::Tex, "tex"),
+    ] {
+        snap!(
+            format!("handout_proof_student_{name}"),
+            handout_of(PROOF, f, Edition::Student)
+        );
+    }
 }
 
 #[test]
-fn qpq_handout_md() {
-    snap!(
-        "handout_qpq_md",
-        handout_of("proofs/08-qpq-rotation.md", Format::Md)
-    );
+fn proof_handout_instructor() {
+    for (f, name) in [
+        (Format::Html, "html"),
+        (Format::Md, "md"),
+        (Format::Tex, "tex"),
+    ] {
+        snap!(
+            format!("handout_proof_instructor_{name}"),
+            handout_of(PROOF, f, Edition::Instructor)
+        );
+    }
 }
 
 #[test]
-fn qpq_handout_tex() {
-    snap!(
-        "handout_qpq_tex",
-        handout_of("proofs/08-qpq-rotation.md", Format::Tex)
+fn literate_handout_student() {
+    for (f, name) in [
+        (Format::Html, "html"),
+        (Format::Md, "md"),
+        (Format::Tex, "tex"),
+    ] {
+        snap!(
+            format!("handout_literate_student_{name}"),
+            literate_of(LITERATE, f, Edition::Student)
+        );
+    }
+}
+
+#[test]
+fn literate_handout_instructor() {
+    for (f, name) in [
+        (Format::Html, "html"),
+        (Format::Md, "md"),
+        (Format::Tex, "tex"),
+    ] {
+        snap!(
+            format!("handout_literate_instructor_{name}"),
+            literate_of(LITERATE, f, Edition::Instructor)
+        );
+    }
+}
+
+/// The words of a laid-out document, each formula written `$`, so that what is said can be
+/// asserted without depending on how the mathematics is typeset.
+fn words(d: &quatlab::doc::Document) -> String {
+    use quatlab::doc::{Block, Inline};
+    fn inl(out: &mut String, c: &[Inline]) {
+        for i in c {
+            match i {
+                Inline::Text(t) | Inline::Num(t) | Inline::Code(t) => out.push_str(t),
+                Inline::Math(_) => out.push('$'),
+                Inline::Emph(c) | Inline::Strong(c) | Inline::Link { content: c, .. } => {
+                    inl(out, c)
+                }
+                Inline::Mark { mark, words, .. } => {
+                    out.push_str(mark);
+                    out.push(' ');
+                    out.push_str(words);
+                }
+                _ => {}
+            }
+        }
+    }
+    fn blk(out: &mut String, bs: &[Block]) {
+        for b in bs {
+            match b {
+                Block::Heading { content: c, .. } | Block::Para(c) | Block::Note(c) => inl(out, c),
+                Block::Display(_) => out.push('$'),
+                Block::List { items, .. } => items.iter().for_each(|i| blk(out, i)),
+                Block::Quote(bs) | Block::Group { blocks: bs, .. } => blk(out, bs),
+                Block::Step(s) => {
+                    out.push_str("[step] ");
+                    inl(out, &s.verdict);
+                    for n in &s.notes {
+                        out.push_str(" | ");
+                        inl(out, n);
+                    }
+                    if let Some(d) = &s.detail {
+                        out.push_str(" | ");
+                        out.push_str(&d.summary);
+                        for (l, v) in &d.rows {
+                            out.push_str(&format!(" | {l}: "));
+                            inl(out, v);
+                        }
+                    }
+                }
+                Block::Detail(d) => out.push_str(&d.summary),
+                _ => {}
+            }
+            out.push('\n');
+        }
+    }
+    let mut out = String::new();
+    blk(&mut out, &d.blocks);
+    out
+}
+
+fn laid_out(src: &str, edition: Edition) -> String {
+    let f = check_source("ctx.proof", src);
+    words(&quatlab::doc::layout::handout(
+        &Handout::new(vec![f], &opts(edition)),
+        edition,
+    ))
+}
+
+#[test]
+fn the_handout_states_the_context_of_every_step() {
+    let src = "quaternion q\nvector u\nangle θ\nassume |q| = 1\nlet K = matrix(q)\nclaim det(K) = 1\n\
+               section: Away from half turns\nassume |q| = 1\nassume q_w ≠ 0\nclaim quat_from_matrix(K) ~ q\n\
+               section: Half angles\nassume |u| = 1\nclaim q q*\n  with q_v = sin(θ/2) u, q_w = cos(θ/2)\n  = 1\n";
+    let w = laid_out(src, Edition::Student);
+    // The declaration takes its unit constraint, with the scope the checker gives it.
+    assert!(
+        w.contains("Let $ be a quaternion with $ until the first section."),
+        "{w}"
     );
+    assert!(w.contains("Let $ be a vector."), "{w}");
+    assert!(w.contains("Let $ be an angle."), "{w}");
+    assert!(w.contains("Let $."), "the let is defined: {w}");
+    // Assumptions inside a section hold for the rest of it.
+    assert!(
+        w.contains("Assume $ for the rest of this section. Assume $ for the rest of this section."),
+        "{w}"
+    );
+    // The side condition is stated at the step that relies on it.
+    assert!(w.contains("| Provided $, as assumed."), "{w}");
+    // A `with` line is stated inside its chain, before the steps it applies to.
+    let with = w
+        .find("Substituting $ and $ for the rest of this chain:")
+        .unwrap_or_else(|| panic!("{w}"));
+    let last_step = w.rfind("[step]").unwrap_or(0);
+    assert!(with < last_step, "{w}");
+    // The order of the text is the order of the file.
+    let decl = w.find("Let $ be a quaternion").unwrap_or(usize::MAX);
+    let first_claim = w.find("Claim:").unwrap_or(0);
+    assert!(decl < first_claim, "{w}");
+}
+
+#[test]
+fn the_instructor_edition_adds_floats_witnesses_and_residuals() {
+    let src = "quaternion p, q\nclaim (p q)* = q* p*\nclaim (p q)* = p* q*  erratum \"the order must swap\"\n";
+    let student = laid_out(src, Edition::Student);
+    let instructor = laid_out(src, Edition::Instructor);
+    for w in [&student, &instructor] {
+        // Both explain the erratum.
+        assert!(w.contains("Erratum: The order must swap."), "{w}");
+        assert!(w.contains("✗ erratum: refuted, as the file says"), "{w}");
+    }
+    for absent in ["witness", "residual", "f64"] {
+        assert!(
+            !student.contains(absent),
+            "{absent} in the student edition: {student}"
+        );
+        assert!(
+            instructor.contains(absent),
+            "no {absent} in the instructor edition: {instructor}"
+        );
+    }
+    // In HTML the detail is collapsed, and numbers do not wrap.
+    let f = check_source("e.proof", src);
+    let html = render(
+        &Handout::new(vec![f.clone()], &opts(Edition::Instructor)),
+        Format::Html,
+    );
+    assert!(
+        html.contains("<details class=\"detail\"><summary>"),
+        "{html}"
+    );
+    assert!(html.contains("<span class=\"num\">"), "{html}");
+    assert!(html.contains(".num {") && html.contains("white-space: nowrap"));
+    let html = render(
+        &Handout::new(vec![f], &opts(Edition::Student)),
+        Format::Html,
+    );
+    assert!(!html.contains("<details"), "{html}");
+}
+
+#[test]
+fn a_literate_handout_is_its_prose_with_the_steps_in_place() {
+    let md = literate_of(LITERATE, Format::Md, Edition::Student);
+    let at = |s: &str| md.find(s).unwrap_or_else(|| panic!("no {s:?} in\n{md}"));
+    // The prose, its headings and table, in the document's order, with each block's steps
+    // between the paragraphs around it.
+    let order = [
+        at("A unit quaternion"),
+        at("**Claim:** $\\det"),
+        at("## Reading the quaternion back"),
+        at("The formula divides by"),
+        at("### Away from half turns"),
+        at("**Claim:** $\\operatorname{quat\\_from\\_matrix}"),
+        at("| symbol | meaning |"),
+        at("Substituting"),
+    ];
+    assert!(order.windows(2).all(|w| w[0] < w[1]), "{order:?}\n{md}");
+    // Prose math is typeset, not left as source.
+    assert!(md.contains("$M = \\operatorname{matrix}"), "{md}");
+    // The title's math is typeset too.
+    let html = literate_of(LITERATE, Format::Html, Edition::Student);
+    assert!(
+        html.contains("<h1>The matrix of a unit quaternion <math>"),
+        "{html}"
+    );
+    // Every step is there with its mark.
+    let checked = check_paths(&[PathBuf::from(LITERATE)]);
+    let steps = checked[0].steps().count();
+    assert_eq!(html.matches("<div class=\"step ok\"").count(), steps);
 }
 
 #[test]
@@ -72,19 +291,17 @@ fn the_lecture_handout_reads_as_a_document() {
         .unwrap_or(usize::MAX);
     let first = html.find("<article id=\"f1\"").unwrap_or(0);
     assert!(errata < first, "the errata come before the first section");
+    // The files' headings, with their mathematics typeset (as MathML).
     let titles = [
-        "Euler transform R_x(45°)",
-        "Gimbal lock",
-        "Keyframe interpolation",
-        "Quaternions — basis",
-        "q p q* rotates p",
+        "<h2>Euler transform <math>",
+        "<h2>Gimbal lock",
+        "<h2>Keyframe interpolation",
+        "<h2>Quaternions — basis",
+        "<h2><math><mrow><mrow><mi>q</mi>",
     ];
     let pos: Vec<usize> = titles
         .iter()
-        .map(|t| {
-            html.find(&format!("<h2>{t}"))
-                .unwrap_or_else(|| panic!("no section {t}"))
-        })
+        .map(|t| html.find(t).unwrap_or_else(|| panic!("no section {t}")))
         .collect();
     assert!(
         pos.windows(2).all(|w| w[0] < w[1]),
@@ -117,6 +334,15 @@ fn markdown_and_latex_carry_the_figures() {
     assert_eq!(tex.matches("\\begin{tikzpicture}").count(), 2);
     assert!(tex.starts_with("\\documentclass"));
     assert!(tex.trim_end().ends_with("\\end{document}"));
+}
+
+#[test]
+fn figures_in_markdown_are_base64_as_in_the_rfc() {
+    use quatlab::render::md::base64;
+    assert_eq!(base64(b"foobar"), "Zm9vYmFy");
+    assert_eq!(base64(b"fooba"), "Zm9vYmE=");
+    assert_eq!(base64(b"foob"), "Zm9vYg==");
+    assert_eq!(base64(b"f"), "Zg==");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -229,6 +455,45 @@ fn a_handout_with_failing_steps_is_not_written_unless_allowed() {
     let out = quatlab(&["handout", "bad.proof", "-o", "bad.html"], &d);
     assert_eq!(out.status.code(), Some(2));
     assert!(!d.join("bad.html").exists());
+}
+
+#[test]
+fn the_cli_writes_either_edition_of_a_literate_document() {
+    let d = scratch("cli-editions");
+    let md = std::fs::read_to_string(root().join(LITERATE)).unwrap_or_default();
+    std::fs::write(d.join("notes.md"), &md).unwrap_or_else(|e| panic!("{e}"));
+    let run = |edition: &str, out: &str| {
+        let o = quatlab(
+            &["handout", "notes.md", "--edition", edition, "-o", out],
+            &d,
+        );
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        assert!(String::from_utf8_lossy(&o.stderr).contains(&format!("({edition} edition)")));
+        std::fs::read_to_string(d.join(out)).unwrap_or_default()
+    };
+    let student = run("student", "student.html");
+    let instructor = run("instructor", "instructor.html");
+    for html in [&student, &instructor] {
+        assert!(
+            html.contains("<p>A unit quaternion <math>"),
+            "the prose is there: {html}"
+        );
+        assert!(
+            html.contains("<h2>Reading the quaternion back</h2>"),
+            "{html}"
+        );
+    }
+    assert!(!student.contains("<details"));
+    assert_eq!(instructor.matches("<details class=\"detail\">").count(), 4);
+    // The default is the student edition; an unknown edition is a usage error.
+    let o = quatlab(&["handout", "notes.md", "-o", "default.html"], &d);
+    assert!(o.status.success());
+    assert_eq!(
+        std::fs::read_to_string(d.join("default.html")).unwrap_or_default(),
+        student
+    );
+    let o = quatlab(&["handout", "notes.md", "--edition", "teacher"], &d);
+    assert_eq!(o.status.code(), Some(2));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -409,6 +674,64 @@ fn the_lecture_handout_renders_in_a_headless_browser() {
     );
 }
 
+#[test]
+fn the_instructor_detail_never_breaks_a_number_across_lines() {
+    let Some(bin) = require(&["chromium", "chromium-browser"], "chromium") else {
+        return;
+    };
+    let d = scratch("browser-instructor");
+    // Every detail opened, in a narrow window, with a probe that counts the numbers laid out
+    // on more than one line (an inline box that wraps has several client rectangles).
+    let html = lecture_edition(Format::Html, Edition::Instructor).replace(
+        "<details class=\"detail\">",
+        "<details class=\"detail\" open>",
+    );
+    let probe = r#"<script>
+window.addEventListener('load', function () {
+  var nums = Array.prototype.slice.call(document.querySelectorAll('details .num'));
+  var broken = nums.filter(function (n) { return n.getClientRects().length > 1; }).length;
+  var shown = nums.filter(function (n) { return n.getBoundingClientRect().width > 0; }).length;
+  var pre = document.createElement('pre');
+  pre.id = 'quatlab-probe';
+  pre.textContent = JSON.stringify({ nums: nums.length, shown: shown, broken: broken });
+  document.body.appendChild(pre);
+});
+</script>"#;
+    let page = d.join("instructor.html");
+    std::fs::write(
+        &page,
+        html.replacen("<head>", &format!("<head>\n{probe}"), 1),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let out = chromium(
+        &bin,
+        &[
+            "--window-size=420,900",
+            "--virtual-time-budget=5000",
+            "--dump-dom",
+            &format!("file://{}", page.display()),
+        ],
+    );
+    let dom = String::from_utf8_lossy(&out.stdout);
+    let json = dom
+        .split_once("<pre id=\"quatlab-probe\">")
+        .and_then(|(_, rest)| rest.split_once("</pre>"))
+        .map(|(j, _)| j.to_string())
+        .unwrap_or_else(|| {
+            panic!(
+                "the probe did not run: {}",
+                String::from_utf8_lossy(&out.stderr)
+            )
+        });
+    let v: serde_json::Value =
+        serde_json::from_str(&json).unwrap_or_else(|e| panic!("{e}: {json}"));
+    println!("instructor probe: {v}");
+    let nums = v["nums"].as_u64().unwrap_or(0);
+    assert!(nums > 100, "{v}");
+    assert_eq!(v["shown"].as_u64(), Some(nums), "{v}");
+    assert_eq!(v["broken"].as_u64(), Some(0), "{v}");
+}
+
 fn pdflatex(bin: &Path, dir: &Path, name: &str, tex: &str) {
     let file = dir.join(format!("{name}.tex"));
     std::fs::write(&file, tex).unwrap_or_else(|e| panic!("{e}"));
@@ -447,7 +770,23 @@ fn the_latex_handout_and_sheet_compile_with_pdflatex() {
         return;
     };
     let d = scratch("pdflatex");
+    // Both editions of the lecture, and a literate document with its prose (headings with
+    // math, a table, quotes).
     pdflatex(&bin, &d, "lecture", &lecture(Format::Tex));
+    pdflatex(
+        &bin,
+        &d,
+        "lecture-instructor",
+        &lecture_edition(Format::Tex, Edition::Instructor),
+    );
+    for edition in [Edition::Student, Edition::Instructor] {
+        pdflatex(
+            &bin,
+            &d,
+            &format!("literate-{}", edition.name()),
+            &literate_of(LITERATE, Format::Tex, edition),
+        );
+    }
     let sheet = quatlab::exercises::generate(&quatlab::exercises::SheetOptions {
         topics: quatlab::exercises::Topic::ALL.to_vec(),
         count: 14,
@@ -458,6 +797,6 @@ fn the_latex_handout_and_sheet_compile_with_pdflatex() {
         &bin,
         &d,
         "sheet",
-        &quatlab::exercises::render(&sheet, Format::Tex),
+        &quatlab::handout::render_sheet(&sheet, Format::Tex),
     );
 }

@@ -100,6 +100,8 @@ pub(super) struct Checker<'a> {
     pub(super) subst_lines: Vec<usize>,
     /// Definitions and assumptions that failed.
     pub(super) failed: Vec<Failed>,
+    /// The scene-setting statements, for handouts.
+    pub(super) context: Vec<Context>,
 }
 
 impl<'a> Checker<'a> {
@@ -116,6 +118,7 @@ impl<'a> Checker<'a> {
             last_eval: None,
             subst_lines: Vec::new(),
             failed: Vec::new(),
+            context: Vec::new(),
         }
     }
 
@@ -211,6 +214,8 @@ impl<'a> Checker<'a> {
             crate::exact::trig::prepare_field(&self.sec.ctx, u64::from(*d));
         }
         self.refresh_nonzero();
+        self.context
+            .extend(Context::of_stmt(st, self.src, self.items.len()));
         if self.depends_on_failure(st) {
             return;
         }
@@ -675,6 +680,8 @@ impl<'a> Checker<'a> {
         for item in &c.items {
             match item {
                 ChainItem::With(w) => {
+                    let at = self.items.len();
+                    self.context.push(Context::of_with(w, self.src, at));
                     for s in &w.substs {
                         if let Err(e) = self.push_subst(s, w.line) {
                             self.error_item(w.line, "with", &e, self.text(w.span));

@@ -40,6 +40,7 @@ pub fn check_source(path: &str, src: &str) -> FileTrace {
         syntax_errors,
         unreadable: None,
         items: ck.items,
+        context: ck.context,
     }
 }
 
@@ -67,6 +68,7 @@ fn unreadable(path: &str, why: &str) -> FileTrace {
         syntax_errors: Vec::new(),
         unreadable: Some(why.to_string()),
         items: Vec::new(),
+        context: Vec::new(),
     }
 }
 
