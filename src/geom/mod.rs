@@ -17,6 +17,7 @@
 //! ```
 
 mod error;
+mod euler;
 mod extract;
 mod interp;
 mod matrix;
@@ -25,6 +26,10 @@ mod quat;
 mod vec3;
 
 pub use error::GeomError;
+pub use euler::{
+    euler, euler_quat, quat_axis, rot_axis, to_euler, to_euler_quat, Angle, Axis, EulerError,
+    EulerSeq, GimbalLock,
+};
 pub use extract::{
     matrix, quat_from_matrix, quat_from_matrix_robust, robust_branches, robust_choice, Branch,
     Component, Extraction,
