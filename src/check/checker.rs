@@ -815,6 +815,35 @@ impl<'a> Checker<'a> {
                 }));
                 return;
             }
+            Value::Angles(l) => {
+                // Angles are shown in degrees where they are recognised exactly, else by their
+                // cosine and sine; the f64 column is each angle's atan2 in degrees.
+                let exact = with_ctx(&self.sec.ctx, || {
+                    let parts: Vec<String> = l
+                        .iter()
+                        .map(|a| match a.degrees {
+                            Some(_) => crate::lang::eval::angle_text(a),
+                            None => format!("∠(cos {}, sin {})", a.cos.display(), a.sin.display()),
+                        })
+                        .collect();
+                    format!("[{}]", parts.join(", "))
+                });
+                let float = l
+                    .iter()
+                    .map(|a| {
+                        let d = with_ctx(&self.sec.ctx, || a.sin.to_f64().atan2(a.cos.to_f64()));
+                        format!("{}°", fmt_f64(d.to_degrees()))
+                    })
+                    .collect::<Vec<_>>();
+                self.items.push(Item::Show(ShowTrace {
+                    line: st.line,
+                    expr: self.text(e.span),
+                    exact,
+                    float: format!("[{}]", float.join(", ")),
+                    float_error: None,
+                }));
+                return;
+            }
             Value::Branches(bs) => {
                 // A case split is shown branch by branch, each under its own side condition.
                 let parts: Vec<String> = bs

@@ -54,6 +54,8 @@ pub(super) enum Shape {
     Vector,
     Quat,
     Matrix(usize, usize),
+    /// A list of angles, flattened to the cosine and sine of each.
+    Angles(usize),
 }
 
 pub(super) fn flatten<T: Scalar>(v: &Value<T>) -> Option<(Vec<T>, Shape)> {
@@ -65,6 +67,12 @@ pub(super) fn flatten<T: Scalar>(v: &Value<T>) -> Option<(Vec<T>, Shape)> {
             Shape::Quat,
         )),
         Value::Matrix(m) => Some((m.entries().to_vec(), Shape::Matrix(m.rows(), m.cols()))),
+        Value::Angles(l) => Some((
+            l.iter()
+                .flat_map(|a| [a.cos.clone(), a.sin.clone()])
+                .collect(),
+            Shape::Angles(l.len()),
+        )),
         _ => None,
     }
 }

@@ -13,6 +13,13 @@ pub(super) fn show_components(parts: &[String], shape: Shape) -> String {
                 .collect();
             format!("[{}]", rows.join(", "))
         }
+        Shape::Angles(_) => {
+            let angles: Vec<String> = parts
+                .chunks(2)
+                .map(|cs| format!("∠(cos {}, sin {})", cs[0], cs.get(1).map_or("?", |s| s)))
+                .collect();
+            format!("[{}]", angles.join(", "))
+        }
     }
 }
 

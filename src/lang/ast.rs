@@ -354,6 +354,9 @@ pub enum ExprKind {
     Vector(Vec<Expr>),
     /// `[[a, b], [c, d]]`: a matrix, row by row; every row has the same, nonzero length.
     Matrix(Vec<Vec<Expr>>),
+    /// `"ZYX"`: a string, only as the Euler sequence of `euler`, `euler_quat` and `to_euler`
+    /// (the parser accepts it nowhere else and checks the sequence).
+    Str(String),
 }
 
 /// The quaternion units.
@@ -458,11 +461,17 @@ pub enum Func {
     Inverse,
     /// `norm(x)`.
     Norm,
+    /// `euler("ZYX", a, b, c)`: the rotation matrix of an Euler sequence.
+    Euler,
+    /// `euler_quat("ZYX", a, b, c)`: the unit quaternion of an Euler sequence.
+    EulerQuat,
+    /// `to_euler("ZYX", M)` or `to_euler("ZYX", q)`: the Euler angles of a rotation.
+    ToEuler,
 }
 
 impl Func {
     /// Every builtin function.
-    pub const ALL: [Func; 25] = [
+    pub const ALL: [Func; 28] = [
         Func::Sin,
         Func::Cos,
         Func::Tan,
@@ -488,6 +497,9 @@ impl Func {
         Func::SlerpShortest,
         Func::Inverse,
         Func::Norm,
+        Func::Euler,
+        Func::EulerQuat,
+        Func::ToEuler,
     ];
 
     /// The function's name as written in source.
@@ -518,6 +530,9 @@ impl Func {
             Func::SlerpShortest => "slerp_shortest",
             Func::Inverse => "inverse",
             Func::Norm => "norm",
+            Func::Euler => "euler",
+            Func::EulerQuat => "euler_quat",
+            Func::ToEuler => "to_euler",
         }
     }
 
@@ -529,10 +544,16 @@ impl Func {
     /// The number of arguments the function takes.
     pub fn arity(self) -> usize {
         match self {
-            Func::Dot | Func::Cross | Func::AxisAngle => 2,
+            Func::Dot | Func::Cross | Func::AxisAngle | Func::ToEuler => 2,
+            Func::Euler | Func::EulerQuat => 4,
             Func::Lerp | Func::Slerp | Func::SlerpShortest => 3,
             _ => 1,
         }
+    }
+
+    /// Whether the function's first argument is an Euler sequence, a string such as `"ZYX"`.
+    pub fn takes_sequence(self) -> bool {
+        matches!(self, Func::Euler | Func::EulerQuat | Func::ToEuler)
     }
 
     /// Whether the function is `sin`, `cos` or `tan` (printed `sin θ`, `sin²θ`).

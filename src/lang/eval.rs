@@ -10,6 +10,9 @@ use num_rational::BigRational;
 use num_traits::{One, Signed, ToPrimitive, Zero};
 use std::collections::{BTreeMap, HashMap};
 
+mod euler;
+pub use euler::{angle_text, ListAngle};
+
 /// A value of the language.
 #[derive(Clone, Debug)]
 pub enum Value<T> {
@@ -27,6 +30,10 @@ pub enum Value<T> {
     /// The branches of a case split (the robust extraction on a symbolic matrix), each with a
     /// label; a relation holds when it holds on every branch.
     Branches(Vec<(String, Value<T>)>),
+    /// A list of angles, each by its cosine and sine: the value of `to_euler`, or a bracket
+    /// list of angles such as `[60°, 30°, 45°]`. Two lists are equal when their cosines and
+    /// sines are.
+    Angles(Vec<ListAngle<T>>),
 }
 
 /// `Σ cᵢ θᵢ + r π`.
@@ -79,6 +86,7 @@ pub fn kind_name<T>(v: &Value<T>) -> String {
         Value::Matrix(m) => format!("a {}×{} matrix", m.rows(), m.cols()),
         Value::Angle(_) => "an angle".into(),
         Value::Branches(_) => "a case split".into(),
+        Value::Angles(a) => format!("a list of {} angles", a.len()),
     }
 }
 
@@ -479,9 +487,15 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                 Ok(Value::Quat(Quat::from_parts(v, w)))
             }
             ExprKind::Vector(items) => {
-                let mut c = Vec::new();
+                let mut vals = Vec::with_capacity(items.len());
                 for p in items {
-                    let v = self.eval(p)?;
+                    vals.push(self.eval(p)?);
+                }
+                if let Some(list) = self.angle_list(&vals, items)? {
+                    return Ok(list);
+                }
+                let mut c = Vec::new();
+                for (p, v) in items.iter().zip(vals) {
                     c.push(self.as_scalar(v, p.span, "a vector component")?);
                 }
                 if c.len() == 3 {
@@ -510,6 +524,11 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                     .map(Value::Matrix)
                     .map_err(|g| geom_err(g, span))
             }
+            ExprKind::Str(_) => Err(err(
+                span,
+                ErrorKind::Type,
+                "a string is only the Euler sequence of `euler`, `euler_quat` and `to_euler`",
+            )),
         }
     }
 
@@ -778,6 +797,11 @@ impl<'a, D: Domain> Evaluator<'a, D> {
             Value::Vector(v) => Ok(Value::Quat(Quat::from_vector(v).pow(n))),
             Value::Matrix(m) => m.pow(n).map(Value::Matrix).map_err(|g| geom_err(g, span)),
             Value::Branches(bs) => map_branches(bs, |v| self.pow(v, n, span)),
+            Value::Angles(_) => Err(err(
+                span,
+                ErrorKind::Type,
+                "type error: a list of angles has no powers",
+            )),
         }
     }
 
@@ -1045,6 +1069,11 @@ impl<'a, D: Domain> Evaluator<'a, D> {
             Value::Branches(bs) => {
                 map_branches(bs, |v| self.div(v, Value::Scalar(d.clone()), span, rs))
             }
+            Value::Angles(_) => Err(err(
+                span,
+                ErrorKind::Type,
+                "type error: a list of angles cannot be divided",
+            )),
         }
     }
 
@@ -1149,6 +1178,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                 };
                 self.matrix_fn(f, Value::Matrix(m), span)
             }
+            Func::Euler | Func::EulerQuat | Func::ToEuler => self.euler_call(f, args, span),
             Func::RotX | Func::RotY | Func::RotZ => {
                 let v = self.eval(a0)?;
                 let ang = self.as_angle(v, a0.span, f.name())?;
@@ -1368,6 +1398,10 @@ pub fn visit_scalars<T>(v: &Value<T>, f: &mut dyn FnMut(&T)) {
         Value::Matrix(m) => m.entries().iter().for_each(f),
         Value::Angle(_) => {}
         Value::Branches(bs) => bs.iter().for_each(|(_, v)| visit_scalars(v, f)),
+        Value::Angles(a) => a.iter().for_each(|x| {
+            f(&x.cos);
+            f(&x.sin);
+        }),
     }
 }
 
@@ -1388,6 +1422,15 @@ fn neg<T: Scalar>(v: Value<T>) -> Result<Value<T>, EvalError> {
         Value::Matrix(m) => Value::Matrix(m.neg()),
         Value::Angle(a) => Value::Angle(a.scale(&rat(-1))),
         Value::Branches(bs) => return map_branches(bs, neg),
+        Value::Angles(l) => Value::Angles(
+            l.into_iter()
+                .map(|a| ListAngle {
+                    cos: a.cos,
+                    sin: -a.sin,
+                    degrees: a.degrees.map(|d| -d),
+                })
+                .collect(),
+        ),
     })
 }
 
@@ -1596,6 +1639,14 @@ fn scan_dens(e: &Expr, env: &Env, out: &mut HashMap<String, BigInt>, half: bool,
                     record(&m, halve);
                 }
             }
+            // The angles of an Euler sequence; halved for its quaternion.
+            if matches!(func, Func::Euler | Func::EulerQuat) {
+                for a in args.iter().skip(1) {
+                    if let Some(m) = angle_coefficients(a, env, 0) {
+                        record(&m, half || *func == Func::EulerQuat);
+                    }
+                }
+            }
             let inner_half = half
                 || matches!(
                     func,
@@ -1650,5 +1701,6 @@ pub fn for_each_child(e: &Expr, f: &mut dyn FnMut(&Expr)) {
         }
         ExprKind::Vector(items) => items.iter().for_each(f),
         ExprKind::Matrix(rows) => rows.iter().flatten().for_each(f),
+        ExprKind::Str(_) => {}
     }
 }

@@ -1434,6 +1434,45 @@ impl<'t> LineParser<'t> {
         }
     }
 
+    /// The arguments of `euler`, `euler_quat` and `to_euler` after `(`: the Euler sequence (a
+    /// string, checked here) and the rest of the list.
+    fn sequence_args(&mut self, func: Func, shown: &str, open: Span) -> PResult<(Vec<Expr>, Span)> {
+        let example = if func == Func::ToEuler {
+            "(\"ZYX\", M)"
+        } else {
+            "(\"ZYX\", a, b, c)"
+        };
+        let Some(Token {
+            kind: TokenKind::Str(text),
+            span,
+        }) = self.peek()
+        else {
+            return Err(self.error_here(format!(
+                "the first argument of `{shown}` is the Euler sequence, a string such as \"ZYX\" (intrinsic) or \"zyx\" (extrinsic): write `{shown}{example}`"
+            )));
+        };
+        let (text, span) = (text.clone(), *span);
+        crate::geom::EulerSeq::parse(&text).map_err(|m| Diagnostic::new(span, m))?;
+        self.bump();
+        let seq = Expr::new(ExprKind::Str(text), span);
+        match self.peek() {
+            Some(t) if t.kind == TokenKind::Comma => {
+                self.bump();
+                let (mut rest, end) = self.list(Delim::Paren, open)?;
+                rest.insert(0, seq);
+                Ok((rest, end))
+            }
+            Some(t) if t.kind == TokenKind::RParen => {
+                self.bump();
+                Ok((vec![seq], t.span))
+            }
+            _ => Err(self.error_here(format!(
+                "expected `,` after the Euler sequence, as in `{shown}{example}`, found {}",
+                self.found()
+            ))),
+        }
+    }
+
     /// A builtin function applied to parenthesised arguments or, for a one-argument function,
     /// to the next atom; a power written after the name (`sin²`, `sin^2`) applies to the
     /// result. The function's name has been consumed.
@@ -1469,7 +1508,11 @@ impl<'t> LineParser<'t> {
         let arity = func.arity();
         let (args, end) = if let Some(open) = self.peek().filter(|t| t.kind == TokenKind::LParen) {
             self.bump();
-            self.list(Delim::Paren, open.span)?
+            if func.takes_sequence() {
+                self.sequence_args(func, shown, open.span)?
+            } else {
+                self.list(Delim::Paren, open.span)?
+            }
         } else if arity == 1 {
             let arg = self.signed_postfix()?;
             let end = arg.span;

@@ -295,6 +295,7 @@ fn go(e: &Expr, ctx: Ctx) -> String {
             format!("({}, {})", go(vector, TOP), go(scalar, TOP))
         }
         ExprKind::Vector(items) => format!("[{}]", list(items)),
+        ExprKind::Str(t) => format!("\"{}\"", t.replace('\\', "\\\\").replace('"', "\\\"")),
         ExprKind::Matrix(rows) => {
             let rows: Vec<String> = rows.iter().map(|r| format!("[{}]", list(r))).collect();
             format!("[{}]", rows.join(", "))
@@ -370,6 +371,7 @@ impl fmt::Display for Expr {
             ExprKind::Quat(parts) => write!(f, "(quat {})", join(parts.as_slice())),
             ExprKind::QuatParts { vector, scalar } => write!(f, "(quat {vector} {scalar})"),
             ExprKind::Vector(items) => write!(f, "[{}]", join(items)),
+            ExprKind::Str(t) => write!(f, "{t:?}"),
             ExprKind::Matrix(rows) => {
                 let rows: Vec<String> = rows.iter().map(|r| format!("[{}]", join(r))).collect();
                 write!(f, "[{}]", rows.join(" "))

@@ -402,6 +402,7 @@ fn build(e: &Expr) -> Node {
                 .map(|r| r.iter().map(|x| go(x, 0)).collect())
                 .collect(),
         ),
+        ExprKind::Str(t) => Node::Text(format!("\"{t}\"")),
     }
 }
 

@@ -1,0 +1,221 @@
+//! The evaluator's Euler-angle functions: `euler`, `euler_quat`, `to_euler`, and bracket lists
+//! of angles. Each is a thin call into [`crate::geom`]'s Euler module; this file only turns
+//! arguments into cosines and sines and results into values and messages.
+
+use super::{err, kind_name, AngleVal, Domain, ErrorKind, EvalError, Evaluator, Value};
+use crate::geom::{self, Angle, EulerError, EulerSeq, GimbalLock};
+use crate::lang::ast::{Expr, ExprKind, Func};
+use crate::lang::diag::Span;
+use crate::scalar::Scalar;
+use num_bigint::BigInt;
+use num_rational::BigRational;
+use num_traits::{ToPrimitive, Zero};
+
+/// One angle of an angle list: its cosine and sine, and the exact number of degrees when it is
+/// recognised (for display only; angles compare by cosine and sine).
+#[derive(Clone, Debug)]
+pub struct ListAngle<T> {
+    /// `cos θ`.
+    pub cos: T,
+    /// `sin θ`.
+    pub sin: T,
+    /// `θ` in degrees, when known exactly.
+    pub degrees: Option<BigRational>,
+}
+
+/// The Euler sequence written as the first argument (the parser has checked it; a sequence
+/// built another way is still checked here).
+fn sequence(args: &[Expr], span: Span) -> Result<EulerSeq, EvalError> {
+    match args.first().map(|a| (&a.kind, a.span)) {
+        Some((ExprKind::Str(s), sp)) => {
+            EulerSeq::parse(s).map_err(|m| err(sp, ErrorKind::Type, m))
+        }
+        Some((_, sp)) => Err(err(
+            sp,
+            ErrorKind::Type,
+            "the first argument is the Euler sequence, a string such as \"ZYX\" (intrinsic) or \"zyx\" (extrinsic)",
+        )),
+        None => Err(err(span, ErrorKind::Type, "missing Euler sequence")),
+    }
+}
+
+/// The gimbal-lock message: the lost degree of freedom and the family of solutions.
+fn lock_message<T: Scalar>(g: &GimbalLock<T>, middle: &str, first: &str) -> String {
+    let (fix, free) = (g.fixed(), g.free());
+    let sign = if g.sum { "−" } else { "+" };
+    let why = if g.seq.is_proper() {
+        "the first and third axes coincide"
+    } else {
+        "the first and third axes are aligned"
+    };
+    format!(
+        "gimbal lock: in \"{seq}\" the middle angle is {middle}, so {why} and one degree of freedom is lost: only {fix} = {first} is determined and {free} is free; the angles are [{first} {sign} t, {middle}, t] for every angle t",
+        seq = g.seq
+    )
+}
+
+impl<D: Domain> Evaluator<'_, D> {
+    /// `euler(SEQ, a, b, c)`, `euler_quat(SEQ, a, b, c)` and `to_euler(SEQ, M or q)`.
+    pub(super) fn euler_call(
+        &mut self,
+        f: Func,
+        args: &[Expr],
+        span: Span,
+    ) -> Result<Value<D::S>, EvalError> {
+        let seq = sequence(args, span)?;
+        if f == Func::ToEuler {
+            let Some(a) = args.get(1) else {
+                return Err(err(
+                    span,
+                    ErrorKind::Type,
+                    "`to_euler` takes a sequence and a rotation",
+                ));
+            };
+            let r = match self.eval(a)? {
+                Value::Matrix(m) => geom::to_euler(seq, &m),
+                Value::Quat(q) => geom::to_euler_quat(seq, &q),
+                other => {
+                    return Err(err(
+                        a.span,
+                        ErrorKind::Type,
+                        format!(
+                            "type error: `to_euler` needs a rotation matrix or a unit quaternion, not {}",
+                            kind_name(&other)
+                        ),
+                    ))
+                }
+            };
+            return match r {
+                Ok(t) => Ok(Value::Angles(t.into_iter().map(|x| self.label(x)).collect())),
+                Err(EulerError::Shape((r, c))) => Err(err(
+                    a.span,
+                    ErrorKind::Type,
+                    format!("type error: `to_euler` needs a 3×3 rotation matrix, not a {r}×{c} matrix"),
+                )),
+                Err(EulerError::NotRotation) => Err(err(
+                    a.span,
+                    ErrorKind::SideCondition,
+                    "`to_euler` needs a rotation: this is not a rotation matrix (M Mᵀ ≠ I or det M ≠ 1) or not a unit quaternion",
+                )),
+                Err(EulerError::GimbalLock(g)) => {
+                    let middle = self.label(g.middle.clone());
+                    let first = self.label(g.first.clone());
+                    Err(err(
+                        span,
+                        ErrorKind::SideCondition,
+                        lock_message(&g, &angle_text(&middle), &angle_text(&first)),
+                    ))
+                }
+            };
+        }
+        let quat = f == Func::EulerQuat;
+        let mut t = Vec::with_capacity(3);
+        for a in args.iter().skip(1) {
+            let v = self.eval(a)?;
+            let ang = self.as_angle(v, a.span, f.name())?;
+            let ang = if quat {
+                ang.scale(&BigRational::new(BigInt::from(1), BigInt::from(2)))
+            } else {
+                ang
+            };
+            let (cos, sin) = self
+                .dom
+                .trig(&ang)
+                .map_err(|m| err(a.span, ErrorKind::UnsupportedAngle, m))?;
+            t.push(Angle { cos, sin });
+        }
+        let Ok(t) = <[Angle<D::S>; 3]>::try_from(t) else {
+            return Err(err(
+                span,
+                ErrorKind::Type,
+                format!("`{}` takes a sequence and three angles", f.name()),
+            ));
+        };
+        Ok(if quat {
+            Value::Quat(geom::euler_quat(seq, &t))
+        } else {
+            Value::Matrix(geom::euler(seq, &t))
+        })
+    }
+
+    /// A bracket list whose entries are all angles, at least one of them constant (`[60°, 30°,
+    /// 45°]`), is an angle list; anything else is `None` and stays a vector or matrix.
+    pub(super) fn angle_list(
+        &mut self,
+        vals: &[Value<D::S>],
+        items: &[Expr],
+    ) -> Result<Option<Value<D::S>>, EvalError> {
+        let angles: Option<Vec<&AngleVal>> = vals
+            .iter()
+            .map(|v| match v {
+                Value::Angle(a) => Some(a),
+                _ => None,
+            })
+            .collect();
+        let Some(angles) = angles else {
+            return Ok(None);
+        };
+        if !angles.iter().any(|a| a.is_constant()) {
+            return Ok(None);
+        }
+        let mut out = Vec::with_capacity(angles.len());
+        for (a, e) in angles.into_iter().zip(items) {
+            let (cos, sin) = self
+                .dom
+                .trig(a)
+                .map_err(|m| err(e.span, ErrorKind::UnsupportedAngle, m))?;
+            let degrees = a
+                .is_constant()
+                .then(|| &a.pi * BigRational::from_integer(BigInt::from(180)));
+            out.push(ListAngle { cos, sin, degrees });
+        }
+        Ok(Some(Value::Angles(out)))
+    }
+
+    /// The angle with its exact number of degrees when it is a multiple of 0.75° whose cosine
+    /// and sine are exactly the given ones (decided by the domain; a label only).
+    fn label(&mut self, a: Angle<D::S>) -> ListAngle<D::S> {
+        let f = a.sin.to_f64().atan2(a.cos.to_f64()).to_degrees();
+        let mut degrees = None;
+        if f.is_finite() {
+            // Quarters of 3°: the multiples of 3° and their halvings and quarterings.
+            let k = (f / 0.75).round();
+            if let Some(k) = k.to_i64() {
+                let deg = BigRational::new(BigInt::from(3 * k), BigInt::from(4));
+                let pi = &deg / BigRational::from_integer(BigInt::from(180));
+                let cand = AngleVal {
+                    terms: Default::default(),
+                    pi,
+                };
+                if let Ok((c, s)) = self.dom.trig(&cand) {
+                    let same = (a.cos.clone() - c).zero_status() == Some(true)
+                        && (a.sin.clone() - s).zero_status() == Some(true);
+                    if same {
+                        degrees = Some(deg);
+                    }
+                }
+            }
+        }
+        ListAngle {
+            cos: a.cos,
+            sin: a.sin,
+            degrees,
+        }
+    }
+}
+
+/// An angle of a list for messages: `60°`, or its cosine and sine in `f64`.
+pub fn angle_text<T: Scalar>(a: &ListAngle<T>) -> String {
+    match &a.degrees {
+        Some(d) if d.is_zero() => "0°".into(),
+        Some(d) => format!("{d}°"),
+        None => {
+            let f = a.sin.to_f64().atan2(a.cos.to_f64()).to_degrees();
+            if f.is_finite() {
+                format!("{f:.6}° (approximately)")
+            } else {
+                "the angle with the cosine and sine found".into()
+            }
+        }
+    }
+}
