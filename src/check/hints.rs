@@ -231,6 +231,12 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<String> 
             out.push(v.hint);
         }
     }
+    // The convention detector: the step under another rotation convention.
+    for h in super::convention::hints(ck, lhs, rhs) {
+        if !out.contains(&h) {
+            out.push(h);
+        }
+    }
     if out.is_empty() {
         for v in slips {
             if holds(ck, lhs, &v.expr) && !out.contains(&v.hint) {
@@ -241,7 +247,7 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<String> 
     out
 }
 
-fn holds(ck: &mut Checker<'_>, l: &Expr, r: &Expr) -> bool {
+pub(super) fn holds(ck: &mut Checker<'_>, l: &Expr, r: &Expr) -> bool {
     let (Ok(a), Ok(b)) = (ck.eval_exact(l), ck.eval_exact(r)) else {
         return false;
     };
@@ -271,14 +277,14 @@ fn wrap(kind: ExprKind, like: &Expr) -> Expr {
     Expr::new(kind, like.span)
 }
 
-fn count(e: &Expr, pred: &dyn Fn(&Expr) -> bool) -> usize {
+pub(super) fn count(e: &Expr, pred: &dyn Fn(&Expr) -> bool) -> usize {
     let mut n = usize::from(pred(e));
     crate::lang::eval::for_each_child(e, &mut |c| n += count(c, pred));
     n
 }
 
 /// A copy of `e` with the `k`-th node (in preorder) that satisfies `pred` replaced by `f(node)`.
-fn rewrite_nth(
+pub(super) fn rewrite_nth(
     e: &Expr,
     k: usize,
     pred: &dyn Fn(&Expr) -> bool,

@@ -2,6 +2,7 @@
 //! slips, evaluates in `f64` beside the exact verdict, and builds the [`FileTrace`].
 
 mod checker;
+mod convention;
 mod decide;
 mod fmt;
 mod hints;

@@ -1045,7 +1045,11 @@ fn visit(e: &Expr, f: &mut dyn FnMut(&Expr)) {
             visit(scalar, f);
         }
         ExprKind::Matrix(rows) => rows.iter().flatten().for_each(|x| visit(x, f)),
-        ExprKind::Number(_) | ExprKind::Pi | ExprKind::Unit(_) | ExprKind::Name(_) => {}
+        ExprKind::Number(_)
+        | ExprKind::Pi
+        | ExprKind::Unit(_)
+        | ExprKind::Name(_)
+        | ExprKind::Str(_) => {}
     }
 }
 
