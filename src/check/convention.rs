@@ -227,9 +227,10 @@ pub(super) fn hints(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<String>
         if order && orders >= MAX_ORDER_HINTS {
             continue;
         }
-        // A rewrite that makes one side the other side verbatim says nothing.
+        // A sequence rewritten into the other side verbatim says nothing new (the reversed
+        // product does: it is the lecture's point about the order of rotation).
         let other = if on_left { rhs } else { lhs };
-        if to_source(&e) == to_source(other) {
+        if !hint.starts_with("the order of rotation") && to_source(&e) == to_source(other) {
             continue;
         }
         let ok = if on_left {

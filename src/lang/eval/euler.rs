@@ -208,7 +208,14 @@ impl<D: Domain> Evaluator<'_, D> {
 pub fn angle_text<T: Scalar>(a: &ListAngle<T>) -> String {
     match &a.degrees {
         Some(d) if d.is_zero() => "0°".into(),
-        Some(d) => format!("{d}°"),
+        Some(d) => {
+            // Quarters of a degree are written as decimals: 22.5°, 0.75°.
+            let den = d.denom().to_i64().unwrap_or(0);
+            match (d.numer().to_i64(), den) {
+                (Some(n), 2 | 4) => format!("{}°", n as f64 / den as f64),
+                _ => format!("{d}°"),
+            }
+        }
         None => {
             let f = a.sin.to_f64().atan2(a.cos.to_f64()).to_degrees();
             if f.is_finite() {
