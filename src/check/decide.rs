@@ -282,6 +282,8 @@ impl Checker<'_> {
                         | Func::QuatFromMatrix
                         | Func::QuatFromMatrixRobust
                         | Func::Slerp
+                        | Func::Squad
+                        | Func::ToEuler
                 ),
                 ExprKind::Norm { .. } => true,
                 _ => false,

@@ -467,11 +467,15 @@ pub enum Func {
     EulerQuat,
     /// `to_euler("ZYX", M)` or `to_euler("ZYX", q)`: the Euler angles of a rotation.
     ToEuler,
+    /// `catmull_rom(p0, p1, p2, p3, t)`: the Catmull–Rom segment from `p1` to `p2`.
+    CatmullRom,
+    /// `squad(q1, q2, s1, s2, t)`: Shoemake's spherical quadrangle interpolation.
+    Squad,
 }
 
 impl Func {
     /// Every builtin function.
-    pub const ALL: [Func; 28] = [
+    pub const ALL: [Func; 30] = [
         Func::Sin,
         Func::Cos,
         Func::Tan,
@@ -500,6 +504,8 @@ impl Func {
         Func::Euler,
         Func::EulerQuat,
         Func::ToEuler,
+        Func::CatmullRom,
+        Func::Squad,
     ];
 
     /// The function's name as written in source.
@@ -533,6 +539,8 @@ impl Func {
             Func::Euler => "euler",
             Func::EulerQuat => "euler_quat",
             Func::ToEuler => "to_euler",
+            Func::CatmullRom => "catmull_rom",
+            Func::Squad => "squad",
         }
     }
 
@@ -546,6 +554,7 @@ impl Func {
         match self {
             Func::Dot | Func::Cross | Func::AxisAngle | Func::ToEuler => 2,
             Func::Euler | Func::EulerQuat => 4,
+            Func::CatmullRom | Func::Squad => 5,
             Func::Lerp | Func::Slerp | Func::SlerpShortest => 3,
             _ => 1,
         }

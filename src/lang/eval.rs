@@ -17,6 +17,7 @@ use num_traits::{One, ToPrimitive, Zero};
 use std::collections::{BTreeMap, HashMap};
 
 mod euler;
+mod smooth;
 pub use euler::{angle_text, ListAngle};
 
 /// An evaluation error at a place in the source.
@@ -1035,6 +1036,8 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                 self.matrix_fn(f, Value::Matrix(m), span)
             }
             Func::Euler | Func::EulerQuat | Func::ToEuler => self.euler_call(f, args, span),
+            Func::CatmullRom => self.catmull_rom(args, span),
+            Func::Squad => self.squad(args, span),
             Func::RotX | Func::RotY | Func::RotZ => {
                 let v = self.eval(a0)?;
                 let ang = self.as_angle(v, a0.span, f.name())?;
