@@ -97,10 +97,16 @@ pub(super) fn align<T: Scalar>(
     let (x, sa) = flatten(&a).ok_or_else(|| format!("cannot compare {}", kind_name(&a)))?;
     let (y, sb) = flatten(&b).ok_or_else(|| format!("cannot compare {}", kind_name(&b)))?;
     if sa != sb {
+        let angles = matches!(sa, Shape::Angles(_)) || matches!(sb, Shape::Angles(_));
         return Err(format!(
-            "type error: the two sides are {} and {}",
+            "type error: the two sides are {} and {}{}",
             kind_name(&a),
-            kind_name(&b)
+            kind_name(&b),
+            if angles {
+                " (a bracket list is a list of angles when every entry is an angle and one of them is a constant such as `0°`; a list of declared angles only is a vector of numbers)"
+            } else {
+                ""
+            }
         ));
     }
     Ok((x, y, sa))
