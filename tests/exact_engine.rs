@@ -264,7 +264,7 @@ fn exact_half_turn_extraction_is_not_the_zero_quaternion() {
 fn failures_are_values_not_panics() {
     let z = Ex::from_int(3).div(Ex::zero());
     assert!(z.err().is_some());
-    let v = verdicts("claim cos(1°) = 1\nclaim sin(1) = 0\nscalar a\nclaim 1/(a - a) = 0\nclaim a^60 a^60 a^60 = a^180\n");
+    let v = verdicts("claim cos(1) = 1\nclaim sin(1) = 0\nscalar a\nclaim 1/(a - a) = 0\nclaim a^60 a^60 a^60 = a^180\n");
     assert_eq!(
         v,
         [
@@ -320,10 +320,10 @@ fn special_angles_pi_over_n_and_their_halvings_are_exact() {
             "π/{n}: f64 - exact = {err}"
         );
     }
+    // π/7 is not constructible, but it is exact in the field of cos(2π/14): decided.
     assert_eq!(
-        verdicts("claim cos(π/7) = 0\n"),
-        [Verdict::Error],
-        "π/7 is not constructible"
+        verdicts("claim cos(π/7) = 0\nclaim cos(π/7) + cos(3π/7) + cos(5π/7) = 1/2\n"),
+        [Verdict::Refuted, Verdict::Verified],
     );
 }
 

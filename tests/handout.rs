@@ -18,7 +18,11 @@ fn root() -> PathBuf {
 fn handout_of(rel: &str, format: Format) -> String {
     let src = std::fs::read_to_string(root().join(rel))
         .unwrap_or_else(|e| panic!("cannot read {rel}: {e}"));
-    let f = check_source(rel, &src);
+    let f = if rel.ends_with(".md") {
+        quatlab::literate::check(rel, &src)
+    } else {
+        check_source(rel, &src)
+    };
     render(&Handout::new(vec![f], &Options::default()), format)
 }
 
@@ -39,7 +43,7 @@ macro_rules! snap {
 fn qpq_handout_html() {
     snap!(
         "handout_qpq_html",
-        handout_of("proofs/08-qpq-rotation.proof", Format::Html)
+        handout_of("proofs/08-qpq-rotation.md", Format::Html)
     );
 }
 
@@ -47,7 +51,7 @@ fn qpq_handout_html() {
 fn qpq_handout_md() {
     snap!(
         "handout_qpq_md",
-        handout_of("proofs/08-qpq-rotation.proof", Format::Md)
+        handout_of("proofs/08-qpq-rotation.md", Format::Md)
     );
 }
 
@@ -55,7 +59,7 @@ fn qpq_handout_md() {
 fn qpq_handout_tex() {
     snap!(
         "handout_qpq_tex",
-        handout_of("proofs/08-qpq-rotation.proof", Format::Tex)
+        handout_of("proofs/08-qpq-rotation.md", Format::Tex)
     );
 }
 

@@ -461,6 +461,12 @@ pub enum Func {
     Inverse,
     /// `norm(x)`.
     Norm,
+    /// `diff(E, x)`: the derivative with respect to a declared scalar or angle (radians).
+    Diff,
+    /// `jacobian(V, [x1, …])`: the matrix of partial derivatives.
+    Jacobian,
+    /// `rank(M)`: the rank of a matrix on the assumption set.
+    Rank,
     /// `euler("ZYX", a, b, c)`: the rotation matrix of an Euler sequence.
     Euler,
     /// `euler_quat("ZYX", a, b, c)`: the unit quaternion of an Euler sequence.
@@ -475,7 +481,7 @@ pub enum Func {
 
 impl Func {
     /// Every builtin function.
-    pub const ALL: [Func; 30] = [
+    pub const ALL: [Func; 33] = [
         Func::Sin,
         Func::Cos,
         Func::Tan,
@@ -501,6 +507,9 @@ impl Func {
         Func::SlerpShortest,
         Func::Inverse,
         Func::Norm,
+        Func::Diff,
+        Func::Jacobian,
+        Func::Rank,
         Func::Euler,
         Func::EulerQuat,
         Func::ToEuler,
@@ -536,6 +545,9 @@ impl Func {
             Func::SlerpShortest => "slerp_shortest",
             Func::Inverse => "inverse",
             Func::Norm => "norm",
+            Func::Diff => "diff",
+            Func::Jacobian => "jacobian",
+            Func::Rank => "rank",
             Func::Euler => "euler",
             Func::EulerQuat => "euler_quat",
             Func::ToEuler => "to_euler",
@@ -552,7 +564,12 @@ impl Func {
     /// The number of arguments the function takes.
     pub fn arity(self) -> usize {
         match self {
-            Func::Dot | Func::Cross | Func::AxisAngle | Func::ToEuler => 2,
+            Func::Dot
+            | Func::Cross
+            | Func::AxisAngle
+            | Func::ToEuler
+            | Func::Diff
+            | Func::Jacobian => 2,
             Func::Euler | Func::EulerQuat => 4,
             Func::CatmullRom | Func::Squad => 5,
             Func::Lerp | Func::Slerp | Func::SlerpShortest => 3,
