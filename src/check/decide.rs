@@ -54,6 +54,8 @@ pub(super) enum Shape {
     Vector,
     Quat,
     Matrix(usize, usize),
+    /// A list of angles, flattened to the cosine and sine of each.
+    Angles(usize),
 }
 
 pub(super) fn flatten<T: Scalar>(v: &Value<T>) -> Option<(Vec<T>, Shape)> {
@@ -65,6 +67,12 @@ pub(super) fn flatten<T: Scalar>(v: &Value<T>) -> Option<(Vec<T>, Shape)> {
             Shape::Quat,
         )),
         Value::Matrix(m) => Some((m.entries().to_vec(), Shape::Matrix(m.rows(), m.cols()))),
+        Value::Angles(l) => Some((
+            l.iter()
+                .flat_map(|a| [a.cos.clone(), a.sin.clone()])
+                .collect(),
+            Shape::Angles(l.len()),
+        )),
         _ => None,
     }
 }
@@ -89,10 +97,16 @@ pub(super) fn align<T: Scalar>(
     let (x, sa) = flatten(&a).ok_or_else(|| format!("cannot compare {}", kind_name(&a)))?;
     let (y, sb) = flatten(&b).ok_or_else(|| format!("cannot compare {}", kind_name(&b)))?;
     if sa != sb {
+        let angles = matches!(sa, Shape::Angles(_)) || matches!(sb, Shape::Angles(_));
         return Err(format!(
-            "type error: the two sides are {} and {}",
+            "type error: the two sides are {} and {}{}",
             kind_name(&a),
-            kind_name(&b)
+            kind_name(&b),
+            if angles {
+                " (a bracket list is a list of angles when every entry is an angle and one of them is a constant such as `0°`; a list of declared angles only is a vector of numbers)"
+            } else {
+                ""
+            }
         ));
     }
     Ok((x, y, sa))
@@ -274,6 +288,8 @@ impl Checker<'_> {
                         | Func::QuatFromMatrix
                         | Func::QuatFromMatrixRobust
                         | Func::Slerp
+                        | Func::Squad
+                        | Func::ToEuler
                 ),
                 ExprKind::Norm { .. } => true,
                 _ => false,

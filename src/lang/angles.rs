@@ -177,6 +177,14 @@ fn scan_dens(e: &Expr, env: &Env, out: &mut HashMap<String, BigInt>, half: bool,
                     record(&m, halve);
                 }
             }
+            // The angles of an Euler sequence; halved for its quaternion.
+            if matches!(func, Func::Euler | Func::EulerQuat) {
+                for a in args.iter().skip(1) {
+                    if let Some(m) = angle_coefficients(a, env, 0) {
+                        record(&m, half || *func == Func::EulerQuat);
+                    }
+                }
+            }
             let inner_half = half
                 || matches!(
                     func,
@@ -231,5 +239,6 @@ pub fn for_each_child(e: &Expr, f: &mut dyn FnMut(&Expr)) {
         }
         ExprKind::Vector(items) => items.iter().for_each(f),
         ExprKind::Matrix(rows) => rows.iter().flatten().for_each(f),
+        ExprKind::Str(_) => {}
     }
 }

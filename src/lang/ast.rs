@@ -354,6 +354,9 @@ pub enum ExprKind {
     Vector(Vec<Expr>),
     /// `[[a, b], [c, d]]`: a matrix, row by row; every row has the same, nonzero length.
     Matrix(Vec<Vec<Expr>>),
+    /// `"ZYX"`: a string, only as the Euler sequence of `euler`, `euler_quat` and `to_euler`
+    /// (the parser accepts it nowhere else and checks the sequence).
+    Str(String),
 }
 
 /// The quaternion units.
@@ -464,11 +467,21 @@ pub enum Func {
     Jacobian,
     /// `rank(M)`: the rank of a matrix on the assumption set.
     Rank,
+    /// `euler("ZYX", a, b, c)`: the rotation matrix of an Euler sequence.
+    Euler,
+    /// `euler_quat("ZYX", a, b, c)`: the unit quaternion of an Euler sequence.
+    EulerQuat,
+    /// `to_euler("ZYX", M)` or `to_euler("ZYX", q)`: the Euler angles of a rotation.
+    ToEuler,
+    /// `catmull_rom(p0, p1, p2, p3, t)`: the Catmull–Rom segment from `p1` to `p2`.
+    CatmullRom,
+    /// `squad(q1, q2, s1, s2, t)`: Shoemake's spherical quadrangle interpolation.
+    Squad,
 }
 
 impl Func {
     /// Every builtin function.
-    pub const ALL: [Func; 28] = [
+    pub const ALL: [Func; 33] = [
         Func::Sin,
         Func::Cos,
         Func::Tan,
@@ -497,6 +510,11 @@ impl Func {
         Func::Diff,
         Func::Jacobian,
         Func::Rank,
+        Func::Euler,
+        Func::EulerQuat,
+        Func::ToEuler,
+        Func::CatmullRom,
+        Func::Squad,
     ];
 
     /// The function's name as written in source.
@@ -530,6 +548,11 @@ impl Func {
             Func::Diff => "diff",
             Func::Jacobian => "jacobian",
             Func::Rank => "rank",
+            Func::Euler => "euler",
+            Func::EulerQuat => "euler_quat",
+            Func::ToEuler => "to_euler",
+            Func::CatmullRom => "catmull_rom",
+            Func::Squad => "squad",
         }
     }
 
@@ -541,10 +564,22 @@ impl Func {
     /// The number of arguments the function takes.
     pub fn arity(self) -> usize {
         match self {
-            Func::Dot | Func::Cross | Func::AxisAngle | Func::Diff | Func::Jacobian => 2,
+            Func::Dot
+            | Func::Cross
+            | Func::AxisAngle
+            | Func::ToEuler
+            | Func::Diff
+            | Func::Jacobian => 2,
+            Func::Euler | Func::EulerQuat => 4,
+            Func::CatmullRom | Func::Squad => 5,
             Func::Lerp | Func::Slerp | Func::SlerpShortest => 3,
             _ => 1,
         }
+    }
+
+    /// Whether the function's first argument is an Euler sequence, a string such as `"ZYX"`.
+    pub fn takes_sequence(self) -> bool {
+        matches!(self, Func::Euler | Func::EulerQuat | Func::ToEuler)
     }
 
     /// Whether the function is `sin`, `cos` or `tan` (printed `sin θ`, `sin²θ`).

@@ -19,6 +19,10 @@ use num_rational::BigRational;
 use num_traits::{One, ToPrimitive, Zero};
 use std::collections::{BTreeMap, HashMap};
 
+mod euler;
+mod smooth;
+pub use euler::{angle_text, ListAngle};
+
 /// An evaluation error at a place in the source.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EvalError {
@@ -370,9 +374,15 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                 Ok(Value::Quat(Quat::from_parts(v, w)))
             }
             ExprKind::Vector(items) => {
-                let mut c = Vec::new();
+                let mut vals = Vec::with_capacity(items.len());
                 for p in items {
-                    let v = self.eval(p)?;
+                    vals.push(self.eval(p)?);
+                }
+                if let Some(list) = self.angle_list(&vals, items)? {
+                    return Ok(list);
+                }
+                let mut c = Vec::new();
+                for (p, v) in items.iter().zip(vals) {
                     c.push(self.as_scalar(v, p.span, "a vector component")?);
                 }
                 if c.len() == 3 {
@@ -401,6 +411,11 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                     .map(Value::Matrix)
                     .map_err(|g| geom_err(g, span))
             }
+            ExprKind::Str(_) => Err(err(
+                span,
+                ErrorKind::Type,
+                "a string is only the Euler sequence of `euler`, `euler_quat` and `to_euler`",
+            )),
         }
     }
 
@@ -669,6 +684,11 @@ impl<'a, D: Domain> Evaluator<'a, D> {
             Value::Vector(v) => Ok(Value::Quat(Quat::from_vector(v).pow(n))),
             Value::Matrix(m) => m.pow(n).map(Value::Matrix).map_err(|g| geom_err(g, span)),
             Value::Branches(bs) => map_branches(bs, |v| self.pow(v, n, span)),
+            Value::Angles(_) => Err(err(
+                span,
+                ErrorKind::Type,
+                "type error: a list of angles has no powers",
+            )),
         }
     }
 
@@ -936,6 +956,11 @@ impl<'a, D: Domain> Evaluator<'a, D> {
             Value::Branches(bs) => {
                 map_branches(bs, |v| self.div(v, Value::Scalar(d.clone()), span, rs))
             }
+            Value::Angles(_) => Err(err(
+                span,
+                ErrorKind::Type,
+                "type error: a list of angles cannot be divided",
+            )),
         }
     }
 
@@ -1040,6 +1065,9 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                 };
                 self.matrix_fn(f, Value::Matrix(m), span)
             }
+            Func::Euler | Func::EulerQuat | Func::ToEuler => self.euler_call(f, args, span),
+            Func::CatmullRom => self.catmull_rom(args, span),
+            Func::Squad => self.squad(args, span),
             Func::RotX | Func::RotY | Func::RotZ => {
                 let v = self.eval(a0)?;
                 let ang = self.as_angle(v, a0.span, f.name())?;

@@ -3,7 +3,7 @@
 //! transposition, indexing, mapping over branches).
 
 use super::diag::Span;
-use super::eval::{err, rat, ErrorKind, EvalError};
+use super::eval::{err, rat, ErrorKind, EvalError, ListAngle};
 use crate::geom::{Mat, Quat, Vec3};
 use crate::scalar::Scalar;
 use num_rational::BigRational;
@@ -27,6 +27,10 @@ pub enum Value<T> {
     /// The branches of a case split (the robust extraction on a symbolic matrix), each with a
     /// label; a relation holds when it holds on every branch.
     Branches(Vec<(String, Value<T>)>),
+    /// A list of angles, each by its cosine and sine: the value of `to_euler`, or a bracket
+    /// list of angles such as `[60°, 30°, 45°]`. Two lists are equal when their cosines and
+    /// sines are.
+    Angles(Vec<ListAngle<T>>),
 }
 
 /// `Σ cᵢ θᵢ + r π`.
@@ -79,6 +83,7 @@ pub fn kind_name<T>(v: &Value<T>) -> String {
         Value::Matrix(m) => format!("a {}×{} matrix", m.rows(), m.cols()),
         Value::Angle(_) => "an angle".into(),
         Value::Branches(_) => "a case split".into(),
+        Value::Angles(a) => format!("a list of {} angles", a.len()),
     }
 }
 
@@ -100,6 +105,10 @@ pub fn visit_scalars<T>(v: &Value<T>, f: &mut dyn FnMut(&T)) {
         Value::Matrix(m) => m.entries().iter().for_each(f),
         Value::Angle(_) => {}
         Value::Branches(bs) => bs.iter().for_each(|(_, v)| visit_scalars(v, f)),
+        Value::Angles(a) => a.iter().for_each(|x| {
+            f(&x.cos);
+            f(&x.sin);
+        }),
     }
 }
 
@@ -134,6 +143,15 @@ pub(super) fn neg<T: Scalar>(v: Value<T>) -> Result<Value<T>, EvalError> {
         Value::Matrix(m) => Value::Matrix(m.neg()),
         Value::Angle(a) => Value::Angle(a.scale(&rat(-1))),
         Value::Branches(bs) => return map_branches(bs, neg),
+        Value::Angles(l) => Value::Angles(
+            l.into_iter()
+                .map(|a| ListAngle {
+                    cos: a.cos,
+                    sin: -a.sin,
+                    degrees: a.degrees.map(|d| -d),
+                })
+                .collect(),
+        ),
     })
 }
 

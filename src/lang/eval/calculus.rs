@@ -62,6 +62,13 @@ where
                 "type error: `diff` of an angle: differentiate its cosine or sine, or use the angle as a number",
             ))
         }
+        Value::Angles(_) => {
+            return Err(err(
+                span,
+                ErrorKind::Type,
+                "type error: `diff` of a list of angles: differentiate the cosines or sines of its angles",
+            ))
+        }
         Value::Branches(bs) => {
             let mut out = Vec::new();
             for (l, b) in bs {
