@@ -684,7 +684,11 @@ impl<'a, D: Domain> Evaluator<'a, D> {
         let refs: Vec<&str> = known.iter().map(|s| s.as_str()).collect();
         let hint = match super::suggest_split(n, &refs) {
             Some(s) => format!("; write a product with a space: `{s}`"),
-            None => String::new(),
+            None => {
+                let mut lets: Vec<&str> = self.env.lets.keys().map(|s| s.as_str()).collect();
+                lets.sort_unstable();
+                super::suggest::undeclared_hint(n, &self.env.decls, &self.env.order, &lets)
+            }
         };
         Err(err(
             span,

@@ -352,12 +352,22 @@ impl Lexer<'_> {
             '{' | '}' => T::Error(format!(
                 "unexpected `{c}`; write a vector as `[a, b, c]` and group with `( )`"
             )),
-            '<' | '>' | '≤' | '≥' | '≈' => T::Error(format!(
+            '≈' => T::Error(
+                "`≈` is not a relation; write `=` for an exact identity or `~` for equality up to sign"
+                    .into(),
+            ),
+            '<' | '>' | '≤' | '≥' => T::Error(format!(
                 "`{c}` is not a relation; the relations are `=`, `≠` and `~`"
             )),
             ';' => T::Error("unexpected `;`; a statement ends at the end of its line".into()),
             '_' => T::Error("unexpected `_`; a name starts with a letter".into()),
-            '.' => T::Error("unexpected `.`; write a decimal as `0.5`".into()),
+            '.' if self.peek().is_some_and(|c| c.is_ascii_digit()) => {
+                T::Error("write a decimal with a leading digit: `0.5`, not `.5`".into())
+            }
+            '.' => T::Error(
+                "`.` is not an operator; write the dot product as `·` or `dot` (a decimal is written `0.5`)"
+                    .into(),
+            ),
             '”' => T::Error("unexpected closing quote `”`".into()),
             _ => T::Error(format!("unexpected character `{}`", c.escape_debug())),
         }

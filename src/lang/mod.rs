@@ -22,6 +22,7 @@ pub mod eval;
 mod lexer;
 mod parser;
 mod print;
+pub mod suggest;
 
 #[cfg(test)]
 mod tests;

@@ -1093,11 +1093,15 @@ impl<'t> LineParser<'t> {
                     let attached_before = tok.span.start == e.span.end;
                     let attached_after = next.is_some_and(|n| n.span.start == last.end);
                     if next_operand && (!attached_before || attached_after) {
-                        let msg = if run >= 2 {
-                            "`**` is not a power; write `x^2` or `x²`"
-                        } else {
-                            "`*` is the conjugate; write a product by juxtaposition: `a b`"
-                        };
+                        if run >= 2 {
+                            // Not read as a product: the statement meant a power, and checking
+                            // it as `x 2` would refute what was not written.
+                            return Err(Diagnostic::new(
+                                tok.span.to(last),
+                                "`**` is not a power; write `x^2` or `x²`",
+                            ));
+                        }
+                        let msg = "`*` is the conjugate; write a product by juxtaposition: `a b`";
                         self.soft.push(Diagnostic::new(tok.span.to(last), msg));
                         self.pos += run;
                         break;
@@ -1285,11 +1289,31 @@ impl<'t> LineParser<'t> {
                 self.call(Func::Sqrt, tok.span)
             }
             TokenKind::LParen => {
+                // A name written right before the parenthesis, as in a call: `lerpp(u, v, t)`.
+                let called = self
+                    .pos
+                    .checked_sub(1)
+                    .and_then(|i| self.toks.get(i))
+                    .and_then(|t| match &t.kind {
+                        TokenKind::Name(n) if t.span.end == tok.span.start => {
+                            super::suggest::function(n).map(|f| (n.clone(), f, t.span))
+                        }
+                        _ => None,
+                    });
                 self.bump();
                 self.enter()?;
                 let (items, close) = self.list(Delim::Paren, tok.span)?;
                 self.leave();
                 let span = tok.span.to(close);
+                if let Some((name, f, at)) = called.filter(|_| items.len() == 3 || items.len() > 4)
+                {
+                    return Err(Diagnostic::new(
+                        at.to(close),
+                        format!(
+                            "unknown function `{name}`; did you mean the builtin function `{f}`?"
+                        ),
+                    ));
+                }
                 let mut it = items.into_iter();
                 match (it.next(), it.next(), it.next(), it.next(), it.next()) {
                     (None, ..) => Err(Diagnostic::new(span, "empty parentheses")),
