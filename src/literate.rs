@@ -947,6 +947,7 @@ pub fn check(path: &str, src: &str) -> FileTrace {
                 "not a proof document: the file has no ```{INFO} block"
             )),
             items: Vec::new(),
+            warnings: Vec::new(),
         };
     }
     let mut t = check_source(path, &doc.proof);
@@ -955,6 +956,9 @@ pub fn check(path: &str, src: &str) -> FileTrace {
     // enclosing block quote or list are blanked; show the `.md` line itself.
     for e in &mut t.syntax_errors {
         e.rendered = with_source_line(&e.rendered, map.line_text(e.line));
+    }
+    for w in &mut t.warnings {
+        w.rendered = with_source_line(&w.rendered, map.line_text(w.line));
     }
     for d in &doc.errors {
         let lc = map.line_col(d.span.start);

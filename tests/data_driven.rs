@@ -1,6 +1,6 @@
 //! Data-driven tests over folders of good and bad inputs: `*.proof` files and literate
 //! `*.md` documents. Each file's first line says what the checker must conclude: in a proof
-//! file the comment `# expect: ok | refuted | error | erratum-holds | syntax`, in a Markdown
+//! file the comment `# expect: ok | warning | refuted | error | erratum-holds | syntax`, in a Markdown
 //! file the HTML comment `<!-- expect: … -->` (which a Markdown viewer does not show). Its
 //! whole text report is pinned by a snapshot.
 
@@ -33,6 +33,19 @@ fn check_one(path: &Path) -> String {
     let has = |v: Verdict| t.steps().any(|s| s.verdict == v);
     match expect.as_str() {
         "ok" => assert_eq!(code, 0, "{}", text_file(&t)),
+        // A warning is never a failure: the file passes, and each warning has its place.
+        "warning" => {
+            assert_eq!(code, 0, "{}", text_file(&t));
+            assert!(!t.warnings.is_empty(), "{}", text_file(&t));
+            for w in &t.warnings {
+                assert!(
+                    w.rendered.contains(&format!(":{}:{}: ", w.line, w.column)),
+                    "{}",
+                    w.rendered
+                );
+                assert!(w.rendered.contains('^'), "{}", w.rendered);
+            }
+        }
         "syntax" => {
             assert_eq!(code, 2);
             assert!(!t.syntax_errors.is_empty());

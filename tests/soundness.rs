@@ -2605,6 +2605,7 @@ fn witness(point: &[(&str, &str)], lhs: &str, rhs: &str, residual: &str) -> Witn
         lhs: lhs.into(),
         rhs: rhs.into(),
         residual: residual.into(),
+        angles: Vec::new(),
     }
 }
 

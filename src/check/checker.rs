@@ -96,6 +96,8 @@ pub(super) struct Checker<'a> {
     /// number of generators before it was evaluated, and its value, so that the next step's
     /// left side is not evaluated again when that would give the same value.
     pub(super) last_eval: Option<(Expr, usize, usize, Value<Ex>)>,
+    /// Warnings about rotations (a non-unit axis or quaternion), with their spans.
+    pub(super) rotation_warnings: Vec<(Span, String)>,
     /// The line of each substitution in `env.substs`.
     pub(super) subst_lines: Vec<usize>,
     /// Definitions and assumptions that failed.
@@ -114,6 +116,7 @@ impl<'a> Checker<'a> {
             source: None,
             items: Vec::new(),
             last_eval: None,
+            rotation_warnings: Vec::new(),
             subst_lines: Vec::new(),
             failed: Vec::new(),
         }
@@ -131,10 +134,57 @@ impl<'a> Checker<'a> {
         render_diagnostic(self.path, self.src, &Diagnostic::new(span, message))
     }
 
-    pub(super) fn run(&mut self, file: &File) {
+    /// Checks every statement; `complete` says whether the file parsed without errors (a file
+    /// whose statements were all lost to syntax errors already fails).
+    pub(super) fn run(&mut self, file: &File, complete: bool) {
         for st in &file.stmts {
             self.stmt(st);
+            if matches!(
+                st.kind,
+                StmtKind::Claim(_) | StmtKind::Show(_) | StmtKind::Let(_)
+            ) {
+                for e in Self::stmt_exprs(st) {
+                    let mut found = std::mem::take(&mut self.rotation_warnings);
+                    super::warnings::rotations(self, e, &mut found);
+                    self.rotation_warnings = found;
+                }
+            }
         }
+        // A file with nothing to check must not pass: an emptied file is an error.
+        let checked = file
+            .stmts
+            .iter()
+            .any(|st| matches!(st.kind, StmtKind::Claim(_) | StmtKind::Show(_)));
+        if !checked && complete {
+            let message = "nothing to check: the file has no `claim` and no `show`";
+            let line = file.stmts.first().map_or(1, |st| st.line);
+            let span = file.stmts.first().map_or(Span::point(0), |st| st.span);
+            self.items.push(Item::Step(StepTrace {
+                diagnostic: Some(self.render(span, message)),
+                message: message.into(),
+                ..self.empty_trace_at(line, "file")
+            }));
+        }
+    }
+
+    /// The warnings of the file, in source order: rotations whose axis or quaternion is not
+    /// unit, and assumptions that no later statement uses.
+    pub(super) fn warnings(&self, file: &File, map: &crate::lang::SourceMap<'_>) -> Vec<Warning> {
+        let mut all = self.rotation_warnings.clone();
+        all.extend(super::warnings::unused_assumptions(file));
+        all.sort_by_key(|(s, _)| (s.start, s.end));
+        all.dedup();
+        all.into_iter()
+            .map(|(span, message)| {
+                let lc = map.line_col(span.start);
+                Warning {
+                    line: lc.line,
+                    column: lc.col,
+                    rendered: self.render(span, &message),
+                    message,
+                }
+            })
+            .collect()
     }
 
     pub(super) fn error_item(
@@ -159,6 +209,7 @@ impl<'a> Checker<'a> {
             side_conditions: Vec::new(),
             witness: None,
             hints: Vec::new(),
+            hint_steps: Vec::new(),
             recovery: None,
             float: None,
             diagnostic,
@@ -401,12 +452,21 @@ impl<'a> Checker<'a> {
         rhs: Span,
     ) -> StepTrace {
         StepTrace {
+            lhs: self.text(lhs.span),
+            rhs: self.text(rhs),
+            ..self.empty_trace_at(line, relation)
+        }
+    }
+
+    /// An error trace at `line` with empty sides.
+    pub(super) fn empty_trace_at(&self, line: usize, relation: &str) -> StepTrace {
+        StepTrace {
             line,
             relation: relation.into(),
             verdict: Verdict::Error,
             message: String::new(),
-            lhs: self.text(lhs.span),
-            rhs: self.text(rhs),
+            lhs: String::new(),
+            rhs: String::new(),
             against_line: line,
             across: Vec::new(),
             by: None,
@@ -414,6 +474,7 @@ impl<'a> Checker<'a> {
             side_conditions: Vec::new(),
             witness: None,
             hints: Vec::new(),
+            hint_steps: Vec::new(),
             recovery: None,
             float: None,
             diagnostic: None,
@@ -692,6 +753,19 @@ impl<'a> Checker<'a> {
             Err(e) if is_work_limit(&e.message) => self.last_eval = None,
             Err(e) => {
                 self.error_item(st.line, "claim", &e, self.text(c.first.span));
+                // `cos(60)` for `cos(60°)`: the hints that make the first step hold.
+                let first_step = c.items.iter().find_map(|i| match i {
+                    ChainItem::Step(s) => Some(s),
+                    _ => None,
+                });
+                if let Some(s) = first_step.filter(|s| {
+                    s.rel == Rel::Eq && e.kind == crate::lang::eval::ErrorKind::UnsupportedAngle
+                }) {
+                    let found = super::hints::find_for_error(self, &c.first, &s.expr);
+                    if let Some(Item::Step(tr)) = self.items.last_mut() {
+                        super::decide::set_hints(tr, found);
+                    }
+                }
                 self.env.substs.truncate(saved);
                 self.subst_lines.truncate(saved);
                 return;

@@ -86,8 +86,8 @@ pub(super) fn align<T: Scalar>(
         (Value::Scalar(_) | Value::Vector(_), Value::Quat(_)) => (embed(a), b),
         _ => (a, b),
     };
-    let (x, sa) = flatten(&a).ok_or_else(|| format!("cannot compare {}", kind_name(&a)))?;
-    let (y, sb) = flatten(&b).ok_or_else(|| format!("cannot compare {}", kind_name(&b)))?;
+    let (x, sa) = flatten(&a).ok_or_else(|| cannot_compare(&a))?;
+    let (y, sb) = flatten(&b).ok_or_else(|| cannot_compare(&b))?;
     if sa != sb {
         return Err(format!(
             "type error: the two sides are {} and {}",
@@ -167,6 +167,13 @@ impl Checker<'_> {
             if matches!(l, Value::Branches(_)) || matches!(r, Value::Branches(_)) {
                 return None;
             }
+            // Whether a vector may stand for a pure quaternion is decided exactly.
+            if matches!(
+                (&l, &r),
+                (Value::Vector(_), Value::Quat(_)) | (Value::Quat(_), Value::Vector(_))
+            ) {
+                return None;
+            }
             let Ok((x, y, shape)) = align(l, r) else {
                 return None;
             };
@@ -217,6 +224,7 @@ impl Checker<'_> {
                     residual = format!("{residual}; lhs + rhs = {}", show(&p));
                 }
                 Witness {
+                    angles: Vec::new(),
                     point: dom.shown(),
                     lhs: show(&x),
                     rhs: show(&y),
@@ -317,13 +325,13 @@ impl Checker<'_> {
             Some(v) => v,
             None => match self.eval_exact(lhs_e) {
                 Ok(v) => v,
-                Err(e) => return self.fail(tr, &e),
+                Err(e) => return self.fail_with_hints(tr, &e, lhs_e, rhs_e, rel),
             },
         };
         let gens_before = self.sec.ctx.len();
         let rv = match self.eval_exact(rhs_e) {
             Ok(v) => v,
-            Err(e) => return self.fail(tr, &e),
+            Err(e) => return self.fail_with_hints(tr, &e, lhs_e, rhs_e, rel),
         };
         self.last_eval = Some((
             rhs_e.clone(),
@@ -340,6 +348,14 @@ impl Checker<'_> {
         let mut ambiguous_sides: Option<(String, Sides)> = None;
         let mut sides_for_float: Option<Sides> = None;
         for (label, a, b) in pairs {
+            if let Some(m) = vector_against_quaternion(&a, &b) {
+                let e = EvalError {
+                    span: rhs_e.span,
+                    message: m,
+                    kind: crate::lang::eval::ErrorKind::Type,
+                };
+                return self.fail(tr, &e);
+            }
             let (x, y, shape) = match align(a, b) {
                 Ok(t) => t,
                 Err(m) => {
@@ -483,9 +499,27 @@ impl Checker<'_> {
                     tr.witness = Some(w);
                 }
                 if rel == Rel::Eq && tr.verdict == Verdict::Refuted {
-                    tr.hints = hints::find(self, lhs_e, rhs_e);
+                    set_hints(&mut tr, hints::find(self, lhs_e, rhs_e));
                 }
             }
+        }
+        tr
+    }
+
+    /// An error step; for an angle that is not exact (`cos(60)`, 60 radians), with the hints
+    /// that make the step hold (`cos(60°)`).
+    fn fail_with_hints(
+        &mut self,
+        tr: StepTrace,
+        e: &EvalError,
+        lhs_e: &Expr,
+        rhs_e: &Expr,
+        rel: Rel,
+    ) -> StepTrace {
+        let mut tr = self.fail(tr, e);
+        if rel == Rel::Eq && e.kind == crate::lang::eval::ErrorKind::UnsupportedAngle {
+            let found = hints::find_for_error(self, lhs_e, rhs_e);
+            set_hints(&mut tr, found);
         }
         tr
     }
@@ -717,4 +751,39 @@ pub(super) fn branch_pairs(a: Value<Ex>, b: Value<Ex>) -> Vec<(String, Value<Ex>
         (x, Value::Branches(ys)) => ys.into_iter().map(|(l, y)| (l, x.clone(), y)).collect(),
         (x, y) => vec![(String::new(), x, y)],
     }
+}
+
+/// Records the hints of a step with their rewritten steps.
+pub(super) fn set_hints(tr: &mut StepTrace, found: Vec<hints::Hint>) {
+    for h in found {
+        tr.hints.push(h.text);
+        tr.hint_steps.push(HintStep {
+            assume: h.assume,
+            lhs: h.lhs,
+            rhs: h.rhs,
+        });
+    }
+}
+
+/// Why a value cannot be one side of a relation.
+fn cannot_compare<T: Scalar>(v: &Value<T>) -> String {
+    if matches!(v, Value::Angle(_)) {
+        return "cannot compare angles as numbers: an angle is exact only inside `sin`, `cos` and `R_x`, `R_y`, `R_z`; compare the cosines and the sines of the two sides (`cos(A) = cos(B)` and `sin(A) = sin(B)`)".into();
+    }
+    format!("cannot compare {}", kind_name(v))
+}
+
+/// A vector against a quaternion whose scalar part is not exactly zero: different kinds, an
+/// error that names both (a vector is the pure quaternion `(v, 0)` only where the other side
+/// is one).
+fn vector_against_quaternion(a: &Value<Ex>, b: &Value<Ex>) -> Option<String> {
+    let (q, first) = match (a, b) {
+        (Value::Quat(q), Value::Vector(_)) => (q, "a quaternion and a vector"),
+        (Value::Vector(_), Value::Quat(q)) => (q, "a vector and a quaternion"),
+        _ => return None,
+    };
+    if q.w.zero_status() == Some(true) {
+        return None;
+    }
+    Some(format!("type error: the two sides are {first}: a vector is the pure quaternion `(v, 0)`, but the scalar part of the quaternion side is not zero; compare the vector part (`vector(…)` or `q_v`) or write the quaternion as `(v, w)`"))
 }

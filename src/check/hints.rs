@@ -7,6 +7,13 @@ use super::decide::{align, Outcome, Sides};
 use crate::lang::ast::{BinOp, Expr, ExprKind, Func, Rel};
 use crate::lang::eval::Value;
 
+/// The remark on a negated angle in a rotation matrix, kept only when the convention explains
+/// the step (the right side is the transpose of the left side).
+const CONVENTION: &str = " (a matrix in the row-vector convention is the rotation by the negated angle in the column-vector one)";
+
+/// The start of the transpose hint.
+const TRANSPOSE: &str = "the right side is the transpose of the left side";
+
 /// The most rewritten forms tried for one step.
 const MAX_VARIANTS: usize = 40;
 /// The most variable-slip variants tried for one step.
@@ -20,12 +27,63 @@ struct Variant {
     hint: String,
 }
 
-/// Hints for a refuted `lhs = rhs`.
-pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<String> {
+/// A hint with the rewritten step that makes it hold: `assume` (when the hint names a missing
+/// assumption) and then `lhs = rhs`, both in source form.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Hint {
+    /// What the slip was, as the report says it.
+    pub text: String,
+    /// The assumption the rewritten step needs (`|q| = 1`), if any.
+    pub assume: Option<String>,
+    /// The rewritten left side.
+    pub lhs: String,
+    /// The rewritten right side.
+    pub rhs: String,
+}
+
+/// A rewrite of both sides, with the assumption it stands for.
+struct Rewrite {
+    lhs: Expr,
+    rhs: Expr,
+    assume: Option<String>,
+    hint: String,
+}
+
+impl Variant {
+    fn sides(self, lhs: &Expr, rhs: &Expr) -> Rewrite {
+        let (l, r) = if self.on_left {
+            (self.expr, rhs.clone())
+        } else {
+            (lhs.clone(), self.expr)
+        };
+        Rewrite {
+            lhs: l,
+            rhs: r,
+            assume: None,
+            hint: self.hint,
+        }
+    }
+}
+
+/// Hints for a refuted `lhs = rhs`, with their rewritten steps.
+pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
     let mut variants: Vec<Variant> = Vec::new();
     let src = |e: &Expr| ck.text(e.span);
     // The right side as a whole.
-    variants.push(Variant { expr: wrap(ExprKind::Call { func: Func::Transpose, args: vec![rhs.clone()] }, rhs), on_left: false, hint: format!("the right side is the transpose of the left side: `{}` is written in the row-vector convention (transpose it)", src(rhs)) });
+    variants.push(Variant {
+        expr: wrap(
+            ExprKind::Call {
+                func: Func::Transpose,
+                args: vec![rhs.clone()],
+            },
+            rhs,
+        ),
+        on_left: false,
+        hint: format!(
+            "{TRANSPOSE}: `{}` is written in the row-vector convention (transpose it)",
+            src(rhs)
+        ),
+    });
     variants.push(Variant {
         expr: wrap(ExprKind::Conj(Box::new(rhs.clone())), rhs),
         on_left: false,
@@ -106,7 +164,7 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<String> 
                     }
                     let call = wrap(ExprKind::Call { func: *func, args }, e);
                     let conv = if matches!(func, Func::RotX | Func::RotY | Func::RotZ) {
-                        " (a matrix in the row-vector convention is the rotation by the negated angle in the column-vector one)"
+                        CONVENTION
                     } else {
                         ""
                     };
@@ -220,23 +278,547 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<String> 
             }
         }
     }
-    let mut out: Vec<String> = Vec::new();
-    for v in variants {
-        let (l, r) = if v.on_left {
-            (&v.expr, rhs)
-        } else {
-            (lhs, &v.expr)
-        };
-        if holds(ck, l, r) && !out.contains(&v.hint) {
-            out.push(v.hint);
-        }
-    }
-    if out.is_empty() {
-        for v in slips {
-            if holds(ck, lhs, &v.expr) && !out.contains(&v.hint) {
-                out.push(v.hint);
+    let mut tried: Vec<Rewrite> = Vec::new();
+    // The slips with rotations come first: when one of them explains the step, it is the hint
+    // a teaching assistant would give, and a generic sign slip that is the same rewrite is not
+    // repeated.
+    tried.extend(half_angle(lhs, rhs));
+    tried.extend(conjugate_side(lhs, rhs));
+    tried.extend(angle_sum(rhs).into_iter().map(|v| v.sides(lhs, rhs)));
+    tried.extend(
+        double_angle_factor(lhs, rhs)
+            .into_iter()
+            .map(|v| v.sides(lhs, rhs)),
+    );
+    tried.extend(variants.into_iter().map(|v| v.sides(lhs, rhs)));
+    let mut out = accept(ck, tried);
+    // A negated angle in a product of rotations (`R_z(α) R_x(0) R_z(-γ)`) is not a matrix
+    // written in the other convention: the remark stays only when the transpose explains the
+    // step too.
+    let transposed = out.iter().any(|h| h.text.starts_with(TRANSPOSE));
+    if !transposed {
+        for h in &mut out {
+            if let Some(t) = h.text.strip_suffix(CONVENTION) {
+                h.text = t.to_string();
             }
         }
+    }
+    out.extend(inverse_unit(ck, lhs, rhs));
+    if out.is_empty() {
+        let slips: Vec<Rewrite> = slips.into_iter().map(|v| v.sides(lhs, rhs)).collect();
+        out = accept(ck, slips);
+    }
+    out
+}
+
+/// The rewrites that make the step hold, each hint once and each rewritten step once.
+fn accept(ck: &mut Checker<'_>, tried: Vec<Rewrite>) -> Vec<Hint> {
+    let mut out: Vec<Hint> = Vec::new();
+    for r in tried {
+        let l = crate::lang::to_source(&r.lhs);
+        let rs = crate::lang::to_source(&r.rhs);
+        if out
+            .iter()
+            .any(|h| h.text == r.hint || (h.lhs == l && h.rhs == rs && h.assume == r.assume))
+        {
+            continue;
+        }
+        if holds(ck, &r.lhs, &r.rhs) {
+            out.push(Hint {
+                text: r.hint,
+                assume: r.assume,
+                lhs: l,
+                rhs: rs,
+            });
+        }
+    }
+    out
+}
+
+/// Hints for a step that is an error because a trigonometric argument is a plain number
+/// (`cos(60)`, which is 60 radians): the step with degrees, when it holds.
+pub(super) fn find_for_error(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
+    let plain = |e: &Expr| {
+        trig_arg(e).is_some_and(|a| match &a.kind {
+            ExprKind::Number(n) => !num_traits::Zero::is_zero(n),
+            _ => false,
+        })
+    };
+    let to_degrees = |side: &Expr| -> (Expr, Vec<String>) {
+        let mut changed = Vec::new();
+        let e = rewrite_all(side, &plain, &mut |e| {
+            let call = map_trig_arg(e, |a| wrap(ExprKind::Degrees(Box::new(a.clone())), a));
+            changed.push(format!(
+                "`{}` in place of `{}`",
+                crate::lang::to_source(&call),
+                crate::lang::to_source(e)
+            ));
+            call
+        });
+        (e, changed)
+    };
+    let (l, mut dl) = to_degrees(lhs);
+    let (r, dr) = to_degrees(rhs);
+    dl.extend(dr);
+    if dl.is_empty() {
+        return Vec::new();
+    }
+    let hint = format!(
+        "degrees for radians: a plain number in a trigonometric function is in radians; the step holds with {}",
+        dl.join(", ")
+    );
+    accept(
+        ck,
+        vec![Rewrite {
+            lhs: l,
+            rhs: r,
+            assume: None,
+            hint,
+        }],
+    )
+}
+
+/// The angle argument of `sin`, `cos`, `tan`, `R_x`, `R_y`, `R_z` (not `axis_angle`).
+fn trig_arg(e: &Expr) -> Option<&Expr> {
+    match &e.kind {
+        ExprKind::Call {
+            func: Func::Sin | Func::Cos | Func::Tan | Func::RotX | Func::RotY | Func::RotZ,
+            args,
+        } => args.first(),
+        _ => None,
+    }
+}
+
+/// `e` (a call that [`trig_arg`] accepts, or `axis_angle`) with its angle replaced by
+/// `f(angle)`.
+fn map_trig_arg(e: &Expr, f: impl FnOnce(&Expr) -> Expr) -> Expr {
+    if let ExprKind::Call { func, args } = &e.kind {
+        let idx = usize::from(*func == Func::AxisAngle);
+        let mut args = args.clone();
+        if let Some(a) = args.get_mut(idx) {
+            *a = f(a);
+        }
+        return wrap(ExprKind::Call { func: *func, args }, e);
+    }
+    e.clone()
+}
+
+fn int(n: i64) -> num_rational::BigRational {
+    num_rational::BigRational::from_integer(num_bigint::BigInt::from(n))
+}
+
+fn two() -> num_rational::BigRational {
+    int(2)
+}
+
+fn number(n: num_rational::BigRational, like: &Expr) -> Expr {
+    wrap(ExprKind::Number(n), like)
+}
+
+/// `a/2`, folded for numbers, degrees and `2 x`.
+fn halve(a: &Expr) -> Expr {
+    match &a.kind {
+        ExprKind::Number(n) => number(n / two(), a),
+        ExprKind::Degrees(x) => wrap(ExprKind::Degrees(Box::new(halve(x))), a),
+        ExprKind::Binary {
+            op: BinOp::Mul,
+            lhs,
+            rhs,
+        } if matches!(&lhs.kind, ExprKind::Number(n) if *n == two()) => (**rhs).clone(),
+        _ => wrap(
+            ExprKind::Binary {
+                op: BinOp::Div,
+                lhs: Box::new(a.clone()),
+                rhs: Box::new(number(two(), a)),
+            },
+            a,
+        ),
+    }
+}
+
+/// `2 a`, folded for numbers, degrees and `x/2`.
+fn double(a: &Expr) -> Expr {
+    match &a.kind {
+        ExprKind::Number(n) => number(n * two(), a),
+        ExprKind::Degrees(x) => wrap(ExprKind::Degrees(Box::new(double(x))), a),
+        ExprKind::Binary {
+            op: BinOp::Div,
+            lhs,
+            rhs,
+        } if matches!(&rhs.kind, ExprKind::Number(n) if *n == two()) => (**lhs).clone(),
+        _ => wrap(
+            ExprKind::Binary {
+                op: BinOp::Mul,
+                lhs: Box::new(number(two(), a)),
+                rhs: Box::new(a.clone()),
+            },
+            a,
+        ),
+    }
+}
+
+/// The forgotten or doubled half angle. A rotation by θ about `u` is the quaternion
+/// `(sin(θ/2) u, cos(θ/2))`: a right side written with the whole angle matches `axis_angle`
+/// of twice the angle (and the other way round); in Rodrigues' form or in matrices, the right
+/// side's trigonometry with every angle halved (or doubled) matches.
+fn half_angle(lhs: &Expr, rhs: &Expr) -> Vec<Rewrite> {
+    let mut out = Vec::new();
+    let is_aa = |e: &Expr| {
+        matches!(
+            &e.kind,
+            ExprKind::Call {
+                func: Func::AxisAngle,
+                ..
+            }
+        )
+    };
+    for (side, on_left) in [(lhs, true), (rhs, false)] {
+        let n = count(side, &is_aa);
+        for k in 0..n.min(4) {
+            for doubled in [true, false] {
+                let mut desc = String::new();
+                let e = rewrite_nth(side, k, &is_aa, &mut |e| {
+                    let call = map_trig_arg(e, |a| if doubled { double(a) } else { halve(a) });
+                    desc = format!(
+                        "`{}` in place of `{}`",
+                        crate::lang::to_source(&call),
+                        crate::lang::to_source(e)
+                    );
+                    call
+                });
+                let other = if on_left { "right" } else { "left" };
+                let hint = if doubled {
+                    format!("the forgotten half angle: the step holds with {desc}; the {other} side has the cosine and sine of the whole angle, but the quaternion of a rotation by θ is (sin(θ/2) u, cos(θ/2))")
+                } else {
+                    format!("the half angle taken twice: the step holds with {desc}; the quaternion of a rotation by θ is (sin(θ/2) u, cos(θ/2)), halved once")
+                };
+                out.push(Variant {
+                    expr: e,
+                    on_left,
+                    hint,
+                });
+            }
+        }
+    }
+    let is_trig = |e: &Expr| trig_arg(e).is_some();
+    if count(rhs, &is_trig) > 0 {
+        for doubled in [false, true] {
+            let e = rewrite_all(rhs, &is_trig, &mut |e| {
+                map_trig_arg(e, |a| if doubled { double(a) } else { halve(a) })
+            });
+            let desc = format!(
+                "`{}` in place of `{}`",
+                crate::lang::to_source(&e),
+                crate::lang::to_source(rhs)
+            );
+            let hint = if doubled {
+                format!("the half angle taken twice: the step holds with {desc} (every angle of the right side doubled)")
+            } else {
+                format!("the forgotten half angle: the step holds with {desc} (every angle of the right side halved; a rotation by θ has cos(θ/2) and sin(θ/2) in its quaternion)")
+            };
+            out.push(Variant {
+                expr: e,
+                on_left: false,
+                hint,
+            });
+        }
+    }
+    out.into_iter().map(|v| v.sides(lhs, rhs)).collect()
+}
+
+/// The factors of a product, left to right, through nested products.
+fn factors<'e>(e: &'e Expr, out: &mut Vec<&'e Expr>) {
+    match &e.kind {
+        ExprKind::Binary {
+            op: BinOp::Mul,
+            lhs,
+            rhs,
+        } => {
+            factors(lhs, out);
+            factors(rhs, out);
+        }
+        _ => out.push(e),
+    }
+}
+
+/// Whether `a` is `b*` (as written).
+fn is_conj_of(a: &Expr, b: &Expr) -> bool {
+    matches!(&a.kind, ExprKind::Conj(x) if crate::lang::to_source(x) == crate::lang::to_source(b))
+}
+
+/// A product `q* p q` with its ends exchanged: `q p q*`.
+fn swap_ends(e: &Expr) -> Option<Expr> {
+    let mut fs = Vec::new();
+    factors(e, &mut fs);
+    if fs.len() < 3 {
+        return None;
+    }
+    let (first, last) = (fs.first()?, fs.last()?);
+    if !(is_conj_of(first, last) || is_conj_of(last, first)) {
+        return None;
+    }
+    let mut fs: Vec<Expr> = fs.into_iter().cloned().collect();
+    let n = fs.len();
+    fs.swap(0, n - 1);
+    let mut it = fs.into_iter();
+    let mut acc = it.next()?;
+    for f in it {
+        acc = wrap(
+            ExprKind::Binary {
+                op: BinOp::Mul,
+                lhs: Box::new(acc),
+                rhs: Box::new(f),
+            },
+            e,
+        );
+    }
+    Some(Expr::new(acc.kind, e.span))
+}
+
+/// The conjugate on the wrong side of a rotation: `q* p q` for `q p q*`.
+fn conjugate_side(lhs: &Expr, rhs: &Expr) -> Vec<Rewrite> {
+    let is_sandwich = |e: &Expr| {
+        matches!(e.kind, ExprKind::Binary { op: BinOp::Mul, .. }) && swap_ends(e).is_some()
+    };
+    let mut out = Vec::new();
+    for (side, on_left) in [(rhs, false), (lhs, true)] {
+        let n = count(side, &is_sandwich);
+        for k in 0..n.min(4) {
+            let mut desc = String::new();
+            let e = rewrite_nth(side, k, &is_sandwich, &mut |e| {
+                let s = swap_ends(e).unwrap_or_else(|| e.clone());
+                desc = format!(
+                    "`{}` in place of `{}`",
+                    crate::lang::to_source(&s),
+                    crate::lang::to_source(e)
+                );
+                s
+            });
+            out.push(Variant {
+                expr: e,
+                on_left,
+                hint: format!("the conjugate on the wrong side: the step holds with {desc} (a rotation is `q p q*`; `q* p q` is the inverse rotation)"),
+            });
+        }
+    }
+    out.into_iter().map(|v| v.sides(lhs, rhs)).collect()
+}
+
+/// The sum of two angles for their difference (and back) inside a rotation or a
+/// trigonometric function of the right side: `R_z(α - γ)` for `R_z(α + γ)`.
+fn angle_sum(rhs: &Expr) -> Vec<Variant> {
+    let is_sum = |e: &Expr| {
+        trig_arg(e).is_some_and(|a| {
+            matches!(
+                a.kind,
+                ExprKind::Binary {
+                    op: BinOp::Add | BinOp::Sub,
+                    ..
+                }
+            )
+        })
+    };
+    let n = count(rhs, &is_sum);
+    let mut out = Vec::new();
+    for k in 0..n.min(8) {
+        let mut desc = String::new();
+        let e = rewrite_nth(rhs, k, &is_sum, &mut |e| {
+            let call = map_trig_arg(e, |a| match &a.kind {
+                ExprKind::Binary { op, lhs, rhs } => {
+                    let op = if *op == BinOp::Add {
+                        BinOp::Sub
+                    } else {
+                        BinOp::Add
+                    };
+                    wrap(
+                        ExprKind::Binary {
+                            op,
+                            lhs: lhs.clone(),
+                            rhs: rhs.clone(),
+                        },
+                        a,
+                    )
+                }
+                _ => a.clone(),
+            });
+            let sum = matches!(
+                trig_arg(&call).map(|a| &a.kind),
+                Some(ExprKind::Binary { op: BinOp::Add, .. })
+            );
+            desc = format!(
+                "the {} of the angles written for their {}: the step holds with `{}` in place of `{}`",
+                if sum { "difference" } else { "sum" },
+                if sum { "sum" } else { "difference" },
+                crate::lang::to_source(&call),
+                crate::lang::to_source(e)
+            );
+            call
+        });
+        out.push(Variant {
+            expr: e,
+            on_left: false,
+            hint: desc,
+        });
+    }
+    out
+}
+
+/// A dropped (or an extra) factor 2 in a double-angle step: `sin 2θ = sin θ cos θ` for
+/// `2 sin θ cos θ`. Tried when a trigonometric function of the step has an argument `2 x`.
+fn double_angle_factor(lhs: &Expr, rhs: &Expr) -> Vec<Variant> {
+    let doubled = |e: &Expr| {
+        trig_arg(e).is_some_and(|a| {
+            matches!(&a.kind, ExprKind::Binary { op: BinOp::Mul, lhs, .. }
+                if matches!(&lhs.kind, ExprKind::Number(n) if *n == two()))
+        })
+    };
+    if count(lhs, &doubled) + count(rhs, &doubled) == 0 {
+        return Vec::new();
+    }
+    // `2 sin θ cos θ`, not `2 (sin θ cos θ)`: the factor joins the product.
+    let mut fs = Vec::new();
+    factors(rhs, &mut fs);
+    let mut times = number(two(), rhs);
+    for f in fs {
+        times = wrap(
+            ExprKind::Binary {
+                op: BinOp::Mul,
+                lhs: Box::new(times),
+                rhs: Box::new(f.clone()),
+            },
+            rhs,
+        );
+    }
+    let over = wrap(
+        ExprKind::Binary {
+            op: BinOp::Div,
+            lhs: Box::new(rhs.clone()),
+            rhs: Box::new(number(two(), rhs)),
+        },
+        rhs,
+    );
+    let src = crate::lang::to_source(rhs);
+    vec![
+        Variant {
+            hint: format!("a dropped factor 2 in the double angle: the step holds with `{}` in place of `{src}` (sin 2θ = 2 sin θ cos θ)", crate::lang::to_source(&times)),
+            expr: times,
+            on_left: false,
+        },
+        Variant {
+            hint: format!("an extra factor 2 in the double angle: the step holds with `{}` in place of `{src}`", crate::lang::to_source(&over)),
+            expr: over,
+            on_left: false,
+        },
+    ]
+}
+
+/// `inverse(q) = q*` (or `q⁻¹`) without `assume |q| = 1`: the step is re-checked with `q`
+/// replaced by `q/|q|` everywhere (its components by those of `q/|q|`), which holds for every
+/// `q ≠ 0` exactly when the step holds for every unit `q`. The hint names the assumption.
+fn inverse_unit(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
+    let mut inverted: Vec<String> = Vec::new();
+    let mut find_inv = |e: &Expr| {
+        let arg = match &e.kind {
+            ExprKind::Call {
+                func: Func::Inverse,
+                args,
+            } => args.first(),
+            ExprKind::Pow { base, exp } if *exp < 0 => Some(&**base),
+            _ => None,
+        };
+        if let Some(ExprKind::Name(n)) = arg.map(|a| &a.kind) {
+            if !inverted.contains(n) {
+                inverted.push(n.clone());
+            }
+        }
+    };
+    visit(lhs, &mut find_inv);
+    visit(rhs, &mut find_inv);
+    let mut out = Vec::new();
+    for q in inverted {
+        if ck.env.decls.get(&q) != Some(&crate::lang::DeclKind::Quaternion)
+            || ck.sec.units.iter().any(|(shown, _)| *shown == q)
+        {
+            continue;
+        }
+        let l = normalize(lhs, &q);
+        let r = normalize(rhs, &q);
+        if holds(ck, &l, &r) {
+            out.push(Hint {
+                text: format!("the inverse is the conjugate only for a unit quaternion: the step holds with `assume |{q}| = 1`"),
+                assume: Some(format!("|{q}| = 1")),
+                lhs: crate::lang::to_source(lhs),
+                rhs: crate::lang::to_source(rhs),
+            });
+        }
+    }
+    out
+}
+
+/// `e` with the quaternion `q` replaced by `q/|q|`, and `q_v`, `q_w`, `q_x`… by its parts.
+fn normalize(e: &Expr, q: &str) -> Expr {
+    let mentions = |e: &Expr| match &e.kind {
+        ExprKind::Name(n) => n == q || n.strip_prefix(q).is_some_and(|r| r.starts_with('_')),
+        _ => false,
+    };
+    rewrite_all(e, &mentions, &mut |e| {
+        let name = |n: &str| wrap(ExprKind::Name(n.to_string()), e);
+        let unit = wrap(
+            ExprKind::Binary {
+                op: BinOp::Div,
+                lhs: Box::new(name(q)),
+                rhs: Box::new(wrap(
+                    ExprKind::Norm {
+                        arg: Box::new(name(q)),
+                        style: crate::lang::NormStyle::Single,
+                    },
+                    e,
+                )),
+            },
+            e,
+        );
+        let call = |func: Func, args: Vec<Expr>| wrap(ExprKind::Call { func, args }, e);
+        let axis = |i: usize| {
+            let mut items = vec![number(int(0), e), number(int(0), e), number(int(0), e)];
+            if let Some(x) = items.get_mut(i) {
+                *x = number(int(1), e);
+            }
+            wrap(ExprKind::Vector(items), e)
+        };
+        let ExprKind::Name(n) = &e.kind else {
+            return e.clone();
+        };
+        match n.strip_prefix(q).and_then(|r| r.strip_prefix('_')) {
+            None => unit,
+            Some("w") => call(Func::Scalar, vec![unit]),
+            Some("v") => call(Func::Vector, vec![unit]),
+            Some(c @ ("x" | "y" | "z")) => {
+                let i = match c {
+                    "x" => 0,
+                    "y" => 1,
+                    _ => 2,
+                };
+                call(Func::Dot, vec![call(Func::Vector, vec![unit]), axis(i)])
+            }
+            Some(_) => e.clone(),
+        }
+    })
+}
+
+/// Calls `f` on every node of `e`, in preorder.
+fn visit(e: &Expr, f: &mut dyn FnMut(&Expr)) {
+    f(e);
+    crate::lang::eval::for_each_child(e, &mut |c| visit(c, f));
+}
+
+/// A copy of `e` with every node that satisfies `pred` (outermost first, not inside one
+/// another) replaced by `f(node)`.
+fn rewrite_all(e: &Expr, pred: &dyn Fn(&Expr) -> bool, f: &mut dyn FnMut(&Expr) -> Expr) -> Expr {
+    let n = count(e, pred);
+    let mut out = e.clone();
+    // Rewriting the last match first keeps the preorder numbers of the earlier ones.
+    for k in (0..n).rev() {
+        out = rewrite_nth(&out, k, pred, f);
     }
     out
 }

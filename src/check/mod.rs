@@ -6,6 +6,7 @@ mod decide;
 mod fmt;
 mod hints;
 pub mod trace;
+mod warnings;
 mod witness;
 
 use crate::lang::diag::{render_diagnostic, SourceMap};
@@ -32,7 +33,8 @@ pub fn check_source(path: &str, src: &str) -> FileTrace {
         })
         .collect();
     let mut ck = Checker::new(path, src);
-    ck.run(&file);
+    ck.run(&file, diags.is_empty());
+    let warnings = ck.warnings(&file, &map);
     FileTrace {
         path: path.to_string(),
         title: ck.title,
@@ -40,6 +42,7 @@ pub fn check_source(path: &str, src: &str) -> FileTrace {
         syntax_errors,
         unreadable: None,
         items: ck.items,
+        warnings,
     }
 }
 
@@ -67,6 +70,7 @@ fn unreadable(path: &str, why: &str) -> FileTrace {
         syntax_errors: Vec::new(),
         unreadable: Some(why.to_string()),
         items: Vec::new(),
+        warnings: Vec::new(),
     }
 }
 

@@ -59,6 +59,9 @@ pub struct Witness {
     pub rhs: String,
     /// `lhs - rhs` there (for `~`, also `lhs + rhs`).
     pub residual: String,
+    /// Each angle of the point as an angle, in degrees (`α`, `-134.76°…`): the angle whose
+    /// exact cosine and sine the point gives. Rounded, for reading only.
+    pub angles: Vec<(String, String)>,
 }
 
 /// Both sides evaluated in `f64` at the same point as the exact check.
@@ -73,6 +76,31 @@ pub struct FloatEval {
     /// The largest absolute difference of components (for `~`, the smaller of `lhs - rhs`
     /// and `lhs + rhs`).
     pub diff: f64,
+}
+
+/// The step a hint rewrites the refuted one into, which the checker found to hold: `lhs = rhs`,
+/// under the assumption `assume` when the hint names a missing one.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct HintStep {
+    /// An assumption the rewritten step needs (`|q| = 1`), if any.
+    pub assume: Option<String>,
+    /// The rewritten left side, in source form.
+    pub lhs: String,
+    /// The rewritten right side, in source form.
+    pub rhs: String,
+}
+
+/// A warning: the mathematics is probably not what was meant, but nothing fails.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Warning {
+    /// The 1-based line.
+    pub line: usize,
+    /// The 1-based column, in characters.
+    pub column: usize,
+    /// What is probably not meant.
+    pub message: String,
+    /// The warning rendered as `FILE:LINE:COL: message` with the line and a caret.
+    pub rendered: String,
 }
 
 /// One checked step (or a statement that failed to evaluate).
@@ -104,6 +132,8 @@ pub struct StepTrace {
     pub witness: Option<Witness>,
     /// The usual slips that would make a refuted step hold.
     pub hints: Vec<String>,
+    /// For each hint, in the same order, the rewritten step that holds.
+    pub hint_steps: Vec<HintStep>,
     /// For a refuted step: whether the chain recovers after it.
     pub recovery: Option<String>,
     /// The `f64` evaluation beside the exact verdict.
@@ -178,6 +208,8 @@ pub struct FileTrace {
     pub unreadable: Option<String>,
     /// The entries.
     pub items: Vec<Item>,
+    /// Warnings, in source order: never failures.
+    pub warnings: Vec<Warning>,
 }
 
 impl FileTrace {

@@ -95,11 +95,13 @@ impl Checker<'_> {
                     .collect();
                 residual = format!("{residual}; lhs + rhs = {}", show_components(&p, s.shape));
             }
+            let point = self.relevant_point(&pt, s);
             Witness {
-                point: self.relevant_point(&pt, s),
+                angles: angles_of(&pt, &point),
                 lhs: show_components(&l.iter().map(|x| x.display()).collect::<Vec<_>>(), s.shape),
                 rhs: show_components(&r.iter().map(|x| x.display()).collect::<Vec<_>>(), s.shape),
                 residual,
+                point,
             }
         });
         Some((w, pt))
@@ -248,4 +250,33 @@ impl Checker<'_> {
             diff,
         })
     }
+}
+
+/// The angles whose cosine or sine a point shows, as angles in degrees: `("α", "-134.76°…")`.
+fn angles_of(pt: &Point, shown: &[(String, String)]) -> Vec<(String, String)> {
+    let mut out: Vec<(String, String)> = Vec::new();
+    for (key, _) in shown {
+        let Some(rest) = key.strip_prefix("cos").or_else(|| key.strip_prefix("sin")) else {
+            continue;
+        };
+        let arg = rest.trim().trim_start_matches('(').trim_end_matches(')');
+        let (name, den) = match arg.rsplit_once('/') {
+            Some((n, d)) => (n, d.parse::<u32>().unwrap_or(0)),
+            None => (arg, 1),
+        };
+        if out.iter().any(|(n, _)| n == name) {
+            continue;
+        }
+        let Some(rad) = pt.angles.get(&(name.to_string(), den)) else {
+            continue;
+        };
+        let deg = rad.to_degrees();
+        let text = if (deg - deg.round()).abs() < 1e-9 {
+            format!("{}°", deg.round())
+        } else {
+            format!("{deg:.2}°…")
+        };
+        out.push((name.to_string(), text.replace("-0°", "0°")));
+    }
+    out
 }

@@ -2,8 +2,8 @@
 //!
 //! The shape is a contract: `{"files": [{"path", "title", "steps": [{"line", "relation",
 //! "verdict", "message", …}]}], "summary": {"verified", "refuted", "erratum",
-//! "erratum_holds", "error"}}`. Fields beyond those are additions (witnesses, hints, floats,
-//! side conditions, syntax errors, shows).
+//! "erratum_holds", "error"}}`. Fields beyond those are additions (witnesses, hints and their
+//! rewritten steps, floats, side conditions, syntax errors, shows, warnings).
 
 use crate::check::{FileTrace, Item, Summary};
 use serde_json::{json, Value};
@@ -42,13 +42,21 @@ fn file(f: &FileTrace) -> Value {
                 if let Some(w) = &s.witness {
                     let point: serde_json::Map<String, Value> =
                         w.point.iter().map(|(k, v)| (k.clone(), json!(v))).collect();
-                    m.insert(
-                        "witness".into(),
-                        json!({"point": point, "lhs": w.lhs, "rhs": w.rhs, "residual": w.residual}),
-                    );
+                    let mut wj =
+                        json!({"point": point, "lhs": w.lhs, "rhs": w.rhs, "residual": w.residual});
+                    if let (Some(o), false) = (wj.as_object_mut(), w.angles.is_empty()) {
+                        let angles: serde_json::Map<String, Value> = w
+                            .angles
+                            .iter()
+                            .map(|(k, v)| (k.clone(), json!(v)))
+                            .collect();
+                        o.insert("angles".into(), json!(angles));
+                    }
+                    m.insert("witness".into(), wj);
                 }
                 if !s.hints.is_empty() {
                     m.insert("hints".into(), json!(s.hints));
+                    m.insert("hint_steps".into(), json!(s.hint_steps));
                 }
                 if let Some(r) = &s.recovery {
                     m.insert("recovery".into(), json!(r));
@@ -92,6 +100,14 @@ fn file(f: &FileTrace) -> Value {
         }
         if let Some(u) = &f.unreadable {
             m.insert("unreadable".into(), json!(u));
+        }
+        if !f.warnings.is_empty() {
+            let ws: Vec<Value> = f
+                .warnings
+                .iter()
+                .map(|w| json!({"line": w.line, "column": w.column, "message": w.message}))
+                .collect();
+            m.insert("warnings".into(), json!(ws));
         }
     }
     v

@@ -21,6 +21,9 @@ pub fn text_file(f: &FileTrace) -> String {
     for e in &f.syntax_errors {
         let _ = writeln!(out, "\nsyntax error:\n{}", e.rendered.trim_end());
     }
+    for w in &f.warnings {
+        let _ = writeln!(out, "\nwarning: {}", w.rendered.trim_end());
+    }
     for item in &f.items {
         match item {
             Item::Section { title } => {
@@ -63,6 +66,10 @@ fn step(out: &mut String, s: &StepTrace) {
             }
             // The claim's first line is already printed.
             "claim" => {}
+            // The file as a whole (it has nothing to check).
+            "file" => {
+                let _ = writeln!(out, "\n{:>4} | (the file)", s.line);
+            }
             _ => {
                 let _ = writeln!(out, "{:>4} | {}", s.line, s.lhs);
             }
@@ -101,6 +108,12 @@ fn step(out: &mut String, s: &StepTrace) {
             "(no free symbols)".to_string()
         } else {
             pt.join(", ")
+        };
+        let at = if w.angles.is_empty() {
+            at
+        } else {
+            let ang: Vec<String> = w.angles.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+            format!("{}, with {at}", ang.join(", "))
         };
         let _ = writeln!(out, "     |     witness: {at}");
         let _ = writeln!(out, "     |       lhs = {}", w.lhs);

@@ -1,0 +1,231 @@
+//! Warnings: where the mathematics is likely not what was meant, though nothing fails. A
+//! rotation about an axis that is not a unit vector (`axis_angle([1, 1, 1], 120°)` is not a
+//! unit quaternion), the matrix of a quaternion that is not known to be unit (`matrix(q)` is
+//! a rotation only for `|q| = 1`), and an assumption that no later statement of its section
+//! uses. The first two are decided exactly, in the statement's own context.
+
+use super::checker::Checker;
+use crate::lang::ast::{
+    Assume, BinOp, ChainItem, Expr, ExprKind, File, Func, MetaKey, NormStyle, StmtKind,
+};
+use crate::lang::eval::{collect_names, for_each_child, Value};
+use crate::lang::Span;
+use crate::scalar::Scalar;
+use std::collections::HashMap;
+
+/// What the exact check says about `|x|² = 1`.
+enum Unit {
+    Yes,
+    No,
+    Unknown,
+}
+
+// `Unknown` is an evaluation that failed: the statement's own report says why.
+
+/// Whether `|e|² - 1` is exactly zero where `e` is evaluated.
+fn is_unit(ck: &mut Checker<'_>, e: &Expr) -> Unit {
+    let sq = Expr::new(
+        ExprKind::Binary {
+            op: BinOp::Sub,
+            lhs: Box::new(Expr::new(
+                ExprKind::Pow {
+                    base: Box::new(Expr::new(
+                        ExprKind::Norm {
+                            arg: Box::new(e.clone()),
+                            style: NormStyle::Single,
+                        },
+                        e.span,
+                    )),
+                    exp: 2,
+                },
+                e.span,
+            )),
+            rhs: Box::new(Expr::new(
+                ExprKind::Number(num_rational::BigRational::from_integer(
+                    num_bigint::BigInt::from(1),
+                )),
+                e.span,
+            )),
+        },
+        e.span,
+    );
+    match ck.eval_exact(&sq) {
+        // Normal forms are unique: a difference that is not the zero normal form is not
+        // identically zero.
+        Ok(Value::Scalar(x)) if x.err().is_none() => match x.zero_status() {
+            Some(true) => Unit::Yes,
+            _ => Unit::No,
+        },
+        _ => Unit::Unknown,
+    }
+}
+
+/// Warnings about the rotations in `e`: an `axis_angle` whose axis is not a unit vector, a
+/// `matrix(q)` whose quaternion is not a unit quaternion. Each is `(span, message)`.
+pub(super) fn rotations(ck: &mut Checker<'_>, e: &Expr, out: &mut Vec<(Span, String)>) {
+    let mut calls: Vec<(Func, Expr)> = Vec::new();
+    collect_calls(e, &mut calls);
+    for (func, arg) in calls {
+        if out.iter().any(|(s, _)| *s == arg.span) {
+            continue;
+        }
+        let shown = crate::lang::to_source(&arg);
+        let symbolic = has_names(&arg);
+        // Only a declared name can be assumed to be unit.
+        let assume = if matches!(arg.kind, ExprKind::Name(_)) {
+            format!(": add `assume |{shown}| = 1`")
+        } else {
+            String::new()
+        };
+        match (func, is_unit(ck, &arg)) {
+            (Func::AxisAngle, Unit::No) if symbolic => out.push((
+                arg.span,
+                format!("the axis `{shown}` is not known to be a unit vector, so `axis_angle` may not build a unit quaternion{assume}"),
+            )),
+            (Func::AxisAngle, Unit::No) => out.push((
+                arg.span,
+                format!("the axis `{shown}` is not a unit vector, so `axis_angle` does not build a unit quaternion (the rotation by θ about it is `axis_angle({shown}/|{shown}|, θ)`)"),
+            )),
+            (Func::Matrix, Unit::No) if symbolic => out.push((
+                arg.span,
+                format!("`matrix({shown})` is a rotation matrix only for a unit quaternion, and `{shown}` is not known to be one{assume}"),
+            )),
+            (Func::Matrix, Unit::No) => out.push((
+                arg.span,
+                format!("`{shown}` is not a unit quaternion, so `matrix({shown})` is not a rotation matrix"),
+            )),
+            _ => {}
+        }
+    }
+}
+
+fn has_names(e: &Expr) -> bool {
+    let mut names = Vec::new();
+    collect_names(e, &mut names);
+    !names.is_empty()
+}
+
+/// The arguments of the `axis_angle` (the axis) and `matrix` calls in `e`, outermost first.
+fn collect_calls(e: &Expr, out: &mut Vec<(Func, Expr)>) {
+    if let ExprKind::Call { func, args } = &e.kind {
+        if let (Func::AxisAngle | Func::Matrix, Some(a)) = (func, args.first()) {
+            out.push((*func, a.clone()));
+        }
+    }
+    for_each_child(e, &mut |c| collect_calls(c, out));
+}
+
+/// Whether a name written in a statement concerns the symbol (or part) `target`: the same
+/// name, a part of it (`q_w` for `q`), the whole of a part (`q` for `q_w`), or an overlapping
+/// part (`q_x` and `q_v`).
+fn touches(name: &str, target: &str) -> bool {
+    super::checker::overlaps(name, target)
+}
+
+/// The expressions a statement uses.
+fn stmt_exprs(kind: &StmtKind) -> Vec<&Expr> {
+    match kind {
+        StmtKind::Claim(c) => {
+            let mut v = vec![&c.first];
+            for it in &c.items {
+                match it {
+                    ChainItem::Step(s) => v.push(&s.expr),
+                    ChainItem::With(w) => v.extend(w.substs.iter().map(|s| &s.value)),
+                    ChainItem::Invalid { .. } => {}
+                }
+            }
+            v
+        }
+        StmtKind::Show(e) => vec![e],
+        _ => Vec::new(),
+    }
+}
+
+/// The names an assumption is about.
+fn assumed_names(a: &Assume) -> Vec<String> {
+    let mut names = Vec::new();
+    match a {
+        Assume::Subst(s) => names.push(s.target.name.clone()),
+        Assume::Unit { arg } => collect_names(arg, &mut names),
+        Assume::NonZero { expr } => collect_names(expr, &mut names),
+    }
+    names
+}
+
+/// Assumptions that no later claim or `show` of their section uses, directly or through the
+/// `let`s and substitutions it uses: `(span, message)`.
+pub(super) fn unused_assumptions(file: &File) -> Vec<(Span, String)> {
+    let mut lets: HashMap<String, Expr> = HashMap::new();
+    for st in &file.stmts {
+        if let StmtKind::Let(l) = &st.kind {
+            lets.entry(l.name.name.clone())
+                .or_insert_with(|| l.value.clone());
+        }
+    }
+    // The statements of each section, by index.
+    let mut sections: Vec<Vec<usize>> = vec![Vec::new()];
+    for (i, st) in file.stmts.iter().enumerate() {
+        if matches!(&st.kind, StmtKind::Meta(m) if m.key == MetaKey::Section) {
+            sections.push(Vec::new());
+        }
+        if let Some(s) = sections.last_mut() {
+            s.push(i);
+        }
+    }
+    let mut out = Vec::new();
+    for sec in sections {
+        // The substitutions of the section: a use of the target is a use of the value's names.
+        let mut substs: Vec<(String, Expr)> = Vec::new();
+        for &i in &sec {
+            if let Some(StmtKind::Assume(Assume::Subst(s))) = file.stmts.get(i).map(|s| &s.kind) {
+                substs.push((s.target.name.clone(), s.value.clone()));
+            }
+        }
+        for (pos, &i) in sec.iter().enumerate() {
+            let Some(st) = file.stmts.get(i) else {
+                continue;
+            };
+            let StmtKind::Assume(a) = &st.kind else {
+                continue;
+            };
+            let about = assumed_names(a);
+            if about.is_empty() {
+                continue;
+            }
+            let mut used: Vec<String> = Vec::new();
+            for &j in sec.iter().skip(pos + 1) {
+                if let Some(later) = file.stmts.get(j) {
+                    for e in stmt_exprs(&later.kind) {
+                        collect_names(e, &mut used);
+                    }
+                }
+            }
+            // Through `let`s and substitutions, to a fixed point.
+            let mut k = 0;
+            while k < used.len() && used.len() < 10_000 {
+                let n = used.get(k).cloned().unwrap_or_default();
+                if let Some(body) = lets.get(&n) {
+                    collect_names(body, &mut used);
+                }
+                for (t, v) in &substs {
+                    if touches(&n, t) {
+                        collect_names(v, &mut used);
+                    }
+                }
+                k += 1;
+            }
+            let mentioned = about.iter().any(|a| used.iter().any(|u| touches(u, a)));
+            if !mentioned {
+                let list: Vec<String> = about.iter().map(|n| format!("`{n}`")).collect();
+                out.push((
+                    st.span,
+                    format!(
+                        "this assumption is not used: no later claim or `show` of its section mentions {}",
+                        list.join(" or ")
+                    ),
+                ));
+            }
+        }
+    }
+    out
+}
