@@ -581,7 +581,14 @@ fn conjugate_side(lhs: &Expr, rhs: &Expr) -> Vec<Rewrite> {
         matches!(e.kind, ExprKind::Binary { op: BinOp::Mul, .. }) && swap_ends(e).is_some()
     };
     let mut out = Vec::new();
-    for (side, on_left) in [(rhs, false), (lhs, true)] {
+    // The left side is rewritten only when the right side has no such product: one hint, on
+    // the side that was probably written last.
+    let sides: &[(&Expr, bool)] = if count(rhs, &is_sandwich) > 0 {
+        &[(rhs, false)]
+    } else {
+        &[(lhs, true)]
+    };
+    for &(side, on_left) in sides {
         let n = count(side, &is_sandwich);
         for k in 0..n.min(4) {
             let mut desc = String::new();
