@@ -271,6 +271,11 @@ impl<'a> Checker<'a> {
         // Every statement starts from the section's context alone.
         self.sec.ctx = Rc::new(self.sec.base.child());
         self.sec.ctx.reset_work();
+        // Angles that are not multiples of 3° (nor halvings of one) put the statement's
+        // numbers into one cyclotomic field, adjoined before anything else.
+        if let Some(d) = self.dens.get(crate::lang::eval::PI_KEY) {
+            crate::exact::trig::prepare_field(&self.sec.ctx, u64::from(*d));
+        }
         self.refresh_nonzero();
         if self.depends_on_failure(st) {
             return;
@@ -926,9 +931,15 @@ impl<'a> Checker<'a> {
                 }
             },
         };
-        let exact = with_ctx(&self.sec.ctx, || {
+        let mut exact = with_ctx(&self.sec.ctx, || {
             show_components(&vals.iter().map(|x| x.display()).collect::<Vec<_>>(), shape)
         });
+        // A number of a cyclotomic field is also given by its minimal polynomial.
+        if let [x] = vals.as_slice() {
+            if let Some(mp) = x.minimal_polynomial() {
+                exact = format!("{exact}, a root of {}", abbreviate_polynomial(&mp));
+            }
+        }
         let numeric = vals.iter().all(|x| x.is_numeric());
         let mut conds = Vec::new();
         for x in &vals {
@@ -972,5 +983,31 @@ impl<'a> Checker<'a> {
             float,
             float_error,
         }));
+    }
+}
+
+/// A long polynomial shown by its degree, its first terms and its last ones (the minimal
+/// polynomial of `cos(1°)` has degree 48 and 25 coefficients of up to 18 digits).
+fn abbreviate_polynomial(p: &str) -> String {
+    const MAX: usize = 160;
+    if p.chars().count() <= MAX {
+        return p.to_string();
+    }
+    // Term boundaries are the spaces before `+` and `-`.
+    let bounds: Vec<usize> = p
+        .match_indices(" + ")
+        .chain(p.match_indices(" - "))
+        .map(|(i, _)| i)
+        .collect();
+    let head_end = bounds.iter().copied().filter(|&i| i >= 40).min();
+    let tail_start = bounds.iter().copied().filter(|&i| p.len() - i >= 30).max();
+    let degree = p
+        .split_whitespace()
+        .find_map(|t| t.split("x^").nth(1).and_then(|d| d.parse::<u32>().ok()));
+    match (head_end, tail_start, degree) {
+        (Some(h), Some(t), Some(d)) if h < t => {
+            format!("{} … {} (degree {d})", &p[..h], p[t..].trim_start())
+        }
+        _ => p.to_string(),
     }
 }
