@@ -359,8 +359,13 @@ pub(super) fn find_for_error(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Ve
     };
     let (l, mut dl) = to_degrees(lhs);
     let (r, dr) = to_degrees(rhs);
-    dl.extend(dr);
-    if dl.is_empty() {
+    for d in dr {
+        if !dl.contains(&d) {
+            dl.push(d);
+        }
+    }
+    // A step whose two sides become the same text holds whatever the angle: no hint.
+    if dl.is_empty() || crate::lang::to_source(&l) == crate::lang::to_source(&r) {
         return Vec::new();
     }
     let hint = format!(
