@@ -948,6 +948,7 @@ pub fn check(path: &str, src: &str) -> FileTrace {
             )),
             items: Vec::new(),
             context: Vec::new(),
+            warnings: Vec::new(),
         };
     }
     let mut t = check_source(path, &doc.proof);
@@ -956,6 +957,9 @@ pub fn check(path: &str, src: &str) -> FileTrace {
     // enclosing block quote or list are blanked; show the `.md` line itself.
     for e in &mut t.syntax_errors {
         e.rendered = with_source_line(&e.rendered, map.line_text(e.line));
+    }
+    for w in &mut t.warnings {
+        w.rendered = with_source_line(&w.rendered, map.line_text(w.line));
     }
     for d in &doc.errors {
         let lc = map.line_col(d.span.start);

@@ -14,7 +14,7 @@
 //! holds under it.
 
 use super::checker::Checker;
-use super::hints::{count, holds, rewrite_nth};
+use super::hints::{count, holds, rewrite_nth, Hint};
 use crate::geom::EulerSeq;
 use crate::lang::ast::{BinOp, Expr, ExprKind, Func};
 use crate::lang::to_source;
@@ -92,7 +92,7 @@ fn frame(seq: EulerSeq) -> &'static str {
 }
 
 /// Hints for a refuted `lhs = rhs`: each convention under which it holds.
-pub(super) fn hints(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<String> {
+pub(super) fn hints(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
     // (the rewritten side, whether it is the left side, the hint)
     let mut cands: Vec<(Expr, bool, String)> = Vec::new();
     for (side, on_left) in [(rhs, false), (lhs, true)] {
@@ -238,9 +238,19 @@ pub(super) fn hints(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<String>
         } else {
             holds(ck, lhs, &e)
         };
-        if ok && !out.contains(&hint) {
+        if ok && !out.iter().any(|h: &Hint| h.text == hint) {
             orders += usize::from(order);
-            out.push(hint);
+            let (l, r) = if on_left {
+                (to_source(&e), to_source(rhs))
+            } else {
+                (to_source(lhs), to_source(&e))
+            };
+            out.push(Hint {
+                text: hint,
+                assume: None,
+                lhs: l,
+                rhs: r,
+            });
         }
     }
     out

@@ -7,6 +7,7 @@ mod decide;
 mod fmt;
 mod hints;
 pub mod trace;
+mod warnings;
 mod witness;
 
 use crate::lang::diag::{render_diagnostic, SourceMap};
@@ -33,7 +34,8 @@ pub fn check_source(path: &str, src: &str) -> FileTrace {
         })
         .collect();
     let mut ck = Checker::new(path, src);
-    ck.run(&file);
+    ck.run(&file, diags.is_empty());
+    let warnings = ck.warnings(&file, &map);
     FileTrace {
         path: path.to_string(),
         title: ck.title,
@@ -42,6 +44,7 @@ pub fn check_source(path: &str, src: &str) -> FileTrace {
         unreadable: None,
         items: ck.items,
         context: ck.context,
+        warnings,
     }
 }
 
@@ -70,6 +73,7 @@ fn unreadable(path: &str, why: &str) -> FileTrace {
         unreadable: Some(why.to_string()),
         items: Vec::new(),
         context: Vec::new(),
+        warnings: Vec::new(),
     }
 }
 

@@ -24,6 +24,7 @@ pub mod eval;
 mod lexer;
 mod parser;
 mod print;
+pub mod suggest;
 mod value;
 
 #[cfg(test)]
