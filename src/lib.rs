@@ -14,5 +14,6 @@ pub mod geom;
 pub mod handout;
 pub mod lang;
 pub mod literate;
+pub mod order;
 pub mod render;
 pub mod scalar;

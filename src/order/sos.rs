@@ -1,0 +1,967 @@
+//! Positivstellensatz certificates: `f = σ0 + Σ σ_i g_i + Σ σ_ij g_i g_j` modulo the relations
+//! of a [`Ctx`] (unit constraints, circles, radicals), with every `σ` a sum of squares and every
+//! `g` a known non-negative value (an order assumption, a radical). Cheap certificates are tried
+//! first (the normal form is visibly a sum of squares); then Gram matrices over monomial bases
+//! of increasing degree, found in floating point by [`super::sdp`], rounded to rationals on
+//! the exact affine space of Gram matrices, decided positive semidefinite by an exact
+//! `L D Lᵀ`, and the resulting identity checked by the exact engine.
+
+use super::linalg::{self, Affine};
+use super::sdp::{self, Family};
+use crate::exact::coeff::Q;
+use crate::exact::ctx::{Ctx, ExactError, GenKind, XResult};
+use crate::exact::poly::{Poly, Var};
+use nalgebra::DMatrix;
+use std::collections::{BTreeMap, BTreeSet, HashMap};
+
+/// A known non-negative (or positive, when `strict`) value.
+#[derive(Clone, Debug)]
+pub struct Hyp {
+    /// The value.
+    pub poly: Poly,
+    /// Whether it is known to be positive.
+    pub strict: bool,
+    /// How it is shown in a certificate (`x - 1`, `cos(θ/2)`).
+    pub label: String,
+}
+
+/// One part of a certificate: `mult · Σ c_k p_k²`.
+#[derive(Clone, Debug)]
+pub struct Part {
+    /// The non-negative multiplier (1 for the plain sum of squares).
+    pub mult: Poly,
+    /// How the multiplier is shown (empty for 1).
+    pub label: String,
+    /// The weighted squares `c_k p_k²`, `c_k > 0`.
+    pub squares: Vec<(Q, Poly)>,
+}
+
+/// An exact certificate of `f ≥ 0` (or `f > 0`).
+#[derive(Clone, Debug)]
+pub struct Certificate {
+    /// The parts; their sum is `f` in normal form.
+    pub parts: Vec<Part>,
+    /// Whether the certificate proves `f > 0`.
+    pub strict: bool,
+    /// The half degree of the monomial bases (0 for a cheap certificate).
+    pub degree: u32,
+}
+
+impl Certificate {
+    /// The certificate as text: `Σ` of its parts.
+    pub fn describe(&self, ctx: &Ctx) -> String {
+        let mut out = Vec::new();
+        for p in &self.parts {
+            let sq: Vec<String> = p
+                .squares
+                .iter()
+                .map(|(c, q)| {
+                    let body = match q.as_constant() {
+                        Some(k) if k.is_one() => String::new(),
+                        _ => format!("({})²", ctx.display(q)),
+                    };
+                    match (c.is_one(), body.is_empty()) {
+                        (true, true) => "1".to_string(),
+                        (true, false) => body,
+                        (false, true) => c.to_string(),
+                        (false, false) => format!("{c} {body}"),
+                    }
+                })
+                .collect();
+            let s = sq.join(" + ");
+            if p.label.is_empty() {
+                out.push(s);
+            } else if sq.len() == 1 {
+                out.push(format!("{s} · ({})", p.label));
+            } else {
+                out.push(format!("({s}) · ({})", p.label));
+            }
+        }
+        if out.is_empty() {
+            "0".into()
+        } else {
+            out.join(" + ")
+        }
+    }
+}
+
+/// The result of a certificate search.
+#[derive(Clone, Debug)]
+pub enum Search {
+    /// A certificate whose identity the exact engine checked.
+    Proved(Certificate),
+    /// None found; the largest half degree tried.
+    Undecided {
+        /// The largest half degree of the monomial bases tried.
+        degree: u32,
+    },
+}
+
+/// The most Gram entries of one search level.
+const MAX_ENTRIES: usize = 2500;
+/// The largest Gram block.
+const MAX_BLOCK: usize = 70;
+
+fn q_to_f64(q: &Q) -> f64 {
+    match q {
+        Q::Small(n, d) => *n as f64 / *d as f64,
+        Q::Big(r) => crate::exact::rational_to_f64(r),
+    }
+}
+
+/// The best rational approximation of `x` with denominator at most `max_den`.
+fn approx(x: f64, max_den: i64) -> Option<Q> {
+    if !x.is_finite() || x.abs() > 1e12 {
+        return None;
+    }
+    let neg = x < 0.0;
+    let mut v = x.abs();
+    let (mut p0, mut q0, mut p1, mut q1) = (0i128, 1i128, 1i128, 0i128);
+    for _ in 0..64 {
+        let a = v.floor();
+        let ai = a as i128;
+        let p2 = ai * p1 + p0;
+        let q2 = ai * q1 + q0;
+        if q2 > max_den as i128 || p2.abs() > i64::MAX as i128 / 4 {
+            break;
+        }
+        p0 = p1;
+        q0 = q1;
+        p1 = p2;
+        q1 = q2;
+        let frac = v - a;
+        if frac < 1e-15 {
+            break;
+        }
+        v = 1.0 / frac;
+    }
+    if q1 == 0 {
+        return None;
+    }
+    let n = if neg { -p1 } else { p1 };
+    Some(Q::ratio(i64::try_from(n).ok()?, i64::try_from(q1).ok()?))
+}
+
+type Mono = Vec<(Var, u32)>;
+
+fn mono_mul(a: &Mono, b: &Mono) -> Mono {
+    let mut m: BTreeMap<Var, u32> = a.iter().cloned().collect();
+    for (v, e) in b {
+        *m.entry(*v).or_insert(0) += e;
+    }
+    m.into_iter().collect()
+}
+
+/// Monomials of degree at most `d` in `vars`, exponents at most 1 in `capped` (generators
+/// whose square the relations reduce).
+fn basis(vars: &[Var], capped: &BTreeSet<Var>, d: u32) -> Vec<Mono> {
+    let mut out = vec![Vec::new()];
+    fn rec(
+        vars: &[Var],
+        capped: &BTreeSet<Var>,
+        i: usize,
+        left: u32,
+        cur: &mut Mono,
+        out: &mut Vec<Mono>,
+    ) {
+        if i == vars.len() || left == 0 {
+            return;
+        }
+        let v = vars[i];
+        let max = if capped.contains(&v) { 1 } else { left };
+        for e in 1..=max.min(left) {
+            cur.push((v, e));
+            out.push(cur.clone());
+            rec(vars, capped, i + 1, left - e, cur, out);
+            cur.pop();
+        }
+        rec(vars, capped, i + 1, left, cur, out);
+    }
+    rec(vars, capped, 0, d, &mut Vec::new(), &mut out);
+    out.sort_by_key(|m| m.iter().map(|(_, e)| e).sum::<u32>());
+    out
+}
+
+fn key(p: &Poly, i: usize) -> Option<Vec<u64>> {
+    p.term(i).map(|t| {
+        let mut w = t.words().to_vec();
+        while w.last() == Some(&0) {
+            w.pop();
+        }
+        w
+    })
+}
+
+/// A `Part` from `mult` and `squares`.
+fn part(mult: Poly, label: &str, squares: Vec<(Q, Poly)>) -> Part {
+    Part {
+        mult,
+        label: label.to_string(),
+        squares,
+    }
+}
+
+/// The cheap certificate: every term `c · m` of the normal form has `c > 0` and `m` a square
+/// times non-negative generators (radicals, single variables known non-negative).
+fn cheap(ctx: &Ctx, f: &Poly, nonneg_vars: &BTreeMap<Var, (String, bool)>) -> Option<Certificate> {
+    let mut groups: BTreeMap<Mono, Vec<(Q, Poly)>> = BTreeMap::new();
+    let mut strict = false;
+    for t in f.terms() {
+        if t.coeff.signum() <= 0 {
+            return None;
+        }
+        let mut odd = Vec::new();
+        let mut half = Vec::new();
+        for (v, e) in t.vars() {
+            if e % 2 == 1 {
+                nonneg_vars.get(&v)?;
+                odd.push((v, 1));
+            }
+            if e / 2 > 0 {
+                half.push((v, e / 2));
+            }
+        }
+        if t.is_constant() {
+            strict = true;
+        }
+        let p = Poly::monomial(Q::ONE, &half).ok()?;
+        groups.entry(odd).or_default().push((t.coeff.clone(), p));
+    }
+    let mut parts = Vec::new();
+    for (odd, squares) in groups {
+        let mult = Poly::monomial(Q::ONE, &odd).ok()?;
+        let label: Vec<String> = odd
+            .iter()
+            .filter_map(|(v, _)| nonneg_vars.get(v).map(|(l, _)| l.clone()))
+            .collect();
+        parts.push(part(mult, &label.join(") · ("), squares));
+    }
+    let _ = ctx;
+    Some(Certificate {
+        parts,
+        strict,
+        degree: 0,
+    })
+}
+
+/// Whether `2 m` can lie in the Newton polytope of `f`: for every weight `w` among the total
+/// degree, each variable and each pair of variables, `min_w(f) ≤ 2 w(m) ≤ max_w(f)`.
+fn in_half_newton(f: &Poly, vars: &[Var], m: &Mono) -> bool {
+    let exps: Vec<Vec<u32>> = f
+        .terms()
+        .map(|t| vars.iter().map(|v| t.exp(*v)).collect())
+        .collect();
+    let me: Vec<u32> = vars
+        .iter()
+        .map(|v| m.iter().find(|(w, _)| w == v).map_or(0, |(_, e)| *e))
+        .collect();
+    let check = |w: &dyn Fn(&[u32]) -> u32| {
+        let vals = exps.iter().map(|e| w(e));
+        let (lo, hi) = vals.fold((u32::MAX, 0), |(lo, hi), x| (lo.min(x), hi.max(x)));
+        let x = 2 * w(&me);
+        lo <= x && x <= hi
+    };
+    if exps.is_empty() {
+        return false;
+    }
+    if !check(&|e: &[u32]| e.iter().sum()) {
+        return false;
+    }
+    for i in 0..vars.len() {
+        if !check(&|e: &[u32]| e[i]) {
+            return false;
+        }
+        for j in i + 1..vars.len() {
+            if !check(&|e: &[u32]| e[i] + e[j]) {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Checks `Σ parts = f` in normal form.
+fn identity_holds(ctx: &Ctx, f: &Poly, parts: &[Part]) -> XResult<bool> {
+    let mut total = Poly::zero();
+    for p in parts {
+        let mut s = Poly::zero();
+        for (c, q) in &p.squares {
+            let sq = ctx.mul(q, q)?;
+            s = s.try_add(&sq.scale(c))?;
+        }
+        total = total.try_add(&ctx.mul(&p.mult, &s)?)?;
+    }
+    Ok(ctx.reduce(&total)? == ctx.reduce(f)?)
+}
+
+struct Block {
+    mult: Poly,
+    label: String,
+    strict: bool,
+    basis: Vec<Mono>,
+}
+
+/// Searches for a certificate of `f ≥ 0` (`f > 0` when `strict`) from the non-negative
+/// values `hyps`, modulo the relations of `ctx`, with monomial bases of half degree up to
+/// `max_degree`.
+pub fn certify(
+    ctx: &Ctx,
+    f: &Poly,
+    hyps: &[Hyp],
+    strict: bool,
+    max_degree: u32,
+) -> XResult<Search> {
+    let f = ctx.reduce(f)?;
+    let mut hyps: Vec<Hyp> = hyps
+        .iter()
+        .map(|h| {
+            Ok(Hyp {
+                poly: ctx.reduce(&h.poly)?,
+                strict: h.strict,
+                label: h.label.clone(),
+            })
+        })
+        .collect::<XResult<_>>()?;
+    // The variables: those of f and the hypotheses, closed under the relations.
+    let mut vars: BTreeSet<Var> = f.vars().into_iter().collect();
+    for h in &hyps {
+        vars.extend(h.poly.vars());
+    }
+    // Generators tied to these by a relation (the last component of a unit vector, the sine
+    // of a cosine) take part too.
+    let all = ctx.gens();
+    loop {
+        let mut grew = false;
+        for (i, g) in all.iter().enumerate() {
+            let v = i as Var;
+            let mut linked: Vec<Var> = g.rel.as_ref().map(|r| r.vars()).unwrap_or_default();
+            match &g.kind {
+                GenKind::Unit { others } => linked.extend(others.iter().cloned()),
+                GenKind::Sin { cos, .. } => linked.push(*cos),
+                _ => {}
+            }
+            if linked.is_empty() {
+                continue;
+            }
+            let touches = vars.contains(&v) || linked.iter().any(|w| vars.contains(w));
+            if touches {
+                for w in linked.into_iter().chain([v]) {
+                    grew |= vars.insert(w);
+                }
+            }
+        }
+        if !grew {
+            break;
+        }
+    }
+    let mut capped = BTreeSet::new();
+    let mut nonneg_vars: BTreeMap<Var, (String, bool)> = BTreeMap::new();
+    for &v in &vars {
+        if let Some(g) = ctx.gen(v) {
+            if g.rel.is_some() {
+                capped.insert(v);
+            }
+            if matches!(g.kind, GenKind::NumRadical | GenKind::SymRadical) {
+                nonneg_vars.insert(v, (g.name.clone(), false));
+                let p = Poly::var(v);
+                if !hyps.iter().any(|h| h.poly == p) {
+                    hyps.push(Hyp {
+                        poly: p,
+                        strict: false,
+                        label: g.name.clone(),
+                    });
+                }
+            }
+        }
+    }
+    for h in &hyps {
+        if let Some(t) = h.poly.term(0) {
+            if h.poly.len() == 1 && t.coeff.is_one() {
+                if let [(v, 1)] = t.vars().as_slice() {
+                    nonneg_vars
+                        .entry(*v)
+                        .or_insert_with(|| (h.label.clone(), h.strict));
+                }
+            }
+        }
+    }
+    // Cheap certificates first.
+    if let Some(c) = f.as_constant() {
+        if c.signum() > 0 || (c.is_zero() && !strict) {
+            let parts = if c.is_zero() {
+                Vec::new()
+            } else {
+                vec![part(Poly::one(), "", vec![(c.clone(), Poly::one())])]
+            };
+            return Ok(Search::Proved(Certificate {
+                parts,
+                strict: c.signum() > 0,
+                degree: 0,
+            }));
+        }
+    }
+    if let Some(c) = cheap(ctx, &f, &nonneg_vars) {
+        if (!strict || c.strict) && identity_holds(ctx, &f, &c.parts)? {
+            return Ok(Search::Proved(c));
+        }
+    }
+    let vars: Vec<Var> = vars.into_iter().collect();
+    // Multipliers: 1, each hypothesis, and products of two.
+    let mut mults: Vec<(Poly, String, bool)> = vec![(Poly::one(), String::new(), true)];
+    for h in &hyps {
+        mults.push((h.poly.clone(), h.label.clone(), h.strict));
+    }
+    if hyps.len() <= 8 {
+        for i in 0..hyps.len() {
+            for j in i + 1..hyps.len() {
+                let p = ctx.mul(&hyps[i].poly, &hyps[j].poly)?;
+                mults.push((
+                    p,
+                    format!("{}) · ({}", hyps[i].label, hyps[j].label),
+                    hyps[i].strict && hyps[j].strict,
+                ));
+            }
+        }
+    }
+    let fdeg = f.total_degree();
+    let start = fdeg.div_ceil(2).max(1);
+    let mut tried = 0;
+    let no_relations = capped.is_empty();
+    for d in start..=max_degree.max(start) {
+        // First the plain sum of squares (its basis pruned to half the Newton polytope when
+        // no relation can cancel terms), then with the multipliers.
+        let mut variants: Vec<Vec<Block>> = Vec::new();
+        let mut plain = basis(&vars, &capped, d);
+        if no_relations {
+            plain.retain(|m| in_half_newton(&f, &vars, m));
+        }
+        variants.push(vec![Block {
+            mult: Poly::one(),
+            label: String::new(),
+            strict: true,
+            basis: plain,
+        }]);
+        if mults.len() > 1 {
+            let mut blocks = Vec::new();
+            for (m, label, s) in &mults {
+                let md = m.total_degree();
+                if md > 2 * d {
+                    continue;
+                }
+                let bd = (2 * d - md) / 2;
+                blocks.push(Block {
+                    mult: m.clone(),
+                    label: label.clone(),
+                    strict: *s,
+                    basis: basis(&vars, &capped, bd),
+                });
+            }
+            variants.push(blocks);
+        }
+        let mut any = false;
+        for blocks in variants {
+            let entries: usize = blocks
+                .iter()
+                .map(|b| b.basis.len() * (b.basis.len() + 1) / 2)
+                .sum();
+            if entries > MAX_ENTRIES || blocks.iter().any(|b| b.basis.len() > MAX_BLOCK) {
+                continue;
+            }
+            any = true;
+            if let Some(c) = gram_search(ctx, &f, &blocks, strict, d)? {
+                return Ok(Search::Proved(c));
+            }
+        }
+        if !any {
+            break;
+        }
+        tried = d;
+    }
+    Ok(Search::Undecided { degree: tried })
+}
+
+/// One level of the search: the Gram matrices of `blocks`.
+fn gram_search(
+    ctx: &Ctx,
+    f: &Poly,
+    blocks: &[Block],
+    strict: bool,
+    degree: u32,
+) -> XResult<Option<Certificate>> {
+    // Unknowns: the upper triangles of the blocks.
+    let mut cols: Vec<(usize, usize, usize)> = Vec::new();
+    for (b, bl) in blocks.iter().enumerate() {
+        for i in 0..bl.basis.len() {
+            for j in i..bl.basis.len() {
+                cols.push((b, i, j));
+            }
+        }
+    }
+    let mut rows: HashMap<Vec<u64>, BTreeMap<usize, Q>> = HashMap::new();
+    let mut cache: HashMap<(usize, Mono), Poly> = HashMap::new();
+    for (c, &(b, i, j)) in cols.iter().enumerate() {
+        crate::budget::check()?;
+        let bl = &blocks[b];
+        let m = mono_mul(&bl.basis[i], &bl.basis[j]);
+        let p = match cache.get(&(b, m.clone())) {
+            Some(p) => p.clone(),
+            None => {
+                let mp = Poly::monomial(Q::ONE, &m)?;
+                let p = ctx.mul(&bl.mult, &mp)?;
+                cache.insert((b, m), p.clone());
+                p
+            }
+        };
+        let w = if i == j { Q::ONE } else { Q::int(2) };
+        for (k, t) in p.terms().enumerate() {
+            if let Some(key) = key(&p, k) {
+                let e = rows.entry(key).or_default();
+                let v = e.get(&c).cloned().unwrap_or(Q::ZERO).add(&t.coeff.mul(&w));
+                if v.is_zero() {
+                    e.remove(&c);
+                } else {
+                    e.insert(c, v);
+                }
+            }
+        }
+    }
+    let mut rhs: HashMap<Vec<u64>, Q> = HashMap::new();
+    for (k, t) in f.terms().enumerate() {
+        if let Some(key) = key(f, k) {
+            rhs.insert(key, t.coeff.clone());
+        }
+    }
+    let mut system = Vec::new();
+    for (k, r) in &rows {
+        system.push((r.clone(), rhs.get(k).cloned().unwrap_or(Q::ZERO)));
+    }
+    for (k, v) in &rhs {
+        if !rows.contains_key(k) {
+            // A monomial of f that no Gram entry reaches.
+            system.push((BTreeMap::new(), v.clone()));
+        }
+    }
+    let col_of: HashMap<(usize, usize, usize), usize> =
+        cols.iter().enumerate().map(|(c, k)| (*k, c)).collect();
+    let exact_blocks = |x: &[Q]| -> Vec<Vec<Vec<Q>>> {
+        let mut out: Vec<Vec<Vec<Q>>> = blocks
+            .iter()
+            .map(|b| vec![vec![Q::ZERO; b.basis.len()]; b.basis.len()])
+            .collect();
+        for (c, &(b, i, j)) in cols.iter().enumerate() {
+            out[b][i][j] = x[c].clone();
+            out[b][j][i] = x[c].clone();
+        }
+        out
+    };
+    let try_point = |aff: &Affine, y: &[Q]| -> XResult<Option<Certificate>> {
+        let x = aff.point(y);
+        let mats = exact_blocks(&x);
+        let mut parts = Vec::new();
+        let mut is_strict = false;
+        for (bl, m) in blocks.iter().zip(&mats) {
+            crate::budget::check()?;
+            let Some(fac) = linalg::ldl(m) else {
+                return Ok(None);
+            };
+            // A positive definite Gram matrix over a basis that contains 1 is at least its
+            // least eigenvalue everywhere; times a positive multiplier, positive.
+            if bl.strict
+                && bl.basis.iter().any(|m| m.is_empty())
+                && fac.iter().all(|(d, _)| d.signum() > 0)
+            {
+                is_strict = true;
+            }
+            let mut squares = Vec::new();
+            for (d, col) in fac {
+                if d.is_zero() {
+                    continue;
+                }
+                let mut p = Poly::zero();
+                for (c, mono) in col.iter().zip(&bl.basis) {
+                    if !c.is_zero() {
+                        p = p.try_add(&Poly::monomial(c.clone(), mono)?)?;
+                    }
+                }
+                squares.push((d, p));
+            }
+            if !squares.is_empty() {
+                parts.push(part(bl.mult.clone(), &bl.label, squares));
+            }
+        }
+        if strict && !is_strict {
+            return Ok(None);
+        }
+        if !identity_holds(ctx, f, &parts)? {
+            return Err(ExactError::Other(
+                "internal: a certificate's identity does not hold".into(),
+            ));
+        }
+        Ok(Some(Certificate {
+            parts,
+            strict: is_strict,
+            degree,
+        }))
+    };
+    // Facial reduction: when the largest margin is zero (the inequality is tight somewhere),
+    // the kernel of the limit Gram matrices is rounded to rationals and imposed exactly, and
+    // the search repeats on that face.
+    for _round in 0..4 {
+        let Some(aff) = linalg::solve(cols.len(), system.clone()) else {
+            return Ok(None);
+        };
+        let zero = vec![Q::ZERO; aff.free.len()];
+        if let Some(c) = try_point(&aff, &zero)? {
+            return Ok(Some(c));
+        }
+        if aff.free.is_empty() {
+            return Ok(None);
+        }
+        let family = float_family(blocks, &cols, &aff);
+        let mut found: Option<Certificate> = None;
+        let mut failure: Option<ExactError> = None;
+        let mut attempts = 0;
+        let stop = || crate::budget::check().is_err();
+        let margin = sdp::maximise_margin(
+            &family,
+            |y, _t| {
+                attempts += 1;
+                if attempts > 8 {
+                    return true;
+                }
+                for den in [1i64, 2, 4, 8, 16, 64, 256, 4096, 1 << 16, 1 << 24, 1 << 32] {
+                    let yq: Option<Vec<Q>> = y.iter().map(|v| approx(*v, den)).collect();
+                    let Some(yq) = yq else { continue };
+                    match try_point(&aff, &yq) {
+                        Ok(Some(c)) => {
+                            found = Some(c);
+                            return true;
+                        }
+                        Ok(None) => {}
+                        Err(e) => {
+                            failure = Some(e);
+                            return true;
+                        }
+                    }
+                }
+                false
+            },
+            &stop,
+        );
+        if let Some(e) = failure {
+            return Err(e);
+        }
+        crate::budget::check()?;
+        if found.is_some() {
+            return Ok(found);
+        }
+        if margin.infeasible && margin.t < -1e-6 {
+            return Ok(None);
+        }
+        // The numerical kernel of each block at the last point, rounded.
+        let mats = sdp::evaluate(&family, &margin.y);
+        let mut added = 0;
+        for (b, m) in mats.iter().enumerate() {
+            for v in kernel(m) {
+                for i in 0..v.len() {
+                    let mut row = BTreeMap::new();
+                    for (j, vj) in v.iter().enumerate() {
+                        if vj.is_zero() {
+                            continue;
+                        }
+                        let Some(c) = col_of.get(&(b, i.min(j), i.max(j))) else {
+                            continue;
+                        };
+                        let e: &mut Q = row.entry(*c).or_insert(Q::ZERO);
+                        *e = e.add(vj);
+                    }
+                    row.retain(|_, v: &mut Q| !v.is_zero());
+                    if !row.is_empty() {
+                        system.push((row, Q::ZERO));
+                        added += 1;
+                    }
+                }
+            }
+        }
+        if added == 0 {
+            return Ok(None);
+        }
+    }
+    Ok(None)
+}
+
+/// A rational basis of the numerical kernel of a symmetric matrix (eigenvalues below
+/// `1e-5` of the largest), in reduced row echelon form with small denominators.
+fn kernel(m: &DMatrix<f64>) -> Vec<Vec<Q>> {
+    let n = m.nrows();
+    if n == 0 {
+        return Vec::new();
+    }
+    let e = m.clone().symmetric_eigen();
+    let lmax = e
+        .eigenvalues
+        .iter()
+        .cloned()
+        .fold(0.0f64, |a, b| a.max(b.abs()));
+    let tol = 1e-5 * lmax.max(1e-12);
+    let mut rows: Vec<Vec<f64>> = Vec::new();
+    for (k, l) in e.eigenvalues.iter().enumerate() {
+        if l.abs() < tol {
+            rows.push(e.eigenvectors.column(k).iter().cloned().collect());
+        }
+    }
+    if rows.is_empty() || rows.len() == n {
+        return Vec::new();
+    }
+    // Reduced row echelon form with partial pivoting.
+    let mut r = 0;
+    for c in 0..n {
+        if r == rows.len() {
+            break;
+        }
+        let (p, best) = (r..rows.len())
+            .map(|i| (i, rows[i][c].abs()))
+            .fold((r, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+        if best < 1e-6 {
+            continue;
+        }
+        rows.swap(r, p);
+        let piv = rows[r][c];
+        for x in rows[r].iter_mut() {
+            *x /= piv;
+        }
+        let prow = rows[r].clone();
+        for (i, row) in rows.iter_mut().enumerate() {
+            let fct = row[c];
+            if i != r && fct != 0.0 {
+                for (x, p) in row.iter_mut().zip(&prow) {
+                    *x -= fct * p;
+                }
+            }
+        }
+        r += 1;
+    }
+    rows.truncate(r);
+    rows.iter()
+        .filter_map(|row| {
+            row.iter()
+                .map(|x| {
+                    if x.abs() < 1e-7 {
+                        Some(Q::ZERO)
+                    } else {
+                        approx(*x, 1000)
+                    }
+                })
+                .collect::<Option<Vec<Q>>>()
+        })
+        .collect()
+}
+
+fn float_family(blocks: &[Block], cols: &[(usize, usize, usize)], aff: &Affine) -> Family {
+    let x0 = aff.point(&vec![Q::ZERO; aff.free.len()]);
+    let mut g0: Vec<DMatrix<f64>> = blocks
+        .iter()
+        .map(|b| DMatrix::zeros(b.basis.len(), b.basis.len()))
+        .collect();
+    for (c, &(b, i, j)) in cols.iter().enumerate() {
+        let v = q_to_f64(&x0[c]);
+        g0[b][(i, j)] = v;
+        g0[b][(j, i)] = v;
+    }
+    let idx: HashMap<usize, usize> = aff.free.iter().enumerate().map(|(i, c)| (*c, i)).collect();
+    let mut dirs: Vec<sdp::Direction> = aff
+        .free
+        .iter()
+        .map(|&c| {
+            let (b, i, j) = cols[c];
+            vec![(b, i, j, 1.0)]
+        })
+        .collect();
+    for (p, row, _) in &aff.rows {
+        let (b, i, j) = cols[*p];
+        for (c, a) in row {
+            if let Some(k) = idx.get(c) {
+                dirs[*k].push((b, i, j, -q_to_f64(a)));
+            }
+        }
+    }
+    Family { g0, dirs }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn x(ctx: &Ctx, n: &str) -> Poly {
+        Poly::var(ctx.free(n).expect("var"))
+    }
+
+    fn c(n: i64) -> Poly {
+        Poly::int(n)
+    }
+
+    fn proved(s: &Search) -> &Certificate {
+        match s {
+            Search::Proved(c) => c,
+            Search::Undecided { degree } => panic!("undecided at degree {degree}"),
+        }
+    }
+
+    #[test]
+    fn visible_sums_of_squares_are_cheap() {
+        let ctx = Ctx::new();
+        let (a, b) = (x(&ctx, "a"), x(&ctx, "b"));
+        let f = ctx
+            .mul(&a, &a)
+            .unwrap()
+            .add(&ctx.mul(&b, &b).unwrap().scale(&Q::int(3)));
+        let s = certify(&ctx, &f, &[], false, 2).unwrap();
+        assert_eq!(proved(&s).degree, 0);
+        // Not strict: a² + 3 b² vanishes at 0.
+        let s = certify(&ctx, &f, &[], true, 1).unwrap();
+        assert!(matches!(s, Search::Undecided { .. }));
+        let s = certify(&ctx, &f.add(&c(1)), &[], true, 1).unwrap();
+        assert!(proved(&s).strict);
+    }
+
+    #[test]
+    fn a_square_that_is_not_visible() {
+        // a² - 2ab + 2b² = (a - b)² + b².
+        let ctx = Ctx::new();
+        let (a, b) = (x(&ctx, "a"), x(&ctx, "b"));
+        let ab = ctx.mul(&a, &b).unwrap();
+        let f = ctx
+            .mul(&a, &a)
+            .unwrap()
+            .sub(&ab.scale(&Q::int(2)))
+            .add(&ctx.mul(&b, &b).unwrap().scale(&Q::int(2)));
+        let s = certify(&ctx, &f, &[], false, 2).unwrap();
+        let cert = proved(&s);
+        assert!(cert.degree >= 1);
+        assert!(identity_holds(&ctx, &f, &cert.parts).unwrap());
+        // a² - 3ab + b² is negative at a = b = 1: no certificate.
+        let g = ctx
+            .mul(&a, &a)
+            .unwrap()
+            .sub(&ab.scale(&Q::int(3)))
+            .add(&ctx.mul(&b, &b).unwrap());
+        let s = certify(&ctx, &g, &[], false, 2).unwrap();
+        assert!(matches!(s, Search::Undecided { .. }));
+    }
+
+    #[test]
+    fn modulo_a_unit_constraint() {
+        let ctx = Ctx::new();
+        let vs: Vec<Var> = ["w", "x", "y", "z"]
+            .iter()
+            .map(|n| ctx.free(n).unwrap())
+            .collect();
+        ctx.impose_unit(&vs).unwrap();
+        let p: Vec<Poly> = vs.iter().map(|v| Poly::var(*v)).collect();
+        // 1 - w ≥ 0, 1/2 - w x ≥ 0 on the unit sphere.
+        for f in [
+            c(1).sub(&p[0]),
+            Poly::constant(Q::ratio(1, 2)).sub(&ctx.mul(&p[0], &p[1]).unwrap()),
+            c(1).sub(&ctx.mul(&p[3], &p[3]).unwrap()),
+        ] {
+            let s = certify(&ctx, &f, &[], false, 2).unwrap();
+            let cert = proved(&s);
+            assert!(identity_holds(&ctx, &f, &cert.parts).unwrap());
+        }
+        // 1/3 - w x is negative at w = x = 1/√2.
+        let f = Poly::constant(Q::ratio(1, 3)).sub(&ctx.mul(&p[0], &p[1]).unwrap());
+        let s = certify(&ctx, &f, &[], false, 2).unwrap();
+        assert!(matches!(s, Search::Undecided { .. }));
+    }
+
+    #[test]
+    fn with_order_hypotheses() {
+        let ctx = Ctx::new();
+        let t = x(&ctx, "t");
+        let hyps = vec![
+            Hyp {
+                poly: t.clone(),
+                strict: false,
+                label: "t".into(),
+            },
+            Hyp {
+                poly: c(1).sub(&t),
+                strict: false,
+                label: "1 - t".into(),
+            },
+        ];
+        // t - t² = t (1 - t) ≥ 0 on [0, 1].
+        let f = t.sub(&ctx.mul(&t, &t).unwrap());
+        let s = certify(&ctx, &f, &hyps, false, 2).unwrap();
+        assert!(identity_holds(&ctx, &f, &proved(&s).parts).unwrap());
+        // Contradiction: t > 1 and t < 0 give -1 ≥ 0.
+        let bad = vec![
+            Hyp {
+                poly: t.sub(&c(1)),
+                strict: true,
+                label: "t - 1".into(),
+            },
+            Hyp {
+                poly: t.neg(),
+                strict: true,
+                label: "-t".into(),
+            },
+        ];
+        let s = certify(&ctx, &c(-1), &bad, false, 1).unwrap();
+        assert!(identity_holds(&ctx, &c(-1), &proved(&s).parts).unwrap());
+        let s = certify(&ctx, &c(-1), &hyps, false, 1).unwrap();
+        assert!(matches!(s, Search::Undecided { .. }));
+    }
+
+    #[test]
+    fn strict_from_a_strict_hypothesis() {
+        let ctx = Ctx::new();
+        let t = x(&ctx, "t");
+        let h = vec![Hyp {
+            poly: t.clone(),
+            strict: true,
+            label: "t".into(),
+        }];
+        let f = t.scale(&Q::int(2));
+        assert!(proved(&certify(&ctx, &f, &h, true, 1).unwrap()).strict);
+        let h2 = vec![Hyp {
+            strict: false,
+            ..h[0].clone()
+        }];
+        assert!(matches!(
+            certify(&ctx, &f, &h2, true, 1).unwrap(),
+            Search::Undecided { .. }
+        ));
+    }
+}
+
+#[cfg(test)]
+mod larger {
+    use super::*;
+
+    #[test]
+    fn cauchy_schwarz_in_four_dimensions() {
+        let ctx = Ctx::new();
+        let a: Vec<Poly> = (0..4)
+            .map(|i| Poly::var(ctx.free(&format!("a{i}")).unwrap()))
+            .collect();
+        let b: Vec<Poly> = (0..4)
+            .map(|i| Poly::var(ctx.free(&format!("b{i}")).unwrap()))
+            .collect();
+        let dot = |u: &[Poly], v: &[Poly]| {
+            u.iter()
+                .zip(v)
+                .fold(Poly::zero(), |s, (x, y)| s.add(&ctx.mul(x, y).unwrap()))
+        };
+        let ab = dot(&a, &b);
+        let f = ctx
+            .mul(&dot(&a, &a), &dot(&b, &b))
+            .unwrap()
+            .sub(&ctx.mul(&ab, &ab).unwrap());
+        let s = certify(&ctx, &f, &[], false, 2).unwrap();
+        match s {
+            Search::Proved(c) => assert!(identity_holds(&ctx, &f, &c.parts).unwrap()),
+            Search::Undecided { degree } => panic!("undecided at {degree}"),
+        }
+    }
+}
