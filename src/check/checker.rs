@@ -35,6 +35,10 @@ pub(super) struct Section {
     pub(super) nonzero: Vec<(Expr, Poly)>,
     /// Unit constraints in force: the constrained symbol and its components.
     pub(super) units: Vec<(String, Vec<String>)>,
+    /// The order assumptions of this section and their lines (see `check/order.rs`).
+    pub(super) order_src: Vec<super::order::OrderSrc>,
+    /// The order assumptions as known non-negative values in the current statement's context.
+    pub(super) order: Vec<crate::order::sos::Hyp>,
 }
 
 impl Section {
@@ -46,6 +50,8 @@ impl Section {
             nonzero_src: Vec::new(),
             nonzero: Vec::new(),
             units: Vec::new(),
+            order_src: Vec::new(),
+            order: Vec::new(),
         }
     }
 }
@@ -302,6 +308,7 @@ impl<'a> Checker<'a> {
             StmtKind::Let(l) => exprs.push(&l.value),
             StmtKind::Assume(Assume::Subst(s)) => exprs.push(&s.value),
             StmtKind::Assume(Assume::NonZero { expr }) => exprs.push(expr),
+            StmtKind::Assume(Assume::Order { expr, .. }) => exprs.push(expr),
             StmtKind::Assume(Assume::Unit { arg }) => exprs.push(arg),
             StmtKind::Show(e) => exprs.push(e),
             StmtKind::Claim(c) => {
@@ -435,6 +442,7 @@ impl<'a> Checker<'a> {
             }
         }
         self.sec.nonzero = out;
+        self.refresh_order();
     }
 
     /// A side condition in force that the substitutions in force make identically zero.
@@ -617,6 +625,7 @@ impl<'a> Checker<'a> {
                     }
                 }
             }
+            Assume::Order { expr, strict } => self.assume_order(st, expr, *strict),
             Assume::NonZero { expr } => match self.eval_exact(expr) {
                 Ok(Value::Scalar(x)) => match x.num() {
                     Some(n) if n.is_zero() => {

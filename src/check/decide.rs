@@ -110,6 +110,12 @@ impl Checker<'_> {
         rel: Rel,
         line: usize,
     ) -> StepTrace {
+        if rel.is_order() {
+            return self.decide_order(lhs_e, rhs_e, rel, line);
+        }
+        if let Some(tr) = self.order_contradiction(lhs_e, rhs_e, rel, line) {
+            return tr;
+        }
         let ctx = self.sec.ctx.clone();
         let used = ctx.work_used();
         let start = used.max(WORK_LIMIT.saturating_sub(FIRST_TRY_WORK));
@@ -232,7 +238,8 @@ impl Checker<'_> {
                         .into(),
                 ),
                 Rel::Sim => (Verdict::Refuted, "not equal up to sign: the sides differ at the witness point, also after negating one (found before expanding them)".into()),
-                Rel::Eq => (
+                // Order relations are decided in `check/order.rs` and never reach here.
+                Rel::Eq | Rel::Lt | Rel::Le | Rel::Gt | Rel::Ge => (
                     Verdict::Refuted,
                     "the two sides differ at the witness point (found before expanding them)"
                         .into(),

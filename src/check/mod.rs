@@ -5,6 +5,7 @@ mod checker;
 mod decide;
 mod fmt;
 mod hints;
+mod order;
 pub mod trace;
 mod witness;
 

@@ -45,7 +45,7 @@ impl Checker<'_> {
                 let v = with_ctx(ctx, || pt.eval(&Ex::poly(ctx, c.clone())));
                 v.zero_status() == Some(false)
             });
-            if ok_conds && accept(&pt) {
+            if ok_conds && self.order_holds_at(&pt) && accept(&pt) {
                 return Some(pt);
             }
         }

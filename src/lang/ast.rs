@@ -154,6 +154,14 @@ pub enum Assume {
         /// The expression whose norm is 1.
         arg: Expr,
     },
+    /// `assume A > B` (`≥`, `<`, `≤`): an order assumption, stored as `expr > 0` (or `≥ 0`)
+    /// with `expr = A - B` (or `B - A`; a synthesised subtraction spanning the condition).
+    Order {
+        /// The expression that is positive (non-negative).
+        expr: Expr,
+        /// Whether the relation is strict.
+        strict: bool,
+    },
     /// `assume EXPR ≠ 0`: a side condition that allows division by `expr`. `assume a ≠ b` is
     /// stored as `expr = a - b` (a synthesised subtraction spanning the whole condition).
     NonZero {
@@ -182,6 +190,14 @@ pub enum Rel {
     Ne,
     /// `~`: equal up to sign.
     Sim,
+    /// `<`: less, everywhere on the assumption set.
+    Lt,
+    /// `≤` or `<=`.
+    Le,
+    /// `>`.
+    Gt,
+    /// `≥` or `>=`.
+    Ge,
 }
 
 impl Rel {
@@ -191,7 +207,16 @@ impl Rel {
             Rel::Eq => "=",
             Rel::Ne => "≠",
             Rel::Sim => "~",
+            Rel::Lt => "<",
+            Rel::Le => "≤",
+            Rel::Gt => ">",
+            Rel::Ge => "≥",
         }
+    }
+
+    /// Whether this is an order relation (`<`, `≤`, `>`, `≥`).
+    pub fn is_order(self) -> bool {
+        matches!(self, Rel::Lt | Rel::Le | Rel::Gt | Rel::Ge)
     }
 }
 

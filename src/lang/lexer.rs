@@ -105,6 +105,14 @@ pub enum TokenKind {
     Ne,
     /// `~`.
     Tilde,
+    /// `<`.
+    Lt,
+    /// `≤` or `<=`.
+    Le,
+    /// `>`.
+    Gt,
+    /// `≥` or `>=`.
+    Ge,
     /// `,`.
     Comma,
     /// `:`.
@@ -352,8 +360,24 @@ impl Lexer<'_> {
             '{' | '}' => T::Error(format!(
                 "unexpected `{c}`; write a vector as `[a, b, c]` and group with `( )`"
             )),
-            '<' | '>' | '≤' | '≥' | '≈' => T::Error(format!(
-                "`{c}` is not a relation; the relations are `=`, `≠` and `~`"
+            '≤' => T::Le,
+            '≥' => T::Ge,
+            '<' | '>' => {
+                if self.peek() == Some('=') {
+                    self.bump();
+                    if c == '<' {
+                        T::Le
+                    } else {
+                        T::Ge
+                    }
+                } else if c == '<' {
+                    T::Lt
+                } else {
+                    T::Gt
+                }
+            }
+            '≈' => T::Error(format!(
+                "`{c}` is not a relation; the relations are `=`, `≠`, `~`, `<`, `≤`, `>` and `≥`"
             )),
             ';' => T::Error("unexpected `;`; a statement ends at the end of its line".into()),
             '_' => T::Error("unexpected `_`; a name starts with a letter".into()),

@@ -292,7 +292,14 @@ impl FileParser<'_> {
         // A line that starts with `==` is a misspelt step line, so it stays in the chain.
         let chain_line = matches!(
             first_kind,
-            TokenKind::Eq | TokenKind::Ne | TokenKind::Tilde | TokenKind::Keyword(Keyword::With)
+            TokenKind::Eq
+                | TokenKind::Ne
+                | TokenKind::Tilde
+                | TokenKind::Lt
+                | TokenKind::Le
+                | TokenKind::Gt
+                | TokenKind::Ge
+                | TokenKind::Keyword(Keyword::With)
         ) || (matches!(first_kind, TokenKind::Error(_))
             && self.src.get(first_span.start..first_span.end) == Some("=="));
         let is_claim = first_kind == TokenKind::Keyword(Keyword::Claim);
@@ -447,6 +454,10 @@ fn rel_of(kind: &TokenKind) -> Option<Rel> {
         TokenKind::Eq => Some(Rel::Eq),
         TokenKind::Ne => Some(Rel::Ne),
         TokenKind::Tilde => Some(Rel::Sim),
+        TokenKind::Lt => Some(Rel::Lt),
+        TokenKind::Le => Some(Rel::Le),
+        TokenKind::Gt => Some(Rel::Gt),
+        TokenKind::Ge => Some(Rel::Ge),
         _ => None,
     }
 }
@@ -738,14 +749,14 @@ impl<'t> LineParser<'t> {
         let lhs = self.expr()?;
         let Some(rel_tok) = self.peek() else {
             return Err(self.error_here(
-                "expected `=` or `≠`: an assumption is `SYM = EXPR`, `|x| = 1` or `EXPR ≠ 0`",
+                "expected a relation: an assumption is `SYM = EXPR`, `|x| = 1`, `EXPR ≠ 0` or `A ≥ B`",
             ));
         };
         let rel = match rel_of(&rel_tok.kind) {
             Some(Rel::Sim) => {
                 return Err(Diagnostic::new(
                     rel_tok.span,
-                    "an assumption uses `=` or `≠`, not `~`",
+                    "an assumption uses `=`, `≠`, `<`, `≤`, `>` or `≥`, not `~`",
                 ))
             }
             Some(rel) => rel,
@@ -762,6 +773,26 @@ impl<'t> LineParser<'t> {
         let span = lhs.span.to(rhs.span);
         let is_num = |e: &Expr, v: i64| matches!(&e.kind, ExprKind::Number(n) if *n == BigRational::from_integer(v.into()));
         match rel {
+            Rel::Lt | Rel::Le | Rel::Gt | Rel::Ge => {
+                let (pos, neg) = if matches!(rel, Rel::Gt | Rel::Ge) {
+                    (lhs, rhs)
+                } else {
+                    (rhs, lhs)
+                };
+                let strict = matches!(rel, Rel::Lt | Rel::Gt);
+                if is_num(&neg, 0) {
+                    return Ok(Assume::Order { expr: pos, strict });
+                }
+                let expr = Expr::new(
+                    ExprKind::Binary {
+                        op: BinOp::Sub,
+                        lhs: boxed(pos),
+                        rhs: boxed(neg),
+                    },
+                    span,
+                );
+                Ok(Assume::Order { expr, strict })
+            }
             Rel::Ne => {
                 if is_num(&rhs, 0) {
                     Ok(Assume::NonZero { expr: lhs })
@@ -959,7 +990,13 @@ impl<'t> LineParser<'t> {
         let msg = match &tok.kind {
             TokenKind::RParen | TokenKind::RBracket => format!("unmatched `{t}`"),
             TokenKind::Bar | TokenKind::DoubleBar => format!("unmatched `{t}`"),
-            TokenKind::Eq | TokenKind::Ne | TokenKind::Tilde => format!(
+            TokenKind::Eq
+            | TokenKind::Ne
+            | TokenKind::Tilde
+            | TokenKind::Lt
+            | TokenKind::Le
+            | TokenKind::Gt
+            | TokenKind::Ge => format!(
                 "unexpected `{t}`: a line holds one relation; start the next step on its own line"
             ),
             TokenKind::Comma => "unexpected `,`; commas separate entries inside `( )` and `[ ]` and substitutions after `with`".to_string(),

@@ -311,6 +311,17 @@ pub fn certify(
     strict: bool,
     max_degree: u32,
 ) -> XResult<Search> {
+    certify_at(ctx, f, hyps, strict, max_degree, 0)
+}
+
+fn certify_at(
+    ctx: &Ctx,
+    f: &Poly,
+    hyps: &[Hyp],
+    strict: bool,
+    max_degree: u32,
+    depth: u32,
+) -> XResult<Search> {
     let f = ctx.reduce(f)?;
     let mut hyps: Vec<Hyp> = hyps
         .iter()
@@ -403,6 +414,56 @@ pub fn certify(
     if let Some(c) = cheap(ctx, &f, &nonneg_vars) {
         if (!strict || c.strict) && identity_holds(ctx, &f, &c.parts)? {
             return Ok(Search::Proved(c));
+        }
+    }
+    // A product of known non-negative factors: `f = g · h` with `g` an assumption (or a
+    // product of two) and a certificate of `h ≥ 0`.
+    if depth < 2 {
+        let mut factors: Vec<(Poly, String, bool)> = Vec::new();
+        for (i, h) in hyps.iter().enumerate() {
+            if h.poly.as_constant().is_none() {
+                factors.push((h.poly.clone(), h.label.clone(), h.strict));
+            }
+            for k in hyps.iter().skip(i + 1) {
+                if h.poly.as_constant().is_none() && k.poly.as_constant().is_none() {
+                    factors.push((
+                        ctx.mul(&h.poly, &k.poly)?,
+                        format!("{}) · ({}", h.label, k.label),
+                        h.strict && k.strict,
+                    ));
+                }
+            }
+        }
+        for (g, label, gs) in factors {
+            if strict && !gs {
+                continue;
+            }
+            let Some(h) = f.try_div_exact(&g)? else {
+                continue;
+            };
+            if let Search::Proved(c) = certify_at(ctx, &h, &hyps, strict, max_degree, depth + 1)? {
+                let mut parts = Vec::new();
+                for p in c.parts {
+                    let mult = ctx.mul(&p.mult, &g)?;
+                    let label = if p.label.is_empty() {
+                        label.clone()
+                    } else {
+                        format!("{}) · ({label}", p.label)
+                    };
+                    parts.push(Part {
+                        mult,
+                        label,
+                        squares: p.squares,
+                    });
+                }
+                if identity_holds(ctx, &f, &parts)? {
+                    return Ok(Search::Proved(Certificate {
+                        parts,
+                        strict: c.strict && gs,
+                        degree: c.degree,
+                    }));
+                }
+            }
         }
     }
     let vars: Vec<Var> = vars.into_iter().collect();
