@@ -338,6 +338,9 @@ fn statements() {
             StmtKind::Assume(Assume::Subst(s)) => format!("subst {} {}", s.target.name, s.value),
             StmtKind::Assume(Assume::Unit { arg }) => format!("unit {arg}"),
             StmtKind::Assume(Assume::NonZero { expr }) => format!("nonzero {expr}"),
+            StmtKind::Assume(Assume::Order { expr, strict }) => {
+                format!("order {expr} {}", if *strict { ">" } else { "≥" })
+            }
             StmtKind::Claim(_) => "claim".to_string(),
             StmtKind::Show(e) => format!("show {e}"),
         })
