@@ -661,6 +661,9 @@ impl Checker<'_> {
                 }
             }
         }
+        // Signs that the order assumptions decide (`√(x²) = x` under `x ≥ 0`) are fixed.
+        let fixed = self.decided_signs(&signs);
+        signs.retain(|v| !fixed.iter().any(|(w, _)| w == v));
         if signs.len() > 10 {
             return Err("too many unknown signs in one step".into());
         }
@@ -688,6 +691,7 @@ impl Checker<'_> {
                 .iter()
                 .enumerate()
                 .map(|(i, v)| (*v, if mask >> i & 1 == 1 { -1 } else { 1 }))
+                .chain(fixed.iter().cloned())
                 .collect();
             let eq = zero_under(&diffs, &asg)?;
             let ok = match rel {

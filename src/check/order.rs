@@ -7,7 +7,7 @@ use super::fmt::show_components;
 use super::trace::*;
 use crate::exact::ex::{with_ctx, Ex};
 use crate::exact::point::Point;
-use crate::exact::poly::Poly;
+use crate::exact::poly::{Poly, Var};
 use crate::lang::ast::{Expr, Rel, Stmt};
 use crate::lang::eval::{kind_name, ErrorKind, EvalError, Value};
 use crate::order::sos::{certify, Hyp, Search};
@@ -304,5 +304,43 @@ impl Checker<'_> {
         );
         tr.float = self.float_at(lhs_e, rhs_e, &nonzero, "sample", rel);
         tr
+    }
+
+    /// The unknown signs among `signs` that the order assumptions in force decide: `σ = 1`
+    /// where a certificate shows its root non-negative, `σ = -1` where non-positive.
+    pub(super) fn decided_signs(&self, signs: &[Var]) -> Vec<(Var, i64)> {
+        if self.sec.order.is_empty() {
+            return Vec::new();
+        }
+        let ctx = self.sec.ctx.clone();
+        let hyps = self.sec.order.clone();
+        let mut out = Vec::new();
+        for &v in signs {
+            let Some((r, d)) = ctx.sign_root(v) else {
+                continue;
+            };
+            let p = match d {
+                Some(d) => match ctx.mul(&r, &d) {
+                    Ok(p) => p,
+                    Err(_) => continue,
+                },
+                None => r,
+            };
+            if !ctx.signs_in(&p).is_empty() {
+                continue;
+            }
+            let proves = |q: &Poly| {
+                matches!(
+                    with_ctx(&ctx, || certify(&ctx, q, &hyps, false, MAX_CERT_DEGREE)),
+                    Ok(Search::Proved(_))
+                )
+            };
+            if proves(&p) {
+                out.push((v, 1));
+            } else if proves(&p.neg()) {
+                out.push((v, -1));
+            }
+        }
+        out
     }
 }
