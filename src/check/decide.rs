@@ -124,6 +124,12 @@ impl Checker<'_> {
         rel: Rel,
         line: usize,
     ) -> StepTrace {
+        if rel.is_order() {
+            return self.decide_order(lhs_e, rhs_e, rel, line);
+        }
+        if let Some(tr) = self.order_contradiction(lhs_e, rhs_e, rel, line) {
+            return tr;
+        }
         let ctx = self.sec.ctx.clone();
         let used = ctx.work_used();
         let start = used.max(WORK_LIMIT.saturating_sub(FIRST_TRY_WORK));
@@ -254,7 +260,8 @@ impl Checker<'_> {
                         .into(),
                 ),
                 Rel::Sim => (Verdict::Refuted, "not equal up to sign: the sides differ at the witness point, also after negating one (found before expanding them)".into()),
-                Rel::Eq => (
+                // Order relations are decided in `check/order.rs` and never reach here.
+                Rel::Eq | Rel::Lt | Rel::Le | Rel::Gt | Rel::Ge => (
                     Verdict::Refuted,
                     "the two sides differ at the witness point (found before expanding them)"
                         .into(),
@@ -704,6 +711,9 @@ impl Checker<'_> {
                 }
             }
         }
+        // Signs that the order assumptions decide (`√(x²) = x` under `x ≥ 0`) are fixed.
+        let fixed = self.decided_signs(&signs);
+        signs.retain(|v| !fixed.iter().any(|(w, _)| w == v));
         if signs.len() > 10 {
             return Err("too many unknown signs in one step".into());
         }
@@ -731,6 +741,7 @@ impl Checker<'_> {
                 .iter()
                 .enumerate()
                 .map(|(i, v)| (*v, if mask >> i & 1 == 1 { -1 } else { 1 }))
+                .chain(fixed.iter().cloned())
                 .collect();
             let eq = zero_under(&diffs, &asg)?;
             let ok = match rel {

@@ -6,6 +6,7 @@ mod convention;
 mod decide;
 mod fmt;
 mod hints;
+mod order;
 pub mod trace;
 mod warnings;
 mod witness;

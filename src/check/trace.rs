@@ -298,6 +298,8 @@ pub enum AssumeKind {
     Subst,
     /// `e ≠ 0`.
     NonZero,
+    /// `A ≥ B`, `A > B`, `A ≤ B`, `A < B`.
+    Order,
 }
 
 impl Context {
@@ -320,6 +322,7 @@ impl Context {
                     Assume::Unit { .. } => AssumeKind::Unit,
                     Assume::Subst(_) => AssumeKind::Subst,
                     Assume::NonZero { .. } => AssumeKind::NonZero,
+                    Assume::Order { .. } => AssumeKind::Order,
                 };
                 let whole = text(st.span);
                 let condition = whole.strip_prefix("assume").unwrap_or(whole).trim();

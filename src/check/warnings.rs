@@ -148,6 +148,7 @@ fn assumed_names(a: &Assume) -> Vec<String> {
         Assume::Subst(s) => names.push(s.target.name.clone()),
         Assume::Unit { arg } => collect_names(arg, &mut names),
         Assume::NonZero { expr } => collect_names(expr, &mut names),
+        Assume::Order { expr, .. } => collect_names(expr, &mut names),
     }
     names
 }

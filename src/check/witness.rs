@@ -45,7 +45,7 @@ impl Checker<'_> {
                 let v = with_ctx(ctx, || pt.eval(&Ex::poly(ctx, c.clone())));
                 v.zero_status() == Some(false)
             });
-            if ok_conds && accept(&pt) {
+            if ok_conds && self.order_holds_at(&pt) && accept(&pt) {
                 return Some(pt);
             }
         }
@@ -253,7 +253,7 @@ impl Checker<'_> {
 }
 
 /// The angles whose cosine or sine a point shows, as angles in degrees: `("α", "-134.76°…")`.
-fn angles_of(pt: &Point, shown: &[(String, String)]) -> Vec<(String, String)> {
+pub(super) fn angles_of(pt: &Point, shown: &[(String, String)]) -> Vec<(String, String)> {
     let mut out: Vec<(String, String)> = Vec::new();
     for (key, _) in shown {
         let Some(rest) = key.strip_prefix("cos").or_else(|| key.strip_prefix("sin")) else {

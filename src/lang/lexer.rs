@@ -105,6 +105,14 @@ pub enum TokenKind {
     Ne,
     /// `~`.
     Tilde,
+    /// `<`.
+    Lt,
+    /// `≤` or `<=`.
+    Le,
+    /// `>`.
+    Gt,
+    /// `≥` or `>=`.
+    Ge,
     /// `,`.
     Comma,
     /// `:`.
@@ -352,13 +360,26 @@ impl Lexer<'_> {
             '{' | '}' => T::Error(format!(
                 "unexpected `{c}`; write a vector as `[a, b, c]` and group with `( )`"
             )),
+            '≤' => T::Le,
+            '≥' => T::Ge,
+            '<' | '>' => {
+                if self.peek() == Some('=') {
+                    self.bump();
+                    if c == '<' {
+                        T::Le
+                    } else {
+                        T::Ge
+                    }
+                } else if c == '<' {
+                    T::Lt
+                } else {
+                    T::Gt
+                }
+            }
             '≈' => T::Error(
                 "`≈` is not a relation; write `=` for an exact identity or `~` for equality up to sign"
                     .into(),
             ),
-            '<' | '>' | '≤' | '≥' => T::Error(format!(
-                "`{c}` is not a relation; the relations are `=`, `≠` and `~`"
-            )),
             ';' => T::Error("unexpected `;`; a statement ends at the end of its line".into()),
             '_' => T::Error("unexpected `_`; a name starts with a letter".into()),
             '.' if self.peek().is_some_and(|c| c.is_ascii_digit()) => {

@@ -21,6 +21,10 @@ pub(super) fn rel_of(kind: &TokenKind) -> Option<Rel> {
         TokenKind::Eq => Some(Rel::Eq),
         TokenKind::Ne => Some(Rel::Ne),
         TokenKind::Tilde => Some(Rel::Sim),
+        TokenKind::Lt => Some(Rel::Lt),
+        TokenKind::Le => Some(Rel::Le),
+        TokenKind::Gt => Some(Rel::Gt),
+        TokenKind::Ge => Some(Rel::Ge),
         _ => None,
     }
 }

@@ -78,7 +78,14 @@ impl FileParser<'_> {
         // A line that starts with `==` is a misspelt step line, so it stays in the chain.
         let chain_line = matches!(
             first_kind,
-            TokenKind::Eq | TokenKind::Ne | TokenKind::Tilde | TokenKind::Keyword(Keyword::With)
+            TokenKind::Eq
+                | TokenKind::Ne
+                | TokenKind::Tilde
+                | TokenKind::Lt
+                | TokenKind::Le
+                | TokenKind::Gt
+                | TokenKind::Ge
+                | TokenKind::Keyword(Keyword::With)
         ) || (matches!(first_kind, TokenKind::Error(_))
             && self.src.get(first_span.start..first_span.end) == Some("=="));
         let is_claim = first_kind == TokenKind::Keyword(Keyword::Claim);
@@ -367,14 +374,14 @@ impl LineParser<'_> {
         let lhs = self.expr()?;
         let Some(rel_tok) = self.peek() else {
             return Err(self.error_here(
-                "expected `=` or `≠`: an assumption is `SYM = EXPR`, `|x| = 1` or `EXPR ≠ 0`",
+                "expected a relation: an assumption is `SYM = EXPR`, `|x| = 1`, `EXPR ≠ 0` or `A ≥ B`",
             ));
         };
         let rel = match rel_of(&rel_tok.kind) {
             Some(Rel::Sim) => {
                 return Err(Diagnostic::new(
                     rel_tok.span,
-                    "an assumption uses `=` or `≠`, not `~`",
+                    "an assumption uses `=`, `≠`, `<`, `≤`, `>` or `≥`, not `~`",
                 ))
             }
             Some(rel) => rel,
@@ -391,6 +398,26 @@ impl LineParser<'_> {
         let span = lhs.span.to(rhs.span);
         let is_num = |e: &Expr, v: i64| matches!(&e.kind, ExprKind::Number(n) if *n == BigRational::from_integer(v.into()));
         match rel {
+            Rel::Lt | Rel::Le | Rel::Gt | Rel::Ge => {
+                let (pos, neg) = if matches!(rel, Rel::Gt | Rel::Ge) {
+                    (lhs, rhs)
+                } else {
+                    (rhs, lhs)
+                };
+                let strict = matches!(rel, Rel::Lt | Rel::Gt);
+                if is_num(&neg, 0) {
+                    return Ok(Assume::Order { expr: pos, strict });
+                }
+                let expr = Expr::new(
+                    ExprKind::Binary {
+                        op: BinOp::Sub,
+                        lhs: boxed(pos),
+                        rhs: boxed(neg),
+                    },
+                    span,
+                );
+                Ok(Assume::Order { expr, strict })
+            }
             Rel::Ne => {
                 if is_num(&rhs, 0) {
                     Ok(Assume::NonZero { expr: lhs })
@@ -588,7 +615,13 @@ impl LineParser<'_> {
         let msg = match &tok.kind {
             TokenKind::RParen | TokenKind::RBracket => format!("unmatched `{t}`"),
             TokenKind::Bar | TokenKind::DoubleBar => format!("unmatched `{t}`"),
-            TokenKind::Eq | TokenKind::Ne | TokenKind::Tilde => format!(
+            TokenKind::Eq
+            | TokenKind::Ne
+            | TokenKind::Tilde
+            | TokenKind::Lt
+            | TokenKind::Le
+            | TokenKind::Gt
+            | TokenKind::Ge => format!(
                 "unexpected `{t}`: a line holds one relation; start the next step on its own line"
             ),
             TokenKind::Comma => "unexpected `,`; commas separate entries inside `( )` and `[ ]` and substitutions after `with`".to_string(),
