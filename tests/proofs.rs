@@ -58,9 +58,10 @@ fn every_lecture_proof_checks() {
 fn the_lecture_has_its_errata() {
     // The slides' mistakes that the checker confirms, by file: three transposed Euler
     // matrices and their product, the 2π periodicity, the vector-part variable, and the
-    // slips of the q p q* proof.
+    // slips of the q p q* proof; and in the first part one more, the lecture's point about
+    // the order of rotation stated as the slip a student makes (with the detector's hint).
     let expect = [
-        ("proofs/01-euler-transforms.md", 4),
+        ("proofs/01-euler-transforms.md", 5),
         ("proofs/04-quaternion-basis-and-hamilton-product.md", 1),
         ("proofs/05-conjugate.md", 1),
         ("proofs/08-qpq-rotation.md", 4),
@@ -75,7 +76,8 @@ fn the_lecture_has_its_errata() {
 #[test]
 fn the_whole_lecture_is_literate_and_complete() {
     // The lecture is written as literate documents only, and together they keep every check
-    // of the lecture: at least 201 verified steps and exactly the 10 errata above.
+    // of the lecture: at least 201 verified steps and exactly the 11 errata above (the
+    // slides' 10 and the order of rotation).
     let mut docs = Vec::new();
     for entry in std::fs::read_dir("proofs").expect("proofs/ is readable") {
         let path = entry.expect("a directory entry").path();
@@ -104,5 +106,5 @@ fn the_whole_lecture_is_literate_and_complete() {
         "{}",
         count(Verdict::Verified)
     );
-    assert_eq!(count(Verdict::Erratum), 10);
+    assert_eq!(count(Verdict::Erratum), 11);
 }

@@ -472,7 +472,14 @@ impl Checker<'_> {
                 tr.verdict = Verdict::Refuted;
                 tr.message = "the two sides are identically equal".into();
                 if sides_for_float.is_some() {
-                    tr.float = self.float_at(lhs_e, rhs_e, &nonzero, "sample", rel);
+                    tr.float = self.float_at(
+                        lhs_e,
+                        rhs_e,
+                        &nonzero,
+                        "sample",
+                        rel,
+                        sides_for_float.as_ref(),
+                    );
                 }
             }
             (Rel::Ne, Some((label, sides, signs))) => {
@@ -499,7 +506,14 @@ impl Checker<'_> {
                     _ => "identically equal".into(),
                 };
                 if sides_for_float.is_some() {
-                    tr.float = self.float_at(lhs_e, rhs_e, &nonzero, "sample", rel);
+                    tr.float = self.float_at(
+                        lhs_e,
+                        rhs_e,
+                        &nonzero,
+                        "sample",
+                        rel,
+                        sides_for_float.as_ref(),
+                    );
                 }
             }
             (_, Some((label, sides, signs))) => {

@@ -76,6 +76,9 @@ pub struct FloatEval {
     /// The largest absolute difference of components (for `~`, the smaller of `lhs - rhs`
     /// and `lhs + rhs`).
     pub diff: f64,
+    /// The exact point the sides were evaluated at, for a sample point (a witness point is
+    /// the step's witness): the coordinates the step's values depend on, as `(name, value)`.
+    pub point: Vec<(String, String)>,
 }
 
 /// The step a hint rewrites the refuted one into, which the checker found to hold: `lhs = rhs`,

@@ -194,9 +194,17 @@ impl Checker<'_> {
         nonzero: &[Poly],
         at: &str,
         rel: Rel,
+        sides: Option<&Sides>,
     ) -> Option<FloatEval> {
         let pt = self.good_point(&[], nonzero, 0, &|_| true)?;
-        self.float_at_point(lhs_e, rhs_e, &pt, at, rel)
+        let mut f = self.float_at_point(lhs_e, rhs_e, &pt, at, rel)?;
+        // The point behind the numbers: the coordinates the exact sides depend on (all the
+        // point's coordinates when the sides are not at hand).
+        f.point = match sides {
+            Some(s) => self.relevant_point(&pt, s),
+            None => pt.shown.clone(),
+        };
+        Some(f)
     }
 
     pub(super) fn float_at_point(
@@ -248,6 +256,7 @@ impl Checker<'_> {
             lhs: show_components(&x.iter().map(|v| fmt_f64(*v)).collect::<Vec<_>>(), shape),
             rhs: show_components(&y.iter().map(|v| fmt_f64(*v)).collect::<Vec<_>>(), shape),
             diff,
+            point: Vec::new(),
         })
     }
 }

@@ -62,10 +62,17 @@ fn file(f: &FileTrace) -> Value {
                     m.insert("recovery".into(), json!(r));
                 }
                 if let Some(fl) = &s.float {
-                    m.insert(
-                        "f64".into(),
-                        json!({"at": fl.at, "lhs": fl.lhs, "rhs": fl.rhs, "diff": fl.diff}),
-                    );
+                    let mut fj =
+                        json!({"at": fl.at, "lhs": fl.lhs, "rhs": fl.rhs, "diff": fl.diff});
+                    if let (Some(o), false) = (fj.as_object_mut(), fl.point.is_empty()) {
+                        let point: serde_json::Map<String, Value> = fl
+                            .point
+                            .iter()
+                            .map(|(k, v)| (k.clone(), json!(v)))
+                            .collect();
+                        o.insert("point".into(), json!(point));
+                    }
+                    m.insert("f64".into(), fj);
                 }
                 if let Some(d) = &s.diagnostic {
                     m.insert("diagnostic".into(), json!(d));

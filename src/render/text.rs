@@ -135,6 +135,10 @@ fn step(out: &mut String, s: &StepTrace) {
             f.rhs,
             fmt_diff(f.diff)
         );
+        if !f.point.is_empty() {
+            let pt: Vec<String> = f.point.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+            let _ = writeln!(out, "     |       at {}", pt.join(", "));
+        }
     }
     if let Some(d) = &s.diagnostic {
         for l in d.trim_end().lines() {
