@@ -1,7 +1,6 @@
 //! Exercise sheets: snapshots of one sheet in each format, determinism, the topics, and an
 //! independent exact re-check of every answer in the key.
 
-#[allow(dead_code)] // `rel` is for the tests that check files.
 mod common;
 
 use quatlab::check::{check_source, Verdict};
