@@ -471,15 +471,8 @@ impl Checker<'_> {
             (Rel::Ne, None) => {
                 tr.verdict = Verdict::Refuted;
                 tr.message = "the two sides are identically equal".into();
-                if sides_for_float.is_some() {
-                    tr.float = self.float_at(
-                        lhs_e,
-                        rhs_e,
-                        &nonzero,
-                        "sample",
-                        rel,
-                        sides_for_float.as_ref(),
-                    );
+                if let Some(s) = &sides_for_float {
+                    tr.float = self.float_at(lhs_e, rhs_e, &nonzero, "sample", rel, Some(s));
                 }
             }
             (Rel::Ne, Some((label, sides, signs))) => {
@@ -505,15 +498,8 @@ impl Checker<'_> {
                     Rel::Sim => "equal up to sign, identically".into(),
                     _ => "identically equal".into(),
                 };
-                if sides_for_float.is_some() {
-                    tr.float = self.float_at(
-                        lhs_e,
-                        rhs_e,
-                        &nonzero,
-                        "sample",
-                        rel,
-                        sides_for_float.as_ref(),
-                    );
+                if let Some(s) = &sides_for_float {
+                    tr.float = self.float_at(lhs_e, rhs_e, &nonzero, "sample", rel, Some(s));
                 }
             }
             (_, Some((label, sides, signs))) => {

@@ -461,26 +461,17 @@ fn subsets(n: usize, k: usize) -> Vec<Vec<usize>> {
     out
 }
 
-/// The determinant of the submatrix of `m` on `rows` × `cols`, by expansion along the first row.
-fn minor(m: &Mat<Ex>, rows: &[usize], cols: &[usize]) -> Ex {
-    let entry = |r: usize, c: usize| m.get(r + 1, c + 1).cloned().unwrap_or_else(Ex::zero);
-    match (rows.split_first(), cols.len()) {
-        (None, _) => Ex::one(),
-        (Some((&r, _)), 1) => entry(r, cols[0]),
-        (Some((&r, rest)), _) => {
-            let mut acc = Ex::zero();
-            for (j, &c) in cols.iter().enumerate() {
-                let a = entry(r, c);
-                if a.num().is_some_and(crate::exact::poly::Poly::is_zero) {
-                    continue;
-                }
-                let others: Vec<usize> = cols.iter().copied().filter(|&x| x != c).collect();
-                let t = a * minor(m, rest, &others);
-                acc = if j % 2 == 0 { acc + t } else { acc - t };
-            }
-            acc
-        }
-    }
+/// The determinant of the submatrix of `m` on `rows` × `cols` (0-based), by [`Mat::det`].
+fn minor(m: &Mat<Ex>, rows: &[usize], cols: &[usize]) -> Option<Ex> {
+    let sub: Vec<Vec<Ex>> = rows
+        .iter()
+        .map(|&r| {
+            cols.iter()
+                .map(|&c| m.get(r + 1, c + 1).cloned().unwrap_or_else(Ex::zero))
+                .collect()
+        })
+        .collect();
+    Mat::from_rows(sub).and_then(|s| s.det()).ok()
 }
 
 /// The exact condition under which a matrix of generic rank `rank` has that rank (`None` when
@@ -499,7 +490,7 @@ fn minor_condition(m: &Mat<Ex>, rank: usize) -> Option<Vec<crate::exact::poly::P
     let mut nonzero = Vec::new();
     for r in &rs {
         for c in &cs {
-            let d = minor(m, r, c);
+            let d = minor(m, r, c)?;
             match d.zero_decision() {
                 Ok(ZeroDecision::Zero) => {}
                 Ok(ZeroDecision::NonZero) => {
