@@ -12,6 +12,8 @@
 //! Without chromium the test is skipped with a message, and fails when `CI=true`, where
 //! `.ci/run` installs it.
 
+mod common;
+
 use quatlab::check::check_paths;
 use quatlab::handout::{render, Format, Handout, Options};
 use std::path::{Path, PathBuf};
@@ -75,37 +77,6 @@ fn literate() -> String {
         "the literate example checks"
     );
     render(&h, Format::Html)
-}
-
-/// The path of an executable on `PATH`.
-fn which(name: &str) -> Option<PathBuf> {
-    let path = std::env::var_os("PATH")?;
-    std::env::split_paths(&path)
-        .map(|d| d.join(name))
-        .find(|p| p.is_file())
-}
-
-/// The tool, or `None` after printing why the test is skipped; in CI a missing tool fails.
-fn require(names: &[&str], package: &str) -> Option<PathBuf> {
-    if let Some(p) = names.iter().find_map(|n| which(n)) {
-        return Some(p);
-    }
-    let msg = format!(
-        "{} is not installed (Debian: apt-get install -y {package})",
-        names.join(" / ")
-    );
-    if std::env::var("CI").is_ok_and(|v| v == "true") {
-        panic!("{msg}; .ci/run must install it");
-    }
-    eprintln!("SKIP: {msg}");
-    None
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap_or_else(|e| panic!("cannot create {}: {e}", d.display()));
-    d
 }
 
 /// The measuring script, added to the `<head>` of a copy of the handout. Once the page and its
@@ -235,7 +206,7 @@ fn fonts_without_math(dir: &Path) -> PathBuf {
     )
     .unwrap_or_else(|e| panic!("{e}"));
     // When fontconfig's tools are installed, confirm that this configuration lists no math font.
-    if let Some(fc) = which("fc-list") {
+    if let Some(fc) = common::which("fc-list") {
         let out = Command::new(fc)
             .args([":", "family"])
             .env("FONTCONFIG_FILE", &conf)
@@ -280,21 +251,12 @@ fn measure(
         ],
     );
     let dom = String::from_utf8_lossy(&out.stdout);
-    let json = dom
-        .split_once("<pre id=\"quatlab-probe\">")
-        .and_then(|(_, rest)| rest.split_once("</pre>"))
-        .map(|(j, _)| {
-            j.replace("&lt;", "<")
-                .replace("&gt;", ">")
-                .replace("&quot;", "\"")
-                .replace("&amp;", "&")
-        })
-        .unwrap_or_else(|| {
-            panic!(
-                "{name}: the probe did not run: {}",
-                String::from_utf8_lossy(&out.stderr)
-            )
-        });
+    let json = common::probe_json(&dom).unwrap_or_else(|| {
+        panic!(
+            "{name}: the probe did not run: {}",
+            String::from_utf8_lossy(&out.stderr)
+        )
+    });
     let v: serde_json::Value =
         serde_json::from_str(&json).unwrap_or_else(|e| panic!("{name}: {e}: {json}"));
     println!(
@@ -387,10 +349,10 @@ fn assert_typeset(name: &str, v: &serde_json::Value, min_matrices: u64) {
 
 #[test]
 fn handouts_are_typeset_like_a_textbook_in_chromium() {
-    let Some(bin) = require(&["chromium", "chromium-browser"], "chromium") else {
+    let Some(bin) = common::require(&["chromium", "chromium-browser"], "chromium") else {
         return;
     };
-    let d = scratch("browser");
+    let d = common::scratch("browser");
     let no_math = fonts_without_math(&tempdir(&d, "fontconfig"));
     let editions = [("lecture", lecture(), 40), ("literate", literate(), 4)];
     for (name, html, min_matrices) in &editions {

@@ -59,14 +59,16 @@ macro_rules! snap {
 
 const PROOF: &str = "tests/data/ok/unit-preserving-substitution.proof";
 const LITERATE: &str = "tests/data/ok/literate-unit-matrix.md";
+/// Every handout format with the name its snapshots carry.
+const FORMATS: [(Format, &str); 3] = [
+    (Format::Html, "html"),
+    (Format::Md, "md"),
+    (Format::Tex, "tex"),
+];
 
 #[test]
 fn proof_handout_student() {
-    for (f, name) in [
-        (Format::Html, "html"),
-        (Format::Md, "md"),
-        (Format::Tex, "tex"),
-    ] {
+    for (f, name) in FORMATS {
         snap!(
             format!("handout_proof_student_{name}"),
             handout_of(PROOF, f, Edition::Student)
@@ -76,11 +78,7 @@ fn proof_handout_student() {
 
 #[test]
 fn proof_handout_instructor() {
-    for (f, name) in [
-        (Format::Html, "html"),
-        (Format::Md, "md"),
-        (Format::Tex, "tex"),
-    ] {
+    for (f, name) in FORMATS {
         snap!(
             format!("handout_proof_instructor_{name}"),
             handout_of(PROOF, f, Edition::Instructor)
@@ -90,11 +88,7 @@ fn proof_handout_instructor() {
 
 #[test]
 fn literate_handout_student() {
-    for (f, name) in [
-        (Format::Html, "html"),
-        (Format::Md, "md"),
-        (Format::Tex, "tex"),
-    ] {
+    for (f, name) in FORMATS {
         snap!(
             format!("handout_literate_student_{name}"),
             literate_of(LITERATE, f, Edition::Student)
@@ -104,11 +98,7 @@ fn literate_handout_student() {
 
 #[test]
 fn literate_handout_instructor() {
-    for (f, name) in [
-        (Format::Html, "html"),
-        (Format::Md, "md"),
-        (Format::Tex, "tex"),
-    ] {
+    for (f, name) in FORMATS {
         snap!(
             format!("handout_literate_instructor_{name}"),
             literate_of(LITERATE, f, Edition::Instructor)
@@ -348,27 +338,12 @@ fn figures_in_markdown_are_base64_as_in_the_rfc() {
 // ---------------------------------------------------------------------------------------------
 // The command line.
 
-fn quatlab(args: &[&str], dir: &Path) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_quatlab"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap_or_else(|e| panic!("cannot run quatlab: {e}"))
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap_or_else(|e| panic!("cannot create {}: {e}", d.display()));
-    d
-}
-
 #[test]
 fn the_cli_writes_atomically_and_never_over_a_directory_or_a_proof() {
-    let d = scratch("cli-atomic");
+    let d = common::scratch("cli-atomic");
     let proofs = root().join("proofs");
     let proofs = proofs.to_string_lossy();
-    let out = quatlab(&["handout", &proofs, "-o", "lecture.html"], &d);
+    let out = common::quatlab(&["handout", &proofs, "-o", "lecture.html"], &d);
     assert!(
         out.status.success(),
         "{}",
@@ -379,12 +354,12 @@ fn the_cli_writes_atomically_and_never_over_a_directory_or_a_proof() {
 
     // A directory is refused, and so is a proof file, which is left as it was.
     std::fs::create_dir_all(d.join("out.html")).ok();
-    let out = quatlab(&["handout", &proofs, "-o", "out.html"], &d);
+    let out = common::quatlab(&["handout", &proofs, "-o", "out.html"], &d);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("is a directory"));
     let proof = d.join("copy.proof");
     std::fs::write(&proof, "claim 1 = 1\n").ok();
-    let out = quatlab(&["handout", "copy.proof", "-o", "copy.proof"], &d);
+    let out = common::quatlab(&["handout", "copy.proof", "-o", "copy.proof"], &d);
     assert_eq!(out.status.code(), Some(2));
     assert_eq!(
         std::fs::read_to_string(&proof).ok().as_deref(),
@@ -392,7 +367,7 @@ fn the_cli_writes_atomically_and_never_over_a_directory_or_a_proof() {
     );
 
     // A write that fails (the directory does not exist) leaves nothing behind.
-    let out = quatlab(
+    let out = common::quatlab(
         &["exercises", "--seed", "1", "-o", "missing/sheet.html"],
         &d,
     );
@@ -408,32 +383,32 @@ fn the_cli_writes_atomically_and_never_over_a_directory_or_a_proof() {
     );
 
     // Without -o the document goes to standard output.
-    let out = quatlab(&["handout", "copy.proof", "--format", "md"], &d);
+    let out = common::quatlab(&["handout", "copy.proof", "--format", "md"], &d);
     assert!(out.status.success());
     assert!(String::from_utf8_lossy(&out.stdout).contains("$$ = 1 $$"));
 }
 
 #[test]
 fn a_handout_with_failing_steps_is_not_written_unless_allowed() {
-    let d = scratch("cli-publishing");
+    let d = common::scratch("cli-publishing");
     std::fs::write(
         d.join("slip.proof"),
         "quaternion p, q\nclaim (p q)* = q* p*\nclaim (p q)* = p* q*\n",
     )
     .ok();
     // A refuted step: nothing is written, the failing step is listed, exit status 1.
-    let out = quatlab(&["handout", "slip.proof", "-o", "slip.html"], &d);
+    let out = common::quatlab(&["handout", "slip.proof", "-o", "slip.html"], &d);
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("nothing written"), "{err}");
     assert!(err.contains("slip.proof:3: refuted"), "{err}");
     assert!(!d.join("slip.html").exists());
     // Nor on standard output.
-    let out = quatlab(&["handout", "slip.proof", "--format", "md"], &d);
+    let out = common::quatlab(&["handout", "slip.proof", "--format", "md"], &d);
     assert_eq!(out.status.code(), Some(1));
     assert!(out.stdout.is_empty());
     // With --allow-failures the handout is written with the step marked, and exits 0.
-    let out = quatlab(
+    let out = common::quatlab(
         &[
             "handout",
             "slip.proof",
@@ -452,18 +427,18 @@ fn a_handout_with_failing_steps_is_not_written_unless_allowed() {
     assert!(written.contains("refuted"), "{written}");
     // A file with a syntax error is refused with exit status 2.
     std::fs::write(d.join("bad.proof"), "claim p * q = 1\n").ok();
-    let out = quatlab(&["handout", "bad.proof", "-o", "bad.html"], &d);
+    let out = common::quatlab(&["handout", "bad.proof", "-o", "bad.html"], &d);
     assert_eq!(out.status.code(), Some(2));
     assert!(!d.join("bad.html").exists());
 }
 
 #[test]
 fn the_cli_writes_either_edition_of_a_literate_document() {
-    let d = scratch("cli-editions");
+    let d = common::scratch("cli-editions");
     let md = std::fs::read_to_string(root().join(LITERATE)).unwrap_or_default();
     std::fs::write(d.join("notes.md"), &md).unwrap_or_else(|e| panic!("{e}"));
     let run = |edition: &str, out: &str| {
-        let o = quatlab(
+        let o = common::quatlab(
             &["handout", "notes.md", "--edition", edition, "-o", out],
             &d,
         );
@@ -486,42 +461,18 @@ fn the_cli_writes_either_edition_of_a_literate_document() {
     assert!(!student.contains("<details"));
     assert_eq!(instructor.matches("<details class=\"detail\">").count(), 4);
     // The default is the student edition; an unknown edition is a usage error.
-    let o = quatlab(&["handout", "notes.md", "-o", "default.html"], &d);
+    let o = common::quatlab(&["handout", "notes.md", "-o", "default.html"], &d);
     assert!(o.status.success());
     assert_eq!(
         std::fs::read_to_string(d.join("default.html")).unwrap_or_default(),
         student
     );
-    let o = quatlab(&["handout", "notes.md", "--edition", "teacher"], &d);
+    let o = common::quatlab(&["handout", "notes.md", "--edition", "teacher"], &d);
     assert_eq!(o.status.code(), Some(2));
 }
 
 // ---------------------------------------------------------------------------------------------
 // External tools.
-
-/// The path of an executable on `PATH`.
-fn which(name: &str) -> Option<PathBuf> {
-    let path = std::env::var_os("PATH")?;
-    std::env::split_paths(&path)
-        .map(|d| d.join(name))
-        .find(|p| p.is_file())
-}
-
-/// The tool, or `None` after printing why the test is skipped; in CI a missing tool fails.
-fn require(names: &[&str], package: &str) -> Option<PathBuf> {
-    if let Some(p) = names.iter().find_map(|n| which(n)) {
-        return Some(p);
-    }
-    let msg = format!(
-        "{} is not installed (Debian: apt-get install -y {package})",
-        names.join(" / ")
-    );
-    if std::env::var("CI").is_ok_and(|v| v == "true") {
-        panic!("{msg}; .ci/run must install it");
-    }
-    eprintln!("SKIP: {msg}");
-    None
-}
 
 /// A script, added only to the copy the browser test loads, that records errors and measures
 /// the MathML once the page has loaded.
@@ -563,10 +514,10 @@ fn chromium(bin: &Path, args: &[&str]) -> std::process::Output {
 
 #[test]
 fn the_lecture_handout_renders_in_a_headless_browser() {
-    let Some(bin) = require(&["chromium", "chromium-browser"], "chromium") else {
+    let Some(bin) = common::require(&["chromium", "chromium-browser"], "chromium") else {
         return;
     };
-    let d = scratch("browser");
+    let d = common::scratch("browser");
     let html = lecture(Format::Html);
     let page = d.join("lecture.html");
     std::fs::write(&page, &html).unwrap_or_else(|e| panic!("{e}"));
@@ -628,20 +579,12 @@ fn the_lecture_handout_renders_in_a_headless_browser() {
         ],
     );
     let dom = String::from_utf8_lossy(&out.stdout);
-    let json = dom
-        .split_once("<pre id=\"quatlab-probe\">")
-        .and_then(|(_, rest)| rest.split_once("</pre>"))
-        .map(|(j, _)| {
-            j.replace("&lt;", "<")
-                .replace("&gt;", ">")
-                .replace("&amp;", "&")
-        })
-        .unwrap_or_else(|| {
-            panic!(
-                "the probe did not run: {}",
-                String::from_utf8_lossy(&out.stderr)
-            )
-        });
+    let json = common::probe_json(&dom).unwrap_or_else(|| {
+        panic!(
+            "the probe did not run: {}",
+            String::from_utf8_lossy(&out.stderr)
+        )
+    });
     let v: serde_json::Value =
         serde_json::from_str(&json).unwrap_or_else(|e| panic!("{e}: {json}"));
     println!(
@@ -676,10 +619,10 @@ fn the_lecture_handout_renders_in_a_headless_browser() {
 
 #[test]
 fn the_instructor_detail_never_breaks_a_number_across_lines() {
-    let Some(bin) = require(&["chromium", "chromium-browser"], "chromium") else {
+    let Some(bin) = common::require(&["chromium", "chromium-browser"], "chromium") else {
         return;
     };
-    let d = scratch("browser-instructor");
+    let d = common::scratch("browser-instructor");
     // Every detail opened, in a narrow window, with a probe that counts the numbers laid out
     // on more than one line (an inline box that wraps has several client rectangles).
     let html = lecture_edition(Format::Html, Edition::Instructor).replace(
@@ -713,16 +656,12 @@ window.addEventListener('load', function () {
         ],
     );
     let dom = String::from_utf8_lossy(&out.stdout);
-    let json = dom
-        .split_once("<pre id=\"quatlab-probe\">")
-        .and_then(|(_, rest)| rest.split_once("</pre>"))
-        .map(|(j, _)| j.to_string())
-        .unwrap_or_else(|| {
-            panic!(
-                "the probe did not run: {}",
-                String::from_utf8_lossy(&out.stderr)
-            )
-        });
+    let json = common::probe_json(&dom).unwrap_or_else(|| {
+        panic!(
+            "the probe did not run: {}",
+            String::from_utf8_lossy(&out.stderr)
+        )
+    });
     let v: serde_json::Value =
         serde_json::from_str(&json).unwrap_or_else(|e| panic!("{e}: {json}"));
     println!("instructor probe: {v}");
@@ -763,13 +702,13 @@ fn pdflatex(bin: &Path, dir: &Path, name: &str, tex: &str) {
 
 #[test]
 fn the_latex_handout_and_sheet_compile_with_pdflatex() {
-    let Some(bin) = require(
+    let Some(bin) = common::require(
         &["pdflatex"],
         "texlive-latex-base texlive-latex-recommended texlive-fonts-recommended texlive-pictures",
     ) else {
         return;
     };
-    let d = scratch("pdflatex");
+    let d = common::scratch("pdflatex");
     // Both editions of the lecture, and a literate document with its prose (headings with
     // math, a table, quotes).
     pdflatex(&bin, &d, "lecture", &lecture(Format::Tex));

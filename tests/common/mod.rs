@@ -38,3 +38,40 @@ pub fn scratch(name: &str) -> PathBuf {
     std::fs::create_dir_all(&d).unwrap_or_else(|e| panic!("cannot create {}: {e}", d.display()));
     d
 }
+
+/// The path of an executable on `PATH`.
+pub fn which(name: &str) -> Option<PathBuf> {
+    let path = std::env::var_os("PATH")?;
+    std::env::split_paths(&path)
+        .map(|d| d.join(name))
+        .find(|p| p.is_file())
+}
+
+/// The tool, or `None` after printing why the test is skipped; in CI a missing tool fails.
+pub fn require(names: &[&str], package: &str) -> Option<PathBuf> {
+    if let Some(p) = names.iter().find_map(|n| which(n)) {
+        return Some(p);
+    }
+    let msg = format!(
+        "{} is not installed (Debian: apt-get install -y {package})",
+        names.join(" / ")
+    );
+    if std::env::var("CI").is_ok_and(|v| v == "true") {
+        panic!("{msg}; .ci/run must install it");
+    }
+    eprintln!("SKIP: {msg}");
+    None
+}
+
+/// The JSON a measuring script wrote into `<pre id="quatlab-probe">`, from the DOM that
+/// chromium's `--dump-dom` printed (its entities decoded), if the script ran.
+pub fn probe_json(dom: &str) -> Option<String> {
+    dom.split_once("<pre id=\"quatlab-probe\">")
+        .and_then(|(_, rest)| rest.split_once("</pre>"))
+        .map(|(j, _)| {
+            j.replace("&lt;", "<")
+                .replace("&gt;", ">")
+                .replace("&quot;", "\"")
+                .replace("&amp;", "&")
+        })
+}
