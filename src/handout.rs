@@ -48,20 +48,28 @@ fn write(d: &crate::doc::Document, format: Format) -> String {
 }
 
 /// Checks files and directories as `quatlab check` does and, for each literate document
-/// among them, parses its prose for the handout.
+/// among them, parses its prose for the handout; a plain proof file's full-line comments are
+/// its prose ([`Document::of_proof`]).
 pub fn check_documents(paths: &[PathBuf]) -> (Vec<FileTrace>, Vec<Option<Document>>) {
     let files = crate::check::check_paths(paths);
     let documents = files
         .iter()
         .map(|f| {
             let path = std::path::Path::new(&f.path);
-            if f.unreadable.is_some() || !crate::literate::is_markdown_path(path) {
+            if f.unreadable.is_some() {
                 return None;
             }
             let src = std::fs::read_to_string(path).ok()?;
-            Some(Document::parse(
-                src.strip_prefix('\u{feff}').unwrap_or(&src),
-            ))
+            let src = src.strip_prefix('\u{feff}').unwrap_or(&src);
+            if crate::literate::is_markdown_path(path) {
+                return Some(Document::parse(src));
+            }
+            // A plain proof file's comments are its prose.
+            let d = Document::of_proof(src);
+            d.blocks
+                .iter()
+                .any(|b| !matches!(b, crate::literate::Block::Proof(_)))
+                .then_some(d)
         })
         .collect();
     (files, documents)

@@ -870,6 +870,95 @@ impl Document {
         }
     }
 
+    /// The document a plain `.proof` file makes for a handout: its full-line comments as
+    /// prose, in their place, between proof blocks that hold the statements. A run of comment
+    /// lines is one paragraph (a comment line with no text, or a blank line, ends it); the
+    /// text after the `#` signs is CommonMark, so `$…$` is math as in Markdown prose. Comments
+    /// within a chain (before a step or `with` line) and at the end of a statement stay out of
+    /// the handout, and so do lines of only punctuation (`# ----`).
+    pub fn of_proof(src: &str) -> Document {
+        let lines: Vec<&str> = src.lines().collect();
+        let continues_chain = |from: usize| {
+            lines[from..]
+                .iter()
+                .map(|l| l.trim())
+                .find(|l| !l.is_empty() && !l.starts_with('#'))
+                .is_some_and(|l| {
+                    l.starts_with("with ")
+                        || ["=", "≠", "~", "≤", "<", "≥", ">", "!="]
+                            .iter()
+                            .any(|r| l.starts_with(r))
+                })
+        };
+        let mut blocks = Vec::new();
+        let mut para: Vec<&str> = Vec::new();
+        let mut para_line = 0;
+        let mut proof: Option<(usize, usize)> = None;
+        let flush_para = |para: &mut Vec<&str>, line: usize, blocks: &mut Vec<Block>| {
+            if para.is_empty() {
+                return;
+            }
+            let text = para.join("\n");
+            para.clear();
+            for b in Document::parse(&text).blocks {
+                blocks.push(match b {
+                    Block::Paragraph { content, .. } => Block::Paragraph { content, line },
+                    other => other,
+                });
+            }
+        };
+        let flush_proof = |proof: &mut Option<(usize, usize)>, blocks: &mut Vec<Block>| {
+            if let Some((a, b)) = proof.take() {
+                blocks.push(Block::Proof(ProofBlock {
+                    start_line: a,
+                    end_line: b,
+                    lines: a..b + 1,
+                    text: lines[a - 1..b].join("\n"),
+                }));
+            }
+        };
+        for (k, l) in lines.iter().enumerate() {
+            let n = k + 1;
+            let comment = l
+                .trim_start()
+                .strip_prefix('#')
+                .map(|t| t.trim_start_matches('#').trim());
+            match comment {
+                Some(t) if !continues_chain(k + 1) => {
+                    let text_like = t.chars().any(char::is_alphanumeric);
+                    if !text_like {
+                        flush_para(&mut para, para_line, &mut blocks);
+                        continue;
+                    }
+                    flush_proof(&mut proof, &mut blocks);
+                    if para.is_empty() {
+                        para_line = n;
+                    }
+                    para.push(t);
+                }
+                _ if l.trim().is_empty() => flush_para(&mut para, para_line, &mut blocks),
+                _ => {
+                    flush_para(&mut para, para_line, &mut blocks);
+                    proof = Some(proof.map_or((n, n), |(a, _)| (a, n)));
+                }
+            }
+        }
+        flush_para(&mut para, para_line, &mut blocks);
+        flush_proof(&mut proof, &mut blocks);
+        let proof_blocks = blocks
+            .iter()
+            .filter(|b| matches!(b, Block::Proof(_)))
+            .count();
+        Document {
+            proof: src.to_string(),
+            proof_blocks,
+            title: None,
+            source: None,
+            blocks,
+            errors: Vec::new(),
+        }
+    }
+
     /// Every `quatlab` block, in order (also those inside lists and block quotes).
     pub fn proof_blocks(&self) -> Vec<&ProofBlock> {
         let mut out = Vec::new();
@@ -886,6 +975,17 @@ impl Document {
         }
         out
     }
+}
+
+/// A one-line text of a plain proof file (a `title:`, a `section:`) as inline content: a text
+/// with `$…$` is read as CommonMark, so its math is typeset; any other text stays as it is.
+pub fn inline_markup(s: &str) -> Vec<Inline> {
+    if s.contains('$') {
+        if let [Block::Paragraph { content, .. }] = &Document::parse(s).blocks[..] {
+            return content.clone();
+        }
+    }
+    vec![Inline::Text(s.to_string())]
 }
 
 /// Puts each parsed formula into its [`Math`] node (matched by span).

@@ -6,16 +6,16 @@
 //! the fences do not stretch).
 //!
 //! The measuring script is added only to a copy of each handout; the handouts themselves have
-//! no scripts. Screenshots go to `target/tmp/browser/`; with `QUATLAB_UPDATE_SCREENSHOT=1` the
-//! lecture's also replaces `snapshots/browser-lecture-1000px.png`.
+//! no scripts. Screenshots of both editions of the lecture (student and instructor) and of the
+//! literate document go to `target/tmp/browser/`; with `QUATLAB_UPDATE_SCREENSHOT=1` the
+//! student edition's also replaces `snapshots/browser-lecture-1000px.png`.
 //!
 //! Without chromium the test is skipped with a message, and fails when `CI=true`, where
 //! `.ci/run` installs it.
 
 mod common;
 
-use quatlab::check::check_paths;
-use quatlab::handout::{render, Format, Handout, Options};
+use quatlab::handout::{check_documents, render, Edition, Format, Handout, Options};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -26,9 +26,14 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-fn lecture() -> String {
-    let files = check_paths(&[root().join("proofs")]);
-    render(&Handout::new(files, &Options::default()), Format::Html)
+/// The lecture's handout, with its literate prose, in one edition.
+fn lecture(edition: Edition) -> String {
+    let (files, documents) = check_documents(&[root().join("proofs")]);
+    let opts = Options {
+        edition,
+        ..Options::default()
+    };
+    render(&Handout::with_prose(files, documents, &opts), Format::Html)
 }
 
 /// A literate document of the kind a lecturer writes: prose with inline math, and proof blocks
@@ -354,7 +359,11 @@ fn handouts_are_typeset_like_a_textbook_in_chromium() {
     };
     let d = common::scratch("browser");
     let no_math = fonts_without_math(&tempdir(&d, "fontconfig"));
-    let editions = [("lecture", lecture(), 40), ("literate", literate(), 4)];
+    let editions = [
+        ("lecture", lecture(Edition::Student), 40),
+        ("lecture-instructor", lecture(Edition::Instructor), 40),
+        ("literate", literate(), 4),
+    ];
     for (name, html, min_matrices) in &editions {
         // With the machine's fonts, and with a fontconfig that offers no math font.
         let v = measure(&bin, &d, name, html, None);
@@ -372,7 +381,7 @@ fn handouts_are_typeset_like_a_textbook_in_chromium() {
 
     // The control: the same handout without the embedded font, on the machine with no math
     // font, has no math font to draw with; so the font measured above is the embedded one.
-    let (_, html, _) = &editions[1];
+    let (_, html, _) = &editions[2];
     let v = measure(
         &bin,
         &d,

@@ -739,3 +739,63 @@ fn the_latex_handout_and_sheet_compile_with_pdflatex() {
         &quatlab::handout::render_sheet(&sheet, Format::Tex),
     );
 }
+
+/// A plain proof file's full-line comments are its prose in the handout, in their place; a
+/// `$…$` in its title or a `section:` is typeset; comments inside a chain, at the end of a
+/// statement and rules of punctuation stay out.
+#[test]
+fn proof_file_comments_are_prose_and_titles_are_typeset() {
+    let d = common::scratch("handout-comments");
+    let path = d.join("comments.proof");
+    let src = "title: Conjugating by $q$\n\
+               section: Lengths under $R_z(α)$\n\
+               # We fix a unit quaternion: $|q| = 1$,\n\
+               # so *conjugation* preserves lengths.\n\
+               \n\
+               quaternion p, q\n\
+               assume |q| = 1   # a trailing remark\n\
+               # ------\n\
+               # The claim below is the point.\n\
+               claim |q p q*|² = |p|²\n\
+               claim q q*\n\
+               # inside the chain\n\
+               \x20 = 1\n";
+    std::fs::write(&path, src).unwrap_or_else(|e| panic!("{e}"));
+    let (files, docs) = check_documents(std::slice::from_ref(&path));
+    let s = quatlab::check::Summary::of(&files);
+    assert_eq!(
+        (s.verified, s.refuted, s.error),
+        (2, 0, 0),
+        "{:?}",
+        files[0].items
+    );
+    let h = Handout::with_prose(files, docs, &opts(Edition::Student));
+    let md = render(&h, Format::Md);
+    let first = md
+        .find("We fix a unit quaternion")
+        .unwrap_or_else(|| panic!("the first comment is prose:\n{md}"));
+    let second = md
+        .find("The claim below is the point.")
+        .unwrap_or_else(|| panic!("the second comment is prose:\n{md}"));
+    let claim = md
+        .find("**Claim:**")
+        .unwrap_or_else(|| panic!("a claim:\n{md}"));
+    assert!(first < second && second < claim, "in their places:\n{md}");
+    assert!(
+        md.contains("*conjugation*"),
+        "CommonMark in comments:\n{md}"
+    );
+    for absent in ["inside the chain", "trailing remark", "------"] {
+        assert!(!md.contains(absent), "{absent:?} stays out:\n{md}");
+    }
+    // Math in the section title and the title, typeset in every format.
+    assert!(md.contains("## Lengths under $R_{z}"), "{md}");
+    let tex = render(&h, Format::Tex);
+    assert!(tex.contains("Lengths under $R_{z}"), "{tex}");
+    let html = render(&h, Format::Html);
+    assert!(
+        html.contains("<title>Conjugating by q</title>"),
+        "plain text title"
+    );
+    assert!(!html.contains("$R_z"), "no dollars left in the HTML");
+}

@@ -282,11 +282,13 @@ pub fn handout(h: &Handout, edition: Edition) -> Document {
         sub.push_str(" Instructor edition: each step gives its source line, both sides evaluated in f64 and their difference, and for a refuted step the exact witness and residual.");
     }
     let heading = match (&h.documents[..], &h.files[..]) {
-        ([Some(d)], [f]) if f.title.as_deref() == Some(h.title.as_str()) => d
-            .title
-            .as_ref()
-            .map_or_else(|| vec![text(&h.title)], |t| prose_inlines(&t.content)),
-        _ => vec![text(&h.title)],
+        ([Some(d)], [f]) if f.title.as_deref() == Some(h.title.as_str()) => {
+            d.title.as_ref().map_or_else(
+                || prose_inlines(&literate::inline_markup(&h.title)),
+                |t| prose_inlines(&t.content),
+            )
+        }
+        _ => prose_inlines(&literate::inline_markup(&h.title)),
     };
     let mut blocks = Vec::new();
     if h.files.len() > 1 {
@@ -314,7 +316,7 @@ pub fn handout(h: &Handout, edition: Edition) -> Document {
         blocks.push(article(h, i, edition));
     }
     Document {
-        title: h.title.clone(),
+        title: literate::plain_text(&literate::inline_markup(&h.title)),
         heading,
         subtitle: vec![text(sub)],
         blocks,
@@ -327,7 +329,10 @@ fn file_heading(h: &Handout, i: usize) -> Vec<Inline> {
         Some(t) => prose_inlines(&t.content),
         None => {
             let f = &h.files[i];
-            vec![text(f.title.as_deref().unwrap_or(&f.path))]
+            match &f.title {
+                Some(t) => prose_inlines(&literate::inline_markup(t)),
+                None => vec![text(&f.path)],
+            }
         }
     }
 }
@@ -335,16 +340,20 @@ fn file_heading(h: &Handout, i: usize) -> Vec<Inline> {
 fn errata(h: &Handout) -> Block {
     let mut items = Vec::new();
     for e in &h.errata {
-        let f = &h.files[e.file];
-        let what = match h.files.len() {
-            1 => "Line".to_string(),
-            _ => format!("{}, line", f.title.as_deref().unwrap_or(&f.path)),
+        // The link names the file by its typeset heading (in a handout of several files).
+        let content = match h.files.len() {
+            1 => vec![text(format!("Line {}", e.step.line))],
+            _ => {
+                let mut c = file_heading(h, e.file);
+                c.push(text(format!(", line {}", e.step.line)));
+                c
+            }
         };
         let note = e.step.erratum.as_deref().unwrap_or(&e.step.message);
         let mut item = vec![
             Block::Para(vec![Inline::Link {
                 url: format!("#{}", anchor(e.file, e.step.line)),
-                content: vec![text(format!("{what} {}", e.step.line))],
+                content,
             }]),
             Block::Para(vec![text(sentence(note))]),
         ];
@@ -457,8 +466,17 @@ fn article(h: &Handout, i: usize, edition: Edition) -> Block {
     let fl = FileLayout {
         file: i,
         edition,
-        // In a literate document a `section:` sits under the prose headings around it.
-        section_level: if prose.is_some() { top + 1 } else { top },
+        // In a literate document a `section:` sits under the prose headings around it (a
+        // plain proof file's prose, its comments, has no headings).
+        section_level: if prose.is_some_and(|d| {
+            d.blocks
+                .iter()
+                .any(|b| matches!(b, literate::Block::Heading { .. }))
+        }) {
+            top + 1
+        } else {
+            top
+        },
         section_lines: f
             .context
             .iter()
@@ -629,7 +647,7 @@ impl FileLayout {
                             close(&mut out, &mut claim);
                             out.push(Block::Heading {
                                 level: self.section_level,
-                                content: vec![text(title)],
+                                content: prose_inlines(&literate::inline_markup(title)),
                             });
                         }
                         Item::Claim { expr, .. } => {
