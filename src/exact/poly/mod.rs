@@ -193,7 +193,7 @@ impl<'a> Term<'a> {
     }
 
     /// The packed exponent words.
-    pub fn words(&self) -> &'a [u64] {
+    pub(crate) fn words(&self) -> &'a [u64] {
         self.words
     }
 
@@ -221,7 +221,7 @@ impl<'a> Term<'a> {
 }
 
 /// Packs an exponent list into words.
-pub fn pack(vars: &[(Var, u32)]) -> Result<Vec<u64>, PolyError> {
+pub(crate) fn pack(vars: &[(Var, u32)]) -> Result<Vec<u64>, PolyError> {
     let nw = vars
         .iter()
         .filter(|(_, e)| *e > 0)
@@ -371,7 +371,7 @@ impl Poly {
     }
 
     /// The bytes the terms take, at least (not counting big coefficients).
-    pub fn approx_bytes(&self) -> usize {
+    pub(crate) fn approx_bytes(&self) -> usize {
         term_bytes(self.len(), self.nw)
     }
 

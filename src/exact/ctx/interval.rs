@@ -1,0 +1,207 @@
+//! Signs of numbers in the tower by interval arithmetic, and correctly rounded `f64` values.
+
+use super::*;
+
+impl Ctx {
+    /// The sign (-1, 0, 1) of a number in the tower.
+    pub fn sign(&self, x: &Poly) -> XResult<i32> {
+        if let Some(c) = x.as_constant() {
+            return Ok(c.signum());
+        }
+        if !self.is_numeric(x) {
+            return Err(ExactError::Other(
+                "internal: sign of a symbolic value".into(),
+            ));
+        }
+        let mut prec = 64u32;
+        while prec <= 1 << 15 {
+            budget::check()?;
+            let iv = self.interval(x, prec)?;
+            if iv.lo > BigInt::zero() {
+                return Ok(1);
+            }
+            if iv.hi < BigInt::zero() {
+                return Ok(-1);
+            }
+            prec *= 2;
+        }
+        Err(ExactError::SignUndecided)
+    }
+
+    /// The correctly rounded `f64` value of a number in the tower.
+    pub fn to_f64(&self, x: &Poly) -> f64 {
+        if let Some(c) = x.as_constant() {
+            return crate::exact::float::rational_to_f64(&c.to_big());
+        }
+        if !self.is_numeric(x) {
+            return f64::NAN;
+        }
+        let mut prec = 64u32;
+        while prec <= 1 << 14 {
+            if budget::check().is_err() {
+                return f64::NAN;
+            }
+            let Ok(iv) = self.interval(x, prec) else {
+                return f64::NAN;
+            };
+            let scale = BigInt::one() << (prec as usize);
+            let lo = crate::exact::float::ratio_to_f64(&iv.lo, &scale);
+            let hi = crate::exact::float::ratio_to_f64(&iv.hi, &scale);
+            if lo == hi {
+                return lo;
+            }
+            prec *= 2;
+        }
+        f64::NAN
+    }
+
+    /// An enclosing interval of a numeric polynomial, with endpoints scaled by `2^prec`.
+    fn interval(&self, x: &Poly, prec: u32) -> XResult<Interval> {
+        let d = self.data.borrow();
+        let mut cache: HashMap<(Var, u32), Interval> = HashMap::new();
+        for v in x.vars() {
+            radical_interval(&d.gens, v, prec, &mut cache)?;
+        }
+        Ok(poly_interval(x, prec, &cache))
+    }
+}
+
+/// A closed interval `[lo, hi] / 2^prec`.
+#[derive(Clone, Debug)]
+struct Interval {
+    lo: BigInt,
+    hi: BigInt,
+}
+
+fn floor_div_pow2(x: &BigInt, k: u32) -> BigInt {
+    // Arithmetic shift right floors for negative numbers in num-bigint.
+    x >> (k as usize)
+}
+
+fn ceil_div_pow2(x: &BigInt, k: u32) -> BigInt {
+    -((-x) >> (k as usize))
+}
+
+fn iv_mul(a: &Interval, b: &Interval, prec: u32) -> Interval {
+    let ps = [&a.lo * &b.lo, &a.lo * &b.hi, &a.hi * &b.lo, &a.hi * &b.hi];
+    let mut lo = ps[0].clone();
+    let mut hi = ps[0].clone();
+    for p in &ps[1..] {
+        if *p < lo {
+            lo = p.clone();
+        }
+        if *p > hi {
+            hi = p.clone();
+        }
+    }
+    Interval {
+        lo: floor_div_pow2(&lo, prec),
+        hi: ceil_div_pow2(&hi, prec),
+    }
+}
+
+fn q_interval(c: &Q, prec: u32) -> Interval {
+    let n = c.numer() << (prec as usize);
+    let d = c.denom();
+    let fl = num_integer::Integer::div_floor(&n, &d);
+    let ce = -num_integer::Integer::div_floor(&(-&n), &d);
+    Interval { lo: fl, hi: ce }
+}
+
+fn poly_interval(x: &Poly, prec: u32, vals: &HashMap<(Var, u32), Interval>) -> Interval {
+    let mut lo = BigInt::zero();
+    let mut hi = BigInt::zero();
+    for t in x.terms() {
+        let mut acc = q_interval(t.coeff, prec);
+        for (v, e) in t.vars() {
+            if let Some(iv) = vals.get(&(v, prec)) {
+                for _ in 0..e {
+                    acc = iv_mul(&acc, iv, prec);
+                }
+            }
+        }
+        lo += acc.lo;
+        hi += acc.hi;
+    }
+    Interval { lo, hi }
+}
+
+fn radical_interval(
+    gens: &[Gen],
+    v: Var,
+    prec: u32,
+    cache: &mut HashMap<(Var, u32), Interval>,
+) -> XResult<()> {
+    if cache.contains_key(&(v, prec)) {
+        return Ok(());
+    }
+    let Some(g) = gens.get(v as usize) else {
+        return Err(ExactError::Other("internal: unknown generator".into()));
+    };
+    if let GenKind::Cyclo { n, .. } = g.kind {
+        let (lo, hi) = cyclo::cos_interval(n, prec);
+        cache.insert((v, prec), Interval { lo, hi });
+        return Ok(());
+    }
+    let Some(rel) = &g.rel else {
+        return Err(ExactError::Other(
+            "internal: radical without radicand".into(),
+        ));
+    };
+    // Evaluate the radicand a little more precisely, then take integer square roots. The
+    // cache is keyed by precision too, so a radical shared by several radicands is computed
+    // once per precision.
+    for w in rel.vars() {
+        radical_interval(gens, w, prec + 8, cache)?;
+    }
+    let r = poly_interval(rel, prec + 8, cache);
+    // value·2^prec = sqrt(r/2^(prec+8)) · 2^prec = sqrt(r · 2^(prec-8)).
+    let lo_r = if r.lo.is_negative() {
+        BigInt::zero()
+    } else {
+        r.lo.clone()
+    };
+    let hi_r = if r.hi.is_negative() {
+        BigInt::zero()
+    } else {
+        r.hi.clone()
+    };
+    let shift = prec as i64 - 8;
+    let (lo_s, hi_s) = if shift >= 0 {
+        (&lo_r << (shift as usize), &hi_r << (shift as usize))
+    } else {
+        (
+            floor_div_pow2(&lo_r, (-shift) as u32),
+            ceil_div_pow2(&hi_r, (-shift) as u32),
+        )
+    };
+    let lo = lo_s.sqrt();
+    let hi_root = hi_s.sqrt();
+    let hi = if &hi_root * &hi_root == hi_s {
+        hi_root
+    } else {
+        hi_root + 1
+    };
+    cache.insert((v, prec), Interval { lo, hi });
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn floats_are_correctly_rounded() {
+        let ctx = Ctx::new();
+        let r2 = ctx.sqrt_numeric(&Poly::int(2)).unwrap();
+        assert_eq!(ctx.to_f64(&r2), std::f64::consts::SQRT_2);
+        let x = r2.scale(&Q::ratio(1, 2));
+        assert_eq!(ctx.to_f64(&x), std::f64::consts::FRAC_1_SQRT_2);
+        assert_eq!(
+            ctx.sign(&r2.sub(&Poly::constant(Q::ratio(14142, 10000))))
+                .unwrap(),
+            1
+        );
+        assert!(ctx.sqrt_numeric(&Poly::int(-1)).is_err());
+    }
+}

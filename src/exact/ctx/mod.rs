@@ -1,0 +1,944 @@
+//! Generators, their relations, and the normal form modulo those relations.
+//!
+//! Every generator that has a relation has one of the form `g² = r`, where `r` mentions only
+//! generators created before `g`. Reducing every `g²` by its rule, from the last generator down,
+//! gives a unique normal form that is multilinear in the eliminated generators (the leading
+//! monomials `g²` are pairwise coprime, so the relations form a Gröbner basis).
+//!
+//! **Invariant (soundness):** the quotient ring stays an integral domain except for sign
+//! generators `σ² = 1`, which the decision procedures eliminate by substituting `±1`. A square
+//! root whose radicand is already a square in the current ring never creates a generator.
+
+mod display;
+mod interval;
+mod tower;
+
+use super::coeff::Q;
+use super::cyclo;
+use super::poly::{Poly, PolyError, Var};
+use crate::budget::{self, Exceeded};
+use num_bigint::BigInt;
+use num_traits::{One, Signed, Zero};
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::fmt;
+
+pub use display::{base_name, show_turn, MAX_SHOWN_TERMS};
+use display::{format_terms, subscript};
+use tower::square_part;
+
+/// The most generators one context may hold.
+pub const MAX_GENERATORS: usize = 128;
+/// The most numeric radicals a tower may hold.
+pub const MAX_RADICALS: usize = 16;
+/// The most recursive steps of one square-root search in a tower.
+pub const SQRT_SEARCH_BUDGET: usize = 1 << 15;
+/// The most terms of a radicand whose square root is searched for.
+pub const MAX_SQRT_TERMS: usize = 2000;
+/// The most term operations (products of terms weighted by coefficient size) one statement
+/// may perform: a blow-up becomes an error after a few seconds instead of running on.
+pub const WORK_LIMIT: u64 = 200_000_000;
+
+/// The cost of `a · b` in term operations, weighted by the size of the coefficients (a product
+/// of two big integers of k words each costs about k² word products).
+pub(crate) fn mul_cost(a: &Poly, b: &Poly) -> u64 {
+    let words = |p: &Poly| -> u64 {
+        p.coeffs()
+            .iter()
+            .map(|c| match c {
+                Q::Small(..) => 1,
+                // Big-integer arithmetic costs far more than the inline fast path.
+                Q::Big(r) => 8 * (1 + (r.numer().bits() + r.denom().bits()) / 64),
+            })
+            .max()
+            .unwrap_or(1)
+    };
+    let terms = (a.len() as u64).saturating_mul(b.len() as u64);
+    terms.saturating_mul(words(a).saturating_mul(words(b)))
+}
+
+/// What a generator stands for.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum GenKind {
+    /// A free real symbol (a component of a declared scalar, vector or quaternion).
+    Free,
+    /// `cos(θ/d)` of an angle's base; free.
+    Cos {
+        /// The angle's name.
+        angle: String,
+        /// The base denominator `d`.
+        den: u32,
+    },
+    /// `sin(θ/d)`, with `s² = 1 - c²`.
+    Sin {
+        /// The angle's name.
+        angle: String,
+        /// The base denominator `d`.
+        den: u32,
+        /// The matching cosine generator.
+        cos: Var,
+    },
+    /// The last component of a unit vector or quaternion, with `x_n² = 1 - x_1² - …`.
+    Unit {
+        /// The other components of the same unit constraint.
+        others: Vec<Var>,
+    },
+    /// A positive square root of a number (its radicand involves only earlier radicals).
+    NumRadical,
+    /// A non-negative square root of a symbolic value that is not a square.
+    SymRadical,
+    /// An unknown sign `σ` with `σ² = 1`, from the square root of a symbolic perfect square.
+    Sign,
+    /// An angle used as a plain real number (independent of its cosine and sine).
+    AngleValue {
+        /// The angle's name.
+        angle: String,
+    },
+    /// `c = cos(2π/n)`, with the relation `c^deg = r(c)` of its minimal polynomial
+    /// (`deg = φ(n)/2`); the generator of the real cyclotomic field of a statement whose
+    /// angles are not all multiples of 3° and their halvings (see [`super::cyclo`]).
+    Cyclo {
+        /// The field's `N` (a multiple of 4).
+        n: u64,
+        /// The degree of the relation.
+        deg: u32,
+    },
+}
+
+/// The degree of the leading power in generator `g`'s relation: 2 for `g² = r`, `φ(N)/2` for
+/// the cyclotomic generator.
+fn rel_degree(g: &Gen) -> u32 {
+    match g.kind {
+        GenKind::Cyclo { deg, .. } => deg,
+        _ => 2,
+    }
+}
+
+/// One generator.
+#[derive(Clone, Debug)]
+pub struct Gen {
+    /// The display name.
+    pub name: String,
+    /// What it stands for.
+    pub kind: GenKind,
+    /// `Some(r)` for the relation `g² = r` (`g^d = r` for the cyclotomic generator).
+    pub rel: Option<Poly>,
+}
+
+/// Errors of exact arithmetic.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ExactError {
+    /// A polynomial limit.
+    Limit(PolyError),
+    /// Too many generators or radicals.
+    TooManyGenerators,
+    /// Division by a value that is exactly zero.
+    DivisionByZero,
+    /// The square root of a negative number.
+    NegativeSqrt(String),
+    /// An angle whose sine and cosine are not expressible by square roots here.
+    UnsupportedAngle(String),
+    /// The sign of a number could not be decided within the precision limit.
+    SignUndecided,
+    /// A denominator that vanishes for one choice of an unknown sign.
+    SignDependentDenominator,
+    /// The statement exceeds its memory limit (in bytes; see [`crate::budget`]).
+    MemoryLimit(u64),
+    /// The statement exceeds its time limit.
+    TimeLimit(std::time::Duration),
+    /// Anything else, with a message.
+    Other(String),
+}
+
+impl fmt::Display for ExactError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ExactError::Limit(e) => write!(f, "{e}"),
+            ExactError::TooManyGenerators => {
+                write!(f, "too many symbols and radicals in one context")
+            }
+            ExactError::DivisionByZero => write!(f, "division by zero"),
+            ExactError::NegativeSqrt(s) => write!(f, "square root of a negative number: {s}"),
+            ExactError::UnsupportedAngle(s) => write!(f, "{s}"),
+            ExactError::SignUndecided => write!(f, "the sign of a number could not be decided"),
+            ExactError::SignDependentDenominator => {
+                write!(
+                    f,
+                    "a denominator vanishes for one choice of an unknown sign"
+                )
+            }
+            ExactError::MemoryLimit(b) => write!(f, "{}", Exceeded::Memory(*b)),
+            ExactError::TimeLimit(t) => write!(f, "{}", Exceeded::Time(*t)),
+            ExactError::Other(s) => write!(f, "{s}"),
+        }
+    }
+}
+
+impl From<PolyError> for ExactError {
+    fn from(e: PolyError) -> Self {
+        match e {
+            PolyError::Budget(x) => x.into(),
+            e => ExactError::Limit(e),
+        }
+    }
+}
+
+impl From<Exceeded> for ExactError {
+    fn from(e: Exceeded) -> Self {
+        match e {
+            Exceeded::Memory(b) => ExactError::MemoryLimit(b),
+            Exceeded::Time(t) => ExactError::TimeLimit(t),
+        }
+    }
+}
+
+/// A result of exact arithmetic.
+pub type XResult<T> = Result<T, ExactError>;
+
+/// A context: the generators and relations that polynomials refer to. Generators are only
+/// ever appended, so a polynomial stays meaningful for the life of its context.
+#[derive(Default)]
+pub struct Ctx {
+    data: RefCell<CtxData>,
+    /// Term operations performed so far, against [`WORK_LIMIT`]; shared with forks, so that
+    /// evaluating at witness points counts against the same budget.
+    work: std::rc::Rc<std::cell::Cell<u64>>,
+    /// A scratch copy for evaluating at points (see [`Ctx::fork`]).
+    point_mode: bool,
+    /// Large products already computed; shared with forks.
+    products: std::rc::Rc<RefCell<ProductCache>>,
+    /// The statement this context started last ([`Ctx::reset_work`]); it ends when the
+    /// context is dropped, so that nothing computed after the checker is done runs against a
+    /// statement's deadline.
+    statement: std::cell::Cell<u64>,
+}
+
+impl Drop for Ctx {
+    fn drop(&mut self) {
+        if !self.point_mode {
+            budget::end_statement(self.statement.get());
+        }
+    }
+}
+
+/// The least cost (see [`mul_cost`]) of a product worth remembering.
+const CACHE_MIN_COST: u64 = 1 << 16;
+/// The most bytes of operands and products the product cache of a context holds.
+const CACHE_MAX_BYTES: usize = 64 << 20;
+
+/// Products of large polynomials already computed, before reduction (so that they stay valid
+/// whatever relations are imposed later). A `let` is evaluated again wherever it is used, so
+/// the same large products recur; remembering them keeps a definition built by repeated
+/// doubling from costing its full price at every use. Each product is still charged in full,
+/// so the work count, and with it every trace, is the same as without the cache.
+#[derive(Default)]
+struct ProductCache {
+    map: HashMap<(Poly, Poly), Poly>,
+    order: std::collections::VecDeque<(Poly, Poly)>,
+    bytes: usize,
+}
+
+impl ProductCache {
+    fn get(&self, a: &Poly, b: &Poly) -> Option<Poly> {
+        // The key is built from cheap clones (shared storage).
+        self.map.get(&(a.clone(), b.clone())).cloned()
+    }
+
+    fn insert(&mut self, a: &Poly, b: &Poly, p: &Poly) {
+        let size = a.approx_bytes() + b.approx_bytes() + p.approx_bytes();
+        if size > CACHE_MAX_BYTES / 4 {
+            return;
+        }
+        while self.bytes + size > CACHE_MAX_BYTES {
+            let Some(k) = self.order.pop_front() else {
+                break;
+            };
+            if let Some(v) = self.map.remove(&k) {
+                let freed = k.0.approx_bytes() + k.1.approx_bytes() + v.approx_bytes();
+                self.bytes = self.bytes.saturating_sub(freed);
+            }
+        }
+        let key = (a.clone(), b.clone());
+        if self.map.insert(key.clone(), p.clone()).is_none() {
+            self.order.push_back(key);
+            self.bytes += size;
+        }
+    }
+}
+
+#[derive(Default, Clone)]
+struct CtxData {
+    gens: Vec<Gen>,
+    by_name: HashMap<String, Var>,
+    radicals: HashMap<Poly, Var>,
+    signs: HashMap<Poly, Var>,
+    /// For each sign generator σ: the value `r` (and the denominator `d`, if any) such that
+    /// the principal root it stands for is `|r / d|`, so that σ = sign(r / d) at a point.
+    sign_roots: HashMap<Var, (Poly, Option<Poly>)>,
+    /// The cyclotomic generator, its `N` and the minimal polynomial of `cos(2π/N)`.
+    cyclo: Option<(Var, u64, std::rc::Rc<cyclo::UPoly>)>,
+}
+
+impl fmt::Debug for Ctx {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "Ctx({} generators)", self.data.borrow().gens.len())
+    }
+}
+
+impl Ctx {
+    /// An empty context.
+    pub fn new() -> Ctx {
+        Ctx::default()
+    }
+
+    /// A scratch copy for evaluating at a point: the numeric radicals that the point's values
+    /// need are added to the copy, never to the context the claims are decided in. At a point
+    /// every value is a number, so only the numeric tower (a field) matters there.
+    pub fn fork(&self) -> Ctx {
+        Ctx {
+            data: RefCell::new(self.data.borrow().clone()),
+            work: self.work.clone(),
+            point_mode: true,
+            products: self.products.clone(),
+            statement: std::cell::Cell::new(0),
+        }
+    }
+
+    /// A copy for deciding one statement: generators that the statement adjoins (radicals,
+    /// signs, angle bases) stay in the copy, so that one statement never changes how another
+    /// is decided. Unlike [`Ctx::fork`] it is not a point context.
+    pub fn child(&self) -> Ctx {
+        Ctx {
+            data: RefCell::new(self.data.borrow().clone()),
+            work: self.work.clone(),
+            point_mode: self.point_mode,
+            // Products are pure polynomial arithmetic, whatever the generators stand for, so
+            // the memo of large ones may serve every statement of the section.
+            products: self.products.clone(),
+            statement: std::cell::Cell::new(0),
+        }
+    }
+
+    /// The number of generators.
+    pub fn len(&self) -> usize {
+        self.data.borrow().gens.len()
+    }
+
+    /// Whether there are no generators.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// A copy of generator `v`.
+    pub fn gen(&self, v: Var) -> Option<Gen> {
+        self.data.borrow().gens.get(v as usize).cloned()
+    }
+
+    /// All generators.
+    pub fn gens(&self) -> Vec<Gen> {
+        self.data.borrow().gens.clone()
+    }
+
+    /// The generator with a given display name.
+    pub fn lookup(&self, name: &str) -> Option<Var> {
+        self.data.borrow().by_name.get(name).copied()
+    }
+
+    fn push(&self, g: Gen) -> XResult<Var> {
+        let mut d = self.data.borrow_mut();
+        if d.gens.len() >= MAX_GENERATORS {
+            return Err(ExactError::TooManyGenerators);
+        }
+        let v = d.gens.len() as Var;
+        d.by_name.entry(g.name.clone()).or_insert(v);
+        d.gens.push(g);
+        Ok(v)
+    }
+
+    /// A new free symbol (or the existing one of that name).
+    pub fn free(&self, name: &str) -> XResult<Var> {
+        if let Some(v) = self.lookup(name) {
+            return Ok(v);
+        }
+        self.push(Gen {
+            name: name.to_string(),
+            kind: GenKind::Free,
+            rel: None,
+        })
+    }
+
+    /// A new real value standing for an angle used outside trigonometry.
+    pub fn angle_value(&self, angle: &str) -> XResult<Var> {
+        if let Some(v) = self.lookup(angle) {
+            return Ok(v);
+        }
+        self.push(Gen {
+            name: angle.to_string(),
+            kind: GenKind::AngleValue {
+                angle: angle.to_string(),
+            },
+            rel: None,
+        })
+    }
+
+    /// The cosine and sine generators of `angle/den` (created on first use).
+    pub fn angle_base(&self, angle: &str, den: u32) -> XResult<(Var, Var)> {
+        let cname = base_name("cos", angle, den);
+        let sname = base_name("sin", angle, den);
+        if let (Some(c), Some(s)) = (self.lookup(&cname), self.lookup(&sname)) {
+            return Ok((c, s));
+        }
+        let c = self.push(Gen {
+            name: cname,
+            kind: GenKind::Cos {
+                angle: angle.to_string(),
+                den,
+            },
+            rel: None,
+        })?;
+        let rel = Poly::one().sub(&Poly::var(c).pow(2)?);
+        let s = self.push(Gen {
+            name: sname,
+            kind: GenKind::Sin {
+                angle: angle.to_string(),
+                den,
+                cos: c,
+            },
+            rel: Some(rel),
+        })?;
+        Ok((c, s))
+    }
+
+    /// The cyclotomic generator `c = cos(2π/N)`, its `N` and the minimal polynomial of `c`,
+    /// if the context has one.
+    pub fn cyclo(&self) -> Option<(Var, u64, std::rc::Rc<cyclo::UPoly>)> {
+        self.data.borrow().cyclo.clone()
+    }
+
+    /// Adjoins `c = cos(2π/n)` (`4 | n`) with its minimal polynomial. A context has at most
+    /// one such generator, and it must come before every numeric radical (a radical adjoined
+    /// below it might lie in the field, which would give the ring zero divisors); otherwise
+    /// this is an error.
+    pub fn adjoin_cyclo(&self, n: u64) -> XResult<Var> {
+        if let Some((v, m, _)) = self.cyclo() {
+            if m == n {
+                return Ok(v);
+            }
+            return Err(ExactError::UnsupportedAngle(format!(
+                "this statement's exact numbers lie in ℚ(cos(2π/{m})), which does not hold the cosines of the angles of one {n}-th of a turn; write every angle of the statement out in it"
+            )));
+        }
+        if n < 4 || !n.is_multiple_of(4) {
+            return Err(ExactError::Other(format!(
+                "internal: cyclotomic field of order {n}"
+            )));
+        }
+        let deg = cyclo::euler_phi(n) / 2;
+        if deg > cyclo::MAX_DEGREE {
+            return Err(ExactError::UnsupportedAngle(format!(
+                "the angles of this statement need the field ℚ(cos(2π/{n})) of degree {deg}; at most degree {} is supported (φ(N)/2 for angles of 1/N of a turn)",
+                cyclo::MAX_DEGREE
+            )));
+        }
+        if self
+            .data
+            .borrow()
+            .gens
+            .iter()
+            .any(|g| g.kind == GenKind::NumRadical)
+        {
+            return Err(ExactError::UnsupportedAngle(
+                "this angle needs the cyclotomic field, but square roots of numbers were taken before it in the statement; write the angle out in the statement".into(),
+            ));
+        }
+        let m = cyclo::cos_min_poly(n);
+        let d = m.len() - 1;
+        let tmp_var = self.len() as Var;
+        // c^d = -(m_0 + m_1 c + … + m_{d-1} c^{d-1}).
+        let lower: Vec<Q> = m[..d].iter().map(|c| c.neg()).collect();
+        let rel = upoly_to_poly(&lower, tmp_var)?;
+        let turn = num_rational::BigRational::new(BigInt::from(360), BigInt::from(n));
+        let v = self.push(Gen {
+            name: format!("cos({})", show_turn(&turn, 1)),
+            kind: GenKind::Cyclo { n, deg: d as u32 },
+            rel: Some(rel),
+        })?;
+        self.data.borrow_mut().cyclo = Some((v, n, std::rc::Rc::new(m)));
+        Ok(v)
+    }
+
+    /// `cos(2πk/N)` in the cyclotomic field (`T_k(c)`).
+    pub fn cyclo_cos(&self, k: i64) -> XResult<Poly> {
+        let Some((v, n, m)) = self.cyclo() else {
+            return Err(ExactError::Other("internal: no cyclotomic field".into()));
+        };
+        let n = n as i64;
+        let mut k = k.rem_euclid(n);
+        if k > n / 2 {
+            k = n - k;
+        }
+        self.charge(m.len() as u64 * k as u64)?;
+        upoly_to_poly(&cyclo::chebyshev(k as u64, &m), v)
+    }
+
+    /// The minimal polynomial over ℚ of a number of the cyclotomic field, written in `x`;
+    /// `None` when `p` involves anything but the cyclotomic generator.
+    pub fn minimal_polynomial(&self, p: &Poly) -> Option<String> {
+        let (v, _, m) = self.cyclo()?;
+        if !p.contains(v) {
+            return None;
+        }
+        let u = poly_to_upoly(p, v)?;
+        let mp = cyclo::element_min_poly(&u, &m);
+        if mp.is_empty() {
+            return None;
+        }
+        // Integer coefficients: scale by the common denominator and the content.
+        let mut den = BigInt::one();
+        for c in &mp {
+            den = Q::lcm_denoms(&den, &c.denom());
+        }
+        let k = Q::from_big(num_rational::BigRational::from_integer(den));
+        let ints: Vec<Q> = mp.iter().map(|c| c.mul(&k)).collect();
+        let mut g = BigInt::zero();
+        for c in &ints {
+            g = num_integer::Integer::gcd(&g, &c.numer());
+        }
+        let g = Q::from_big(num_rational::BigRational::from_integer(g));
+        let x = self.len() as Var;
+        let terms: Vec<(Q, String)> = ints
+            .iter()
+            .enumerate()
+            .rev()
+            .filter(|(_, c)| !c.is_zero())
+            .map(|(e, c)| {
+                let body = match e {
+                    0 => String::new(),
+                    1 => "x".to_string(),
+                    2 => "x²".to_string(),
+                    3 => "x³".to_string(),
+                    _ => format!("x^{e}"),
+                };
+                (c.div(&g).unwrap_or_else(|| c.clone()), body)
+            })
+            .collect();
+        let _ = x;
+        Some(format_terms(&terms))
+    }
+
+    /// Imposes `Σ v² = 1` on free generators `vars` by eliminating the last one. Returns false
+    /// when a generator already has a relation (the constraint is then not imposed).
+    pub fn impose_unit(&self, vars: &[Var]) -> XResult<bool> {
+        let Some((&last, others)) = vars.split_last() else {
+            return Ok(false);
+        };
+        let mut d = self.data.borrow_mut();
+        for v in vars {
+            match d.gens.get(*v as usize) {
+                Some(g) if g.kind == GenKind::Free => {}
+                _ => return Ok(false),
+            }
+        }
+        let mut rel = Poly::one();
+        for o in others {
+            if *o > last {
+                return Ok(false);
+            }
+            rel = rel.sub(&Poly::var(*o).pow(2)?);
+        }
+        if let Some(g) = d.gens.get_mut(last as usize) {
+            g.kind = GenKind::Unit {
+                others: others.to_vec(),
+            };
+            g.rel = Some(rel);
+        }
+        Ok(true)
+    }
+
+    /// A new unknown sign `σ`.
+    pub fn new_sign(&self) -> XResult<Var> {
+        let n = self
+            .data
+            .borrow()
+            .gens
+            .iter()
+            .filter(|g| g.kind == GenKind::Sign)
+            .count();
+        self.push(Gen {
+            name: format!("σ{}", subscript(n + 1)),
+            kind: GenKind::Sign,
+            rel: Some(Poly::one()),
+        })
+    }
+
+    /// The unknown sign of the factor `f` (normalised to a positive leading coefficient): the
+    /// same factor always gets the same sign generator, because `sign(f)` is one fixed value
+    /// however often it is needed.
+    fn sign_of_factor(&self, f: &Poly) -> XResult<Var> {
+        if let Some(v) = self.data.borrow().signs.get(f) {
+            return Ok(*v);
+        }
+        let v = self.new_sign()?;
+        let mut d = self.data.borrow_mut();
+        d.signs.insert(f.clone(), v);
+        d.sign_roots.insert(v, (f.clone(), None));
+        Ok(v)
+    }
+
+    /// The sign of `p` wherever `p ≠ 0`, as a product of `±1` and unknown sign generators:
+    /// `sign(c · m · r) = sign(c) · Π sign(v)^e · sign(r)` for the constant `c`, the monomial
+    /// factor `m = Π v^e` and the rest `r`. A non-negative radical has sign 1, an unknown sign
+    /// is its own sign, a number has its exact sign, and a rest that is visibly positive (a
+    /// positive constant plus non-negative terms, `x² + 1`) has sign 1; every other factor gets
+    /// the one sign generator of that factor. So `|x y| = |x| |y|` and `√((x² + 1)²) = x² + 1`
+    /// hold without any unknown sign left over.
+    pub fn sign_poly(&self, p: &Poly) -> XResult<Poly> {
+        if p.is_zero() {
+            return Ok(Poly::one());
+        }
+        // The monomial factor: the least exponent of each generator over all terms.
+        let mut mono: Vec<(Var, u32)> = Vec::new();
+        for v in p.vars() {
+            let e = p.terms().map(|t| t.exp(v)).min().unwrap_or(0);
+            if e > 0 {
+                mono.push((v, e));
+            }
+        }
+        let rest = if mono.is_empty() {
+            p.clone()
+        } else {
+            p.div_exact(&Poly::monomial(Q::ONE, &mono)?)
+                .unwrap_or_else(|| p.clone())
+        };
+        let mut out = Poly::one();
+        for (v, e) in mono {
+            if e % 2 == 0 {
+                continue;
+            }
+            let kind = self.gen(v).map(|g| g.kind);
+            match kind {
+                Some(GenKind::NumRadical | GenKind::SymRadical | GenKind::Cyclo { .. }) => {}
+                Some(GenKind::Sign) => out = self.mul(&out, &Poly::var(v))?,
+                _ => {
+                    let s = self.sign_of_factor(&Poly::var(v))?;
+                    out = self.mul(&out, &Poly::var(s))?;
+                }
+            }
+        }
+        // The rest, with a positive leading coefficient.
+        let lc = rest.leading().map(|t| t.coeff.clone()).unwrap_or(Q::ONE);
+        let rest = match lc.inv() {
+            Some(inv) if !rest.is_zero() => rest.scale(&inv),
+            _ => rest,
+        };
+        if lc.signum() < 0 {
+            out = out.neg();
+        }
+        if rest.as_constant().is_some() || self.visibly_positive(&rest) {
+            return Ok(out);
+        }
+        if self.is_numeric(&rest) {
+            if self.sign(&rest)? < 0 {
+                out = out.neg();
+            }
+            return Ok(out);
+        }
+        let s = self.sign_of_factor(&rest)?;
+        self.mul(&out, &Poly::var(s))
+    }
+
+    /// Whether `p` is positive for every real value of its generators: a positive constant
+    /// term and every other term non-negative (a positive coefficient, even powers of real
+    /// generators, any powers of non-negative radicals).
+    pub fn visibly_positive(&self, p: &Poly) -> bool {
+        if p.constant_term().signum() <= 0 {
+            return false;
+        }
+        let d = self.data.borrow();
+        p.terms().all(|t| {
+            t.coeff.signum() > 0
+                && t.vars().iter().all(|(v, e)| {
+                    matches!(
+                        d.gens.get(*v as usize).map(|g| &g.kind),
+                        Some(GenKind::NumRadical | GenKind::SymRadical | GenKind::Cyclo { .. })
+                    ) || (e % 2 == 0
+                        && !matches!(
+                            d.gens.get(*v as usize).map(|g| &g.kind),
+                            Some(GenKind::Sign) | None
+                        ))
+                })
+        })
+    }
+
+    /// What sign generator `v` is the sign of: `(r, d)` with σ = sign(r / d).
+    pub fn sign_root(&self, v: Var) -> Option<(Poly, Option<Poly>)> {
+        self.data.borrow().sign_roots.get(&v).cloned()
+    }
+
+    /// Reduces `p` to normal form.
+    pub fn reduce(&self, p: &Poly) -> XResult<Poly> {
+        let d = self.data.borrow();
+        if !needs_reduction(&d.gens, p) {
+            return Ok(p.clone());
+        }
+        reduce_with(&d.gens, p.clone())
+    }
+
+    /// Reduces an owned `p` to normal form (no copy when it is already reduced).
+    pub(crate) fn reduce_owned(&self, p: Poly) -> XResult<Poly> {
+        let d = self.data.borrow();
+        if !needs_reduction(&d.gens, &p) {
+            return Ok(p);
+        }
+        reduce_with(&d.gens, p)
+    }
+
+    /// `a · b` in normal form.
+    pub fn mul(&self, a: &Poly, b: &Poly) -> XResult<Poly> {
+        let p = self.product(a, b)?;
+        self.reduce_owned(p)
+    }
+
+    /// `a · b` as polynomials (not reduced), charged against the work limit; large products
+    /// are remembered (in a per-context cache of products).
+    pub(crate) fn product(&self, a: &Poly, b: &Poly) -> XResult<Poly> {
+        let cost = mul_cost(a, b);
+        self.charge(cost)?;
+        if cost < CACHE_MIN_COST {
+            return Ok(a.mul(b)?);
+        }
+        if let Some(p) = self.products.borrow().get(a, b) {
+            return Ok(p);
+        }
+        let p = a.mul(b)?;
+        self.products.borrow_mut().insert(a, b, &p);
+        Ok(p)
+    }
+
+    /// `a · b` of owned operands as polynomials (not reduced), charged against the work
+    /// limit; see [`Ctx::product`].
+    pub(crate) fn product_owned(&self, a: Poly, b: Poly) -> XResult<Poly> {
+        let cost = mul_cost(&a, &b);
+        if cost < CACHE_MIN_COST || a.len() == 1 || b.len() == 1 {
+            self.charge(cost)?;
+            return Ok(a.mul_owned(b)?);
+        }
+        self.product(&a, &b)
+    }
+
+    /// Starts a new work budget (the checker gives each statement its own), and with it the
+    /// statement's memory and time limits on this thread ([`budget::start_statement`]).
+    pub fn reset_work(&self) {
+        self.work.set(0);
+        self.statement.set(budget::start_statement());
+    }
+
+    /// The term operations counted so far.
+    pub(crate) fn work_used(&self) -> u64 {
+        self.work.get()
+    }
+
+    /// Sets the term operations counted so far: `set_work_used(WORK_LIMIT - n)` leaves a
+    /// budget of `n` for a first, cheap attempt, and restoring the earlier count afterwards
+    /// gives the rest of the statement its full budget back.
+    pub(crate) fn set_work_used(&self, n: u64) {
+        self.work.set(n);
+    }
+
+    /// Counts `n` term operations against [`WORK_LIMIT`], and checks that the statement is
+    /// within its memory and time limits.
+    pub(crate) fn charge(&self, n: u64) -> XResult<()> {
+        let w = self.work.get().saturating_add(n);
+        self.work.set(w);
+        if w > WORK_LIMIT {
+            return Err(ExactError::Other(format!(
+                "the computation exceeds the work limit of {WORK_LIMIT} term operations"
+            )));
+        }
+        budget::check()?;
+        Ok(())
+    }
+
+    /// Whether every generator of `p` is a numeric radical (so `p` is a number).
+    pub fn is_numeric(&self, p: &Poly) -> bool {
+        let d = self.data.borrow();
+        p.vars()
+            .iter()
+            .all(|v| matches!(d.gens.get(*v as usize), Some(g) if matches!(g.kind, GenKind::NumRadical | GenKind::Cyclo { .. })))
+    }
+
+    /// The sign generators that occur in `p`.
+    pub fn signs_in(&self, p: &Poly) -> Vec<Var> {
+        let d = self.data.borrow();
+        p.vars()
+            .into_iter()
+            .filter(|v| matches!(d.gens.get(*v as usize), Some(g) if g.kind == GenKind::Sign))
+            .collect()
+    }
+
+    /// Substitutes `σ = ±1` for the given sign generators and reduces.
+    pub fn assign_signs(&self, p: &Poly, assignment: &[(Var, i64)]) -> XResult<Poly> {
+        let q = p.substitute(&|v| {
+            assignment
+                .iter()
+                .find(|(w, _)| *w == v)
+                .map(|(_, s)| Poly::int(*s))
+        })?;
+        self.reduce(&q)
+    }
+}
+
+/// Whether some generator of `p` that has a relation occurs squared (otherwise `p` is already
+/// in normal form).
+fn needs_reduction(gens: &[Gen], p: &Poly) -> bool {
+    if p.len() <= 1 && p.as_constant().is_some() || !gens.iter().any(|g| g.rel.is_some()) {
+        return false;
+    }
+    p.vars().into_iter().any(|v| {
+        gens.get(v as usize)
+            .is_some_and(|g| g.rel.is_some() && p.degree(v) >= rel_degree(g))
+    })
+}
+
+fn reduce_with(gens: &[Gen], p: Poly) -> XResult<Poly> {
+    let mut cur = p;
+    let Some(top) = cur.max_var() else {
+        return Ok(cur);
+    };
+    for v in (0..=top).rev() {
+        let Some(g) = gens.get(v as usize) else {
+            continue;
+        };
+        let Some(rel) = &g.rel else {
+            continue;
+        };
+        if cur.degree(v) < rel_degree(g) {
+            continue;
+        }
+        let parts = cur.split_var(v);
+        if let GenKind::Cyclo { deg, .. } = g.kind {
+            cur = reduce_cyclo(v, deg, rel, &parts)?;
+            continue;
+        }
+        let mut acc = Poly::zero();
+        let mut rel_pow = Poly::one();
+        for (k, c) in parts.iter().enumerate() {
+            if k >= 2 && k % 2 == 0 {
+                rel_pow = rel_pow.mul(rel)?;
+            }
+            if c.is_zero() {
+                continue;
+            }
+            let mut t = c.mul(&rel_pow)?;
+            if k % 2 == 1 {
+                t = t.mul(&Poly::var(v))?;
+            }
+            acc = acc.try_add(&t)?;
+        }
+        cur = acc;
+    }
+    Ok(cur)
+}
+
+/// `Σ parts[k] c^k` with every `c^k`, `k ≥ deg`, replaced by its remainder modulo the
+/// relation `c^deg = rel(c)`.
+fn reduce_cyclo(v: Var, deg: u32, rel: &Poly, parts: &[Poly]) -> XResult<Poly> {
+    let d = deg as usize;
+    // rel as a dense polynomial in c; the minimal polynomial is c^d - rel.
+    let mut m: cyclo::UPoly = vec![Q::ZERO; d + 1];
+    for t in rel.terms() {
+        let e = t.exp(v) as usize;
+        if let Some(slot) = m.get_mut(e) {
+            *slot = t.coeff.neg();
+        }
+    }
+    m[d] = Q::ONE;
+    let mut acc = Poly::zero();
+    // c^k mod m, for k from d on.
+    let mut pow: cyclo::UPoly = Vec::new();
+    for (k, c) in parts.iter().enumerate() {
+        if k < d {
+            if !c.is_zero() {
+                acc = acc.try_add(&c.mul(&Poly::var(v).pow(k as u32)?)?)?;
+            }
+            continue;
+        }
+        pow = if k == d {
+            cyclo::urem(
+                &{
+                    let mut x = vec![Q::ZERO; d];
+                    x.push(Q::ONE);
+                    x
+                },
+                &m,
+            )
+        } else {
+            let mut x = vec![Q::ZERO];
+            x.extend(pow.iter().cloned());
+            cyclo::urem(&x, &m)
+        };
+        if c.is_zero() {
+            continue;
+        }
+        acc = acc.try_add(&c.mul(&upoly_to_poly(&pow, v)?)?)?;
+    }
+    Ok(acc)
+}
+
+/// A dense polynomial in `c` as a polynomial in generator `v`.
+pub(crate) fn upoly_to_poly(p: &[Q], v: Var) -> XResult<Poly> {
+    let mut terms = Vec::new();
+    for (k, c) in p.iter().enumerate() {
+        if !c.is_zero() {
+            terms.push((if k == 0 { vec![] } else { vec![(v, k as u32)] }, c.clone()));
+        }
+    }
+    Ok(Poly::from_terms(terms)?)
+}
+
+/// `p` as a dense polynomial in `v`, if `v` is its only generator.
+pub(crate) fn poly_to_upoly(p: &Poly, v: Var) -> Option<cyclo::UPoly> {
+    let mut out: cyclo::UPoly = Vec::new();
+    for t in p.terms() {
+        let vars = t.vars();
+        if vars.iter().any(|(w, _)| *w != v) {
+            return None;
+        }
+        let e = t.exp(v) as usize;
+        if out.len() <= e {
+            out.resize(e + 1, Q::ZERO);
+        }
+        out[e] = out[e].add(t.coeff);
+    }
+    Some(cyclo::trim(out))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn circle_relation_and_symbolic_roots() {
+        let ctx = Ctx::new();
+        let (c, s) = ctx.angle_base("θ", 2).unwrap();
+        let cp = Poly::var(c);
+        let sp = Poly::var(s);
+        // c² + s² reduces to 1
+        let sum = ctx
+            .reduce(&cp.pow(2).unwrap().add(&sp.pow(2).unwrap()))
+            .unwrap();
+        assert_eq!(sum, Poly::one());
+        // √(1 - c²) = ±s
+        let (r, exact) = ctx
+            .sqrt_symbolic(&Poly::one().sub(&cp.pow(2).unwrap()))
+            .unwrap();
+        assert!(!exact);
+        assert!(r == sp || r == sp.neg());
+        // √(4 q_w²) = ±2 q_w
+        let w = ctx.free("q_w").unwrap();
+        let x = Poly::var(w).pow(2).unwrap().scale(&Q::int(4));
+        let (r, exact) = ctx.sqrt_symbolic(&x).unwrap();
+        assert!(!exact);
+        assert_eq!(ctx.mul(&r, &r).unwrap(), x);
+    }
+}

@@ -1,0 +1,535 @@
+//! Square roots in the tower: numeric radicals (denesting, inverses), square roots in the
+//! current ring, symbolic radicals and the test that keeps them independent.
+
+use super::*;
+
+impl Ctx {
+    /// The inverse of a nonzero number in the tower.
+    pub fn inv_numeric(&self, x: &Poly) -> XResult<Poly> {
+        if let Some(c) = x.as_constant() {
+            return c
+                .inv()
+                .map(Poly::constant)
+                .ok_or(ExactError::DivisionByZero);
+        }
+        let Some(beta) = x.max_var() else {
+            return Err(ExactError::DivisionByZero);
+        };
+        if let Some((cv, _, m)) = self.cyclo() {
+            if cv == beta {
+                let u = poly_to_upoly(x, cv).ok_or(ExactError::DivisionByZero)?;
+                self.charge((m.len() * m.len()) as u64)?;
+                let inv = cyclo::uinv(&u, &m).ok_or(ExactError::DivisionByZero)?;
+                return upoly_to_poly(&inv, cv);
+            }
+        }
+        let b = self.rel_of(beta)?;
+        let parts = x.split_var(beta);
+        let u = parts.first().cloned().unwrap_or_default();
+        let v = parts.get(1).cloned().unwrap_or_default();
+        // (u + vβ)(u - vβ) = u² - b v², which lies lower in the tower.
+        let n = self.reduce(&u.mul(&u)?.sub(&b.mul(&v.mul(&v)?)?))?;
+        if n.is_zero() {
+            return Err(ExactError::DivisionByZero);
+        }
+        let ninv = self.inv_numeric(&n)?;
+        let conj = u.sub(&v.mul(&Poly::var(beta))?);
+        self.mul(&conj, &ninv)
+    }
+
+    fn rel_of(&self, v: Var) -> XResult<Poly> {
+        self.gen(v)
+            .and_then(|g| g.rel)
+            .ok_or_else(|| ExactError::Other("internal: generator without relation".into()))
+    }
+
+    /// Exact quotient `u / b` in the ring, when it can be found.
+    fn div_in_ring(&self, u: &Poly, b: &Poly) -> XResult<Option<Poly>> {
+        if b.is_zero() {
+            return Ok(None);
+        }
+        self.charge(mul_cost(u, b))?;
+        if self.is_numeric(b) {
+            let bi = self.inv_numeric(b)?;
+            return Ok(Some(self.mul(u, &bi)?));
+        }
+        // A division stopped by a limit is an error, never "does not divide".
+        match u.try_div_exact(b)? {
+            Some(q) => Ok(Some(self.reduce(&q)?)),
+            None => Ok(None),
+        }
+    }
+
+    /// The eliminated generators (excluding signs) below `limit`, ascending.
+    fn tower_levels(&self) -> Vec<(Var, Poly, bool)> {
+        let d = self.data.borrow();
+        d.gens
+            .iter()
+            .enumerate()
+            .filter_map(|(i, g)| match (&g.kind, &g.rel) {
+                (GenKind::Sign | GenKind::Cyclo { .. }, _) => None,
+                (k, Some(r)) => Some((i as Var, r.clone(), *k == GenKind::NumRadical)),
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// A square root of `x` (normal form) in the current ring, up to sign, if one exists.
+    /// Every root returned has been verified by squaring.
+    pub fn sqrt_in_ring(&self, x: &Poly) -> XResult<Option<Poly>> {
+        // Deciding whether a large polynomial is a square costs about the square of its size;
+        // beyond the limit the root is an error, never a guess (a missed square would make
+        // zero tests unsound).
+        if x.len() > MAX_SQRT_TERMS {
+            return Err(ExactError::Other(format!(
+                "the square root of a polynomial with {} terms exceeds the limit of {MAX_SQRT_TERMS} terms",
+                x.len()
+            )));
+        }
+        self.charge((x.len() as u64).saturating_mul(x.len() as u64))?;
+        let numeric = self.is_numeric(x);
+        let levels: Vec<(Var, Poly, bool)> = self
+            .tower_levels()
+            .into_iter()
+            .filter(|(_, _, is_num)| !numeric || *is_num)
+            .collect();
+        let mut budget = SQRT_SEARCH_BUDGET;
+        let r = self.sqrt_rec(x, &levels, &mut budget)?;
+        if let Some(r) = &r {
+            let sq = self.mul(r, r)?;
+            if &sq != x {
+                return Ok(None);
+            }
+        }
+        Ok(r)
+    }
+
+    fn sqrt_rec(
+        &self,
+        x: &Poly,
+        levels: &[(Var, Poly, bool)],
+        budget: &mut usize,
+    ) -> XResult<Option<Poly>> {
+        // Each step squares, divides and takes polynomial roots of polynomials of this size.
+        self.charge(
+            (x.len() as u64)
+                .saturating_mul(x.len() as u64)
+                .saturating_mul(4)
+                .max(1),
+        )?;
+        if *budget == 0 {
+            // Giving up must not read as "not a square": that would let a new radical make the
+            // ring a non-domain and zero tests unsound.
+            return Err(ExactError::Other(format!(
+                "the square-root search exceeds its limit of {SQRT_SEARCH_BUDGET} steps (too many independent square roots in one section)"
+            )));
+        }
+        *budget -= 1;
+        if x.is_zero() {
+            return Ok(Some(Poly::zero()));
+        }
+        let Some(((beta, b, is_num), lower)) = levels.split_last() else {
+            if self.cyclo().is_some() {
+                return self.sqrt_over_cyclo(x);
+            }
+            return Ok(x.try_sqrt_exact()?);
+        };
+        let beta = *beta;
+        if !x.contains(beta) {
+            // A symbolic level that shares no variable with x cannot help.
+            if !*is_num {
+                let bv = b.vars();
+                let relevant = x.vars().iter().any(|v| bv.contains(v));
+                if !relevant {
+                    return self.sqrt_rec(x, lower, budget);
+                }
+            }
+            if let Some(r) = self.sqrt_rec(x, lower, budget)? {
+                return Ok(Some(r));
+            }
+            if let Some(w) = self.div_in_ring(x, b)? {
+                if let Some(r) = self.sqrt_rec(&w, lower, budget)? {
+                    return Ok(Some(self.mul(&r, &Poly::var(beta))?));
+                }
+            }
+            return Ok(None);
+        }
+        let parts = x.split_var(beta);
+        let u = parts.first().cloned().unwrap_or_default();
+        let v = parts.get(1).cloned().unwrap_or_default();
+        let n2 = self.reduce(&u.mul(&u)?.sub(&b.mul(&v.mul(&v)?)?))?;
+        let Some(n) = self.sqrt_rec(&n2, lower, budget)? else {
+            return Ok(None);
+        };
+        let half = Q::ratio(1, 2);
+        for sign in [1i64, -1] {
+            let t = u.add(&n.scale(&Q::int(sign))).scale(&half);
+            if t.is_zero() {
+                continue;
+            }
+            if let Some(a1) = self.sqrt_rec(&t, lower, budget)? {
+                if a1.is_zero() {
+                    continue;
+                }
+                if let Some(a2) = self.div_in_ring(&v, &a1.scale(&Q::int(2)))? {
+                    let cand = a1.add(&self.mul(&a2, &Poly::var(beta))?);
+                    if self.mul(&cand, &cand)? == *x {
+                        return Ok(Some(cand));
+                    }
+                }
+            }
+        }
+        Ok(None)
+    }
+
+    /// A square root of `x` in `ℚ(c)[free symbols]`, `c` the cyclotomic generator, up to sign:
+    /// exact for rationals (`√s` lies in `ℚ(cos 2π/N)` exactly when `√p` does for every prime
+    /// `p` of the square-free part of `s`: `8 | N` for 2, `p | N` for odd `p`), for
+    /// polynomials over ℚ (a monic polynomial over ℚ that is a square over the field is a
+    /// square over ℚ, its root being fixed by every automorphism), and for numbers of the
+    /// field: proven not a square when their norm is not a rational square, found when they
+    /// are a rational multiple of the square of one cosine `cos(2πk/N)`. Anything else is an
+    /// error rather than a guess.
+    fn sqrt_over_cyclo(&self, x: &Poly) -> XResult<Option<Poly>> {
+        let Some((cv, n, m)) = self.cyclo() else {
+            return Ok(x.try_sqrt_exact()?);
+        };
+        if x.is_zero() {
+            return Ok(Some(Poly::zero()));
+        }
+        if let Some(q) = x.as_constant() {
+            return self.sqrt_rational_in_cyclo(&q, n);
+        }
+        if !x.contains(cv) {
+            // x = l · m with m monic: a square over the field iff m is one over ℚ and l is a
+            // square in the field.
+            let Some(l) = x.leading().map(|t| t.coeff.clone()) else {
+                return Ok(None);
+            };
+            let Some(inv) = l.inv() else {
+                return Ok(None);
+            };
+            let Some(r) = x.scale(&inv).try_sqrt_exact()? else {
+                return Ok(None);
+            };
+            let Some(sl) = self.sqrt_rational_in_cyclo(&l, n)? else {
+                return Ok(None);
+            };
+            return Ok(Some(self.mul(&r, &sl)?));
+        }
+        if let Some(r) = x.try_sqrt_exact()? {
+            let r = self.reduce(&r)?;
+            if self.mul(&r, &r)? == *x {
+                return Ok(Some(r));
+            }
+        }
+        if let Some(u) = poly_to_upoly(x, cv) {
+            // A number of the field.
+            let norm = cyclo::resultant(&m, &u);
+            if norm.signum() < 0 || norm.sqrt_exact().is_none() {
+                return Ok(None);
+            }
+            let half = n / 2;
+            for k in 0..=half {
+                let t = self.cyclo_cos(k as i64)?;
+                if t.is_zero() {
+                    continue;
+                }
+                let t2 = self.mul(&t, &t)?;
+                // x = q t² for a rational q?
+                let (Some(lx), Some(lt)) = (x.leading(), t2.leading()) else {
+                    continue;
+                };
+                let Some(q) = lx.coeff.div(lt.coeff) else {
+                    continue;
+                };
+                if t2.scale(&q) != *x {
+                    continue;
+                }
+                if let Some(sq) = self.sqrt_rational_in_cyclo(&q, n)? {
+                    return Ok(Some(self.mul(&sq, &t)?));
+                }
+            }
+        }
+        Err(ExactError::Other(format!(
+            "the square root of {} in ℚ(cos(2π/{n})) is not supported (it is not a rational multiple of the square of a cosine of the field)",
+            self.display(x)
+        )))
+    }
+
+    /// `√q` in `ℚ(cos 2π/n)`, if it lies there (up to sign).
+    fn sqrt_rational_in_cyclo(&self, q: &Q, n: u64) -> XResult<Option<Poly>> {
+        if q.signum() < 0 {
+            return Ok(None);
+        }
+        if q.is_zero() {
+            return Ok(Some(Poly::zero()));
+        }
+        // q = (num · den) / den².
+        let s = q.numer() * q.denom();
+        let Some((root, primes)) = cyclo::squarefree_primes(&s) else {
+            return Ok(None);
+        };
+        if !primes.iter().all(|p| cyclo::prime_root_in_field(*p, n)) {
+            return Ok(None);
+        }
+        let mut acc = Poly::constant(Q::from_big(num_rational::BigRational::new(root, q.denom())));
+        for p in primes {
+            let mut r = Poly::zero();
+            for (w, k) in cyclo::prime_root_as_cosines(p, n) {
+                r = r.add(&self.cyclo_cos(k as i64)?.scale(&w));
+            }
+            acc = self.mul(&acc, &r)?;
+        }
+        Ok(Some(acc))
+    }
+
+    /// In a multiquadratic extension, `y` is a square exactly when `y` times the product of
+    /// some of the symbolic radicands already adjoined is one. Such a `y` must not get a
+    /// generator of its own (the ring would stop being a domain); that case is reported as an
+    /// error instead of guessed.
+    fn check_independent(&self, y: &Poly) -> XResult<()> {
+        if self.point_mode && self.is_numeric(y) {
+            return Ok(());
+        }
+        let existing: Vec<(Var, Poly)> = {
+            let d = self.data.borrow();
+            d.gens
+                .iter()
+                .enumerate()
+                .filter(|(_, g)| g.kind == GenKind::SymRadical)
+                .filter_map(|(i, g)| g.rel.clone().map(|r| (i as Var, r)))
+                .collect()
+        };
+        if existing.len() > 10 {
+            return Err(ExactError::Other(
+                "too many symbolic square roots in one statement (at most 11)".into(),
+            ));
+        }
+        for mask in 1u32..(1 << existing.len()) {
+            let mut p = y.clone();
+            let mut names = Vec::new();
+            for (k, (v, r)) in existing.iter().enumerate() {
+                if mask >> k & 1 == 1 {
+                    p = self.mul(&p, r)?;
+                    names.push(self.display(&Poly::var(*v)));
+                }
+            }
+            if self.sqrt_in_ring(&p)?.is_some() {
+                let shown = self.display(y);
+                let root = if y.len() > 1 {
+                    format!("√({shown})")
+                } else {
+                    format!("√{shown}")
+                };
+                return Err(ExactError::Other(format!(
+                    "{root} is determined by the square roots already in use ({}); write it in terms of them",
+                    names.join(", ")
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// A new radical generator `√r` (the caller has checked that `r` is not a square).
+    fn new_radical(&self, r: Poly, numeric: bool) -> XResult<Var> {
+        if let Some(v) = self.data.borrow().radicals.get(&r) {
+            return Ok(*v);
+        }
+        self.check_independent(&r)?;
+        if numeric {
+            let count = self
+                .data
+                .borrow()
+                .gens
+                .iter()
+                .filter(|g| g.kind == GenKind::NumRadical)
+                .count();
+            if count >= MAX_RADICALS {
+                return Err(ExactError::TooManyGenerators);
+            }
+        }
+        let shown = self.display(&r);
+        let name = if r.as_constant().is_some_and(|c| c.is_integer()) {
+            format!("√{shown}")
+        } else {
+            format!("√({shown})")
+        };
+        let kind = if numeric {
+            GenKind::NumRadical
+        } else {
+            GenKind::SymRadical
+        };
+        let v = self.push(Gen {
+            name,
+            kind,
+            rel: Some(r.clone()),
+        })?;
+        self.data.borrow_mut().radicals.insert(r, v);
+        Ok(v)
+    }
+
+    /// The principal square root of a non-negative number, in radical form.
+    pub fn sqrt_numeric(&self, x: &Poly) -> XResult<Poly> {
+        let s = self.sign(x)?;
+        if s < 0 {
+            return Err(ExactError::NegativeSqrt(self.display(x)));
+        }
+        if s == 0 {
+            return Ok(Poly::zero());
+        }
+        if let Some(r) = self.sqrt_in_ring(x)? {
+            return if self.sign(&r)? < 0 {
+                Ok(r.neg())
+            } else {
+                Ok(r)
+            };
+        }
+        // x = a² y with a rational and y a primitive radicand with square-free content.
+        let (a, y) = self.split_square_content(x)?;
+        if let Some(r) = self.sqrt_in_ring(&y)? {
+            let r = if self.sign(&r)? < 0 { r.neg() } else { r };
+            return Ok(r.scale(&a));
+        }
+        let g = self.new_radical(y, true)?;
+        Ok(Poly::var(g).scale(&a))
+    }
+
+    /// The square root of a symbolic value: `Ok((root, exact_sign))` where `exact_sign` is
+    /// false when the root is only known up to sign.
+    pub fn sqrt_symbolic(&self, x: &Poly) -> XResult<(Poly, bool)> {
+        // The same radicand gives the same non-negative radical every time it is written.
+        let (a, y) = self.split_square_content(x)?;
+        if let Some(g) = self.data.borrow().radicals.get(&y) {
+            return Ok((Poly::var(*g).scale(&a), true));
+        }
+        if let Some(r) = self.sqrt_in_ring(x)? {
+            if self.is_numeric(&r) {
+                let r = if self.sign(&r)? < 0 { r.neg() } else { r };
+                return Ok((r, true));
+            }
+            // A root that is one term with even powers of the free symbols and any powers of
+            // (non-negative) radicals has a known sign: x², √2 √(x² + 1).
+            if let Some(sign) = self.monomial_sign(&r) {
+                return Ok((if sign < 0 { r.neg() } else { r }, true));
+            }
+            return Ok((r, false));
+        }
+        let g = self.new_radical(y, false)?;
+        Ok((Poly::var(g).scale(&a), true))
+    }
+
+    /// The sign of a one-term polynomial whose free symbols all have even exponents and whose
+    /// other generators are non-negative radicals; `None` otherwise.
+    fn monomial_sign(&self, r: &Poly) -> Option<i32> {
+        if r.len() != 1 {
+            return None;
+        }
+        let t = r.leading()?;
+        let d = self.data.borrow();
+        for (v, e) in t.vars() {
+            match d.gens.get(v as usize).map(|g| &g.kind) {
+                Some(GenKind::NumRadical | GenKind::SymRadical | GenKind::Cyclo { .. }) => {}
+                Some(
+                    GenKind::Free
+                    | GenKind::Cos { .. }
+                    | GenKind::Sin { .. }
+                    | GenKind::Unit { .. }
+                    | GenKind::AngleValue { .. },
+                ) if e % 2 == 0 => {}
+                _ => return None,
+            }
+        }
+        Some(t.coeff.signum())
+    }
+
+    /// Writes `x = a² y` with `a` a positive rational and `y` having integer coefficients
+    /// whose content is square-free (as far as trial division finds).
+    /// (Public for display: `x = a² y`.)
+    pub fn split_square_content(&self, x: &Poly) -> XResult<(Q, Poly)> {
+        // Make the coefficients integers: x = y0 / D² with y0 = x D².
+        let mut den = BigInt::one();
+        for c in x.coeffs() {
+            den = Q::lcm_denoms(&den, &c.denom());
+        }
+        let d2 = Q::from_big(num_rational::BigRational::from_integer(&den * &den));
+        let y0 = x.scale(&d2);
+        let mut g = BigInt::zero();
+        for c in y0.coeffs() {
+            g = num_integer::Integer::gcd(&g, &c.numer());
+        }
+        let g = g.abs();
+        let (sq, _rest) = square_part(&g);
+        // x = (sq / D)² · (y0 / sq²)
+        let sq2 = Q::from_big(num_rational::BigRational::from_integer(&sq * &sq));
+        let y = y0.scale(&sq2.inv().unwrap_or(Q::ONE));
+        let a = Q::from_big(num_rational::BigRational::new(sq, den));
+        Ok((a, y))
+    }
+}
+
+/// The largest `s` with `s² | n` found by trial division up to 10⁴, and `n / s²`.
+pub(super) fn square_part(n: &BigInt) -> (BigInt, BigInt) {
+    let mut s = BigInt::one();
+    let mut rest = n.clone();
+    if rest.is_zero() {
+        return (s, rest);
+    }
+    let mut p = 2u32;
+    while p < 10_000 {
+        let pp = BigInt::from(p) * BigInt::from(p);
+        if pp > rest {
+            break;
+        }
+        while (&rest % &pp).is_zero() {
+            rest /= &pp;
+            s *= p;
+        }
+        p += if p == 2 { 1 } else { 2 };
+    }
+    (s, rest)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn num(ctx: &Ctx, n: i64) -> Poly {
+        let _ = ctx;
+        Poly::int(n)
+    }
+
+    #[test]
+    fn numeric_square_roots_denest() {
+        let ctx = Ctx::new();
+        let r8 = ctx.sqrt_numeric(&num(&ctx, 8)).unwrap();
+        let r2 = ctx.sqrt_numeric(&num(&ctx, 2)).unwrap();
+        assert_eq!(r8, r2.scale(&Q::int(2)));
+        let r3 = ctx.sqrt_numeric(&num(&ctx, 3)).unwrap();
+        let r6 = ctx.sqrt_numeric(&num(&ctx, 6)).unwrap();
+        assert_eq!(ctx.mul(&r2, &r3).unwrap(), r6);
+        // √(3 + 2√2) = 1 + √2
+        let x = Poly::int(3).add(&r2.scale(&Q::int(2)));
+        assert_eq!(ctx.sqrt_numeric(&x).unwrap(), Poly::one().add(&r2));
+        // √(2 + √3) = (√6 + √2)/2
+        let y = Poly::int(2).add(&r3);
+        let expect = r6.add(&r2).scale(&Q::ratio(1, 2));
+        assert_eq!(ctx.sqrt_numeric(&y).unwrap(), expect);
+        assert_eq!(ctx.len(), 2, "no generator beyond √2 and √3");
+    }
+
+    #[test]
+    fn nested_radical_found_in_tower() {
+        let ctx = Ctx::new();
+        let r2 = ctx.sqrt_numeric(&Poly::int(2)).unwrap();
+        let a = ctx.sqrt_numeric(&Poly::int(2).add(&r2)).unwrap();
+        let n = ctx.len();
+        let b = ctx.sqrt_numeric(&Poly::int(2).sub(&r2)).unwrap();
+        assert_eq!(ctx.len(), n, "√(2 - √2) lies in ℚ(√2, √(2 + √2))");
+        // b² = 2 - √2 and b > 0
+        assert_eq!(ctx.mul(&b, &b).unwrap(), Poly::int(2).sub(&r2));
+        assert_eq!(ctx.sign(&b).unwrap(), 1);
+        // a b = √2
+        assert_eq!(ctx.mul(&a, &b).unwrap(), r2);
+    }
+}
