@@ -129,6 +129,46 @@ pub struct Evaluator<'a, D: Domain> {
 
 const MAX_DEPTH: usize = 64;
 
+/// The largest exponent of a power, in absolute value. Powers are taken by repeated squaring,
+/// so the work grows with the size of the result, which the statement's work and degree limits
+/// bound.
+pub const MAX_POWER: u64 = 10_000;
+
+/// The largest number of binary digits of a numeric power with an exponent above 64.
+const MAX_POWER_BITS: f64 = 4_194_304.0;
+
+/// Refuses a power of numbers whose exact value would have more than [`MAX_POWER_BITS`]
+/// binary digits (one product of numbers cannot be interrupted by the time limit): `fs` are the
+/// `f64` values of the base's entries (NaN for symbolic ones, which the degree and work limits
+/// bound), `dim` bounds the growth a product of the entries adds (the size of a matrix).
+fn power_size(
+    fs: impl Iterator<Item = f64>,
+    dim: u64,
+    e: u64,
+    span: Span,
+) -> Result<(), EvalError> {
+    if e <= 64 {
+        return Ok(());
+    }
+    let mut bits: f64 = 0.0;
+    for f in fs {
+        if f.is_infinite() {
+            bits = f64::INFINITY;
+        } else if f != 0.0 && !f.is_nan() {
+            bits = bits.max(f.abs().log2().abs());
+        }
+    }
+    let bits = (bits + (dim as f64).log2()) * e as f64;
+    if bits > MAX_POWER_BITS {
+        return Err(err(
+            span,
+            ErrorKind::Arithmetic,
+            format!("the value of this power is too large to write down exactly: numbers of more than {MAX_POWER_BITS} binary digits"),
+        ));
+    }
+    Ok(())
+}
+
 pub(super) fn rat(n: i64) -> BigRational {
     BigRational::from_integer(BigInt::from(n))
 }
@@ -659,18 +699,36 @@ impl<'a, D: Domain> Evaluator<'a, D> {
     }
 
     fn pow(&mut self, v: Value<D::S>, n: i64, span: Span) -> Result<Value<D::S>, EvalError> {
-        if n.unsigned_abs() > 64 {
+        if n.unsigned_abs() > MAX_POWER {
             return Err(err(
                 span,
                 ErrorKind::Arithmetic,
-                "exponents above 64 are not supported",
+                format!("the exponent {n} is too large: powers are supported up to exponent {MAX_POWER} in absolute value"),
             ));
         }
         match v {
             Value::Scalar(s) => {
+                // Repeated squaring: about 2 log₂ n products, so `R_z(1°)^360` and `q^100` cost
+                // a few products; a symbolic blow-up (`(x + y)^1000`) ends at the degree or
+                // work limit inside the value.
+                let mut e = n.unsigned_abs();
+                power_size(std::iter::once(s.to_f64()), 1, e, span)?;
                 let mut acc = D::S::one();
-                for _ in 0..n.unsigned_abs() {
-                    acc = acc * s.clone();
+                let mut sq = s;
+                let in_time = || {
+                    crate::budget::check_time()
+                        .map_err(|x| err(span, ErrorKind::Arithmetic, x.to_string()))
+                };
+                while e > 0 {
+                    if e & 1 == 1 {
+                        in_time()?;
+                        acc = acc * sq.clone();
+                    }
+                    e >>= 1;
+                    if e > 0 {
+                        in_time()?;
+                        sq = sq.clone() * sq;
+                    }
                 }
                 if n < 0 {
                     acc = D::S::one().div(acc);
@@ -684,9 +742,17 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                     .map_err(|m| err(span, ErrorKind::UnsupportedAngle, m))?;
                 self.pow(Value::Scalar(s), n, span)
             }
-            Value::Quat(q) => Ok(Value::Quat(q.pow(n))),
-            Value::Vector(v) => Ok(Value::Quat(Quat::from_vector(v).pow(n))),
-            Value::Matrix(m) => m.pow(n).map(Value::Matrix).map_err(|g| geom_err(g, span)),
+            Value::Quat(q) => {
+                let c = [&q.x, &q.y, &q.z, &q.w].map(|c| c.to_f64());
+                power_size(c.into_iter(), 2, n.unsigned_abs(), span)?;
+                Ok(Value::Quat(q.pow(n)))
+            }
+            Value::Vector(v) => self.pow(Value::Quat(Quat::from_vector(v)), n, span),
+            Value::Matrix(m) => {
+                let c = m.entries().iter().map(|c| c.to_f64());
+                power_size(c, m.rows().max(1) as u64, n.unsigned_abs(), span)?;
+                m.pow(n).map(Value::Matrix).map_err(|g| geom_err(g, span))
+            }
             Value::Branches(bs) => map_branches(bs, |v| self.pow(v, n, span)),
             Value::Angles(_) => Err(err(
                 span,
