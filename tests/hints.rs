@@ -4,6 +4,7 @@
 //! hint names it.
 
 use quatlab::check::{check_path, check_source, StepTrace, Verdict};
+use quatlab::lang::ast::Rel;
 use quatlab::literate;
 use std::path::{Path, PathBuf};
 
@@ -77,7 +78,9 @@ fn every_hint_holds(dir: &str) -> usize {
             for (h, r) in s.hints.iter().zip(&s.hint_steps) {
                 let (text, at) = rewritten(&src, s.line, r.assume.as_deref(), &r.lhs, &r.rhs);
                 let steps = recheck(&path, &text);
-                let step = steps.iter().find(|x| x.line == at && x.relation == "=");
+                let step = steps
+                    .iter()
+                    .find(|x| x.line == at && x.relation.rel() == Some(Rel::Eq));
                 assert!(
                     step.is_some_and(|x| x.verdict == Verdict::Verified),
                     "{}:{}: the hint `{h}` rewrites the step to `{} = {}`{}, which does not hold: {:?}",

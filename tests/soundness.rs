@@ -33,6 +33,7 @@ use proptest::prelude::*;
 use proptest::sample::Index;
 use proptest::test_runner::{Config, FileFailurePersistence, TestCaseError, TestRunner};
 use quatlab::check::{check_source, Item, StepTrace, Verdict, Witness};
+use quatlab::lang::ast::Rel;
 
 // ---------------------------------------------------------------------------------------------
 // Exact arithmetic of our own: ℚ(g1, g2) with g1² = r1 and g2² = r2.
@@ -2314,7 +2315,7 @@ fn expect(
             describe(step)
         )));
     }
-    let separates = if step.relation == "≠" {
+    let separates = if step.relation.rel() == Some(Rel::Ne) {
         verdict == Verdict::Verified
     } else {
         matches!(verdict, Verdict::Refuted | Verdict::Erratum)
@@ -2323,7 +2324,7 @@ fn expect(
         let Some(w) = step.witness.as_ref() else {
             return Err(fail(format!("no witness:\n{text}\n{}", describe(step))));
         };
-        if let Err(msg) = check_witness(case, w, step.relation == "~", stats) {
+        if let Err(msg) = check_witness(case, w, step.relation.rel() == Some(Rel::Sim), stats) {
             return Err(fail(format!(
                 "bad witness: {msg}\n[{}]\n{text}\n{}",
                 case.law,

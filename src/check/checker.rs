@@ -168,11 +168,11 @@ impl<'a> Checker<'a> {
             let message = "nothing to check: the file has no `claim` and no `show`";
             let line = file.stmts.first().map_or(1, |st| st.line);
             let span = file.stmts.first().map_or(Span::point(0), |st| st.span);
-            self.items.push(Item::Step(StepTrace {
-                diagnostic: Some(self.render(span, message)),
-                message: message.into(),
-                ..StepTrace::undecided(line, "file", String::new(), String::new())
-            }));
+            let file = Relation::Failed(Statement::File);
+            let mut tr = StepTrace::undecided(line, file, String::new(), String::new());
+            tr.diagnostic = Some(self.render(span, message));
+            tr.message = message.into();
+            self.items.push(Item::Step(tr));
         }
     }
 
@@ -199,11 +199,11 @@ impl<'a> Checker<'a> {
     pub(super) fn error_item(
         &mut self,
         st_line: usize,
-        relation: &str,
+        statement: Statement,
         e: &EvalError,
         lhs: String,
     ) {
-        let mut tr = StepTrace::undecided(st_line, relation, lhs, String::new());
+        let mut tr = StepTrace::undecided(st_line, Relation::Failed(statement), lhs, String::new());
         tr.message = e.message.clone();
         tr.diagnostic = Some(self.render(e.span, &e.message));
         self.items.push(Item::Step(tr));
@@ -299,7 +299,7 @@ impl<'a> Checker<'a> {
                 self.env.lets.insert(name.clone(), l.value.clone());
                 self.failed.retain(|f| f.name != name);
                 if let Err(e) = self.eval_exact(&l.value) {
-                    self.error_item(st.line, "let", &e, self.text(st.span));
+                    self.error_item(st.line, Statement::Let, &e, self.text(st.span));
                     self.fail_name(&name, st.line, "let", false);
                 }
             }
@@ -420,39 +420,38 @@ impl<'a> Checker<'a> {
                     })
                     .collect();
                 for (line, rel, sp) in steps {
-                    let mut tr = self.empty_trace(line, rel.as_str(), &c.first, sp);
+                    let mut tr = self.empty_trace(line, rel, &c.first, sp);
                     tr.against_line = st.line;
                     let tr = self.fail(tr, &e);
                     self.items.push(Item::Step(tr));
                 }
             }
             StmtKind::Let(l) => {
-                self.error_item(st.line, "let", &e, self.text(st.span));
+                self.error_item(st.line, Statement::Let, &e, self.text(st.span));
                 let name = l.name.name.clone();
                 self.env.lets.insert(name.clone(), l.value.clone());
                 self.fail_name(&name, st.line, "let", false);
             }
             StmtKind::Assume(a) => {
-                self.error_item(st.line, "assume", &e, self.text(st.span));
+                self.error_item(st.line, Statement::Assume, &e, self.text(st.span));
                 if let Assume::Subst(s) = a {
                     self.fail_name(&s.target.name.clone(), st.line, "assume", true);
                 }
             }
-            StmtKind::Show(x) => self.error_item(st.line, "show", &e, self.text(x.span)),
+            StmtKind::Show(x) => self.error_item(st.line, Statement::Show, &e, self.text(x.span)),
             _ => {}
         }
         true
     }
 
     /// A trace for a step that has not been decided yet.
-    pub(super) fn empty_trace(
-        &self,
-        line: usize,
-        relation: &str,
-        lhs: &Expr,
-        rhs: Span,
-    ) -> StepTrace {
-        StepTrace::undecided(line, relation, self.text(lhs.span), self.text(rhs))
+    pub(super) fn empty_trace(&self, line: usize, rel: Rel, lhs: &Expr, rhs: Span) -> StepTrace {
+        StepTrace::undecided(
+            line,
+            Relation::Rel(rel),
+            self.text(lhs.span),
+            self.text(rhs),
+        )
     }
 
     /// Evaluates the side conditions in force in the current statement's context (after the
@@ -599,7 +598,7 @@ impl<'a> Checker<'a> {
         match a {
             Assume::Subst(s) => {
                 if let Err(e) = self.push_subst(s, st.line) {
-                    self.error_item(st.line, "assume", &e, self.text(st.span));
+                    self.error_item(st.line, Statement::Assume, &e, self.text(st.span));
                     self.fail_name(&s.target.name, st.line, "assume", true);
                 }
             }
@@ -626,7 +625,7 @@ impl<'a> Checker<'a> {
                         message: "a unit constraint names a declared vector or quaternion (or a vector part), as in `assume |u| = 1`".into(),
                         kind: crate::lang::eval::ErrorKind::Type,
                     };
-                    self.error_item(st.line, "assume", &e, self.text(st.span));
+                    self.error_item(st.line, Statement::Assume, &e, self.text(st.span));
                     return;
                 };
                 let mut vars = Vec::new();
@@ -646,7 +645,7 @@ impl<'a> Checker<'a> {
                             message: "this unit constraint cannot be imposed: a component already has a constraint".into(),
                             kind: crate::lang::eval::ErrorKind::Type,
                         };
-                        self.error_item(st.line, "assume", &e, self.text(st.span));
+                        self.error_item(st.line, Statement::Assume, &e, self.text(st.span));
                         for g in &group {
                             self.fail_name(g, st.line, "assume", true);
                         }
@@ -677,7 +676,7 @@ impl<'a> Checker<'a> {
                             message,
                             kind: crate::lang::eval::ErrorKind::Arithmetic,
                         };
-                        self.error_item(st.line, "assume", &e, self.text(st.span));
+                        self.error_item(st.line, Statement::Assume, &e, self.text(st.span));
                         for m in names {
                             self.fail_name(&m, st.line, "assume", true);
                         }
@@ -697,9 +696,9 @@ impl<'a> Checker<'a> {
                         ),
                         kind: crate::lang::eval::ErrorKind::Type,
                     };
-                    self.error_item(st.line, "assume", &e, self.text(st.span));
+                    self.error_item(st.line, Statement::Assume, &e, self.text(st.span));
                 }
-                Err(e) => self.error_item(st.line, "assume", &e, self.text(st.span)),
+                Err(e) => self.error_item(st.line, Statement::Assume, &e, self.text(st.span)),
             },
         }
     }
@@ -728,7 +727,7 @@ impl<'a> Checker<'a> {
             }
             Err(e) if is_work_limit(&e.message) => self.last_eval = None,
             Err(e) => {
-                self.error_item(st.line, "claim", &e, self.text(c.first.span));
+                self.error_item(st.line, Statement::Claim, &e, self.text(c.first.span));
                 // `cos(60)` for `cos(60°)`: the hints that make the first step hold.
                 let first_step = c.items.iter().find_map(|i| match i {
                     ChainItem::Step(s) => Some(s),
@@ -756,7 +755,7 @@ impl<'a> Checker<'a> {
                     self.context.push(Context::of_with(w, self.src, at));
                     for s in &w.substs {
                         if let Err(e) = self.push_subst(s, w.line) {
-                            self.error_item(w.line, "with", &e, self.text(w.span));
+                            self.error_item(w.line, Statement::With, &e, self.text(w.span));
                             if failed_with.is_none() {
                                 failed_with = Some((w.line, s.target.name.clone()));
                             }
@@ -767,8 +766,7 @@ impl<'a> Checker<'a> {
                 ChainItem::Invalid { line, .. } => across.push(*line),
                 ChainItem::Step(step) if failed_with.is_some() => {
                     let (wl, wn) = failed_with.clone().unwrap_or_default();
-                    let mut tr =
-                        self.empty_trace(step.line, step.rel.as_str(), &base.0, step.expr.span);
+                    let mut tr = self.empty_trace(step.line, step.rel, &base.0, step.expr.span);
                     tr.against_line = base.1;
                     let e = EvalError {
                         span: step.expr.span,
@@ -846,7 +844,7 @@ impl<'a> Checker<'a> {
         let v = match self.eval_exact(e) {
             Ok(v) => v,
             Err(err) => {
-                self.error_item(st.line, "show", &err, self.text(e.span));
+                self.error_item(st.line, Statement::Show, &err, self.text(e.span));
                 return;
             }
         };
@@ -928,7 +926,7 @@ impl<'a> Checker<'a> {
                         message: format!("cannot show {}", kind_name(other)),
                         kind: crate::lang::eval::ErrorKind::Type,
                     };
-                    self.error_item(st.line, "show", &err, self.text(e.span));
+                    self.error_item(st.line, Statement::Show, &err, self.text(e.span));
                     return;
                 }
             },

@@ -78,7 +78,7 @@ impl Checker<'_> {
                             message: "this order assumption is false: the expression is a constant of the wrong sign".into(),
                             kind: ErrorKind::Arithmetic,
                         };
-                        self.error_item(st.line, "assume", &e, self.text(st.span));
+                        self.error_item(st.line, Statement::Assume, &e, self.text(st.span));
                         return;
                     }
                 }
@@ -92,7 +92,7 @@ impl Checker<'_> {
                 self.refresh_order();
             }
             Err(e) => {
-                self.error_item(st.line, "assume", &e, self.text(st.span));
+                self.error_item(st.line, Statement::Assume, &e, self.text(st.span));
                 let mut names = Vec::new();
                 crate::lang::eval::collect_names(expr, &mut names);
                 for m in names {
@@ -157,7 +157,7 @@ impl Checker<'_> {
             .iter()
             .map(|o| o.line.to_string())
             .collect();
-        let mut tr = self.empty_trace(line, rel.as_str(), lhs_e, rhs_e.span);
+        let mut tr = self.empty_trace(line, rel, lhs_e, rhs_e.span);
         let e = EvalError {
             span: rhs_e.span,
             message: format!(
@@ -182,7 +182,7 @@ impl Checker<'_> {
         if let Some(tr) = self.order_contradiction(lhs_e, rhs_e, rel, line) {
             return tr;
         }
-        let tr = self.empty_trace(line, rel.as_str(), lhs_e, rhs_e.span);
+        let tr = self.empty_trace(line, rel, lhs_e, rhs_e.span);
         self.last_eval = None;
         let (lv, rv) = match (self.eval_exact(lhs_e), self.eval_exact(rhs_e)) {
             (Ok(Value::Scalar(a)), Ok(Value::Scalar(b))) => (a, b),

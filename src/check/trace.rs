@@ -1,6 +1,7 @@
 //! The trace of a checked file: everything a renderer needs, with nothing left to compute.
 
-use serde::Serialize;
+use crate::lang::ast::Rel;
+use serde::{Serialize, Serializer};
 
 /// The verdict on one step.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -36,6 +37,78 @@ impl Verdict {
             self,
             Verdict::Refuted | Verdict::ErratumHolds | Verdict::Error
         )
+    }
+}
+
+/// What a step trace is about: a relation between two sides, or a statement that could not be
+/// used, by its keyword.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Relation {
+    /// A step `lhs REL rhs` of a claim.
+    Rel(Rel),
+    /// A statement that failed to evaluate (or the file, when it has nothing to check).
+    Failed(Statement),
+}
+
+/// The statements whose failure is a step of the trace.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Statement {
+    /// A `claim` whose first expression fails to evaluate.
+    Claim,
+    /// A `let`.
+    Let,
+    /// An `assume`.
+    Assume,
+    /// A `with` line of a chain.
+    With,
+    /// A `show`.
+    Show,
+    /// The file as a whole: it has nothing to check.
+    File,
+}
+
+impl Statement {
+    /// The keyword (`file` for the file as a whole).
+    pub fn keyword(self) -> &'static str {
+        match self {
+            Statement::Claim => "claim",
+            Statement::Let => "let",
+            Statement::Assume => "assume",
+            Statement::With => "with",
+            Statement::Show => "show",
+            Statement::File => "file",
+        }
+    }
+}
+
+impl Relation {
+    /// The relation as the reports spell it (`=`, `≠`, `~`, `≤` …, or the statement's
+    /// keyword): the `relation` of the JSON report and of the text report.
+    pub fn name(self) -> &'static str {
+        match self {
+            Relation::Rel(r) => r.as_str(),
+            Relation::Failed(s) => s.keyword(),
+        }
+    }
+
+    /// The relation between the two sides, for a step of a claim.
+    pub fn rel(self) -> Option<Rel> {
+        match self {
+            Relation::Rel(r) => Some(r),
+            Relation::Failed(_) => None,
+        }
+    }
+}
+
+impl std::fmt::Display for Relation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl Serialize for Relation {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
     }
 }
 
@@ -111,8 +184,8 @@ pub struct Warning {
 pub struct StepTrace {
     /// The 1-based line.
     pub line: usize,
-    /// The relation (`=`, `≠`, `~`), or the statement keyword for a failed statement.
-    pub relation: String,
+    /// The relation, or the statement for a failed statement.
+    pub relation: Relation,
     /// The verdict.
     pub verdict: Verdict,
     /// A one-line summary.
@@ -148,10 +221,10 @@ pub struct StepTrace {
 impl StepTrace {
     /// The trace of a step on `line` not decided yet: an `error` with no message, judged
     /// against its own line, with nothing else filled in. Every step trace starts here.
-    pub fn undecided(line: usize, relation: &str, lhs: String, rhs: String) -> StepTrace {
+    pub fn undecided(line: usize, relation: Relation, lhs: String, rhs: String) -> StepTrace {
         StepTrace {
             line,
-            relation: relation.into(),
+            relation,
             verdict: Verdict::Error,
             message: String::new(),
             lhs,

@@ -9,10 +9,11 @@
 use super::{Block, Detail, Document, Edition, GroupKind, Inline, ListStyle, Step, Tone};
 use crate::check::{fmt_diff, AssumeKind, Context, ContextKind, FileTrace, Item, StepTrace};
 use crate::check::{ShowTrace, Summary, Verdict};
+use crate::lang::ast::Rel;
 use crate::lang::{parse_formula, Span};
 use crate::literate::{self, ProofBlock};
 use crate::render::figures::{self, Figure};
-use crate::render::math::{node, node_or_text, relation, Node};
+use crate::render::math::{node, node_or_text, relation, step_node, Node};
 
 /// How a handout is built.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -223,7 +224,7 @@ pub fn sentence(s: &str) -> String {
 /// Whether a step's relation is a relation (`=`, `≠`, `~`) rather than the keyword of a
 /// statement that failed to evaluate.
 pub fn is_relation(s: &StepTrace) -> bool {
-    matches!(s.relation.as_str(), "=" | "≠" | "~")
+    matches!(s.relation.rel(), Some(Rel::Eq | Rel::Ne | Rel::Sim))
 }
 
 fn text(s: impl Into<String>) -> Inline {
@@ -249,9 +250,7 @@ fn formula_node(f: &crate::lang::Formula) -> Node {
     }
     let mut row = vec![node(&f.first)];
     for (r, e) in &f.rest {
-        row.push(Node::Op(
-            if r.as_str() == "~" { "∼" } else { r.as_str() }.into(),
-        ));
+        row.push(Node::Rel(*r));
         row.push(node(e));
     }
     Node::Row(row)
@@ -353,13 +352,16 @@ fn errata(h: &Handout) -> Block {
                 text("As written: "),
                 mark(e.step.verdict),
             ]));
-            let r = relation(&e.step.lhs, &e.step.relation, &e.step.rhs);
-            item.push(Block::Display(r));
+            if let Some(rel) = e.step.relation.rel() {
+                item.push(Block::Display(relation(&e.step.lhs, rel, &e.step.rhs)));
+            }
         }
         if let Some(c) = &e.correction {
             let head = text(format!("Corrected (line {}): ", c.line));
             item.push(Block::Para(vec![head, mark(c.verdict)]));
-            item.push(Block::Display(relation(&c.lhs, &c.relation, &c.rhs)));
+            if let Some(rel) = c.relation.rel() {
+                item.push(Block::Display(relation(&c.lhs, rel, &c.rhs)));
+            }
         }
         items.push(item);
     }
@@ -702,7 +704,7 @@ impl FileLayout {
             }
             ContextKind::Let { name, value } => {
                 out.push(text("Let "));
-                out.push(Inline::Math(relation(name, "=", value)));
+                out.push(Inline::Math(relation(name, Rel::Eq, value)));
                 out.push(text("."));
             }
             ContextKind::Assume { condition, what } => {
@@ -778,7 +780,7 @@ impl FileLayout {
                     if n > 0 {
                         at.push(text(", "));
                     }
-                    at.push(Inline::Math(relation(k, "=", v)));
+                    at.push(Inline::Math(relation(k, Rel::Eq, v)));
                 }
                 if at.is_empty() {
                     at.push(text("no free symbols"));
@@ -804,16 +806,9 @@ impl FileLayout {
             } + if s.witness.is_some() { ", witness" } else { "" },
             rows,
         });
-        let (formula, code) = if is_relation(s) {
-            let rel = if s.relation == "~" {
-                "∼"
-            } else {
-                &s.relation
-            };
-            let f = Node::Row(vec![Node::Op(rel.to_string()), node_or_text(&s.rhs)]);
-            (Some(f), None)
-        } else {
-            (None, Some(format!("{} {}", s.relation, s.lhs)))
+        let (formula, code) = match s.relation.rel() {
+            Some(rel) if is_relation(s) => (Some(step_node(rel, &s.rhs)), None),
+            _ => (None, Some(format!("{} {}", s.relation, s.lhs))),
         };
         Step {
             id: anchor(self.file, s.line),
@@ -837,7 +832,7 @@ impl FileLayout {
         head.push(Inline::Strong(vec![text("Value:")]));
         let mut blocks = vec![
             Block::Para(head),
-            Block::Display(relation(&s.expr, "=", &s.exact)),
+            Block::Display(relation(&s.expr, Rel::Eq, &s.exact)),
         ];
         if self.edition == Edition::Instructor && !s.float.is_empty() {
             let mut rows = vec![("f64".to_string(), vec![Inline::Num(s.float.clone())])];

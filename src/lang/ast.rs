@@ -214,6 +214,27 @@ impl Rel {
         }
     }
 
+    /// The relation as a mathematical symbol (`∼` for `~`), for MathML and typeset formulas.
+    pub fn glyph(self) -> &'static str {
+        match self {
+            Rel::Sim => "∼",
+            other => other.as_str(),
+        }
+    }
+
+    /// The relation in LaTeX's math mode (`\neq`, `\sim`, `\leq` …).
+    pub fn latex(self) -> &'static str {
+        match self {
+            Rel::Eq => "=",
+            Rel::Ne => "\\neq",
+            Rel::Sim => "\\sim",
+            Rel::Lt => "<",
+            Rel::Le => "\\leq",
+            Rel::Gt => ">",
+            Rel::Ge => "\\geq",
+        }
+    }
+
     /// Whether this is an order relation (`<`, `≤`, `>`, `≥`).
     pub fn is_order(self) -> bool {
         matches!(self, Rel::Lt | Rel::Le | Rel::Gt | Rel::Ge)

@@ -8,7 +8,7 @@
 //! quotients as fractions. Text that does not parse (a float column, `±` in a normal form) is
 //! rendered as upright text, so every string renders.
 
-use crate::lang::ast::{BinOp, Expr, ExprKind, Func, NormStyle};
+use crate::lang::ast::{BinOp, Expr, ExprKind, Func, NormStyle, Rel};
 use crate::lang::{number_text, parse_expr};
 use num_traits::Signed;
 
@@ -31,8 +31,10 @@ pub enum Node {
     },
     /// A number.
     Num(String),
-    /// An operator or separator (`+`, `−`, `·`, `×`, `=`, `,`).
+    /// An operator or separator (`+`, `−`, `·`, `×`, `,`).
     Op(String),
+    /// A relation (`=`, `≠`, `∼`, `≤` …), drawn with [`Rel::glyph`] and [`Rel::latex`].
+    Rel(Rel),
     /// An upright function name (`sin`, `trace`, `axis_angle`).
     Func(String),
     /// A function applied to its argument: `sin θ`, `sin²(θ/2)`, `R_x(α)`, `matrix(q)`. The
@@ -85,16 +87,8 @@ pub fn node_or_text(text: &str) -> Node {
 }
 
 /// A relation `lhs REL rhs` between two sides given as source text.
-pub fn relation(lhs: &str, rel: &str, rhs: &str) -> Node {
-    let op = match rel {
-        "~" => "∼",
-        other => other,
-    };
-    Node::Row(vec![
-        node_or_text(lhs),
-        Node::Op(op.to_string()),
-        node_or_text(rhs),
-    ])
+pub fn relation(lhs: &str, rel: Rel, rhs: &str) -> Node {
+    Node::Row(vec![node_or_text(lhs), Node::Rel(rel), node_or_text(rhs)])
 }
 
 /// A formula given as source text: an expression, or a chain of expressions joined by ` = `
@@ -103,15 +97,18 @@ pub fn formula(text: &str) -> Node {
     let mut row = Vec::new();
     let mut rest = text;
     loop {
-        let next = [" = ", " ≠ "]
+        let next = [Rel::Eq, Rel::Ne]
             .iter()
-            .filter_map(|r| rest.find(r).map(|i| (i, *r)))
-            .min();
+            .filter_map(|&r| {
+                let sep = format!(" {} ", r.as_str());
+                rest.find(&sep).map(|i| (i, sep.len(), r))
+            })
+            .min_by_key(|&(i, _, _)| i);
         match next {
-            Some((i, r)) => {
+            Some((i, len, r)) => {
                 row.push(node_or_text(&rest[..i]));
-                row.push(Node::Op(r.trim().to_string()));
-                rest = &rest[i + r.len()..];
+                row.push(Node::Rel(r));
+                rest = &rest[i + len..];
             }
             None => {
                 row.push(node_or_text(rest));
@@ -545,6 +542,7 @@ fn tall(n: &Node) -> bool {
         Node::Ident { .. }
         | Node::Num(_)
         | Node::Op(_)
+        | Node::Rel(_)
         | Node::Func(_)
         | Node::Text(_)
         | Node::Times => false,
@@ -661,6 +659,7 @@ fn mml(n: &Node, out: &mut String) {
                 out.push_str(&format!("<mo>{}</mo>", xml_escape(s)));
             }
         }
+        Node::Rel(r) => out.push_str(&format!("<mo>{}</mo>", xml_escape(r.glyph()))),
         Node::Func(s) => out.push_str(&format!("<mi>{}</mi>", xml_escape(s))),
         Node::Apply { head, arg } => {
             out.push_str("<mrow>");
@@ -784,8 +783,8 @@ pub fn width_em(n: &Node) -> f32 {
             text_em(base) + sub.as_deref().map_or(0.0, |s| SCRIPT * text_em(s) + 0.05)
         }
         Node::Num(s) => text_em(s),
+        Node::Rel(_) => 0.78 + 0.56,
         Node::Op(s) => match s.as_str() {
-            "=" | "≠" | "∼" | "<" | ">" | "≤" | "≥" => 0.78 + 0.56,
             "+" | "−" | "·" | "×" | "±" | "∓" => 0.78 + 0.44,
             "," => 0.28 + 0.17,
             "*" | "°" => 0.5,
@@ -833,7 +832,7 @@ struct Piece {
 }
 
 fn is_relation_op(n: &Node) -> bool {
-    matches!(n, Node::Op(s) if matches!(s.as_str(), "=" | "≠" | "∼" | "<" | ">" | "≤" | "≥"))
+    matches!(n, Node::Rel(_))
 }
 
 fn flatten_row(n: &Node, out: &mut Vec<Node>) {
@@ -855,7 +854,7 @@ fn pieces(n: &Node, depth: u32, open_at: f32, out: &mut Vec<Piece>) {
         let level = depth * 10;
         let prev_is_op = out
             .last()
-            .is_none_or(|p: &Piece| matches!(p.node, Node::Op(_)) || p.node == Node::Times);
+            .is_none_or(|p: &Piece| matches!(p.node, Node::Op(_) | Node::Rel(_) | Node::Times));
         let here = match &item {
             _ if is_relation_op(&item) => Some(level),
             Node::Op(s) if (s == "+" || s == "−") && !prev_is_op => Some(level + 1),
@@ -1066,20 +1065,17 @@ pub fn latex_broken(n: &Node, max_em: f32) -> String {
 }
 
 /// A step of a chain, `REL rhs` (the left side is the line before), as [`latex_broken`].
-pub fn step_latex(rel: &str, rhs: &str, max_em: f32) -> String {
+pub fn step_latex(rel: Rel, rhs: &str, max_em: f32) -> String {
     latex_broken(&step_node(rel, rhs), max_em)
 }
 
-fn step_node(rel: &str, rhs: &str) -> Node {
-    let op = match rel {
-        "~" => "∼",
-        other => other,
-    };
-    Node::Row(vec![Node::Op(op.to_string()), node_or_text(rhs)])
+/// A step of a chain, `REL rhs`, as a formula (the left side is the line before).
+pub fn step_node(rel: Rel, rhs: &str) -> Node {
+    Node::Row(vec![Node::Rel(rel), node_or_text(rhs)])
 }
 
 /// A step of a chain, `REL rhs` (the left side is the line before), as [`mathml_broken`].
-pub fn step_mathml(rel: &str, rhs: &str, max_em: f32) -> String {
+pub fn step_mathml(rel: Rel, rhs: &str, max_em: f32) -> String {
     mathml_broken(&step_node(rel, rhs), max_em)
 }
 
@@ -1234,9 +1230,6 @@ fn tex(n: &Node, out: &mut String) {
             "−" => " - ",
             "·" => " \\cdot ",
             "×" => " \\times ",
-            "=" => " = ",
-            "≠" => " \\neq ",
-            "∼" => " \\sim ",
             "," => ", ",
             "*" => "*",
             "°" => "^{\\circ}",
@@ -1255,6 +1248,11 @@ fn tex(n: &Node, out: &mut String) {
                 out.push(' ');
             }
             tex(arg, out);
+        }
+        Node::Rel(r) => {
+            out.push(' ');
+            out.push_str(r.latex());
+            out.push(' ');
         }
         Node::Text(s) => out.push_str(&format!("\\text{{{}}}", tex_escape(s))),
         Node::Times => out.push(' '),
@@ -1521,7 +1519,7 @@ mod tests {
         assert_eq!(texts.len(), 2, "{texts:?}");
         assert!(texts[1].starts_with("= x y z w"), "{texts:?}");
         // The step form `= rhs`: the leading relation is never a line by itself.
-        let m = step_mathml("=", LONG[1], 24.0);
+        let m = step_mathml(Rel::Eq, LONG[1], 24.0);
         assert!(!m.contains("<mtd columnalign=\"left\" style=\"text-align: left; padding: 0.1em 0\"><mrow><mo>=</mo></mrow></mtd>"), "{m}");
         assert!(m.contains("<mo form=\"infix\">+</mo>"), "{m}");
     }

@@ -2,7 +2,8 @@
 //! to be read by a student: each step with its verdict, its justification, the witness and the
 //! hint when it fails, its side conditions, and the `f64` evaluation beside the exact verdict.
 
-use crate::check::{fmt_diff, FileTrace, Item, StepTrace, Summary, Verdict};
+use crate::check::{fmt_diff, FileTrace, Item, Relation, Statement, StepTrace, Summary, Verdict};
+use crate::lang::ast::Rel;
 use std::fmt::Write;
 
 /// The report of one file.
@@ -56,23 +57,21 @@ pub fn text_file(f: &FileTrace) -> String {
 }
 
 fn step(out: &mut String, s: &StepTrace) {
-    let claimish = matches!(s.relation.as_str(), "=" | "≠" | "~");
-    if claimish {
-        let _ = writeln!(out, "{:>4} |   {} {}", s.line, s.relation, s.rhs);
-    } else {
-        match s.relation.as_str() {
-            "show" => {
-                let _ = writeln!(out, "\n{:>4} | show {}", s.line, s.lhs);
-            }
-            // The claim's first line is already printed.
-            "claim" => {}
-            // The file as a whole (it has nothing to check).
-            "file" => {
-                let _ = writeln!(out, "\n{:>4} | (the file)", s.line);
-            }
-            _ => {
-                let _ = writeln!(out, "{:>4} | {}", s.line, s.lhs);
-            }
+    match s.relation {
+        Relation::Rel(Rel::Eq | Rel::Ne | Rel::Sim) => {
+            let _ = writeln!(out, "{:>4} |   {} {}", s.line, s.relation, s.rhs);
+        }
+        Relation::Failed(Statement::Show) => {
+            let _ = writeln!(out, "\n{:>4} | show {}", s.line, s.lhs);
+        }
+        // The claim's first line is already printed.
+        Relation::Failed(Statement::Claim) => {}
+        // The file as a whole (it has nothing to check).
+        Relation::Failed(Statement::File) => {
+            let _ = writeln!(out, "\n{:>4} | (the file)", s.line);
+        }
+        _ => {
+            let _ = writeln!(out, "{:>4} | {}", s.line, s.lhs);
         }
     }
     let mark = match s.verdict {
