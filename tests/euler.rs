@@ -267,7 +267,7 @@ fn detector_names_the_convention() {
         let s = steps(&t);
         assert_eq!(s[0].verdict, Verdict::Refuted, "{claim}");
         assert!(
-            s[0].hints.iter().any(|h| h.contains(want)),
+            s[0].hints.iter().any(|h| h.text.contains(want)),
             "{claim}: {:?}",
             s[0].hints
         );
@@ -277,7 +277,7 @@ fn detector_names_the_convention() {
     assert!(steps(&t)[0]
         .hints
         .iter()
-        .all(|h| !h.contains("frame") && !h.contains("axis order")));
+        .all(|h| !h.text.contains("frame") && !h.text.contains("axis order")));
 }
 
 #[test]
@@ -318,7 +318,7 @@ fn angle_lists_show_in_degrees() {
     match t.items.first() {
         Some(Item::Show(s)) => {
             assert_eq!(s.exact, "[-120°, 30°, -157.5°]");
-            assert_eq!(s.float, "[-120°, 30°, -157.5°]");
+            assert_eq!(s.float.as_deref(), Some("[-120°, 30°, -157.5°]"));
         }
         other => panic!("{other:?}"),
     }

@@ -304,9 +304,10 @@ fn special_angles_pi_over_n_and_their_halvings_are_exact() {
         .items
         .iter()
         .filter_map(|i| match i {
-            quatlab::check::Item::Show(s) => {
-                Some((s.float.clone(), s.float_error.clone().unwrap_or_default()))
-            }
+            quatlab::check::Item::Show(s) => Some((
+                s.float.clone().unwrap_or_default(),
+                s.float_error.clone().unwrap_or_default(),
+            )),
             _ => None,
         })
         .collect();

@@ -68,14 +68,8 @@ fn every_hint_holds(dir: &str) -> usize {
         let src = std::fs::read_to_string(&path).unwrap_or_default();
         let t = check_path(&path);
         for s in t.steps() {
-            assert_eq!(
-                s.hints.len(),
-                s.hint_steps.len(),
-                "{}:{}: every hint has its rewritten step",
-                path.display(),
-                s.line
-            );
-            for (h, r) in s.hints.iter().zip(&s.hint_steps) {
+            for h in &s.hints {
+                let r = &h.step;
                 let (text, at) = rewritten(&src, s.line, r.assume.as_deref(), &r.lhs, &r.rhs);
                 let steps = recheck(&path, &text);
                 let step = steps
@@ -83,9 +77,10 @@ fn every_hint_holds(dir: &str) -> usize {
                     .find(|x| x.line == at && x.relation.rel() == Some(Rel::Eq));
                 assert!(
                     step.is_some_and(|x| x.verdict == Verdict::Verified),
-                    "{}:{}: the hint `{h}` rewrites the step to `{} = {}`{}, which does not hold: {:?}",
+                    "{}:{}: the hint `{}` rewrites the step to `{} = {}`{}, which does not hold: {:?}",
                     path.display(),
                     s.line,
+                    h.text,
                     r.lhs,
                     r.rhs,
                     r.assume
@@ -117,7 +112,7 @@ fn hints_of(src: &str) -> Vec<String> {
     let t = check_source("t.proof", src);
     t.steps()
         .filter(|s| matches!(s.verdict, Verdict::Refuted | Verdict::Error))
-        .flat_map(|s| s.hints.clone())
+        .flat_map(|s| s.hints.iter().map(|h| h.text.clone()))
         .collect()
 }
 

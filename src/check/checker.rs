@@ -860,7 +860,7 @@ impl<'a> Checker<'a> {
                     line: st.line,
                     expr: self.text(e.span),
                     exact: txt,
-                    float: String::new(),
+                    float: None,
                     float_error: None,
                 }));
                 return;
@@ -889,7 +889,7 @@ impl<'a> Checker<'a> {
                     line: st.line,
                     expr: self.text(e.span),
                     exact,
-                    float: format!("[{}]", float.join(", ")),
+                    float: Some(format!("[{}]", float.join(", "))),
                     float_error: None,
                 }));
                 return;
@@ -913,7 +913,7 @@ impl<'a> Checker<'a> {
                     line: st.line,
                     expr: self.text(e.span),
                     exact: parts.join("; "),
-                    float: String::new(),
+                    float: None,
                     float_error: None,
                 }));
                 return;
@@ -972,9 +972,9 @@ impl<'a> Checker<'a> {
                 } else {
                     None
                 };
-                (f, err)
+                (Some(f), err)
             }
-            None => (String::new(), None),
+            None => (None, None),
         };
         self.items.push(Item::Show(ShowTrace {
             line: st.line,

@@ -245,12 +245,7 @@ pub(super) fn hints(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
             } else {
                 (to_source(lhs), to_source(&e))
             };
-            out.push(Hint {
-                text: hint,
-                assume: None,
-                lhs: l,
-                rhs: r,
-            });
+            out.push(Hint::new(hint, None, l, r));
         }
     }
     out

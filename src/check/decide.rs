@@ -251,7 +251,7 @@ impl Checker<'_> {
                     residual,
                 }
             });
-            tr.float = self.float_in(lhs_e, rhs_e, dom.f64_domain(), "witness", rel);
+            tr.float = self.float_in(lhs_e, rhs_e, dom.f64_domain(), rel);
             tr.witness = Some(w);
             (tr.verdict, tr.message) = match rel {
                 Rel::Ne => (
@@ -472,7 +472,7 @@ impl Checker<'_> {
                 tr.verdict = Verdict::Refuted;
                 tr.message = "the two sides are identically equal".into();
                 if let Some(s) = &sides_for_float {
-                    tr.float = self.float_at(lhs_e, rhs_e, &nonzero, "sample", rel, Some(s));
+                    tr.float = self.float_at(lhs_e, rhs_e, &nonzero, rel, Some(s));
                 }
             }
             (Rel::Ne, Some((label, sides, signs))) => {
@@ -488,7 +488,7 @@ impl Checker<'_> {
                     tr.message = format!("{} ({label})", tr.message);
                 }
                 if let Some((w, pt)) = w {
-                    tr.float = self.float_at_point(lhs_e, rhs_e, &pt, "witness", rel);
+                    tr.float = self.float_at_point(lhs_e, rhs_e, &pt, rel);
                     tr.witness = Some(w);
                 }
             }
@@ -499,7 +499,7 @@ impl Checker<'_> {
                     _ => "identically equal".into(),
                 };
                 if let Some(s) = &sides_for_float {
-                    tr.float = self.float_at(lhs_e, rhs_e, &nonzero, "sample", rel, Some(s));
+                    tr.float = self.float_at(lhs_e, rhs_e, &nonzero, rel, Some(s));
                 }
             }
             (_, Some((label, sides, signs))) => {
@@ -518,7 +518,7 @@ impl Checker<'_> {
                     tr.message = format!("{} ({label})", tr.message);
                 }
                 if let Some((w, pt)) = w {
-                    tr.float = self.float_at_point(lhs_e, rhs_e, &pt, "witness", rel);
+                    tr.float = self.float_at_point(lhs_e, rhs_e, &pt, rel);
                     tr.witness = Some(w);
                 }
                 if rel == Rel::Eq && tr.verdict == Verdict::Refuted {
@@ -781,15 +781,8 @@ pub(super) fn branch_pairs(a: Value<Ex>, b: Value<Ex>) -> Vec<(String, Value<Ex>
 }
 
 /// Records the hints of a step with their rewritten steps.
-pub(super) fn set_hints(tr: &mut StepTrace, found: Vec<hints::Hint>) {
-    for h in found {
-        tr.hints.push(h.text);
-        tr.hint_steps.push(HintStep {
-            assume: h.assume,
-            lhs: h.lhs,
-            rhs: h.rhs,
-        });
-    }
+pub(super) fn set_hints(tr: &mut StepTrace, found: Vec<Hint>) {
+    tr.hints.extend(found);
 }
 
 /// Why a value cannot be one side of a relation.

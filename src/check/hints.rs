@@ -4,6 +4,7 @@
 
 use super::checker::Checker;
 use super::decide::{align, Outcome, Sides};
+pub(super) use super::trace::Hint;
 use crate::lang::ast::{BinOp, Expr, ExprKind, Func, Rel};
 use crate::lang::eval::Value;
 
@@ -25,20 +26,6 @@ struct Variant {
     /// Applied to the left side (the last step that held) instead of the right.
     on_left: bool,
     hint: String,
-}
-
-/// A hint with the rewritten step that makes it hold: `assume` (when the hint names a missing
-/// assumption) and then `lhs = rhs`, both in source form.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Hint {
-    /// What the slip was, as the report says it.
-    pub text: String,
-    /// The assumption the rewritten step needs (`|q| = 1`), if any.
-    pub assume: Option<String>,
-    /// The rewritten left side.
-    pub lhs: String,
-    /// The rewritten right side.
-    pub rhs: String,
 }
 
 /// A rewrite of both sides, with the assumption it stands for.
@@ -323,19 +310,13 @@ fn accept(ck: &mut Checker<'_>, tried: Vec<Rewrite>) -> Vec<Hint> {
     for r in tried {
         let l = crate::lang::to_source(&r.lhs);
         let rs = crate::lang::to_source(&r.rhs);
-        if out
-            .iter()
-            .any(|h| h.text == r.hint || (h.lhs == l && h.rhs == rs && h.assume == r.assume))
-        {
+        if out.iter().any(|h| {
+            h.text == r.hint || (h.step.lhs == l && h.step.rhs == rs && h.step.assume == r.assume)
+        }) {
             continue;
         }
         if holds(ck, &r.lhs, &r.rhs) {
-            out.push(Hint {
-                text: r.hint,
-                assume: r.assume,
-                lhs: l,
-                rhs: rs,
-            });
+            out.push(Hint::new(r.hint, r.assume, l, rs));
         }
     }
     out
@@ -762,12 +743,12 @@ fn inverse_unit(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
         let l = normalize(lhs, &q);
         let r = normalize(rhs, &q);
         if holds(ck, &l, &r) {
-            out.push(Hint {
-                text: format!("the inverse is the conjugate only for a unit quaternion: the step holds with `assume |{q}| = 1`"),
-                assume: Some(format!("|{q}| = 1")),
-                lhs: crate::lang::to_source(lhs),
-                rhs: crate::lang::to_source(rhs),
-            });
+            out.push(Hint::new(
+                format!("the inverse is the conjugate only for a unit quaternion: the step holds with `assume |{q}| = 1`"),
+                Some(format!("|{q}| = 1")),
+                crate::lang::to_source(lhs),
+                crate::lang::to_source(rhs),
+            ));
         }
     }
     out

@@ -269,7 +269,7 @@ impl Checker<'_> {
                     tr.message
                         .push_str(&format!(" (sums of squares of degree ≤ {})", cert.degree));
                 }
-                tr.float = self.float_at(lhs_e, rhs_e, &nonzero, "sample", rel, None);
+                tr.float = self.float_at(lhs_e, rhs_e, &nonzero, rel, None);
                 return tr;
             }
             Ok(Search::Undecided { degree }) => degree,
@@ -293,7 +293,7 @@ impl Checker<'_> {
                 rhs: show_components(&[r.display()], sides.shape),
                 residual: dv.display(),
             });
-            tr.float = self.float_at_point(lhs_e, rhs_e, &pt, "witness", rel);
+            tr.float = self.float_at_point(lhs_e, rhs_e, &pt, rel);
             tr.verdict = Verdict::Refuted;
             tr.message = format!(
                 "the inequality fails at the witness point, which satisfies every assumption (no certificate up to degree {degree})"
@@ -304,7 +304,7 @@ impl Checker<'_> {
         tr.message = format!(
             "undecided: no certificate was found (sums of squares with the order assumptions, bases up to degree {degree}) and no point satisfying every assumption where the inequality fails; no verdict is given without one"
         );
-        tr.float = self.float_at(lhs_e, rhs_e, &nonzero, "sample", rel, None);
+        tr.float = self.float_at(lhs_e, rhs_e, &nonzero, rel, None);
         tr
     }
 

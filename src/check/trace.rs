@@ -137,11 +137,40 @@ pub struct Witness {
     pub angles: Vec<(String, String)>,
 }
 
+/// The point a step's `f64` evaluation was made at.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FloatPoint {
+    /// The step's witness ([`StepTrace::witness`]).
+    Witness,
+    /// A sample point of the assumption set: the coordinates the step's values depend on, as
+    /// `(name, value)` (none when they depend on none).
+    Sample(Vec<(String, String)>),
+}
+
+impl FloatPoint {
+    /// The point as the reports name it: `witness` or `sample`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            FloatPoint::Witness => "witness",
+            FloatPoint::Sample(_) => "sample",
+        }
+    }
+
+    /// The coordinates of a sample point (none for the witness, which the step states).
+    pub fn coordinates(&self) -> &[(String, String)] {
+        match self {
+            FloatPoint::Witness => &[],
+            FloatPoint::Sample(p) => p,
+        }
+    }
+}
+
 /// Both sides evaluated in `f64` at the same point as the exact check.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct FloatEval {
-    /// Which point: `witness` or `sample`.
-    pub at: String,
+    /// Which point.
+    pub at: FloatPoint,
     /// The left side in `f64`.
     pub lhs: String,
     /// The right side in `f64`.
@@ -149,9 +178,26 @@ pub struct FloatEval {
     /// The largest absolute difference of components (for `~`, the smaller of `lhs - rhs`
     /// and `lhs + rhs`).
     pub diff: f64,
-    /// The exact point the sides were evaluated at, for a sample point (a witness point is
-    /// the step's witness): the coordinates the step's values depend on, as `(name, value)`.
-    pub point: Vec<(String, String)>,
+}
+
+/// A usual slip that would make a refuted step hold, with the rewritten step that holds.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Hint {
+    /// What the slip was, as the report says it.
+    pub text: String,
+    /// The rewritten step, which the checker found to hold.
+    pub step: HintStep,
+}
+
+impl Hint {
+    /// The hint `text` with its rewritten step `lhs = rhs` (in source form), under `assume`
+    /// when the hint names a missing assumption.
+    pub fn new(text: String, assume: Option<String>, lhs: String, rhs: String) -> Hint {
+        Hint {
+            text,
+            step: HintStep { assume, lhs, rhs },
+        }
+    }
 }
 
 /// The step a hint rewrites the refuted one into, which the checker found to hold: `lhs = rhs`,
@@ -206,10 +252,8 @@ pub struct StepTrace {
     pub side_conditions: Vec<SideCondition>,
     /// For a refuted step (and a `≠` that holds): the exact witness.
     pub witness: Option<Witness>,
-    /// The usual slips that would make a refuted step hold.
-    pub hints: Vec<String>,
-    /// For each hint, in the same order, the rewritten step that holds.
-    pub hint_steps: Vec<HintStep>,
+    /// The usual slips that would make a refuted step hold, each with its rewritten step.
+    pub hints: Vec<Hint>,
     /// For a refuted step: whether the chain recovers after it.
     pub recovery: Option<String>,
     /// The `f64` evaluation beside the exact verdict.
@@ -236,7 +280,6 @@ impl StepTrace {
             side_conditions: Vec::new(),
             witness: None,
             hints: Vec::new(),
-            hint_steps: Vec::new(),
             recovery: None,
             float: None,
             diagnostic: None,
@@ -253,8 +296,8 @@ pub struct ShowTrace {
     pub expr: String,
     /// The exact value (radical form, or a normal form for symbolic values).
     pub exact: String,
-    /// The `f64` evaluation (at the sample point for symbolic values).
-    pub float: String,
+    /// The `f64` evaluation (at the sample point for symbolic values), when there is one.
+    pub float: Option<String>,
     /// The `f64` evaluation minus the correctly rounded exact value, for numbers.
     pub float_error: Option<String>,
 }

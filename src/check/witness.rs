@@ -192,18 +192,17 @@ impl Checker<'_> {
         lhs_e: &Expr,
         rhs_e: &Expr,
         nonzero: &[Poly],
-        at: &str,
         rel: Rel,
         sides: Option<&Sides>,
     ) -> Option<FloatEval> {
         let pt = self.good_point(&[], nonzero, 0, &|_| true)?;
-        let mut f = self.float_at_point(lhs_e, rhs_e, &pt, at, rel)?;
+        let mut f = self.float_at_point(lhs_e, rhs_e, &pt, rel)?;
         // The point behind the numbers: the coordinates the exact sides depend on (all the
         // point's coordinates when the sides are not at hand).
-        f.point = match sides {
+        f.at = FloatPoint::Sample(match sides {
             Some(s) => self.relevant_point(&pt, s),
             None => pt.shown.clone(),
-        };
+        });
         Some(f)
     }
 
@@ -212,21 +211,19 @@ impl Checker<'_> {
         lhs_e: &Expr,
         rhs_e: &Expr,
         pt: &Point,
-        at: &str,
         rel: Rel,
     ) -> Option<FloatEval> {
         let mut dom = F64Domain::at(&self.sec.ctx, pt);
         dom.dens = self.dens.clone();
-        self.float_in(lhs_e, rhs_e, dom, at, rel)
+        self.float_in(lhs_e, rhs_e, dom, rel)
     }
 
-    /// Both sides in `f64` in the domain `dom`, and the largest difference.
+    /// Both sides in `f64` in the domain `dom` (the witness's), and the largest difference.
     pub(super) fn float_in(
         &self,
         lhs_e: &Expr,
         rhs_e: &Expr,
         mut dom: F64Domain,
-        at: &str,
         rel: Rel,
     ) -> Option<FloatEval> {
         let l = Evaluator::new(&self.env, &mut dom).eval(lhs_e).ok()?;
@@ -252,11 +249,10 @@ impl Checker<'_> {
             .fold(0.0, f64::max);
         let diff = if rel == Rel::Sim { dm.min(dp) } else { dm };
         Some(FloatEval {
-            at: at.into(),
+            at: FloatPoint::Witness,
             lhs: show_components(&x.iter().map(|v| fmt_f64(*v)).collect::<Vec<_>>(), shape),
             rhs: show_components(&y.iter().map(|v| fmt_f64(*v)).collect::<Vec<_>>(), shape),
             diff,
-            point: Vec::new(),
         })
     }
 }

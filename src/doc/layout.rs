@@ -759,7 +759,7 @@ impl FileLayout {
             notes.push(n);
         }
         for h in &s.hints {
-            notes.push(vec![text(format!("Hint: {}", sentence(h)))]);
+            notes.push(vec![text(format!("Hint: {}", sentence(&h.text)))]);
         }
         let mut rows = Vec::new();
         if instructor {
@@ -801,7 +801,7 @@ impl FileLayout {
         }
         let detail = (!rows.is_empty()).then(|| Detail {
             summary: match &s.float {
-                Some(f) => format!("f64 at the {} point", f.at),
+                Some(f) => format!("f64 at the {} point", f.at.name()),
                 None => "details".into(),
             } + if s.witness.is_some() { ", witness" } else { "" },
             rows,
@@ -834,8 +834,8 @@ impl FileLayout {
             Block::Para(head),
             Block::Display(relation(&s.expr, Rel::Eq, &s.exact)),
         ];
-        if self.edition == Edition::Instructor && !s.float.is_empty() {
-            let mut rows = vec![("f64".to_string(), vec![Inline::Num(s.float.clone())])];
+        if let (Edition::Instructor, Some(f)) = (self.edition, &s.float) {
+            let mut rows = vec![("f64".to_string(), vec![Inline::Num(f.clone())])];
             let summary = match &s.float_error {
                 Some(e) => {
                     rows.push(("f64 − exact".into(), vec![Inline::Num(e.clone())]));

@@ -5,7 +5,7 @@
 //! "erratum_holds", "error"}}`. Fields beyond those are additions (witnesses, hints and their
 //! rewritten steps, floats, side conditions, syntax errors, shows, warnings).
 
-use crate::check::{FileTrace, Item, Summary};
+use crate::check::{FileTrace, HintStep, Item, Summary};
 use serde_json::{json, Value};
 
 /// The whole report as one JSON value.
@@ -55,18 +55,20 @@ fn file(f: &FileTrace) -> Value {
                     m.insert("witness".into(), wj);
                 }
                 if !s.hints.is_empty() {
-                    m.insert("hints".into(), json!(s.hints));
-                    m.insert("hint_steps".into(), json!(s.hint_steps));
+                    let texts: Vec<&str> = s.hints.iter().map(|h| h.text.as_str()).collect();
+                    let steps: Vec<&HintStep> = s.hints.iter().map(|h| &h.step).collect();
+                    m.insert("hints".into(), json!(texts));
+                    m.insert("hint_steps".into(), json!(steps));
                 }
                 if let Some(r) = &s.recovery {
                     m.insert("recovery".into(), json!(r));
                 }
                 if let Some(fl) = &s.float {
                     let mut fj =
-                        json!({"at": fl.at, "lhs": fl.lhs, "rhs": fl.rhs, "diff": fl.diff});
-                    if let (Some(o), false) = (fj.as_object_mut(), fl.point.is_empty()) {
-                        let point: serde_json::Map<String, Value> = fl
-                            .point
+                        json!({"at": fl.at.name(), "lhs": fl.lhs, "rhs": fl.rhs, "diff": fl.diff});
+                    let coordinates = fl.at.coordinates();
+                    if let (Some(o), false) = (fj.as_object_mut(), coordinates.is_empty()) {
+                        let point: serde_json::Map<String, Value> = coordinates
                             .iter()
                             .map(|(k, v)| (k.clone(), json!(v)))
                             .collect();
@@ -85,7 +87,7 @@ fn file(f: &FileTrace) -> Value {
         .items
         .iter()
         .filter_map(|i| match i {
-            Item::Show(s) => Some(json!({"line": s.line, "expr": s.expr, "exact": s.exact, "f64": s.float, "f64_error": s.float_error})),
+            Item::Show(s) => Some(json!({"line": s.line, "expr": s.expr, "exact": s.exact, "f64": s.float.as_deref().unwrap_or(""), "f64_error": s.float_error})),
             _ => None,
         })
         .collect();

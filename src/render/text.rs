@@ -37,14 +37,13 @@ pub fn text_file(f: &FileTrace) -> String {
             Item::Show(s) => {
                 let _ = writeln!(out, "\n{:>4} | show {}", s.line, s.expr);
                 let _ = writeln!(out, "     |   exact: {}", s.exact);
-                if !s.float.is_empty() {
+                if let Some(f) = &s.float {
                     match &s.float_error {
                         Some(e) => {
-                            let _ =
-                                writeln!(out, "     |   f64:   {}   (f64 - exact: {e})", s.float);
+                            let _ = writeln!(out, "     |   f64:   {f}   (f64 - exact: {e})");
                         }
                         None => {
-                            let _ = writeln!(out, "     |   f64 at the sample point: {}", s.float);
+                            let _ = writeln!(out, "     |   f64 at the sample point: {f}");
                         }
                     }
                 }
@@ -120,7 +119,7 @@ fn step(out: &mut String, s: &StepTrace) {
         let _ = writeln!(out, "     |       lhs - rhs = {}", w.residual);
     }
     for h in &s.hints {
-        let _ = writeln!(out, "     |     hint: {h}");
+        let _ = writeln!(out, "     |     hint: {}", h.text);
     }
     if let Some(r) = &s.recovery {
         let _ = writeln!(out, "     |     {r}");
@@ -129,13 +128,17 @@ fn step(out: &mut String, s: &StepTrace) {
         let _ = writeln!(
             out,
             "     |     f64 at the {} point: lhs {}, rhs {}, |difference| {}",
-            f.at,
+            f.at.name(),
             f.lhs,
             f.rhs,
             fmt_diff(f.diff)
         );
-        if !f.point.is_empty() {
-            let pt: Vec<String> = f.point.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+        if !f.at.coordinates().is_empty() {
+            let pt: Vec<String> =
+                f.at.coordinates()
+                    .iter()
+                    .map(|(k, v)| format!("{k} = {v}"))
+                    .collect();
             let _ = writeln!(out, "     |       at {}", pt.join(", "));
         }
     }
