@@ -78,7 +78,7 @@ impl Checker<'_> {
                             message: "this order assumption is false: the expression is a constant of the wrong sign".into(),
                             kind: ErrorKind::Arithmetic,
                         };
-                        self.error_item(st.line, "assume", &e, self.text(st.span));
+                        self.error_item(st.line, Statement::Assume, &e, self.text(st.span));
                         return;
                     }
                 }
@@ -92,7 +92,7 @@ impl Checker<'_> {
                 self.refresh_order();
             }
             Err(e) => {
-                self.error_item(st.line, "assume", &e, self.text(st.span));
+                self.error_item(st.line, Statement::Assume, &e, self.text(st.span));
                 let mut names = Vec::new();
                 crate::lang::eval::collect_names(expr, &mut names);
                 for m in names {
@@ -157,7 +157,7 @@ impl Checker<'_> {
             .iter()
             .map(|o| o.line.to_string())
             .collect();
-        let mut tr = self.empty_trace(line, rel.as_str(), lhs_e, rhs_e.span);
+        let mut tr = self.empty_trace(line, rel, lhs_e, rhs_e.span);
         let e = EvalError {
             span: rhs_e.span,
             message: format!(
@@ -182,7 +182,7 @@ impl Checker<'_> {
         if let Some(tr) = self.order_contradiction(lhs_e, rhs_e, rel, line) {
             return tr;
         }
-        let tr = self.empty_trace(line, rel.as_str(), lhs_e, rhs_e.span);
+        let tr = self.empty_trace(line, rel, lhs_e, rhs_e.span);
         self.last_eval = None;
         let (lv, rv) = match (self.eval_exact(lhs_e), self.eval_exact(rhs_e)) {
             (Ok(Value::Scalar(a)), Ok(Value::Scalar(b))) => (a, b),
@@ -269,7 +269,7 @@ impl Checker<'_> {
                     tr.message
                         .push_str(&format!(" (sums of squares of degree ≤ {})", cert.degree));
                 }
-                tr.float = self.float_at(lhs_e, rhs_e, &nonzero, "sample", rel, None);
+                tr.float = self.float_at(lhs_e, rhs_e, &nonzero, rel, None);
                 return tr;
             }
             Ok(Search::Undecided { degree }) => degree,
@@ -293,7 +293,7 @@ impl Checker<'_> {
                 rhs: show_components(&[r.display()], sides.shape),
                 residual: dv.display(),
             });
-            tr.float = self.float_at_point(lhs_e, rhs_e, &pt, "witness", rel);
+            tr.float = self.float_at_point(lhs_e, rhs_e, &pt, rel);
             tr.verdict = Verdict::Refuted;
             tr.message = format!(
                 "the inequality fails at the witness point, which satisfies every assumption (no certificate up to degree {degree})"
@@ -304,7 +304,7 @@ impl Checker<'_> {
         tr.message = format!(
             "undecided: no certificate was found (sums of squares with the order assumptions, bases up to degree {degree}) and no point satisfying every assumption where the inequality fails; no verdict is given without one"
         );
-        tr.float = self.float_at(lhs_e, rhs_e, &nonzero, "sample", rel, None);
+        tr.float = self.float_at(lhs_e, rhs_e, &nonzero, rel, None);
         tr
     }
 

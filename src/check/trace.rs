@@ -1,6 +1,7 @@
 //! The trace of a checked file: everything a renderer needs, with nothing left to compute.
 
-use serde::Serialize;
+use crate::lang::ast::Rel;
+use serde::{Serialize, Serializer};
 
 /// The verdict on one step.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -39,6 +40,78 @@ impl Verdict {
     }
 }
 
+/// What a step trace is about: a relation between two sides, or a statement that could not be
+/// used, by its keyword.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Relation {
+    /// A step `lhs REL rhs` of a claim.
+    Rel(Rel),
+    /// A statement that failed to evaluate (or the file, when it has nothing to check).
+    Failed(Statement),
+}
+
+/// The statements whose failure is a step of the trace.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Statement {
+    /// A `claim` whose first expression fails to evaluate.
+    Claim,
+    /// A `let`.
+    Let,
+    /// An `assume`.
+    Assume,
+    /// A `with` line of a chain.
+    With,
+    /// A `show`.
+    Show,
+    /// The file as a whole: it has nothing to check.
+    File,
+}
+
+impl Statement {
+    /// The keyword (`file` for the file as a whole).
+    pub fn keyword(self) -> &'static str {
+        match self {
+            Statement::Claim => "claim",
+            Statement::Let => "let",
+            Statement::Assume => "assume",
+            Statement::With => "with",
+            Statement::Show => "show",
+            Statement::File => "file",
+        }
+    }
+}
+
+impl Relation {
+    /// The relation as the reports spell it (`=`, `≠`, `~`, `≤` …, or the statement's
+    /// keyword): the `relation` of the JSON report and of the text report.
+    pub fn name(self) -> &'static str {
+        match self {
+            Relation::Rel(r) => r.as_str(),
+            Relation::Failed(s) => s.keyword(),
+        }
+    }
+
+    /// The relation between the two sides, for a step of a claim.
+    pub fn rel(self) -> Option<Rel> {
+        match self {
+            Relation::Rel(r) => Some(r),
+            Relation::Failed(_) => None,
+        }
+    }
+}
+
+impl std::fmt::Display for Relation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl Serialize for Relation {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
 /// A side condition a step relies on.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SideCondition {
@@ -64,11 +137,40 @@ pub struct Witness {
     pub angles: Vec<(String, String)>,
 }
 
+/// The point a step's `f64` evaluation was made at.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FloatPoint {
+    /// The step's witness ([`StepTrace::witness`]).
+    Witness,
+    /// A sample point of the assumption set: the coordinates the step's values depend on, as
+    /// `(name, value)` (none when they depend on none).
+    Sample(Vec<(String, String)>),
+}
+
+impl FloatPoint {
+    /// The point as the reports name it: `witness` or `sample`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            FloatPoint::Witness => "witness",
+            FloatPoint::Sample(_) => "sample",
+        }
+    }
+
+    /// The coordinates of a sample point (none for the witness, which the step states).
+    pub fn coordinates(&self) -> &[(String, String)] {
+        match self {
+            FloatPoint::Witness => &[],
+            FloatPoint::Sample(p) => p,
+        }
+    }
+}
+
 /// Both sides evaluated in `f64` at the same point as the exact check.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct FloatEval {
-    /// Which point: `witness` or `sample`.
-    pub at: String,
+    /// Which point.
+    pub at: FloatPoint,
     /// The left side in `f64`.
     pub lhs: String,
     /// The right side in `f64`.
@@ -76,9 +178,26 @@ pub struct FloatEval {
     /// The largest absolute difference of components (for `~`, the smaller of `lhs - rhs`
     /// and `lhs + rhs`).
     pub diff: f64,
-    /// The exact point the sides were evaluated at, for a sample point (a witness point is
-    /// the step's witness): the coordinates the step's values depend on, as `(name, value)`.
-    pub point: Vec<(String, String)>,
+}
+
+/// A usual slip that would make a refuted step hold, with the rewritten step that holds.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Hint {
+    /// What the slip was, as the report says it.
+    pub text: String,
+    /// The rewritten step, which the checker found to hold.
+    pub step: HintStep,
+}
+
+impl Hint {
+    /// The hint `text` with its rewritten step `lhs = rhs` (in source form), under `assume`
+    /// when the hint names a missing assumption.
+    pub fn new(text: String, assume: Option<String>, lhs: String, rhs: String) -> Hint {
+        Hint {
+            text,
+            step: HintStep { assume, lhs, rhs },
+        }
+    }
 }
 
 /// The step a hint rewrites the refuted one into, which the checker found to hold: `lhs = rhs`,
@@ -111,8 +230,8 @@ pub struct Warning {
 pub struct StepTrace {
     /// The 1-based line.
     pub line: usize,
-    /// The relation (`=`, `≠`, `~`), or the statement keyword for a failed statement.
-    pub relation: String,
+    /// The relation, or the statement for a failed statement.
+    pub relation: Relation,
     /// The verdict.
     pub verdict: Verdict,
     /// A one-line summary.
@@ -133,10 +252,8 @@ pub struct StepTrace {
     pub side_conditions: Vec<SideCondition>,
     /// For a refuted step (and a `≠` that holds): the exact witness.
     pub witness: Option<Witness>,
-    /// The usual slips that would make a refuted step hold.
-    pub hints: Vec<String>,
-    /// For each hint, in the same order, the rewritten step that holds.
-    pub hint_steps: Vec<HintStep>,
+    /// The usual slips that would make a refuted step hold, each with its rewritten step.
+    pub hints: Vec<Hint>,
     /// For a refuted step: whether the chain recovers after it.
     pub recovery: Option<String>,
     /// The `f64` evaluation beside the exact verdict.
@@ -148,10 +265,10 @@ pub struct StepTrace {
 impl StepTrace {
     /// The trace of a step on `line` not decided yet: an `error` with no message, judged
     /// against its own line, with nothing else filled in. Every step trace starts here.
-    pub fn undecided(line: usize, relation: &str, lhs: String, rhs: String) -> StepTrace {
+    pub fn undecided(line: usize, relation: Relation, lhs: String, rhs: String) -> StepTrace {
         StepTrace {
             line,
-            relation: relation.into(),
+            relation,
             verdict: Verdict::Error,
             message: String::new(),
             lhs,
@@ -163,7 +280,6 @@ impl StepTrace {
             side_conditions: Vec::new(),
             witness: None,
             hints: Vec::new(),
-            hint_steps: Vec::new(),
             recovery: None,
             float: None,
             diagnostic: None,
@@ -180,8 +296,8 @@ pub struct ShowTrace {
     pub expr: String,
     /// The exact value (radical form, or a normal form for symbolic values).
     pub exact: String,
-    /// The `f64` evaluation (at the sample point for symbolic values).
-    pub float: String,
+    /// The `f64` evaluation (at the sample point for symbolic values), when there is one.
+    pub float: Option<String>,
     /// The `f64` evaluation minus the correctly rounded exact value, for numbers.
     pub float_error: Option<String>,
 }

@@ -2,7 +2,8 @@
 //! to be read by a student: each step with its verdict, its justification, the witness and the
 //! hint when it fails, its side conditions, and the `f64` evaluation beside the exact verdict.
 
-use crate::check::{fmt_diff, FileTrace, Item, StepTrace, Summary, Verdict};
+use crate::check::{fmt_diff, FileTrace, Item, Relation, Statement, StepTrace, Summary, Verdict};
+use crate::lang::ast::Rel;
 use std::fmt::Write;
 
 /// The report of one file.
@@ -36,14 +37,13 @@ pub fn text_file(f: &FileTrace) -> String {
             Item::Show(s) => {
                 let _ = writeln!(out, "\n{:>4} | show {}", s.line, s.expr);
                 let _ = writeln!(out, "     |   exact: {}", s.exact);
-                if !s.float.is_empty() {
+                if let Some(f) = &s.float {
                     match &s.float_error {
                         Some(e) => {
-                            let _ =
-                                writeln!(out, "     |   f64:   {}   (f64 - exact: {e})", s.float);
+                            let _ = writeln!(out, "     |   f64:   {f}   (f64 - exact: {e})");
                         }
                         None => {
-                            let _ = writeln!(out, "     |   f64 at the sample point: {}", s.float);
+                            let _ = writeln!(out, "     |   f64 at the sample point: {f}");
                         }
                     }
                 }
@@ -56,23 +56,21 @@ pub fn text_file(f: &FileTrace) -> String {
 }
 
 fn step(out: &mut String, s: &StepTrace) {
-    let claimish = matches!(s.relation.as_str(), "=" | "≠" | "~");
-    if claimish {
-        let _ = writeln!(out, "{:>4} |   {} {}", s.line, s.relation, s.rhs);
-    } else {
-        match s.relation.as_str() {
-            "show" => {
-                let _ = writeln!(out, "\n{:>4} | show {}", s.line, s.lhs);
-            }
-            // The claim's first line is already printed.
-            "claim" => {}
-            // The file as a whole (it has nothing to check).
-            "file" => {
-                let _ = writeln!(out, "\n{:>4} | (the file)", s.line);
-            }
-            _ => {
-                let _ = writeln!(out, "{:>4} | {}", s.line, s.lhs);
-            }
+    match s.relation {
+        Relation::Rel(Rel::Eq | Rel::Ne | Rel::Sim) => {
+            let _ = writeln!(out, "{:>4} |   {} {}", s.line, s.relation, s.rhs);
+        }
+        Relation::Failed(Statement::Show) => {
+            let _ = writeln!(out, "\n{:>4} | show {}", s.line, s.lhs);
+        }
+        // The claim's first line is already printed.
+        Relation::Failed(Statement::Claim) => {}
+        // The file as a whole (it has nothing to check).
+        Relation::Failed(Statement::File) => {
+            let _ = writeln!(out, "\n{:>4} | (the file)", s.line);
+        }
+        _ => {
+            let _ = writeln!(out, "{:>4} | {}", s.line, s.lhs);
         }
     }
     let mark = match s.verdict {
@@ -121,7 +119,7 @@ fn step(out: &mut String, s: &StepTrace) {
         let _ = writeln!(out, "     |       lhs - rhs = {}", w.residual);
     }
     for h in &s.hints {
-        let _ = writeln!(out, "     |     hint: {h}");
+        let _ = writeln!(out, "     |     hint: {}", h.text);
     }
     if let Some(r) = &s.recovery {
         let _ = writeln!(out, "     |     {r}");
@@ -130,13 +128,17 @@ fn step(out: &mut String, s: &StepTrace) {
         let _ = writeln!(
             out,
             "     |     f64 at the {} point: lhs {}, rhs {}, |difference| {}",
-            f.at,
+            f.at.name(),
             f.lhs,
             f.rhs,
             fmt_diff(f.diff)
         );
-        if !f.point.is_empty() {
-            let pt: Vec<String> = f.point.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+        if !f.at.coordinates().is_empty() {
+            let pt: Vec<String> =
+                f.at.coordinates()
+                    .iter()
+                    .map(|(k, v)| format!("{k} = {v}"))
+                    .collect();
             let _ = writeln!(out, "     |       at {}", pt.join(", "));
         }
     }
