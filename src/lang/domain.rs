@@ -1,8 +1,8 @@
 //! The two evaluation domains: exact (generators of a context) and `f64` (values at a point).
 
-use super::eval::{AngleVal, DiffMode, DiffVar, Domain, Value};
+use super::eval::{AngleVal, DiffMode, DiffVar, Domain, DomainError, Value};
 use crate::exact::coeff::Q;
-use crate::exact::ctx::Ctx;
+use crate::exact::ctx::{Ctx, ExactError};
 use crate::exact::ex::Ex;
 use crate::exact::point::Point;
 use crate::exact::trig;
@@ -39,7 +39,7 @@ fn cmul(a: (Ex, Ex), b: (Ex, Ex)) -> (Ex, Ex) {
 const ANGLE_AS_NUMBER: &str = "π and degrees are angles here; exact arithmetic uses them inside sin, cos and R_x/R_y/R_z, not as plain numbers";
 
 /// The cosine and sine of an angle's base `θ/d`.
-type BaseOf<'a> = dyn FnMut(&str, u32) -> Result<(Ex, Ex), String> + 'a;
+type BaseOf<'a> = dyn FnMut(&str, u32) -> Result<(Ex, Ex), DomainError> + 'a;
 
 /// `(cos, sin)` of an angle `Σ cᵢ θᵢ + r π` exactly: each declared angle through its base
 /// `θ/d` (`base(θ, d)` gives the base's cosine and sine), `cos(kθ/d) + i sin(kθ/d) = (c + i s)^k`,
@@ -49,27 +49,29 @@ fn trig_of(
     dens: &HashMap<String, u32>,
     ctx: &Rc<Ctx>,
     base: &mut BaseOf<'_>,
-) -> Result<(Ex, Ex), String> {
+) -> Result<(Ex, Ex), DomainError> {
     let mut z = (Ex::one(), Ex::zero());
     for (name, c) in &a.terms {
         let d = dens.get(name).copied().unwrap_or(1);
         if d > 64 {
-            return Err(format!(
+            return Err(DomainError::Angle(format!(
                 "the angle {name} appears with denominators whose least common multiple is {d}; at most 64 is supported in one statement"
-            ));
+            )));
         }
         let k = c * BigRational::from_integer(BigInt::from(d));
         if !k.is_integer() {
-            return Err(format!(
+            return Err(DomainError::Angle(format!(
                 "the angle {name} is used with a denominator that the statement's scan did not see (its base is {name}/{d}); write that angle out in the statement"
-            ));
+            )));
         }
         let k = k
             .to_integer()
             .to_i64()
-            .ok_or("an angle multiple is too large")?;
+            .ok_or_else(|| DomainError::Angle("an angle multiple is too large".into()))?;
         if k.unsigned_abs() > 64 {
-            return Err("an angle multiple above 64 is not supported".into());
+            return Err(DomainError::Angle(
+                "an angle multiple above 64 is not supported".into(),
+            ));
         }
         let (cb, sb) = base(name, d)?;
         let b = (cb, if k < 0 { -sb } else { sb });
@@ -79,7 +81,7 @@ fn trig_of(
     }
     if !a.pi.is_zero() {
         let deg = trig::pi_multiple_to_degrees(&a.pi);
-        let (c, s) = trig::cos_sin_degrees(ctx, &deg).map_err(|e| e.to_string())?;
+        let (c, s) = trig::cos_sin_degrees(ctx, &deg)?;
         z = cmul(z, (Ex::poly(ctx, c), Ex::poly(ctx, s)));
     }
     Ok(z)
@@ -97,11 +99,11 @@ impl ExactDomain {
         q1: &Quat<Ex>,
         t: &Ex,
         fname: &str,
-    ) -> Result<Quat<Ex>, String> {
+    ) -> Result<Quat<Ex>, DomainError> {
         let not_exact = || {
-            format!(
+            DomainError::Argument(format!(
                 "exact {fname} at a parameter t that is not k/2^m needs numeric ends whose relative angle is a rational number of degrees"
-            )
+            ))
         };
         let Some(tq) = t.as_rational() else {
             return Err(not_exact());
@@ -145,7 +147,7 @@ impl ExactDomain {
             _ if matches!((w.clone() - Ex::one()).zero_status(), Some(true)) => {
                 return Ok(q0.clone())
             }
-            _ => return Err(GeomError::SlerpAntipodal.to_string()),
+            _ => return Err(GeomError::SlerpAntipodal.into()),
         }
         let part = AngleVal {
             terms: Default::default(),
@@ -170,7 +172,7 @@ impl Domain for ExactDomain {
         DiffMode::Exact
     }
 
-    fn diff(&mut self, x: &Ex, var: &DiffVar) -> Result<Ex, String> {
+    fn diff(&mut self, x: &Ex, var: &DiffVar) -> Result<Ex, DomainError> {
         let wrt = if var.angle {
             crate::exact::diff::Wrt::Angle(&var.name)
         } else {
@@ -178,26 +180,26 @@ impl Domain for ExactDomain {
         };
         let d = crate::exact::diff::derivative(x, wrt);
         match d.err() {
-            Some(e) => Err(e.to_string()),
+            Some(e) => Err(e.clone().into()),
             None => Ok(d),
         }
     }
 
-    fn subst_var(&mut self, x: &Ex, var: &DiffVar, img: &Value<Ex>) -> Result<Ex, String> {
+    fn subst_var(&mut self, x: &Ex, var: &DiffVar, img: &Value<Ex>) -> Result<Ex, DomainError> {
         use crate::exact::ctx::GenKind;
-        let as_poly = |e: &Ex| -> Result<crate::exact::poly::Poly, String> {
+        let as_poly = |e: &Ex| -> Result<crate::exact::poly::Poly, DomainError> {
             if let Some(m) = e.err() {
-                return Err(m.to_string());
+                return Err(m.clone().into());
             }
             let (Some(n), Some(d)) = (e.num(), e.den()) else {
-                return Err("no value".into());
+                return Err(DomainError::Argument("no value".into()));
             };
             match d.as_constant().and_then(|c| c.inv()) {
                 Some(ic) => Ok(n.scale(&ic)),
-                None => Err(format!(
+                None => Err(DomainError::Argument(format!(
                     "the value substituted for {} after differentiating is not a polynomial",
                     var.name
-                )),
+                ))),
             }
         };
         let mut images = HashMap::new();
@@ -224,10 +226,10 @@ impl Domain for ExactDomain {
                     if g.name == var.name
                         || matches!(&g.kind, GenKind::Cos { angle, .. } | GenKind::Sin { angle, .. } | GenKind::AngleValue { angle } if *angle == var.name) =>
                 {
-                    return Err(format!(
+                    return Err(DomainError::Argument(format!(
                         "{} is replaced by a value of another kind; it cannot be substituted after differentiating",
                         var.name
-                    ))
+                    )))
                 }
                 _ => continue,
             };
@@ -235,12 +237,12 @@ impl Domain for ExactDomain {
         }
         let out = x.substitute(&|v| images.get(&v).cloned());
         match out.err() {
-            Some(e) => Err(e.to_string()),
+            Some(e) => Err(e.clone().into()),
             None => Ok(out),
         }
     }
 
-    fn rank(&mut self, m: &Mat<Ex>) -> Result<Ex, String> {
+    fn rank(&mut self, m: &Mat<Ex>) -> Result<Ex, DomainError> {
         use crate::exact::ex::ZeroDecision;
         let (rows, cols) = m.shape();
         let mut a: Vec<Vec<Ex>> = m.row_slices().map(<[Ex]>::to_vec).collect();
@@ -256,9 +258,11 @@ impl Domain for ExactDomain {
                         break;
                     }
                     Ok(ZeroDecision::SignDependent { .. }) => {
-                        return Err("the rank depends on the sign of a square root".into())
+                        return Err(DomainError::Argument(
+                            "the rank depends on the sign of a square root".into(),
+                        ))
                     }
-                    Err(e) => return Err(e.to_string()),
+                    Err(e) => return Err(e.into()),
                 }
             }
             let Some(p) = pivot else { continue };
@@ -304,36 +308,36 @@ impl Domain for ExactDomain {
         Ok(r.with_conds(&conds))
     }
 
-    fn component(&mut self, name: &str, group: &[String]) -> Result<Ex, String> {
+    fn component(&mut self, name: &str, group: &[String]) -> Result<Ex, DomainError> {
         for g in group {
-            self.ctx.free(g).map_err(|e| e.to_string())?;
+            self.ctx.free(g)?;
         }
-        let v = self.ctx.free(name).map_err(|e| e.to_string())?;
+        let v = self.ctx.free(name)?;
         Ok(Ex::gen(&self.ctx, v))
     }
 
-    fn trig(&mut self, a: &AngleVal) -> Result<(Ex, Ex), String> {
+    fn trig(&mut self, a: &AngleVal) -> Result<(Ex, Ex), DomainError> {
         let ctx = self.ctx.clone();
         trig_of(a, &self.dens, &ctx, &mut |name, d| {
-            let (cv, sv) = ctx.angle_base(name, d).map_err(|e| e.to_string())?;
+            let (cv, sv) = ctx.angle_base(name, d)?;
             Ok((Ex::gen(&ctx, cv), Ex::gen(&ctx, sv)))
         })
     }
 
-    fn angle_scalar(&mut self, a: &AngleVal) -> Result<Ex, String> {
+    fn angle_scalar(&mut self, a: &AngleVal) -> Result<Ex, DomainError> {
         if !a.pi.is_zero() {
-            return Err(ANGLE_AS_NUMBER.into());
+            return Err(DomainError::Angle(ANGLE_AS_NUMBER.into()));
         }
         let mut acc = Ex::zero();
         for (name, c) in &a.terms {
-            let v = self.ctx.angle_value(name).map_err(|e| e.to_string())?;
+            let v = self.ctx.angle_value(name)?;
             acc = acc + Ex::rational(Q::from_big(c.clone())) * Ex::gen(&self.ctx, v);
         }
         Ok(acc)
     }
 
-    fn failure(&self, x: &Ex) -> Option<String> {
-        x.err().map(|e| e.to_string())
+    fn failure(&self, x: &Ex) -> Option<ExactError> {
+        x.err().cloned()
     }
 
     fn slerp(
@@ -342,7 +346,7 @@ impl Domain for ExactDomain {
         q1: &Quat<Ex>,
         t: &Ex,
         shortest: bool,
-    ) -> Result<Quat<Ex>, String> {
+    ) -> Result<Quat<Ex>, DomainError> {
         use crate::exact::ex::ZeroDecision;
         let fname = if shortest { "slerp_shortest" } else { "slerp" };
         for (name, q) in [("first", q0), ("second", q1)] {
@@ -351,39 +355,39 @@ impl Domain for ExactDomain {
                 (n2.clone() - Ex::one()).zero_decision(),
                 Ok(ZeroDecision::Zero)
             ) {
-                return Err(format!(
+                return Err(DomainError::Argument(format!(
                     "{fname} interpolates unit quaternions, but the {name} end has |q|² = {}",
                     n2.display()
-                ));
+                )));
             }
         }
         if !t.is_numeric() {
-            return Err(format!(
+            return Err(DomainError::Argument(format!(
                 "exact {fname} needs a numeric parameter t = k/2^m (such as 1/2 or 3/8)"
-            ));
+            )));
         }
         let interior = !matches!(t.zero_status(), Some(true))
             && !matches!((t.clone() - Ex::one()).zero_status(), Some(true));
         if shortest {
             if q0.dot(q1).compare(&Ex::zero()).is_none() {
-                return Err(format!(
+                return Err(DomainError::Argument(format!(
                     "the sign of q0 · q1 = {} is not decided, so slerp_shortest cannot choose between q1 and -q1 (use slerp for the arc from q0 to q1 itself)",
                     q0.dot(q1).display()
-                ));
+                )));
             }
         } else if interior {
             // Antipodal ends have no arc between them. Where q0 + q1 vanishes only on part of
             // the assumption set, the division by |q0 + q1| in the halving records the side
             // condition |q0 + q1| ≠ 0 instead.
             match (q0 + q1).norm2().zero_decision() {
-                Ok(ZeroDecision::Zero) => return Err(GeomError::SlerpAntipodal.to_string()),
+                Ok(ZeroDecision::Zero) => return Err(GeomError::SlerpAntipodal.into()),
                 Ok(ZeroDecision::SignDependent { .. }) => {
-                    return Err(
+                    return Err(DomainError::Argument(
                         "slerp is not defined between antipodal ends q1 = -q0, and these ends are antipodal for some choices of the unknown signs ±".into(),
-                    )
+                    ))
                 }
                 Ok(ZeroDecision::NonZero) => {}
-                Err(e) => return Err(e.to_string()),
+                Err(e) => return Err(e.into()),
             }
         }
         let r = if shortest {
@@ -404,7 +408,7 @@ impl Domain for ExactDomain {
                 };
                 self.slerp_exact_angle(q0, &end, t, fname)
             }
-            r => r.map_err(|e| e.to_string()),
+            r => r.map_err(DomainError::Geom),
         }
     }
 
@@ -577,20 +581,20 @@ impl Domain for F64Domain {
         self.values.insert(var.name.clone(), v);
     }
 
-    fn rank(&mut self, m: &Mat<f64>) -> Result<f64, String> {
+    fn rank(&mut self, m: &Mat<f64>) -> Result<f64, DomainError> {
         let (r, c) = m.shape();
         let a = nalgebra::DMatrix::from_row_slice(r, c, m.entries());
         let scale = m.entries().iter().fold(1.0f64, |acc, x| acc.max(x.abs()));
         Ok(a.rank(1e-9 * scale) as f64)
     }
 
-    fn component(&mut self, name: &str, _group: &[String]) -> Result<f64, String> {
+    fn component(&mut self, name: &str, _group: &[String]) -> Result<f64, DomainError> {
         // A symbol the exact evaluation never created has no value at the point: it does not
         // occur in the exact values, so any value serves; zero is used.
         Ok(self.values.get(name).copied().unwrap_or(0.0))
     }
 
-    fn trig(&mut self, a: &AngleVal) -> Result<(f64, f64), String> {
+    fn trig(&mut self, a: &AngleVal) -> Result<(f64, f64), DomainError> {
         let mut v = a.pi.to_f64().unwrap_or(f64::NAN) * std::f64::consts::PI;
         for (name, c) in &a.terms {
             let d = self.dens.get(name).copied().unwrap_or(1);
@@ -600,7 +604,7 @@ impl Domain for F64Domain {
         Ok((v.cos(), v.sin()))
     }
 
-    fn angle_scalar(&mut self, a: &AngleVal) -> Result<f64, String> {
+    fn angle_scalar(&mut self, a: &AngleVal) -> Result<f64, DomainError> {
         let mut v = a.pi.to_f64().unwrap_or(f64::NAN) * std::f64::consts::PI;
         for (name, c) in &a.terms {
             v += c.to_f64().unwrap_or(f64::NAN) * self.values.get(name).copied().unwrap_or(0.0);
@@ -608,7 +612,7 @@ impl Domain for F64Domain {
         Ok(v)
     }
 
-    fn failure(&self, _x: &f64) -> Option<String> {
+    fn failure(&self, _x: &f64) -> Option<ExactError> {
         None
     }
 
@@ -618,7 +622,7 @@ impl Domain for F64Domain {
         q1: &Quat<f64>,
         t: &f64,
         shortest: bool,
-    ) -> Result<Quat<f64>, String> {
+    ) -> Result<Quat<f64>, DomainError> {
         Ok(if shortest {
             geom::slerp_shortest_f64(q0, q1, *t)
         } else {
@@ -781,11 +785,11 @@ impl PointDomain {
 impl Domain for PointDomain {
     type S = Ex;
 
-    fn component(&mut self, name: &str, _group: &[String]) -> Result<Ex, String> {
+    fn component(&mut self, name: &str, _group: &[String]) -> Result<Ex, DomainError> {
         Ok(Ex::rational(self.value_of(name)))
     }
 
-    fn trig(&mut self, a: &AngleVal) -> Result<(Ex, Ex), String> {
+    fn trig(&mut self, a: &AngleVal) -> Result<(Ex, Ex), DomainError> {
         let ctx = self.ctx.clone();
         let dens = self.dens.clone();
         trig_of(a, &dens, &ctx, &mut |name, d| {
@@ -794,9 +798,9 @@ impl Domain for PointDomain {
         })
     }
 
-    fn angle_scalar(&mut self, a: &AngleVal) -> Result<Ex, String> {
+    fn angle_scalar(&mut self, a: &AngleVal) -> Result<Ex, DomainError> {
         if !a.pi.is_zero() {
-            return Err(ANGLE_AS_NUMBER.into());
+            return Err(DomainError::Angle(ANGLE_AS_NUMBER.into()));
         }
         let mut acc = Ex::zero();
         for (name, c) in &a.terms {
@@ -806,8 +810,8 @@ impl Domain for PointDomain {
         Ok(acc)
     }
 
-    fn failure(&self, x: &Ex) -> Option<String> {
-        x.err().map(|e| e.to_string())
+    fn failure(&self, x: &Ex) -> Option<ExactError> {
+        x.err().cloned()
     }
 
     fn slerp(
@@ -816,7 +820,7 @@ impl Domain for PointDomain {
         q1: &Quat<Ex>,
         t: &Ex,
         shortest: bool,
-    ) -> Result<Quat<Ex>, String> {
+    ) -> Result<Quat<Ex>, DomainError> {
         let mut exact = ExactDomain::new(self.ctx.clone(), self.dens.clone());
         exact.slerp(q0, q1, t, shortest)
     }

@@ -12,6 +12,7 @@ mod calculus;
 pub use super::env::Env;
 use super::value::{index, map_branches, neg, to_quat, transpose};
 pub use super::value::{kind_name, visit_scalars, AngleVal, Value};
+use crate::exact::ctx::ExactError;
 use crate::geom::{self, GeomError, Mat, Quat, Vec3};
 use crate::scalar::Scalar;
 use num_bigint::BigInt;
@@ -19,8 +20,10 @@ use num_rational::BigRational;
 use num_traits::{One, ToPrimitive, Zero};
 use std::collections::{BTreeMap, HashMap};
 
+mod error;
 mod euler;
 mod smooth;
+pub use error::DomainError;
 pub use euler::{angle_text, ListAngle};
 
 /// An evaluation error at a place in the source.
@@ -63,13 +66,13 @@ pub trait Domain {
     type S: Scalar;
     /// The value of a free scalar generator, such as `q_x` or `a`. `group` lists every
     /// component of the same declared symbol, in order, so they can be created together.
-    fn component(&mut self, name: &str, group: &[String]) -> Result<Self::S, String>;
+    fn component(&mut self, name: &str, group: &[String]) -> Result<Self::S, DomainError>;
     /// `(cos a, sin a)`.
-    fn trig(&mut self, a: &AngleVal) -> Result<(Self::S, Self::S), String>;
+    fn trig(&mut self, a: &AngleVal) -> Result<(Self::S, Self::S), DomainError>;
     /// An angle used as a plain real number.
-    fn angle_scalar(&mut self, a: &AngleVal) -> Result<Self::S, String>;
+    fn angle_scalar(&mut self, a: &AngleVal) -> Result<Self::S, DomainError>;
     /// A failure carried inside a scalar, if any.
-    fn failure(&self, x: &Self::S) -> Option<String>;
+    fn failure(&self, x: &Self::S) -> Option<ExactError>;
     /// Spherical interpolation: Shoemake's `q0 (q0* q1)^t`, or with `shortest` the
     /// shortest-arc variant that interpolates to `-q1` when `q0 · q1 < 0`.
     fn slerp(
@@ -78,7 +81,7 @@ pub trait Domain {
         q1: &Quat<Self::S>,
         t: &Self::S,
         shortest: bool,
-    ) -> Result<Quat<Self::S>, String>;
+    ) -> Result<Quat<Self::S>, DomainError>;
     /// Whether the robust extraction must split into its four branches (symbolic matrices).
     fn robust(&mut self, m: &Mat<Self::S>) -> Result<Value<Self::S>, GeomError> {
         geom::quat_from_matrix_robust(m).map(Value::Quat)
@@ -88,8 +91,10 @@ pub trait Domain {
         DiffMode::Unsupported
     }
     /// The exact derivative of `x` with respect to `var` ([`DiffMode::Exact`]).
-    fn diff(&mut self, _x: &Self::S, _var: &DiffVar) -> Result<Self::S, String> {
-        Err("derivatives are not taken in this domain".into())
+    fn diff(&mut self, _x: &Self::S, _var: &DiffVar) -> Result<Self::S, DomainError> {
+        Err(DomainError::Unsupported(
+            "derivatives are not taken in this domain",
+        ))
     }
     /// `x` with `var` replaced by `img`, after differentiation ([`DiffMode::Exact`]).
     fn subst_var(
@@ -97,8 +102,10 @@ pub trait Domain {
         _x: &Self::S,
         _var: &DiffVar,
         _img: &Value<Self::S>,
-    ) -> Result<Self::S, String> {
-        Err("derivatives are not taken in this domain".into())
+    ) -> Result<Self::S, DomainError> {
+        Err(DomainError::Unsupported(
+            "derivatives are not taken in this domain",
+        ))
     }
     /// The value of a variable at the point ([`DiffMode::Numeric`]).
     fn var_value(&self, _var: &DiffVar) -> Option<f64> {
@@ -107,8 +114,10 @@ pub trait Domain {
     /// Moves a variable to another value ([`DiffMode::Numeric`]).
     fn set_var_value(&mut self, _var: &DiffVar, _v: f64) {}
     /// The rank of a matrix, carrying the conditions under which it holds.
-    fn rank(&mut self, _m: &Mat<Self::S>) -> Result<Self::S, String> {
-        Err("the rank is not computed in this domain".into())
+    fn rank(&mut self, _m: &Mat<Self::S>) -> Result<Self::S, DomainError> {
+        Err(DomainError::Unsupported(
+            "the rank is not computed in this domain",
+        ))
     }
 }
 
@@ -147,20 +156,20 @@ impl<'a, D: Domain> Evaluator<'a, D> {
 
     fn scalar_checked(&self, x: D::S, span: Span) -> Result<D::S, EvalError> {
         match self.dom.failure(&x) {
-            Some(m) => Err(err(span, ErrorKind::Arithmetic, m)),
+            Some(e) => Err(DomainError::Exact(e).at(span)),
             None => Ok(x),
         }
     }
 
     fn check_value(&self, v: Value<D::S>, span: Span) -> Result<Value<D::S>, EvalError> {
-        let mut first: Option<String> = None;
+        let mut first: Option<ExactError> = None;
         visit_scalars(&v, &mut |x| {
             if first.is_none() {
                 first = self.dom.failure(x);
             }
         });
         match first {
-            Some(m) => Err(err(span, ErrorKind::Arithmetic, m)),
+            Some(e) => Err(DomainError::Exact(e).at(span)),
             None => Ok(v),
         }
     }
@@ -180,10 +189,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
     fn as_scalar(&mut self, v: Value<D::S>, span: Span, what: &str) -> Result<D::S, EvalError> {
         match v {
             Value::Scalar(s) => Ok(s),
-            Value::Angle(a) => self
-                .dom
-                .angle_scalar(&a)
-                .map_err(|m| err(span, ErrorKind::UnsupportedAngle, m)),
+            Value::Angle(a) => self.dom.angle_scalar(&a).map_err(|e| e.at(span)),
             other => Err(err(
                 span,
                 ErrorKind::Type,
@@ -356,10 +362,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                 };
                 let w = match w {
                     Value::Scalar(s) => s,
-                    Value::Angle(a) => self
-                        .dom
-                        .angle_scalar(&a)
-                        .map_err(|m| err(scalar.span, ErrorKind::UnsupportedAngle, m))?,
+                    Value::Angle(a) => self.dom.angle_scalar(&a).map_err(|e| e.at(scalar.span))?,
                     other => {
                         return Err(err(
                             scalar.span,
@@ -491,9 +494,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
             });
         }
         let group = self.env.components(base);
-        self.dom
-            .component(&full, &group)
-            .map_err(|m| err(span, ErrorKind::Arithmetic, m))
+        self.dom.component(&full, &group).map_err(|e| e.at(span))
     }
 
     fn name(&mut self, n: &str, span: Span) -> Result<Value<D::S>, EvalError> {
@@ -541,7 +542,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                     self.dom
                         .component(n, &g)
                         .map(Value::Scalar)
-                        .map_err(|m| err(span, ErrorKind::Arithmetic, m))
+                        .map_err(|e| e.at(span))
                 }
                 DeclKind::Angle => Ok(Value::Angle(AngleVal {
                     terms: [(n.to_string(), BigRational::one())].into_iter().collect(),
@@ -631,10 +632,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
             Value::Vector(v) => Ok(v.norm2()),
             Value::Quat(q) => Ok(q.norm2()),
             Value::Angle(a) => {
-                let s = self
-                    .dom
-                    .angle_scalar(&a)
-                    .map_err(|m| err(span, ErrorKind::UnsupportedAngle, m))?;
+                let s = self.dom.angle_scalar(&a).map_err(|e| e.at(span))?;
                 Ok(s.square())
             }
             other => Err(err(
@@ -678,10 +676,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                 Ok(Value::Scalar(acc))
             }
             Value::Angle(a) => {
-                let s = self
-                    .dom
-                    .angle_scalar(&a)
-                    .map_err(|m| err(span, ErrorKind::UnsupportedAngle, m))?;
+                let s = self.dom.angle_scalar(&a).map_err(|e| e.at(span))?;
                 self.pow(Value::Scalar(s), n, span)
             }
             Value::Quat(q) => Ok(Value::Quat(q.pow(n))),
@@ -757,17 +752,11 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                 if s.zero_status() == Some(true) {
                     return Ok(Value::Angle(x));
                 }
-                let xs = self
-                    .dom
-                    .angle_scalar(&x)
-                    .map_err(|m| err(span, ErrorKind::UnsupportedAngle, m))?;
+                let xs = self.dom.angle_scalar(&x).map_err(|e| e.at(span))?;
                 Ok(Value::Scalar(xs + s))
             }
             (Value::Angle(x), other) | (other, Value::Angle(x)) => {
-                let xs = self
-                    .dom
-                    .angle_scalar(&x)
-                    .map_err(|m| err(span, ErrorKind::UnsupportedAngle, m))?;
+                let xs = self.dom.angle_scalar(&x).map_err(|e| e.at(span))?;
                 self.add_sub(false, Value::Scalar(xs), other, span)
             }
             (Value::Scalar(x), Value::Scalar(y)) => Ok(Value::Scalar(x + y)),
@@ -819,38 +808,23 @@ impl<'a, D: Domain> Evaluator<'a, D> {
     ) -> Result<Value<D::S>, EvalError> {
         match (a, b) {
             (Value::Angle(x), Value::Angle(y)) => {
-                let xs = self
-                    .dom
-                    .angle_scalar(&x)
-                    .map_err(|m| err(ls, ErrorKind::UnsupportedAngle, m))?;
-                let ys = self
-                    .dom
-                    .angle_scalar(&y)
-                    .map_err(|m| err(rs, ErrorKind::UnsupportedAngle, m))?;
+                let xs = self.dom.angle_scalar(&x).map_err(|e| e.at(ls))?;
+                let ys = self.dom.angle_scalar(&y).map_err(|e| e.at(rs))?;
                 Ok(Value::Scalar(xs * ys))
             }
             (Value::Angle(x), Value::Scalar(s)) | (Value::Scalar(s), Value::Angle(x)) => {
                 if let Some(k) = self.rational_const(&Value::Scalar(s.clone())) {
                     return Ok(Value::Angle(x.scale(&k)));
                 }
-                let xs = self
-                    .dom
-                    .angle_scalar(&x)
-                    .map_err(|m| err(span, ErrorKind::UnsupportedAngle, m))?;
+                let xs = self.dom.angle_scalar(&x).map_err(|e| e.at(span))?;
                 Ok(Value::Scalar(xs * s))
             }
             (Value::Angle(x), other) => {
-                let xs = self
-                    .dom
-                    .angle_scalar(&x)
-                    .map_err(|m| err(ls, ErrorKind::UnsupportedAngle, m))?;
+                let xs = self.dom.angle_scalar(&x).map_err(|e| e.at(ls))?;
                 self.mul(Value::Scalar(xs), other, span, ls, rs)
             }
             (other, Value::Angle(x)) => {
-                let xs = self
-                    .dom
-                    .angle_scalar(&x)
-                    .map_err(|m| err(rs, ErrorKind::UnsupportedAngle, m))?;
+                let xs = self.dom.angle_scalar(&x).map_err(|e| e.at(rs))?;
                 self.mul(other, Value::Scalar(xs), span, ls, rs)
             }
             (Value::Scalar(x), Value::Scalar(y)) => Ok(Value::Scalar(x * y)),
@@ -912,19 +886,11 @@ impl<'a, D: Domain> Evaluator<'a, D> {
             Value::Angle(x) => {
                 if let Value::Angle(y) = &a {
                     // θ/θ and similar: as plain numbers.
-                    let ys = self
-                        .dom
-                        .angle_scalar(y)
-                        .map_err(|m| err(span, ErrorKind::UnsupportedAngle, m))?;
-                    let xs = self
-                        .dom
-                        .angle_scalar(&x)
-                        .map_err(|m| err(span, ErrorKind::UnsupportedAngle, m))?;
+                    let ys = self.dom.angle_scalar(y).map_err(|e| e.at(span))?;
+                    let xs = self.dom.angle_scalar(&x).map_err(|e| e.at(span))?;
                     return Ok(Value::Scalar(self.scalar_checked(ys.div(xs), span)?));
                 }
-                self.dom
-                    .angle_scalar(&x)
-                    .map_err(|m| err(rs, ErrorKind::UnsupportedAngle, m))?
+                self.dom.angle_scalar(&x).map_err(|e| e.at(rs))?
             }
             other => {
                 return Err(err(
@@ -947,10 +913,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                         return Ok(Value::Angle(x.scale(&k.recip())));
                     }
                 }
-                let xs = self
-                    .dom
-                    .angle_scalar(&x)
-                    .map_err(|m| err(span, ErrorKind::UnsupportedAngle, m))?;
+                let xs = self.dom.angle_scalar(&x).map_err(|e| e.at(span))?;
                 Ok(Value::Scalar(xs.div(d)))
             }
             Value::Scalar(x) => Ok(Value::Scalar(x.div(d))),
@@ -987,10 +950,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
             Func::Sin | Func::Cos | Func::Tan => {
                 let v = self.eval(a0)?;
                 let ang = self.as_angle(v, a0.span, f.name())?;
-                let (c, s) = self
-                    .dom
-                    .trig(&ang)
-                    .map_err(|m| err(a0.span, ErrorKind::UnsupportedAngle, m))?;
+                let (c, s) = self.dom.trig(&ang).map_err(|e| e.at(a0.span))?;
                 let out = match f {
                     Func::Sin => s,
                     Func::Cos => c,
@@ -1075,10 +1035,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
             Func::RotX | Func::RotY | Func::RotZ => {
                 let v = self.eval(a0)?;
                 let ang = self.as_angle(v, a0.span, f.name())?;
-                let (c, s) = self
-                    .dom
-                    .trig(&ang)
-                    .map_err(|m| err(a0.span, ErrorKind::UnsupportedAngle, m))?;
+                let (c, s) = self.dom.trig(&ang).map_err(|e| e.at(a0.span))?;
                 Ok(Value::Matrix(match f {
                     Func::RotX => geom::rot_x(c, s),
                     Func::RotY => geom::rot_y(c, s),
@@ -1103,10 +1060,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                 let t = self.eval(&args[1])?;
                 let ang = self.as_angle(t, args[1].span, "axis_angle")?;
                 let half = ang.scale(&BigRational::new(BigInt::from(1), BigInt::from(2)));
-                let (c, s) = self
-                    .dom
-                    .trig(&half)
-                    .map_err(|m| err(args[1].span, ErrorKind::UnsupportedAngle, m))?;
+                let (c, s) = self.dom.trig(&half).map_err(|e| e.at(args[1].span))?;
                 Ok(Value::Quat(geom::axis_angle(&u, c, s)))
             }
             Func::Matrix => {
@@ -1200,7 +1154,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                         .dom
                         .slerp(&p, &q, &t, shortest)
                         .map(Value::Quat)
-                        .map_err(|m| err(span, ErrorKind::Arithmetic, m)),
+                        .map_err(|e| e.at(span)),
                     (x, y) => Err(err(
                         span,
                         ErrorKind::Type,
@@ -1266,9 +1220,5 @@ impl<'a, D: Domain> Evaluator<'a, D> {
 }
 
 fn geom_err(g: GeomError, span: Span) -> EvalError {
-    let kind = match g {
-        GeomError::HalfTurn => ErrorKind::SideCondition,
-        _ => ErrorKind::Type,
-    };
-    err(span, kind, g.to_string())
+    DomainError::Geom(g).at(span)
 }

@@ -186,9 +186,7 @@ impl<D: Domain> Evaluator<'_, D> {
                 let v = v.and_then(|v| self.angle_as_number(v, span));
                 let v = v.and_then(|v| {
                     map_scalars(v, span, &mut |s| {
-                        self.dom
-                            .diff(s, x)
-                            .map_err(|m| err(span, ErrorKind::Arithmetic, m))
+                        self.dom.diff(s, x).map_err(|e| e.at(span))
                     })
                 });
                 self.lets_seen = saved;
@@ -198,9 +196,7 @@ impl<D: Domain> Evaluator<'_, D> {
                     Some(e) => {
                         let img = self.eval(&e)?;
                         map_scalars(d, span, &mut |s| {
-                            self.dom
-                                .subst_var(s, x, &img)
-                                .map_err(|m| err(span, ErrorKind::Arithmetic, m))
+                            self.dom.subst_var(s, x, &img).map_err(|e| e.at(span))
                         })
                     }
                 }
@@ -215,7 +211,7 @@ impl<D: Domain> Evaluator<'_, D> {
                                 .dom
                                 .angle_scalar(&a)
                                 .map(|s| s.to_f64())
-                                .map_err(|m| err(span, ErrorKind::UnsupportedAngle, m))?,
+                                .map_err(|e| e.at(span))?,
                             _ => f64::NAN,
                         }
                     }
@@ -257,7 +253,7 @@ impl<D: Domain> Evaluator<'_, D> {
                 .dom
                 .angle_scalar(&a)
                 .map(Value::Scalar)
-                .map_err(|m| err(span, ErrorKind::UnsupportedAngle, m)),
+                .map_err(|e| e.at(span)),
             other => Ok(other),
         }
     }
@@ -321,10 +317,7 @@ impl<D: Domain> Evaluator<'_, D> {
                 ))
             }
         };
-        let r = self
-            .dom
-            .rank(&m)
-            .map_err(|msg| err(span, ErrorKind::Arithmetic, msg))?;
+        let r = self.dom.rank(&m).map_err(|e| e.at(span))?;
         Ok(Value::Scalar(r))
     }
 }

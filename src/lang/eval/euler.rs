@@ -118,10 +118,7 @@ impl<D: Domain> Evaluator<'_, D> {
             } else {
                 ang
             };
-            let (cos, sin) = self
-                .dom
-                .trig(&ang)
-                .map_err(|m| err(a.span, ErrorKind::UnsupportedAngle, m))?;
+            let (cos, sin) = self.dom.trig(&ang).map_err(|e| e.at(a.span))?;
             t.push(Angle { cos, sin });
         }
         let Ok(t) = <[Angle<D::S>; 3]>::try_from(t) else {
@@ -160,10 +157,7 @@ impl<D: Domain> Evaluator<'_, D> {
         }
         let mut out = Vec::with_capacity(angles.len());
         for (a, e) in angles.into_iter().zip(items) {
-            let (cos, sin) = self
-                .dom
-                .trig(a)
-                .map_err(|m| err(e.span, ErrorKind::UnsupportedAngle, m))?;
+            let (cos, sin) = self.dom.trig(a).map_err(|x| x.at(e.span))?;
             let degrees = a
                 .is_constant()
                 .then(|| &a.pi * BigRational::from_integer(BigInt::from(180)));

@@ -3,7 +3,7 @@
 //! and scaled: positions, angles as numbers, quaternions, matrices); `squad` is Shoemake's
 //! spherical quadrangle interpolation of unit quaternions, three slerps.
 
-use super::{err, kind_name, Domain, ErrorKind, EvalError, Evaluator, Value};
+use super::{err, kind_name, Domain, DomainError, ErrorKind, EvalError, Evaluator, Value};
 use crate::geom::Quat;
 use crate::lang::ast::Expr;
 use crate::lang::diag::Span;
@@ -80,7 +80,7 @@ impl<D: Domain> Evaluator<'_, D> {
         let tv = self.eval(te)?;
         let t = self.as_scalar(tv, te.span, "the parameter of squad")?;
         let u = (t.clone() * (D::S::one() - t.clone())).scale(2);
-        let fail = |m: String| err(span, ErrorKind::Arithmetic, m);
+        let fail = |e: DomainError| e.at(span);
         let (Some(a0), Some(a1), Some(b0), Some(b1)) =
             (qs.first(), qs.get(1), qs.get(2), qs.get(3))
         else {
