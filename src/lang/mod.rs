@@ -38,3 +38,4 @@ pub use diag::{render_diagnostic, Diagnostic, LineCol, SourceMap, Span};
 pub use lexer::{lex, lex_at, normalize_name, Keyword, Token, TokenKind};
 pub use parser::{parse, parse_expr, parse_formula, suggest_split, MAX_DEPTH, MAX_LINE_TOKENS};
 pub use print::{number_text, to_source};
+pub(crate) use print::{precedence, Prec};

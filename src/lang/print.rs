@@ -15,13 +15,6 @@ use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
 use std::fmt;
 
-const SUM: u8 = 1;
-const PROD: u8 = 2;
-const NEG: u8 = 3;
-const DOTX: u8 = 4;
-const POST: u8 = 5;
-const ATOM: u8 = 6;
-
 /// The most fractional digits a number is printed with as a decimal; beyond that it is
 /// printed as a fraction `n/d`.
 const MAX_DECIMALS: usize = 30;
@@ -40,7 +33,7 @@ enum Bare {
 #[derive(Clone, Copy, Debug)]
 struct Ctx {
     /// The loosest precedence that needs no parentheses here.
-    min: u8,
+    min: Prec,
     /// The innermost enclosing norm, whose bar a juxtaposed operand must not start with.
     bar: Option<NormStyle>,
     /// Which functions may be written without parentheses here.
@@ -50,7 +43,7 @@ struct Ctx {
 }
 
 const TOP: Ctx = Ctx {
-    min: 0,
+    min: Prec::Top,
     bar: None,
     bare: Bare::All,
     postfix: false,
@@ -130,29 +123,55 @@ fn superscript(n: i64) -> String {
         .collect()
 }
 
-fn prec(e: &Expr) -> u8 {
+/// How tightly the outermost form of an expression binds, loosest first: an operand that binds
+/// more loosely than its place requires is parenthesised. The one table of the source printer
+/// and of the typeset layout (`render::math`), which differ only in how a number or a quotient
+/// is written (`1/3` in source, a fraction when typeset).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub(crate) enum Prec {
+    /// Any expression: the top, inside parentheses, an argument or an item of a list.
+    Top,
+    /// `a + b`, `a - b`.
+    Sum,
+    /// `a b`, `a / b`.
+    Prod,
+    /// `-a`, and a negative number.
+    Neg,
+    /// `a · b`, `a × b`.
+    DotX,
+    /// The postfix forms `a²`, `q*`, `Mᵀ`, `45°`, `M[r, c]`.
+    Post,
+    /// Names, numbers, calls, norms, brackets.
+    Atom,
+}
+
+/// The precedence of the outermost form of `e` as the grammar binds it: a number literal is an
+/// atom unless it is negative, and a quotient is a product.
+pub(crate) fn precedence(e: &Expr) -> Prec {
     match &e.kind {
-        ExprKind::Number(n) => {
-            if n.is_negative() {
-                NEG
-            } else if n.is_integer() || decimal(n).is_some() {
-                ATOM
-            } else {
-                PROD
-            }
-        }
+        ExprKind::Number(n) if n.is_negative() => Prec::Neg,
         ExprKind::Binary { op, .. } => match op {
-            BinOp::Add | BinOp::Sub => SUM,
-            BinOp::Mul | BinOp::Div => PROD,
-            BinOp::Dot | BinOp::Cross => DOTX,
+            BinOp::Add | BinOp::Sub => Prec::Sum,
+            BinOp::Mul | BinOp::Div => Prec::Prod,
+            BinOp::Dot | BinOp::Cross => Prec::DotX,
         },
-        ExprKind::Neg(_) => NEG,
+        ExprKind::Neg(_) => Prec::Neg,
         ExprKind::Pow { .. }
         | ExprKind::Conj(_)
         | ExprKind::Transpose(_)
         | ExprKind::Degrees(_)
-        | ExprKind::Index { .. } => POST,
-        _ => ATOM,
+        | ExprKind::Index { .. } => Prec::Post,
+        _ => Prec::Atom,
+    }
+}
+
+/// The precedence of `e` in source form: a number that needs a fraction (`1/3`) is a product.
+fn prec(e: &Expr) -> Prec {
+    match &e.kind {
+        ExprKind::Number(n) if !n.is_negative() && !n.is_integer() && decimal(n).is_none() => {
+            Prec::Prod
+        }
+        _ => precedence(e),
     }
 }
 
@@ -160,9 +179,9 @@ fn prec(e: &Expr) -> u8 {
 fn simple(e: &Expr) -> bool {
     match &e.kind {
         ExprKind::Name(_) | ExprKind::Pi | ExprKind::Unit(_) => true,
-        ExprKind::Number(_) => prec(e) == ATOM,
+        ExprKind::Number(_) => prec(e) == Prec::Atom,
         ExprKind::Degrees(inner) => {
-            matches!(inner.kind, ExprKind::Number(_)) && prec(inner) == ATOM
+            matches!(inner.kind, ExprKind::Number(_)) && prec(inner) == Prec::Atom
         }
         _ => false,
     }
@@ -187,14 +206,14 @@ fn go(e: &Expr, ctx: Ctx) -> String {
     if prec(e) < ctx.min {
         return format!("({})", go(e, TOP));
     }
-    let sub = |min: u8, bare: Bare| Ctx {
+    let sub = |min: Prec, bare: Bare| Ctx {
         min,
         bar: ctx.bar,
         bare,
         postfix: false,
     };
     let post = Ctx {
-        min: POST,
+        min: Prec::Post,
         bar: ctx.bar,
         bare: Bare::No,
         postfix: true,
@@ -204,22 +223,32 @@ fn go(e: &Expr, ctx: Ctx) -> String {
         ExprKind::Pi => "π".to_string(),
         ExprKind::Unit(u) => u.as_str().to_string(),
         ExprKind::Name(n) => n.clone(),
-        ExprKind::Neg(a) => format!("-{}", go(a, sub(DOTX, ctx.bare))),
+        ExprKind::Neg(a) => format!("-{}", go(a, sub(Prec::DotX, ctx.bare))),
         ExprKind::Binary { op, lhs, rhs } => {
-            let neg_min = |r: &Expr, min: u8| if prec(r) == NEG { DOTX } else { min };
+            let neg_min = |r: &Expr, min: Prec| {
+                if prec(r) == Prec::Neg {
+                    Prec::DotX
+                } else {
+                    min
+                }
+            };
             match op {
                 BinOp::Add | BinOp::Sub => {
-                    let l = go(lhs, sub(SUM, Bare::All));
-                    let r = go(rhs, sub(neg_min(rhs, PROD), ctx.bare));
+                    let l = go(lhs, sub(Prec::Sum, Bare::All));
+                    let r = go(rhs, sub(neg_min(rhs, Prec::Prod), ctx.bare));
                     let sym = if *op == BinOp::Add { '+' } else { '-' };
                     format!("{l} {sym} {r}")
                 }
                 BinOp::Mul => {
                     // A `·` or `×` operand of juxtaposition is parenthesised for the reader,
                     // as the lecture writes `(u · p_v) u`, although `·` binds tighter.
-                    let l_min = if prec(lhs) == DOTX { POST } else { PROD };
+                    let l_min = if prec(lhs) == Prec::DotX {
+                        Prec::Post
+                    } else {
+                        Prec::Prod
+                    };
                     let l = go(lhs, sub(l_min, Bare::All));
-                    let mut r = go(rhs, sub(POST, ctx.bare));
+                    let mut r = go(rhs, sub(Prec::Post, ctx.bare));
                     if let Some(style) = ctx.bar {
                         if r.starts_with(bar_char(style)) {
                             r = format!("({r})");
@@ -228,13 +257,13 @@ fn go(e: &Expr, ctx: Ctx) -> String {
                     format!("{l} {r}")
                 }
                 BinOp::Div => {
-                    let l = go(lhs, sub(PROD, ctx.bare.min(Bare::Sqrt)));
-                    let r = go(rhs, sub(DOTX, ctx.bare));
+                    let l = go(lhs, sub(Prec::Prod, ctx.bare.min(Bare::Sqrt)));
+                    let r = go(rhs, sub(Prec::DotX, ctx.bare));
                     format!("{l}/{r}")
                 }
                 BinOp::Dot | BinOp::Cross => {
-                    let l = go(lhs, sub(DOTX, Bare::Sqrt));
-                    let r = go(rhs, sub(POST, Bare::Sqrt));
+                    let l = go(lhs, sub(Prec::DotX, Bare::Sqrt));
+                    let r = go(rhs, sub(Prec::Post, Bare::Sqrt));
                     let sym = if *op == BinOp::Dot { '·' } else { '×' };
                     format!("{l} {sym} {r}")
                 }
@@ -277,7 +306,7 @@ fn go(e: &Expr, ctx: Ctx) -> String {
             let inner = go(
                 arg,
                 Ctx {
-                    min: 0,
+                    min: Prec::Top,
                     bar: Some(*style),
                     bare: Bare::All,
                     postfix: false,

@@ -9,15 +9,8 @@
 //! rendered as upright text, so every string renders.
 
 use crate::lang::ast::{BinOp, Expr, ExprKind, Func, NormStyle, Rel};
-use crate::lang::{number_text, parse_expr};
+use crate::lang::{number_text, parse_expr, precedence, Prec};
 use num_traits::Signed;
-
-const SUM: u8 = 1;
-const PROD: u8 = 2;
-const NEG: u8 = 3;
-const DOTX: u8 = 4;
-const POST: u8 = 5;
-const ATOM: u8 = 6;
 
 /// A layout tree for one formula.
 #[derive(Clone, Debug, PartialEq)]
@@ -125,37 +118,20 @@ pub fn formula(text: &str) -> Node {
 
 /// The layout of an expression.
 pub fn node(e: &Expr) -> Node {
-    go(e, 0)
+    go(e, Prec::Top)
 }
 
-fn prec(e: &Expr) -> u8 {
+/// The precedence of `e` as drawn: the grammar's ([`precedence`]), except that a quotient
+/// drawn as a fraction groups itself, a negative numerator is drawn in front of its fraction,
+/// and a tuple over a number is `(…)/n`.
+fn prec(e: &Expr) -> Prec {
     match &e.kind {
-        ExprKind::Number(n) => {
-            if n.is_negative() {
-                NEG
-            } else {
-                ATOM
-            }
-        }
-        ExprKind::Binary { op, .. } => match op {
-            BinOp::Add | BinOp::Sub => SUM,
-            // A fraction is drawn as a fraction, which groups itself; a negative numerator is
-            // drawn in front of it, and a tuple over a number as `(…)/n`.
-            BinOp::Div => match div_form(e) {
-                DivForm::Frac => ATOM,
-                DivForm::NegFrac => NEG,
-                DivForm::Slash => PROD,
-            },
-            BinOp::Mul => PROD,
-            BinOp::Dot | BinOp::Cross => DOTX,
+        ExprKind::Binary { op: BinOp::Div, .. } => match div_form(e) {
+            DivForm::Frac => Prec::Atom,
+            DivForm::NegFrac => Prec::Neg,
+            DivForm::Slash => Prec::Prod,
         },
-        ExprKind::Neg(_) => NEG,
-        ExprKind::Pow { .. }
-        | ExprKind::Conj(_)
-        | ExprKind::Transpose(_)
-        | ExprKind::Degrees(_)
-        | ExprKind::Index { .. } => POST,
-        _ => ATOM,
+        _ => precedence(e),
     }
 }
 
@@ -232,7 +208,7 @@ fn ident(name: &str) -> Node {
     }
 }
 
-fn go(e: &Expr, min: u8) -> Node {
+fn go(e: &Expr, min: Prec) -> Node {
     let n = build(e);
     if prec(e) < min {
         paren(n)
@@ -254,16 +230,16 @@ fn starts_negative(e: &Expr) -> bool {
             }
             // These are the left operands that `build` does not parenthesise.
             BinOp::Mul => match &lhs.kind {
-                ExprKind::Neg(a) => prec(a) >= POST,
-                _ => prec(lhs) >= PROD && prec(lhs) != DOTX && starts_negative(lhs),
+                ExprKind::Neg(a) => prec(a) >= Prec::Post,
+                _ => prec(lhs) >= Prec::Prod && prec(lhs) != Prec::DotX && starts_negative(lhs),
             },
-            BinOp::Dot | BinOp::Cross => prec(lhs) >= DOTX && starts_negative(lhs),
+            BinOp::Dot | BinOp::Cross => prec(lhs) >= Prec::DotX && starts_negative(lhs),
         },
         ExprKind::Pow { base, .. }
         | ExprKind::Conj(base)
         | ExprKind::Transpose(base)
         | ExprKind::Degrees(base)
-        | ExprKind::Index { base, .. } => prec(base) >= POST && starts_negative(base),
+        | ExprKind::Index { base, .. } => prec(base) >= Prec::Post && starts_negative(base),
         _ => false,
     }
 }
@@ -274,7 +250,7 @@ fn list(items: &[Expr]) -> Node {
         if i > 0 {
             row.push(Node::Op(",".to_string()));
         }
-        row.push(go(e, 0));
+        row.push(go(e, Prec::Top));
     }
     Node::Row(row)
 }
@@ -297,40 +273,46 @@ fn build(e: &Expr) -> Node {
             sub: None,
         },
         ExprKind::Name(n) => ident(n),
-        ExprKind::Neg(a) => Node::Row(vec![Node::Op("−".to_string()), go(a, DOTX)]),
+        ExprKind::Neg(a) => Node::Row(vec![Node::Op("−".to_string()), go(a, Prec::DotX)]),
         ExprKind::Binary { op, lhs, rhs } => {
-            let neg_min = |r: &Expr, min: u8| if prec(r) == NEG { DOTX } else { min };
+            let neg_min = |r: &Expr, min: Prec| {
+                if prec(r) == Prec::Neg {
+                    Prec::DotX
+                } else {
+                    min
+                }
+            };
             match op {
                 BinOp::Add | BinOp::Sub => {
                     let sym = if *op == BinOp::Add { "+" } else { "−" };
                     // A right operand that starts with a minus sign is parenthesised, so that
                     // `a + (−b) c` never reads as `a + −b c`.
                     let r = if starts_negative(rhs) {
-                        paren(go(rhs, 0))
+                        paren(go(rhs, Prec::Top))
                     } else {
-                        go(rhs, neg_min(rhs, PROD))
+                        go(rhs, neg_min(rhs, Prec::Prod))
                     };
-                    Node::Row(vec![go(lhs, SUM), Node::Op(sym.to_string()), r])
+                    Node::Row(vec![go(lhs, Prec::Sum), Node::Op(sym.to_string()), r])
                 }
                 BinOp::Mul => {
                     // A negated compound factor keeps its parentheses, as the lecture writes
                     // `(−q_v · p_v)(−q_v)`: without them it would read as `−q_v · (p_v (−q_v))`.
                     let l_min = match &lhs.kind {
-                        _ if prec(lhs) == DOTX => POST,
-                        ExprKind::Neg(a) if prec(a) < POST => POST,
-                        _ => PROD,
+                        _ if prec(lhs) == Prec::DotX => Prec::Post,
+                        ExprKind::Neg(a) if prec(a) < Prec::Post => Prec::Post,
+                        _ => Prec::Prod,
                     };
-                    Node::Row(vec![go(lhs, l_min), Node::Times, go(rhs, POST)])
+                    Node::Row(vec![go(lhs, l_min), Node::Times, go(rhs, Prec::Post)])
                 }
                 BinOp::Div => match div_form(e) {
                     DivForm::Slash => Node::Row(vec![
-                        go(lhs, POST),
+                        go(lhs, Prec::Post),
                         Node::Op("/".to_string()),
-                        go(rhs, POST),
+                        go(rhs, Prec::Post),
                     ]),
                     DivForm::NegFrac => {
                         let num = match &lhs.kind {
-                            ExprKind::Neg(a) => go(a, 0),
+                            ExprKind::Neg(a) => go(a, Prec::Top),
                             _ => build(lhs),
                         };
                         // A negative number literal builds as `−n`; drop that minus here.
@@ -344,17 +326,17 @@ fn build(e: &Expr) -> Node {
                         };
                         Node::Row(vec![
                             Node::Op("−".to_string()),
-                            Node::Frac(bx(num), bx(go(rhs, 0))),
+                            Node::Frac(bx(num), bx(go(rhs, Prec::Top))),
                         ])
                     }
-                    DivForm::Frac => Node::Frac(bx(go(lhs, 0)), bx(go(rhs, 0))),
+                    DivForm::Frac => Node::Frac(bx(go(lhs, Prec::Top)), bx(go(rhs, Prec::Top))),
                 },
                 BinOp::Dot | BinOp::Cross => {
                     let sym = if *op == BinOp::Dot { "·" } else { "×" };
                     Node::Row(vec![
-                        go(lhs, DOTX),
+                        go(lhs, Prec::DotX),
                         Node::Op(sym.to_string()),
-                        go(rhs, POST),
+                        go(rhs, Prec::Post),
                     ])
                 }
             }
@@ -374,12 +356,12 @@ fn build(e: &Expr) -> Node {
                     return apply(head, trig_arg(arg));
                 }
             }
-            Node::Sup(bx(go(base, ATOM)), bx(sup))
+            Node::Sup(bx(go(base, Prec::Atom)), bx(sup))
         }
-        ExprKind::Conj(a) => Node::Sup(bx(go(a, ATOM)), bx(Node::Op("*".to_string()))),
-        ExprKind::Transpose(a) => Node::Sup(bx(go(a, ATOM)), bx(Node::Text("T".to_string()))),
-        ExprKind::Degrees(a) => Node::Row(vec![go(a, POST), Node::Op("°".to_string())]),
-        ExprKind::Index { base, indices } => Node::Sub(bx(go(base, ATOM)), bx(list(indices))),
+        ExprKind::Conj(a) => Node::Sup(bx(go(a, Prec::Atom)), bx(Node::Op("*".to_string()))),
+        ExprKind::Transpose(a) => Node::Sup(bx(go(a, Prec::Atom)), bx(Node::Text("T".to_string()))),
+        ExprKind::Degrees(a) => Node::Row(vec![go(a, Prec::Post), Node::Op("°".to_string())]),
+        ExprKind::Index { base, indices } => Node::Sub(bx(go(base, Prec::Atom)), bx(list(indices))),
         ExprKind::Norm { arg, style } => {
             let (open, close) = match style {
                 NormStyle::Single => ("|", "|"),
@@ -388,15 +370,15 @@ fn build(e: &Expr) -> Node {
             Node::Fenced {
                 open,
                 close,
-                inner: bx(go(arg, 0)),
+                inner: bx(go(arg, Prec::Top)),
             }
         }
         ExprKind::Call { func, args } => call(*func, args),
         ExprKind::Quat(parts) => paren(list(parts.as_slice())),
         ExprKind::QuatParts { vector, scalar } => paren(Node::Row(vec![
-            go(vector, 0),
+            go(vector, Prec::Top),
             Node::Op(",".to_string()),
-            go(scalar, 0),
+            go(scalar, Prec::Top),
         ])),
         ExprKind::Vector(items) => Node::Fenced {
             open: "[",
@@ -405,7 +387,7 @@ fn build(e: &Expr) -> Node {
         },
         ExprKind::Matrix(rows) => Node::Matrix(
             rows.iter()
-                .map(|r| r.iter().map(|x| go(x, 0)).collect())
+                .map(|r| r.iter().map(|x| go(x, Prec::Top)).collect())
                 .collect(),
         ),
         ExprKind::Str(t) => Node::Text(format!("\"{t}\"")),
@@ -429,15 +411,15 @@ fn trig_arg(arg: &Expr) -> Node {
         _ => false,
     };
     if simple {
-        go(arg, 0)
+        go(arg, Prec::Top)
     } else {
-        paren(go(arg, 0))
+        paren(go(arg, Prec::Top))
     }
 }
 
 fn call(func: Func, args: &[Expr]) -> Node {
     match (func, args) {
-        (Func::Sqrt, [a]) => Node::Sqrt(bx(go(a, 0))),
+        (Func::Sqrt, [a]) => Node::Sqrt(bx(go(a, Prec::Top))),
         (f, [a]) if f.is_trig() => apply(Node::Func(f.name().to_string()), trig_arg(a)),
         (Func::RotX | Func::RotY | Func::RotZ, _) => {
             let axis = match func {
