@@ -242,6 +242,25 @@ fn the_instructor_edition_adds_floats_witnesses_and_residuals() {
 }
 
 #[test]
+fn an_inequality_is_typeset_with_its_relation() {
+    let src = "scalar t\nassume t ≥ 0\nassume t ≤ 1\nclaim t² ≤ t\nclaim t² ≥ t  erratum \"t² < t inside the interval\"\n";
+    let f = check_source("o.proof", src);
+    let h = Handout::new(vec![f], &opts(Edition::Instructor));
+    // Each step is the formula `≤ t`, not its source as code; LaTeX has `\leq` and `\geq`
+    // (pdflatex sets no `≤` or `≥` in math mode), in the steps and in the assumptions.
+    let tex = render(&h, Format::Tex);
+    assert!(tex.contains("\\leq t") && tex.contains("\\geq t"), "{tex}");
+    assert!(
+        tex.contains("t \\geq 0") && tex.contains("t \\leq 1"),
+        "{tex}"
+    );
+    assert!(!tex.contains('≤') && !tex.contains('≥'), "{tex}");
+    let html = render(&h, Format::Html);
+    assert!(html.contains("<mo>≤</mo><mi>t</mi>"), "{html}");
+    assert!(!html.contains("<code>≤"), "{html}");
+}
+
+#[test]
 fn a_literate_handout_is_its_prose_with_the_steps_in_place() {
     let md = literate_of(LITERATE, Format::Md, Edition::Student);
     let at = |s: &str| md.find(s).unwrap_or_else(|| panic!("no {s:?} in\n{md}"));

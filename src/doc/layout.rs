@@ -221,10 +221,10 @@ pub fn sentence(s: &str) -> String {
     out
 }
 
-/// Whether a step's relation is a relation (`=`, `≠`, `~`) rather than the keyword of a
-/// statement that failed to evaluate.
+/// Whether a step's relation is a relation (`=`, `≠`, `~`, `≤` …) rather than the keyword of
+/// a statement that failed to evaluate.
 pub fn is_relation(s: &StepTrace) -> bool {
-    matches!(s.relation.rel(), Some(Rel::Eq | Rel::Ne | Rel::Sim))
+    s.relation.rel().is_some()
 }
 
 fn text(s: impl Into<String>) -> Inline {
@@ -347,14 +347,12 @@ fn errata(h: &Handout) -> Block {
             }]),
             Block::Para(vec![text(sentence(note))]),
         ];
-        if is_relation(&e.step) {
+        if let Some(rel) = e.step.relation.rel() {
             item.push(Block::Para(vec![
                 text("As written: "),
                 mark(e.step.verdict),
             ]));
-            if let Some(rel) = e.step.relation.rel() {
-                item.push(Block::Display(relation(&e.step.lhs, rel, &e.step.rhs)));
-            }
+            item.push(Block::Display(relation(&e.step.lhs, rel, &e.step.rhs)));
         }
         if let Some(c) = &e.correction {
             let head = text(format!("Corrected (line {}): ", c.line));
@@ -807,8 +805,8 @@ impl FileLayout {
             rows,
         });
         let (formula, code) = match s.relation.rel() {
-            Some(rel) if is_relation(s) => (Some(step_node(rel, &s.rhs)), None),
-            _ => (None, Some(format!("{} {}", s.relation, s.lhs))),
+            Some(rel) => (Some(step_node(rel, &s.rhs)), None),
+            None => (None, Some(format!("{} {}", s.relation, s.lhs))),
         };
         Step {
             id: anchor(self.file, s.line),

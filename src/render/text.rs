@@ -3,7 +3,6 @@
 //! hint when it fails, its side conditions, and the `f64` evaluation beside the exact verdict.
 
 use crate::check::{fmt_diff, FileTrace, Item, Relation, Statement, StepTrace, Summary, Verdict};
-use crate::lang::ast::Rel;
 use std::fmt::Write;
 
 /// The report of one file.
@@ -57,7 +56,7 @@ pub fn text_file(f: &FileTrace) -> String {
 
 fn step(out: &mut String, s: &StepTrace) {
     match s.relation {
-        Relation::Rel(Rel::Eq | Rel::Ne | Rel::Sim) => {
+        Relation::Rel(_) => {
             let _ = writeln!(out, "{:>4} |   {} {}", s.line, s.relation, s.rhs);
         }
         Relation::Failed(Statement::Show) => {
