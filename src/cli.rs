@@ -3,7 +3,9 @@
 
 use crate::check::Verdict;
 use crate::doc::Format;
-use crate::handout::{check_documents, render, render_sheet, verdict_label, Handout, Options};
+use crate::handout::{
+    check_documents, render, render_md_with_files, render_sheet, verdict_label, Handout, Options,
+};
 use std::fmt;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -182,7 +184,16 @@ pub fn run_handout(
         }))
         .collect();
     let h = Handout::with_prose(files, documents, opts);
-    let doc = render(&h, format);
+    // Markdown written to a file keeps its figures in SVG files beside it.
+    let (doc, figure_files) = match (format, out) {
+        (Format::Md, Some(path)) => {
+            let prefix = path
+                .file_stem()
+                .map_or("handout".to_string(), |s| s.to_string_lossy().into_owned());
+            render_md_with_files(&h, &prefix)
+        }
+        _ => (render(&h, format), Vec::new()),
+    };
     let s = h.summary();
     let mut note = format!(
         "handout ({} edition): {} file(s), {} steps verified, {} errata, {} refuted, {} erratum-holds, {} errors",
@@ -197,11 +208,14 @@ pub fn run_handout(
     for p in &problems {
         note.push_str(&format!("\nwarning: {p}"));
     }
-    for e in &h.figure_errors {
-        note.push_str(&format!("\nwarning: {e}"));
-    }
     match out {
         Some(path) => {
+            let dir = path.parent().unwrap_or(Path::new(""));
+            for (name, svg) in &figure_files {
+                let file = dir.join(name);
+                write_atomic(&file, svg, paths).map_err(|e| CliError::usage(e.to_string()))?;
+                note.push_str(&format!("\nwrote {}", file.display()));
+            }
             write_atomic(path, &doc, paths).map_err(|e| CliError::usage(e.to_string()))?;
             note.push_str(&format!("\nwrote {}", path.display()));
             Ok((String::new(), note))

@@ -21,7 +21,7 @@
 pub use crate::doc::layout::{
     anchor, capitalise, file_anchor, is_relation, sentence, verdict_label,
 };
-pub use crate::doc::{Edition, ErratumEntry, Format, Handout, Options, Placed};
+pub use crate::doc::{Edition, ErratumEntry, Format, Handout, Options};
 
 use crate::check::FileTrace;
 use crate::exercises::Sheet;
@@ -32,6 +32,13 @@ use std::path::PathBuf;
 pub fn render(h: &Handout, format: Format) -> String {
     let d = crate::doc::layout::handout(h, h.edition);
     write(&d, format)
+}
+
+/// Renders a handout as Markdown with each figure in an SVG file of its own, named
+/// `PREFIX-ID.svg`: returns the Markdown and the files (name and contents) to write beside it.
+pub fn render_md_with_files(h: &Handout, prefix: &str) -> (String, Vec<(String, String)>) {
+    let d = crate::doc::layout::handout(h, h.edition);
+    crate::render::md::write_with_files(&d, prefix)
 }
 
 /// Renders an exercise sheet.

@@ -77,6 +77,7 @@ pub mod cli;
 pub mod doc;
 pub mod exact;
 pub mod exercises;
+pub mod figure;
 pub mod geom;
 pub mod handout;
 pub mod lang;

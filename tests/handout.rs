@@ -300,9 +300,15 @@ fn the_lecture_handout_reads_as_a_document() {
     // Self-contained: no scripts and nothing fetched.
     assert!(!html.contains("<script"));
     assert!(!html.contains("src=\"http") && !html.contains("href=\"http"));
-    // Both figures, as inline SVG.
-    assert!(html.contains("<figure id=\"extraction-error\">\n<svg"));
-    assert!(html.contains("<figure id=\"interpolation-paths\">\n<svg"));
+    // The lecture's three `figure` statements (extraction near a half turn, Euler-angle lerp
+    // against slerp, q p q* in 3D), each as inline SVG.
+    assert_eq!(html.matches("<figure id=\"f").count(), 3);
+    assert_eq!(html.matches("-figure-").count(), 3);
+    assert_eq!(
+        html.matches("\">\n<svg").count(),
+        3,
+        "every figure is drawn as inline SVG"
+    );
     // Every erratum of the checker is listed, with its correction.
     let errata_count = check_paths(&[root().join("proofs")])
         .iter()
@@ -319,9 +325,9 @@ fn the_lecture_handout_reads_as_a_document() {
 #[test]
 fn markdown_and_latex_carry_the_figures() {
     let md = lecture(Format::Md);
-    assert_eq!(md.matches("](data:image/svg+xml;base64,").count(), 2);
+    assert_eq!(md.matches("](<data:image/svg+xml;base64,").count(), 3);
     let tex = lecture(Format::Tex);
-    assert_eq!(tex.matches("\\begin{tikzpicture}").count(), 2);
+    assert_eq!(tex.matches("\\begin{tikzpicture}").count(), 3);
     assert!(tex.starts_with("\\documentclass"));
     assert!(tex.trim_end().ends_with("\\end{document}"));
 }
@@ -608,7 +614,7 @@ fn the_lecture_handout_renders_in_a_headless_browser() {
         "MathML layout is active: {v}"
     );
     assert!(v["tables"].as_u64().unwrap_or(0) > 0, "{v}");
-    assert_eq!(v["svgs"].as_u64(), Some(2), "{v}");
+    assert_eq!(v["svgs"].as_u64(), Some(3), "{v}");
     assert_eq!(v["errors"].as_array().map(Vec::len), Some(0), "{v}");
     assert_eq!(
         v["resources"].as_array().map(Vec::len),

@@ -144,10 +144,19 @@ fn every_statement_keyword_is_documented() {
             "`{d}` declares nothing"
         );
     }
+    // `figure` starts a statement at the beginning of a line.
+    let (parsed, diags) =
+        quatlab::lang::parse("figure rotation(axis_angle([0, 0, 1], 90°), [1, 0, 0])\n");
+    assert!(diags.is_empty(), "{diags:?}");
+    assert!(matches!(
+        parsed.stmts.first().map(|s| &s.kind),
+        Some(StmtKind::Figure(_))
+    ));
     let words = keywords
         .iter()
         .map(|k| k.to_string())
         .chain(declarations.iter().map(|d| d.to_string()))
+        .chain(std::iter::once("figure".to_string()))
         .chain(metadata.iter().map(|m| format!("{}:", m.as_str())));
     for w in words {
         assert!(
@@ -155,6 +164,27 @@ fn every_statement_keyword_is_documented() {
                 .iter()
                 .any(|after| statements.contains(&format!("`{w}{after}"))),
             "the chapter on statements does not document `{w}`"
+        );
+    }
+}
+
+#[test]
+fn every_kind_of_figure_is_documented_and_used() {
+    let text = reference_text();
+    let figures = chapter(&text, "Figures");
+    let t = trace();
+    for k in quatlab::lang::FigureKind::ALL {
+        assert!(
+            figures.contains(&format!("`figure {}(", k.name())),
+            "the chapter on figures does not document `{}`",
+            k.name()
+        );
+        assert!(
+            t.items
+                .iter()
+                .any(|i| matches!(i, quatlab::check::Item::Figure(f) if f.kind == k.name())),
+            "no quatlab block of the reference draws a `{}` figure",
+            k.name()
         );
     }
 }

@@ -150,7 +150,7 @@ impl<'a> Checker<'a> {
             self.stmt(st);
             if matches!(
                 st.kind,
-                StmtKind::Claim(_) | StmtKind::Show(_) | StmtKind::Let(_)
+                StmtKind::Claim(_) | StmtKind::Show(_) | StmtKind::Let(_) | StmtKind::Figure(_)
             ) {
                 for e in Self::stmt_exprs(st) {
                     let mut found = std::mem::take(&mut self.rotation_warnings);
@@ -306,6 +306,7 @@ impl<'a> Checker<'a> {
             StmtKind::Assume(a) => self.assume(st, a),
             StmtKind::Claim(c) => self.claim(st, c),
             StmtKind::Show(e) => self.show(st, e),
+            StmtKind::Figure(f) => self.figure(st, f),
         }
     }
 
@@ -356,6 +357,7 @@ impl<'a> Checker<'a> {
             StmtKind::Assume(Assume::Order { expr, .. }) => exprs.push(expr),
             StmtKind::Assume(Assume::Unit { arg }) => exprs.push(arg),
             StmtKind::Show(e) => exprs.push(e),
+            StmtKind::Figure(f) => exprs.extend(f.exprs()),
             StmtKind::Claim(c) => {
                 exprs.push(&c.first);
                 for it in &c.items {
@@ -439,6 +441,7 @@ impl<'a> Checker<'a> {
                 }
             }
             StmtKind::Show(x) => self.error_item(st.line, "show", &e, self.text(x.span)),
+            StmtKind::Figure(_) => self.error_item(st.line, "figure", &e, self.text(st.span)),
             _ => {}
         }
         true

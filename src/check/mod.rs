@@ -4,6 +4,7 @@
 mod checker;
 mod convention;
 mod decide;
+mod figure;
 mod fmt;
 mod hints;
 mod order;

@@ -220,6 +220,8 @@ pub enum Item {
     Step(StepTrace),
     /// A `show`.
     Show(ShowTrace),
+    /// A `figure`: its data, computed from the file's values (it decides nothing).
+    Figure(crate::figure::Figure),
 }
 
 /// The trace of one file.

@@ -137,6 +137,7 @@ fn stmt_exprs(kind: &StmtKind) -> Vec<&Expr> {
             v
         }
         StmtKind::Show(e) => vec![e],
+        StmtKind::Figure(f) => f.exprs(),
         _ => Vec::new(),
     }
 }

@@ -11,7 +11,6 @@ use crate::check::{fmt_diff, AssumeKind, Context, ContextKind, FileTrace, Item, 
 use crate::check::{ShowTrace, Summary, Verdict};
 use crate::lang::{parse_formula, Span};
 use crate::literate::{self, ProofBlock};
-use crate::render::figures::{self, Figure};
 use crate::render::math::{node, node_or_text, relation, Node};
 
 /// How a handout is built.
@@ -40,15 +39,6 @@ pub struct ErratumEntry {
     pub correction: Option<StepTrace>,
 }
 
-/// A figure placed after a file.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Placed {
-    /// The index of the file it follows.
-    pub file: usize,
-    /// The figure.
-    pub figure: Figure,
-}
-
 /// A handout, ready to lay out.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Handout {
@@ -60,10 +50,8 @@ pub struct Handout {
     pub documents: Vec<Option<literate::Document>>,
     /// Errata and failures, in order.
     pub errata: Vec<ErratumEntry>,
-    /// The figures.
-    pub figures: Vec<Placed>,
-    /// Figures that could not be drawn, with the reason.
-    pub figure_errors: Vec<String>,
+    /// Whether the files' `figure`s are left out.
+    pub no_figures: bool,
     /// Who it is for.
     pub edition: Edition,
 }
@@ -97,33 +85,12 @@ impl Handout {
                 });
             }
         }
-        let mut figures = Vec::new();
-        let mut figure_errors = Vec::new();
-        if !opts.no_figures {
-            let (mut extraction_done, mut paths_done) = (false, false);
-            for (i, f) in files.iter().enumerate() {
-                let uses = |name: &str| file_mentions(f, name);
-                let mut add = |r: Result<Figure, String>| match r {
-                    Ok(figure) => figures.push(Placed { file: i, figure }),
-                    Err(e) => figure_errors.push(e),
-                };
-                if !extraction_done && uses("quat_from_matrix") {
-                    extraction_done = true;
-                    add(figures::extraction_error());
-                }
-                if !paths_done && uses("slerp") && uses("R_x") {
-                    paths_done = true;
-                    add(figures::interpolation_paths());
-                }
-            }
-        }
         Handout {
             title,
             files,
             documents,
             errata,
-            figures,
-            figure_errors,
+            no_figures: opts.no_figures,
             edition: opts.edition,
         }
     }
@@ -132,16 +99,6 @@ impl Handout {
     pub fn summary(&self) -> Summary {
         Summary::of(&self.files)
     }
-}
-
-/// Whether any expression of the file contains `name`.
-fn file_mentions(f: &FileTrace, name: &str) -> bool {
-    f.items.iter().any(|i| match i {
-        Item::Claim { expr, .. } => expr.contains(name),
-        Item::Step(s) => s.lhs.contains(name) || s.rhs.contains(name),
-        Item::Show(s) => s.expr.contains(name),
-        Item::Section { .. } => false,
-    })
 }
 
 /// The title of one file, or for several files one made from the part of their `source:`
@@ -400,6 +357,7 @@ fn entries(f: &FileTrace) -> Vec<(usize, Entry<'_>)> {
             Item::Claim { line, .. } => *line,
             Item::Step(s) => s.line,
             Item::Show(s) => s.line,
+            Item::Figure(g) => g.line,
             Item::Section { .. } => f
                 .context
                 .iter()
@@ -422,6 +380,8 @@ struct FileLayout {
     section_level: u8,
     /// The lines of the file's `section:` lines, for the scope of assumptions.
     section_lines: Vec<usize>,
+    /// Whether `figure`s are drawn.
+    figures: bool,
 }
 
 fn article(h: &Handout, i: usize, edition: Edition) -> Block {
@@ -465,6 +425,7 @@ fn article(h: &Handout, i: usize, edition: Edition) -> Block {
             .filter(|c| matches!(c.kind, ContextKind::Section { .. }))
             .map(|c| c.line)
             .collect(),
+        figures: !h.no_figures,
     };
     let all = entries(f);
     match prose {
@@ -480,9 +441,6 @@ fn article(h: &Handout, i: usize, edition: Edition) -> Block {
             blocks.extend(fl.entries(&rest));
         }
         None => blocks.extend(fl.entries(&all.iter().collect::<Vec<_>>())),
-    }
-    for p in h.figures.iter().filter(|p| p.file == i) {
-        blocks.push(Block::Figure(p.figure.clone()));
     }
     Block::Group {
         kind: GroupKind::Article,
@@ -654,6 +612,15 @@ impl FileLayout {
                         Item::Show(s) => {
                             close(&mut out, &mut claim);
                             out.push(self.show(s));
+                        }
+                        Item::Figure(g) => {
+                            close(&mut out, &mut claim);
+                            if self.figures {
+                                out.push(Block::Figure {
+                                    id: format!("{}-figure-{}", file_anchor(self.file), g.line),
+                                    figure: g.clone(),
+                                });
+                            }
                         }
                     }
                 }

@@ -21,9 +21,8 @@
 pub mod layout;
 pub mod sheet;
 
-pub use layout::{ErratumEntry, Handout, Options, Placed};
+pub use layout::{ErratumEntry, Handout, Options};
 
-use crate::render::figures::Figure;
 use crate::render::math::Node;
 
 /// The output formats.
@@ -225,8 +224,13 @@ pub enum Block {
         /// The blocks.
         blocks: Vec<Block>,
     },
-    /// A figure.
-    Figure(Figure),
+    /// A figure of a file, as data: the writers draw it.
+    Figure {
+        /// Its anchor, unique in the document.
+        id: String,
+        /// What it plots.
+        figure: crate::figure::Figure,
+    },
     /// Instructor detail: labelled values, collapsed in HTML.
     Detail(Detail),
 }

@@ -43,6 +43,128 @@ pub enum StmtKind {
     Claim(Claim),
     /// `show EXPR`.
     Show(Expr),
+    /// `figure KIND(ARGS)`: a figure of the document's own values in the handout.
+    Figure(FigureStmt),
+}
+
+/// `figure KIND(ARG, …)`: a figure computed from the file's values. It is evaluated like a
+/// `show` (with the declarations, `let`s and substitutions in force) but decides nothing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FigureStmt {
+    /// Which figure.
+    pub kind: FigureKind,
+    /// The kind's name as written.
+    pub name: Ident,
+    /// The arguments, in order.
+    pub args: Vec<FigureArg>,
+}
+
+impl FigureStmt {
+    /// Every expression the figure evaluates, in order (the range's ends included).
+    pub fn exprs(&self) -> Vec<&Expr> {
+        let mut out = Vec::new();
+        for a in &self.args {
+            match a {
+                FigureArg::Expr(e) => out.push(e),
+                FigureArg::Range(r) => {
+                    out.push(&r.from);
+                    out.push(&r.to);
+                }
+                FigureArg::Str(..) => {}
+            }
+        }
+        out
+    }
+}
+
+/// The kinds of figure.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum FigureKind {
+    /// `extraction_error(PATH, θ from A to B)`: the `f64` error of the lecture's and the
+    /// robust extraction along a path of rotations.
+    ExtractionError,
+    /// `interpolation(K0, K1[, "SEQ"][, POINT])`: Euler-angle lerp against slerp between two
+    /// keyframes.
+    Interpolation,
+    /// `rotation(q, v)`: a vector, its image `q v q*`, the axis and the arc, in 3D.
+    Rotation,
+}
+
+impl FigureKind {
+    /// Every kind of figure.
+    pub const ALL: [FigureKind; 3] = [
+        FigureKind::ExtractionError,
+        FigureKind::Interpolation,
+        FigureKind::Rotation,
+    ];
+
+    /// The kind's name as written after `figure`.
+    pub fn name(self) -> &'static str {
+        match self {
+            FigureKind::ExtractionError => "extraction_error",
+            FigureKind::Interpolation => "interpolation",
+            FigureKind::Rotation => "rotation",
+        }
+    }
+
+    /// The kind called `name`, if any.
+    pub fn from_name(name: &str) -> Option<FigureKind> {
+        FigureKind::ALL.into_iter().find(|k| k.name() == name)
+    }
+
+    /// How the statement is written, for messages.
+    pub fn usage(self) -> &'static str {
+        match self {
+            FigureKind::ExtractionError => {
+                "figure extraction_error(PATH, θ from A to B), where PATH is a unit quaternion written with θ"
+            }
+            FigureKind::Interpolation => {
+                "figure interpolation(K0, K1, \"ZYX\", POINT), with two keyframes (quaternions, matrices or `euler(…)`), the Euler sequence to lerp in and an optional point"
+            }
+            FigureKind::Rotation => "figure rotation(q, v), with a unit quaternion q and a vector v",
+        }
+    }
+}
+
+/// An argument of a `figure`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FigureArg {
+    /// An expression.
+    Expr(Expr),
+    /// A string (an Euler sequence such as `"ZYX"`), with its span.
+    Str(String, Span),
+    /// A parameter and its range: `θ from 90° to 180°`, `θ from 90° towards 180°`,
+    /// optionally `in N steps`.
+    Range(FigureRange),
+}
+
+impl FigureArg {
+    /// Where the argument is written.
+    pub fn span(&self) -> Span {
+        match self {
+            FigureArg::Expr(e) => e.span,
+            FigureArg::Str(_, s) => *s,
+            FigureArg::Range(r) => r.span,
+        }
+    }
+}
+
+/// `NAME from A to B [in N steps]` or `NAME from A towards B [in N steps]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FigureRange {
+    /// The parameter.
+    pub param: Ident,
+    /// The first value.
+    pub from: Expr,
+    /// The last value.
+    pub to: Expr,
+    /// `towards`: the samples approach `to` geometrically (the distance to it halves every two
+    /// samples) and the horizontal axis is that distance, on a log scale.
+    pub towards: bool,
+    /// `in N steps`: the number of intervals (samples minus one), if given.
+    pub steps: Option<(u32, Span)>,
+    /// The whole range.
+    pub span: Span,
 }
 
 /// A metadata line.

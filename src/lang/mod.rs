@@ -31,8 +31,9 @@ mod value;
 mod tests;
 
 pub use ast::{
-    Assume, BinOp, ChainItem, Claim, Decl, DeclKind, Expr, ExprKind, File, Formula, Func, Ident,
-    Let, Meta, MetaKey, NormStyle, Note, QuatUnit, Rel, Step, Stmt, StmtKind, Subst, With,
+    Assume, BinOp, ChainItem, Claim, Decl, DeclKind, Expr, ExprKind, FigureArg, FigureKind,
+    FigureRange, FigureStmt, File, Formula, Func, Ident, Let, Meta, MetaKey, NormStyle, Note,
+    QuatUnit, Rel, Step, Stmt, StmtKind, Subst, With,
 };
 pub use diag::{render_diagnostic, Diagnostic, LineCol, SourceMap, Span};
 pub use lexer::{lex, lex_at, normalize_name, Keyword, Token, TokenKind};

@@ -343,6 +343,7 @@ fn statements() {
             }
             StmtKind::Claim(_) => "claim".to_string(),
             StmtKind::Show(e) => format!("show {e}"),
+            StmtKind::Figure(f) => format!("figure {}", f.kind.name()),
         })
         .collect();
     assert_eq!(

@@ -1,27 +1,9 @@
-//! The handout's figures, drawn with `plotters`: once to SVG (for HTML and Markdown) and once
-//! to TikZ (for LaTeX), from the same drawing code.
-//!
-//! Two figures exist:
-//!
-//! - [`extraction_error`]: the `f64` error of the lecture's extraction, of the robust
-//!   extraction and of nalgebra's `UnitQuaternion::from_rotation_matrix` against the exact
-//!   quaternion, as the rotation angle approaches 180°. The rotations are rational (a rational
-//!   axis and a half angle from a rational point on the unit circle), so the exact matrix and
-//!   the exact quaternion are known; each method sees the correctly rounded matrix, and its
-//!   error is computed exactly (the `f64` result converted to a rational).
-//! - [`interpolation_paths`]: the path of a point under the lecture's two keyframes
-//!   interpolated by Euler-angle lerp and by slerp.
+//! Drawing figures: the data of a [`Figure`] (computed by the checker, carried in the trace)
+//! drawn with `plotters`, once to SVG (for HTML and Markdown) and once to TikZ (for LaTeX),
+//! from the same drawing code. Nothing here evaluates the file: a plot's logarithmic axes and a
+//! space panel's oblique projection are all it computes.
 
-use crate::exact::coeff::Q;
-use crate::exact::ex::Ex;
-use crate::exact::rational_to_f64;
-use crate::geom::{
-    matrix, quat_from_matrix, quat_from_matrix_robust, rot_x, rot_y, slerp_f64, Mat, Quat, Vec3,
-};
-use nalgebra::{Rotation3, UnitQuaternion};
-use num_bigint::BigInt;
-use num_rational::BigRational;
-use num_traits::{Signed, Zero};
+use crate::figure::{Curve, Figure, Panel, Path3, Plot, Space, Style3};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters_backend::{
@@ -30,308 +12,436 @@ use plotters_backend::{
 };
 use std::fmt::Write;
 
-/// The size of every figure, in pixels.
-const SIZE: (u32, u32) = (720, 420);
+/// The height of every figure, and the width of one panel, in pixels.
+const HEIGHT: u32 = 420;
+const PANEL_WIDTH: u32 = 480;
+const SINGLE_WIDTH: u32 = 720;
 
-/// Errors of exactly zero are drawn at this value on the log scale.
-pub const ERROR_FLOOR: f64 = 1e-18;
+/// The colours of the series, in order.
+pub const PALETTE: [RGBColor; 6] = [
+    RGBColor(200, 30, 30),
+    RGBColor(30, 70, 200),
+    RGBColor(20, 110, 40),
+    RGBColor(140, 60, 170),
+    RGBColor(200, 120, 0),
+    RGBColor(90, 90, 90),
+];
 
-/// A figure, ready to embed.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Figure {
-    /// A short identifier, used for anchors and file names.
-    pub id: &'static str,
-    /// The caption, one or two sentences.
-    pub caption: String,
-    /// The figure as a standalone SVG document.
-    pub svg: String,
-    /// The figure as a `tikzpicture` environment.
-    pub tikz: String,
+/// The colour of series `k` as SVG writes it (`#C81E1E`).
+pub fn svg_color(k: usize) -> String {
+    let RGBColor(r, g, b) = PALETTE[k % PALETTE.len()];
+    format!("#{r:02X}{g:02X}{b:02X}")
 }
 
-/// One rotation of the extraction sweep.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ErrorSample {
-    /// `180° − θ`, in degrees.
-    pub from_half_turn_deg: f64,
-    /// The lecture's extraction: the largest component error (up to sign), or `None` when it
-    /// refused the matrix.
-    pub lecture: Option<f64>,
-    /// The robust extraction's error.
-    pub robust: Option<f64>,
-    /// nalgebra's `from_rotation_matrix` error.
-    pub nalgebra: Option<f64>,
-}
-
-fn big(n: i64) -> BigRational {
-    BigRational::from_integer(BigInt::from(n))
-}
-
-/// The exact error `max_i |a_i − q_i|`, minimised over the sign of `q`, as the nearest `f64`.
-fn exact_error(a: &Quat<f64>, q: &[BigRational; 4]) -> Option<f64> {
-    let got: Vec<BigRational> = a
-        .to_array()
-        .iter()
-        .map(|x| BigRational::from_float(*x))
-        .collect::<Option<_>>()?;
-    let worst = |sign: i64| {
-        got.iter()
-            .zip(q)
-            .map(|(g, e)| (g - e * big(sign)).abs())
-            .fold(BigRational::zero(), |m, d| if d > m { d } else { m })
-    };
-    let (p, n) = (worst(1), worst(-1));
-    Some(rational_to_f64(if p < n { &p } else { &n }))
-}
-
-/// The sweep of [`extraction_error`]: rotations about `(2, 3, 6)/7` by angles approaching a
-/// half turn. The half angle `φ` has `cos φ = (1 − t²)/(1 + t²)`, `sin φ = 2t/(1 + t²)` with
-/// `t = 1 − 1/m`, so `q_w = cos φ` falls to about `1/m`.
-pub fn extraction_error_data() -> Vec<ErrorSample> {
-    let axis = [big(2) / big(7), big(3) / big(7), big(6) / big(7)];
-    let mut out = Vec::new();
-    let mut last_m = 0i64;
-    for j in 2..=62 {
-        let m = 2f64.powf(j as f64 / 2.0).round() as i64;
-        if m == last_m {
-            continue;
-        }
-        last_m = m;
-        let t = big(1) - BigRational::new(BigInt::from(1), BigInt::from(m));
-        let d = big(1) + &t * &t;
-        let c = (big(1) - &t * &t) / &d;
-        let s = (big(2) * &t) / &d;
-        let q = [&axis[0] * &s, &axis[1] * &s, &axis[2] * &s, c.clone()];
-        let qe = Quat::new(ex(&q[0]), ex(&q[1]), ex(&q[2]), ex(&q[3]));
-        let exact_m = matrix(&qe);
-        let mf: Mat<f64> = exact_m.map(|e| {
-            e.as_rational()
-                .map_or(f64::NAN, |r| rational_to_f64(&r.to_big()))
-        });
-        let lecture = quat_from_matrix(&mf)
-            .ok()
-            .and_then(|x| exact_error(&x.q, &q));
-        let robust = quat_from_matrix_robust(&mf)
-            .ok()
-            .and_then(|x| exact_error(&x, &q));
-        let nalgebra = mf.to_matrix3().ok().and_then(|m3| {
-            let u = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m3));
-            exact_error(&Quat::from_unit_quaternion(&u), &q)
-        });
-        let w = rational_to_f64(&c);
-        out.push(ErrorSample {
-            from_half_turn_deg: 2.0 * w.asin().to_degrees(),
-            lecture,
-            robust,
-            nalgebra,
-        });
+/// The size of a figure in pixels.
+fn size(f: &Figure) -> (u32, u32) {
+    match f.panels.as_slice() {
+        [Panel::Space(_)] => (PANEL_WIDTH, HEIGHT),
+        [] | [_] => (SINGLE_WIDTH, HEIGHT),
+        ps => (PANEL_WIDTH * ps.len() as u32, HEIGHT),
     }
-    out
 }
 
-fn ex(r: &BigRational) -> Ex {
-    Ex::rational(Q::from_big(r.clone()))
+/// The figure as a standalone SVG document without an XML declaration (so that it can be
+/// embedded inline in HTML).
+pub fn svg(f: &Figure) -> Result<String, String> {
+    let mut out = String::new();
+    draw(
+        SVGBackend::with_string(&mut out, size(f)).into_drawing_area(),
+        f,
+    )
+    .map_err(|e| format!("cannot draw the figure on line {}: {e}", f.line))?;
+    Ok(strip_xml_decl(out))
 }
 
-/// A path in the plane.
-pub type Path2 = Vec<(f64, f64)>;
-
-/// Picks one method's error from a sample.
-type Pick = fn(&ErrorSample) -> Option<f64>;
-
-/// The keyframe paths of [`interpolation_paths`]: the image of `p = (1, 0, 0)` at `n + 1`
-/// evenly spaced times, under Euler-angle lerp `R_x(90° t) R_y(90° t)` and under slerp from
-/// the identity to `(1, 1, 1, 1)/2`, projected onto the plane orthogonal to `(1, 1, 1)`.
-pub fn interpolation_data(n: usize) -> (Path2, Path2) {
-    let p = Vec3::new(1.0, 0.0, 0.0);
-    let project = |v: &Vec3<f64>| {
-        let e1 = (v.x - v.y) / 2f64.sqrt();
-        let e2 = (v.x + v.y - 2.0 * v.z) / 6f64.sqrt();
-        (e1, e2)
-    };
-    let q0 = Quat::new(0.0, 0.0, 0.0, 1.0);
-    let q1 = Quat::new(0.5, 0.5, 0.5, 0.5);
-    let mut euler = Vec::new();
-    let mut slerp = Vec::new();
-    for i in 0..=n {
-        let t = i as f64 / n.max(1) as f64;
-        let a = (90.0 * t).to_radians();
-        let r = rot_x(a.cos(), a.sin()).mul(&rot_y(a.cos(), a.sin()));
-        if let Ok(v) = r.and_then(|r| r.mul_vec3(&p)) {
-            euler.push(project(&v));
-        }
-        slerp.push(project(&slerp_f64(&q0, &q1, t).rotate_vector(&p)));
-    }
-    (euler, slerp)
+/// The figure as a `tikzpicture` environment.
+pub fn tikz(f: &Figure) -> Result<String, String> {
+    let mut out = String::new();
+    draw(TikzBackend::new(&mut out, size(f)).into_drawing_area(), f)
+        .map_err(|e| format!("cannot draw the figure on line {}: {e}", f.line))?;
+    Ok(out)
 }
 
 type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
-fn draw_extraction<DB: DrawingBackend>(
-    root: DrawingArea<DB, Shift>,
-    data: &[ErrorSample],
-) -> DrawResult<DB> {
+fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, f: &Figure) -> DrawResult<DB> {
     root.fill(&WHITE)?;
-    let xs: Vec<f64> = data.iter().map(|s| s.from_half_turn_deg).collect();
-    let x_min = xs.iter().cloned().fold(f64::INFINITY, f64::min).max(1e-12);
-    let x_max = xs.iter().cloned().fold(0.0, f64::max).max(x_min * 10.0);
-    let mut chart = ChartBuilder::on(&root)
+    let areas = root.split_evenly((1, f.panels.len().max(1)));
+    // Colours restart in every panel, so that the same method has the same colour in each.
+    for (panel, area) in f.panels.iter().zip(areas) {
+        let mut color = 0;
+        match panel {
+            Panel::Plot(p) => plot(&area, p, &mut color)?,
+            Panel::Space(s) => space(&area, s, &mut color)?,
+        }
+    }
+    root.present()?;
+    Ok(())
+}
+
+/// `log10` on a logarithmic axis.
+fn axis(v: f64, log: bool) -> f64 {
+    if log {
+        v.log10()
+    } else {
+        v
+    }
+}
+
+fn bounds(vals: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for v in vals.filter(|v| v.is_finite()) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if lo > hi {
+        return None;
+    }
+    if hi - lo < 1e-12 * hi.abs().max(1.0) {
+        let pad = 0.5 * hi.abs().max(1.0);
+        return Some((lo - pad, hi + pad));
+    }
+    Some((lo, hi))
+}
+
+/// The samples of a curve on the plot's axes, split at its gaps.
+fn segments(c: &Curve, p: &Plot) -> Vec<Vec<(f64, f64)>> {
+    let mut out = vec![Vec::new()];
+    for (x, y) in &c.points {
+        match y {
+            Some(y) => {
+                let y = match p.y_floor {
+                    Some(fl) if p.y_log => y.max(fl),
+                    _ => *y,
+                };
+                let pt = (axis(*x, p.x_log), axis(y, p.y_log));
+                if pt.0.is_finite() && pt.1.is_finite() {
+                    if let Some(last) = out.last_mut() {
+                        last.push(pt);
+                    }
+                }
+            }
+            None => out.push(Vec::new()),
+        }
+    }
+    out.retain(|s| !s.is_empty());
+    out
+}
+
+fn tick(v: f64, log: bool) -> String {
+    if log {
+        if (v - v.round()).abs() < 1e-9 {
+            format!("1e{}", v.round() as i64)
+        } else {
+            String::new()
+        }
+    } else if v.abs() >= 1e4 || (v != 0.0 && v.abs() < 1e-2) {
+        format!("{v:.0e}")
+    } else {
+        let s = format!("{v:.2}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    }
+}
+
+fn plot<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    p: &Plot,
+    color: &mut usize,
+) -> DrawResult<DB> {
+    let segs: Vec<Vec<Vec<(f64, f64)>>> = p.curves.iter().map(|c| segments(c, p)).collect();
+    let all = || segs.iter().flatten().flatten();
+    let (x0, x1) = bounds(all().map(|q| q.0)).unwrap_or((0.0, 1.0));
+    let (mut y0, mut y1) = bounds(all().map(|q| q.1)).unwrap_or((0.0, 1.0));
+    if p.y_log {
+        y0 = y0.floor();
+        y1 = y1.ceil().max(y0 + 1.0);
+    } else {
+        // Room below, and above for the legend.
+        let pad = 0.08 * (y1 - y0);
+        y0 = if y0 >= 0.0 && y0 - pad < 0.0 {
+            0.0
+        } else {
+            y0 - pad
+        };
+        y1 += 3.0 * pad;
+    }
+    let mut chart = ChartBuilder::on(area)
         .margin(12)
         .x_label_area_size(44)
         .y_label_area_size(64)
-        .build_cartesian_2d((x_min..x_max).log_scale(), (ERROR_FLOOR..1.0).log_scale())?;
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    let (xl, yl) = (p.x_log, p.y_log);
     chart
         .configure_mesh()
-        .x_desc("180° − θ (degrees)")
-        .y_desc("largest component error")
-        .x_label_formatter(&|x| format!("{x:.0e}"))
-        .y_label_formatter(&|y| format!("{y:.0e}"))
+        .x_desc(p.x_label.as_str())
+        .y_desc(p.y_label.as_str())
+        .x_label_formatter(&|v| tick(*v, xl))
+        .y_label_formatter(&|v| tick(*v, yl))
         .draw()?;
-    let series: [(&str, RGBColor, Pick); 3] = [
-        (
-            "lecture's extraction (divides by 4 q_w)",
-            RGBColor(200, 30, 30),
-            |s| s.lecture,
-        ),
-        (
-            "robust extraction (largest diagonal branch)",
-            RGBColor(20, 110, 40),
-            |s| s.robust,
-        ),
-        (
-            "nalgebra from_rotation_matrix",
-            RGBColor(30, 70, 200),
-            |s| s.nalgebra,
-        ),
+    for (curve, segs) in p.curves.iter().zip(&segs) {
+        let c = PALETTE[*color % PALETTE.len()];
+        *color += 1;
+        let mut labelled = false;
+        for seg in segs {
+            let s = chart.draw_series(LineSeries::new(seg.clone(), Color::stroke_width(&c, 2)))?;
+            if !labelled {
+                labelled = true;
+                s.label(curve.label.as_str()).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], Color::stroke_width(&c, 2))
+                });
+            }
+            chart.draw_series(seg.iter().map(|q| Circle::new(*q, 2, c.filled())))?;
+        }
+    }
+    let corner = emptiest_corner(all().copied(), (x0, x1), (y0, y1));
+    chart
+        .configure_series_labels()
+        .position(corner)
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .draw()?;
+    Ok(())
+}
+
+/// The corner of the plot whose region (two fifths of the width, a third of the height) holds
+/// the fewest samples: where the legend hides the least.
+fn emptiest_corner(
+    pts: impl Iterator<Item = (f64, f64)>,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> SeriesLabelPosition {
+    let mut counts = [0usize; 4];
+    for (x, y) in pts {
+        let fx = (x - x0) / (x1 - x0);
+        let fy = (y - y0) / (y1 - y0);
+        let (left, right) = (fx <= 0.45, fx >= 0.55);
+        let (low, high) = (fy <= 0.4, fy >= 0.6);
+        for (k, hit) in [high && left, high && right, low && left, low && right]
+            .into_iter()
+            .enumerate()
+        {
+            if hit {
+                counts[k] += 1;
+            }
+        }
+    }
+    let order = [
+        SeriesLabelPosition::UpperLeft,
+        SeriesLabelPosition::UpperRight,
+        SeriesLabelPosition::LowerLeft,
+        SeriesLabelPosition::LowerRight,
     ];
-    for (label, color, pick) in series {
-        let pts: Vec<(f64, f64)> = data
+    let best = (0..4).min_by_key(|k| counts[*k]).unwrap_or(0);
+    order[best].clone()
+}
+
+/// A view of a space panel: `z` up, seen from an azimuth and an elevation (radians).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct View {
+    right: [f64; 3],
+    up: [f64; 3],
+}
+
+impl View {
+    fn new(azimuth_deg: f64, elevation_deg: f64) -> View {
+        let (az, el) = (azimuth_deg.to_radians(), elevation_deg.to_radians());
+        View {
+            right: [-az.sin(), az.cos(), 0.0],
+            up: [-el.sin() * az.cos(), -el.sin() * az.sin(), el.cos()],
+        }
+    }
+
+    /// The parallel projection of `p` onto the screen.
+    fn project(&self, p: &[f64; 3]) -> (f64, f64) {
+        let dot = |a: &[f64; 3]| a[0] * p[0] + a[1] * p[1] + a[2] * p[2];
+        (dot(&self.right), dot(&self.up))
+    }
+
+    /// How much of its length the shortest arrow or axis keeps on the screen.
+    fn score(&self, s: &Space) -> f64 {
+        s.paths
             .iter()
-            .filter_map(|s| pick(s).map(|e| (s.from_half_turn_deg, e.max(ERROR_FLOOR))))
-            .collect();
-        chart
-            .draw_series(LineSeries::new(pts.clone(), Color::stroke_width(&color, 2)))?
-            .label(label)
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], Color::stroke_width(&color, 2))
-            });
-        chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 2, color.filled())))?;
+            .filter(|p| matches!(p.style, Style3::Arrow | Style3::Dashed))
+            .filter_map(|p| {
+                let (a, b) = (p.points.first()?, p.points.last()?);
+                let d = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+                let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+                if len < 1e-12 {
+                    return None;
+                }
+                let (x, y) = self.project(&d);
+                Some(x.hypot(y) / len)
+            })
+            .fold(1.0, f64::min)
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.9))
-        .border_style(BLACK)
-        .draw()?;
-    root.present()?;
-    Ok(())
 }
 
-fn draw_paths<DB: DrawingBackend>(
-    root: DrawingArea<DB, Shift>,
-    euler: &[(f64, f64)],
-    slerp: &[(f64, f64)],
+/// The view of a space panel: from azimuth 35° and elevation 20°, unless an arrow or an axis
+/// would be seen nearly end-on there; then the view among a few others that shows them best.
+fn choose_view(s: &Space) -> View {
+    let default = View::new(35.0, 20.0);
+    if default.score(s) >= 0.6 {
+        return default;
+    }
+    let mut best = (default.score(s), default);
+    for az in [65.0, 95.0, 125.0, 155.0, -25.0, -55.0, -85.0, 5.0] {
+        for el in [20.0, 35.0] {
+            let v = View::new(az, el);
+            let sc = v.score(s);
+            if sc > best.0 + 1e-9 {
+                best = (sc, v);
+            }
+        }
+    }
+    best.1
+}
+
+fn space<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    s: &Space,
+    color: &mut usize,
 ) -> DrawResult<DB> {
-    root.fill(&WHITE)?;
-    let mut chart = ChartBuilder::on(&root)
-        .margin(12)
-        .x_label_area_size(36)
-        .y_label_area_size(48)
-        .build_cartesian_2d(-0.85f64..0.85f64, 0.3f64..1.0f64)?;
-    chart
-        .configure_mesh()
-        .x_desc("along (1, −1, 0)/√2")
-        .y_desc("along (1, 1, −2)/√6")
-        .x_label_formatter(&|x| format!("{x:.1}"))
-        .y_label_formatter(&|y| format!("{y:.1}"))
-        .draw()?;
-    let red = RGBColor(200, 30, 30);
-    let blue = RGBColor(30, 70, 200);
-    for (label, color, pts) in [
-        ("Euler-angle lerp R_x(90° t) R_y(90° t)", red, euler),
-        ("slerp from 1 to (1, 1, 1, 1)/2", blue, slerp),
-    ] {
-        chart
-            .draw_series(LineSeries::new(
-                pts.to_vec(),
-                Color::stroke_width(&color, 2),
-            ))?
-            .label(label)
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], Color::stroke_width(&color, 2))
-            });
-        chart.draw_series(pts.iter().map(|p| Circle::new(*p, 3, color.filled())))?;
+    let r = if s.radius.is_finite() && s.radius > 0.0 {
+        s.radius
+    } else {
+        1.0
+    };
+    // Equal units on both axes.
+    let (w, h) = area.dim_in_pixel();
+    let half_h = 1.45 * r;
+    let half_w = half_h * f64::from(w.max(1)) / f64::from(h.max(1));
+    let mut chart = ChartBuilder::on(area)
+        .margin(8)
+        .build_cartesian_2d(-half_w..half_w, -half_h..half_h)?;
+    let view = choose_view(s);
+    let project = |p: &[f64; 3]| view.project(p);
+    let grey = RGBColor(170, 170, 170);
+    let light = RGBColor(215, 215, 215);
+    // The outline of the sphere, its equator and the coordinate axes.
+    let circle = |f: &dyn Fn(f64) -> [f64; 3]| -> Vec<(f64, f64)> {
+        (0..=96)
+            .map(|k| project(&f(f64::from(k) * std::f64::consts::TAU / 96.0)))
+            .collect()
+    };
+    chart.draw_series(std::iter::once(PathElement::new(
+        (0..=96)
+            .map(|k| {
+                let a = f64::from(k) * std::f64::consts::TAU / 96.0;
+                (r * a.cos(), r * a.sin())
+            })
+            .collect::<Vec<_>>(),
+        Color::stroke_width(&light, 1),
+    )))?;
+    chart.draw_series(std::iter::once(PathElement::new(
+        circle(&|a| [r * a.cos(), r * a.sin(), 0.0]),
+        Color::stroke_width(&light, 1),
+    )))?;
+    for (k, name) in ["x", "y", "z"].iter().enumerate() {
+        let mut e = [0.0; 3];
+        e[k] = 1.2 * r;
+        let tip = project(&e);
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![(0.0, 0.0), tip],
+            Color::stroke_width(&grey, 1),
+        )))?;
+        chart.draw_series(std::iter::once(Text::new(
+            name.to_string(),
+            tip,
+            ("sans-serif", 16).into_font().color(&grey),
+        )))?;
+    }
+    for path in &s.paths {
+        let c = PALETTE[*color % PALETTE.len()];
+        *color += 1;
+        path_elements(&mut chart, path, c, r, &view)?;
     }
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::LowerMiddle)
+        .position(SeriesLabelPosition::LowerLeft)
         .background_style(WHITE.mix(0.9))
         .border_style(BLACK)
         .draw()?;
-    root.present()?;
     Ok(())
 }
 
-/// The extraction-error figure.
-pub fn extraction_error() -> Result<Figure, String> {
-    let data = extraction_error_data();
-    let mut svg = String::new();
-    draw_extraction(
-        SVGBackend::with_string(&mut svg, SIZE).into_drawing_area(),
-        &data,
-    )
-    .map_err(|e| format!("cannot draw the figure: {e}"))?;
-    let mut tikz = String::new();
-    draw_extraction(TikzBackend::new(&mut tikz, SIZE).into_drawing_area(), &data)
-        .map_err(|e| format!("cannot draw the figure: {e}"))?;
-    let worst = data.iter().filter_map(|s| s.lecture).fold(0.0, f64::max);
-    let robust = data.iter().filter_map(|s| s.robust).fold(0.0, f64::max);
-    let refused = data.iter().filter(|s| s.lecture.is_none()).count();
-    let refused = match refused {
-        0 => String::new(),
-        1 => " Closest to 180° its curve stops: there the rounded trace is exactly −1 and the formula divides by zero.".to_string(),
-        n => format!(" At {n} angles its curve has gaps: there the rounded trace is exactly −1 and the formula divides by zero."),
-    };
-    let caption = format!(
-        "The f64 error of three matrix → quaternion extractions against the exact quaternion, for rational rotations about (2, 3, 6)/7 approaching a half turn. \
-         The lecture's extraction divides by 4 q_w, and q_w = √(1 + trace)/2 loses its digits as the trace approaches −1: its error grows to {worst:.1e}. \
-         {refused} The robust extraction stays below {robust:.1e}, and so does nalgebra's. Errors of exactly 0 are drawn at 10⁻¹⁸."
-    );
-    Ok(Figure {
-        id: "extraction-error",
-        caption,
-        svg: strip_xml_decl(svg),
-        tikz,
-    })
-}
+type Chart2<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
 
-/// The keyframe-interpolation figure.
-pub fn interpolation_paths() -> Result<Figure, String> {
-    let (euler, slerp) = interpolation_data(10);
-    let mut svg = String::new();
-    draw_paths(
-        SVGBackend::with_string(&mut svg, SIZE).into_drawing_area(),
-        &euler,
-        &slerp,
-    )
-    .map_err(|e| format!("cannot draw the figure: {e}"))?;
-    let mut tikz = String::new();
-    draw_paths(
-        TikzBackend::new(&mut tikz, SIZE).into_drawing_area(),
-        &euler,
-        &slerp,
-    )
-    .map_err(|e| format!("cannot draw the figure: {e}"))?;
-    let caption = "The path of the point (1, 0, 0) between the keyframes identity and R_x(90°) R_y(90°), seen along the axis (1, 1, 1), \
-                   with a dot at every tenth of the time. Slerp moves it along a circular arc at constant speed; lerp of the Euler angles \
-                   takes another path at a varying speed, and its halfway frame R_x(45°) R_y(45°) is a different orientation."
-        .to_string();
-    Ok(Figure {
-        id: "interpolation-paths",
-        caption,
-        svg: strip_xml_decl(svg),
-        tikz,
-    })
+fn path_elements<DB: DrawingBackend>(
+    chart: &mut Chart2<'_, DB>,
+    path: &Path3,
+    c: RGBColor,
+    r: f64,
+    view: &View,
+) -> DrawResult<DB> {
+    let pts: Vec<(f64, f64)> = path.points.iter().map(|p| view.project(p)).collect();
+    let legend_line = move |(x, y): (i32, i32)| {
+        PathElement::new(vec![(x, y), (x + 20, y)], Color::stroke_width(&c, 2))
+    };
+    match path.style {
+        Style3::Dotted | Style3::Line => {
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    pts.clone(),
+                    Color::stroke_width(&c, 2),
+                )))?
+                .label(path.label.as_str())
+                .legend(legend_line);
+            if path.style == Style3::Dotted {
+                chart.draw_series(pts.iter().map(|q| Circle::new(*q, 3, c.filled())))?;
+            }
+        }
+        Style3::Dashed => {
+            let mut dashes = Vec::new();
+            for w in pts.windows(2) {
+                let (a, b) = (w[0], w[1]);
+                for k in (0..24).step_by(2) {
+                    let (t0, t1) = (f64::from(k) / 24.0, f64::from(k + 1) / 24.0);
+                    dashes.push(PathElement::new(
+                        vec![
+                            (a.0 + (b.0 - a.0) * t0, a.1 + (b.1 - a.1) * t0),
+                            (a.0 + (b.0 - a.0) * t1, a.1 + (b.1 - a.1) * t1),
+                        ],
+                        Color::stroke_width(&c, 2),
+                    ));
+                }
+            }
+            chart
+                .draw_series(dashes)?
+                .label(path.label.as_str())
+                .legend(legend_line);
+        }
+        Style3::Arrow => {
+            let (Some(a), Some(b)) = (pts.first().copied(), pts.last().copied()) else {
+                return Ok(());
+            };
+            let mut parts = vec![PathElement::new(vec![a, b], Color::stroke_width(&c, 3))];
+            let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+            let len = dx.hypot(dy);
+            if len > 1e-9 * r {
+                let head = (0.12 * r).min(0.5 * len);
+                let (ux, uy) = (dx / len, dy / len);
+                let wing = |sign: f64| {
+                    let (ca, sa) = (0.42f64.cos(), sign * 0.42f64.sin());
+                    let (wx, wy) = (ux * ca - uy * sa, ux * sa + uy * ca);
+                    (b.0 - head * wx, b.1 - head * wy)
+                };
+                parts.push(PathElement::new(
+                    vec![wing(1.0), b, wing(-1.0)],
+                    Color::stroke_width(&c, 3),
+                ));
+            }
+            chart
+                .draw_series(parts)?
+                .label(path.label.as_str())
+                .legend(legend_line);
+        }
+    }
+    Ok(())
 }
 
 /// The SVG without an XML declaration, so that it can be embedded inline in HTML.
@@ -587,29 +697,48 @@ fn width<S: BackendStyle>(style: &S) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::figure::{Curve, Plot};
 
-    #[test]
-    fn the_lecture_extraction_loses_digits_near_a_half_turn() {
-        let data = extraction_error_data();
-        assert!(data.len() > 20);
-        let worst = data.iter().filter_map(|s| s.lecture).fold(0.0, f64::max);
-        let robust = data.iter().filter_map(|s| s.robust).fold(0.0, f64::max);
-        let nalgebra = data.iter().filter_map(|s| s.nalgebra).fold(0.0, f64::max);
-        assert!(worst > 1e-3, "lecture error {worst}");
-        assert!(
-            robust < 1e-15 && nalgebra < 1e-15,
-            "robust {robust}, nalgebra {nalgebra}"
-        );
-        assert!(data
-            .iter()
-            .all(|s| s.robust.is_some() && s.nalgebra.is_some()));
+    fn two_curves() -> Figure {
+        Figure {
+            line: 3,
+            kind: "extraction_error".into(),
+            source: "extraction_error(…)".into(),
+            title: "t".into(),
+            caption: "c".into(),
+            panels: vec![Panel::Plot(Plot {
+                x_label: "x".into(),
+                y_label: "y".into(),
+                x_log: false,
+                y_log: true,
+                y_floor: Some(1e-18),
+                curves: vec![
+                    Curve {
+                        label: "a".into(),
+                        points: (0..10)
+                            .map(|k| (f64::from(k), Some(10f64.powi(-k))))
+                            .collect(),
+                    },
+                    Curve {
+                        label: "b".into(),
+                        points: (0..10)
+                            .map(|k| (f64::from(k), if k == 4 { None } else { Some(0.0) }))
+                            .collect(),
+                    },
+                ],
+            })],
+        }
     }
 
     #[test]
-    fn slerp_and_euler_lerp_agree_only_at_the_keyframes() {
-        let (e, s) = interpolation_data(2);
-        let d = |a: (f64, f64), b: (f64, f64)| (a.0 - b.0).hypot(a.1 - b.1);
-        assert!(d(e[0], s[0]) < 1e-12 && d(e[2], s[2]) < 1e-12);
-        assert!(d(e[1], s[1]) > 0.05);
+    fn a_dot_is_drawn_for_every_sample_and_none_for_a_gap() {
+        let f = two_curves();
+        let svg = svg(&f).unwrap_or_default();
+        let dots = |k: usize| svg.matches(&format!("fill=\"{}\"", svg_color(k))).count();
+        assert_eq!(dots(0), 10);
+        assert_eq!(dots(1), 9);
+        let tikz = tikz(&f).unwrap_or_default();
+        assert!(tikz.starts_with("\\begin{tikzpicture}"));
+        assert_eq!(tikz.matches("circle (2)").count(), 19);
     }
 }

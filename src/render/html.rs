@@ -175,13 +175,16 @@ fn block(out: &mut String, b: &Block) {
             blocks(out, bs);
             let _ = writeln!(out, "</{tag}>");
         }
-        Block::Figure(f) => {
+        Block::Figure { id, figure } => {
+            let drawing = match super::figures::svg(figure) {
+                Ok(svg) => svg.trim().to_string(),
+                Err(e) => format!("<pre class=\"error\">{}</pre>", esc(&e)),
+            };
             let _ = writeln!(
                 out,
-                "<figure id=\"{}\">\n{}\n<figcaption>{}</figcaption>\n</figure>",
-                f.id,
-                f.svg.trim(),
-                esc(&f.caption)
+                "<figure id=\"{}\">\n{drawing}\n<figcaption>{}</figcaption>\n</figure>",
+                esc(id),
+                esc(&figure.caption)
             );
         }
         Block::Detail(d) => detail(out, d),

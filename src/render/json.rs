@@ -3,7 +3,7 @@
 //! The shape is a contract: `{"files": [{"path", "title", "steps": [{"line", "relation",
 //! "verdict", "message", …}]}], "summary": {"verified", "refuted", "erratum",
 //! "erratum_holds", "error"}}`. Fields beyond those are additions (witnesses, hints and their
-//! rewritten steps, floats, side conditions, syntax errors, shows, warnings).
+//! rewritten steps, floats, side conditions, syntax errors, shows, warnings, figures).
 
 use crate::check::{FileTrace, Item, Summary};
 use serde_json::{json, Value};
@@ -89,6 +89,14 @@ fn file(f: &FileTrace) -> Value {
             _ => None,
         })
         .collect();
+    let figures: Vec<Value> = f
+        .items
+        .iter()
+        .filter_map(|i| match i {
+            Item::Figure(g) => Some(json!({"line": g.line, "kind": g.kind, "title": g.title, "series": g.series(), "points": g.points()})),
+            _ => None,
+        })
+        .collect();
     let mut v = json!({ "path": f.path, "title": f.title, "steps": steps });
     if let Some(m) = v.as_object_mut() {
         if let Some(s) = &f.source {
@@ -96,6 +104,9 @@ fn file(f: &FileTrace) -> Value {
         }
         if !shows.is_empty() {
             m.insert("shows".into(), json!(shows));
+        }
+        if !figures.is_empty() {
+            m.insert("figures".into(), json!(figures));
         }
         if !f.syntax_errors.is_empty() {
             let errs: Vec<Value> = f

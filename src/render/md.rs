@@ -1,5 +1,6 @@
 //! The Markdown writer: text with `$…$` and `$$…$$` math (LaTeX inside), as GitHub and
-//! pandoc render it, and the figures as SVG images in `data:` URLs.
+//! pandoc render it, and the figures as SVG images: files beside the Markdown file
+//! ([`write_with_files`]), or `data:` URLs when there is no file to put them beside.
 
 use super::math::latex;
 use crate::doc::{Block, Detail, Document, GroupKind, Inline, ListStyle, Step, Tone};
@@ -176,17 +177,57 @@ fn block(out: &mut String, b: &Block) {
             }
             blocks(out, bs);
         }
-        Block::Figure(f) => {
-            let _ = writeln!(
-                out,
-                "![{}](data:image/svg+xml;base64,{})\n\n*{}*\n",
-                esc(f.id),
-                base64(f.svg.as_bytes()),
-                esc(&f.caption)
-            );
-        }
+        Block::Figure { id, figure } => figure_block(out, id, figure),
         Block::Detail(d) => detail(out, d),
     }
+}
+
+/// The name prefix of the SVG files and the files (name, contents) drawn so far.
+type FigureFiles = Option<(String, Vec<(String, String)>)>;
+
+thread_local! {
+    /// While [`write_with_files`] runs: the name prefix of the SVG files and the files drawn so
+    /// far. Otherwise `None`, and figures are embedded as `data:` URLs.
+    static FIGURE_FILES: std::cell::RefCell<FigureFiles> =
+        const { std::cell::RefCell::new(None) };
+}
+
+/// The document as Markdown with each figure in an SVG file of its own: returns the Markdown,
+/// whose images point at `PREFIX-ID.svg` (a name relative to the Markdown file), and each
+/// file's name and contents, to be written beside it.
+pub fn write_with_files(d: &Document, prefix: &str) -> (String, Vec<(String, String)>) {
+    FIGURE_FILES.with(|f| *f.borrow_mut() = Some((prefix.to_string(), Vec::new())));
+    let text = write(d);
+    let files = FIGURE_FILES
+        .with(|f| f.borrow_mut().take())
+        .map(|(_, files)| files)
+        .unwrap_or_default();
+    (text, files)
+}
+
+/// A figure: an image (an SVG file beside the Markdown, or a `data:` URL) and its caption.
+fn figure_block(out: &mut String, id: &str, figure: &crate::figure::Figure) {
+    let svg = match super::figures::svg(figure) {
+        Ok(svg) => svg,
+        Err(e) => {
+            let _ = writeln!(out, "```text\n{e}\n```\n");
+            return;
+        }
+    };
+    let url = FIGURE_FILES.with(|f| match f.borrow_mut().as_mut() {
+        Some((prefix, files)) => {
+            let name = format!("{prefix}-{id}.svg");
+            files.push((name.clone(), svg.clone()));
+            name
+        }
+        None => format!("data:image/svg+xml;base64,{}", base64(svg.as_bytes())),
+    });
+    let _ = writeln!(
+        out,
+        "![{}](<{url}>)\n\n*{}*\n",
+        esc(&figure.title),
+        esc(&figure.caption)
+    );
 }
 
 fn step(out: &mut String, s: &Step) {

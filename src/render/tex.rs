@@ -188,14 +188,23 @@ fn block(out: &mut String, b: &Block, depth: usize) {
             }
             blocks(out, bs, depth);
         }
-        Block::Figure(f) => {
-            let _ = writeln!(
+        Block::Figure { id, figure } => match super::figures::tikz(figure) {
+            Ok(tikz) => {
+                let _ = writeln!(
+                    out,
+                    "\\phantomsection\\label{{{id}}}\n\\begin{{center}}\n\\resizebox{{\\linewidth}}{{!}}{{%\n{tikz}}}\n\\end{{center}}\n{{\\small {}}}\\par\\medskip",
+                    t(&figure.caption)
+                );
+            }
+            Err(e) => block(
                 out,
-                "\\begin{{center}}\n\\resizebox{{\\linewidth}}{{!}}{{%\n{}}}\n\\end{{center}}\n{{\\small {}}}\\par\\medskip",
-                f.tikz,
-                t(&f.caption)
-            );
-        }
+                &Block::Code {
+                    text: e,
+                    error: true,
+                },
+                depth,
+            ),
+        },
         Block::Detail(d) => detail(out, d),
     }
 }

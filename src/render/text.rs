@@ -33,6 +33,10 @@ pub fn text_file(f: &FileTrace) -> String {
                 let _ = writeln!(out, "\n{line:>4} | claim {expr}");
             }
             Item::Step(s) => step(&mut out, s),
+            Item::Figure(f) => {
+                let _ = writeln!(out, "\n{:>4} | figure {}", f.line, f.source);
+                let _ = writeln!(out, "     |   {}", f.summary());
+            }
             Item::Show(s) => {
                 let _ = writeln!(out, "\n{:>4} | show {}", s.line, s.expr);
                 let _ = writeln!(out, "     |   exact: {}", s.exact);

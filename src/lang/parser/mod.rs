@@ -13,6 +13,7 @@
 //! `sin(45°)`, `sin θ/2` is `(sin θ)/2`).
 
 mod expr;
+mod figure;
 mod stmt;
 
 use super::ast::*;

@@ -271,6 +271,10 @@ impl LineParser<'_> {
                     self.bump();
                     return self.decl(kind).and_then(stmt);
                 }
+                if word == "figure" {
+                    self.bump();
+                    return self.figure().map(StmtKind::Figure).and_then(stmt);
+                }
                 if ["title", "source", "section"].contains(&word.as_str()) {
                     return Err(Diagnostic::new(
                         first.span,
@@ -298,6 +302,7 @@ impl LineParser<'_> {
                     "title",
                     "source",
                     "section",
+                    "figure",
                 ];
                 let close = keywords
                     .iter()
