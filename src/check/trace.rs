@@ -63,6 +63,8 @@ pub enum Statement {
     With,
     /// A `show`.
     Show,
+    /// A `figure` that cannot be computed.
+    Figure,
     /// The file as a whole: it has nothing to check.
     File,
 }
@@ -76,6 +78,7 @@ impl Statement {
             Statement::Assume => "assume",
             Statement::With => "with",
             Statement::Show => "show",
+            Statement::Figure => "figure",
             Statement::File => "file",
         }
     }
@@ -336,6 +339,8 @@ pub enum Item {
     Step(StepTrace),
     /// A `show`.
     Show(ShowTrace),
+    /// A `figure`: its data, computed from the file's values (it decides nothing).
+    Figure(crate::figure::Figure),
 }
 
 /// The trace of one file.
