@@ -5,15 +5,15 @@ use super::checker::{overlaps, Checker};
 use super::fmt::show_components;
 use super::hints;
 use super::trace::*;
-use crate::exact::ctx::GenKind;
 use crate::exact::ctx::WORK_LIMIT;
+use crate::exact::ctx::{ExactError, GenKind};
 use crate::exact::ex::{with_ctx, Ex};
 use crate::exact::poly::{Poly, Var};
 use crate::geom::Quat;
 use crate::lang::ast::{DeclKind, Expr, ExprKind, Func, Rel};
 use crate::lang::diag::Span;
 use crate::lang::domain::PointDomain;
-use crate::lang::eval::{kind_name, EvalError, Evaluator, Value};
+use crate::lang::eval::{kind_name, DomainError, EvalError, Evaluator, Value};
 use crate::scalar::Scalar;
 
 /// The work budget of the first attempt at a step; a step that needs more is first evaluated
@@ -397,12 +397,7 @@ impl Checker<'_> {
             };
             for v in sides.lhs.iter().chain(sides.rhs.iter()) {
                 if let Some(e) = v.err() {
-                    let e = EvalError {
-                        span: rhs_e.span,
-                        message: e.to_string(),
-                        kind: crate::lang::eval::ErrorKind::Arithmetic,
-                    };
-                    return self.fail(tr, &e);
+                    return self.fail(tr, &DomainError::Exact(e.clone()).at(rhs_e.span));
                 }
                 for c in v.conds() {
                     if !all_conds.contains(c) {
@@ -430,14 +425,7 @@ impl Checker<'_> {
                         failing = Some((label, sides, signs));
                     }
                 }
-                Err(m) => {
-                    let e = EvalError {
-                        span: rhs_e.span,
-                        message: m,
-                        kind: crate::lang::eval::ErrorKind::Arithmetic,
-                    };
-                    return self.fail(tr, &e);
-                }
+                Err(e) => return self.fail(tr, &e.at(rhs_e.span)),
             }
         }
         tr.side_conditions = self.side_conditions(&labelled);
@@ -680,7 +668,7 @@ impl Checker<'_> {
 
     /// Decides the relation on flattened sides: `=` (and `≠`) need every difference to vanish,
     /// `~` every difference or every sum, for each choice of the unknown signs.
-    pub(super) fn compare(&self, s: &Sides, rel: Rel) -> Result<Outcome, String> {
+    pub(super) fn compare(&self, s: &Sides, rel: Rel) -> Result<Outcome, DomainError> {
         let ctx = &self.sec.ctx;
         let diffs: Vec<Ex> = s
             .lhs
@@ -701,7 +689,7 @@ impl Checker<'_> {
         let mut signs: Vec<Var> = Vec::new();
         for d in diffs.iter().chain(sums.iter()) {
             if let Some(e) = d.err() {
-                return Err(e.to_string());
+                return Err(e.clone().into());
             }
             if let Some(n) = d.num() {
                 for v in ctx.signs_in(n) {
@@ -715,17 +703,19 @@ impl Checker<'_> {
         let fixed = self.decided_signs(&signs);
         signs.retain(|v| !fixed.iter().any(|(w, _)| w == v));
         if signs.len() > 10 {
-            return Err("too many unknown signs in one step".into());
+            return Err(DomainError::Argument(
+                "too many unknown signs in one step".into(),
+            ));
         }
-        let zero_under = |xs: &[Ex], asg: &[(Var, i64)]| -> Result<bool, String> {
+        let zero_under = |xs: &[Ex], asg: &[(Var, i64)]| -> Result<bool, DomainError> {
             for x in xs {
                 let Some(n) = x.num() else {
-                    return Err("internal: error value".into());
+                    return Err(ExactError::Other("internal: error value".into()).into());
                 };
                 let p = if asg.is_empty() {
                     n.clone()
                 } else {
-                    ctx.assign_signs(n, asg).map_err(|e| e.to_string())?
+                    ctx.assign_signs(n, asg)?
                 };
                 if !p.is_zero() {
                     return Ok(false);

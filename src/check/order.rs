@@ -9,7 +9,7 @@ use crate::exact::ex::{with_ctx, Ex};
 use crate::exact::point::Point;
 use crate::exact::poly::{Poly, Var};
 use crate::lang::ast::{Expr, Rel, Stmt};
-use crate::lang::eval::{kind_name, ErrorKind, EvalError, Value};
+use crate::lang::eval::{kind_name, DomainError, ErrorKind, EvalError, Value};
 use crate::order::sos::{certify, Hyp, Search};
 
 /// The largest half degree of the monomial bases a certificate search tries.
@@ -47,13 +47,15 @@ impl Checker<'_> {
             kind: ErrorKind::Arithmetic,
         };
         if let Some(err) = x.err() {
-            return Err(arith(err.to_string()));
+            return Err(DomainError::Exact(err.clone()).at(e.span));
         }
         let (Some(n), Some(d)) = (x.num(), x.den()) else {
             return Err(arith("the value could not be evaluated".into()));
         };
         let ctx = self.sec.ctx.clone();
-        let p = ctx.mul(n, d).map_err(|er| arith(er.to_string()))?;
+        let p = ctx
+            .mul(n, d)
+            .map_err(|er| DomainError::Exact(er).at(e.span))?;
         if !ctx.signs_in(&p).is_empty() {
             return Err(arith(
                 "the sign of this value depends on the unknown sign of a square root; an order relation needs it decided".into(),
@@ -213,14 +215,14 @@ impl Checker<'_> {
             kind: ErrorKind::Arithmetic,
         };
         if let Some(err) = diff.err() {
-            return self.fail(tr, &arith(err.to_string()));
+            return self.fail(tr, &DomainError::Exact(err.clone()).at(rhs_e.span));
         }
         let (Some(n), Some(d)) = (diff.num(), diff.den()) else {
             return self.fail(tr, &arith("the difference could not be evaluated".into()));
         };
         let f = match ctx.mul(n, d) {
             Ok(p) => p,
-            Err(e) => return self.fail(tr, &arith(e.to_string())),
+            Err(e) => return self.fail(tr, &DomainError::Exact(e).at(rhs_e.span)),
         };
         if !ctx.signs_in(&f).is_empty() {
             return self.fail(tr, &arith("sign ambiguity: the difference depends on the unknown sign of a square root; state its sign as an order assumption or write the root's argument as a square of a known sign".into()));
@@ -273,7 +275,7 @@ impl Checker<'_> {
                 return tr;
             }
             Ok(Search::Undecided { degree }) => degree,
-            Err(e) => return self.fail(tr, &arith(e.to_string())),
+            Err(e) => return self.fail(tr, &DomainError::Exact(e).at(rhs_e.span)),
         };
         // A witness: a point of the assumption set (order assumptions included) where the
         // inequality fails.
