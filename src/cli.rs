@@ -8,22 +8,72 @@ use std::fmt;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// Why a command of the command line did not do its job, with its exit status.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct CliError {
-    /// The exit status: 1 when the inputs fail their checks, 2 when a command or file is wrong.
-    pub code: u8,
-    /// What to print on standard error.
-    pub message: String,
+/// Why a command of the command line did not do its job. Its [`Display`](fmt::Display) is
+/// what to print on standard error, [`CliError::code`] the exit status.
+#[derive(Debug)]
+pub enum CliError {
+    /// Steps or files fail their checks and `--allow-failures` was not given: nothing was
+    /// written.
+    Failing {
+        /// Each failure, `FILE:LINE: …`, in the order of the files.
+        failures: Vec<String>,
+        /// Whether a file is unreadable or has syntax errors (exit status 2, else 1).
+        unusable_input: bool,
+    },
+    /// The output could not be written.
+    Write(WriteError),
+    /// The exercise sheet could not be made (an unknown topic, a bad count, a failed check).
+    Exercises(crate::exercises::ExerciseError),
 }
 
 impl CliError {
-    /// A usage or input error (exit status 2).
-    pub fn usage(message: impl Into<String>) -> CliError {
-        CliError {
-            code: 2,
-            message: message.into(),
+    /// The exit status: 1 when the steps of the inputs fail their checks, 2 when a command,
+    /// an option or a file is wrong.
+    pub fn code(&self) -> u8 {
+        match self {
+            CliError::Failing {
+                unusable_input: false,
+                ..
+            } => 1,
+            CliError::Failing { .. } | CliError::Write(_) | CliError::Exercises(_) => 2,
         }
+    }
+}
+
+impl fmt::Display for CliError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            CliError::Failing { failures, .. } => write!(
+                f,
+                "nothing written: {} step(s) or file(s) fail their checks (use --allow-failures to write the handout with them marked):\n  {}",
+                failures.len(),
+                failures.join("\n  ")
+            ),
+            CliError::Write(e) => write!(f, "{e}"),
+            CliError::Exercises(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for CliError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            CliError::Failing { .. } => None,
+            CliError::Write(e) => Some(e),
+            CliError::Exercises(e) => Some(e),
+        }
+    }
+}
+
+impl From<WriteError> for CliError {
+    fn from(e: WriteError) -> Self {
+        CliError::Write(e)
+    }
+}
+
+impl From<crate::exercises::ExerciseError> for CliError {
+    fn from(e: crate::exercises::ExerciseError) -> Self {
+        CliError::Exercises(e)
     }
 }
 
@@ -54,7 +104,14 @@ impl fmt::Display for WriteError {
     }
 }
 
-impl std::error::Error for WriteError {}
+impl std::error::Error for WriteError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            WriteError::Io(_, e) => Some(e),
+            WriteError::IsDirectory(_) | WriteError::IsProof(_) => None,
+        }
+    }
+}
 
 /// Writes `contents` to `path` atomically: into a temporary file in the same directory, which
 /// is flushed to disk and then renamed over `path`, so that a failed run leaves either the old
@@ -154,21 +211,12 @@ pub fn run_handout(
             }
         }
         if !failing.is_empty() {
-            let code = if files
+            let unusable_input = files
                 .iter()
-                .any(|f| f.unreadable.is_some() || !f.syntax_errors.is_empty())
-            {
-                2
-            } else {
-                1
-            };
-            return Err(CliError {
-                code,
-                message: format!(
-                    "nothing written: {} step(s) or file(s) fail their checks (use --allow-failures to write the handout with them marked):\n  {}",
-                    failing.len(),
-                    failing.join("\n  ")
-                ),
+                .any(|f| f.unreadable.is_some() || !f.syntax_errors.is_empty());
+            return Err(CliError::Failing {
+                failures: failing,
+                unusable_input,
             });
         }
     }
@@ -202,7 +250,7 @@ pub fn run_handout(
     }
     match out {
         Some(path) => {
-            write_atomic(path, &doc, paths).map_err(|e| CliError::usage(e.to_string()))?;
+            write_atomic(path, &doc, paths)?;
             note.push_str(&format!("\nwrote {}", path.display()));
             Ok((String::new(), note))
         }
@@ -218,15 +266,14 @@ pub fn run_exercises(
     seed: u64,
     format: Format,
     out: Option<&Path>,
-) -> Result<(String, String), String> {
+) -> Result<(String, String), CliError> {
     use crate::exercises::{generate, SheetOptions, Topic};
-    let topics = Topic::parse_list(topics).map_err(|e| e.to_string())?;
+    let topics = Topic::parse_list(topics)?;
     let sheet = generate(&SheetOptions {
         topics,
         count,
         seed,
-    })
-    .map_err(|e| e.to_string())?;
+    })?;
     let doc = render_sheet(&sheet, format);
     let claims: usize = sheet.questions.iter().map(|q| q.checked.len()).sum();
     let mut note = format!(
@@ -235,7 +282,7 @@ pub fn run_exercises(
     );
     match out {
         Some(path) => {
-            write_atomic(path, &doc, &[]).map_err(|e| e.to_string())?;
+            write_atomic(path, &doc, &[])?;
             note.push_str(&format!("\nwrote {}", path.display()));
             Ok((String::new(), note))
         }

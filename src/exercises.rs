@@ -185,8 +185,70 @@ pub enum ExerciseError {
     /// A count of zero or above [`MAX_COUNT`].
     BadCount(usize),
     /// The exact check of a generated answer failed every time (a bug, reported rather than
-    /// printed on a sheet).
-    CheckFailed(String),
+    /// printed on a sheet): the last failure.
+    CheckFailed(CheckFailure),
+}
+
+/// Why a drawn question was not put on a sheet.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum CheckFailure {
+    /// The draw makes a poor question (the zero vector, two zero angles); it is drawn again.
+    Unpleasant(&'static str),
+    /// The generated proof text has a syntax error (rendered with its line).
+    Syntax(String),
+    /// An answer could not be computed: the `show` of `expr` on `line` is an error.
+    NoValue {
+        /// The line of the generated proof.
+        line: usize,
+        /// The expression shown.
+        expr: String,
+        /// The checker's message.
+        message: String,
+    },
+    /// An answer is not a plain exact value: it depends on an unknown sign `±`.
+    NotPlain(String),
+    /// The checker gave another number of values or steps than the generated proof asks for.
+    Missing {
+        /// How many were asked for.
+        expected: usize,
+        /// The generated proof.
+        source: String,
+    },
+    /// A generated claim is not verified.
+    NotVerified {
+        /// The line of the generated proof.
+        line: usize,
+        /// The step, `LHS REL RHS`.
+        step: String,
+        /// Its verdict.
+        verdict: Verdict,
+        /// The checker's message.
+        message: String,
+    },
+}
+
+impl fmt::Display for CheckFailure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            CheckFailure::Unpleasant(why) => f.write_str(why),
+            CheckFailure::Syntax(rendered) => f.write_str(rendered),
+            CheckFailure::NoValue {
+                line,
+                expr,
+                message,
+            } => write!(f, "line {line}: show {expr}: {message}"),
+            CheckFailure::NotPlain(v) => write!(f, "the value {v} is not a plain exact value"),
+            CheckFailure::Missing { expected, source } => {
+                write!(f, "expected {expected} results from\n{source}")
+            }
+            CheckFailure::NotVerified {
+                line,
+                step,
+                verdict,
+                message,
+            } => write!(f, "line {line}: {step} ({}): {message}", verdict.as_str()),
+        }
+    }
 }
 
 impl fmt::Display for ExerciseError {
@@ -230,7 +292,7 @@ pub fn generate(opts: &SheetOptions) -> Result<Sheet, ExerciseError> {
     let mut from_matrix_count = 0usize;
     for n in 0..opts.count {
         let topic = topics[n % topics.len()];
-        let mut last = String::new();
+        let mut last = CheckFailure::Unpleasant("no attempt");
         let mut done = None;
         for _ in 0..TRIES {
             let attempt = match topic {
@@ -284,57 +346,67 @@ pub fn generate(opts: &SheetOptions) -> Result<Sheet, ExerciseError> {
 // The exact engine, through generated proof files.
 
 /// The exact values of `exprs` after the declarations `pre`.
-fn values(pre: &str, exprs: &[&str]) -> Result<Vec<String>, String> {
+fn values(pre: &str, exprs: &[&str]) -> Result<Vec<String>, CheckFailure> {
     let mut src = pre.to_string();
     for e in exprs {
         src.push_str(&format!("show {e}\n"));
     }
     let f = check_source("<exercise>", &src);
     if let Some(e) = f.syntax_errors.first() {
-        return Err(e.rendered.clone());
+        return Err(CheckFailure::Syntax(e.rendered.clone()));
     }
-    let shows: Vec<String> = f
-        .items
-        .iter()
-        .filter_map(|i| match i {
-            Item::Show(s) => Some(s.exact.clone()),
-            _ => None,
-        })
-        .collect();
+    let mut shows = Vec::new();
+    for i in &f.items {
+        match i {
+            Item::Show(s) => shows.push(s.exact.clone()),
+            // A `show` that cannot be evaluated is an error step in the trace.
+            Item::Step(s) if s.verdict == Verdict::Error => {
+                return Err(CheckFailure::NoValue {
+                    line: s.line,
+                    expr: s.lhs.clone(),
+                    message: s.message.clone(),
+                })
+            }
+            _ => {}
+        }
+    }
     if shows.len() != exprs.len() {
-        return Err(format!("expected {} values from\n{src}", exprs.len()));
+        return Err(CheckFailure::Missing {
+            expected: exprs.len(),
+            source: src,
+        });
     }
-    if let Some(bad) = shows
-        .iter()
-        .find(|s| s.contains('±') || s.contains("error"))
-    {
-        return Err(format!("the value {bad} is not a plain exact value"));
+    // A value with an unknown sign `σ` is displayed with `±`.
+    if let Some(bad) = shows.iter().find(|s| s.contains('±')) {
+        return Err(CheckFailure::NotPlain(bad.clone()));
     }
     Ok(shows)
 }
 
 /// Checks that every claim holds exactly after the declarations `pre`; returns the claims.
-fn verify(pre: &str, claims: &[String]) -> Result<Vec<String>, String> {
+fn verify(pre: &str, claims: &[String]) -> Result<Vec<String>, CheckFailure> {
     let mut src = pre.to_string();
     for c in claims {
         src.push_str(&format!("claim {c}\n"));
     }
     let f = check_source("<exercise check>", &src);
     if let Some(e) = f.syntax_errors.first() {
-        return Err(e.rendered.clone());
+        return Err(CheckFailure::Syntax(e.rendered.clone()));
     }
     let steps: Vec<_> = f.steps().collect();
     if steps.len() != claims.len() {
-        return Err(format!(
-            "expected {} checked claims in\n{src}",
-            claims.len()
-        ));
+        return Err(CheckFailure::Missing {
+            expected: claims.len(),
+            source: src,
+        });
     }
     if let Some(s) = steps.iter().find(|s| s.verdict != Verdict::Verified) {
-        return Err(format!(
-            "line {}: {} {} {}: {}",
-            s.line, s.lhs, s.relation, s.rhs, s.message
-        ));
+        return Err(CheckFailure::NotVerified {
+            line: s.line,
+            step: format!("{} {} {}", s.lhs, s.relation, s.rhs),
+            verdict: s.verdict,
+            message: s.message.clone(),
+        });
     }
     Ok(claims.to_vec())
 }
@@ -443,7 +515,7 @@ fn eq(a: &str, b: &str) -> String {
 // ---------------------------------------------------------------------------------------------
 // The topics.
 
-fn hamilton(rng: &mut Rng) -> Result<Question, String> {
+fn hamilton(rng: &mut Rng) -> Result<Question, CheckFailure> {
     let (p, q) = (quat_src(small_quat(rng), 1), quat_src(small_quat(rng), 1));
     let pre = lets(&[("p", &p), ("q", &q)]);
     let v = values(&pre, &["p q", "q p"])?;
@@ -479,7 +551,7 @@ fn part(ask: Vec<Piece>, answer: &str) -> Part {
     }
 }
 
-fn conjugate_norm(rng: &mut Rng) -> Result<Question, String> {
+fn conjugate_norm(rng: &mut Rng) -> Result<Question, CheckFailure> {
     let q = quat_src(small_quat(rng), 1);
     let pre = lets(&[("q", &q)]);
     let v = values(&pre, &["q*", "|q|²", "q⁻¹"])?;
@@ -511,13 +583,13 @@ fn conjugate_norm(rng: &mut Rng) -> Result<Question, String> {
     })
 }
 
-fn rotate(rng: &mut Rng) -> Result<Question, String> {
+fn rotate(rng: &mut Rng) -> Result<Question, CheckFailure> {
     let half = rng.range(0, 3) == 0;
     let (c, n) = unit_quat(rng, half);
     let q = quat_src(c, n);
     let pv = [rng.range(-3, 3), rng.range(-3, 3), rng.range(-3, 3)];
     if pv == [0, 0, 0] {
-        return Err("the zero vector".to_string());
+        return Err(CheckFailure::Unpleasant("the zero vector"));
     }
     let p = format!("({}, {}, {}, 0)", pv[0], pv[1], pv[2]);
     let pre = lets(&[("q", &q), ("p", &p)]);
@@ -553,7 +625,7 @@ fn rotate(rng: &mut Rng) -> Result<Question, String> {
     })
 }
 
-fn to_matrix(rng: &mut Rng) -> Result<Question, String> {
+fn to_matrix(rng: &mut Rng) -> Result<Question, CheckFailure> {
     let half = rng.range(0, 3) == 0;
     let (c, n) = unit_quat(rng, half);
     let q = quat_src(c, n);
@@ -610,7 +682,7 @@ fn normalise(c: [i64; 4]) -> [i64; 4] {
     }
 }
 
-fn from_matrix(rng: &mut Rng, half_turn: bool) -> Result<Question, String> {
+fn from_matrix(rng: &mut Rng, half_turn: bool) -> Result<Question, CheckFailure> {
     let (c, n) = unit_quat(rng, half_turn);
     let q = quat_src(normalise(c), n);
     let m = values(&lets(&[("q", &q)]), &["matrix(q)"])?.remove(0);
@@ -666,7 +738,7 @@ fn from_matrix(rng: &mut Rng, half_turn: bool) -> Result<Question, String> {
     })
 }
 
-fn compose(rng: &mut Rng) -> Result<Question, String> {
+fn compose(rng: &mut Rng) -> Result<Question, CheckFailure> {
     let half1 = rng.range(0, 2) == 0;
     let (c1, n1) = unit_quat(rng, half1);
     let half2 = rng.range(0, 2) == 0;
@@ -706,7 +778,7 @@ fn compose(rng: &mut Rng) -> Result<Question, String> {
     })
 }
 
-fn euler(rng: &mut Rng) -> Result<Question, String> {
+fn euler(rng: &mut Rng) -> Result<Question, CheckFailure> {
     const RIGHT: [i64; 4] = [90, -90, 180, 0];
     const OTHER: [i64; 6] = [30, 45, 60, -30, -45, -60];
     let special = rng.range(0, 2) as usize;
@@ -719,7 +791,7 @@ fn euler(rng: &mut Rng) -> Result<Question, String> {
         };
     }
     if angles.iter().filter(|a| **a == 0).count() > 1 {
-        return Err("too many zero angles".to_string());
+        return Err(CheckFailure::Unpleasant("too many zero angles"));
     }
     let e = format!(
         "R_x({}°) R_y({}°) R_z({}°)",

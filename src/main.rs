@@ -222,10 +222,13 @@ fn main() -> ExitCode {
             seed,
             format,
             output,
-        } => finish(
-            quatlab::cli::run_exercises(&topic, count, seed, format.into(), output.as_deref())
-                .map_err(quatlab::cli::CliError::usage),
-        ),
+        } => finish(quatlab::cli::run_exercises(
+            &topic,
+            count,
+            seed,
+            format.into(),
+            output.as_deref(),
+        )),
         Cmd::Reference => {
             use std::io::Write;
             // A closed pipe (`quatlab reference | head`) ends the output with status 2, not a panic.
@@ -254,8 +257,8 @@ fn finish(result: Result<(String, String), quatlab::cli::CliError>) -> ExitCode 
             ExitCode::SUCCESS
         }
         Err(e) => {
-            eprintln!("error: {}", e.message);
-            ExitCode::from(e.code)
+            eprintln!("error: {e}");
+            ExitCode::from(e.code())
         }
     }
 }
