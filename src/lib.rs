@@ -81,6 +81,7 @@ pub mod geom;
 pub mod handout;
 pub mod lang;
 pub mod literate;
+pub(crate) mod num;
 pub mod order;
 pub mod render;
 pub mod scalar;

@@ -63,7 +63,7 @@ impl Scalar for f64 {
         num as f64 / den as f64
     }
     fn from_rational(q: &BigRational) -> Self {
-        crate::exact::rational_to_f64(q)
+        crate::num::rational_to_f64(q)
     }
     fn div(self, d: Self) -> Self {
         self / d

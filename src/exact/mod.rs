@@ -4,9 +4,10 @@ pub mod ctx;
 pub mod cyclo;
 pub mod diff;
 pub mod ex;
-pub mod float;
 pub mod point;
 pub mod poly;
 pub mod trig;
 
-pub use float::rational_to_f64;
+// The correctly rounded conversion lives below both scalars, in `crate::num`.
+use crate::num as float;
+pub use crate::num::rational_to_f64;

@@ -763,7 +763,7 @@ impl PointDomain {
 
     /// The `f64` domain at the same point.
     pub fn f64_domain(&self) -> F64Domain {
-        let to = |q: &Q| crate::exact::float::rational_to_f64(&q.to_big());
+        let to = |q: &Q| crate::num::rational_to_f64(&q.to_big());
         let values = self
             .values
             .iter()

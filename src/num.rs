@@ -1,4 +1,5 @@
-//! Correctly rounded conversion of exact rationals to `f64`.
+//! Numbers below both scalars: the correctly rounded conversion of rationals to `f64`, which
+//! the `f64` scalar ([`crate::scalar`]) and the exact one ([`crate::exact`]) both use.
 
 use num_bigint::{BigInt, Sign};
 use num_rational::BigRational;
