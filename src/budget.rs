@@ -234,7 +234,7 @@ pub(crate) fn note_poly(delta: isize) {
 }
 
 /// The bytes of polynomial storage this thread holds.
-pub fn thread_poly_bytes() -> isize {
+pub(crate) fn thread_poly_bytes() -> isize {
     POLY.with(|p| p.get())
 }
 
@@ -310,7 +310,7 @@ pub fn end_statement(id: u64) {
 /// storage and, with [`CountingAlloc`], every allocation) plus `bytes` must stay within the
 /// memory limit, and, with [`CountingAlloc`], the process as a whole within the limit times
 /// the number of threads that can check files at once.
-pub fn reserve(bytes: usize) -> Result<(), Exceeded> {
+pub(crate) fn reserve(bytes: usize) -> Result<(), Exceeded> {
     let st = STATEMENT.with(|s| s.get());
     let max = st.limits.unwrap_or_else(limits).max_memory;
     let want = bytes as i128;
@@ -341,7 +341,7 @@ fn process_limit(max: u64) -> u64 {
 }
 
 /// Whether the statement is still within its limits (memory and time).
-pub fn check() -> Result<(), Exceeded> {
+pub(crate) fn check() -> Result<(), Exceeded> {
     reserve(0)?;
     check_time()
 }
@@ -354,7 +354,7 @@ thread_local! {
 /// call: for operations too cheap to read it each time, but which a file can ask for without
 /// end (arithmetic on constants in a definition doubled thirty times).
 #[inline]
-pub fn tick() -> Result<(), Exceeded> {
+pub(crate) fn tick() -> Result<(), Exceeded> {
     let n = TICKS.with(|t| {
         let n = t.get().wrapping_add(1);
         t.set(n);
@@ -368,7 +368,7 @@ pub fn tick() -> Result<(), Exceeded> {
 }
 
 /// Whether the statement is still within its time limit.
-pub fn check_time() -> Result<(), Exceeded> {
+pub(crate) fn check_time() -> Result<(), Exceeded> {
     let st = STATEMENT.with(|s| s.get());
     if let (Some(deadline), Some(l)) = (st.deadline, st.limits) {
         if Instant::now() >= deadline {

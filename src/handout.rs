@@ -18,9 +18,7 @@
 //! assert!(render(&Handout::new(vec![f], &opts), Format::Html).contains("<details"));
 //! ```
 
-pub use crate::doc::layout::{
-    anchor, capitalise, file_anchor, is_relation, sentence, verdict_label,
-};
+pub use crate::doc::layout::verdict_label;
 pub use crate::doc::{Edition, ErratumEntry, Format, Handout, Options, Placed};
 
 use crate::check::FileTrace;

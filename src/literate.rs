@@ -66,7 +66,7 @@ pub const INFO: &str = "quatlab";
 pub const MAX_NESTING: usize = 64;
 
 /// The Markdown extensions a proof document is read with: tables and math.
-pub fn markdown_options() -> Options {
+pub(crate) fn markdown_options() -> Options {
     Options::ENABLE_TABLES | Options::ENABLE_MATH
 }
 

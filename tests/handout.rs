@@ -326,15 +326,6 @@ fn markdown_and_latex_carry_the_figures() {
     assert!(tex.trim_end().ends_with("\\end{document}"));
 }
 
-#[test]
-fn figures_in_markdown_are_base64_as_in_the_rfc() {
-    use quatlab::render::md::base64;
-    assert_eq!(base64(b"foobar"), "Zm9vYmFy");
-    assert_eq!(base64(b"fooba"), "Zm9vYmE=");
-    assert_eq!(base64(b"foob"), "Zm9vYg==");
-    assert_eq!(base64(b"f"), "Zg==");
-}
-
 // ---------------------------------------------------------------------------------------------
 // The command line.
 

@@ -7,13 +7,13 @@ mod decide;
 mod fmt;
 mod hints;
 mod order;
-pub mod trace;
+mod trace;
 mod warnings;
 mod witness;
 
 use crate::lang::diag::{render_diagnostic, SourceMap};
 use checker::Checker;
-pub use fmt::fmt_diff;
+pub(crate) use fmt::fmt_diff;
 pub use trace::*;
 
 /// Checks the source of one proof file.

@@ -164,12 +164,12 @@ fn default_title(files: &[FileTrace]) -> String {
 }
 
 /// The anchor of a step: `f3-l20` for line 20 of the third file.
-pub fn anchor(file: usize, line: usize) -> String {
+pub(crate) fn anchor(file: usize, line: usize) -> String {
     format!("f{}-l{line}", file + 1)
 }
 
 /// The anchor of a file.
-pub fn file_anchor(file: usize) -> String {
+pub(crate) fn file_anchor(file: usize) -> String {
     format!("f{}", file + 1)
 }
 
@@ -185,7 +185,7 @@ pub fn verdict_label(v: Verdict) -> (&'static str, &'static str) {
 }
 
 /// The colour of a verdict.
-pub fn tone(v: Verdict) -> Tone {
+pub(crate) fn tone(v: Verdict) -> Tone {
     match v {
         Verdict::Verified => Tone::Ok,
         Verdict::Erratum => Tone::Erratum,
@@ -194,7 +194,7 @@ pub fn tone(v: Verdict) -> Tone {
 }
 
 /// The text with its first letter in upper case.
-pub fn capitalise(s: &str) -> String {
+pub(crate) fn capitalise(s: &str) -> String {
     // Only an English word is capitalised: a note that starts with a symbol (`q_v × …`,
     // `sin θ …`, `p q`) keeps its notation.
     let first: String = s.chars().take_while(|c| !c.is_whitespace()).collect();
@@ -212,7 +212,7 @@ pub fn capitalise(s: &str) -> String {
 
 /// The text as a sentence: capitalised, and ending with a full stop unless it ends with
 /// other punctuation.
-pub fn sentence(s: &str) -> String {
+pub(crate) fn sentence(s: &str) -> String {
     let mut out = capitalise(s.trim());
     if !out.ends_with(['.', '!', '?', ':']) {
         out.push('.');
@@ -222,7 +222,7 @@ pub fn sentence(s: &str) -> String {
 
 /// Whether a step's relation is a relation (`=`, `≠`, `~`) rather than the keyword of a
 /// statement that failed to evaluate.
-pub fn is_relation(s: &StepTrace) -> bool {
+pub(crate) fn is_relation(s: &StepTrace) -> bool {
     matches!(s.relation.as_str(), "=" | "≠" | "~")
 }
 
@@ -236,7 +236,7 @@ fn math(src: &str) -> Inline {
 
 /// A formula of source text: an expression or a chain of relations (`|q| = 1`); text that
 /// does not parse is upright text.
-pub fn formula(src: &str) -> Node {
+pub(crate) fn formula(src: &str) -> Node {
     match parse_formula(src, Span::new(0, src.len())) {
         (Some(f), d) if d.is_empty() => formula_node(&f),
         _ => node_or_text(src),
@@ -905,7 +905,7 @@ fn prose_math(m: &literate::Math) -> Node {
 }
 
 /// Inline prose of a literate document.
-pub fn prose_inlines(content: &[literate::Inline]) -> Vec<Inline> {
+pub(crate) fn prose_inlines(content: &[literate::Inline]) -> Vec<Inline> {
     use literate::Inline as I;
     content
         .iter()

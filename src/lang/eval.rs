@@ -1,9 +1,8 @@
 //! Evaluation of expressions, written once over a [`Domain`]: the exact domain (generators in a
 //! context) and the `f64` domain (values at a point) run the same code.
 
-pub use super::angles::{
-    angle_coefficients, collect_names, for_each_child, scan_angle_denominators, PI_KEY,
-};
+pub use super::angles::for_each_child;
+pub(crate) use super::angles::{collect_names, scan_angle_denominators, PI_KEY};
 use super::ast::{BinOp, DeclKind, Expr, ExprKind, Func, NormStyle, QuatUnit};
 use super::diag::Span;
 pub use calculus::{DiffMode, DiffVar};

@@ -35,6 +35,8 @@ pub use ast::{
     Let, Meta, MetaKey, NormStyle, Note, QuatUnit, Rel, Step, Stmt, StmtKind, Subst, With,
 };
 pub use diag::{render_diagnostic, Diagnostic, LineCol, SourceMap, Span};
-pub use lexer::{lex, lex_at, normalize_name, Keyword, Token, TokenKind};
-pub use parser::{parse, parse_expr, parse_formula, suggest_split, MAX_DEPTH, MAX_LINE_TOKENS};
-pub use print::{number_text, to_source};
+pub use lexer::{lex, Keyword, Token, TokenKind};
+pub(crate) use parser::suggest_split;
+pub use parser::{parse, parse_expr, parse_formula, MAX_DEPTH, MAX_LINE_TOKENS};
+pub(crate) use print::number_text;
+pub use print::to_source;

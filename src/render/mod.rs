@@ -6,7 +6,7 @@ mod text;
 pub use json::json_report;
 pub use text::{text_file, text_report};
 pub mod figures;
-pub mod font;
+pub(crate) mod font;
 pub mod html;
 pub mod math;
 pub mod md;
