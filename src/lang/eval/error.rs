@@ -1,12 +1,46 @@
-//! The errors of a [`Domain`](super::Domain): typed, so the evaluator can tell an exact
-//! limit from an angle outside the exact fields, and every kind maps onto
-//! [`ErrorKind`](super::ErrorKind).
+//! The evaluator's errors: an [`EvalError`] at a place in the source with its [`ErrorKind`],
+//! and the typed [`DomainError`] of a [`Domain`](super::Domain), so the evaluator can tell an
+//! exact limit from an angle outside the exact fields; every domain error's kind maps onto an
+//! [`ErrorKind`].
 
-use super::{ErrorKind, EvalError};
 use crate::exact::ctx::ExactError;
 use crate::geom::GeomError;
 use crate::lang::diag::Span;
 use std::fmt;
+
+/// An evaluation error at a place in the source.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EvalError {
+    /// Where.
+    pub span: Span,
+    /// What (lowercase, no final period).
+    pub message: String,
+    /// What kind of failure.
+    pub kind: ErrorKind,
+}
+
+/// The kinds of evaluation failure.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ErrorKind {
+    /// A type error: kinds that do not fit.
+    Type,
+    /// An undeclared name.
+    Undeclared,
+    /// An angle whose sine and cosine are not exact.
+    UnsupportedAngle,
+    /// A case an operation does not cover (the lecture's extraction on a half turn).
+    SideCondition,
+    /// An exact-arithmetic failure (division by zero, a limit).
+    Arithmetic,
+}
+
+pub(in crate::lang) fn err(span: Span, kind: ErrorKind, message: impl Into<String>) -> EvalError {
+    EvalError {
+        span,
+        message: message.into(),
+        kind,
+    }
+}
 
 /// Why a domain gives no value.
 #[derive(Clone, Debug, PartialEq)]
