@@ -914,7 +914,7 @@ fn short_number(x: &Ex) -> String {
 }
 
 fn q_f64(q: &Q) -> f64 {
-    crate::exact::float::rational_to_f64(&q.to_big())
+    crate::num::rational_to_f64(&q.to_big())
 }
 
 fn with_ctx_f64(v: &Vec3<Ex>) -> Vec3<f64> {
