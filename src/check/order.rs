@@ -116,6 +116,10 @@ impl Checker<'_> {
                 });
             }
         }
+        // The exact engine splits square roots of products of factors known non-negative.
+        self.sec
+            .ctx
+            .set_nonneg(out.iter().map(|h| h.poly.clone()).collect());
         self.sec.order = out;
     }
 

@@ -193,6 +193,17 @@ impl Ex {
         if num.is_zero() {
             return Ok((Poly::zero(), Poly::one()));
         }
+        if let Some(c) = ctx.as_ref().filter(|c| c.has_rewrites()) {
+            // A value computed before a radical was retired may still mention it.
+            num = c.reduce_owned(num)?;
+            den = c.reduce_owned(den)?;
+            if den.is_zero() {
+                return Err(ExactError::DivisionByZero);
+            }
+            if num.is_zero() {
+                return Ok((Poly::zero(), Poly::one()));
+            }
+        }
         if let Some(c) = ctx {
             // Multiply by conjugates until the denominator has no eliminated generator.
             let mut guard = 0;

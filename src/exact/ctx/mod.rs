@@ -277,6 +277,16 @@ struct CtxData {
     sign_roots: HashMap<Var, (Poly, Option<Poly>)>,
     /// The cyclotomic generator, its `N` and the minimal polynomial of `cos(2π/N)`.
     cyclo: Option<(Var, u64, std::rc::Rc<cyclo::UPoly>)>,
+    /// Symbolic radicals refined into products of others ("norms multiply", see
+    /// `tower.rs`): each retired generator with its value, a normal form over generators
+    /// created after it. A retired generator never occurs in a normal form.
+    rewrites: HashMap<Var, Poly>,
+    /// Symbolic radicals excluded from the independence test and the square-root search: the
+    /// retired ones, and one being retired.
+    retired: Vec<Var>,
+    /// Polynomials known to be non-negative besides the visible sums of squares: the order
+    /// assumptions in force ([`Ctx::set_nonneg`]).
+    nonneg: Vec<Poly>,
 }
 
 impl fmt::Debug for Ctx {
@@ -634,7 +644,8 @@ impl Ctx {
         if lc.signum() < 0 {
             out = out.neg();
         }
-        if rest.as_constant().is_some() || self.visibly_positive(&rest) {
+        // A rest that is a sum of non-negative terms (`x² + y²`) is positive wherever `p ≠ 0`.
+        if rest.as_constant().is_some() || self.visibly_nonnegative(&rest) {
             return Ok(out);
         }
         if self.is_numeric(&rest) {
@@ -678,19 +689,86 @@ impl Ctx {
     /// Reduces `p` to normal form.
     pub fn reduce(&self, p: &Poly) -> XResult<Poly> {
         let d = self.data.borrow();
-        if !needs_reduction(&d.gens, p) {
+        if !needs_reduction(&d, p) {
             return Ok(p.clone());
         }
-        reduce_with(&d.gens, p.clone())
+        reduce_with(&d, p.clone())
     }
 
     /// Reduces an owned `p` to normal form (no copy when it is already reduced).
     pub(crate) fn reduce_owned(&self, p: Poly) -> XResult<Poly> {
         let d = self.data.borrow();
-        if !needs_reduction(&d.gens, &p) {
+        if !needs_reduction(&d, &p) {
             return Ok(p);
         }
-        reduce_with(&d.gens, p)
+        reduce_with(&d, p)
+    }
+
+    /// Whether some symbolic radical has been refined into a product of others, so that a
+    /// value computed before may mention it and need reducing again.
+    pub(crate) fn has_rewrites(&self) -> bool {
+        !self.data.borrow().rewrites.is_empty()
+    }
+
+    /// Whether generator `v` is a symbolic radical that has been refined into a product of
+    /// others (it no longer occurs in normal forms).
+    pub fn is_retired(&self, v: Var) -> bool {
+        self.data.borrow().rewrites.contains_key(&v)
+    }
+
+    /// The polynomials known to be non-negative in this context besides the visible sums of
+    /// squares (the checker passes its order assumptions in force): a square root of a
+    /// product of such factors splits into the product of their roots.
+    pub fn set_nonneg(&self, polys: Vec<Poly>) {
+        self.data.borrow_mut().nonneg = polys;
+    }
+
+    /// Whether `p ≥ 0` is known: a number that is non-negative, a polynomial that is visibly
+    /// non-negative (every term a positive coefficient times even powers of real generators
+    /// and any powers of non-negative radicals, as a sum of squares `p_x² + … + p_w²`), or a
+    /// positive multiple of a polynomial passed to [`Ctx::set_nonneg`].
+    pub fn known_nonneg(&self, p: &Poly) -> bool {
+        if p.is_zero() {
+            return true;
+        }
+        if let Some(c) = p.as_constant() {
+            return c.signum() > 0;
+        }
+        if self.visibly_nonnegative(p) {
+            return true;
+        }
+        if self.is_numeric(p) {
+            return self.sign(p).is_ok_and(|s| s >= 0);
+        }
+        let monic = |q: &Poly| -> Option<Poly> {
+            let lc = q.leading()?.coeff.clone();
+            Some(q.scale(&lc.inv()?)).filter(|_| lc.signum() > 0)
+        };
+        let Some(pm) = monic(p) else {
+            return false;
+        };
+        let d = self.data.borrow();
+        d.nonneg.iter().any(|h| monic(h).is_some_and(|hm| hm == pm))
+    }
+
+    /// Whether every term of `p` is non-negative for every real value of its generators: a
+    /// positive coefficient times even powers of real generators and any powers of
+    /// non-negative radicals (no constant term needed, unlike [`Ctx::visibly_positive`]).
+    pub fn visibly_nonnegative(&self, p: &Poly) -> bool {
+        let d = self.data.borrow();
+        p.terms().all(|t| {
+            t.coeff.signum() > 0
+                && t.vars().iter().all(|(v, e)| {
+                    matches!(
+                        d.gens.get(*v as usize).map(|g| &g.kind),
+                        Some(GenKind::NumRadical | GenKind::SymRadical | GenKind::Cyclo { .. })
+                    ) || (e % 2 == 0
+                        && !matches!(
+                            d.gens.get(*v as usize).map(|g| &g.kind),
+                            Some(GenKind::Sign) | None
+                        ))
+                })
+        })
     }
 
     /// `a · b` in normal form.
@@ -788,20 +866,44 @@ impl Ctx {
     }
 }
 
-/// Whether some generator of `p` that has a relation occurs squared (otherwise `p` is already
-/// in normal form).
-fn needs_reduction(gens: &[Gen], p: &Poly) -> bool {
+/// Whether some generator of `p` that has a relation occurs squared, or a retired radical
+/// occurs at all (otherwise `p` is already in normal form).
+fn needs_reduction(d: &CtxData, p: &Poly) -> bool {
+    let gens = &d.gens;
     if p.len() <= 1 && p.as_constant().is_some() || !gens.iter().any(|g| g.rel.is_some()) {
         return false;
     }
     p.vars().into_iter().any(|v| {
-        gens.get(v as usize)
-            .is_some_and(|g| g.rel.is_some() && p.degree(v) >= rel_degree(g))
+        d.rewrites.contains_key(&v)
+            || gens
+                .get(v as usize)
+                .is_some_and(|g| g.rel.is_some() && p.degree(v) >= rel_degree(g))
     })
 }
 
-fn reduce_with(gens: &[Gen], p: Poly) -> XResult<Poly> {
+/// Replaces every retired radical of `p` by its value. Each value mentions only generators
+/// created after the one it replaces, so the substitution ends (after at most one round per
+/// retired generator, when a value itself mentions one retired later).
+fn substitute_retired(rewrites: &HashMap<Var, Poly>, p: Poly) -> XResult<Poly> {
     let mut cur = p;
+    for _ in 0..=rewrites.len() {
+        if !cur.vars().iter().any(|v| rewrites.contains_key(v)) {
+            return Ok(cur);
+        }
+        cur = cur.substitute(&|v| rewrites.get(&v).cloned())?;
+    }
+    Err(ExactError::Other(
+        "internal: the values of retired square roots do not end".into(),
+    ))
+}
+
+fn reduce_with(d: &CtxData, p: Poly) -> XResult<Poly> {
+    let gens = &d.gens;
+    let mut cur = if d.rewrites.is_empty() {
+        p
+    } else {
+        substitute_retired(&d.rewrites, p)?
+    };
     let Some(top) = cur.max_var() else {
         return Ok(cur);
     };

@@ -66,6 +66,7 @@ impl Ctx {
         d.gens
             .iter()
             .enumerate()
+            .filter(|(i, _)| !d.retired.contains(&(*i as Var)))
             .filter_map(|(i, g)| match (&g.kind, &g.rel) {
                 (GenKind::Sign | GenKind::Cyclo { .. }, _) => None,
                 (k, Some(r)) => Some((i as Var, r.clone(), *k == GenKind::NumRadical)),
@@ -297,13 +298,13 @@ impl Ctx {
             d.gens
                 .iter()
                 .enumerate()
-                .filter(|(_, g)| g.kind == GenKind::SymRadical)
+                .filter(|(i, g)| g.kind == GenKind::SymRadical && !d.retired.contains(&(*i as Var)))
                 .filter_map(|(i, g)| g.rel.clone().map(|r| (i as Var, r)))
                 .collect()
         };
         if existing.len() > 10 {
             return Err(ExactError::Other(
-                "too many symbolic square roots in one statement (at most 11)".into(),
+                "too many independent symbolic square roots in one statement (at most 11)".into(),
             ));
         }
         for mask in 1u32..(1 << existing.len()) {
@@ -398,10 +399,12 @@ impl Ctx {
     /// The square root of a symbolic value: `Ok((root, exact_sign))` where `exact_sign` is
     /// false when the root is only known up to sign.
     pub fn sqrt_symbolic(&self, x: &Poly) -> XResult<(Poly, bool)> {
-        // The same radicand gives the same non-negative radical every time it is written.
+        // The same radicand gives the same non-negative radical every time it is written (a
+        // retired one its value, a product of non-negative roots).
         let (a, y) = self.split_square_content(x)?;
-        if let Some(g) = self.data.borrow().radicals.get(&y) {
-            return Ok((Poly::var(*g).scale(&a), true));
+        let known = self.data.borrow().radicals.get(&y).copied();
+        if let Some(g) = known {
+            return Ok((self.reduce(&Poly::var(g))?.scale(&a), true));
         }
         if let Some(r) = self.sqrt_in_ring(x)? {
             if self.is_numeric(&r) {
@@ -413,10 +416,162 @@ impl Ctx {
             if let Some(sign) = self.monomial_sign(&r) {
                 return Ok((if sign < 0 { r.neg() } else { r }, true));
             }
+            // So has a root that is visibly non-negative up to sign: (y² + 1) √(x² + 1).
+            if self.visibly_nonnegative(&r) {
+                return Ok((r, true));
+            }
+            let n = r.neg();
+            if self.visibly_nonnegative(&n) {
+                return Ok((n, true));
+            }
             return Ok((r, false));
+        }
+        if let Some(r) = self.split_radical(&y)? {
+            return Ok((r.scale(&a), true));
         }
         let g = self.new_radical(y, false)?;
         Ok((Poly::var(g).scale(&a), true))
+    }
+
+    /// Norms multiply: `√(a b) = √a √b` where `a, b ≥ 0` are known ([`Ctx::known_nonneg`]:
+    /// sums of squares, the order assumptions in force). The radicand `y` (not a square in the
+    /// ring) is compared with the radicand `b` of each symbolic radical `β` in use:
+    ///
+    /// - `b | y`, `y = b y₁`: then `√y = β √y₁` when `b ≥ 0` and `y₁ ≥ 0` are known (`y₁` a
+    ///   number, a square whose root has a known sign, or a radicand adjoined in turn);
+    /// - `y | b`, `b = y b₁`: then `β` is retired: `√y` and `√b₁` are taken (with `β` left out
+    ///   of the independence test), and `β` is rewritten as their product `√y √b₁` in every
+    ///   normal form from then on. A radicand is thus refined against the ones in use into
+    ///   factors, and a root never has two names: `|p q|` then `|p|` gives `|p q| = |p| |q|`.
+    ///
+    /// **Integral domain.** The ring `R` before the step is a domain (by induction). Retiring
+    /// `β` replaces `R = R₀[β]/(β² - b)` by `R' = R₀[α, γ]/(α² - y, γ² - b₁)`, both new
+    /// generators adjoined through [`Ctx::new_radical`] (or found in `R₀`), so `R'` is a
+    /// domain by the independence test against every radicand still in use, exactly as for
+    /// any radical. The map `β ↦ α γ` sends the basis `1, β` over `R₀` to part of the basis
+    /// `1, α, γ, α γ` of `R'` (or, when one root lies in `R₀`, to `1` and a nonzero multiple
+    /// of one new generator); it respects `β² = b` and is injective, so `R` is a subring of
+    /// `R'`: every value computed before keeps its zero test, and normal forms stay unique
+    /// because `β` never occurs in one. The value `α γ` is the principal root `√b` itself
+    /// because `y, b₁ ≥ 0` are known. A radical whose radicand (or a sign's root) mentions `β`
+    /// is left alone: its relation would no longer be over earlier generators.
+    ///
+    /// Every division and product is charged against the work budget; a refinement that fails
+    /// (an independence error, a root of unknown sign) is undone and the radicand adjoined as
+    /// before.
+    fn split_radical(&self, y: &Poly) -> XResult<Option<Poly>> {
+        if self.point_mode {
+            return Ok(None);
+        }
+        let in_use: Vec<(Var, Poly)> = {
+            let d = self.data.borrow();
+            d.gens
+                .iter()
+                .enumerate()
+                .filter(|(i, g)| g.kind == GenKind::SymRadical && !d.retired.contains(&(*i as Var)))
+                .filter_map(|(i, g)| g.rel.clone().map(|r| (i as Var, r)))
+                .collect()
+        };
+        let yv = y.vars();
+        for (beta, b) in in_use {
+            if !b.vars().iter().any(|v| yv.contains(v)) {
+                continue;
+            }
+            self.charge(mul_cost(y, &b).saturating_mul(2))?;
+            if let Some(y1) = y.try_div_exact(&b)? {
+                if !self.known_nonneg(&b) {
+                    continue;
+                }
+                if let Some(r1) = self.nonneg_root(&y1)? {
+                    return Ok(Some(self.mul(&Poly::var(beta), &r1)?));
+                }
+                continue;
+            }
+            let Some(b1) = b.try_div_exact(y)? else {
+                continue;
+            };
+            if b1.as_constant().is_some()
+                || !self.known_nonneg(y)
+                || !(self.known_nonneg(&b1) || self.sqrt_in_ring(&b1)?.is_some())
+                || self.is_mentioned(beta)
+            {
+                continue;
+            }
+            if let Some(r) = self.retire(beta, y, &b1)? {
+                return Ok(Some(r));
+            }
+        }
+        Ok(None)
+    }
+
+    /// Retires the radical `β = √(y b₁)` for `√y √b₁` (see [`Ctx::split_radical`]), returning
+    /// `√y`; `None`, with the context as it was, when a root cannot be taken with a known sign.
+    fn retire(&self, beta: Var, y: &Poly, b1: &Poly) -> XResult<Option<Poly>> {
+        let saved = self.data.borrow().clone();
+        self.data.borrow_mut().retired.push(beta);
+        let roots = (|| -> XResult<Option<(Poly, Poly)>> {
+            let Some(ry) = self.nonneg_root(y)? else {
+                return Ok(None);
+            };
+            let Some(rb) = self.nonneg_root(b1)? else {
+                return Ok(None);
+            };
+            let value = self.mul(&ry, &rb)?;
+            Ok(Some((ry, value)))
+        })();
+        match roots {
+            Ok(Some((ry, value))) if !value.contains(beta) => {
+                self.data.borrow_mut().rewrites.insert(beta, value);
+                Ok(Some(ry))
+            }
+            _ => {
+                *self.data.borrow_mut() = saved;
+                Ok(None)
+            }
+        }
+    }
+
+    /// The non-negative square root of `p`, when `p ≥ 0` is known or `p` is a square whose
+    /// root has a known sign; `None` otherwise.
+    fn nonneg_root(&self, p: &Poly) -> XResult<Option<Poly>> {
+        if self.is_numeric(p) {
+            if self.sign(p)? < 0 {
+                return Ok(None);
+            }
+            return Ok(Some(self.sqrt_numeric(p)?));
+        }
+        if let Some(r) = self.sqrt_in_ring(p)? {
+            if self.known_nonneg(&r) {
+                return Ok(Some(r));
+            }
+            let n = r.neg();
+            if self.known_nonneg(&n) {
+                return Ok(Some(n));
+            }
+            return Ok(self
+                .monomial_sign(&r)
+                .map(|s| if s < 0 { r.neg() } else { r }));
+        }
+        if !self.known_nonneg(p) {
+            return Ok(None);
+        }
+        let (root, exact) = self.sqrt_symbolic(p)?;
+        Ok(exact.then_some(root))
+    }
+
+    /// Whether generator `v` occurs in another generator's relation or in the root of an
+    /// unknown sign (then it cannot be retired: those must stay over earlier generators). The
+    /// value of a radical retired before may mention it: values are substituted until none
+    /// is left.
+    fn is_mentioned(&self, v: Var) -> bool {
+        let d = self.data.borrow();
+        d.gens
+            .iter()
+            .enumerate()
+            .any(|(i, g)| i as Var != v && g.rel.as_ref().is_some_and(|r| r.contains(v)))
+            || d.sign_roots
+                .values()
+                .any(|(r, den)| r.contains(v) || den.as_ref().is_some_and(|x| x.contains(v)))
     }
 
     /// The sign of a one-term polynomial whose free symbols all have even exponents and whose
@@ -531,5 +686,79 @@ mod tests {
         assert_eq!(ctx.sign(&b).unwrap(), 1);
         // a b = √2
         assert_eq!(ctx.mul(&a, &b).unwrap(), r2);
+    }
+
+    /// The number of symbolic radicals still in use (not retired).
+    fn in_use(ctx: &Ctx) -> usize {
+        (0..ctx.len() as Var)
+            .filter(|v| {
+                ctx.gen(*v).is_some_and(|g| g.kind == GenKind::SymRadical) && !ctx.is_retired(*v)
+            })
+            .count()
+    }
+
+    #[test]
+    fn radicands_are_refined_into_a_coprime_base() {
+        let ctx = Ctx::new();
+        let x = Poly::var(ctx.free("x").unwrap());
+        let y = Poly::var(ctx.free("y").unwrap());
+        let a = x.mul(&x).unwrap().add(&Poly::one()); // x² + 1
+        let b = y.mul(&y).unwrap().add(&Poly::one()); // y² + 1
+        let ab = a.mul(&b).unwrap();
+        // The product first: one radical, √((x² + 1)(y² + 1)).
+        let (g, exact) = ctx.sqrt_symbolic(&ab).unwrap();
+        assert!(exact);
+        assert_eq!(in_use(&ctx), 1);
+        let gv = g.max_var().unwrap();
+        // Then a factor: the product's radical is retired for √(x² + 1) √(y² + 1).
+        let (ra, exact) = ctx.sqrt_symbolic(&a).unwrap();
+        assert!(exact);
+        assert!(ctx.is_retired(gv));
+        assert_eq!(in_use(&ctx), 2);
+        let (rb, _) = ctx.sqrt_symbolic(&b).unwrap();
+        let n = ctx.len();
+        // The other factor is the radical just adjoined, not a new one.
+        assert_eq!(ctx.sqrt_symbolic(&b).unwrap().0, rb);
+        assert_eq!(ctx.len(), n);
+        // The old generator reduces to the product, and the product's root is found again.
+        let prod = ctx.mul(&ra, &rb).unwrap();
+        assert_eq!(ctx.reduce(&g).unwrap(), prod);
+        assert_eq!(ctx.sqrt_symbolic(&ab).unwrap().0, prod);
+        assert!(!ctx.reduce(&g).unwrap().contains(gv));
+        // Squares are what they were.
+        assert_eq!(ctx.mul(&g, &g).unwrap(), ab);
+        assert_eq!(ctx.mul(&ra, &ra).unwrap(), a);
+        // A multiple by a square factor: √((x² + 1) (y² + 1)²) = (y² + 1) √(x² + 1).
+        let abb = ab.mul(&b).unwrap();
+        let (r, exact) = ctx.sqrt_symbolic(&abb).unwrap();
+        assert!(exact);
+        assert_eq!(r, ctx.mul(&ra, &b).unwrap());
+        assert_eq!(in_use(&ctx), 2);
+    }
+
+    #[test]
+    fn factors_of_unknown_sign_are_not_split() {
+        let ctx = Ctx::new();
+        let x = Poly::var(ctx.free("x").unwrap());
+        let y = Poly::var(ctx.free("y").unwrap());
+        let xy = x.mul(&y).unwrap();
+        let (g, _) = ctx.sqrt_symbolic(&xy).unwrap();
+        // √x is independent of √(x y) (x may be negative): adjoined beside it, nothing retired.
+        let (rx, _) = ctx.sqrt_symbolic(&x).unwrap();
+        assert!(!ctx.is_retired(g.max_var().unwrap()));
+        assert_ne!(rx.max_var(), g.max_var());
+        assert_eq!(in_use(&ctx), 2);
+        // √y = √(x y)/√x would be a zero divisor: an error, never a guess.
+        let e = ctx.sqrt_symbolic(&y).unwrap_err();
+        assert!(e.to_string().contains("determined by"), "{e}");
+        // Once x, y ≥ 0 are known (the order assumptions), the roots split.
+        let ctx = Ctx::new();
+        let x = Poly::var(ctx.free("x").unwrap());
+        let y = Poly::var(ctx.free("y").unwrap());
+        ctx.set_nonneg(vec![x.clone(), y.clone()]);
+        let (g, _) = ctx.sqrt_symbolic(&x.mul(&y).unwrap()).unwrap();
+        let (rx, _) = ctx.sqrt_symbolic(&x).unwrap();
+        let (ry, _) = ctx.sqrt_symbolic(&y).unwrap();
+        assert_eq!(ctx.reduce(&g).unwrap(), ctx.mul(&rx, &ry).unwrap());
     }
 }
