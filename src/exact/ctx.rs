@@ -696,6 +696,9 @@ impl Ctx {
     pub fn product(&self, a: &Poly, b: &Poly) -> XResult<Poly> {
         let cost = mul_cost(a, b);
         self.charge(cost)?;
+        if let Some(p) = self.field_product(a, b)? {
+            return Ok(p);
+        }
         if cost < CACHE_MIN_COST {
             return Ok(a.mul(b)?);
         }
@@ -713,6 +716,9 @@ impl Ctx {
         let cost = mul_cost(&a, &b);
         if cost < CACHE_MIN_COST || a.len() == 1 || b.len() == 1 {
             self.charge(cost)?;
+            if let Some(p) = self.field_product(&a, &b)? {
+                return Ok(p);
+            }
             return Ok(a.mul_owned(b)?);
         }
         self.product(&a, &b)

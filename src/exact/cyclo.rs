@@ -12,15 +12,19 @@
 //! for display, and the square roots of rationals that lie in the field.
 
 use super::coeff::Q;
+use super::ctx::{upoly_to_poly, Ctx, XResult};
+use super::poly::{Poly, Var, MAX_EXPONENT};
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_traits::{One, Signed, Zero};
 use std::cell::RefCell;
 use std::collections::HashMap;
 
-/// The largest degree `φ(N)/2` of a field that is used: products of two reduced values have
-/// degree `2·(D - 1)`, which must fit the polynomial exponent limit of 127.
-pub const MAX_DEGREE: u64 = 64;
+/// The largest degree `D = φ(N)/2` of a field that is used: a reduced value has degree
+/// `D - 1` in `c`, which must fit the polynomial exponent limit of 127. A product of two
+/// reduced values of degree `2·(D - 1)` above that limit is never formed as a polynomial: it is
+/// reduced modulo the minimal polynomial as it is multiplied ([`Ctx::field_product`]).
+pub const MAX_DEGREE: u64 = 128;
 
 /// A dense univariate polynomial over ℚ: `p[k]` is the coefficient of `c^k`.
 pub type UPoly = Vec<Q>;
@@ -263,6 +267,197 @@ pub fn chebyshev(k: u64, m: &[Q]) -> UPoly {
         t1 = t2;
     }
     t1
+}
+
+/// `c^k mod m` for `k = 0 … 2(D - 1)` (`D = deg m`), the powers a product of two reduced values
+/// can reach, as integer vectors over one common denominator.
+struct PowerTable {
+    rows: Vec<Vec<BigInt>>,
+    den: BigInt,
+}
+
+thread_local! {
+    static POWER_TABLES: RefCell<HashMap<u64, std::rc::Rc<PowerTable>>> = RefCell::new(HashMap::new());
+}
+
+/// The [`PowerTable`] of the field `n` with minimal polynomial `m`, remembered per `n`.
+fn power_table(n: u64, m: &[Q]) -> std::rc::Rc<PowerTable> {
+    if let Some(t) = POWER_TABLES.with(|c| c.borrow().get(&n).cloned()) {
+        return t;
+    }
+    let d = m.len().saturating_sub(1);
+    let mut rats: Vec<UPoly> = Vec::with_capacity(2 * d);
+    let mut cur: UPoly = urem(&[Q::ONE], m);
+    for _ in 0..(2 * d).max(1) {
+        rats.push(cur.clone());
+        let mut next = vec![Q::ZERO];
+        next.extend(cur.iter().cloned());
+        cur = urem(&next, m);
+    }
+    let mut den = BigInt::one();
+    for r in &rats {
+        for c in r {
+            den = Q::lcm_denoms(&den, &c.denom());
+        }
+    }
+    let rows = rats
+        .iter()
+        .map(|r| {
+            let mut row = vec![BigInt::zero(); d];
+            for (i, c) in r.iter().enumerate() {
+                if let Some(slot) = row.get_mut(i) {
+                    *slot = c.numer() * (&den / c.denom());
+                }
+            }
+            row
+        })
+        .collect();
+    let t = std::rc::Rc::new(PowerTable { rows, den });
+    POWER_TABLES.with(|c| {
+        c.borrow_mut().insert(n, t.clone());
+    });
+    t
+}
+
+/// `u` as integers over a common denominator.
+fn to_integers(u: &[Q]) -> (Vec<BigInt>, BigInt) {
+    let mut den = BigInt::one();
+    for c in u {
+        den = Q::lcm_denoms(&den, &c.denom());
+    }
+    let ints = u.iter().map(|c| c.numer() * (&den / c.denom())).collect();
+    (ints, den)
+}
+
+/// `a · b mod m` for reduced `a`, `b` of the field `n`: the convolution and the reduction by
+/// the power table in integers, one division per coefficient at the end (rational arithmetic
+/// throughout would spend its time in the gcds of every partial sum).
+fn field_mul(a: &[Q], b: &[Q], n: u64, m: &[Q]) -> UPoly {
+    if a.is_empty() || b.is_empty() {
+        return Vec::new();
+    }
+    let d = m.len().saturating_sub(1);
+    let (ia, da) = to_integers(a);
+    let (ib, db) = to_integers(b);
+    let mut conv = vec![BigInt::zero(); ia.len() + ib.len() - 1];
+    for (i, x) in ia.iter().enumerate() {
+        if x.is_zero() {
+            continue;
+        }
+        for (j, y) in ib.iter().enumerate() {
+            if !y.is_zero() {
+                conv[i + j] += x * y;
+            }
+        }
+    }
+    let table = power_table(n, m);
+    let mut out = vec![BigInt::zero(); d];
+    for (k, x) in conv.iter().enumerate() {
+        if x.is_zero() {
+            continue;
+        }
+        if k < d {
+            out[k] += x * &table.den;
+            continue;
+        }
+        let row = match table.rows.get(k) {
+            Some(r) => std::borrow::Cow::Borrowed(r),
+            None => {
+                // Beyond the table (operands not reduced): the remainder of c^k.
+                let mut xk = vec![Q::ZERO; k];
+                xk.push(Q::ONE);
+                let r = urem(&xk, m);
+                std::borrow::Cow::Owned(
+                    (0..d)
+                        .map(|i| {
+                            r.get(i)
+                                .map_or_else(BigInt::zero, |c| c.numer() * (&table.den / c.denom()))
+                        })
+                        .collect::<Vec<BigInt>>(),
+                )
+            }
+        };
+        for (o, t) in out.iter_mut().zip(row.iter()) {
+            if !t.is_zero() {
+                *o += x * t;
+            }
+        }
+    }
+    let den = da * db * &table.den;
+    trim(
+        out.into_iter()
+            .map(|x| Q::from_big(num_rational::BigRational::new(x, den.clone())))
+            .collect(),
+    )
+}
+
+impl Ctx {
+    /// `a · b` when both contain the cyclotomic generator `c` and their degrees in `c` add up
+    /// to more than the polynomial exponent limit, with every power `c^k` of the product
+    /// replaced by its remainder modulo the minimal polynomial as it is formed (so the result
+    /// has degree below `D` in `c`); `None` otherwise (the ordinary product is formed and
+    /// reduced afterwards). The result is equal to `a · b` modulo the field's relation, which is
+    /// all a product's callers rely on, since they reduce it.
+    pub(crate) fn field_product(&self, a: &Poly, b: &Poly) -> XResult<Option<Poly>> {
+        let Some((v, n, m)) = self.cyclo() else {
+            return Ok(None);
+        };
+        let (da, db) = (a.degree(v), b.degree(v));
+        if da + db <= MAX_EXPONENT {
+            return Ok(None);
+        }
+        let d = m.len().saturating_sub(1);
+        // A number of the field: dense arithmetic.
+        if let (Some(ua), Some(ub)) = (poly_to_upoly_only(a, v), poly_to_upoly_only(b, v)) {
+            self.charge((ua.len() * ub.len() + d * d) as u64)?;
+            return Ok(Some(upoly_to_poly(&field_mul(&ua, &ub, n, &m), v)?));
+        }
+        // Coefficients in the other generators: Σ_k (Σ_{i+j=k} a_i b_j) (c^k mod m).
+        let pa = a.split_var(v);
+        let pb = b.split_var(v);
+        let mut by_power: Vec<Poly> = vec![Poly::zero(); pa.len() + pb.len()];
+        for (i, x) in pa.iter().enumerate() {
+            if x.is_zero() {
+                continue;
+            }
+            for (j, y) in pb.iter().enumerate() {
+                if y.is_zero() {
+                    continue;
+                }
+                let xy = self.product(x, y)?;
+                if let Some(slot) = by_power.get_mut(i + j) {
+                    *slot = slot.try_add(&xy)?;
+                }
+            }
+        }
+        let mut acc = Poly::zero();
+        for (k, coeff) in by_power.into_iter().enumerate() {
+            if coeff.is_zero() {
+                continue;
+            }
+            let mut x = vec![Q::ZERO; k];
+            x.push(Q::ONE);
+            let rp = upoly_to_poly(&field_mul(&x, &[Q::ONE], n, &m), v)?;
+            acc = acc.try_add(&self.product(&coeff, &rp)?)?;
+        }
+        Ok(Some(acc))
+    }
+}
+
+/// `p` as a dense polynomial in `v`, if `v` is its only variable.
+fn poly_to_upoly_only(p: &Poly, v: Var) -> Option<UPoly> {
+    let mut out: UPoly = Vec::new();
+    for t in p.terms() {
+        if t.vars().iter().any(|(w, _)| *w != v) {
+            return None;
+        }
+        let e = t.exp(v) as usize;
+        if out.len() <= e {
+            out.resize(e + 1, Q::ZERO);
+        }
+        out[e] = out[e].add(t.coeff);
+    }
+    Some(trim(out))
 }
 
 /// `p` (power basis, degree < D) in the Chebyshev basis: `p = Σ b_k T_k(c)`.
@@ -593,6 +788,50 @@ mod tests {
             let c = (2.0 * std::f64::consts::PI / n as f64).cos();
             assert!(l <= c + 1e-15 && c <= h + 1e-15 && h - l < 1e-15, "n = {n}");
         }
+    }
+
+    #[test]
+    fn the_field_product_is_the_product_modulo_the_minimal_polynomial() {
+        // Degree 96 (half degrees): a product of reduced values reaches degree 190.
+        let n = 720;
+        let m = cos_min_poly(n);
+        assert_eq!(m.len() - 1, 96);
+        let mut seed: u64 = 7;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 33) as i64 % 19 - 9
+        };
+        for len in [1usize, 2, 50, 96] {
+            let a: UPoly = trim(
+                (0..len)
+                    .map(|_| Q::ratio(next(), 1 + next().abs()))
+                    .collect(),
+            );
+            let b: UPoly = trim((0..96).map(|_| Q::ratio(next(), 3)).collect());
+            assert_eq!(
+                field_mul(&a, &b, n, &m),
+                urem(&umul(&a, &b), &m),
+                "len {len}"
+            );
+        }
+        // In a context: cos(0.5°)·cos(0.5°) = (1 + cos 1°)/2, formed without degree 190.
+        let ctx = Ctx::new();
+        let v = ctx.adjoin_cyclo(n).unwrap();
+        let c95 = ctx.cyclo_cos(95).unwrap();
+        assert_eq!(c95.degree(v), 95);
+        let sq = ctx.mul(&c95, &c95).unwrap();
+        let want = Poly::one()
+            .add(&ctx.cyclo_cos(190).unwrap())
+            .scale(&Q::ratio(1, 2));
+        assert_eq!(sq, want);
+        // With a free symbol beside the field's generator.
+        let x = Poly::var(ctx.free("x").unwrap());
+        let xc = ctx.mul(&x, &c95).unwrap();
+        let p = ctx.mul(&xc, &xc).unwrap();
+        assert_eq!(p, ctx.mul(&ctx.mul(&x, &x).unwrap(), &want).unwrap());
+        assert!(p.degree(v) < 96);
     }
 
     #[test]

@@ -284,6 +284,26 @@ mod tests {
     }
 
     #[test]
+    fn half_degrees_are_exact_and_thirds_are_refused() {
+        // 0.5° is 1/720 of a turn: degree 96.
+        let ctx = Ctx::new();
+        let (c, s) = cos_sin_degrees(&ctx, &deg(1, 2)).unwrap();
+        check_unit(&ctx, &c, &s);
+        assert_eq!(ctx.to_f64(&c), 0.5f64.to_radians().cos());
+        assert_eq!(ctx.to_f64(&s), 0.5f64.to_radians().sin());
+        // 2 sin(0.5°) cos(0.5°) = sin(1°), in the same field.
+        let (_, s1) = cos_sin_degrees(&ctx, &deg(1, 1)).unwrap();
+        let d = ctx.mul(&c, &s).unwrap().scale(&Q::int(2)).sub(&s1);
+        assert!(ctx.reduce(&d).unwrap().is_zero());
+        // 1/3° is 1/1080 of a turn: degree 144, above the limit.
+        let ctx = Ctx::new();
+        assert!(matches!(
+            cos_sin_degrees(&ctx, &deg(1, 3)),
+            Err(ExactError::UnsupportedAngle(_))
+        ));
+    }
+
+    #[test]
     fn one_degree_is_exact_in_the_cyclotomic_field() {
         let ctx = Ctx::new();
         let (c, s) = cos_sin_degrees(&ctx, &deg(1, 1)).unwrap();
