@@ -109,7 +109,15 @@ impl ExactDomain {
         let r = q0.conj() * q1.clone();
         let w = r.w.clone();
         if !w.is_numeric() || !r.x.is_numeric() || !r.y.is_numeric() || !r.z.is_numeric() {
-            return Err(not_exact());
+            // Shoemake's slerp turns q0 by t Ω, Ω ∈ [0°, 180°] the angle with cos Ω = q0 · q1.
+            // For a symbolic relative angle φ (q0* q1 = (sin(φ/2) u, cos(φ/2))), t Ω is t φ/2
+            // only when φ/2 lies in [-180°, 180°]: which multiple of 360° to take depends on the
+            // range of the angle, which the exact domain does not choose silently.
+            return Err(format!(
+                "exact {fname} at t = {} between these ends needs the angle Ω ∈ [0°, 180°] of q0* q1 (cos Ω = q0 · q1 = {}), which is not an exact angle: where the ends are symbolic, t Ω depends on the range of their angles (for slerp(1, axis_angle(u, θ), t), on whether θ lies in [-360°, 360°]); use a dyadic t = k/2^m, which needs no angle, or numeric ends",
+                tq,
+                w.display()
+            ));
         }
         let wf = w.to_f64();
         if !wf.is_finite() {
