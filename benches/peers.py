@@ -19,7 +19,7 @@ time kept. The ratio column is quatlab time / peer time (below 1 means quatlab i
     python3 benches/peers.py                 # everything (SymPy expand only for W1 n <= 5)
     python3 benches/peers.py --quick         # W1 n <= 6, W2 n <= 8, shorter timeouts
     python3 benches/peers.py --timeout 300   # per-measurement timeout in seconds
-    python3 benches/peers.py --cyclo         # SymPy on the cyclotomic values of W6/W7
+    python3 benches/peers.py --cyclo         # SymPy on the cyclotomic values of W6–W9
 """
 
 import argparse
@@ -184,7 +184,7 @@ def fmt_r(q, p):
 
 
 def cyclo_peers():
-    """SymPy on the values of W6/W7: minimal_polynomial and nsimplify of the same identities."""
+    """SymPy on the values of W6–W9: minimal_polynomial and nsimplify of the same identities."""
     import sympy as sp
     x = sp.Symbol("x")
     d = sp.pi / 180
@@ -212,11 +212,39 @@ def cyclo_peers():
     ns = [sp.nsimplify(sp.N(e, 50), tolerance=1e-40) == 0 for e in w7]
     t1 = time.perf_counter()
     print(f"sympy nsimplify (50 digits, numeric only) on {len(w7)} W7 identities: {sum(ns)} zero, {t1 - t0:.3f} s")
+    limit = int(os.environ.get("CYCLO_TIMEOUT", "120"))
+
+    def timed(label, f):
+        # SymPy cannot be interrupted from outside a call: an alarm ends the ones that run long.
+        import signal
+
+        def stop(_sig, _frame):
+            raise TimeoutError
+
+        old = signal.signal(signal.SIGALRM, stop)
+        signal.alarm(limit)
+        t0 = time.perf_counter()
+        try:
+            v = f()
+            print(f"sympy {label} = {v}: {time.perf_counter() - t0:.3f} s")
+        except TimeoutError:
+            print(f"sympy {label}: not finished in {limit} s")
+        finally:
+            signal.alarm(0)
+            signal.signal(signal.SIGALRM, old)
+
     rz = sp.Matrix([[c(1), -s(1), 0], [s(1), c(1), 0], [0, 0, 1]])
-    t0 = time.perf_counter()
-    e = sp.minimal_polynomial((rz ** 360)[0, 0] - 1, x)
-    t1 = time.perf_counter()
-    print(f"sympy minimal_polynomial(R_z(1°)^360[0,0] - 1) = {e}: {t1 - t0:.3f} s")
+    # W8: R_z(1°)^360 = I (W6 writes it as (R_z(1°)^60)^6).
+    timed("minimal_polynomial(R_z(1°)^360[0,0] - 1)",
+          lambda: sp.minimal_polynomial((rz ** 360)[0, 0] - 1, x))
+    # W9: half degrees, degree 96.
+    timed("minimal_polynomial(cos(pi/360)) degree",
+          lambda: sp.degree(sp.minimal_polynomial(sp.cos(sp.pi / 360), x), x))
+    timed("minimal_polynomial(2 sin(0.5°) cos(0.5°) - sin(1°)) == x",
+          lambda: sp.minimal_polynomial(2 * s(sp.Rational(1, 2)) * c(sp.Rational(1, 2)) - s(1), x) == x)
+    timed("nsimplify (50 digits, numeric only) of 2 sin(0.5°) cos(0.5°) - sin(1°) == 0",
+          lambda: sp.nsimplify(sp.N(2 * s(sp.Rational(1, 2)) * c(sp.Rational(1, 2)) - s(1), 50),
+                               tolerance=1e-40) == 0)
 
 
 def main():
