@@ -712,6 +712,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                 // a few products; a symbolic blow-up (`(x + y)^1000`) ends at the degree or
                 // work limit inside the value.
                 let mut e = n.unsigned_abs();
+                let s_is_symbolic = s.to_f64().is_nan();
                 power_size(std::iter::once(s.to_f64()), 1, e, span)?;
                 let mut acc = D::S::one();
                 let mut sq = s;
@@ -719,6 +720,16 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                     crate::budget::check_time()
                         .map_err(|x| err(span, ErrorKind::Arithmetic, x.to_string()))
                 };
+                if e <= 64 && s_is_symbolic {
+                    // A symbolic base: one factor at a time, so that a blow-up is stopped by
+                    // the limits between products of growing size instead of inside one
+                    // product of two huge polynomials.
+                    for _ in 0..e {
+                        in_time()?;
+                        acc = acc * sq.clone();
+                    }
+                    e = 0;
+                }
                 while e > 0 {
                     if e & 1 == 1 {
                         in_time()?;
