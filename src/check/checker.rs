@@ -39,6 +39,10 @@ pub(super) struct Section {
     pub(super) order_src: Vec<super::order::OrderSrc>,
     /// The order assumptions as known non-negative values in the current statement's context.
     pub(super) order: Vec<crate::order::sos::Hyp>,
+    /// The angle ranges of this section (see `check/order.rs`).
+    pub(super) ranges: Vec<super::order::RangeSrc>,
+    /// `order` with the outcomes of the certificate searches made in the current statement.
+    pub(super) facts: Rc<crate::order::Facts>,
 }
 
 impl Section {
@@ -52,6 +56,8 @@ impl Section {
             units: Vec::new(),
             order_src: Vec::new(),
             order: Vec::new(),
+            ranges: Vec::new(),
+            facts: Rc::default(),
         }
     }
 }
@@ -211,6 +217,7 @@ impl<'a> Checker<'a> {
 
     pub(super) fn eval_exact(&mut self, e: &Expr) -> Result<Value<Ex>, EvalError> {
         let mut dom = ExactDomain::new(self.sec.ctx.clone(), self.dens.clone());
+        dom.order = Some(self.sec.facts.clone());
         let env = &self.env;
         with_ctx(&self.sec.ctx, || Evaluator::new(env, &mut dom).eval(e))
     }
@@ -254,6 +261,8 @@ impl<'a> Checker<'a> {
         for e in exprs {
             scan_angle_denominators(e, &self.env, &mut out);
         }
+        // The constant angles of the ranges in force, at the bases the statement uses.
+        self.range_constant_dens(&mut out);
         out.into_iter()
             .map(|(k, v)| (k, v.to_u32().unwrap_or(u32::MAX).max(1)))
             .collect()
@@ -355,6 +364,10 @@ impl<'a> Checker<'a> {
             StmtKind::Assume(Assume::NonZero { expr }) => exprs.push(expr),
             StmtKind::Assume(Assume::Order { expr, .. }) => exprs.push(expr),
             StmtKind::Assume(Assume::Unit { arg }) => exprs.push(arg),
+            StmtKind::Assume(Assume::Range { lo, hi, .. }) => {
+                exprs.push(&lo.value);
+                exprs.push(&hi.value);
+            }
             StmtKind::Show(e) => exprs.push(e),
             StmtKind::Claim(c) => {
                 exprs.push(&c.first);
@@ -654,6 +667,9 @@ impl<'a> Checker<'a> {
                 }
             }
             Assume::Order { expr, strict } => self.assume_order(st, expr, *strict),
+            Assume::Range { angle, lo, hi } => {
+                self.assume_range(st, angle, Some(lo), Some(hi));
+            }
             Assume::NonZero { expr } => match self.eval_exact(expr) {
                 Ok(Value::Scalar(x)) => match x.num() {
                     Some(n) if n.is_zero() => {

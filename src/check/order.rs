@@ -8,12 +8,21 @@ use super::trace::*;
 use crate::exact::ex::{with_ctx, Ex};
 use crate::exact::point::Point;
 use crate::exact::poly::{Poly, Var};
-use crate::lang::ast::{Expr, Rel, Stmt};
-use crate::lang::eval::{kind_name, ErrorKind, EvalError, Value};
+use crate::lang::ast::{BinOp, Bound, DeclKind, Expr, ExprKind, Ident, Rel, Stmt};
+use crate::lang::domain::ExactDomain;
+use crate::lang::eval::{
+    angle_coefficients, kind_name, AngleVal, Domain, ErrorKind, EvalError, Value, PI_KEY,
+};
 use crate::order::sos::{certify, Hyp, Search};
+use num_bigint::BigInt;
+use num_rational::BigRational;
+use num_traits::{One, Signed, ToPrimitive, Zero};
+use std::collections::HashMap;
 
 /// The largest half degree of the monomial bases a certificate search tries.
 pub(super) const MAX_CERT_DEGREE: u32 = 3;
+/// How many points of the assumption set are kept to refute certificate searches quickly.
+const SAMPLE_POINTS: u64 = 6;
 
 /// An order assumption: `expr > 0` (`strict`) or `expr ≥ 0`, its line and its source text.
 #[derive(Clone, Debug)]
@@ -24,7 +33,378 @@ pub(super) struct OrderSrc {
     pub(super) text: String,
 }
 
+/// An angle range `lo ≤ θ ≤ hi` in force, its bounds as multiples of π (`hi - lo ≤ 2`).
+#[derive(Clone, Debug)]
+pub(super) struct RangeSrc {
+    pub(super) angle: String,
+    pub(super) lo: BigRational,
+    pub(super) lo_strict: bool,
+    pub(super) hi: BigRational,
+    pub(super) hi_strict: bool,
+}
+
+/// One sign condition of a range at a base `θ/d`: `sin(angle) ≥ 0`, or, for an arc wider than
+/// a half turn, `cos(angle) - cos(minus_cos π) ≥ 0`.
+struct RangeCond {
+    angle: AngleVal,
+    minus_cos: Option<BigRational>,
+    strict: bool,
+    label: String,
+}
+
+/// A multiple of π in degrees, as text (`45°`, `22.5°`, `100/3°`).
+fn degrees_text(r: &BigRational) -> String {
+    let d = r * BigRational::from_integer(BigInt::from(180));
+    if d.is_integer() {
+        return format!("{}°", d.numer());
+    }
+    // A terminating decimal with at most four digits after the point.
+    for k in 1..=4u32 {
+        let s = &d * BigRational::from_integer(BigInt::from(10u32.pow(k)));
+        if s.is_integer() {
+            let n = s.numer().abs();
+            let p = 10u64.pow(k);
+            let (i, f) = (&n / BigInt::from(p), &n % BigInt::from(p));
+            let sign = if d.is_negative() { "-" } else { "" };
+            return format!("{sign}{i}.{:0w$}°", f, w = k as usize);
+        }
+    }
+    format!("{}/{}°", d.numer(), d.denom())
+}
+
+impl RangeSrc {
+    /// The sign conditions on the base `φ = θ/d`: the range fixes `θ` within `[lo, hi]`
+    /// modulo `360° · d` (the period of the statement's functions of `θ`), that is
+    /// `φ ∈ [lo/d, hi/d]` modulo 360°. An arc of at most a half turn is the intersection of
+    /// two half circles, `sin(φ - lo/d) ≥ 0` and `sin(hi/d - φ) ≥ 0`; a wider one (only at
+    /// `d = 1`) is `cos(φ - m) ≥ cos(w/2)` about its midpoint `m`, `w` its width.
+    fn conditions(&self, d: u32) -> Vec<RangeCond> {
+        let dd = BigRational::from_integer(BigInt::from(d));
+        let a = &self.lo / &dd;
+        let b = &self.hi / &dd;
+        let w = &b - &a;
+        let coef = BigRational::one() / &dd;
+        let base = if d == 1 {
+            self.angle.clone()
+        } else {
+            format!("{}/{d}", self.angle)
+        };
+        let term = |k: BigRational| -> std::collections::BTreeMap<String, BigRational> {
+            [(self.angle.clone(), k)].into_iter().collect()
+        };
+        let half = BigRational::new(1.into(), 2.into());
+        if w <= BigRational::one() {
+            let lo_label = if a.is_zero() {
+                format!("sin({base})")
+            } else if a == -half.clone() {
+                format!("cos({base})")
+            } else if a.is_negative() {
+                format!("sin({base} + {})", degrees_text(&-a.clone()))
+            } else {
+                format!("sin({base} - {})", degrees_text(&a))
+            };
+            let hi_label = if b == half {
+                format!("cos({base})")
+            } else if b.is_zero() {
+                format!("-sin({base})")
+            } else {
+                format!("sin({} - {base})", degrees_text(&b))
+            };
+            vec![
+                RangeCond {
+                    angle: AngleVal {
+                        terms: term(coef.clone()),
+                        pi: -a.clone(),
+                    },
+                    minus_cos: None,
+                    strict: self.lo_strict,
+                    label: lo_label,
+                },
+                RangeCond {
+                    angle: AngleVal {
+                        terms: term(-coef),
+                        pi: b,
+                    },
+                    minus_cos: None,
+                    strict: self.hi_strict,
+                    label: hi_label,
+                },
+            ]
+        } else {
+            let m = (&a + &self.hi / &dd) * &half;
+            let hw = &w * &half;
+            let centre = if m.is_zero() {
+                base.clone()
+            } else if m.is_negative() {
+                format!("{base} + {}", degrees_text(&-m.clone()))
+            } else {
+                format!("{base} - {}", degrees_text(&m))
+            };
+            vec![RangeCond {
+                angle: AngleVal {
+                    terms: term(coef),
+                    pi: -m,
+                },
+                label: format!("cos({centre}) - cos({})", degrees_text(&hw)),
+                minus_cos: Some(hw),
+                strict: self.lo_strict && self.hi_strict,
+            }]
+        }
+    }
+
+    /// The constant angles (multiples of π) that [`RangeSrc::conditions`] uses at base `θ/d`.
+    fn constants(&self, d: u32) -> Vec<BigRational> {
+        self.conditions(d)
+            .into_iter()
+            .flat_map(|c| std::iter::once(c.angle.pi).chain(c.minus_cos))
+            .collect()
+    }
+}
+
+/// `p` times a positive numeric radical `r` that every term of `p` has to the first power
+/// (`(√2/2)(cos φ - sin φ)` becomes `cos φ - sin φ`): the same sign, and a certificate no
+/// longer needs the radical as a coefficient.
+fn without_common_radical(ctx: &crate::exact::ctx::Ctx, p: Poly) -> Poly {
+    for v in p.vars() {
+        let radical = ctx
+            .gen(v)
+            .is_some_and(|g| g.kind == crate::exact::ctx::GenKind::NumRadical);
+        if radical && p.terms().all(|t| t.exp(v) == 1) {
+            if let Ok(q) = ctx.mul(&p, &Poly::var(v)) {
+                return q;
+            }
+        }
+    }
+    p
+}
+
+/// Whether `e` is a literal zero (`0`, `-0`, `0°`).
+fn is_zero_literal(e: &Expr) -> bool {
+    match &e.kind {
+        ExprKind::Number(q) => q.is_zero(),
+        ExprKind::Neg(x) | ExprKind::Degrees(x) => is_zero_literal(x),
+        _ => false,
+    }
+}
+
 impl Checker<'_> {
+    /// The denominators of the constant angles of the ranges in force, at the bases in `out`
+    /// (the statement's), joined into the statement's π key so that the cyclotomic field
+    /// holding them is prepared.
+    pub(super) fn range_constant_dens(&self, out: &mut HashMap<String, BigInt>) {
+        for r in &self.sec.ranges {
+            let Some(d) = out.get(&r.angle).and_then(|d| d.to_u32()) else {
+                continue;
+            };
+            if d == 0 || d > 64 {
+                continue;
+            }
+            for k in r.constants(d) {
+                if k.is_zero() {
+                    continue;
+                }
+                let e = out.entry(PI_KEY.to_string()).or_insert_with(BigInt::one);
+                *e = num_integer::Integer::lcm(&*e, k.denom());
+            }
+        }
+    }
+
+    /// `assume θ > 0`, `assume θ ≥ a` or `assume θ ≤ b` for a declared angle `θ` and a
+    /// constant `a`: the one-sided ranges, as `(angle, lower, upper)`.
+    fn one_sided_range(
+        &self,
+        expr: &Expr,
+        strict: bool,
+    ) -> Option<(Ident, Option<Bound>, Option<Bound>)> {
+        let angle = |e: &Expr| match &e.kind {
+            ExprKind::Name(n) if self.env.decls.get(n) == Some(&DeclKind::Angle) => Some(Ident {
+                name: n.clone(),
+                span: e.span,
+            }),
+            _ => None,
+        };
+        let constant = |e: &Expr| {
+            let mut names = Vec::new();
+            crate::lang::eval::collect_names(e, &mut names);
+            names.is_empty()
+        };
+        let bound = |e: &Expr| Bound {
+            value: e.clone(),
+            strict,
+        };
+        if let Some(a) = angle(expr) {
+            let zero = Expr::new(ExprKind::Number(BigRational::zero()), expr.span);
+            return Some((a, Some(bound(&zero)), None));
+        }
+        let ExprKind::Binary {
+            op: BinOp::Sub,
+            lhs,
+            rhs,
+        } = &expr.kind
+        else {
+            return None;
+        };
+        if let Some(a) = angle(lhs).filter(|_| constant(rhs)) {
+            return Some((a, Some(bound(rhs)), None));
+        }
+        if let Some(a) = angle(rhs).filter(|_| constant(lhs)) {
+            return Some((a, None, Some(bound(lhs))));
+        }
+        None
+    }
+
+    /// A bound of a range as a multiple of π.
+    fn range_bound(&self, b: &Expr) -> Result<BigRational, EvalError> {
+        let err = |m: String| EvalError {
+            span: b.span,
+            message: m,
+            kind: ErrorKind::Type,
+        };
+        let not_exact = || {
+            err("a bound of a range is an exact angle: degrees (`30°`) or a rational multiple of π (`π/6`)".into())
+        };
+        let m = angle_coefficients(b, &self.env, 0).ok_or_else(not_exact)?;
+        if let Some(n) = m.keys().find(|k| k.as_str() != PI_KEY) {
+            return Err(err(format!(
+                "a bound of a range is a constant angle, not one that depends on the angle {n}"
+            )));
+        }
+        match m.get(PI_KEY) {
+            Some(k) => Ok(k.clone()),
+            None if is_zero_literal(b) => Ok(BigRational::zero()),
+            None => Err(not_exact()),
+        }
+    }
+
+    /// `assume a ≤ θ ≤ b` (either bound strict, or only one of them): recorded for the
+    /// section; each statement turns it into sign conditions on its base of `θ`.
+    pub(super) fn assume_range(
+        &mut self,
+        st: &Stmt,
+        angle: &Ident,
+        lo: Option<&Bound>,
+        hi: Option<&Bound>,
+    ) {
+        let span = match (lo, hi) {
+            (Some(l), Some(h)) => l.value.span.to(h.value.span),
+            (Some(b), None) | (None, Some(b)) => angle.span.to(b.value.span),
+            (None, None) => angle.span,
+        };
+        let fail = |this: &mut Self, span, message: String| {
+            let e = EvalError {
+                span,
+                message,
+                kind: ErrorKind::Type,
+            };
+            this.error_item(st.line, "assume", &e, this.text(st.span));
+            this.fail_name(&angle.name, st.line, "assume", true);
+        };
+        match self.env.decls.get(&angle.name) {
+            Some(DeclKind::Angle) => {}
+            Some(k) => {
+                let msg = format!(
+                    "a range is for a declared angle, but {} is declared as a {}; for a real number write two order assumptions (`assume {} ≥ …`)",
+                    angle.name,
+                    k.keyword(),
+                    angle.name
+                );
+                return fail(self, angle.span, msg);
+            }
+            None => {
+                let msg = format!(
+                    "{} is not declared; a range is for a declared angle (`angle {}`)",
+                    angle.name, angle.name
+                );
+                return fail(self, angle.span, msg);
+            }
+        }
+        let value =
+            |this: &Self, b: Option<&Bound>| -> Result<Option<(BigRational, bool)>, EvalError> {
+                b.map(|b| this.range_bound(&b.value).map(|v| (v, b.strict)))
+                    .transpose()
+            };
+        let (lo, hi) = match (value(self, lo), value(self, hi)) {
+            (Ok(l), Ok(h)) => (l, h),
+            (Err(e), _) | (_, Err(e)) => return fail(self, e.span, e.message),
+        };
+        let turn = BigRational::from_integer(BigInt::from(2));
+        // One bound alone is the window of a full turn that it opens or closes.
+        let ((lo, lo_strict), (hi, hi_strict)) = match (lo, hi) {
+            (Some(l), Some(h)) => (l, h),
+            (Some(l), None) => {
+                let h = &l.0 + &turn;
+                (l, (h, false))
+            }
+            (None, Some(h)) => {
+                let l = &h.0 - &turn;
+                ((l, false), h)
+            }
+            (None, None) => return,
+        };
+        if lo > hi || (lo == hi && (lo_strict || hi_strict)) {
+            let msg = format!(
+                "this range is empty: the lower bound {} is {} the upper bound {}",
+                degrees_text(&lo),
+                if lo == hi { "equal to" } else { "above" },
+                degrees_text(&hi)
+            );
+            return fail(self, span, msg);
+        }
+        if &hi - &lo > turn {
+            let msg = format!(
+                "this range is {} wide; an angle is determined by its cosine and sine only up to a full turn, so a range is at most 360° wide",
+                degrees_text(&(&hi - &lo))
+            );
+            return fail(self, span, msg);
+        }
+        self.sec.ranges.push(RangeSrc {
+            angle: angle.name.clone(),
+            lo,
+            lo_strict,
+            hi,
+            hi_strict,
+        });
+        self.refresh_order();
+    }
+
+    /// The sign conditions of the ranges in force at the statement's bases.
+    fn range_hyps(&self) -> Vec<Hyp> {
+        let ctx = self.sec.ctx.clone();
+        let mut out = Vec::new();
+        for r in &self.sec.ranges {
+            let Some(&d) = self.dens.get(&r.angle) else {
+                continue;
+            };
+            for c in r.conditions(d) {
+                let mut dom = ExactDomain::new(ctx.clone(), self.dens.clone());
+                let value = with_ctx(&ctx, || -> Option<Ex> {
+                    let (cos, sin) = dom.trig(&c.angle).ok()?;
+                    Some(match &c.minus_cos {
+                        None => sin,
+                        Some(k) => {
+                            let (ck, _) = dom
+                                .trig(&AngleVal {
+                                    terms: Default::default(),
+                                    pi: k.clone(),
+                                })
+                                .ok()?;
+                            cos - ck
+                        }
+                    })
+                });
+                if let Some(p) = value.and_then(|v| crate::order::sign_poly(&ctx, &v)) {
+                    let p = without_common_radical(&ctx, p);
+                    out.push(Hyp {
+                        poly: p,
+                        strict: c.strict,
+                        label: c.label,
+                    });
+                }
+            }
+        }
+        out
+    }
+
     /// `num · den` of a scalar: it has the sign of the value wherever the value is defined.
     fn sign_poly_of(&mut self, e: &Expr) -> Result<Poly, EvalError> {
         let v = self.eval_exact(e)?;
@@ -64,6 +444,9 @@ impl Checker<'_> {
 
     /// `assume A > B` and the like: recorded for the section, evaluated for each statement.
     pub(super) fn assume_order(&mut self, st: &Stmt, expr: &Expr, strict: bool) {
+        if let Some((angle, lo, hi)) = self.one_sided_range(expr, strict) {
+            return self.assume_range(st, &angle, lo.as_ref(), hi.as_ref());
+        }
         match self.sign_poly_of(expr) {
             Ok(p) => {
                 if let Some(c) = p.as_constant() {
@@ -104,8 +487,11 @@ impl Checker<'_> {
 
     /// Evaluates the order assumptions in force in the current statement's context.
     pub(super) fn refresh_order(&mut self) {
+        // Evaluated without the previous statement's values (another context's generators).
+        self.sec.order = Vec::new();
+        self.sec.facts = std::rc::Rc::default();
         let src = self.sec.order_src.clone();
-        let mut out = Vec::new();
+        let mut out = self.range_hyps();
         for o in src {
             if let Ok(p) = self.sign_poly_of(&o.expr) {
                 let label = o.text.trim_start_matches("assume").trim().to_string();
@@ -116,7 +502,19 @@ impl Checker<'_> {
                 });
             }
         }
-        self.sec.order = out;
+        self.sec.order = out.clone();
+        // A few points of the assumption set, for the searches' quick refutations.
+        let mut points = Vec::new();
+        if !out.is_empty() {
+            let nonzero: Vec<Poly> = self.sec.nonzero.iter().map(|(_, p)| p.clone()).collect();
+            for k in 0..SAMPLE_POINTS {
+                match self.good_point(&[], &nonzero, 1000 * k, &|_| true) {
+                    Some(pt) => points.push(pt),
+                    None => break,
+                }
+            }
+        }
+        self.sec.facts = crate::order::Facts::new(out, points);
     }
 
     /// Whether the order assumptions in force hold at a point (strict ones strictly).
@@ -140,7 +538,8 @@ impl Checker<'_> {
         rel: Rel,
         line: usize,
     ) -> Option<StepTrace> {
-        if self.sec.order.is_empty() {
+        // A point that satisfies every assumption shows that they hold together.
+        if self.sec.order.is_empty() || !self.sec.facts.points.is_empty() {
             return None;
         }
         let ctx = self.sec.ctx.clone();
@@ -315,7 +714,7 @@ impl Checker<'_> {
             return Vec::new();
         }
         let ctx = self.sec.ctx.clone();
-        let hyps = self.sec.order.clone();
+        let facts = self.sec.facts.clone();
         let mut out = Vec::new();
         for &v in signs {
             let Some((r, d)) = ctx.sign_root(v) else {
@@ -331,12 +730,7 @@ impl Checker<'_> {
             if !ctx.signs_in(&p).is_empty() {
                 continue;
             }
-            let proves = |q: &Poly| {
-                matches!(
-                    with_ctx(&ctx, || certify(&ctx, q, &hyps, false, MAX_CERT_DEGREE)),
-                    Ok(Search::Proved(_))
-                )
-            };
+            let proves = |q: &Poly| facts.proves_poly(&ctx, q, false, MAX_CERT_DEGREE);
             if proves(&p) {
                 out.push((v, 1));
             } else if proves(&p.neg()) {

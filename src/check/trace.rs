@@ -301,7 +301,7 @@ pub enum AssumeKind {
     Subst,
     /// `e ≠ 0`.
     NonZero,
-    /// `A ≥ B`, `A > B`, `A ≤ B`, `A < B`.
+    /// `A ≥ B`, `A > B`, `A ≤ B`, `A < B`, and angle ranges `a ≤ θ ≤ b`.
     Order,
 }
 
@@ -325,7 +325,7 @@ impl Context {
                     Assume::Unit { .. } => AssumeKind::Unit,
                     Assume::Subst(_) => AssumeKind::Subst,
                     Assume::NonZero { .. } => AssumeKind::NonZero,
-                    Assume::Order { .. } => AssumeKind::Order,
+                    Assume::Order { .. } | Assume::Range { .. } => AssumeKind::Order,
                 };
                 let whole = text(st.span);
                 let condition = whole.strip_prefix("assume").unwrap_or(whole).trim();

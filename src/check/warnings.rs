@@ -149,6 +149,7 @@ fn assumed_names(a: &Assume) -> Vec<String> {
         Assume::Unit { arg } => collect_names(arg, &mut names),
         Assume::NonZero { expr } => collect_names(expr, &mut names),
         Assume::Order { expr, .. } => collect_names(expr, &mut names),
+        Assume::Range { angle, .. } => names.push(angle.name.clone()),
     }
     names
 }

@@ -162,12 +162,33 @@ pub enum Assume {
         /// Whether the relation is strict.
         strict: bool,
     },
+    /// `assume a ≤ θ ≤ b` (each bound `<` or `≤`, also written `b ≥ θ ≥ a`): a range for a
+    /// declared angle, its bounds exact angles. The one-sided forms `assume θ ≥ a` and
+    /// `assume θ ≤ b` are parsed as [`Assume::Order`] and read as ranges by the checker when
+    /// `θ` is a declared angle.
+    Range {
+        /// The angle.
+        angle: Ident,
+        /// The lower bound.
+        lo: Bound,
+        /// The upper bound.
+        hi: Bound,
+    },
     /// `assume EXPR ≠ 0`: a side condition that allows division by `expr`. `assume a ≠ b` is
     /// stored as `expr = a - b` (a synthesised subtraction spanning the whole condition).
     NonZero {
         /// The expression that is not zero.
         expr: Expr,
     },
+}
+
+/// One bound of an angle range.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bound {
+    /// The bound, an exact angle (`0°`, `-π/2`).
+    pub value: Expr,
+    /// Whether the bound is excluded (`<`).
+    pub strict: bool,
 }
 
 /// A substitution `TARGET = EXPR`, in `assume` and in `with` lines.

@@ -7,6 +7,7 @@ use crate::exact::ex::Ex;
 use crate::exact::point::Point;
 use crate::exact::trig;
 use crate::geom::{self, GeomError, Mat, Quat};
+use crate::order::Facts;
 use crate::scalar::Scalar;
 use num_bigint::BigInt;
 use num_rational::BigRational;
@@ -20,12 +21,54 @@ pub struct ExactDomain {
     pub ctx: Rc<Ctx>,
     /// The base denominator of each angle: `cos(θ/d)` and `sin(θ/d)` are its generators.
     pub dens: HashMap<String, u32>,
+    /// The order assumptions in force, as known non-negative values of `ctx`: they decide the
+    /// end of `slerp_shortest` and the branch of the robust extraction on symbolic values.
+    pub order: Option<Rc<Facts>>,
 }
 
 impl ExactDomain {
     /// A domain over `ctx`.
     pub fn new(ctx: Rc<Ctx>, dens: HashMap<String, u32>) -> Self {
-        ExactDomain { ctx, dens }
+        ExactDomain {
+            ctx,
+            dens,
+            order: None,
+        }
+    }
+
+    /// Whether the order assumptions prove `x ≥ 0` (`x > 0` when `strict`).
+    fn order_proves(&self, x: &Ex, strict: bool) -> bool {
+        self.order.as_ref().is_some_and(|f| {
+            !f.hyps.is_empty() && f.proves(&self.ctx, x, strict, crate::order::BRANCH_DEGREE)
+        })
+    }
+
+    /// The end `slerp_shortest` interpolates to when the order assumptions decide the sign of
+    /// `q0 · q1`: `q1` where `q0 · q1 ≥ 0`, `-q1` where `q0 · q1 < 0`.
+    fn shortest_end_by_order(&self, q0: &Quat<Ex>, q1: &Quat<Ex>) -> Option<Quat<Ex>> {
+        let dot = q0.dot(q1);
+        if self.order_proves(&dot, false) {
+            Some(q1.clone())
+        } else if self.order_proves(&-dot, true) {
+            Some(-q1.clone())
+        } else {
+            None
+        }
+    }
+
+    /// Whether the order assumptions show that the robust extraction never takes branch `k`:
+    /// another selector is provably larger, or provably at least as large and earlier in
+    /// `W, X, Y, Z` (the order that breaks ties).
+    fn branch_excluded(&self, branches: &[geom::Branch<Ex>], k: usize) -> bool {
+        let Some(bk) = branches.get(k) else {
+            return false;
+        };
+        branches.iter().enumerate().any(|(j, bj)| {
+            j != k && {
+                let d = bj.selector.clone() - bk.selector.clone();
+                (j < k && self.order_proves(&d, false)) || self.order_proves(&d, true)
+            }
+        })
     }
 }
 
@@ -345,6 +388,13 @@ impl Domain for ExactDomain {
     ) -> Result<Quat<Ex>, String> {
         use crate::exact::ex::ZeroDecision;
         let fname = if shortest { "slerp_shortest" } else { "slerp" };
+        // Between symbolic ends the order assumptions may decide the sign of q0 · q1, and so
+        // the end: slerp_shortest is then slerp to that end.
+        if shortest && q0.dot(q1).compare(&Ex::zero()).is_none() {
+            if let Some(end) = self.shortest_end_by_order(q0, q1) {
+                return self.slerp(q0, &end, t, false);
+            }
+        }
         for (name, q) in [("first", q0), ("second", q1)] {
             let n2 = q.norm2();
             if !matches!(
@@ -367,7 +417,7 @@ impl Domain for ExactDomain {
         if shortest {
             if q0.dot(q1).compare(&Ex::zero()).is_none() {
                 return Err(format!(
-                    "the sign of q0 · q1 = {} is not decided, so slerp_shortest cannot choose between q1 and -q1 (use slerp for the arc from q0 to q1 itself)",
+                    "the sign of q0 · q1 = {} is not decided, so slerp_shortest cannot choose between q1 and -q1 (state it as an order assumption, `assume q0 · q1 ≥ 0` or `< 0`, or use slerp for the arc from q0 to q1 itself)",
                     q0.dot(q1).display()
                 ));
             }
@@ -414,17 +464,35 @@ impl Domain for ExactDomain {
             Err(GeomError::BranchUndecided) => {
                 let branches = geom::robust_branches(m)?;
                 // A branch whose selector 4 q_c² is identically zero is never the largest (the
-                // four selectors add up to 4), so it is not part of the case split.
+                // four selectors add up to 4), so it is not part of the case split; nor is one
+                // that the order assumptions show is never taken.
                 let live = |b: &geom::Branch<Ex>| {
                     !matches!(
                         b.selector.zero_decision(),
                         Ok(crate::exact::ex::ZeroDecision::Zero)
                     )
                 };
-                Ok(Value::Branches(
-                    branches
+                let mut left: Vec<geom::Branch<Ex>> = branches.into_iter().filter(live).collect();
+                let taken: Vec<bool> = (0..left.len())
+                    .map(|k| !self.branch_excluded(&left, k))
+                    .collect();
+                // Assumptions that exclude every branch contradict each other; that is
+                // reported where it is detected, and the case split stays.
+                if taken.iter().any(|t| *t) {
+                    left = left
                         .into_iter()
-                        .filter(live)
+                        .zip(taken)
+                        .filter(|(_, t)| *t)
+                        .map(|(b, _)| b)
+                        .collect();
+                }
+                if left.len() == 1 {
+                    if let Some(b) = left.pop() {
+                        return Ok(Value::Quat(b.q));
+                    }
+                }
+                Ok(Value::Branches(
+                    left.into_iter()
                         .map(|b| {
                             (
                                 format!(

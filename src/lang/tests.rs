@@ -341,6 +341,14 @@ fn statements() {
             StmtKind::Assume(Assume::Order { expr, strict }) => {
                 format!("order {expr} {}", if *strict { ">" } else { "≥" })
             }
+            StmtKind::Assume(Assume::Range { angle, lo, hi }) => format!(
+                "range {} {} {} {} {}",
+                lo.value,
+                if lo.strict { "<" } else { "≤" },
+                angle.name,
+                if hi.strict { "<" } else { "≤" },
+                hi.value
+            ),
             StmtKind::Claim(_) => "claim".to_string(),
             StmtKind::Show(e) => format!("show {e}"),
         })

@@ -7,3 +7,90 @@
 pub mod linalg;
 pub mod sdp;
 pub mod sos;
+
+use crate::exact::ctx::Ctx;
+use crate::exact::ex::{with_ctx, Ex};
+use crate::exact::point::Point;
+use crate::exact::poly::Poly;
+use sos::{certify, Hyp, Search};
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::rc::Rc;
+
+/// The largest half degree of the monomial bases tried when an order assumption decides a
+/// branch of the evaluator (`slerp_shortest`, the robust extraction).
+pub const BRANCH_DEGREE: u32 = 2;
+
+/// `num · den` of an exact scalar: a polynomial with the sign of the value wherever it is
+/// defined; `None` for an error value or one whose sign depends on an unknown sign `σ`.
+pub fn sign_poly(ctx: &Ctx, x: &Ex) -> Option<Poly> {
+    if x.err().is_some() {
+        return None;
+    }
+    let p = ctx.mul(x.num()?, x.den()?).ok()?;
+    ctx.signs_in(&p).is_empty().then_some(p)
+}
+
+/// The order assumptions in force in one statement's context, as known non-negative values,
+/// with the outcomes of the searches made so far: a statement evaluates its sides several
+/// times (the decision, its sample points, the hints), and each search is made once.
+#[derive(Debug, Default)]
+pub struct Facts {
+    /// The known non-negative values.
+    pub hyps: Vec<Hyp>,
+    /// Points of the assumption set: a value negative at one of them has no certificate, and
+    /// no search is made for it.
+    pub points: Vec<Point>,
+    cache: RefCell<HashMap<(Poly, bool, u32), bool>>,
+}
+
+impl Facts {
+    /// The facts `hyps`, with an empty cache.
+    pub fn new(hyps: Vec<Hyp>, points: Vec<Point>) -> Rc<Facts> {
+        Rc::new(Facts {
+            hyps,
+            points,
+            cache: RefCell::new(HashMap::new()),
+        })
+    }
+
+    /// Whether `p` is negative (or zero, when `strict`) at one of the points.
+    fn fails_at_a_point(&self, ctx: &Rc<Ctx>, p: &Poly, strict: bool) -> bool {
+        self.points.iter().any(|pt| {
+            let v = with_ctx(ctx, || pt.eval(&Ex::poly(ctx, p.clone())));
+            // A value the point does not determine (a generator adjoined after it) tells
+            // nothing.
+            match v.sign() {
+                Ok(s) if v.is_numeric() => s < 0 || (strict && s == 0),
+                _ => false,
+            }
+        })
+    }
+
+    /// Whether the facts prove `p ≥ 0` (`p > 0` when `strict`) by an exact certificate with
+    /// bases up to half degree `max_degree`.
+    pub fn proves_poly(&self, ctx: &Rc<Ctx>, p: &Poly, strict: bool, max_degree: u32) -> bool {
+        if self.hyps.is_empty() && p.as_constant().is_none() {
+            return false;
+        }
+        let key = (p.clone(), strict, max_degree);
+        if let Some(r) = self.cache.borrow().get(&key) {
+            return *r;
+        }
+        if self.fails_at_a_point(ctx, p, strict) {
+            self.cache.borrow_mut().insert(key, false);
+            return false;
+        }
+        let r = matches!(
+            with_ctx(ctx, || certify(ctx, p, &self.hyps, strict, max_degree)),
+            Ok(Search::Proved(_))
+        );
+        self.cache.borrow_mut().insert(key, r);
+        r
+    }
+
+    /// Whether the facts prove `x ≥ 0` (`x > 0` when `strict`) for an exact scalar.
+    pub fn proves(&self, ctx: &Rc<Ctx>, x: &Ex, strict: bool, max_degree: u32) -> bool {
+        sign_poly(ctx, x).is_some_and(|p| self.proves_poly(ctx, &p, strict, max_degree))
+    }
+}

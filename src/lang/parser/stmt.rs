@@ -394,6 +394,11 @@ impl LineParser<'_> {
         };
         self.bump();
         let rhs = self.expr()?;
+        if rel.is_order() {
+            if let Some(second) = self.peek().filter(|t| rel_of(&t.kind).is_some()) {
+                return self.range(lhs, rel, rhs, second);
+            }
+        }
         let rhs = self.finish(rhs)?;
         let span = lhs.span.to(rhs.span);
         let is_num = |e: &Expr, v: i64| matches!(&e.kind, ExprKind::Number(n) if *n == BigRational::from_integer(v.into()));
@@ -457,6 +462,57 @@ impl LineParser<'_> {
                 }
             }
         }
+    }
+
+    /// The rest of a range `a ≤ θ ≤ b` (or `b ≥ θ ≥ a`), after its first relation and middle.
+    fn range(&mut self, first: Expr, rel: Rel, middle: Expr, second: &Token) -> PResult<Assume> {
+        let rel2 = rel_of(&second.kind);
+        let up = |r: Rel| matches!(r, Rel::Lt | Rel::Le);
+        let down = |r: Rel| matches!(r, Rel::Gt | Rel::Ge);
+        let Some(rel2) = rel2.filter(|r| (up(rel) && up(*r)) || (down(rel) && down(*r))) else {
+            return Err(Diagnostic::new(
+                second.span,
+                "a range is `a ≤ θ ≤ b` or `b ≥ θ ≥ a`: both relations point the same way (`<` or `≤`, `>` or `≥`)",
+            ));
+        };
+        self.bump();
+        let last = self.expr()?;
+        let last = self.finish(last)?;
+        let ExprKind::Name(name) = &middle.kind else {
+            return Err(Diagnostic::new(
+                middle.span,
+                "a range is `a ≤ θ ≤ b` for a declared angle θ; the middle is not a name",
+            ));
+        };
+        let angle = Ident {
+            name: name.clone(),
+            span: middle.span,
+        };
+        let strict = |r: Rel| matches!(r, Rel::Lt | Rel::Gt);
+        let (lo, hi) = if up(rel) {
+            (
+                Bound {
+                    value: first,
+                    strict: strict(rel),
+                },
+                Bound {
+                    value: last,
+                    strict: strict(rel2),
+                },
+            )
+        } else {
+            (
+                Bound {
+                    value: last,
+                    strict: strict(rel2),
+                },
+                Bound {
+                    value: first,
+                    strict: strict(rel),
+                },
+            )
+        };
+        Ok(Assume::Range { angle, lo, hi })
     }
 
     /// A step line or a `with` line.
