@@ -2,7 +2,9 @@
 //! context) and the `f64` domain (values at a point) run the same code.
 
 pub use super::angles::for_each_child;
-pub(crate) use super::angles::{collect_names, scan_angle_denominators, PI_KEY};
+pub(crate) use super::angles::{
+    angle_coefficients, collect_names, scan_angle_denominators, PI_KEY,
+};
 use super::ast::{BinOp, DeclKind, Expr, ExprKind, NormStyle, QuatUnit};
 use super::diag::Span;
 pub use calculus::{DiffMode, DiffVar};
