@@ -23,7 +23,7 @@ use std::collections::HashMap;
 /// The largest degree `D = φ(N)/2` of a field that is used: a reduced value has degree
 /// `D - 1` in `c`, which must fit the polynomial exponent limit of 127. A product of two
 /// reduced values of degree `2·(D - 1)` above that limit is never formed as a polynomial: it is
-/// reduced modulo the minimal polynomial as it is multiplied ([`Ctx::field_product`]).
+/// reduced modulo the minimal polynomial as it is multiplied (`Ctx::field_product`).
 pub const MAX_DEGREE: u64 = 128;
 
 /// A dense univariate polynomial over ℚ: `p[k]` is the coefficient of `c^k`.
