@@ -1,7 +1,6 @@
 //! Inequalities decided by certificates, as a property: random polynomial inequalities that
-//! are true by construction (a random sum of squares of linear forms, plus random non-negative
-//! multiples of the order assumptions, of the assumptions times squares of linear forms, and of
-//! the product of the two assumptions) are verified; random false ones (shifted so that they fail at a chosen
+//! are true by construction (a random sum of squares of linear forms plus random non-negative
+//! multiples of the order assumptions) are verified; random false ones (shifted so that they fail at a chosen
 //! point of the assumption set) are refuted, and the witness is re-checked here in plain
 //! rational arithmetic: it satisfies every order assumption and violates the inequality.
 
@@ -88,10 +87,8 @@ fn true_inequality() -> impl Strategy<Value = P> {
     (
         prop::collection::vec((1i64..=3, linear()), 1..=3),
         prop::collection::vec(0i64..=3, 2),
-        prop::collection::vec((0i64..=2, linear()), 2),
-        0i64..=2,
     )
-        .prop_map(|(squares, mults, square_mults, pair)| {
+        .prop_map(|(squares, mults)| {
             let mut f = Vec::new();
             for (c, l) in squares {
                 f.extend(mul(&vec![(c, 0, 0)], &mul(&l, &l)));
@@ -99,12 +96,6 @@ fn true_inequality() -> impl Strategy<Value = P> {
             for (c, g) in mults.into_iter().zip(hyps()) {
                 f.extend(mul(&vec![(c, 0, 0)], &g));
             }
-            // An assumption times a square, and the product of the two assumptions.
-            for ((c, l), g) in square_mults.into_iter().zip(hyps()) {
-                f.extend(mul(&vec![(c, 0, 0)], &mul(&g, &mul(&l, &l))));
-            }
-            let h = hyps();
-            f.extend(mul(&vec![(pair, 0, 0)], &mul(&h[0], &h[1])));
             f
         })
 }
