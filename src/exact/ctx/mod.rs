@@ -662,23 +662,7 @@ impl Ctx {
     /// term and every other term non-negative (a positive coefficient, even powers of real
     /// generators, any powers of non-negative radicals).
     pub fn visibly_positive(&self, p: &Poly) -> bool {
-        if p.constant_term().signum() <= 0 {
-            return false;
-        }
-        let d = self.data.borrow();
-        p.terms().all(|t| {
-            t.coeff.signum() > 0
-                && t.vars().iter().all(|(v, e)| {
-                    matches!(
-                        d.gens.get(*v as usize).map(|g| &g.kind),
-                        Some(GenKind::NumRadical | GenKind::SymRadical | GenKind::Cyclo { .. })
-                    ) || (e % 2 == 0
-                        && !matches!(
-                            d.gens.get(*v as usize).map(|g| &g.kind),
-                            Some(GenKind::Sign) | None
-                        ))
-                })
-        })
+        p.constant_term().signum() > 0 && self.visibly_nonnegative(p)
     }
 
     /// What sign generator `v` is the sign of: `(r, d)` with σ = sign(r / d).

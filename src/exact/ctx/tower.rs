@@ -288,20 +288,24 @@ impl Ctx {
     /// In a multiquadratic extension, `y` is a square exactly when `y` times the product of
     /// some of the symbolic radicands already adjoined is one. Such a `y` must not get a
     /// generator of its own (the ring would stop being a domain); that case is reported as an
+    /// The symbolic radicals in use (not retired into products of others), with their
+    /// radicands.
+    fn symbolic_radicals_in_use(&self) -> Vec<(Var, Poly)> {
+        let d = self.data.borrow();
+        d.gens
+            .iter()
+            .enumerate()
+            .filter(|(i, g)| g.kind == GenKind::SymRadical && !d.retired.contains(&(*i as Var)))
+            .filter_map(|(i, g)| g.rel.clone().map(|r| (i as Var, r)))
+            .collect()
+    }
+
     /// error instead of guessed.
     fn check_independent(&self, y: &Poly) -> XResult<()> {
         if self.point_mode && self.is_numeric(y) {
             return Ok(());
         }
-        let existing: Vec<(Var, Poly)> = {
-            let d = self.data.borrow();
-            d.gens
-                .iter()
-                .enumerate()
-                .filter(|(i, g)| g.kind == GenKind::SymRadical && !d.retired.contains(&(*i as Var)))
-                .filter_map(|(i, g)| g.rel.clone().map(|r| (i as Var, r)))
-                .collect()
-        };
+        let existing = self.symbolic_radicals_in_use();
         if existing.len() > 10 {
             return Err(ExactError::Other(
                 "too many independent symbolic square roots in one statement (at most 11)".into(),
@@ -463,15 +467,7 @@ impl Ctx {
         if self.point_mode {
             return Ok(None);
         }
-        let in_use: Vec<(Var, Poly)> = {
-            let d = self.data.borrow();
-            d.gens
-                .iter()
-                .enumerate()
-                .filter(|(i, g)| g.kind == GenKind::SymRadical && !d.retired.contains(&(*i as Var)))
-                .filter_map(|(i, g)| g.rel.clone().map(|r| (i as Var, r)))
-                .collect()
-        };
+        let in_use = self.symbolic_radicals_in_use();
         let yv = y.vars();
         for (beta, b) in in_use {
             if !b.vars().iter().any(|v| yv.contains(v)) {
