@@ -632,8 +632,60 @@ impl Checker<'_> {
             return self.fail(tr, &arith("sign ambiguity: the difference depends on the unknown sign of a square root; state its sign as an order assumption or write the root's argument as a square of a known sign".into()));
         }
         let strict = matches!(rel, Rel::Lt | Rel::Gt);
-        let hyps = self.sec.order.clone();
         let mut tr = tr;
+        // A difference that is a number (no free symbol) is decided by its exact sign: the
+        // normal form's zero test and, when it is not zero, certified enclosures refined until
+        // they exclude zero. A number that fails goes on to the witness search below, which
+        // gives the refutation its point of the assumption set.
+        if ctx.is_numeric(&f) {
+            match ctx.sign(&f) {
+                Ok(s) if s > 0 || (s == 0 && !strict) => {
+                    tr.verdict = Verdict::Verified;
+                    tr.message = format!(
+                        "{} is a number {}: its exact sign, from the exact value (an exact zero test, then certified enclosures refined until they exclude zero)",
+                        if matches!(rel, Rel::Ge | Rel::Gt) {
+                            "lhs - rhs"
+                        } else {
+                            "rhs - lhs"
+                        },
+                        if s > 0 { "> 0" } else { "= 0" }
+                    );
+                    tr.float = self.float_at(lhs_e, rhs_e, &[], rel, None);
+                    return tr;
+                }
+                Ok(_) => {}
+                Err(e) => return self.fail(tr, &DomainError::Exact(e).at(rhs_e.span)),
+            }
+        }
+        // A side that is visibly non-negative as written (squares of real numbers, norms,
+        // principal square roots, their sums, products and quotients) against a number
+        // that is not positive: true for every value of the symbols, whatever the relations
+        // reduce the expanded form to.
+        let pos_e = if matches!(rel, Rel::Ge | Rel::Gt) {
+            lhs_e
+        } else {
+            rhs_e
+        };
+        if neg.is_numeric() {
+            if let Some(positive) = self.visibly_nonnegative(pos_e) {
+                let ns = neg.sign();
+                if let Ok(ns) = ns {
+                    if ns < 0 || (ns == 0 && (!strict || positive)) {
+                        tr.verdict = Verdict::Verified;
+                        tr.message = format!(
+                            "{} is {} as written (squares of real numbers, norms and principal square roots, with their sums, products and quotients), and {} is a number {}",
+                            if matches!(rel, Rel::Ge | Rel::Gt) { "lhs" } else { "rhs" },
+                            if positive { "positive" } else { "non-negative" },
+                            if matches!(rel, Rel::Ge | Rel::Gt) { "rhs" } else { "lhs" },
+                            if ns < 0 { "< 0" } else { "= 0" },
+                        );
+                        tr.float = self.float_at(lhs_e, rhs_e, &[], rel, None);
+                        return tr;
+                    }
+                }
+            }
+        }
+        let hyps = self.sec.order.clone();
         let mut nonzero: Vec<Poly> = self.sec.nonzero.iter().map(|(_, p)| p.clone()).collect();
         for c in lv.conds().iter().chain(rv.conds()) {
             if !nonzero.contains(c) {
@@ -712,6 +764,61 @@ impl Checker<'_> {
         );
         tr.float = self.float_at(lhs_e, rhs_e, &nonzero, rel, None);
         tr
+    }
+
+    /// `Some(positive)` when `e` is visibly non-negative as written, for every value of its
+    /// symbols where it is defined: a non-negative literal or `π`, an even power of a real
+    /// number, a norm or absolute value, a principal square root of a real number, an odd
+    /// power of such a term, and sums, products and quotients of such terms. `positive` when
+    /// it is visibly positive (a positive literal, `π`, sums with a positive term, products
+    /// and quotients of positive terms). Bases and radicands are evaluated to make sure they
+    /// are real numbers (an even power of the quaternion `i` is not a square of a real).
+    fn visibly_nonnegative(&mut self, e: &Expr) -> Option<bool> {
+        let is_real =
+            |this: &mut Self, x: &Expr| matches!(this.eval_exact(x), Ok(Value::Scalar(_)));
+        match &e.kind {
+            ExprKind::Number(r) => (!r.is_negative()).then(|| r.is_positive()),
+            ExprKind::Pi => Some(true),
+            ExprKind::Norm { .. } => Some(false),
+            ExprKind::Pow { base, exp } => {
+                if *exp == 0 {
+                    Some(true)
+                } else if exp % 2 == 0 {
+                    if let Some(p) = self.visibly_nonnegative(base) {
+                        return Some(p);
+                    }
+                    is_real(self, base).then_some(false)
+                } else {
+                    self.visibly_nonnegative(base)
+                }
+            }
+            ExprKind::Call {
+                func: crate::lang::ast::Func::Sqrt,
+                args,
+            } => {
+                let arg = args.first()?;
+                is_real(self, arg).then_some(false)
+            }
+            ExprKind::Binary {
+                op: BinOp::Add,
+                lhs,
+                rhs,
+            } => {
+                let a = self.visibly_nonnegative(lhs)?;
+                let b = self.visibly_nonnegative(rhs)?;
+                Some(a || b)
+            }
+            ExprKind::Binary {
+                op: BinOp::Mul | BinOp::Div,
+                lhs,
+                rhs,
+            } => {
+                let a = self.visibly_nonnegative(lhs)?;
+                let b = self.visibly_nonnegative(rhs)?;
+                Some(a && b)
+            }
+            _ => None,
+        }
     }
 
     /// The unknown signs among `signs` that the order assumptions in force decide: `σ = 1`
