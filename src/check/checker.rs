@@ -64,6 +64,7 @@ impl Section {
 
 /// A definition or assumption that could not be used: the statements after it that depend on
 /// `name` are not judged as if it were absent, but reported as depending on it.
+#[derive(Clone)]
 pub(super) struct Failed {
     /// The name it defines or substitutes.
     pub(super) name: String,
@@ -268,15 +269,53 @@ impl<'a> Checker<'a> {
             .collect()
     }
 
+    /// Checks one statement. A claim, `show` or `let` whose values turn out to need a
+    /// cyclotomic field that could not be adjoined where the need arose (an angle computed
+    /// along the way, such as slerp's `t Ω`, after square roots of numbers were taken) is
+    /// checked once more from the start, with that field adjoined before anything else.
     pub(super) fn stmt(&mut self, st: &Stmt) {
+        let retryable = matches!(
+            st.kind,
+            StmtKind::Claim(_) | StmtKind::Show(_) | StmtKind::Let(_)
+        );
+        let items = self.items.len();
+        let failed = self.failed.clone();
+        let context = self.context.len();
+        let warnings = self.rotation_warnings.len();
+        crate::exact::trig::take_wanted_field();
+        self.stmt_in_field(st, None);
+        let Some(n) = crate::exact::trig::take_wanted_field() else {
+            return;
+        };
+        let errored = self.items[items..]
+            .iter()
+            .any(|it| matches!(it, Item::Step(t) if t.verdict == Verdict::Error));
+        if !retryable || !errored {
+            return;
+        }
+        self.items.truncate(items);
+        self.failed = failed;
+        self.context.truncate(context);
+        self.rotation_warnings.truncate(warnings);
+        self.last_eval = None;
+        self.stmt_in_field(st, Some(n));
+        crate::exact::trig::take_wanted_field();
+    }
+
+    fn stmt_in_field(&mut self, st: &Stmt, wanted: Option<u64>) {
         self.dens = self.dens_for(st);
         // Every statement starts from the section's context alone.
         self.sec.ctx = Rc::new(self.sec.base.child());
         self.sec.ctx.reset_work();
         // Angles that are not multiples of 3° (nor halvings of one) put the statement's
         // numbers into one cyclotomic field, adjoined before anything else.
-        if let Some(d) = self.dens.get(crate::lang::eval::PI_KEY) {
-            crate::exact::trig::prepare_field(&self.sec.ctx, u64::from(*d));
+        let den = self
+            .dens
+            .get(crate::lang::eval::PI_KEY)
+            .map_or(0, |d| u64::from(*d));
+        match wanted {
+            None => crate::exact::trig::prepare_field(&self.sec.ctx, den),
+            Some(n) => crate::exact::trig::prepare_field_containing(&self.sec.ctx, den, n),
         }
         self.refresh_nonzero();
         self.context

@@ -38,6 +38,38 @@ pub fn prepare_field(ctx: &Ctx, den: u64) {
     let _ = ctx.adjoin_cyclo(super::cyclo::field_for(2 * den));
 }
 
+thread_local! {
+    /// The cyclotomic field `N` that a statement needed where it could no longer be adjoined
+    /// (see [`take_wanted_field`]).
+    static WANTED_FIELD: std::cell::Cell<Option<u64>> = const { std::cell::Cell::new(None) };
+}
+
+/// Records that the statement being checked needs the field `ℚ(cos 2π/n)` (joined with any it
+/// already has), which could not be adjoined where the need arose.
+pub(crate) fn want_field(n: u64) {
+    WANTED_FIELD.with(|w| {
+        let m = w.get().map_or(n, |m| m.lcm(&n));
+        w.set(Some(m));
+    });
+}
+
+/// The field recorded by [`want_field`] since the last call, if any; the checker runs such a
+/// statement again with the field adjoined first.
+pub fn take_wanted_field() -> Option<u64> {
+    WANTED_FIELD.with(|w| w.take())
+}
+
+/// Like [`prepare_field`], but adjoins a field that contains `ℚ(cos 2π/n)` and every angle
+/// the statement writes out, with its halves (axis–angle quaternions use `θ/2`), even those
+/// that have a radical form: square roots of numbers are not taken over the field.
+pub fn prepare_field_containing(ctx: &Ctx, den: u64, n: u64) {
+    let mut m = n;
+    if den != 0 && den <= MAX_ORDER {
+        m = m.lcm(&super::cyclo::field_for(4 * den));
+    }
+    let _ = ctx.adjoin_cyclo(super::cyclo::field_for(m));
+}
+
 /// Exact `(cos, sin)` of an angle given in degrees.
 pub fn cos_sin_degrees(ctx: &Ctx, deg: &BigRational) -> XResult<(Poly, Poly)> {
     let full = BigRational::from_integer(BigInt::from(360));

@@ -434,6 +434,7 @@ impl Ctx {
             if m == n {
                 return Ok(v);
             }
+            super::trig::want_field(num_integer::Integer::lcm(&m, &n));
             return Err(ExactError::UnsupportedAngle(format!(
                 "this statement's exact numbers lie in ℚ(cos(2π/{m})), which does not hold the cosines of the angles of one {n}-th of a turn; write every angle of the statement out in it"
             )));
@@ -457,6 +458,7 @@ impl Ctx {
             .iter()
             .any(|g| g.kind == GenKind::NumRadical)
         {
+            super::trig::want_field(n);
             return Err(ExactError::UnsupportedAngle(
                 "this angle needs the cyclotomic field, but square roots of numbers were taken before it in the statement; write the angle out in the statement".into(),
             ));
