@@ -2,6 +2,7 @@
 //! current ring, symbolic radicals and the test that keeps them independent.
 
 use super::*;
+use crate::exact::poly::gcd_with;
 
 impl Ctx {
     /// The inverse of a nonzero number in the tower.
@@ -285,9 +286,6 @@ impl Ctx {
         Ok(Some(acc))
     }
 
-    /// In a multiquadratic extension, `y` is a square exactly when `y` times the product of
-    /// some of the symbolic radicands already adjoined is one. Such a `y` must not get a
-    /// generator of its own (the ring would stop being a domain); that case is reported as an
     /// The symbolic radicals in use (not retired into products of others), with their
     /// radicands.
     fn symbolic_radicals_in_use(&self) -> Vec<(Var, Poly)> {
@@ -300,15 +298,23 @@ impl Ctx {
             .collect()
     }
 
-    /// error instead of guessed.
+    /// In a multiquadratic extension, `y` is a square exactly when `y` times the product of
+    /// some of the symbolic radicands already adjoined is one. Such a `y` must not get a
+    /// generator of its own (the ring would stop being a domain); that case is reported as an
+    /// error instead of guessed. The subsets are tried one by one (at most 11 radicals in
+    /// use), unless the radicands form a coprime base ([`Ctx::in_coprime_base`]), which
+    /// proves every product of them a non-square at once.
     fn check_independent(&self, y: &Poly) -> XResult<()> {
         if self.point_mode && self.is_numeric(y) {
             return Ok(());
         }
         let existing = self.symbolic_radicals_in_use();
+        if !existing.is_empty() && self.in_coprime_base(y, &existing)? {
+            return Ok(());
+        }
         if existing.len() > 10 {
             return Err(ExactError::Other(
-                "too many independent symbolic square roots in one statement (at most 11)".into(),
+                "too many independent symbolic square roots in one statement (at most 11 whose radicands are not pairwise coprime square-free polynomials in the free symbols)".into(),
             ));
         }
         for mask in 1u32..(1 << existing.len()) {
@@ -322,7 +328,7 @@ impl Ctx {
             }
             if self.sqrt_in_ring(&p)?.is_some() {
                 let shown = self.display(y);
-                let root = if y.len() > 1 {
+                let root = if shown.contains(' ') {
                     format!("√({shown})")
                 } else {
                     format!("√{shown}")
@@ -334,6 +340,64 @@ impl Ctx {
             }
         }
         Ok(())
+    }
+
+    /// Whether `y` and the radicands in use form a **coprime base**: polynomials in the free
+    /// symbols alone (declared components and angles used as numbers, no generator with a
+    /// relation), each of positive degree and square-free, pairwise coprime, and coprime to
+    /// the radicands of the unit constraints (`u_z² = 1 - u_x² - u_y²` is a square root
+    /// of a polynomial in free symbols too, so it joins the base).
+    ///
+    /// Then no product of a nonempty subset is a square in the fraction field `F` of the
+    /// ring, so adjoining `√y` keeps it a domain: such a product is a square-free polynomial
+    /// of positive degree over ℚ, hence over every field of constants the tower holds
+    /// (square-freeness is a gcd with the derivatives, which does not change with the
+    /// field), so it is no square in `K(free symbols)`; the cosines and sines of angle bases
+    /// are further variables on a rational curve (purely transcendental over it), and by
+    /// Kummer theory the square roots of the base, unit radicands included, are independent.
+    fn in_coprime_base(&self, y: &Poly, existing: &[(Var, Poly)]) -> XResult<bool> {
+        let free_only = |p: &Poly| -> bool {
+            let d = self.data.borrow();
+            p.as_constant().is_none()
+                && p.vars().iter().all(|v| {
+                    matches!(
+                        d.gens.get(*v as usize).map(|g| &g.kind),
+                        Some(GenKind::Free | GenKind::AngleValue { .. })
+                    )
+                })
+        };
+        if !free_only(y) || !existing.iter().all(|(_, r)| free_only(r)) {
+            return Ok(false);
+        }
+        let units: Vec<Poly> = {
+            let d = self.data.borrow();
+            d.gens
+                .iter()
+                .filter(|g| matches!(g.kind, GenKind::Unit { .. }))
+                .filter_map(|g| g.rel.clone())
+                .collect()
+        };
+        if !units.iter().all(free_only) {
+            return Ok(false);
+        }
+        let mut base: Vec<&Poly> = existing.iter().map(|(_, r)| r).collect();
+        base.extend(units.iter());
+        base.push(y);
+        let mut charge = |n: u64| self.charge(n);
+        for (i, a) in base.iter().enumerate() {
+            if !a.is_squarefree_with(&mut charge)? {
+                return Ok(false);
+            }
+            for b in base.iter().skip(i + 1) {
+                if !a.vars().iter().any(|v| b.contains(*v)) {
+                    continue;
+                }
+                if gcd_with(a, b, &mut charge)?.as_constant().is_none() {
+                    return Ok(false);
+                }
+            }
+        }
+        Ok(true)
     }
 
     /// A new radical generator `√r` (the caller has checked that `r` is not a square).
@@ -484,6 +548,9 @@ impl Ctx {
                 continue;
             }
             let Some(b1) = b.try_div_exact(y)? else {
+                if let Some(r) = self.split_common_factor(beta, &b, y)? {
+                    return Ok(Some(r));
+                }
                 continue;
             };
             if b1.as_constant().is_some()
@@ -495,6 +562,55 @@ impl Ctx {
             }
             if let Some(r) = self.retire(beta, y, &b1)? {
                 return Ok(Some(r));
+            }
+        }
+        Ok(None)
+    }
+
+    /// The coprime refinement of `√y` against a radical `β = √b` in use when neither radicand
+    /// divides the other: `g = gcd(y, b)` (up to sign), `b = g b₁`, `y = g y₁`. With
+    /// `g ≥ 0`, `b₁ ≥ 0` and `y₁ ≥ 0` known (or `b₁`, `y₁` squares whose roots have a known
+    /// sign), `β` is retired for `√g √b₁` as in [`Ctx::retire`] and `√y = √g √y₁` (the
+    /// root of `y₁` refined in turn against the radicals then in use). The domain argument is
+    /// the one of [`Ctx::split_radical`] with `g` for `y`. Signs not known: `None`, with the
+    /// context as it was (`√(x y) √(x z) ≠ x √(y z)` at `x = y = z = -1`).
+    fn split_common_factor(&self, beta: Var, b: &Poly, y: &Poly) -> XResult<Option<Poly>> {
+        if self.is_mentioned(beta) {
+            return Ok(None);
+        }
+        let g = gcd_with(y, b, &mut |n| self.charge(n))?;
+        if g.as_constant().is_some() {
+            return Ok(None);
+        }
+        for g in [g.clone(), g.neg()] {
+            if !self.known_nonneg(&g) {
+                continue;
+            }
+            self.charge(mul_cost(y, &g).saturating_add(mul_cost(b, &g)))?;
+            let (Some(b1), Some(y1)) = (b.try_div_exact(&g)?, y.try_div_exact(&g)?) else {
+                return Err(ExactError::Other(
+                    "internal: a polynomial gcd does not divide".into(),
+                ));
+            };
+            let signed = |p: &Poly| -> XResult<bool> {
+                Ok(self.known_nonneg(p) || self.sqrt_in_ring(p)?.is_some())
+            };
+            if !signed(&b1)? || !signed(&y1)? {
+                continue;
+            }
+            let saved = self.data.borrow().clone();
+            let root = (|| -> XResult<Option<Poly>> {
+                let Some(rg) = self.retire(beta, &g, &b1)? else {
+                    return Ok(None);
+                };
+                let Some(ry1) = self.nonneg_root(&y1)? else {
+                    return Ok(None);
+                };
+                Ok(Some(self.mul(&rg, &ry1)?))
+            })();
+            match root {
+                Ok(Some(r)) => return Ok(Some(r)),
+                _ => *self.data.borrow_mut() = saved,
             }
         }
         Ok(None)
@@ -730,6 +846,115 @@ mod tests {
         assert!(exact);
         assert_eq!(r, ctx.mul(&ra, &b).unwrap());
         assert_eq!(in_use(&ctx), 2);
+    }
+
+    #[test]
+    fn radicands_sharing_a_factor_are_refined_by_their_gcd() {
+        let ctx = Ctx::new();
+        let v = |n: &str| Poly::var(ctx.free(n).unwrap());
+        let (x, y, z) = (v("x"), v("y"), v("z"));
+        let sq1 = |p: &Poly| p.mul(p).unwrap().add(&Poly::one());
+        let (a, b, c) = (sq1(&x), sq1(&y), sq1(&z));
+        let ab = a.mul(&b).unwrap();
+        let ac = a.mul(&c).unwrap();
+        let (g, _) = ctx.sqrt_symbolic(&ab).unwrap();
+        let gv = g.max_var().unwrap();
+        // Neither radicand divides the other; their gcd x² + 1 splits both.
+        let (h, exact) = ctx.sqrt_symbolic(&ac).unwrap();
+        assert!(exact);
+        assert!(ctx.is_retired(gv));
+        assert_eq!(in_use(&ctx), 3);
+        let (ra, _) = ctx.sqrt_symbolic(&a).unwrap();
+        let (rb, _) = ctx.sqrt_symbolic(&b).unwrap();
+        let (rc, _) = ctx.sqrt_symbolic(&c).unwrap();
+        assert_eq!(
+            in_use(&ctx),
+            3,
+            "the factors' roots are the ones the refinement made"
+        );
+        assert_eq!(ctx.reduce(&g).unwrap(), ctx.mul(&ra, &rb).unwrap());
+        assert_eq!(h, ctx.mul(&ra, &rc).unwrap());
+        assert_eq!(ctx.mul(&h, &h).unwrap(), ac);
+        // √(ab) √(ac) = (x² + 1) √(bc), and √(bc) is found in the ring.
+        let (rbc, exact) = ctx.sqrt_symbolic(&b.mul(&c).unwrap()).unwrap();
+        assert!(exact);
+        assert_eq!(in_use(&ctx), 3);
+        let lhs = ctx.mul(&ctx.reduce(&g).unwrap(), &h).unwrap();
+        assert_eq!(lhs, ctx.mul(&a, &rbc).unwrap());
+    }
+
+    #[test]
+    fn a_shared_factor_of_unknown_sign_is_not_split() {
+        let ctx = Ctx::new();
+        let v = |n: &str| Poly::var(ctx.free(n).unwrap());
+        let (x, y, z) = (v("x"), v("y"), v("z"));
+        let (g, _) = ctx.sqrt_symbolic(&x.mul(&y).unwrap()).unwrap();
+        let (h, _) = ctx.sqrt_symbolic(&x.mul(&z).unwrap()).unwrap();
+        // √(x y) √(x z) ≠ x √(y z) at x = y = z = -1: nothing is retired, and √(y z) is
+        // determined by the two roots in use, an error.
+        assert!(!ctx.is_retired(g.max_var().unwrap()));
+        assert_ne!(g.max_var(), h.max_var());
+        let e = ctx.sqrt_symbolic(&y.mul(&z).unwrap()).unwrap_err();
+        assert!(e.to_string().contains("√(y z) is determined by"), "{e}");
+        // With the signs known the factor splits.
+        let ctx = Ctx::new();
+        let v = |n: &str| Poly::var(ctx.free(n).unwrap());
+        let (x, y, z) = (v("x"), v("y"), v("z"));
+        ctx.set_nonneg(vec![x.clone(), y.clone(), z.clone()]);
+        let (g, _) = ctx.sqrt_symbolic(&x.mul(&y).unwrap()).unwrap();
+        let (h, _) = ctx.sqrt_symbolic(&x.mul(&z).unwrap()).unwrap();
+        let (k, _) = ctx.sqrt_symbolic(&y.mul(&z).unwrap()).unwrap();
+        let lhs = ctx.mul(&ctx.reduce(&g).unwrap(), &h).unwrap();
+        assert_eq!(lhs, ctx.mul(&x, &k).unwrap());
+    }
+
+    #[test]
+    fn a_coprime_base_lifts_the_subset_limit() {
+        let ctx = Ctx::new();
+        let mut roots = Vec::new();
+        let mut prod = Poly::one();
+        for i in 0..16 {
+            let x = Poly::var(ctx.free(&format!("x{i}")).unwrap());
+            let r = x.mul(&x).unwrap().add(&Poly::int(i + 1));
+            let (root, exact) = ctx.sqrt_symbolic(&r).unwrap();
+            assert!(exact);
+            roots.push(root);
+            prod = prod.mul(&r).unwrap();
+        }
+        assert_eq!(in_use(&ctx), 16);
+        let mut p = Poly::one();
+        for r in &roots {
+            p = ctx.mul(&p, r).unwrap();
+        }
+        assert_eq!(ctx.mul(&p, &p).unwrap(), prod);
+        // A radicand outside the base (sharing a factor of unknown sign) still meets the limit.
+        let x0 = Poly::var(ctx.free("x0").unwrap());
+        let t = Poly::var(ctx.free("t").unwrap());
+        let e = ctx
+            .sqrt_symbolic(&x0.mul(&x0).unwrap().add(&Poly::one()).mul(&t).unwrap())
+            .unwrap_err();
+        assert!(e.to_string().contains("too many"), "{e}");
+    }
+
+    #[test]
+    fn a_unit_radicand_is_not_an_independent_root() {
+        // u_z² = 1 - u_x² - u_y²: after √((1 - u_x² - u_y²)(x² + 1)), the root √(x² + 1) is
+        // that radical over u_z (whose sign is unknown), so it is reported, not adjoined.
+        let ctx = Ctx::new();
+        let u: Vec<Var> = ["u_x", "u_y", "u_z"]
+            .iter()
+            .map(|n| ctx.free(n).unwrap())
+            .collect();
+        assert!(ctx.impose_unit(&u).unwrap());
+        let (ux, uy) = (Poly::var(u[0]), Poly::var(u[1]));
+        let unit = Poly::one()
+            .sub(&ux.mul(&ux).unwrap())
+            .sub(&uy.mul(&uy).unwrap());
+        let x = Poly::var(ctx.free("x").unwrap());
+        let a = x.mul(&x).unwrap().add(&Poly::one());
+        ctx.sqrt_symbolic(&unit.mul(&a).unwrap()).unwrap();
+        let e = ctx.sqrt_symbolic(&a).unwrap_err();
+        assert!(e.to_string().contains("determined by"), "{e}");
     }
 
     #[test]

@@ -11,10 +11,12 @@
 //! constant polynomial). Equal polynomials therefore have identical representations and
 //! `Eq`/`Hash` are structural.
 
+mod gcd;
 mod mul;
 
 use super::coeff::Q;
 use crate::budget::{self, Exceeded};
+pub use gcd::{content_with, gcd_with, integer_primitive, Charge, GCD_WORK_LIMIT};
 use mul::{mul_by_term, mul_compressed, mul_generic, mul_keyed};
 use std::cmp::Ordering;
 use std::collections::HashMap;
@@ -40,6 +42,11 @@ pub enum PolyError {
     TermLimit,
     /// The memory or time limit of the statement ([`crate::budget`]).
     Budget(Exceeded),
+    /// A polynomial gcd without a caller's work account did more than this many term
+    /// operations ([`GCD_WORK_LIMIT`]).
+    WorkLimit(u64),
+    /// An internal inconsistency (a checked exact division that failed).
+    Internal(&'static str),
 }
 
 impl From<Exceeded> for PolyError {
@@ -56,6 +63,13 @@ impl std::fmt::Display for PolyError {
                 write!(f, "a polynomial exceeds the limit of {MAX_TERMS} terms")
             }
             PolyError::Budget(e) => write!(f, "{e}"),
+            PolyError::WorkLimit(n) => {
+                write!(
+                    f,
+                    "a polynomial gcd exceeds its limit of {n} term operations"
+                )
+            }
+            PolyError::Internal(m) => write!(f, "internal: {m}"),
         }
     }
 }
@@ -801,15 +815,33 @@ impl Poly {
             return Ok(None);
         };
         let lead_vars = lead.vars();
+        // Degrees add in a product, in each variable and in total: a quotient term outside
+        // these bounds proves that `d` does not divide.
+        let mut max_exp: Vec<(Var, u32)> = Vec::new();
+        for v in self.vars().into_iter().chain(d.vars()) {
+            if max_exp.iter().any(|(w, _)| *w == v) {
+                continue;
+            }
+            let Some(e) = self.degree(v).checked_sub(d.degree(v)) else {
+                return Ok(None);
+            };
+            max_exp.push((v, e));
+        }
+        let Some(max_total) = self.total_degree().checked_sub(d.total_degree()) else {
+            return Ok(None);
+        };
         let mut rem = self.clone();
         let mut quot = Poly::zero();
         let mut steps = 0usize;
-        let bound = self.len().saturating_mul(4).saturating_add(64);
         while !rem.is_zero() {
+            // Every step lowers the leading monomial of the remainder, and the quotient's
+            // monomials are bounded, so the loop ends; a quotient too large to form is a
+            // limit, never "does not divide".
             steps += 1;
-            if steps > bound {
-                return Ok(None);
+            if steps > MAX_TERMS {
+                return Err(PolyError::TermLimit);
             }
+            budget::tick()?;
             let Some(lt) = rem.leading() else {
                 return Ok(None);
             };
@@ -830,6 +862,18 @@ impl Poly {
             let Some(c) = lt.coeff.div(lead.coeff) else {
                 return Ok(None);
             };
+            let total: u32 = qv.iter().map(|(_, e)| *e).sum();
+            if total > max_total
+                || qv.iter().any(|(v, e)| {
+                    *e > 0
+                        && max_exp
+                            .iter()
+                            .find(|(w, _)| w == v)
+                            .is_none_or(|(_, m)| e > m)
+                })
+            {
+                return Ok(None);
+            }
             let t = Poly::monomial(c, &qv)?;
             rem = rem.try_sub(&t.mul(d)?)?;
             quot = quot.try_add(&t)?;
@@ -983,6 +1027,26 @@ mod tests {
         let p = x(3).add(&x(20)).pow(3).unwrap();
         assert_eq!(p.len(), 4);
         assert_eq!(p.degree(20), 3);
+    }
+
+    #[test]
+    fn exact_division_with_a_long_quotient() {
+        // (x¹⁰⁰ - 1)/(x - 1) has a hundred terms, far more than the dividend.
+        let one = Poly::one();
+        let num = Poly::monomial(Q::ONE, &[(0, 100)]).unwrap().sub(&one);
+        let q = num.try_div_exact(&x(0).sub(&one)).unwrap().unwrap();
+        assert_eq!(q.len(), 100);
+        assert_eq!(q.mul(&x(0).sub(&one)).unwrap(), num);
+        // Not a divisor: the degree bounds stop the division.
+        assert_eq!(num.try_div_exact(&x(0).add(&x(1))).unwrap(), None);
+        assert_eq!(x(0).try_div_exact(&x(0).mul(&x(1)).unwrap()).unwrap(), None);
+        assert_eq!(
+            num.add(&one)
+                .add(&one)
+                .try_div_exact(&x(0).sub(&one))
+                .unwrap(),
+            None
+        );
     }
 
     #[test]
