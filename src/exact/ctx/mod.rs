@@ -724,9 +724,11 @@ impl Ctx {
         if self.is_numeric(p) {
             return self.sign(p).is_ok_and(|s| s >= 0);
         }
-        let monic = |q: &Poly| -> Option<Poly> {
+        // A positive multiple: the same monic form and the same sign of the leading
+        // coefficient (`1 - x` for `x ≤ 1` leads with `-x`).
+        let monic = |q: &Poly| -> Option<(Poly, i32)> {
             let lc = q.leading()?.coeff.clone();
-            Some(q.scale(&lc.inv()?)).filter(|_| lc.signum() > 0)
+            Some((q.scale(&lc.inv()?), lc.signum()))
         };
         let Some(pm) = monic(p) else {
             return false;
