@@ -1,15 +1,16 @@
 //! Exact cosines and sines of rational-degree angles against an independent reference: for
 //! random angles `p/q` degrees (`q ≤ 360`), the exact `cos` and `sin` (in the 3° family's
-//! radicals or in a cyclotomic field) must round to the same `f64` as a 70-digit decimal
-//! fixed-point evaluation (π by Machin's formula, then the Taylor series, both with explicit
-//! error bounds), whenever that reference is not within its error of a rounding boundary.
-//! Angles whose field is larger than the supported degree must be errors, never panics.
+//! radicals, in a cyclotomic field, or, beyond the largest field, as the cosine and sine of a
+//! fixed base angle) must round to the same `f64` as a 70-digit decimal fixed-point evaluation
+//! (π by Machin's formula, then the Taylor series, both with explicit error bounds), whenever
+//! that reference is not within its error of a rounding boundary. Every sampled angle is
+//! checked, whatever the degree of its field.
 
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
-use quatlab::exact::ctx::{Ctx, ExactError};
+use quatlab::exact::ctx::Ctx;
 use quatlab::exact::cyclo::{euler_phi, MAX_DEGREE};
 use quatlab::exact::trig::cos_sin_degrees;
 
@@ -122,23 +123,25 @@ fn exact_cosines_round_like_a_70_digit_reference() {
         seed >> 33
     };
     let mut checked = 0;
-    let mut too_large = 0;
+    let mut beyond = 0;
     let mut exact_ties = 0;
-    while checked < 120 {
+    while checked < 160 {
         let q = (next() % 360 + 1) as i64;
         let p = (next() % 2000) as i64 - 1000;
         let deg = BigRational::new(BigInt::from(p), BigInt::from(q));
         let ctx = Ctx::new();
-        let got = cos_sin_degrees(&ctx, &deg);
+        let (c, s) = cos_sin_degrees(&ctx, &deg).unwrap_or_else(|e| panic!("{p}/{q}°: {e}"));
         if field_degree(&deg) > MAX_DEGREE {
-            // Unless the angle is in the 3° family (radicals need no field).
-            if let Err(e) = &got {
-                assert!(matches!(e, ExactError::UnsupportedAngle(_)), "{e}");
-                too_large += 1;
-                continue;
-            }
+            beyond += 1;
+            // cos² + sin² = 1 holds exactly in every representation.
+            let one = ctx
+                .reduce(&ctx.mul(&c, &c).unwrap().add(&ctx.mul(&s, &s).unwrap()))
+                .unwrap();
+            assert!(
+                one.as_constant() == Some(quatlab::exact::coeff::Q::ONE),
+                "{p}/{q}°"
+            );
         }
-        let (c, s) = got.unwrap_or_else(|e| panic!("{p}/{q}°: {e}"));
         let (rc, rs, err) = reference(&deg);
         for (name, exact, r) in [("cos", &c, &rc), ("sin", &s, &rs)] {
             let Some(want) = rounded(r, &err) else {
@@ -155,10 +158,10 @@ fn exact_cosines_round_like_a_70_digit_reference() {
         checked += 1;
     }
     assert!(
-        too_large > 0,
-        "some sampled angles need fields above the limit"
+        beyond > checked / 2,
+        "most sampled angles need fields above the limit ({beyond} of {checked})"
     );
-    eprintln!("{checked} angles checked, {too_large} beyond the field limit, {exact_ties} values at a rounding tie of the reference");
+    eprintln!("{checked} angles checked, {beyond} beyond the field limit, {exact_ties} values at a rounding tie of the reference");
 }
 
 #[test]

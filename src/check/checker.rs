@@ -239,6 +239,32 @@ impl<'a> Checker<'a> {
     /// the substitutions in force. Each statement is decided on its own, so one statement's
     /// `θ/64` does not make another's `cos θ` a polynomial of degree 64.
     pub(super) fn dens_for(&self, st: &Stmt) -> HashMap<String, u32> {
+        let exprs = self.reachable_exprs(st);
+        let mut out: HashMap<String, BigInt> = HashMap::new();
+        for e in exprs {
+            scan_angle_denominators(e, &self.env, &mut out);
+        }
+        // The constant angles of the ranges in force, at the bases the statement uses.
+        self.range_constant_dens(&mut out);
+        out.into_iter()
+            .map(|(k, v)| (k, v.to_u32().unwrap_or(u32::MAX).max(1)))
+            .collect()
+    }
+
+    /// The numeric angles (in degrees) of a statement's trigonometric arguments, through the
+    /// `let`s it refers to and the substitutions in force.
+    pub(super) fn constant_angles_for(&self, st: &Stmt) -> Vec<num_rational::BigRational> {
+        let mut out = Vec::new();
+        for e in self.reachable_exprs(st) {
+            crate::lang::eval::scan_constant_angles(e, &self.env, &mut out);
+        }
+        out.iter()
+            .map(crate::exact::trig::pi_multiple_to_degrees)
+            .collect()
+    }
+
+    /// A statement's expressions, the substitutions in force and the `let`s they reach.
+    fn reachable_exprs<'e>(&'e self, st: &'e Stmt) -> Vec<&'e Expr> {
         let mut exprs = Self::stmt_exprs(st);
         exprs.extend(self.env.substs.iter().map(|(_, e)| e));
         // The `let`s reachable from these expressions.
@@ -257,15 +283,7 @@ impl<'a> Checker<'a> {
             }
             i += 1;
         }
-        let mut out: HashMap<String, BigInt> = HashMap::new();
-        for e in exprs {
-            scan_angle_denominators(e, &self.env, &mut out);
-        }
-        // The constant angles of the ranges in force, at the bases the statement uses.
-        self.range_constant_dens(&mut out);
-        out.into_iter()
-            .map(|(k, v)| (k, v.to_u32().unwrap_or(u32::MAX).max(1)))
-            .collect()
+        exprs
     }
 
     pub(super) fn stmt(&mut self, st: &Stmt) {
@@ -276,7 +294,8 @@ impl<'a> Checker<'a> {
         // Angles that are not multiples of 3° (nor halvings of one) put the statement's
         // numbers into one cyclotomic field, adjoined before anything else.
         if let Some(d) = self.dens.get(crate::lang::eval::PI_KEY) {
-            crate::exact::trig::prepare_field(&self.sec.ctx, u64::from(*d));
+            let angles = self.constant_angles_for(st);
+            crate::exact::trig::prepare_field(&self.sec.ctx, u64::from(*d), &angles);
         }
         self.refresh_nonzero();
         self.context

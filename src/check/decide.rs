@@ -718,6 +718,11 @@ impl Checker<'_> {
                     ctx.assign_signs(n, asg)?
                 };
                 if !p.is_zero() {
+                    // A number in the fixed base angle whose normal form is not zero is
+                    // nonzero only when its zero test says so; undecided is an error.
+                    if ctx.has_fixed(&p) && ctx.is_numeric(&p) {
+                        ctx.numeric_is_zero(&p)?;
+                    }
                     return Ok(false);
                 }
             }

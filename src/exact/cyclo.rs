@@ -640,6 +640,70 @@ pub fn cos_interval(n: u64, prec: u32) -> (BigInt, BigInt) {
     out
 }
 
+/// `sin(x)` for `x = xf · 2^-p` with `0 ≤ x ≤ 2`, as `(value · 2^p, error bound)`.
+fn sin_fixed(xf: &BigInt, p: u32) -> (BigInt, BigInt) {
+    let x2 = (xf * xf) >> (p as usize);
+    let mut t = xf.clone();
+    let mut sum = xf.clone();
+    let mut k: u64 = 1;
+    loop {
+        t = ((&t * &x2) >> (p as usize)) / BigInt::from((2 * k) * (2 * k + 1));
+        if t.is_zero() {
+            break;
+        }
+        if k % 2 == 1 {
+            sum -= &t;
+        } else {
+            sum += &t;
+        }
+        k += 1;
+    }
+    // As for the cosine: x² off by one unit, each term by less than 4, the tail below one.
+    (sum, BigInt::from(4 * k + 8))
+}
+
+thread_local! {
+    static TURN_CACHE: RefCell<HashMap<(u64, u64, u32), TurnEnclosure>> = RefCell::new(HashMap::new());
+}
+
+/// Enclosures `[lo, hi] · 2^-prec` of `cos x` and `sin x`.
+type TurnEnclosure = ((BigInt, BigInt), (BigInt, BigInt));
+
+/// Enclosures `[lo, hi] · 2^-prec` of `cos(2πj/m)` and `sin(2πj/m)` for an angle in
+/// `[0, π/4]` (`0 ≤ 8j ≤ m`): π by Machin's formula, then both Taylor series, each with its
+/// error bound; `cos` decreases and `sin` increases there, so the ends of the enclosure of
+/// the angle give the ends of theirs.
+pub fn cos_sin_turn_interval(j: u64, m: u64, prec: u32) -> TurnEnclosure {
+    if let Some(v) = TURN_CACHE.with(|c| c.borrow().get(&(j, m, prec)).cloned()) {
+        return v;
+    }
+    let guard = 32 + 2 * (64 - m.leading_zeros());
+    let p = prec + guard;
+    let (pl, ph) = pi_interval(p);
+    let mm = BigInt::from(m);
+    let twoj = BigInt::from(2 * j);
+    let x_lo = Integer::div_floor(&(&pl * &twoj), &mm).max(BigInt::zero());
+    let x_hi = -Integer::div_floor(&(-(&ph * &twoj)), &mm);
+    let (c_hi_v, e1) = cos_fixed(&x_lo, p);
+    let (c_lo_v, e2) = cos_fixed(&x_hi, p);
+    let (s_lo_v, e3) = sin_fixed(&x_lo, p);
+    let (s_hi_v, e4) = sin_fixed(&x_hi, p);
+    let down = |v: BigInt| v >> (guard as usize);
+    let up = |v: BigInt| -((-v) >> (guard as usize));
+    let out = (
+        (down(c_lo_v - e2), up(c_hi_v + e1)),
+        (down(s_lo_v - e3), up(s_hi_v + e4)),
+    );
+    TURN_CACHE.with(|c| {
+        let mut c = c.borrow_mut();
+        if c.len() > 4096 {
+            c.clear();
+        }
+        c.insert((j, m, prec), out.clone());
+    });
+    out
+}
+
 // ----- square roots of rationals in the field -----
 
 /// For a positive integer `s`, its square-free part's prime factors and the integer `r` with

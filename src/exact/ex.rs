@@ -255,6 +255,21 @@ impl Ex {
                 den = nd;
             }
         }
+        if let Some(c) = ctx
+            .as_ref()
+            .filter(|c| c.has_fixed(&den) && c.is_numeric(&den))
+        {
+            // A denominator in the fixed base angle (which has no inverse in the ring) stays,
+            // proved nonzero and made positive, so that the sign of the value is its
+            // numerator's.
+            if c.numeric_is_zero(&den)? {
+                return Err(ExactError::DivisionByZero);
+            }
+            if c.sign(&den)? < 0 {
+                num = num.neg();
+                den = den.neg();
+            }
+        }
         if let Some(k) = den.as_constant() {
             if k.is_one() {
                 return Ok((num, den));
@@ -349,6 +364,16 @@ impl Ex {
         }
     }
 
+    /// For a number in the fixed base angle whose zero test is undecided, that error.
+    pub fn undecided_zero(&self) -> Option<ExactError> {
+        let f = self.val.as_ref().ok()?;
+        let c = self.ctx.as_ref()?;
+        if !self.is_numeric() || !c.has_fixed(&f.num) {
+            return None;
+        }
+        c.numeric_is_zero(&f.num).err()
+    }
+
     /// The sign of a number.
     pub fn sign(&self) -> XResult<i32> {
         let f = self.val.as_ref().map_err(|e| (**e).clone())?;
@@ -361,7 +386,7 @@ impl Ex {
             Some(c) => c.sign(&f.num)?,
             None => f.num.as_constant().map_or(0, |q| q.signum()),
         };
-        // Numeric denominators are always one.
+        // Numeric denominators are one, or positive (in the fixed base angle).
         Ok(n)
     }
 
@@ -714,6 +739,9 @@ impl Scalar for Ex {
     }
     /// `(a/b) / (c/d) = (a d)/(b c)`, recording `c ≠ 0` unless `c` is a nonzero number.
     fn div(self, d: Self) -> Self {
+        if let Some(e) = d.undecided_zero() {
+            return Ex::error_in(Ex::pick_ctx(&self, &d), e);
+        }
         match d.zero_status() {
             Some(true) => return Ex::error_in(Ex::pick_ctx(&self, &d), ExactError::DivisionByZero),
             None if d.err().is_none() => {
@@ -745,6 +773,10 @@ impl Scalar for Ex {
             return Some(true);
         }
         if self.is_numeric() {
+            // A number in the fixed base angle: its zero test (`None` when undecided).
+            if let Some(c) = self.ctx.as_ref().filter(|c| c.has_fixed(&f.num)) {
+                return c.numeric_is_zero(&f.num).ok();
+            }
             return Some(false);
         }
         None
@@ -766,6 +798,7 @@ impl Scalar for Ex {
             return f64::NAN;
         }
         match &self.ctx {
+            Some(c) if f.den.as_constant().is_none() => c.to_f64_ratio(&f.num, &f.den),
             Some(c) => c.to_f64(&f.num),
             None => f
                 .num

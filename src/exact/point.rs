@@ -200,7 +200,11 @@ fn choose_in(ctx: &Rc<Ctx>, sample: Sample, signs: &[(Var, i64)]) -> XResult<Poi
                 let last = Q::ONE.sub(&s2).div(&d).unwrap_or(Q::ZERO);
                 pt.images.insert(v, Poly::constant(last));
             }
-            GenKind::NumRadical | GenKind::Cyclo { .. } => {}
+            // Numbers: never sampled (the fixed base angle's cosine and sine included).
+            GenKind::NumRadical
+            | GenKind::Cyclo { .. }
+            | GenKind::FixedCos { .. }
+            | GenKind::FixedSin { .. } => {}
             GenKind::SymRadical => {
                 let r = g.rel.clone().unwrap_or_default();
                 let val = r.substitute(&|w| pt.images.get(&w).cloned())?;

@@ -12,7 +12,7 @@ use super::poly::Poly;
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_rational::BigRational;
-use num_traits::{Signed, ToPrimitive};
+use num_traits::{One, Signed, ToPrimitive, Zero};
 
 /// The most halvings of a multiple of 3° that are expanded.
 pub const MAX_HALVINGS: u32 = 8;
@@ -25,17 +25,161 @@ const FAMILY_DENOMINATORS: u64 = 60 << MAX_HALVINGS;
 const MAX_ORDER: u64 = 1 << 20;
 
 /// Prepares a statement's context for its angles: `den` is the least common multiple of the
-/// denominators of the π-coefficients (`r` in `r π`) of the angles the statement writes out.
-/// When they are all multiples of 3° and their halvings nothing happens (their values are
-/// radicals); otherwise the cyclotomic field holding all of them is adjoined before anything
-/// else, so that every numeric square root of the statement is taken inside it. A field too
-/// large is not adjoined here; the angles that need it are errors where they are used.
-pub fn prepare_field(ctx: &Ctx, den: u64) {
+/// denominators of the π-coefficients (`r` in `r π`) of the angles the statement writes out,
+/// and `angles` those angles themselves (in degrees). When they are all multiples of 3° and
+/// their halvings nothing happens (their values are radicals); otherwise the cyclotomic field
+/// holding all of them is adjoined before anything else, so that every numeric square root of
+/// the statement is taken inside it. When that field is too large, the angles that are not in
+/// the radical family go into a cyclotomic field of their own if one of degree at most
+/// [`super::cyclo::MAX_DEGREE`] holds them, and are otherwise written as multiples of one
+/// fixed base angle: their greatest common divisor after the symmetries that bring each into
+/// `[0°, 45°]` (see `exact::ctx::fixed`).
+pub fn prepare_field(ctx: &Ctx, den: u64, angles: &[BigRational]) {
     if den == 0 || FAMILY_DENOMINATORS.is_multiple_of(den) || den > MAX_ORDER {
         return;
     }
     // r π is (r/2) of a turn.
-    let _ = ctx.adjoin_cyclo(super::cyclo::field_for(2 * den));
+    let n = super::cyclo::field_for(2 * den);
+    if super::cyclo::euler_phi(n) / 2 <= super::cyclo::MAX_DEGREE {
+        let _ = ctx.adjoin_cyclo(n);
+        return;
+    }
+    // The angles outside the radical family, folded into [0°, 45°].
+    let mut folded: Vec<BigRational> = Vec::new();
+    for a in angles {
+        let (r, _) = fold(&reduce_360(a));
+        if !in_radical_family(&r) && !folded.contains(&r) {
+            folded.push(r);
+        }
+    }
+    if folded.is_empty() {
+        return;
+    }
+    // A small cyclotomic field for them alone, with the radical family above it.
+    let mut m: u64 = 1;
+    for r in &folded {
+        let turn = r / BigRational::from_integer(BigInt::from(360));
+        match turn.denom().to_u64().filter(|d| *d <= MAX_ORDER) {
+            Some(d) => m = m.lcm(&d),
+            None => return,
+        }
+    }
+    let n = super::cyclo::field_for(m);
+    if m <= MAX_ORDER && super::cyclo::euler_phi(n) / 2 <= super::cyclo::MAX_DEGREE {
+        let _ = ctx.adjoin_cyclo(n);
+        return;
+    }
+    // Their greatest common divisor, as a fraction of a turn.
+    let Some(g) = rational_gcd(&folded) else {
+        return;
+    };
+    let kmax = folded
+        .iter()
+        .filter_map(|r| (r / &g).to_integer().to_u64())
+        .max()
+        .unwrap_or(0);
+    if kmax > super::ctx::MAX_FIXED_MULTIPLE {
+        // The angles are used one by one: the first fixes the base, and an angle that is not
+        // a small multiple of it is an error that says why.
+        return;
+    }
+    let turn = &g / BigRational::from_integer(BigInt::from(360));
+    if let (Some(j), Some(m)) = (turn.numer().to_u64(), turn.denom().to_u64()) {
+        let _ = ctx.adjoin_fixed(j, m);
+    }
+}
+
+/// The greatest common divisor of positive rationals (the `gcd` of the numerators over a
+/// common denominator).
+fn rational_gcd(xs: &[BigRational]) -> Option<BigRational> {
+    let mut den = BigInt::one();
+    for x in xs {
+        den = den.lcm(x.denom());
+    }
+    let mut g = BigInt::zero();
+    for x in xs {
+        let n = x.numer() * (&den / x.denom());
+        g = g.gcd(&n);
+    }
+    (!g.is_zero()).then(|| BigRational::new(g, den))
+}
+
+/// `a` degrees reduced into `[0, 360)`.
+fn reduce_360(deg: &BigRational) -> BigRational {
+    let full = BigRational::from_integer(BigInt::from(360));
+    let mut a = deg % &full;
+    if a.is_negative() {
+        a += &full;
+    }
+    a
+}
+
+/// How `cos a` and `sin a` (`a` in `[0, 360)`) are the cosine and sine of an angle `r` in
+/// `[0°, 45°]`: by `sin(360° - x) = -sin x`, `cos(180° - x) = -cos x` and
+/// `cos(90° - x) = sin x`, applied in that order.
+#[derive(Clone, Copy, Debug, Default)]
+struct Folding {
+    neg_sin: bool,
+    neg_cos: bool,
+    swap: bool,
+}
+
+fn fold(a: &BigRational) -> (BigRational, Folding) {
+    let r = |x: i64| BigRational::from_integer(BigInt::from(x));
+    let mut f = Folding::default();
+    let mut x = a.clone();
+    if x > r(180) {
+        x = r(360) - x;
+        f.neg_sin = true;
+    }
+    if x > r(90) {
+        x = r(180) - x;
+        f.neg_cos = true;
+    }
+    if x > r(45) {
+        x = r(90) - x;
+        f.swap = true;
+    }
+    (x, f)
+}
+
+/// `(cos a, sin a)` from `(cos r, sin r)` of the folded angle.
+fn unfold(f: Folding, c: Poly, s: Poly) -> (Poly, Poly) {
+    let (c, s) = if f.swap { (s, c) } else { (c, s) };
+    let c = if f.neg_cos { c.neg() } else { c };
+    let s = if f.neg_sin { s.neg() } else { s };
+    (c, s)
+}
+
+/// `(cos, sin)` of `a` degrees (in `[0, 360)`) as a multiple of the context's fixed base
+/// angle, which is adjoined (as the folded angle itself) if there is none yet.
+fn fixed_cos_sin(ctx: &Ctx, deg: &BigRational, a: &BigRational) -> XResult<(Poly, Poly)> {
+    let (r, f) = fold(a);
+    let base = match ctx.fixed_base() {
+        Some(b) => b,
+        None => {
+            let turn = &r / BigRational::from_integer(BigInt::from(360));
+            let (Some(j), Some(m)) = (turn.numer().to_u64(), turn.denom().to_u64()) else {
+                return Err(ExactError::UnsupportedAngle(format!(
+                    "the angle {}° is not supported",
+                    show_deg(deg)
+                )));
+            };
+            ctx.adjoin_fixed(j, m)?
+        }
+    };
+    let k = &r / base.degrees();
+    if !k.is_integer() {
+        return Err(ExactError::UnsupportedAngle(format!(
+            "the angle {}° is not a whole multiple of this statement's base angle {} (the angles of a statement whose field has degree above {} are exact as multiples of one base angle, the greatest common divisor of the angles it writes out); write the angle out in the statement",
+            show_deg(deg),
+            super::ctx::show_turn(&base.degrees(), 1),
+            super::cyclo::MAX_DEGREE
+        )));
+    }
+    let k = k.to_integer().to_u64().unwrap_or(u64::MAX);
+    let (c, s) = ctx.fixed_cos_sin(k)?;
+    Ok(unfold(f, c, s))
 }
 
 /// Exact `(cos, sin)` of an angle given in degrees.
@@ -62,9 +206,18 @@ pub fn cos_sin_degrees(ctx: &Ctx, deg: &BigRational) -> XResult<(Poly, Poly)> {
                 show_deg(&turn)
             )));
         };
+        if ctx.fixed_base().is_some() {
+            return fixed_cos_sin(ctx, deg, &a);
+        }
         let n = super::cyclo::field_for(m);
-        ctx.adjoin_cyclo(n)?;
-        return cyclo_cos_sin(ctx, &turn, n);
+        // A field of degree above the limit, or one that cannot be adjoined below the
+        // numeric radicals already taken: the angle as a multiple of a fixed base angle.
+        let dense_fits = super::cyclo::euler_phi(n) / 2 <= super::cyclo::MAX_DEGREE;
+        return match ctx.adjoin_cyclo(n) {
+            Ok(_) => cyclo_cos_sin(ctx, &turn, n),
+            Err(e) if ctx.cyclo().is_some() || (dense_fits && !ctx.has_num_radicals()) => Err(e),
+            Err(_) => fixed_cos_sin(ctx, deg, &a),
+        };
     }
     radical_cos_sin(ctx, deg, &a)
 }
@@ -274,17 +427,53 @@ mod tests {
     }
 
     #[test]
-    fn angles_beyond_the_largest_field_are_errors() {
+    fn angles_beyond_the_largest_field_are_multiples_of_a_fixed_base() {
         let ctx = Ctx::new();
-        // 1/7° is 1/2520 of a turn: degree φ(2520)/2 = 288.
+        // 1/7° is 1/2520 of a turn: degree φ(2520)/2 = 288, beyond the cyclotomic limit.
+        let (c, s) = cos_sin_degrees(&ctx, &deg(1, 7)).unwrap();
+        check_unit(&ctx, &c, &s);
+        let b = ctx.fixed_base().unwrap();
+        assert_eq!((b.j, b.m, b.field_degree), (1, 2520, 288));
+        assert_eq!(c, Poly::var(b.cos));
+        // 180° - 2/7° folds to 2/7° = 2γ: sin is 2 s c, cos is -(2c² - 1).
+        let (c2, s2) = cos_sin_degrees(&ctx, &deg(1258, 7)).unwrap();
+        let two_cs = ctx.mul(&c, &s).unwrap().scale(&Q::int(2));
+        assert_eq!(s2, two_cs);
+        let dbl = ctx.mul(&c, &c).unwrap().scale(&Q::int(2)).sub(&Poly::one());
+        assert_eq!(c2, dbl.neg());
+        // 270° + 1/7°: cos = sin γ, sin = -cos γ.
+        let (c3, s3) = cos_sin_degrees(&ctx, &deg(270 * 7 + 1, 7)).unwrap();
+        assert_eq!((c3, s3), (s.clone(), c.neg()));
+        // 1/3° is not a multiple of 1/7°: an error that says so.
+        match cos_sin_degrees(&ctx, &deg(1, 3)) {
+            Err(ExactError::UnsupportedAngle(m)) => assert!(m.contains("base angle"), "{m}"),
+            other => panic!("{other:?}"),
+        }
+        // So is a multiple above the limit.
         assert!(matches!(
-            cos_sin_degrees(&ctx, &deg(1, 7)),
+            cos_sin_degrees(&ctx, &deg(44, 1)),
             Err(ExactError::UnsupportedAngle(_))
         ));
     }
 
     #[test]
-    fn half_degrees_are_exact_and_thirds_are_refused() {
+    fn the_base_is_the_gcd_of_the_folded_angles() {
+        let ctx = Ctx::new();
+        // 1/7°, 180° - 1/3° and 90° + 2/7°: folded 1/7°, 1/3°, 2/7°; the gcd is 1/21°.
+        let angles = [deg(1, 7), deg(539, 3), deg(632, 7)];
+        prepare_field(&ctx, 1260 * 3, &angles);
+        let b = ctx.fixed_base().unwrap();
+        assert_eq!(b.degrees(), deg(1, 21));
+        let (c, _) = cos_sin_degrees(&ctx, &deg(1, 3)).unwrap();
+        let (c7, _) = ctx.fixed_cos_sin(7).unwrap();
+        assert_eq!(c, c7);
+        // The 3° family stays in radicals beside it.
+        let (c30, _) = cos_sin_degrees(&ctx, &deg(30, 1)).unwrap();
+        assert_eq!(ctx.display(&c30), "√3/2");
+    }
+
+    #[test]
+    fn half_degrees_are_in_the_field_and_thirds_beyond_it() {
         // 0.5° is 1/720 of a turn: degree 96.
         let ctx = Ctx::new();
         let (c, s) = cos_sin_degrees(&ctx, &deg(1, 2)).unwrap();
@@ -295,12 +484,11 @@ mod tests {
         let (_, s1) = cos_sin_degrees(&ctx, &deg(1, 1)).unwrap();
         let d = ctx.mul(&c, &s).unwrap().scale(&Q::int(2)).sub(&s1);
         assert!(ctx.reduce(&d).unwrap().is_zero());
-        // 1/3° is 1/1080 of a turn: degree 144, above the limit.
+        // 1/3° is 1/1080 of a turn: degree 144, above the limit: a fixed base angle.
         let ctx = Ctx::new();
-        assert!(matches!(
-            cos_sin_degrees(&ctx, &deg(1, 3)),
-            Err(ExactError::UnsupportedAngle(_))
-        ));
+        let (c, s) = cos_sin_degrees(&ctx, &deg(1, 3)).unwrap();
+        check_unit(&ctx, &c, &s);
+        assert!(ctx.cyclo().is_none() && ctx.fixed_base().is_some());
     }
 
     #[test]

@@ -145,12 +145,39 @@ fn rational_literal(e: &Expr) -> Option<BigRational> {
 /// Collects, for every angle, the least common multiple of the denominators of its
 /// coefficients in trigonometric arguments (halved inside `axis_angle`).
 pub fn scan_angle_denominators(e: &Expr, env: &Env, out: &mut HashMap<String, BigInt>) {
-    scan_dens(e, env, out, false, 0);
+    scan_dens(
+        e,
+        env,
+        &mut |n, c| {
+            let d = c.denom().abs();
+            let e = out.entry(n.to_string()).or_insert_with(BigInt::one);
+            *e = num_integer::Integer::lcm(&*e, &d);
+        },
+        false,
+        0,
+    );
+}
+
+/// Collects the constant parts (coefficients of π) of the trigonometric arguments the same
+/// scan sees, halved where it halves them: the numeric angles a statement writes out.
+pub fn scan_constant_angles(e: &Expr, env: &Env, out: &mut Vec<BigRational>) {
+    scan_dens(
+        e,
+        env,
+        &mut |n, c| {
+            if n == PI_KEY && !out.contains(c) {
+                out.push(c.clone());
+            }
+        },
+        false,
+        0,
+    );
 }
 
 /// The scan, `half` inside a square root or an extraction from a matrix (whose square roots of
-/// `1 + cos θ`-like values are exact only with the half angle as base), following `let`s there.
-fn scan_dens(e: &Expr, env: &Env, out: &mut HashMap<String, BigInt>, half: bool, depth: u32) {
+/// `1 + cos θ`-like values are exact only with the half angle as base), following `let`s there;
+/// `rec` receives each name (or [`PI_KEY`]) with its coefficient.
+fn scan_dens(e: &Expr, env: &Env, out: &mut dyn FnMut(&str, &BigRational), half: bool, depth: u32) {
     // `depth` counts the `let`s followed, so a definition in terms of itself ends.
     if depth > 16 {
         return;
@@ -158,9 +185,7 @@ fn scan_dens(e: &Expr, env: &Env, out: &mut HashMap<String, BigInt>, half: bool,
     let mut record = |m: &BTreeMap<String, BigRational>, halve: bool| {
         for (n, c) in m {
             let c = if halve { c / rat(2) } else { c.clone() };
-            let d = c.denom().abs();
-            let e = out.entry(n.clone()).or_insert_with(BigInt::one);
-            *e = num_integer::Integer::lcm(&*e, &d);
+            out(n, &c);
         }
     };
     match &e.kind {

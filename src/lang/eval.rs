@@ -3,7 +3,7 @@
 
 pub use super::angles::for_each_child;
 pub(crate) use super::angles::{
-    angle_coefficients, collect_names, scan_angle_denominators, PI_KEY,
+    angle_coefficients, collect_names, scan_angle_denominators, scan_constant_angles, PI_KEY,
 };
 use super::ast::{BinOp, DeclKind, Expr, ExprKind, NormStyle, QuatUnit};
 use super::diag::Span;

@@ -8,7 +8,10 @@ impl Ctx {
     /// `(√6 + √2)/4`; a single term or integer coefficients are shown as they are.
     pub fn display_over_denominator(&self, p: &Poly) -> String {
         let d = self.data.borrow();
-        let terms = display_terms_cyclo(&d.gens, d.cyclo.as_ref(), p);
+        let terms = match d.fixed {
+            Some(cs) if p.contains(cs.0) || p.contains(cs.1) => display_terms_fixed(&d.gens, cs, p),
+            _ => display_terms_cyclo(&d.gens, d.cyclo.as_ref(), p),
+        };
         let mut lcm = BigInt::one();
         for (c, _) in &terms {
             lcm = Q::lcm_denoms(&lcm, &c.denom());
@@ -24,6 +27,9 @@ impl Ctx {
     /// Human-readable form of a polynomial, with radicals and symbol names.
     pub fn display(&self, p: &Poly) -> String {
         let d = self.data.borrow();
+        if let Some(cs) = d.fixed.filter(|cs| p.contains(cs.0) || p.contains(cs.1)) {
+            return format_terms(&display_terms_fixed(&d.gens, cs, p)) + &elided(p);
+        }
         if d.cyclo.is_some() {
             return format_terms(&display_terms_cyclo(&d.gens, d.cyclo.as_ref(), p)) + &elided(p);
         }
@@ -148,6 +154,108 @@ fn display_terms_cyclo(
             let mut body = Vec::new();
             if j > 0 {
                 body.push(format!("cos({})", show_turn(&deg, j as i64)));
+            }
+            if !rbody.is_empty() {
+                body.push(rbody.clone());
+            }
+            out.push((b.mul(&rc), body.join(" ")));
+        }
+    }
+    out
+}
+
+/// `p` (power basis in `c`) in the basis `U_0, U_1, …` of the Chebyshev polynomials of the
+/// second kind (`s U_{k-1}(c) = sin kγ`), by `c U_k = (U_{k+1} + U_{k-1})/2`.
+fn to_chebyshev_u(p: &[Q]) -> cyclo::UPoly {
+    let mut out: cyclo::UPoly = Vec::new();
+    let mut pow: cyclo::UPoly = vec![Q::ONE];
+    let half = Q::ratio(1, 2);
+    for (e, a) in p.iter().enumerate() {
+        if e > 0 {
+            let mut next = vec![Q::ZERO; pow.len() + 1];
+            for (k, b) in pow.iter().enumerate() {
+                let h = b.mul(&half);
+                next[k + 1] = next[k + 1].add(&h);
+                if k > 0 {
+                    next[k - 1] = next[k - 1].add(&h);
+                }
+            }
+            pow = next;
+        }
+        if !a.is_zero() {
+            let n = out.len().max(pow.len());
+            out.resize(n, Q::ZERO);
+            for (k, b) in pow.iter().enumerate() {
+                out[k] = out[k].add(&b.mul(a));
+            }
+        }
+    }
+    cyclo::trim(out)
+}
+
+/// The terms of `p` as shown, with the powers of the fixed base angle's `c = cos γ` and
+/// `s = sin γ` rewritten in the basis `1, cos γ, cos 2γ, …, sin γ, sin 2γ, …` (so
+/// `2 c s` is shown as `sin(2γ)`); `cs` are the two generators.
+fn display_terms_fixed(gens: &[Gen], cs: (Var, Var), p: &Poly) -> Vec<(Q, String)> {
+    let (cv, sv) = cs;
+    let gamma = match gens.get(cv as usize).map(|g| &g.kind) {
+        Some(GenKind::FixedCos { j, m, .. }) => {
+            num_rational::BigRational::new(BigInt::from(360 * *j), BigInt::from(*m))
+        }
+        _ => return display_terms(gens, p),
+    };
+    // Group the terms by the rest of their monomial and the power of s (0 or 1).
+    let mut groups: Vec<(Vec<(Var, u32)>, u32, cyclo::UPoly)> = Vec::new();
+    for t in p.terms().take(MAX_SHOWN_TERMS) {
+        let e = t.exp(cv) as usize;
+        let es = t.exp(sv);
+        if es > 1 {
+            return display_terms(gens, p);
+        }
+        let rest: Vec<(Var, u32)> = t
+            .vars()
+            .into_iter()
+            .filter(|(v, _)| *v != cv && *v != sv)
+            .collect();
+        let idx = match groups.iter().position(|(r, k, _)| *r == rest && *k == es) {
+            Some(i) => i,
+            None => {
+                groups.push((rest, es, Vec::new()));
+                groups.len() - 1
+            }
+        };
+        let u = &mut groups[idx].2;
+        if u.len() <= e {
+            u.resize(e + 1, Q::ZERO);
+        }
+        u[e] = u[e].add(t.coeff);
+    }
+    // The constant rest first, the cosines before the sines.
+    groups.sort_by_key(|(r, k, _)| (!r.is_empty(), *k));
+    let mut out = Vec::new();
+    for (rest, es, u) in groups {
+        let (rc, rbody) = match Poly::monomial(Q::ONE, &rest) {
+            Ok(m) if !rest.is_empty() => display_terms(gens, &m)
+                .into_iter()
+                .next()
+                .unwrap_or((Q::ONE, String::new())),
+            _ => (Q::ONE, String::new()),
+        };
+        let basis = if es == 0 {
+            cyclo::to_chebyshev(&u)
+        } else {
+            to_chebyshev_u(&u)
+        };
+        for (j, b) in basis.into_iter().enumerate() {
+            if b.is_zero() {
+                continue;
+            }
+            let mut body = Vec::new();
+            if es == 0 && j > 0 {
+                body.push(format!("cos({})", show_turn(&gamma, j as i64)));
+            }
+            if es == 1 {
+                body.push(format!("sin({})", show_turn(&gamma, j as i64 + 1)));
             }
             if !rbody.is_empty() {
                 body.push(rbody.clone());

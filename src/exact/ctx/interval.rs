@@ -13,6 +13,11 @@ impl Ctx {
                 "internal: sign of a symbolic value".into(),
             ));
         }
+        // A number in the cosine and sine of the fixed base angle is first shown to be
+        // nonzero (or zero) by the zero test, so that the refinement below ends.
+        if self.has_fixed(x) && self.fixed_zero_test(x)? == fixed::FixedZero::Zero {
+            return Ok(0);
+        }
         let mut prec = 64u32;
         while prec <= 1 << 15 {
             budget::check()?;
@@ -53,6 +58,50 @@ impl Ctx {
             prec *= 2;
         }
         f64::NAN
+    }
+
+    /// The correctly rounded `f64` value of `num / den`, for numbers with `den > 0`.
+    pub fn to_f64_ratio(&self, num: &Poly, den: &Poly) -> f64 {
+        if let Some(c) = den.as_constant() {
+            return match c.inv() {
+                Some(k) => self.to_f64(&num.scale(&k)),
+                None => f64::NAN,
+            };
+        }
+        if !self.is_numeric(num) || !self.is_numeric(den) {
+            return f64::NAN;
+        }
+        let mut prec = 64u32;
+        while prec <= 1 << 14 {
+            if budget::check().is_err() {
+                return f64::NAN;
+            }
+            let (Ok(n), Ok(d)) = (self.interval(num, prec), self.interval(den, prec)) else {
+                return f64::NAN;
+            };
+            if d.lo > BigInt::zero() {
+                let r = |a: &BigInt, b: &BigInt| crate::exact::float::ratio_to_f64(a, b);
+                let qs = [
+                    r(&n.lo, &d.lo),
+                    r(&n.lo, &d.hi),
+                    r(&n.hi, &d.lo),
+                    r(&n.hi, &d.hi),
+                ];
+                let lo = qs.iter().copied().fold(f64::INFINITY, f64::min);
+                let hi = qs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                if lo == hi {
+                    return lo;
+                }
+            }
+            prec *= 2;
+        }
+        f64::NAN
+    }
+
+    /// An enclosure `[lo, hi] · 2^-prec` of a numeric polynomial.
+    pub(super) fn interval_of(&self, x: &Poly, prec: u32) -> XResult<(BigInt, BigInt)> {
+        let iv = self.interval(x, prec)?;
+        Ok((iv.lo, iv.hi))
     }
 
     /// An enclosing interval of a numeric polynomial, with endpoints scaled by `2^prec`.
@@ -138,6 +187,21 @@ fn radical_interval(
     let Some(g) = gens.get(v as usize) else {
         return Err(ExactError::Other("internal: unknown generator".into()));
     };
+    if let GenKind::FixedCos { j, m, .. } = g.kind {
+        let ((lo, hi), _) = cyclo::cos_sin_turn_interval(j, m, prec);
+        cache.insert((v, prec), Interval { lo, hi });
+        return Ok(());
+    }
+    if let GenKind::FixedSin { cos } = g.kind {
+        if let Some(GenKind::FixedCos { j, m, .. }) = gens.get(cos as usize).map(|g| &g.kind) {
+            let (_, (lo, hi)) = cyclo::cos_sin_turn_interval(*j, *m, prec);
+            cache.insert((v, prec), Interval { lo, hi });
+            return Ok(());
+        }
+        return Err(ExactError::Other(
+            "internal: sine without its cosine".into(),
+        ));
+    }
     if let GenKind::Cyclo { n, .. } = g.kind {
         let (lo, hi) = cyclo::cos_interval(n, prec);
         cache.insert((v, prec), Interval { lo, hi });

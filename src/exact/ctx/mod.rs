@@ -10,6 +10,7 @@
 //! root whose radicand is already a square in the current ring never creates a generator.
 
 mod display;
+mod fixed;
 mod interval;
 mod tower;
 
@@ -25,6 +26,7 @@ use std::fmt;
 
 pub use display::{base_name, show_turn, MAX_SHOWN_TERMS};
 use display::{format_terms, subscript};
+pub use fixed::{FixedBase, FixedZero, MAX_FIXED_MULTIPLE};
 use tower::square_part;
 
 /// The most generators one context may hold.
@@ -103,6 +105,41 @@ pub enum GenKind {
         /// The degree of the relation.
         deg: u32,
     },
+    /// `c = cos γ` of a statement's fixed base angle `γ = 360° j/m` (`gcd(j, m) = 1`,
+    /// `0 < γ ≤ 45°`): a number, never sampled and never free, but with no relation of its own
+    /// (the field `ℚ(cos γ)` is too large to reduce in); see `fixed.rs` for the zero test.
+    FixedCos {
+        /// The numerator `j` of `γ` as a fraction of a turn.
+        j: u64,
+        /// The denominator `m` of `γ` as a fraction of a turn.
+        m: u64,
+        /// `[ℚ(cos γ) : ℚ] = φ(m)/2`.
+        field_degree: u64,
+    },
+    /// `s = sin γ` of the fixed base angle, with `s² = 1 - c²`.
+    FixedSin {
+        /// The matching cosine generator.
+        cos: Var,
+    },
+}
+
+impl GenKind {
+    /// Whether the generator stands for a number: a numeric radical, the cyclotomic
+    /// generator, or the cosine or sine of the fixed base angle.
+    pub fn is_number(&self) -> bool {
+        matches!(
+            self,
+            GenKind::NumRadical
+                | GenKind::Cyclo { .. }
+                | GenKind::FixedCos { .. }
+                | GenKind::FixedSin { .. }
+        )
+    }
+
+    /// Whether the generator is the cosine or sine of the fixed base angle.
+    pub fn is_fixed(&self) -> bool {
+        matches!(self, GenKind::FixedCos { .. } | GenKind::FixedSin { .. })
+    }
 }
 
 /// The degree of the leading power in generator `g`'s relation: 2 for `g² = r`, `φ(N)/2` for
@@ -277,6 +314,9 @@ struct CtxData {
     sign_roots: HashMap<Var, (Poly, Option<Poly>)>,
     /// The cyclotomic generator, its `N` and the minimal polynomial of `cos(2π/N)`.
     cyclo: Option<(Var, u64, std::rc::Rc<cyclo::UPoly>)>,
+    /// The fixed base angle of a statement whose angles lie in a field too large for the
+    /// cyclotomic generator: its cosine and sine generators (see `fixed.rs`).
+    fixed: Option<(Var, Var)>,
     /// Symbolic radicals refined into products of others ("norms multiply", see
     /// `tower.rs`): each retired generator with its value, a normal form over generators
     /// created after it. A retired generator never occurs in a normal form.
@@ -477,6 +517,15 @@ impl Ctx {
         Ok(v)
     }
 
+    /// Whether the context holds a numeric radical.
+    pub fn has_num_radicals(&self) -> bool {
+        self.data
+            .borrow()
+            .gens
+            .iter()
+            .any(|g| g.kind == GenKind::NumRadical)
+    }
+
     /// `cos(2πk/N)` in the cyclotomic field (`T_k(c)`).
     pub fn cyclo_cos(&self, k: i64) -> XResult<Poly> {
         let Some((v, n, m)) = self.cyclo() else {
@@ -627,7 +676,13 @@ impl Ctx {
             }
             let kind = self.gen(v).map(|g| g.kind);
             match kind {
-                Some(GenKind::NumRadical | GenKind::SymRadical | GenKind::Cyclo { .. }) => {}
+                Some(
+                    GenKind::NumRadical
+                    | GenKind::SymRadical
+                    | GenKind::Cyclo { .. }
+                    | GenKind::FixedCos { .. }
+                    | GenKind::FixedSin { .. },
+                ) => {}
                 Some(GenKind::Sign) => out = self.mul(&out, &Poly::var(v))?,
                 _ => {
                     let s = self.sign_of_factor(&Poly::var(v))?;
@@ -745,7 +800,13 @@ impl Ctx {
                 && t.vars().iter().all(|(v, e)| {
                     matches!(
                         d.gens.get(*v as usize).map(|g| &g.kind),
-                        Some(GenKind::NumRadical | GenKind::SymRadical | GenKind::Cyclo { .. })
+                        Some(
+                            GenKind::NumRadical
+                                | GenKind::SymRadical
+                                | GenKind::Cyclo { .. }
+                                | GenKind::FixedCos { .. }
+                                | GenKind::FixedSin { .. }
+                        )
                     ) || (e % 2 == 0
                         && !matches!(
                             d.gens.get(*v as usize).map(|g| &g.kind),
@@ -832,7 +893,7 @@ impl Ctx {
         let d = self.data.borrow();
         p.vars()
             .iter()
-            .all(|v| matches!(d.gens.get(*v as usize), Some(g) if matches!(g.kind, GenKind::NumRadical | GenKind::Cyclo { .. })))
+            .all(|v| matches!(d.gens.get(*v as usize), Some(g) if g.kind.is_number()))
     }
 
     /// The sign generators that occur in `p`.

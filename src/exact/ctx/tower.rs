@@ -6,6 +6,11 @@ use super::*;
 impl Ctx {
     /// The inverse of a nonzero number in the tower.
     pub fn inv_numeric(&self, x: &Poly) -> XResult<Poly> {
+        if self.has_fixed(x) {
+            return Err(ExactError::Other(
+                "internal: the inverse of a number in the fixed base angle".into(),
+            ));
+        }
         if let Some(c) = x.as_constant() {
             return c
                 .inv()
@@ -49,7 +54,7 @@ impl Ctx {
             return Ok(None);
         }
         self.charge(mul_cost(u, b))?;
-        if self.is_numeric(b) {
+        if self.is_numeric(b) && !self.has_fixed(b) {
             let bi = self.inv_numeric(b)?;
             return Ok(Some(self.mul(u, &bi)?));
         }
@@ -68,7 +73,13 @@ impl Ctx {
             .enumerate()
             .filter(|(i, _)| !d.retired.contains(&(*i as Var)))
             .filter_map(|(i, g)| match (&g.kind, &g.rel) {
-                (GenKind::Sign | GenKind::Cyclo { .. }, _) => None,
+                (
+                    GenKind::Sign
+                    | GenKind::Cyclo { .. }
+                    | GenKind::FixedCos { .. }
+                    | GenKind::FixedSin { .. },
+                    _,
+                ) => None,
                 (k, Some(r)) => Some((i as Var, r.clone(), *k == GenKind::NumRadical)),
                 _ => None,
             })
@@ -376,6 +387,9 @@ impl Ctx {
 
     /// The principal square root of a non-negative number, in radical form.
     pub fn sqrt_numeric(&self, x: &Poly) -> XResult<Poly> {
+        if self.has_fixed(x) {
+            return self.sqrt_fixed(x);
+        }
         let s = self.sign(x)?;
         if s < 0 {
             return Err(ExactError::NegativeSqrt(self.display(x)));
@@ -403,6 +417,13 @@ impl Ctx {
     /// The square root of a symbolic value: `Ok((root, exact_sign))` where `exact_sign` is
     /// false when the root is only known up to sign.
     pub fn sqrt_symbolic(&self, x: &Poly) -> XResult<(Poly, bool)> {
+        if self.has_fixed(x) {
+            // A radical over the fixed base angle would escape its zero test (`fixed.rs`).
+            return Err(ExactError::UnsupportedAngle(format!(
+                "the square root of {}, which mixes the cosine or sine of an angle beyond the cyclotomic fields with symbols, is not supported",
+                self.display(x)
+            )));
+        }
         // The same radicand gives the same non-negative radical every time it is written (a
         // retired one its value, a product of non-negative roots).
         let (a, y) = self.split_square_content(x)?;
