@@ -978,6 +978,9 @@ impl<'a> Checker<'a> {
         if let [x] = vals.as_slice() {
             if let Some(mp) = x.minimal_polynomial() {
                 exact = format!("{exact}, a root of {}", abbreviate_polynomial(&mp));
+            } else if let Some(d) = x.algebraic_degree() {
+                // Beyond the cyclotomic fields: the degree of the minimal polynomial.
+                exact = format!("{exact}, an algebraic number of degree {d}");
             }
         }
         let numeric = vals.iter().all(|x| x.is_numeric());

@@ -454,6 +454,16 @@ impl Ex {
         c.minimal_polynomial(&f.num.scale(&k))
     }
 
+    /// The degree over ℚ of a number that is one cosine or sine of a multiple of a fixed
+    /// base angle (whose field is too large for a minimal polynomial); see
+    /// [`Ctx::fixed_value_degree`].
+    pub fn algebraic_degree(&self) -> Option<u64> {
+        let f = self.val.as_ref().ok()?;
+        let c = self.ctx.as_ref()?;
+        let k = f.den.as_constant()?.inv()?;
+        c.fixed_value_degree(&f.num.scale(&k))
+    }
+
     /// A number whose square needs fewer radicals is shown as the root of its square:
     /// `√(2 - √2)/2` rather than `(√2 √(2 + √2) - √(2 + √2))/2`.
     fn display_as_root(&self) -> Option<String> {

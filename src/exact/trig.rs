@@ -78,11 +78,31 @@ pub fn prepare_field(ctx: &Ctx, den: u64, angles: &[BigRational]) {
         .filter_map(|r| (r / &g).to_integer().to_u64())
         .max()
         .unwrap_or(0);
-    if kmax > super::ctx::MAX_FIXED_MULTIPLE {
-        // The angles are used one by one: the first fixes the base, and an angle that is not
-        // a small multiple of it is an error that says why.
-        return;
-    }
+    let g = if kmax <= super::ctx::MAX_FIXED_MULTIPLE {
+        g
+    } else {
+        // The parts below 3° (`30° + 1°/7` is 30° in radicals and 1/7°).
+        let three = BigRational::from_integer(BigInt::from(3));
+        let rests: Vec<BigRational> = folded
+            .iter()
+            .map(|r| r - (r / &three).floor() * &three)
+            .filter(|r| !r.is_zero())
+            .collect();
+        let Some(g) = rational_gcd(&rests) else {
+            return;
+        };
+        let kmax = rests
+            .iter()
+            .filter_map(|r| (r / &g).to_integer().to_u64())
+            .max()
+            .unwrap_or(0);
+        if kmax > super::ctx::MAX_FIXED_MULTIPLE {
+            // The angles are used one by one: the first fixes the base, and an angle that is
+            // not a small multiple of it is an error that says why.
+            return;
+        }
+        g
+    };
     let turn = &g / BigRational::from_integer(BigInt::from(360));
     if let (Some(j), Some(m)) = (turn.numer().to_u64(), turn.denom().to_u64()) {
         let _ = ctx.adjoin_fixed(j, m);
@@ -169,6 +189,28 @@ fn fixed_cos_sin(ctx: &Ctx, deg: &BigRational, a: &BigRational) -> XResult<(Poly
         }
     };
     let k = &r / base.degrees();
+    let small = |k: &BigRational| {
+        k.is_integer()
+            && k.to_integer()
+                .to_u64()
+                .is_some_and(|k| k <= super::ctx::MAX_FIXED_MULTIPLE)
+    };
+    if !small(&k) {
+        // r = 3n° + r' with r' in [0°, 3°) a small multiple of the base: the 3n° part in
+        // radicals (as `cos(30° + 1°/7)` is written).
+        let three = BigRational::from_integer(BigInt::from(3));
+        let n = (&r / &three).floor();
+        let rest = &r - &n * &three;
+        let k2 = &rest / base.degrees();
+        if n.is_positive() && small(&k2) {
+            let n = n.to_integer().to_i64().unwrap_or(0);
+            let k2 = k2.to_integer().to_u64().unwrap_or(0);
+            let three_n = cos_sin_multiple_of_3(ctx, n)?;
+            let part = ctx.fixed_cos_sin(k2)?;
+            let (c, s) = complex_mul(ctx, &three_n, &part)?;
+            return Ok(unfold(f, ctx.reduce(&c)?, ctx.reduce(&s)?));
+        }
+    }
     if !k.is_integer() {
         return Err(ExactError::UnsupportedAngle(format!(
             "the angle {}° is not a whole multiple of this statement's base angle {} (the angles of a statement whose field has degree above {} are exact as multiples of one base angle, the greatest common divisor of the angles it writes out); write the angle out in the statement",

@@ -166,7 +166,7 @@ fn display_terms_cyclo(
 
 /// `p` (power basis in `c`) in the basis `U_0, U_1, …` of the Chebyshev polynomials of the
 /// second kind (`s U_{k-1}(c) = sin kγ`), by `c U_k = (U_{k+1} + U_{k-1})/2`.
-fn to_chebyshev_u(p: &[Q]) -> cyclo::UPoly {
+pub(super) fn to_chebyshev_u(p: &[Q]) -> cyclo::UPoly {
     let mut out: cyclo::UPoly = Vec::new();
     let mut pow: cyclo::UPoly = vec![Q::ONE];
     let half = Q::ratio(1, 2);

@@ -244,14 +244,15 @@ impl Ctx {
             prec *= 2;
         }
         let b = self.fixed_base();
+        let k = self.tower_degree_bound(p).unwrap_or(u64::MAX).max(1);
         Err(ExactError::Other(format!(
-            "undecided: this number is a polynomial of degree {} in cos γ and sin γ (γ = {}) that does not reduce to zero, but it is within 2^-{ZERO_TEST_PRECISION} of zero, and a nonzero result is certain only below degree {} (half the degree {} of ℚ(cos γ), divided by the degree of the other radicals); it may be zero",
+            "undecided: this number is a polynomial of degree {} in cos γ and sin γ (γ = {}) that does not reduce to zero, but it lies within 2^-{ZERO_TEST_PRECISION} of zero, and a nonzero normal form is certainly a nonzero number only below degree {} (the degree {} of ℚ(cos γ) over twice the degree {k} of the radicals beside it); it may be zero",
             p.terms()
                 .map(|t| b.as_ref().map_or(0, |b| t.exp(b.cos) + t.exp(b.sin)))
                 .max()
                 .unwrap_or(0),
             b.as_ref().map_or_else(String::new, |b| show_turn(&b.degrees(), 1)),
-            b.as_ref().map_or(0, |b| b.field_degree / 2),
+            b.as_ref().map_or(0, |b| b.field_degree.div_ceil(2 * k)),
             b.as_ref().map_or(0, |b| b.field_degree),
         )))
     }
@@ -302,6 +303,53 @@ impl Ctx {
             return Err(not_square());
         }
         Ok(if self.sign(&r)? < 0 { r.neg() } else { r })
+    }
+
+    /// The degree over ℚ of a number that is one cosine or sine of a multiple of the fixed
+    /// base angle, up to a rational factor and a rational summand (`cos kγ` has degree
+    /// `φ(m')/2` for `kγ = 360° j'/m'` reduced, `m' ≥ 3`, and `sin x = cos(90° - x)`);
+    /// `None` for anything else (its degree is not computed).
+    pub fn fixed_value_degree(&self, p: &Poly) -> Option<u64> {
+        let b = self.fixed_base()?;
+        if p.vars().iter().any(|v| *v != b.cos && *v != b.sin) || !self.has_fixed(p) {
+            return None;
+        }
+        let parts = p.split_var(b.sin);
+        if parts.len() > 2 {
+            return None;
+        }
+        let a = poly_to_upoly(parts.first()?, b.cos)?;
+        let bs = match parts.get(1) {
+            Some(q) => poly_to_upoly(q, b.cos)?,
+            None => Vec::new(),
+        };
+        let ca = cyclo::to_chebyshev(&a);
+        let cb = display::to_chebyshev_u(&bs);
+        let nonconst: Vec<(bool, usize)> = ca
+            .iter()
+            .enumerate()
+            .skip(1)
+            .filter(|(_, x)| !x.is_zero())
+            .map(|(k, _)| (false, k))
+            .chain(
+                cb.iter()
+                    .enumerate()
+                    .filter(|(_, x)| !x.is_zero())
+                    .map(|(k, _)| (true, k + 1)),
+            )
+            .collect();
+        let [(is_sin, k)] = nonconst.as_slice() else {
+            return None;
+        };
+        // The angle as a fraction of a turn: kγ, or a quarter turn minus it for a sine.
+        let turn = num_rational::BigRational::new(BigInt::from(b.j * *k as u64), BigInt::from(b.m));
+        let turn = if *is_sin {
+            num_rational::BigRational::new(BigInt::from(1), BigInt::from(4)) - turn
+        } else {
+            turn
+        };
+        let m: u64 = num_traits::ToPrimitive::to_u64(turn.denom())?;
+        Some(if m <= 2 { 1 } else { cyclo::euler_phi(m) / 2 })
     }
 
     /// A square root of `y` as a polynomial (over ℚ, or a numeric root of its content times
