@@ -240,6 +240,32 @@ impl<'a> Checker<'a> {
     /// the substitutions in force. Each statement is decided on its own, so one statement's
     /// `θ/64` does not make another's `cos θ` a polynomial of degree 64.
     pub(super) fn dens_for(&self, st: &Stmt) -> HashMap<String, u32> {
+        let exprs = self.reachable_exprs(st);
+        let mut out: HashMap<String, BigInt> = HashMap::new();
+        for e in exprs {
+            scan_angle_denominators(e, &self.env, &mut out);
+        }
+        // The constant angles of the ranges in force, at the bases the statement uses.
+        self.range_constant_dens(&mut out);
+        out.into_iter()
+            .map(|(k, v)| (k, v.to_u32().unwrap_or(u32::MAX).max(1)))
+            .collect()
+    }
+
+    /// The numeric angles (in degrees) of a statement's trigonometric arguments, through the
+    /// `let`s it refers to and the substitutions in force.
+    pub(super) fn constant_angles_for(&self, st: &Stmt) -> Vec<num_rational::BigRational> {
+        let mut out = Vec::new();
+        for e in self.reachable_exprs(st) {
+            crate::lang::eval::scan_constant_angles(e, &self.env, &mut out);
+        }
+        out.iter()
+            .map(crate::exact::trig::pi_multiple_to_degrees)
+            .collect()
+    }
+
+    /// A statement's expressions, the substitutions in force and the `let`s they reach.
+    fn reachable_exprs<'e>(&'e self, st: &'e Stmt) -> Vec<&'e Expr> {
         let mut exprs = Self::stmt_exprs(st);
         exprs.extend(self.env.substs.iter().map(|(_, e)| e));
         // The `let`s reachable from these expressions.
@@ -258,15 +284,7 @@ impl<'a> Checker<'a> {
             }
             i += 1;
         }
-        let mut out: HashMap<String, BigInt> = HashMap::new();
-        for e in exprs {
-            scan_angle_denominators(e, &self.env, &mut out);
-        }
-        // The constant angles of the ranges in force, at the bases the statement uses.
-        self.range_constant_dens(&mut out);
-        out.into_iter()
-            .map(|(k, v)| (k, v.to_u32().unwrap_or(u32::MAX).max(1)))
-            .collect()
+        exprs
     }
 
     /// Checks one statement. A claim, `show` or `let` whose values turn out to need a
@@ -314,7 +332,11 @@ impl<'a> Checker<'a> {
             .get(crate::lang::eval::PI_KEY)
             .map_or(0, |d| u64::from(*d));
         match wanted {
-            None => crate::exact::trig::prepare_field(&self.sec.ctx, den),
+            None if den != 0 => {
+                let angles = self.constant_angles_for(st);
+                crate::exact::trig::prepare_field(&self.sec.ctx, den, &angles);
+            }
+            None => {}
             Some(n) => crate::exact::trig::prepare_field_containing(&self.sec.ctx, den, n),
         }
         self.refresh_nonzero();
@@ -998,6 +1020,9 @@ impl<'a> Checker<'a> {
         if let [x] = vals.as_slice() {
             if let Some(mp) = x.minimal_polynomial() {
                 exact = format!("{exact}, a root of {}", abbreviate_polynomial(&mp));
+            } else if let Some(d) = x.algebraic_degree() {
+                // Beyond the cyclotomic fields: the degree of the minimal polynomial.
+                exact = format!("{exact}, an algebraic number of degree {d}");
             }
         }
         let numeric = vals.iter().all(|x| x.is_numeric());
