@@ -667,10 +667,16 @@ fn gram_search(
     // Facial reduction: when the largest margin is zero (the inequality is tight somewhere),
     // the kernel of the limit Gram matrices is rounded to rationals and imposed exactly, and
     // the search repeats on that face.
-    for _round in 0..4 {
+    let mut last_free = usize::MAX;
+    for _round in 0..8 {
         let Some(aff) = linalg::solve(cols.len(), system.clone()) else {
             return Ok(None);
         };
+        // A round that imposed nothing new ends the reduction.
+        if aff.free.len() >= last_free {
+            return Ok(None);
+        }
+        last_free = aff.free.len();
         let zero = vec![Q::ZERO; aff.free.len()];
         if let Some(c) = try_point(&aff, &zero)? {
             return Ok(Some(c));
@@ -721,9 +727,21 @@ fn gram_search(
         }
         // The numerical kernel of each block at the last point, rounded.
         let mats = sdp::evaluate(&family, &margin.y);
+        let scale = mats
+            .iter()
+            .flat_map(|m| m.iter().map(|x| x.abs()))
+            .fold(0.0f64, f64::max);
         let mut added = 0;
+        // A strict certificate needs a positive definite block over a basis with 1 and a
+        // strict multiplier: on a face where each of them is singular there is none.
+        let mut strict_possible = false;
         for (b, m) in mats.iter().enumerate() {
-            for v in kernel(m) {
+            let ker = kernel(m, scale);
+            let bl = &blocks[b];
+            if ker.is_empty() && bl.strict && bl.basis.iter().any(|m| m.is_empty()) {
+                strict_possible = true;
+            }
+            for v in ker {
                 for i in 0..v.len() {
                     let mut row = BTreeMap::new();
                     for (j, vj) in v.iter().enumerate() {
@@ -744,47 +762,83 @@ fn gram_search(
                 }
             }
         }
-        if added == 0 {
+        if added == 0 || (strict && !strict_possible) {
             return Ok(None);
         }
     }
     Ok(None)
 }
 
-/// A rational basis of the numerical kernel of a symmetric matrix (eigenvalues below
-/// `1e-5` of the largest), in reduced row echelon form with small denominators.
-fn kernel(m: &DMatrix<f64>) -> Vec<Vec<Q>> {
+/// A rational basis of the numerical kernel of a symmetric matrix, in reduced row echelon
+/// form with small denominators; `scale` is the size of the largest Gram entry of the family,
+/// so that a block whose every eigenvalue is negligible is recognised as zero (its kernel is
+/// everything).
+///
+/// The kernel is the cluster of eigenvalues below `1e-6 · scale` separated from the rest by a
+/// gap of at least three orders of magnitude (an interior-point iterate near a face converges
+/// to it slowly in the other directions: only a clean cluster is trusted). The echelon form
+/// pivots on the largest entry (full pivoting), so that an exact kernel with small
+/// denominators is found as such; the denominators allowed and the distance a rounding may
+/// move a vector follow from the size of the gap, and a vector that does not round within
+/// them is left out. A wrong vector only makes the exact system inconsistent or its face
+/// empty: nothing it proposes is trusted without the exact check.
+fn kernel(m: &DMatrix<f64>, scale: f64) -> Vec<Vec<Q>> {
     let n = m.nrows();
     if n == 0 {
         return Vec::new();
     }
     let e = m.clone().symmetric_eigen();
-    let lmax = e
+    let mut order: Vec<(f64, usize)> = e
         .eigenvalues
         .iter()
-        .cloned()
-        .fold(0.0f64, |a, b| a.max(b.abs()));
-    let tol = 1e-5 * lmax.max(1e-12);
-    let mut rows: Vec<Vec<f64>> = Vec::new();
-    for (k, l) in e.eigenvalues.iter().enumerate() {
-        if l.abs() < tol {
-            rows.push(e.eigenvectors.column(k).iter().cloned().collect());
-        }
-    }
-    if rows.is_empty() || rows.len() == n {
-        return Vec::new();
-    }
-    // Reduced row echelon form with partial pivoting.
-    let mut r = 0;
-    for c in 0..n {
-        if r == rows.len() {
+        .enumerate()
+        .map(|(k, l)| (l.abs(), k))
+        .collect();
+    order.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let tol = 1e-6 * scale.max(1e-12);
+    let mut size = 0;
+    for k in 1..=n {
+        let last = order[k - 1].0;
+        if last >= tol {
             break;
         }
-        let (p, best) = (r..rows.len())
-            .map(|i| (i, rows[i][c].abs()))
-            .fold((r, 0.0), |a, b| if b.1 > a.1 { b } else { a });
-        if best < 1e-6 {
-            continue;
+        let separated = k == n || order[k].0 > 1e3 * last.max(1e-300);
+        if separated {
+            size = k;
+        }
+    }
+    if size == 0 {
+        return Vec::new();
+    }
+    if size == n {
+        // The whole block vanishes.
+        return (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|j| if i == j { Q::ONE } else { Q::ZERO })
+                    .collect()
+            })
+            .collect();
+    }
+    let mut rows: Vec<Vec<f64>> = order[..size]
+        .iter()
+        .map(|&(_, k)| e.eigenvectors.column(k).iter().cloned().collect())
+        .collect();
+    // Reduced row echelon form with full pivoting.
+    let mut pivots: Vec<usize> = Vec::new();
+    for r in 0..rows.len() {
+        let mut best = (0.0f64, r, 0usize);
+        for (i, row) in rows.iter().enumerate().skip(r) {
+            for (c, x) in row.iter().enumerate() {
+                if !pivots.contains(&c) && x.abs() > best.0 {
+                    best = (x.abs(), i, c);
+                }
+            }
+        }
+        let (size, p, c) = best;
+        if size < 1e-3 {
+            rows.truncate(r);
+            break;
         }
         rows.swap(r, p);
         let piv = rows[r][c];
@@ -800,18 +854,24 @@ fn kernel(m: &DMatrix<f64>) -> Vec<Vec<Q>> {
                 }
             }
         }
-        r += 1;
+        pivots.push(c);
     }
-    rows.truncate(r);
+    // The accuracy of the kernel: an eigenvector cluster of size `ε` below a gap to `λ`
+    // approximates the limit kernel to about `√(ε / λ)` (an iterate's distance to the face);
+    // rounding with denominators up to `D` means something only when that is well below
+    // `1 / D²`.
+    let ratio = order[size - 1].0 / order[size].0;
+    let accuracy = (4.0 * ratio.sqrt()).max(1e-9);
+    let max_den = ((0.1 / accuracy.sqrt()) as i64).clamp(1, 1000);
     rows.iter()
         .filter_map(|row| {
             row.iter()
                 .map(|x| {
-                    if x.abs() < 1e-7 {
-                        Some(Q::ZERO)
-                    } else {
-                        approx(*x, 1000)
+                    if x.abs() < 1e-9 {
+                        return Some(Q::ZERO);
                     }
+                    let q = approx(*x, max_den)?;
+                    ((q_to_f64(&q) - x).abs() <= accuracy * x.abs().max(1.0)).then_some(q)
                 })
                 .collect::<Option<Vec<Q>>>()
         })
@@ -971,6 +1031,45 @@ mod tests {
         let s = certify(&ctx, &c(-1), &bad, false, 1).unwrap();
         assert!(identity_holds(&ctx, &c(-1), &proved(&s).parts).unwrap());
         let s = certify(&ctx, &c(-1), &hyps, false, 1).unwrap();
+        assert!(matches!(s, Search::Undecided { .. }));
+    }
+
+    #[test]
+    fn a_tight_cubic_needs_facial_reduction() {
+        // 4 (x + y)² + 4 (1 - y) (1 + y)² ≥ 0 under x ≥ 0, y ≤ 1 vanishes at (1, -1), a point
+        // of the assumption set, and its certificate is unique: the Gram matrices of the
+        // multipliers x and x (1 - y) vanish, and those of 1 and 1 - y are singular. The
+        // interior-point iterate converges to that face only slowly; the kernel is imposed
+        // exactly, round by round.
+        let ctx = Ctx::new();
+        let (x, y) = (x(&ctx, "x"), x(&ctx, "y"));
+        let (opy, omy) = (c(1).add(&y), c(1).sub(&y));
+        let xy = x.add(&y);
+        let f = ctx.mul(&xy, &xy).unwrap().scale(&Q::int(4)).add(
+            &ctx.mul(&omy, &ctx.mul(&opy, &opy).unwrap())
+                .unwrap()
+                .scale(&Q::int(4)),
+        );
+        let hyps = vec![
+            Hyp {
+                poly: x.clone(),
+                strict: false,
+                label: "x".into(),
+            },
+            Hyp {
+                poly: omy.clone(),
+                strict: false,
+                label: "1 - y".into(),
+            },
+        ];
+        let s = certify(&ctx, &f, &hyps, false, 2).unwrap();
+        assert!(identity_holds(&ctx, &f, &proved(&s).parts).unwrap());
+        // Not strict: it vanishes at (1, -1).
+        let s = certify(&ctx, &f, &hyps, true, 2).unwrap();
+        assert!(matches!(s, Search::Undecided { .. }));
+        // Less 1/100, negative at (1, -1): no certificate.
+        let g = f.sub(&Poly::constant(Q::ratio(1, 100)));
+        let s = certify(&ctx, &g, &hyps, false, 2).unwrap();
         assert!(matches!(s, Search::Undecided { .. }));
     }
 
