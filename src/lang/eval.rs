@@ -22,6 +22,11 @@ use num_rational::BigRational;
 use num_traits::{One, ToPrimitive, Zero};
 use std::collections::{BTreeMap, HashMap};
 
+/// The largest denominator a numeric scalar is recognised with where a rational is needed (the
+/// factor of an angle, `(1/7)°`, an index): enough for every fraction a lecturer writes, small
+/// enough that the candidates proposed by the `f64` value are few.
+const RATIONAL_CONST_MAX_DEN: i64 = 1_000_000;
+
 mod error;
 mod euler;
 mod smooth;
@@ -224,26 +229,40 @@ impl<'a, D: Domain> Evaluator<'a, D> {
     }
 
     fn rational_const(&self, v: &Value<D::S>) -> Option<BigRational> {
-        // A scalar whose f64 value is an exactly representable rational with small denominator
-        // is not enough: only literal rationals are accepted, recognised through `compare`.
-        if let Value::Scalar(s) = v {
-            let f = s.to_f64();
-            if !f.is_finite() {
-                return None;
+        // The f64 value only proposes candidates: the convergents of its continued fraction
+        // (every rational with a small denominator close to it is one of them), each accepted
+        // only when `compare` finds it exactly equal to the value.
+        let Value::Scalar(s) = v else { return None };
+        let f = s.to_f64();
+        if !f.is_finite() || f.abs() > 1e12 {
+            return None;
+        }
+        let (mut p0, mut q0, mut p1, mut q1) = (0i64, 1i64, 1i64, 0i64);
+        let mut x = f;
+        for _ in 0..40 {
+            let a = x.floor();
+            if a.abs() > 1e12 {
+                break;
             }
-            for den in [
-                1i64, 2, 3, 4, 5, 6, 8, 9, 10, 12, 16, 18, 20, 24, 30, 32, 36, 45, 60, 64, 90, 180,
-                360,
-            ] {
-                let n = (f * den as f64).round();
-                if n.abs() > 1e12 {
-                    continue;
-                }
-                let cand = D::S::from_ratio(n as i64, den);
-                if s.compare(&cand) == Some(std::cmp::Ordering::Equal) {
-                    return Some(BigRational::new(BigInt::from(n as i64), BigInt::from(den)));
-                }
+            let a = a as i64;
+            let (Some(p), Some(q)) = (
+                a.checked_mul(p1).and_then(|t| t.checked_add(p0)),
+                a.checked_mul(q1).and_then(|t| t.checked_add(q0)),
+            ) else {
+                break;
+            };
+            if q > RATIONAL_CONST_MAX_DEN {
+                break;
             }
+            if s.compare(&D::S::from_ratio(p, q)) == Some(std::cmp::Ordering::Equal) {
+                return Some(BigRational::new(BigInt::from(p), BigInt::from(q)));
+            }
+            (p0, q0, p1, q1) = (p1, q1, p, q);
+            let frac = x - a as f64;
+            if frac <= 0.0 {
+                break;
+            }
+            x = 1.0 / frac;
         }
         None
     }
