@@ -957,6 +957,49 @@ mod tests {
         assert!(e.to_string().contains("determined by"), "{e}");
     }
 
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
+
+        /// Products of factors from a pool of sums of squares, rooted in any order: every root
+        /// squares to its radicand, the same radicand gives the same root again, and the
+        /// radicands left in use form a coprime base.
+        #[test]
+        fn roots_of_products_refine_into_a_coprime_base(
+            subsets in proptest::collection::vec(1u32..32, 1..6)
+        ) {
+            let ctx = Ctx::new();
+            let xs: Vec<Poly> = (0..5).map(|i| Poly::var(ctx.free(&format!("x{i}")).unwrap())).collect();
+            let pool: Vec<Poly> = xs
+                .iter()
+                .enumerate()
+                .map(|(i, x)| x.mul(x).unwrap().add(&Poly::int(i as i64 + 1)))
+                .collect();
+            let mut taken = Vec::new();
+            for mask in &subsets {
+                let mut r = Poly::one();
+                for (k, f) in pool.iter().enumerate() {
+                    if mask >> k & 1 == 1 {
+                        r = r.mul(f).unwrap();
+                    }
+                }
+                let (root, exact) = ctx.sqrt_symbolic(&r).unwrap();
+                proptest::prop_assert!(exact);
+                taken.push((r, root));
+            }
+            for (r, root) in &taken {
+                let root = ctx.reduce(root).unwrap();
+                proptest::prop_assert_eq!(&ctx.mul(&root, &root).unwrap(), r);
+                proptest::prop_assert_eq!(ctx.sqrt_symbolic(r).unwrap().0, root);
+            }
+            let in_use = ctx.symbolic_radicals_in_use();
+            for (i, (_, a)) in in_use.iter().enumerate() {
+                for (_, b) in in_use.iter().skip(i + 1) {
+                    proptest::prop_assert_eq!(a.gcd(b).unwrap(), Poly::one());
+                }
+            }
+        }
+    }
+
     #[test]
     fn factors_of_unknown_sign_are_not_split() {
         let ctx = Ctx::new();
