@@ -89,6 +89,15 @@ fn components<T: Clone>(v: &Value<T>) -> Option<Vec<T>> {
     }
 }
 
+/// The scalars of a value that `jacobian` differentiates: those of [`components`], and the
+/// entries of a list of any other length than 3 (a column, `[f, g]`) or of a row.
+fn list_components<T: Clone>(v: &Value<T>) -> Option<Vec<T>> {
+    match v {
+        Value::Matrix(m) if m.cols() == 1 || m.rows() == 1 => Some(m.entries().to_vec()),
+        other => components(other),
+    }
+}
+
 /// Combines central differences with steps `h` and `h/2` by Richardson extrapolation:
 /// `(4 D(h/2) - D(h)) / 3`.
 fn richardson<T: Scalar>(vals: [Value<T>; 4], h: &T, span: Span) -> Result<Value<T>, EvalError> {
@@ -147,11 +156,23 @@ impl<D: Domain> Evaluator<'_, D> {
                     k.keyword()
                 ),
             )),
-            None => Err(err(
+            None if self.env.lets.contains_key(n) => Err(err(
                 e.span,
-                ErrorKind::Undeclared,
-                format!("undeclared name `{n}`: differentiate with respect to a declared scalar or angle"),
+                ErrorKind::Type,
+                format!("type error: `{n}` is a definition (`let`), not a variable; differentiate with respect to a declared scalar or angle"),
             )),
+            None => match self.env.known_names().iter().find(|k| *k == n) {
+                Some(_) => Err(err(
+                    e.span,
+                    ErrorKind::Type,
+                    format!("type error: `{n}` is a part of a declared vector or quaternion, not a variable; differentiate with respect to a declared scalar or angle (declare `scalar a` and write the expression in `a`)"),
+                )),
+                None => Err(err(
+                    e.span,
+                    ErrorKind::Undeclared,
+                    format!("undeclared name `{n}`: differentiate with respect to a declared scalar or angle"),
+                )),
+            },
         }
     }
 
@@ -281,11 +302,11 @@ impl<D: Domain> Evaluator<'_, D> {
         let mut cols: Vec<Vec<D::S>> = Vec::new();
         for x in &xs {
             let d = self.derivative(body, x, span)?;
-            let Some(c) = components(&d) else {
+            let Some(c) = list_components(&d) else {
                 return Err(err(
                     body.span,
                     ErrorKind::Type,
-                    "type error: `jacobian` needs a scalar, a vector or a quaternion",
+                    "type error: `jacobian` needs a scalar, a vector, a quaternion or a list (a column or a row)",
                 ));
             };
             cols.push(c);
