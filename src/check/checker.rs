@@ -10,7 +10,8 @@ use crate::exact::ex::{with_ctx, Ex};
 use crate::exact::point::Point;
 use crate::exact::poly::{Poly, Var};
 use crate::lang::ast::{
-    Assume, ChainItem, Claim, DeclKind, Expr, ExprKind, File, MetaKey, Rel, Stmt, StmtKind, Subst,
+    Assume, BinOp, ChainItem, Claim, DeclKind, Expr, ExprKind, File, MetaKey, Rel, Stmt, StmtKind,
+    Subst,
 };
 use crate::lang::diag::{render_diagnostic, Diagnostic, Span};
 use crate::lang::domain::{ExactDomain, F64Domain};
@@ -671,6 +672,40 @@ impl<'a> Checker<'a> {
                 }
             }
             Assume::Order { expr, strict } => self.assume_order(st, expr, *strict),
+            Assume::Range { angle, lo, hi }
+                if matches!(self.env.decls.get(&angle.name), Some(DeclKind::Scalar))
+                    && !mentions_angle(&lo.value)
+                    && !mentions_angle(&hi.value) =>
+            {
+                // A range `a ≤ t ≤ b` of a real number is its two order assumptions, each
+                // reported with its own part of the line (`a ≤ t`, `t ≤ b`).
+                let t = Expr::new(ExprKind::Name(angle.name.clone()), angle.span);
+                let minus = |a: &Expr, b: &Expr, span: Span| {
+                    Expr::new(
+                        ExprKind::Binary {
+                            op: BinOp::Sub,
+                            lhs: Box::new(a.clone()),
+                            rhs: Box::new(b.clone()),
+                        },
+                        span,
+                    )
+                };
+                for (expr, strict, span) in [
+                    (
+                        minus(&t, &lo.value, lo.value.span.to(angle.span)),
+                        lo.strict,
+                        lo.value.span.to(angle.span),
+                    ),
+                    (
+                        minus(&hi.value, &t, angle.span.to(hi.value.span)),
+                        hi.strict,
+                        angle.span.to(hi.value.span),
+                    ),
+                ] {
+                    let part = Stmt { span, ..st.clone() };
+                    self.assume_order(&part, &expr, strict);
+                }
+            }
             Assume::Range { angle, lo, hi } => {
                 self.assume_range(st, angle, Some(lo), Some(hi));
             }
@@ -1031,4 +1066,14 @@ fn abbreviate_polynomial(p: &str) -> String {
         }
         _ => p.to_string(),
     }
+}
+
+/// Whether an expression writes an angle (`°` or `π`): such bounds make a range of an angle.
+fn mentions_angle(e: &Expr) -> bool {
+    if matches!(e.kind, ExprKind::Degrees(_) | ExprKind::Pi) {
+        return true;
+    }
+    let mut found = false;
+    crate::lang::eval::for_each_child(e, &mut |c| found = found || mentions_angle(c));
+    found
 }
