@@ -321,6 +321,14 @@ impl Ex {
         let Some(ctx) = &self.ctx else {
             return Ok(ZeroDecision::NonZero);
         };
+        if ctx.has_fixed(&f.num) && ctx.signs_in(&f.num).is_empty() {
+            // The cosine and sine of a fixed base angle: nonzero only by their zero test.
+            return Ok(if ctx.fixed_is_zero(&f.num)? {
+                ZeroDecision::Zero
+            } else {
+                ZeroDecision::NonZero
+            });
+        }
         let signs = ctx.signs_in(&f.num);
         if signs.is_empty() {
             return Ok(ZeroDecision::NonZero);
@@ -337,7 +345,7 @@ impl Ex {
                 .map(|(i, v)| (*v, if mask >> i & 1 == 1 { -1 } else { 1 }))
                 .collect();
             let p = ctx.assign_signs(&f.num, &assignment)?;
-            if p.is_zero() {
+            if p.is_zero() || (ctx.has_fixed(&p) && ctx.fixed_is_zero(&p)?) {
                 zero_for.push(assignment);
             } else {
                 nonzero_for.push(assignment);
@@ -368,7 +376,7 @@ impl Ex {
     pub fn undecided_zero(&self) -> Option<ExactError> {
         let f = self.val.as_ref().ok()?;
         let c = self.ctx.as_ref()?;
-        if !self.is_numeric() || !c.has_fixed(&f.num) {
+        if !c.has_fixed(&f.num) || !self.is_numeric() {
             return None;
         }
         c.numeric_is_zero(&f.num).err()

@@ -491,9 +491,15 @@ mod tests {
             Err(ExactError::UnsupportedAngle(m)) => assert!(m.contains("base angle"), "{m}"),
             other => panic!("{other:?}"),
         }
-        // So is a multiple above the limit.
+        // 44° is 42° in radicals and 2° = 14γ.
+        let (c44, _) = cos_sin_degrees(&ctx, &deg(44, 1)).unwrap();
+        assert_eq!(ctx.to_f64(&c44), 0.7193398003386512);
+        // A multiple above the limit is an error: 1° is 100 times 1/100°, with no part below
+        // 3° that is a small multiple.
+        let ctx = Ctx::new();
+        cos_sin_degrees(&ctx, &deg(1, 100)).unwrap();
         assert!(matches!(
-            cos_sin_degrees(&ctx, &deg(44, 1)),
+            cos_sin_degrees(&ctx, &deg(1, 1)),
             Err(ExactError::UnsupportedAngle(_))
         ));
     }

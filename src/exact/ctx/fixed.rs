@@ -262,6 +262,49 @@ impl Ctx {
         Ok(self.fixed_zero_test(p)? == FixedZero::Zero)
     }
 
+    /// Whether a normal form `p` that mentions the fixed base angle is zero as a function of
+    /// its other generators: its normal-form monomials in those are independent over the
+    /// numbers, so it is zero exactly when the number coefficient of each is; nonzero when one
+    /// coefficient's zero test says so, an error when none can be decided.
+    pub fn fixed_is_zero(&self, p: &Poly) -> XResult<bool> {
+        if p.is_zero() {
+            return Ok(true);
+        }
+        if self.is_numeric(p) {
+            return self.numeric_is_zero(p);
+        }
+        let number: Vec<bool> = {
+            let d = self.data.borrow();
+            d.gens.iter().map(|g| g.kind.is_number()).collect()
+        };
+        let is_number = |v: Var| number.get(v as usize).copied().unwrap_or(false);
+        // Group the terms by their monomial in the other generators.
+        let mut groups: Vec<(Vec<(Var, u32)>, Vec<(Vec<(Var, u32)>, Q)>)> = Vec::new();
+        for t in p.terms() {
+            let (num, rest): (Vec<(Var, u32)>, Vec<(Var, u32)>) =
+                t.vars().into_iter().partition(|(v, _)| is_number(*v));
+            match groups.iter_mut().find(|(r, _)| *r == rest) {
+                Some((_, ts)) => ts.push((num, t.coeff.clone())),
+                None => groups.push((rest, vec![(num, t.coeff.clone())])),
+            }
+        }
+        let mut first_err = None;
+        for (_, ts) in groups {
+            let c = Poly::from_terms(ts)?;
+            match self.numeric_is_zero(&c) {
+                Ok(false) => return Ok(false),
+                Ok(true) => {}
+                Err(e) => {
+                    first_err.get_or_insert(e);
+                }
+            }
+        }
+        match first_err {
+            Some(e) => Err(e),
+            None => Ok(true),
+        }
+    }
+
     /// The principal square root of a number that mentions the fixed base angle, when the
     /// radicand is a square in the ring: `A(c)` a square, or `(1 - c²)` times one, up to a
     /// rational or numeric factor. Anything else is an error (a radical adjoined over `c` and
@@ -459,6 +502,12 @@ mod tests {
         assert!(!ctx.fixed_degree_bound_holds(&z));
         assert!(ctx.fixed_zero_test(&z).is_err());
         assert!(ctx.sign(&z).is_err());
+        // Beside a free symbol: x z is undecided too, x z + x c is not zero.
+        let x = Poly::var(ctx.free("x").unwrap());
+        let xz = ctx.mul(&x, &z).unwrap();
+        assert!(ctx.fixed_is_zero(&xz).is_err());
+        let xc = ctx.mul(&x, &Poly::var(b.cos)).unwrap();
+        assert!(!ctx.fixed_is_zero(&xz.add(&xc)).unwrap());
         // The same value plus 2^-20 is decided by its enclosure.
         let w = z.add(&Poly::constant(Q::ratio(1, 1 << 20)));
         assert_eq!(ctx.sign(&w).unwrap(), 1);
