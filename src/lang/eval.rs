@@ -22,6 +22,42 @@ use num_rational::BigRational;
 use num_traits::{One, ToPrimitive, Zero};
 use std::collections::{BTreeMap, HashMap};
 
+/// The value of an expression made of number literals with `+`, `-`, products, `/` and integer
+/// powers, computed exactly while every part stays below 2¹⁰²⁴ (a power below 2⁴⁰⁹⁶); `None` for
+/// anything else.
+fn literal_rational(e: &Expr) -> Option<BigRational> {
+    let small = |q: &BigRational| q.numer().bits() < 1024 && q.denom().bits() < 1024;
+    let q = match &e.kind {
+        ExprKind::Number(q) => q.clone(),
+        ExprKind::Neg(x) => -literal_rational(x)?,
+        ExprKind::Binary { op, lhs, rhs } => {
+            let (a, b) = (literal_rational(lhs)?, literal_rational(rhs)?);
+            match op {
+                BinOp::Add => a + b,
+                BinOp::Sub => a - b,
+                BinOp::Mul => a * b,
+                BinOp::Div if !b.is_zero() => a / b,
+                _ => return None,
+            }
+        }
+        ExprKind::Pow { base, exp } => {
+            let b = literal_rational(base)?;
+            let bits = b.numer().bits().max(b.denom().bits());
+            if (b.is_zero() && *exp < 0) || bits.saturating_mul(exp.unsigned_abs()) > 4096 {
+                return None;
+            }
+            let p = num_traits::pow::pow(b, exp.unsigned_abs() as usize);
+            if *exp < 0 {
+                p.recip()
+            } else {
+                p
+            }
+        }
+        _ => return None,
+    };
+    small(&q).then_some(q)
+}
+
 /// The largest denominator a numeric scalar is recognised with where a rational is needed (the
 /// factor of an angle, `(1/7)°`, an index): enough for every fraction a lecturer writes, small
 /// enough that the candidates proposed by the `f64` value are few.
@@ -313,6 +349,14 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                 transpose(v, span)
             }
             ExprKind::Degrees(x) => {
+                // A number written out (`0.1234567°`, `(10^20)°`, `(1/7)°`) is taken as written;
+                // any other value must be recognised as a rational.
+                if let Some(q) = literal_rational(x) {
+                    return Ok(Value::Angle(AngleVal {
+                        terms: BTreeMap::new(),
+                        pi: q / rat(180),
+                    }));
+                }
                 let v = self.eval(x)?;
                 match self.rational_const(&v) {
                     Some(q) => Ok(Value::Angle(AngleVal {

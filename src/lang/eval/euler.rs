@@ -172,10 +172,20 @@ impl<D: Domain> Evaluator<'_, D> {
         let f = a.sin.to_f64().atan2(a.cos.to_f64()).to_degrees();
         let mut degrees = None;
         if f.is_finite() {
-            // Quarters of 3°: the multiples of 3° and their halvings and quarterings.
-            let k = (f / 0.75).round();
-            if let Some(k) = k.to_i64() {
-                let deg = BigRational::new(BigInt::from(3 * k), BigInt::from(4));
+            // Quarters of 3° (the multiples of 3° and their halvings and quarterings), then
+            // every fraction of a degree with a small denominator (20°, 10.5°, 1/3°) that the
+            // f64 value is within rounding of; each candidate is confirmed exactly.
+            let mut cands: Vec<BigRational> = Vec::new();
+            for (num, den) in [(3i64, 4i64), (1, 1), (1, 2), (1, 3), (1, 4), (1, 5), (1, 6)] {
+                let k = (f * den as f64 / num as f64).round();
+                let Some(k) = k.to_i64() else { continue };
+                let deg = BigRational::new(BigInt::from(num * k), BigInt::from(den));
+                let close = (deg.to_f64().unwrap_or(f64::NAN) - f).abs() < 1e-9;
+                if close && !cands.contains(&deg) {
+                    cands.push(deg);
+                }
+            }
+            for deg in cands {
                 let pi = &deg / BigRational::from_integer(BigInt::from(180));
                 let cand = AngleVal {
                     terms: Default::default(),
@@ -186,6 +196,7 @@ impl<D: Domain> Evaluator<'_, D> {
                         && (a.sin.clone() - s).zero_status() == Some(true);
                     if same {
                         degrees = Some(deg);
+                        break;
                     }
                 }
             }
@@ -203,11 +214,13 @@ pub fn angle_text<T: Scalar>(a: &ListAngle<T>) -> String {
     match &a.degrees {
         Some(d) if d.is_zero() => "0°".into(),
         Some(d) => {
-            // Quarters of a degree are written as decimals: 22.5°, 0.75°.
+            // Halves, quarters and fifths of a degree are written as decimals (22.5°, 0.75°,
+            // 0.2°), other fractions in parentheses, as they are typed: (1/3)°.
             let den = d.denom().to_i64().unwrap_or(0);
             match (d.numer().to_i64(), den) {
-                (Some(n), 2 | 4) => format!("{}°", n as f64 / den as f64),
-                _ => format!("{d}°"),
+                (Some(n), 2 | 4 | 5) => format!("{}°", n as f64 / den as f64),
+                _ if d.is_integer() => format!("{d}°"),
+                _ => format!("({d})°"),
             }
         }
         None => {
