@@ -1,7 +1,7 @@
 //! The statement machine: sections, assumptions and substitutions, failed definitions and
 //! what depends on them, claims and `show`s, each turned into trace items.
 
-use super::decide::{flatten, is_work_limit, FIRST_TRY_WORK};
+use super::decide::{flatten, FIRST_TRY_WORK};
 use super::fmt::{fmt_diff, fmt_f64, show_components};
 use super::trace::*;
 use crate::exact::ctx::WORK_LIMIT;
@@ -741,12 +741,16 @@ impl<'a> Checker<'a> {
             .ctx
             .set_work_used(used.max(WORK_LIMIT.saturating_sub(FIRST_TRY_WORK)));
         let first = self.eval_exact(&c.first);
+        // The limit was reached: the error says so, or carries an error the limit caused.
+        let limited = self.sec.ctx.work_used() > WORK_LIMIT;
         self.sec.ctx.set_work_used(used);
         match first {
             Ok(v) => {
                 self.last_eval = Some((c.first.clone(), self.env.substs.len(), gens_before, v))
             }
-            Err(e) if is_work_limit(&e.message) => self.last_eval = None,
+            Err(e) if e.kind == crate::lang::eval::ErrorKind::WorkLimit || limited => {
+                self.last_eval = None
+            }
             Err(e) => {
                 self.error_item(st.line, Statement::Claim, &e, self.text(c.first.span));
                 // `cos(60)` for `cos(60°)`: the hints that make the first step hold.

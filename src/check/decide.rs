@@ -22,11 +22,6 @@ pub(super) const FIRST_TRY_WORK: u64 = 1_000_000;
 /// How many rational points are tried before a large step is expanded.
 pub(super) const POINT_TRIES: u64 = 6;
 
-/// Whether a message reports the work limit.
-pub(super) fn is_work_limit(message: &str) -> bool {
-    message.contains("work limit")
-}
-
 /// The message of a step whose sides differ as normal forms but for which no point of the
 /// assumption set separating them was found: it is not refuted without a witness.
 pub(super) const NO_WITNESS: &str = "undecided: the two sides differ as normal forms, but no point satisfying every assumption where they differ was found (small integers, halves and random rationals were tried); no verdict is given without a witness";
@@ -135,7 +130,10 @@ impl Checker<'_> {
         let start = used.max(WORK_LIMIT.saturating_sub(FIRST_TRY_WORK));
         ctx.set_work_used(start);
         let tr = self.decide_expanded(lhs_e, rhs_e, rel, line);
-        if !(tr.verdict == Verdict::Error && is_work_limit(&tr.message)) {
+        // The work limit was reached: the error says so, or one that the limit caused (a
+        // value that carried it into another message; every later charge fails too).
+        let limited = tr.work_limit || ctx.work_used() > WORK_LIMIT;
+        if !(tr.verdict == Verdict::Error && limited) {
             // The statement is charged what the first attempt spent.
             ctx.set_work_used(used.saturating_add(ctx.work_used().saturating_sub(start)));
             return tr;
@@ -539,6 +537,7 @@ impl Checker<'_> {
         tr.verdict = Verdict::Error;
         tr.message = e.message.clone();
         tr.diagnostic = Some(self.render(e.span, &e.message));
+        tr.work_limit = e.kind == crate::lang::eval::ErrorKind::WorkLimit;
         tr
     }
 

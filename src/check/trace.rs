@@ -263,6 +263,10 @@ pub struct StepTrace {
     pub float: Option<FloatEval>,
     /// For an error: the diagnostic, rendered with the source line and a caret.
     pub diagnostic: Option<String>,
+    /// Whether the step is an error because it reached the exact engine's work limit (not
+    /// reported: the checker retries such a step at rational points and with the full budget).
+    #[serde(skip)]
+    pub work_limit: bool,
 }
 
 impl StepTrace {
@@ -286,6 +290,7 @@ impl StepTrace {
             recovery: None,
             float: None,
             diagnostic: None,
+            work_limit: false,
         }
     }
 }

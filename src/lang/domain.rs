@@ -406,9 +406,15 @@ impl Domain for ExactDomain {
             if let Some(end) = self.shortest_end_by_order(q0, q1) {
                 return self.slerp(q0, &end, t, false);
             }
+            if let Some(end) = self.shortest_end_by_range(q0, q1) {
+                return self.slerp(q0, &end, t, false);
+            }
         }
         for (name, q) in [("first", q0), ("second", q1)] {
             let n2 = q.norm2();
+            if let Some(e) = n2.err() {
+                return Err(e.clone().into());
+            }
             if !matches!(
                 (n2.clone() - Ex::one()).zero_decision(),
                 Ok(ZeroDecision::Zero)

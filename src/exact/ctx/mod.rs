@@ -142,6 +142,8 @@ pub enum ExactError {
     SignUndecided,
     /// A denominator that vanishes for one choice of an unknown sign.
     SignDependentDenominator,
+    /// The statement exceeds the deterministic work limit ([`WORK_LIMIT`] term operations).
+    WorkLimit,
     /// The statement exceeds its memory limit (in bytes; see [`crate::budget`]).
     MemoryLimit(u64),
     /// The statement exceeds its time limit.
@@ -167,6 +169,10 @@ impl fmt::Display for ExactError {
                     "a denominator vanishes for one choice of an unknown sign"
                 )
             }
+            ExactError::WorkLimit => write!(
+                f,
+                "the computation exceeds the work limit of {WORK_LIMIT} term operations"
+            ),
             ExactError::MemoryLimit(b) => write!(f, "{}", Exceeded::Memory(*b)),
             ExactError::TimeLimit(t) => write!(f, "{}", Exceeded::Time(*t)),
             ExactError::Other(s) => write!(f, "{s}"),
@@ -819,9 +825,7 @@ impl Ctx {
         let w = self.work.get().saturating_add(n);
         self.work.set(w);
         if w > WORK_LIMIT {
-            return Err(ExactError::Other(format!(
-                "the computation exceeds the work limit of {WORK_LIMIT} term operations"
-            )));
+            return Err(ExactError::WorkLimit);
         }
         budget::check()?;
         Ok(())

@@ -32,6 +32,9 @@ pub enum ErrorKind {
     SideCondition,
     /// An exact-arithmetic failure (division by zero, a limit).
     Arithmetic,
+    /// The deterministic work limit of the exact engine: a step that reaches it within a
+    /// small first budget is tried again at rational points and with the full budget.
+    WorkLimit,
 }
 
 pub(in crate::lang) fn err(span: Span, kind: ErrorKind, message: impl Into<String>) -> EvalError {
@@ -84,10 +87,12 @@ impl DomainError {
 
 impl ErrorKind {
     /// The kind of an exact-arithmetic failure: an angle outside the exact fields is an
-    /// unsupported angle, every other failure (limits included) arithmetic.
+    /// unsupported angle, the work limit its own kind, every other failure (the other limits
+    /// included) arithmetic.
     pub fn of_exact(e: &ExactError) -> ErrorKind {
         match e {
             ExactError::UnsupportedAngle(_) => ErrorKind::UnsupportedAngle,
+            ExactError::WorkLimit => ErrorKind::WorkLimit,
             _ => ErrorKind::Arithmetic,
         }
     }
