@@ -39,6 +39,22 @@ pub trait Scalar:
     /// The nearest `f64` (correctly rounded for exact numbers; NaN for symbolic values).
     fn to_f64(&self) -> f64;
 
+    /// The binary digits it takes to write the value down exactly, as far as the size guard of
+    /// large numeric powers needs it: for exact numbers the bits of the numerators and
+    /// denominators of their coefficients (so `(2^1000 + 1)/2^1000`, close to 1, counts about
+    /// 2000); by default the binary magnitude `|log₂ |x||` of the `f64` value; 0 for symbolic
+    /// values, whose powers the degree and work limits bound.
+    fn size_bits(&self) -> f64 {
+        let f = self.to_f64();
+        if f.is_infinite() {
+            f64::INFINITY
+        } else if f != 0.0 && !f.is_nan() {
+            f.abs().log2().abs()
+        } else {
+            0.0
+        }
+    }
+
     /// `self²`.
     fn square(&self) -> Self {
         self.clone() * self.clone()

@@ -749,6 +749,28 @@ impl Scalar for Ex {
         }
         None
     }
+    fn size_bits(&self) -> f64 {
+        let Ok(f) = &self.val else {
+            return 0.0;
+        };
+        if !self.is_numeric() {
+            return 0.0;
+        }
+        // Each coefficient of the numerator and the denominator, numerator and denominator
+        // bits together; a sum of terms adds at most the bits of their number.
+        let bits = |p: &Poly| -> f64 {
+            let widest = p
+                .coeffs()
+                .iter()
+                .map(|c| {
+                    let b = c.to_big();
+                    (b.numer().bits() + b.denom().bits()) as f64
+                })
+                .fold(0.0, f64::max);
+            widest + (p.len().max(1) as f64).log2()
+        };
+        bits(&f.num) + bits(&f.den)
+    }
     fn compare(&self, other: &Self) -> Option<Ordering> {
         let d = self.clone() - other.clone();
         if !d.is_numeric() {

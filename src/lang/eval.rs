@@ -116,11 +116,13 @@ pub const MAX_POWER: u64 = 10_000;
 const MAX_POWER_BITS: f64 = 4_194_304.0;
 
 /// Refuses a power of numbers whose exact value would have more than [`MAX_POWER_BITS`]
-/// binary digits (one product of numbers cannot be interrupted by the time limit): `fs` are the
-/// `f64` values of the base's entries (NaN for symbolic ones, which the degree and work limits
-/// bound), `dim` bounds the growth a product of the entries adds (the size of a matrix).
+/// binary digits (one product of numbers cannot be interrupted by the time limit): `sizes` are
+/// the exact sizes of the base's entries in binary digits ([`Scalar::size_bits`]: numerator
+/// and denominator, so a huge numerator over a huge denominator counts; 0 for symbolic
+/// entries, which the degree and work limits bound), `dim` bounds the growth a product of the
+/// entries adds (the size of a matrix).
 fn power_size(
-    fs: impl Iterator<Item = f64>,
+    sizes: impl Iterator<Item = f64>,
     dim: u64,
     e: u64,
     span: Span,
@@ -128,14 +130,7 @@ fn power_size(
     if e <= 64 {
         return Ok(());
     }
-    let mut bits: f64 = 0.0;
-    for f in fs {
-        if f.is_infinite() {
-            bits = f64::INFINITY;
-        } else if f != 0.0 && !f.is_nan() {
-            bits = bits.max(f.abs().log2().abs());
-        }
-    }
+    let bits = sizes.fold(0.0, f64::max);
     let bits = (bits + (dim as f64).log2()) * e as f64;
     if bits > MAX_POWER_BITS {
         return Err(err(
@@ -680,7 +675,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                 // work limit inside the value.
                 let mut e = n.unsigned_abs();
                 let s_is_symbolic = s.to_f64().is_nan();
-                power_size(std::iter::once(s.to_f64()), 1, e, span)?;
+                power_size(std::iter::once(s.size_bits()), 1, e, span)?;
                 let mut acc = D::S::one();
                 let mut sq = s;
                 let in_time = || {
@@ -718,13 +713,13 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                 self.pow(Value::Scalar(s), n, span)
             }
             Value::Quat(q) => {
-                let c = [&q.x, &q.y, &q.z, &q.w].map(|c| c.to_f64());
+                let c = [&q.x, &q.y, &q.z, &q.w].map(|c| c.size_bits());
                 power_size(c.into_iter(), 2, n.unsigned_abs(), span)?;
                 Ok(Value::Quat(q.pow(n)))
             }
             Value::Vector(v) => self.pow(Value::Quat(Quat::from_vector(v)), n, span),
             Value::Matrix(m) => {
-                let c = m.entries().iter().map(|c| c.to_f64());
+                let c = m.entries().iter().map(|c| c.size_bits());
                 power_size(c, m.rows().max(1) as u64, n.unsigned_abs(), span)?;
                 m.pow(n).map(Value::Matrix).map_err(|g| geom_err(g, span))
             }
