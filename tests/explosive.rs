@@ -352,6 +352,81 @@ fn a_huge_value_is_shown_abbreviated() {
 }
 
 #[test]
+fn a_power_of_a_huge_numerator_over_a_huge_denominator_is_refused_before_it_is_computed() {
+    // The base is close to 1, so its f64 size says nothing; its exact size is about 2000
+    // binary digits, and the 10,000th power would have 2·10⁷.
+    let text = "claim ((2^1000 + 1)/2^1000)^10000 = 1\nclaim ((2^1000 + 1)/2^1000)^64 = ((2^1000 + 1)/2^1000)^64\nclaim ((3^500 + 1)/3^500)^(-5000) = 1\n";
+    let path = write("power-near-one.proof", text);
+    let run = quatlab(
+        "power-near-one",
+        &["check", "--format", "json", &path.display().to_string()],
+    );
+    assert_eq!(run.code, Some(1), "{}", run.describe());
+    assert!(run.wall < Duration::from_secs(5), "{}", run.describe());
+    let errors = error_messages(&run.stdout);
+    assert_eq!(errors.len(), 2, "{}", run.stdout);
+    for m in &errors {
+        assert!(
+            m.contains("too large to write down exactly"),
+            "not refused by the size guard: {m}"
+        );
+    }
+    // The 64th power is below the guard and is computed.
+    assert_eq!(summary(&run.stdout, "verified"), 1, "{}", run.stdout);
+}
+
+#[test]
+fn a_huge_witness_is_elided_in_the_text_report_and_exact_in_the_json() {
+    // 2^12000 has 3613 decimal digits.
+    let text = "claim (2^1000)^12 = 1\nshow (2^1000)^12\n";
+    let path = write("huge-witness.proof", text);
+    let shown = path.display().to_string();
+    let run = quatlab("huge-witness", &["check", &shown]);
+    assert_eq!(run.code, Some(1), "{}", run.describe());
+    let digits = num_digits_of_two_to(12000);
+    let (head, tail) = (&digits[..4], &digits[digits.len() - 4..]);
+    let elided = format!("{head}…{tail} ({} digits)", digits.len());
+    assert!(
+        run.stdout.contains(&format!("lhs = {elided}")),
+        "{}",
+        run.stdout
+    );
+    assert!(
+        run.stdout.contains(&format!("exact: {elided}")),
+        "{}",
+        run.stdout
+    );
+    assert!(!run.stdout.contains(&digits), "the text report is elided");
+    assert!(run.stdout.len() < 4000, "{} bytes", run.stdout.len());
+    let json = quatlab("huge-witness-json", &["check", "--format", "json", &shown]);
+    let v: serde_json::Value = serde_json::from_str(&json.stdout).expect("JSON");
+    let step = &v["files"][0]["steps"][0];
+    assert_eq!(step["verdict"], "refuted", "{}", json.stdout);
+    assert_eq!(step["witness"]["lhs"].as_str(), Some(digits.as_str()));
+    assert_eq!(
+        v["files"][0]["shows"][0]["exact"].as_str(),
+        Some(digits.as_str())
+    );
+}
+
+/// The decimal digits of `2^n`, by schoolbook doubling (independent of the checker).
+fn num_digits_of_two_to(n: u32) -> String {
+    let mut d: Vec<u8> = vec![1]; // least significant first
+    for _ in 0..n {
+        let mut carry = 0;
+        for x in d.iter_mut() {
+            let y = *x * 2 + carry;
+            *x = y % 10;
+            carry = y / 10;
+        }
+        if carry > 0 {
+            d.push(carry);
+        }
+    }
+    d.iter().rev().map(|x| char::from(b'0' + x)).collect()
+}
+
+#[test]
 fn a_file_of_three_thousand_claims_ends_quickly() {
     let mut text = String::from("scalar a, b\nquaternion p, q\n");
     for _ in 0..1000 {

@@ -54,3 +54,71 @@ pub fn fmt_diff(x: f64) -> String {
         format!("{x:.1e}")
     }
 }
+
+/// The longest run of digits the text report and handouts show in full; the JSON report always
+/// carries the exact value.
+pub const MAX_SHOWN_DIGITS: usize = 40;
+
+/// `text` with every run of more than [`MAX_SHOWN_DIGITS`] decimal digits shortened to its
+/// first and last four digits and its length: `1234…5678 (3011 digits)`. A witness such as
+/// `(2^1000)^4000` is exact in the JSON report, and readable in the others.
+pub fn elide_long_numbers(text: &str) -> std::borrow::Cow<'_, str> {
+    let bytes = text.as_bytes();
+    let mut run = 0usize;
+    let long = bytes.iter().any(|b| {
+        run = if b.is_ascii_digit() { run + 1 } else { 0 };
+        run > MAX_SHOWN_DIGITS
+    });
+    if !long {
+        return std::borrow::Cow::Borrowed(text);
+    }
+    let mut out = String::with_capacity(text.len().min(1 << 16));
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i].is_ascii_digit() {
+            let start = i;
+            while i < bytes.len() && bytes[i].is_ascii_digit() {
+                i += 1;
+            }
+            // ASCII digits: every index here is a character boundary.
+            let digits = &text[start..i];
+            if digits.len() > MAX_SHOWN_DIGITS {
+                let n = digits.len();
+                out.push_str(&digits[..4]);
+                out.push('…');
+                out.push_str(&digits[n - 4..]);
+                out.push_str(&format!(" ({n} digits)"));
+            } else {
+                out.push_str(digits);
+            }
+        } else {
+            // Up to the next digit (a character boundary, since digits are ASCII).
+            let start = i;
+            while i < bytes.len() && !bytes[i].is_ascii_digit() {
+                i += 1;
+            }
+            out.push_str(&text[start..i]);
+        }
+    }
+    std::borrow::Cow::Owned(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn long_digit_runs_are_elided_and_short_ones_kept() {
+        let long = "9".repeat(3011);
+        let s = format!("lhs - rhs = ({long} - 1)/2, θ = 12°");
+        assert_eq!(
+            elide_long_numbers(&s),
+            "lhs - rhs = (9999…9999 (3011 digits) - 1)/2, θ = 12°"
+        );
+        let edge = "1".repeat(MAX_SHOWN_DIGITS);
+        assert_eq!(elide_long_numbers(&edge), edge);
+        let over = format!("1234{}5678", "0".repeat(MAX_SHOWN_DIGITS - 7));
+        assert_eq!(elide_long_numbers(&over), "1234…5678 (41 digits)");
+        assert_eq!(elide_long_numbers("√2/2 - 1/3"), "√2/2 - 1/3");
+    }
+}

@@ -14,7 +14,7 @@ mod witness;
 
 use crate::lang::diag::{render_diagnostic, SourceMap};
 use checker::Checker;
-pub(crate) use fmt::fmt_diff;
+pub(crate) use fmt::{elide_long_numbers, fmt_diff};
 pub use trace::*;
 
 /// Checks the source of one proof file.

@@ -7,7 +7,9 @@
 //! the entries of each `quatlab` block in the block's place.
 
 use super::{Block, Detail, Document, Edition, GroupKind, Inline, ListStyle, Step, Tone};
-use crate::check::{fmt_diff, AssumeKind, Context, ContextKind, FileTrace, Item, StepTrace};
+use crate::check::{
+    elide_long_numbers, fmt_diff, AssumeKind, Context, ContextKind, FileTrace, Item, StepTrace,
+};
 use crate::check::{ShowTrace, Summary, Verdict};
 use crate::lang::ast::Rel;
 use crate::lang::{parse_formula, Span};
@@ -716,7 +718,7 @@ impl FileLayout {
         let instructor = self.edition == Edition::Instructor;
         let explain = s.verdict.is_failure() || (instructor && s.verdict != Verdict::Verified);
         if explain && !s.message.is_empty() {
-            notes.push(vec![text(sentence(&s.message))]);
+            notes.push(vec![text(sentence(&elide_long_numbers(&s.message)))]);
         }
         for c in &s.side_conditions {
             // A condition may carry words after its formula ("…, in the branch where …").
@@ -757,15 +759,24 @@ impl FileLayout {
                     if n > 0 {
                         at.push(text(", "));
                     }
-                    at.push(Inline::Math(relation(k, Rel::Eq, v)));
+                    at.push(Inline::Math(relation(k, Rel::Eq, &elide_long_numbers(v))));
                 }
                 if at.is_empty() {
                     at.push(text("no free symbols"));
                 }
                 rows.push(("witness".into(), at));
-                rows.push(("left side there".into(), vec![math(&w.lhs)]));
-                rows.push(("right side there".into(), vec![math(&w.rhs)]));
-                rows.push(("residual (left − right)".into(), vec![math(&w.residual)]));
+                rows.push((
+                    "left side there".into(),
+                    vec![math(&elide_long_numbers(&w.lhs))],
+                ));
+                rows.push((
+                    "right side there".into(),
+                    vec![math(&elide_long_numbers(&w.rhs))],
+                ));
+                rows.push((
+                    "residual (left − right)".into(),
+                    vec![math(&elide_long_numbers(&w.residual))],
+                ));
             }
             if let Some(r) = &s.recovery {
                 rows.push(("recovery".into(), vec![text(sentence(r))]));
@@ -809,7 +820,7 @@ impl FileLayout {
         head.push(Inline::Strong(vec![text("Value:")]));
         let mut blocks = vec![
             Block::Para(head),
-            Block::Display(relation(&s.expr, Rel::Eq, &s.exact)),
+            Block::Display(relation(&s.expr, Rel::Eq, &elide_long_numbers(&s.exact))),
         ];
         if let (Edition::Instructor, Some(f)) = (self.edition, &s.float) {
             let mut rows = vec![("f64".to_string(), vec![Inline::Num(f.clone())])];

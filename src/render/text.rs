@@ -2,7 +2,10 @@
 //! to be read by a student: each step with its verdict, its justification, the witness and the
 //! hint when it fails, its side conditions, and the `f64` evaluation beside the exact verdict.
 
-use crate::check::{fmt_diff, FileTrace, Item, Relation, Statement, StepTrace, Summary, Verdict};
+use crate::check::{
+    elide_long_numbers as el, fmt_diff, FileTrace, Item, Relation, Statement, StepTrace, Summary,
+    Verdict,
+};
 use std::fmt::Write;
 
 /// The report of one file.
@@ -39,7 +42,7 @@ pub fn text_file(f: &FileTrace) -> String {
             }
             Item::Show(s) => {
                 let _ = writeln!(out, "\n{:>4} | show {}", s.line, s.expr);
-                let _ = writeln!(out, "     |   exact: {}", s.exact);
+                let _ = writeln!(out, "     |   exact: {}", el(&s.exact));
                 if let Some(f) = &s.float {
                     match &s.float_error {
                         Some(e) => {
@@ -83,7 +86,7 @@ fn step(out: &mut String, s: &StepTrace) {
         Verdict::ErratumHolds => "! erratum-holds",
         Verdict::Error => "! error",
     };
-    let _ = writeln!(out, "     |     {mark}: {}", s.message);
+    let _ = writeln!(out, "     |     {mark}: {}", el(&s.message));
     if let Some(b) = &s.by {
         let _ = writeln!(out, "     |     by: {b}");
     }
@@ -101,10 +104,14 @@ fn step(out: &mut String, s: &StepTrace) {
     }
     for c in &s.side_conditions {
         let tag = if c.assumed { " (assumed)" } else { "" };
-        let _ = writeln!(out, "     |     side condition: {}{tag}", c.text);
+        let _ = writeln!(out, "     |     side condition: {}{tag}", el(&c.text));
     }
     if let Some(w) = &s.witness {
-        let pt: Vec<String> = w.point.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+        let pt: Vec<String> = w
+            .point
+            .iter()
+            .map(|(k, v)| format!("{k} = {}", el(v)))
+            .collect();
         let at = if pt.is_empty() {
             "(no free symbols)".to_string()
         } else {
@@ -117,12 +124,12 @@ fn step(out: &mut String, s: &StepTrace) {
             format!("{}, with {at}", ang.join(", "))
         };
         let _ = writeln!(out, "     |     witness: {at}");
-        let _ = writeln!(out, "     |       lhs = {}", w.lhs);
-        let _ = writeln!(out, "     |       rhs = {}", w.rhs);
-        let _ = writeln!(out, "     |       lhs - rhs = {}", w.residual);
+        let _ = writeln!(out, "     |       lhs = {}", el(&w.lhs));
+        let _ = writeln!(out, "     |       rhs = {}", el(&w.rhs));
+        let _ = writeln!(out, "     |       lhs - rhs = {}", el(&w.residual));
     }
     for h in &s.hints {
-        let _ = writeln!(out, "     |     hint: {}", h.text);
+        let _ = writeln!(out, "     |     hint: {}", el(&h.text));
     }
     if let Some(r) = &s.recovery {
         let _ = writeln!(out, "     |     {r}");
@@ -146,7 +153,10 @@ fn step(out: &mut String, s: &StepTrace) {
         }
     }
     if let Some(d) = &s.diagnostic {
-        for l in d.trim_end().lines() {
+        // The first line is `FILE:LINE:COL: message`; the source line and the caret below it
+        // stay as written, so that the caret stays under its column.
+        for (i, l) in d.trim_end().lines().enumerate() {
+            let l = if i == 0 { el(l) } else { l.into() };
             let _ = writeln!(out, "     |     {l}");
         }
     }
