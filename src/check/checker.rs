@@ -218,6 +218,7 @@ impl<'a> Checker<'a> {
     pub(super) fn eval_exact(&mut self, e: &Expr) -> Result<Value<Ex>, EvalError> {
         let mut dom = ExactDomain::new(self.sec.ctx.clone(), self.dens.clone());
         dom.order = Some(self.sec.facts.clone());
+        dom.ranges = self.range_bounds();
         let env = &self.env;
         with_ctx(&self.sec.ctx, || Evaluator::new(env, &mut dom).eval(e))
     }

@@ -368,6 +368,22 @@ impl Checker<'_> {
         self.refresh_order();
     }
 
+    /// The ranges in force as `(lo, hi)` per angle, multiples of π. Each range alone holds
+    /// (modulo the period of the statement's functions of the angle), so of several for one
+    /// angle the narrowest is a sound enclosure.
+    pub(super) fn range_bounds(&self) -> HashMap<String, (BigRational, BigRational)> {
+        let mut out: HashMap<String, (BigRational, BigRational)> = HashMap::new();
+        for r in &self.sec.ranges {
+            let narrower = out
+                .get(&r.angle)
+                .is_none_or(|(lo, hi)| &r.hi - &r.lo < hi - lo);
+            if narrower {
+                out.insert(r.angle.clone(), (r.lo.clone(), r.hi.clone()));
+            }
+        }
+        out
+    }
+
     /// The sign conditions of the ranges in force at the statement's bases.
     fn range_hyps(&self) -> Vec<Hyp> {
         let ctx = self.sec.ctx.clone();

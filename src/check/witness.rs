@@ -20,6 +20,8 @@ pub(super) const WITNESS_TRIES: u64 = 40;
 pub(super) const GRID_TRIES: u64 = 80;
 /// How many further random points, with larger values, follow the systematic search.
 pub(super) const WIDE_TRIES: u64 = 40;
+/// How many points with angle bases on a finer grid of the circle come last.
+pub(super) const FINE_TRIES: u64 = 40;
 
 impl Checker<'_> {
     /// A point satisfying the assumptions (and the nonzero conditions), with its attempt.
@@ -37,7 +39,10 @@ impl Checker<'_> {
         let random = (start..start + WITNESS_TRIES).map(Sample::Random);
         let grid = (0..GRID_TRIES).map(Sample::Grid);
         let wide = (start + WITNESS_TRIES..start + WITNESS_TRIES + WIDE_TRIES).map(Sample::Random);
-        for sample in random.chain(grid).chain(wide) {
+        // Last, angle bases on a finer grid of the circle, for ranges that leave a base only a
+        // narrow window.
+        let fine = (start..start + FINE_TRIES).map(Sample::Fine);
+        for sample in random.chain(grid).chain(wide).chain(fine) {
             let Ok(pt) = with_ctx(ctx, || choose_point(ctx, sample, signs)) else {
                 continue;
             };

@@ -43,6 +43,37 @@ fn merge_conds(a: &[Poly], b: &[Poly]) -> Vec<Poly> {
 }
 
 impl Ex {
+    /// `self / d` where the caller has proved `d ≠ 0` on the whole assumption set by an
+    /// argument the normal forms do not see (an angle range, for `slerp`): no side condition
+    /// is recorded. A divisor that is exactly zero is still a division by zero.
+    pub fn div_nonzero(self, d: Ex) -> Ex {
+        self.div_recording(d, false)
+    }
+
+    /// `(a/b) / (c/d) = (a d)/(b c)`, recording `c ≠ 0` when `record`.
+    fn div_recording(self, d: Ex, record: bool) -> Ex {
+        match d.zero_status() {
+            Some(true) => return Ex::error_in(Ex::pick_ctx(&self, &d), ExactError::DivisionByZero),
+            None if d.err().is_none() => {
+                if let Ok(ZeroDecision::Zero) = d.zero_decision() {
+                    return Ex::error_in(Ex::pick_ctx(&self, &d), ExactError::DivisionByZero);
+                }
+            }
+            _ => {}
+        }
+        self.binary(d, |ctx, a, b| {
+            let mut conds = merge_conds(&a.conds, &b.conds);
+            if record && !conds.contains(&b.num) {
+                conds.push(b.num.clone());
+            }
+            Ok((
+                Ex::mul_in(ctx, &a.num, &b.den)?,
+                Ex::mul_in(ctx, &a.den, &b.num)?,
+                conds,
+            ))
+        })
+    }
+
     /// A constant.
     pub fn rational(q: Q) -> Ex {
         Ex {
@@ -714,27 +745,8 @@ impl Scalar for Ex {
     }
     /// `(a/b) / (c/d) = (a d)/(b c)`, recording `c ≠ 0` unless `c` is a nonzero number.
     fn div(self, d: Self) -> Self {
-        match d.zero_status() {
-            Some(true) => return Ex::error_in(Ex::pick_ctx(&self, &d), ExactError::DivisionByZero),
-            None if d.err().is_none() => {
-                if let Ok(ZeroDecision::Zero) = d.zero_decision() {
-                    return Ex::error_in(Ex::pick_ctx(&self, &d), ExactError::DivisionByZero);
-                }
-            }
-            _ => {}
-        }
         let record = d.zero_status().is_none();
-        self.binary(d, |ctx, a, b| {
-            let mut conds = merge_conds(&a.conds, &b.conds);
-            if record && !conds.contains(&b.num) {
-                conds.push(b.num.clone());
-            }
-            Ok((
-                Ex::mul_in(ctx, &a.num, &b.den)?,
-                Ex::mul_in(ctx, &a.den, &b.num)?,
-                conds,
-            ))
-        })
+        self.div_recording(d, record)
     }
     fn sqrt(self) -> Self {
         self.sqrt_ex()

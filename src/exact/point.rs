@@ -78,6 +78,11 @@ pub enum Sample {
     Random(u64),
     /// The systematic search: every value from `0, ±1, ±2, ±1/2, 3, …`, zero everywhere first.
     Grid(u64),
+    /// Random small values as in `Random`, but points on the circle with a finer stereographic
+    /// parameter `n/m` (`m` up to 24, every other sample near zero): angle bases in narrow
+    /// windows, such as the range `0° ≤ θ ≤ 180°` seen by the base `θ/6`, which small
+    /// rationals of denominator 3 miss.
+    Fine(u64),
 }
 
 /// The values of the systematic search, zero first.
@@ -110,7 +115,7 @@ struct Draw {
 impl Draw {
     fn value(&mut self) -> Q {
         match self.sample {
-            Sample::Random(_) => self.rng.small_rational(self.spread),
+            Sample::Random(_) | Sample::Fine(_) => self.rng.small_rational(self.spread),
             Sample::Grid(0) => Q::ZERO,
             Sample::Grid(k) => {
                 // Mostly small values, with zero often, so that few coordinates are nonzero.
@@ -135,6 +140,17 @@ impl Draw {
                 t
             }
             Sample::Grid(_) => self.value(),
+            // Alternately anywhere on the circle and near the base's zero (`|t| ≤ 2/m`),
+            // where the windows of bases with large denominators lie.
+            Sample::Fine(k) => {
+                let m = self.rng.range(2, 24);
+                let n = if k % 2 == 0 {
+                    self.rng.range(-3 * m, 3 * m)
+                } else {
+                    self.rng.range(-2, 2)
+                };
+                Q::ratio(n, m)
+            }
         }
     }
 }
@@ -143,6 +159,7 @@ fn choose_in(ctx: &Rc<Ctx>, sample: Sample, signs: &[(Var, i64)]) -> XResult<Poi
     let (seed, spread) = match sample {
         Sample::Random(a) => (a.wrapping_add(1), 2 + (a as i64) / 3),
         Sample::Grid(k) => (k.wrapping_add(1) ^ 0x6772_6964, 1),
+        Sample::Fine(k) => (k.wrapping_add(1) ^ 0x6669_6e65, 2),
     };
     let mut draw = Draw {
         rng: Rng::new(seed),

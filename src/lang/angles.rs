@@ -185,6 +185,27 @@ fn scan_dens(e: &Expr, env: &Env, out: &mut HashMap<String, BigInt>, half: bool,
                     }
                 }
             }
+            // A slerp at a parameter t = p/q that the halving of the arc does not reach turns
+            // by t times the relative angle of its ends, a multiple of the ends' bases: their
+            // angles with q times the denominator.
+            if matches!(func, Func::Slerp | Func::SlerpShortest) {
+                if let (Some(q), [q0, q1, ..]) =
+                    (slerp_turn_denominator(args.get(2), env), &args[..])
+                {
+                    let mut ends = HashMap::new();
+                    for a in [q0, q1] {
+                        scan_dens(a, env, &mut ends, half, depth);
+                        scan_let_dens(a, env, &mut ends, half, depth);
+                    }
+                    // Numeric ends are turned by a numeric angle, which the statement names.
+                    let symbolic = ends.keys().any(|k| k != PI_KEY);
+                    for (n, d) in ends.into_iter().filter(|_| symbolic) {
+                        let d = d * &q;
+                        let e = out.entry(n).or_insert_with(BigInt::one);
+                        *e = num_integer::Integer::lcm(&*e, &d);
+                    }
+                }
+            }
             let inner_half = half
                 || matches!(
                     func,
@@ -201,6 +222,38 @@ fn scan_dens(e: &Expr, env: &Env, out: &mut HashMap<String, BigInt>, half: bool,
             }
         }
         _ => for_each_child(e, &mut |c| scan_dens(c, env, out, half, depth)),
+    }
+}
+
+/// The denominator `q` of a constant slerp parameter `t = p/q` that the halving of the arc
+/// does not reach (not dyadic, or outside `[0, 1]`), following `let`s.
+fn slerp_turn_denominator(t: Option<&Expr>, env: &Env) -> Option<BigInt> {
+    let mut t = t?;
+    for _ in 0..16 {
+        match &t.kind {
+            ExprKind::Name(n) => t = env.lets.get(n)?,
+            _ => break,
+        }
+    }
+    let v = rational_literal(t)?;
+    let q = v.denom().clone();
+    let dyadic = (&q & (&q - BigInt::one())).is_zero();
+    let inside = !v.is_negative() && v <= BigRational::one();
+    (!(dyadic && inside) && q > BigInt::one()).then_some(q)
+}
+
+/// The denominators of the `let`s an expression names (and of those they name), as
+/// trigonometric arguments would record them; each `let` once.
+fn scan_let_dens(e: &Expr, env: &Env, out: &mut HashMap<String, BigInt>, half: bool, depth: u32) {
+    let mut names = Vec::new();
+    collect_names(e, &mut names);
+    let mut i = 0;
+    while i < names.len() && i < 256 {
+        if let Some(l) = env.lets.get(&names[i]) {
+            scan_dens(l, env, out, half, depth + 1);
+            collect_names(l, &mut names);
+        }
+        i += 1;
     }
 }
 
