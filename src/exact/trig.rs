@@ -213,8 +213,9 @@ fn fixed_cos_sin(ctx: &Ctx, deg: &BigRational, a: &BigRational) -> XResult<(Poly
     }
     if !k.is_integer() {
         return Err(ExactError::UnsupportedAngle(format!(
-            "the angle {}° is not a whole multiple of this statement's base angle {} (the angles of a statement whose field has degree above {} are exact as multiples of one base angle, the greatest common divisor of the angles it writes out); write the angle out in the statement",
+            "the angle {}° is not a multiple (at most {}) of the base angle {} that this statement uses: the angles of a statement whose field has degree above {} are exact only as small multiples of one common base angle, and this statement's angles have none; check such angles in separate statements",
             show_deg(deg),
+            super::ctx::MAX_FIXED_MULTIPLE,
             super::ctx::show_turn(&base.degrees(), 1),
             super::cyclo::MAX_DEGREE
         )));
@@ -239,7 +240,7 @@ pub(crate) fn want_field(n: u64) {
     });
 }
 
-/// The field recorded by [`want_field`] since the last call, if any; the checker runs such a
+/// The field recorded by `want_field` since the last call, if any; the checker runs such a
 /// statement again with the field adjoined first.
 pub fn take_wanted_field() -> Option<u64> {
     WANTED_FIELD.with(|w| w.take())

@@ -205,7 +205,7 @@ fn display_terms_fixed(gens: &[Gen], cs: (Var, Var), p: &Poly) -> Vec<(Q, String
         _ => return display_terms(gens, p),
     };
     // Group the terms by the rest of their monomial and the power of s (0 or 1).
-    let mut groups: Vec<(Vec<(Var, u32)>, u32, cyclo::UPoly)> = Vec::new();
+    let mut groups: Vec<(crate::exact::poly::VarPowers, u32, cyclo::UPoly)> = Vec::new();
     for t in p.terms().take(MAX_SHOWN_TERMS) {
         let e = t.exp(cv) as usize;
         let es = t.exp(sv);

@@ -27,6 +27,7 @@
 //! degree bound, so anything else is an error that says so.
 
 use super::*;
+use crate::exact::poly::VarPowers;
 
 /// The largest multiple `k` of the base angle that an angle of a statement may be: the
 /// values are polynomials of degree `k` in `c`, and products of two of them must stay within
@@ -279,9 +280,9 @@ impl Ctx {
         };
         let is_number = |v: Var| number.get(v as usize).copied().unwrap_or(false);
         // Group the terms by their monomial in the other generators.
-        let mut groups: Vec<(Vec<(Var, u32)>, Vec<(Vec<(Var, u32)>, Q)>)> = Vec::new();
+        let mut groups: Vec<(VarPowers, Vec<(VarPowers, Q)>)> = Vec::new();
         for t in p.terms() {
-            let (num, rest): (Vec<(Var, u32)>, Vec<(Var, u32)>) =
+            let (num, rest): (VarPowers, VarPowers) =
                 t.vars().into_iter().partition(|(v, _)| is_number(*v));
             match groups.iter_mut().find(|(r, _)| *r == rest) {
                 Some((_, ts)) => ts.push((num, t.coeff.clone())),

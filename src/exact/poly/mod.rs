@@ -26,6 +26,9 @@ use std::sync::Arc;
 /// A variable (generator) index.
 pub type Var = u32;
 
+/// A monomial as the list of its variables with their exponents.
+pub type VarPowers = Vec<(Var, u32)>;
+
 /// The largest exponent a variable may reach in one monomial.
 pub const MAX_EXPONENT: u32 = 127;
 /// The largest number of terms a polynomial may have.
