@@ -641,6 +641,12 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                 }
             };
         }
+        // `I`, the 3×3 identity matrix, wherever no symbol or definition of that name exists.
+        if n == "I" {
+            return Mat::identity(3)
+                .map(Value::Matrix)
+                .map_err(|g| geom_err(g, span));
+        }
         // A part of a declared symbol: `q_v`, `q_w`, `u_x`.
         if let Some((base, comp)) = n.rsplit_once('_') {
             match (self.env.decls.get(base).copied(), comp) {
