@@ -153,8 +153,17 @@ impl<'a> Checker<'a> {
 
     /// Checks every statement; `complete` says whether the file parsed without errors (a file
     /// whose statements were all lost to syntax errors already fails).
-    pub(super) fn run(&mut self, file: &File, complete: bool) {
+    /// Checks the statements of `file`; `broken` lists the `assume` lines that did not parse
+    /// with the names on them (see `unreadable_assumptions` in `check/mod.rs`), which fail
+    /// those names for the rest of their section.
+    pub(super) fn run(&mut self, file: &File, complete: bool, broken: &[(usize, Vec<String>)]) {
+        let mut pending = broken.iter().peekable();
         for st in &file.stmts {
+            while let Some((line, names)) = pending.next_if(|(l, _)| *l < st.line) {
+                for n in names {
+                    self.fail_name(n, *line, "assume", true);
+                }
+            }
             self.stmt(st);
             if matches!(
                 st.kind,

@@ -35,8 +35,9 @@ pub fn check_source(path: &str, src: &str) -> FileTrace {
             }
         })
         .collect();
+    let broken = unreadable_assumptions(src, &diags, &map);
     let mut ck = Checker::new(path, src);
-    ck.run(&file, diags.is_empty());
+    ck.run(&file, diags.is_empty(), &broken);
     let warnings = ck.warnings(&file, &map);
     FileTrace {
         path: path.to_string(),
@@ -48,6 +49,47 @@ pub fn check_source(path: &str, src: &str) -> FileTrace {
         context: ck.context,
         warnings,
     }
+}
+
+/// The `assume` lines that did not parse, each with the names written on it, in line order.
+/// The statements after such a line in its section that use one of those names are not judged
+/// without it (as after an assumption that could not be used): the assumption was meant to
+/// hold for them, and a verdict on the rest of the assumption set would be about another
+/// question.
+fn unreadable_assumptions(
+    src: &str,
+    diags: &[crate::lang::diag::Diagnostic],
+    map: &SourceMap,
+) -> Vec<(usize, Vec<String>)> {
+    let lines: Vec<&str> = src.lines().collect();
+    let mut out: Vec<(usize, Vec<String>)> = Vec::new();
+    for d in diags {
+        let line = map.line_col(d.span.start).line;
+        if out.iter().any(|(l, _)| *l == line) {
+            continue;
+        }
+        let Some(text) = line.checked_sub(1).and_then(|i| lines.get(i)) else {
+            continue;
+        };
+        let rest = text.trim_start();
+        let is_assume = rest
+            .strip_prefix("assume")
+            .is_some_and(|r| r.is_empty() || r.starts_with(char::is_whitespace));
+        if !is_assume {
+            continue;
+        }
+        let mut names: Vec<String> = Vec::new();
+        for t in crate::lang::lexer::lex(text) {
+            if let crate::lang::lexer::TokenKind::Name(n) = t.kind {
+                if !names.contains(&n) {
+                    names.push(n);
+                }
+            }
+        }
+        out.push((line, names));
+    }
+    out.sort_by_key(|(l, _)| *l);
+    out
 }
 
 /// Checks a file on disk: a `*.md` file as a literate document (see [`crate::literate`]),

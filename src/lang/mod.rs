@@ -21,7 +21,7 @@ pub mod diag;
 pub mod domain;
 mod env;
 pub mod eval;
-mod lexer;
+pub(crate) mod lexer;
 mod parser;
 mod print;
 pub mod suggest;
