@@ -666,11 +666,15 @@ pub enum Func {
     CatmullRom,
     /// `squad(q1, q2, s1, s2, t)`: Shoemake's spherical quadrangle interpolation.
     Squad,
+    /// `skew(v)`: the cross-product matrix `[v]×`, with `skew(v) w = v × w`.
+    Skew,
+    /// `outer(a, b)`: the outer product `a bᵀ` of two vectors.
+    Outer,
 }
 
 impl Func {
     /// Every builtin function.
-    pub const ALL: [Func; 33] = [
+    pub const ALL: [Func; 35] = [
         Func::Sin,
         Func::Cos,
         Func::Tan,
@@ -704,6 +708,8 @@ impl Func {
         Func::ToEuler,
         Func::CatmullRom,
         Func::Squad,
+        Func::Skew,
+        Func::Outer,
     ];
 
     /// The function's name as written in source.
@@ -742,6 +748,8 @@ impl Func {
             Func::ToEuler => "to_euler",
             Func::CatmullRom => "catmull_rom",
             Func::Squad => "squad",
+            Func::Skew => "skew",
+            Func::Outer => "outer",
         }
     }
 
@@ -758,7 +766,8 @@ impl Func {
             | Func::AxisAngle
             | Func::ToEuler
             | Func::Diff
-            | Func::Jacobian => 2,
+            | Func::Jacobian
+            | Func::Outer => 2,
             Func::Euler | Func::EulerQuat => 4,
             Func::CatmullRom | Func::Squad => 5,
             Func::Lerp | Func::Slerp | Func::SlerpShortest => 3,

@@ -160,6 +160,11 @@ pub(super) fn transpose<T: Scalar>(v: Value<T>, span: Span) -> Result<Value<T>, 
         Value::Matrix(m) => Ok(Value::Matrix(m.transpose())),
         Value::Scalar(s) => Ok(Value::Scalar(s)),
         Value::Branches(bs) => map_branches(bs, |v| transpose(v, span)),
+        Value::Vector(_) => Err(err(
+            span,
+            ErrorKind::Type,
+            "type error: the transpose of a vector is not defined (a vector is not a matrix); write `outer(u, v)` for u vᵀ and `u · v` for uᵀ v",
+        )),
         other => Err(err(
             span,
             ErrorKind::Type,

@@ -3,7 +3,7 @@
 //! functions of one matrix (`trace`, `det`, `transpose`, `homogeneous`).
 
 use super::{err, geom_err, kind_name, Domain, ErrorKind, EvalError, Evaluator, Value};
-use crate::geom::{self, GeomError, Quat};
+use crate::geom::{self, GeomError, Mat, Quat};
 use crate::lang::ast::{BinOp, Expr, Func};
 use crate::lang::diag::Span;
 use crate::lang::value::{map_branches, to_quat};
@@ -114,6 +114,23 @@ impl<D: Domain> Evaluator<'_, D> {
                     }
                 };
                 self.matrix_fn(f, Value::Matrix(m), span)
+            }
+            Func::Skew => {
+                let v = self.vector_arg(f, a0)?;
+                let z = || D::S::zero();
+                Ok(Value::Matrix(Mat::from_rows3([
+                    [z(), -v.z.clone(), v.y.clone()],
+                    [v.z.clone(), z(), -v.x.clone()],
+                    [-v.y, v.x, z()],
+                ])))
+            }
+            Func::Outer => {
+                let a = self.vector_arg(f, a0)?;
+                let b = self.vector_arg(f, &args[1])?;
+                let (a, b) = ([a.x, a.y, a.z], [b.x, b.y, b.z]);
+                Ok(Value::Matrix(Mat::from_rows3(
+                    a.map(|ai| b.clone().map(|bj| ai.clone() * bj)),
+                )))
             }
             Func::Euler | Func::EulerQuat | Func::ToEuler => self.euler_call(f, args, span),
             Func::CatmullRom => self.catmull_rom(args, span),
@@ -301,6 +318,24 @@ impl<D: Domain> Evaluator<'_, D> {
             _ => geom::homogeneous(&m)
                 .map(Value::Matrix)
                 .map_err(|g| geom_err(g, span)),
+        }
+    }
+}
+
+impl<D: Domain> Evaluator<'_, D> {
+    /// The value of `a`, which `f` needs to be a 3-vector.
+    fn vector_arg(&mut self, f: Func, a: &Expr) -> Result<geom::Vec3<D::S>, EvalError> {
+        match self.eval(a)? {
+            Value::Vector(v) => Ok(v),
+            other => Err(err(
+                a.span,
+                ErrorKind::Type,
+                format!(
+                    "type error: `{}` needs a vector, not {}",
+                    f.name(),
+                    kind_name(&other)
+                ),
+            )),
         }
     }
 }
