@@ -125,6 +125,7 @@ impl Checker<'_> {
         if let Some(tr) = self.order_contradiction(lhs_e, rhs_e, rel, line) {
             return tr;
         }
+        self.read_lists_as_angles(lhs_e, rhs_e);
         let ctx = self.sec.ctx.clone();
         let used = ctx.work_used();
         let start = used.max(WORK_LIMIT.saturating_sub(FIRST_TRY_WORK));
@@ -144,6 +145,27 @@ impl Checker<'_> {
             return tr;
         }
         self.decide_expanded(lhs_e, rhs_e, rel, line)
+    }
+
+    /// A bracket list of declared angles only (`[a, b, c]`) is a vector of numbers, except
+    /// where it is compared with an angle list (`to_euler(…) = [a, b, c]`): then it is read as
+    /// the angle list it was meant to be, in every evaluation of the step.
+    fn read_lists_as_angles(&mut self, lhs_e: &Expr, rhs_e: &Expr) {
+        for (list, other) in [(rhs_e, lhs_e), (lhs_e, rhs_e)] {
+            let ExprKind::Vector(items) = &list.kind else {
+                continue;
+            };
+            if self.env.angle_lists.contains(&list.span) {
+                continue;
+            }
+            let all_angles = items
+                .iter()
+                .all(|e| matches!(self.eval_exact(e), Ok(Value::Angle(_))));
+            if all_angles && matches!(self.eval_exact(other), Ok(Value::Angles(_))) {
+                self.env.angle_lists.insert(list.span);
+                self.last_eval = None;
+            }
+        }
     }
 
     /// Looks for a rational point of the assumption set where the two sides differ, evaluating

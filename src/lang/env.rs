@@ -15,6 +15,9 @@ pub struct Env {
     pub lets: HashMap<String, Expr>,
     /// Substitutions in force, later ones first in priority.
     pub substs: Vec<(String, Expr)>,
+    /// The bracket lists (by their spans) of declared angles only that are read as angle
+    /// lists rather than vectors of numbers, because they are compared with an angle list.
+    pub angle_lists: std::collections::HashSet<crate::lang::diag::Span>,
 }
 
 impl Env {

@@ -448,7 +448,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                 for p in items {
                     vals.push(self.eval(p)?);
                 }
-                if let Some(list) = self.angle_list(&vals, items)? {
+                if let Some(list) = self.angle_list(&vals, items, span)? {
                     return Ok(list);
                 }
                 let mut c = Vec::new();

@@ -136,11 +136,13 @@ impl<D: Domain> Evaluator<'_, D> {
     }
 
     /// A bracket list whose entries are all angles, at least one of them constant (`[60°, 30°,
-    /// 45°]`), is an angle list; anything else is `None` and stays a vector or matrix.
+    /// 45°]`) or the list compared with an angle list (`Env::angle_lists`), is an angle list;
+    /// anything else is `None` and stays a vector or matrix.
     pub(super) fn angle_list(
         &mut self,
         vals: &[Value<D::S>],
         items: &[Expr],
+        span: Span,
     ) -> Result<Option<Value<D::S>>, EvalError> {
         let angles: Option<Vec<&AngleVal>> = vals
             .iter()
@@ -152,7 +154,7 @@ impl<D: Domain> Evaluator<'_, D> {
         let Some(angles) = angles else {
             return Ok(None);
         };
-        if !angles.iter().any(|a| a.is_constant()) {
+        if !angles.iter().any(|a| a.is_constant()) && !self.env.angle_lists.contains(&span) {
             return Ok(None);
         }
         let mut out = Vec::with_capacity(angles.len());
