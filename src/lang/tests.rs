@@ -678,7 +678,7 @@ fn error_messages() {
         ),
         (
             "claim x^y = 1\n",
-            "t.proof:1:9: expected an integer exponent or `T` after `^`, found `y`\n  claim x^y = 1\n          ^",
+            "t.proof:1:9: expected an integer exponent, `T` or `*` after `^`, found `y`\n  claim x^y = 1\n          ^",
         ),
         (
             "show 2^3^9^9\n",

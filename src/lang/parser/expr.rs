@@ -179,6 +179,11 @@ impl LineParser<'_> {
                     {
                         self.bump();
                         e = Expr::new(ExprKind::Transpose(boxed(e)), start.to(t.span));
+                    } else if let Some(star) = self.peek().filter(|t| t.kind == TokenKind::Star) {
+                        // `q^*`, the conjugate as it is often typeset.
+                        let end = star.span;
+                        self.bump();
+                        e = Expr::new(ExprKind::Conj(boxed(e)), start.to(end));
                     } else {
                         let (exp, span) = self.int_exponent()?;
                         e = Expr::new(
@@ -275,7 +280,7 @@ impl LineParser<'_> {
             }) = self.peek()
             else {
                 return Err(self.error_here(format!(
-                    "expected an integer exponent or `T` after `^`, found {}",
+                    "expected an integer exponent, `T` or `*` after `^`, found {}",
                     self.found()
                 )));
             };
