@@ -207,6 +207,46 @@ fn sub_digit(c: char) -> Option<char> {
     }
 }
 
+/// The token of a LaTeX command that has a direct equivalent in the language (`\\cdot` is `·`,
+/// `\\sin` is `sin`), so that prose math typeset for LaTeX reads; `None` for the others (Greek
+/// letters are names, read by the lexer itself).
+fn latex_token(cmd: &str) -> Option<TokenKind> {
+    use TokenKind as T;
+    Some(match cmd {
+        "cdot" => T::Dot,
+        "times" => T::Cross,
+        "pi" => T::Pi,
+        "sqrt" => T::Sqrt,
+        "neq" | "ne" => T::Ne,
+        "le" | "leq" => T::Le,
+        "ge" | "geq" => T::Ge,
+        "sin" | "cos" | "tan" => T::Name(cmd.to_string()),
+        _ => return None,
+    })
+}
+
+/// The Greek letters that LaTeX commands name (`\\theta` is `θ`).
+const LATEX_GREEK: [(&str, &str); 18] = [
+    ("alpha", "α"),
+    ("beta", "β"),
+    ("gamma", "γ"),
+    ("delta", "δ"),
+    ("epsilon", "ε"),
+    ("varepsilon", "ε"),
+    ("zeta", "ζ"),
+    ("eta", "η"),
+    ("theta", "θ"),
+    ("kappa", "κ"),
+    ("lambda", "λ"),
+    ("mu", "μ"),
+    ("rho", "ρ"),
+    ("sigma", "σ"),
+    ("tau", "τ"),
+    ("phi", "φ"),
+    ("psi", "ψ"),
+    ("omega", "ω"),
+];
+
 /// What to write instead of a few LaTeX commands.
 fn latex_hint(cmd: &str) -> Option<&'static str> {
     Some(match cmd {
@@ -242,6 +282,7 @@ pub fn lex_at(text: &str, base: usize) -> Vec<Token> {
         base,
         pos: 0,
         out: Vec::new(),
+        braces: 0,
     };
     lx.run();
     lx.out
@@ -252,6 +293,8 @@ struct Lexer<'a> {
     base: usize,
     pos: usize,
     out: Vec<Token>,
+    /// Braces opened after `^` or `√` and not yet closed (each read as a parenthesis).
+    braces: usize,
 }
 
 impl Lexer<'_> {
@@ -301,6 +344,9 @@ impl Lexer<'_> {
                 self.name(start);
             } else if sup_digit(c).is_some() || c == '⁻' {
                 self.superscript(start);
+            } else if c == '\\' {
+                self.bump();
+                self.latex(start);
             } else {
                 self.bump();
                 let kind = self.punct(c);
@@ -343,19 +389,16 @@ impl Lexer<'_> {
             '°' => T::Degree,
             'π' => T::Pi,
             'ᵀ' => T::SupT,
-            '\\' => {
-                let start = self.pos;
-                while self.peek().is_some_and(|c| c.is_ascii_alphabetic()) {
-                    self.bump();
-                }
-                let cmd = self.text.get(start..self.pos).unwrap_or("");
-                match latex_hint(cmd) {
-                    Some(hint) => T::Error(format!(
-                        "latex command `\\{cmd}` is not supported; write {hint}"
-                    )),
-                    None if cmd.is_empty() => T::Error("unexpected character `\\`".into()),
-                    None => T::Error(format!("latex command `\\{cmd}` is not supported")),
-                }
+            // `x^{-1}` and `\\sqrt{2}` as LaTeX typesets them: a brace right after `^` or `√`
+            // groups like a parenthesis; anywhere else braces are not the language's.
+            '{' if matches!(self.out.last().map(|t| &t.kind), Some(T::Caret | T::Sqrt)) =>
+            {
+                self.braces += 1;
+                T::LParen
+            }
+            '}' if self.braces > 0 => {
+                self.braces -= 1;
+                T::RParen
             }
             '{' | '}' => T::Error(format!(
                 "unexpected `{c}`; write a vector as `[a, b, c]` and group with `( )`"
@@ -456,11 +499,59 @@ impl Lexer<'_> {
         self.push(kind, start);
     }
 
+    /// A LaTeX command, its `\\` already read: a Greek letter is a name (`\\theta_1` is `θ_1`),
+    /// `\\left` and `\\right` are nothing, `^\\circ` is `°`, a command with an equivalent is
+    /// its token, and any other is an error that says what to write.
+    fn latex(&mut self, start: usize) {
+        let from = self.pos;
+        while self.peek().is_some_and(|c| c.is_ascii_alphabetic()) {
+            self.bump();
+        }
+        let cmd = self.text.get(from..self.pos).unwrap_or("").to_string();
+        if let Some((_, greek)) = LATEX_GREEK.iter().find(|(c, _)| *c == cmd) {
+            self.name_from(start, (*greek).to_string());
+            return;
+        }
+        if cmd == "left" || cmd == "right" {
+            return;
+        }
+        if cmd == "circ" {
+            let caret = self
+                .out
+                .last()
+                .filter(|t| t.kind == TokenKind::Caret && t.span.end == self.base + start)
+                .map(|t| t.span.start - self.base);
+            if let Some(at) = caret {
+                self.out.pop();
+                self.push(TokenKind::Degree, at);
+                return;
+            }
+        }
+        let kind = match latex_token(&cmd) {
+            Some(kind) => kind,
+            None => match latex_hint(&cmd) {
+                Some(hint) => TokenKind::Error(format!(
+                    "latex command `\\{cmd}` is not supported; write {hint}"
+                )),
+                None if cmd.is_empty() => TokenKind::Error("unexpected character `\\`".into()),
+                None => TokenKind::Error(format!("latex command `\\{cmd}` is not supported")),
+            },
+        };
+        self.push(kind, start);
+    }
+
     fn name(&mut self, start: usize) {
+        self.name_from(start, String::new());
+    }
+
+    /// A name that begins with `head` (already read, from `start`; a Greek letter written as a
+    /// LaTeX command) and continues at the current position.
+    fn name_from(&mut self, start: usize, head: String) {
+        let from = self.pos;
         while self.peek().is_some_and(is_name_char) {
             self.bump();
         }
-        let mut name = self.text.get(start..self.pos).unwrap_or("").to_string();
+        let mut name = head + self.text.get(from..self.pos).unwrap_or("");
         // Subscripts: `_` followed by letters or digits, possibly several (`quat_from_matrix`).
         while self.peek() == Some('_') {
             if !self.peek2().is_some_and(is_name_char) {

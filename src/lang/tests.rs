@@ -701,8 +701,8 @@ fn error_messages() {
             "t.proof:1:9: write `=` for equality, not `==`\n  claim a == b\n          ^^",
         ),
         (
-            "show a \\cdot b\n",
-            "t.proof:1:8: latex command `\\cdot` is not supported; write `·` or `dot`\n  show a \\cdot b\n         ^^^^^",
+            "show \\frac{a}{b}\n",
+            "t.proof:1:6: latex command `\\frac` is not supported; write `a/b`\n  show \\frac{a}{b}\n       ^^^^^",
         ),
         (
             "show sin⁻¹ x\n",
