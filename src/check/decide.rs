@@ -12,7 +12,7 @@ use crate::exact::poly::{Poly, Var};
 use crate::geom::Quat;
 use crate::lang::ast::{DeclKind, Expr, ExprKind, Func, Rel};
 use crate::lang::diag::Span;
-use crate::lang::domain::PointDomain;
+use crate::lang::domain::{ExactDomain, PointDomain};
 use crate::lang::eval::{kind_name, DomainError, EvalError, Evaluator, Value};
 use crate::scalar::Scalar;
 
@@ -163,6 +163,7 @@ impl Checker<'_> {
         let units: Vec<Vec<String>> = self.sec.units.iter().map(|(_, g)| g.clone()).collect();
         for sample in 0..POINT_TRIES {
             let mut dom = PointDomain::new(self.dens.clone(), units.clone(), sample);
+            dom.angle_numbers = false;
             let pctx = dom.ctx.clone();
             let env = &self.env;
             let conds_hold = self.sec.nonzero_src.iter().all(|(e, _)| {
@@ -369,6 +370,17 @@ impl Checker<'_> {
         let mut ambiguous_sides: Option<(String, Sides)> = None;
         let mut sides_for_float: Option<Sides> = None;
         for (label, a, b) in pairs {
+            let (a, b) = match self.angle_as_number(a, b) {
+                Ok(p) => p,
+                Err(e) => {
+                    let e = EvalError {
+                        span: rhs_e.span,
+                        message: e.to_string(),
+                        kind: crate::lang::eval::ErrorKind::Arithmetic,
+                    };
+                    return self.fail(tr, &e);
+                }
+            };
             if let Some(m) = vector_against_quaternion(&a, &b) {
                 let e = EvalError {
                     span: rhs_e.span,
@@ -771,6 +783,44 @@ pub(super) fn branch_pairs(a: Value<Ex>, b: Value<Ex>) -> Vec<(String, Value<Ex>
         (Value::Branches(xs), y) => xs.into_iter().map(|(l, x)| (l, x, y.clone())).collect(),
         (x, Value::Branches(ys)) => ys.into_iter().map(|(l, y)| (l, x.clone(), y)).collect(),
         (x, y) => vec![(String::new(), x, y)],
+    }
+}
+
+impl Checker<'_> {
+    /// An angle on one side of a relation whose other side is a number (or a vector, a
+    /// quaternion, a matrix) is that number in radians: `diff(θ², θ) = 2 θ`. Two angles stay
+    /// angles, which a relation does not compare.
+    pub(super) fn angle_as_number(
+        &self,
+        a: Value<Ex>,
+        b: Value<Ex>,
+    ) -> Result<(Value<Ex>, Value<Ex>), crate::lang::eval::DomainError> {
+        use crate::lang::eval::Domain;
+        let mut dom = ExactDomain::new(self.sec.ctx.clone(), self.dens.clone());
+        let ctx = self.sec.ctx.clone();
+        let scaled = |a: &crate::lang::eval::AngleVal| {
+            a.terms
+                .keys()
+                .any(|k| crate::exact::ctx::split_scaled_angle(k).is_some())
+        };
+        match (a, b) {
+            // Two angles are compared as numbers where one is scaled by a scalar (`t θ` was
+            // always a number in radians).
+            (Value::Angle(x), Value::Angle(y)) if scaled(&x) || scaled(&y) => {
+                let s = with_ctx(&ctx, || dom.angle_scalar(&x))?;
+                let r = with_ctx(&ctx, || dom.angle_scalar(&y))?;
+                Ok((Value::Scalar(s), Value::Scalar(r)))
+            }
+            (Value::Angle(x), y) if !matches!(y, Value::Angle(_) | Value::Angles(_)) => {
+                let s = with_ctx(&ctx, || dom.angle_scalar(&x))?;
+                Ok((Value::Scalar(s), y))
+            }
+            (x, Value::Angle(y)) if !matches!(x, Value::Angle(_) | Value::Angles(_)) => {
+                let s = with_ctx(&ctx, || dom.angle_scalar(&y))?;
+                Ok((x, Value::Scalar(s)))
+            }
+            p => Ok(p),
+        }
     }
 }
 

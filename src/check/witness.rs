@@ -11,8 +11,7 @@ use crate::exact::point::{choose_point, Point, Sample};
 use crate::exact::poly::{Poly, Var};
 use crate::lang::ast::{Expr, Rel};
 use crate::lang::domain::F64Domain;
-use crate::lang::eval::{Evaluator, Value};
-use crate::scalar::Scalar;
+use crate::lang::eval::{Domain, Evaluator, Value};
 
 /// How many random points are tried for a witness before the systematic search.
 pub(super) const WITNESS_TRIES: u64 = 40;
@@ -46,10 +45,9 @@ impl Checker<'_> {
             let Ok(pt) = with_ctx(ctx, || choose_point(ctx, sample, signs)) else {
                 continue;
             };
-            let ok_conds = nonzero.iter().all(|c| {
-                let v = with_ctx(ctx, || pt.eval(&Ex::poly(ctx, c.clone())));
-                v.zero_status() == Some(false)
-            });
+            let ok_conds = nonzero
+                .iter()
+                .all(|c| with_ctx(ctx, || pt.nonzero(&Ex::poly(ctx, c.clone()))));
             if ok_conds && self.order_holds_at(&pt) && accept(&pt) {
                 return Some(pt);
             }
@@ -67,16 +65,18 @@ impl Checker<'_> {
         let ctx = self.sec.ctx.clone();
         let differs = |pt: &Point| -> bool {
             with_ctx(&ctx, || {
-                let d_nonzero =
-                    s.lhs.iter().zip(&s.rhs).any(|(a, b)| {
-                        pt.eval(&(a.clone() - b.clone())).zero_status() == Some(false)
-                    });
+                let d_nonzero = s
+                    .lhs
+                    .iter()
+                    .zip(&s.rhs)
+                    .any(|(a, b)| pt.nonzero(&(a.clone() - b.clone())));
                 match rel {
                     Rel::Sim => {
                         d_nonzero
-                            && s.lhs.iter().zip(&s.rhs).any(|(a, b)| {
-                                pt.eval(&(a.clone() + b.clone())).zero_status() == Some(false)
-                            })
+                            && s.lhs
+                                .iter()
+                                .zip(&s.rhs)
+                                .any(|(a, b)| pt.nonzero(&(a.clone() + b.clone())))
                     }
                     _ => d_nonzero,
                 }
@@ -132,6 +132,23 @@ impl Checker<'_> {
             let v = used[i];
             let mut more: Vec<Var> = Vec::new();
             if let Some(g) = gens.get(v as usize) {
+                // The angle t·θ is t times θ: both are shown with it.
+                if let GenKind::Cos { angle, .. } | GenKind::Sin { angle, .. } = &g.kind {
+                    if let Some((t, th)) = crate::exact::ctx::split_scaled_angle(angle) {
+                        for (j, h) in gens.iter().enumerate() {
+                            let hit = match &h.kind {
+                                GenKind::Free => h.name == t,
+                                GenKind::Cos { angle, .. } | GenKind::AngleValue { angle } => {
+                                    angle == th
+                                }
+                                _ => false,
+                            };
+                            if hit {
+                                more.push(j as Var);
+                            }
+                        }
+                    }
+                }
                 if g.kind == GenKind::SymRadical {
                     if let Some(r) = &g.rel {
                         more.extend(r.vars());
@@ -181,6 +198,34 @@ impl Checker<'_> {
             .filter(|(n, _)| names.contains(n))
             .cloned()
             .collect();
+        // An angle that occurs only scaled (t·θ) is shown in degrees beside it.
+        for v in &used {
+            let Some(g) = gens.get(*v as usize) else {
+                continue;
+            };
+            let GenKind::Cos { angle, .. } = &g.kind else {
+                continue;
+            };
+            let Some((_, th)) = crate::exact::ctx::split_scaled_angle(angle) else {
+                continue;
+            };
+            let shown = used.iter().any(|w| {
+                matches!(gens.get(*w as usize).map(|h| &h.kind),
+                    Some(GenKind::Cos { angle, .. } | GenKind::AngleValue { angle }) if angle == th)
+            });
+            if shown || out.iter().any(|(n, _)| n == th) || th == crate::exact::ctx::PI_NAME {
+                continue;
+            }
+            if let Some(rad) = pt.angles.get(&(th.to_string(), 0)) {
+                let deg = rad.to_degrees();
+                let text = if (deg - deg.round()).abs() < 1e-9 {
+                    format!("{}°", deg.round())
+                } else {
+                    format!("{deg:.2}°…")
+                };
+                out.push((th.to_string(), text.replace("-0°", "0°")));
+            }
+        }
         // Unknown signs are shown with their chosen value.
         for (i, g) in gens.iter().enumerate() {
             if g.kind == GenKind::Sign && used.contains(&(i as Var)) {
@@ -240,6 +285,25 @@ impl Checker<'_> {
             (Value::Branches(a), r) => (a.into_iter().next()?.1, r),
             (l, Value::Branches(b)) => (l, b.into_iter().next()?.1),
             (l, r) => (l, r),
+        };
+        // An angle against a number is that number in radians, as in the exact decision.
+        let scaled = |a: &crate::lang::eval::AngleVal| {
+            a.terms
+                .keys()
+                .any(|k| crate::exact::ctx::split_scaled_angle(k).is_some())
+        };
+        let (l, r) = match (l, r) {
+            (Value::Angle(a), Value::Angle(b)) if scaled(&a) || scaled(&b) => (
+                Value::Scalar(dom.angle_scalar(&a).ok()?),
+                Value::Scalar(dom.angle_scalar(&b).ok()?),
+            ),
+            (Value::Angle(a), r) if !matches!(r, Value::Angle(_) | Value::Angles(_)) => {
+                (Value::Scalar(dom.angle_scalar(&a).ok()?), r)
+            }
+            (l, Value::Angle(b)) if !matches!(l, Value::Angle(_) | Value::Angles(_)) => {
+                (l, Value::Scalar(dom.angle_scalar(&b).ok()?))
+            }
+            p => p,
         };
         let (x, y, shape) = align(l, r).ok()?;
         let dm = x

@@ -7,10 +7,13 @@
 //! `D(c) = -s/d`, `D(s) = c/d`, and the angle used as a plain number has `D = 1`. A symbolic
 //! radical `g = √r` has `D(g) = D(r) / (2 g)` (with the side condition `r ≠ 0` the division
 //! records), the last component of a unit vector `x_n` has `D(x_n) = -Σ x_i D(x_i) / x_n`, and
-//! numeric radicals and unknown signs are constants.
+//! numeric radicals and unknown signs are constants. The angle `t θ` of a scalar times an angle
+//! has `D_t cos(tθ/d) = -θ sin(tθ/d)/d` (θ in radians, an angle value; π for `t π`) and
+//! `D_θ cos(tθ/d) = -t sin(tθ/d)/d`, and likewise for its sine; the relation `s² = 1 - c²` maps
+//! into the ideal as for every base.
 
 use super::coeff::Q;
-use super::ctx::{Ctx, ExactError, GenKind};
+use super::ctx::{split_scaled_angle, Ctx, ExactError, GenKind};
 use super::ex::Ex;
 use super::poly::{Poly, Var};
 use crate::scalar::Scalar;
@@ -51,6 +54,31 @@ impl Derivation<'_> {
         match (&g.kind, self.wrt) {
             (GenKind::Free, Wrt::Symbol(x)) if g.name == x => Ex::one(),
             (GenKind::AngleValue { angle }, Wrt::Angle(a)) if angle == a => Ex::one(),
+            // The angle `t θ` (or `t π`): `D cos(tθ/d) = -D(tθ)/d sin(tθ/d)` with
+            // `D_t(tθ) = θ` (in radians, or π) and `D_θ(tθ) = t`.
+            (GenKind::Cos { angle, den }, _) if scaled_inner(angle, self.wrt).is_some() => {
+                let (Some(inner), Ok((_, s))) = (
+                    scaled_inner(angle, self.wrt),
+                    self.ctx.angle_base(angle, *den),
+                ) else {
+                    return Ex::error(ExactError::Other(
+                        "internal: a scaled angle without its base".into(),
+                    ));
+                };
+                match inner(&self.ctx) {
+                    Ok(k) => -(k * Ex::gen(&self.ctx, s)).div(Ex::from_int(i64::from(*den))),
+                    Err(e) => Ex::error(e),
+                }
+            }
+            (GenKind::Sin { angle, den, cos }, _) if scaled_inner(angle, self.wrt).is_some() => {
+                let Some(inner) = scaled_inner(angle, self.wrt) else {
+                    return Ex::zero();
+                };
+                match inner(&self.ctx) {
+                    Ok(k) => (k * Ex::gen(&self.ctx, *cos)).div(Ex::from_int(i64::from(*den))),
+                    Err(e) => Ex::error(e),
+                }
+            }
             (GenKind::Cos { angle, den }, Wrt::Angle(a)) if angle == a => {
                 match self.ctx.angle_base(angle, *den) {
                     Ok((_, s)) => -(Ex::gen(&self.ctx, s).div(Ex::from_int(i64::from(*den)))),
@@ -108,6 +136,31 @@ impl Derivation<'_> {
             acc = acc + Ex::poly(&self.ctx, part) * dv;
         }
         acc
+    }
+}
+
+/// The derivative of `t θ` (the angle named `angle`, see [`scaled_angle_name`]) with respect to
+/// `wrt`, when it depends on it: `θ` as a radian number (the π generator for `t π`) for
+/// `wrt = t`, the symbol `t` for `wrt = θ`.
+///
+/// [`scaled_angle_name`]: super::ctx::scaled_angle_name
+#[allow(clippy::type_complexity)]
+fn scaled_inner(
+    angle: &str,
+    wrt: Wrt<'_>,
+) -> Option<Box<dyn Fn(&Rc<Ctx>) -> Result<Ex, ExactError>>> {
+    let (t, theta) = split_scaled_angle(angle)?;
+    let (t, theta) = (t.to_string(), theta.to_string());
+    match wrt {
+        Wrt::Symbol(x) if x == t => Some(Box::new(move |ctx: &Rc<Ctx>| {
+            let v = ctx.angle_value(&theta)?;
+            Ok(Ex::gen(ctx, v))
+        })),
+        Wrt::Angle(a) if a == theta => Some(Box::new(move |ctx: &Rc<Ctx>| {
+            let v = ctx.free(&t)?;
+            Ok(Ex::gen(ctx, v))
+        })),
+        _ => None,
     }
 }
 

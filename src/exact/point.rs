@@ -8,9 +8,10 @@
 //! (Schwartz–Zippel), so a handful of tries finds a witness, which is then checked exactly.
 
 use super::coeff::Q;
-use super::ctx::{Ctx, ExactError, GenKind, XResult};
+use super::ctx::{split_scaled_angle, Ctx, ExactError, GenKind, XResult, PI_NAME};
 use super::ex::Ex;
 use super::poly::{Poly, Var};
+use num_rational::BigRational;
 use std::collections::HashMap;
 use std::rc::Rc;
 
@@ -128,6 +129,24 @@ impl Draw {
         }
     }
 
+    /// A base angle in degrees for a point in degrees: multiples of 15° (of 3° on the finer
+    /// grid), quarter turns first in the systematic search.
+    fn degrees(&mut self) -> BigRational {
+        const GRID_DEG: [i64; 9] = [0, 90, -90, 45, -45, 30, 60, 180, 120];
+        let k = match self.sample {
+            Sample::Random(_) => 15 * self.rng.range(-11, 12),
+            Sample::Grid(0) => 0,
+            Sample::Grid(k) => {
+                let i = self
+                    .rng
+                    .range(0, (GRID_DEG.len() as i64 - 1).min(1 + k as i64 / 4));
+                GRID_DEG[i as usize]
+            }
+            Sample::Fine(_) => 3 * self.rng.range(-59, 60),
+        };
+        BigRational::from_integer(k.into())
+    }
+
     /// The stereographic parameter of a point on the circle (`t = ±1` is a quarter turn of
     /// the base, avoided in random samples; the systematic search takes it too).
     fn circle(&mut self) -> Q {
@@ -155,6 +174,31 @@ impl Draw {
     }
 }
 
+/// Whether a point must put its angles at rational numbers of degrees: where an angle is used
+/// as a number beside its cosine and sine, where π is used as a number, and where an angle
+/// `t·θ` is scaled by a scalar. A rational value of θ beside a rational point of its base's
+/// circle is no real angle (`θ = 1/2` with `cos θ = 3/5`); in degrees, θ = (d/180) π exactly,
+/// a value in the π generator with algebraic coefficients, and `t·θ` is `t` times it.
+fn needs_degrees(gens: &[super::ctx::Gen]) -> bool {
+    let trig_of = |a: &str| {
+        gens.iter().any(|g| match &g.kind {
+            GenKind::Cos { angle, .. } => {
+                angle == a || split_scaled_angle(angle).is_some_and(|(_, th)| th == a)
+            }
+            _ => false,
+        })
+    };
+    gens.iter().any(|g| match &g.kind {
+        GenKind::Cos { angle, .. } => split_scaled_angle(angle).is_some(),
+        GenKind::AngleValue { angle } => angle == PI_NAME || trig_of(angle),
+        _ => false,
+    })
+}
+
+fn deg_to_rad(d: &BigRational) -> f64 {
+    super::float::rational_to_f64(d).to_radians()
+}
+
 fn choose_in(ctx: &Rc<Ctx>, sample: Sample, signs: &[(Var, i64)]) -> XResult<Point> {
     let (seed, spread) = match sample {
         Sample::Random(a) => (a.wrapping_add(1), 2 + (a as i64) / 3),
@@ -169,12 +213,103 @@ fn choose_in(ctx: &Rc<Ctx>, sample: Sample, signs: &[(Var, i64)]) -> XResult<Poi
     let gens = ctx.gens();
     let mut pt = Point::default();
     let mut done: Vec<bool> = vec![false; gens.len()];
+    let degrees = needs_degrees(&gens);
+    // In degrees: every angle at a rational number of degrees (its base a multiple of 3°
+    // and its halvings, so the values are radicals), the scalars of scaled angles drawn
+    // first, so that `t·θ` is `t` times `θ`.
+    let mut deg_of: HashMap<String, BigRational> = HashMap::new();
+    let mut pre: HashMap<String, Q> = HashMap::new();
+    if degrees {
+        for g in &gens {
+            if let GenKind::Cos { angle, den } = &g.kind {
+                match split_scaled_angle(angle) {
+                    Some((t, th)) => {
+                        if !pre.contains_key(t) {
+                            pre.insert(t.to_string(), draw.value());
+                        }
+                        if th != PI_NAME && !deg_of.contains_key(th) {
+                            let b = draw.degrees();
+                            deg_of.insert(th.to_string(), b);
+                        }
+                    }
+                    None => {
+                        if !deg_of.contains_key(angle) {
+                            let b = draw.degrees() * BigRational::from_integer((*den).into());
+                            deg_of.insert(angle.clone(), b);
+                        }
+                    }
+                }
+            }
+            if let GenKind::AngleValue { angle } = &g.kind {
+                if angle != PI_NAME && !deg_of.contains_key(angle) {
+                    let b = draw.degrees();
+                    deg_of.insert(angle.clone(), b);
+                }
+            }
+        }
+    }
+    for (a, d) in &deg_of {
+        pt.angles.insert((a.clone(), 0), deg_to_rad(d));
+    }
+    let pi_var = if degrees {
+        Some(ctx.angle_value(PI_NAME)?)
+    } else {
+        None
+    };
     for (i, g) in gens.iter().enumerate() {
         let v = i as Var;
         if done[i] {
             continue;
         }
         match &g.kind {
+            GenKind::Free if pre.contains_key(&g.name) => {
+                let q = pre.get(&g.name).cloned().unwrap_or(Q::ZERO);
+                pt.images.insert(v, Poly::constant(q));
+            }
+            GenKind::AngleValue { angle } if degrees => {
+                // θ in radians: its degrees times π/180, with π the (transcendental) π
+                // generator, left as it is.
+                if angle != PI_NAME {
+                    let d = deg_of.get(angle).cloned().unwrap_or_default();
+                    let k = Q::from_big(d.clone() / BigRational::from_integer(180.into()));
+                    let p = match pi_var {
+                        Some(pv) => Poly::var(pv).scale(&k),
+                        None => Poly::zero(),
+                    };
+                    pt.images.insert(v, p);
+                    pt.angles.insert((angle.clone(), 0), deg_to_rad(&d));
+                }
+            }
+            GenKind::Cos { angle, den } if degrees => {
+                let deg = match split_scaled_angle(angle) {
+                    Some((t, th)) => {
+                        let tv = pre.get(t).cloned().unwrap_or(Q::ZERO).to_big();
+                        let d = if th == PI_NAME {
+                            BigRational::from_integer(180.into())
+                        } else {
+                            deg_of.get(th).cloned().unwrap_or_default()
+                        };
+                        tv * d
+                    }
+                    None => deg_of.get(angle).cloned().unwrap_or_default(),
+                };
+                let base = &deg / BigRational::from_integer((*den).into());
+                if !super::trig::in_radical_family(&base) {
+                    return Err(ExactError::Other(
+                        "this point's angle is not a multiple of 3° or one of its halvings".into(),
+                    ));
+                }
+                let (c, s) = super::trig::cos_sin_degrees(ctx, &base)?;
+                pt.images.insert(v, c);
+                if let Some(sv) = gens
+                    .iter()
+                    .position(|h| matches!(&h.kind, GenKind::Sin { cos, .. } if *cos == v))
+                {
+                    pt.images.insert(sv as Var, s);
+                    done[sv] = true;
+                }
+                pt.angles.insert((angle.clone(), *den), deg_to_rad(&deg));
+            }
             GenKind::Free | GenKind::AngleValue { .. } => {
                 let q = draw.value();
                 pt.images.insert(v, Poly::constant(q));
@@ -281,6 +416,38 @@ impl Point {
             }),
             None => x.substitute(&|v| self.images.get(&v).cloned()),
         }
+    }
+
+    /// Whether `x` is certainly nonzero at this point: a nonzero number, or (at a point in
+    /// degrees) a nonzero polynomial in the π generator whose coefficients are numbers, which is
+    /// nonzero because π is transcendental.
+    pub fn nonzero(&self, x: &Ex) -> bool {
+        use crate::scalar::Scalar;
+        let v = self.eval(x);
+        match v.zero_status() {
+            Some(false) => return true,
+            Some(true) => return false,
+            None => {}
+        }
+        let Some(ctx) = self.ctx.as_ref() else {
+            return false;
+        };
+        let (Some(num), Some(den)) = (v.num(), v.den()) else {
+            return false;
+        };
+        if v.err().is_some() || num.is_zero() || ctx.has_fixed(num) || ctx.has_fixed(den) {
+            return false;
+        }
+        let gens = ctx.gens();
+        let ok = |p: &Poly| {
+            p.vars().into_iter().all(|w| {
+                matches!(
+                    gens.get(w as usize).map(|g| &g.kind),
+                    Some(GenKind::NumRadical | GenKind::Cyclo { .. })
+                ) || matches!(gens.get(w as usize).map(|g| &g.kind), Some(GenKind::AngleValue { angle }) if angle == PI_NAME)
+            })
+        };
+        ok(num) && ok(den)
     }
 
     /// The `f64` value of generator `v` at this point.

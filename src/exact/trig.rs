@@ -297,7 +297,7 @@ pub fn cos_sin_degrees(ctx: &Ctx, deg: &BigRational) -> XResult<(Poly, Poly)> {
 }
 
 /// Whether `a` degrees is a multiple of 3° halved at most [`MAX_HALVINGS`] times.
-fn in_radical_family(a: &BigRational) -> bool {
+pub(crate) fn in_radical_family(a: &BigRational) -> bool {
     let mut scaled = a / BigRational::from_integer(BigInt::from(3));
     for _ in 0..=MAX_HALVINGS {
         if scaled.is_integer() {

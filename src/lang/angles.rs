@@ -20,6 +20,124 @@ pub fn angle_coefficients(
     env: &Env,
     depth: usize,
 ) -> Option<BTreeMap<String, BigRational>> {
+    coefficients(e, env, depth, false)
+}
+
+/// `a + b t` for an expression affine in one scalar `t` that `is_free` accepts (`t`, `2 t`,
+/// `1 - t`, `(1 - t)/2`), with `b ≠ 0`: `(t, a, b)`.
+pub fn affine_in_scalar(
+    e: &Expr,
+    is_free: &dyn Fn(&str) -> bool,
+) -> Option<(String, BigRational, BigRational)> {
+    fn go(
+        e: &Expr,
+        is_free: &dyn Fn(&str) -> bool,
+        depth: usize,
+    ) -> Option<(Option<String>, BigRational, BigRational)> {
+        if depth > 16 {
+            return None;
+        }
+        let combine = |x: (Option<String>, BigRational, BigRational),
+                       y: (Option<String>, BigRational, BigRational),
+                       sign: i64| {
+            let t = match (x.0, y.0) {
+                (Some(a), Some(b)) if a != b => return None,
+                (a, b) => a.or(b),
+            };
+            let k = BigRational::from_integer(sign.into());
+            Some((t, x.1 + &k * y.1, x.2 + k * y.2))
+        };
+        match &e.kind {
+            ExprKind::Number(q) => Some((None, q.clone(), BigRational::zero())),
+            ExprKind::Name(n) if is_free(n) => {
+                Some((Some(n.clone()), BigRational::zero(), BigRational::one()))
+            }
+            ExprKind::Neg(x) => {
+                let (t, a, b) = go(x, is_free, depth + 1)?;
+                Some((t, -a, -b))
+            }
+            ExprKind::Binary {
+                op: op @ (BinOp::Add | BinOp::Sub),
+                lhs,
+                rhs,
+            } => {
+                let x = go(lhs, is_free, depth + 1)?;
+                let y = go(rhs, is_free, depth + 1)?;
+                combine(x, y, if *op == BinOp::Add { 1 } else { -1 })
+            }
+            ExprKind::Binary {
+                op: BinOp::Mul,
+                lhs,
+                rhs,
+            } => {
+                let x = go(lhs, is_free, depth + 1)?;
+                let y = go(rhs, is_free, depth + 1)?;
+                match (&x.0, &y.0) {
+                    (Some(_), Some(_)) => None,
+                    (None, _) => Some((y.0, &x.1 * y.1, x.1 * y.2)),
+                    (_, None) => Some((x.0, &y.1 * x.1, y.1 * x.2)),
+                }
+            }
+            ExprKind::Binary {
+                op: BinOp::Div,
+                lhs,
+                rhs,
+            } => {
+                let k = rational_literal(rhs)?;
+                if k.is_zero() {
+                    return None;
+                }
+                let (t, a, b) = go(lhs, is_free, depth + 1)?;
+                Some((t, a / &k, b / k))
+            }
+            _ => None,
+        }
+    }
+    let (t, a, b) = go(e, is_free, 0)?;
+    let t = t?;
+    (!b.is_zero()).then_some((t, a, b))
+}
+
+/// The coefficients of `t A` for a declared scalar `t` (a name with no `let`; with
+/// `ignore_subst` also one that a substitution replaces, as inside `diff(…, t)`, where it is
+/// free) and an angle expression `A`: each angle `θ` of `A` becomes `t·θ` and π becomes `t·π`.
+fn scaled_coefficients(
+    t: &Expr,
+    a: &Expr,
+    env: &Env,
+    depth: usize,
+    ignore_subst: bool,
+) -> Option<BTreeMap<String, BigRational>> {
+    let is_free = |n: &str| {
+        env.decls.get(n) == Some(&DeclKind::Scalar)
+            && !env.lets.contains_key(n)
+            && (ignore_subst || !env.substs.iter().any(|(k, _)| k == n))
+    };
+    let (n, ka, kb) = affine_in_scalar(t, &is_free)?;
+    let m = coefficients(a, env, depth + 1, ignore_subst)?;
+    if m.is_empty() || m.keys().any(|k| k.contains('·')) {
+        return None;
+    }
+    // (a + b t) A = a A + b (t A).
+    let mut out: BTreeMap<String, BigRational> = BTreeMap::new();
+    for (k, v) in m {
+        if !ka.is_zero() {
+            *out.entry(k.clone()).or_insert_with(BigRational::zero) += &ka * &v;
+        }
+        out.insert(crate::exact::ctx::scaled_angle_name(&n, &k), &kb * v);
+    }
+    out.retain(|_, v| !v.is_zero());
+    Some(out)
+}
+
+fn coefficients(
+    e: &Expr,
+    env: &Env,
+    depth: usize,
+    ignore_subst: bool,
+) -> Option<BTreeMap<String, BigRational>> {
+    let angle_coefficients =
+        |e: &Expr, env: &Env, depth: usize| coefficients(e, env, depth, ignore_subst);
     if depth > 16 {
         return None;
     }
@@ -83,6 +201,11 @@ pub fn angle_coefficients(
             lhs,
             rhs,
         } => {
+            if let Some(m) = scaled_coefficients(lhs, rhs, env, depth, ignore_subst)
+                .or_else(|| scaled_coefficients(rhs, lhs, env, depth, ignore_subst))
+            {
+                return Some(m);
+            }
             if let Some(k) = num(lhs) {
                 return angle_coefficients(rhs, env, depth + 1)
                     .map(|m| m.into_iter().map(|(n, v)| (n, v * &k)).collect());
@@ -197,8 +320,13 @@ fn scan_dens(e: &Expr, env: &Env, out: &mut dyn FnMut(&str, &BigRational), half:
                 Func::AxisAngle => args.get(1).map(|a| (a, true)),
                 _ => None,
             };
+            // A scalar that a substitution replaces is free inside `diff(…, t)`: the angle
+            // `t θ` is recorded too.
             if let Some((a, halve)) = angle_arg {
                 if let Some(m) = angle_coefficients(a, env, 0) {
+                    record(&m, halve);
+                }
+                if let Some(m) = coefficients(a, env, 0, true) {
                     record(&m, halve);
                 }
             }
@@ -206,6 +334,9 @@ fn scan_dens(e: &Expr, env: &Env, out: &mut dyn FnMut(&str, &BigRational), half:
             if matches!(func, Func::Euler | Func::EulerQuat) {
                 for a in args.iter().skip(1) {
                     if let Some(m) = angle_coefficients(a, env, 0) {
+                        record(&m, half || *func == Func::EulerQuat);
+                    }
+                    if let Some(m) = coefficients(a, env, 0, true) {
                         record(&m, half || *func == Func::EulerQuat);
                     }
                 }
@@ -232,6 +363,34 @@ fn scan_dens(e: &Expr, env: &Env, out: &mut dyn FnMut(&str, &BigRational), half:
                     for (n, d) in ends.into_iter().filter(|_| symbolic) {
                         let c = BigRational::new(BigInt::one(), d * &q);
                         out(&n, &c);
+                    }
+                }
+            }
+            // A slerp at a declared scalar t turns by t ψ, ψ the half angle of its ends'
+            // relative rotation, a combination of the ends' angles (and π) with their
+            // denominators: the angles `t·θ` and `t·π` with those denominators.
+            if matches!(func, Func::Slerp | Func::SlerpShortest) {
+                if let (Some(ExprKind::Name(t)), [q0, q1, ..]) =
+                    (args.get(2).map(|a| &a.kind), &args[..])
+                {
+                    if env.decls.get(t) == Some(&DeclKind::Scalar) && !env.lets.contains_key(t) {
+                        let mut ends: HashMap<String, BigInt> = HashMap::new();
+                        let mut rec = |n: &str, c: &BigRational| {
+                            let d = c.denom().abs();
+                            let e = ends.entry(n.to_string()).or_insert_with(BigInt::one);
+                            *e = num_integer::Integer::lcm(&*e, &d);
+                        };
+                        for a in [q0, q1] {
+                            scan_dens(a, env, &mut rec, half, depth);
+                            scan_let_dens(a, env, &mut rec, half, depth);
+                        }
+                        for (n, d) in ends {
+                            if n.contains('·') {
+                                continue;
+                            }
+                            let name = crate::exact::ctx::scaled_angle_name(t, &n);
+                            out(&name, &BigRational::new(BigInt::one(), d));
+                        }
                     }
                 }
             }

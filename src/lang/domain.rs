@@ -2,7 +2,7 @@
 
 use super::eval::{AngleVal, DiffMode, DiffVar, Domain, DomainError, Value};
 use crate::exact::coeff::Q;
-use crate::exact::ctx::{Ctx, ExactError};
+use crate::exact::ctx::{scaled_angle_name, split_scaled_angle, Ctx, ExactError, PI_NAME};
 use crate::exact::ex::Ex;
 use crate::exact::point::Point;
 use crate::exact::poly::{Poly, Var};
@@ -84,7 +84,8 @@ fn cmul(a: (Ex, Ex), b: (Ex, Ex)) -> (Ex, Ex) {
 }
 
 /// Why π and degrees cannot be used as plain numbers in exact arithmetic.
-const ANGLE_AS_NUMBER: &str = "π and degrees are angles here; exact arithmetic uses them inside sin, cos and R_x/R_y/R_z, not as plain numbers";
+const ANGLE_AS_NUMBER: &str =
+    "π and degrees are not evaluated as plain numbers at rational sample points";
 
 /// The cosine and sine of an angle's base `θ/d`.
 type BaseOf<'a> = dyn FnMut(&str, u32) -> Result<(Ex, Ex), DomainError> + 'a;
@@ -537,6 +538,146 @@ impl ExactDomain {
     }
 }
 
+impl ExactDomain {
+    /// `q0 r^t`, `r = q0* q1`, at a declared scalar `t`: with `r = (sin ψ n, cos ψ)` and
+    /// `ψ ∈ [0°, 180°]` an angle of the statement (a rational number of degrees between
+    /// numeric ends, `|φ - n·360°|` under ranges between symbolic ones, as at a rational `t`),
+    /// `r^t = (sin(tψ)/sin ψ r_v, cos(tψ))`, where `tψ` is a combination of the angles `t·θ`
+    /// and `t·π`. The division by `sin ψ` is exact where `sin ψ` is a nonzero number, and
+    /// otherwise records `sin ψ ≠ 0` (equal or antipodal ends) as a side condition.
+    fn slerp_at_symbol(
+        &mut self,
+        q0: &Quat<Ex>,
+        q1: &Quat<Ex>,
+        t: &Ex,
+        fname: &str,
+    ) -> Result<Quat<Ex>, DomainError> {
+        use crate::exact::ctx::GenKind;
+        let name = t
+            .num()
+            .filter(|_| {
+                t.den()
+                    .is_some_and(|d| d.as_constant().is_some_and(|c| c.is_one()))
+            })
+            .and_then(|n| {
+                let vars = n.vars();
+                let [v] = vars[..] else { return None };
+                (n == &Poly::var(v)).then_some(v)
+            })
+            .filter(|v| {
+                // A declared scalar: free, and not a component under a unit constraint.
+                !self
+                    .ctx
+                    .gens()
+                    .iter()
+                    .any(|g| matches!(&g.kind, GenKind::Unit { others } if others.contains(v)))
+            })
+            .and_then(|v| self.ctx.gen(v))
+            .filter(|g| g.kind == GenKind::Free)
+            .map(|g| g.name);
+        let Some(tname) = name else {
+            return Err(DomainError::Argument(format!(
+                "exact {fname} at a symbolic parameter needs a declared scalar t on its own (slerp(q0, q1, t)), not {}",
+                t.display()
+            )));
+        };
+        let r = q0.conj() * q1.clone();
+        let numeric = [&r.x, &r.y, &r.z, &r.w].iter().all(|c| c.is_numeric());
+        let psi = if numeric {
+            let w = r.w.clone();
+            if matches!((w.clone() - Ex::one()).zero_status(), Some(true)) {
+                // Equal ends.
+                return Ok(q0.clone());
+            }
+            match self.pi_multiple_of_cos(&w) {
+                Some(a) => AngleVal {
+                    terms: Default::default(),
+                    pi: a,
+                },
+                None => {
+                    return Err(DomainError::Argument(format!(
+                        "exact {fname} at the symbolic parameter {tname} needs the arc angle ψ = arccos(q0 · q1) as an angle of the statement, and q0 · q1 = {} is not the cosine of a rational number of degrees (with a denominator up to 720)",
+                        w.display()
+                    )))
+                }
+            }
+        } else {
+            let Some((phi, enc)) = self.relative_angle(&r) else {
+                return Err(DomainError::Argument(format!(
+                    "exact {fname} at the symbolic parameter {tname} needs the arc angle ψ = arccos(q0 · q1) as an angle of the statement, and q0 · q1 = {} is not the cosine of a combination of the statement's angles (t ψ is then not an angle quatlab can write)",
+                    r.w.display()
+                )));
+            };
+            let phi_text = angle_text(&phi);
+            let (lo, hi) = enc.map_err(|name| {
+                DomainError::Argument(format!(
+                    "exact {fname} at the symbolic parameter {tname} needs the arc angle ψ ∈ [0°, 180°] of q0* q1, whose cosine is q0 · q1 = cos({phi_text}): ψ = |{phi_text} - n·360°| for the n that puts it in [0°, 180°], and that depends on the range of {name}, which is not assumed; state it (for example `assume 0° ≤ {name} ≤ 180°`)"
+                ))
+            })?;
+            let one = BigRational::one();
+            let two = BigRational::from_integer(2.into());
+            let n = ((&hi - &one) / &two).ceil();
+            if &n * &two - &one > lo {
+                return Err(DomainError::Argument(format!(
+                    "exact {fname} at the symbolic parameter {tname} needs the arc angle ψ ∈ [0°, 180°] of q0* q1, whose cosine is q0 · q1 = cos({phi_text}); under the ranges in force {phi_text} runs from {} to {}, across {}, where the arc from q0 to q1 is a half turn and ψ turns back, so t ψ is not one expression in the angles; split the range there",
+                    pi_text(&lo),
+                    pi_text(&hi),
+                    pi_text(&(&n * &two - &one)),
+                )));
+            }
+            // ψ = φ - 2nπ lies in [-π, π]; r^t is the same for ψ and -ψ (sin(tψ)/sin ψ and
+            // cos(tψ) are even), so its sign does not matter.
+            AngleVal {
+                terms: phi.terms.clone(),
+                pi: &phi.pi - &n * &two,
+            }
+        };
+        let (_, s) = self.trig(&psi)?;
+        // t ψ: each angle θ of ψ becomes t·θ, π becomes t·π.
+        let mut terms = std::collections::BTreeMap::new();
+        for (n, c) in &psi.terms {
+            if split_scaled_angle(n).is_some() {
+                return Err(DomainError::Argument(format!(
+                    "exact {fname} at the symbolic parameter {tname} between ends that already depend on a scaled angle is not supported"
+                )));
+            }
+            terms.insert(scaled_angle_name(&tname, n), c.clone());
+        }
+        if !psi.pi.is_zero() {
+            terms.insert(scaled_angle_name(&tname, PI_NAME), psi.pi.clone());
+        }
+        let tpsi = AngleVal {
+            terms,
+            pi: BigRational::zero(),
+        };
+        for (n, c) in &tpsi.terms {
+            let d = self.dens.get(n).copied().unwrap_or(1);
+            if !(c * BigRational::from_integer(BigInt::from(d))).is_integer() {
+                return Err(DomainError::Argument(format!(
+                    "exact {fname} at the symbolic parameter {tname} turns by {tname} ψ with ψ = {}, but the statement writes no angle {n} with the denominator that needs (its base is {n}/{d}): write the ends with their angles (axis_angle(u, …)) or the turn itself (such as axis_angle(u, {tname} 120°))",
+                    angle_text(&psi)
+                )));
+            }
+        }
+        let (ct, st) = self.trig(&tpsi)?;
+        let k = match s.zero_status() {
+            Some(false) => st.div_nonzero(s),
+            Some(true) => return Err(GeomError::SlerpAntipodal.into()),
+            None => st.div(s),
+        };
+        if let Some(e) = k.err() {
+            return Err(e.clone().into());
+        }
+        let turn = Quat::new(
+            r.x.clone() * k.clone(),
+            r.y.clone() * k.clone(),
+            r.z.clone() * k,
+            ct,
+        );
+        Ok(q0.clone() * turn)
+    }
+}
+
 impl Domain for ExactDomain {
     type S = Ex;
 
@@ -577,6 +718,73 @@ impl Domain for ExactDomain {
         let mut images = HashMap::new();
         for (i, g) in self.ctx.gens().iter().enumerate() {
             let v = i as crate::exact::poly::Var;
+            // The angle t·θ depends on t and on θ: its cosine and sine at t = r are those of
+            // r θ, at θ = A those of t A.
+            let scaled = match &g.kind {
+                GenKind::Cos { angle, den } | GenKind::Sin { angle, den, .. } => {
+                    split_scaled_angle(angle)
+                        .filter(|(t, th)| {
+                            (!var.angle && *t == var.name) || (var.angle && *th == var.name)
+                        })
+                        .map(|(t, th)| (t.to_string(), th.to_string(), *den))
+                }
+                _ => None,
+            };
+            if let Some((t, th, den)) = scaled {
+                let inv = BigRational::new(1.into(), BigInt::from(den));
+                let part = match img {
+                    Value::Scalar(x) if !var.angle => match x.as_rational() {
+                        Some(r) => {
+                            let k = r.to_big() * &inv;
+                            if th == PI_NAME {
+                                AngleVal {
+                                    terms: Default::default(),
+                                    pi: k,
+                                }
+                            } else {
+                                AngleVal {
+                                    terms: [(th.clone(), k)].into_iter().collect(),
+                                    pi: BigRational::zero(),
+                                }
+                            }
+                        }
+                        None => {
+                            return Err(DomainError::Argument(format!(
+                                "{} is replaced by {} after differentiating, but the angle {t} {th} needs a rational value of {t}",
+                                var.name,
+                                x.display()
+                            )))
+                        }
+                    },
+                    Value::Angle(a) if var.angle => {
+                        let mut terms = std::collections::BTreeMap::new();
+                        for (n, c) in &a.terms {
+                            terms.insert(scaled_angle_name(&t, n), c * &inv);
+                        }
+                        if !a.pi.is_zero() {
+                            terms.insert(scaled_angle_name(&t, PI_NAME), &a.pi * &inv);
+                        }
+                        AngleVal {
+                            terms,
+                            pi: BigRational::zero(),
+                        }
+                    }
+                    _ => {
+                        return Err(DomainError::Argument(format!(
+                            "{} is replaced by a value of another kind; it cannot be substituted after differentiating",
+                            var.name
+                        )))
+                    }
+                };
+                let (c, sn) = self.trig(&part)?;
+                let image = if matches!(g.kind, GenKind::Cos { .. }) {
+                    as_poly(&c)?
+                } else {
+                    as_poly(&sn)?
+                };
+                images.insert(v, image);
+                continue;
+            }
             let image = match (&g.kind, img) {
                 (GenKind::Free, Value::Scalar(s)) if !var.angle && g.name == var.name => {
                     as_poly(s)?
@@ -697,13 +905,24 @@ impl Domain for ExactDomain {
     }
 
     fn angle_scalar(&mut self, a: &AngleVal) -> Result<Ex, DomainError> {
-        if !a.pi.is_zero() {
-            return Err(DomainError::Angle(ANGLE_AS_NUMBER.into()));
-        }
+        // In radians: each angle θ is a real number independent of its cosine and sine, π is
+        // the π generator (transcendental, so an indeterminate for zero tests), and the angle
+        // `t·θ` is the product of the two.
         let mut acc = Ex::zero();
+        if !a.pi.is_zero() {
+            let v = self.ctx.angle_value(PI_NAME)?;
+            acc = acc + Ex::rational(Q::from_big(a.pi.clone())) * Ex::gen(&self.ctx, v);
+        }
         for (name, c) in &a.terms {
-            let v = self.ctx.angle_value(name)?;
-            acc = acc + Ex::rational(Q::from_big(c.clone())) * Ex::gen(&self.ctx, v);
+            let x = match split_scaled_angle(name) {
+                Some((t, theta)) => {
+                    let tv = self.ctx.free(t)?;
+                    let av = self.ctx.angle_value(theta)?;
+                    Ex::gen(&self.ctx, tv) * Ex::gen(&self.ctx, av)
+                }
+                None => Ex::gen(&self.ctx, self.ctx.angle_value(name)?),
+            };
+            acc = acc + Ex::rational(Q::from_big(c.clone())) * x;
         }
         Ok(acc)
     }
@@ -747,9 +966,21 @@ impl Domain for ExactDomain {
             }
         }
         if !t.is_numeric() {
-            return Err(DomainError::Argument(format!(
-                "exact {fname} needs a numeric parameter t = k/2^m (such as 1/2 or 3/8)"
-            )));
+            let end = if shortest {
+                match q0.dot(q1).compare(&Ex::zero()) {
+                    Some(std::cmp::Ordering::Less) => -q1.clone(),
+                    Some(_) => q1.clone(),
+                    None => {
+                        return Err(DomainError::Argument(format!(
+                            "the sign of q0 · q1 = {} is not decided, so slerp_shortest cannot choose between q1 and -q1 (state it as an order assumption, `assume q0 · q1 ≥ 0` or `< 0`, or as ranges of the angles, or use slerp for the arc from q0 to q1 itself)",
+                            q0.dot(q1).display()
+                        )))
+                    }
+                }
+            } else {
+                q1.clone()
+            };
+            return self.slerp_at_symbol(q0, &end, t, fname);
         }
         let interior = !matches!(t.zero_status(), Some(true))
             && !matches!((t.clone() - Ex::one()).zero_status(), Some(true));
@@ -941,7 +1172,13 @@ impl F64Domain {
         let mut values = HashMap::new();
         for (i, g) in ctx.gens().iter().enumerate() {
             if let Some(p) = pt.images.get(&(i as u32)) {
-                values.insert(g.name.clone(), ctx.to_f64(p));
+                let x = ctx.to_f64(p);
+                // An angle in radians at a point in degrees is a multiple of π: its value is
+                // the angle's, in `angles`.
+                if x.is_finite() || !matches!(g.kind, crate::exact::ctx::GenKind::AngleValue { .. })
+                {
+                    values.insert(g.name.clone(), x);
+                }
             }
         }
         F64Domain {
@@ -949,6 +1186,33 @@ impl F64Domain {
             angles: pt.angles.clone(),
             dens: HashMap::new(),
         }
+    }
+}
+
+impl F64Domain {
+    /// The value in radians of the angle `name` at the point: a declared angle's from its base,
+    /// `t·θ` as the product of `t` and `θ` (so that the central differences of the `f64`
+    /// column move it with `t`), π itself.
+    fn angle_f64(&self, name: &str) -> f64 {
+        if name == PI_NAME {
+            return std::f64::consts::PI;
+        }
+        if let Some((t, th)) = split_scaled_angle(name) {
+            let tv = self.values.get(t).copied().unwrap_or(0.0);
+            return tv * self.angle_f64(th);
+        }
+        let d = self.dens.get(name).copied().unwrap_or(1);
+        self.angles
+            .get(&(name.to_string(), d))
+            .copied()
+            .or_else(|| {
+                self.angles
+                    .iter()
+                    .find(|((n, _), _)| n == name)
+                    .map(|(_, v)| *v)
+            })
+            .or_else(|| self.values.get(name).copied())
+            .unwrap_or(0.0)
     }
 }
 
@@ -965,6 +1229,12 @@ impl Domain for F64Domain {
             self.angles
                 .get(&(var.name.clone(), d))
                 .or_else(|| self.values.get(&var.name))
+                .or_else(|| {
+                    self.angles
+                        .iter()
+                        .find(|((n, _), _)| *n == var.name)
+                        .map(|(_, v)| v)
+                })
                 .copied()
         } else {
             self.values.get(&var.name).copied()
@@ -1000,9 +1270,7 @@ impl Domain for F64Domain {
     fn trig(&mut self, a: &AngleVal) -> Result<(f64, f64), DomainError> {
         let mut v = a.pi.to_f64().unwrap_or(f64::NAN) * std::f64::consts::PI;
         for (name, c) in &a.terms {
-            let d = self.dens.get(name).copied().unwrap_or(1);
-            v += c.to_f64().unwrap_or(f64::NAN)
-                * self.angles.get(&(name.clone(), d)).copied().unwrap_or(0.0);
+            v += c.to_f64().unwrap_or(f64::NAN) * self.angle_f64(name);
         }
         Ok((v.cos(), v.sin()))
     }
@@ -1010,7 +1278,15 @@ impl Domain for F64Domain {
     fn angle_scalar(&mut self, a: &AngleVal) -> Result<f64, DomainError> {
         let mut v = a.pi.to_f64().unwrap_or(f64::NAN) * std::f64::consts::PI;
         for (name, c) in &a.terms {
-            v += c.to_f64().unwrap_or(f64::NAN) * self.values.get(name).copied().unwrap_or(0.0);
+            let x = match split_scaled_angle(name) {
+                Some(_) => self.angle_f64(name),
+                None => self
+                    .values
+                    .get(name)
+                    .copied()
+                    .unwrap_or_else(|| self.angle_f64(name)),
+            };
+            v += c.to_f64().unwrap_or(f64::NAN) * x;
         }
         Ok(v)
     }
@@ -1053,6 +1329,9 @@ pub struct PointDomain {
     pub bases: HashMap<(String, u32), (Q, Q)>,
     /// The names in the order they were given values, for display.
     pub order: Vec<String>,
+    /// Whether an angle used as a number takes a value of its own (figures), independent of its
+    /// base's point on the circle; refutations set it off, since such a point is no real angle.
+    pub angle_numbers: bool,
 }
 
 impl PointDomain {
@@ -1066,6 +1345,7 @@ impl PointDomain {
             values: HashMap::new(),
             bases: HashMap::new(),
             order: Vec::new(),
+            angle_numbers: true,
         }
     }
 
@@ -1193,6 +1473,12 @@ impl Domain for PointDomain {
     }
 
     fn trig(&mut self, a: &AngleVal) -> Result<(Ex, Ex), DomainError> {
+        // t·θ is not independent of t and θ at a point: left to the normal forms.
+        if a.terms.keys().any(|k| split_scaled_angle(k).is_some()) {
+            return Err(DomainError::Unsupported(
+                "an angle scaled by a scalar is not evaluated at rational points",
+            ));
+        }
         let ctx = self.ctx.clone();
         let dens = self.dens.clone();
         trig_of(a, &dens, &ctx, &mut |name, d| {
@@ -1202,7 +1488,15 @@ impl Domain for PointDomain {
     }
 
     fn angle_scalar(&mut self, a: &AngleVal) -> Result<Ex, DomainError> {
-        if !a.pi.is_zero() {
+        // A rational value of θ beside a rational point of its base's circle is no real angle,
+        // so such a point is no witness: for refutations, angles used as numbers are left to
+        // the normal forms, whose witnesses put angles at rational numbers of degrees.
+        if !self.angle_numbers {
+            return Err(DomainError::Unsupported(
+                "angles used as numbers are not evaluated at rational points",
+            ));
+        }
+        if !a.pi.is_zero() || a.terms.keys().any(|k| split_scaled_angle(k).is_some()) {
             return Err(DomainError::Angle(ANGLE_AS_NUMBER.into()));
         }
         let mut acc = Ex::zero();

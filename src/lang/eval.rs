@@ -246,6 +246,65 @@ impl<'a, D: Domain> Evaluator<'a, D> {
         }
     }
 
+    /// A declared scalar `t` (free: no substitution in force) times an angle `A`, in either
+    /// order: the angle `t A`, each angle `θ` of `A` replaced by the angle `t·θ` and its
+    /// multiple of π by `t·π` (see [`crate::exact::ctx::scaled_angle_name`]). `None` when
+    /// the product is not of that form (it is then evaluated as a product of values).
+    fn scaled_angle(
+        &mut self,
+        lhs: &Expr,
+        rhs: &Expr,
+        span: Span,
+    ) -> Result<Option<Value<D::S>>, EvalError> {
+        let free_scalar = |me: &Self, e: &Expr| {
+            let is_free = |n: &str| {
+                me.env.decls.get(n) == Some(&DeclKind::Scalar)
+                    && !me.env.lets.contains_key(n)
+                    && me.env.subst(n, &me.blocked).is_none()
+            };
+            crate::lang::angles::affine_in_scalar(e, &is_free)
+        };
+        let ((t, ka, kb), other) = match (free_scalar(self, lhs), free_scalar(self, rhs)) {
+            (Some(t), None) => (t, rhs),
+            (None, Some(t)) => (t, lhs),
+            _ => return Ok(None),
+        };
+        // Only an expression that may be an angle is evaluated here (it is evaluated again as
+        // a factor otherwise, which `let` memoisation keeps cheap).
+        if crate::lang::angles::angle_coefficients(other, self.env, 0).is_none_or(|m| m.is_empty())
+        {
+            return Ok(None);
+        }
+        let v = self.eval(other)?;
+        let Value::Angle(a) = v else {
+            return Ok(None);
+        };
+        if a.terms
+            .keys()
+            .any(|k| crate::exact::ctx::split_scaled_angle(k).is_some())
+        {
+            return Ok(None);
+        }
+        // The scalar's own generator, so that derivatives and points see it.
+        self.name(&t, span)?;
+        // (ka + kb t) A = ka A + kb (t A).
+        let mut terms = BTreeMap::new();
+        for (n, c) in &a.terms {
+            terms.insert(crate::exact::ctx::scaled_angle_name(&t, n), c * &kb);
+        }
+        if !a.pi.is_zero() {
+            terms.insert(
+                crate::exact::ctx::scaled_angle_name(&t, crate::exact::ctx::PI_NAME),
+                &a.pi * &kb,
+            );
+        }
+        let scaled = AngleVal {
+            terms,
+            pi: BigRational::zero(),
+        };
+        Ok(Some(Value::Angle(scaled.add(&a.scale(&ka)))))
+    }
+
     fn as_angle(&mut self, v: Value<D::S>, span: Span, f: &str) -> Result<AngleVal, EvalError> {
         match v {
             Value::Angle(a) => Ok(a),
@@ -320,6 +379,11 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                 neg(v)
             }
             ExprKind::Binary { op, lhs, rhs } => {
+                if *op == BinOp::Mul {
+                    if let Some(v) = self.scaled_angle(lhs, rhs, span)? {
+                        return Ok(v);
+                    }
+                }
                 let a = self.eval(lhs)?;
                 let b = self.eval(rhs)?;
                 self.binary(*op, a, b, span, lhs.span, rhs.span)

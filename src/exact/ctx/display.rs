@@ -205,7 +205,7 @@ fn display_terms_fixed(gens: &[Gen], cs: (Var, Var), p: &Poly) -> Vec<(Q, String
         _ => return display_terms(gens, p),
     };
     // Group the terms by the rest of their monomial and the power of s (0 or 1).
-    let mut groups: Vec<(Vec<(Var, u32)>, u32, cyclo::UPoly)> = Vec::new();
+    let mut groups: Vec<(Monomial, u32, cyclo::UPoly)> = Vec::new();
     for t in p.terms().take(MAX_SHOWN_TERMS) {
         let e = t.exp(cv) as usize;
         let es = t.exp(sv);
@@ -266,9 +266,14 @@ fn display_terms_fixed(gens: &[Gen], cs: (Var, Var), p: &Poly) -> Vec<(Q, String
     out
 }
 
-/// The display name of an angle base generator: `cos θ`, `sin(θ/2)`.
+/// A monomial as its variables with their exponents.
+type Monomial = Vec<(Var, u32)>;
+
+/// The display name of an angle base generator: `cos θ`, `sin(θ/2)`, `cos(t·θ)`.
 pub fn base_name(f: &str, angle: &str, den: u32) -> String {
-    if den == 1 {
+    if den == 1 && angle.contains('·') {
+        format!("{f}({angle})")
+    } else if den == 1 {
         format!("{f} {angle}")
     } else {
         format!("{f}({angle}/{den})")

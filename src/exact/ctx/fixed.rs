@@ -28,6 +28,9 @@
 
 use super::*;
 
+/// A monomial as its variables with their exponents.
+type Monomial = Vec<(Var, u32)>;
+
 /// The largest multiple `k` of the base angle that an angle of a statement may be: the
 /// values are polynomials of degree `k` in `c`, and products of two of them must stay within
 /// the exponent limit of 127.
@@ -279,9 +282,9 @@ impl Ctx {
         };
         let is_number = |v: Var| number.get(v as usize).copied().unwrap_or(false);
         // Group the terms by their monomial in the other generators.
-        let mut groups: Vec<(Vec<(Var, u32)>, Vec<(Vec<(Var, u32)>, Q)>)> = Vec::new();
+        let mut groups: Vec<(Monomial, Vec<(Monomial, Q)>)> = Vec::new();
         for t in p.terms() {
-            let (num, rest): (Vec<(Var, u32)>, Vec<(Var, u32)>) =
+            let (num, rest): (Monomial, Monomial) =
                 t.vars().into_iter().partition(|(v, _)| is_number(*v));
             match groups.iter_mut().find(|(r, _)| *r == rest) {
                 Some((_, ts)) => ts.push((num, t.coeff.clone())),

@@ -59,6 +59,24 @@ pub(crate) fn mul_cost(a: &Poly, b: &Poly) -> u64 {
     terms.saturating_mul(words(a).saturating_mul(words(b)))
 }
 
+/// The name of the π generator: π used as a plain number (radians), a transcendental constant
+/// that zero tests treat as an indeterminate. No name a user writes can be it.
+pub const PI_NAME: &str = "π";
+
+/// The name of the angle `t θ`, a declared scalar `t` times a declared angle `θ` (or times π,
+/// `angle` = [`PI_NAME`]): an angle of its own, with its own base, cosine and sine. By Ax's
+/// theorem `t`, `θ`, `e^{iθ}` and `e^{itθ}` are algebraically independent apart from the circle
+/// relations, so treating it as an independent angle is sound for zero tests both ways. The
+/// separator `·` is an operator of the language, so no declared name contains it.
+pub fn scaled_angle_name(scalar: &str, angle: &str) -> String {
+    format!("{scalar}·{angle}")
+}
+
+/// The scalar and the angle of a name made by [`scaled_angle_name`].
+pub fn split_scaled_angle(name: &str) -> Option<(&str, &str)> {
+    name.split_once('·')
+}
+
 /// What a generator stands for.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum GenKind {
