@@ -312,7 +312,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
             Value::Scalar(_) => Err(err(
                 span,
                 ErrorKind::UnsupportedAngle,
-                format!("{f} needs an angle: a rational combination of declared angles, degrees and π (a plain number such as 1 is 1 radian, whose sine and cosine are not exact)"),
+                format!("{f} needs an angle: a rational combination of declared angles, degrees and π, or a declared scalar times one (t θ) (a plain number such as 1 is 1 radian, whose sine and cosine are not exact)"),
             )),
             other => Err(err(span, ErrorKind::Type, format!("type error: {f} needs an angle, not {}", kind_name(&other)))),
         }
