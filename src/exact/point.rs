@@ -462,6 +462,39 @@ mod tests {
     use crate::scalar::Scalar;
 
     #[test]
+    fn points_in_degrees_are_real_angles() {
+        // θ as a number beside its base, and the scaled angle t·θ: every point puts θ at a
+        // rational number of degrees, its radian value a multiple of π, and t·θ at t times θ.
+        let ctx = Rc::new(Ctx::new());
+        let (c, _) = ctx.angle_base("θ", 2).unwrap();
+        let theta = ctx.angle_value("θ").unwrap();
+        let t = ctx.free("t").unwrap();
+        let (ct, st) = ctx
+            .angle_base(&crate::exact::ctx::scaled_angle_name("t", "θ"), 1)
+            .unwrap();
+        let mut checked = 0;
+        for attempt in 0..20 {
+            let Ok(pt) = choose_point(&ctx, Sample::Random(attempt), &[]) else {
+                continue;
+            };
+            let pctx = pt.ctx.clone().unwrap();
+            let rad = pt.angles[&("θ".to_string(), 0)];
+            let tv = pctx.to_f64(&pt.images[&t]);
+            let f = |v: Var| pctx.to_f64(&pt.images[&v]);
+            assert!((f(c) - (rad / 2.0).cos()).abs() < 1e-12);
+            assert!((f(ct) - (tv * rad).cos()).abs() < 1e-12);
+            assert!((f(st) - (tv * rad).sin()).abs() < 1e-12);
+            // θ in radians is (degrees/180) π, with π the π generator.
+            let img = &pt.images[&theta];
+            let pi = pctx.angle_value(PI_NAME).unwrap();
+            let k = img.div_exact(&Poly::var(pi)).unwrap();
+            assert!((pctx.to_f64(&k) * std::f64::consts::PI - rad).abs() < 1e-12);
+            checked += 1;
+        }
+        assert!(checked > 5, "{checked}");
+    }
+
+    #[test]
     fn points_satisfy_the_relations() {
         let ctx = Rc::new(Ctx::new());
         let (c, s) = ctx.angle_base("θ", 2).unwrap();
