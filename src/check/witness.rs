@@ -7,7 +7,7 @@ use super::fmt::{fmt_f64, show_components};
 use super::trace::*;
 use crate::exact::ctx::GenKind;
 use crate::exact::ex::{with_ctx, Ex};
-use crate::exact::point::{choose_point, Point, Sample};
+use crate::exact::point::{choose_point_in_ranges, Point, Sample};
 use crate::exact::poly::{Poly, Var};
 use crate::lang::ast::{Expr, Rel};
 use crate::lang::domain::F64Domain;
@@ -41,10 +41,23 @@ impl Checker<'_> {
         // Last, angle bases on a finer grid of the circle, for ranges that leave a base only a
         // narrow window.
         let fine = (start..start + FINE_TRIES).map(Sample::Fine);
+        let ranges = self.range_bounds();
+        let deg180 = num_rational::BigRational::from_integer(180.into());
         for sample in random.chain(grid).chain(wide).chain(fine) {
-            let Ok(pt) = with_ctx(ctx, || choose_point(ctx, sample, signs)) else {
+            let Ok(pt) = with_ctx(ctx, || choose_point_in_ranges(ctx, sample, signs, &ranges))
+            else {
                 continue;
             };
+            // At a point in degrees the angle itself (not only its base) must lie in its range:
+            // `t θ` and θ as a number see the angle.
+            let in_ranges = pt.degrees.iter().all(|(a, d)| {
+                ranges
+                    .get(a)
+                    .is_none_or(|(lo, hi)| &(lo * &deg180) <= d && d <= &(hi * &deg180))
+            });
+            if !in_ranges {
+                continue;
+            }
             let ok_conds = nonzero
                 .iter()
                 .all(|c| with_ctx(ctx, || pt.nonzero(&Ex::poly(ctx, c.clone()))));

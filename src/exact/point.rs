@@ -28,6 +28,8 @@ pub struct Point {
     pub shown: Vec<(String, String)>,
     /// The scratch context the images live in (a fork of the claim's context).
     pub ctx: Option<Rc<Ctx>>,
+    /// At a point in degrees, each angle's value in degrees (the base `θ/d` is a `d`-th of it).
+    pub degrees: HashMap<String, BigRational>,
 }
 
 /// A small deterministic generator, so that traces are the same on every machine.
@@ -102,8 +104,24 @@ const GRID: [(i64, i64); 9] = [
 /// Chooses a point for every generator of `ctx` (unknown signs take the actual sign of their
 /// root at the point, else `signs`, default `+1`). `Sample::Random(0)` uses small values.
 pub fn choose_point(base: &Rc<Ctx>, sample: Sample, signs: &[(Var, i64)]) -> XResult<Point> {
+    choose_point_in_ranges(base, sample, signs, &HashMap::new())
+}
+
+/// The ranges `lo ≤ θ ≤ hi` of angles (bounds as multiples of π) that a point in degrees
+/// must respect with the angle itself, not only with its base (`θ` and `θ + 360° d` share
+/// the base `θ/d`, but not `t θ`).
+pub type Ranges = HashMap<String, (BigRational, BigRational)>;
+
+/// [`choose_point`], where a point in degrees puts each angle with a range into it when one
+/// turn of its base allows (the caller checks it with [`Point::degrees`]).
+pub fn choose_point_in_ranges(
+    base: &Rc<Ctx>,
+    sample: Sample,
+    signs: &[(Var, i64)],
+    ranges: &Ranges,
+) -> XResult<Point> {
     let ctx = &Rc::new(base.fork());
-    super::ex::with_ctx(ctx, || choose_in(ctx, sample, signs))
+    super::ex::with_ctx(ctx, || choose_in(ctx, sample, signs, ranges))
 }
 
 /// Draws the values of one point.
@@ -199,7 +217,12 @@ fn deg_to_rad(d: &BigRational) -> f64 {
     super::float::rational_to_f64(d).to_radians()
 }
 
-fn choose_in(ctx: &Rc<Ctx>, sample: Sample, signs: &[(Var, i64)]) -> XResult<Point> {
+fn choose_in(
+    ctx: &Rc<Ctx>,
+    sample: Sample,
+    signs: &[(Var, i64)],
+    ranges: &Ranges,
+) -> XResult<Point> {
     let (seed, spread) = match sample {
         Sample::Random(a) => (a.wrapping_add(1), 2 + (a as i64) / 3),
         Sample::Grid(k) => (k.wrapping_add(1) ^ 0x6772_6964, 1),
@@ -248,9 +271,32 @@ fn choose_in(ctx: &Rc<Ctx>, sample: Sample, signs: &[(Var, i64)]) -> XResult<Poi
             }
         }
     }
+    // An angle with a range is moved by whole periods of its base into it where it can be:
+    // the base's values stay, the angle itself (as a number and in t·θ) is then in range.
+    for (a, d) in deg_of.iter_mut() {
+        let Some((lo, hi)) = ranges.get(a) else {
+            continue;
+        };
+        let den = gens
+            .iter()
+            .find_map(|g| match &g.kind {
+                GenKind::Cos { angle, den } if angle == a => Some(*den),
+                _ => None,
+            })
+            .unwrap_or(1);
+        let period = BigRational::from_integer((360 * i64::from(den)).into());
+        let deg180 = BigRational::from_integer(180.into());
+        let (l, h) = (lo * &deg180, hi * &deg180);
+        let k = ((&l - &*d) / &period).ceil();
+        let moved = &*d + k * &period;
+        if moved <= h {
+            *d = moved;
+        }
+    }
     for (a, d) in &deg_of {
         pt.angles.insert((a.clone(), 0), deg_to_rad(d));
     }
+    pt.degrees = deg_of.clone();
     let pi_var = if degrees {
         Some(ctx.angle_value(PI_NAME)?)
     } else {
