@@ -8,9 +8,10 @@
 //! (Schwartz–Zippel), so a handful of tries finds a witness, which is then checked exactly.
 
 use super::coeff::Q;
-use super::ctx::{Ctx, ExactError, GenKind, XResult};
+use super::ctx::{split_scaled_angle, Ctx, ExactError, GenKind, XResult, PI_NAME};
 use super::ex::Ex;
 use super::poly::{Poly, Var};
+use num_rational::BigRational;
 use std::collections::HashMap;
 use std::rc::Rc;
 
@@ -27,6 +28,8 @@ pub struct Point {
     pub shown: Vec<(String, String)>,
     /// The scratch context the images live in (a fork of the claim's context).
     pub ctx: Option<Rc<Ctx>>,
+    /// At a point in degrees, each angle's value in degrees (the base `θ/d` is a `d`-th of it).
+    pub degrees: HashMap<String, BigRational>,
 }
 
 /// A small deterministic generator, so that traces are the same on every machine.
@@ -101,8 +104,24 @@ const GRID: [(i64, i64); 9] = [
 /// Chooses a point for every generator of `ctx` (unknown signs take the actual sign of their
 /// root at the point, else `signs`, default `+1`). `Sample::Random(0)` uses small values.
 pub fn choose_point(base: &Rc<Ctx>, sample: Sample, signs: &[(Var, i64)]) -> XResult<Point> {
+    choose_point_in_ranges(base, sample, signs, &HashMap::new())
+}
+
+/// The ranges `lo ≤ θ ≤ hi` of angles (bounds as multiples of π) that a point in degrees
+/// must respect with the angle itself, not only with its base (`θ` and `θ + 360° d` share
+/// the base `θ/d`, but not `t θ`).
+pub type Ranges = HashMap<String, (BigRational, BigRational)>;
+
+/// [`choose_point`], where a point in degrees puts each angle with a range into it when one
+/// turn of its base allows (the caller checks it with [`Point::degrees`]).
+pub fn choose_point_in_ranges(
+    base: &Rc<Ctx>,
+    sample: Sample,
+    signs: &[(Var, i64)],
+    ranges: &Ranges,
+) -> XResult<Point> {
     let ctx = &Rc::new(base.fork());
-    super::ex::with_ctx(ctx, || choose_in(ctx, sample, signs))
+    super::ex::with_ctx(ctx, || choose_in(ctx, sample, signs, ranges))
 }
 
 /// Draws the values of one point.
@@ -126,6 +145,24 @@ impl Draw {
                 Q::ratio(n, d)
             }
         }
+    }
+
+    /// A base angle in degrees for a point in degrees: multiples of 15° (of 3° on the finer
+    /// grid), quarter turns first in the systematic search.
+    fn degrees(&mut self) -> BigRational {
+        const GRID_DEG: [i64; 9] = [0, 90, -90, 45, -45, 30, 60, 180, 120];
+        let k = match self.sample {
+            Sample::Random(_) => 15 * self.rng.range(-11, 12),
+            Sample::Grid(0) => 0,
+            Sample::Grid(k) => {
+                let i = self
+                    .rng
+                    .range(0, (GRID_DEG.len() as i64 - 1).min(1 + k as i64 / 4));
+                GRID_DEG[i as usize]
+            }
+            Sample::Fine(_) => 3 * self.rng.range(-59, 60),
+        };
+        BigRational::from_integer(k.into())
     }
 
     /// The stereographic parameter of a point on the circle (`t = ±1` is a quarter turn of
@@ -155,7 +192,37 @@ impl Draw {
     }
 }
 
-fn choose_in(ctx: &Rc<Ctx>, sample: Sample, signs: &[(Var, i64)]) -> XResult<Point> {
+/// Whether a point must put its angles at rational numbers of degrees: where an angle is used
+/// as a number beside its cosine and sine, where π is used as a number, and where an angle
+/// `t·θ` is scaled by a scalar. A rational value of θ beside a rational point of its base's
+/// circle is no real angle (`θ = 1/2` with `cos θ = 3/5`); in degrees, θ = (d/180) π exactly,
+/// a value in the π generator with algebraic coefficients, and `t·θ` is `t` times it.
+fn needs_degrees(gens: &[super::ctx::Gen]) -> bool {
+    let trig_of = |a: &str| {
+        gens.iter().any(|g| match &g.kind {
+            GenKind::Cos { angle, .. } => {
+                angle == a || split_scaled_angle(angle).is_some_and(|(_, th)| th == a)
+            }
+            _ => false,
+        })
+    };
+    gens.iter().any(|g| match &g.kind {
+        GenKind::Cos { angle, .. } => split_scaled_angle(angle).is_some(),
+        GenKind::AngleValue { angle } => angle == PI_NAME || trig_of(angle),
+        _ => false,
+    })
+}
+
+fn deg_to_rad(d: &BigRational) -> f64 {
+    super::float::rational_to_f64(d).to_radians()
+}
+
+fn choose_in(
+    ctx: &Rc<Ctx>,
+    sample: Sample,
+    signs: &[(Var, i64)],
+    ranges: &Ranges,
+) -> XResult<Point> {
     let (seed, spread) = match sample {
         Sample::Random(a) => (a.wrapping_add(1), 2 + (a as i64) / 3),
         Sample::Grid(k) => (k.wrapping_add(1) ^ 0x6772_6964, 1),
@@ -169,12 +236,126 @@ fn choose_in(ctx: &Rc<Ctx>, sample: Sample, signs: &[(Var, i64)]) -> XResult<Poi
     let gens = ctx.gens();
     let mut pt = Point::default();
     let mut done: Vec<bool> = vec![false; gens.len()];
+    let degrees = needs_degrees(&gens);
+    // In degrees: every angle at a rational number of degrees (its base a multiple of 3°
+    // and its halvings, so the values are radicals), the scalars of scaled angles drawn
+    // first, so that `t·θ` is `t` times `θ`.
+    let mut deg_of: HashMap<String, BigRational> = HashMap::new();
+    let mut pre: HashMap<String, Q> = HashMap::new();
+    if degrees {
+        for g in &gens {
+            if let GenKind::Cos { angle, den } = &g.kind {
+                match split_scaled_angle(angle) {
+                    Some((t, th)) => {
+                        if !pre.contains_key(t) {
+                            pre.insert(t.to_string(), draw.value());
+                        }
+                        if th != PI_NAME && !deg_of.contains_key(th) {
+                            let b = draw.degrees();
+                            deg_of.insert(th.to_string(), b);
+                        }
+                    }
+                    None => {
+                        if !deg_of.contains_key(angle) {
+                            let b = draw.degrees() * BigRational::from_integer((*den).into());
+                            deg_of.insert(angle.clone(), b);
+                        }
+                    }
+                }
+            }
+            if let GenKind::AngleValue { angle } = &g.kind {
+                if angle != PI_NAME && !deg_of.contains_key(angle) {
+                    let b = draw.degrees();
+                    deg_of.insert(angle.clone(), b);
+                }
+            }
+        }
+    }
+    // An angle with a range is moved by whole periods of its base into it where it can be:
+    // the base's values stay, the angle itself (as a number and in t·θ) is then in range.
+    for (a, d) in deg_of.iter_mut() {
+        let Some((lo, hi)) = ranges.get(a) else {
+            continue;
+        };
+        let den = gens
+            .iter()
+            .find_map(|g| match &g.kind {
+                GenKind::Cos { angle, den } if angle == a => Some(*den),
+                _ => None,
+            })
+            .unwrap_or(1);
+        let period = BigRational::from_integer((360 * i64::from(den)).into());
+        let deg180 = BigRational::from_integer(180.into());
+        let (l, h) = (lo * &deg180, hi * &deg180);
+        let k = ((&l - &*d) / &period).ceil();
+        let moved = &*d + k * &period;
+        if moved <= h {
+            *d = moved;
+        }
+    }
+    for (a, d) in &deg_of {
+        pt.angles.insert((a.clone(), 0), deg_to_rad(d));
+    }
+    pt.degrees = deg_of.clone();
+    let pi_var = if degrees {
+        Some(ctx.angle_value(PI_NAME)?)
+    } else {
+        None
+    };
     for (i, g) in gens.iter().enumerate() {
         let v = i as Var;
         if done[i] {
             continue;
         }
         match &g.kind {
+            GenKind::Free if pre.contains_key(&g.name) => {
+                let q = pre.get(&g.name).cloned().unwrap_or(Q::ZERO);
+                pt.images.insert(v, Poly::constant(q));
+            }
+            GenKind::AngleValue { angle } if degrees => {
+                // θ in radians: its degrees times π/180, with π the (transcendental) π
+                // generator, left as it is.
+                if angle != PI_NAME {
+                    let d = deg_of.get(angle).cloned().unwrap_or_default();
+                    let k = Q::from_big(d.clone() / BigRational::from_integer(180.into()));
+                    let p = match pi_var {
+                        Some(pv) => Poly::var(pv).scale(&k),
+                        None => Poly::zero(),
+                    };
+                    pt.images.insert(v, p);
+                    pt.angles.insert((angle.clone(), 0), deg_to_rad(&d));
+                }
+            }
+            GenKind::Cos { angle, den } if degrees => {
+                let deg = match split_scaled_angle(angle) {
+                    Some((t, th)) => {
+                        let tv = pre.get(t).cloned().unwrap_or(Q::ZERO).to_big();
+                        let d = if th == PI_NAME {
+                            BigRational::from_integer(180.into())
+                        } else {
+                            deg_of.get(th).cloned().unwrap_or_default()
+                        };
+                        tv * d
+                    }
+                    None => deg_of.get(angle).cloned().unwrap_or_default(),
+                };
+                let base = &deg / BigRational::from_integer((*den).into());
+                if !super::trig::in_radical_family(&base) {
+                    return Err(ExactError::Other(
+                        "this point's angle is not a multiple of 3° or one of its halvings".into(),
+                    ));
+                }
+                let (c, s) = super::trig::cos_sin_degrees(ctx, &base)?;
+                pt.images.insert(v, c);
+                if let Some(sv) = gens
+                    .iter()
+                    .position(|h| matches!(&h.kind, GenKind::Sin { cos, .. } if *cos == v))
+                {
+                    pt.images.insert(sv as Var, s);
+                    done[sv] = true;
+                }
+                pt.angles.insert((angle.clone(), *den), deg_to_rad(&deg));
+            }
             GenKind::Free | GenKind::AngleValue { .. } => {
                 let q = draw.value();
                 pt.images.insert(v, Poly::constant(q));
@@ -283,6 +464,38 @@ impl Point {
         }
     }
 
+    /// Whether `x` is certainly nonzero at this point: a nonzero number, or (at a point in
+    /// degrees) a nonzero polynomial in the π generator whose coefficients are numbers, which is
+    /// nonzero because π is transcendental.
+    pub fn nonzero(&self, x: &Ex) -> bool {
+        use crate::scalar::Scalar;
+        let v = self.eval(x);
+        match v.zero_status() {
+            Some(false) => return true,
+            Some(true) => return false,
+            None => {}
+        }
+        let Some(ctx) = self.ctx.as_ref() else {
+            return false;
+        };
+        let (Some(num), Some(den)) = (v.num(), v.den()) else {
+            return false;
+        };
+        if v.err().is_some() || num.is_zero() || ctx.has_fixed(num) || ctx.has_fixed(den) {
+            return false;
+        }
+        let gens = ctx.gens();
+        let ok = |p: &Poly| {
+            p.vars().into_iter().all(|w| {
+                matches!(
+                    gens.get(w as usize).map(|g| &g.kind),
+                    Some(GenKind::NumRadical | GenKind::Cyclo { .. })
+                ) || matches!(gens.get(w as usize).map(|g| &g.kind), Some(GenKind::AngleValue { angle }) if angle == PI_NAME)
+            })
+        };
+        ok(num) && ok(den)
+    }
+
     /// The `f64` value of generator `v` at this point.
     pub fn f64_of(&self, ctx: &Ctx, v: Var) -> f64 {
         self.images.get(&v).map_or(f64::NAN, |p| ctx.to_f64(p))
@@ -293,6 +506,39 @@ impl Point {
 mod tests {
     use super::*;
     use crate::scalar::Scalar;
+
+    #[test]
+    fn points_in_degrees_are_real_angles() {
+        // θ as a number beside its base, and the scaled angle t·θ: every point puts θ at a
+        // rational number of degrees, its radian value a multiple of π, and t·θ at t times θ.
+        let ctx = Rc::new(Ctx::new());
+        let (c, _) = ctx.angle_base("θ", 2).unwrap();
+        let theta = ctx.angle_value("θ").unwrap();
+        let t = ctx.free("t").unwrap();
+        let (ct, st) = ctx
+            .angle_base(&crate::exact::ctx::scaled_angle_name("t", "θ"), 1)
+            .unwrap();
+        let mut checked = 0;
+        for attempt in 0..20 {
+            let Ok(pt) = choose_point(&ctx, Sample::Random(attempt), &[]) else {
+                continue;
+            };
+            let pctx = pt.ctx.clone().unwrap();
+            let rad = pt.angles[&("θ".to_string(), 0)];
+            let tv = pctx.to_f64(&pt.images[&t]);
+            let f = |v: Var| pctx.to_f64(&pt.images[&v]);
+            assert!((f(c) - (rad / 2.0).cos()).abs() < 1e-12);
+            assert!((f(ct) - (tv * rad).cos()).abs() < 1e-12);
+            assert!((f(st) - (tv * rad).sin()).abs() < 1e-12);
+            // θ in radians is (degrees/180) π, with π the π generator.
+            let img = &pt.images[&theta];
+            let pi = pctx.angle_value(PI_NAME).unwrap();
+            let k = img.div_exact(&Poly::var(pi)).unwrap();
+            assert!((pctx.to_f64(&k) * std::f64::consts::PI - rad).abs() < 1e-12);
+            checked += 1;
+        }
+        assert!(checked > 5, "{checked}");
+    }
 
     #[test]
     fn points_satisfy_the_relations() {
