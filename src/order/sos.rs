@@ -12,7 +12,69 @@ use crate::exact::coeff::Q;
 use crate::exact::ctx::{Ctx, ExactError, GenKind, XResult};
 use crate::exact::poly::{Poly, Var};
 use nalgebra::DMatrix;
+use std::cell::Cell;
 use std::collections::{BTreeMap, BTreeSet, HashMap};
+
+/// The work a search may do, in floating-point and exact operations (an estimate of the
+/// multiplications and additions of each step: the Gram system, the barrier method's Newton
+/// steps, the exact eliminations and `L D Lᵀ`). A search that has spent it ends undecided:
+/// the budget makes its running time bounded and its outcome deterministic.
+#[derive(Debug)]
+pub struct Budget {
+    left: Cell<u64>,
+    exhausted: Cell<bool>,
+}
+
+/// The budget of one search made through [`certify`] (a branch of the evaluator, a sign).
+pub const SEARCH_WORK: u64 = 400_000_000;
+
+impl Budget {
+    /// A budget of `units` operations.
+    pub fn new(units: u64) -> Budget {
+        Budget {
+            left: Cell::new(units),
+            exhausted: Cell::new(false),
+        }
+    }
+
+    /// Spends `n` operations; false (and exhausted from then on) when they are not left.
+    pub fn charge(&self, n: u64) -> bool {
+        if self.exhausted.get() {
+            return false;
+        }
+        match self.left.get().checked_sub(n) {
+            Some(l) => {
+                self.left.set(l);
+                true
+            }
+            None => {
+                self.left.set(0);
+                self.exhausted.set(true);
+                false
+            }
+        }
+    }
+
+    /// Whether the budget ran out.
+    pub fn exhausted(&self) -> bool {
+        self.exhausted.get()
+    }
+
+    /// The operations left.
+    pub fn left(&self) -> u64 {
+        self.left.get()
+    }
+}
+
+/// How a search is made: with Gram matrices or only the cheap certificates, within a budget.
+#[derive(Clone, Copy, Debug)]
+pub struct Opts<'a> {
+    /// Whether Gram matrices are tried (otherwise only the cheap certificates and products of
+    /// known non-negative factors).
+    pub gram: bool,
+    /// The work the search may do.
+    pub budget: &'a Budget,
+}
 
 /// A known non-negative (or positive, when `strict`) value.
 #[derive(Clone, Debug)]
@@ -34,6 +96,8 @@ pub struct Part {
     pub label: String,
     /// The weighted squares `c_k p_k²`, `c_k > 0`.
     pub squares: Vec<(Q, Poly)>,
+    /// The hypotheses the multiplier is a product of (indices into the search's `hyps`).
+    pub uses: Vec<usize>,
 }
 
 /// An exact certificate of `f ≥ 0` (or `f > 0`).
@@ -48,6 +112,14 @@ pub struct Certificate {
 }
 
 impl Certificate {
+    /// The indices of the hypotheses the certificate uses, in order.
+    pub fn uses(&self) -> Vec<usize> {
+        let mut out: Vec<usize> = self.parts.iter().flat_map(|p| p.uses.clone()).collect();
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
     /// The certificate as text: `Σ` of its parts.
     pub fn describe(&self, ctx: &Ctx) -> String {
         let mut out = Vec::new();
@@ -193,17 +265,18 @@ fn key(p: &Poly, i: usize) -> Option<Vec<u64>> {
 }
 
 /// A `Part` from `mult` and `squares`.
-fn part(mult: Poly, label: &str, squares: Vec<(Q, Poly)>) -> Part {
+fn part(mult: Poly, label: &str, squares: Vec<(Q, Poly)>, uses: Vec<usize>) -> Part {
     Part {
         mult,
         label: label.to_string(),
         squares,
+        uses,
     }
 }
 
 /// The cheap certificate: every term `c · m` of the normal form has `c > 0` and `m` a square
 /// times non-negative generators (radicals, single variables known non-negative).
-fn cheap(ctx: &Ctx, f: &Poly, nonneg_vars: &BTreeMap<Var, (String, bool)>) -> Option<Certificate> {
+fn cheap(ctx: &Ctx, f: &Poly, nonneg_vars: &BTreeMap<Var, NonnegVar>) -> Option<Certificate> {
     let mut groups: BTreeMap<Mono, Vec<(Q, Poly)>> = BTreeMap::new();
     let mut strict = false;
     for t in f.terms() {
@@ -232,9 +305,13 @@ fn cheap(ctx: &Ctx, f: &Poly, nonneg_vars: &BTreeMap<Var, (String, bool)>) -> Op
         let mult = Poly::monomial(Q::ONE, &odd).ok()?;
         let label: Vec<String> = odd
             .iter()
-            .filter_map(|(v, _)| nonneg_vars.get(v).map(|(l, _)| l.clone()))
+            .filter_map(|(v, _)| nonneg_vars.get(v).map(|(l, _, _)| l.clone()))
             .collect();
-        parts.push(part(mult, &label.join(") · ("), squares));
+        let uses: Vec<usize> = odd
+            .iter()
+            .filter_map(|(v, _)| nonneg_vars.get(v).and_then(|(_, _, i)| *i))
+            .collect();
+        parts.push(part(mult, &label.join(") · ("), squares, uses));
     }
     let _ = ctx;
     Some(Certificate {
@@ -294,11 +371,16 @@ fn identity_holds(ctx: &Ctx, f: &Poly, parts: &[Part]) -> XResult<bool> {
     Ok(ctx.reduce(&total)? == ctx.reduce(f)?)
 }
 
+/// A variable known non-negative: its label, whether it is positive, and the hypothesis it
+/// is (`None` for a radical).
+type NonnegVar = (String, bool, Option<usize>);
+
 struct Block {
     mult: Poly,
     label: String,
     strict: bool,
     basis: Vec<Mono>,
+    uses: Vec<usize>,
 }
 
 /// Searches for a certificate of `f ≥ 0` (`f > 0` when `strict`) from the non-negative
@@ -311,7 +393,34 @@ pub fn certify(
     strict: bool,
     max_degree: u32,
 ) -> XResult<Search> {
-    certify_at(ctx, f, hyps, strict, max_degree, 0)
+    let budget = Budget::new(SEARCH_WORK);
+    let opts = Opts {
+        gram: true,
+        budget: &budget,
+    };
+    certify_with(ctx, f, hyps, strict, max_degree, opts)
+}
+
+/// [`certify`] with the options `opts`: the Gram search only when `opts.gram`, and within
+/// `opts.budget` (a search that spends it ends undecided, and the budget says so). The
+/// certificate's parts name the hypotheses they use by their index in `hyps`.
+pub fn certify_with(
+    ctx: &Ctx,
+    f: &Poly,
+    hyps: &[Hyp],
+    strict: bool,
+    max_degree: u32,
+    opts: Opts<'_>,
+) -> XResult<Search> {
+    let n = hyps.len();
+    let mut s = certify_at(ctx, f, hyps, strict, max_degree, 0, opts)?;
+    // Radicals known non-negative are appended after the hypotheses: only these are named.
+    if let Search::Proved(c) = &mut s {
+        for p in &mut c.parts {
+            p.uses.retain(|&i| i < n);
+        }
+    }
+    Ok(s)
 }
 
 fn certify_at(
@@ -321,6 +430,7 @@ fn certify_at(
     strict: bool,
     max_degree: u32,
     depth: u32,
+    opts: Opts<'_>,
 ) -> XResult<Search> {
     let f = ctx.reduce(f)?;
     let mut hyps: Vec<Hyp> = hyps
@@ -366,14 +476,14 @@ fn certify_at(
         }
     }
     let mut capped = BTreeSet::new();
-    let mut nonneg_vars: BTreeMap<Var, (String, bool)> = BTreeMap::new();
+    let mut nonneg_vars: BTreeMap<Var, NonnegVar> = BTreeMap::new();
     for &v in &vars {
         if let Some(g) = ctx.gen(v) {
             if g.rel.is_some() {
                 capped.insert(v);
             }
             if matches!(g.kind, GenKind::NumRadical | GenKind::SymRadical) {
-                nonneg_vars.insert(v, (g.name.clone(), false));
+                nonneg_vars.insert(v, (g.name.clone(), false, None));
                 let p = Poly::var(v);
                 if !hyps.iter().any(|h| h.poly == p) {
                     hyps.push(Hyp {
@@ -385,13 +495,13 @@ fn certify_at(
             }
         }
     }
-    for h in &hyps {
+    for (i, h) in hyps.iter().enumerate() {
         if let Some(t) = h.poly.term(0) {
             if h.poly.len() == 1 && t.coeff.is_one() {
                 if let [(v, 1)] = t.vars().as_slice() {
                     nonneg_vars
                         .entry(*v)
-                        .or_insert_with(|| (h.label.clone(), h.strict));
+                        .or_insert_with(|| (h.label.clone(), h.strict, Some(i)));
                 }
             }
         }
@@ -402,7 +512,12 @@ fn certify_at(
             let parts = if c.is_zero() {
                 Vec::new()
             } else {
-                vec![part(Poly::one(), "", vec![(c.clone(), Poly::one())])]
+                vec![part(
+                    Poly::one(),
+                    "",
+                    vec![(c.clone(), Poly::one())],
+                    Vec::new(),
+                )]
             };
             return Ok(Search::Proved(Certificate {
                 parts,
@@ -419,29 +534,35 @@ fn certify_at(
     // A product of known non-negative factors: `f = g · h` with `g` an assumption (or a
     // product of two) and a certificate of `h ≥ 0`.
     if depth < 2 {
-        let mut factors: Vec<(Poly, String, bool)> = Vec::new();
+        let mut factors: Vec<(Poly, String, bool, Vec<usize>)> = Vec::new();
         for (i, h) in hyps.iter().enumerate() {
             if h.poly.as_constant().is_none() {
-                factors.push((h.poly.clone(), h.label.clone(), h.strict));
+                factors.push((h.poly.clone(), h.label.clone(), h.strict, vec![i]));
             }
-            for k in hyps.iter().skip(i + 1) {
+            for (j, k) in hyps.iter().enumerate().skip(i + 1) {
                 if h.poly.as_constant().is_none() && k.poly.as_constant().is_none() {
                     factors.push((
                         ctx.mul(&h.poly, &k.poly)?,
                         format!("{}) · ({}", h.label, k.label),
                         h.strict && k.strict,
+                        vec![i, j],
                     ));
                 }
             }
         }
-        for (g, label, gs) in factors {
+        for (g, label, gs, guses) in factors {
             if strict && !gs {
                 continue;
+            }
+            if !opts.budget.charge((f.len() * g.len()) as u64 + 1) {
+                break;
             }
             let Some(h) = f.try_div_exact(&g)? else {
                 continue;
             };
-            if let Search::Proved(c) = certify_at(ctx, &h, &hyps, strict, max_degree, depth + 1)? {
+            if let Search::Proved(c) =
+                certify_at(ctx, &h, &hyps, strict, max_degree, depth + 1, opts)?
+            {
                 let mut parts = Vec::new();
                 for p in c.parts {
                     let mult = ctx.mul(&p.mult, &g)?;
@@ -450,10 +571,13 @@ fn certify_at(
                     } else {
                         format!("{}) · ({label}", p.label)
                     };
+                    let mut uses = p.uses.clone();
+                    uses.extend(guses.iter().cloned());
                     parts.push(Part {
                         mult,
                         label,
                         squares: p.squares,
+                        uses,
                     });
                 }
                 if identity_holds(ctx, &f, &parts)? {
@@ -466,11 +590,15 @@ fn certify_at(
             }
         }
     }
+    if !opts.gram || opts.budget.exhausted() {
+        return Ok(Search::Undecided { degree: 0 });
+    }
     let vars: Vec<Var> = vars.into_iter().collect();
     // Multipliers: 1, each hypothesis, and products of two.
-    let mut mults: Vec<(Poly, String, bool)> = vec![(Poly::one(), String::new(), true)];
-    for h in &hyps {
-        mults.push((h.poly.clone(), h.label.clone(), h.strict));
+    let mut mults: Vec<(Poly, String, bool, Vec<usize>)> =
+        vec![(Poly::one(), String::new(), true, Vec::new())];
+    for (i, h) in hyps.iter().enumerate() {
+        mults.push((h.poly.clone(), h.label.clone(), h.strict, vec![i]));
     }
     if hyps.len() <= 8 {
         for i in 0..hyps.len() {
@@ -480,6 +608,7 @@ fn certify_at(
                     p,
                     format!("{}) · ({}", hyps[i].label, hyps[j].label),
                     hyps[i].strict && hyps[j].strict,
+                    vec![i, j],
                 ));
             }
         }
@@ -501,10 +630,11 @@ fn certify_at(
             label: String::new(),
             strict: true,
             basis: plain,
+            uses: Vec::new(),
         }]);
         if mults.len() > 1 {
             let mut blocks = Vec::new();
-            for (m, label, s) in &mults {
+            for (m, label, s, uses) in &mults {
                 let md = m.total_degree();
                 if md > 2 * d {
                     continue;
@@ -515,6 +645,7 @@ fn certify_at(
                     label: label.clone(),
                     strict: *s,
                     basis: basis(&vars, &capped, bd),
+                    uses: uses.clone(),
                 });
             }
             variants.push(blocks);
@@ -529,14 +660,20 @@ fn certify_at(
                 continue;
             }
             any = true;
-            if let Some(c) = gram_search(ctx, &f, &blocks, strict, d)? {
+            if let Some(c) = gram_search(ctx, &f, &blocks, strict, d, opts.budget)? {
                 return Ok(Search::Proved(c));
+            }
+            if opts.budget.exhausted() {
+                break;
             }
         }
         if !any {
             break;
         }
         tried = d;
+        if opts.budget.exhausted() {
+            break;
+        }
     }
     Ok(Search::Undecided { degree: tried })
 }
@@ -548,6 +685,7 @@ fn gram_search(
     blocks: &[Block],
     strict: bool,
     degree: u32,
+    budget: &Budget,
 ) -> XResult<Option<Certificate>> {
     // Unknowns: the upper triangles of the blocks.
     let mut cols: Vec<(usize, usize, usize)> = Vec::new();
@@ -563,6 +701,9 @@ fn gram_search(
     for (c, &(b, i, j)) in cols.iter().enumerate() {
         crate::budget::check()?;
         let bl = &blocks[b];
+        if !budget.charge(bl.mult.len() as u64 * 4 + 4) {
+            return Ok(None);
+        }
         let m = mono_mul(&bl.basis[i], &bl.basis[j]);
         let p = match cache.get(&(b, m.clone())) {
             Some(p) => p.clone(),
@@ -622,6 +763,10 @@ fn gram_search(
         let mut is_strict = false;
         for (bl, m) in blocks.iter().zip(&mats) {
             crate::budget::check()?;
+            let n = m.len() as u64;
+            if !budget.charge(n * n * n + 1) {
+                return Ok(None);
+            }
             let Some(fac) = linalg::ldl(m) else {
                 return Ok(None);
             };
@@ -647,7 +792,7 @@ fn gram_search(
                 squares.push((d, p));
             }
             if !squares.is_empty() {
-                parts.push(part(bl.mult.clone(), &bl.label, squares));
+                parts.push(part(bl.mult.clone(), &bl.label, squares, bl.uses.clone()));
             }
         }
         if strict && !is_strict {
@@ -669,6 +814,10 @@ fn gram_search(
     // the search repeats on that face.
     let mut last_free = usize::MAX;
     for _round in 0..8 {
+        let entries: u64 = system.iter().map(|(r, _)| r.len() as u64).sum();
+        if !budget.charge(entries.saturating_mul(cols.len() as u64 / 8 + 1)) {
+            return Ok(None);
+        }
         let Some(aff) = linalg::solve(cols.len(), system.clone()) else {
             return Ok(None);
         };
@@ -688,7 +837,16 @@ fn gram_search(
         let mut found: Option<Certificate> = None;
         let mut failure: Option<ExactError> = None;
         let mut attempts = 0;
-        let stop = || crate::budget::check().is_err();
+        // One Newton step of the barrier method: the Hessian over the free entries, its
+        // Cholesky factor, the blocks' inverses and the line search's factorisations.
+        let k = family.dirs.len() as u64;
+        let entries: u64 = family.dirs.iter().map(|d| d.len() as u64).sum();
+        let cubes: u64 = family.g0.iter().map(|m| (m.nrows() as u64).pow(3)).sum();
+        let step_cost = (entries.saturating_mul(entries) / 2)
+            .saturating_add(k.saturating_mul(k).saturating_mul(k) / 3)
+            .saturating_add(8 * cubes)
+            .max(1);
+        let stop = || !budget.charge(step_cost) || crate::budget::check().is_err();
         let margin = sdp::maximise_margin(
             &family,
             |y, _t| {
@@ -722,6 +880,9 @@ fn gram_search(
         if found.is_some() {
             return Ok(found);
         }
+        if budget.exhausted() {
+            return Ok(None);
+        }
         if margin.infeasible && margin.t < -1e-6 {
             return Ok(None);
         }
@@ -736,6 +897,10 @@ fn gram_search(
         // strict multiplier: on a face where each of them is singular there is none.
         let mut strict_possible = false;
         for (b, m) in mats.iter().enumerate() {
+            let n = m.nrows() as u64;
+            if !budget.charge(10 * n * n * n + 1) {
+                return Ok(None);
+            }
             let ker = kernel(m, scale);
             let bl = &blocks[b];
             if ker.is_empty() && bl.strict && bl.basis.iter().any(|m| m.is_empty()) {
