@@ -386,3 +386,85 @@ proptest! {
         })?;
     }
 }
+
+/// Inequality steps end by their work budget, never by the clock: with the time limit raised
+/// far above what the budget allows, each of these statements (false ones with a natural
+/// witness, strict ones on open ranges, true ones whose searches are too large) has its
+/// verdict or an "undecided" error, the same on every run, and none reaches the time limit.
+#[test]
+fn inequality_searches_end_by_their_work_budget() {
+    let limits = quatlab::budget::Limits {
+        max_time: std::time::Duration::from_secs(3600),
+        ..quatlab::budget::limits()
+    };
+    let src = "\
+quaternion m, n
+assume |m| = 1
+assume |n| = 1
+scalar λ
+assume 0 ≤ λ ≤ 1
+claim |lerp(m, n, λ)|^2 ≥ 1/2
+claim λ (1 - λ) (m · n) ≥ 0
+claim |lerp(m, n, λ)|^2 ≤ 1
+claim λ (1 - λ) (m · n)^2 ≤ 1/4
+claim (m_x n_y - m_y n_x)^2 ≤ 1
+
+section: no range
+quaternion p, q
+assume |p| = 1
+assume |q| = 1
+scalar t
+claim |lerp(p, q, t)|^2 ≤ 1
+
+section: open range
+angle θ
+assume 0° < θ < 90°
+claim cos θ < 1
+claim cos θ > 0
+claim sin θ < 1/2
+
+section: contradiction
+angle φ
+assume 0° ≤ φ ≤ 90°
+assume cos φ < 0
+claim sin φ ≥ 0
+
+section: vectors
+vector a, b
+claim a · b ≤ |a|^2 |b|^2
+";
+    let run = || {
+        let tr = quatlab::budget::with_limits(limits, || check_source("budget.proof", src));
+        tr.steps()
+            .map(|s| (s.line, s.verdict, s.message.clone()))
+            .collect::<Vec<_>>()
+    };
+    let steps = run();
+    let expected = [
+        (6, Verdict::Refuted),
+        (7, Verdict::Refuted),
+        (8, Verdict::Verified),
+        (9, Verdict::Error),
+        (10, Verdict::Error),
+        (17, Verdict::Refuted),
+        (22, Verdict::Verified),
+        (23, Verdict::Verified),
+        (24, Verdict::Refuted),
+        (29, Verdict::Error),
+        (30, Verdict::Error),
+        (34, Verdict::Refuted),
+    ];
+    let got: Vec<(usize, Verdict)> = steps.iter().map(|(l, v, _)| (*l, *v)).collect();
+    assert_eq!(got, expected, "{steps:#?}");
+    for (line, _, message) in &steps {
+        assert!(!message.contains("time limit"), "line {line}: {message}");
+    }
+    for line in [9, 10] {
+        let (_, _, m) = &steps.iter().find(|(l, _, _)| *l == line).unwrap();
+        assert!(m.starts_with("undecided"), "line {line}: {m}");
+    }
+    let (_, _, m) = &steps.iter().find(|(l, _, _)| *l == 29).unwrap();
+    assert!(m.contains("lines 28 and 29"), "{m}");
+    // Deterministic: the budget, not the clock, decides where a search stops.
+    assert_eq!(run(), steps);
+}

@@ -40,6 +40,16 @@ pub(super) struct Section {
     pub(super) order_src: Vec<super::order::OrderSrc>,
     /// The order assumptions as known non-negative values in the current statement's context.
     pub(super) order: Vec<crate::order::sos::Hyp>,
+    /// For each of `order`: the line it comes from and how it reads (`cos θ < 0`,
+    /// `sin(θ) ≥ 0` for a range).
+    pub(super) order_info: Vec<(usize, String)>,
+    /// The order assumptions that could not be evaluated in the current statement's context,
+    /// with their lines and why: a statement that meets them is not judged without them.
+    pub(super) order_failed: Vec<(usize, String)>,
+    /// The outcomes of the searches for a contradiction among the order assumptions, keyed
+    /// by their polynomials and the generators they are written in.
+    #[allow(clippy::type_complexity)]
+    pub(super) contradictions: Vec<((Vec<Poly>, Vec<String>), Option<(Vec<usize>, String)>)>,
     /// The angle ranges of this section (see `check/order.rs`).
     pub(super) ranges: Vec<super::order::RangeSrc>,
     /// `order` with the outcomes of the certificate searches made in the current statement.
@@ -57,6 +67,9 @@ impl Section {
             units: Vec::new(),
             order_src: Vec::new(),
             order: Vec::new(),
+            order_info: Vec::new(),
+            order_failed: Vec::new(),
+            contradictions: Vec::new(),
             ranges: Vec::new(),
             facts: Rc::default(),
         }
@@ -118,6 +131,9 @@ pub(super) struct Checker<'a> {
     pub(super) failed: Vec<Failed>,
     /// The scene-setting statements, for handouts.
     pub(super) context: Vec<Context>,
+    /// The lines with syntax errors: an `assume` among them is an assumption that could not
+    /// be used, and the statements after it that use its names are not judged without it.
+    pub(super) syntax_lines: Vec<usize>,
 }
 
 impl<'a> Checker<'a> {
@@ -136,6 +152,7 @@ impl<'a> Checker<'a> {
             subst_lines: Vec::new(),
             failed: Vec::new(),
             context: Vec::new(),
+            syntax_lines: Vec::new(),
         }
     }
 
@@ -154,7 +171,14 @@ impl<'a> Checker<'a> {
     /// Checks every statement; `complete` says whether the file parsed without errors (a file
     /// whose statements were all lost to syntax errors already fails).
     pub(super) fn run(&mut self, file: &File, complete: bool) {
+        let mut bad = self.syntax_lines.clone();
+        bad.sort_unstable();
+        bad.dedup();
+        let mut bad = bad.into_iter().peekable();
         for st in &file.stmts {
+            while let Some(line) = bad.next_if(|l| *l < st.line) {
+                self.unparsed_assumption(line);
+            }
             self.stmt(st);
             if matches!(
                 st.kind,
@@ -246,6 +270,11 @@ impl<'a> Checker<'a> {
         let mut out: HashMap<String, BigInt> = HashMap::new();
         for e in exprs {
             scan_angle_denominators(e, &self.env, &mut out);
+        }
+        // The order assumptions in force are evaluated in every statement: their angles'
+        // denominators too (`assume cos(θ/2) > 0` beside `claim cos θ ≤ 1`).
+        for o in &self.sec.order_src {
+            scan_angle_denominators(&o.expr, &self.env, &mut out);
         }
         // The constant angles of the ranges in force, at the bases the statement uses.
         self.range_constant_dens(&mut out);
@@ -379,6 +408,34 @@ impl<'a> Checker<'a> {
             StmtKind::Claim(c) => self.claim(st, c),
             StmtKind::Show(e) => self.show(st, e),
             StmtKind::Figure(f) => self.figure(st, f),
+        }
+    }
+
+    /// A line with a syntax error that is an `assume`: every declared name (or `let`) it
+    /// mentions depends on an assumption that could not be used.
+    fn unparsed_assumption(&mut self, line: usize) {
+        let Some(text) = self.src.lines().nth(line.saturating_sub(1)) else {
+            return;
+        };
+        let Some(rest) = text.trim_start().strip_prefix("assume") else {
+            return;
+        };
+        if rest.starts_with(|c: char| c.is_alphanumeric() || c == '_') {
+            return;
+        }
+        let words: Vec<String> = rest
+            .split(|c: char| !(c.is_alphanumeric() || c == '_'))
+            .filter(|w| !w.is_empty())
+            .map(str::to_string)
+            .collect();
+        for w in words {
+            let known = self.env.decls.contains_key(&w)
+                || self.env.lets.contains_key(&w)
+                || w.rsplit_once('_')
+                    .is_some_and(|(b, _)| self.env.decls.contains_key(b));
+            if known {
+                self.fail_name(&w, line, "assume", true);
+            }
         }
     }
 
@@ -681,6 +738,19 @@ impl<'a> Checker<'a> {
                 if let Err(e) = self.push_subst(s, st.line) {
                     self.error_item(st.line, Statement::Assume, &e, self.text(st.span));
                     self.fail_name(&s.target.name, st.line, "assume", true);
+                } else if let Some(why) = self.contradiction_at(st.line, true) {
+                    // The substitution makes the order assumptions contradict each other: it
+                    // is not used, and what depends on it is not judged.
+                    self.env.substs.pop();
+                    self.subst_lines.pop();
+                    self.refresh_nonzero();
+                    let e = EvalError {
+                        span: s.span,
+                        message: why,
+                        kind: crate::lang::eval::ErrorKind::Arithmetic,
+                    };
+                    self.error_item(st.line, Statement::Assume, &e, self.text(st.span));
+                    self.fail_name(&s.target.name, st.line, "assume", true);
                 }
             }
             Assume::Unit { arg } => {
@@ -786,8 +856,8 @@ impl<'a> Checker<'a> {
                             .collect();
                         let message = match by.as_slice() {
                                 [] => "this side condition is false: the expression is identically zero".to_string(),
-                                [l] => format!("the assumptions contradict each other: under the substitution of line {l} this side condition is identically zero"),
-                                ls => format!("the assumptions contradict each other: under the substitutions of lines {} this side condition is identically zero", ls.iter().map(|l| l.to_string()).collect::<Vec<_>>().join(", ")),
+                                [_] => format!("the assumptions contradict each other: under the substitution of {} this side condition is identically zero", super::fmt::lines_text(&by)),
+                                _ => format!("the assumptions contradict each other: under the substitutions of {} this side condition is identically zero", super::fmt::lines_text(&by)),
                             };
                         let e = EvalError {
                             span: expr.span,

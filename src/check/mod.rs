@@ -1,6 +1,7 @@
 //! The checker: decides every step of a proof file exactly, finds witnesses, tries the usual
 //! slips, evaluates in `f64` beside the exact verdict, and builds the [`FileTrace`].
 
+mod candidates;
 mod checker;
 mod convention;
 mod decide;
@@ -36,6 +37,10 @@ pub fn check_source(path: &str, src: &str) -> FileTrace {
         })
         .collect();
     let mut ck = Checker::new(path, src);
+    ck.syntax_lines = diags
+        .iter()
+        .map(|d| map.line_col(d.span.start).line)
+        .collect();
     ck.run(&file, diags.is_empty());
     let warnings = ck.warnings(&file, &map);
     FileTrace {

@@ -14,16 +14,23 @@ use crate::lang::eval::{
     angle_coefficients, kind_name, AngleVal, Domain, DomainError, ErrorKind, EvalError, Value,
     PI_KEY,
 };
-use crate::order::sos::{certify, Hyp, Search};
+use crate::order::sos::{certify_with, Budget, Certificate, Hyp, Opts, Search};
 use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::{One, Signed, ToPrimitive, Zero};
 use std::collections::HashMap;
+use std::rc::Rc;
 
 /// The largest half degree of the monomial bases a certificate search tries.
 pub(super) const MAX_CERT_DEGREE: u32 = 3;
 /// How many points of the assumption set are kept to refute certificate searches quickly.
 const SAMPLE_POINTS: u64 = 6;
+/// The work budget of deciding one inequality step: every certificate search it makes (the
+/// cheap ones, the Gram matrices of growing degree, the proof that a strict inequality is
+/// never an equality) shares it, so a step ends in bounded time, the same on every machine.
+pub(super) const STEP_WORK: u64 = 1_500_000_000;
+/// The work budget of the search for a contradiction among the order assumptions.
+pub(super) const CONTRADICTION_WORK: u64 = 1_000_000_000;
 
 /// An order assumption: `expr > 0` (`strict`) or `expr ≥ 0`, its line and its source text.
 #[derive(Clone, Debug)]
@@ -42,6 +49,8 @@ pub(super) struct RangeSrc {
     pub(super) lo_strict: bool,
     pub(super) hi: BigRational,
     pub(super) hi_strict: bool,
+    /// The line of the range.
+    pub(super) line: usize,
 }
 
 /// One sign condition of a range at a base `θ/d`: `sin(angle) ≥ 0`, or, for an arc wider than
@@ -364,8 +373,14 @@ impl Checker<'_> {
             lo_strict,
             hi,
             hi_strict,
+            line: st.line,
         });
         self.refresh_order();
+        if let Some(why) = self.assumptions_contradict(st.line) {
+            self.sec.ranges.pop();
+            self.refresh_order();
+            fail(self, span, why);
+        }
     }
 
     /// The ranges in force as `(lo, hi)` per angle, multiples of π. Each range alone holds
@@ -384,8 +399,9 @@ impl Checker<'_> {
         out
     }
 
-    /// The sign conditions of the ranges in force at the statement's bases.
-    fn range_hyps(&self) -> Vec<Hyp> {
+    /// The sign conditions of the ranges in force at the statement's bases, with the line of
+    /// each range and how the condition reads.
+    fn range_hyps(&self) -> Vec<(Hyp, (usize, String))> {
         let ctx = self.sec.ctx.clone();
         let mut out = Vec::new();
         for r in &self.sec.ranges {
@@ -411,11 +427,15 @@ impl Checker<'_> {
                 });
                 if let Some(p) = value.and_then(|v| crate::order::sign_poly(&ctx, &v)) {
                     let p = without_common_radical(&ctx, p);
-                    out.push(Hyp {
-                        poly: p,
-                        strict: c.strict,
-                        label: c.label,
-                    });
+                    let reads = format!("{} {} 0", c.label, if c.strict { ">" } else { "≥" });
+                    out.push((
+                        Hyp {
+                            poly: p,
+                            strict: c.strict,
+                            label: c.label,
+                        },
+                        (r.line, reads),
+                    ));
                 }
             }
         }
@@ -481,6 +501,7 @@ impl Checker<'_> {
                             kind: ErrorKind::Arithmetic,
                         };
                         self.error_item(st.line, Statement::Assume, &e, self.text(st.span));
+                        self.fail_names_of(expr, st.line);
                         return;
                     }
                 }
@@ -492,15 +513,33 @@ impl Checker<'_> {
                     text,
                 });
                 self.refresh_order();
+                if let Some(why) = self.assumptions_contradict(st.line) {
+                    // Not used: the statements that depend on it are errors naming this line,
+                    // and the others are judged under the assumptions before it.
+                    self.sec.order_src.pop();
+                    self.refresh_order();
+                    let e = EvalError {
+                        span: expr.span,
+                        message: why,
+                        kind: ErrorKind::Arithmetic,
+                    };
+                    self.error_item(st.line, Statement::Assume, &e, self.text(st.span));
+                    self.fail_names_of(expr, st.line);
+                }
             }
             Err(e) => {
                 self.error_item(st.line, Statement::Assume, &e, self.text(st.span));
-                let mut names = Vec::new();
-                crate::lang::eval::collect_names(expr, &mut names);
-                for m in names {
-                    self.fail_name(&m, st.line, "assume", true);
-                }
+                self.fail_names_of(expr, st.line);
             }
+        }
+    }
+
+    /// Records the assumption of `line` as failed for every name `expr` mentions.
+    fn fail_names_of(&mut self, expr: &Expr, line: usize) {
+        let mut names = Vec::new();
+        crate::lang::eval::collect_names(expr, &mut names);
+        for m in names {
+            self.fail_name(&m, line, "assume", true);
         }
     }
 
@@ -508,19 +547,29 @@ impl Checker<'_> {
     pub(super) fn refresh_order(&mut self) {
         // Evaluated without the previous statement's values (another context's generators).
         self.sec.order = Vec::new();
+        self.sec.order_info = Vec::new();
+        self.sec.order_failed = Vec::new();
         self.sec.facts = std::rc::Rc::default();
         let src = self.sec.order_src.clone();
-        let mut out = self.range_hyps();
+        let (mut out, mut info): (Vec<Hyp>, Vec<(usize, String)>) =
+            self.range_hyps().into_iter().unzip();
         for o in src {
-            if let Ok(p) = self.sign_poly_of(&o.expr) {
-                let label = o.text.trim_start_matches("assume").trim().to_string();
-                out.push(Hyp {
-                    poly: p,
-                    strict: o.strict,
-                    label,
-                });
+            let label = o.text.trim_start_matches("assume").trim().to_string();
+            match self.sign_poly_of(&o.expr) {
+                Ok(p) => {
+                    info.push((o.line, label.clone()));
+                    out.push(Hyp {
+                        poly: p,
+                        strict: o.strict,
+                        label,
+                    });
+                }
+                // Under the substitutions in force the assumption may not evaluate (a
+                // division by zero): the statements are not judged without it.
+                Err(e) => self.sec.order_failed.push((o.line, e.message)),
             }
         }
+        self.sec.order_info = info;
         // The exact engine splits square roots of products of factors known non-negative.
         self.sec
             .ctx
@@ -536,8 +585,70 @@ impl Checker<'_> {
                     None => break,
                 }
             }
+            // Narrow sets (`x > 5`, `0° < θ < 1°` seen by a base): the natural candidates.
+            if points.is_empty() {
+                points.extend(self.candidate_point(&nonzero, &|_| true));
+            }
         }
         self.sec.facts = crate::order::Facts::new(out, points);
+    }
+
+    /// When the order assumptions in force contradict each other (and no point is known to
+    /// satisfy them), why, naming the lines involved; `line` is the statement that meets them.
+    pub(super) fn assumptions_contradict(&mut self, line: usize) -> Option<String> {
+        self.contradiction_at(line, false)
+    }
+
+    /// [`Checker::assumptions_contradict`] for the statement of `line`; `subst` when it is a
+    /// substitution (named beside the order assumptions).
+    pub(super) fn contradiction_at(&mut self, line: usize, subst: bool) -> Option<String> {
+        if !self.sec.order_failed.is_empty()
+            || self.sec.order.is_empty()
+            || !self.sec.facts.points.is_empty()
+        {
+            return None;
+        }
+        let ctx = self.sec.ctx.clone();
+        // The same assumptions in the same generators: the search is made once.
+        let key: (Vec<Poly>, Vec<String>) = (
+            self.sec.order.iter().map(|h| h.poly.clone()).collect(),
+            ctx.gens()
+                .iter()
+                .map(|g| format!("{} {:?}", g.name, g.kind))
+                .collect(),
+        );
+        let cached = self
+            .sec
+            .contradictions
+            .iter()
+            .find(|(k, _)| *k == key)
+            .map(|(_, r)| r.clone());
+        let found = match cached {
+            Some(r) => r,
+            None => {
+                let budget = Budget::new(CONTRADICTION_WORK);
+                let r = with_ctx(&ctx, || {
+                    find_contradiction(&ctx, &self.sec.order, &self.sec.order_info, &budget)
+                });
+                self.sec.contradictions.push((key, r.clone()));
+                r
+            }
+        };
+        let (mut lines, why) = found?;
+        if subst {
+            lines.retain(|l| *l != line);
+            return Some(format!(
+                "the assumptions contradict each other: under the substitution of line {line}, no point satisfies the order assumptions of {} ({why})",
+                super::fmt::lines_text(&lines)
+            ));
+        }
+        if lines.is_empty() {
+            lines.push(line);
+        }
+        Some(format!(
+            "the assumptions contradict each other: no point satisfies the order assumptions of {} ({why})",
+            super::fmt::lines_text(&lines)
+        ))
     }
 
     /// Whether the order assumptions in force hold at a point (strict ones strictly).
@@ -552,8 +663,10 @@ impl Checker<'_> {
         })
     }
 
-    /// When the order assumptions in force contradict each other (a certificate of
-    /// `-1 ≥ 0`), the error step for the statement that meets them.
+    /// The error step for a statement that meets order assumptions which contradict each
+    /// other (a certificate that one of them fails where the others hold, or of `-1 ≥ 0`), or
+    /// an order assumption that cannot be evaluated in its context: no verdict is given from
+    /// such a set.
     pub(super) fn order_contradiction(
         &mut self,
         lhs_e: &Expr,
@@ -561,36 +674,20 @@ impl Checker<'_> {
         rel: Rel,
         line: usize,
     ) -> Option<StepTrace> {
-        // A point that satisfies every assumption shows that they hold together.
-        if self.sec.order.is_empty() || !self.sec.facts.points.is_empty() {
-            return None;
-        }
-        let ctx = self.sec.ctx.clone();
-        let hyps = self.sec.order.clone();
-        let search = with_ctx(&ctx, || {
-            certify(&ctx, &Poly::int(-1), &hyps, false, MAX_CERT_DEGREE)
-        });
-        let Ok(Search::Proved(cert)) = search else {
-            return None;
+        let message = if let Some((l, why)) = self.sec.order_failed.first().cloned() {
+            format!(
+                "the order assumption of line {l} cannot be evaluated here ({why}); the step is not judged without it"
+            )
+        } else {
+            self.assumptions_contradict(line)?
         };
-        let lines: Vec<String> = self
-            .sec
-            .order_src
-            .iter()
-            .map(|o| o.line.to_string())
-            .collect();
-        let mut tr = self.empty_trace(line, rel, lhs_e, rhs_e.span);
+        let tr = self.empty_trace(line, rel, lhs_e, rhs_e.span);
         let e = EvalError {
             span: rhs_e.span,
-            message: format!(
-                "the assumptions contradict each other: the order assumptions of lines {} give -1 = {} ≥ 0",
-                lines.join(", "),
-                cert.describe(&ctx)
-            ),
+            message,
             kind: ErrorKind::Arithmetic,
         };
-        tr = self.fail(tr, &e);
-        Some(tr)
+        Some(self.fail(tr, &e))
     }
 
     /// Decides `lhs REL rhs` for an order relation.
@@ -653,6 +750,7 @@ impl Checker<'_> {
         // normal form's zero test and, when it is not zero, certified enclosures refined until
         // they exclude zero. A number that fails goes on to the witness search below, which
         // gives the refutation its point of the assumption set.
+        let mut numeric_sign = None;
         if ctx.is_numeric(&f) {
             match ctx.sign(&f) {
                 Ok(s) if s > 0 || (s == 0 && !strict) => {
@@ -669,7 +767,7 @@ impl Checker<'_> {
                     tr.float = self.float_at(lhs_e, rhs_e, &[], rel, None);
                     return tr;
                 }
-                Ok(_) => {}
+                Ok(s) => numeric_sign = Some(s),
                 Err(e) => return self.fail(tr, &DomainError::Exact(e).at(rhs_e.span)),
             }
         }
@@ -708,7 +806,15 @@ impl Checker<'_> {
                 nonzero.push(c.clone());
             }
         }
-        // The cheapest certificates first, then a witness, then larger certificates.
+        let (diff_name, opposite) = if matches!(rel, Rel::Ge | Rel::Gt) {
+            ("lhs - rhs", "rhs - lhs")
+        } else {
+            ("rhs - lhs", "lhs - rhs")
+        };
+        let names = (diff_name, opposite);
+        // The cheapest certificates first, then the natural candidate points for a witness,
+        // then Gram matrices of the least degree, random points, and larger Gram matrices;
+        // every search within the step's work budget.
         let first = f.total_degree().div_ceil(2).max(1);
         let fails = |pt: &Point| -> bool {
             let v = with_ctx(&ctx, || pt.eval(&Ex::poly(&ctx, f.clone())));
@@ -718,40 +824,66 @@ impl Checker<'_> {
             };
             (s < 0 || (strict && s == 0)) && self.order_holds_at(pt)
         };
-        let mut search = with_ctx(&ctx, || certify(&ctx, &f, &hyps, strict, first));
-        let mut early_witness = None;
-        if matches!(search, Ok(Search::Undecided { .. })) {
-            early_witness = self.good_point(&[], &nonzero, 0, &fails);
-            if early_witness.is_none() && first < MAX_CERT_DEGREE {
-                search = with_ctx(&ctx, || certify(&ctx, &f, &hyps, strict, MAX_CERT_DEGREE));
+        let budget = Budget::new(STEP_WORK);
+        let cheap = Opts {
+            gram: false,
+            budget: &budget,
+        };
+        let gram = Opts {
+            gram: true,
+            budget: &budget,
+        };
+        let prove_at = |deg: u32, opts: Opts<'_>| {
+            with_ctx(&ctx, || prove(&ctx, &f, &hyps, strict, deg, opts, names))
+        };
+        // A number of the wrong sign has no certificate: only its witness is wanted.
+        let mut outcome = if numeric_sign.is_some() {
+            Ok(Outcome::Undecided(0))
+        } else {
+            prove_at(first, cheap)
+        };
+        let mut witness = None;
+        if numeric_sign.is_some() {
+            witness = self.good_point(&[], &nonzero, 0, &fails);
+        } else if matches!(outcome, Ok(Outcome::Undecided(_))) {
+            witness = self.candidate_point(&nonzero, &fails);
+            if witness.is_none() {
+                outcome = prove_at(first, gram);
+            }
+            if witness.is_none() && matches!(outcome, Ok(Outcome::Undecided(_))) {
+                witness = self.good_point(&[], &nonzero, 0, &fails);
+                if witness.is_none() && first < MAX_CERT_DEGREE {
+                    outcome = prove_at(MAX_CERT_DEGREE, gram);
+                }
             }
         }
-        let degree = match search {
-            Ok(Search::Proved(cert)) => {
+        let degree = match outcome {
+            Ok(Outcome::Proved(cert, never_zero)) => {
                 tr.verdict = Verdict::Verified;
-                let what = if strict { "> 0" } else { "≥ 0" };
-                tr.message = format!(
-                    "certificate: {} {what} is {}",
-                    if matches!(rel, Rel::Ge | Rel::Gt) {
-                        "lhs - rhs"
-                    } else {
-                        "rhs - lhs"
-                    },
-                    cert.describe(&ctx)
-                );
+                let what = if strict && never_zero.is_none() {
+                    "> 0"
+                } else {
+                    "≥ 0"
+                };
+                tr.message = format!("certificate: {diff_name} {what} is {}", cert.describe(&ctx));
                 if cert.degree > 0 {
                     tr.message
                         .push_str(&format!(" (sums of squares of degree ≤ {})", cert.degree));
                 }
+                if let Some(why) = never_zero {
+                    tr.message.push_str(&format!(
+                        "; and {diff_name} is never 0 where the assumptions hold: {why}"
+                    ));
+                }
                 tr.float = self.float_at(lhs_e, rhs_e, &nonzero, rel, None);
                 return tr;
             }
-            Ok(Search::Undecided { degree }) => degree,
+            Ok(Outcome::Undecided(degree)) => degree,
             Err(e) => return self.fail(tr, &DomainError::Exact(e).at(rhs_e.span)),
         };
         // A witness: a point of the assumption set (order assumptions included) where the
         // inequality fails.
-        if let Some(pt) = early_witness.or_else(|| self.good_point(&[], &nonzero, 0, &fails)) {
+        if let Some(pt) = witness {
             let (l, r) = with_ctx(&ctx, || (pt.eval(&lv), pt.eval(&rv)));
             let dv = with_ctx(&ctx, || l.clone() - r.clone());
             let sides = super::decide::Sides {
@@ -759,7 +891,25 @@ impl Checker<'_> {
                 rhs: vec![rv.clone()],
                 shape: super::decide::Shape::Scalar,
             };
-            let point = self.relevant_point(&pt, &sides);
+            // The symbols the values depend on, and those written in the step (which the
+            // equations in force may reduce away: `|q|² - 2` for a unit `q`).
+            let relevant = self.relevant_point(&pt, &sides);
+            let mut written = Vec::new();
+            crate::lang::eval::collect_names(lhs_e, &mut written);
+            crate::lang::eval::collect_names(rhs_e, &mut written);
+            let shown = |n: &str| {
+                relevant.iter().any(|(m, _)| m == n)
+                    || written.iter().any(|w| {
+                        n == w
+                            || n.strip_prefix(w.as_str())
+                                .is_some_and(|r| r.starts_with('_'))
+                    })
+            };
+            let mut point: Vec<(String, String)> =
+                pt.shown.iter().filter(|(n, _)| shown(n)).cloned().collect();
+            if point.len() < relevant.len() {
+                point = relevant;
+            }
             tr.witness = Some(Witness {
                 angles: super::witness::angles_of(&pt, &point),
                 point,
@@ -769,14 +919,30 @@ impl Checker<'_> {
             });
             tr.float = self.float_at_point(lhs_e, rhs_e, &pt, rel);
             tr.verdict = Verdict::Refuted;
-            tr.message = format!(
-                "the inequality fails at the witness point, which satisfies every assumption (no certificate up to degree {degree})"
-            );
+            tr.message = if let Some(s) = numeric_sign {
+                format!(
+                    "the inequality fails: {diff_name} is a number {} (its exact sign)",
+                    if s < 0 { "< 0" } else { "= 0" }
+                )
+            } else if degree == 0 {
+                "the inequality fails at the witness point, which satisfies every assumption (no cheap certificate)".to_string()
+            } else {
+                format!(
+                    "the inequality fails at the witness point, which satisfies every assumption (no certificate up to degree {degree})"
+                )
+            };
             return tr;
         }
         tr.verdict = Verdict::Error;
+        let tried = match (degree, budget.exhausted()) {
+            (0, false) => format!("the cheap certificates; Gram matrices of degree {first} and above exceed the largest size searched"),
+            (0, true) => format!("the cheap certificates; at degree {first} the Gram search stopped at its work budget of {STEP_WORK} operations"),
+            (d, false) => format!("sums of squares with the order assumptions, bases up to degree {d}"),
+            (d, true) => format!("sums of squares with the order assumptions, bases up to degree {d}; at the next degree the search stopped at its work budget of {STEP_WORK} operations"),
+        };
         tr.message = format!(
-            "undecided: no certificate was found (sums of squares with the order assumptions, bases up to degree {degree}) and no point satisfying every assumption where the inequality fails; no verdict is given without one"
+            "undecided: no certificate was found ({tried}) and no point satisfying every assumption where the inequality fails (the natural candidates — the bounds of the order assumptions, 0, 1, 1/2, -1, 2, …, quarter turns and other rational points of the angles, the axes of unit vectors and quaternions, in every combination up to {} points — then random and systematic rational points); no verdict is given without one",
+            super::candidates::CANDIDATE_POINTS
         );
         tr.float = self.float_at(lhs_e, rhs_e, &nonzero, rel, None);
         tr
@@ -869,4 +1035,146 @@ impl Checker<'_> {
         }
         out
     }
+}
+
+/// The outcome of [`prove`]: a certificate (with, for a strict inequality proved from its
+/// non-strict certificate, why the difference is never zero), or the largest degree tried.
+enum Outcome {
+    Proved(Certificate, Option<String>),
+    Undecided(u32),
+}
+
+/// Proves `f ≥ 0` (`f > 0` when `strict`) from `hyps`. A strict inequality is proved by a
+/// strict certificate, or by a certificate of `f ≥ 0` together with one that `f = 0` is
+/// impossible where the assumptions hold ([`never_zero`]). `names` names `f` and `-f`.
+fn prove(
+    ctx: &Rc<crate::exact::ctx::Ctx>,
+    f: &Poly,
+    hyps: &[Hyp],
+    strict: bool,
+    degree: u32,
+    opts: Opts<'_>,
+    names: (&str, &str),
+) -> crate::exact::ctx::XResult<Outcome> {
+    let tried = match certify_with(ctx, f, hyps, strict, degree, opts)? {
+        Search::Proved(c) => return Ok(Outcome::Proved(c, None)),
+        Search::Undecided { degree } => degree,
+    };
+    if strict {
+        if let Search::Proved(c) = certify_with(ctx, f, hyps, false, degree, opts)? {
+            if let Some(why) = never_zero(ctx, f, hyps, degree, opts, names)? {
+                return Ok(Outcome::Proved(c, Some(why)));
+            }
+        }
+    }
+    Ok(Outcome::Undecided(tried))
+}
+
+/// Why `f = 0` is impossible where `hyps` hold: with `f ≥ 0` and `-f ≥ 0` added (so `f`
+/// times anything is available), a certificate that a strict assumption `g > 0` fails
+/// (`-g ≥ 0`, or `-g² ≥ 0`), or of `-1 ≥ 0`.
+fn never_zero(
+    ctx: &Rc<crate::exact::ctx::Ctx>,
+    f: &Poly,
+    hyps: &[Hyp],
+    degree: u32,
+    opts: Opts<'_>,
+    names: (&str, &str),
+) -> crate::exact::ctx::XResult<Option<String>> {
+    let mut with_zero = hyps.to_vec();
+    with_zero.push(Hyp {
+        poly: f.neg(),
+        strict: false,
+        label: names.1.to_string(),
+    });
+    with_zero.push(Hyp {
+        poly: f.clone(),
+        strict: false,
+        label: names.0.to_string(),
+    });
+    let mut targets: Vec<(Poly, String)> = Vec::new();
+    for h in hyps.iter().filter(|h| h.strict) {
+        let shown = ctx.display(&h.poly);
+        targets.push((h.poly.neg(), format!("against {shown} > 0")));
+        let sq = ctx.mul(&h.poly, &h.poly)?;
+        targets.push((sq.neg(), format!("against ({shown})² > 0")));
+    }
+    targets.push((Poly::int(-1), "which is false".to_string()));
+    for (t, against) in targets {
+        if opts.budget.exhausted() {
+            break;
+        }
+        if let Search::Proved(c) = certify_with(ctx, &t, &with_zero, false, degree, opts)? {
+            return Ok(Some(format!(
+                "where {} = 0, {} = {} ≥ 0, {against}",
+                names.0,
+                ctx.display(&t),
+                c.describe(ctx)
+            )));
+        }
+    }
+    Ok(None)
+}
+
+/// A contradiction among the order assumptions `hyps` (`info`: their lines and how they
+/// read): a certificate that one of them fails wherever all of them hold (`-g ≥ 0` against
+/// `g > 0`, `-g² ≥ 0` against `g > 0`, `-g > 0` against `g ≥ 0`), or of `-1 ≥ 0`; the cheap
+/// certificates first, then Gram matrices, within `budget`. The lines involved and why.
+fn find_contradiction(
+    ctx: &Rc<crate::exact::ctx::Ctx>,
+    hyps: &[Hyp],
+    info: &[(usize, String)],
+    budget: &Budget,
+) -> Option<(Vec<usize>, String)> {
+    // The latest assumptions first: the one just made is blamed when it is the culprit.
+    let mut targets: Vec<(Poly, bool, Option<usize>)> = Vec::new();
+    for (i, h) in hyps.iter().enumerate().rev() {
+        targets.push((h.poly.neg(), !h.strict, Some(i)));
+        if h.strict {
+            if let Ok(sq) = ctx.mul(&h.poly, &h.poly) {
+                targets.push((sq.neg(), false, Some(i)));
+            }
+        }
+    }
+    targets.push((Poly::int(-1), false, None));
+    // The cheap certificates of every target, then Gram matrices of each degree for every
+    // target before the next degree.
+    let rounds = [(false, 1)]
+        .into_iter()
+        .chain((1..=MAX_CERT_DEGREE).map(|d| (true, d)));
+    for (gram, degree) in rounds {
+        for (t, strict, which) in &targets {
+            if budget.exhausted() {
+                return None;
+            }
+            let opts = Opts { gram, budget };
+            let Ok(Search::Proved(cert)) = certify_with(ctx, t, hyps, *strict, degree, opts) else {
+                continue;
+            };
+            let mut lines: Vec<usize> = cert
+                .uses()
+                .iter()
+                .filter_map(|&u| info.get(u).map(|x| x.0))
+                .collect();
+            let rel = if *strict { ">" } else { "≥" };
+            let proof = format!("{} = {} {rel} 0", ctx.display(t), cert.describe(ctx));
+            let why = match which.and_then(|i| info.get(i).map(|x| (i, x))) {
+                Some((i, (line, reads))) => {
+                    lines.push(*line);
+                    match hyps[i].poly.as_constant() {
+                        // The substitutions in force make it a number of the wrong sign.
+                        Some(_) => format!(
+                            "`{reads}` becomes {} {} 0 under the substitutions in force",
+                            ctx.display(&hyps[i].poly),
+                            if hyps[i].strict { ">" } else { "≥" }
+                        ),
+                        None => format!("`{reads}` fails wherever the others hold: {proof}"),
+                    }
+                }
+                None => proof,
+            };
+            return Some((lines, why));
+        }
+    }
+    None
 }

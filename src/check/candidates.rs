@@ -1,0 +1,403 @@
+//! Natural candidate points: the points a person tries first when looking for a counterexample
+//! to an inequality, each checked exactly like any other witness.
+//!
+//! Every free symbol takes the boundary values of the order assumptions that bound it alone
+//! (`0 ≤ λ ≤ 1` gives `0`, `1`, then the midpoint `1/2`), then `0, 1, 1/2, -1, 2, …`; every
+//! angle base the rational points of the circle at `0°, 90°, -90°, 180°`, then `53.13…°`
+//! (`(3/5, 4/5)`) and the like; every unit vector or quaternion the coordinate axes and their
+//! opposites (so two unit quaternions are equal or antipodal), then a few points off the
+//! axes. The candidates are combined in layers (every slot's first value, then every
+//! combination of the first two, and so on), so that the simplest points come first; the
+//! number of points is bounded. Square roots and unknown signs take their values at the
+//! point, as in [`crate::exact::point`].
+
+use super::checker::Checker;
+use crate::exact::coeff::Q;
+use crate::exact::ctx::{Ctx, GenKind, XResult};
+use crate::exact::ex::{with_ctx, Ex};
+use crate::exact::point::Point;
+use crate::exact::poly::{Poly, Var};
+use crate::scalar::Scalar;
+use std::collections::HashSet;
+use std::rc::Rc;
+
+/// The most candidate points evaluated for one search.
+pub(super) const CANDIDATE_POINTS: usize = 1500;
+/// The most combinations enumerated (most of them skipped as already seen) for one search.
+const CANDIDATE_STEPS: usize = 200_000;
+
+/// What one slot of a point assigns.
+enum Slot {
+    /// A free symbol (or an angle used as a number).
+    Free(Var, Vec<Q>),
+    /// An angle base: its cosine and sine generators, the angle and the base denominator.
+    Circle {
+        cos: Var,
+        sin: Option<Var>,
+        angle: String,
+        den: u32,
+        values: Vec<(Q, Q)>,
+    },
+    /// The components of a unit vector or quaternion (the constrained one last).
+    Unit(Vec<Var>, Vec<Vec<Q>>),
+}
+
+impl Slot {
+    fn len(&self) -> usize {
+        match self {
+            Slot::Free(_, v) => v.len(),
+            Slot::Circle { values, .. } => values.len(),
+            Slot::Unit(_, v) => v.len(),
+        }
+    }
+}
+
+fn q(n: i64, d: i64) -> Q {
+    Q::ratio(n, d)
+}
+
+/// The values of a free symbol `v`: the roots of the order assumptions that are linear in `v`
+/// alone, the midpoints between them, small values, and points near the roots.
+fn free_values(v: Var, hyps: &[Poly]) -> Vec<Q> {
+    let mut roots: Vec<Q> = Vec::new();
+    for h in hyps {
+        if h.vars() != vec![v] || h.total_degree() != 1 {
+            continue;
+        }
+        let (mut a, mut b) = (Q::ZERO, Q::ZERO);
+        for t in h.terms() {
+            if t.is_constant() {
+                b = t.coeff.clone();
+            } else {
+                a = t.coeff.clone();
+            }
+        }
+        if let Some(r) = b.neg().div(&a) {
+            if !roots.contains(&r) {
+                roots.push(r);
+            }
+        }
+    }
+    let mut out: Vec<Q> = roots.clone();
+    let half = q(1, 2);
+    for (i, a) in roots.iter().enumerate() {
+        for b in &roots[i + 1..] {
+            out.push(a.add(b).mul(&half));
+        }
+    }
+    let small = [
+        (0, 1),
+        (1, 1),
+        (1, 2),
+        (-1, 1),
+        (2, 1),
+        (-1, 2),
+        (1, 4),
+        (3, 4),
+        (3, 1),
+        (-2, 1),
+        (1, 3),
+        (2, 3),
+        (3, 2),
+        (-3, 1),
+        (1, 10),
+        (9, 10),
+    ];
+    out.extend(small.iter().map(|&(n, d)| q(n, d)));
+    for r in &roots {
+        for (n, d) in [
+            (1, 1),
+            (-1, 1),
+            (1, 2),
+            (-1, 2),
+            (1, 100),
+            (-1, 100),
+            (10, 1),
+        ] {
+            out.push(r.add(&q(n, d)));
+        }
+    }
+    let mut seen = Vec::new();
+    out.retain(|x| {
+        if seen.contains(x) {
+            false
+        } else {
+            seen.push(x.clone());
+            true
+        }
+    });
+    out
+}
+
+/// Rational points of the circle: the quarter turns, then stereographic parameters `t` with
+/// `(cos, sin) = ((1 - t²)/(1 + t²), 2t/(1 + t²))`.
+fn circle_values() -> Vec<(Q, Q)> {
+    let mut out = vec![
+        (Q::ONE, Q::ZERO),
+        (Q::ZERO, Q::ONE),
+        (Q::ZERO, Q::ONE.neg()),
+        (Q::ONE.neg(), Q::ZERO),
+    ];
+    let ts = [
+        (1, 2),
+        (1, 3),
+        (2, 1),
+        (3, 1),
+        (-1, 2),
+        (-1, 3),
+        (-2, 1),
+        (-3, 1),
+        (1, 10),
+        (-1, 10),
+        (9, 10),
+        (11, 10),
+        (10, 1),
+        (-10, 1),
+        (-9, 10),
+        (-11, 10),
+        (1, 5),
+        (2, 3),
+        (3, 2),
+        (5, 1),
+    ];
+    for (n, d) in ts {
+        let t = q(n, d);
+        let t2 = t.mul(&t);
+        let den = Q::ONE.add(&t2);
+        let (Some(c), Some(s)) = (Q::ONE.sub(&t2).div(&den), Q::int(2).mul(&t).div(&den)) else {
+            continue;
+        };
+        out.push((c, s));
+    }
+    out
+}
+
+/// Points of the unit sphere in `n` coordinates: the axes and their opposites, then points
+/// with two coordinates `3/5, 4/5`, then the diagonal.
+fn unit_values(n: usize) -> Vec<Vec<Q>> {
+    let mut out = Vec::new();
+    let unit = |k: usize, x: Q| {
+        let mut v = vec![Q::ZERO; n];
+        v[k] = x;
+        v
+    };
+    for k in 0..n {
+        out.push(unit(k, Q::ONE));
+        out.push(unit(k, Q::ONE.neg()));
+    }
+    if n >= 2 {
+        for k in 0..n {
+            let mut v = vec![Q::ZERO; n];
+            v[k] = q(3, 5);
+            v[(k + 1) % n] = q(4, 5);
+            out.push(v.clone());
+            v[(k + 1) % n] = q(-4, 5);
+            out.push(v);
+        }
+    }
+    match n {
+        4 => {
+            out.push(vec![q(1, 2); 4]);
+            out.push(vec![q(-1, 2), q(1, 2), q(1, 2), q(1, 2)]);
+        }
+        3 => {
+            out.push(vec![q(2, 3), q(2, 3), q(1, 3)]);
+            out.push(vec![q(-2, 3), q(2, 3), q(1, 3)]);
+        }
+        _ => {}
+    }
+    out
+}
+
+/// The slots of the generators of `ctx`.
+fn slots(ctx: &Ctx, hyps: &[Poly]) -> Vec<Slot> {
+    let gens = ctx.gens();
+    let mut in_unit: HashSet<Var> = HashSet::new();
+    for g in &gens {
+        if let GenKind::Unit { others } = &g.kind {
+            in_unit.extend(others.iter().cloned());
+        }
+    }
+    let mut out = Vec::new();
+    for (i, g) in gens.iter().enumerate() {
+        let v = i as Var;
+        match &g.kind {
+            GenKind::Free | GenKind::AngleValue { .. } if !in_unit.contains(&v) => {
+                out.push(Slot::Free(v, free_values(v, hyps)));
+            }
+            GenKind::Cos { angle, den } => {
+                let sin = gens
+                    .iter()
+                    .position(|h| matches!(&h.kind, GenKind::Sin { cos, .. } if *cos == v))
+                    .map(|s| s as Var);
+                out.push(Slot::Circle {
+                    cos: v,
+                    sin,
+                    angle: angle.clone(),
+                    den: *den,
+                    values: circle_values(),
+                });
+            }
+            GenKind::Unit { others } => {
+                let mut comps = others.clone();
+                comps.push(v);
+                let n = comps.len();
+                out.push(Slot::Unit(comps, unit_values(n)));
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
+/// The point with the values `choice` of `slots`, in a fork of `base`.
+fn build(base: &Rc<Ctx>, slots: &[Slot], choice: &[usize]) -> XResult<Point> {
+    let ctx = Rc::new(base.fork());
+    with_ctx(&ctx.clone(), || {
+        let mut pt = Point::default();
+        for (slot, &k) in slots.iter().zip(choice) {
+            match slot {
+                Slot::Free(v, vals) => {
+                    pt.images.insert(*v, Poly::constant(vals[k].clone()));
+                }
+                Slot::Circle {
+                    cos,
+                    sin,
+                    angle,
+                    den,
+                    values,
+                } => {
+                    let (c, s) = &values[k];
+                    pt.images.insert(*cos, Poly::constant(c.clone()));
+                    if let Some(sv) = sin {
+                        pt.images.insert(*sv, Poly::constant(s.clone()));
+                    }
+                    let f = |x: &Q| crate::exact::rational_to_f64(&x.to_big());
+                    pt.angles
+                        .insert((angle.clone(), *den), f(s).atan2(f(c)) * f64::from(*den));
+                }
+                Slot::Unit(comps, vals) => {
+                    for (v, x) in comps.iter().zip(&vals[k]) {
+                        pt.images.insert(*v, Poly::constant(x.clone()));
+                    }
+                }
+            }
+        }
+        let gens = ctx.gens();
+        for (i, g) in gens.iter().enumerate() {
+            let v = i as Var;
+            match &g.kind {
+                GenKind::SymRadical => {
+                    let r = g.rel.clone().unwrap_or_default();
+                    let val = ctx.reduce(&r.substitute(&|w| pt.images.get(&w).cloned())?)?;
+                    if ctx.sign(&val)? < 0 {
+                        return Err(crate::exact::ctx::ExactError::Other(
+                            "a radicand is negative at this point".into(),
+                        ));
+                    }
+                    let root = ctx.sqrt_numeric(&val)?;
+                    pt.images.insert(v, root);
+                }
+                GenKind::Sign => {
+                    // The sign of the root it was written for, at the point: principal roots.
+                    let mut s = 1;
+                    if let Some((root, den)) = ctx.sign_root(v) {
+                        let at = |p: &Poly| -> XResult<i32> {
+                            let val =
+                                ctx.reduce(&p.substitute(&|w| pt.images.get(&w).cloned())?)?;
+                            ctx.sign(&val)
+                        };
+                        let sr = at(&root)?;
+                        let sd = match &den {
+                            Some(d) => at(d)?,
+                            None => 1,
+                        };
+                        if sr * sd < 0 {
+                            s = -1;
+                        }
+                    }
+                    pt.images.insert(v, Poly::int(s));
+                }
+                _ => {}
+            }
+        }
+        for (i, g) in gens.iter().enumerate() {
+            if let Some(p) = pt.images.get(&(i as Var)) {
+                if matches!(g.kind, GenKind::Sign | GenKind::SymRadical) {
+                    continue;
+                }
+                pt.shown.push((g.name.clone(), ctx.display(p)));
+            }
+        }
+        pt.ctx = Some(ctx.clone());
+        Ok(pt)
+    })
+}
+
+impl Checker<'_> {
+    /// The first natural candidate point (see the module) that satisfies every assumption in
+    /// force (the side conditions `nonzero` too) and `accept`; at most [`CANDIDATE_POINTS`]
+    /// points are tried.
+    pub(super) fn candidate_point(
+        &self,
+        nonzero: &[Poly],
+        accept: &dyn Fn(&Point) -> bool,
+    ) -> Option<Point> {
+        let ctx = &self.sec.ctx;
+        let hyps: Vec<Poly> = self.sec.order.iter().map(|h| h.poly.clone()).collect();
+        let slots = slots(ctx, &hyps);
+        if slots.is_empty() {
+            return None;
+        }
+        let longest = slots.iter().map(Slot::len).max().unwrap_or(0);
+        let mut tried = 0usize;
+        let mut steps = 0usize;
+        for level in 1..=longest {
+            // Every combination with indices below `level`, at least one of them `level - 1`.
+            let widths: Vec<usize> = slots.iter().map(|s| s.len().min(level)).collect();
+            if widths.contains(&0) {
+                return None;
+            }
+            let mut choice = vec![0usize; slots.len()];
+            loop {
+                steps += 1;
+                if steps > CANDIDATE_STEPS || tried >= CANDIDATE_POINTS {
+                    return None;
+                }
+                if crate::budget::check().is_err() {
+                    return None;
+                }
+                let new = choice.iter().any(|&k| k + 1 == level);
+                if new {
+                    tried += 1;
+                    if let Ok(pt) = build(ctx, &slots, &choice) {
+                        let ok_conds = nonzero.iter().all(|c| {
+                            let v = with_ctx(ctx, || pt.eval(&Ex::poly(ctx, c.clone())));
+                            v.zero_status() == Some(false)
+                        });
+                        if ok_conds && self.order_holds_at(&pt) && accept(&pt) {
+                            return Some(pt);
+                        }
+                    }
+                }
+                // The next combination (an odometer over `widths`).
+                let mut i = 0;
+                loop {
+                    if i == choice.len() {
+                        break;
+                    }
+                    choice[i] += 1;
+                    if choice[i] < widths[i] {
+                        break;
+                    }
+                    choice[i] = 0;
+                    i += 1;
+                }
+                if i == choice.len() {
+                    break;
+                }
+            }
+        }
+        None
+    }
+}
