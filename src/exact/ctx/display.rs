@@ -266,9 +266,11 @@ fn display_terms_fixed(gens: &[Gen], cs: (Var, Var), p: &Poly) -> Vec<(Q, String
     out
 }
 
-/// The display name of an angle base generator: `cos θ`, `sin(θ/2)`.
+/// The display name of an angle base generator: `cos θ`, `sin(θ/2)`, `cos(t·θ)`.
 pub fn base_name(f: &str, angle: &str, den: u32) -> String {
-    if den == 1 {
+    if den == 1 && angle.contains('·') {
+        format!("{f}({angle})")
+    } else if den == 1 {
         format!("{f} {angle}")
     } else {
         format!("{f}({angle}/{den})")
