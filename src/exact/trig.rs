@@ -272,6 +272,10 @@ pub fn cos_sin_degrees(ctx: &Ctx, deg: &BigRational) -> XResult<(Poly, Poly)> {
         if n % m == 0 {
             return cyclo_cos_sin(ctx, &turn, n);
         }
+        // Outside the statement's field, a halving of the 3° family takes square roots that
+        // the field may not hold (7.5° beside 20°): the field holding both is recorded, so a
+        // statement that fails here is checked again in it.
+        want_field(num_integer::Integer::lcm(&n, &super::cyclo::field_for(m)));
     }
     if !in_radical_family(&a) {
         let Some(m) = m else {

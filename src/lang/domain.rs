@@ -1006,6 +1006,25 @@ impl Domain for ExactDomain {
                 Err(e) => return Err(e.into()),
             }
         }
+        // At a t of more than one halving (1/4, 3/8), repeated halving takes square roots:
+        // of symbolic values whose signs only the ranges know, or of numbers that need a
+        // larger field than the statement's (the halves of 15° beside 20°). Where the arc's
+        // angle is an angle of the statement, t times that angle gives the value with no
+        // square root at all, so that is tried first.
+        let several_halvings = t
+            .as_rational()
+            .is_some_and(|r| r.denom() > num_bigint::BigInt::from(2));
+        if interior && several_halvings {
+            let end =
+                if shortest && q0.dot(q1).compare(&Ex::zero()) == Some(std::cmp::Ordering::Less) {
+                    -q1.clone()
+                } else {
+                    q1.clone()
+                };
+            if let Ok(v) = self.slerp_exact_angle(q0, &end, t, fname) {
+                return Ok(v);
+            }
+        }
         let r = if shortest {
             geom::slerp_shortest(q0, q1, t)
         } else {
