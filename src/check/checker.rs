@@ -90,6 +90,10 @@ pub(super) struct Failed {
     pub(super) scoped: bool,
 }
 
+/// The name a failed assumption about numbers alone is recorded under: every statement after
+/// it in its section depends on it.
+pub(super) const EVERY_NAME: &str = "*";
+
 /// Whether two substitution targets overlap: the same symbol, or one a part of the other
 /// (`q` and `q_w`, `q_v` and `q_x`).
 pub(super) fn overlaps(a: &str, b: &str) -> bool {
@@ -495,14 +499,21 @@ impl<'a> Checker<'a> {
         let Some(f) = self
             .failed
             .iter()
-            .find(|f| names.iter().any(|n| overlaps(n, &f.name)))
+            .find(|f| f.name == EVERY_NAME || names.iter().any(|n| overlaps(n, &f.name)))
         else {
             return false;
         };
-        let message = format!(
-            "this depends on `{}`, whose {} on line {} could not be used; it is not judged without it",
-            f.name, f.what, f.line
-        );
+        let message = if f.name == EVERY_NAME {
+            format!(
+                "this is stated under the {} on line {}, which could not be used; it is not judged without it",
+                f.what, f.line
+            )
+        } else {
+            format!(
+                "this depends on `{}`, whose {} on line {} could not be used; it is not judged without it",
+                f.name, f.what, f.line
+            )
+        };
         let span = exprs.first().map_or(st.span, |e| e.span);
         let e = EvalError {
             span,

@@ -87,6 +87,9 @@ fn unreadable_assumptions(
                 }
             }
         }
+        if names.is_empty() {
+            names.push(checker::EVERY_NAME.to_string());
+        }
         out.push((line, names));
     }
     out.sort_by_key(|(l, _)| *l);

@@ -538,6 +538,11 @@ impl Checker<'_> {
     fn fail_names_of(&mut self, expr: &Expr, line: usize) {
         let mut names = Vec::new();
         crate::lang::eval::collect_names(expr, &mut names);
+        // An assumption about numbers alone (`assume 1 < 0`) concerns every later statement of
+        // its section.
+        if names.is_empty() {
+            names.push(super::checker::EVERY_NAME.to_string());
+        }
         for m in names {
             self.fail_name(&m, line, "assume", true);
         }
