@@ -162,34 +162,14 @@ impl ExactDomain {
         if !w.is_numeric() || !r.x.is_numeric() || !r.y.is_numeric() || !r.z.is_numeric() {
             return self.slerp_symbolic(q0, &r, &tq, fname);
         }
-        let wf = w.to_f64();
-        if !wf.is_finite() {
-            return Err(not_exact());
-        }
-        // Ω/2 = a π with a in [0, 1]; a rational with denominator at most 720 (quarter
-        // degrees) is tried, nearest first.
-        let a = wf.clamp(-1.0, 1.0).acos() / std::f64::consts::PI;
-        let mut half: Option<(AngleVal, Ex)> = None;
-        for den in 1..=720i64 {
-            let num = (a * den as f64).round() as i64;
-            if ((num as f64) / (den as f64) - a).abs() > 1e-9 {
-                continue;
-            }
-            let ang = AngleVal {
-                terms: Default::default(),
-                pi: BigRational::new(num.into(), den.into()),
-            };
-            let Ok((c, s)) = self.trig(&ang) else {
-                continue;
-            };
-            if matches!((c.clone() - w.clone()).zero_status(), Some(true)) {
-                half = Some((ang, s));
-                break;
-            }
-        }
-        let Some((ang, s)) = half else {
+        let Some(a) = self.pi_multiple_of_cos(&w) else {
             return Err(not_exact());
         };
+        let ang = AngleVal {
+            terms: Default::default(),
+            pi: a,
+        };
+        let (_, s) = self.trig(&ang)?;
         match s.zero_status() {
             Some(false) => {}
             // q0* q1 = 1: equal ends.
@@ -212,6 +192,44 @@ impl ExactDomain {
         );
         Ok(q0.clone() * turn)
     }
+}
+
+/// The arc angle `ψ = φ - 2nπ` of a relative rotation whose scalar part is `cos φ`, for the
+/// one `n` that the bounds `enc` of `φ` (from the ranges in force) keep within `[-π, π]`, and
+/// whether they keep it strictly inside (away from the antipodal ends). `r^t` is the same for
+/// `ψ` and `-ψ`, so its sign does not matter. The errors begin with `lead` (what needs the
+/// angle, named `sym`); `tail` ends the one for a range that is not assumed.
+fn arc_angle(
+    phi: &AngleVal,
+    enc: Enclosure,
+    lead: &str,
+    sym: &str,
+    tail: &str,
+) -> Result<(AngleVal, bool), DomainError> {
+    let phi_text = angle_text(phi);
+    let (lo, hi) = enc.map_err(|name| {
+        DomainError::Argument(format!(
+            "{lead} {sym} ∈ [0°, 180°] of q0* q1, whose cosine is q0 · q1 = cos({phi_text}): {sym} = |{phi_text} - n·360°| for the n that puts it in [0°, 180°], and that depends on the range of {name}, which is not assumed; state it (for example `assume 0° ≤ {name} ≤ 180°`){tail}"
+        ))
+    })?;
+    let one = BigRational::one();
+    let two = BigRational::from_integer(2.into());
+    // The least n with 2n + 1 ≥ H.
+    let n = ((&hi - &one) / &two).ceil();
+    if &n * &two - &one > lo {
+        return Err(DomainError::Argument(format!(
+            "{lead} {sym} ∈ [0°, 180°] of q0* q1, whose cosine is q0 · q1 = cos({phi_text}); under the ranges in force {phi_text} runs from {} to {}, across {}, where the arc from q0 to q1 is a half turn and {sym} turns back, so t {sym} is not one expression in the angles; split the range there",
+            pi_text(&lo),
+            pi_text(&hi),
+            pi_text(&(&n * &two - &one)),
+        )));
+    }
+    let strictly_inside = lo > &n * &two - &one && hi < &n * &two + &one;
+    let psi = AngleVal {
+        terms: phi.terms.clone(),
+        pi: &phi.pi - &n * &two,
+    };
+    Ok((psi, strictly_inside))
 }
 
 /// `U_m(c)`, the Chebyshev polynomial of the second kind (`sin((m + 1) x) = sin x U_m(cos x)`),
@@ -477,29 +495,13 @@ impl ExactDomain {
                 r.w.display()
             )));
         };
-        let phi_text = angle_text(&phi);
-        let (lo, hi) = enc.map_err(|name| {
-            DomainError::Argument(format!(
-                "exact {fname} at t = {t} between these ends needs the angle Ω ∈ [0°, 180°] of q0* q1, whose cosine is q0 · q1 = cos({phi_text}): Ω = |{phi_text} - n·360°| for the n that puts it in [0°, 180°], and that depends on the range of {name}, which is not assumed; state it (for example `assume 0° ≤ {name} ≤ 180°`), or use a dyadic t = k/2^m, which needs no angle"
-            ))
-        })?;
-        let one = BigRational::one();
-        let two = BigRational::from_integer(2.into());
-        // The least n with 2n + 1 ≥ H.
-        let n = ((&hi - &one) / &two).ceil();
-        if &n * &two - &one > lo {
-            return Err(DomainError::Argument(format!(
-                "exact {fname} at t = {t} between these ends needs the angle Ω ∈ [0°, 180°] of q0* q1, whose cosine is q0 · q1 = cos({phi_text}); under the ranges in force {phi_text} runs from {} to {}, across {}, where the arc from q0 to q1 is a half turn and Ω turns back, so t Ω is not one expression in the angles; split the range there",
-                pi_text(&lo),
-                pi_text(&hi),
-                pi_text(&(&n * &two - &one)),
-            )));
-        }
-        let strictly_inside = lo > &n * &two - &one && hi < &n * &two + &one;
-        let psi = AngleVal {
-            terms: phi.terms.clone(),
-            pi: &phi.pi - &n * &two,
-        };
+        let (psi, strictly_inside) = arc_angle(
+            &phi,
+            enc,
+            &format!("exact {fname} at t = {t} between these ends needs the angle"),
+            "Ω",
+            ", or use a dyadic t = k/2^m, which needs no angle",
+        )?;
         let tb = t.to_big();
         let (Some(p), Some(q)) = (tb.numer().to_i64(), tb.denom().to_i64()) else {
             return Err(DomainError::Argument(format!(
@@ -608,29 +610,14 @@ impl ExactDomain {
                     r.w.display()
                 )));
             };
-            let phi_text = angle_text(&phi);
-            let (lo, hi) = enc.map_err(|name| {
-                DomainError::Argument(format!(
-                    "exact {fname} at the symbolic parameter {tname} needs the arc angle ψ ∈ [0°, 180°] of q0* q1, whose cosine is q0 · q1 = cos({phi_text}): ψ = |{phi_text} - n·360°| for the n that puts it in [0°, 180°], and that depends on the range of {name}, which is not assumed; state it (for example `assume 0° ≤ {name} ≤ 180°`)"
-                ))
-            })?;
-            let one = BigRational::one();
-            let two = BigRational::from_integer(2.into());
-            let n = ((&hi - &one) / &two).ceil();
-            if &n * &two - &one > lo {
-                return Err(DomainError::Argument(format!(
-                    "exact {fname} at the symbolic parameter {tname} needs the arc angle ψ ∈ [0°, 180°] of q0* q1, whose cosine is q0 · q1 = cos({phi_text}); under the ranges in force {phi_text} runs from {} to {}, across {}, where the arc from q0 to q1 is a half turn and ψ turns back, so t ψ is not one expression in the angles; split the range there",
-                    pi_text(&lo),
-                    pi_text(&hi),
-                    pi_text(&(&n * &two - &one)),
-                )));
-            }
-            // ψ = φ - 2nπ lies in [-π, π]; r^t is the same for ψ and -ψ (sin(tψ)/sin ψ and
-            // cos(tψ) are even), so its sign does not matter.
-            AngleVal {
-                terms: phi.terms.clone(),
-                pi: &phi.pi - &n * &two,
-            }
+            arc_angle(
+                &phi,
+                enc,
+                &format!("exact {fname} at the symbolic parameter {tname} needs the arc angle"),
+                "ψ",
+                "",
+            )?
+            .0
         };
         let (_, s) = self.trig(&psi)?;
         // t ψ: each angle θ of ψ becomes t·θ, π becomes t·π.
