@@ -321,15 +321,7 @@ fn build(base: &Rc<Ctx>, slots: &[Slot], choice: &[usize]) -> XResult<Point> {
                 _ => {}
             }
         }
-        for (i, g) in gens.iter().enumerate() {
-            if let Some(p) = pt.images.get(&(i as Var)) {
-                if matches!(g.kind, GenKind::Sign | GenKind::SymRadical) {
-                    continue;
-                }
-                pt.shown.push((g.name.clone(), ctx.display(p)));
-            }
-        }
-        pt.ctx = Some(ctx.clone());
+        pt.finish(&gens, &ctx);
         Ok(pt)
     })
 }

@@ -441,19 +441,26 @@ fn choose_in(
         }
         done[i] = true;
     }
-    for (i, g) in gens.iter().enumerate() {
-        if let Some(p) = pt.images.get(&(i as Var)) {
-            if matches!(g.kind, GenKind::Sign | GenKind::SymRadical) {
-                continue;
-            }
-            pt.shown.push((g.name.clone(), ctx.display(p)));
-        }
-    }
-    pt.ctx = Some(ctx.clone());
+    pt.finish(&gens, &ctx);
     Ok(pt)
 }
 
 impl Point {
+    /// Records the readable assignments of the images, in generator order (unknown signs and
+    /// symbolic radicals are not shown: they follow from the others), and the context the
+    /// images live in.
+    pub(crate) fn finish(&mut self, gens: &[super::ctx::Gen], ctx: &Rc<Ctx>) {
+        for (i, g) in gens.iter().enumerate() {
+            if let Some(p) = self.images.get(&(i as Var)) {
+                if matches!(g.kind, GenKind::Sign | GenKind::SymRadical) {
+                    continue;
+                }
+                self.shown.push((g.name.clone(), ctx.display(p)));
+            }
+        }
+        self.ctx = Some(ctx.clone());
+    }
+
     /// The exact value of `x` at this point.
     pub fn eval(&self, x: &Ex) -> Ex {
         match &self.ctx {
