@@ -348,16 +348,7 @@ fn scan_dens(e: &Expr, env: &Env, out: &mut dyn FnMut(&str, &BigRational), half:
                 if let (Some(q), [q0, q1, ..]) =
                     (slerp_turn_denominator(args.get(2), env), &args[..])
                 {
-                    let mut ends: HashMap<String, BigInt> = HashMap::new();
-                    let mut rec = |n: &str, c: &BigRational| {
-                        let d = c.denom().abs();
-                        let e = ends.entry(n.to_string()).or_insert_with(BigInt::one);
-                        *e = num_integer::Integer::lcm(&*e, &d);
-                    };
-                    for a in [q0, q1] {
-                        scan_dens(a, env, &mut rec, half, depth);
-                        scan_let_dens(a, env, &mut rec, half, depth);
-                    }
+                    let ends = end_denominators([q0, q1], env, half, depth);
                     // Numeric ends are turned by a numeric angle, which the statement names.
                     let symbolic = ends.keys().any(|k| k != PI_KEY);
                     for (n, d) in ends.into_iter().filter(|_| symbolic) {
@@ -374,16 +365,7 @@ fn scan_dens(e: &Expr, env: &Env, out: &mut dyn FnMut(&str, &BigRational), half:
                     (args.get(2).map(|a| &a.kind), &args[..])
                 {
                     if env.decls.get(t) == Some(&DeclKind::Scalar) && !env.lets.contains_key(t) {
-                        let mut ends: HashMap<String, BigInt> = HashMap::new();
-                        let mut rec = |n: &str, c: &BigRational| {
-                            let d = c.denom().abs();
-                            let e = ends.entry(n.to_string()).or_insert_with(BigInt::one);
-                            *e = num_integer::Integer::lcm(&*e, &d);
-                        };
-                        for a in [q0, q1] {
-                            scan_dens(a, env, &mut rec, half, depth);
-                            scan_let_dens(a, env, &mut rec, half, depth);
-                        }
+                        let ends = end_denominators([q0, q1], env, half, depth);
                         for (n, d) in ends {
                             if n.contains('·') {
                                 continue;
@@ -428,6 +410,27 @@ fn slerp_turn_denominator(t: Option<&Expr>, env: &Env) -> Option<BigInt> {
     let dyadic = (&q & (&q - BigInt::one())).is_zero();
     let inside = !v.is_negative() && v <= BigRational::one();
     (!(dyadic && inside) && q > BigInt::one()).then_some(q)
+}
+
+/// The denominators of the angles that the ends of a slerp write (directly and through their
+/// `let`s), each angle with the least common multiple of its denominators.
+fn end_denominators(
+    ends: [&Expr; 2],
+    env: &Env,
+    half: bool,
+    depth: u32,
+) -> HashMap<String, BigInt> {
+    let mut out: HashMap<String, BigInt> = HashMap::new();
+    let mut rec = |n: &str, c: &BigRational| {
+        let d = c.denom().abs();
+        let e = out.entry(n.to_string()).or_insert_with(BigInt::one);
+        *e = num_integer::Integer::lcm(&*e, &d);
+    };
+    for a in ends {
+        scan_dens(a, env, &mut rec, half, depth);
+        scan_let_dens(a, env, &mut rec, half, depth);
+    }
+    out
 }
 
 /// The denominators of the `let`s an expression names (and of those they name), as
