@@ -441,7 +441,7 @@ fn choose_in(
         }
         done[i] = true;
     }
-    pt.finish(&gens, &ctx);
+    pt.finish(&gens, ctx);
     Ok(pt)
 }
 
