@@ -37,6 +37,7 @@ pub(super) enum Outcome {
 pub(super) type Failing = (String, Sides, Vec<(Var, i64)>);
 
 /// Both sides flattened to components, with their shape for display.
+#[derive(Clone)]
 pub(super) struct Sides {
     pub(super) lhs: Vec<Ex>,
     pub(super) rhs: Vec<Ex>,
@@ -390,6 +391,8 @@ impl Checker<'_> {
         let mut failing: Option<Failing> = None;
         let mut ambiguous = false;
         let mut ambiguous_sides: Option<(String, Sides)> = None;
+        let mut ambiguous_all: Vec<Sides> = Vec::new();
+        let mut split_how: Option<String> = None;
         let mut sides_for_float: Option<Sides> = None;
         for (label, a, b) in pairs {
             let (a, b) = match self.angle_as_number(a, b) {
@@ -448,6 +451,7 @@ impl Checker<'_> {
                 }
                 Ok(Outcome::SignAmbiguous) => {
                     ambiguous = true;
+                    ambiguous_all.push(sides.clone());
                     if ambiguous_sides.is_none() {
                         ambiguous_sides = Some((label, sides));
                     }
@@ -469,11 +473,21 @@ impl Checker<'_> {
         // With a `±` root, `≠` and `~` are still decided by a point where the principal roots
         // make the sides differ: there the sides are not equal (and not opposite) whatever the
         // sign stands for.
-        if ambiguous && failing.is_none() && matches!(rel, Rel::Ne | Rel::Sim) {
+        // So is `=`: a point where the principal roots make the sides differ refutes it, and
+        // otherwise the step is split on the signs (`check/signs.rs`).
+        if ambiguous && failing.is_none() && matches!(rel, Rel::Ne | Rel::Sim | Rel::Eq) {
             if let Some((label, sides)) = ambiguous_sides.take() {
                 if self.witness(&sides, &[], &nonzero, rel).is_some() {
                     failing = Some((label, sides, Vec::new()));
                     ambiguous = false;
+                } else if rel == Rel::Eq {
+                    split_how = self.equal_by_sign_cases(&ambiguous_all);
+                    if split_how.is_some() {
+                        ambiguous = false;
+                        if sides_for_float.is_none() {
+                            sides_for_float = Some(sides);
+                        }
+                    }
                 }
             }
         }
@@ -514,8 +528,9 @@ impl Checker<'_> {
             }
             (_, None) => {
                 tr.verdict = Verdict::Verified;
-                tr.message = match rel {
-                    Rel::Sim => "equal up to sign, identically".into(),
+                tr.message = match (rel, split_how) {
+                    (Rel::Sim, _) => "equal up to sign, identically".into(),
+                    (_, Some(how)) => how,
                     _ => "identically equal".into(),
                 };
                 if let Some(s) = &sides_for_float {

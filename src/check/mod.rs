@@ -9,6 +9,7 @@ mod figure;
 mod fmt;
 mod hints;
 mod order;
+mod signs;
 mod trace;
 mod warnings;
 mod witness;

@@ -746,9 +746,6 @@ impl Checker<'_> {
             Ok(p) => p,
             Err(e) => return self.fail(tr, &DomainError::Exact(e).at(rhs_e.span)),
         };
-        if !ctx.signs_in(&f).is_empty() {
-            return self.fail(tr, &arith("sign ambiguity: the difference depends on the unknown sign of a square root; state its sign as an order assumption or write the root's argument as a square of a known sign".into()));
-        }
         let strict = matches!(rel, Rel::Lt | Rel::Gt);
         let mut tr = tr;
         // A difference that is a number (no free symbol) is decided by its exact sign: the
@@ -804,6 +801,11 @@ impl Checker<'_> {
                 }
             }
         }
+        // Unknown signs (`|x| = σ x`) are split into cases (`check/signs.rs`).
+        let cases = match self.sign_cases(&ctx.signs_in(&f)) {
+            Ok(c) => c,
+            Err(m) => return self.fail(tr, &arith(m)),
+        };
         let hyps = self.sec.order.clone();
         let mut nonzero: Vec<Poly> = self.sec.nonzero.iter().map(|(_, p)| p.clone()).collect();
         for c in lv.conds().iter().chain(rv.conds()) {
@@ -839,7 +841,7 @@ impl Checker<'_> {
             budget: &budget,
         };
         let prove_at = |deg: u32, opts: Opts<'_>| {
-            with_ctx(&ctx, || prove(&ctx, &f, &hyps, strict, deg, opts, names))
+            super::signs::prove_cases(&ctx, &f, &hyps, &cases, strict, deg, opts, names)
         };
         // A number of the wrong sign has no certificate: only its witness is wanted.
         let mut outcome = if numeric_sign.is_some() {
@@ -879,6 +881,17 @@ impl Checker<'_> {
                     tr.message.push_str(&format!(
                         "; and {diff_name} is never 0 where the assumptions hold: {why}"
                     ));
+                }
+                tr.float = self.float_at(lhs_e, rhs_e, &nonzero, rel, None);
+                return tr;
+            }
+            Ok(Outcome::Cases(how, degree)) => {
+                tr.verdict = Verdict::Verified;
+                tr.message =
+                    format!("certificates in each case of the signs of the square roots: {how}");
+                if degree > 0 {
+                    tr.message
+                        .push_str(&format!(" (sums of squares of degree ≤ {degree})"));
                 }
                 tr.float = self.float_at(lhs_e, rhs_e, &nonzero, rel, None);
                 return tr;
@@ -1044,15 +1057,18 @@ impl Checker<'_> {
 
 /// The outcome of [`prove`]: a certificate (with, for a strict inequality proved from its
 /// non-strict certificate, why the difference is never zero), or the largest degree tried.
-enum Outcome {
+pub(super) enum Outcome {
     Proved(Certificate, Option<String>),
+    /// Proved in every case of the unknown signs (`check/signs.rs`): how, and the largest
+    /// degree used.
+    Cases(String, u32),
     Undecided(u32),
 }
 
 /// Proves `f ≥ 0` (`f > 0` when `strict`) from `hyps`. A strict inequality is proved by a
 /// strict certificate, or by a certificate of `f ≥ 0` together with one that `f = 0` is
 /// impossible where the assumptions hold ([`never_zero`]). `names` names `f` and `-f`.
-fn prove(
+pub(super) fn prove(
     ctx: &Rc<crate::exact::ctx::Ctx>,
     f: &Poly,
     hyps: &[Hyp],
