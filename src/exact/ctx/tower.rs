@@ -515,11 +515,74 @@ impl Ctx {
             }
             return Ok((r, false));
         }
+        if let Some(r) = self.sqrt_of_square_factor(&y)? {
+            return Ok((r.scale(&a), true));
+        }
         if let Some(r) = self.split_radical(&y)? {
             return Ok((r.scale(&a), true));
         }
         let g = self.new_radical(y, false)?;
         Ok((Poly::var(g).scale(&a), true))
+    }
+
+    /// `√(m² y₁) = m √y₁` up to the sign of `m`, for the even part `m²` of the monomial factor
+    /// of `y` in real generators (free symbols, cosines and sines, unit components): so
+    /// `√(x² |q|²)` is `σ x |q|` and `√(x y²)` is `σ y √x`, and a root of the other factor
+    /// taken later (`|q|`, `√x`) is the same radical; the root is multiplied by the sign of
+    /// `m` (`σ` for `x`), so it is the principal root. Where `m ≠ 0`, `y ≥ 0` exactly when `y₁ ≥ 0`, and where
+    /// `m = 0` both sides are 0, so the value is the principal root. `None` when `y` has no
+    /// such factor, or `y₁` is a negative number.
+    fn sqrt_of_square_factor(&self, y: &Poly) -> XResult<Option<Poly>> {
+        if self.point_mode || y.len() == 0 {
+            return Ok(None);
+        }
+        let mut half: Vec<(Var, u32)> = Vec::new();
+        let mut square: Vec<(Var, u32)> = Vec::new();
+        {
+            let d = self.data.borrow();
+            for v in y.vars() {
+                let e = y.terms().map(|t| t.exp(v)).min().unwrap_or(0);
+                let real = matches!(
+                    d.gens.get(v as usize).map(|g| &g.kind),
+                    Some(
+                        GenKind::Free
+                            | GenKind::Cos { .. }
+                            | GenKind::Sin { .. }
+                            | GenKind::Unit { .. }
+                            | GenKind::AngleValue { .. }
+                    )
+                );
+                if real && e >= 2 {
+                    half.push((v, e / 2));
+                    square.push((v, e / 2 * 2));
+                }
+            }
+        }
+        if half.is_empty() {
+            return Ok(None);
+        }
+        let m2 = Poly::monomial(Q::ONE, &square)?;
+        let Some(y1) = y.div_exact(&m2) else {
+            return Ok(None);
+        };
+        let r1 = if self.is_numeric(&y1) {
+            if self.sign(&y1)? < 0 {
+                return Ok(None);
+            }
+            self.sqrt_numeric(&y1)?
+        } else {
+            let (r1, exact) = self.sqrt_symbolic(&y1)?;
+            if exact {
+                r1
+            } else {
+                let s = self.sign_poly(&r1)?;
+                self.mul(&r1, &s)?
+            }
+        };
+        let m = Poly::monomial(Q::ONE, &half)?;
+        let s = self.sign_poly(&m)?;
+        let m = self.mul(&m, &s)?;
+        Ok(Some(self.mul(&m, &r1)?))
     }
 
     /// Norms multiply: `√(a b) = √a √b` where `a, b ≥ 0` are known ([`Ctx::known_nonneg`]:
