@@ -813,6 +813,15 @@ impl Checker<'_> {
                 nonzero.push(c.clone());
             }
         }
+        // `E² ≤ c²` from certificates of its two factors `c ∓ E` (`check/signs.rs`).
+        if numeric_sign.is_none() {
+            if let Some(how) = self.square_against_number(lhs_e, rhs_e, rel) {
+                tr.verdict = Verdict::Verified;
+                tr.message = how;
+                tr.float = self.float_at(lhs_e, rhs_e, &nonzero, rel, None);
+                return tr;
+            }
+        }
         let (diff_name, opposite) = if matches!(rel, Rel::Ge | Rel::Gt) {
             ("lhs - rhs", "rhs - lhs")
         } else {

@@ -10,8 +10,10 @@ use super::checker::Checker;
 use super::decide::Sides;
 use super::order::{prove, Outcome, MAX_CERT_DEGREE, STEP_WORK};
 use crate::exact::ctx::{Ctx, XResult};
-use crate::exact::ex::with_ctx;
+use crate::exact::ex::{with_ctx, Ex};
 use crate::exact::poly::{Poly, Var};
+use crate::lang::ast::{Expr, Rel};
+use crate::lang::eval::Value;
 use crate::order::sos::{certify_with, Budget, Hyp, Opts, Search};
 use std::rc::Rc;
 
@@ -230,4 +232,89 @@ pub(super) fn prove_cases(
         }
     }
     Ok(Outcome::Cases(parts.join("; "), top))
+}
+
+impl Checker<'_> {
+    /// `E² ≤ c²` (and `<`, `≥`, `>` the other way round) for a real `E` and a rational
+    /// `c ≥ 0`: proved by certificates of `c - E ≥ 0` and `c + E ≥ 0` (`> 0` for a strict
+    /// step), whose product is `c² - E²` (both factors are often of half the degree, as
+    /// `1 ± q0 · q1` for unit quaternions). Unknown signs in `E` are split into cases. `Some`
+    /// with how it was proved; `None` when the step has another shape or a factor has no
+    /// certificate (the step is then decided as usual).
+    pub(super) fn square_against_number(
+        &mut self,
+        lhs_e: &Expr,
+        rhs_e: &Expr,
+        rel: Rel,
+    ) -> Option<String> {
+        use crate::lang::ast::ExprKind;
+        let (sq, num) = match rel {
+            Rel::Le | Rel::Lt => (lhs_e, rhs_e),
+            Rel::Ge | Rel::Gt => (rhs_e, lhs_e),
+            _ => return None,
+        };
+        let ExprKind::Pow { base, exp: 2 } = &sq.kind else {
+            return None;
+        };
+        let Ok(Value::Scalar(c)) = self.eval_exact(num) else {
+            return None;
+        };
+        let c = c.as_rational()?.sqrt_exact()?;
+        if c.signum() < 0 {
+            return None;
+        }
+        let Ok(Value::Scalar(b)) = self.eval_exact(base) else {
+            return None;
+        };
+        let ctx = self.sec.ctx.clone();
+        let strict = matches!(rel, Rel::Lt | Rel::Gt);
+        let budget = Budget::new(STEP_WORK);
+        let mut how = Vec::new();
+        let shown = crate::lang::to_source(base);
+        for (k, text) in [
+            (-1i64, format!("{c} - ({shown})")),
+            (1, format!("{c} + ({shown})")),
+        ] {
+            let factor = with_ctx(&ctx, || {
+                Ex::rational(c.clone()) + Ex::rational(crate::exact::coeff::Q::int(k)) * b.clone()
+            });
+            factor.err().is_none().then_some(())?;
+            let f = ctx.mul(factor.num()?, factor.den()?).ok()?;
+            let cases = self.sign_cases(&ctx.signs_in(&f)).ok()?;
+            let hyps = self.sec.order.clone();
+            let names = (text.as_str(), "");
+            let first = f.total_degree().div_ceil(2).max(1);
+            let mut done = None;
+            for (gram, degree) in [(false, first), (true, first)] {
+                if degree > MAX_CERT_DEGREE || budget.exhausted() {
+                    break;
+                }
+                let opts = Opts {
+                    gram,
+                    budget: &budget,
+                };
+                match prove_cases(&ctx, &f, &hyps, &cases, strict, degree, opts, names).ok()? {
+                    Outcome::Proved(cert, never_zero) => {
+                        let mut s = format!(
+                            "{text} {} is {}",
+                            if strict { "> 0" } else { "≥ 0" },
+                            cert.describe(&ctx)
+                        );
+                        if let Some(why) = never_zero {
+                            s.push_str(&format!(" (never 0: {why})"));
+                        }
+                        done = Some(s);
+                    }
+                    Outcome::Cases(s, _) => done = Some(format!("{text}: {s}")),
+                    Outcome::Undecided(_) => continue,
+                }
+                break;
+            }
+            how.push(done?);
+        }
+        Some(format!(
+            "the square of {shown} against {c}²: certificates of both factors of {c}² - ({shown})² = ({c} - ({shown})) ({c} + ({shown})): {}",
+            how.join("; ")
+        ))
+    }
 }
