@@ -815,7 +815,7 @@ impl Checker<'_> {
         }
         // `E² ≤ c²` from certificates of its two factors `c ∓ E` (`check/signs.rs`).
         if numeric_sign.is_none() {
-            if let Some(how) = self.square_against_number(lhs_e, rhs_e, rel) {
+            if let Some(how) = self.square_against_number(lhs_e, rhs_e, rel, (&f, &cases)) {
                 tr.verdict = Verdict::Verified;
                 tr.message = how;
                 tr.float = self.float_at(lhs_e, rhs_e, &nonzero, rel, None);

@@ -239,13 +239,15 @@ impl Checker<'_> {
     /// `c ≥ 0`: proved by certificates of `c - E ≥ 0` and `c + E ≥ 0` (`> 0` for a strict
     /// step), whose product is `c² - E²` (both factors are often of half the degree, as
     /// `1 ± q0 · q1` for unit quaternions). Unknown signs in `E` are split into cases. `Some`
-    /// with how it was proved; `None` when the step has another shape or a factor has no
-    /// certificate (the step is then decided as usual).
+    /// with how it was proved; `None` when the step has another shape, its difference
+    /// (`whole`: the difference and its sign cases) has a cheap certificate, or a factor has
+    /// no certificate (the step is then decided as usual).
     pub(super) fn square_against_number(
         &mut self,
         lhs_e: &Expr,
         rhs_e: &Expr,
         rel: Rel,
+        whole: (&Poly, &[SignCase]),
     ) -> Option<String> {
         use crate::lang::ast::ExprKind;
         let (sq, num) = match rel {
@@ -269,6 +271,28 @@ impl Checker<'_> {
         let ctx = self.sec.ctx.clone();
         let strict = matches!(rel, Rel::Lt | Rel::Gt);
         let budget = Budget::new(STEP_WORK);
+        // A difference with a cheap certificate of its own is left to the usual search.
+        let cheap = Opts {
+            gram: false,
+            budget: &budget,
+        };
+        let first = whole.0.total_degree().div_ceil(2).max(1);
+        let names = ("", "");
+        if !matches!(
+            prove_cases(
+                &ctx,
+                whole.0,
+                &self.sec.order,
+                whole.1,
+                strict,
+                first,
+                cheap,
+                names
+            ),
+            Ok(Outcome::Undecided(_))
+        ) {
+            return None;
+        }
         let mut how = Vec::new();
         let shown = crate::lang::to_source(base);
         for (k, text) in [
