@@ -445,7 +445,8 @@ claim a · b ≤ |a|^2 |b|^2
         (7, Verdict::Refuted),
         (8, Verdict::Verified),
         (9, Verdict::Error),
-        (10, Verdict::Error),
+        // A square against 1: certificates of its factors 1 ∓ (m_x n_y - m_y n_x).
+        (10, Verdict::Verified),
         (17, Verdict::Refuted),
         (22, Verdict::Verified),
         (23, Verdict::Verified),
@@ -459,10 +460,8 @@ claim a · b ≤ |a|^2 |b|^2
     for (line, _, message) in &steps {
         assert!(!message.contains("time limit"), "line {line}: {message}");
     }
-    for line in [9, 10] {
-        let (_, _, m) = &steps.iter().find(|(l, _, _)| *l == line).unwrap();
-        assert!(m.starts_with("undecided"), "line {line}: {m}");
-    }
+    let (_, _, m) = &steps.iter().find(|(l, _, _)| *l == 9).unwrap();
+    assert!(m.starts_with("undecided"), "line 9: {m}");
     let (_, _, m) = &steps.iter().find(|(l, _, _)| *l == 29).unwrap();
     assert!(m.contains("lines 28 and 29"), "{m}");
     // Deterministic: the budget, not the clock, decides where a search stops.
