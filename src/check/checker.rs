@@ -398,6 +398,21 @@ impl<'a> Checker<'a> {
             }
             StmtKind::Let(l) => {
                 let name = l.name.name.clone();
+                if let Some(other) = self.assumption_using(&name) {
+                    // An assumption keeps the meaning it had at its line: the name it uses is
+                    // not given another value while it is in force.
+                    let e = EvalError {
+                        span: l.name.span,
+                        message: format!(
+                            "`{name}` is used by the assumption of line {other}, which is in force: redefining it on line {} would change what that assumption says; use a new name (or start a new `section:`)",
+                            st.line
+                        ),
+                        kind: crate::lang::eval::ErrorKind::Type,
+                    };
+                    self.error_item(st.line, Statement::Let, &e, self.text(st.span));
+                    self.fail_name(&name, st.line, "let", false);
+                    return;
+                }
                 self.env.lets.insert(name.clone(), l.value.clone());
                 self.failed.retain(|f| f.name != name);
                 if let Err(e) = self.eval_exact(&l.value) {
@@ -410,6 +425,39 @@ impl<'a> Checker<'a> {
             StmtKind::Show(e) => self.show(st, e),
             StmtKind::Figure(f) => self.figure(st, f),
         }
+    }
+
+    /// The line of an assumption in force (an order assumption, a side condition or a
+    /// substitution) that uses the `let` named `name`, directly or through other `let`s.
+    fn assumption_using(&self, name: &str) -> Option<usize> {
+        if !self.env.lets.contains_key(name) {
+            return None;
+        }
+        let uses = |e: &Expr| self.reachable_names(&[e]).iter().any(|n| n == name);
+        let mut lines: Vec<usize> = Vec::new();
+        lines.extend(
+            self.sec
+                .order_src
+                .iter()
+                .filter(|o| uses(&o.expr))
+                .map(|o| o.line),
+        );
+        lines.extend(
+            self.sec
+                .nonzero_src
+                .iter()
+                .filter(|(e, _)| uses(e))
+                .map(|(_, l)| *l),
+        );
+        lines.extend(
+            self.env
+                .substs
+                .iter()
+                .zip(&self.subst_lines)
+                .filter(|((_, v), _)| uses(v))
+                .map(|(_, l)| *l),
+        );
+        lines.into_iter().min()
     }
 
     pub(super) fn fail_name(&mut self, name: &str, line: usize, what: &'static str, scoped: bool) {

@@ -49,15 +49,34 @@ pub(super) struct RangeSrc {
     pub(super) lo_strict: bool,
     pub(super) hi: BigRational,
     pub(super) hi_strict: bool,
+    /// The lower bound was not written (`assume θ ≤ 90°`): `lo` is only the end of a made-up
+    /// window of a full turn, and bounds nothing.
+    pub(super) lo_unbounded: bool,
+    /// The upper bound was not written (`assume θ > 0°`): `hi` is only the end of a made-up
+    /// window of a full turn, and bounds nothing.
+    pub(super) hi_unbounded: bool,
     /// The line of the range.
     pub(super) line: usize,
 }
 
-/// One sign condition of a range at a base `θ/d`: `sin(angle) ≥ 0`, or, for an arc wider than
-/// a half turn, `cos(angle) - cos(minus_cos π) ≥ 0`.
+/// What a [`RangeCond`] says is non-negative (positive when strict).
+#[derive(Clone, Debug, PartialEq)]
+enum CondKind {
+    /// `sin(angle)`.
+    Sin,
+    /// `cos(angle) - cos(k π)`.
+    CosAbove(BigRational),
+    /// `1 - cos(angle)`: strict, it removes the single point `angle = 0` (modulo 360°).
+    OneMinusCos,
+}
+
+/// One sign condition of a range at a base `θ/d`: `sin(angle) ≥ 0`; for an arc wider than a
+/// half turn, `cos(angle) - cos(k π) ≥ 0`; and `1 - cos(angle) > 0` for a strict end that the
+/// others cannot exclude alone.
+#[derive(Clone, Debug)]
 struct RangeCond {
     angle: AngleVal,
-    minus_cos: Option<BigRational>,
+    kind: CondKind,
     strict: bool,
     label: String,
 }
@@ -85,10 +104,19 @@ fn degrees_text(r: &BigRational) -> String {
 impl RangeSrc {
     /// The sign conditions on the base `φ = θ/d`: the range fixes `θ` within `[lo, hi]`
     /// modulo `360° · d` (the period of the statement's functions of `θ`), that is
-    /// `φ ∈ [lo/d, hi/d]` modulo 360°. An arc of at most a half turn is the intersection of
-    /// two half circles, `sin(φ - lo/d) ≥ 0` and `sin(hi/d - φ) ≥ 0`; a wider one (only at
-    /// `d = 1`) is `cos(φ - m) ≥ cos(w/2)` about its midpoint `m`, `w` its width.
+    /// `φ ∈ [a, b] = [lo/d, hi/d]` modulo 360°. The closed arc: one of at most a half turn is
+    /// the intersection of two half circles, `sin(φ - a) ≥ 0` and `sin(b - φ) ≥ 0`; a wider
+    /// one (only at `d = 1`) is `cos(φ - m) ≥ cos(w/2)` about its midpoint `m`, `w` its
+    /// width. A strict end `e` removes the one point `φ = e`: where making a condition strict
+    /// removes that point and no other of the arc (the ends of a narrower arc, both ends of a
+    /// half turn or of a wider arc together), the condition is made strict; otherwise the
+    /// strict condition `1 - cos(φ - e) > 0` is added. Of a full turn, whose ends are the same
+    /// point, that point is removed only when both ends are strict. A one-sided range (a
+    /// bound not written) gives no condition: a real `θ > 0°` takes every angle.
     fn conditions(&self, d: u32) -> Vec<RangeCond> {
+        if self.lo_unbounded || self.hi_unbounded || d == 0 {
+            return Vec::new();
+        }
         let dd = BigRational::from_integer(BigInt::from(d));
         let a = &self.lo / &dd;
         let b = &self.hi / &dd;
@@ -102,8 +130,33 @@ impl RangeSrc {
         let term = |k: BigRational| -> std::collections::BTreeMap<String, BigRational> {
             [(self.angle.clone(), k)].into_iter().collect()
         };
+        // `φ - c` as text.
+        let shifted = |c: &BigRational| {
+            if c.is_zero() {
+                base.clone()
+            } else if c.is_negative() {
+                format!("{base} + {}", degrees_text(&-c.clone()))
+            } else {
+                format!("{base} - {}", degrees_text(c))
+            }
+        };
+        // `1 - cos(φ - e) > 0`: φ is not the end `e`.
+        let not_at = |e: &BigRational| RangeCond {
+            angle: AngleVal {
+                terms: term(coef.clone()),
+                pi: -e.clone(),
+            },
+            kind: CondKind::OneMinusCos,
+            strict: true,
+            label: format!("1 - cos({})", shifted(e)),
+        };
         let half = BigRational::new(1.into(), 2.into());
-        if w <= BigRational::one() {
+        let one = BigRational::one();
+        let two = BigRational::from_integer(BigInt::from(2));
+        if w <= one {
+            // Exactly a half turn: both conditions are `sin(φ - a)`, whose strict form removes
+            // both ends; with one strict end, the closed arc and that end removed alone.
+            let mixed = w == one && self.lo_strict != self.hi_strict;
             let lo_label = if a.is_zero() {
                 format!("sin({base})")
             } else if a == -half.clone() {
@@ -120,45 +173,57 @@ impl RangeSrc {
             } else {
                 format!("sin({} - {base})", degrees_text(&b))
             };
-            vec![
+            let mut out = vec![
                 RangeCond {
                     angle: AngleVal {
                         terms: term(coef.clone()),
                         pi: -a.clone(),
                     },
-                    minus_cos: None,
-                    strict: self.lo_strict,
+                    kind: CondKind::Sin,
+                    strict: self.lo_strict && !mixed,
                     label: lo_label,
                 },
                 RangeCond {
                     angle: AngleVal {
-                        terms: term(-coef),
-                        pi: b,
+                        terms: term(-coef.clone()),
+                        pi: b.clone(),
                     },
-                    minus_cos: None,
-                    strict: self.hi_strict,
+                    kind: CondKind::Sin,
+                    strict: self.hi_strict && !mixed,
                     label: hi_label,
                 },
-            ]
-        } else {
-            let m = (&a + &self.hi / &dd) * &half;
-            let hw = &w * &half;
-            let centre = if m.is_zero() {
-                base.clone()
-            } else if m.is_negative() {
-                format!("{base} + {}", degrees_text(&-m.clone()))
+            ];
+            if mixed {
+                out.push(not_at(if self.lo_strict { &a } else { &b }));
+            }
+            out
+        } else if w >= two {
+            // A full turn: its two ends are one point, removed only when both are strict.
+            if self.lo_strict && self.hi_strict {
+                vec![not_at(&a)]
             } else {
-                format!("{base} - {}", degrees_text(&m))
-            };
-            vec![RangeCond {
+                Vec::new()
+            }
+        } else {
+            let m = (&a + &b) * &half;
+            let hw = &w * &half;
+            let both = self.lo_strict && self.hi_strict;
+            let mut out = vec![RangeCond {
                 angle: AngleVal {
-                    terms: term(coef),
-                    pi: -m,
+                    terms: term(coef.clone()),
+                    pi: -m.clone(),
                 },
-                label: format!("cos({centre}) - cos({})", degrees_text(&hw)),
-                minus_cos: Some(hw),
-                strict: self.lo_strict && self.hi_strict,
-            }]
+                label: format!("cos({}) - cos({})", shifted(&m), degrees_text(&hw)),
+                kind: CondKind::CosAbove(hw),
+                strict: both,
+            }];
+            if !both && self.lo_strict {
+                out.push(not_at(&a));
+            }
+            if !both && self.hi_strict {
+                out.push(not_at(&b));
+            }
+            out
         }
     }
 
@@ -166,8 +231,51 @@ impl RangeSrc {
     fn constants(&self, d: u32) -> Vec<BigRational> {
         self.conditions(d)
             .into_iter()
-            .flat_map(|c| std::iter::once(c.angle.pi).chain(c.minus_cos))
+            .flat_map(|c| {
+                let k = match c.kind {
+                    CondKind::CosAbove(k) => Some(k),
+                    _ => None,
+                };
+                std::iter::once(c.angle.pi).chain(k)
+            })
             .collect()
+    }
+
+    /// Whether the angle `v` (a multiple of π) lies in the range as a real number.
+    pub(super) fn contains(&self, v: &BigRational) -> bool {
+        let above = self.lo_unbounded
+            || (if self.lo_strict {
+                v > &self.lo
+            } else {
+                v >= &self.lo
+            });
+        let below = self.hi_unbounded
+            || (if self.hi_strict {
+                v < &self.hi
+            } else {
+                v <= &self.hi
+            });
+        above && below
+    }
+
+    /// The range as written (`0° < θ ≤ 180°`, `θ > 0°`).
+    pub(super) fn text(&self) -> String {
+        let lo = degrees_text(&self.lo);
+        let hi = degrees_text(&self.hi);
+        let (l, h) = (
+            if self.lo_strict { "<" } else { "≤" },
+            if self.hi_strict { "<" } else { "≤" },
+        );
+        match (self.lo_unbounded, self.hi_unbounded) {
+            (false, false) => format!("{lo} {l} {} {h} {hi}", self.angle),
+            (false, true) => format!(
+                "{} {} {lo}",
+                self.angle,
+                if self.lo_strict { ">" } else { "≥" }
+            ),
+            (true, false) => format!("{} {h} {hi}", self.angle),
+            (true, true) => format!("{} is an angle", self.angle),
+        }
     }
 }
 
@@ -338,7 +446,9 @@ impl Checker<'_> {
             (Err(e), _) | (_, Err(e)) => return fail(self, e.span, e.message),
         };
         let turn = BigRational::from_integer(BigInt::from(2));
-        // One bound alone is the window of a full turn that it opens or closes.
+        // One bound alone is the window of a full turn that it opens or closes; the window's
+        // other end is made up (`lo_unbounded`, `hi_unbounded`) and bounds nothing.
+        let (lo_unbounded, hi_unbounded) = (lo.is_none(), hi.is_none());
         let ((lo, lo_strict), (hi, hi_strict)) = match (lo, hi) {
             (Some(l), Some(h)) => (l, h),
             (Some(l), None) => {
@@ -373,6 +483,8 @@ impl Checker<'_> {
             lo_strict,
             hi,
             hi_strict,
+            lo_unbounded,
+            hi_unbounded,
             line: st.line,
         });
         self.refresh_order();
@@ -385,10 +497,16 @@ impl Checker<'_> {
 
     /// The ranges in force as `(lo, hi)` per angle, multiples of π. Each range alone holds
     /// (modulo the period of the statement's functions of the angle), so of several for one
-    /// angle the narrowest is a sound enclosure.
+    /// angle the narrowest is a sound enclosure. A one-sided range (`θ > 0°`) encloses no
+    /// turn of the angle and is left out.
     pub(super) fn range_bounds(&self) -> HashMap<String, (BigRational, BigRational)> {
         let mut out: HashMap<String, (BigRational, BigRational)> = HashMap::new();
-        for r in &self.sec.ranges {
+        for r in self
+            .sec
+            .ranges
+            .iter()
+            .filter(|r| !r.lo_unbounded && !r.hi_unbounded)
+        {
             let narrower = out
                 .get(&r.angle)
                 .is_none_or(|(lo, hi)| &r.hi - &r.lo < hi - lo);
@@ -400,21 +518,84 @@ impl Checker<'_> {
     }
 
     /// The sign conditions of the ranges in force at the statement's bases, with the line of
-    /// each range and how the condition reads.
-    fn range_hyps(&self) -> Vec<(Hyp, (usize, String))> {
+    /// each range and how the condition reads; and the ranges that cannot be evaluated in the
+    /// statement (their line and why). Under a substitution for the angle, a constant angle is
+    /// compared with the range's bounds as a number (the condition `1 ≥ 0` inside, `-1 ≥ 0`
+    /// outside), and an angle expression is put into the conditions.
+    #[allow(clippy::type_complexity)]
+    fn range_hyps(&mut self) -> (Vec<(Hyp, (usize, String))>, Vec<(usize, String)>) {
         let ctx = self.sec.ctx.clone();
         let mut out = Vec::new();
-        for r in &self.sec.ranges {
-            let Some(&d) = self.dens.get(&r.angle) else {
+        let mut failed = Vec::new();
+        let ranges = self.sec.ranges.clone();
+        for r in &ranges {
+            let substituted = self.env.substs.iter().any(|(t, _)| *t == r.angle);
+            // The angle's value under the substitutions in force.
+            let image = if substituted {
+                let e = Expr::new(
+                    ExprKind::Name(r.angle.clone()),
+                    crate::lang::diag::Span::default(),
+                );
+                match self.eval_exact(&e) {
+                    Ok(Value::Angle(a)) => Some(a),
+                    _ => {
+                        failed.push((
+                            r.line,
+                            format!(
+                                "the range `{}` does not evaluate under the substitution for {}, which is not an angle there",
+                                r.text(),
+                                r.angle
+                            ),
+                        ));
+                        continue;
+                    }
+                }
+            } else {
+                None
+            };
+            if let Some(a) = image.as_ref().filter(|a| a.terms.is_empty()) {
+                let inside = r.contains(&a.pi);
+                let label = r.text();
+                out.push((
+                    Hyp {
+                        poly: Poly::int(if inside { 1 } else { -1 }),
+                        strict: false,
+                        label: label.clone(),
+                    },
+                    (r.line, label),
+                ));
                 continue;
+            }
+            let d = match self.dens.get(&r.angle) {
+                Some(&d) => d,
+                None if substituted => 1,
+                None => continue,
             };
             for c in r.conditions(d) {
+                // The condition's angle `k θ + c π`, with θ's image put in.
+                let angle = match &image {
+                    None => c.angle.clone(),
+                    Some(v) => {
+                        let k = c.angle.terms.get(&r.angle).cloned().unwrap_or_default();
+                        let mut terms = std::collections::BTreeMap::new();
+                        for (n, x) in &v.terms {
+                            let e = terms.entry(n.clone()).or_insert_with(BigRational::zero);
+                            *e += x * &k;
+                        }
+                        terms.retain(|_, x: &mut BigRational| !x.is_zero());
+                        AngleVal {
+                            terms,
+                            pi: &c.angle.pi + &v.pi * &k,
+                        }
+                    }
+                };
                 let mut dom = ExactDomain::new(ctx.clone(), self.dens.clone());
                 let value = with_ctx(&ctx, || -> Option<Ex> {
-                    let (cos, sin) = dom.trig(&c.angle).ok()?;
-                    Some(match &c.minus_cos {
-                        None => sin,
-                        Some(k) => {
+                    let (cos, sin) = dom.trig(&angle).ok()?;
+                    Some(match &c.kind {
+                        CondKind::Sin => sin,
+                        CondKind::OneMinusCos => <Ex as crate::scalar::Scalar>::one() - cos,
+                        CondKind::CosAbove(k) => {
                             let (ck, _) = dom
                                 .trig(&AngleVal {
                                     terms: Default::default(),
@@ -425,21 +606,32 @@ impl Checker<'_> {
                         }
                     })
                 });
-                if let Some(p) = value.and_then(|v| crate::order::sign_poly(&ctx, &v)) {
-                    let p = without_common_radical(&ctx, p);
-                    let reads = format!("{} {} 0", c.label, if c.strict { ">" } else { "≥" });
-                    out.push((
-                        Hyp {
-                            poly: p,
-                            strict: c.strict,
-                            label: c.label,
-                        },
-                        (r.line, reads),
-                    ));
+                match value.and_then(|v| crate::order::sign_poly(&ctx, &v)) {
+                    Some(p) => {
+                        let p = without_common_radical(&ctx, p);
+                        let reads = format!("{} {} 0", c.label, if c.strict { ">" } else { "≥" });
+                        out.push((
+                            Hyp {
+                                poly: p,
+                                strict: c.strict,
+                                label: c.label,
+                            },
+                            (r.line, reads),
+                        ));
+                    }
+                    // A condition left out would let a point outside the range refute a step.
+                    None => failed.push((
+                        r.line,
+                        format!(
+                            "the condition {} of the range `{}` does not evaluate here",
+                            c.label,
+                            r.text()
+                        ),
+                    )),
                 }
             }
         }
-        out
+        (out, failed)
     }
 
     /// `num · den` of a scalar: it has the sign of the value wherever the value is defined.
@@ -556,8 +748,9 @@ impl Checker<'_> {
         self.sec.order_failed = Vec::new();
         self.sec.facts = std::rc::Rc::default();
         let src = self.sec.order_src.clone();
-        let (mut out, mut info): (Vec<Hyp>, Vec<(usize, String)>) =
-            self.range_hyps().into_iter().unzip();
+        let (range_hyps, range_failed) = self.range_hyps();
+        self.sec.order_failed = range_failed;
+        let (mut out, mut info): (Vec<Hyp>, Vec<(usize, String)>) = range_hyps.into_iter().unzip();
         for o in src {
             let label = o.text.trim_start_matches("assume").trim().to_string();
             match self.sign_poly_of(&o.expr) {
@@ -916,7 +1109,7 @@ impl Checker<'_> {
                 point = relevant;
             }
             tr.witness = Some(Witness {
-                angles: super::witness::angles_of(&pt, &point),
+                angles: super::witness::angles_of(&pt, &point, &self.sec.ranges),
                 point,
                 lhs: show_components(&[l.display()], sides.shape),
                 rhs: show_components(&[r.display()], sides.shape),

@@ -41,19 +41,38 @@ impl Checker<'_> {
         // Last, angle bases on a finer grid of the circle, for ranges that leave a base only a
         // narrow window.
         let fine = (start..start + FINE_TRIES).map(Sample::Fine);
-        let ranges = self.range_bounds();
+        // Where a point in degrees puts each angle: into its narrowest two-sided range, else
+        // into one period of its base past the bound of a one-sided range (a window only for
+        // placing the point; the ranges themselves are checked below).
+        let mut ranges = self.range_bounds();
+        for r in &self.sec.ranges {
+            if ranges.contains_key(&r.angle) || (r.lo_unbounded && r.hi_unbounded) {
+                continue;
+            }
+            let d = self.dens.get(&r.angle).copied().unwrap_or(1).max(1);
+            let period = num_rational::BigRational::from_integer((2 * i64::from(d)).into());
+            let window = if r.hi_unbounded {
+                (r.lo.clone(), &r.lo + &period)
+            } else {
+                (&r.hi - &period, r.hi.clone())
+            };
+            ranges.insert(r.angle.clone(), window);
+        }
         let deg180 = num_rational::BigRational::from_integer(180.into());
         for sample in random.chain(grid).chain(wide).chain(fine) {
             let Ok(pt) = with_ctx(ctx, || choose_point_in_ranges(ctx, sample, signs, &ranges))
             else {
                 continue;
             };
-            // At a point in degrees the angle itself (not only its base) must lie in its range:
-            // `t θ` and θ as a number see the angle.
+            // At a point in degrees the angle itself (not only its base) must lie in every
+            // range of it, strict ends strictly: `t θ` and θ as a number see the angle.
             let in_ranges = pt.degrees.iter().all(|(a, d)| {
-                ranges
-                    .get(a)
-                    .is_none_or(|(lo, hi)| &(lo * &deg180) <= d && d <= &(hi * &deg180))
+                let v = d / &deg180;
+                self.sec
+                    .ranges
+                    .iter()
+                    .filter(|r| r.angle == *a)
+                    .all(|r| r.contains(&v))
             });
             if !in_ranges {
                 continue;
@@ -115,7 +134,7 @@ impl Checker<'_> {
             }
             let point = self.relevant_point(&pt, s);
             Witness {
-                angles: angles_of(&pt, &point),
+                angles: angles_of(&pt, &point, &self.sec.ranges),
                 lhs: show_components(&l.iter().map(|x| x.display()).collect::<Vec<_>>(), s.shape),
                 rhs: show_components(&r.iter().map(|x| x.display()).collect::<Vec<_>>(), s.shape),
                 residual,
@@ -340,7 +359,11 @@ impl Checker<'_> {
 }
 
 /// The angles whose cosine or sine a point shows, as angles in degrees: `("α", "-134.76°…")`.
-pub(super) fn angles_of(pt: &Point, shown: &[(String, String)]) -> Vec<(String, String)> {
+pub(super) fn angles_of(
+    pt: &Point,
+    shown: &[(String, String)],
+    ranges: &[super::order::RangeSrc],
+) -> Vec<(String, String)> {
     let mut out: Vec<(String, String)> = Vec::new();
     for (key, _) in shown {
         let Some(rest) = key.strip_prefix("cos").or_else(|| key.strip_prefix("sin")) else {
@@ -357,7 +380,7 @@ pub(super) fn angles_of(pt: &Point, shown: &[(String, String)]) -> Vec<(String, 
         let Some(rad) = pt.angles.get(&(name.to_string(), den)) else {
             continue;
         };
-        let deg = rad.to_degrees();
+        let deg = in_ranges(rad.to_degrees(), den, name, ranges);
         let text = if (deg - deg.round()).abs() < 1e-9 {
             format!("{}°", deg.round())
         } else {
@@ -366,4 +389,45 @@ pub(super) fn angles_of(pt: &Point, shown: &[(String, String)]) -> Vec<(String, 
         out.push((name.to_string(), text.replace("-0°", "0°")));
     }
     out
+}
+
+/// The angle `deg` (degrees, as the point's base gives it) moved by whole periods `360° · den`
+/// of its base into the ranges of `name` where it lies outside them (the base's values stay:
+/// `-90°` under `0° ≤ θ < 270°` is shown as `270°`). Only for display.
+fn in_ranges(deg: f64, den: u32, name: &str, ranges: &[super::order::RangeSrc]) -> f64 {
+    const TOL: f64 = 1e-7;
+    let mine: Vec<&super::order::RangeSrc> = ranges.iter().filter(|r| r.angle == name).collect();
+    let to_deg = |r: &num_rational::BigRational| crate::num::rational_to_f64(r) * 180.0;
+    let inside = |x: f64| {
+        mine.iter().all(|r| {
+            (r.lo_unbounded || x >= to_deg(&r.lo) - TOL)
+                && (r.hi_unbounded || x <= to_deg(&r.hi) + TOL)
+        })
+    };
+    if den == 0 || inside(deg) {
+        return deg;
+    }
+    let period = 360.0 * f64::from(den);
+    let lo = mine
+        .iter()
+        .filter(|r| !r.lo_unbounded)
+        .map(|r| to_deg(&r.lo))
+        .fold(f64::NEG_INFINITY, f64::max);
+    let hi = mine
+        .iter()
+        .filter(|r| !r.hi_unbounded)
+        .map(|r| to_deg(&r.hi))
+        .fold(f64::INFINITY, f64::min);
+    let moved = if lo.is_finite() {
+        deg + ((lo - deg - TOL) / period).ceil() * period
+    } else if hi.is_finite() {
+        deg + ((hi - deg + TOL) / period).floor() * period
+    } else {
+        deg
+    };
+    if inside(moved) {
+        moved
+    } else {
+        deg
+    }
 }
