@@ -606,15 +606,30 @@ impl Checker<'_> {
                         }
                     })
                 });
+                // Under a substitution the condition is named with it.
+                let label = match &image {
+                    None => c.label.clone(),
+                    Some(_) => {
+                        let value = self
+                            .env
+                            .substs
+                            .iter()
+                            .rev()
+                            .find(|(t, _)| *t == r.angle)
+                            .map(|(_, v)| crate::lang::to_source(v))
+                            .unwrap_or_default();
+                        format!("{} with {} = {value}", c.label, r.angle)
+                    }
+                };
                 match value.and_then(|v| crate::order::sign_poly(&ctx, &v)) {
                     Some(p) => {
                         let p = without_common_radical(&ctx, p);
-                        let reads = format!("{} {} 0", c.label, if c.strict { ">" } else { "≥" });
+                        let reads = format!("{label} {} 0", if c.strict { ">" } else { "≥" });
                         out.push((
                             Hyp {
                                 poly: p,
                                 strict: c.strict,
-                                label: c.label,
+                                label,
                             },
                             (r.line, reads),
                         ));
@@ -623,8 +638,7 @@ impl Checker<'_> {
                     None => failed.push((
                         r.line,
                         format!(
-                            "the condition {} of the range `{}` does not evaluate here",
-                            c.label,
+                            "the condition {label} of the range `{}` does not evaluate here",
                             r.text()
                         ),
                     )),

@@ -393,15 +393,28 @@ pub(super) fn angles_of(
 
 /// The angle `deg` (degrees, as the point's base gives it) moved by whole periods `360° · den`
 /// of its base into the ranges of `name` where it lies outside them (the base's values stay:
-/// `-90°` under `0° ≤ θ < 270°` is shown as `270°`). Only for display.
+/// `-90°` under `0° ≤ θ < 270°` is shown as `270°`, `0°` under `θ > 0°` as `360°`). Only for
+/// display.
 fn in_ranges(deg: f64, den: u32, name: &str, ranges: &[super::order::RangeSrc]) -> f64 {
     const TOL: f64 = 1e-7;
     let mine: Vec<&super::order::RangeSrc> = ranges.iter().filter(|r| r.angle == name).collect();
     let to_deg = |r: &num_rational::BigRational| crate::num::rational_to_f64(r) * 180.0;
     let inside = |x: f64| {
         mine.iter().all(|r| {
-            (r.lo_unbounded || x >= to_deg(&r.lo) - TOL)
-                && (r.hi_unbounded || x <= to_deg(&r.hi) + TOL)
+            let (lo, hi) = (to_deg(&r.lo), to_deg(&r.hi));
+            let above = r.lo_unbounded
+                || if r.lo_strict {
+                    x > lo + TOL
+                } else {
+                    x >= lo - TOL
+                };
+            let below = r.hi_unbounded
+                || if r.hi_strict {
+                    x < hi - TOL
+                } else {
+                    x <= hi + TOL
+                };
+            above && below
         })
     };
     if den == 0 || inside(deg) {
@@ -418,16 +431,16 @@ fn in_ranges(deg: f64, den: u32, name: &str, ranges: &[super::order::RangeSrc]) 
         .filter(|r| !r.hi_unbounded)
         .map(|r| to_deg(&r.hi))
         .fold(f64::INFINITY, f64::min);
-    let moved = if lo.is_finite() {
-        deg + ((lo - deg - TOL) / period).ceil() * period
+    let first = if lo.is_finite() {
+        deg + ((lo - TOL - deg) / period).ceil() * period
     } else if hi.is_finite() {
-        deg + ((hi - deg + TOL) / period).floor() * period
+        deg + ((hi + TOL - deg) / period).floor() * period
     } else {
-        deg
+        return deg;
     };
-    if inside(moved) {
-        moved
-    } else {
-        deg
-    }
+    let step = if lo.is_finite() { period } else { -period };
+    [first, first + step]
+        .into_iter()
+        .find(|x| inside(*x))
+        .unwrap_or(deg)
 }
