@@ -1390,3 +1390,112 @@ fn find_contradiction(
     }
     None
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn deg(d: i64) -> BigRational {
+        BigRational::new(BigInt::from(d), BigInt::from(180))
+    }
+
+    /// `lo ≤ θ ≤ hi` in degrees, `None` for a bound not written.
+    fn range(lo: Option<(i64, bool)>, hi: Option<(i64, bool)>) -> RangeSrc {
+        let (l, ls) = lo.unwrap_or((hi.map_or(0, |h| h.0) - 360, false));
+        let (h, hs) = hi.unwrap_or((l + 360, false));
+        RangeSrc {
+            angle: "θ".into(),
+            lo: deg(l),
+            lo_strict: ls,
+            hi: deg(h),
+            hi_strict: hs,
+            lo_unbounded: lo.is_none(),
+            hi_unbounded: hi.is_none(),
+            line: 1,
+        }
+    }
+
+    /// The value of a condition where the base `θ/d` is `phi` degrees (a multiple of 15°, so
+    /// the value is 0 or at least about 0.03 away from it: a tolerance tells them apart).
+    fn value(c: &RangeCond, d: u32, phi: i64) -> f64 {
+        let coef = c.angle.terms.get("θ").cloned().unwrap_or_default();
+        let theta = BigRational::from_integer(BigInt::from(phi * i64::from(d)));
+        let a = crate::num::rational_to_f64(
+            &(coef * theta + &c.angle.pi * BigRational::from_integer(BigInt::from(180))),
+        )
+        .to_radians();
+        match &c.kind {
+            CondKind::Sin => a.sin(),
+            CondKind::OneMinusCos => 1.0 - a.cos(),
+            CondKind::CosAbove(k) => {
+                a.cos() - (crate::num::rational_to_f64(k) * std::f64::consts::PI).cos()
+            }
+        }
+    }
+
+    /// Whether some real θ in the range has the base `θ/d = phi` modulo 360°.
+    fn member(r: &RangeSrc, d: u32, phi: i64) -> bool {
+        let lo = crate::num::rational_to_f64(&r.lo) * 180.0;
+        let hi = crate::num::rational_to_f64(&r.hi) * 180.0;
+        (-4..=4).any(|k: i64| {
+            let t = ((phi + 360 * k) * i64::from(d)) as f64;
+            let above = r.lo_unbounded || if r.lo_strict { t > lo } else { t >= lo };
+            let below = r.hi_unbounded || if r.hi_strict { t < hi } else { t <= hi };
+            above && below
+        })
+    }
+
+    /// Every kind of arc (narrower than a half turn, a half turn, wider, a full turn, one-sided)
+    /// with every kind of end: at every multiple of 15° of the base, the conditions hold exactly
+    /// where an angle of the range has that base.
+    #[test]
+    fn conditions_are_the_range_at_every_base() {
+        let ends = [(false, false), (true, false), (false, true), (true, true)];
+        let arcs = [
+            (0, 90),
+            (0, 180),
+            (-90, 90),
+            (90, 270),
+            (0, 270),
+            (-45, 225),
+            (0, 360),
+        ];
+        let mut cases = Vec::new();
+        for (l, h) in arcs {
+            for (ls, hs) in ends {
+                cases.push(range(Some((l, ls)), Some((h, hs))));
+            }
+        }
+        for b in [0, 90] {
+            for s in [false, true] {
+                cases.push(range(Some((b, s)), None));
+                cases.push(range(None, Some((b, s))));
+            }
+        }
+        for r in &cases {
+            for d in [1u32, 2, 3] {
+                let conds = r.conditions(d);
+                if r.lo_unbounded || r.hi_unbounded {
+                    assert!(conds.is_empty(), "a one-sided range gives no condition");
+                }
+                for phi in (-24..24).map(|k| 15 * k) {
+                    let holds = conds.iter().all(|c| {
+                        let v = value(c, d, phi);
+                        if c.strict {
+                            v > 1e-9
+                        } else {
+                            v > -1e-9
+                        }
+                    });
+                    assert_eq!(
+                        holds,
+                        member(r, d, phi),
+                        "{} at base θ/{d} = {phi}°: conditions {:?}",
+                        r.text(),
+                        conds.iter().map(|c| &c.label).collect::<Vec<_>>()
+                    );
+                }
+            }
+        }
+    }
+}
