@@ -13,11 +13,12 @@
 
 use super::checker::Checker;
 use crate::exact::coeff::Q;
+use crate::exact::ctx::{split_scaled_angle, PI_NAME};
 use crate::exact::ctx::{Ctx, GenKind, XResult};
 use crate::exact::ex::{with_ctx, Ex};
-use crate::exact::point::Point;
+use crate::exact::point::{choose_point_with, needs_degrees, Fixed, Point, Ranges, Sample};
 use crate::exact::poly::{Poly, Var};
-use crate::scalar::Scalar;
+use num_rational::BigRational;
 use std::collections::HashSet;
 use std::rc::Rc;
 
@@ -40,6 +41,9 @@ enum Slot {
     },
     /// The components of a unit vector or quaternion (the constrained one last).
     Unit(Vec<Var>, Vec<Vec<Q>>),
+    /// At a point in degrees: an angle's value in degrees (its base, its value as a number and
+    /// the scaled angles `t·θ` all follow from it).
+    Degrees(String, Vec<BigRational>),
 }
 
 impl Slot {
@@ -48,6 +52,7 @@ impl Slot {
             Slot::Free(_, v) => v.len(),
             Slot::Circle { values, .. } => values.len(),
             Slot::Unit(_, v) => v.len(),
+            Slot::Degrees(_, v) => v.len(),
         }
     }
 }
@@ -209,6 +214,120 @@ fn unit_values(n: usize) -> Vec<Vec<Q>> {
     out
 }
 
+/// The natural values in degrees of an angle at a point in degrees: within its range `(lo, hi)`
+/// (multiples of π) its ends, midpoint and quarter points and the multiples of 15° inside it;
+/// without one, the quarter turns and the common angles. Points outside a strict end are
+/// rejected later by the range test.
+fn degree_values(range: Option<&(BigRational, BigRational)>) -> Vec<BigRational> {
+    let int = |k: i64| BigRational::from_integer(k.into());
+    let mut out: Vec<BigRational> = Vec::new();
+    match range {
+        Some((lo, hi)) => {
+            let (l, h) = (lo * int(180), hi * int(180));
+            let w = &h - &l;
+            for (n, d) in [(1, 2), (1, 4), (3, 4), (0, 1), (1, 1), (1, 8), (7, 8)] {
+                out.push(&l + &w * BigRational::new(n.into(), d.into()));
+            }
+            let mut k = (&l / int(15)).ceil();
+            while &k * int(15) <= h && out.len() < 40 {
+                out.push(&k * int(15));
+                k += int(1);
+            }
+        }
+        None => {
+            for k in [
+                0, 90, -90, 180, 45, -45, 30, 60, 135, -135, 120, -30, -60, 150, 270,
+            ] {
+                out.push(int(k));
+            }
+        }
+    }
+    let mut seen = Vec::new();
+    out.retain(|x| {
+        if seen.contains(x) {
+            false
+        } else {
+            seen.push(x.clone());
+            true
+        }
+    });
+    out
+}
+
+/// The slots of a point in degrees: each angle (by name) its degrees, each free symbol its
+/// values, each unit constraint its points.
+fn degree_slots(ctx: &Ctx, hyps: &[Poly], ranges: &Ranges) -> Vec<Slot> {
+    let gens = ctx.gens();
+    let mut in_unit: HashSet<Var> = HashSet::new();
+    for g in &gens {
+        if let GenKind::Unit { others } = &g.kind {
+            in_unit.extend(others.iter().cloned());
+        }
+    }
+    let mut angles: Vec<String> = Vec::new();
+    let add = |a: &str, angles: &mut Vec<String>| {
+        if a != PI_NAME && !angles.iter().any(|b| b == a) {
+            angles.push(a.to_string());
+        }
+    };
+    let mut out = Vec::new();
+    for (i, g) in gens.iter().enumerate() {
+        let v = i as Var;
+        match &g.kind {
+            GenKind::Cos { angle, .. } => match split_scaled_angle(angle) {
+                Some((_, th)) => add(th, &mut angles),
+                None => add(angle, &mut angles),
+            },
+            GenKind::AngleValue { angle } => add(angle, &mut angles),
+            GenKind::Free if !in_unit.contains(&v) => {
+                out.push(Slot::Free(v, free_values(v, hyps)));
+            }
+            GenKind::Unit { others } => {
+                let mut comps = others.clone();
+                comps.push(v);
+                let n = comps.len();
+                out.push(Slot::Unit(comps, unit_values(n)));
+            }
+            _ => {}
+        }
+    }
+    for a in angles {
+        let vals = degree_values(ranges.get(&a));
+        out.push(Slot::Degrees(a, vals));
+    }
+    out
+}
+
+/// The point in degrees with the values `choice` of `slots`.
+fn build_degrees(
+    base: &Rc<Ctx>,
+    slots: &[Slot],
+    choice: &[usize],
+    ranges: &Ranges,
+) -> XResult<Point> {
+    let mut fixed = Fixed::default();
+    let gens = base.gens();
+    for (slot, &k) in slots.iter().zip(choice) {
+        match slot {
+            Slot::Free(v, vals) => {
+                if let Some(g) = gens.get(*v as usize) {
+                    fixed.values.insert(g.name.clone(), vals[k].clone());
+                }
+            }
+            Slot::Degrees(a, vals) => {
+                fixed.degrees.insert(a.clone(), vals[k].clone());
+            }
+            Slot::Unit(comps, vals) => {
+                if let Some(last) = comps.last() {
+                    fixed.units.insert(*last, vals[k].clone());
+                }
+            }
+            Slot::Circle { .. } => {}
+        }
+    }
+    choose_point_with(base, Sample::Grid(0), &[], ranges, &fixed)
+}
+
 /// The slots of the generators of `ctx`.
 fn slots(ctx: &Ctx, hyps: &[Poly]) -> Vec<Slot> {
     let gens = ctx.gens();
@@ -281,6 +400,7 @@ fn build(base: &Rc<Ctx>, slots: &[Slot], choice: &[usize]) -> XResult<Point> {
                         pt.images.insert(*v, Poly::constant(x.clone()));
                     }
                 }
+                Slot::Degrees(..) => {}
             }
         }
         let gens = ctx.gens();
@@ -337,7 +457,15 @@ impl Checker<'_> {
     ) -> Option<Point> {
         let ctx = &self.sec.ctx;
         let hyps: Vec<Poly> = self.sec.order.iter().map(|h| h.poly.clone()).collect();
-        let slots = slots(ctx, &hyps);
+        // Where angles are numbers, π is a number or angles are scaled, every candidate is a
+        // point in degrees: θ, its cosine and sine and `t·θ` take one real angle's values.
+        let ranges = self.range_bounds();
+        let degrees = needs_degrees(&ctx.gens());
+        let slots = if degrees {
+            degree_slots(ctx, &hyps, &ranges)
+        } else {
+            slots(ctx, &hyps)
+        };
         if slots.is_empty() {
             return None;
         }
@@ -362,12 +490,20 @@ impl Checker<'_> {
                 let new = choice.iter().any(|&k| k + 1 == level);
                 if new {
                     tried += 1;
-                    if let Ok(pt) = build(ctx, &slots, &choice) {
-                        let ok_conds = nonzero.iter().all(|c| {
-                            let v = with_ctx(ctx, || pt.eval(&Ex::poly(ctx, c.clone())));
-                            v.zero_status() == Some(false)
-                        });
-                        if ok_conds && self.order_holds_at(&pt) && accept(&pt) {
+                    let built = if degrees {
+                        with_ctx(ctx, || build_degrees(ctx, &slots, &choice, &ranges))
+                    } else {
+                        build(ctx, &slots, &choice)
+                    };
+                    if let Ok(pt) = built {
+                        let ok_conds = nonzero
+                            .iter()
+                            .all(|c| with_ctx(ctx, || pt.nonzero(&Ex::poly(ctx, c.clone()))));
+                        if ok_conds
+                            && self.point_in_ranges(&pt)
+                            && self.order_holds_at(&pt)
+                            && accept(&pt)
+                        {
                             return Some(pt);
                         }
                     }

@@ -5,6 +5,7 @@
 use super::checker::Checker;
 use super::fmt::show_components;
 use super::trace::*;
+use crate::exact::ctx::{split_scaled_angle, GenKind, PI_NAME};
 use crate::exact::ex::{with_ctx, Ex};
 use crate::exact::point::Point;
 use crate::exact::poly::{Poly, Var};
@@ -49,6 +50,10 @@ pub(super) struct RangeSrc {
     pub(super) lo_strict: bool,
     pub(super) hi: BigRational,
     pub(super) hi_strict: bool,
+    /// No lower bound was written (`assume θ ≤ 90°`): `lo` is the made-up end of a full turn.
+    pub(super) lo_unbounded: bool,
+    /// No upper bound was written (`assume θ > 0°`): `hi` is the made-up end of a full turn.
+    pub(super) hi_unbounded: bool,
     /// The line of the range.
     pub(super) line: usize,
 }
@@ -186,6 +191,26 @@ fn without_common_radical(ctx: &crate::exact::ctx::Ctx, p: Poly) -> Poly {
         }
     }
     p
+}
+
+/// A multiple of π as text (`π/2`, `π`, `2π/3`, `0`).
+fn pi_text(r: &BigRational) -> String {
+    if r.is_zero() {
+        return "0".into();
+    }
+    let (n, d) = (r.numer(), r.denom());
+    let num = if n.is_one() {
+        "π".to_string()
+    } else if *n == -BigInt::one() {
+        "-π".to_string()
+    } else {
+        format!("{n}π")
+    };
+    if d.is_one() {
+        num
+    } else {
+        format!("{num}/{d}")
+    }
 }
 
 /// Whether `e` is a literal zero (`0`, `-0`, `0°`).
@@ -338,6 +363,7 @@ impl Checker<'_> {
             (Err(e), _) | (_, Err(e)) => return fail(self, e.span, e.message),
         };
         let turn = BigRational::from_integer(BigInt::from(2));
+        let (lo_unbounded, hi_unbounded) = (lo.is_none(), hi.is_none());
         // One bound alone is the window of a full turn that it opens or closes.
         let ((lo, lo_strict), (hi, hi_strict)) = match (lo, hi) {
             (Some(l), Some(h)) => (l, h),
@@ -373,6 +399,8 @@ impl Checker<'_> {
             lo_strict,
             hi,
             hi_strict,
+            lo_unbounded,
+            hi_unbounded,
             line: st.line,
         });
         self.refresh_order();
@@ -402,11 +430,20 @@ impl Checker<'_> {
     /// The sign conditions of the ranges in force at the statement's bases, with the line of
     /// each range and how the condition reads.
     fn range_hyps(&self) -> Vec<(Hyp, (usize, String))> {
-        let ctx = self.sec.ctx.clone();
         let mut out = Vec::new();
         for r in &self.sec.ranges {
+            out.extend(self.hyps_of_range(r));
+        }
+        out
+    }
+
+    /// The sign conditions of one range at the statement's base of its angle.
+    fn hyps_of_range(&self, r: &RangeSrc) -> Vec<(Hyp, (usize, String))> {
+        let ctx = self.sec.ctx.clone();
+        let mut out = Vec::new();
+        {
             let Some(&d) = self.dens.get(&r.angle) else {
-                continue;
+                return out;
             };
             for c in r.conditions(d) {
                 let mut dom = ExactDomain::new(ctx.clone(), self.dens.clone());
@@ -445,6 +482,7 @@ impl Checker<'_> {
     /// `num · den` of a scalar: it has the sign of the value wherever the value is defined.
     fn sign_poly_of(&mut self, e: &Expr) -> Result<Poly, EvalError> {
         let v = self.eval_exact(e)?;
+        let v = self.number_of_angle(v).map_err(|er| er.at(e.span))?;
         let x = match v {
             Value::Scalar(x) => x,
             other => {
@@ -703,15 +741,32 @@ impl Checker<'_> {
         rel: Rel,
         line: usize,
     ) -> StepTrace {
+        // The facts about numbers a step adds to the hypotheses are the step's own.
+        let (n, m) = (self.sec.order.len(), self.sec.order_info.len());
+        let tr = self.decide_order_in(lhs_e, rhs_e, rel, line);
+        self.sec.order.truncate(n);
+        self.sec.order_info.truncate(m);
+        tr
+    }
+
+    fn decide_order_in(&mut self, lhs_e: &Expr, rhs_e: &Expr, rel: Rel, line: usize) -> StepTrace {
         if let Some(tr) = self.order_contradiction(lhs_e, rhs_e, rel, line) {
             return tr;
         }
         let tr = self.empty_trace(line, rel, lhs_e, rhs_e.span);
         self.last_eval = None;
-        let (lv, rv) = match (self.eval_exact(lhs_e), self.eval_exact(rhs_e)) {
-            (Ok(Value::Scalar(a)), Ok(Value::Scalar(b))) => (a, b),
-            (Err(e), _) | (_, Err(e)) => return self.fail(tr, &e),
-            (Ok(a), Ok(b)) => {
+        // An angle in an order relation is its number in radians (π, θ, `30°`, `2 π`).
+        let sides = match (self.eval_exact(lhs_e), self.eval_exact(rhs_e)) {
+            (Ok(a), Ok(b)) => match (self.number_of_angle(a), self.number_of_angle(b)) {
+                (Ok(a), Ok(b)) => Ok((a, b)),
+                (Err(e), _) | (_, Err(e)) => Err(e.at(rhs_e.span)),
+            },
+            (Err(e), _) | (_, Err(e)) => Err(e),
+        };
+        let (lv, rv) = match sides {
+            Ok((Value::Scalar(a), Value::Scalar(b))) => (a, b),
+            Err(e) => return self.fail(tr, &e),
+            Ok((a, b)) => {
                 let e = EvalError {
                     span: rhs_e.span,
                     message: format!(
@@ -756,8 +811,8 @@ impl Checker<'_> {
         // they exclude zero. A number that fails goes on to the witness search below, which
         // gives the refutation its point of the assumption set.
         let mut numeric_sign = None;
-        if ctx.is_numeric(&f) {
-            match ctx.sign(&f) {
+        if ctx.is_numeric(&f) || ctx.is_pi_numeric(&f) {
+            match ctx.sign_pi(&f) {
                 Ok(s) if s > 0 || (s == 0 && !strict) => {
                     tr.verdict = Verdict::Verified;
                     tr.message = format!(
@@ -804,6 +859,9 @@ impl Checker<'_> {
                 }
             }
         }
+        // θ used as a number is bounded by its ranges, and π by rational bounds: true facts,
+        // added to the hypotheses (and so to the test of every witness point).
+        self.number_hyps();
         let hyps = self.sec.order.clone();
         let mut nonzero: Vec<Poly> = self.sec.nonzero.iter().map(|(_, p)| p.clone()).collect();
         for c in lv.conds().iter().chain(rv.conds()) {
@@ -939,6 +997,13 @@ impl Checker<'_> {
             return tr;
         }
         tr.verdict = Verdict::Error;
+        if let Some(a) = self.mixed_angle(&f) {
+            tr.message = format!(
+                "undecided: this inequality mixes the angle {a} as a number (radians) with its trigonometry; no certificate was found treating {a}, its cosine and its sine as independent (with the ranges and rational bounds of π), and no point of one real angle (every angle a rational number of degrees, in its range) where it fails; no verdict is given without one"
+            );
+            tr.float = self.float_at(lhs_e, rhs_e, &nonzero, rel, None);
+            return tr;
+        }
         let tried = match (degree, budget.exhausted()) {
             (0, false) => format!("the cheap certificates; Gram matrices of degree {first} and above exceed the largest size searched"),
             (0, true) => format!("the cheap certificates; at degree {first} the Gram search stopped at its work budget of {STEP_WORK} operations"),
@@ -951,6 +1016,216 @@ impl Checker<'_> {
         );
         tr.float = self.float_at(lhs_e, rhs_e, &nonzero, rel, None);
         tr
+    }
+
+    /// An angle value as its number in radians (an order relation compares numbers); other
+    /// values as they are.
+    fn number_of_angle(&self, v: Value<Ex>) -> Result<Value<Ex>, DomainError> {
+        match v {
+            Value::Angle(a) => {
+                let mut dom = ExactDomain::new(self.sec.ctx.clone(), self.dens.clone());
+                let ctx = self.sec.ctx.clone();
+                Ok(Value::Scalar(with_ctx(&ctx, || dom.angle_scalar(&a))?))
+            }
+            v => Ok(v),
+        }
+    }
+
+    /// Adds to the order hypotheses of the statement the true facts about numbers that its
+    /// context uses: for each angle θ used as a number (its `AngleValue` generator) and each
+    /// range in force for it, `θ - lo·π ≥ 0` and `hi·π - θ ≥ 0` (strict where the end is, a
+    /// side that was not written left out); and where π is used as a number (directly, by an
+    /// angle as a number or a bound), `π - 333/106 > 0` and `355/113 - π > 0`.
+    fn number_hyps(&mut self) {
+        let ctx = self.sec.ctx.clone();
+        let gens = ctx.gens();
+        let used: Vec<(Var, String)> = gens
+            .iter()
+            .enumerate()
+            .filter_map(|(i, g)| match &g.kind {
+                GenKind::AngleValue { angle } if angle != PI_NAME => {
+                    Some((i as Var, angle.clone()))
+                }
+                _ => None,
+            })
+            .collect();
+        let mut new: Vec<(Hyp, (usize, String))> = Vec::new();
+        for (v, a) in &used {
+            for r in self.sec.ranges.iter().filter(|r| &r.angle == a) {
+                let Ok(pi) = ctx.angle_value(PI_NAME) else {
+                    continue;
+                };
+                let pi = Poly::var(pi);
+                let th = Poly::var(*v);
+                let q = |k: &BigRational| crate::exact::coeff::Q::from_big(k.clone());
+                let mut push = |poly: Poly, strict: bool, label: String| {
+                    let reads = format!("{label} {} 0", if strict { ">" } else { "≥" });
+                    new.push((
+                        Hyp {
+                            poly,
+                            strict,
+                            label,
+                        },
+                        (r.line, reads),
+                    ));
+                };
+                if !r.lo_unbounded {
+                    let label = if r.lo.is_zero() {
+                        a.clone()
+                    } else if r.lo.is_negative() {
+                        format!("{a} + {}", pi_text(&-r.lo.clone()))
+                    } else {
+                        format!("{a} - {}", pi_text(&r.lo))
+                    };
+                    push(th.sub(&pi.scale(&q(&r.lo))), r.lo_strict, label);
+                }
+                if !r.hi_unbounded {
+                    let label = format!("{} - {a}", pi_text(&r.hi));
+                    push(pi.scale(&q(&r.hi)).sub(&th), r.hi_strict, label);
+                }
+            }
+        }
+        // A scaled angle `t·θ` whose scalar is bounded by the order assumptions (linear in
+        // `t` alone) and whose angle is π or has a range with both ends: `t·θ` lies between
+        // the products of the bounds, a range of its own (at most a full turn wide), whose
+        // sign conditions on the base of `t·θ` are true facts.
+        let scaled: Vec<String> = gens
+            .iter()
+            .filter_map(|g| match &g.kind {
+                GenKind::Cos { angle, .. } if split_scaled_angle(angle).is_some() => {
+                    Some(angle.clone())
+                }
+                _ => None,
+            })
+            .collect();
+        for name in scaled {
+            if let Some(r) = self.scaled_range(&name) {
+                new.extend(self.hyps_of_range(&r));
+            }
+        }
+        if let Some(pi) = ctx.lookup(PI_NAME) {
+            let pi = Poly::var(pi);
+            let c = |n: i64, d: i64| Poly::constant(crate::exact::coeff::Q::ratio(n, d));
+            new.push((
+                Hyp {
+                    poly: pi.sub(&c(333, 106)),
+                    strict: true,
+                    label: "π - 333/106".into(),
+                },
+                (0, "π > 333/106".into()),
+            ));
+            new.push((
+                Hyp {
+                    poly: c(355, 113).sub(&pi),
+                    strict: true,
+                    label: "355/113 - π".into(),
+                },
+                (0, "π < 355/113".into()),
+            ));
+        }
+        for (h, info) in new {
+            if !self.sec.order.iter().any(|o| o.poly == h.poly) {
+                self.sec.order.push(h);
+                self.sec.order_info.push(info);
+            }
+        }
+    }
+
+    /// The range of a scaled angle `t·θ` that the bounds of `t` and the range of `θ` give.
+    fn scaled_range(&self, name: &str) -> Option<RangeSrc> {
+        let (t, th) = split_scaled_angle(name)?;
+        let ctx = &self.sec.ctx;
+        let tv = ctx.lookup(t)?;
+        // The bounds of t from the order assumptions linear in t alone.
+        let (mut lo, mut hi): (
+            Option<(BigRational, bool, usize)>,
+            Option<(BigRational, bool, usize)>,
+        ) = (None, None);
+        for (h, info) in self.sec.order.iter().zip(&self.sec.order_info) {
+            if h.poly.vars() != vec![tv] || h.poly.total_degree() != 1 {
+                continue;
+            }
+            let (mut a, mut b) = (BigRational::zero(), BigRational::zero());
+            for term in h.poly.terms() {
+                if term.is_constant() {
+                    b = term.coeff.to_big();
+                } else {
+                    a = term.coeff.to_big();
+                }
+            }
+            if a.is_zero() {
+                continue;
+            }
+            // a t + b ≥ 0: t ≥ -b/a for a > 0, t ≤ -b/a for a < 0.
+            let root = -b / &a;
+            let entry = (root.clone(), h.strict, info.0);
+            if a.is_positive() {
+                if lo.as_ref().is_none_or(|(l, _, _)| root > *l) {
+                    lo = Some(entry);
+                }
+            } else if hi.as_ref().is_none_or(|(u, _, _)| root < *u) {
+                hi = Some(entry);
+            }
+        }
+        let ((tl, _, line), (th_, _, _)) = (lo?, hi?);
+        let (al, ah) = if th == PI_NAME {
+            (BigRational::one(), BigRational::one())
+        } else {
+            let r = self
+                .sec
+                .ranges
+                .iter()
+                .filter(|r| r.angle == th && !r.lo_unbounded && !r.hi_unbounded)
+                .min_by(|a, b| (&a.hi - &a.lo).cmp(&(&b.hi - &b.lo)))?;
+            (r.lo.clone(), r.hi.clone())
+        };
+        // The extremes of t·θ over the closed box: closed ends (the closure of the set, so the
+        // facts hold whether or not the ends of t and θ are strict).
+        let corners = [&tl * &al, &tl * &ah, &th_ * &al, &th_ * &ah];
+        let min = corners.iter().min()?.clone();
+        let max = corners.iter().max()?.clone();
+        let (lo_strict, hi_strict) = (false, false);
+        if &max - &min > BigRational::from_integer(BigInt::from(2)) || max == min {
+            return None;
+        }
+        Some(RangeSrc {
+            angle: name.to_string(),
+            lo: min,
+            lo_strict,
+            hi: max,
+            hi_strict,
+            lo_unbounded: false,
+            hi_unbounded: false,
+            line,
+        })
+    }
+
+    /// The angle that `f` uses both as a number and in its trigonometry (its cosine or sine,
+    /// or a scaled angle of it), if any.
+    fn mixed_angle(&self, f: &Poly) -> Option<String> {
+        let ctx = &self.sec.ctx;
+        let gens = ctx.gens();
+        let mut numbers: Vec<String> = Vec::new();
+        let mut trig: Vec<String> = Vec::new();
+        for v in f.vars() {
+            match gens.get(v as usize).map(|g| &g.kind) {
+                Some(GenKind::AngleValue { angle }) => numbers.push(angle.clone()),
+                Some(GenKind::Cos { angle, .. } | GenKind::Sin { angle, .. }) => {
+                    match split_scaled_angle(angle) {
+                        Some((_, th)) => {
+                            trig.push(th.to_string());
+                            trig.push(angle.clone());
+                        }
+                        None => trig.push(angle.clone()),
+                    }
+                }
+                _ => {}
+            }
+        }
+        numbers
+            .into_iter()
+            .find(|a| trig.contains(a))
+            .or_else(|| trig.into_iter().find(|a| split_scaled_angle(a).is_some()))
     }
 
     /// `Some(positive)` when `e` is visibly non-negative as written, for every value of its

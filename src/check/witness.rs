@@ -42,20 +42,12 @@ impl Checker<'_> {
         // narrow window.
         let fine = (start..start + FINE_TRIES).map(Sample::Fine);
         let ranges = self.range_bounds();
-        let deg180 = num_rational::BigRational::from_integer(180.into());
         for sample in random.chain(grid).chain(wide).chain(fine) {
             let Ok(pt) = with_ctx(ctx, || choose_point_in_ranges(ctx, sample, signs, &ranges))
             else {
                 continue;
             };
-            // At a point in degrees the angle itself (not only its base) must lie in its range:
-            // `t θ` and θ as a number see the angle.
-            let in_ranges = pt.degrees.iter().all(|(a, d)| {
-                ranges
-                    .get(a)
-                    .is_none_or(|(lo, hi)| &(lo * &deg180) <= d && d <= &(hi * &deg180))
-            });
-            if !in_ranges {
+            if !self.point_in_ranges(&pt) {
                 continue;
             }
             let ok_conds = nonzero
@@ -66,6 +58,20 @@ impl Checker<'_> {
             }
         }
         None
+    }
+
+    /// Whether, at a point in degrees, every angle itself (not only its base) lies in every
+    /// range in force for it, strict ends strictly: `t θ` and θ as a number see the angle.
+    pub(super) fn point_in_ranges(&self, pt: &Point) -> bool {
+        let deg180 = num_rational::BigRational::from_integer(180.into());
+        pt.degrees.iter().all(|(a, d)| {
+            self.sec.ranges.iter().filter(|r| &r.angle == a).all(|r| {
+                let (l, h) = (&r.lo * &deg180, &r.hi * &deg180);
+                let above = if r.lo_strict { d > &l } else { d >= &l };
+                let below = if r.hi_strict { d < &h } else { d <= &h };
+                above && below
+            })
+        })
     }
 
     pub(super) fn witness(

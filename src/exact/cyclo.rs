@@ -576,7 +576,7 @@ fn atan_inv(x: u64, p: u32) -> (BigInt, BigInt) {
 }
 
 /// An enclosure `[lo, hi] · 2^-p` of π.
-fn pi_interval(p: u32) -> (BigInt, BigInt) {
+pub(crate) fn pi_interval(p: u32) -> (BigInt, BigInt) {
     let (a, ea) = atan_inv(5, p);
     let (b, eb) = atan_inv(239, p);
     let v = a * 16 - b * 4;

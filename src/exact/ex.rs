@@ -419,6 +419,17 @@ impl Ex {
     /// The sign of a number.
     pub fn sign(&self) -> XResult<i32> {
         let f = self.val.as_ref().map_err(|e| (**e).clone())?;
+        // A real number in π and the numbers of the tower (a value at a point in degrees):
+        // the signs of numerator and denominator, each exact (see `Ctx::sign_pi`).
+        if let Some(c) = &self.ctx {
+            if !self.is_numeric() && c.is_pi_numeric(&f.num) && c.is_pi_numeric(&f.den) {
+                let n = c.sign_pi(&f.num)?;
+                if n == 0 {
+                    return Ok(0);
+                }
+                return Ok(n * c.sign_pi(&f.den)?);
+            }
+        }
         if !self.is_numeric() {
             return Err(ExactError::Other(
                 "the sign of a symbolic value is not decided".into(),

@@ -120,8 +120,32 @@ pub fn choose_point_in_ranges(
     signs: &[(Var, i64)],
     ranges: &Ranges,
 ) -> XResult<Point> {
+    choose_point_with(base, sample, signs, ranges, &Fixed::default())
+}
+
+/// Values a point must take instead of drawing them: angles in degrees (at a point in
+/// degrees), free symbols by name, unit constraints by the constrained component.
+#[derive(Clone, Debug, Default)]
+pub struct Fixed {
+    /// An angle's value in degrees.
+    pub degrees: HashMap<String, BigRational>,
+    /// A free symbol's value.
+    pub values: HashMap<String, Q>,
+    /// The components of a unit constraint (the others, then the constrained one), keyed by
+    /// the constrained component.
+    pub units: HashMap<Var, Vec<Q>>,
+}
+
+/// [`choose_point_in_ranges`] with some values fixed (the natural candidates).
+pub fn choose_point_with(
+    base: &Rc<Ctx>,
+    sample: Sample,
+    signs: &[(Var, i64)],
+    ranges: &Ranges,
+    fixed: &Fixed,
+) -> XResult<Point> {
     let ctx = &Rc::new(base.fork());
-    super::ex::with_ctx(ctx, || choose_in(ctx, sample, signs, ranges))
+    super::ex::with_ctx(ctx, || choose_in(ctx, sample, signs, ranges, fixed))
 }
 
 /// Draws the values of one point.
@@ -193,22 +217,15 @@ impl Draw {
 }
 
 /// Whether a point must put its angles at rational numbers of degrees: where an angle is used
-/// as a number beside its cosine and sine, where π is used as a number, and where an angle
-/// `t·θ` is scaled by a scalar. A rational value of θ beside a rational point of its base's
-/// circle is no real angle (`θ = 1/2` with `cos θ = 3/5`); in degrees, θ = (d/180) π exactly,
-/// a value in the π generator with algebraic coefficients, and `t·θ` is `t` times it.
-fn needs_degrees(gens: &[super::ctx::Gen]) -> bool {
-    let trig_of = |a: &str| {
-        gens.iter().any(|g| match &g.kind {
-            GenKind::Cos { angle, .. } => {
-                angle == a || split_scaled_angle(angle).is_some_and(|(_, th)| th == a)
-            }
-            _ => false,
-        })
-    };
+/// as a number (beside its cosine and sine or not), where π is used as a number, and where an
+/// angle `t·θ` is scaled by a scalar. A rational value of θ beside a rational point of its
+/// base's circle is no real angle (`θ = 1/2` with `cos θ = 3/5`), and a rational value of θ
+/// alone says nothing of its range in radians; in degrees, θ = (d/180) π exactly, a value in
+/// the π generator with algebraic coefficients, and `t·θ` is `t` times it.
+pub fn needs_degrees(gens: &[super::ctx::Gen]) -> bool {
     gens.iter().any(|g| match &g.kind {
         GenKind::Cos { angle, .. } => split_scaled_angle(angle).is_some(),
-        GenKind::AngleValue { angle } => angle == PI_NAME || trig_of(angle),
+        GenKind::AngleValue { .. } => true,
         _ => false,
     })
 }
@@ -222,6 +239,7 @@ fn choose_in(
     sample: Sample,
     signs: &[(Var, i64)],
     ranges: &Ranges,
+    fixed: &Fixed,
 ) -> XResult<Point> {
     let (seed, spread) = match sample {
         Sample::Random(a) => (a.wrapping_add(1), 2 + (a as i64) / 3),
@@ -248,16 +266,26 @@ fn choose_in(
                 match split_scaled_angle(angle) {
                     Some((t, th)) => {
                         if !pre.contains_key(t) {
-                            pre.insert(t.to_string(), draw.value());
+                            let x = match fixed.values.get(t) {
+                                Some(x) => x.clone(),
+                                None => draw.value(),
+                            };
+                            pre.insert(t.to_string(), x);
                         }
                         if th != PI_NAME && !deg_of.contains_key(th) {
-                            let b = draw.degrees();
+                            let b = match fixed.degrees.get(th) {
+                                Some(b) => b.clone(),
+                                None => draw.degrees(),
+                            };
                             deg_of.insert(th.to_string(), b);
                         }
                     }
                     None => {
                         if !deg_of.contains_key(angle) {
-                            let b = draw.degrees() * BigRational::from_integer((*den).into());
+                            let b = match fixed.degrees.get(angle) {
+                                Some(b) => b.clone(),
+                                None => draw.degrees() * BigRational::from_integer((*den).into()),
+                            };
                             deg_of.insert(angle.clone(), b);
                         }
                     }
@@ -265,7 +293,10 @@ fn choose_in(
             }
             if let GenKind::AngleValue { angle } = &g.kind {
                 if angle != PI_NAME && !deg_of.contains_key(angle) {
-                    let b = draw.degrees();
+                    let b = match fixed.degrees.get(angle) {
+                        Some(b) => b.clone(),
+                        None => draw.degrees(),
+                    };
                     deg_of.insert(angle.clone(), b);
                 }
             }
@@ -357,7 +388,10 @@ fn choose_in(
                 pt.angles.insert((angle.clone(), *den), deg_to_rad(&deg));
             }
             GenKind::Free | GenKind::AngleValue { .. } => {
-                let q = draw.value();
+                let q = match fixed.values.get(&g.name) {
+                    Some(q) => q.clone(),
+                    None => draw.value(),
+                };
                 pt.images.insert(v, Poly::constant(q));
             }
             GenKind::Cos { angle, den } => {
@@ -382,6 +416,18 @@ fn choose_in(
                 return Err(ExactError::Other(
                     "internal: sine without its cosine".into(),
                 ));
+            }
+            GenKind::Unit { others } if fixed.units.contains_key(&v) => {
+                let vals = fixed.units.get(&v).cloned().unwrap_or_default();
+                if vals.len() != others.len() + 1 {
+                    return Err(ExactError::Other(
+                        "internal: a unit point of the wrong length".into(),
+                    ));
+                }
+                for (o, x) in others.iter().chain(std::iter::once(&v)).zip(vals) {
+                    pt.images.insert(*o, Poly::constant(x));
+                    done[*o as usize] = true;
+                }
             }
             GenKind::Unit { others } => {
                 let n = others.len();

@@ -33,12 +33,86 @@ impl Ctx {
         Err(ExactError::SignUndecided)
     }
 
-    /// The correctly rounded `f64` value of a number in the tower.
+    /// Whether `x` is a real number built from the numbers of the tower and π: every generator
+    /// a number ([`GenKind::is_number`]), the π generator, or a non-negative square root whose
+    /// radicand is such a number (`√π`).
+    pub fn is_pi_numeric(&self, x: &Poly) -> bool {
+        let d = self.data.borrow();
+        fn ok(gens: &[Gen], v: Var, depth: u32) -> bool {
+            let Some(g) = gens.get(v as usize) else {
+                return false;
+            };
+            match &g.kind {
+                k if k.is_number() => true,
+                GenKind::AngleValue { angle } => angle == PI_NAME,
+                GenKind::SymRadical if depth < 16 => g
+                    .rel
+                    .as_ref()
+                    .is_some_and(|r| r.vars().into_iter().all(|w| ok(gens, w, depth + 1))),
+                _ => false,
+            }
+        }
+        x.vars().into_iter().all(|v| ok(&d.gens, v, 0))
+    }
+
+    /// Whether `x` involves the π generator (directly or through a radicand).
+    fn mentions_pi(&self, x: &Poly) -> bool {
+        let d = self.data.borrow();
+        fn has(gens: &[Gen], v: Var, depth: u32) -> bool {
+            let Some(g) = gens.get(v as usize) else {
+                return false;
+            };
+            match &g.kind {
+                GenKind::AngleValue { angle } => angle == PI_NAME,
+                GenKind::SymRadical if depth < 16 => g
+                    .rel
+                    .as_ref()
+                    .is_some_and(|r| r.vars().into_iter().any(|w| has(gens, w, depth + 1))),
+                _ => false,
+            }
+        }
+        x.vars().into_iter().any(|v| has(&d.gens, v, 0))
+    }
+
+    /// The sign of a real number in the tower and π ([`Ctx::is_pi_numeric`]): a number without
+    /// π is [`Ctx::sign`]; one with π is zero only as the zero polynomial (π is transcendental,
+    /// so a normal form in π and the algebraic numbers of the tower that is not the zero
+    /// polynomial is not zero), and otherwise has the sign of a certified enclosure (π by
+    /// Machin's formula, radicals by integer square roots), refined until it excludes zero. A
+    /// number whose enclosures do not exclude zero within the refinements is an error.
+    pub fn sign_pi(&self, x: &Poly) -> XResult<i32> {
+        if !self.mentions_pi(x) {
+            return self.sign(x);
+        }
+        if !self.is_pi_numeric(x) {
+            return Err(ExactError::Other(
+                "internal: sign of a symbolic value".into(),
+            ));
+        }
+        if x.is_zero() {
+            return Ok(0);
+        }
+        let mut prec = 64u32;
+        while prec <= 1 << 14 {
+            budget::check()?;
+            let iv = self.interval(x, prec)?;
+            if iv.lo > BigInt::zero() {
+                return Ok(1);
+            }
+            if iv.hi < BigInt::zero() {
+                return Ok(-1);
+            }
+            prec *= 2;
+        }
+        Err(ExactError::SignUndecided)
+    }
+
+    /// The correctly rounded `f64` value of a number in the tower (π included).
     pub fn to_f64(&self, x: &Poly) -> f64 {
         if let Some(c) = x.as_constant() {
             return crate::exact::float::rational_to_f64(&c.to_big());
         }
-        if !self.is_numeric(x) {
+        if !self.is_pi_numeric(x) {
             return f64::NAN;
         }
         let mut prec = 64u32;
@@ -207,6 +281,11 @@ fn radical_interval(
         cache.insert((v, prec), Interval { lo, hi });
         return Ok(());
     }
+    if matches!(&g.kind, GenKind::AngleValue { angle } if angle == PI_NAME) {
+        let (lo, hi) = cyclo::pi_interval(prec);
+        cache.insert((v, prec), Interval { lo, hi });
+        return Ok(());
+    }
     let Some(rel) = &g.rel else {
         return Err(ExactError::Other(
             "internal: radical without radicand".into(),
@@ -267,5 +346,23 @@ mod tests {
             1
         );
         assert!(ctx.sqrt_numeric(&Poly::int(-1)).is_err());
+    }
+
+    #[test]
+    fn signs_with_pi() {
+        let ctx = Ctx::new();
+        let pi = Poly::var(ctx.angle_value(PI_NAME).unwrap());
+        let c = |n: i64, d: i64| Poly::constant(Q::ratio(n, d));
+        // π² - 9 > 0, π - 355/113 < 0 (π = 3.14159265…, 355/113 = 3.14159292…).
+        let p2 = pi.mul(&pi).unwrap().sub(&c(9, 1));
+        assert_eq!(ctx.sign_pi(&p2).unwrap(), 1);
+        assert_eq!(ctx.sign_pi(&pi.sub(&c(355, 113))).unwrap(), -1);
+        assert_eq!(ctx.sign_pi(&pi.sub(&c(333, 106))).unwrap(), 1);
+        let r2 = ctx.sqrt_numeric(&Poly::int(2)).unwrap();
+        let r3 = ctx.sqrt_numeric(&Poly::int(3)).unwrap();
+        // π - √2 - √3 = -0.0047… < 0.
+        assert_eq!(ctx.sign_pi(&pi.sub(&r2).sub(&r3)).unwrap(), -1);
+        assert_eq!(ctx.sign_pi(&Poly::zero()).unwrap(), 0);
+        assert!((ctx.to_f64(&pi) - std::f64::consts::PI).abs() < 1e-15);
     }
 }
