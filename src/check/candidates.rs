@@ -63,8 +63,43 @@ fn q(n: i64, d: i64) -> Q {
 
 /// The values of a free symbol `v`: the roots of the order assumptions that are linear in `v`
 /// alone, the midpoints between them, small values, and points near the roots.
-fn free_values(v: Var, hyps: &[Poly]) -> Vec<Q> {
+fn free_values(v: Var, hyps: &[Poly], pi: Option<Var>) -> Vec<Q> {
     let mut roots: Vec<Q> = Vec::new();
+    let mut near: Vec<Q> = Vec::new();
+    for h in hyps {
+        // `a v + b π + c` (a bound in π, `x ≥ π`): rational values just outside the root's
+        // enclosure from `333/106 < π < 355/113`, to two decimals and to integers.
+        if let Some(p) = pi {
+            if h.vars() == vec![p, v] || h.vars() == vec![v, p] {
+                if h.total_degree() == 1 {
+                    let (mut a, mut b, mut c) = (Q::ZERO, Q::ZERO, Q::ZERO);
+                    for t in h.terms() {
+                        if t.is_constant() {
+                            c = t.coeff.clone();
+                        } else if t.exp(v) == 1 {
+                            a = t.coeff.clone();
+                        } else {
+                            b = t.coeff.clone();
+                        }
+                    }
+                    for pb in [q(333, 106), q(355, 113)] {
+                        if let Some(r) = b.mul(&pb).add(&c).neg().div(&a) {
+                            let r = r.to_big();
+                            let hundred = num_rational::BigRational::from_integer(100.into());
+                            for x in [
+                                (&r * &hundred).ceil() / &hundred,
+                                (&r * &hundred).floor() / &hundred,
+                                r.ceil(),
+                                r.floor(),
+                            ] {
+                                near.push(Q::from_big(x));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
     for h in hyps {
         if h.vars() != vec![v] || h.total_degree() != 1 {
             continue;
@@ -108,6 +143,7 @@ fn free_values(v: Var, hyps: &[Poly]) -> Vec<Q> {
         (1, 10),
         (9, 10),
     ];
+    out.extend(near);
     out.extend(small.iter().map(|&(n, d)| q(n, d)));
     for r in &roots {
         for (n, d) in [
@@ -228,6 +264,16 @@ fn degree_values(range: Option<&(BigRational, BigRational)>) -> Vec<BigRational>
             for (n, d) in [(1, 2), (1, 4), (3, 4), (0, 1), (1, 1), (1, 8), (7, 8)] {
                 out.push(&l + &w * BigRational::new(n.into(), d.into()));
             }
+            // Just inside the ends (3°, then 3/4°), for strict ends and narrow windows.
+            for k in [
+                BigRational::from_integer(3.into()),
+                BigRational::new(3.into(), 4.into()),
+            ] {
+                if k < w {
+                    out.push(&l + &k);
+                    out.push(&h - &k);
+                }
+            }
             let mut k = (&l / int(15)).ceil();
             while &k * int(15) <= h && out.len() < 40 {
                 out.push(&k * int(15));
@@ -280,7 +326,7 @@ fn degree_slots(ctx: &Ctx, hyps: &[Poly], ranges: &Ranges) -> Vec<Slot> {
             },
             GenKind::AngleValue { angle } => add(angle, &mut angles),
             GenKind::Free if !in_unit.contains(&v) => {
-                out.push(Slot::Free(v, free_values(v, hyps)));
+                out.push(Slot::Free(v, free_values(v, hyps, ctx.lookup(PI_NAME))));
             }
             GenKind::Unit { others } => {
                 let mut comps = others.clone();
@@ -342,7 +388,7 @@ fn slots(ctx: &Ctx, hyps: &[Poly]) -> Vec<Slot> {
         let v = i as Var;
         match &g.kind {
             GenKind::Free | GenKind::AngleValue { .. } if !in_unit.contains(&v) => {
-                out.push(Slot::Free(v, free_values(v, hyps)));
+                out.push(Slot::Free(v, free_values(v, hyps, None)));
             }
             GenKind::Cos { angle, den } => {
                 let sin = gens
@@ -407,6 +453,7 @@ fn build(base: &Rc<Ctx>, slots: &[Slot], choice: &[usize]) -> XResult<Point> {
         for (i, g) in gens.iter().enumerate() {
             let v = i as Var;
             match &g.kind {
+                GenKind::SymRadical if g.rel.as_ref().is_some_and(|r| ctx.is_pi_numeric(r)) => {}
                 GenKind::SymRadical => {
                     let r = g.rel.clone().unwrap_or_default();
                     let val = ctx.reduce(&r.substitute(&|w| pt.images.get(&w).cloned())?)?;

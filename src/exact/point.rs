@@ -318,6 +318,9 @@ fn choose_in(
         let period = BigRational::from_integer((360 * i64::from(den)).into());
         let deg180 = BigRational::from_integer(180.into());
         let (l, h) = (lo * &deg180, hi * &deg180);
+        if l <= *d && *d <= h {
+            continue;
+        }
         let k = ((&l - &*d) / &period).ceil();
         let moved = &*d + k * &period;
         if moved <= h {
@@ -449,6 +452,8 @@ fn choose_in(
             | GenKind::Cyclo { .. }
             | GenKind::FixedCos { .. }
             | GenKind::FixedSin { .. } => {}
+            // A root of a number in π (`√π`) is a number: it keeps its value.
+            GenKind::SymRadical if g.rel.as_ref().is_some_and(|r| ctx.is_pi_numeric(r)) => {}
             GenKind::SymRadical => {
                 let r = g.rel.clone().unwrap_or_default();
                 let val = r.substitute(&|w| pt.images.get(&w).cloned())?;
@@ -546,7 +551,11 @@ impl Point {
                 ) || matches!(gens.get(w as usize).map(|g| &g.kind), Some(GenKind::AngleValue { angle }) if angle == PI_NAME)
             })
         };
-        ok(num) && ok(den)
+        if ok(num) && ok(den) {
+            return true;
+        }
+        // A root of a number in π (`√π`): the sign of a certified enclosure.
+        ctx.is_pi_numeric(num) && ctx.is_pi_numeric(den) && matches!(v.sign(), Ok(s) if s != 0)
     }
 
     /// The `f64` value of generator `v` at this point.
