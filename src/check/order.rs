@@ -526,12 +526,21 @@ impl Checker<'_> {
         }
         match self.sign_poly_of(expr) {
             Ok(p) => {
-                if let Some(c) = p.as_constant() {
-                    let ok = if strict {
-                        c.signum() > 0
-                    } else {
-                        c.signum() >= 0
-                    };
+                // A number (π included) has its exact sign.
+                let ctx = self.sec.ctx.clone();
+                let number = match p.as_constant() {
+                    Some(c) => Some(Ok(c.signum())),
+                    None if ctx.is_pi_numeric(&p) => Some(with_ctx(&ctx, || ctx.sign_pi(&p))),
+                    None => None,
+                };
+                if let Some(Err(er)) = number {
+                    let e = DomainError::Exact(er).at(expr.span);
+                    self.error_item(st.line, Statement::Assume, &e, self.text(st.span));
+                    self.fail_names_of(expr, st.line);
+                    return;
+                }
+                if let Some(Ok(c)) = number {
+                    let ok = if strict { c > 0 } else { c >= 0 };
                     if !ok {
                         let e = EvalError {
                             span: expr.span,
@@ -613,11 +622,16 @@ impl Checker<'_> {
             }
         }
         self.sec.order_info = info;
+        self.sec.order = out;
+        // The true facts of the numbers the assumptions use (θ as a number in its ranges, the
+        // bounds of π, the ranges of scaled angles): the contradiction search and the sample
+        // points see them, so assumptions that contradict them are found here.
+        self.number_hyps();
+        let out = self.sec.order.clone();
         // The exact engine splits square roots of products of factors known non-negative.
         self.sec
             .ctx
             .set_nonneg(out.iter().map(|h| h.poly.clone()).collect());
-        self.sec.order = out.clone();
         // A few points of the assumption set, for the searches' quick refutations.
         let mut points = Vec::new();
         if !out.is_empty() {
@@ -1409,6 +1423,10 @@ fn find_contradiction(
     // The latest assumptions first: the one just made is blamed when it is the culprit.
     let mut targets: Vec<(Poly, bool, Option<usize>)> = Vec::new();
     for (i, h) in hyps.iter().enumerate().rev() {
+        // A true fact of numbers (line 0: the bounds of π) is never the one blamed.
+        if info.get(i).is_some_and(|x| x.0 == 0) {
+            continue;
+        }
         targets.push((h.poly.neg(), !h.strict, Some(i)));
         if h.strict {
             if let Ok(sq) = ctx.mul(&h.poly, &h.poly) {
@@ -1435,12 +1453,15 @@ fn find_contradiction(
                 .uses()
                 .iter()
                 .filter_map(|&u| info.get(u).map(|x| x.0))
+                .filter(|&l| l != 0)
                 .collect();
             let rel = if *strict { ">" } else { "≥" };
             let proof = format!("{} = {} {rel} 0", ctx.display(t), cert.describe(ctx));
             let why = match which.and_then(|i| info.get(i).map(|x| (i, x))) {
                 Some((i, (line, reads))) => {
-                    lines.push(*line);
+                    if *line != 0 {
+                        lines.push(*line);
+                    }
                     match hyps[i].poly.as_constant() {
                         // The substitutions in force make it a number of the wrong sign.
                         Some(_) => format!(
