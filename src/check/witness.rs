@@ -58,23 +58,12 @@ impl Checker<'_> {
             };
             ranges.insert(r.angle.clone(), window);
         }
-        let deg180 = num_rational::BigRational::from_integer(180.into());
         for sample in random.chain(grid).chain(wide).chain(fine) {
             let Ok(pt) = with_ctx(ctx, || choose_point_in_ranges(ctx, sample, signs, &ranges))
             else {
                 continue;
             };
-            // At a point in degrees the angle itself (not only its base) must lie in every
-            // range of it, strict ends strictly: `t θ` and θ as a number see the angle.
-            let in_ranges = pt.degrees.iter().all(|(a, d)| {
-                let v = d / &deg180;
-                self.sec
-                    .ranges
-                    .iter()
-                    .filter(|r| r.angle == *a)
-                    .all(|r| r.contains(&v))
-            });
-            if !in_ranges {
+            if !self.point_in_ranges(&pt) {
                 continue;
             }
             let ok_conds = nonzero
@@ -85,6 +74,20 @@ impl Checker<'_> {
             }
         }
         None
+    }
+
+    /// Whether, at a point in degrees, every angle itself (not only its base) lies in every
+    /// range in force for it, strict ends strictly: `t θ` and θ as a number see the angle.
+    pub(super) fn point_in_ranges(&self, pt: &Point) -> bool {
+        let deg180 = num_rational::BigRational::from_integer(180.into());
+        pt.degrees.iter().all(|(a, d)| {
+            let v = d / &deg180;
+            self.sec
+                .ranges
+                .iter()
+                .filter(|r| &r.angle == a)
+                .all(|r| r.contains(&v))
+        })
     }
 
     pub(super) fn witness(
