@@ -114,7 +114,10 @@ impl RangeSrc {
     /// point, that point is removed only when both ends are strict. A one-sided range (a
     /// bound not written) gives no condition: a real `θ > 0°` takes every angle.
     fn conditions(&self, d: u32) -> Vec<RangeCond> {
-        if self.lo_unbounded || self.hi_unbounded || d == 0 {
+        // Wider than a full turn (two ranges of one angle together, `θ > 0°` and
+        // `θ < 720°`): no condition, as for a one-sided range.
+        let wide = &self.hi - &self.lo > BigRational::from_integer(BigInt::from(2));
+        if self.lo_unbounded || self.hi_unbounded || d == 0 || wide {
             return Vec::new();
         }
         let dd = BigRational::from_integer(BigInt::from(d));
@@ -239,6 +242,62 @@ impl RangeSrc {
                 std::iter::once(c.angle.pi).chain(k)
             })
             .collect()
+    }
+
+    /// The ranges `self` and `o` of one angle together, as real numbers: the greater lower
+    /// bound and the smaller upper bound; `None` when no real number lies in both. Its line is
+    /// the later one.
+    fn meet(&self, o: &RangeSrc) -> Option<RangeSrc> {
+        let two = BigRational::from_integer(BigInt::from(2));
+        let pick = |a: (&BigRational, bool, bool), b: (&BigRational, bool, bool), upper: bool| {
+            // (value, strict, unbounded)
+            match (a.2, b.2) {
+                (true, true) => (a.0.clone(), false, true),
+                (false, true) => (a.0.clone(), a.1, false),
+                (true, false) => (b.0.clone(), b.1, false),
+                (false, false) => {
+                    let a_wins = if upper { a.0 < b.0 } else { a.0 > b.0 };
+                    if a.0 == b.0 {
+                        (a.0.clone(), a.1 || b.1, false)
+                    } else if a_wins {
+                        (a.0.clone(), a.1, false)
+                    } else {
+                        (b.0.clone(), b.1, false)
+                    }
+                }
+            }
+        };
+        let (mut lo, lo_strict, lo_unbounded) = pick(
+            (&self.lo, self.lo_strict, self.lo_unbounded),
+            (&o.lo, o.lo_strict, o.lo_unbounded),
+            false,
+        );
+        let (mut hi, hi_strict, hi_unbounded) = pick(
+            (&self.hi, self.hi_strict, self.hi_unbounded),
+            (&o.hi, o.hi_strict, o.hi_unbounded),
+            true,
+        );
+        match (lo_unbounded, hi_unbounded) {
+            (false, false) => {
+                if lo > hi || (lo == hi && (lo_strict || hi_strict)) {
+                    return None;
+                }
+            }
+            // The made-up end of a one-sided range: a full turn from the bound.
+            (true, false) => lo = &hi - &two,
+            (false, true) => hi = &lo + &two,
+            (true, true) => {}
+        }
+        Some(RangeSrc {
+            angle: self.angle.clone(),
+            lo,
+            lo_strict: lo_strict && !lo_unbounded,
+            hi,
+            hi_strict: hi_strict && !hi_unbounded,
+            lo_unbounded,
+            hi_unbounded,
+            line: self.line.max(o.line),
+        })
     }
 
     /// Whether the angle `v` (a multiple of π) lies in the range as a real number.
@@ -477,7 +536,7 @@ impl Checker<'_> {
             );
             return fail(self, span, msg);
         }
-        self.sec.ranges.push(RangeSrc {
+        let range = RangeSrc {
             angle: angle.name.clone(),
             lo,
             lo_strict,
@@ -486,7 +545,27 @@ impl Checker<'_> {
             lo_unbounded,
             hi_unbounded,
             line: st.line,
-        });
+        };
+        // The ranges of one angle hold together: as real numbers they must meet.
+        if let Some(m) = self.range_meet(&angle.name) {
+            if m.meet(&range).is_none() {
+                let lines: Vec<usize> = self
+                    .sec
+                    .ranges
+                    .iter()
+                    .filter(|r| r.angle == angle.name)
+                    .map(|r| r.line)
+                    .collect();
+                let msg = format!(
+                    "the assumptions contradict each other: no angle {} lies both in `{}` and in the range of {}",
+                    angle.name,
+                    range.text(),
+                    super::fmt::lines_text(&lines)
+                );
+                return fail(self, span, msg);
+            }
+        }
+        self.sec.ranges.push(range);
         self.refresh_order();
         if let Some(why) = self.assumptions_contradict(st.line) {
             self.sec.ranges.pop();
@@ -514,7 +593,23 @@ impl Checker<'_> {
                 out.insert(r.angle.clone(), (r.lo.clone(), r.hi.clone()));
             }
         }
+        // Where the ranges of an angle together are narrower still, their common part.
+        for (a, b) in out.iter_mut() {
+            if let Some(m) = self.range_meet(a) {
+                if !m.lo_unbounded && !m.hi_unbounded && &m.hi - &m.lo < &b.1 - &b.0 {
+                    *b = (m.lo, m.hi);
+                }
+            }
+        }
         out
+    }
+
+    /// All the ranges of `angle` in force together ([`RangeSrc::meet`]); `None` when it has
+    /// none (or, which [`Checker::assume_range`] does not let happen, they do not meet).
+    pub(super) fn range_meet(&self, angle: &str) -> Option<RangeSrc> {
+        let mut it = self.sec.ranges.iter().filter(|r| r.angle == angle);
+        let first = it.next()?.clone();
+        it.try_fold(first, |acc, r| acc.meet(r))
     }
 
     /// The sign conditions of the ranges in force at the statement's bases, with the line of
@@ -527,7 +622,19 @@ impl Checker<'_> {
         let ctx = self.sec.ctx.clone();
         let mut out = Vec::new();
         let mut failed = Vec::new();
-        let ranges = self.sec.ranges.clone();
+        // Each range, and where an angle has several, all of them together: on the circle
+        // of a base their arcs may meet in more than the angles that lie in all of them
+        // (`0° ≤ θ ≤ 270°` and `180° ≤ θ ≤ 450°` both hold at the base of 45° only for
+        // different θ), so their common part is a condition too.
+        let mut ranges = self.sec.ranges.clone();
+        let mut angles: Vec<String> = ranges.iter().map(|r| r.angle.clone()).collect();
+        angles.sort();
+        angles.dedup();
+        for a in angles {
+            if self.sec.ranges.iter().filter(|r| r.angle == a).count() > 1 {
+                ranges.extend(self.range_meet(&a));
+            }
+        }
         for r in &ranges {
             let substituted = self.env.substs.iter().any(|(t, _)| *t == r.angle);
             // The angle's value under the substitutions in force.
