@@ -533,7 +533,7 @@ impl Ctx {
     /// `m = 0` both sides are 0, so the value is the principal root. `None` when `y` has no
     /// such factor, or `y₁` is a negative number.
     fn sqrt_of_square_factor(&self, y: &Poly) -> XResult<Option<Poly>> {
-        if self.point_mode || y.len() == 0 {
+        if self.point_mode || y.is_zero() {
             return Ok(None);
         }
         let mut half: Vec<(Var, u32)> = Vec::new();
