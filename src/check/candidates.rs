@@ -66,36 +66,37 @@ fn q(n: i64, d: i64) -> Q {
 fn free_values(v: Var, hyps: &[Poly], pi: Option<Var>) -> Vec<Q> {
     let mut roots: Vec<Q> = Vec::new();
     let mut near: Vec<Q> = Vec::new();
+    // `a v + b π + c` (a bound in π, `x ≥ π`): rational values just outside the root's
+    // enclosure from `333/106 < π < 355/113`, to two decimals and to integers.
     for h in hyps {
-        // `a v + b π + c` (a bound in π, `x ≥ π`): rational values just outside the root's
-        // enclosure from `333/106 < π < 355/113`, to two decimals and to integers.
-        if let Some(p) = pi {
-            if h.vars() == vec![p, v] || h.vars() == vec![v, p] {
-                if h.total_degree() == 1 {
-                    let (mut a, mut b, mut c) = (Q::ZERO, Q::ZERO, Q::ZERO);
-                    for t in h.terms() {
-                        if t.is_constant() {
-                            c = t.coeff.clone();
-                        } else if t.exp(v) == 1 {
-                            a = t.coeff.clone();
-                        } else {
-                            b = t.coeff.clone();
-                        }
-                    }
-                    for pb in [q(333, 106), q(355, 113)] {
-                        if let Some(r) = b.mul(&pb).add(&c).neg().div(&a) {
-                            let r = r.to_big();
-                            let hundred = num_rational::BigRational::from_integer(100.into());
-                            for x in [
-                                (&r * &hundred).ceil() / &hundred,
-                                (&r * &hundred).floor() / &hundred,
-                                r.ceil(),
-                                r.floor(),
-                            ] {
-                                near.push(Q::from_big(x));
-                            }
-                        }
-                    }
+        let Some(p) = pi else {
+            break;
+        };
+        let vars = h.vars();
+        if vars.len() != 2 || !vars.contains(&p) || !vars.contains(&v) || h.total_degree() != 1 {
+            continue;
+        }
+        let (mut a, mut b, mut c) = (Q::ZERO, Q::ZERO, Q::ZERO);
+        for t in h.terms() {
+            if t.is_constant() {
+                c = t.coeff.clone();
+            } else if t.exp(v) == 1 {
+                a = t.coeff.clone();
+            } else {
+                b = t.coeff.clone();
+            }
+        }
+        let hundred = BigRational::from_integer(100.into());
+        for pb in [q(333, 106), q(355, 113)] {
+            if let Some(r) = b.mul(&pb).add(&c).neg().div(&a) {
+                let r = r.to_big();
+                for x in [
+                    (&r * &hundred).ceil() / &hundred,
+                    (&r * &hundred).floor() / &hundred,
+                    r.ceil(),
+                    r.floor(),
+                ] {
+                    near.push(Q::from_big(x));
                 }
             }
         }

@@ -1151,10 +1151,8 @@ impl Checker<'_> {
         let ctx = &self.sec.ctx;
         let tv = ctx.lookup(t)?;
         // The bounds of t from the order assumptions linear in t alone.
-        let (mut lo, mut hi): (
-            Option<(BigRational, bool, usize)>,
-            Option<(BigRational, bool, usize)>,
-        ) = (None, None);
+        let mut lo: Option<(BigRational, bool, usize)> = None;
+        let mut hi: Option<(BigRational, bool, usize)> = None;
         for (h, info) in self.sec.order.iter().zip(&self.sec.order_info) {
             if h.poly.vars() != vec![tv] || h.poly.total_degree() != 1 {
                 continue;
