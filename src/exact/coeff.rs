@@ -200,6 +200,18 @@ impl Q {
         }
     }
 
+    /// The binary digits of the numerator and the denominator together: the size that the
+    /// cost of arithmetic with the value grows with (work budgets weigh operations by it).
+    pub fn bits(&self) -> u64 {
+        match self {
+            Q::Small(n, d) => {
+                (64 - n.unsigned_abs().leading_zeros() as u64)
+                    + (64 - d.unsigned_abs().leading_zeros() as u64)
+            }
+            Q::Big(b) => b.numer().bits() + b.denom().bits(),
+        }
+    }
+
     /// The denominator as a `BigInt` (positive).
     pub fn denom(&self) -> BigInt {
         match self {

@@ -17,7 +17,34 @@ pub struct Affine {
     pub free: Vec<usize>,
 }
 
+/// The cost of one exact operation relative to one floating-point operation: a rational
+/// product or sum reduces its result by a greatest common divisor, which even for one-word
+/// numbers costs dozens of machine operations.
+pub const EXACT_OP: u64 = 32;
+
+/// The cost of one product (with its reduction) of rationals of `bits` binary digits
+/// together, in the units of a search's work budget: [`EXACT_OP`] times the square of the
+/// size in words.
+pub fn op_cost(bits: u64) -> u64 {
+    let words = bits / 64 + 1;
+    EXACT_OP.saturating_mul(words).saturating_mul(words)
+}
+
 impl Affine {
+    /// The work of [`Affine::point`] at `y`, weighted by the sizes of the coefficients (see
+    /// [`op_cost`]).
+    pub fn point_work(&self, y: &[Q]) -> u64 {
+        let ybits = y.iter().map(Q::bits).max().unwrap_or(0);
+        self.rows
+            .iter()
+            .map(|(_, row, rhs)| {
+                let abits = row.values().map(Q::bits).max().unwrap_or(0);
+                (row.len() as u64 + 1).saturating_mul(op_cost(abits + ybits + rhs.bits()))
+            })
+            .fold(0u64, u64::saturating_add)
+            .max(1)
+    }
+
     /// The unknowns for the given values of the free columns (in the order of `free`).
     pub fn point(&self, y: &[Q]) -> Vec<Q> {
         let mut x = vec![Q::ZERO; self.n];
@@ -115,25 +142,52 @@ pub fn solve(n: usize, rows: Vec<(BTreeMap<usize, Q>, Q)>) -> Option<Affine> {
 /// `d_k ≥ 0` and the columns of the unit lower triangular `L`. `None` when `A` is not
 /// positive semidefinite.
 pub fn ldl(a: &[Vec<Q>]) -> Option<Vec<(Q, Vec<Q>)>> {
+    ldl_within(a, &mut |_| true).ok().flatten()
+}
+
+/// [`ldl`] that pays for its work as it goes: before each pivot's updates it asks `charge`
+/// for their cost (the number of entry updates times [`op_cost`] of the sizes of the entries
+/// involved), and stops with `Err(())` when `charge` refuses, so that eliminations whose
+/// entries grow large are bounded by a deterministic budget, not by the clock.
+#[allow(clippy::result_unit_err)]
+pub fn ldl_within(
+    a: &[Vec<Q>],
+    charge: &mut dyn FnMut(u64) -> bool,
+) -> Result<Option<Vec<(Q, Vec<Q>)>>, ()> {
     let n = a.len();
     let mut m: Vec<Vec<Q>> = a.to_vec();
     let mut out = Vec::with_capacity(n);
     for k in 0..n {
-        let d = m.get(k)?.get(k)?.clone();
+        let Some(d) = m.get(k).and_then(|r| r.get(k)).cloned() else {
+            return Ok(None);
+        };
         if d.signum() < 0 {
-            return None;
+            return Ok(None);
         }
         let mut col = vec![Q::ZERO; n];
         col[k] = Q::ONE;
         if d.is_zero() {
             // A zero pivot needs a zero row.
             if (k + 1..n).any(|i| !m[i][k].is_zero()) {
-                return None;
+                return Ok(None);
             }
             out.push((d, col));
             continue;
         }
-        let inv = d.inv()?;
+        let Some(inv) = d.inv() else {
+            return Ok(None);
+        };
+        let below = (n - k - 1) as u64;
+        let bits = (k..n)
+            .flat_map(|i| m[i][k..n].iter().map(Q::bits))
+            .max()
+            .unwrap_or(0);
+        // The column's quotients and the updates of the trailing triangle, each a product of
+        // two quotients and the pivot (whose sizes add up) and a difference.
+        let work = (below + below * (below + 1) / 2 + 1).saturating_mul(op_cost(4 * bits));
+        if !charge(work) {
+            return Err(());
+        }
         for i in k + 1..n {
             col[i] = m[i][k].mul(&inv);
         }
@@ -152,7 +206,7 @@ pub fn ldl(a: &[Vec<Q>]) -> Option<Vec<(Q, Vec<Q>)>> {
         }
         out.push((d, col));
     }
-    Some(out)
+    Ok(Some(out))
 }
 
 #[cfg(test)]

@@ -757,6 +757,11 @@ fn gram_search(
         out
     };
     let try_point = |aff: &Affine, y: &[Q]| -> XResult<Option<Certificate>> {
+        // Exact arithmetic is paid for by the size of its numbers: a rounding with large
+        // denominators, or a face whose equations have large coefficients, costs accordingly.
+        if !budget.charge(aff.point_work(y)) {
+            return Ok(None);
+        }
         let x = aff.point(y);
         let mats = exact_blocks(&x);
         let mut parts = Vec::new();
@@ -767,7 +772,7 @@ fn gram_search(
             if !budget.charge(n * n * n + 1) {
                 return Ok(None);
             }
-            let Some(fac) = linalg::ldl(m) else {
+            let Ok(Some(fac)) = linalg::ldl_within(m, &mut |w| budget.charge(w)) else {
                 return Ok(None);
             };
             // A positive definite Gram matrix over a basis that contains 1 is at least its
