@@ -121,6 +121,84 @@ pub fn with_limits<R>(l: Limits, f: impl FnOnce() -> R) -> R {
     f()
 }
 
+// ----- the time of one file -----
+
+/// The command line's default time one file may take (`--max-seconds-per-file`): far more
+/// than any lecture file needs, so that only a file with many statements each near its own
+/// limit reaches it. The library sets no limit per file until [`set_default_file_limit`] or
+/// [`with_file_limit`] sets one.
+pub const DEFAULT_MAX_FILE_TIME: Duration = Duration::from_secs(120);
+
+static FILE_NANOS: AtomicU64 = AtomicU64::new(u64::MAX);
+
+thread_local! {
+    static FILE_OVERRIDE: Cell<Option<Duration>> = const { Cell::new(None) };
+}
+
+/// Sets the time one file may take, for every thread that has not overridden it (the command
+/// line's `--max-seconds-per-file`).
+pub fn set_default_file_limit(t: Duration) {
+    let nanos = u64::try_from(t.as_nanos()).unwrap_or(u64::MAX);
+    FILE_NANOS.store(nanos, Ordering::Relaxed);
+}
+
+/// The time one file may take on this thread.
+pub fn file_limit() -> Duration {
+    FILE_OVERRIDE
+        .with(|o| o.get())
+        .unwrap_or_else(|| Duration::from_nanos(FILE_NANOS.load(Ordering::Relaxed)))
+}
+
+/// Runs `f` with the file time limit `t` on this thread (files checked inside `f` get it),
+/// then restores the previous one.
+pub fn with_file_limit<R>(t: Duration, f: impl FnOnce() -> R) -> R {
+    struct Restore(Option<Duration>);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            FILE_OVERRIDE.with(|o| o.set(self.0));
+        }
+    }
+    let _restore = Restore(FILE_OVERRIDE.with(|o| o.replace(Some(t))));
+    f()
+}
+
+/// The clock of one file: started when its checking starts, it says when the file's limit has
+/// passed. It is read between statements, so a statement that is running when the limit
+/// passes ends by its own limits, and every statement after it is an error naming the file's
+/// limit.
+#[derive(Clone, Copy, Debug)]
+pub struct FileClock {
+    limit: Duration,
+    deadline: Option<Instant>,
+}
+
+impl FileClock {
+    /// Starts the clock with the limit in force on this thread.
+    pub fn start() -> FileClock {
+        let limit = file_limit();
+        FileClock {
+            limit,
+            deadline: Instant::now().checked_add(limit),
+        }
+    }
+
+    /// The limit, once it has passed.
+    pub fn exceeded(&self) -> Option<Duration> {
+        match self.deadline {
+            Some(d) if Instant::now() >= d => Some(self.limit),
+            _ => None,
+        }
+    }
+}
+
+/// The message of a statement that was not checked because its file reached its time limit.
+pub fn file_limit_message(limit: Duration) -> String {
+    format!(
+        "not checked: the file reached its time limit of {} before this statement (set it with --max-seconds-per-file)",
+        format_seconds(limit)
+    )
+}
+
 // ----- the counting allocator -----
 
 /// A global allocator over the system allocator that counts the bytes each thread holds, and

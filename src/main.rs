@@ -20,6 +20,10 @@ struct LimitArgs {
     /// The time one statement may run, in seconds.
     #[arg(long, value_name = "SECONDS", default_value = "10", value_parser = quatlab::budget::parse_seconds)]
     max_seconds: Duration,
+    /// The time one file may take, in seconds: once it has passed, the file's remaining
+    /// statements are errors that name the limit.
+    #[arg(long, value_name = "SECONDS", default_value = "120", value_parser = quatlab::budget::parse_seconds)]
+    max_seconds_per_file: Duration,
 }
 
 impl LimitArgs {
@@ -28,6 +32,7 @@ impl LimitArgs {
             max_memory: self.max_memory,
             max_time: self.max_seconds,
         });
+        quatlab::budget::set_default_file_limit(self.max_seconds_per_file);
     }
 }
 

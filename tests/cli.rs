@@ -112,3 +112,49 @@ fn show_evaluates_an_expression() {
     let (code, _, _) = quatlab(&["show", "a * b"]);
     assert_eq!(code, 2);
 }
+
+#[test]
+fn the_file_time_limit_reports_every_remaining_statement() {
+    // Each claim is a tight strict inequality on an arc with a strict end, which ends
+    // undecided at its work budget after a fraction of a second; with a per-file limit of a
+    // tenth of a second, the statements after the first are errors naming the limit, each on
+    // its own line.
+    let dir = std::env::temp_dir().join(format!("quatlab-file-limit-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary directory");
+    let path = dir.join("slow.proof");
+    let text = "title: slow statements\nangle θ\nassume 0° < θ < 120°\nclaim cos θ > -1/2\nclaim cos θ > -1/2\nlet c = cos θ\nclaim c > -1/2\nshow c\n";
+    std::fs::write(&path, text).expect("the file is written");
+    let p = path.to_string_lossy().into_owned();
+    let (code, out, err) = quatlab(&[
+        "check",
+        "--format",
+        "json",
+        "--max-seconds-per-file",
+        "0.1",
+        &p,
+    ]);
+    assert_eq!(code, 1, "{out}{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    let steps = v["files"][0]["steps"].as_array().expect("steps");
+    let lines: Vec<u64> = steps.iter().filter_map(|s| s["line"].as_u64()).collect();
+    // Every statement after the first claim appears with its line.
+    for line in [5, 6, 7, 8] {
+        assert!(lines.contains(&line), "line {line} is missing: {out}");
+    }
+    let last = steps.last().expect("a step");
+    assert_eq!(last["line"], 8, "{out}");
+    assert_eq!(last["verdict"], "error", "{out}");
+    let msg = last["message"].as_str().unwrap_or_default();
+    assert!(msg.contains("--max-seconds-per-file"), "{msg}");
+    assert!(msg.contains("time limit of 0.1 s"), "{msg}");
+    // No verdict other than an error after the limit.
+    for s in steps {
+        if s["line"].as_u64().is_some_and(|l| l > 4) {
+            assert_eq!(s["verdict"], "error", "{out}");
+        }
+    }
+    // With the default limit the same file is checked in full.
+    let (_, out, _) = quatlab(&["check", "--format", "json", &p]);
+    assert!(!out.contains("--max-seconds-per-file"), "{out}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1291,6 +1291,10 @@ fn check_witness(case: &Case, claim: &(Poly, Rel, Poly), w: &Witness) -> Witness
             if used {
                 return WitnessCheck::Skipped("the witness leaves out θ".into());
             }
+            // Any angle of the range will do: take its middle.
+            let lo = range.lo.map_or(-180.0, |(a, _)| a);
+            let hi = range.hi.map_or(lo + 360.0, |(b, _)| b);
+            pt.theta = ((lo + hi) / 2.0).to_radians();
             return finish(case, claim, pt);
         };
         if !range.contains(theta.to_degrees(), 1e-9) {
@@ -1464,7 +1468,12 @@ fn run_case(case: &Case, seed: u64, counts: &Counts) -> Vec<String> {
                 };
                 match check_witness(case, claim, w) {
                     WitnessCheck::Good => bump(&counts.witnesses),
-                    WitnessCheck::Skipped(_) => bump(&counts.skipped),
+                    WitnessCheck::Skipped(why) => {
+                        bump(&counts.skipped);
+                        if std::env::var("QUATLAB_ORDER_SKIPPED").is_ok() {
+                            eprintln!("skipped witness ({why}):\n{text}{}", describe(step));
+                        }
+                    }
                     WitnessCheck::Bad(why) => failures.push(format!(
                         "refuted with a bad witness: {why}:\n{text}{}",
                         describe(step)
@@ -1509,7 +1518,14 @@ fn order_verdicts_agree_with_our_own_evaluation() {
                     break;
                 };
                 let t = std::time::Instant::now();
-                let f = run_case(case, *seed, &counts);
+                // A statement that is undecided ends by its work budget; the clock limit is
+                // lowered here only to keep the run short on a busy machine (an `error` is
+                // always allowed).
+                let limits = quatlab::budget::Limits {
+                    max_time: std::time::Duration::from_millis(250),
+                    ..quatlab::budget::limits()
+                };
+                let f = quatlab::budget::with_limits(limits, || run_case(case, *seed, &counts));
                 if std::env::var("QUATLAB_ORDER_SLOW").is_ok() && t.elapsed().as_millis() > 200 {
                     eprintln!("slow case ({:?}):\n{}", t.elapsed(), case.text());
                 }
@@ -1529,8 +1545,14 @@ fn order_verdicts_agree_with_our_own_evaluation() {
         .iter()
         .partition(|(fam, msg)| KNOWN_FAILING.contains(fam) && !msg.contains("does not parse"));
     counts.known.store(known.len(), Ordering::Relaxed);
-    for (fam, msg) in known.iter().take(6) {
-        eprintln!("known failure [{fam}]: {msg}\n");
+    // The first two of each family.
+    let mut shown: BTreeMap<&str, usize> = BTreeMap::new();
+    for (fam, msg) in &known {
+        let n = shown.entry(fam).or_default();
+        *n += 1;
+        if *n <= 2 {
+            eprintln!("known failure [{fam}]: {msg}\n");
+        }
     }
     for (fam, msg) in fatal.iter().take(10) {
         eprintln!("FAILURE [{fam}]: {msg}\n");

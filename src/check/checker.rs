@@ -174,10 +174,32 @@ impl<'a> Checker<'a> {
     /// those names for the rest of their section.
     pub(super) fn run(&mut self, file: &File, complete: bool, broken: &[(usize, Vec<String>)]) {
         let mut pending = broken.iter().peekable();
+        let clock = crate::budget::FileClock::start();
         for st in &file.stmts {
             while let Some((line, names)) = pending.next_if(|(l, _)| *l < st.line) {
                 for n in names {
                     self.fail_name(n, *line, "assume", true);
+                }
+            }
+            // Once the file's time limit has passed, every statement that would be checked is
+            // an error that names the limit (it still appears in the report, with its line).
+            if let Some(limit) = clock.exceeded() {
+                let statement = match &st.kind {
+                    StmtKind::Claim(_) => Some(Statement::Claim),
+                    StmtKind::Show(_) => Some(Statement::Show),
+                    StmtKind::Let(_) => Some(Statement::Let),
+                    StmtKind::Assume(_) => Some(Statement::Assume),
+                    StmtKind::Figure(_) => Some(Statement::Figure),
+                    StmtKind::Meta(_) | StmtKind::Decl(_) => None,
+                };
+                if let Some(statement) = statement {
+                    let e = EvalError {
+                        span: st.span,
+                        message: crate::budget::file_limit_message(limit),
+                        kind: crate::lang::eval::ErrorKind::Arithmetic,
+                    };
+                    self.error_item(st.line, statement, &e, self.text(st.span));
+                    continue;
                 }
             }
             self.stmt(st);
