@@ -20,7 +20,7 @@ pub struct Affine {
 /// The cost of one exact operation relative to one floating-point operation: a rational
 /// product or sum reduces its result by a greatest common divisor, which even for one-word
 /// numbers costs dozens of machine operations.
-pub const EXACT_OP: u64 = 32;
+pub const EXACT_OP: u64 = 8;
 
 /// The cost of one product (with its reduction) of rationals of `bits` binary digits
 /// together, in the units of a search's work budget: [`EXACT_OP`] times the square of the
@@ -31,15 +31,16 @@ pub fn op_cost(bits: u64) -> u64 {
 }
 
 impl Affine {
-    /// The work of [`Affine::point`] at `y`, weighted by the sizes of the coefficients (see
-    /// [`op_cost`]).
+    /// The work of [`Affine::point`] at `y`: each product weighted by the square of the size
+    /// of its numbers in words.
     pub fn point_work(&self, y: &[Q]) -> u64 {
         let ybits = y.iter().map(Q::bits).max().unwrap_or(0);
         self.rows
             .iter()
             .map(|(_, row, rhs)| {
                 let abits = row.values().map(Q::bits).max().unwrap_or(0);
-                (row.len() as u64 + 1).saturating_mul(op_cost(abits + ybits + rhs.bits()))
+                let words = (abits + ybits + rhs.bits()) / 64 + 1;
+                (row.len() as u64 + 1).saturating_mul(words * words)
             })
             .fold(0u64, u64::saturating_add)
             .max(1)
@@ -184,7 +185,7 @@ pub fn ldl_within(
             .unwrap_or(0);
         // The column's quotients and the updates of the trailing triangle, each a product of
         // two quotients and the pivot (whose sizes add up) and a difference.
-        let work = (below + below * (below + 1) / 2 + 1).saturating_mul(op_cost(4 * bits));
+        let work = (below + below * (below + 1) / 2 + 1).saturating_mul(op_cost(2 * bits));
         if !charge(work) {
             return Err(());
         }
