@@ -1243,7 +1243,7 @@ fn check_witness(case: &Case, claim: &(Poly, Rel, Poly), w: &Witness) -> Witness
                     return WitnessCheck::Skipped(format!("the argument {arg}"));
                 };
                 let _ = (cos, x);
-                if best.map_or(true, |b| d > b.0) {
+                if best.is_none_or(|b| d > b.0) {
                     best = Some((d, f64::NAN, f64::NAN));
                 }
             }

@@ -139,10 +139,13 @@ pub fn solve(n: usize, rows: Vec<(BTreeMap<usize, Q>, Q)>) -> Option<Affine> {
     })
 }
 
+/// A factorisation `L D Lᵀ`: each pivot with its column of `L`.
+pub type Ldl = Vec<(Q, Vec<Q>)>;
+
 /// `A = L D Lᵀ` for a symmetric rational matrix, when `A` is positive semidefinite: the pivots
 /// `d_k ≥ 0` and the columns of the unit lower triangular `L`. `None` when `A` is not
 /// positive semidefinite.
-pub fn ldl(a: &[Vec<Q>]) -> Option<Vec<(Q, Vec<Q>)>> {
+pub fn ldl(a: &[Vec<Q>]) -> Option<Ldl> {
     ldl_within(a, &mut |_| true).ok().flatten()
 }
 
@@ -151,10 +154,7 @@ pub fn ldl(a: &[Vec<Q>]) -> Option<Vec<(Q, Vec<Q>)>> {
 /// involved), and stops with `Err(())` when `charge` refuses, so that eliminations whose
 /// entries grow large are bounded by a deterministic budget, not by the clock.
 #[allow(clippy::result_unit_err)]
-pub fn ldl_within(
-    a: &[Vec<Q>],
-    charge: &mut dyn FnMut(u64) -> bool,
-) -> Result<Option<Vec<(Q, Vec<Q>)>>, ()> {
+pub fn ldl_within(a: &[Vec<Q>], charge: &mut dyn FnMut(u64) -> bool) -> Result<Option<Ldl>, ()> {
     let n = a.len();
     let mut m: Vec<Vec<Q>> = a.to_vec();
     let mut out = Vec::with_capacity(n);
