@@ -31,7 +31,7 @@ use quatlab::lang::ast::Rel;
 /// Families whose failures are known and still being fixed: their failures are printed and
 /// counted, but do not fail the test. Empty this list once the fixes are merged; every family
 /// must then pass.
-const KNOWN_FAILING: &[&str] = &["angle", "half", "radians", "scaled"];
+const KNOWN_FAILING: &[&str] = &[];
 
 const MARGIN: f64 = 1e-9;
 
