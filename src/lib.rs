@@ -71,6 +71,7 @@
 //!
 #![doc = include_str!("../docs/reference.md")]
 #![warn(missing_docs)]
+pub mod audit;
 pub mod budget;
 pub mod check;
 pub mod cli;

@@ -951,6 +951,8 @@ impl<'a> Checker<'a> {
                 }
                 ChainItem::Step(step) => {
                     let mut tr = self.decide(&base.0, &step.expr, step.rel, step.line);
+                    // The independent audit (src/audit): a verdict it finds wrong is an error.
+                    self.audit_step(&base.0, &step.expr, step.rel, &mut tr);
                     tr.against_line = base.1;
                     tr.across = across.clone();
                     tr.by = step.by.as_ref().map(|n| n.text.clone());

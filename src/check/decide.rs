@@ -270,6 +270,10 @@ impl Checker<'_> {
                     lhs: show(&x),
                     rhs: show(&y),
                     residual,
+                    exact_point: WitnessPoint {
+                        shown: dom.shown(),
+                        degrees: Vec::new(),
+                    },
                 }
             });
             tr.float = self.float_in(lhs_e, rhs_e, dom.f64_domain(), rel);

@@ -1,6 +1,7 @@
 //! The checker: decides every step of a proof file exactly, finds witnesses, tries the usual
 //! slips, evaluates in `f64` beside the exact verdict, and builds the [`FileTrace`].
 
+mod audited;
 mod candidates;
 mod checker;
 mod convention;

@@ -921,6 +921,7 @@ impl Checker<'_> {
                 lhs: show_components(&[l.display()], sides.shape),
                 rhs: show_components(&[r.display()], sides.shape),
                 residual: dv.display(),
+                exact_point: WitnessPoint::of(&pt),
             });
             tr.float = self.float_at_point(lhs_e, rhs_e, &pt, rel);
             tr.verdict = Verdict::Refuted;

@@ -138,6 +138,36 @@ pub struct Witness {
     /// Each angle of the point as an angle, in degrees (`α`, `-134.76°…`): the angle whose
     /// exact cosine and sine the point gives. Rounded, for reading only.
     pub angles: Vec<(String, String)>,
+    /// The whole point, for the audit (`crate::audit`); not reported.
+    #[serde(skip)]
+    pub exact_point: WitnessPoint,
+}
+
+/// The whole point of a witness as the audit reads it (not reported): every coordinate the
+/// point assigns, as displayed, and the exact value in degrees of each angle of a point in
+/// degrees.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct WitnessPoint {
+    /// `(name, displayed value)` of every assigned coordinate.
+    pub shown: Vec<(String, String)>,
+    /// `(angle, degrees)` at a point in degrees.
+    pub degrees: Vec<(String, num_rational::BigRational)>,
+}
+
+impl WitnessPoint {
+    /// The whole point of an exact point.
+    pub(crate) fn of(pt: &crate::exact::point::Point) -> WitnessPoint {
+        let mut degrees: Vec<(String, num_rational::BigRational)> = pt
+            .degrees
+            .iter()
+            .map(|(a, d)| (a.clone(), d.clone()))
+            .collect();
+        degrees.sort();
+        WitnessPoint {
+            shown: pt.shown.clone(),
+            degrees,
+        }
+    }
 }
 
 /// The point a step's `f64` evaluation was made at.
@@ -267,6 +297,9 @@ pub struct StepTrace {
     /// reported: the checker retries such a step at rational points and with the full budget).
     #[serde(skip)]
     pub work_limit: bool,
+    /// What the independent audit (`crate::audit`) concluded, for the steps it reviews.
+    #[serde(skip)]
+    pub audit: Option<crate::audit::Audit>,
 }
 
 impl StepTrace {
@@ -291,6 +324,7 @@ impl StepTrace {
             float: None,
             diagnostic: None,
             work_limit: false,
+            audit: None,
         }
     }
 }

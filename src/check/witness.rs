@@ -120,6 +120,7 @@ impl Checker<'_> {
                 rhs: show_components(&r.iter().map(|x| x.display()).collect::<Vec<_>>(), s.shape),
                 residual,
                 point,
+                exact_point: WitnessPoint::of(&pt),
             }
         });
         Some((w, pt))

@@ -3,7 +3,9 @@
 //! The shape is a contract: `{"files": [{"path", "title", "steps": [{"line", "relation",
 //! "verdict", "message", …}]}], "summary": {"verified", "refuted", "erratum",
 //! "erratum_holds", "error"}}`. Fields beyond those are additions (witnesses, hints and their
-//! rewritten steps, floats, side conditions, syntax errors, shows, warnings, figures).
+//! rewritten steps, floats, side conditions, syntax errors, shows, warnings, figures, and the independent audit's
+//! outcome `audit`: `confirmed`, `probed`, `not-audited` with its `audit_note`, or
+//! `disagreement`, which makes the step an `error`).
 
 use crate::check::{FileTrace, HintStep, Item, Summary};
 use serde_json::{json, Value};
@@ -78,6 +80,12 @@ fn file(f: &FileTrace) -> Value {
                 }
                 if let Some(d) = &s.diagnostic {
                     m.insert("diagnostic".into(), json!(d));
+                }
+                if let Some(a) = &s.audit {
+                    m.insert("audit".into(), json!(a.name()));
+                    if let crate::audit::Audit::NotAudited(why) = a {
+                        m.insert("audit_note".into(), json!(why));
+                    }
                 }
             }
             v
