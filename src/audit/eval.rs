@@ -18,6 +18,8 @@ pub enum Val {
     Quat([Num; 4]),
     /// A vector.
     Vector(Vec<Num>),
+    /// A matrix, row by row (every row of the same, nonzero length).
+    Mat(Vec<Vec<Num>>),
 }
 
 impl Val {
@@ -27,6 +29,7 @@ impl Val {
             Val::Real(x) => vec![x],
             Val::Quat(q) => q.iter().collect(),
             Val::Vector(v) => v.iter().collect(),
+            Val::Mat(m) => m.iter().flatten().collect(),
         }
     }
 }
@@ -124,13 +127,38 @@ impl<'a> Ev<'a> {
                     Ok(acc)
                 }
                 Val::Quat(q) if *exp == -1 => Ok(Val::Quat(self.inverse(&q)?)),
+                Val::Mat(m) if *exp >= 0 && *exp <= 64 && m.len() == m[0].len() => {
+                    let mut acc = Val::Mat(identity(m.len(), p));
+                    for _ in 0..*exp {
+                        acc = self.binary(BinOp::Mul, acc, Val::Mat(m.clone()))?;
+                    }
+                    Ok(acc)
+                }
                 _ => skip("a power of a vector or a large power of a quaternion"),
             },
             ExprKind::Conj(a) => match self.eval(a)? {
                 Val::Quat(q) => Ok(Val::Quat(conj(&q))),
                 Val::Real(x) => Ok(Val::Real(x)),
-                Val::Vector(_) => skip("the conjugate of a vector"),
+                _ => skip("the conjugate of a vector or a matrix"),
             },
+            ExprKind::Transpose(a) => match self.eval(a)? {
+                Val::Mat(m) => Ok(Val::Mat(transpose(&m))),
+                _ => skip("the transpose of something that is not a matrix"),
+            },
+            ExprKind::Matrix(rows) => {
+                let mut out = Vec::with_capacity(rows.len());
+                for r in rows {
+                    let mut row = Vec::with_capacity(r.len());
+                    for x in r {
+                        row.push(self.real(x)?);
+                    }
+                    out.push(row);
+                }
+                if out.is_empty() || out.iter().any(|r| r.len() != out[0].len() || r.is_empty()) {
+                    return skip("a matrix with rows of different lengths");
+                }
+                Ok(Val::Mat(out))
+            }
             ExprKind::Degrees(a) => {
                 let x = self.real(a)?;
                 let k = Num::exact(Q::zero(), Q::new(1.into(), 180.into()), p);
@@ -177,6 +205,25 @@ impl<'a> Ev<'a> {
             }
             ExprKind::Index { base, indices } => {
                 let v = self.eval(base)?;
+                if let ([i, j], Val::Mat(m)) = (indices.as_slice(), &v) {
+                    let (ExprKind::Number(a), ExprKind::Number(b)) = (&i.kind, &j.kind) else {
+                        return skip("an index that is not a number");
+                    };
+                    let at = |x: &Q| -> Option<usize> {
+                        if !x.is_integer() {
+                            return None;
+                        }
+                        let k: i64 = x.to_integer().try_into().ok()?;
+                        usize::try_from(k - 1).ok()
+                    };
+                    return match (at(a), at(b)) {
+                        (Some(r), Some(c)) => match m.get(r).and_then(|row| row.get(c)) {
+                            Some(x) => Ok(Val::Real(x.clone())),
+                            None => skip("an index out of range"),
+                        },
+                        _ => skip("an index out of range"),
+                    };
+                }
                 let [i] = indices.as_slice() else {
                     return skip("a matrix entry");
                 };
@@ -263,6 +310,51 @@ impl<'a> Ev<'a> {
                 Vector(out)
             }
             (BinOp::Mul, Quat(a), Quat(b)) => Quat(hamilton(&a, &b, p)),
+            (BinOp::Add | BinOp::Sub, Mat(a), Mat(b))
+                if a.len() == b.len() && a[0].len() == b[0].len() =>
+            {
+                Mat(a
+                    .iter()
+                    .zip(&b)
+                    .map(|(r, s)| {
+                        r.iter()
+                            .zip(s)
+                            .map(|(x, y)| {
+                                if op == BinOp::Add {
+                                    x.add(y, p)
+                                } else {
+                                    x.sub(y, p)
+                                }
+                            })
+                            .collect()
+                    })
+                    .collect())
+            }
+            (BinOp::Mul, Real(s), Mat(m)) | (BinOp::Mul, Mat(m), Real(s)) => Mat(m
+                .iter()
+                .map(|r| r.iter().map(|x| s.mul(x, p)).collect())
+                .collect()),
+            (BinOp::Div, Mat(m), Real(s)) => {
+                let mut out = Vec::with_capacity(m.len());
+                for r in &m {
+                    let mut row = Vec::with_capacity(r.len());
+                    for x in r {
+                        row.push(x.div(&s, p)?);
+                    }
+                    out.push(row);
+                }
+                Mat(out)
+            }
+            (BinOp::Mul, Mat(a), Mat(b)) if a[0].len() == b.len() => {
+                let t = transpose(&b);
+                Mat(a
+                    .iter()
+                    .map(|r| t.iter().map(|c| dot(r, c, p)).collect())
+                    .collect())
+            }
+            (BinOp::Mul, Mat(a), Vector(v)) if a[0].len() == v.len() => {
+                Vector(a.iter().map(|r| dot(r, &v, p)).collect())
+            }
             (BinOp::Dot, Quat(a), Quat(b)) => Real(dot(&a, &b, p)),
             (BinOp::Dot, Vector(a), Vector(b)) if a.len() == b.len() => Real(dot(&a, &b, p)),
             (BinOp::Dot, Real(x), Real(y)) => Real(x.mul(&y, p)),
@@ -354,6 +446,126 @@ impl<'a> Ev<'a> {
                 };
                 self.binary(op, a, b)
             }
+            Func::AxisAngle => {
+                let [u, t] = args else {
+                    return skip("a call with the wrong number of arguments");
+                };
+                let u = self.eval(u)?;
+                self.trig += 1;
+                let t = self.real(t);
+                self.trig -= 1;
+                let h = t?.mul(&Num::rat(Q::new(1.into(), 2.into()), p), p);
+                let (c, s) = (h.cos_sin(true, p), h.cos_sin(false, p));
+                match u {
+                    Val::Vector(u) if u.len() == 3 => Ok(Val::Quat([
+                        s.mul(&u[0], p),
+                        s.mul(&u[1], p),
+                        s.mul(&u[2], p),
+                        c,
+                    ])),
+                    _ => skip("an axis that is not a 3-vector"),
+                }
+            }
+            Func::Lerp => {
+                let [a, b, t] = args else {
+                    return skip("a call with the wrong number of arguments");
+                };
+                let (a, b, t) = (self.eval(a)?, self.eval(b)?, self.real(t)?);
+                let one_minus = Num::rat(Q::one(), p).sub(&t, p);
+                let x = self.binary(BinOp::Mul, Val::Real(one_minus), a)?;
+                let y = self.binary(BinOp::Mul, Val::Real(t), b)?;
+                self.binary(BinOp::Add, x, y)
+            }
+            Func::Transpose => match one(self)? {
+                Val::Mat(m) => Ok(Val::Mat(transpose(&m))),
+                _ => skip("the transpose of something that is not a matrix"),
+            },
+            Func::Trace => match one(self)? {
+                Val::Mat(m) if m.len() == m[0].len() => {
+                    let mut acc = Num::rat(Q::zero(), p);
+                    for (i, r) in m.iter().enumerate() {
+                        acc = acc.add(&r[i], p);
+                    }
+                    Ok(Val::Real(acc))
+                }
+                _ => skip("the trace of something that is not a square matrix"),
+            },
+            Func::Det => match one(self)? {
+                Val::Mat(m) if m.len() == m[0].len() && m.len() <= 4 => Ok(Val::Real(det(&m, p))),
+                _ => skip("the determinant of something that is not a small square matrix"),
+            },
+            Func::RotX | Func::RotY | Func::RotZ => {
+                let [a] = args else {
+                    return skip("a call with the wrong number of arguments");
+                };
+                self.trig += 1;
+                let t = self.real(a);
+                self.trig -= 1;
+                let t = t?;
+                let (c, s) = (t.cos_sin(true, p), t.cos_sin(false, p));
+                let (o, l) = (Num::rat(Q::zero(), p), Num::rat(Q::one(), p));
+                let ns = s.neg();
+                Ok(Val::Mat(match func {
+                    Func::RotX => vec![
+                        vec![l, o.clone(), o.clone()],
+                        vec![o.clone(), c.clone(), ns],
+                        vec![o, s, c],
+                    ],
+                    Func::RotY => vec![
+                        vec![c.clone(), o.clone(), s],
+                        vec![o.clone(), l, o.clone()],
+                        vec![ns, o, c],
+                    ],
+                    _ => vec![
+                        vec![c.clone(), ns, o.clone()],
+                        vec![s, c, o.clone()],
+                        vec![o.clone(), o, l],
+                    ],
+                }))
+            }
+            Func::Matrix => match one(self)? {
+                Val::Quat(q) => Ok(Val::Mat(quat_matrix(&q, p))),
+                _ => skip("the matrix of something that is not a quaternion"),
+            },
+            Func::Homogeneous => match one(self)? {
+                Val::Mat(m) if m.len() == 3 && m[0].len() == 3 => {
+                    let (o, l) = (Num::rat(Q::zero(), p), Num::rat(Q::one(), p));
+                    let mut out: Vec<Vec<Num>> = m
+                        .into_iter()
+                        .map(|mut r| {
+                            r.push(o.clone());
+                            r
+                        })
+                        .collect();
+                    out.push(vec![o.clone(), o.clone(), o, l]);
+                    Ok(Val::Mat(out))
+                }
+                _ => skip("homogeneous of something that is not a 3×3 matrix"),
+            },
+            Func::Outer => {
+                let [a, b] = args else {
+                    return skip("a call with the wrong number of arguments");
+                };
+                match (self.eval(a)?, self.eval(b)?) {
+                    (Val::Vector(a), Val::Vector(b)) => Ok(Val::Mat(
+                        a.iter()
+                            .map(|x| b.iter().map(|y| x.mul(y, p)).collect())
+                            .collect(),
+                    )),
+                    _ => skip("the outer product of values that are not vectors"),
+                }
+            }
+            Func::Skew => match one(self)? {
+                Val::Vector(v) if v.len() == 3 => {
+                    let o = Num::rat(Q::zero(), p);
+                    Ok(Val::Mat(vec![
+                        vec![o.clone(), v[2].neg(), v[1].clone()],
+                        vec![v[2].clone(), o.clone(), v[0].neg()],
+                        vec![v[1].neg(), v[0].clone(), o],
+                    ]))
+                }
+                _ => skip("skew of something that is not a 3-vector"),
+            },
             _ => skip("a builtin the audit does not evaluate"),
         }
     }
@@ -513,6 +725,78 @@ impl<'a> Ev<'a> {
     }
 }
 
+fn identity(n: usize, p: Prec) -> Vec<Vec<Num>> {
+    (0..n)
+        .map(|i| {
+            (0..n)
+                .map(|j| Num::rat(if i == j { Q::one() } else { Q::zero() }, p))
+                .collect()
+        })
+        .collect()
+}
+
+fn transpose(m: &[Vec<Num>]) -> Vec<Vec<Num>> {
+    (0..m[0].len())
+        .map(|j| m.iter().map(|r| r[j].clone()).collect())
+        .collect()
+}
+
+/// The determinant by cofactors along the first row (matrices up to 4×4).
+fn det(m: &[Vec<Num>], p: Prec) -> Num {
+    if m.len() == 1 {
+        return m[0][0].clone();
+    }
+    let mut acc = Num::rat(Q::zero(), p);
+    for j in 0..m.len() {
+        let minor: Vec<Vec<Num>> = m[1..]
+            .iter()
+            .map(|r| {
+                r.iter()
+                    .enumerate()
+                    .filter(|(k, _)| *k != j)
+                    .map(|(_, x)| x.clone())
+                    .collect()
+            })
+            .collect();
+        let t = m[0][j].mul(&det(&minor, p), p);
+        acc = if j % 2 == 0 {
+            acc.add(&t, p)
+        } else {
+            acc.sub(&t, p)
+        };
+    }
+    acc
+}
+
+/// The lecture's matrix of a quaternion, applied as written to any `q`:
+/// `[[1 - 2(y² + z²), 2(x y - w z), 2(x z + w y)], …]`.
+fn quat_matrix(q: &[Num; 4], p: Prec) -> Vec<Vec<Num>> {
+    let (x, y, z, w) = (&q[0], &q[1], &q[2], &q[3]);
+    let two = Num::rat(Q::from_integer(2.into()), p);
+    let one = Num::rat(Q::one(), p);
+    let m = |a: &Num, b: &Num| a.mul(b, p);
+    let diag = |a: &Num, b: &Num| one.sub(&two.mul(&m(a, a).add(&m(b, b), p), p), p);
+    let off =
+        |a: Num, b: Num, plus: bool| two.mul(&if plus { a.add(&b, p) } else { a.sub(&b, p) }, p);
+    vec![
+        vec![
+            diag(y, z),
+            off(m(x, y), m(w, z), false),
+            off(m(x, z), m(w, y), true),
+        ],
+        vec![
+            off(m(x, y), m(w, z), true),
+            diag(x, z),
+            off(m(y, z), m(w, x), false),
+        ],
+        vec![
+            off(m(x, z), m(w, y), false),
+            off(m(y, z), m(w, x), true),
+            diag(x, y),
+        ],
+    ]
+}
+
 fn real_of(v: Val) -> Result<Num, Fail> {
     match v {
         Val::Real(x) => Ok(x),
@@ -525,6 +809,7 @@ fn map(v: &Val, f: impl Fn(&Num) -> Num) -> Val {
         Val::Real(x) => Val::Real(f(x)),
         Val::Quat(q) => Val::Quat([f(&q[0]), f(&q[1]), f(&q[2]), f(&q[3])]),
         Val::Vector(v) => Val::Vector(v.iter().map(f).collect()),
+        Val::Mat(m) => Val::Mat(m.iter().map(|r| r.iter().map(&f).collect()).collect()),
     }
 }
 

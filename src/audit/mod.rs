@@ -40,7 +40,16 @@ use std::collections::HashMap;
 const PRECISIONS: [u32; 3] = [64, 256, 1024];
 
 /// How many probe points a verified inequality gets.
-const PROBES: usize = 24;
+const PROBES: usize = 48;
+
+/// A fixed scramble of an index (splitmix64), so that the probe points combine the samples of
+/// several coordinates without a pattern, the same on every run.
+fn mix(i: u64) -> u64 {
+    let mut z = i.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
 
 /// The names of a file the audit reads: declarations, `let`s and the substitutions in force.
 #[derive(Clone, Copy)]
@@ -297,7 +306,7 @@ fn relation(rel: Rel, l: &Val, r: &Val, p: Prec) -> Result<Option<bool>, Fail> {
             (Val::Real(_), Val::Real(_))
                 | (Val::Quat(_), Val::Quat(_))
                 | (Val::Vector(_), Val::Vector(_))
-        );
+        ) || matches!((&l, &r), (Val::Mat(x), Val::Mat(y)) if x.len() == y.len() && x[0].len() == y[0].len());
         if !same_kind || a.len() != b.len() {
             return Err(Fail::Skip("sides of different kinds".into()));
         }
@@ -821,7 +830,7 @@ fn probe(input: &Input) -> Audit {
             let idx = if i == 0 {
                 0
             } else {
-                (i * (2 * j + 1) + j * j) % c.len()
+                (mix((i * 64 + j) as u64) % c.len() as u64) as usize
             };
             match c {
                 Coord::Scalar(n, v) => {
@@ -928,6 +937,7 @@ pub fn review(input: &Input, tr: &mut StepTrace) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use num_traits::Signed;
 
     #[test]
     fn trig_names_are_read() {

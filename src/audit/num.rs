@@ -170,6 +170,13 @@ impl Num {
     /// `cos x` or `sin x`: exact at the multiples of 30° where they are rational.
     pub fn cos_sin(&self, cos: bool, p: Prec) -> Num {
         if let Some((a, b)) = &self.ex {
+            // Whole turns off: b π modulo 2π.
+            let two = qi(2);
+            let turns = (b / &two).floor();
+            if !turns.is_zero() {
+                let b = b - &turns * &two;
+                return Num::exact(a.clone(), b, p).cos_sin(cos, p);
+            }
             if a.is_zero() {
                 // x = b π: with j = 6 b, cos(j · 30°) and sin(j · 30°) = cos((3 - j) · 30°).
                 let j = b * qi(6);
