@@ -71,7 +71,7 @@ impl Iv {
     /// The endpoints rounded outward to the grid `2^-p` when they have grown long (exact
     /// rationals of moderate size are kept as they are).
     pub fn round(self, p: Prec) -> Iv {
-        let long = |x: &Q| x.numer().bits() + x.denom().bits() > 2 * u64::from(p.0) + 64;
+        let long = |x: &Q| x.numer().bits() + x.denom().bits() > u64::from(p.0) + 32;
         let s = Q::from_integer(pow2(p.0));
         let lo = if long(&self.lo) {
             Q::new(floor_q(&(&self.lo * &s)), pow2(p.0))
@@ -298,23 +298,34 @@ pub fn pi(p: Prec) -> Iv {
     iv
 }
 
-/// The factorial `n!`.
-fn factorial(n: u32) -> BigInt {
-    (1..=n).fold(BigInt::one(), |a, k| a * BigInt::from(k))
+/// An upper bound of `x ≥ 0` on the grid `2^-20` (short, for remainder bounds).
+fn dyadic_up(x: &Q) -> Q {
+    grid_up(x, 20)
+}
+
+/// An upper bound of `x` on the grid `2^-bits`.
+fn grid_up(x: &Q, bits: u32) -> Q {
+    let s = Q::from_integer(pow2(bits));
+    Q::new(ceil_q(&(x * &s)), pow2(bits))
 }
 
 /// `sin r` or `cos r` for a small interval `r` (`|r| ≤ 2`): the Taylor polynomial evaluated in
 /// interval arithmetic, widened by the remainder bound `|r|^(n)/n!` of the first omitted term.
 fn taylor(r: &Iv, cos: bool, p: Prec) -> Iv {
-    let m = r.mag();
+    let m = dyadic_up(&r.mag());
     let target = Q::new(BigInt::one(), pow2(p.0 + 4));
     let mut acc = Iv::point(Q::zero());
     let mut k: u32 = if cos { 0 } else { 1 };
     let mut sign = 1;
+    let r2 = r.powi(2, p);
+    let mut mk = if cos { Q::one() } else { m.clone() };
+    // r^k / k!, each from the one before (r^(k+2)/(k+2)! = r^k/k! · r²/((k+1)(k+2))).
+    let mut term = if cos { Iv::point(Q::one()) } else { r.clone() };
     loop {
-        let term = r
-            .powi(k, p)
-            .mul(&Iv::point(Q::new(BigInt::one(), factorial(k))), p);
+        if k > 1 {
+            let f = Q::new(BigInt::one(), BigInt::from(u64::from(k) * u64::from(k - 1)));
+            term = term.mul(&r2, p).mul(&Iv::point(f), p);
+        }
         acc = if sign > 0 {
             acc.add(&term, p)
         } else {
@@ -322,19 +333,16 @@ fn taylor(r: &Iv, cos: bool, p: Prec) -> Iv {
         };
         sign = -sign;
         k += 2;
-        let bound = pow_q(&m, k) / Q::from_integer(factorial(k));
+        // m^k / k!, from the one before.
+        mk = grid_up(
+            &(&mk * &m * &m / Q::from_integer(BigInt::from(u64::from(k) * u64::from(k - 1)))),
+            p.0 + 40,
+        );
+        let bound = mk.clone();
         if bound < target || k > 4 * p.0 + 40 {
             return acc.add(&Iv::new(-&bound, bound.clone()), p);
         }
     }
-}
-
-fn pow_q(x: &Q, n: u32) -> Q {
-    let mut acc = Q::one();
-    for _ in 0..n {
-        acc *= x;
-    }
-    acc
 }
 
 /// `cos x` (`cos = true`) or `sin x` of an interval.
@@ -368,15 +376,19 @@ fn atan_small(t: &Iv, p: Prec) -> Option<Iv> {
         let d = one.add(&sqrt(&one.add(&u.powi(2, p), p), p)?, p);
         u = u.mul(&d.recip(p)?, p);
     }
-    let m = u.mag();
+    let m = dyadic_up(&u.mag());
     let target = Q::new(BigInt::one(), pow2(p.0 + 4));
     let mut acc = Iv::point(Q::zero());
     let mut k: u32 = 1;
     let mut sign = 1;
+    let u2 = u.powi(2, p);
+    let mut power = u.clone();
+    let mut mk = m.clone();
     let bound = loop {
-        let term = u
-            .powi(k, p)
-            .mul(&Iv::point(Q::new(BigInt::one(), BigInt::from(k))), p);
+        if k > 1 {
+            power = power.mul(&u2, p);
+        }
+        let term = power.mul(&Iv::point(Q::new(BigInt::one(), BigInt::from(k))), p);
         acc = if sign > 0 {
             acc.add(&term, p)
         } else {
@@ -384,7 +396,8 @@ fn atan_small(t: &Iv, p: Prec) -> Option<Iv> {
         };
         sign = -sign;
         k += 2;
-        let bound = pow_q(&m, k) / q(i64::from(k));
+        mk = grid_up(&(&mk * &m * &m), p.0 + 40);
+        let bound = &mk / q(i64::from(k));
         if bound < target || k > 8 * p.0 + 40 {
             break bound;
         }
