@@ -11,6 +11,7 @@ use num_traits::{One, Zero};
 
 /// A value of the audit.
 #[derive(Clone, Debug)]
+#[allow(clippy::large_enum_variant)] // Values are short-lived; boxing a quaternion buys nothing.
 pub enum Val {
     /// A real number (an angle used as a number is its value in radians).
     Real(Num),

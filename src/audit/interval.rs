@@ -163,7 +163,11 @@ impl Iv {
 
     /// `x^n` for `n ≥ 0` (an even power of an interval around 0 starts at 0).
     pub fn powi(&self, n: u32, p: Prec) -> Iv {
-        let base = if n % 2 == 0 { self.abs() } else { self.clone() };
+        let base = if n.is_multiple_of(2) {
+            self.abs()
+        } else {
+            self.clone()
+        };
         let mut acc = Iv::point(Q::one());
         let mut b = base;
         let mut e = n;
@@ -266,7 +270,7 @@ fn atan_inv_fixed(n: u64, bits: u32) -> (BigInt, BigInt) {
         if term.is_zero() {
             break;
         }
-        if k % 2 == 0 {
+        if k.is_multiple_of(2) {
             sum += &term;
         } else {
             sum -= &term;
