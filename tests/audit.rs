@@ -157,7 +157,7 @@ fn corpus() -> Vec<PathBuf> {
 /// A number printed by the `f64` column (`1.5`, `-2.3e-17`); the largest magnitude of a
 /// printed value `(a, b, c, d)`.
 fn magnitude(s: &str) -> f64 {
-    s.split(|c: char| c == ',' || c == '(' || c == ')' || c == '[' || c == ']' || c == ';')
+    s.split([',', '(', ')', '[', ']', ';'])
         .filter_map(|x| x.trim().parse::<f64>().ok())
         .fold(0.0, |m, x| m.max(x.abs()))
 }
@@ -210,7 +210,7 @@ fn the_f64_column_never_contradicts_a_verdict() {
             match (s.verdict, rel) {
                 (Verdict::Verified | Verdict::ErratumHolds, Rel::Eq | Rel::Sim) => {
                     compared += 1;
-                    if !(fl.diff <= tol) {
+                    if fl.diff.is_nan() || fl.diff > tol {
                         problems.push(format!("a verified equality differs in f64: {at}"));
                     }
                 }

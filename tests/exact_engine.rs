@@ -213,8 +213,8 @@ fn half_and_double_angle_formulas_are_normal_form_identities() {
     assert_eq!(&v[..7], &[Verdict::Verified; 7]);
     assert_eq!(
         v[7],
-        Verdict::Error,
-        "a symbolic square root is only known up to sign"
+        Verdict::Refuted,
+        "the principal root is |sin(θ/2)|, which differs from sin(θ/2) where that is negative"
     );
 }
 

@@ -262,8 +262,14 @@ impl Interval {
     /// Samples: `(value, exact)`; closed ends exactly, strict ends just inside, a dense grid,
     /// and `extra` exact points that lie inside.
     fn samples(&self, dense: usize, extra: &[f64], span: f64) -> Vec<(f64, bool)> {
-        let lo = self.lo.map(|(a, _)| a).unwrap_or(-span);
-        let hi = self.hi.map(|(b, _)| b).unwrap_or(span);
+        // A one-sided interval is sampled over four spans from its end (for θ, four turns: two
+        // periods of θ/2 and one of θ/4, so every base angle is met).
+        let (lo, hi, dense) = match (self.lo, self.hi) {
+            (Some((a, _)), Some((b, _))) => (a, b, dense),
+            (Some((a, _)), None) => (a, a + 4.0 * span, 4 * dense),
+            (None, Some((b, _))) => (b - 4.0 * span, b, 4 * dense),
+            (None, None) => (-span, span, dense),
+        };
         let mut out = Vec::new();
         let w = hi - lo;
         for (end, sign) in [(self.lo, 1.0), (self.hi, -1.0)] {
@@ -643,7 +649,7 @@ fn theta_range(rng: &mut Rng, out: &mut Vec<String>, numbers: bool) -> Interval 
     };
     let as_pi = rng.chance(1, 4);
     if !numbers && rng.chance(1, 4) {
-        // One bound: the full turn it opens or closes.
+        // One bound: the half line it opens or closes.
         if rng.chance(1, 2) {
             out.push(format!(
                 "assume θ {} {}",
@@ -652,12 +658,12 @@ fn theta_range(rng: &mut Rng, out: &mut Vec<String>, numbers: bool) -> Interval 
             ));
             return Interval {
                 lo: Some((a as f64, sa)),
-                hi: Some(((a + 360) as f64, false)),
+                hi: None,
             };
         }
         out.push(format!("assume θ {} {}", le(sb), deg_src(b, as_pi)));
         return Interval {
-            lo: Some(((b - 360) as f64, false)),
+            lo: None,
             hi: Some((b as f64, sb)),
         };
     }
@@ -724,8 +730,14 @@ fn trig_value_src(cos: bool, deg: i64) -> String {
 /// `< max`, true or false depending on whether the extreme is attained.
 fn tight_trig_claim(rng: &mut Rng, range: &Interval, d: u32) -> (Poly, Rel, Poly) {
     let cos = rng.chance(1, 2);
-    let (a, _) = range.lo.unwrap_or((0.0, false));
-    let (b, _) = range.hi.unwrap_or((360.0, false));
+    // A half line reaches every value of θ/d within 360° d of its end.
+    let reach = 360.0 * d as f64;
+    let (a, b) = match (range.lo, range.hi) {
+        (Some((a, _)), Some((b, _))) => (a, b),
+        (Some((a, _)), None) => (a, a + reach),
+        (None, Some((b, _))) => (b - reach, b),
+        (None, None) => (0.0, reach),
+    };
     // Candidate extremes of the base angle θ/d: the ends and the quarter turns between.
     let mut cands: Vec<f64> = vec![a / d as f64, b / d as f64];
     let mut k = ((a / d as f64) / 90.0).ceil() as i64;

@@ -2607,6 +2607,7 @@ fn witness(point: &[(&str, &str)], lhs: &str, rhs: &str, residual: &str) -> Witn
         rhs: rhs.into(),
         residual: residual.into(),
         angles: Vec::new(),
+        exact_point: Default::default(),
     }
 }
 

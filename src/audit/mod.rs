@@ -75,6 +75,10 @@ pub struct Range {
     pub hi: Q,
     /// Whether the upper bound is excluded.
     pub hi_strict: bool,
+    /// No lower bound was written (`assume θ ≤ 90°`): `lo` bounds nothing.
+    pub lo_unbounded: bool,
+    /// No upper bound was written (`assume θ > 0°`): `hi` bounds nothing.
+    pub hi_unbounded: bool,
     /// Its line.
     pub line: usize,
 }
@@ -347,9 +351,19 @@ fn range_holds(r: &Range, at: &AngleAt, ev: &mut Ev) -> Result<Option<bool>, Fai
         let b = hi.sub(t, p).sign();
         let out = |s: Option<i32>, strict: bool| s.is_some_and(|s| s < 0 || (s == 0 && strict));
         let ok = |s: Option<i32>, strict: bool| s.is_some_and(|s| s > 0 || (s == 0 && !strict));
-        if out(a, r.lo_strict) || out(b, r.hi_strict) {
+        let (a_out, a_ok) = if r.lo_unbounded {
+            (false, true)
+        } else {
+            (out(a, r.lo_strict), ok(a, r.lo_strict))
+        };
+        let (b_out, b_ok) = if r.hi_unbounded {
+            (false, true)
+        } else {
+            (out(b, r.hi_strict), ok(b, r.hi_strict))
+        };
+        if a_out || b_out {
             Some(false)
-        } else if ok(a, r.lo_strict) && ok(b, r.hi_strict) {
+        } else if a_ok && b_ok {
             Some(true)
         } else {
             None
@@ -362,6 +376,9 @@ fn range_holds(r: &Range, at: &AngleAt, ev: &mut Ev) -> Result<Option<bool>, Fai
             p,
         ))),
         AngleAt::Radians(e) => Ok(inside(&ev.numeric(e)?)),
+        // A one-sided range holds at some turn of every base: the angle is known only up to
+        // whole periods there.
+        AngleAt::Base { .. } if r.lo_unbounded || r.hi_unbounded => Ok(Some(true)),
         AngleAt::Base { cos, sin, den } => {
             let c = ev.numeric(cos)?;
             let s = ev.numeric(sin)?;
@@ -443,6 +460,13 @@ fn judge(input: &Input, point: &AuditPoint, p: Prec) -> Result<Judged, Fail> {
     }
     let used = ev.used_angles.clone();
     for r in &input.ranges {
+        // A substitution for the angle replaces it in the step: the range is then the
+        // decision's condition on the substituted value (a constant is compared with the
+        // bounds there), which the audit does not judge.
+        if input.env.substs.iter().any(|(n, _)| *n == r.angle) {
+            undecided = Some(format!("the range on line {} under a substitution", r.line));
+            continue;
+        }
         if !used.contains(&r.angle) {
             continue;
         }

@@ -36,6 +36,8 @@ impl Checker<'_> {
                     lo_strict: r.lo_strict,
                     hi: r.hi.clone(),
                     hi_strict: r.hi_strict,
+                    lo_unbounded: r.lo_unbounded,
+                    hi_unbounded: r.hi_unbounded,
                     line: r.line,
                 })
                 .collect(),

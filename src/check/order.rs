@@ -666,7 +666,10 @@ impl Checker<'_> {
     /// The sign conditions of one range at the statement's base of its angle (as
     /// [`Checker::range_hyps`]), and why it cannot be evaluated where it cannot.
     #[allow(clippy::type_complexity)]
-    fn hyps_of_range(&mut self, r: &RangeSrc) -> (Vec<(Hyp, (usize, String))>, Vec<(usize, String)>) {
+    fn hyps_of_range(
+        &mut self,
+        r: &RangeSrc,
+    ) -> (Vec<(Hyp, (usize, String))>, Vec<(usize, String)>) {
         let ctx = self.sec.ctx.clone();
         let mut out = Vec::new();
         let mut failed = Vec::new();
