@@ -117,6 +117,28 @@ impl Iv {
 
     /// `x y`.
     pub fn mul(&self, o: &Iv, p: Prec) -> Iv {
+        // The ends by the signs, two products where the signs decide them (four otherwise).
+        let nonneg = |x: &Iv| !x.lo.is_negative();
+        let nonpos = |x: &Iv| !x.hi.is_positive();
+        let (lo, hi) = if self.lo == self.hi && o.lo == o.hi {
+            let v = &self.lo * &o.lo;
+            (v.clone(), v)
+        } else if nonneg(self) && nonneg(o) {
+            (&self.lo * &o.lo, &self.hi * &o.hi)
+        } else if nonpos(self) && nonpos(o) {
+            (&self.hi * &o.hi, &self.lo * &o.lo)
+        } else if nonneg(self) && nonpos(o) {
+            (&self.hi * &o.lo, &self.lo * &o.hi)
+        } else if nonpos(self) && nonneg(o) {
+            (&self.lo * &o.hi, &self.hi * &o.lo)
+        } else {
+            return self.mul_by_corners(o, p);
+        };
+        Iv::new(lo, hi).round(p)
+    }
+
+    /// `x y` from the four products of the ends.
+    fn mul_by_corners(&self, o: &Iv, p: Prec) -> Iv {
         let c = [
             &self.lo * &o.lo,
             &self.lo * &o.hi,
@@ -284,7 +306,13 @@ fn atan_inv_fixed(n: u64, bits: u32) -> (BigInt, BigInt) {
 
 thread_local! {
     static PI: RefCell<HashMap<u32, Iv>> = RefCell::new(HashMap::new());
+    /// `cos_sin` of the intervals met so far: a matrix of one angle asks for the same cosine
+    /// and sine entry after entry, and every precision of a judgement asks again.
+    static COS_SIN: RefCell<HashMap<(Q, Q, bool, u32), Iv>> = RefCell::new(HashMap::new());
 }
+
+/// How many `cos_sin` results the cache keeps before it starts afresh.
+const COS_SIN_CACHE: usize = 4096;
 
 /// A rigorous enclosure of π of width about `2^-p` (Machin: `π = 16 atan(1/5) - 4 atan(1/239)`).
 pub fn pi(p: Prec) -> Iv {
@@ -351,6 +379,22 @@ fn taylor(r: &Iv, cos: bool, p: Prec) -> Iv {
 
 /// `cos x` (`cos = true`) or `sin x` of an interval.
 pub fn cos_sin(x: &Iv, cos: bool, p: Prec) -> Iv {
+    let key = (x.lo.clone(), x.hi.clone(), cos, p.0);
+    if let Some(v) = COS_SIN.with(|c| c.borrow().get(&key).cloned()) {
+        return v;
+    }
+    let v = cos_sin_uncached(x, cos, p);
+    COS_SIN.with(|c| {
+        let mut c = c.borrow_mut();
+        if c.len() >= COS_SIN_CACHE {
+            c.clear();
+        }
+        c.insert(key, v.clone());
+    });
+    v
+}
+
+fn cos_sin_uncached(x: &Iv, cos: bool, p: Prec) -> Iv {
     let width = &x.hi - &x.lo;
     let m = x.mid_f64();
     if width > Q::one() || !m.is_finite() || m.abs() > 1e15 {
