@@ -32,7 +32,9 @@
 //!   counts; ```` ```Quatlab ```` and ```` ```quatlab-example ```` do not).
 //! - The blocks read as one file even across the prose between them, so a claim's chain may
 //!   go on in the next block.
-//! - A Markdown heading does not start a section; `section:` in a block does.
+//! - A Markdown heading starts a section (the headings of the outermost level after the
+//!   title; deeper headings are parts of it), and so does `section:` in a block; a `section:`
+//!   line that comes before any other statement after a heading starts that heading's section.
 //! - Math follows `pulldown-cmark`: a `$` opens math only before a non-space and closes it
 //!   only after one (so `$5 and $6` is text: the second `$` follows a space); a literal
 //!   dollar is written `\$`. A `#` inside math is an error rather than the start of a comment.
@@ -51,7 +53,7 @@
 //! assert!(doc.errors.is_empty());
 //! ```
 
-use crate::check::{check_source, FileTrace, SyntaxError};
+use crate::check::{check_source_with_sections, FileTrace, SyntaxError};
 use crate::lang::{parse_formula, render_diagnostic, Diagnostic, Formula, SourceMap, Span};
 use pulldown_cmark::{
     Alignment, CodeBlockKind, CowStr, Event, HeadingLevel, Options, Parser, Tag, TagEnd,
@@ -116,6 +118,9 @@ pub struct Document {
     pub blocks: Vec<Block>,
     /// The syntax errors of prose math, in order; spans are byte offsets into the `.md`.
     pub errors: Vec<Diagnostic>,
+    /// The headings that start sections, as `(line, plain text)`: the top-level headings of
+    /// the outermost level used after the title (deeper headings are parts of a section).
+    pub sections: Vec<(usize, String)>,
 }
 
 /// The document's title: the first top-level `# heading`.
@@ -855,6 +860,25 @@ impl Document {
             }
         }
 
+        let level = blocks
+            .iter()
+            .filter_map(|bl| match bl {
+                Block::Heading { level, .. } => Some(*level),
+                _ => None,
+            })
+            .min();
+        let sections = blocks
+            .iter()
+            .filter_map(|bl| match bl {
+                Block::Heading {
+                    level: l,
+                    content,
+                    line,
+                } if Some(*l) == level => Some((*line, plain_text(content).trim().to_string())),
+                _ => None,
+            })
+            .collect();
+
         let proof = String::from_utf8(b.proof).unwrap_or_else(|e| {
             // Only whole characters are copied, so this cannot happen; blank the text rather
             // than fail.
@@ -867,6 +891,7 @@ impl Document {
             source,
             blocks,
             errors,
+            sections,
         }
     }
 
@@ -956,6 +981,7 @@ impl Document {
             source: None,
             blocks,
             errors: Vec::new(),
+            sections: Vec::new(),
         }
     }
 
@@ -1051,7 +1077,7 @@ pub fn check(path: &str, src: &str) -> FileTrace {
             warnings: Vec::new(),
         };
     }
-    let mut t = check_source(path, &doc.proof);
+    let mut t = check_source_with_sections(path, &doc.proof, &doc.sections);
     let map = SourceMap::new(src);
     // A syntax error in a block was rendered from the proof text, where the markers of an
     // enclosing block quote or list are blanked; show the `.md` line itself.

@@ -22,9 +22,22 @@ pub use trace::*;
 
 /// Checks the source of one proof file.
 pub fn check_source(path: &str, src: &str) -> FileTrace {
+    check_source_with_sections(path, src, &[])
+}
+
+/// Checks proof text in which `headings` also start sections: each `(line, title)` is a
+/// `section: title` on that (otherwise blank) line, as the Markdown headings of a literate
+/// document are. A heading followed by a `section:` line before any other statement starts no
+/// section of its own: the `section:` line starts it.
+pub fn check_source_with_sections(
+    path: &str,
+    src: &str,
+    headings: &[(usize, String)],
+) -> FileTrace {
     // A byte-order mark is not part of the text.
     let src = src.strip_prefix('\u{feff}').unwrap_or(src);
-    let (file, diags) = crate::lang::parse(src);
+    let (mut file, diags) = crate::lang::parse(src);
+    insert_heading_sections(&mut file, src, headings);
     let map = SourceMap::new(src);
     let syntax_errors = diags
         .iter()
@@ -52,6 +65,47 @@ pub fn check_source(path: &str, src: &str) -> FileTrace {
         context: ck.context,
         warnings,
     }
+}
+
+/// Puts a `section:` statement for each heading among the statements, in line order.
+fn insert_heading_sections(
+    file: &mut crate::lang::ast::File,
+    src: &str,
+    headings: &[(usize, String)],
+) {
+    use crate::lang::ast::{Meta, MetaKey, Stmt, StmtKind};
+    if headings.is_empty() {
+        return;
+    }
+    let line_starts: Vec<usize> = std::iter::once(0)
+        .chain(src.match_indices('\n').map(|(i, _)| i + 1))
+        .collect();
+    let is_section = |st: &Stmt| matches!(&st.kind, StmtKind::Meta(m) if m.key == MetaKey::Section);
+    let mut out = Vec::with_capacity(file.stmts.len() + headings.len());
+    let mut rest = std::mem::take(&mut file.stmts).into_iter().peekable();
+    for (line, title) in headings {
+        while let Some(st) = rest.next_if(|st| st.line < *line) {
+            out.push(st);
+        }
+        if rest.peek().is_some_and(&is_section) {
+            // The block's own `section:` line starts this section.
+            continue;
+        }
+        let at = line_starts
+            .get(line.saturating_sub(1))
+            .copied()
+            .unwrap_or(src.len());
+        out.push(Stmt {
+            kind: StmtKind::Meta(Meta {
+                key: MetaKey::Section,
+                text: title.clone(),
+            }),
+            span: crate::lang::Span::new(at, at),
+            line: *line,
+        });
+    }
+    out.extend(rest);
+    file.stmts = out;
 }
 
 /// The `assume` lines that did not parse, each with the names written on it, in line order.
