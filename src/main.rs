@@ -2,7 +2,7 @@
 
 use clap::{Parser, Subcommand, ValueEnum};
 use quatlab::check::{check_paths, exit_code};
-use quatlab::render::{json_report, text_report};
+use quatlab::render::{json_report, text_report_with, View};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Duration;
@@ -49,14 +49,21 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Cmd {
-    /// Check every step of *.proof files (directories are searched).
+    /// Check every step of *.proof files and literate *.md documents (directories are searched).
     Check {
-        /// Files or directories.
+        /// Files or directories: *.proof files, and *.md documents with ```quatlab blocks.
         #[arg(required = true)]
         paths: Vec<PathBuf>,
-        /// Output format.
+        /// Output format (json is always the full report: --failures and --quiet are for text).
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
+        /// Show only the steps that fail (refuted, erratum-holds, error), with the syntax errors,
+        /// warnings and summaries; verified steps and confirmed errata are left out.
+        #[arg(long, conflicts_with = "quiet")]
+        failures: bool,
+        /// Show only the summary, and each unreadable file and syntax error on one line.
+        #[arg(short, long)]
+        quiet: bool,
         #[command(flatten)]
         limits: LimitArgs,
     },
@@ -70,9 +77,10 @@ enum Cmd {
         #[command(flatten)]
         limits: LimitArgs,
     },
-    /// Turn checked proof files into a worked-example handout (directories are searched).
+    /// Turn checked *.proof files and literate *.md documents into a worked-example handout
+    /// (directories are searched).
     Handout {
-        /// Files or directories.
+        /// Files or directories: *.proof files, and *.md documents with ```quatlab blocks.
         #[arg(required = true)]
         paths: Vec<PathBuf>,
         /// Output format.
@@ -173,12 +181,25 @@ fn main() -> ExitCode {
         Cmd::Check {
             paths,
             format,
+            failures,
+            quiet,
             limits,
         } => {
+            let view = match (failures, quiet) {
+                (_, true) => View::Quiet,
+                (true, false) => View::Failures,
+                (false, false) => View::Full,
+            };
+            if matches!(format, Format::Json) && view != View::Full {
+                eprintln!(
+                    "error: --failures and --quiet shape the text report; --format json is always the full report"
+                );
+                return ExitCode::from(2);
+            }
             limits.apply();
             let files = check_paths(&paths);
             match format {
-                Format::Text => out(&text_report(&files)),
+                Format::Text => out(&text_report_with(&files, view)),
                 Format::Json => out(&format!("{}\n", json_report(&files))),
             }
             ExitCode::from(exit_code(&files) as u8)

@@ -4,7 +4,10 @@ mod json;
 mod text;
 
 pub use json::json_report;
-pub use text::{text_file, text_report};
+pub use text::{
+    float_disagrees, is_failure, shows_float, summary_line_of, text_file, text_file_with,
+    text_report, text_report_with, View, F64_RELATIVE_BOUND,
+};
 pub mod figures;
 pub(crate) mod font;
 pub mod html;
