@@ -345,8 +345,9 @@ fn count(n: usize, one: &str, many: &str) -> String {
 }
 
 /// The summary of `files`: [`summary_line`], followed by the number of syntax errors and of
-/// unreadable files when there are any (`…, 0 error, 1 syntax error`); each makes the exit
-/// status 2.
+/// files that could not be checked (unreadable, or Markdown without a `quatlab` block) when
+/// there are any (`…, 0 error, 1 syntax error`, `…, 0 error, 1 file not checked`); each makes
+/// the exit status 2.
 pub fn summary_line_of(files: &[FileTrace]) -> String {
     let mut line = summary_line(&Summary::of(files));
     let syntax: usize = files.iter().map(|f| f.syntax_errors.len()).sum();
@@ -360,7 +361,7 @@ pub fn summary_line_of(files: &[FileTrace]) -> String {
     if unreadable > 0 {
         line.push_str(&format!(
             ", {}",
-            count(unreadable, "unreadable file", "unreadable files")
+            count(unreadable, "file not checked", "files not checked")
         ));
     }
     line
