@@ -8,6 +8,7 @@
 //! form one [`TokenKind::Sup`] token. Comments (`#` to the end of the line) produce no token.
 
 use super::diag::Span;
+use super::letters;
 use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::{One, Zero};
@@ -170,9 +171,10 @@ pub fn normalize_name(name: &str) -> String {
     name.to_string()
 }
 
-/// Whether `c` can start a name: a letter, except `π` and the superscript `ᵀ`.
+/// Whether `c` can start a name: a letter of the language ([`letters::is_letter`]: Latin and
+/// Greek, not `π`).
 fn is_name_start(c: char) -> bool {
-    c.is_alphabetic() && c != 'π' && c != 'ᵀ'
+    letters::is_letter(c)
 }
 
 /// Whether `c` can continue a name (or a subscript): a letter or an ASCII digit.
@@ -224,28 +226,6 @@ fn latex_token(cmd: &str) -> Option<TokenKind> {
         _ => return None,
     })
 }
-
-/// The Greek letters that LaTeX commands name (`\\theta` is `θ`).
-const LATEX_GREEK: [(&str, &str); 18] = [
-    ("alpha", "α"),
-    ("beta", "β"),
-    ("gamma", "γ"),
-    ("delta", "δ"),
-    ("epsilon", "ε"),
-    ("varepsilon", "ε"),
-    ("zeta", "ζ"),
-    ("eta", "η"),
-    ("theta", "θ"),
-    ("kappa", "κ"),
-    ("lambda", "λ"),
-    ("mu", "μ"),
-    ("rho", "ρ"),
-    ("sigma", "σ"),
-    ("tau", "τ"),
-    ("phi", "φ"),
-    ("psi", "ψ"),
-    ("omega", "ω"),
-];
 
 /// What to write instead of a few LaTeX commands.
 fn latex_hint(cmd: &str) -> Option<&'static str> {
@@ -433,6 +413,9 @@ impl Lexer<'_> {
                     .into(),
             ),
             '”' => T::Error("unexpected closing quote `”`".into()),
+            c if c.is_alphabetic() => T::Error(format!(
+                "`{c}` is not a letter of the language; a name is written with the Latin letters `a`–`z`, `A`–`Z` and the Greek letters"
+            )),
             _ => T::Error(format!("unexpected character `{}`", c.escape_debug())),
         }
     }
@@ -508,8 +491,8 @@ impl Lexer<'_> {
             self.bump();
         }
         let cmd = self.text.get(from..self.pos).unwrap_or("").to_string();
-        if let Some((_, greek)) = LATEX_GREEK.iter().find(|(c, _)| *c == cmd) {
-            self.name_from(start, (*greek).to_string());
+        if let Some(greek) = letters::from_latex(&cmd) {
+            self.name_from(start, greek.to_string());
             return;
         }
         if cmd == "left" || cmd == "right" {
@@ -614,5 +597,69 @@ impl Lexer<'_> {
             (true, Some(v)) => TokenKind::Sup(if negative { -v } else { v }),
         };
         self.push(kind, start);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every character there is: a name starts with it exactly when it is a letter of the
+    /// language, and then it has a LaTeX form (so no writer meets a letter it cannot set).
+    #[test]
+    fn the_letters_of_names_are_the_letters_table() {
+        let mut accepted = Vec::new();
+        for c in (0..=0x10FFFF_u32).filter_map(char::from_u32) {
+            if is_name_start(c) {
+                accepted.push(c);
+                assert!(letters::latex(c).is_some(), "{c:?} has no LaTeX form");
+            }
+        }
+        let table: Vec<char> = letters::letters().collect();
+        accepted.sort_unstable();
+        let mut sorted = table.clone();
+        sorted.sort_unstable();
+        assert_eq!(accepted, sorted);
+        for c in table {
+            let toks = lex(&format!("{c}"));
+            assert!(
+                matches!(toks.as_slice(), [Token { kind: TokenKind::Name(n), .. }] if *n == c.to_string()),
+                "{c}: {toks:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn other_letters_are_errors_that_say_which_letters_names_use() {
+        for s in ["ℓ", "é", "ж", "ϐ", "xⁿ"] {
+            let toks = lex(s);
+            let msg = toks.iter().find_map(|t| match &t.kind {
+                TokenKind::Error(m) => Some(m.clone()),
+                _ => None,
+            });
+            assert!(
+                msg.as_deref()
+                    .is_some_and(|m| m.contains("is not a letter of the language")),
+                "{s}: {toks:?}"
+            );
+        }
+        // `π` and `ᵀ` keep their tokens.
+        assert_eq!(lex("π")[0].kind, TokenKind::Pi);
+        assert_eq!(lex("Mᵀ")[1].kind, TokenKind::SupT);
+    }
+
+    #[test]
+    fn greek_latex_commands_are_the_letters() {
+        let name = |s: &str| match lex(s).first().map(|t| &t.kind) {
+            Some(TokenKind::Name(n)) => n.clone(),
+            other => panic!("{s}: {other:?}"),
+        };
+        assert_eq!(name("\\vartheta_1"), "ϑ_1");
+        assert_eq!(name("\\Gamma"), "Γ");
+        assert_eq!(name("\\varsigma"), "ς");
+        assert_eq!(name("\\phi"), "φ");
+        assert_eq!(name("\\varphi"), "φ");
+        assert_eq!(name("\\epsilon"), "ε");
+        assert_eq!(name("\\theta"), "θ");
     }
 }

@@ -21,6 +21,7 @@ pub mod diag;
 pub mod domain;
 mod env;
 pub mod eval;
+pub mod letters;
 pub(crate) mod lexer;
 mod parser;
 mod print;

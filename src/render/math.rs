@@ -9,6 +9,7 @@
 //! rendered as upright text, so every string renders.
 
 use crate::lang::ast::{BinOp, Expr, ExprKind, Func, NormStyle, Rel};
+use crate::lang::letters;
 use crate::lang::{number_text, parse_expr, precedence, Prec};
 use num_traits::Signed;
 
@@ -1065,9 +1066,15 @@ pub fn step_mathml(rel: Rel, rhs: &str, max_em: f32) -> String {
 // LaTeX.
 
 /// Escapes text for LaTeX's text mode in the default OT1 encoding (which has no `|`, `<`, `>`
-/// or straight quotes, so those are set in math mode or as TeX's opening and closing quotes); non-ASCII symbols
-/// the reports use become their math-mode forms, and any other becomes `[U+XXXX]`.
+/// or straight quotes, so those are set in math mode or as TeX's opening and closing quotes); every
+/// Greek letter of the language and the non-ASCII symbols the reports use become their math-mode
+/// forms in `\ensuremath`, and any other character becomes `[U+XXXX]`.
 pub fn tex_escape(s: &str) -> String {
+    escape_text(s, "\\ensuremath{", "}")
+}
+
+/// [`tex_escape`], with the math-mode forms of symbols between `open` and `close`.
+fn escape_text(s: &str, open: &str, close: &str) -> String {
     let mut out = String::with_capacity(s.len());
     let mut prev: Option<char> = None;
     for c in s.chars() {
@@ -1091,9 +1098,9 @@ pub fn tex_escape(s: &str) -> String {
             c if c.is_ascii() => out.push(c),
             c => match tex_symbol(c) {
                 Some(m) => {
-                    out.push_str("\\ensuremath{");
+                    out.push_str(open);
                     out.push_str(m);
-                    out.push('}');
+                    out.push_str(close);
                 }
                 None => match c {
                     '—' => out.push_str("---"),
@@ -1114,26 +1121,17 @@ pub fn tex_escape(s: &str) -> String {
     out
 }
 
-/// The math-mode LaTeX of the non-ASCII symbols the proof language and the reports use.
+/// The math-mode LaTeX of the non-ASCII symbols the proof language and the reports use: every
+/// Greek letter of the language from the one table of letters ([`letters::latex`]), `π`, and
+/// the operators, relations and marks.
 fn tex_symbol(c: char) -> Option<&'static str> {
+    if !c.is_ascii() {
+        if let Some(tex) = letters::latex(c) {
+            return Some(tex);
+        }
+    }
     Some(match c {
-        'α' => "\\alpha",
-        'β' => "\\beta",
-        'γ' => "\\gamma",
-        'δ' => "\\delta",
-        'ε' => "\\varepsilon",
-        'θ' => "\\theta",
-        'λ' => "\\lambda",
-        'μ' => "\\mu",
         'π' => "\\pi",
-        'σ' => "\\sigma",
-        'φ' => "\\varphi",
-        'ψ' => "\\psi",
-        'ω' => "\\omega",
-        'Θ' => "\\Theta",
-        'Φ' => "\\Phi",
-        'Ψ' => "\\Psi",
-        'Ω' => "\\Omega",
         '√' => "\\surd",
         '×' => "\\times",
         '·' => "\\cdot",
@@ -1169,7 +1167,10 @@ fn tex_symbol(c: char) -> Option<&'static str> {
     })
 }
 
-/// A name in math mode: Greek letters as commands, longer names upright-italic as a unit.
+/// A name in math mode: each letter in its form from the table of letters (Greek letters as
+/// commands), longer Latin names upright-italic as a unit. A name has nothing but letters,
+/// digits, `_` and primes; any other character (which no name the lexer reads can hold) is
+/// set as text, `[U+XXXX]` where LaTeX has no form for it.
 fn tex_name(s: &str) -> String {
     let mut out = String::new();
     for c in s.chars() {
@@ -1180,7 +1181,10 @@ fn tex_name(s: &str) -> String {
             }
             None if c == '_' => out.push_str("\\_"),
             None if c.is_ascii() => out.push(c),
-            None => out.push('?'),
+            None => {
+                out.push_str(&tex_text_in_math(&c.to_string()));
+                out.push(' ');
+            }
         }
     }
     let out = out.trim_end().to_string();
@@ -1189,6 +1193,12 @@ fn tex_name(s: &str) -> String {
     } else {
         out
     }
+}
+
+/// Text inside a formula: `\text{…}`, its symbols and letters in `$…$` (which LaTeX, MathJax
+/// and KaTeX all read inside `\text`, where `\ensuremath` is LaTeX's alone).
+fn tex_text_in_math(s: &str) -> String {
+    format!("\\text{{{}}}", escape_text(s, "$", "$"))
 }
 
 /// A formula in LaTeX math mode (without the delimiters).
@@ -1236,7 +1246,7 @@ fn tex(n: &Node, out: &mut String) {
             out.push_str(r.latex());
             out.push(' ');
         }
-        Node::Text(s) => out.push_str(&format!("\\text{{{}}}", tex_escape(s))),
+        Node::Text(s) => out.push_str(&tex_text_in_math(s)),
         Node::Times => out.push(' '),
         Node::Row(items) => {
             for (i, item) in items.iter().enumerate() {
