@@ -391,3 +391,30 @@ fn the_reference_lists_every_greek_letter_with_its_latex_form() {
         assert!(doc.contains(&entry), "docs/reference.md has no {entry}");
     }
 }
+
+#[test]
+fn every_letter_as_a_name_a_subscript_and_a_prime_in_latex() {
+    use quatlab::render::math::{latex, parse_node};
+    let tex = |s: &str| latex(&parse_node(s).unwrap_or_else(|| panic!("{s} does not parse")));
+    for c in accepted_letters() {
+        // The quaternion units are bold, not names.
+        if "ijk".contains(c) {
+            continue;
+        }
+        let m = tex_of(c);
+        assert_eq!(tex(&c.to_string()), m, "{c}");
+        assert_eq!(tex(&format!("{c}_1")), format!("{m}_{{1}}"), "{c}_1");
+        assert_eq!(tex(&format!("{c}₂")), format!("{m}_{{2}}"), "{c}₂");
+        assert_eq!(
+            tex(&format!("ϑ_{c}")),
+            format!("\\vartheta_{{{m}}}"),
+            "ϑ_{c}"
+        );
+        // (A space before the prime is nothing in math mode.)
+        let primed = tex(&format!("{c}'"));
+        assert!(
+            primed == format!("{m}'") || primed == format!("{m} '"),
+            "{c}': {primed}"
+        );
+    }
+}

@@ -1172,6 +1172,17 @@ fn tex_symbol(c: char) -> Option<&'static str> {
 /// digits, `_` and primes; any other character (which no name the lexer reads can hold) is
 /// set as text, `[U+XXXX]` where LaTeX has no form for it.
 fn tex_name(s: &str) -> String {
+    let out = tex_name_chars(s);
+    if s.chars().count() > 1 && s.chars().all(|c| c.is_ascii_alphabetic()) {
+        format!("\\mathit{{{out}}}")
+    } else {
+        out
+    }
+}
+
+/// The characters of a name in math mode, as [`tex_name`] sets them (also the name of a
+/// function in `\operatorname`).
+fn tex_name_chars(s: &str) -> String {
     let mut out = String::new();
     for c in s.chars() {
         match tex_symbol(c) {
@@ -1187,12 +1198,7 @@ fn tex_name(s: &str) -> String {
             }
         }
     }
-    let out = out.trim_end().to_string();
-    if s.chars().count() > 1 && s.chars().all(|c| c.is_ascii_alphabetic()) {
-        format!("\\mathit{{{out}}}")
-    } else {
-        out
-    }
+    out.trim_end().to_string()
 }
 
 /// Text inside a formula: `\text{…}`, its symbols and letters in `$…$` (which LaTeX, MathJax
@@ -1231,7 +1237,7 @@ fn tex(n: &Node, out: &mut String) {
             if matches!(s.as_str(), "sin" | "cos" | "tan" | "det") {
                 out.push_str(&format!("\\{s} "));
             } else {
-                out.push_str(&format!("\\operatorname{{{}}}", s.replace('_', "\\_")));
+                out.push_str(&format!("\\operatorname{{{}}}", tex_name_chars(s)));
             }
         }
         Node::Apply { head, arg } => {
