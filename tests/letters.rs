@@ -181,6 +181,16 @@ fn literate_handout(dir: &Path, format: Format) -> String {
     )
 }
 
+/// A LaTeX handout without its `\hypersetup{pdftitle=…}` line.
+fn body(tex: &str) -> String {
+    let lines: Vec<&str> = tex
+        .lines()
+        .filter(|l| !l.starts_with("\\hypersetup{pdftitle="))
+        .collect();
+    assert!(lines.len() < tex.lines().count(), "no pdftitle");
+    lines.join("\n")
+}
+
 /// What a `?` standing for a letter would look like: a `?` next to math, or in it.
 fn question_marks(s: &str) -> Vec<String> {
     s.match_indices('?')
@@ -207,8 +217,9 @@ fn the_latex_handout_sets_every_letter_as_its_command() {
         assert!(!tex.contains("[U+"), "a letter as a code point");
         for c in greek() {
             let m = tex_of(c);
-            // No letter is left raw for pdflatex (which has no glyph for it in text).
-            assert!(!tex.contains(c), "{c} raw in the .tex");
+            // No letter is left raw for pdflatex (which has no glyph for it in text), except in
+            // the title of the PDF's metadata, which hyperref reads as UTF-8.
+            assert!(!body(&tex).contains(c), "{c} raw in the .tex");
             // In the declarations and the claims, as math.
             assert!(tex.contains(&format!("${m}$")), "{c}: ${m}$");
             // In the prose and the justifications, in `\ensuremath`.
@@ -217,6 +228,7 @@ fn the_latex_handout_sets_every_letter_as_its_command() {
                 "{c}: \\ensuremath{{{m}}}"
             );
         }
+        assert!(tex.contains("\\hypersetup{pdftitle={The letters ϑ, τ and Γ}}"));
         assert!(tex.contains("\\title{The letters \\ensuremath{\\vartheta}, \\ensuremath{\\tau} and \\ensuremath{\\Gamma}}"));
         assert!(tex.contains("the Pythagorean identity for \\ensuremath{\\varsigma}"));
         // Subscripts, and a Greek subscript.
@@ -275,7 +287,7 @@ fn literate_prose_math_sets_every_letter_in_latex_and_markdown() {
         assert!(out.contains("\\vartheta + \\varsigma + \\Gamma"));
     }
     assert!(
-        !greek().iter().any(|c| tex.contains(*c)),
+        !greek().iter().any(|c| body(&tex).contains(*c)),
         "raw letters in the .tex"
     );
 }
@@ -376,6 +388,20 @@ fn the_pdf_has_every_letter_in_its_text() {
         }
     }
     assert!(student.contains("The letters ϑ, τ and Γ"), "{student}");
+    // The title in the PDF's metadata.
+    let Some(pdfinfo) = common::require(&["pdfinfo"], "poppler-utils") else {
+        return;
+    };
+    let out = Command::new(pdfinfo)
+        .arg(d.join("letters-student.pdf"))
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run pdfinfo: {e}"));
+    let info = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        info.lines()
+            .any(|l| l.starts_with("Title:") && l.ends_with("The letters ϑ, τ and Γ")),
+        "{info}"
+    );
     assert!(
         student.contains("the Pythagorean identity for ϰ"),
         "{student}"

@@ -24,13 +24,33 @@ fn t(s: &str) -> String {
     out
 }
 
+/// Text for a PDF string (the title in the PDF's metadata): hyperref reads UTF-8 there, so
+/// every letter and symbol is itself, and only TeX's special characters are escaped.
+fn pdf_string(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '\\' => out.push_str("\\textbackslash{}"),
+            '{' | '}' | '$' | '&' | '#' | '%' | '_' => {
+                out.push('\\');
+                out.push(c);
+            }
+            '^' => out.push_str("\\textasciicircum{}"),
+            '~' => out.push_str("\\textasciitilde{}"),
+            c if c.is_control() => out.push(' '),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
 /// The document as a standalone LaTeX file.
 pub fn write(d: &Document) -> String {
     let mut out = String::from(PREAMBLE);
     let _ = writeln!(
         out,
         "\\hypersetup{{pdftitle={{{}}}}}\n\\title{{{}}}\n\\author{{}}\n\\date{{}}\n\\begin{{document}}\n\\maketitle",
-        t(&d.title),
+        pdf_string(&d.title),
         inlines(&d.heading)
     );
     let _ = writeln!(out, "{}\\par\\medskip\n", inlines(&d.subtitle));
