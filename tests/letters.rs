@@ -392,16 +392,22 @@ fn the_pdf_has_every_letter_in_its_text() {
     let Some(pdfinfo) = common::require(&["pdfinfo"], "poppler-utils") else {
         return;
     };
-    let out = Command::new(pdfinfo)
-        .arg(d.join("letters-student.pdf"))
-        .output()
-        .unwrap_or_else(|e| panic!("cannot run pdfinfo: {e}"));
-    let info = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        info.lines()
-            .any(|l| l.starts_with("Title:") && l.ends_with("The letters ϑ, τ and Γ")),
-        "{info}"
-    );
+    // (A literate document's title has `$ϑ$` and `$\\tau$`.)
+    for (pdf, title) in [
+        ("letters-student.pdf", "The letters ϑ, τ and Γ"),
+        ("literate.pdf", "Letters: ϑ and τ"),
+    ] {
+        let out = Command::new(&pdfinfo)
+            .arg(d.join(pdf))
+            .output()
+            .unwrap_or_else(|e| panic!("cannot run pdfinfo: {e}"));
+        let info = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            info.lines()
+                .any(|l| l.starts_with("Title:") && l.ends_with(title)),
+            "{pdf}: {info}"
+        );
+    }
     assert!(
         student.contains("the Pythagorean identity for ϰ"),
         "{student}"

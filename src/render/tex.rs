@@ -25,12 +25,32 @@ fn t(s: &str) -> String {
 }
 
 /// Text for a PDF string (the title in the PDF's metadata): hyperref reads UTF-8 there, so
-/// every letter and symbol is itself, and only TeX's special characters are escaped.
+/// every letter and symbol is itself, a Greek letter written as its LaTeX command (`\\tau`, as
+/// a literate document's title may have it) is the letter, and only TeX's special characters
+/// are escaped.
 fn pdf_string(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
+    let mut rest = s;
+    while let Some(c) = rest.chars().next() {
+        rest = &rest[c.len_utf8()..];
         match c {
-            '\\' => out.push_str("\\textbackslash{}"),
+            '\\' => {
+                let end = rest
+                    .find(|c: char| !c.is_ascii_alphabetic())
+                    .unwrap_or(rest.len());
+                let cmd = &rest[..end];
+                let letter = match cmd {
+                    "pi" => Some('π'),
+                    _ => crate::lang::letters::from_latex(cmd),
+                };
+                match letter {
+                    Some(l) => {
+                        out.push(l);
+                        rest = &rest[end..];
+                    }
+                    None => out.push_str("\\textbackslash{}"),
+                }
+            }
             '{' | '}' | '$' | '&' | '#' | '%' | '_' => {
                 out.push('\\');
                 out.push(c);
@@ -273,4 +293,23 @@ fn detail(out: &mut String, d: &Detail) {
         let _ = writeln!(out, "{} & {} \\\\", t(label), inlines(value));
     }
     out.push_str("\\end{tabular}}\\par\n");
+}
+
+#[cfg(test)]
+mod tests {
+    use super::pdf_string;
+
+    #[test]
+    fn a_pdf_string_has_the_letters_and_escapes_the_rest() {
+        assert_eq!(pdf_string("ϑ, τ and Γ"), "ϑ, τ and Γ");
+        assert_eq!(pdf_string("$\\tau + \\pi$"), "\\$τ + π\\$");
+        assert_eq!(
+            pdf_string("\\frac 50% a_b"),
+            "\\textbackslash{}frac 50\\% a\\_b"
+        );
+        assert_eq!(
+            pdf_string("x^2 ~ {y}"),
+            "x\\textasciicircum{}2 \\textasciitilde{} \\{y\\}"
+        );
+    }
 }
