@@ -595,12 +595,13 @@ impl<'a> Checker<'a> {
                 self.items.push(Item::Claim {
                     line: st.line,
                     expr: self.text(c.first.span),
+                    parsed: Some(c.first.clone()),
                 });
-                let steps: Vec<(usize, Rel, Span)> = c
+                let steps: Vec<(usize, Rel, &Expr)> = c
                     .items
                     .iter()
                     .filter_map(|it| match it {
-                        ChainItem::Step(s) => Some((s.line, s.rel, s.expr.span)),
+                        ChainItem::Step(s) => Some((s.line, s.rel, &s.expr)),
                         _ => None,
                     })
                     .collect();
@@ -633,13 +634,16 @@ impl<'a> Checker<'a> {
     }
 
     /// A trace for a step that has not been decided yet.
-    pub(super) fn empty_trace(&self, line: usize, rel: Rel, lhs: &Expr, rhs: Span) -> StepTrace {
-        StepTrace::undecided(
+    pub(super) fn empty_trace(&self, line: usize, rel: Rel, lhs: &Expr, rhs: &Expr) -> StepTrace {
+        let mut tr = StepTrace::undecided(
             line,
             Relation::Rel(rel),
             self.text(lhs.span),
-            self.text(rhs),
-        )
+            self.text(rhs.span),
+        );
+        tr.lhs_expr = Some(lhs.clone());
+        tr.rhs_expr = Some(rhs.clone());
+        tr
     }
 
     /// Evaluates the side conditions in force in the current statement's context (after the
@@ -945,6 +949,7 @@ impl<'a> Checker<'a> {
         self.items.push(Item::Claim {
             line: st.line,
             expr: self.text(c.first.span),
+            parsed: Some(c.first.clone()),
         });
         let saved = self.env.substs.len();
         let mut base: (Expr, usize) = (c.first.clone(), st.line);
@@ -1008,7 +1013,7 @@ impl<'a> Checker<'a> {
                 ChainItem::Invalid { line, .. } => across.push(*line),
                 ChainItem::Step(step) if failed_with.is_some() => {
                     let (wl, wn) = failed_with.clone().unwrap_or_default();
-                    let mut tr = self.empty_trace(step.line, step.rel, &base.0, step.expr.span);
+                    let mut tr = self.empty_trace(step.line, step.rel, &base.0, &step.expr);
                     tr.against_line = base.1;
                     let e = EvalError {
                         span: step.expr.span,
@@ -1103,6 +1108,7 @@ impl<'a> Checker<'a> {
                 self.items.push(Item::Show(ShowTrace {
                     line: st.line,
                     expr: self.text(e.span),
+                    parsed: Some(e.clone()),
                     exact: txt,
                     float: None,
                     float_error: None,
@@ -1132,6 +1138,7 @@ impl<'a> Checker<'a> {
                 self.items.push(Item::Show(ShowTrace {
                     line: st.line,
                     expr: self.text(e.span),
+                    parsed: Some(e.clone()),
                     exact,
                     float: Some(format!("[{}]", float.join(", "))),
                     float_error: None,
@@ -1156,6 +1163,7 @@ impl<'a> Checker<'a> {
                 self.items.push(Item::Show(ShowTrace {
                     line: st.line,
                     expr: self.text(e.span),
+                    parsed: Some(e.clone()),
                     exact: parts.join("; "),
                     float: None,
                     float_error: None,
@@ -1226,6 +1234,7 @@ impl<'a> Checker<'a> {
         self.items.push(Item::Show(ShowTrace {
             line: st.line,
             expr: self.text(e.span),
+            parsed: Some(e.clone()),
             exact,
             float,
             float_error,

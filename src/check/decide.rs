@@ -246,7 +246,7 @@ impl Checker<'_> {
                 Some(false) => continue,
                 Some(true) => {}
             }
-            let mut tr = self.empty_trace(line, rel, lhs_e, rhs_e.span);
+            let mut tr = self.empty_trace(line, rel, lhs_e, rhs_e);
             let w = with_ctx(&pctx, || {
                 let show = |v: &[Ex]| {
                     show_components(&v.iter().map(|x| x.display()).collect::<Vec<_>>(), shape)
@@ -350,7 +350,7 @@ impl Checker<'_> {
         rel: Rel,
         line: usize,
     ) -> StepTrace {
-        let mut tr = self.empty_trace(line, rel, lhs_e, rhs_e.span);
+        let mut tr = self.empty_trace(line, rel, lhs_e, rhs_e);
         if let Some(m) = self.unit_conflict() {
             let e = EvalError {
                 span: rhs_e.span,

@@ -1053,7 +1053,7 @@ impl Checker<'_> {
         } else {
             self.assumptions_contradict(line)?
         };
-        let tr = self.empty_trace(line, rel, lhs_e, rhs_e.span);
+        let tr = self.empty_trace(line, rel, lhs_e, rhs_e);
         let e = EvalError {
             span: rhs_e.span,
             message,
@@ -1082,7 +1082,7 @@ impl Checker<'_> {
         if let Some(tr) = self.order_contradiction(lhs_e, rhs_e, rel, line) {
             return tr;
         }
-        let tr = self.empty_trace(line, rel, lhs_e, rhs_e.span);
+        let tr = self.empty_trace(line, rel, lhs_e, rhs_e);
         self.last_eval = None;
         // An angle in an order relation is its number in radians (π, θ, `30°`, `2 π`).
         let sides = match (self.eval_exact(lhs_e), self.eval_exact(rhs_e)) {

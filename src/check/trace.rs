@@ -1,6 +1,6 @@
 //! The trace of a checked file: everything a renderer needs, with nothing left to compute.
 
-use crate::lang::ast::Rel;
+use crate::lang::ast::{Expr, Formula, Rel};
 use serde::{Serialize, Serializer};
 
 /// The verdict on one step.
@@ -273,6 +273,13 @@ pub struct StepTrace {
     pub lhs: String,
     /// The right side's source.
     pub rhs: String,
+    /// The left side as parsed, grouping included, for the handouts to typeset (not
+    /// reported; `None` for a statement that failed).
+    #[serde(skip)]
+    pub lhs_expr: Option<Expr>,
+    /// The right side as parsed (not reported).
+    #[serde(skip)]
+    pub rhs_expr: Option<Expr>,
     /// The line of the left side.
     pub against_line: usize,
     /// Refuted lines between the left side and this step (the step was checked across them).
@@ -313,6 +320,8 @@ impl StepTrace {
             message: String::new(),
             lhs,
             rhs,
+            lhs_expr: None,
+            rhs_expr: None,
             against_line: line,
             across: Vec::new(),
             by: None,
@@ -336,6 +345,9 @@ pub struct ShowTrace {
     pub line: usize,
     /// The expression's source.
     pub expr: String,
+    /// The expression as parsed, for the handouts to typeset (not reported).
+    #[serde(skip)]
+    pub parsed: Option<Expr>,
     /// The exact value (radical form, or a normal form for symbolic values).
     pub exact: String,
     /// The `f64` evaluation (at the sample point for symbolic values), when there is one.
@@ -373,6 +385,9 @@ pub enum Item {
         line: usize,
         /// The first expression's source.
         expr: String,
+        /// The first expression as parsed, for the handouts to typeset (not reported).
+        #[serde(skip)]
+        parsed: Option<Expr>,
     },
     /// A checked step.
     Step(StepTrace),
@@ -416,7 +431,8 @@ pub struct Context {
     pub kind: ContextKind,
 }
 
-/// What a scene-setting statement says; expressions are source text.
+/// What a scene-setting statement says: expressions as source text, and as parsed for the
+/// handouts to typeset.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ContextKind {
     /// `quaternion p, q`: the keyword and the names.
@@ -432,6 +448,8 @@ pub enum ContextKind {
         name: String,
         /// Its definition.
         value: String,
+        /// `name = value`, as parsed.
+        formula: Formula,
     },
     /// `assume …`, in force until the next section.
     Assume {
@@ -439,11 +457,16 @@ pub enum ContextKind {
         condition: String,
         /// Which kind of assumption.
         what: AssumeKind,
+        /// The condition as written, parsed (the syntax tree stores some conditions
+        /// normalised, as `a - b ≠ 0` for `a ≠ b`); `None` if it does not parse alone.
+        formula: Option<Formula>,
     },
     /// A `with` line of a chain, in force for the rest of the chain.
     With {
         /// The substitutions as written (`q_w = cos(θ/2)`).
         substitutions: Vec<String>,
+        /// Each substitution `target = value`, as parsed.
+        formulas: Vec<Formula>,
     },
     /// A `section:` line.
     Section {
@@ -479,6 +502,7 @@ impl Context {
             StmtKind::Let(l) => ContextKind::Let {
                 name: l.name.name.clone(),
                 value: text(l.value.span).to_string(),
+                formula: equation(&l.name, &l.value),
             },
             StmtKind::Assume(a) => {
                 let what = match a {
@@ -489,9 +513,20 @@ impl Context {
                 };
                 let whole = text(st.span);
                 let condition = whole.strip_prefix("assume").unwrap_or(whole).trim();
+                let formula = match a {
+                    Assume::Subst(s) => Some(equation(&s.target, &s.value)),
+                    _ => match crate::lang::parse_formula(
+                        condition,
+                        crate::lang::Span::new(0, condition.len()),
+                    ) {
+                        (Some(f), d) if d.is_empty() => Some(f),
+                        _ => None,
+                    },
+                };
                 ContextKind::Assume {
                     condition: condition.to_string(),
                     what,
+                    formula,
                 }
             }
             StmtKind::Meta(m) if m.key == MetaKey::Section => ContextKind::Section {
@@ -514,8 +549,22 @@ impl Context {
             at,
             kind: ContextKind::With {
                 substitutions: w.substs.iter().map(|s| text(s.span).to_string()).collect(),
+                formulas: w
+                    .substs
+                    .iter()
+                    .map(|s| equation(&s.target, &s.value))
+                    .collect(),
             },
         }
+    }
+}
+
+/// `name = value` as a formula.
+fn equation(name: &crate::lang::ast::Ident, value: &Expr) -> Formula {
+    use crate::lang::ast::ExprKind;
+    Formula {
+        first: Expr::new(ExprKind::Name(name.name.clone()), name.span),
+        rest: vec![(Rel::Eq, value.clone())],
     }
 }
 

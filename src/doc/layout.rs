@@ -11,10 +11,10 @@ use crate::check::{
     elide_long_numbers, fmt_diff, AssumeKind, Context, ContextKind, FileTrace, Item, StepTrace,
 };
 use crate::check::{ShowTrace, Summary, Verdict};
-use crate::lang::ast::Rel;
+use crate::lang::ast::{Expr, ExprKind, Formula, Rel};
 use crate::lang::{parse_formula, Span};
 use crate::literate::{self, ProofBlock};
-use crate::render::math::{node, node_or_text, relation, step_node, Node};
+use crate::render::math::{node, node_or_text, Node};
 
 /// How a handout is built.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -184,12 +184,15 @@ fn text(s: impl Into<String>) -> Inline {
     Inline::Text(s.into())
 }
 
-fn math(src: &str) -> Inline {
+/// A value the engine printed (an exact value, a side condition), typeset.
+fn value_math(src: &str) -> Inline {
     Inline::Math(formula(src))
 }
 
-/// A formula of source text: an expression or a chain of relations (`|q| = 1`); text that
-/// does not parse is upright text.
+/// A formula the engine printed as text (an exact value, a witness coordinate, a side
+/// condition): an expression or a chain of relations (`q_w ≠ 0`); text that does not parse
+/// is upright text. The file's own expressions are typeset from their syntax instead
+/// ([`side`], [`formula_node`]).
 pub(crate) fn formula(src: &str) -> Node {
     match parse_formula(src, Span::new(0, src.len())) {
         (Some(f), d) if d.is_empty() => formula_node(&f),
@@ -197,7 +200,39 @@ pub(crate) fn formula(src: &str) -> Node {
     }
 }
 
-fn formula_node(f: &crate::lang::Formula) -> Node {
+/// An expression of the file, typeset from its syntax (grouping as written); `src`, its source
+/// text, is shown as written only if the trace carries no syntax for it.
+fn side(e: &Option<Expr>, src: &str) -> Node {
+    match e {
+        Some(e) => node(e),
+        None => Node::Text(src.to_string()),
+    }
+}
+
+/// A step's relation `lhs REL rhs`, from the sides' syntax.
+fn step_relation(s: &StepTrace, rel: Rel) -> Node {
+    Node::Row(vec![
+        side(&s.lhs_expr, &s.lhs),
+        Node::Rel(rel),
+        side(&s.rhs_expr, &s.rhs),
+    ])
+}
+
+/// A declared name, as a formula.
+fn name_node(name: &str) -> Node {
+    node(&Expr::new(ExprKind::Name(name.to_string()), Span::point(0)))
+}
+
+/// A scene-setting formula of the file (typeset from its syntax), or its text as written
+/// when the trace carries none.
+fn context_math(f: &Option<Formula>, src: &str) -> Inline {
+    Inline::Math(match f {
+        Some(f) => formula_node(f),
+        None => Node::Text(src.to_string()),
+    })
+}
+
+fn formula_node(f: &Formula) -> Node {
     if f.rest.is_empty() {
         return node(&f.first);
     }
@@ -314,13 +349,13 @@ fn errata(h: &Handout) -> Block {
                 text("As written: "),
                 mark(e.step.verdict),
             ]));
-            item.push(Block::Display(relation(&e.step.lhs, rel, &e.step.rhs)));
+            item.push(Block::Display(step_relation(&e.step, rel)));
         }
         if let Some(c) = &e.correction {
             let head = text(format!("Corrected (line {}): ", c.line));
             item.push(Block::Para(vec![head, mark(c.verdict)]));
             if let Some(rel) = c.relation.rel() {
-                item.push(Block::Display(relation(&c.lhs, rel, &c.rhs)));
+                item.push(Block::Display(step_relation(c, rel)));
             }
         }
         items.push(item);
@@ -561,10 +596,15 @@ impl FileLayout {
             k += 1;
             match e {
                 Entry::Context(c) => {
-                    if let (ContextKind::With { substitutions }, Some(blocks)) =
-                        (&c.kind, claim.as_mut())
+                    if let (
+                        ContextKind::With {
+                            substitutions,
+                            formulas,
+                        },
+                        Some(blocks),
+                    ) = (&c.kind, claim.as_mut())
                     {
-                        blocks.push(Block::Note(with_sentence(substitutions)));
+                        blocks.push(Block::Note(with_sentence(substitutions, formulas)));
                         continue;
                     }
                     close(&mut out, &mut claim);
@@ -580,10 +620,11 @@ impl FileLayout {
                             if let ContextKind::Assume {
                                 condition,
                                 what: AssumeKind::Unit,
+                                formula,
                             } = &n.kind
                             {
                                 if names.iter().any(|x| unit_of(condition) == Some(x)) {
-                                    units.push(condition.clone());
+                                    units.push((formula, condition.as_str()));
                                     taken.push(j);
                                 }
                             }
@@ -604,7 +645,7 @@ impl FileLayout {
                                 content: prose_inlines(&literate::inline_markup(title)),
                             });
                         }
-                        Item::Claim { expr, .. } => {
+                        Item::Claim { expr, parsed, .. } => {
                             close(&mut out, &mut claim);
                             let mut head = Vec::new();
                             if self.edition == Edition::Instructor {
@@ -613,7 +654,7 @@ impl FileLayout {
                             }
                             head.push(Inline::Strong(vec![text("Claim:")]));
                             head.push(text(" "));
-                            head.push(Inline::Math(node_or_text(expr)));
+                            head.push(Inline::Math(side(parsed, expr)));
                             claim = Some(vec![Block::Para(head)]);
                         }
                         Item::Step(s) => {
@@ -656,7 +697,7 @@ impl FileLayout {
         }
     }
 
-    fn context_sentence(&self, c: &Context, units: &[String]) -> Vec<Inline> {
+    fn context_sentence(&self, c: &Context, units: &[(&Option<Formula>, &str)]) -> Vec<Inline> {
         let mut out = vec![];
         match &c.kind {
             ContextKind::Declare { keyword, names } => {
@@ -672,29 +713,36 @@ impl FileLayout {
                 } else {
                     format!(" be {keyword}s")
                 }));
-                for (n, u) in units.iter().enumerate() {
+                for (n, (f, u)) in units.iter().enumerate() {
                     out.push(text(if n == 0 { " with " } else { " and " }));
-                    out.push(math(u));
+                    out.push(context_math(f, u));
                 }
                 if !units.is_empty() {
                     out.push(text(self.scope(c.line)));
                 }
                 out.push(text("."));
             }
-            ContextKind::Let { name, value } => {
+            ContextKind::Let { formula, .. } => {
                 out.push(text("Let "));
-                out.push(Inline::Math(relation(name, Rel::Eq, value)));
+                out.push(Inline::Math(formula_node(formula)));
                 out.push(text("."));
             }
-            ContextKind::Assume { condition, what } => {
+            ContextKind::Assume {
+                condition,
+                what,
+                formula,
+            } => {
                 out.push(text(match what {
                     AssumeKind::Subst => "Take ",
                     _ => "Assume ",
                 }));
-                out.push(math(condition));
+                out.push(context_math(formula, condition));
                 out.push(text(format!("{}.", self.scope(c.line))));
             }
-            ContextKind::With { substitutions } => out = with_sentence(substitutions),
+            ContextKind::With {
+                substitutions,
+                formulas,
+            } => out = with_sentence(substitutions, formulas),
             ContextKind::Section { title } => out.push(text(title)),
         }
         if self.edition == Edition::Instructor {
@@ -729,10 +777,10 @@ impl FileLayout {
                         .0
                         .is_none() =>
                 {
-                    n.push(math(f));
+                    n.push(value_math(f));
                     n.push(text(format!(", {rest}")));
                 }
-                _ => n.push(math(&c.text)),
+                _ => n.push(value_math(&c.text)),
             }
             n.push(text(if c.assumed { ", as assumed." } else { "." }));
             notes.push(n);
@@ -759,7 +807,11 @@ impl FileLayout {
                     if n > 0 {
                         at.push(text(", "));
                     }
-                    at.push(Inline::Math(relation(k, Rel::Eq, &elide_long_numbers(v))));
+                    at.push(Inline::Math(Node::Row(vec![
+                        name_node(k),
+                        Node::Rel(Rel::Eq),
+                        formula(&elide_long_numbers(v)),
+                    ])));
                 }
                 if at.is_empty() {
                     at.push(text("no free symbols"));
@@ -767,15 +819,15 @@ impl FileLayout {
                 rows.push(("witness".into(), at));
                 rows.push((
                     "left side there".into(),
-                    vec![math(&elide_long_numbers(&w.lhs))],
+                    vec![value_math(&elide_long_numbers(&w.lhs))],
                 ));
                 rows.push((
                     "right side there".into(),
-                    vec![math(&elide_long_numbers(&w.rhs))],
+                    vec![value_math(&elide_long_numbers(&w.rhs))],
                 ));
                 rows.push((
                     "residual (left − right)".into(),
-                    vec![math(&elide_long_numbers(&w.residual))],
+                    vec![value_math(&elide_long_numbers(&w.residual))],
                 ));
             }
             if let Some(r) = &s.recovery {
@@ -795,7 +847,10 @@ impl FileLayout {
             rows,
         });
         let (formula, code) = match s.relation.rel() {
-            Some(rel) => (Some(step_node(rel, &s.rhs)), None),
+            Some(rel) => (
+                Some(Node::Row(vec![Node::Rel(rel), side(&s.rhs_expr, &s.rhs)])),
+                None,
+            ),
             None => (None, Some(format!("{} {}", s.relation, s.lhs))),
         };
         Step {
@@ -820,7 +875,11 @@ impl FileLayout {
         head.push(Inline::Strong(vec![text("Value:")]));
         let mut blocks = vec![
             Block::Para(head),
-            Block::Display(relation(&s.expr, Rel::Eq, &elide_long_numbers(&s.exact))),
+            Block::Display(Node::Row(vec![
+                side(&s.parsed, &s.expr),
+                Node::Rel(Rel::Eq),
+                formula(&elide_long_numbers(&s.exact)),
+            ])),
         ];
         if let (Edition::Instructor, Some(f)) = (self.edition, &s.float) {
             let mut rows = vec![("f64".to_string(), vec![Inline::Num(f.clone())])];
@@ -859,11 +918,11 @@ fn push_names(out: &mut Vec<Inline>, names: &[String]) {
         if n > 0 {
             out.push(text(if n + 1 == names.len() { " and " } else { ", " }));
         }
-        out.push(Inline::Math(node_or_text(name)));
+        out.push(Inline::Math(name_node(name)));
     }
 }
 
-fn with_sentence(substitutions: &[String]) -> Vec<Inline> {
+fn with_sentence(substitutions: &[String], formulas: &[Formula]) -> Vec<Inline> {
     let mut out = vec![text("Substituting ")];
     for (n, s) in substitutions.iter().enumerate() {
         if n > 0 {
@@ -873,7 +932,10 @@ fn with_sentence(substitutions: &[String]) -> Vec<Inline> {
                 ", "
             }));
         }
-        out.push(math(s));
+        out.push(Inline::Math(match formulas.get(n) {
+            Some(f) => formula_node(f),
+            None => Node::Text(s.clone()),
+        }));
     }
     out.push(text(" for the rest of this chain:"));
     out

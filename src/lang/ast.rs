@@ -3,8 +3,8 @@
 //! Every statement records its span and its 1-based line; every expression node records its
 //! span. Names are stored normalised: the ASCII spellings of the Greek letters (`theta`, `phi`,
 //! `alpha`, `beta`, `gamma`, `psi`) are stored as the letters themselves (`θ`, `φ`, …), so
-//! `theta_1` and `θ_1` are the same symbol. Parentheses used for grouping leave no node; the
-//! span of the grouped expression then includes them.
+//! `theta_1` and `θ_1` are the same symbol. Parentheses used for grouping leave no node: they
+//! set [`Expr::grouped`] on the grouped expression, whose span then includes them.
 
 use super::diag::Span;
 use num_rational::BigRational;
@@ -459,18 +459,33 @@ pub struct Formula {
 }
 
 /// An expression with its span.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct Expr {
     /// What the expression is.
     pub kind: ExprKind,
     /// Its text (for a grouped expression, including the parentheses).
     pub span: Span,
+    /// Whether the author wrote parentheses around it (`(p q)` in `(p q) r`). Only the
+    /// handouts read it, to typeset the expression as grouped; it takes no part in equality,
+    /// so no verdict depends on it.
+    pub grouped: bool,
 }
 
 impl Expr {
-    /// An expression node.
+    /// An expression node (not grouped).
     pub fn new(kind: ExprKind, span: Span) -> Expr {
-        Expr { kind, span }
+        Expr {
+            kind,
+            span,
+            grouped: false,
+        }
+    }
+}
+
+impl PartialEq for Expr {
+    /// Equal kinds and spans; [`Expr::grouped`] is left out.
+    fn eq(&self, other: &Expr) -> bool {
+        self.kind == other.kind && self.span == other.span
     }
 }
 

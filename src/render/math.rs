@@ -121,10 +121,14 @@ pub fn node(e: &Expr) -> Node {
     go(e, Prec::Top)
 }
 
-/// The precedence of `e` as drawn: the grammar's ([`precedence`]), except that a quotient
-/// drawn as a fraction groups itself, a negative numerator is drawn in front of its fraction,
-/// and a tuple over a number is `(…)/n`.
+/// The precedence of `e` as drawn: the grammar's ([`precedence`]), except that an expression
+/// the author grouped is drawn in its parentheses, a quotient drawn as a fraction groups
+/// itself, a negative numerator is drawn in front of its fraction, and a tuple over a number
+/// is `(…)/n`.
 fn prec(e: &Expr) -> Prec {
+    if e.grouped {
+        return Prec::Atom;
+    }
     match &e.kind {
         ExprKind::Binary { op: BinOp::Div, .. } => match div_form(e) {
             DivForm::Frac => Prec::Atom,
@@ -208,17 +212,43 @@ fn ident(name: &str) -> Node {
     }
 }
 
+/// Whether the expression is drawn in the parentheses the author wrote around it. A tuple
+/// `(x, y, z, w)` or `(v, w)` is drawn in its own parentheses, which also show a grouping.
+fn fenced_as_written(e: &Expr) -> bool {
+    e.grouped && !matches!(e.kind, ExprKind::Quat(_) | ExprKind::QuatParts { .. })
+}
+
+/// The layout of `e` where an operand of precedence at least `min` goes bare: in parentheses
+/// when its precedence is lower or when the author wrote them (one pair either way).
 fn go(e: &Expr, min: Prec) -> Node {
     let n = build(e);
-    if prec(e) < min {
+    if fenced_as_written(e) || prec(e) < min {
         paren(n)
     } else {
         n
     }
 }
 
+/// `e` in parentheses: the author's own, or one pair added.
+fn in_parens(e: &Expr) -> Node {
+    if fenced_as_written(e) {
+        go(e, Prec::Top)
+    } else {
+        paren(go(e, Prec::Top))
+    }
+}
+
+/// A part of a fraction: the fraction bar groups it, so the parentheses a linear quotient
+/// needs (`(a + b)/2`) are not drawn.
+fn frac_part(e: &Expr) -> Node {
+    build(e)
+}
+
 /// Whether the expression is written starting with a minus sign.
 fn starts_negative(e: &Expr) -> bool {
+    if fenced_as_written(e) {
+        return false;
+    }
     match &e.kind {
         ExprKind::Neg(_) => true,
         ExprKind::Number(n) => n.is_negative(),
@@ -288,7 +318,7 @@ fn build(e: &Expr) -> Node {
                     // A right operand that starts with a minus sign is parenthesised, so that
                     // `a + (−b) c` never reads as `a + −b c`.
                     let r = if starts_negative(rhs) {
-                        paren(go(rhs, Prec::Top))
+                        in_parens(rhs)
                     } else {
                         go(rhs, neg_min(rhs, Prec::Prod))
                     };
@@ -312,7 +342,7 @@ fn build(e: &Expr) -> Node {
                     ]),
                     DivForm::NegFrac => {
                         let num = match &lhs.kind {
-                            ExprKind::Neg(a) => go(a, Prec::Top),
+                            ExprKind::Neg(a) => frac_part(a),
                             _ => build(lhs),
                         };
                         // A negative number literal builds as `−n`; drop that minus here.
@@ -326,10 +356,10 @@ fn build(e: &Expr) -> Node {
                         };
                         Node::Row(vec![
                             Node::Op("−".to_string()),
-                            Node::Frac(bx(num), bx(go(rhs, Prec::Top))),
+                            Node::Frac(bx(num), bx(frac_part(rhs))),
                         ])
                     }
-                    DivForm::Frac => Node::Frac(bx(go(lhs, Prec::Top)), bx(go(rhs, Prec::Top))),
+                    DivForm::Frac => Node::Frac(bx(frac_part(lhs)), bx(frac_part(rhs))),
                 },
                 BinOp::Dot | BinOp::Cross => {
                     let sym = if *op == BinOp::Dot { "·" } else { "×" };
@@ -350,7 +380,7 @@ fn build(e: &Expr) -> Node {
             } else {
                 Node::Num(exp.to_string())
             };
-            if let ExprKind::Call { func, args } = &base.kind {
+            if let (ExprKind::Call { func, args }, false) = (&base.kind, base.grouped) {
                 if let (true, true, [arg]) = (func.is_trig(), *exp > 0, args.as_slice()) {
                     let head = Node::Sup(bx(Node::Func(func.name().to_string())), bx(sup));
                     return apply(head, trig_arg(arg));
@@ -410,10 +440,10 @@ fn trig_arg(arg: &Expr) -> Node {
         ExprKind::Degrees(inner) => matches!(&inner.kind, ExprKind::Number(n) if !n.is_negative()),
         _ => false,
     };
-    if simple {
+    if simple && !arg.grouped {
         go(arg, Prec::Top)
     } else {
-        paren(go(arg, Prec::Top))
+        in_parens(arg)
     }
 }
 
@@ -1522,5 +1552,48 @@ mod tests {
             mathml(&Node::Text("a<b".into()), false),
             "<math><mtext>a&lt;b</mtext></math>"
         );
+    }
+}
+
+#[cfg(test)]
+mod grouping_tests {
+    use super::*;
+
+    fn tex_of(s: &str) -> String {
+        latex(&node_or_text(s))
+    }
+
+    #[test]
+    fn groupings_are_drawn_as_written() {
+        // The author's parentheses are kept, even where the algebra makes them redundant.
+        assert_eq!(tex_of("(p q) r"), "\\left(p q\\right) r");
+        assert_eq!(tex_of("p (q r)"), "p \\left(q r\\right)");
+        assert_eq!(tex_of("p q r"), "p q r");
+        assert_eq!(tex_of("(a + b) + c"), "\\left(a + b\\right) + c");
+        assert_eq!(tex_of("(-q) v (-q)*"), "\\left( - q\\right) v {\\left( - q\\right)}^{*}");
+        assert_eq!(tex_of("-q v q*"), "- q v {q}^{*}");
+        assert_eq!(tex_of("(q_w)^2"), "{\\left(q_{w}\\right)}^{2}");
+        assert_eq!(tex_of("(sin θ)^2"), "{\\left(\\sin \\theta\\right)}^{2}");
+        // Where precedence needs them too, one pair; a doubled pair is drawn once.
+        assert_eq!(tex_of("a - (b + c)"), "a - \\left(b + c\\right)");
+        assert_eq!(tex_of("a + (-b)"), "a + \\left( - b\\right)");
+        assert_eq!(tex_of("((p q)) r"), "\\left(p q\\right) r");
+        // A function's argument keeps its usual single pair; a tuple is not a grouping.
+        assert_eq!(tex_of("sin(θ/2)"), "\\sin \\left(\\frac{\\theta}{2}\\right)");
+        assert_eq!(tex_of("sin((θ/2))"), "\\sin \\left(\\frac{\\theta}{2}\\right)");
+        assert_eq!(tex_of("sin(θ)^2"), "\\sin^{2} \\theta");
+        assert_eq!(tex_of("(1, 2, 2, 0)/3"), "\\left(1, 2, 2, 0\\right)/3");
+        assert_eq!(tex_of("((1, 2, 2, 0))"), "\\left(1, 2, 2, 0\\right)");
+        // The fraction bar groups a quotient's parts.
+        assert_eq!(tex_of("(a + b)/2"), "\\frac{a + b}{2}");
+        assert_eq!(tex_of("(-a)/b"), "- \\frac{a}{b}");
+        // MathML: the group is one fenced row.
+        let m = mathml(&node_or_text("(p q) r"), false);
+        assert!(
+            m.starts_with("<math><mrow><mrow><mo fence=\"true\" stretchy=\"false\">(</mo><mrow><mi>p</mi><mo>&#x2062;</mo><mi>q</mi></mrow><mo fence=\"true\" stretchy=\"false\">)</mo></mrow>"),
+            "{m}"
+        );
+        let m = mathml(&node_or_text("p (q r)"), false);
+        assert!(m.starts_with("<math><mrow><mi>p</mi>"), "{m}");
     }
 }

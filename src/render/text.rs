@@ -32,7 +32,7 @@ pub fn text_file(f: &FileTrace) -> String {
             Item::Section { title } => {
                 let _ = writeln!(out, "\n§ {title}");
             }
-            Item::Claim { line, expr } => {
+            Item::Claim { line, expr, .. } => {
                 let _ = writeln!(out, "\n{line:>4} | claim {expr}");
             }
             Item::Step(s) => step(&mut out, s),

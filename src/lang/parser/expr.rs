@@ -383,6 +383,7 @@ impl LineParser<'_> {
                     (None, ..) => Err(Diagnostic::new(span, "empty parentheses")),
                     (Some(mut e), None, ..) => {
                         e.span = span;
+                        e.grouped = true;
                         Ok(e)
                     }
                     (Some(v), Some(w), None, ..) => Ok(Expr::new(
