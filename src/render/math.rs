@@ -1570,7 +1570,10 @@ mod grouping_tests {
         assert_eq!(tex_of("p (q r)"), "p \\left(q r\\right)");
         assert_eq!(tex_of("p q r"), "p q r");
         assert_eq!(tex_of("(a + b) + c"), "\\left(a + b\\right) + c");
-        assert_eq!(tex_of("(-q) v (-q)*"), "\\left( - q\\right) v {\\left( - q\\right)}^{*}");
+        assert_eq!(
+            tex_of("(-q) v (-q)*"),
+            "\\left( - q\\right) v {\\left( - q\\right)}^{*}"
+        );
         assert_eq!(tex_of("-q v q*"), "- q v {q}^{*}");
         assert_eq!(tex_of("(q_w)^2"), "{\\left(q_{w}\\right)}^{2}");
         assert_eq!(tex_of("(sin θ)^2"), "{\\left(\\sin \\theta\\right)}^{2}");
@@ -1579,8 +1582,14 @@ mod grouping_tests {
         assert_eq!(tex_of("a + (-b)"), "a + \\left( - b\\right)");
         assert_eq!(tex_of("((p q)) r"), "\\left(p q\\right) r");
         // A function's argument keeps its usual single pair; a tuple is not a grouping.
-        assert_eq!(tex_of("sin(θ/2)"), "\\sin \\left(\\frac{\\theta}{2}\\right)");
-        assert_eq!(tex_of("sin((θ/2))"), "\\sin \\left(\\frac{\\theta}{2}\\right)");
+        assert_eq!(
+            tex_of("sin(θ/2)"),
+            "\\sin \\left(\\frac{\\theta}{2}\\right)"
+        );
+        assert_eq!(
+            tex_of("sin((θ/2))"),
+            "\\sin \\left(\\frac{\\theta}{2}\\right)"
+        );
         assert_eq!(tex_of("sin(θ)^2"), "\\sin^{2} \\theta");
         assert_eq!(tex_of("(1, 2, 2, 0)/3"), "\\left(1, 2, 2, 0\\right)/3");
         assert_eq!(tex_of("((1, 2, 2, 0))"), "\\left(1, 2, 2, 0\\right)");
