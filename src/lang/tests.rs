@@ -1092,3 +1092,31 @@ proptest! {
         prop_assert_eq!(back, e.to_string(), "printed as {}", printed);
     }
 }
+
+#[test]
+fn grouping_is_recorded_and_takes_no_part_in_equality() {
+    use crate::lang::ast::ExprKind;
+    let e = expr("(p q) r");
+    let ExprKind::Binary { lhs, rhs, .. } = &e.kind else {
+        unreachable!("(p q) r is a product: {e}")
+    };
+    assert!(lhs.grouped && !rhs.grouped && !e.grouped);
+    assert_eq!((lhs.span.start, lhs.span.end), (0, 5));
+    let e = expr("p (q r)");
+    let ExprKind::Binary { lhs, rhs, .. } = &e.kind else {
+        unreachable!("p (q r) is a product: {e}")
+    };
+    assert!(!lhs.grouped && rhs.grouped);
+    // A tuple's and a call's parentheses are not a grouping.
+    assert!(!expr("(1, 2, 2, 0)").grouped);
+    let e = expr("sin(θ/2)");
+    let ExprKind::Call { args, .. } = &e.kind else {
+        unreachable!("sin(θ/2) is a call: {e}")
+    };
+    assert!(args.iter().all(|a| !a.grouped));
+    // The same tree: grouped or not, the expressions are equal.
+    let mut a = expr("p q");
+    let b = a.clone();
+    a.grouped = true;
+    assert_eq!(a, b);
+}

@@ -2,8 +2,9 @@
 //! to presentation MathML, to LaTeX, and to Markdown's `$…$` math.
 //!
 //! The expression is first turned into a small layout tree ([`Node`]) that decides the
-//! parentheses once, with the precedences of [`to_source`](crate::lang::to_source); the tree is
-//! then written out as MathML or as LaTeX. The notation is the source's: products by
+//! parentheses once: those the author wrote ([`Expr::grouped`]), and those the precedences of
+//! [`to_source`](crate::lang::to_source) need; the tree is then written out as MathML or as
+//! LaTeX. The notation is the source's: products by
 //! juxtaposition, `q*` as a superscript star, `×` and `·`, `sin²θ`, matrices as matrices, and
 //! quotients as fractions. Text that does not parse (a float column, `±` in a normal form) is
 //! rendered as upright text, so every string renders.
