@@ -807,10 +807,11 @@ impl FileLayout {
                     if n > 0 {
                         at.push(text(", "));
                     }
+                    // The engine's coordinates and exact values, printed as text.
                     at.push(Inline::Math(Node::Row(vec![
-                        name_node(k),
+                        node_or_text(k),
                         Node::Rel(Rel::Eq),
-                        formula(&elide_long_numbers(v)),
+                        node_or_text(&elide_long_numbers(v)),
                     ])));
                 }
                 if at.is_empty() {
@@ -878,7 +879,7 @@ impl FileLayout {
             Block::Display(Node::Row(vec![
                 side(&s.parsed, &s.expr),
                 Node::Rel(Rel::Eq),
-                formula(&elide_long_numbers(&s.exact)),
+                node_or_text(&elide_long_numbers(&s.exact)),
             ])),
         ];
         if let (Edition::Instructor, Some(f)) = (self.edition, &s.float) {
