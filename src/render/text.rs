@@ -204,7 +204,7 @@ fn items(out: &mut String, f: &FileTrace) {
             Item::Section { title } => {
                 let _ = writeln!(out, "\n§ {title}");
             }
-            Item::Claim { line, expr } => {
+            Item::Claim { line, expr, .. } => {
                 let _ = writeln!(out, "\n{line:>4} | claim {expr}");
             }
             Item::Step(s) => step(out, s),
