@@ -988,6 +988,90 @@ pub fn inline_markup(s: &str) -> Vec<Inline> {
     vec![Inline::Text(s.to_string())]
 }
 
+/// The text of a note (a justification `by "…"`, an `erratum "…"`, a `mistake "…"`) as inline
+/// content: prose, and each `$EXPR$` (or `$$EXPR$$`) as math, parsed like prose math (names
+/// need not be declared). As in prose, a `$` opens math only before a non-space and closes it
+/// only after one, and `\$` is a literal dollar. A formula that does not parse stays text, as
+/// written with its dollars; its diagnostic is returned, with a span in bytes of `note`. A
+/// note without a `$` is one text, unchanged.
+pub fn note_inlines(note: &str) -> (Vec<Inline>, Vec<Diagnostic>) {
+    let mut out = Vec::new();
+    let mut diags = Vec::new();
+    if !note.contains('$') {
+        if !note.is_empty() {
+            out.push(Inline::Text(note.to_string()));
+        }
+        return (out, diags);
+    }
+    let mut buf = String::new();
+    let mut i = 0;
+    while let Some(c) = note.get(i..).and_then(|r| r.chars().next()) {
+        let rest = note.get(i..).unwrap_or("");
+        if rest.starts_with("\\$") {
+            buf.push('$');
+            i += 2;
+            continue;
+        }
+        if c == '$' {
+            if let Some((inner, end)) = math_run(note, i) {
+                if !buf.is_empty() {
+                    out.push(Inline::Text(std::mem::take(&mut buf)));
+                }
+                let whole = note.get(i..end).unwrap_or("");
+                let (f, mut d) = parse_formula(note, inner);
+                match f {
+                    Some(f) if d.is_empty() => out.push(Inline::Math(Math {
+                        text: note.get(inner.start..inner.end).unwrap_or("").to_string(),
+                        display: false,
+                        span: Span::new(i, end),
+                        line: 0,
+                        formula: Some(f),
+                    })),
+                    _ => {
+                        if d.is_empty() {
+                            d.push(Diagnostic::new(inner, "expected an expression"));
+                        }
+                        diags.append(&mut d);
+                        buf.push_str(whole);
+                    }
+                }
+                i = end;
+                continue;
+            }
+        }
+        buf.push(c);
+        i += c.len_utf8();
+    }
+    if !buf.is_empty() {
+        out.push(Inline::Text(buf));
+    }
+    (out, diags)
+}
+
+/// The math that a `$` (or `$$`) at byte `at` of `s` opens: the span of its inside and the
+/// offset just past its closing dollars; `None` when the dollar is text.
+fn math_run(s: &str, at: usize) -> Option<(Span, usize)> {
+    let delim = if s.get(at..)?.starts_with("$$") { 2 } else { 1 };
+    let open_end = at + delim;
+    let first = s.get(open_end..)?.chars().next()?;
+    if first.is_whitespace() || first == '$' {
+        return None;
+    }
+    let d = &"$$"[..delim];
+    let mut j = open_end + first.len_utf8();
+    while j < s.len() {
+        let rest = s.get(j..)?;
+        if rest.starts_with(d) {
+            let before = s.get(..j)?.chars().next_back()?;
+            if !before.is_whitespace() && before != '\\' {
+                return Some((Span::new(open_end, j), j + delim));
+            }
+        }
+        j += rest.chars().next()?.len_utf8();
+    }
+    None
+}
+
 /// Puts each parsed formula into its [`Math`] node (matched by span).
 fn fill_formulas(blocks: &mut [Block], formulas: &[(Span, Option<Formula>)]) {
     let find = |span: Span| {

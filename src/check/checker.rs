@@ -232,10 +232,11 @@ impl<'a> Checker<'a> {
     }
 
     /// The warnings of the file, in source order: rotations whose axis or quaternion is not
-    /// unit, and assumptions that no later statement uses.
+    /// unit, assumptions that no later statement uses, and note math that does not parse.
     pub(super) fn warnings(&self, file: &File, map: &crate::lang::SourceMap<'_>) -> Vec<Warning> {
         let mut all = self.rotation_warnings.clone();
         all.extend(super::warnings::unused_assumptions(file));
+        all.extend(super::warnings::note_math(file, self.src));
         all.sort_by_key(|(s, _)| (s.start, s.end));
         all.dedup();
         all.into_iter()
@@ -1027,15 +1028,22 @@ impl<'a> Checker<'a> {
                     tr.across = across.clone();
                     tr.by = step.by.as_ref().map(|n| n.text.clone());
                     tr.erratum = step.erratum.as_ref().map(|n| n.text.clone());
-                    if step.erratum.is_some() {
+                    tr.mistake = step.mistake.as_ref().map(|n| n.text.clone());
+                    // A common mistake is decided as an erratum is: it must not hold.
+                    if step.erratum.is_some() || step.mistake.is_some() {
                         tr.verdict = match tr.verdict {
                             Verdict::Verified => Verdict::ErratumHolds,
                             Verdict::Refuted => Verdict::Erratum,
                             v => v,
                         };
                         if tr.verdict == Verdict::ErratumHolds {
+                            let marked = if step.mistake.is_some() {
+                                "mistake"
+                            } else {
+                                "erratum"
+                            };
                             tr.message =
-                                format!("marked erratum, but the step holds: {}", tr.message);
+                                format!("marked {marked}, but the step holds: {}", tr.message);
                         }
                     }
                     let holds = tr.verdict == Verdict::Verified;

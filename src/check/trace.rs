@@ -281,6 +281,10 @@ pub struct StepTrace {
     pub by: Option<String>,
     /// `erratum "…"`.
     pub erratum: Option<String>,
+    /// `mistake "…"`: a common mistake shown to students, decided as an erratum is (its
+    /// verdict is `erratum` or `erratum-holds`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mistake: Option<String>,
     /// Side conditions the step relies on.
     pub side_conditions: Vec<SideCondition>,
     /// For a refuted step (and a `≠` that holds): the exact witness.
@@ -317,6 +321,7 @@ impl StepTrace {
             across: Vec::new(),
             by: None,
             erratum: None,
+            mistake: None,
             side_conditions: Vec::new(),
             witness: None,
             hints: Vec::new(),

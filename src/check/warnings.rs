@@ -1,8 +1,10 @@
 //! Warnings: where the mathematics is likely not what was meant, though nothing fails. A
 //! rotation about an axis that is not a unit vector (`axis_angle([1, 1, 1], 120°)` is not a
 //! unit quaternion), the matrix of a quaternion that is not known to be unit (`matrix(q)` is
-//! a rotation only for `|q| = 1`), and an assumption that no later statement of its section
-//! uses. The first two are decided exactly, in the statement's own context.
+//! a rotation only for `|q| = 1`), an assumption that no later statement of its section
+//! uses, and `$…$` mathematics in a note (`by`, `erratum`, `mistake`) that does not parse (a
+//! handout shows it as written). The first two are decided exactly, in the statement's own
+//! context.
 
 use super::checker::Checker;
 use crate::lang::ast::{
@@ -227,6 +229,71 @@ pub(super) fn unused_assumptions(file: &File) -> Vec<(Span, String)> {
                         list.join(" or ")
                     ),
                 ));
+            }
+        }
+    }
+    out
+}
+
+/// `$…$` mathematics in the notes of steps (`by "…"`, `erratum "…"`, `mistake "…"`) that does
+/// not parse: a handout shows it as written, so it is a warning, never a failure. Each is
+/// `(span, message)`, the span in `src` (the whole string literal where escapes inside it
+/// make the note's text differ from its source).
+pub(super) fn note_math(file: &File, src: &str) -> Vec<(Span, String)> {
+    let mut out = Vec::new();
+    for st in &file.stmts {
+        let StmtKind::Claim(c) = &st.kind else {
+            continue;
+        };
+        for it in &c.items {
+            let ChainItem::Step(step) = it else {
+                continue;
+            };
+            let notes = [
+                ("by", &step.by),
+                ("erratum", &step.erratum),
+                ("mistake", &step.mistake),
+            ];
+            for (kw, note) in notes {
+                let Some(note) = note else { continue };
+                let (_, diags) = crate::literate::note_inlines(&note.text);
+                if diags.is_empty() {
+                    continue;
+                }
+                // The inside of the literal, between its quotes.
+                let raw = src.get(note.span.start..note.span.end).unwrap_or("");
+                let open = raw.chars().next().map_or(0, char::len_utf8);
+                let close = raw.chars().next_back().map_or(0, char::len_utf8);
+                let inner = raw.get(open..raw.len().saturating_sub(close));
+                let exact = inner == Some(note.text.as_str());
+                for d in diags {
+                    let shown = note.text.get(d.span.start..d.span.end).unwrap_or("");
+                    let span = if exact {
+                        let at = note.span.start + open;
+                        // An empty span covers the character it points at.
+                        let end = if d.span.end > d.span.start {
+                            d.span.end
+                        } else {
+                            let next = note.text.get(d.span.start..).and_then(|r| r.chars().next());
+                            d.span.start + next.map_or(0, char::len_utf8)
+                        };
+                        Span::new(at + d.span.start, at + end)
+                    } else {
+                        note.span
+                    };
+                    let what = if shown.trim().is_empty() {
+                        String::new()
+                    } else {
+                        format!(" at `{}`", shown.trim())
+                    };
+                    out.push((
+                        span,
+                        format!(
+                            "the mathematics in this `{kw}` note does not parse{what} ({}): a handout shows it as written, between its dollars",
+                            d.message
+                        ),
+                    ));
+                }
             }
         }
     }

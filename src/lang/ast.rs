@@ -396,7 +396,7 @@ pub struct Claim {
 /// One line of a chain after its first expression.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ChainItem {
-    /// `REL EXPR [by "…"] [erratum "…"]`.
+    /// `REL EXPR [by "…"] [erratum "…" | mistake "…"]`.
     Step(Step),
     /// `with SUBST, SUBST…`.
     With(With),
@@ -423,13 +423,16 @@ pub struct Step {
     pub by: Option<Note>,
     /// `erratum "NOTE"`: the step is expected not to hold.
     pub erratum: Option<Note>,
+    /// `mistake "EXPLANATION"`: the step is a common mistake shown to students; it is expected
+    /// not to hold, as an erratum is. A step has at most one of `erratum` and `mistake`.
+    pub mistake: Option<Note>,
     /// From the relation to the end of the step's text.
     pub span: Span,
     /// The 1-based line of the step.
     pub line: usize,
 }
 
-/// The text of a `by` or `erratum` string, unquoted, with the span of the string literal.
+/// The text of a `by`, `erratum` or `mistake` string, unquoted, with the span of the string literal.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Note {
     /// The unquoted text.

@@ -38,6 +38,8 @@ pub enum Keyword {
     By,
     /// `erratum`.
     Erratum,
+    /// `mistake`.
+    Mistake,
 }
 
 impl Keyword {
@@ -51,6 +53,7 @@ impl Keyword {
             Keyword::With => "with",
             Keyword::By => "by",
             Keyword::Erratum => "erratum",
+            Keyword::Mistake => "mistake",
         }
     }
 
@@ -63,6 +66,7 @@ impl Keyword {
             "with" => Keyword::With,
             "by" => Keyword::By,
             "erratum" => Keyword::Erratum,
+            "mistake" => Keyword::Mistake,
             _ => return None,
         })
     }

@@ -41,6 +41,9 @@ fn file(f: &FileTrace) -> Value {
                 if let Some(e) = &s.erratum {
                     m.insert("erratum".into(), json!(e));
                 }
+                if let Some(e) = &s.mistake {
+                    m.insert("mistake".into(), json!(e));
+                }
                 if let Some(w) = &s.witness {
                     let point: serde_json::Map<String, Value> =
                         w.point.iter().map(|(k, v)| (k.clone(), json!(v))).collect();

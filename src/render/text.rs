@@ -82,6 +82,7 @@ fn step(out: &mut String, s: &StepTrace) {
     let mark = match s.verdict {
         Verdict::Verified => "✓ verified",
         Verdict::Refuted => "✗ refuted",
+        Verdict::Erratum if s.mistake.is_some() => "✗ mistake (refuted, as the file says)",
         Verdict::Erratum => "✗ erratum (refuted, as the file says)",
         Verdict::ErratumHolds => "! erratum-holds",
         Verdict::Error => "! error",
@@ -92,6 +93,9 @@ fn step(out: &mut String, s: &StepTrace) {
     }
     if let Some(e) = &s.erratum {
         let _ = writeln!(out, "     |     erratum: {e}");
+    }
+    if let Some(e) = &s.mistake {
+        let _ = writeln!(out, "     |     mistake: {e}");
     }
     if !s.across.is_empty() {
         let lines: Vec<String> = s.across.iter().map(|l| l.to_string()).collect();

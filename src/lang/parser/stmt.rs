@@ -258,14 +258,16 @@ impl LineParser<'_> {
                 }
                 Ok(Parsed::Claim(Claim { first, items }, line_span))
             }
-            TokenKind::Keyword(kw @ (Keyword::By | Keyword::Erratum)) => Err(Diagnostic::new(
-                first.span,
-                format!(
-                    "`{}` belongs at the end of a step: `= EXPR {} \"…\"`",
-                    kw.as_str(),
-                    kw.as_str()
-                ),
-            )),
+            TokenKind::Keyword(kw @ (Keyword::By | Keyword::Erratum | Keyword::Mistake)) => {
+                Err(Diagnostic::new(
+                    first.span,
+                    format!(
+                        "`{}` belongs at the end of a step: `= EXPR {} \"…\"`",
+                        kw.as_str(),
+                        kw.as_str()
+                    ),
+                ))
+            }
             TokenKind::Name(word) => {
                 if let Some(kind) = DeclKind::from_keyword(word) {
                     self.bump();
@@ -553,22 +555,38 @@ impl LineParser<'_> {
         }
     }
 
-    /// `REL EXPR [by "…"] [erratum "…"]` to the end of the line; the relation is current.
+    /// `REL EXPR [by "…"] [erratum "…" | mistake "…"]` to the end of the line; the relation is current.
     pub(super) fn step(&mut self, rel: Rel, line: usize) -> PResult<Step> {
         let rel_span = self.bump().map_or(self.missing_span(), |t| t.span);
         let expr = self.expr()?;
         let mut by = None;
         let mut erratum = None;
+        let mut mistake: Option<Note> = None;
         while let Some(Token {
-            kind: TokenKind::Keyword(kw @ (Keyword::By | Keyword::Erratum)),
+            kind: TokenKind::Keyword(kw @ (Keyword::By | Keyword::Erratum | Keyword::Mistake)),
             span,
         }) = self.peek()
         {
             self.bump();
-            let slot = if *kw == Keyword::By {
-                &mut by
-            } else {
-                &mut erratum
+            // A step is an erratum of the source or a common mistake shown on purpose, not both.
+            let other = match kw {
+                Keyword::Erratum if mistake.is_some() => Some(Keyword::Mistake),
+                Keyword::Mistake if erratum.is_some() => Some(Keyword::Erratum),
+                _ => None,
+            };
+            if let Some(other) = other {
+                return Err(Diagnostic::new(
+                    *span,
+                    format!(
+                        "a step is either an `erratum` (the source is wrong) or a `mistake` (a common mistake shown to students), not both: this step already has `{}`",
+                        other.as_str()
+                    ),
+                ));
+            }
+            let slot = match kw {
+                Keyword::By => &mut by,
+                Keyword::Mistake => &mut mistake,
+                _ => &mut erratum,
             };
             if slot.is_some() {
                 return Err(Diagnostic::new(
@@ -605,6 +623,7 @@ impl LineParser<'_> {
             expr,
             by,
             erratum,
+            mistake,
             span: Span::new(rel_span.start, end),
             line,
         })
@@ -641,10 +660,10 @@ impl LineParser<'_> {
         })
     }
 
-    /// Rejects `by`/`erratum` where no step precedes them.
+    /// Rejects `by`/`erratum`/`mistake` where no step precedes them.
     pub(super) fn reject_notes(&self) -> PResult<()> {
         if let Some(Token {
-            kind: TokenKind::Keyword(kw @ (Keyword::By | Keyword::Erratum)),
+            kind: TokenKind::Keyword(kw @ (Keyword::By | Keyword::Erratum | Keyword::Mistake)),
             span,
         }) = self.peek()
         {
