@@ -31,7 +31,8 @@ pub struct Options {
     pub edition: Edition,
 }
 
-/// An erratum (or any failed step) listed at the front of the handout.
+/// An erratum (or any failed step) listed at the front of the handout. A common mistake
+/// (a `mistake` step, refuted as it should be) is not one: it is set apart in its place.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ErratumEntry {
     /// The index of the file in [`Handout::files`].
@@ -76,15 +77,14 @@ impl Handout {
         let title = opts.title.clone().unwrap_or_else(|| default_title(&files));
         let mut errata = Vec::new();
         for (i, f) in files.iter().enumerate() {
-            for s in f.steps().filter(|s| s.verdict != Verdict::Verified) {
-                let correction = f
-                    .steps()
-                    .find(|c| c.across.contains(&s.line) && c.verdict == Verdict::Verified)
-                    .cloned();
+            for s in f
+                .steps()
+                .filter(|s| s.verdict != Verdict::Verified && !is_mistake(s))
+            {
                 errata.push(ErratumEntry {
                     file: i,
                     step: s.clone(),
-                    correction,
+                    correction: correction(f, s).cloned(),
                 });
             }
         }
@@ -102,6 +102,19 @@ impl Handout {
     pub fn summary(&self) -> Summary {
         Summary::of(&self.files)
     }
+}
+
+/// Whether a step is a common mistake shown to students: marked `mistake` and refuted, as it
+/// should be (a `mistake` that holds is a failure like any other).
+pub fn is_mistake(s: &StepTrace) -> bool {
+    s.mistake.is_some() && s.verdict == Verdict::Erratum
+}
+
+/// The step of `f` that checks the corrected form across the failed step `s`, if any: the
+/// first later step that holds and was checked across it.
+fn correction<'a>(f: &'a FileTrace, s: &StepTrace) -> Option<&'a StepTrace> {
+    f.steps()
+        .find(|c| c.across.contains(&s.line) && c.verdict == Verdict::Verified)
 }
 
 /// The title of one file, or for several files one made from the part of their `source:`
@@ -222,10 +235,24 @@ fn mark(v: Verdict) -> Inline {
 pub fn handout(h: &Handout, edition: Edition) -> Document {
     let s = h.summary();
     let failing = s.refuted + s.erratum_holds + s.error;
+    // Common mistakes count with the errata in the summary; here they are told apart.
+    let mistakes = h
+        .files
+        .iter()
+        .flat_map(|f| f.steps())
+        .filter(|s| is_mistake(s))
+        .count();
     let mut sub = format!(
         "Every step below was checked exactly by quatlab: {} steps verified, {} errata in the source confirmed",
-        s.verified, s.erratum
+        s.verified,
+        s.erratum.saturating_sub(mistakes)
     );
+    if mistakes > 0 {
+        let plural = if mistakes == 1 { "" } else { "s" };
+        sub.push_str(&format!(
+            ", {mistakes} common mistake{plural} shown to be wrong"
+        ));
+    }
     if failing > 0 {
         sub.push_str(&format!(", {failing} steps failing"));
     }
@@ -301,13 +328,16 @@ fn errata(h: &Handout) -> Block {
                 c
             }
         };
-        let note = e.step.erratum.as_deref().unwrap_or(&e.step.message);
+        let note = match &e.step.erratum {
+            Some(n) => note_sentence(n),
+            None => vec![text(sentence(&e.step.message))],
+        };
         let mut item = vec![
             Block::Para(vec![Inline::Link {
                 url: format!("#{}", anchor(e.file, e.step.line)),
                 content,
             }]),
-            Block::Para(vec![text(sentence(note))]),
+            Block::Para(note),
         ];
         if let Some(rel) = e.step.relation.rel() {
             item.push(Block::Para(vec![
@@ -378,7 +408,9 @@ fn entries(f: &FileTrace) -> Vec<(usize, Entry<'_>)> {
 }
 
 /// The state of laying out one file.
-struct FileLayout {
+struct FileLayout<'a> {
+    /// The file's trace.
+    trace: &'a FileTrace,
     file: usize,
     edition: Edition,
     /// The heading level of a `section:`.
@@ -420,6 +452,7 @@ fn article(h: &Handout, i: usize, edition: Edition) -> Block {
     let top = if single { 2 } else { 3 };
     let prose = h.documents.get(i).and_then(Option::as_ref);
     let fl = FileLayout {
+        trace: f,
         file: i,
         edition,
         // In a literate document a `section:` sits under the prose headings around it (a
@@ -463,7 +496,7 @@ fn article(h: &Handout, i: usize, edition: Edition) -> Block {
     }
 }
 
-impl FileLayout {
+impl FileLayout<'_> {
     /// The prose of a literate document with each proof block's entries in its place;
     /// headings move down by `shift` levels.
     fn prose(
@@ -617,7 +650,10 @@ impl FileLayout {
                             claim = Some(vec![Block::Para(head)]);
                         }
                         Item::Step(s) => {
-                            let b = Block::Step(self.step(s));
+                            let b = match is_mistake(s) {
+                                true => self.mistake(s),
+                                false => Block::Step(self.step(s)),
+                            };
                             match claim.as_mut() {
                                 Some(blocks) => blocks.push(b),
                                 None => out.push(b),
@@ -704,18 +740,76 @@ impl FileLayout {
         out
     }
 
+    /// A common mistake, set apart in its place: the step, the explanation, and the step that
+    /// corrects it, when the chain has one. The student edition speaks of it without the
+    /// checker's words.
+    fn mistake(&self, s: &StepTrace) -> Block {
+        let mut blocks = vec![Block::Para(vec![Inline::Strong(vec![text(
+            "A common mistake",
+        )])])];
+        blocks.push(Block::Step(self.step(s)));
+        if let Some(c) = correction(self.trace, s) {
+            if let Some(rel) = c.relation.rel() {
+                let mut head = vec![text("Instead")];
+                if self.edition == Edition::Instructor {
+                    head.push(text(format!(" (line {})", c.line)));
+                }
+                head.push(text(":"));
+                blocks.push(Block::Para(head));
+                blocks.push(Block::Display(relation(&c.lhs, rel, &c.rhs)));
+            }
+        }
+        Block::Group {
+            kind: GroupKind::Mistake,
+            id: None,
+            blocks,
+        }
+    }
+
     fn step(&self, s: &StepTrace) -> Step {
-        let mut verdict = vec![mark(s.verdict)];
+        let instructor = self.edition == Edition::Instructor;
+        let mistake = is_mistake(s);
+        let mut verdict = vec![match (mistake, instructor) {
+            // A common mistake shown on purpose: no checker vocabulary for students.
+            (true, false) => Inline::Mark {
+                tone: Tone::Mistake,
+                mark: "✗".into(),
+                words: "wrong".into(),
+            },
+            (true, true) => Inline::Mark {
+                tone: Tone::Mistake,
+                mark: "✗".into(),
+                words: "mistake: refuted, as the file says".into(),
+            },
+            _ if s.mistake.is_some() && s.verdict == Verdict::ErratumHolds => Inline::Mark {
+                tone: Tone::Bad,
+                mark: "!".into(),
+                words: "marked mistake, but the step holds".into(),
+            },
+            _ => mark(s.verdict),
+        }];
         if let Some(b) = &s.by {
-            verdict.push(text(format!(" by {b}")));
+            verdict.push(text(" by "));
+            verdict.extend(note_inlines(b));
         }
         let mut notes = Vec::new();
         if let Some(e) = &s.erratum {
-            notes.push(vec![text(format!("Erratum: {}", sentence(e)))]);
+            let mut n = vec![text("Erratum: ")];
+            n.extend(note_sentence(e));
+            notes.push(n);
+        }
+        if let Some(e) = &s.mistake {
+            // The block's heading names a confirmed mistake; one that holds says what it is.
+            let mut n = if mistake {
+                Vec::new()
+            } else {
+                vec![text("Mistake: ")]
+            };
+            n.extend(note_sentence(e));
+            notes.push(n);
         }
         // An erratum's own note explains it to students; the checker's message (which speaks
         // of the witness) is for the instructor, and for every failing step.
-        let instructor = self.edition == Edition::Instructor;
         let explain = s.verdict.is_failure() || (instructor && s.verdict != Verdict::Verified);
         if explain && !s.message.is_empty() {
             notes.push(vec![text(sentence(&elide_long_numbers(&s.message)))]);
@@ -737,7 +831,9 @@ impl FileLayout {
             n.push(text(if c.assumed { ", as assumed." } else { "." }));
             notes.push(n);
         }
-        for h in &s.hints {
+        // A common mistake is explained in the author's words; the checker's hints about it
+        // are for the instructor.
+        for h in s.hints.iter().filter(|_| instructor || !mistake) {
             notes.push(vec![text(format!("Hint: {}", sentence(&h.text)))]);
         }
         let mut rows = Vec::new();
@@ -801,7 +897,7 @@ impl FileLayout {
         Step {
             id: anchor(self.file, s.line),
             line: instructor.then_some(s.line),
-            tone: tone(s.verdict),
+            tone: if mistake { Tone::Mistake } else { tone(s.verdict) },
             formula,
             code,
             verdict,
@@ -876,6 +972,26 @@ fn with_sentence(substitutions: &[String]) -> Vec<Inline> {
         out.push(math(s));
     }
     out.push(text(" for the rest of this chain:"));
+    out
+}
+
+/// The text of a note (`by`, `erratum`, `mistake`) as inline content, its `$…$` typeset.
+fn note_inlines(note: &str) -> Vec<Inline> {
+    prose_inlines(&literate::note_inlines(note).0)
+}
+
+/// A note as a sentence (see [`sentence`]), its `$…$` typeset.
+fn note_sentence(note: &str) -> Vec<Inline> {
+    let mut out = note_inlines(note.trim());
+    if let Some(Inline::Text(t)) = out.first_mut() {
+        *t = capitalise(t);
+    }
+    match out.last_mut() {
+        Some(Inline::Text(t)) if t.trim_end().ends_with(['.', '!', '?', ':']) => {}
+        Some(Inline::Text(t)) => t.push('.'),
+        Some(_) => out.push(text(".")),
+        None => {}
+    }
     out
 }
 

@@ -77,17 +77,20 @@ pub enum Tone {
     Bad,
     /// An erratum, refuted as its file says.
     Erratum,
+    /// A common mistake shown to students, refuted as its file says.
+    Mistake,
     /// Secondary text (sources, file names, checks).
     Muted,
 }
 
 impl Tone {
-    /// A short class name (`ok`, `bad`, `erratum`, `muted`).
+    /// A short class name (`ok`, `bad`, `erratum`, `mistake`, `muted`).
     pub fn class(self) -> &'static str {
         match self {
             Tone::Ok => "ok",
             Tone::Bad => "bad",
             Tone::Erratum => "erratum",
+            Tone::Mistake => "mistake",
             Tone::Muted => "muted",
         }
     }
@@ -164,6 +167,9 @@ pub enum GroupKind {
     Show,
     /// The statements that set the scene (declarations, assumptions, `let`s).
     Context,
+    /// A common mistake shown to students (a step marked `mistake` and refuted), set apart
+    /// in its place with its explanation and the correction.
+    Mistake,
     /// The answer key of a sheet, on a new page.
     Key,
 }

@@ -161,6 +161,7 @@ fn block(out: &mut String, b: &Block) {
                 GroupKind::Claim => ("div", "claim"),
                 GroupKind::Show => ("div", "show"),
                 GroupKind::Context => ("div", "context"),
+                GroupKind::Mistake => ("div", "common-mistake"),
                 GroupKind::Key => ("section", "key"),
             };
             out.push('<');

@@ -169,6 +169,12 @@ fn block(out: &mut String, b: &Block) {
         }
         Block::Rule => out.push_str("---\n\n"),
         Block::Step(s) => step(out, s),
+        // A common mistake stands apart, as a block quote.
+        Block::Group {
+            kind: GroupKind::Mistake,
+            blocks: bs,
+            ..
+        } => block(out, &Block::Quote(bs.clone())),
         Block::Group {
             kind, blocks: bs, ..
         } => {

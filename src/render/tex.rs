@@ -81,7 +81,12 @@ fn inlines(content: &[Inline]) -> String {
                 } else {
                     format!("{} {}", t(mark), t(words))
                 };
-                let _ = write!(out, "\\textcolor{{{}}}{{\\textbf{{{what}}}}}", tone.class());
+                // A common mistake has the colour of an erratum.
+                let colour = match tone {
+                    Tone::Mistake => Tone::Erratum.class(),
+                    _ => tone.class(),
+                };
+                let _ = write!(out, "\\textcolor{{{colour}}}{{\\textbf{{{what}}}}}");
             }
             Inline::Break => out.push_str("\\newline "),
             Inline::Html(_) => {}
@@ -178,6 +183,16 @@ fn block(out: &mut String, b: &Block, depth: usize) {
         Block::Html(_) => {}
         Block::Rule => out.push_str("\\par\\noindent\\rule{\\linewidth}{0.4pt}\\par\n"),
         Block::Step(s) => step(out, s),
+        // A common mistake stands apart, indented as a quotation.
+        Block::Group {
+            kind: GroupKind::Mistake,
+            blocks: bs,
+            ..
+        } if depth < 3 => {
+            out.push_str("\\medskip\n\\begin{quote}\n");
+            blocks(out, bs, depth + 1);
+            out.push_str("\\end{quote}\n");
+        }
         Block::Group {
             kind, blocks: bs, ..
         } => {
