@@ -1014,19 +1014,21 @@ pub fn note_inlines(note: &str) -> (Vec<Inline>, Vec<Diagnostic>) {
         }
         if c == '$' {
             if let Some((inner, end)) = math_run(note, i) {
-                if !buf.is_empty() {
-                    out.push(Inline::Text(std::mem::take(&mut buf)));
-                }
                 let whole = note.get(i..end).unwrap_or("");
                 let (f, mut d) = parse_formula(note, inner);
                 match f {
-                    Some(f) if d.is_empty() => out.push(Inline::Math(Math {
-                        text: note.get(inner.start..inner.end).unwrap_or("").to_string(),
-                        display: false,
-                        span: Span::new(i, end),
-                        line: 0,
-                        formula: Some(f),
-                    })),
+                    Some(f) if d.is_empty() => {
+                        if !buf.is_empty() {
+                            out.push(Inline::Text(std::mem::take(&mut buf)));
+                        }
+                        out.push(Inline::Math(Math {
+                            text: note.get(inner.start..inner.end).unwrap_or("").to_string(),
+                            display: false,
+                            span: Span::new(i, end),
+                            line: 0,
+                            formula: Some(f),
+                        }))
+                    }
                     _ => {
                         if d.is_empty() {
                             d.push(Diagnostic::new(inner, "expected an expression"));

@@ -126,7 +126,9 @@ fn every_builtin_function_is_documented_and_used() {
 fn every_statement_keyword_is_documented() {
     let text = reference_text();
     let statements = chapter(&text, "Statements");
-    let keywords = ["let", "assume", "claim", "show", "with", "by", "erratum"];
+    let keywords = [
+        "let", "assume", "claim", "show", "with", "by", "erratum", "mistake",
+    ];
     let declarations = ["scalar", "vector", "quaternion", "angle", "matrix"];
     let metadata = [MetaKey::Title, MetaKey::Source, MetaKey::Section];
     // The lists are the language's own: each word lexes as a keyword or is a declaration.
@@ -138,6 +140,7 @@ fn every_statement_keyword_is_documented() {
         );
     }
     assert_eq!(Keyword::Erratum.as_str(), "erratum");
+    assert_eq!(Keyword::Mistake.as_str(), "mistake");
     for d in declarations {
         assert!(
             DeclKind::from_keyword(d).is_some(),

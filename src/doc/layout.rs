@@ -897,7 +897,11 @@ impl FileLayout<'_> {
         Step {
             id: anchor(self.file, s.line),
             line: instructor.then_some(s.line),
-            tone: if mistake { Tone::Mistake } else { tone(s.verdict) },
+            tone: if mistake {
+                Tone::Mistake
+            } else {
+                tone(s.verdict)
+            },
             formula,
             code,
             verdict,

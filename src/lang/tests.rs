@@ -807,6 +807,7 @@ const PIECES: &[&str] = &[
     "with",
     "by",
     "erratum",
+    "mistake",
     "title:",
     "section:",
     "scalar",
