@@ -992,8 +992,8 @@ pub fn inline_markup(s: &str) -> Vec<Inline> {
 /// content: prose, and each `$EXPR$` (or `$$EXPR$$`) as math, parsed like prose math (names
 /// need not be declared). As in prose, a `$` opens math only before a non-space and closes it
 /// only after one, and `\$` is a literal dollar. A formula that does not parse stays text, as
-/// written with its dollars; its diagnostic is returned, with a span in bytes of `note`. A
-/// note without a `$` is one text, unchanged.
+/// written with its dollars; its diagnostic is returned, spanning the whole `$…$` (in bytes of
+/// `note`). A note without a `$` is one text, unchanged.
 pub fn note_inlines(note: &str) -> (Vec<Inline>, Vec<Diagnostic>) {
     let mut out = Vec::new();
     let mut diags = Vec::new();
@@ -1030,10 +1030,12 @@ pub fn note_inlines(note: &str) -> (Vec<Inline>, Vec<Diagnostic>) {
                         }))
                     }
                     _ => {
-                        if d.is_empty() {
-                            d.push(Diagnostic::new(inner, "expected an expression"));
-                        }
-                        diags.append(&mut d);
+                        // The whole `$…$` is what stays text.
+                        let message = d
+                            .drain(..)
+                            .next()
+                            .map_or_else(|| "expected an expression".to_string(), |d| d.message);
+                        diags.push(Diagnostic::new(Span::new(i, end), message));
                         buf.push_str(whole);
                     }
                 }

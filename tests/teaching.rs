@@ -486,3 +486,41 @@ fn notes_split_into_prose_and_math_as_prose_does() {
     let (_, diags) = note_inlines("a $#$ b");
     assert_eq!(diags.len(), 1);
 }
+
+#[test]
+fn a_latex_handout_with_mistakes_and_note_math_compiles() {
+    let Some(bin) = common::require(
+        &["pdflatex"],
+        "texlive-latex-base texlive-latex-recommended texlive-fonts-recommended texlive-pictures",
+    ) else {
+        return;
+    };
+    let d = common::scratch("teaching-pdflatex");
+    let src = format!("{BOTH}{BY}claim p = p  by \"see $q +$, costs \\\\$5 {{}} % & _ #\"\n")
+        .replacen("quaternion q\n", "", 1);
+    let t = check_source("all.proof", &src);
+    assert_eq!(exit_code(std::slice::from_ref(&t)), 0, "{}", text_file(&t));
+    for edition in [Edition::Student, Edition::Instructor] {
+        let name = format!("teaching-{}", edition.name());
+        let tex = handout(&t, Format::Tex, edition);
+        let file = d.join(format!("{name}.tex"));
+        std::fs::write(&file, &tex).unwrap_or_else(|e| panic!("{e}"));
+        let out = std::process::Command::new(&bin)
+            .args([
+                "-interaction=nonstopmode",
+                "-halt-on-error",
+                "-no-shell-escape",
+            ])
+            .arg(format!("-output-directory={}", d.display()))
+            .arg(&file)
+            .current_dir(&d)
+            .output()
+            .unwrap_or_else(|e| panic!("cannot run pdflatex: {e}"));
+        let log = std::fs::read_to_string(d.join(format!("{name}.log"))).unwrap_or_default();
+        let errors: Vec<&str> = log.lines().filter(|l| l.starts_with('!')).collect();
+        assert!(
+            out.status.success() && errors.is_empty(),
+            "pdflatex failed on {name}.tex: {errors:#?}\n{tex}"
+        );
+    }
+}

@@ -281,15 +281,10 @@ pub(super) fn note_math(file: &File, src: &str) -> Vec<(Span, String)> {
                     } else {
                         note.span
                     };
-                    let what = if shown.trim().is_empty() {
-                        String::new()
-                    } else {
-                        format!(" at `{}`", shown.trim())
-                    };
                     out.push((
                         span,
                         format!(
-                            "the mathematics in this `{kw}` note does not parse{what} ({}): a handout shows it as written, between its dollars",
+                            "the mathematics `{shown}` in this `{kw}` note does not parse ({}): a handout shows it as written",
                             d.message
                         ),
                     ));
