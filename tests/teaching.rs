@@ -524,3 +524,42 @@ fn a_latex_handout_with_mistakes_and_note_math_compiles() {
         );
     }
 }
+
+#[test]
+fn the_command_line_decides_mistakes_as_errata() {
+    let d = common::scratch("teaching-cli");
+    std::fs::write(d.join("ok.proof"), MISTAKE).unwrap_or_else(|e| panic!("{e}"));
+    std::fs::write(
+        d.join("holds.proof"),
+        "quaternion p, q\nclaim (p q)* = q* p*  mistake \"students swap the order\"\n",
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let out = common::quatlab(&["check", "--format", "json", "ok.proof"], &d);
+    assert_eq!(out.status.code(), Some(0));
+    let j: serde_json::Value =
+        serde_json::from_slice(&out.stdout).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(j["files"][0]["steps"][0]["verdict"], "erratum");
+    assert_eq!(
+        j["files"][0]["steps"][0]["mistake"],
+        "the conjugate reverses the order of a product"
+    );
+    let out = common::quatlab(&["check", "holds.proof"], &d);
+    assert_eq!(out.status.code(), Some(1));
+    // A handout is written for the refuted mistake, and refused for the one that holds.
+    let out = common::quatlab(&["handout", "ok.proof", "-o", "ok.html"], &d);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let html = std::fs::read_to_string(d.join("ok.html")).unwrap_or_default();
+    assert!(html.contains("A common mistake"));
+    assert!(
+        !html.contains("Errata found in the source"),
+        "no errata to list"
+    );
+    let out = common::quatlab(&["handout", "holds.proof", "-o", "holds.html"], &d);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(!d.join("holds.html").exists());
+}
