@@ -29,11 +29,11 @@ fn every_lecture_proof_checks() {
             let mut steps = 0;
             for s in trace.steps() {
                 steps += 1;
-                if s.erratum.is_some() {
+                if s.erratum.is_some() || s.mistake.is_some() {
                     assert_eq!(
                         s.verdict,
                         Verdict::Erratum,
-                        "{}:{} is marked erratum",
+                        "{}:{} is marked erratum or mistake",
                         trace.path,
                         s.line
                     );

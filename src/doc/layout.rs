@@ -650,9 +650,10 @@ impl FileLayout<'_> {
                             claim = Some(vec![Block::Para(head)]);
                         }
                         Item::Step(s) => {
-                            let b = match is_mistake(s) {
-                                true => self.mistake(s),
-                                false => Block::Step(self.step(s)),
+                            let b = if is_mistake(s) {
+                                self.mistake(s)
+                            } else {
+                                Block::Step(self.step(s))
                             };
                             match claim.as_mut() {
                                 Some(blocks) => blocks.push(b),
