@@ -39,6 +39,8 @@ pub enum Keyword {
     By,
     /// `erratum`.
     Erratum,
+    /// `mistake`.
+    Mistake,
 }
 
 impl Keyword {
@@ -52,6 +54,7 @@ impl Keyword {
             Keyword::With => "with",
             Keyword::By => "by",
             Keyword::Erratum => "erratum",
+            Keyword::Mistake => "mistake",
         }
     }
 
@@ -64,6 +67,7 @@ impl Keyword {
             "with" => Keyword::With,
             "by" => Keyword::By,
             "erratum" => Keyword::Erratum,
+            "mistake" => Keyword::Mistake,
             _ => return None,
         })
     }
