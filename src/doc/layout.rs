@@ -442,6 +442,22 @@ fn entries(f: &FileTrace) -> Vec<(usize, Entry<'_>)> {
     out
 }
 
+/// The lines of the section items that a heading of the prose starts: an item on the
+/// heading's line, or the first statement after a heading when it is a `section:` line.
+fn heading_sections(all: &[(usize, Entry)], headings: &[(usize, String)]) -> Vec<usize> {
+    let mut out = Vec::new();
+    let mut prev = 0;
+    for (line, e) in all {
+        if matches!(e, Entry::Item(Item::Section { .. }))
+            && headings.iter().any(|(h, _)| prev < *h && *h <= *line)
+        {
+            out.push(*line);
+        }
+        prev = prev.max(*line);
+    }
+    out
+}
+
 /// The state of laying out one file.
 struct FileLayout<'a> {
     /// The file's trace.
@@ -452,6 +468,9 @@ struct FileLayout<'a> {
     section_level: u8,
     /// The lines of the file's `section:` lines, for the scope of assumptions.
     section_lines: Vec<usize>,
+    /// The lines of the sections that a Markdown heading starts (the heading's own line, or
+    /// a `section:` line right after it): the heading is theirs, so they draw none.
+    heading_sections: Vec<usize>,
     /// Whether `figure`s are drawn.
     figures: bool,
 }
@@ -507,9 +526,14 @@ fn article(h: &Handout, i: usize, edition: Edition) -> Block {
             .filter(|c| matches!(c.kind, ContextKind::Section { .. }))
             .map(|c| c.line)
             .collect(),
+        heading_sections: Vec::new(),
         figures: !h.no_figures,
     };
     let all = entries(f);
+    let fl = FileLayout {
+        heading_sections: prose.map_or_else(Vec::new, |d| heading_sections(&all, &d.sections)),
+        ..fl
+    };
     match prose {
         Some(d) => {
             let mut used = vec![false; all.len()];
@@ -671,6 +695,9 @@ impl FileLayout<'_> {
                 Entry::Item(item) => {
                     flush(&mut out, &mut scene);
                     match item {
+                        Item::Section { .. } if self.heading_sections.contains(line) => {
+                            close(&mut out, &mut claim);
+                        }
                         Item::Section { title } => {
                             close(&mut out, &mut claim);
                             out.push(Block::Heading {
@@ -805,7 +832,7 @@ impl FileLayout<'_> {
                 }
                 head.push(text(":"));
                 blocks.push(Block::Para(head));
-                blocks.push(Block::Display(relation(&c.lhs, rel, &c.rhs)));
+                blocks.push(Block::Display(step_relation(c, rel)));
             }
         }
         Block::Group {

@@ -394,6 +394,8 @@ pub struct Claim {
 }
 
 /// One line of a chain after its first expression.
+// A step is most of a chain's lines, so it is kept inline rather than boxed.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq)]
 pub enum ChainItem {
     /// `REL EXPR [by "…"] [erratum "…" | mistake "…"]`.

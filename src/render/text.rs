@@ -163,7 +163,7 @@ fn failures(out: &mut String, f: &FileTrace) {
                 section = Some(title);
                 claim = None;
             }
-            Item::Claim { line, expr } => claim = Some((*line, expr)),
+            Item::Claim { line, expr, .. } => claim = Some((*line, expr)),
             Item::Show(_) | Item::Figure(_) => claim = None,
             Item::Step(s) => {
                 let in_claim = matches!(
