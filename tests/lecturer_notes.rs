@@ -4,7 +4,7 @@
 //! mistake apart, never among the errata.
 
 use quatlab::check::{check_path, exit_code, Verdict};
-use quatlab::handout::{check_documents, render, Edition, Format, Handout, Options};
+use quatlab::handout::{check_documents, render, Format, Handout, Options};
 use std::path::PathBuf;
 
 fn notes() -> PathBuf {
