@@ -53,7 +53,7 @@
 //! assert!(doc.errors.is_empty());
 //! ```
 
-use crate::check::{check_source_with_sections, FileTrace, SyntaxError};
+use crate::check::{check_source_with_sections, FileTrace};
 use crate::lang::{parse_formula, render_diagnostic, Diagnostic, Formula, SourceMap, Span};
 use pulldown_cmark::{
     Alignment, CodeBlockKind, CowStr, Event, HeadingLevel, Options, Parser, Tag, TagEnd,
@@ -1175,15 +1175,22 @@ pub fn check(path: &str, src: &str) -> FileTrace {
     for w in &mut t.warnings {
         w.rendered = with_source_line(&w.rendered, map.line_text(w.line));
     }
+    // Prose math is typeset, not checked: what it cannot read is shown as written, with a
+    // warning, and the file is not failed for it.
     for d in &doc.errors {
         let lc = map.line_col(d.span.start);
-        t.syntax_errors.push(SyntaxError {
+        let shown = Diagnostic::new(
+            d.span,
+            format!("this math is shown as written: {}", d.message),
+        );
+        t.warnings.push(crate::check::Warning {
             line: lc.line,
             column: lc.col,
-            message: d.message.clone(),
-            rendered: render_diagnostic(path, src, d),
+            message: shown.message.clone(),
+            rendered: render_diagnostic(path, src, &shown),
         });
     }
+    t.warnings.sort_by_key(|w| (w.line, w.column));
     t.syntax_errors.sort_by_key(|e| (e.line, e.column));
     if let Some(title) = doc.title {
         t.title = Some(title.text);

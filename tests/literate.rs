@@ -79,13 +79,16 @@ fn steps_are_reported_at_their_lines_in_the_md_file() {
 }
 
 #[test]
-fn prose_math_syntax_errors_have_md_line_column_and_caret() {
+fn prose_math_that_does_not_parse_is_a_warning_with_md_line_column_and_caret() {
     let path = data("err/literate-prose-math.md");
     let t = check_path(&path);
+    // The block's syntax error fails the file; the prose math only warns.
     assert_eq!(exit_code(std::slice::from_ref(&t)), 2);
     let at: Vec<(usize, usize)> = t.syntax_errors.iter().map(|e| (e.line, e.column)).collect();
-    assert_eq!(at, [(4, 38), (5, 17), (9, 15)]);
-    for e in &t.syntax_errors {
+    assert_eq!(at, [(9, 15)]);
+    let at: Vec<(usize, usize)> = t.warnings.iter().map(|w| (w.line, w.column)).collect();
+    assert_eq!(at, [(4, 38), (5, 17)]);
+    for e in &t.warnings {
         let text = md_line(&path, e.line);
         let mut lines = e.rendered.lines();
         let head = lines.next().unwrap_or("");
@@ -101,8 +104,20 @@ fn prose_math_syntax_errors_have_md_line_column_and_caret() {
     }
     let chars: Vec<char> = md_line(&path, 4).chars().collect();
     assert_eq!(chars.get(37), Some(&'('));
-    assert_eq!(t.syntax_errors[0].message, "unclosed `(`");
-    assert!(t.syntax_errors[1].message.contains("juxtaposition"));
+    assert_eq!(
+        t.warnings[0].message,
+        "this math is shown as written: unclosed `(`"
+    );
+    assert!(t.warnings[1].message.contains("juxtaposition"));
+    // Without the block's error the file passes: prose math never fails it.
+    let src = std::fs::read_to_string(&path).unwrap_or_default();
+    let fixed = literate::check(
+        "fixed.md",
+        &src.replace("claim p q = = q p", "claim p q ≠ q p"),
+    );
+    assert!(fixed.syntax_errors.is_empty(), "{:?}", fixed.syntax_errors);
+    assert_eq!(fixed.warnings.len(), 2);
+    assert_eq!(exit_code(std::slice::from_ref(&fixed)), 0);
     // The valid block is still checked.
     assert_eq!(step_lines(&t), [15]);
 }
@@ -124,9 +139,8 @@ fn json_reports_md_line_numbers() {
         Some("Conjugating a product swaps its factors")
     );
     let errs = &j["files"][1]["syntax_errors"];
-    assert_eq!(errs[0]["line"].as_u64(), Some(4), "{j}");
-    assert_eq!(errs[0]["column"].as_u64(), Some(38), "{j}");
-    assert_eq!(errs[2]["line"].as_u64(), Some(9), "{j}");
+    assert_eq!(errs[0]["line"].as_u64(), Some(9), "{j}");
+    assert_eq!(errs[0]["column"].as_u64(), Some(15), "{j}");
 }
 
 #[test]
@@ -201,8 +215,9 @@ fn crlf_and_a_byte_order_mark_keep_the_lines() {
     let t = literate::check("crlf.md", md);
     assert_eq!(step_lines(&t), [7]);
     assert!(t.steps().all(|s| s.verdict == Verdict::Verified));
-    let at: Vec<(usize, usize)> = t.syntax_errors.iter().map(|e| (e.line, e.column)).collect();
+    let at: Vec<(usize, usize)> = t.warnings.iter().map(|e| (e.line, e.column)).collect();
     assert_eq!(at, [(3, 6)]);
+    assert!(t.syntax_errors.is_empty());
     assert_eq!(t.title.as_deref(), Some("Windows"));
 }
 

@@ -442,16 +442,42 @@ fn entries(f: &FileTrace) -> Vec<(usize, Entry<'_>)> {
     out
 }
 
-/// The lines of the section items that a heading of the prose starts: an item on the
-/// heading's line, or the first statement after a heading when it is a `section:` line.
+/// The lines of the section items whose heading the prose already shows: the section a
+/// heading starts on its own line, and a `section:` line that is the first statement after a
+/// heading and names the same thing (the words of one title, short words aside, are among
+/// the other's, as "9. Slerp" and "Slerp"; a `section:` with another title is a subheading
+/// and keeps its heading).
 fn heading_sections(all: &[(usize, Entry)], headings: &[(usize, String)]) -> Vec<usize> {
+    const SHORT: [&str; 12] = [
+        "a", "an", "the", "of", "in", "on", "at", "and", "to", "for", "with", "by",
+    ];
+    let words = |s: &str| -> Vec<String> {
+        s.chars()
+            .map(|c| if c.is_alphanumeric() { c } else { ' ' })
+            .flat_map(char::to_lowercase)
+            .collect::<String>()
+            .split_whitespace()
+            .filter(|w| !SHORT.contains(w) && w.parse::<u64>().is_err() || w.len() > 3)
+            // A plural is its singular.
+            .map(|w| match w.strip_suffix('s') {
+                Some(stem) if stem.chars().count() > 2 => stem.to_string(),
+                _ => w.to_string(),
+            })
+            .collect()
+    };
+    let within = |a: &[String], b: &[String]| !a.is_empty() && a.iter().all(|w| b.contains(w));
     let mut out = Vec::new();
     let mut prev = 0;
     for (line, e) in all {
-        if matches!(e, Entry::Item(Item::Section { .. }))
-            && headings.iter().any(|(h, _)| prev < *h && *h <= *line)
-        {
-            out.push(*line);
+        if let Entry::Item(Item::Section { title }) = e {
+            let t = words(title);
+            let shown = headings.iter().any(|(h, text)| {
+                let x = words(text);
+                *h == *line || (prev < *h && *h < *line && (within(&t, &x) || within(&x, &t)))
+            });
+            if shown {
+                out.push(*line);
+            }
         }
         prev = prev.max(*line);
     }

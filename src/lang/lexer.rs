@@ -248,7 +248,7 @@ fn latex_hint(cmd: &str) -> Option<&'static str> {
         "cos" => "`cos`",
         "tan" => "`tan`",
         "neq" | "ne" => "`≠` or `!=`",
-        "frac" => "`a/b`",
+        "frac" => "`a/b` (or `\\frac{a}{b}`)",
         "circ" => "`°` or `deg`",
         _ => return None,
     })
@@ -267,6 +267,8 @@ pub fn lex_at(text: &str, base: usize) -> Vec<Token> {
         pos: 0,
         out: Vec::new(),
         braces: 0,
+        fracs: Vec::new(),
+        denominator: false,
     };
     lx.run();
     lx.out
@@ -279,6 +281,11 @@ struct Lexer<'a> {
     out: Vec<Token>,
     /// Braces opened after `^` or `√` and not yet closed (each read as a parenthesis).
     braces: usize,
+    /// For each open part of a `\\frac`, the brace depth at which it closes and whether it
+    /// is the denominator (whose close also closes the parenthesis around the fraction).
+    fracs: Vec<(usize, bool)>,
+    /// Whether a `\\frac`'s numerator has just closed: its denominator's brace follows.
+    denominator: bool,
 }
 
 impl Lexer<'_> {
@@ -375,12 +382,51 @@ impl Lexer<'_> {
             'ᵀ' => T::SupT,
             // `x^{-1}` and `\\sqrt{2}` as LaTeX typesets them: a brace right after `^` or `√`
             // groups like a parenthesis; anywhere else braces are not the language's.
+            // `\\frac{a}{b}` is `(a)/(b)`: the numerator's brace opens after the command,
+            // the denominator's right after the numerator closes.
+            '{' if self.denominator => {
+                self.denominator = false;
+                let at = self.pos - 1;
+                self.out.push(Token {
+                    kind: T::Slash,
+                    span: Span::new(self.base + at, self.base + at),
+                });
+                self.braces += 1;
+                self.fracs.push((self.braces, true));
+                T::LParen
+            }
             '{' if matches!(self.out.last().map(|t| &t.kind), Some(T::Caret | T::Sqrt)) =>
             {
                 self.braces += 1;
                 T::LParen
             }
             '}' if self.braces > 0 => {
+                match self.fracs.last().copied() {
+                    Some((depth, false)) if depth == self.braces => {
+                        self.fracs.pop();
+                        let mut ahead = self.pos;
+                        while self.text[ahead..].starts_with([' ', '\t']) {
+                            ahead += 1;
+                        }
+                        if self.text[ahead..].starts_with('{') {
+                            self.denominator = true;
+                        } else {
+                            // No denominator: close the parenthesis around the fraction too.
+                            self.out.push(Token {
+                                kind: T::RParen,
+                                span: Span::new(self.base + self.pos, self.base + self.pos),
+                            });
+                        }
+                    }
+                    Some((depth, true)) if depth == self.braces => {
+                        self.fracs.pop();
+                        self.out.push(Token {
+                            kind: T::RParen,
+                            span: Span::new(self.base + self.pos, self.base + self.pos),
+                        });
+                    }
+                    _ => {}
+                }
                 self.braces -= 1;
                 T::RParen
             }
@@ -501,6 +547,28 @@ impl Lexer<'_> {
         }
         if cmd == "left" || cmd == "right" {
             return;
+        }
+        if matches!(cmd.as_str(), "frac" | "dfrac" | "tfrac") {
+            let after = self.pos;
+            while self.peek().is_some_and(|c| c == ' ' || c == '\t') {
+                self.bump();
+            }
+            if self.peek() != Some('{') {
+                self.pos = after;
+            } else {
+                // The fraction in parentheses (empty ones: nobody wrote them), and its
+                // numerator in its own.
+                self.out.push(Token {
+                    kind: TokenKind::LParen,
+                    span: Span::new(self.base + start, self.base + start),
+                });
+                let at = self.pos;
+                self.bump();
+                self.braces += 1;
+                self.fracs.push((self.braces, false));
+                self.push(TokenKind::LParen, at);
+                return;
+            }
         }
         if cmd == "circ" {
             let caret = self

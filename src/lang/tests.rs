@@ -702,7 +702,11 @@ fn error_messages() {
         ),
         (
             "show \\frac{a}{b}\n",
-            "t.proof:1:6: latex command `\\frac` is not supported; write `a/b`\n  show \\frac{a}{b}\n       ^^^^^",
+            "",
+        ),
+        (
+            "show \\frac a\n",
+            "t.proof:1:6: latex command `\\frac` is not supported; write `a/b` (or `\\frac{a}{b}`)\n  show \\frac a\n       ^^^^^",
         ),
         (
             "show sin⁻¹ x\n",

@@ -383,7 +383,8 @@ impl LineParser<'_> {
                     (None, ..) => Err(Diagnostic::new(span, "empty parentheses")),
                     (Some(mut e), None, ..) => {
                         e.span = span;
-                        e.grouped = true;
+                        // The parentheses the lexer puts around a `\frac` are empty.
+                        e.grouped = tok.span.end > tok.span.start;
                         Ok(e)
                     }
                     (Some(v), Some(w), None, ..) => Ok(Expr::new(
