@@ -295,6 +295,9 @@ pub struct Math {
     pub line: usize,
     /// The parsed formula; `None` when it has a syntax error (in [`Document::errors`]).
     pub formula: Option<Formula>,
+    /// The formulas after arrows (`x → y → z`), each with its arrow as it is typeset (`→`,
+    /// `↦`, `⇒`); the formula before the first arrow is `formula`.
+    pub arrows: Vec<(&'static str, Formula)>,
 }
 
 /// The plain text of some inline content: math as written (without dollars), breaks as
@@ -734,6 +737,7 @@ impl<'s> Builder<'s> {
             span: Span::new(range.start, range.end),
             line: self.line(range.start),
             formula: None,
+            arrows: Vec::new(),
         };
         self.pending.push(m.clone());
         self.inline(Inline::Math(m));
@@ -819,9 +823,9 @@ impl Document {
             } else {
                 m.span
             };
-            let (f, mut diags) = parse_formula(&math_src, span);
+            let (f, arrows, mut diags) = parse_with_arrows(&math_src, span);
             errors.append(&mut diags);
-            formulas.push((m.span, f));
+            formulas.push((m.span, f, arrows));
         }
         errors.sort_by_key(|d| (d.span.start, d.span.end));
         fill_formulas(&mut blocks, &formulas);
@@ -1053,6 +1057,7 @@ pub fn note_inlines(note: &str) -> (Vec<Inline>, Vec<Diagnostic>) {
                             span: Span::new(i, end),
                             line: 0,
                             formula: Some(f),
+                            arrows: Vec::new(),
                         }))
                     }
                     _ => {
@@ -1103,13 +1108,93 @@ fn math_run(s: &str, at: usize) -> Option<(Span, usize)> {
 }
 
 /// Puts each parsed formula into its [`Math`] node (matched by span).
-fn fill_formulas(blocks: &mut [Block], formulas: &[(Span, Option<Formula>)]) {
+/// A parsed prose formula: the formula, the formulas after its arrows, the syntax errors.
+type ProseFormula = (
+    Option<Formula>,
+    Vec<(&'static str, Formula)>,
+    Vec<Diagnostic>,
+);
+
+/// The arrows prose math may chain formulas with, as written and as typeset.
+const ARROWS: [(&str, &str); 11] = [
+    ("\\longrightarrow", "→"),
+    ("\\rightarrow", "→"),
+    ("\\to", "→"),
+    ("\\mapsto", "↦"),
+    ("\\Rightarrow", "⇒"),
+    ("\\implies", "⇒"),
+    ("\\iff", "⇔"),
+    ("→", "→"),
+    ("↦", "↦"),
+    ("⇒", "⇒"),
+    ("⇔", "⇔"),
+];
+
+/// Parses prose math at `span` of `src`: a formula, or formulas joined by arrows
+/// (`x → y → z → x`, `θ \\mapsto R_z(θ)`), which the language has no relation for but which
+/// prose writes.
+fn parse_with_arrows(src: &str, span: Span) -> ProseFormula {
+    let text = src.get(span.start..span.end).unwrap_or("");
+    // The arrows, in order, as (offset in `text`, length, glyph); a LaTeX arrow is one only
+    // when no letter follows it (`\\top` is not `\\to`).
+    let mut cuts: Vec<(usize, usize, &'static str)> = Vec::new();
+    let mut i = 0;
+    while i < text.len() {
+        let rest = &text[i..];
+        let hit = ARROWS.iter().find(|(w, _)| {
+            rest.starts_with(w)
+                && !(w.starts_with('\\')
+                    && rest[w.len()..]
+                        .chars()
+                        .next()
+                        .is_some_and(|c| c.is_ascii_alphabetic()))
+        });
+        match hit {
+            Some((w, glyph)) => {
+                cuts.push((i, w.len(), glyph));
+                i += w.len();
+            }
+            None => i += rest.chars().next().map_or(1, char::len_utf8),
+        }
+    }
+    if cuts.is_empty() {
+        let (f, d) = parse_formula(src, span);
+        return (f, Vec::new(), d);
+    }
+    let mut pieces = Vec::new();
+    let mut from = 0;
+    for &(at, len, glyph) in &cuts {
+        pieces.push((Span::new(span.start + from, span.start + at), glyph));
+        from = at + len;
+    }
+    let last = Span::new(span.start + from, span.end);
+    let mut diags = Vec::new();
+    let mut parsed = Vec::new();
+    for p in pieces.iter().map(|(s, _)| *s).chain(std::iter::once(last)) {
+        let (f, mut d) = parse_formula(src, p);
+        diags.append(&mut d);
+        parsed.push(f);
+    }
+    if !diags.is_empty() || parsed.iter().any(Option::is_none) {
+        return (None, Vec::new(), diags);
+    }
+    let mut it = parsed.into_iter().flatten();
+    let first = it.next();
+    let arrows = pieces.iter().map(|(_, g)| *g).zip(it).collect();
+    (first, arrows, Vec::new())
+}
+
+fn fill_formulas(
+    blocks: &mut [Block],
+    formulas: &[(Span, Option<Formula>, Arrows)],
+) {
     let find = |span: Span| {
         formulas
-            .binary_search_by_key(&span.start, |(s, _)| s.start)
+            .binary_search_by_key(&span.start, |(s, _, _)| s.start)
             .ok()
             .and_then(|i| formulas.get(i))
-            .and_then(|(_, f)| f.clone())
+            .map(|(_, f, a)| (f.clone(), a.clone()))
+            .unwrap_or_default()
     };
     let mut inl: Vec<&mut Inline> = Vec::new();
     let mut todo: Vec<&mut Block> = blocks.iter_mut().collect();
@@ -1118,7 +1203,7 @@ fn fill_formulas(blocks: &mut [Block], formulas: &[(Span, Option<Formula>)]) {
             Block::Heading { content, .. } | Block::Paragraph { content, .. } => {
                 inl.extend(content.iter_mut());
             }
-            Block::DisplayMath(m) => m.formula = find(m.span),
+            Block::DisplayMath(m) => (m.formula, m.arrows) = find(m.span),
             Block::List { items, .. } => todo.extend(items.iter_mut().flat_map(|i| i.iter_mut())),
             Block::Quote { blocks, .. } => todo.extend(blocks.iter_mut()),
             Block::Table { head, rows, .. } => {
@@ -1134,7 +1219,7 @@ fn fill_formulas(blocks: &mut [Block], formulas: &[(Span, Option<Formula>)]) {
     }
     while let Some(i) = inl.pop() {
         match i {
-            Inline::Math(m) => m.formula = find(m.span),
+            Inline::Math(m) => (m.formula, m.arrows) = find(m.span),
             Inline::Emphasis(c) | Inline::Strong(c) => inl.extend(c.iter_mut()),
             Inline::Link { content, .. } => inl.extend(content.iter_mut()),
             Inline::Image { alt, .. } => inl.extend(alt.iter_mut()),

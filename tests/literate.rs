@@ -415,3 +415,33 @@ mod robustness {
         }
     }
 }
+
+#[test]
+fn prose_math_reads_fractions_and_arrows_and_shows_the_rest_as_written() {
+    let md = "# T\n\nThe cycle $x → y → z → x$, $θ \\mapsto R_z(θ)$, $\\frac{θ}{2}$ and $\\top$.\n\n```quatlab\nclaim 1 = 1\n```\n";
+    let t = literate::check("arrows.md", md);
+    assert!(t.syntax_errors.is_empty(), "{:?}", t.syntax_errors);
+    // Only `\top` is not read: a warning at its column, and the file passes.
+    let at: Vec<(usize, usize)> = t.warnings.iter().map(|w| (w.line, w.column)).collect();
+    assert_eq!(at, [(3, 67)], "{:?}", t.warnings);
+    assert_eq!(exit_code(std::slice::from_ref(&t)), 0);
+    let doc = Document::parse(md);
+    let maths: Vec<&literate::Math> = match &doc.blocks[0] {
+        Block::Paragraph { content, .. } => content
+            .iter()
+            .filter_map(|i| match i {
+                literate::Inline::Math(m) => Some(m),
+                _ => None,
+            })
+            .collect(),
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(maths.len(), 4);
+    assert!(maths[0].formula.is_some());
+    let arrows: Vec<&str> = maths[0].arrows.iter().map(|(a, _)| *a).collect();
+    assert_eq!(arrows, ["→", "→", "→"]);
+    assert_eq!(maths[1].arrows.len(), 1);
+    assert_eq!(maths[1].arrows[0].0, "↦");
+    assert!(maths[2].formula.is_some() && maths[2].arrows.is_empty());
+    assert!(maths[3].formula.is_none());
+}

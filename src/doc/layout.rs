@@ -1119,7 +1119,15 @@ fn note_sentence(note: &str) -> Vec<Inline> {
 /// Prose math: the parsed formula, or the text as written when it did not parse.
 fn prose_math(m: &literate::Math) -> Node {
     match &m.formula {
-        Some(f) => formula_node(f),
+        Some(f) if m.arrows.is_empty() => formula_node(f),
+        Some(f) => {
+            let mut row = vec![formula_node(f)];
+            for (arrow, g) in &m.arrows {
+                row.push(Node::Op((*arrow).to_string()));
+                row.push(formula_node(g));
+            }
+            Node::Row(row)
+        }
         None => Node::Text(m.text.clone()),
     }
 }

@@ -1262,6 +1262,10 @@ fn tex(n: &Node, out: &mut String) {
             "," => ", ",
             "*" => "*",
             "°" => "^{\\circ}",
+            "→" => " \\to ",
+            "↦" => " \\mapsto ",
+            "⇒" => " \\Rightarrow ",
+            "⇔" => " \\Leftrightarrow ",
             other => other,
         }),
         Node::Func(s) => {
