@@ -1107,13 +1107,11 @@ fn math_run(s: &str, at: usize) -> Option<(Span, usize)> {
     None
 }
 
-/// Puts each parsed formula into its [`Math`] node (matched by span).
+/// The formulas after a prose formula's arrows, each with its arrow.
+type Arrows = Vec<(&'static str, Formula)>;
+
 /// A parsed prose formula: the formula, the formulas after its arrows, the syntax errors.
-type ProseFormula = (
-    Option<Formula>,
-    Vec<(&'static str, Formula)>,
-    Vec<Diagnostic>,
-);
+type ProseFormula = (Option<Formula>, Arrows, Vec<Diagnostic>);
 
 /// The arrows prose math may chain formulas with, as written and as typeset.
 const ARROWS: [(&str, &str); 11] = [
@@ -1184,10 +1182,8 @@ fn parse_with_arrows(src: &str, span: Span) -> ProseFormula {
     (first, arrows, Vec::new())
 }
 
-fn fill_formulas(
-    blocks: &mut [Block],
-    formulas: &[(Span, Option<Formula>, Arrows)],
-) {
+/// Puts each parsed formula into its [`Math`] node (matched by span).
+fn fill_formulas(blocks: &mut [Block], formulas: &[(Span, Option<Formula>, Arrows)]) {
     let find = |span: Span| {
         formulas
             .binary_search_by_key(&span.start, |(s, _, _)| s.start)
