@@ -815,3 +815,19 @@ fn proof_file_comments_are_prose_and_titles_are_typeset() {
     );
     assert!(!html.contains("$R_z"), "no dollars left in the HTML");
 }
+
+#[test]
+fn a_handout_shows_no_absolute_path() {
+    let d = common::scratch("absolute-paths");
+    let lecture = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("proofs");
+    let Some(at) = lecture.to_str() else { return };
+    for format in ["html", "md", "tex"] {
+        let out = d.join(format!("lecture.{format}"));
+        let Some(o) = out.to_str() else { return };
+        let r = common::quatlab(&["handout", at, "--format", format, "-o", o], &d);
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        let text = std::fs::read_to_string(&out).unwrap_or_default();
+        assert!(text.contains("01-euler-transforms.md"), "{format}");
+        assert!(!text.contains(at), "the {format} handout shows {at}");
+    }
+}

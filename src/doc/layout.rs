@@ -484,6 +484,25 @@ fn heading_sections(all: &[(usize, Entry)], headings: &[(usize, String)]) -> Vec
     out
 }
 
+/// A file's path as a handout shows it: never absolute (a reader has no use for the machine's
+/// folders). An absolute path is shown relative to the working directory when it lies inside
+/// it, and as its file name otherwise; a relative path as it was given.
+fn shown_path(path: &str) -> String {
+    let p = std::path::Path::new(path);
+    if !p.is_absolute() {
+        return path.to_string();
+    }
+    if let Some(rel) = std::env::current_dir()
+        .ok()
+        .and_then(|cwd| p.strip_prefix(cwd).ok().map(|r| r.display().to_string()))
+        .filter(|r| !r.is_empty())
+    {
+        return rel;
+    }
+    p.file_name()
+        .map_or_else(|| path.to_string(), |n| n.to_string_lossy().into_owned())
+}
+
 /// The state of laying out one file.
 struct FileLayout<'a> {
     /// The file's trace.
@@ -515,7 +534,7 @@ fn article(h: &Handout, i: usize, edition: Edition) -> Block {
     if let Some(src) = &f.source {
         note.push(text(format!("{src} · ")));
     }
-    note.push(Inline::Code(f.path.clone()));
+    note.push(Inline::Code(shown_path(&f.path)));
     blocks.push(Block::Note(note));
     if let Some(u) = &f.unreadable {
         blocks.push(Block::Code {
