@@ -36,6 +36,19 @@ fn lecture(edition: Edition) -> String {
     render(&Handout::with_prose(files, documents, &opts), Format::Html)
 }
 
+/// A handout of `paths` (files and literate documents, with their prose) in one edition, and
+/// the number of steps it lays out.
+fn handout_of(paths: &[PathBuf], edition: Edition) -> (String, usize) {
+    let (files, documents) = check_documents(paths);
+    let steps = files.iter().map(|f| f.steps().count()).sum();
+    let opts = Options {
+        edition,
+        ..Options::default()
+    };
+    let html = render(&Handout::with_prose(files, documents, &opts), Format::Html);
+    (html, steps)
+}
+
 /// A literate document of the kind a lecturer writes: prose with inline math, and proof blocks
 /// with matrices, products of matrices, a long polynomial identity and products of functions.
 const LITERATE: &str = r#"# Euler transforms, gimbal lock and the product of norms
@@ -132,6 +145,8 @@ window.addEventListener('load', function () {
     document.fonts.forEach(function (f) { face.push(f.family.replace(/"/g, '') + ':' + f.status); });
     var out = {
       width: W,
+      height: document.documentElement.scrollHeight,
+      text: document.body.innerText,
       scrollWidth: document.documentElement.scrollWidth,
       maths: maths.length,
       matrices: matrices,
@@ -412,5 +427,62 @@ fn strip_font_face(html: &str) -> String {
     match (start, end) {
         (Some(s), Some(e)) => format!("{}{}", &html[..s], &html[e..]),
         _ => panic!("the handout has no @font-face rule"),
+    }
+}
+
+/// The height a handout takes per step at a 1000 px window: a one-step claim is one displayed
+/// equation with its mark at the margin, a chain one aligned display. The lecturer's notes
+/// (84 steps, eight common mistakes) in the student edition take at most 110 px a step,
+/// nothing is wider than the window, every fence stretches, and the visible text has none of
+/// the checker's words. The lecture's handouts (both editions) are measured and printed too.
+#[test]
+fn a_handout_takes_little_height_per_step_in_chromium() {
+    let Some(bin) = common::require(&["chromium", "chromium-browser"], "chromium") else {
+        return;
+    };
+    let d = common::scratch("browser");
+    let notes = root().join("examples/rotations-notes.md");
+    let cases = [
+        ("notes", vec![notes.clone()], Edition::Student, Some(110.0)),
+        ("notes-instructor", vec![notes], Edition::Instructor, None),
+        (
+            "lecture-layout",
+            vec![root().join("proofs")],
+            Edition::Student,
+            None,
+        ),
+        (
+            "lecture-layout-instructor",
+            vec![root().join("proofs")],
+            Edition::Instructor,
+            None,
+        ),
+    ];
+    for (name, paths, edition, limit) in &cases {
+        let (html, steps) = handout_of(paths, *edition);
+        assert!(steps > 0, "{name}: has steps");
+        let v = measure(&bin, &d, name, &html, None);
+        let height = v["height"].as_f64().unwrap_or(f64::MAX);
+        let per_step = height / steps as f64;
+        println!("{name}: height {height} px, {steps} steps, {per_step:.1} px per step");
+        screenshot(&bin, &d, name, &html, None);
+        assert_typeset(name, &v, 1);
+        if let Some(limit) = limit {
+            assert!(
+                per_step <= *limit,
+                "{name}: {per_step:.1} px per step ({height} px for {steps} steps), at most {limit}"
+            );
+        }
+        // The notes have no errata: their student edition speaks to students only.
+        if *name == "notes" {
+            let text = v["text"].as_str().unwrap_or_default();
+            assert!(text.contains("A common mistake"), "{name}: {text}");
+            for word in ["refuted", "as the file says", "erratum", "witness"] {
+                assert!(
+                    !text.contains(word),
+                    "{name}: the student edition says {word:?}"
+                );
+            }
+        }
     }
 }

@@ -89,11 +89,11 @@ fn mathml_keeps_the_authors_parentheses() {
         }
         // The group is one fenced row of its own.
         assert!(
-            html.contains("<math><mrow><mrow><mo fence=\"true\" stretchy=\"false\">(</mo><mrow><mi>p</mi><mo>&#x2062;</mo><mi>q</mi></mrow><mo fence=\"true\" stretchy=\"false\">)</mo></mrow><mo>&#x2062;</mo><mi>r</mi></mrow></math>"),
+            html.contains("<math displaystyle=\"true\"><mrow><mrow><mo fence=\"true\" stretchy=\"false\">(</mo><mrow><mi>p</mi><mo>&#x2062;</mo><mi>q</mi></mrow><mo fence=\"true\" stretchy=\"false\">)</mo></mrow><mo>&#x2062;</mo><mi>r</mi></mrow></math>"),
             "{html}"
         );
         assert!(
-            html.contains("<math><mrow><mo>=</mo><mrow><mi>p</mi><mo>&#x2062;</mo><mrow><mo fence=\"true\" stretchy=\"false\">(</mo><mrow><mi>q</mi><mo>&#x2062;</mo><mi>r</mi></mrow>"),
+            html.contains("<math displaystyle=\"true\"><mrow><mo>=</mo><mrow><mi>p</mi><mo>&#x2062;</mo><mrow><mo fence=\"true\" stretchy=\"false\">(</mo><mrow><mi>q</mi><mo>&#x2062;</mo><mi>r</mi></mrow>"),
             "{html}"
         );
     }
@@ -101,11 +101,11 @@ fn mathml_keeps_the_authors_parentheses() {
 
 /// The LaTeX of the groupings, as both the LaTeX and the Markdown handouts write it.
 const LATEX: [&str; 10] = [
-    "\\left(p q\\right) r$",
+    "\\left(p q\\right) r &",
     "= p \\left(q r\\right)",
-    "\\left(q_{2}\\,q_{1}\\right) v {\\left(q_{2}\\,q_{1}\\right)}^{*}$",
+    "\\left(q_{2}\\,q_{1}\\right) v {\\left(q_{2}\\,q_{1}\\right)}^{*} &",
     "= q_{2} \\left(q_{1}\\,v q_{1}^{*}\\right) q_{2}^{*}",
-    "\\left( - q\\right) v {\\left( - q\\right)}^{*}$",
+    "\\left( - q\\right) v {\\left( - q\\right)}^{*} &",
     "= q v {q}^{*}",
     "= \\left(r q\\right) p",
     "m = \\left(p q\\right) r$",

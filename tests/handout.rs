@@ -198,7 +198,7 @@ fn the_handout_states_the_context_of_every_step() {
     assert!(with < last_step, "{w}");
     // The order of the text is the order of the file.
     let decl = w.find("Let $ be a quaternion").unwrap_or(usize::MAX);
-    let first_claim = w.find("Claim:").unwrap_or(0);
+    let first_claim = w.find("[step]").unwrap_or(0);
     assert!(decl < first_claim, "{w}");
 }
 
@@ -268,11 +268,10 @@ fn a_literate_handout_is_its_prose_with_the_steps_in_place() {
     // between the paragraphs around it.
     let order = [
         at("A unit quaternion"),
-        at("**Claim:** $\\det"),
+        at("\\begin{aligned}\n\\det"),
         at("## Reading the quaternion back"),
         at("The formula divides by"),
-        at("### Away from half turns"),
-        at("**Claim:** $\\operatorname{quat\\_from\\_matrix}"),
+        at("\\begin{aligned}\n\\operatorname{quat\\_from\\_matrix}"),
         at("| symbol | meaning |"),
         at("Substituting"),
     ];
@@ -401,7 +400,7 @@ fn the_cli_writes_atomically_and_never_over_a_directory_or_a_proof() {
     // Without -o the document goes to standard output.
     let out = common::quatlab(&["handout", "copy.proof", "--format", "md"], &d);
     assert!(out.status.success());
-    assert!(String::from_utf8_lossy(&out.stdout).contains("$$ = 1 $$"));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("&= 1 &&\\text{✓}"));
 }
 
 #[test]
@@ -794,7 +793,7 @@ fn proof_file_comments_are_prose_and_titles_are_typeset() {
         .find("The claim below is the point.")
         .unwrap_or_else(|| panic!("the second comment is prose:\n{md}"));
     let claim = md
-        .find("**Claim:**")
+        .find("\\begin{aligned}")
         .unwrap_or_else(|| panic!("a claim:\n{md}"));
     assert!(first < second && second < claim, "in their places:\n{md}");
     assert!(

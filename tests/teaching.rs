@@ -31,6 +31,19 @@ fn between<'a>(s: &'a str, from: &str, to: &str) -> &'a str {
     &rest[..end]
 }
 
+/// The common-mistake block of a handout: its step and notes, and the correction when it has
+/// one (the block ends after the correction's display).
+fn mistake_block(html: &str) -> &str {
+    let start = html
+        .find("<div class=\"common-mistake\">")
+        .unwrap_or_else(|| panic!("no mistake block in {html}"));
+    let from = html[start..].find("Instead").map_or(start, |i| start + i);
+    let end = html[from..]
+        .find("</div>\n</div>")
+        .map_or(html.len(), |i| from + i);
+    &html[start..end]
+}
+
 const MISTAKE: &str = "quaternion p, q\n\
 claim (p q)*\n  \
   = p* q*   mistake \"the conjugate reverses the order of a product\"\n  \
@@ -210,7 +223,7 @@ fn a_mistake_in_a_literate_document() {
     let h = Handout::with_prose(files, docs, &opts(Edition::Student));
     assert!(h.errata.is_empty());
     let html = render(&h, Format::Html);
-    let block = between(&html, "<div class=\"common-mistake\">", "</div>\n</div>");
+    let block = mistake_block(&html);
     assert!(block.contains("The order must be reversed."), "{block}");
 }
 
@@ -238,7 +251,7 @@ fn a_handout_sets_a_mistake_apart_and_lists_only_the_errata() {
     );
     assert!(!errata.contains("reverses the order"), "{errata}");
     assert!(!errata.contains("common mistake"), "{errata}");
-    let block = between(&html, "<div class=\"common-mistake\">", "</div>\n</div>");
+    let block = mistake_block(&html);
     assert!(
         block.contains("<p><strong>A common mistake</strong></p>"),
         "{block}"
@@ -257,7 +270,7 @@ fn a_handout_sets_a_mistake_apart_and_lists_only_the_errata() {
         assert!(!block.contains(word), "{word} in {block}");
     }
     // The mistake is in its place: after the claim, before the erratum's claim.
-    let claim = html.find("<strong>Claim:</strong>").unwrap_or(usize::MAX);
+    let claim = html.find("<div class=\"claim\">").unwrap_or(usize::MAX);
     let at = html.find("<div class=\"common-mistake\">").unwrap_or(0);
     let erratum_step = html.find("id=\"f1-l5\"").unwrap_or(0);
     assert!(claim < at && at < erratum_step, "{html}");
@@ -286,7 +299,7 @@ fn a_handout_sets_a_mistake_apart_and_lists_only_the_errata() {
 
     // Markdown: the mistake is a block quote.
     let md = handout(&t, Format::Md, Edition::Student);
-    let errata = between(&md, "## Errata found in the source", "**Claim:**");
+    let errata = between(&md, "## Errata found in the source", "\\begin{aligned}");
     assert!(
         errata.contains("The slide commutes the factors."),
         "{errata}"
@@ -306,7 +319,7 @@ fn a_handout_sets_a_mistake_apart_and_lists_only_the_errata() {
 fn the_instructor_edition_names_the_mistake_as_the_checker_decided_it() {
     let t = check_source("both.proof", BOTH);
     let html = handout(&t, Format::Html, Edition::Instructor);
-    let block = between(&html, "<div class=\"common-mistake\">", "</div>\n</div>");
+    let block = mistake_block(&html);
     assert!(
         block.contains("mistake: refuted, as the file says"),
         "{block}"
@@ -328,8 +341,8 @@ fn math_in_a_justification_is_typeset_in_every_format() {
     assert!(text_file(&t).contains("by: $q q* = q_w² + |q_v|²$"));
 
     let html = handout(&t, Format::Html, Edition::Student);
-    let verdict = between(&html, "<p class=\"verdict\">", "</p>");
-    assert!(verdict.contains(" by <math"), "{verdict}");
+    let verdict = between(&html, "<div class=\"why ok\">", "</div>");
+    assert!(verdict.contains(">by <math"), "{verdict}");
     assert!(!verdict.contains('$'), "{verdict}");
     assert!(!verdict.contains("q_w²"), "{verdict}");
 
@@ -338,12 +351,12 @@ fn math_in_a_justification_is_typeset_in_every_format() {
         quatlab::render::math::latex(&quatlab::render::math::formula("q q* = q_w² + |q_v|²"));
     assert!(want.contains("^{2}"), "{want}");
     let tex = handout(&t, Format::Tex, Edition::Student);
-    assert!(tex.contains(&format!(" by ${want}$")), "{want} in {tex}");
+    assert!(tex.contains(&format!("}}by ${want}$")), "{want} in {tex}");
     assert!(!tex.contains("q_w²"), "{tex}");
     assert!(!tex.contains('²'), "{tex}");
 
     let md = handout(&t, Format::Md, Edition::Student);
-    assert!(md.contains(&format!(" by ${want}$")), "{want} in {md}");
+    assert!(md.contains(&format!("{{by ${want}$")), "{want} in {md}");
     assert!(!md.contains("q\\_w²"), "{md}");
 }
 
@@ -371,7 +384,7 @@ claim p q = q p  erratum \"$p q ≠ q p$ in general\"\n";
         "{tex}"
     );
     let html = handout(&t, Format::Html, Edition::Student);
-    let block = between(&html, "<div class=\"common-mistake\">", "</div>\n</div>");
+    let block = mistake_block(&html);
     assert!(block.contains("The order must be <math"), "{block}");
     // The JSON report keeps the raw text.
     let j = json_report(std::slice::from_ref(&t));
@@ -416,11 +429,11 @@ fn note_math_that_does_not_parse_is_shown_as_written_with_a_warning() {
     assert_eq!(j["files"][0]["warnings"][0]["line"], 2);
     // The handout shows it as written.
     let html = handout(&t, Format::Html, Edition::Student);
-    assert!(html.contains(" by see $q +$ above"), "{html}");
+    assert!(html.contains(">by see $q +$ above"), "{html}");
     let tex = handout(&t, Format::Tex, Edition::Student);
-    assert!(tex.contains(" by see \\$q +\\$ above"), "{tex}");
+    assert!(tex.contains("}by see \\$q +\\$ above"), "{tex}");
     let md = handout(&t, Format::Md, Edition::Student);
-    assert!(md.contains(" by see \\$q +\\$ above"), "{md}");
+    assert!(md.contains("{by see \\$q +\\$ above"), "{md}");
     // In a literate document the warning has the `.md`'s line.
     let doc = format!("# W\n\n```quatlab\n{src}```\n");
     let t = quatlab::literate::check("w.md", &doc);
@@ -442,12 +455,12 @@ fn plain_notes_are_unchanged() {
     assert!(t.warnings.is_empty(), "{:?}", t.warnings);
     let html = handout(&t, Format::Html, Edition::Student);
     assert!(
-        html.contains(" by definition of the conjugate, costs $5</p>"),
+        html.contains(">by definition of the conjugate, costs $5</div>"),
         "{html}"
     );
     let tex = handout(&t, Format::Tex, Edition::Student);
     assert!(
-        tex.contains(" by definition of the conjugate, costs \\$5\\par"),
+        tex.contains("}by definition of the conjugate, costs \\$5}"),
         "{tex}"
     );
 }

@@ -627,16 +627,33 @@ impl FileLayout<'_> {
     fn entries(&self, entries: &[&(usize, Entry)]) -> Vec<Block> {
         let mut out = Vec::new();
         let mut claim: Option<Vec<Block>> = None;
+        // The claim's statement, shown by itself only when no step follows it.
+        let mut claim_head: Vec<Inline> = Vec::new();
         let mut scene: Vec<Inline> = Vec::new();
-        let close = |out: &mut Vec<Block>, claim: &mut Option<Vec<Block>>| {
-            if let Some(blocks) = claim.take() {
-                out.push(Block::Group {
-                    kind: GroupKind::Claim,
-                    id: None,
-                    blocks,
-                });
-            }
-        };
+        let close =
+            |out: &mut Vec<Block>, claim: &mut Option<Vec<Block>>, head: &mut Vec<Inline>| {
+                let head = std::mem::take(head);
+                if let Some(mut blocks) = claim.take() {
+                    let stepped = blocks.iter().any(|b| {
+                        matches!(
+                            b,
+                            Block::Step(_)
+                                | Block::Group {
+                                    kind: GroupKind::Mistake,
+                                    ..
+                                }
+                        )
+                    });
+                    if !stepped && !head.is_empty() {
+                        blocks.insert(0, Block::Para(head));
+                    }
+                    out.push(Block::Group {
+                        kind: GroupKind::Claim,
+                        id: None,
+                        blocks,
+                    });
+                }
+            };
         let flush = |out: &mut Vec<Block>, scene: &mut Vec<Inline>| {
             if !scene.is_empty() {
                 out.push(Block::Group {
@@ -664,7 +681,7 @@ impl FileLayout<'_> {
                         blocks.push(Block::Note(with_sentence(substitutions, formulas)));
                         continue;
                     }
-                    close(&mut out, &mut claim);
+                    close(&mut out, &mut claim, &mut claim_head);
                     if taken.contains(&(k - 1)) {
                         continue;
                     }
@@ -696,17 +713,17 @@ impl FileLayout<'_> {
                     flush(&mut out, &mut scene);
                     match item {
                         Item::Section { .. } if self.heading_sections.contains(line) => {
-                            close(&mut out, &mut claim);
+                            close(&mut out, &mut claim, &mut claim_head);
                         }
                         Item::Section { title } => {
-                            close(&mut out, &mut claim);
+                            close(&mut out, &mut claim, &mut claim_head);
                             out.push(Block::Heading {
                                 level: self.section_level,
                                 content: prose_inlines(&literate::inline_markup(title)),
                             });
                         }
                         Item::Claim { expr, parsed, .. } => {
-                            close(&mut out, &mut claim);
+                            close(&mut out, &mut claim, &mut claim_head);
                             let mut head = Vec::new();
                             if self.edition == Edition::Instructor {
                                 head.push(Inline::Num(format!("{line}")));
@@ -715,13 +732,23 @@ impl FileLayout<'_> {
                             head.push(Inline::Strong(vec![text("Claim:")]));
                             head.push(text(" "));
                             head.push(Inline::Math(side(parsed, expr)));
-                            claim = Some(vec![Block::Para(head)]);
+                            claim_head = head;
+                            claim = Some(Vec::new());
                         }
                         Item::Step(s) => {
+                            let last = match claim.as_ref() {
+                                Some(blocks) => blocks.last(),
+                                None => out.last(),
+                            };
+                            let continues = matches!(last, Some(Block::Step(_)));
                             let b = if is_mistake(s) {
                                 self.mistake(s)
                             } else {
-                                Block::Step(self.step(s))
+                                let mut st = self.step(s);
+                                if !continues {
+                                    st.lhs = Some(side(&s.lhs_expr, &s.lhs));
+                                }
+                                Block::Step(st)
                             };
                             match claim.as_mut() {
                                 Some(blocks) => blocks.push(b),
@@ -729,11 +756,11 @@ impl FileLayout<'_> {
                             }
                         }
                         Item::Show(s) => {
-                            close(&mut out, &mut claim);
+                            close(&mut out, &mut claim, &mut claim_head);
                             out.push(self.show(s));
                         }
                         Item::Figure(g) => {
-                            close(&mut out, &mut claim);
+                            close(&mut out, &mut claim, &mut claim_head);
                             if self.figures {
                                 out.push(Block::Figure {
                                     id: format!("{}-figure-{}", file_anchor(self.file), g.line),
@@ -746,7 +773,7 @@ impl FileLayout<'_> {
             }
         }
         flush(&mut out, &mut scene);
-        close(&mut out, &mut claim);
+        close(&mut out, &mut claim, &mut claim_head);
         out
     }
 
@@ -823,7 +850,9 @@ impl FileLayout<'_> {
         let mut blocks = vec![Block::Para(vec![Inline::Strong(vec![text(
             "A common mistake",
         )])])];
-        blocks.push(Block::Step(self.step(s)));
+        let mut st = self.step(s);
+        st.lhs = Some(side(&s.lhs_expr, &s.lhs));
+        blocks.push(Block::Step(st));
         if let Some(c) = correction(self.trace, s) {
             if let Some(rel) = c.relation.rel() {
                 let mut head = vec![text("Instead")];
@@ -845,7 +874,7 @@ impl FileLayout<'_> {
     fn step(&self, s: &StepTrace) -> Step {
         let instructor = self.edition == Edition::Instructor;
         let mistake = is_mistake(s);
-        let mut verdict = vec![match (mistake, instructor) {
+        let verdict = vec![match (mistake, instructor) {
             // A common mistake shown on purpose: no checker vocabulary for students.
             (true, false) => Inline::Mark {
                 tone: Tone::Mistake,
@@ -864,9 +893,10 @@ impl FileLayout<'_> {
             },
             _ => mark(s.verdict),
         }];
+        let mut reason = Vec::new();
         if let Some(b) = &s.by {
-            verdict.push(text(" by "));
-            verdict.extend(note_inlines(b));
+            reason.push(text("by "));
+            reason.extend(note_inlines(b));
         }
         let mut notes = Vec::new();
         if let Some(e) = &s.erratum {
@@ -981,6 +1011,7 @@ impl FileLayout<'_> {
         Step {
             id: anchor(self.file, s.line),
             line: instructor.then_some(s.line),
+            lhs: None,
             tone: if mistake {
                 Tone::Mistake
             } else {
@@ -989,6 +1020,7 @@ impl FileLayout<'_> {
             formula,
             code,
             verdict,
+            reason,
             notes,
             diagnostic: s.diagnostic.as_ref().map(|d| d.trim_end().to_string()),
             detail,

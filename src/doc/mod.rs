@@ -241,7 +241,9 @@ pub enum Block {
     Detail(Detail),
 }
 
-/// A checked step of a chain.
+/// A checked step of a chain: one row of an aligned display, `lhs REL rhs`, its reason to the
+/// right and its mark at the margin. Consecutive steps in a list of blocks are one display,
+/// aligned at the relation; the first row of a display carries the left side.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Step {
     /// Its anchor.
@@ -250,13 +252,17 @@ pub struct Step {
     pub line: Option<usize>,
     /// Its colour.
     pub tone: Tone,
+    /// The left side, on the first row of a display (later rows continue the line before).
+    pub lhs: Option<Node>,
     /// The relation and right side (`= rhs`); `None` for a statement that failed to
     /// evaluate, whose source is in `code`.
     pub formula: Option<Node>,
     /// The statement's source, for a step that is not a relation.
     pub code: Option<String>,
-    /// The verdict mark, the justification, and what follows on its line.
+    /// The verdict mark, at the margin.
     pub verdict: Vec<Inline>,
+    /// The justification (`by …`), to the right of the row; empty without one.
+    pub reason: Vec<Inline>,
     /// Notes under the step: erratum, why it fails, side conditions, hints.
     pub notes: Vec<Vec<Inline>>,
     /// The rendered diagnostic of an error, with its caret line.

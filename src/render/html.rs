@@ -2,7 +2,7 @@
 //! figures as inline SVG. There are no scripts and nothing is fetched. The instructor detail
 //! of a step sits in a collapsed `<details>`.
 
-use super::math::{mathml_broken, xml_escape as esc};
+use super::math::{mathml_broken, width_em, xml_escape as esc};
 use crate::doc::{Block, Detail, Document, GroupKind, Inline, ListStyle, Step, Tone};
 use std::fmt::Write;
 
@@ -10,10 +10,20 @@ use std::fmt::Write;
 /// font's `@font-face` follows it.
 pub const STYLE: &str = include_str!("handout.css");
 
-/// The width (in em) of a step's formula box at a 1000 px window, where long formulas break.
-const STEP_EM: f32 = 21.0;
+/// The width (in em) of a chain's rows at a 1000 px window: left side, relation and right
+/// side, reason and mark; a right side breaks where the row would be wider.
+const ROW_EM: f32 = 37.0;
+/// The width (in em) the reasons of a chain take from its rows.
+const REASON_EM: f32 = 10.0;
+/// A left side wider than this (in em) has a row of its own, the chain below it.
+const LHS_EM: f32 = 13.0;
 /// The width (in em) of a displayed formula's box.
 const WIDE_EM: f32 = 30.0;
+
+/// A displayed formula: display style (full-size fractions), broken to `max_em`.
+fn display_math(n: &super::math::Node, max_em: f32) -> String {
+    mathml_broken(n, max_em).replacen("<math", "<math displaystyle=\"true\"", 1)
+}
 
 /// The document as one HTML file.
 pub fn write(d: &Document) -> String {
@@ -76,9 +86,21 @@ fn inlines(content: &[Inline]) -> String {
     out
 }
 
+/// Blocks in order; consecutive steps are one aligned display.
 fn blocks(out: &mut String, bs: &[Block]) {
-    for b in bs {
-        block(out, b);
+    let mut i = 0;
+    while i < bs.len() {
+        let mut run = Vec::new();
+        while let Some(Block::Step(s)) = bs.get(i) {
+            run.push(s);
+            i += 1;
+        }
+        if run.is_empty() {
+            block(out, &bs[i]);
+            i += 1;
+        } else {
+            chain(out, &run);
+        }
     }
 }
 
@@ -97,7 +119,7 @@ fn block(out: &mut String, b: &Block) {
             let _ = writeln!(
                 out,
                 "<div class=\"formula\">{}</div>",
-                mathml_broken(n, WIDE_EM)
+                display_math(n, WIDE_EM)
             );
         }
         Block::List { style, items } => {
@@ -149,7 +171,7 @@ fn block(out: &mut String, b: &Block) {
         }
         Block::Html(h) => out.push_str(h),
         Block::Rule => out.push_str("<hr>\n"),
-        Block::Step(s) => step(out, s),
+        Block::Step(s) => chain(out, &[s]),
         Block::Group {
             kind,
             id,
@@ -192,34 +214,65 @@ fn block(out: &mut String, b: &Block) {
     }
 }
 
-fn step(out: &mut String, s: &Step) {
-    let _ = writeln!(
-        out,
-        "<div class=\"step {}\" id=\"{}\">",
-        s.tone.class(),
-        esc(&s.id)
-    );
-    out.push_str("<div class=\"formula\">");
-    if let Some(l) = s.line {
-        let _ = write!(out, "<span class=\"line num\">{l}</span>");
-    }
-    match (&s.formula, &s.code) {
-        (Some(n), _) => out.push_str(&mathml_broken(n, STEP_EM)),
-        (None, Some(c)) => {
-            let _ = write!(out, "<code>{}</code>", esc(c));
+/// Steps as one aligned display, a grid of rows: the left side (on the first row), the
+/// relation and right side, the reason, and the mark at the margin; notes and instructor
+/// detail under their row.
+fn chain(out: &mut String, run: &[&Step]) {
+    let lhs_em = run
+        .iter()
+        .filter_map(|s| s.lhs.as_ref())
+        .map(width_em)
+        .fold(0.0, f32::max);
+    let wide = lhs_em > LHS_EM;
+    let reasons = run.iter().any(|s| !s.reason.is_empty());
+    let row_em = ROW_EM - if reasons { REASON_EM } else { 0.0 };
+    let rhs_em = (row_em - if wide { 0.0 } else { lhs_em }).max(12.0);
+    out.push_str("<div class=\"chain\">\n");
+    for s in run {
+        let tone = s.tone.class();
+        let lhs = s
+            .lhs
+            .as_ref()
+            .map(|n| display_math(n, row_em))
+            .unwrap_or_default();
+        let _ = write!(
+            out,
+            "<div class=\"step {tone}{}\" id=\"{}\">{lhs}</div>",
+            if wide && s.lhs.is_some() { " wide" } else { "" },
+            esc(&s.id)
+        );
+        let _ = write!(out, "<div class=\"rhs {tone}\">");
+        match (&s.formula, &s.code) {
+            (Some(n), _) => out.push_str(&display_math(n, rhs_em)),
+            (None, Some(c)) => {
+                let _ = write!(out, "<code>{}</code>", esc(c));
+            }
+            (None, None) => {}
         }
-        (None, None) => {}
-    }
-    out.push_str("</div>\n");
-    let _ = writeln!(out, "<p class=\"verdict\">{}</p>", inlines(&s.verdict));
-    for n in &s.notes {
-        let _ = writeln!(out, "<p>{}</p>", inlines(n));
-    }
-    if let Some(d) = &s.diagnostic {
-        let _ = writeln!(out, "<pre class=\"error\">{}</pre>", esc(d));
-    }
-    if let Some(d) = &s.detail {
-        detail(out, d);
+        let _ = write!(
+            out,
+            "</div><div class=\"why {tone}\">{}</div><p class=\"verdict {tone}\">{}",
+            inlines(&s.reason),
+            inlines(&s.verdict)
+        );
+        if let Some(l) = s.line {
+            let _ = write!(out, " <span class=\"line num\">{l}</span>");
+        }
+        out.push_str("</p>\n");
+        let below = !s.notes.is_empty() || s.diagnostic.is_some() || s.detail.is_some();
+        if below {
+            let _ = write!(out, "<div class=\"below {tone}\">");
+            for n in &s.notes {
+                let _ = writeln!(out, "<p>{}</p>", inlines(n));
+            }
+            if let Some(d) = &s.diagnostic {
+                let _ = writeln!(out, "<pre class=\"error\">{}</pre>", esc(d));
+            }
+            if let Some(d) = &s.detail {
+                detail(out, d);
+            }
+            out.push_str("</div>\n");
+        }
     }
     out.push_str("</div>\n");
 }

@@ -94,9 +94,21 @@ fn hang(text: &str, n: usize) -> String {
     out
 }
 
+/// Blocks in order; consecutive steps are one aligned display.
 fn blocks(out: &mut String, bs: &[Block]) {
-    for b in bs {
-        block(out, b);
+    let mut i = 0;
+    while i < bs.len() {
+        let mut run = Vec::new();
+        while let Some(Block::Step(s)) = bs.get(i) {
+            run.push(s);
+            i += 1;
+        }
+        if run.is_empty() {
+            block(out, &bs[i]);
+            i += 1;
+        } else {
+            chain(out, &run);
+        }
     }
 }
 
@@ -168,7 +180,7 @@ fn block(out: &mut String, b: &Block) {
             let _ = writeln!(out, "{}\n", h.trim_end());
         }
         Block::Rule => out.push_str("---\n\n"),
-        Block::Step(s) => step(out, s),
+        Block::Step(s) => chain(out, &[s]),
         // A common mistake stands apart, as a block quote.
         Block::Group {
             kind: GroupKind::Mistake,
@@ -236,28 +248,101 @@ fn figure_block(out: &mut String, id: &str, figure: &crate::figure::Figure) {
     );
 }
 
-fn step(out: &mut String, s: &Step) {
-    match (&s.formula, &s.code) {
-        (Some(n), _) => {
-            let _ = writeln!(out, "$$ {} $$\n", latex(n));
+/// Text for LaTeX's `\text{…}` in a display: words escaped, formulas as `$…$`.
+fn text_mode(content: &[Inline]) -> String {
+    let mut out = String::new();
+    for i in content {
+        match i {
+            Inline::Text(t) | Inline::Num(t) | Inline::Code(t) => {
+                for c in t.chars() {
+                    match c {
+                        '\\' => out.push_str("\\backslash "),
+                        '{' | '}' | '#' | '%' | '&' | '$' | '_' => {
+                            out.push('\\');
+                            out.push(c);
+                        }
+                        '^' | '~' => out.push(' '),
+                        c => out.push(c),
+                    }
+                }
+            }
+            Inline::Math(n) => {
+                let _ = write!(out, "${}$", latex(n));
+            }
+            Inline::Emph(c) | Inline::Strong(c) | Inline::Link { content: c, .. } => {
+                out.push_str(&text_mode(c));
+            }
+            Inline::Mark { tone, mark, words } => {
+                out.push_str(mark);
+                if *tone != Tone::Ok {
+                    out.push(' ');
+                    out.push_str(&text_mode(&[Inline::Text(words.clone())]));
+                }
+            }
+            Inline::Image { alt, .. } => out.push_str(&text_mode(&[Inline::Text(alt.clone())])),
+            Inline::Break | Inline::Html(_) => out.push(' '),
         }
-        (None, Some(c)) => {
-            let _ = writeln!(out, "{}\n", code(c));
+    }
+    out
+}
+
+/// Steps as one `$$\begin{aligned}…\end{aligned}$$` display: the left side on the first row,
+/// the relations aligned, the reason and the mark to the right of each row. A step with notes,
+/// a diagnostic or instructor detail ends its display; its notes follow as a list.
+fn chain(out: &mut String, run: &[&Step]) {
+    let mut rows: Vec<String> = Vec::new();
+    let end = |out: &mut String, rows: &mut Vec<String>| {
+        if !rows.is_empty() {
+            let _ = writeln!(
+                out,
+                "$$\n\\begin{{aligned}}\n{}\n\\end{{aligned}}\n$$\n",
+                rows.join(" \\\\\n")
+            );
+            rows.clear();
         }
-        (None, None) => {}
+    };
+    for s in run {
+        let mut mark = format!("\\text{{{}}}", text_mode(&s.verdict));
+        if let Some(l) = s.line {
+            let _ = write!(mark, "\\quad\\text{{line {l}}}");
+        }
+        match &s.formula {
+            Some(n) => {
+                let lhs = s.lhs.as_ref().map(latex).unwrap_or_default();
+                let mut row = format!("{lhs} &{}", latex(n));
+                if !s.reason.is_empty() {
+                    let _ = write!(row, " &&\\text{{{}}}", text_mode(&s.reason));
+                }
+                let _ = write!(row, " &&{mark}");
+                rows.push(row);
+            }
+            None => {
+                end(out, &mut rows);
+                if let Some(c) = &s.code {
+                    let _ = writeln!(out, "{}\n", code(c));
+                }
+                let line = s.line.map(|l| format!("line {l}: ")).unwrap_or_default();
+                let _ = writeln!(out, "- {line}{}\n", inlines(&s.verdict));
+            }
+        }
+        if s.notes.is_empty() && s.diagnostic.is_none() && s.detail.is_none() {
+            continue;
+        }
+        end(out, &mut rows);
+        for n in &s.notes {
+            let _ = writeln!(out, "- {}", inlines(n));
+        }
+        if !s.notes.is_empty() {
+            out.push('\n');
+        }
+        if let Some(d) = &s.diagnostic {
+            let _ = writeln!(out, "```text\n{d}\n```\n");
+        }
+        if let Some(d) = &s.detail {
+            detail(out, d);
+        }
     }
-    let line = s.line.map(|l| format!("line {l}: ")).unwrap_or_default();
-    let _ = writeln!(out, "- {line}{}", inlines(&s.verdict));
-    for n in &s.notes {
-        let _ = writeln!(out, "- {}", inlines(n));
-    }
-    out.push('\n');
-    if let Some(d) = &s.diagnostic {
-        let _ = writeln!(out, "```text\n{d}\n```\n");
-    }
-    if let Some(d) = &s.detail {
-        detail(out, d);
-    }
+    end(out, &mut rows);
 }
 
 fn detail(out: &mut String, d: &Detail) {

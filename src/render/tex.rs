@@ -2,10 +2,14 @@
 //! Live's `latex-base`, `latex-recommended` and `pictures` collections), with the figures as
 //! TikZ pictures drawn by the same code as the SVG ones.
 
-use super::math::{latex, latex_broken, tex_escape};
+use super::math::{latex, latex_broken, tex_escape, width_em};
 
 /// The width (in em) at which a displayed formula breaks into aligned lines.
 const TEX_EM: f32 = 34.0;
+/// The width (in em) a chain's reasons take from its rows.
+const REASON_EM: f32 = 11.0;
+/// A left side wider than this (in em) has a row of its own, the chain below it.
+const LHS_EM: f32 = 14.0;
 use crate::doc::{Block, Detail, Document, GroupKind, Inline, ListStyle, Step, Tone};
 use std::fmt::Write;
 
@@ -135,9 +139,21 @@ fn inlines(content: &[Inline]) -> String {
     out
 }
 
+/// Blocks in order; consecutive steps are one aligned display.
 fn blocks(out: &mut String, bs: &[Block], depth: usize) {
-    for b in bs {
-        block(out, b, depth);
+    let mut i = 0;
+    while i < bs.len() {
+        let mut run = Vec::new();
+        while let Some(Block::Step(s)) = bs.get(i) {
+            run.push(s);
+            i += 1;
+        }
+        if run.is_empty() {
+            block(out, &bs[i], depth);
+            i += 1;
+        } else {
+            chain(out, &run);
+        }
     }
 }
 
@@ -222,7 +238,7 @@ fn block(out: &mut String, b: &Block, depth: usize) {
         }
         Block::Html(_) => {}
         Block::Rule => out.push_str("\\par\\noindent\\rule{\\linewidth}{0.4pt}\\par\n"),
-        Block::Step(s) => step(out, s),
+        Block::Step(s) => chain(out, &[s]),
         // A common mistake stands apart, indented as a quotation.
         Block::Group {
             kind: GroupKind::Mistake,
@@ -264,38 +280,92 @@ fn block(out: &mut String, b: &Block, depth: usize) {
     }
 }
 
-fn step(out: &mut String, s: &Step) {
-    let _ = writeln!(out, "\\phantomsection\\label{{{}}}", s.id);
-    match (&s.formula, &s.code) {
-        (Some(n), _) => {
-            let _ = writeln!(out, "\\fitmath{{{}}}", latex_broken(n, TEX_EM));
+/// Steps as `align*` displays: the left side on the first row, the relations aligned, the
+/// reason to the right of its row and the mark as the row's tag at the margin. A step with
+/// notes, a diagnostic or instructor detail ends its display; the notes follow it, and the
+/// next step opens a new one.
+fn chain(out: &mut String, run: &[&Step]) {
+    let lhs_em = run
+        .iter()
+        .filter_map(|s| s.lhs.as_ref())
+        .map(width_em)
+        .fold(0.0, f32::max);
+    let wide = lhs_em > LHS_EM;
+    let reasons = run.iter().any(|s| !s.reason.is_empty());
+    let row_em = TEX_EM - if reasons { REASON_EM } else { 0.0 };
+    let rhs_em = (row_em - if wide { 0.0 } else { lhs_em }).max(12.0);
+    let mut rows: Vec<String> = Vec::new();
+    let end = |out: &mut String, rows: &mut Vec<String>| {
+        if !rows.is_empty() {
+            let _ = writeln!(
+                out,
+                "\\begin{{align*}}\n{}\n\\end{{align*}}",
+                rows.join(" \\\\\n")
+            );
+            rows.clear();
         }
-        (None, Some(c)) => {
-            let _ = writeln!(out, "\\texttt{{{}}}\\par", t(c));
+    };
+    for s in run {
+        let _ = writeln!(out, "\\phantomsection\\label{{{}}}", s.id);
+    }
+    for s in run {
+        let mut mark = inlines(&s.verdict);
+        if let Some(l) = s.line {
+            mark = format!("{mark}~\\lineno{{{l}}}");
         }
-        (None, None) => {}
+        match &s.formula {
+            Some(n) => {
+                let mut row = String::new();
+                match &s.lhs {
+                    Some(l) if wide => {
+                        let _ = write!(row, "&{} \\\\\n&\\quad ", latex_broken(l, row_em));
+                    }
+                    Some(l) => {
+                        let _ = write!(row, "{} &", latex_broken(l, row_em));
+                    }
+                    None if wide => row.push_str("&\\quad "),
+                    None => row.push('&'),
+                }
+                row.push_str(&latex_broken(n, rhs_em));
+                if !s.reason.is_empty() {
+                    let _ = write!(
+                        row,
+                        " &&\\parbox[t]{{{REASON_EM}em}}{{\\raggedright\\small\\color{{muted}}{}}}",
+                        inlines(&s.reason)
+                    );
+                }
+                let _ = write!(row, "\\tag*{{{mark}}}");
+                rows.push(row);
+            }
+            None => {
+                end(out, &mut rows);
+                if let Some(c) = &s.code {
+                    let _ = writeln!(out, "\\texttt{{{}}}\\par", t(c));
+                }
+                let _ = writeln!(out, "\\hspace*{{1em}}{mark}\\par");
+            }
+        }
+        if !s.notes.is_empty() || s.diagnostic.is_some() || s.detail.is_some() {
+            end(out, &mut rows);
+        }
+        for n in &s.notes {
+            let _ = writeln!(out, "\\stepnote{{{}}}", inlines(n));
+        }
+        if let Some(d) = &s.diagnostic {
+            block(
+                out,
+                &Block::Code {
+                    text: d.clone(),
+                    error: true,
+                },
+                0,
+            );
+        }
+        if let Some(d) = &s.detail {
+            detail(out, d);
+        }
     }
-    out.push_str("\\hspace*{1em}");
-    if let Some(l) = s.line {
-        let _ = write!(out, "\\lineno{{{l}}}");
-    }
-    let _ = writeln!(out, "{}\\par", inlines(&s.verdict));
-    for n in &s.notes {
-        let _ = writeln!(out, "\\stepnote{{{}}}", inlines(n));
-    }
-    if let Some(d) = &s.diagnostic {
-        block(
-            out,
-            &Block::Code {
-                text: d.clone(),
-                error: true,
-            },
-            0,
-        );
-    }
-    if let Some(d) = &s.detail {
-        detail(out, d);
-    }
+    end(out, &mut rows);
 }
 
 fn detail(out: &mut String, d: &Detail) {
