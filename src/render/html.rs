@@ -3,6 +3,7 @@
 //! of a step sits in a collapsed `<details>`.
 
 use super::math::{mathml_broken, width_em, xml_escape as esc};
+use crate::doc::layout::capitalise;
 use crate::doc::{Block, Detail, Document, GroupKind, Inline, ListStyle, Step, Tone};
 use std::fmt::Write;
 
@@ -223,11 +224,21 @@ fn chain(out: &mut String, run: &[&Step]) {
         .filter_map(|s| s.lhs.as_ref())
         .map(width_em)
         .fold(0.0, f32::max);
-    let wide = lhs_em > LHS_EM;
     let reasons = run.iter().any(|s| !s.reason.is_empty());
     let row_em = ROW_EM - if reasons { REASON_EM } else { 0.0 };
+    let rhs_max = run
+        .iter()
+        .filter_map(|s| s.formula.as_ref())
+        .map(width_em)
+        .fold(0.0, f32::max);
+    // A long left side has a row of its own when the rows would not fit beside it.
+    let wide = lhs_em > LHS_EM && lhs_em + rhs_max > row_em;
     let rhs_em = (row_em - if wide { 0.0 } else { lhs_em }).max(12.0);
-    out.push_str("<div class=\"chain\">\n");
+    out.push_str(if wide {
+        "<div class=\"chain wide\">\n"
+    } else {
+        "<div class=\"chain\">\n"
+    });
     for s in run {
         let tone = s.tone.class();
         let lhs = s
@@ -249,19 +260,40 @@ fn chain(out: &mut String, run: &[&Step]) {
             }
             (None, None) => {}
         }
+        // The mark stays at the margin; what a long mark means is said under its row.
+        let mut verdict = Vec::new();
+        let mut said = Vec::new();
+        for i in &s.verdict {
+            match i {
+                Inline::Mark { tone, mark, words } if *tone != Tone::Ok && words.len() > 12 => {
+                    verdict.push(Inline::Html(format!(
+                        "<span class=\"mark {}\" title=\"{}\">{}</span>",
+                        tone.class(),
+                        esc(words),
+                        esc(mark)
+                    )));
+                    said.push(words.clone());
+                }
+                other => verdict.push(other.clone()),
+            }
+        }
         let _ = write!(
             out,
             "</div><div class=\"why {tone}\">{}</div><p class=\"verdict {tone}\">{}",
             inlines(&s.reason),
-            inlines(&s.verdict)
+            inlines(&verdict)
         );
         if let Some(l) = s.line {
             let _ = write!(out, " <span class=\"line num\">{l}</span>");
         }
         out.push_str("</p>\n");
-        let below = !s.notes.is_empty() || s.diagnostic.is_some() || s.detail.is_some();
+        let below =
+            !said.is_empty() || !s.notes.is_empty() || s.diagnostic.is_some() || s.detail.is_some();
         if below {
             let _ = write!(out, "<div class=\"below {tone}\">");
+            for w in &said {
+                let _ = writeln!(out, "<p class=\"said\">{}</p>", esc(&capitalise(w)));
+            }
             for n in &s.notes {
                 let _ = writeln!(out, "<p>{}</p>", inlines(n));
             }

@@ -290,9 +290,15 @@ fn chain(out: &mut String, run: &[&Step]) {
         .filter_map(|s| s.lhs.as_ref())
         .map(width_em)
         .fold(0.0, f32::max);
-    let wide = lhs_em > LHS_EM;
     let reasons = run.iter().any(|s| !s.reason.is_empty());
     let row_em = TEX_EM - if reasons { REASON_EM } else { 0.0 };
+    let rhs_max = run
+        .iter()
+        .filter_map(|s| s.formula.as_ref())
+        .map(width_em)
+        .fold(0.0, f32::max);
+    // A long left side has a row of its own when the rows would not fit beside it.
+    let wide = lhs_em > LHS_EM && lhs_em + rhs_max > row_em;
     let rhs_em = (row_em - if wide { 0.0 } else { lhs_em }).max(12.0);
     let mut rows: Vec<String> = Vec::new();
     let end = |out: &mut String, rows: &mut Vec<String>| {
