@@ -814,3 +814,80 @@ fn proof_file_comments_are_prose_and_titles_are_typeset() {
     );
     assert!(!html.contains("$R_z"), "no dollars left in the HTML");
 }
+
+/// A one-step claim and a chain of three steps with a justification, in every format.
+const ROWS: &str = "angle θ\nclaim cos 30° = √3/2\nclaim cos²θ\n  = 1 - sin²θ  by \"the Pythagorean identity\"\n  = (1 - sin θ) (1 + sin θ)\n";
+
+#[test]
+fn a_claim_is_one_displayed_equation_and_a_chain_one_aligned_display() {
+    let f = check_source("rows.proof", ROWS);
+    let h = Handout::new(vec![f], &opts(Edition::Student));
+    assert_eq!(h.summary().verified, 3);
+
+    // HTML: one grid per claim; a row is its left side (first row only), relation and right
+    // side, reason and mark, with no "Claim:" line and no line of its own for the mark.
+    let html = render(&h, Format::Html);
+    assert!(!html.contains("Claim:"), "{html}");
+    assert_eq!(html.matches("<div class=\"chain\">").count(), 2, "{html}");
+    let rows: Vec<&str> = html
+        .split("<div class=\"step ok\"")
+        .skip(1)
+        .map(|r| &r[..r.find("</p>").unwrap_or(r.len())])
+        .collect();
+    assert_eq!(rows.len(), 3, "{html}");
+    for r in &rows {
+        assert!(
+            r.contains("<div class=\"rhs ok\"><math displaystyle=\"true\"><mrow><mo>="),
+            "{r}"
+        );
+        assert!(
+            r.ends_with("<span class=\"mark ok\" title=\"verified\">✓</span>"),
+            "{r}"
+        );
+    }
+    // The first row of each display has the left side; the chain's later rows leave it empty.
+    assert!(rows[0].contains("<mi>cos</mi>"), "{}", rows[0]);
+    assert!(rows[1].contains("<mi>cos</mi>"), "{}", rows[1]);
+    assert!(
+        rows[2].contains("\"></div><div class=\"rhs ok\">"),
+        "{}",
+        rows[2]
+    );
+    // The reason is in its row, beside the formula.
+    assert!(
+        rows[1].contains("<div class=\"why ok\">by the Pythagorean identity</div>"),
+        "{}",
+        rows[1]
+    );
+    // A fraction on display is display size.
+    assert!(
+        rows[0].contains("<math displaystyle=\"true\">"),
+        "{}",
+        rows[0]
+    );
+
+    // LaTeX: an align* per display, aligned at the relation, the mark as the row's tag.
+    let tex = render(&h, Format::Tex);
+    assert_eq!(tex.matches("\\begin{align*}").count(), 2, "{tex}");
+    assert!(
+        tex.contains("\\cos 30^{\\circ} &= \\frac{\\sqrt{3}}{2}\\tag*{"),
+        "{tex}"
+    );
+    let chain = tex.rsplit("\\begin{align*}").next().unwrap_or_default();
+    assert!(chain.contains("&&\\parbox[t]"), "{chain}");
+    assert!(chain.contains("by the Pythagorean identity"), "{chain}");
+    assert_eq!(chain.matches("\\tag*{").count(), 2, "{chain}");
+    assert_eq!(chain.matches(" \\\\\n&= ").count(), 1, "{chain}");
+
+    // Markdown: one aligned block per display, the mark on its row.
+    let md = render(&h, Format::Md);
+    assert_eq!(md.matches("$$\n\\begin{aligned}").count(), 2, "{md}");
+    assert!(
+        md.contains("\\cos 30^{\\circ} &= \\frac{\\sqrt{3}}{2} &&\\text{✓}\n\\end{aligned}"),
+        "{md}"
+    );
+    assert!(
+        md.contains("&&\\text{by the Pythagorean identity} &&\\text{✓} \\\\\n &= "),
+        "{md}"
+    );
+}
