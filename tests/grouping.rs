@@ -67,7 +67,6 @@ fn mathml_keeps_the_authors_parentheses() {
             "(−q)v(−q)∗",
             "=qvq∗",
             // The erratum, as written, in the list of errata and in its claim.
-            "(pq)r=(rq)p",
             "=(rq)p",
             // A `let`, an assumption and a `with` line.
             "m=(pq)r",

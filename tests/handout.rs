@@ -337,7 +337,7 @@ fn the_lecture_handout_reads_as_a_document() {
                 .collect::<Vec<_>>()
         })
         .count();
-    assert_eq!(html.matches("As written:").count(), errata_count);
+    assert_eq!(html.matches(">As written</div>").count(), errata_count);
 }
 
 #[test]

@@ -374,18 +374,33 @@ fn errata(h: &Handout) -> Block {
             }]),
             Block::Para(note),
         ];
+        // The step as written and its correction: two rows of one display, each with what it
+        // is to its right and its mark at the margin.
+        let row = |s: &StepTrace, rel: Rel, what: String, n: usize| {
+            Block::Step(Step {
+                id: format!("errata-{}-{n}", items.len() + 1),
+                line: None,
+                lhs: Some(side(&s.lhs_expr, &s.lhs)),
+                tone: tone(s.verdict),
+                formula: Some(Node::Row(vec![Node::Rel(rel), side(&s.rhs_expr, &s.rhs)])),
+                code: None,
+                verdict: vec![mark(s.verdict)],
+                reason: vec![text(what)],
+                notes: Vec::new(),
+                diagnostic: None,
+                detail: None,
+            })
+        };
         if let Some(rel) = e.step.relation.rel() {
-            item.push(Block::Para(vec![
-                text("As written: "),
-                mark(e.step.verdict),
-            ]));
-            item.push(Block::Display(step_relation(&e.step, rel)));
+            item.push(row(&e.step, rel, "As written".into(), 1));
         }
         if let Some(c) = &e.correction {
-            let head = text(format!("Corrected (line {}): ", c.line));
-            item.push(Block::Para(vec![head, mark(c.verdict)]));
-            if let Some(rel) = c.relation.rel() {
-                item.push(Block::Display(step_relation(c, rel)));
+            match c.relation.rel() {
+                Some(rel) => item.push(row(c, rel, format!("Corrected (line {})", c.line), 2)),
+                None => item.push(Block::Para(vec![
+                    text(format!("Corrected (line {}): ", c.line)),
+                    mark(c.verdict),
+                ])),
             }
         }
         items.push(item);
