@@ -408,8 +408,10 @@ fn the_pdf_has_every_letter_in_its_text() {
             "{pdf}: {info}"
         );
     }
+    // A justification is set to the right of its row, wrapped in its column.
+    let words = student.split_whitespace().collect::<Vec<_>>().join(" ");
     assert!(
-        student.contains("the Pythagorean identity for ϰ"),
+        words.contains("the Pythagorean identity for ϰ"),
         "{student}"
     );
 }
