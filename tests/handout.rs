@@ -210,8 +210,15 @@ fn the_instructor_edition_adds_floats_witnesses_and_residuals() {
     for w in [&student, &instructor] {
         // Both explain the erratum.
         assert!(w.contains("Erratum: The order must swap."), "{w}");
-        assert!(w.contains("✗ erratum: refuted, as the file says"), "{w}");
     }
+    // The student edition says it in plain words, the instructor edition in the checker's.
+    assert!(student.contains("✗ wrong as printed"), "{student}");
+    assert!(!student.contains("refuted"), "{student}");
+    assert!(!student.contains("Line "), "{student}");
+    assert!(
+        instructor.contains("✗ erratum: refuted, as the file says"),
+        "{instructor}"
+    );
     for absent in ["witness", "residual", "f64"] {
         assert!(
             !student.contains(absent),
@@ -439,7 +446,9 @@ fn a_handout_with_failing_steps_is_not_written_unless_allowed() {
         String::from_utf8_lossy(&out.stderr)
     );
     let written = std::fs::read_to_string(d.join("slip.html")).unwrap_or_default();
-    assert!(written.contains("refuted"), "{written}");
+    // The student edition marks the failing step in plain words.
+    assert!(written.contains("title=\"wrong\""), "{written}");
+    assert!(!written.contains("refuted"), "{written}");
     // A file with a syntax error is refused with exit status 2.
     std::fs::write(d.join("bad.proof"), "claim p * q = 1\n").ok();
     let out = common::quatlab(&["handout", "bad.proof", "-o", "bad.html"], &d);

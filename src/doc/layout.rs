@@ -257,8 +257,22 @@ fn formula_node(f: &Formula) -> Node {
     Node::Row(row)
 }
 
-fn mark(v: Verdict) -> Inline {
-    let (mark, words) = verdict_label(v);
+/// A verdict's mark in an edition: the student edition says what the step is in plain words
+/// (a misprint is "wrong as printed"), the instructor edition in the checker's.
+fn mark_in(v: Verdict, edition: Edition) -> Inline {
+    let (mark, words) = match (edition, verdict_label(v)) {
+        (Edition::Student, (m, _)) => (
+            m,
+            match v {
+                Verdict::Verified => "verified",
+                Verdict::Refuted => "wrong",
+                Verdict::Erratum => "wrong as printed",
+                Verdict::ErratumHolds => "marked as a misprint, but it holds",
+                Verdict::Error => "not decided",
+            },
+        ),
+        (Edition::Instructor, label) => label,
+    };
     Inline::Mark {
         tone: tone(v),
         mark: mark.into(),
@@ -355,11 +369,16 @@ fn errata(h: &Handout) -> Block {
     let mut items = Vec::new();
     for e in &h.errata {
         // The link names the file by its typeset heading (in a handout of several files).
+        // The student edition names no source lines.
+        let student = h.edition == Edition::Student;
         let content = match h.files.len() {
+            1 if student => vec![text("In the text")],
             1 => vec![text(format!("Line {}", e.step.line))],
             _ => {
                 let mut c = file_heading(h, e.file);
-                c.push(text(format!(", line {}", e.step.line)));
+                if !student {
+                    c.push(text(format!(", line {}", e.step.line)));
+                }
                 c
             }
         };
@@ -384,7 +403,7 @@ fn errata(h: &Handout) -> Block {
                 tone: tone(s.verdict),
                 formula: Some(Node::Row(vec![Node::Rel(rel), side(&s.rhs_expr, &s.rhs)])),
                 code: None,
-                verdict: vec![mark(s.verdict)],
+                verdict: vec![mark_in(s.verdict, h.edition)],
                 reason: vec![text(what)],
                 notes: Vec::new(),
                 diagnostic: None,
@@ -395,11 +414,15 @@ fn errata(h: &Handout) -> Block {
             item.push(row(&e.step, rel, "As written".into(), 1));
         }
         if let Some(c) = &e.correction {
+            let corrected = match h.edition {
+                Edition::Student => "Corrected".to_string(),
+                Edition::Instructor => format!("Corrected (line {})", c.line),
+            };
             match c.relation.rel() {
-                Some(rel) => item.push(row(c, rel, format!("Corrected (line {})", c.line), 2)),
+                Some(rel) => item.push(row(c, rel, corrected, 2)),
                 None => item.push(Block::Para(vec![
-                    text(format!("Corrected (line {}): ", c.line)),
-                    mark(c.verdict),
+                    text(format!("{corrected}: ")),
+                    mark_in(c.verdict, h.edition),
                 ])),
             }
         }
@@ -951,7 +974,7 @@ impl FileLayout<'_> {
                 mark: "!".into(),
                 words: "marked mistake, but the step holds".into(),
             },
-            _ => mark(s.verdict),
+            _ => mark_in(s.verdict, self.edition),
         }];
         let mut reason = Vec::new();
         if let Some(b) = &s.by {
