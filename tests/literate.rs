@@ -294,10 +294,12 @@ fn the_cli_checks_and_hands_out_a_markdown_document() {
     );
     assert!(out.status.success());
     let md = String::from_utf8_lossy(&out.stdout);
+    // The student edition lists the erratum without its source line.
     assert!(
-        md.contains("Line 12"),
-        "the erratum on line 12 is listed: {md}"
+        md.contains("Errata found in the source") && md.contains("In the text"),
+        "the erratum is listed: {md}"
     );
+    assert!(!md.contains("Line 12"), "{md}");
     assert!(md.contains("Take any two quaternions"), "{md}");
 }
 
