@@ -348,7 +348,7 @@ fn count(n: usize, one: &str, many: &str) -> String {
     format!("{n} {}", if n == 1 { one } else { many })
 }
 
-/// The summary of `files`: [`summary_line`], followed by the number of syntax errors and of
+/// The summary of `files`: `summary_line`, followed by the number of syntax errors and of
 /// files that could not be checked (unreadable, or Markdown without a `quatlab` block) when
 /// there are any (`…, 0 error, 1 syntax error`, `…, 0 error, 1 file not checked`); each makes
 /// the exit status 2.
