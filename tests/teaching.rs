@@ -275,7 +275,7 @@ fn a_handout_sets_a_mistake_apart_and_lists_only_the_errata() {
     let erratum_step = html.find("id=\"f1-l5\"").unwrap_or(0);
     assert!(claim < at && at < erratum_step, "{html}");
     assert!(
-        html.contains("1 errata in the source confirmed, 1 common mistake shown to be wrong"),
+        html.contains("1 erratum in the source confirmed, 1 common mistake shown to be wrong"),
         "{html}"
     );
 

@@ -291,11 +291,17 @@ pub fn handout(h: &Handout, edition: Edition) -> Document {
         .flat_map(|f| f.steps())
         .filter(|s| is_mistake(s))
         .count();
+    let confirmed = s.erratum.saturating_sub(mistakes);
     let mut sub = format!(
-        "Every step below was checked exactly by quatlab: {} steps verified, {} errata in the source confirmed",
-        s.verified,
-        s.erratum.saturating_sub(mistakes)
+        "Every step below was checked exactly by quatlab: {} steps verified",
+        s.verified
     );
+    // A count of none is left out, and one erratum is not "errata".
+    match confirmed {
+        0 => {}
+        1 => sub.push_str(", 1 erratum in the source confirmed"),
+        n => sub.push_str(&format!(", {n} errata in the source confirmed")),
+    }
     if mistakes > 0 {
         let plural = if mistakes == 1 { "" } else { "s" };
         sub.push_str(&format!(
