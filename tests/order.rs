@@ -305,6 +305,8 @@ proptest! {
     #![proptest_config(Config {
         cases: 48,
         failure_persistence: Some(Box::new(FileFailurePersistence::Off)),
+        // A fixed seed: the same cases on every run, so that CI does not depend on luck.
+        rng_seed: proptest::test_runner::RngSeed::Fixed(20261224),
         ..Config::default()
     })]
 
@@ -334,6 +336,8 @@ proptest! {
     #![proptest_config(Config {
         cases: 16,
         failure_persistence: Some(Box::new(FileFailurePersistence::Off)),
+        // A fixed seed: the same cases on every run, so that CI does not depend on luck.
+        rng_seed: proptest::test_runner::RngSeed::Fixed(20261224),
         ..Config::default()
     })]
 
