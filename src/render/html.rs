@@ -2,7 +2,7 @@
 //! figures as inline SVG. There are no scripts and nothing is fetched. The instructor detail
 //! of a step sits in a collapsed `<details>`.
 
-use super::math::{mathml_broken, width_em, xml_escape as esc};
+use super::math::{chain_fit, mathml_broken, xml_escape as esc};
 use crate::doc::layout::capitalise;
 use crate::doc::{Block, Detail, Document, GroupKind, Inline, ListStyle, Step, Tone};
 use std::fmt::Write;
@@ -219,21 +219,8 @@ fn block(out: &mut String, b: &Block) {
 /// relation and right side, the reason, and the mark at the margin; notes and instructor
 /// detail under their row.
 fn chain(out: &mut String, run: &[&Step]) {
-    let lhs_em = run
-        .iter()
-        .filter_map(|s| s.lhs.as_ref())
-        .map(width_em)
-        .fold(0.0, f32::max);
-    let reasons = run.iter().any(|s| !s.reason.is_empty());
-    let row_em = ROW_EM - if reasons { REASON_EM } else { 0.0 };
-    let rhs_max = run
-        .iter()
-        .filter_map(|s| s.formula.as_ref())
-        .map(width_em)
-        .fold(0.0, f32::max);
     // A long left side has a row of its own when the rows would not fit beside it.
-    let wide = lhs_em > LHS_EM && lhs_em + rhs_max > row_em;
-    let rhs_em = (row_em - if wide { 0.0 } else { lhs_em }).max(12.0);
+    let (wide, row_em, rhs_em) = chain_fit(run, ROW_EM, REASON_EM, LHS_EM);
     out.push_str(if wide {
         "<div class=\"chain wide\">\n"
     } else {

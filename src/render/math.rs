@@ -787,6 +787,31 @@ fn text_em(s: &str) -> f32 {
     s.chars().map(char_em).sum()
 }
 
+/// How a chain of display steps fits a line `line_em` wide with a reason column
+/// `reason_em` wide (when a step has a reason): whether its left side takes a row of its own
+/// (it is longer than `lhs_em_max` and the rows would not fit beside it), the width of a row
+/// beside the reasons, and the width left there for the right sides, in em.
+pub(crate) fn chain_fit(
+    run: &[&crate::doc::Step],
+    line_em: f32,
+    reason_em: f32,
+    lhs_em_max: f32,
+) -> (bool, f32, f32) {
+    let widest = |f: fn(&crate::doc::Step) -> Option<&Node>| {
+        run.iter()
+            .filter_map(|s| f(s))
+            .map(width_em)
+            .fold(0.0, f32::max)
+    };
+    let lhs_em = widest(|s| s.lhs.as_ref());
+    let rhs_max = widest(|s| s.formula.as_ref());
+    let reasons = run.iter().any(|s| !s.reason.is_empty());
+    let row_em = line_em - if reasons { reason_em } else { 0.0 };
+    let wide = lhs_em > lhs_em_max && lhs_em + rhs_max > row_em;
+    let rhs_em = (row_em - if wide { 0.0 } else { lhs_em }).max(12.0);
+    (wide, row_em, rhs_em)
+}
+
 /// An estimate of the width of a formula in em of its font, from the widths of Latin Modern
 /// Math's glyphs (letters about half an em, operators 0.78 em) and MathML Core's operator
 /// spacing (a binary operator 2 × 0.22 em, a relation 2 × 0.28 em); fractions in running math

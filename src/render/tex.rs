@@ -2,7 +2,7 @@
 //! Live's `latex-base`, `latex-recommended` and `pictures` collections), with the figures as
 //! TikZ pictures drawn by the same code as the SVG ones.
 
-use super::math::{latex, latex_broken, tex_escape, width_em};
+use super::math::{chain_fit, latex, latex_broken, tex_escape};
 
 /// The width (in em) at which a displayed formula breaks into aligned lines.
 const TEX_EM: f32 = 34.0;
@@ -285,21 +285,8 @@ fn block(out: &mut String, b: &Block, depth: usize) {
 /// notes, a diagnostic or instructor detail ends its display; the notes follow it, and the
 /// next step opens a new one.
 fn chain(out: &mut String, run: &[&Step]) {
-    let lhs_em = run
-        .iter()
-        .filter_map(|s| s.lhs.as_ref())
-        .map(width_em)
-        .fold(0.0, f32::max);
-    let reasons = run.iter().any(|s| !s.reason.is_empty());
-    let row_em = TEX_EM - if reasons { REASON_EM } else { 0.0 };
-    let rhs_max = run
-        .iter()
-        .filter_map(|s| s.formula.as_ref())
-        .map(width_em)
-        .fold(0.0, f32::max);
     // A long left side has a row of its own when the rows would not fit beside it.
-    let wide = lhs_em > LHS_EM && lhs_em + rhs_max > row_em;
-    let rhs_em = (row_em - if wide { 0.0 } else { lhs_em }).max(12.0);
+    let (wide, row_em, rhs_em) = chain_fit(run, TEX_EM, REASON_EM, LHS_EM);
     let mut rows: Vec<String> = Vec::new();
     let end = |out: &mut String, rows: &mut Vec<String>| {
         if !rows.is_empty() {
