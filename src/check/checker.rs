@@ -202,14 +202,18 @@ impl<'a> Checker<'a> {
                     continue;
                 }
             }
+            let before = self.items.len();
             self.stmt(st);
+            // A `let` is judged where it is used, under the assumptions in force there.
             if matches!(
                 st.kind,
-                StmtKind::Claim(_) | StmtKind::Show(_) | StmtKind::Let(_) | StmtKind::Figure(_)
+                StmtKind::Claim(_) | StmtKind::Show(_) | StmtKind::Figure(_)
             ) {
+                let holds = matches!(st.kind, StmtKind::Claim(_))
+                    && super::warnings::all_verified(self.items.get(before..).unwrap_or(&[]));
                 for e in Self::stmt_exprs(st) {
                     let mut found = std::mem::take(&mut self.rotation_warnings);
-                    super::warnings::rotations(self, e, &mut found);
+                    super::warnings::rotations(self, e, holds, &mut found);
                     self.rotation_warnings = found;
                 }
             }

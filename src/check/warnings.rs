@@ -7,6 +7,7 @@
 //! context.
 
 use super::checker::Checker;
+use super::{Item, Verdict};
 use crate::lang::ast::{
     Assume, BinOp, ChainItem, Expr, ExprKind, File, Func, MetaKey, NormStyle, StmtKind,
 };
@@ -62,17 +63,49 @@ fn is_unit(ck: &mut Checker<'_>, e: &Expr) -> Unit {
     }
 }
 
-/// Warnings about the rotations in `e`: an `axis_angle` whose axis is not a unit vector, a
-/// `matrix(q)` whose quaternion is not a unit quaternion. Each is `(span, message)`.
-pub(super) fn rotations(ck: &mut Checker<'_>, e: &Expr, out: &mut Vec<(Span, String)>) {
+/// Whether the steps a statement added (`items`) are all verified, and there is one.
+pub(super) fn all_verified(items: &[Item]) -> bool {
+    let mut steps = items.iter().filter_map(|it| match it {
+        Item::Step(s) => Some(s.verdict),
+        _ => None,
+    });
+    let mut any = false;
+    steps.all(|v| {
+        any = true;
+        v == Verdict::Verified
+    }) && any
+}
+
+/// Warnings about the rotations in `e` (and in the `let`s it uses, judged under the
+/// assumptions in force here): an `axis_angle` whose axis is not a unit vector, a `matrix(q)`
+/// whose quaternion is not a unit quaternion. Each is `(span, message)`.
+///
+/// A warning must be one the author can act on. So where the quaternion or axis is symbolic
+/// ("not known to be unit") and `holds` says that every step of the claim was verified, there
+/// is none: the identity holds for every value, unit or not (`matrix(-q) = matrix(q)`), and
+/// no assumption would change its verdict. A numeric axis or quaternion that is not unit is
+/// always a warning: it is a slip in the numbers whatever the verdict.
+pub(super) fn rotations(
+    ck: &mut Checker<'_>,
+    e: &Expr,
+    holds: bool,
+    out: &mut Vec<(Span, String)>,
+) {
     let mut calls: Vec<(Func, Expr)> = Vec::new();
-    collect_calls(e, &mut calls);
+    let mut seen = Vec::new();
+    collect_calls(e, &ck.env.lets, &mut seen, &mut calls);
+    // One warning a statement for each quaternion or axis, at its first call.
+    let mut warned: Vec<(Func, String)> = Vec::new();
     for (func, arg) in calls {
         if out.iter().any(|(s, _)| *s == arg.span) {
             continue;
         }
         let shown = crate::lang::to_source(&arg);
         let symbolic = has_names(&arg);
+        if (symbolic && holds) || warned.contains(&(func, shown.clone())) {
+            continue;
+        }
+        warned.push((func, shown.clone()));
         // Only a declared name can be assumed to be unit.
         let assume = if matches!(arg.kind, ExprKind::Name(_)) {
             format!(": add `assume |{shown}| = 1`")
@@ -107,14 +140,29 @@ fn has_names(e: &Expr) -> bool {
     !names.is_empty()
 }
 
-/// The arguments of the `axis_angle` (the axis) and `matrix` calls in `e`, outermost first.
-fn collect_calls(e: &Expr, out: &mut Vec<(Func, Expr)>) {
-    if let ExprKind::Call { func, args } = &e.kind {
-        if let (Func::AxisAngle | Func::Matrix, Some(a)) = (func, args.first()) {
-            out.push((*func, a.clone()));
+/// The arguments of the `axis_angle` (the axis) and `matrix` calls in `e`, outermost first,
+/// and in the bodies of the `lets` it names (each body once: `seen`).
+fn collect_calls(
+    e: &Expr,
+    lets: &HashMap<String, Expr>,
+    seen: &mut Vec<String>,
+    out: &mut Vec<(Func, Expr)>,
+) {
+    match &e.kind {
+        ExprKind::Call { func, args } => {
+            if let (Func::AxisAngle | Func::Matrix, Some(a)) = (func, args.first()) {
+                out.push((*func, a.clone()));
+            }
         }
+        ExprKind::Name(n) if !seen.contains(n) => {
+            if let Some(body) = lets.get(n) {
+                seen.push(n.clone());
+                collect_calls(body, lets, seen, out);
+            }
+        }
+        _ => {}
     }
-    for_each_child(e, &mut |c| collect_calls(c, out));
+    for_each_child(e, &mut |c| collect_calls(c, lets, seen, out));
 }
 
 /// Whether a name written in a statement concerns the symbol (or part) `target`: the same
