@@ -696,7 +696,9 @@ fn gram_search(
             }
         }
     }
-    let mut rows: HashMap<Vec<u64>, BTreeMap<usize, Q>> = HashMap::new();
+    // Ordered maps: the rows of the system, and so the certificate found, must not depend on
+    // the process's hash seed.
+    let mut rows: BTreeMap<Vec<u64>, BTreeMap<usize, Q>> = BTreeMap::new();
     let mut cache: HashMap<(usize, Mono), Poly> = HashMap::new();
     for (c, &(b, i, j)) in cols.iter().enumerate() {
         crate::budget::check()?;
@@ -727,7 +729,7 @@ fn gram_search(
             }
         }
     }
-    let mut rhs: HashMap<Vec<u64>, Q> = HashMap::new();
+    let mut rhs: BTreeMap<Vec<u64>, Q> = BTreeMap::new();
     for (k, t) in f.terms().enumerate() {
         if let Some(key) = key(f, k) {
             rhs.insert(key, t.coeff.clone());
