@@ -267,7 +267,7 @@ fn detector_names_the_convention() {
         let s = steps(&t);
         assert_eq!(s[0].verdict, Verdict::Refuted, "{claim}");
         assert!(
-            s[0].hints.iter().any(|h| h.text.contains(want)),
+            s[0].hints.iter().any(|h| h.text().contains(want)),
             "{claim}: {:?}",
             s[0].hints
         );
@@ -277,7 +277,7 @@ fn detector_names_the_convention() {
     assert!(steps(&t)[0]
         .hints
         .iter()
-        .all(|h| !h.text.contains("frame") && !h.text.contains("axis order")));
+        .all(|h| !h.text().contains("frame") && !h.text().contains("axis order")));
 }
 
 #[test]

@@ -69,7 +69,7 @@ fn every_hint_holds(dir: &str) -> usize {
         let t = check_path(&path);
         for s in t.steps() {
             for h in &s.hints {
-                let r = &h.step;
+                let r = &h.step();
                 let (text, at) = rewritten(&src, s.line, r.assume.as_deref(), &r.lhs, &r.rhs);
                 let steps = recheck(&path, &text);
                 let step = steps
@@ -80,7 +80,7 @@ fn every_hint_holds(dir: &str) -> usize {
                     "{}:{}: the hint `{}` rewrites the step to `{} = {}`{}, which does not hold: {:?}",
                     path.display(),
                     s.line,
-                    h.text,
+                    h.text(),
                     r.lhs,
                     r.rhs,
                     r.assume
@@ -112,7 +112,7 @@ fn hints_of(src: &str) -> Vec<String> {
     let t = check_source("t.proof", src);
     t.steps()
         .filter(|s| matches!(s.verdict, Verdict::Refuted | Verdict::Error))
-        .flat_map(|s| s.hints.iter().map(|h| h.text.clone()))
+        .flat_map(|s| s.hints.iter().map(|h| h.text()))
         .collect()
 }
 

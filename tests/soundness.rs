@@ -2608,6 +2608,7 @@ fn witness(point: &[(&str, &str)], lhs: &str, rhs: &str, residual: &str) -> Witn
         residual: residual.into(),
         angles: Vec::new(),
         exact_point: Default::default(),
+        math: Default::default(),
     }
 }
 

@@ -44,6 +44,7 @@ pub(crate) fn apply(tr: &mut StepTrace) {
                 rhs: String::new(),
                 residual: String::new(),
                 angles: Vec::new(),
+                math: Default::default(),
                 exact_point: WitnessPoint {
                     shown,
                     degrees: Vec::new(),

@@ -14,7 +14,8 @@
 //! holds under it.
 
 use super::checker::Checker;
-use super::hints::{count, holds, rewrite_nth, Hint};
+use super::hints::{count, holds, placeless, rewrite_nth, Hint};
+use super::trace::{HintKind, Side};
 use crate::geom::EulerSeq;
 use crate::lang::ast::{BinOp, Expr, ExprKind, Func};
 use crate::lang::to_source;
@@ -83,20 +84,12 @@ fn product(fs: &[Expr], like: &Expr) -> Option<Expr> {
     }))
 }
 
-fn frame(seq: EulerSeq) -> &'static str {
-    if seq.intrinsic {
-        "intrinsic, about the moving axes"
-    } else {
-        "extrinsic, about the fixed axes"
-    }
-}
-
 /// Hints for a refuted `lhs = rhs`: each convention under which it holds.
 pub(super) fn hints(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
     // (the rewritten side, whether it is the left side, the hint)
-    let mut cands: Vec<(Expr, bool, String)> = Vec::new();
+    let mut cands: Vec<(Expr, bool, HintKind)> = Vec::new();
     for (side, on_left) in [(rhs, false), (lhs, true)] {
-        let which = if on_left { "left" } else { "right" };
+        let which = if on_left { Side::Left } else { Side::Right };
         // Euler sequences read in another convention.
         for k in 0..count(side, &is_euler).min(MAX_CALLS) {
             let mut calls: Vec<(EulerSeq, Expr)> = Vec::new();
@@ -136,22 +129,25 @@ pub(super) fn hints(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
             // The other frame first, then the same frame's other orders, then the rest.
             calls.sort_by_key(|(o, _)| (*o != seq.other_frame(), o.intrinsic != seq.intrinsic));
             for (other, call) in calls {
+                let (written, meant) = (seq, other);
                 let what = if other == seq.other_frame() {
-                    format!(
-                        "the sequence in the other frame: the step holds with \"{other}\" ({}) in place of \"{seq}\" ({})",
-                        frame(other),
-                        frame(seq)
-                    )
+                    HintKind::OtherFrame {
+                        written,
+                        meant,
+                        side: which,
+                    }
                 } else if other.intrinsic == seq.intrinsic {
-                    format!(
-                        "another axis order: the step holds with \"{other}\" in place of \"{seq}\""
-                    )
+                    HintKind::AxisOrder {
+                        written,
+                        meant,
+                        side: which,
+                    }
                 } else {
-                    format!(
-                        "another axis order in the other frame: the step holds with \"{other}\" ({}) in place of \"{seq}\" ({})",
-                        frame(other),
-                        frame(seq)
-                    )
+                    HintKind::AxisOrderOtherFrame {
+                        written,
+                        meant,
+                        side: which,
+                    }
                 };
                 let mut done = false;
                 let e = rewrite_nth(side, k, &is_euler, &mut |e| {
@@ -161,7 +157,7 @@ pub(super) fn hints(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
                     done = true;
                     call.clone()
                 });
-                cands.push((e, on_left, format!("{what} on the {which} side")));
+                cands.push((e, on_left, what));
             }
             // Passive for active: the inverse rotation.
             let func = match &orig.kind {
@@ -179,58 +175,64 @@ pub(super) fn hints(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
                     orig.span,
                 )
             };
-            let shown = to_source(&inv);
             let e = rewrite_nth(side, k, &is_euler, &mut |_| inv.clone());
             cands.push((
                 e,
                 on_left,
-                format!("passive for active: the step holds with the inverse rotation `{shown}` on the {which} side (the rotation of the frame, not of the vector)"),
+                HintKind::PassiveForActive {
+                    inverse: placeless(&inv),
+                    side: which,
+                },
             ));
         }
         // A product of rotations in the reverse order.
         if let Some(fs) = rotation_factors(side) {
             let rev: Vec<Expr> = fs.iter().rev().map(|f| (*f).clone()).collect();
             if let Some(e) = product(&rev, side) {
-                let shown = to_source(&e);
+                let reversed = placeless(&e);
                 cands.push((
                     e,
                     on_left,
-                    format!("the order of rotation: the step holds with the factors reversed, `{shown}` on the {which} side (rotations about the moving axes compose in the opposite order to rotations about the fixed axes)"),
+                    HintKind::RotationOrder {
+                        reversed,
+                        side: which,
+                    },
                 ));
             }
         }
         // A quaternion written scalar first.
         for k in 0..count(side, &is_quat_literal).min(MAX_CALLS) {
-            let mut shown = String::new();
+            let mut shown = None;
             let e = rewrite_nth(side, k, &is_quat_literal, &mut |e| {
                 if let ExprKind::Quat(parts) = &e.kind {
                     // (w, x, y, z) as written is (x, y, z, w) with the first entry moved last.
                     let mut p = (**parts).clone();
                     p.rotate_left(1);
                     let q = Expr::new(ExprKind::Quat(Box::new(p)), e.span);
-                    shown = to_source(&q);
+                    shown = Some(placeless(&q));
                     return q;
                 }
                 e.clone()
             });
-            cands.push((
-                e,
-                on_left,
-                format!("component order: the step holds with `{shown}` on the {which} side: the quaternion was written scalar first, (w, x, y, z), and quatlab reads (x, y, z, w), vector first"),
-            ));
+            if let Some(meant) = shown {
+                cands.push((e, on_left, HintKind::ComponentOrder { meant, side: which }));
+            }
         }
     }
     let mut out = Vec::new();
     let mut orders = 0usize;
     for (e, on_left, hint) in cands {
-        let order = hint.starts_with("another axis order");
+        let order = matches!(
+            hint,
+            HintKind::AxisOrder { .. } | HintKind::AxisOrderOtherFrame { .. }
+        );
         if order && orders >= MAX_ORDER_HINTS {
             continue;
         }
         // A sequence rewritten into the other side verbatim says nothing new (the reversed
         // product does: it is the lecture's point about the order of rotation).
         let other = if on_left { rhs } else { lhs };
-        if !hint.starts_with("the order of rotation") && to_source(&e) == to_source(other) {
+        if !matches!(hint, HintKind::RotationOrder { .. }) && to_source(&e) == to_source(other) {
             continue;
         }
         let ok = if on_left {
@@ -238,12 +240,12 @@ pub(super) fn hints(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
         } else {
             holds(ck, lhs, &e)
         };
-        if ok && !out.iter().any(|h: &Hint| h.text == hint) {
+        if ok && !out.iter().any(|h: &Hint| h.kind == hint) {
             orders += usize::from(order);
             let (l, r) = if on_left {
-                (to_source(&e), to_source(rhs))
+                (e, rhs.clone())
             } else {
-                (to_source(lhs), to_source(&e))
+                (lhs.clone(), e)
             };
             out.push(Hint::new(hint, None, l, r));
         }

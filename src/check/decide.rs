@@ -265,11 +265,13 @@ impl Checker<'_> {
                         .collect();
                     residual = format!("{residual}; lhs + rhs = {}", show(&p));
                 }
+                let (point, lhs, rhs) = (dom.shown(), show(&x), show(&y));
                 Witness {
                     angles: Vec::new(),
-                    point: dom.shown(),
-                    lhs: show(&x),
-                    rhs: show(&y),
+                    math: WitnessMath::of(&point, &lhs, &rhs, &residual),
+                    point,
+                    lhs,
+                    rhs,
                     residual,
                     exact_point: WitnessPoint {
                         shown: dom.shown(),
@@ -610,10 +612,7 @@ impl Checker<'_> {
                 } else {
                     format!(", in {label}")
                 };
-                SideCondition {
-                    text: format!("{} ≠ 0{within}", self.sec.ctx.display(&c)),
-                    assumed,
-                }
+                SideCondition::new(format!("{} ≠ 0{within}", self.sec.ctx.display(&c)), assumed)
             })
             .collect();
         out.dedup();

@@ -5,15 +5,9 @@
 use super::checker::Checker;
 use super::decide::{align, Outcome, Sides};
 pub(super) use super::trace::Hint;
-use crate::lang::ast::{BinOp, Expr, ExprKind, Func, Rel};
+use super::trace::{HintKind, Side, SignSlip};
+use crate::lang::ast::{BinOp, Expr, ExprKind, Formula, Func, Rel};
 use crate::lang::eval::Value;
-
-/// The remark on a negated angle in a rotation matrix, kept only when the convention explains
-/// the step (the right side is the transpose of the left side).
-const CONVENTION: &str = " (a matrix in the row-vector convention is the rotation by the negated angle in the column-vector one)";
-
-/// The start of the transpose hint.
-const TRANSPOSE: &str = "the right side is the transpose of the left side";
 
 /// The most rewritten forms tried for one step.
 const MAX_VARIANTS: usize = 40;
@@ -25,15 +19,15 @@ struct Variant {
     expr: Expr,
     /// Applied to the left side (the last step that held) instead of the right.
     on_left: bool,
-    hint: String,
+    hint: HintKind,
 }
 
 /// A rewrite of both sides, with the assumption it stands for.
 struct Rewrite {
     lhs: Expr,
     rhs: Expr,
-    assume: Option<String>,
-    hint: String,
+    assume: Option<Formula>,
+    hint: HintKind,
 }
 
 impl Variant {
@@ -66,20 +60,20 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
             rhs,
         ),
         on_left: false,
-        hint: format!(
-            "{TRANSPOSE}: `{}` is written in the row-vector convention (transpose it)",
-            src(rhs)
-        ),
+        hint: HintKind::Transpose {
+            written: placeless(rhs),
+            source: src(rhs),
+        },
     });
     variants.push(Variant {
         expr: wrap(ExprKind::Conj(Box::new(rhs.clone())), rhs),
         on_left: false,
-        hint: "the step holds with the right side conjugated".into(),
+        hint: HintKind::ConjugatedSide,
     });
     variants.push(Variant {
         expr: wrap(ExprKind::Neg(Box::new(rhs.clone())), rhs),
         on_left: false,
-        hint: "the step holds with the opposite sign: the right side is negated".into(),
+        hint: HintKind::NegatedSide,
     });
     // Products in the other order, in either side.
     for (side, on_left) in [(rhs, false), (lhs, true)] {
@@ -87,7 +81,7 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
             matches!(e.kind, ExprKind::Binary { op: BinOp::Mul, .. })
         });
         for k in 0..n.min(12) {
-            let mut desc = String::new();
+            let mut desc = None;
             let e = rewrite_nth(
                 side,
                 k,
@@ -99,13 +93,7 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
                         rhs: b,
                     } = &e.kind
                     {
-                        desc = format!(
-                            "`{} {}` in place of `{} {}`",
-                            crate::lang::to_source(b),
-                            crate::lang::to_source(a),
-                            crate::lang::to_source(a),
-                            crate::lang::to_source(b)
-                        );
+                        desc = Some((placeless(a), placeless(b)));
                         return wrap(
                             ExprKind::Binary {
                                 op: BinOp::Mul,
@@ -118,8 +106,14 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
                     e.clone()
                 },
             );
-            let which = if on_left { "left" } else { "right" };
-            variants.push(Variant { expr: e, on_left, hint: format!("the factors of a product in the other order: the step holds with {desc} on the {which} side") });
+            let side = if on_left { Side::Left } else { Side::Right };
+            if let Some((a, b)) = desc {
+                variants.push(Variant {
+                    expr: e,
+                    on_left,
+                    hint: HintKind::ProductOrder { a, b, side },
+                });
+            }
         }
         // Negated angles in rotations and trigonometry.
         let is_angle_call = |e: &Expr| {
@@ -138,7 +132,7 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
         };
         let n = count(side, &is_angle_call);
         for k in 0..n.min(8) {
-            let mut desc = String::new();
+            let mut desc = None;
             let e = rewrite_nth(side, k, &is_angle_call, &mut |e| {
                 if let ExprKind::Call { func, args } = &e.kind {
                     let mut args = args.clone();
@@ -150,25 +144,22 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
                         };
                     }
                     let call = wrap(ExprKind::Call { func: *func, args }, e);
-                    let conv = if matches!(func, Func::RotX | Func::RotY | Func::RotZ) {
-                        CONVENTION
-                    } else {
-                        ""
-                    };
-                    desc = format!(
-                        "`{}` in place of `{}`{conv}",
-                        crate::lang::to_source(&call),
-                        crate::lang::to_source(e)
-                    );
+                    desc = Some(HintKind::NegatedAngle {
+                        written: placeless(e),
+                        meant: placeless(&call),
+                        convention: matches!(func, Func::RotX | Func::RotY | Func::RotZ),
+                    });
                     return call;
                 }
                 e.clone()
             });
-            variants.push(Variant {
-                expr: e,
-                on_left,
-                hint: format!("a negated angle: the step holds with {desc}"),
-            });
+            if let Some(hint) = desc {
+                variants.push(Variant {
+                    expr: e,
+                    on_left,
+                    hint,
+                });
+            }
         }
     }
     // A flipped sign of one term of the right side.
@@ -184,14 +175,13 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
     };
     let n = count(rhs, &is_sign);
     for k in 0..n.min(16) {
-        let mut desc = String::new();
+        let mut desc = None;
         let e = rewrite_nth(rhs, k, &is_sign, &mut |e| match &e.kind {
             ExprKind::Neg(x) => {
-                desc = format!(
-                    "`{}` in place of `-{}`",
-                    crate::lang::to_source(x),
-                    crate::lang::to_source(x)
-                );
+                desc = Some(HintKind::Sign {
+                    term: placeless(x),
+                    written: SignSlip::Negation,
+                });
                 (**x).clone()
             }
             ExprKind::Binary { op, lhs: a, rhs: b } => {
@@ -200,16 +190,14 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
                 } else {
                     BinOp::Sub
                 };
-                let (o, f) = if *op == BinOp::Sub {
-                    ("-", "+")
-                } else {
-                    ("+", "-")
-                };
-                desc = format!(
-                    "`{f} {}` in place of `{o} {}`",
-                    crate::lang::to_source(b),
-                    crate::lang::to_source(b)
-                );
+                desc = Some(HintKind::Sign {
+                    term: placeless(b),
+                    written: if *op == BinOp::Sub {
+                        SignSlip::Minus
+                    } else {
+                        SignSlip::Plus
+                    },
+                });
                 wrap(
                     ExprKind::Binary {
                         op: flipped,
@@ -221,11 +209,13 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
             }
             _ => e.clone(),
         });
-        variants.push(Variant {
-            expr: e,
-            on_left: false,
-            hint: format!("a sign slip: the step holds with {desc}"),
-        });
+        if let Some(hint) = desc {
+            variants.push(Variant {
+                expr: e,
+                on_left: false,
+                hint,
+            });
+        }
     }
     variants.truncate(MAX_VARIANTS);
     // A variable slip: one occurrence of a symbol in the right side written for another
@@ -240,25 +230,28 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
     let n = count(rhs, &is_name);
     'outer: for k in 0..n.min(16) {
         for other in &names {
-            let mut desc = String::new();
+            let mut desc = None;
             let e = rewrite_nth(rhs, k, &is_name, &mut |e| match &e.kind {
                 ExprKind::Name(old) if old != other => {
                     let lc = map.line_col(e.span.start);
-                    desc = format!(
-                        "`{other}` in place of `{old}` (line {}, column {})",
-                        lc.line, lc.col
-                    );
-                    wrap(ExprKind::Name(other.clone()), e)
+                    let meant = wrap(ExprKind::Name(other.clone()), e);
+                    desc = Some(HintKind::VariableSlip {
+                        written: placeless(e),
+                        meant: placeless(&meant),
+                        line: lc.line,
+                        column: lc.col,
+                    });
+                    meant
                 }
                 _ => e.clone(),
             });
-            if desc.is_empty() {
+            let Some(hint) = desc else {
                 continue;
-            }
+            };
             slips.push(Variant {
                 expr: e,
                 on_left: false,
-                hint: format!("a variable slip: the step holds with {desc}"),
+                hint,
             });
             if slips.len() >= MAX_SLIP_VARIANTS {
                 break 'outer;
@@ -282,18 +275,20 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
     // A negated angle in a product of rotations (`R_z(α) R_x(0) R_z(-γ)`) is not a matrix
     // written in the other convention: the remark stays only when the transpose explains the
     // step too.
-    let transposed = out.iter().any(|h| h.text.starts_with(TRANSPOSE));
+    let transposed = out
+        .iter()
+        .any(|h| matches!(h.kind, HintKind::Transpose { .. }));
     if !transposed {
         for h in &mut out {
-            if let Some(t) = h.text.strip_suffix(CONVENTION) {
-                h.text = t.to_string();
+            if let HintKind::NegatedAngle { convention, .. } = &mut h.kind {
+                *convention = false;
             }
         }
     }
     out.extend(inverse_unit(ck, lhs, rhs));
     // The convention detector: the step under another rotation convention.
     for h in super::convention::hints(ck, lhs, rhs) {
-        if !out.iter().any(|x| x.text == h.text) {
+        if !out.iter().any(|x| x.kind == h.kind) {
             out.push(h);
         }
     }
@@ -307,16 +302,19 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
 /// The rewrites that make the step hold, each hint once and each rewritten step once.
 fn accept(ck: &mut Checker<'_>, tried: Vec<Rewrite>) -> Vec<Hint> {
     let mut out: Vec<Hint> = Vec::new();
+    let src = crate::lang::to_source;
     for r in tried {
-        let l = crate::lang::to_source(&r.lhs);
-        let rs = crate::lang::to_source(&r.rhs);
+        // The same slip, or the same rewritten step (compared as source, spans aside).
         if out.iter().any(|h| {
-            h.text == r.hint || (h.step.lhs == l && h.step.rhs == rs && h.step.assume == r.assume)
+            h.kind == r.hint
+                || (src(&h.rewrite.lhs) == src(&r.lhs)
+                    && src(&h.rewrite.rhs) == src(&r.rhs)
+                    && h.rewrite.assume == r.assume)
         }) {
             continue;
         }
         if holds(ck, &r.lhs, &r.rhs) {
-            out.push(Hint::new(r.hint, r.assume, l, rs));
+            out.push(Hint::new(r.hint, r.assume, r.lhs, r.rhs));
         }
     }
     out
@@ -331,15 +329,11 @@ pub(super) fn find_for_error(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Ve
             _ => false,
         })
     };
-    let to_degrees = |side: &Expr| -> (Expr, Vec<String>) {
+    let to_degrees = |side: &Expr| -> (Expr, Vec<(Expr, Expr)>) {
         let mut changed = Vec::new();
         let e = rewrite_all(side, &plain, &mut |e| {
             let call = map_trig_arg(e, |a| wrap(ExprKind::Degrees(Box::new(a.clone())), a));
-            changed.push(format!(
-                "`{}` in place of `{}`",
-                crate::lang::to_source(&call),
-                crate::lang::to_source(e)
-            ));
+            changed.push((placeless(e), placeless(&call)));
             call
         });
         (e, changed)
@@ -355,10 +349,7 @@ pub(super) fn find_for_error(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Ve
     if dl.is_empty() || crate::lang::to_source(&l) == crate::lang::to_source(&r) {
         return Vec::new();
     }
-    let hint = format!(
-        "degrees for radians: a plain number in a trigonometric function is in radians; the step holds with {}",
-        dl.join(", ")
-    );
+    let hint = HintKind::DegreesForRadians { calls: dl };
     accept(
         ck,
         vec![Rewrite {
@@ -468,21 +459,28 @@ fn half_angle(lhs: &Expr, rhs: &Expr) -> Vec<Rewrite> {
         let n = count(side, &is_aa);
         for k in 0..n.min(4) {
             for doubled in [true, false] {
-                let mut desc = String::new();
+                let mut desc = None;
                 let e = rewrite_nth(side, k, &is_aa, &mut |e| {
                     let call = map_trig_arg(e, |a| if doubled { double(a) } else { halve(a) });
-                    desc = format!(
-                        "`{}` in place of `{}`",
-                        crate::lang::to_source(&call),
-                        crate::lang::to_source(e)
-                    );
+                    desc = Some((placeless(e), placeless(&call)));
                     call
                 });
-                let other = if on_left { "right" } else { "left" };
+                let other = if on_left { Side::Right } else { Side::Left };
+                let Some((written, meant)) = desc else {
+                    continue;
+                };
                 let hint = if doubled {
-                    format!("the forgotten half angle: the step holds with {desc}; the {other} side has the cosine and sine of the whole angle, but the quaternion of a rotation by θ is (sin(θ/2) u, cos(θ/2))")
+                    HintKind::ForgottenHalfAngle {
+                        written,
+                        meant,
+                        whole_angle: Some(other),
+                    }
                 } else {
-                    format!("the half angle taken twice: the step holds with {desc}; the quaternion of a rotation by θ is (sin(θ/2) u, cos(θ/2)), halved once")
+                    HintKind::HalfAngleTwice {
+                        written,
+                        meant,
+                        axis_angle: true,
+                    }
                 };
                 out.push(Variant {
                     expr: e,
@@ -498,15 +496,19 @@ fn half_angle(lhs: &Expr, rhs: &Expr) -> Vec<Rewrite> {
             let e = rewrite_all(rhs, &is_trig, &mut |e| {
                 map_trig_arg(e, |a| if doubled { double(a) } else { halve(a) })
             });
-            let desc = format!(
-                "`{}` in place of `{}`",
-                crate::lang::to_source(&e),
-                crate::lang::to_source(rhs)
-            );
+            let (written, meant) = (placeless(rhs), placeless(&e));
             let hint = if doubled {
-                format!("the half angle taken twice: the step holds with {desc} (every angle of the right side doubled)")
+                HintKind::HalfAngleTwice {
+                    written,
+                    meant,
+                    axis_angle: false,
+                }
             } else {
-                format!("the forgotten half angle: the step holds with {desc} (every angle of the right side halved; a rotation by θ has cos(θ/2) and sin(θ/2) in its quaternion)")
+                HintKind::ForgottenHalfAngle {
+                    written,
+                    meant,
+                    whole_angle: None,
+                }
             };
             out.push(Variant {
                 expr: e,
@@ -583,21 +585,22 @@ fn conjugate_side(lhs: &Expr, rhs: &Expr) -> Vec<Rewrite> {
     for &(side, on_left) in sides {
         let n = count(side, &is_sandwich);
         for k in 0..n.min(4) {
-            let mut desc = String::new();
+            let mut desc = None;
             let e = rewrite_nth(side, k, &is_sandwich, &mut |e| {
                 let s = swap_ends(e).unwrap_or_else(|| e.clone());
-                desc = format!(
-                    "`{}` in place of `{}`",
-                    crate::lang::to_source(&s),
-                    crate::lang::to_source(e)
-                );
+                desc = Some(HintKind::ConjugateSide {
+                    written: placeless(e),
+                    meant: placeless(&s),
+                });
                 s
             });
-            out.push(Variant {
-                expr: e,
-                on_left,
-                hint: format!("the conjugate on the wrong side: the step holds with {desc} (a rotation is `q p q*`; `q* p q` is the inverse rotation)"),
-            });
+            if let Some(hint) = desc {
+                out.push(Variant {
+                    expr: e,
+                    on_left,
+                    hint,
+                });
+            }
         }
     }
     out.into_iter().map(|v| v.sides(lhs, rhs)).collect()
@@ -620,7 +623,7 @@ fn angle_sum(rhs: &Expr) -> Vec<Variant> {
     let n = count(rhs, &is_sum);
     let mut out = Vec::new();
     for k in 0..n.min(8) {
-        let mut desc = String::new();
+        let mut desc = None;
         let e = rewrite_nth(rhs, k, &is_sum, &mut |e| {
             let call = map_trig_arg(e, |a| match &a.kind {
                 ExprKind::Binary { op, lhs, rhs } => {
@@ -644,20 +647,20 @@ fn angle_sum(rhs: &Expr) -> Vec<Variant> {
                 trig_arg(&call).map(|a| &a.kind),
                 Some(ExprKind::Binary { op: BinOp::Add, .. })
             );
-            desc = format!(
-                "the {} of the angles written for their {}: the step holds with `{}` in place of `{}`",
-                if sum { "difference" } else { "sum" },
-                if sum { "sum" } else { "difference" },
-                crate::lang::to_source(&call),
-                crate::lang::to_source(e)
-            );
+            desc = Some(HintKind::AngleSum {
+                written: placeless(e),
+                meant: placeless(&call),
+                sum,
+            });
             call
         });
-        out.push(Variant {
-            expr: e,
-            on_left: false,
-            hint: desc,
-        });
+        if let Some(hint) = desc {
+            out.push(Variant {
+                expr: e,
+                on_left: false,
+                hint,
+            });
+        }
     }
     out
 }
@@ -696,15 +699,20 @@ fn double_angle_factor(lhs: &Expr, rhs: &Expr) -> Vec<Variant> {
         },
         rhs,
     );
-    let src = crate::lang::to_source(rhs);
     vec![
         Variant {
-            hint: format!("a dropped factor 2 in the double angle: the step holds with `{}` in place of `{src}` (sin 2θ = 2 sin θ cos θ)", crate::lang::to_source(&times)),
+            hint: HintKind::DoubleAngleFactor {
+                written: placeless(rhs),
+                meant: placeless(&times),
+            },
             expr: times,
             on_left: false,
         },
         Variant {
-            hint: format!("an extra factor 2 in the double angle: the step holds with `{}` in place of `{src}`", crate::lang::to_source(&over)),
+            hint: HintKind::ExtraDoubleAngleFactor {
+                written: placeless(rhs),
+                meant: placeless(&over),
+            },
             expr: over,
             on_left: false,
         },
@@ -716,6 +724,7 @@ fn double_angle_factor(lhs: &Expr, rhs: &Expr) -> Vec<Variant> {
 /// `q ≠ 0` exactly when the step holds for every unit `q`. The hint names the assumption.
 fn inverse_unit(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
     let mut inverted: Vec<String> = Vec::new();
+    let mut names: Vec<Expr> = Vec::new();
     let mut find_inv = |e: &Expr| {
         let arg = match &e.kind {
             ExprKind::Call {
@@ -725,16 +734,23 @@ fn inverse_unit(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
             ExprKind::Pow { base, exp } if *exp < 0 => Some(&**base),
             _ => None,
         };
-        if let Some(ExprKind::Name(n)) = arg.map(|a| &a.kind) {
+        if let Some(
+            a @ Expr {
+                kind: ExprKind::Name(n),
+                ..
+            },
+        ) = arg
+        {
             if !inverted.contains(n) {
                 inverted.push(n.clone());
+                names.push(placeless(a));
             }
         }
     };
     visit(lhs, &mut find_inv);
     visit(rhs, &mut find_inv);
     let mut out = Vec::new();
-    for q in inverted {
+    for (q, name) in inverted.into_iter().zip(names) {
         if ck.env.decls.get(&q) != Some(&crate::lang::DeclKind::Quaternion)
             || ck.sec.units.iter().any(|(shown, _)| *shown == q)
         {
@@ -744,10 +760,12 @@ fn inverse_unit(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
         let r = normalize(rhs, &q);
         if holds(ck, &l, &r) {
             out.push(Hint::new(
-                format!("the inverse is the conjugate only for a unit quaternion: the step holds with `assume |{q}| = 1`"),
-                Some(format!("|{q}| = 1")),
-                crate::lang::to_source(lhs),
-                crate::lang::to_source(rhs),
+                HintKind::InverseOfUnit {
+                    quaternion: name.clone(),
+                },
+                Some(super::trace::unit_assumption(&name)),
+                lhs.clone(),
+                rhs.clone(),
             ));
         }
     }
@@ -883,8 +901,29 @@ fn rewrite(
         }
         *seen += 1;
     }
-    let mut go = |x: &Expr| Box::new(rewrite(x, k, seen, pred, f));
-    let kind = match &e.kind {
+    let kind = map_children(e, &mut |x| rewrite(x, k, seen, pred, f));
+    // The author's parentheses stay: the handouts typeset the rewritten step.
+    Expr {
+        kind,
+        span: e.span,
+        grouped: e.grouped,
+    }
+}
+
+/// A copy of `e` with no position (every span zero), as a hint names it: two hints that name
+/// the same expression at two places are the same hint.
+pub(super) fn placeless(e: &Expr) -> Expr {
+    Expr {
+        kind: map_children(e, &mut placeless),
+        span: crate::lang::Span::point(0),
+        grouped: e.grouped,
+    }
+}
+
+/// The kind of `e` with each child `c` replaced by `go(c)`, children in preorder.
+fn map_children(e: &Expr, go: &mut dyn FnMut(&Expr) -> Expr) -> ExprKind {
+    let mut go = |x: &Expr| Box::new(go(x));
+    match &e.kind {
         ExprKind::Neg(x) => ExprKind::Neg(go(x)),
         ExprKind::Conj(x) => ExprKind::Conj(go(x)),
         ExprKind::Transpose(x) => ExprKind::Transpose(go(x)),
@@ -936,6 +975,5 @@ fn rewrite(
                 .collect(),
         ),
         other => other.clone(),
-    };
-    Expr::new(kind, e.span)
+    }
 }

@@ -1324,12 +1324,16 @@ impl Checker<'_> {
             if point.len() < relevant.len() {
                 point = relevant;
             }
+            let lhs = show_components(&[l.display()], sides.shape);
+            let rhs = show_components(&[r.display()], sides.shape);
+            let residual = dv.display();
             tr.witness = Some(Witness {
                 angles: super::witness::angles_of(&pt, &point, &self.sec.ranges),
+                math: WitnessMath::of(&point, &lhs, &rhs, &residual),
                 point,
-                lhs: show_components(&[l.display()], sides.shape),
-                rhs: show_components(&[r.display()], sides.shape),
-                residual: dv.display(),
+                lhs,
+                rhs,
+                residual,
                 exact_point: WitnessPoint::of(&pt),
             });
             tr.float = self.float_at_point(lhs_e, rhs_e, &pt, rel);

@@ -1,6 +1,6 @@
 //! The trace of a checked file: everything a renderer needs, with nothing left to compute.
 
-use crate::lang::ast::{Expr, Formula, Rel};
+use crate::lang::ast::{Expr, ExprKind, Formula, Rel};
 use serde::{Serialize, Serializer};
 
 /// The verdict on one step.
@@ -115,6 +115,23 @@ impl Serialize for Relation {
     }
 }
 
+/// A value the exact engine printed as text (an exact value, a witness coordinate, a side
+/// condition), with the syntax the handouts typeset: the text parsed once, where the trace is
+/// built, so that no handout code parses text. `None` when the text is not a formula of the
+/// language (a list of branches, `±` in a normal form); handouts then show the text as it is.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ValueMath(pub Option<Formula>);
+
+impl ValueMath {
+    /// The engine's text, parsed: an expression or a chain of relations (`q_w ≠ 0`).
+    pub fn of(text: &str) -> ValueMath {
+        match crate::lang::parse_formula(text, crate::lang::Span::new(0, text.len())) {
+            (Some(f), d) if d.is_empty() => ValueMath(Some(f)),
+            _ => ValueMath(None),
+        }
+    }
+}
+
 /// A side condition a step relies on.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SideCondition {
@@ -122,6 +139,30 @@ pub struct SideCondition {
     pub text: String,
     /// Whether an `assume … ≠ 0` in force states it.
     pub assumed: bool,
+    /// The condition's formula, for handouts (not reported): the whole text, or the part
+    /// before the words that follow it (`…, in the branch where …`).
+    #[serde(skip)]
+    pub math: ValueMath,
+    /// The words after the formula (`in the branch where …`), if any (not reported).
+    #[serde(skip)]
+    pub words: Option<String>,
+}
+
+impl SideCondition {
+    /// The condition `text` (a formula, possibly followed by `, ` and words), typeset once.
+    pub fn new(text: String, assumed: bool) -> SideCondition {
+        let whole = ValueMath::of(&text);
+        let (math, words) = match (&whole.0, text.split_once(", ")) {
+            (None, Some((f, rest))) => (ValueMath::of(f), Some(rest.to_string())),
+            _ => (whole, None),
+        };
+        SideCondition {
+            text,
+            assumed,
+            math,
+            words,
+        }
+    }
 }
 
 /// An exact point where the two sides differ (or, for `≠`, the point that shows it).
@@ -141,6 +182,37 @@ pub struct Witness {
     /// The whole point, for the audit (`crate::audit`); not reported.
     #[serde(skip)]
     pub exact_point: WitnessPoint,
+    /// The point's coordinates and the values there, for handouts (not reported).
+    #[serde(skip)]
+    pub math: WitnessMath,
+}
+
+/// A witness's texts as the handouts typeset them ([`ValueMath`]), made once with the witness.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct WitnessMath {
+    /// Each coordinate of [`Witness::point`]: its name and its value.
+    pub point: Vec<(ValueMath, ValueMath)>,
+    /// [`Witness::lhs`].
+    pub lhs: ValueMath,
+    /// [`Witness::rhs`].
+    pub rhs: ValueMath,
+    /// [`Witness::residual`].
+    pub residual: ValueMath,
+}
+
+impl WitnessMath {
+    /// The texts of a witness, parsed.
+    pub fn of(point: &[(String, String)], lhs: &str, rhs: &str, residual: &str) -> WitnessMath {
+        WitnessMath {
+            point: point
+                .iter()
+                .map(|(k, v)| (ValueMath::of(k), ValueMath::of(v)))
+                .collect(),
+            lhs: ValueMath::of(lhs),
+            rhs: ValueMath::of(rhs),
+            residual: ValueMath::of(residual),
+        }
+    }
 }
 
 /// The whole point of a witness as the audit reads it (not reported): every coordinate the
@@ -213,28 +285,66 @@ pub struct FloatEval {
     pub diff: f64,
 }
 
-/// A usual slip that would make a refuted step hold, with the rewritten step that holds.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+/// A usual slip that would make a refuted step hold: what the slip was, as data, and the
+/// rewritten step that holds. The English the reports print is made from the kind
+/// ([`HintKind::phrases`]); hints are compared by their kind, never by their wording.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Hint {
-    /// What the slip was, as the report says it.
-    pub text: String,
+    /// The slip, with the sub-expressions it names.
+    pub kind: HintKind,
     /// The rewritten step, which the checker found to hold.
-    pub step: HintStep,
+    pub rewrite: HintRewrite,
 }
 
 impl Hint {
-    /// The hint `text` with its rewritten step `lhs = rhs` (in source form), under `assume`
-    /// when the hint names a missing assumption.
-    pub fn new(text: String, assume: Option<String>, lhs: String, rhs: String) -> Hint {
+    /// The hint `kind` with its rewritten step `lhs = rhs`, under `assume` when the hint names
+    /// a missing assumption.
+    pub fn new(kind: HintKind, assume: Option<Formula>, lhs: Expr, rhs: Expr) -> Hint {
         Hint {
-            text,
-            step: HintStep { assume, lhs, rhs },
+            kind,
+            rewrite: HintRewrite { assume, lhs, rhs },
         }
+    }
+
+    /// What the slip was, as the text and JSON reports say it.
+    pub fn text(&self) -> String {
+        self.kind.text()
+    }
+
+    /// The rewritten step in source form, as the JSON report gives it (`hint_steps`).
+    pub fn step(&self) -> HintStep {
+        HintStep {
+            assume: self.rewrite.assume.as_ref().map(formula_source),
+            lhs: crate::lang::to_source(&self.rewrite.lhs),
+            rhs: crate::lang::to_source(&self.rewrite.rhs),
+        }
+    }
+}
+
+impl Serialize for Hint {
+    /// As `{"text", "step"}`: the wording and the rewritten step in source form.
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut st = s.serialize_struct("Hint", 2)?;
+        st.serialize_field("text", &self.text())?;
+        st.serialize_field("step", &self.step())?;
+        st.end()
     }
 }
 
 /// The step a hint rewrites the refuted one into, which the checker found to hold: `lhs = rhs`,
 /// under the assumption `assume` when the hint names a missing one.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HintRewrite {
+    /// An assumption the rewritten step needs (`|q| = 1`), if any.
+    pub assume: Option<Formula>,
+    /// The rewritten left side.
+    pub lhs: Expr,
+    /// The rewritten right side.
+    pub rhs: Expr,
+}
+
+/// A hint's rewritten step in source form: the `hint_steps` entries of the JSON report.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct HintStep {
     /// An assumption the rewritten step needs (`|q| = 1`), if any.
@@ -243,6 +353,691 @@ pub struct HintStep {
     pub lhs: String,
     /// The rewritten right side, in source form.
     pub rhs: String,
+}
+
+/// A formula in source form: its expressions joined by their relations.
+fn formula_source(f: &Formula) -> String {
+    let mut out = crate::lang::to_source(&f.first);
+    for (r, e) in &f.rest {
+        out.push_str(&format!(" {} {}", r.as_str(), crate::lang::to_source(e)));
+    }
+    out
+}
+
+/// A side of a step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Side {
+    /// The left side (the last step that held).
+    Left,
+    /// The right side (the new expression).
+    Right,
+}
+
+impl Side {
+    /// `left` or `right`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::Left => "left",
+            Side::Right => "right",
+        }
+    }
+}
+
+/// How a sign slip was written.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SignSlip {
+    /// `-x` where `x` was meant.
+    Negation,
+    /// `- x` (a difference) where `+ x` was meant.
+    Minus,
+    /// `+ x` (a sum) where `- x` was meant.
+    Plus,
+}
+
+/// The kinds of slip a hint names, each with the sub-expressions it names ("written" as in
+/// the step, "meant" as in the rewritten step that holds). Expressions carry no position
+/// (their spans are zero), so two hints that name the same expressions are equal.
+#[derive(Clone, Debug, PartialEq)]
+pub enum HintKind {
+    /// The right side is the transpose of the left side: a matrix written in the row-vector
+    /// convention. `source` is the right side as written in the file.
+    Transpose {
+        /// The right side.
+        written: Expr,
+        /// Its source text, as written.
+        source: String,
+    },
+    /// The step holds with the right side conjugated.
+    ConjugatedSide,
+    /// The step holds with the right side negated.
+    NegatedSide,
+    /// The factors `a b` of a product in the other order, `b a`.
+    ProductOrder {
+        /// The first factor as written.
+        a: Expr,
+        /// The second factor as written.
+        b: Expr,
+        /// The side the product is on.
+        side: Side,
+    },
+    /// A negated angle in a rotation or a trigonometric function.
+    NegatedAngle {
+        /// The call as written.
+        written: Expr,
+        /// The call with the angle negated.
+        meant: Expr,
+        /// Whether the remark on the row-vector convention applies (a rotation matrix, when
+        /// the transpose explains the step too).
+        convention: bool,
+    },
+    /// A flipped sign of one term of the right side.
+    Sign {
+        /// The term.
+        term: Expr,
+        /// How it was written.
+        written: SignSlip,
+    },
+    /// One occurrence of a symbol written for another symbol of the step.
+    VariableSlip {
+        /// The name as written.
+        written: Expr,
+        /// The name that makes the step hold.
+        meant: Expr,
+        /// The 1-based line of the occurrence.
+        line: usize,
+        /// Its 1-based column, in characters.
+        column: usize,
+    },
+    /// The forgotten half angle: the whole angle where its half belongs.
+    ForgottenHalfAngle {
+        /// As written.
+        written: Expr,
+        /// With the angle doubled (in `axis_angle`) or halved (in the right side's
+        /// trigonometry).
+        meant: Expr,
+        /// For an `axis_angle` call, the other side of the step (which has the cosine and
+        /// sine of the whole angle); `None` when every angle of the right side is halved.
+        whole_angle: Option<Side>,
+    },
+    /// The half angle taken twice.
+    HalfAngleTwice {
+        /// As written.
+        written: Expr,
+        /// With the angle halved (in `axis_angle`) or doubled (in the right side's
+        /// trigonometry).
+        meant: Expr,
+        /// Whether it is an `axis_angle` call (else every angle of the right side doubled).
+        axis_angle: bool,
+    },
+    /// The conjugate on the wrong side of a rotation: `q* p q` for `q p q*`.
+    ConjugateSide {
+        /// The product as written.
+        written: Expr,
+        /// With its ends exchanged.
+        meant: Expr,
+    },
+    /// The sum of two angles written for their difference, or the difference for the sum.
+    AngleSum {
+        /// The call as written.
+        written: Expr,
+        /// The call with the other operation.
+        meant: Expr,
+        /// Whether the meant angle is the sum (a difference was written).
+        sum: bool,
+    },
+    /// A dropped factor 2 in a double-angle step (`sin θ cos θ` for `2 sin θ cos θ`).
+    DoubleAngleFactor {
+        /// The right side as written.
+        written: Expr,
+        /// With the factor 2.
+        meant: Expr,
+    },
+    /// An extra factor 2 in a double-angle step.
+    ExtraDoubleAngleFactor {
+        /// The right side as written.
+        written: Expr,
+        /// Divided by 2.
+        meant: Expr,
+    },
+    /// `inverse(q) = q*` without `assume |q| = 1`.
+    InverseOfUnit {
+        /// The quaternion (a name).
+        quaternion: Expr,
+    },
+    /// A plain number in a trigonometric function, which is in radians, where degrees were
+    /// meant: each call as written with the call in degrees.
+    DegreesForRadians {
+        /// `(written, meant)` for each call.
+        calls: Vec<(Expr, Expr)>,
+    },
+    /// An Euler sequence in the other frame (intrinsic for extrinsic, or back).
+    OtherFrame {
+        /// The sequence as written.
+        written: crate::geom::EulerSeq,
+        /// The sequence that makes the step hold.
+        meant: crate::geom::EulerSeq,
+        /// The side it is on.
+        side: Side,
+    },
+    /// Another axis order of an Euler sequence, in the same frame.
+    AxisOrder {
+        /// The sequence as written.
+        written: crate::geom::EulerSeq,
+        /// The sequence that makes the step hold.
+        meant: crate::geom::EulerSeq,
+        /// The side it is on.
+        side: Side,
+    },
+    /// Another axis order of an Euler sequence, in the other frame.
+    AxisOrderOtherFrame {
+        /// The sequence as written.
+        written: crate::geom::EulerSeq,
+        /// The sequence that makes the step hold.
+        meant: crate::geom::EulerSeq,
+        /// The side it is on.
+        side: Side,
+    },
+    /// Passive for active: the inverse rotation (the frame turned, not the vector).
+    PassiveForActive {
+        /// The inverse rotation that makes the step hold.
+        inverse: Expr,
+        /// The side it is on.
+        side: Side,
+    },
+    /// A product of rotations in the reverse order.
+    RotationOrder {
+        /// The product with its factors reversed.
+        reversed: Expr,
+        /// The side it is on.
+        side: Side,
+    },
+    /// A quaternion written scalar first, `(w, x, y, z)`.
+    ComponentOrder {
+        /// The quaternion read vector first.
+        meant: Expr,
+        /// The side it is on.
+        side: Side,
+    },
+}
+
+/// A piece of a hint's wording: words, or mathematics that the text reports quote as source
+/// and the handouts typeset.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Phrase {
+    /// Words.
+    Words(String),
+    /// An expression of the step (or rewritten from one): `source` in backticks in the text
+    /// reports, `expr` typeset in handouts.
+    Expr {
+        /// The expression.
+        expr: Expr,
+        /// How the text reports quote it.
+        source: String,
+    },
+    /// A term with its sign, as `+ x`.
+    Term {
+        /// `+` or `-`.
+        sign: &'static str,
+        /// The term.
+        term: Expr,
+    },
+    /// A formula of the explanation itself (`(sin(θ/2) u, cos(θ/2))`): `text` as it stands
+    /// in the text reports, `formula` typeset in handouts.
+    Formula {
+        /// The text reports' form.
+        text: &'static str,
+        /// The formula.
+        formula: Formula,
+    },
+    /// An assumption the rewritten step needs, as the statement `assume |q| = 1`.
+    Assume(Formula),
+    /// An Euler sequence, in double quotes.
+    Sequence(crate::geom::EulerSeq),
+    /// Where in the file, ` (line 3, column 14)`: for the text reports and the instructor.
+    Location {
+        /// The 1-based line.
+        line: usize,
+        /// The 1-based column.
+        column: usize,
+    },
+}
+
+/// Words of a hint.
+fn w(s: impl Into<String>) -> Phrase {
+    Phrase::Words(s.into())
+}
+
+impl Phrase {
+    fn expr(e: &Expr) -> Phrase {
+        Phrase::Expr {
+            expr: e.clone(),
+            source: crate::lang::to_source(e),
+        }
+    }
+
+    /// The phrase as the text reports print it.
+    pub fn text(&self) -> String {
+        match self {
+            Phrase::Words(w) => w.clone(),
+            Phrase::Expr { source, .. } => format!("`{source}`"),
+            Phrase::Term { sign, term } => format!("`{sign} {}`", crate::lang::to_source(term)),
+            Phrase::Formula { text, .. } => (*text).to_string(),
+            Phrase::Assume(f) => format!("`assume {}`", formula_source(f)),
+            Phrase::Sequence(s) => format!("\"{s}\""),
+            Phrase::Location { line, column } => format!(" (line {line}, column {column})"),
+        }
+    }
+}
+
+/// The formulas a hint's explanation names, built from their syntax.
+mod fixed {
+    use crate::lang::ast::{BinOp, Expr, ExprKind, Formula, Func, Rel};
+    use crate::lang::Span;
+
+    fn e(kind: ExprKind) -> Expr {
+        Expr::new(kind, Span::point(0))
+    }
+    fn name(n: &str) -> Expr {
+        e(ExprKind::Name(n.to_string()))
+    }
+    fn num(n: i64) -> Expr {
+        e(ExprKind::Number(num_rational::BigRational::from_integer(
+            num_bigint::BigInt::from(n),
+        )))
+    }
+    fn bin(op: BinOp, a: Expr, b: Expr) -> Expr {
+        e(ExprKind::Binary {
+            op,
+            lhs: Box::new(a),
+            rhs: Box::new(b),
+        })
+    }
+    fn call(func: Func, arg: Expr) -> Expr {
+        e(ExprKind::Call {
+            func,
+            args: vec![arg],
+        })
+    }
+    fn half_theta() -> Expr {
+        bin(BinOp::Div, name("θ"), num(2))
+    }
+    fn one(x: Expr) -> Formula {
+        Formula {
+            first: x,
+            rest: Vec::new(),
+        }
+    }
+
+    /// `θ`.
+    pub(super) fn theta() -> Formula {
+        one(name("θ"))
+    }
+    /// `cos(θ/2)`.
+    pub(super) fn cos_half() -> Formula {
+        one(call(Func::Cos, half_theta()))
+    }
+    /// `sin(θ/2)`.
+    pub(super) fn sin_half() -> Formula {
+        one(call(Func::Sin, half_theta()))
+    }
+    /// `(sin(θ/2) u, cos(θ/2))`.
+    pub(super) fn rotation_quaternion() -> Formula {
+        one(e(ExprKind::QuatParts {
+            vector: Box::new(bin(BinOp::Mul, sin_half().first, name("u"))),
+            scalar: Box::new(cos_half().first),
+        }))
+    }
+    /// `sin 2θ = 2 sin θ cos θ`.
+    pub(super) fn double_angle() -> Formula {
+        let two_theta = bin(BinOp::Mul, num(2), name("θ"));
+        Formula {
+            first: call(Func::Sin, two_theta),
+            rest: vec![(
+                Rel::Eq,
+                bin(
+                    BinOp::Mul,
+                    bin(BinOp::Mul, num(2), call(Func::Sin, name("θ"))),
+                    call(Func::Cos, name("θ")),
+                ),
+            )],
+        }
+    }
+    /// `q p q*`.
+    pub(super) fn rotation() -> Formula {
+        let conj = e(ExprKind::Conj(Box::new(name("q"))));
+        one(bin(BinOp::Mul, bin(BinOp::Mul, name("q"), name("p")), conj))
+    }
+    /// `q* p q`.
+    pub(super) fn inverse_rotation() -> Formula {
+        let conj = e(ExprKind::Conj(Box::new(name("q"))));
+        one(bin(BinOp::Mul, bin(BinOp::Mul, conj, name("p")), name("q")))
+    }
+    /// A quaternion of four names, `(w, x, y, z)`.
+    pub(super) fn components(names: [&str; 4]) -> Formula {
+        let [a, b, c, d] = names.map(name);
+        one(e(ExprKind::Quat(Box::new([a, b, c, d]))))
+    }
+}
+
+/// The remark on a negated angle in a rotation matrix.
+const CONVENTION: &str = " (a matrix in the row-vector convention is the rotation by the negated angle in the column-vector one)";
+
+impl HintKind {
+    /// The wording of the hint, piece by piece: the one source of its English.
+    pub fn phrases(&self) -> Vec<Phrase> {
+        use Phrase as P;
+        let x = P::expr;
+        let formula = |text: &'static str, formula: Formula| P::Formula { text, formula };
+        let frame = |s: &crate::geom::EulerSeq| {
+            if s.intrinsic {
+                "intrinsic, about the moving axes"
+            } else {
+                "extrinsic, about the fixed axes"
+            }
+        };
+        let on = |side: &Side| w(format!(" on the {} side", side.name()));
+        match self {
+            HintKind::Transpose { written, source } => vec![
+                w("the right side is the transpose of the left side: "),
+                P::Expr {
+                    expr: written.clone(),
+                    source: source.clone(),
+                },
+                w(" is written in the row-vector convention (transpose it)"),
+            ],
+            HintKind::ConjugatedSide => vec![w("the step holds with the right side conjugated")],
+            HintKind::NegatedSide => vec![w(
+                "the step holds with the opposite sign: the right side is negated",
+            )],
+            HintKind::ProductOrder { a, b, side } => {
+                let src = crate::lang::to_source;
+                let product = |l: &Expr, r: &Expr| P::Expr {
+                    expr: Expr::new(
+                        ExprKind::Binary {
+                            op: crate::lang::ast::BinOp::Mul,
+                            lhs: Box::new(l.clone()),
+                            rhs: Box::new(r.clone()),
+                        },
+                        l.span,
+                    ),
+                    source: format!("{} {}", src(l), src(r)),
+                };
+                vec![
+                    w("the factors of a product in the other order: the step holds with "),
+                    product(b, a),
+                    w(" in place of "),
+                    product(a, b),
+                    on(side),
+                ]
+            }
+            HintKind::NegatedAngle {
+                written,
+                meant,
+                convention,
+            } => {
+                let mut out = vec![
+                    w("a negated angle: the step holds with "),
+                    x(meant),
+                    w(" in place of "),
+                    x(written),
+                ];
+                if *convention {
+                    out.push(w(CONVENTION));
+                }
+                out
+            }
+            HintKind::Sign { term, written } => {
+                let (meant, was) = match written {
+                    SignSlip::Negation => (
+                        x(term),
+                        P::Expr {
+                            expr: Expr::new(ExprKind::Neg(Box::new(term.clone())), term.span),
+                            source: format!("-{}", crate::lang::to_source(term)),
+                        },
+                    ),
+                    SignSlip::Minus => (
+                        P::Term {
+                            sign: "+",
+                            term: term.clone(),
+                        },
+                        P::Term {
+                            sign: "-",
+                            term: term.clone(),
+                        },
+                    ),
+                    SignSlip::Plus => (
+                        P::Term {
+                            sign: "-",
+                            term: term.clone(),
+                        },
+                        P::Term {
+                            sign: "+",
+                            term: term.clone(),
+                        },
+                    ),
+                };
+                vec![
+                    w("a sign slip: the step holds with "),
+                    meant,
+                    w(" in place of "),
+                    was,
+                ]
+            }
+            HintKind::VariableSlip {
+                written,
+                meant,
+                line,
+                column,
+            } => vec![
+                w("a variable slip: the step holds with "),
+                x(meant),
+                w(" in place of "),
+                x(written),
+                P::Location {
+                    line: *line,
+                    column: *column,
+                },
+            ],
+            HintKind::ForgottenHalfAngle {
+                written,
+                meant,
+                whole_angle: Some(other),
+            } => vec![
+                w("the forgotten half angle: the step holds with "),
+                x(meant),
+                w(" in place of "),
+                x(written),
+                w(format!(
+                    "; the {} side has the cosine and sine of the whole angle, but the quaternion of a rotation by ",
+                    other.name()
+                )),
+                formula("θ", fixed::theta()),
+                w(" is "),
+                formula("(sin(θ/2) u, cos(θ/2))", fixed::rotation_quaternion()),
+            ],
+            HintKind::ForgottenHalfAngle {
+                written,
+                meant,
+                whole_angle: None,
+            } => vec![
+                w("the forgotten half angle: the step holds with "),
+                x(meant),
+                w(" in place of "),
+                x(written),
+                w(" (every angle of the right side halved; a rotation by "),
+                formula("θ", fixed::theta()),
+                w(" has "),
+                formula("cos(θ/2)", fixed::cos_half()),
+                w(" and "),
+                formula("sin(θ/2)", fixed::sin_half()),
+                w(" in its quaternion)"),
+            ],
+            HintKind::HalfAngleTwice {
+                written,
+                meant,
+                axis_angle: true,
+            } => vec![
+                w("the half angle taken twice: the step holds with "),
+                x(meant),
+                w(" in place of "),
+                x(written),
+                w("; the quaternion of a rotation by "),
+                formula("θ", fixed::theta()),
+                w(" is "),
+                formula("(sin(θ/2) u, cos(θ/2))", fixed::rotation_quaternion()),
+                w(", halved once"),
+            ],
+            HintKind::HalfAngleTwice {
+                written,
+                meant,
+                axis_angle: false,
+            } => vec![
+                w("the half angle taken twice: the step holds with "),
+                x(meant),
+                w(" in place of "),
+                x(written),
+                w(" (every angle of the right side doubled)"),
+            ],
+            HintKind::ConjugateSide { written, meant } => vec![
+                w("the conjugate on the wrong side: the step holds with "),
+                x(meant),
+                w(" in place of "),
+                x(written),
+                w(" (a rotation is "),
+                formula("`q p q*`", fixed::rotation()),
+                w("; "),
+                formula("`q* p q`", fixed::inverse_rotation()),
+                w(" is the inverse rotation)"),
+            ],
+            HintKind::AngleSum {
+                written,
+                meant,
+                sum,
+            } => {
+                let (was, now) = if *sum {
+                    ("difference", "sum")
+                } else {
+                    ("sum", "difference")
+                };
+                vec![
+                    w(format!(
+                        "the {was} of the angles written for their {now}: the step holds with "
+                    )),
+                    x(meant),
+                    w(" in place of "),
+                    x(written),
+                ]
+            }
+            HintKind::DoubleAngleFactor { written, meant } => vec![
+                w("a dropped factor 2 in the double angle: the step holds with "),
+                x(meant),
+                w(" in place of "),
+                x(written),
+                w(" ("),
+                formula("sin 2θ = 2 sin θ cos θ", fixed::double_angle()),
+                w(")"),
+            ],
+            HintKind::ExtraDoubleAngleFactor { written, meant } => vec![
+                w("an extra factor 2 in the double angle: the step holds with "),
+                x(meant),
+                w(" in place of "),
+                x(written),
+            ],
+            HintKind::InverseOfUnit { quaternion } => vec![
+                w("the inverse is the conjugate only for a unit quaternion: the step holds with "),
+                P::Assume(unit_assumption(quaternion)),
+            ],
+            HintKind::DegreesForRadians { calls } => {
+                let mut out = vec![w(
+                    "degrees for radians: a plain number in a trigonometric function is in radians; the step holds with ",
+                )];
+                for (n, (written, meant)) in calls.iter().enumerate() {
+                    if n > 0 {
+                        out.push(w(", "));
+                    }
+                    out.extend([x(meant), w(" in place of "), x(written)]);
+                }
+                out
+            }
+            HintKind::OtherFrame {
+                written,
+                meant,
+                side,
+            } => vec![
+                w("the sequence in the other frame: the step holds with "),
+                P::Sequence(*meant),
+                w(format!(" ({}) in place of ", frame(meant))),
+                P::Sequence(*written),
+                w(format!(" ({})", frame(written))),
+                on(side),
+            ],
+            HintKind::AxisOrder {
+                written,
+                meant,
+                side,
+            } => vec![
+                w("another axis order: the step holds with "),
+                P::Sequence(*meant),
+                w(" in place of "),
+                P::Sequence(*written),
+                on(side),
+            ],
+            HintKind::AxisOrderOtherFrame {
+                written,
+                meant,
+                side,
+            } => vec![
+                w("another axis order in the other frame: the step holds with "),
+                P::Sequence(*meant),
+                w(format!(" ({}) in place of ", frame(meant))),
+                P::Sequence(*written),
+                w(format!(" ({})", frame(written))),
+                on(side),
+            ],
+            HintKind::PassiveForActive { inverse, side } => vec![
+                w("passive for active: the step holds with the inverse rotation "),
+                x(inverse),
+                on(side),
+                w(" (the rotation of the frame, not of the vector)"),
+            ],
+            HintKind::RotationOrder { reversed, side } => vec![
+                w("the order of rotation: the step holds with the factors reversed, "),
+                x(reversed),
+                on(side),
+                w(" (rotations about the moving axes compose in the opposite order to rotations about the fixed axes)"),
+            ],
+            HintKind::ComponentOrder { meant, side } => vec![
+                w("component order: the step holds with "),
+                x(meant),
+                on(side),
+                w(": the quaternion was written scalar first, "),
+                formula("(w, x, y, z)", fixed::components(["w", "x", "y", "z"])),
+                w(", and quatlab reads "),
+                formula("(x, y, z, w)", fixed::components(["x", "y", "z", "w"])),
+                w(", vector first"),
+            ],
+        }
+    }
+
+    /// The hint as the text and JSON reports say it.
+    pub fn text(&self) -> String {
+        self.phrases().iter().map(Phrase::text).collect()
+    }
+}
+
+/// The assumption `|q| = 1` for a quaternion `q`.
+pub fn unit_assumption(q: &Expr) -> Formula {
+    let one = num_rational::BigRational::from_integer(num_bigint::BigInt::from(1));
+    Formula {
+        first: Expr::new(
+            ExprKind::Norm {
+                arg: Box::new(q.clone()),
+                style: crate::lang::NormStyle::Single,
+            },
+            q.span,
+        ),
+        rest: vec![(Rel::Eq, Expr::new(ExprKind::Number(one), q.span))],
+    }
 }
 
 /// A warning: the mathematics is probably not what was meant, but nothing fails.
@@ -355,6 +1150,9 @@ pub struct ShowTrace {
     pub parsed: Option<Expr>,
     /// The exact value (radical form, or a normal form for symbolic values).
     pub exact: String,
+    /// The exact value, for handouts (not reported).
+    #[serde(skip)]
+    pub exact_math: ValueMath,
     /// The `f64` evaluation (at the sample point for symbolic values), when there is one.
     pub float: Option<String>,
     /// The `f64` evaluation minus the correctly rounded exact value, for numbers.
@@ -633,4 +1431,94 @@ pub fn exit_code(files: &[FileTrace]) -> i32 {
         return 1;
     }
     0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The formulas of a hint's explanation are built from syntax; each is the formula its
+    /// text reports print (read back by the parser, the same tree).
+    #[test]
+    fn the_fixed_formulas_are_the_text_they_stand_for() {
+        let all = [
+            fixed::theta(),
+            fixed::cos_half(),
+            fixed::sin_half(),
+            fixed::rotation_quaternion(),
+            fixed::double_angle(),
+            fixed::rotation(),
+            fixed::inverse_rotation(),
+            fixed::components(["w", "x", "y", "z"]),
+        ];
+        let texts = [
+            "θ",
+            "cos(θ/2)",
+            "sin(θ/2)",
+            "(sin(θ/2) u, cos(θ/2))",
+            "sin 2θ = 2 sin θ cos θ",
+            "`q p q*`",
+            "`q* p q`",
+            "(w, x, y, z)",
+        ];
+        for (f, t) in all.iter().zip(texts) {
+            let t = t.trim_matches('`');
+            // The text reports write `sin 2θ` as mathematicians do; the language reads
+            // `sin 2θ` as `(sin 2) θ`, so the argument is written out for the parser.
+            let t = if t.starts_with("sin 2θ") {
+                "sin(2θ) = 2 sin θ cos θ"
+            } else {
+                t
+            };
+            let (parsed, d) = crate::lang::parse_formula(t, crate::lang::Span::new(0, t.len()));
+            let parsed = parsed.unwrap_or_else(|| panic!("{t}: {d:?}"));
+            assert_eq!(formula_source(f), formula_source(&parsed), "{t}");
+        }
+        // And the phrases that carry them print exactly those texts.
+        let aa = HintKind::HalfAngleTwice {
+            written: fixed::theta().first,
+            meant: fixed::theta().first,
+            axis_angle: true,
+        };
+        assert!(aa
+            .text()
+            .ends_with("the quaternion of a rotation by θ is (sin(θ/2) u, cos(θ/2)), halved once"));
+    }
+
+    #[test]
+    fn a_hint_is_its_kind_whatever_the_places_it_names() {
+        let at = |start: usize| {
+            Expr::new(
+                ExprKind::Name("q".into()),
+                crate::lang::Span::new(start, start + 1),
+            )
+        };
+        let text = |k: &HintKind| k.text();
+        let a = HintKind::InverseOfUnit { quaternion: at(0) };
+        assert_eq!(
+            text(&a),
+            "the inverse is the conjugate only for a unit quaternion: the step holds with `assume |q| = 1`"
+        );
+        let h = Hint::new(a, Some(unit_assumption(&at(0))), at(0), at(0));
+        assert_eq!(h.step().assume.as_deref(), Some("|q| = 1"));
+        let s = HintKind::Sign {
+            term: at(0),
+            written: SignSlip::Minus,
+        };
+        assert_eq!(
+            text(&s),
+            "a sign slip: the step holds with `+ q` in place of `- q`"
+        );
+    }
+
+    #[test]
+    fn a_side_condition_keeps_its_words_apart_from_its_formula() {
+        let c = SideCondition::new("q_w ≠ 0".into(), false);
+        assert!(c.math.0.is_some() && c.words.is_none());
+        let c = SideCondition::new("q_w ≠ 0, in the branch where σ₁ = 1".into(), true);
+        assert!(c.math.0.is_some(), "{c:?}");
+        assert_eq!(c.words.as_deref(), Some("in the branch where σ₁ = 1"));
+        let v = ValueMath::of("(1, 2, 2, 0)/3 ± 1");
+        assert!(v.0.is_none());
+    }
 }

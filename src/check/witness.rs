@@ -136,10 +136,13 @@ impl Checker<'_> {
                 residual = format!("{residual}; lhs + rhs = {}", show_components(&p, s.shape));
             }
             let point = self.relevant_point(&pt, s);
+            let lhs = show_components(&l.iter().map(|x| x.display()).collect::<Vec<_>>(), s.shape);
+            let rhs = show_components(&r.iter().map(|x| x.display()).collect::<Vec<_>>(), s.shape);
             Witness {
                 angles: angles_of(&pt, &point, &self.sec.ranges),
-                lhs: show_components(&l.iter().map(|x| x.display()).collect::<Vec<_>>(), s.shape),
-                rhs: show_components(&r.iter().map(|x| x.display()).collect::<Vec<_>>(), s.shape),
+                math: WitnessMath::of(&point, &lhs, &rhs, &residual),
+                lhs,
+                rhs,
                 residual,
                 point,
                 exact_point: WitnessPoint::of(&pt),

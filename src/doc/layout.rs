@@ -8,13 +8,14 @@
 
 use super::{Block, Detail, Document, Edition, GroupKind, Inline, ListStyle, Step, Tone};
 use crate::check::{
-    elide_long_numbers, fmt_diff, AssumeKind, Context, ContextKind, FileTrace, Item, StepTrace,
+    elide_long_numbers, fmt_diff, AssumeKind, Context, ContextKind, FileTrace, Hint, Item, Phrase,
+    StepTrace, ValueMath,
 };
 use crate::check::{ShowTrace, Summary, Verdict};
 use crate::lang::ast::{Expr, ExprKind, Formula, Rel};
-use crate::lang::{parse_formula, Span};
+use crate::lang::Span;
 use crate::literate::{self, ProofBlock};
-use crate::render::math::{node, node_or_text, Node};
+use crate::render::math::{node, Node};
 
 /// How a handout is built.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -197,20 +198,114 @@ fn text(s: impl Into<String>) -> Inline {
     Inline::Text(s.into())
 }
 
-/// A value the engine printed (an exact value, a side condition), typeset.
-fn value_math(src: &str) -> Inline {
-    Inline::Math(formula(src))
+/// A value the engine printed (an exact value, a witness coordinate, a side condition),
+/// typeset from the syntax the trace carries for it ([`ValueMath`]); `text`, what the engine
+/// printed, is shown as upright text when it is not a formula. Numbers of more than
+/// [`crate::check::MAX_SHOWN_DIGITS`] digits are elided as in the text report.
+fn value_node(m: &ValueMath, text: &str) -> Node {
+    match &m.0 {
+        Some(f) => elided(formula_node(f)),
+        None => Node::Text(elide_long_numbers(text).into_owned()),
+    }
 }
 
-/// A formula the engine printed as text (an exact value, a witness coordinate, a side
-/// condition): an expression or a chain of relations (`q_w ≠ 0`); text that does not parse
-/// is upright text. The file's own expressions are typeset from their syntax instead
-/// ([`side`], [`formula_node`]).
-pub(crate) fn formula(src: &str) -> Node {
-    match parse_formula(src, Span::new(0, src.len())) {
-        (Some(f), d) if d.is_empty() => formula_node(&f),
-        _ => node_or_text(src),
+fn value_math(m: &ValueMath, text: &str) -> Inline {
+    Inline::Math(value_node(m, text))
+}
+
+/// A layout with every number of more than [`crate::check::MAX_SHOWN_DIGITS`] digits elided
+/// (`1234…5678 (45 digits)`, as upright text).
+fn elided(n: Node) -> Node {
+    let b = |n: Box<Node>| Box::new(elided(*n));
+    match n {
+        Node::Num(s) => match elide_long_numbers(&s) {
+            std::borrow::Cow::Owned(e) => Node::Text(e),
+            std::borrow::Cow::Borrowed(_) => Node::Num(s),
+        },
+        Node::Text(s) => Node::Text(elide_long_numbers(&s).into_owned()),
+        Node::Apply { head, arg } => Node::Apply {
+            head: b(head),
+            arg: b(arg),
+        },
+        Node::Row(v) => Node::Row(v.into_iter().map(elided).collect()),
+        Node::Fenced { open, close, inner } => Node::Fenced {
+            open,
+            close,
+            inner: b(inner),
+        },
+        Node::Frac(x, y) => Node::Frac(b(x), b(y)),
+        Node::Sqrt(x) => Node::Sqrt(b(x)),
+        Node::Sup(x, y) => Node::Sup(b(x), b(y)),
+        Node::Sub(x, y) => Node::Sub(b(x), b(y)),
+        Node::Matrix(rows) => Node::Matrix(
+            rows.into_iter()
+                .map(|r| r.into_iter().map(elided).collect())
+                .collect(),
+        ),
+        other => other,
     }
+}
+
+/// A hint as a sentence, in the words the reports use, with the expressions it names
+/// typeset. The student edition leaves out where in the file a slip is; an assumption the
+/// rewritten step needs is named as mathematics rather than as an `assume` statement.
+fn hint_note(h: &Hint, edition: Edition) -> Vec<Inline> {
+    let mut out: Vec<Inline> = vec![text("Hint: ")];
+    let words = |out: &mut Vec<Inline>, w: &str| match out.last_mut() {
+        Some(Inline::Text(t)) => t.push_str(w),
+        _ => out.push(text(w)),
+    };
+    for (n, p) in h.kind.phrases().into_iter().enumerate() {
+        match p {
+            // A hint starts with English words: its first letter is a capital.
+            Phrase::Words(w) if n == 0 => {
+                let mut c = w.chars();
+                let first: String = c.next().into_iter().flat_map(char::to_uppercase).collect();
+                words(&mut out, &(first + c.as_str()));
+            }
+            Phrase::Words(w) => words(&mut out, &w),
+            Phrase::Expr { expr, .. } => out.push(Inline::Math(node(&expr))),
+            Phrase::Term { sign, term } => {
+                let sign = if sign == "-" { "−" } else { sign };
+                out.push(Inline::Math(Node::Row(vec![
+                    Node::Op(sign.to_string()),
+                    node(&term),
+                ])));
+            }
+            Phrase::Formula { formula, .. } => out.push(Inline::Math(formula_node(&formula))),
+            Phrase::Assume(f) => {
+                words(&mut out, "the assumption ");
+                out.push(Inline::Math(formula_node(&f)));
+            }
+            Phrase::Sequence(s) => words(&mut out, &format!("\"{s}\"")),
+            Phrase::Location { line, column } => {
+                if edition == Edition::Instructor {
+                    words(&mut out, &format!(" (line {line}, column {column})"));
+                }
+            }
+        }
+    }
+    match out.last_mut() {
+        Some(Inline::Text(t)) if t.trim_end().ends_with(['.', '!', '?', ':']) => {}
+        Some(Inline::Text(t)) => t.push('.'),
+        _ => out.push(text(".")),
+    }
+    out
+}
+
+/// A hint's rewritten step, typeset: `lhs = rhs`, and the assumption it needs.
+fn hint_step(h: &Hint) -> Vec<Inline> {
+    let r = &h.rewrite;
+    let mut out = vec![Inline::Math(Node::Row(vec![
+        node(&r.lhs),
+        Node::Rel(Rel::Eq),
+        node(&r.rhs),
+    ]))];
+    if let Some(a) = &r.assume {
+        out.push(text(" assuming "));
+        out.push(Inline::Math(formula_node(a)));
+    }
+    out
 }
 
 /// An expression of the file, typeset from its syntax (grouping as written); `src`, its source
@@ -1012,16 +1107,13 @@ impl FileLayout<'_> {
         for c in &s.side_conditions {
             // A condition may carry words after its formula ("…, in the branch where …").
             let mut n = vec![text("Provided ")];
-            match c.text.split_once(", ") {
-                Some((f, rest))
-                    if parse_formula(&c.text, Span::new(0, c.text.len()))
-                        .0
-                        .is_none() =>
-                {
-                    n.push(value_math(f));
+            match &c.words {
+                Some(rest) => {
+                    let f = c.text.split_once(", ").map_or(c.text.as_str(), |(f, _)| f);
+                    n.push(value_math(&c.math, f));
                     n.push(text(format!(", {rest}")));
                 }
-                _ => n.push(value_math(&c.text)),
+                None => n.push(value_math(&c.math, &c.text)),
             }
             n.push(text(if c.assumed { ", as assumed." } else { "." }));
             notes.push(n);
@@ -1029,7 +1121,7 @@ impl FileLayout<'_> {
         // A common mistake is explained in the author's words; the checker's hints about it
         // are for the instructor.
         for h in s.hints.iter().filter(|_| instructor || !mistake) {
-            notes.push(vec![text(format!("Hint: {}", sentence(&h.text)))]);
+            notes.push(hint_note(h, self.edition));
         }
         let mut rows = Vec::new();
         if instructor {
@@ -1050,11 +1142,12 @@ impl FileLayout<'_> {
                     if n > 0 {
                         at.push(text(", "));
                     }
-                    // The engine's coordinates and exact values, printed as text.
+                    // The engine's coordinates and exact values, as the trace typesets them.
+                    let (km, vm) = w.math.point.get(n).cloned().unwrap_or_default();
                     at.push(Inline::Math(Node::Row(vec![
-                        node_or_text(k),
+                        value_node(&km, k),
                         Node::Rel(Rel::Eq),
-                        node_or_text(&elide_long_numbers(v)),
+                        value_node(&vm, v),
                     ])));
                 }
                 if at.is_empty() {
@@ -1063,16 +1156,23 @@ impl FileLayout<'_> {
                 rows.push(("witness".into(), at));
                 rows.push((
                     "left side there".into(),
-                    vec![value_math(&elide_long_numbers(&w.lhs))],
+                    vec![value_math(&w.math.lhs, &w.lhs)],
                 ));
                 rows.push((
                     "right side there".into(),
-                    vec![value_math(&elide_long_numbers(&w.rhs))],
+                    vec![value_math(&w.math.rhs, &w.rhs)],
                 ));
                 rows.push((
                     "residual (left − right)".into(),
-                    vec![value_math(&elide_long_numbers(&w.residual))],
+                    vec![value_math(&w.math.residual, &w.residual)],
                 ));
+            }
+            for (n, h) in s.hints.iter().enumerate() {
+                let label = match s.hints.len() {
+                    1 => "step of the hint".to_string(),
+                    _ => format!("step of hint {}", n + 1),
+                };
+                rows.push((label, hint_step(h)));
             }
             if let Some(r) = &s.recovery {
                 rows.push(("recovery".into(), vec![text(sentence(r))]));
@@ -1128,7 +1228,7 @@ impl FileLayout<'_> {
             Block::Display(Node::Row(vec![
                 side(&s.parsed, &s.expr),
                 Node::Rel(Rel::Eq),
-                node_or_text(&elide_long_numbers(&s.exact)),
+                value_node(&s.exact_math, &s.exact),
             ])),
         ];
         if let (Edition::Instructor, Some(f)) = (self.edition, &s.float) {

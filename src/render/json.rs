@@ -60,8 +60,8 @@ fn file(f: &FileTrace) -> Value {
                     m.insert("witness".into(), wj);
                 }
                 if !s.hints.is_empty() {
-                    let texts: Vec<&str> = s.hints.iter().map(|h| h.text.as_str()).collect();
-                    let steps: Vec<&HintStep> = s.hints.iter().map(|h| &h.step).collect();
+                    let texts: Vec<String> = s.hints.iter().map(|h| h.text()).collect();
+                    let steps: Vec<HintStep> = s.hints.iter().map(|h| h.step()).collect();
                     m.insert("hints".into(), json!(texts));
                     m.insert("hint_steps".into(), json!(steps));
                 }

@@ -302,7 +302,7 @@ fn step(out: &mut String, s: &StepTrace) {
         let _ = writeln!(out, "     |       lhs - rhs = {}", el(&w.residual));
     }
     for h in &s.hints {
-        let _ = writeln!(out, "     |     hint: {}", el(&h.text));
+        let _ = writeln!(out, "     |     hint: {}", el(&h.text()));
     }
     if let Some(r) = &s.recovery {
         let _ = writeln!(out, "     |     {r}");
