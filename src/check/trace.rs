@@ -1026,7 +1026,7 @@ impl HintKind {
 }
 
 /// The assumption `|q| = 1` for a quaternion `q`.
-pub fn unit_assumption(q: &Expr) -> Formula {
+pub(crate) fn unit_assumption(q: &Expr) -> Formula {
     let one = num_rational::BigRational::from_integer(num_bigint::BigInt::from(1));
     Formula {
         first: Expr::new(
