@@ -109,8 +109,15 @@ fn every_builtin_function_is_documented_and_used() {
             _ => {}
         }
     }
+    // The builtins are the spec's: `Func::ALL` is declared with the enum, and each name is
+    // the one its `BuiltinSpec` gives (the name the parser reads).
     for f in Func::ALL {
-        let name = f.name();
+        let name = f.spec().name;
+        assert_eq!(
+            Func::from_name(name),
+            Some(f),
+            "`{name}` does not parse back"
+        );
         assert!(
             builtins.contains(&format!("`{name}(")),
             "the table of builtin functions does not document `{name}`"

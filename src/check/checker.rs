@@ -10,8 +10,8 @@ use crate::exact::ex::{with_ctx, Ex};
 use crate::exact::point::Point;
 use crate::exact::poly::{Poly, Var};
 use crate::lang::ast::{
-    Assume, BinOp, ChainItem, Claim, DeclKind, Expr, ExprKind, File, MetaKey, Rel, Stmt, StmtKind,
-    Subst,
+    Assume, BinOp, ChainItem, Claim, DeclKind, Expr, ExprKind, File, MetaKey, Rel, RelKind, Stmt,
+    StmtKind, Subst,
 };
 use crate::lang::diag::{render_diagnostic, Diagnostic, Span};
 use crate::lang::domain::{ExactDomain, F64Domain};
@@ -982,7 +982,8 @@ impl<'a> Checker<'a> {
                     _ => None,
                 });
                 if let Some(s) = first_step.filter(|s| {
-                    s.rel == Rel::Eq && e.kind == crate::lang::eval::ErrorKind::UnsupportedAngle
+                    s.rel.kind() == RelKind::Equation
+                        && e.kind == crate::lang::eval::ErrorKind::UnsupportedAngle
                 }) {
                     let found = super::hints::find_for_error(self, &c.first, &s.expr);
                     if let Some(Item::Step(tr)) = self.items.last_mut() {
@@ -1052,7 +1053,7 @@ impl<'a> Checker<'a> {
                         }
                     }
                     let holds = tr.verdict == Verdict::Verified;
-                    if holds && step.rel != Rel::Ne {
+                    if holds && step.rel.kind() != RelKind::Disequation {
                         base = (step.expr.clone(), step.line);
                         across.clear();
                     } else if !holds {

@@ -10,7 +10,7 @@ use crate::exact::ctx::{ExactError, GenKind};
 use crate::exact::ex::{with_ctx, Ex};
 use crate::exact::poly::{Poly, Var};
 use crate::geom::Quat;
-use crate::lang::ast::{DeclKind, Expr, ExprKind, Func, Rel};
+use crate::lang::ast::{DeclKind, Expr, ExprKind, Rel, RelKind};
 use crate::lang::diag::Span;
 use crate::lang::domain::{ExactDomain, PointDomain};
 use crate::lang::eval::{kind_name, DomainError, EvalError, Evaluator, Value};
@@ -180,7 +180,7 @@ impl Checker<'_> {
         rel: Rel,
         line: usize,
     ) -> Option<StepTrace> {
-        if rel == Rel::Eq && self.takes_roots(&[lhs_e, rhs_e]) {
+        if rel.kind() == RelKind::Equation && self.takes_roots(&[lhs_e, rhs_e]) {
             return None;
         }
         let units: Vec<Vec<String>> = self.sec.units.iter().map(|(_, g)| g.clone()).collect();
@@ -236,8 +236,8 @@ impl Checker<'_> {
                 }
                 let differs = d.contains(&Some(false));
                 let opposite = p.iter().all(|z| *z == Some(true));
-                Some(match rel {
-                    Rel::Sim => differs && !opposite,
+                Some(match rel.kind() {
+                    RelKind::UpToSign => differs && !opposite,
                     _ => differs,
                 })
             });
@@ -257,7 +257,7 @@ impl Checker<'_> {
                     .map(|(a, b)| a.clone() - b.clone())
                     .collect();
                 let mut residual = show(&d);
-                if rel == Rel::Sim {
+                if rel.kind() == RelKind::UpToSign {
                     let p: Vec<Ex> = x
                         .iter()
                         .zip(&y)
@@ -279,19 +279,12 @@ impl Checker<'_> {
             });
             tr.float = self.float_in(lhs_e, rhs_e, dom.f64_domain(), rel);
             tr.witness = Some(w);
-            (tr.verdict, tr.message) = match rel {
-                Rel::Ne => (
-                    Verdict::Verified,
-                    "the two sides differ at the witness point (found before expanding them)"
-                        .into(),
-                ),
-                Rel::Sim => (Verdict::Refuted, "not equal up to sign: the sides differ at the witness point, also after negating one (found before expanding them)".into()),
-                // Order relations are decided in `check/order.rs` and never reach here.
-                Rel::Eq | Rel::Lt | Rel::Le | Rel::Gt | Rel::Ge => (
-                    Verdict::Refuted,
-                    "the two sides differ at the witness point (found before expanding them)"
-                        .into(),
-                ),
+            // Order relations are decided in `check/order.rs` and never reach here.
+            tr.verdict = verdict_of(rel, false);
+            tr.message = match rel.kind() {
+                RelKind::UpToSign => "not equal up to sign: the sides differ at the witness point, also after negating one (found before expanding them)".into(),
+                _ => "the two sides differ at the witness point (found before expanding them)"
+                    .into(),
             };
             return Some(tr);
         }
@@ -322,16 +315,7 @@ impl Checker<'_> {
                 }
             }
             let own = match &e.kind {
-                ExprKind::Call { func, .. } => matches!(
-                    func,
-                    Func::Sqrt
-                        | Func::Norm
-                        | Func::QuatFromMatrix
-                        | Func::QuatFromMatrixRobust
-                        | Func::Slerp
-                        | Func::Squad
-                        | Func::ToEuler
-                ),
+                ExprKind::Call { func, .. } => func.spec().takes_roots(),
                 ExprKind::Norm { .. } => true,
                 _ => false,
             };
@@ -479,12 +463,12 @@ impl Checker<'_> {
         // sign stands for.
         // So is `=`: a point where the principal roots make the sides differ refutes it, and
         // otherwise the step is split on the signs (`check/signs.rs`).
-        if ambiguous && failing.is_none() && matches!(rel, Rel::Ne | Rel::Sim | Rel::Eq) {
+        if ambiguous && failing.is_none() && !rel.is_order() {
             if let Some((label, sides)) = ambiguous_sides.take() {
                 if self.witness(&sides, &[], &nonzero, rel).is_some() {
                     failing = Some((label, sides, Vec::new()));
                     ambiguous = false;
-                } else if rel == Rel::Eq {
+                } else if rel.kind() == RelKind::Equation {
                     split_how = self.equal_by_sign_cases(&ambiguous_all);
                     if split_how.is_some() {
                         ambiguous = false;
@@ -497,43 +481,20 @@ impl Checker<'_> {
         }
         if ambiguous && failing.is_none() {
             tr.verdict = Verdict::Error;
-            tr.message = match rel {
-                Rel::Eq => "sign ambiguity: the two sides agree only for one choice of the sign of a square root; write `~` to compare up to sign".into(),
+            tr.message = match rel.kind() {
+                RelKind::Equation => "sign ambiguity: the two sides agree only for one choice of the sign of a square root; write `~` to compare up to sign".into(),
                 _ => "sign ambiguity: the relation depends on the sign of a square root of a symbolic value".into(),
             };
             let span = rhs_e.span;
             tr.diagnostic = Some(self.render(span, &tr.message));
             return tr;
         }
-        match (rel, failing) {
-            (Rel::Ne, None) => {
-                tr.verdict = Verdict::Refuted;
-                tr.message = "the two sides are identically equal".into();
-                if let Some(s) = &sides_for_float {
-                    tr.float = self.float_at(lhs_e, rhs_e, &nonzero, rel, Some(s));
-                }
-            }
-            (Rel::Ne, Some((label, sides, signs))) => {
-                let w = self.witness(&sides, &signs, &nonzero, rel);
-                (tr.verdict, tr.message) = match &w {
-                    Some(_) => (
-                        Verdict::Verified,
-                        "the two sides differ at the witness point".into(),
-                    ),
-                    None => (Verdict::Error, NO_WITNESS.into()),
-                };
-                if !label.is_empty() {
-                    tr.message = format!("{} ({label})", tr.message);
-                }
-                if let Some((w, pt)) = w {
-                    tr.float = self.float_at_point(lhs_e, rhs_e, &pt, rel);
-                    tr.witness = Some(w);
-                }
-            }
-            (_, None) => {
-                tr.verdict = Verdict::Verified;
-                tr.message = match (rel, split_how) {
-                    (Rel::Sim, _) => "equal up to sign, identically".into(),
+        match failing {
+            None => {
+                tr.verdict = verdict_of(rel, true);
+                tr.message = match (rel.kind(), split_how) {
+                    (RelKind::Disequation, _) => "the two sides are identically equal".into(),
+                    (RelKind::UpToSign, _) => "equal up to sign, identically".into(),
                     (_, Some(how)) => how,
                     _ => "identically equal".into(),
                 };
@@ -541,15 +502,15 @@ impl Checker<'_> {
                     tr.float = self.float_at(lhs_e, rhs_e, &nonzero, rel, Some(s));
                 }
             }
-            (_, Some((label, sides, signs))) => {
+            Some((label, sides, signs)) => {
                 let w = self.witness(&sides, &signs, &nonzero, rel);
                 tr.verdict = if w.is_some() {
-                    Verdict::Refuted
+                    verdict_of(rel, false)
                 } else {
                     Verdict::Error
                 };
-                tr.message = match (&w, rel) {
-                    (Some(_), Rel::Sim) => "not equal up to sign: the sides differ at the witness point, also after negating one".into(),
+                tr.message = match (&w, rel.kind()) {
+                    (Some(_), RelKind::UpToSign) => "not equal up to sign: the sides differ at the witness point, also after negating one".into(),
                     (Some(_), _) => "the two sides differ at the witness point".into(),
                     (None, _) => NO_WITNESS.into(),
                 };
@@ -560,7 +521,7 @@ impl Checker<'_> {
                     tr.float = self.float_at_point(lhs_e, rhs_e, &pt, rel);
                     tr.witness = Some(w);
                 }
-                if rel == Rel::Eq && tr.verdict == Verdict::Refuted {
+                if rel.kind() == RelKind::Equation && tr.verdict == Verdict::Refuted {
                     set_hints(&mut tr, hints::find(self, lhs_e, rhs_e));
                 }
             }
@@ -579,7 +540,9 @@ impl Checker<'_> {
         rel: Rel,
     ) -> StepTrace {
         let mut tr = self.fail(tr, e);
-        if rel == Rel::Eq && e.kind == crate::lang::eval::ErrorKind::UnsupportedAngle {
+        if rel.kind() == RelKind::Equation
+            && e.kind == crate::lang::eval::ErrorKind::UnsupportedAngle
+        {
             let found = hints::find_for_error(self, lhs_e, rhs_e);
             set_hints(&mut tr, found);
         }
@@ -729,7 +692,7 @@ impl Checker<'_> {
             .map(|(a, b)| a.clone() - b.clone())
             .collect();
         // The sums are needed only for `~`; `=` and `≠` depend on the differences alone.
-        let sums: Vec<Ex> = if rel == Rel::Sim {
+        let sums: Vec<Ex> = if rel.kind() == RelKind::UpToSign {
             s.lhs
                 .iter()
                 .zip(&s.rhs)
@@ -791,8 +754,8 @@ impl Checker<'_> {
                 .chain(fixed.iter().cloned())
                 .collect();
             let eq = zero_under(&diffs, &asg)?;
-            let ok = match rel {
-                Rel::Sim => eq || zero_under(&sums, &asg)?,
+            let ok = match rel.kind() {
+                RelKind::UpToSign => eq || zero_under(&sums, &asg)?,
                 _ => eq,
             };
             if ok {
@@ -891,4 +854,46 @@ fn vector_against_quaternion(a: &Value<Ex>, b: &Value<Ex>) -> Option<String> {
         return None;
     }
     Some(format!("type error: the two sides are {first}: a vector is the pure quaternion `(v, 0)`, but the scalar part of the quaternion side is not zero; compare the vector part (`vector(…)` or `q_v`) or write the quaternion as `(v, w)`"))
+}
+
+/// The verdict on a step of relation `rel` whose decision found that the sides agree (`agree`:
+/// identically equal; for `~`, equal or opposite; for an order relation, the inequality
+/// certified) or found a point where they do not: what the relation means, for every kind of
+/// relation. The steps decided here (`=`, `≠`, `~`) take their verdict from it; `check/order.rs`
+/// verifies order relations by certificates and refutes them by witnesses.
+pub(super) fn verdict_of(rel: Rel, agree: bool) -> Verdict {
+    match (rel.kind(), agree) {
+        (RelKind::Equation | RelKind::UpToSign | RelKind::Order { .. }, true) => Verdict::Verified,
+        (RelKind::Equation | RelKind::UpToSign | RelKind::Order { .. }, false) => Verdict::Refuted,
+        (RelKind::Disequation, true) => Verdict::Refuted,
+        (RelKind::Disequation, false) => Verdict::Verified,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::verdict_of;
+    use crate::check::Verdict;
+    use crate::lang::ast::{Rel, RelKind};
+
+    #[test]
+    fn a_decided_outcome_turns_into_the_verdict_the_relation_means() {
+        let all = [
+            Rel::Eq,
+            Rel::Ne,
+            Rel::Sim,
+            Rel::Lt,
+            Rel::Le,
+            Rel::Gt,
+            Rel::Ge,
+        ];
+        for rel in all {
+            let (agree, differ) = (verdict_of(rel, true), verdict_of(rel, false));
+            assert_ne!(agree, differ, "{}", rel.as_str());
+            // Only `≠` holds where the sides differ.
+            let ne = rel.kind() == RelKind::Disequation;
+            assert_eq!(differ == Verdict::Verified, ne, "{}", rel.as_str());
+            assert_eq!(agree == Verdict::Refuted, ne, "{}", rel.as_str());
+        }
+    }
 }

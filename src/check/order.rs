@@ -9,7 +9,7 @@ use crate::exact::ctx::{split_scaled_angle, GenKind, PI_NAME};
 use crate::exact::ex::{with_ctx, Ex};
 use crate::exact::point::Point;
 use crate::exact::poly::{Poly, Var};
-use crate::lang::ast::{BinOp, Bound, DeclKind, Expr, ExprKind, Ident, Rel, Stmt};
+use crate::lang::ast::{BinOp, Bound, DeclKind, Expr, ExprKind, Ident, Rel, RelKind, Stmt};
 use crate::lang::domain::ExactDomain;
 use crate::lang::eval::{
     angle_coefficients, kind_name, AngleVal, Domain, DomainError, ErrorKind, EvalError, Value,
@@ -1109,7 +1109,7 @@ impl Checker<'_> {
             }
         };
         let ctx = self.sec.ctx.clone();
-        let (pos, neg) = if matches!(rel, Rel::Ge | Rel::Gt) {
+        let (pos, neg) = if matches!(rel.kind(), RelKind::Order { greater: true, .. }) {
             (lv.clone(), rv.clone())
         } else {
             (rv.clone(), lv.clone())
@@ -1130,7 +1130,7 @@ impl Checker<'_> {
             Ok(p) => p,
             Err(e) => return self.fail(tr, &DomainError::Exact(e).at(rhs_e.span)),
         };
-        let strict = matches!(rel, Rel::Lt | Rel::Gt);
+        let strict = matches!(rel.kind(), RelKind::Order { strict: true, .. });
         let mut tr = tr;
         // A difference that is a number (no free symbol) is decided by its exact sign: the
         // normal form's zero test and, when it is not zero, certified enclosures refined until
@@ -1143,7 +1143,7 @@ impl Checker<'_> {
                     tr.verdict = Verdict::Verified;
                     tr.message = format!(
                         "{} is a number {}: its exact sign, from the exact value (an exact zero test, then certified enclosures refined until they exclude zero)",
-                        if matches!(rel, Rel::Ge | Rel::Gt) {
+                        if matches!(rel.kind(), RelKind::Order { greater: true, .. }) {
                             "lhs - rhs"
                         } else {
                             "rhs - lhs"
@@ -1161,7 +1161,7 @@ impl Checker<'_> {
         // principal square roots, their sums, products and quotients) against a number
         // that is not positive: true for every value of the symbols, whatever the relations
         // reduce the expanded form to.
-        let pos_e = if matches!(rel, Rel::Ge | Rel::Gt) {
+        let pos_e = if matches!(rel.kind(), RelKind::Order { greater: true, .. }) {
             lhs_e
         } else {
             rhs_e
@@ -1174,9 +1174,9 @@ impl Checker<'_> {
                         tr.verdict = Verdict::Verified;
                         tr.message = format!(
                             "{} is {} as written (squares of real numbers, norms and principal square roots, with their sums, products and quotients), and {} is a number {}",
-                            if matches!(rel, Rel::Ge | Rel::Gt) { "lhs" } else { "rhs" },
+                            if matches!(rel.kind(), RelKind::Order { greater: true, .. }) { "lhs" } else { "rhs" },
                             if positive { "positive" } else { "non-negative" },
-                            if matches!(rel, Rel::Ge | Rel::Gt) { "rhs" } else { "lhs" },
+                            if matches!(rel.kind(), RelKind::Order { greater: true, .. }) { "rhs" } else { "lhs" },
                             if ns < 0 { "< 0" } else { "= 0" },
                         );
                         tr.float = self.float_at(lhs_e, rhs_e, &[], rel, None);
@@ -1209,7 +1209,7 @@ impl Checker<'_> {
                 return tr;
             }
         }
-        let (diff_name, opposite) = if matches!(rel, Rel::Ge | Rel::Gt) {
+        let (diff_name, opposite) = if matches!(rel.kind(), RelKind::Order { greater: true, .. }) {
             ("lhs - rhs", "rhs - lhs")
         } else {
             ("rhs - lhs", "lhs - rhs")

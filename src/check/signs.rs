@@ -12,7 +12,7 @@ use super::order::{prove, Outcome, MAX_CERT_DEGREE, STEP_WORK};
 use crate::exact::ctx::{Ctx, XResult};
 use crate::exact::ex::{with_ctx, Ex};
 use crate::exact::poly::{Poly, Var};
-use crate::lang::ast::{Expr, Rel};
+use crate::lang::ast::{Expr, Rel, RelKind};
 use crate::lang::eval::Value;
 use crate::order::sos::{certify_with, Budget, Hyp, Opts, Search};
 use std::rc::Rc;
@@ -250,10 +250,10 @@ impl Checker<'_> {
         whole: (&Poly, &[SignCase]),
     ) -> Option<String> {
         use crate::lang::ast::ExprKind;
-        let (sq, num) = match rel {
-            Rel::Le | Rel::Lt => (lhs_e, rhs_e),
-            Rel::Ge | Rel::Gt => (rhs_e, lhs_e),
-            _ => return None,
+        let (sq, num) = match rel.kind() {
+            RelKind::Order { greater: false, .. } => (lhs_e, rhs_e),
+            RelKind::Order { greater: true, .. } => (rhs_e, lhs_e),
+            RelKind::Equation | RelKind::Disequation | RelKind::UpToSign => return None,
         };
         let ExprKind::Pow { base, exp: 2 } = &sq.kind else {
             return None;
@@ -269,7 +269,7 @@ impl Checker<'_> {
             return None;
         };
         let ctx = self.sec.ctx.clone();
-        let strict = matches!(rel, Rel::Lt | Rel::Gt);
+        let strict = matches!(rel.kind(), RelKind::Order { strict: true, .. });
         let budget = Budget::new(STEP_WORK);
         // A difference with a cheap certificate of its own is left to the usual search.
         let cheap = Opts {

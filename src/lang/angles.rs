@@ -1,9 +1,9 @@
 //! Static analysis of expressions: the angle coefficients of a trigonometric argument, the
 //! denominators that fix each angle's base, and the names an expression mentions.
 
-use super::ast::{BinOp, DeclKind, Expr, ExprKind, Func};
+use super::ast::{for_each_child, BinOp, DeclKind, Expr, ExprKind};
 use super::env::Env;
-use super::eval::rat;
+use super::spec::{ArgKind, Roots};
 use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
@@ -172,7 +172,12 @@ fn coefficients(
                 .collect(),
         ),
         ExprKind::Degrees(x) => Some(match rational_literal(x) {
-            Some(q) if !q.is_zero() => [(PI_KEY.to_string(), q / rat(180))].into_iter().collect(),
+            Some(q) if !q.is_zero() => [(
+                PI_KEY.to_string(),
+                q / BigRational::from_integer(BigInt::from(180)),
+            )]
+            .into_iter()
+            .collect(),
             _ => BTreeMap::new(),
         }),
         ExprKind::Number(_) => Some(BTreeMap::new()),
@@ -307,22 +312,25 @@ fn scan_dens(e: &Expr, env: &Env, out: &mut dyn FnMut(&str, &BigRational), half:
     }
     let mut record = |m: &BTreeMap<String, BigRational>, halve: bool| {
         for (n, c) in m {
-            let c = if halve { c / rat(2) } else { c.clone() };
+            let c = if halve {
+                c / BigRational::from_integer(BigInt::from(2))
+            } else {
+                c.clone()
+            };
             out(n, &c);
         }
     };
     match &e.kind {
         ExprKind::Call { func, args } => {
-            let angle_arg = match func {
-                Func::Sin | Func::Cos | Func::Tan | Func::RotX | Func::RotY | Func::RotZ => {
-                    args.first().map(|a| (a, half))
+            let spec = func.spec();
+            // The angles the function takes the cosine and sine of, halved where it halves
+            // them. A scalar that a substitution replaces is free inside `diff(…, t)`: the
+            // angle `t θ` is recorded too.
+            let halve = half || spec.halves_angles;
+            for (a, kind) in args.iter().zip(spec.args) {
+                if *kind != ArgKind::Angle {
+                    continue;
                 }
-                Func::AxisAngle => args.get(1).map(|a| (a, true)),
-                _ => None,
-            };
-            // A scalar that a substitution replaces is free inside `diff(…, t)`: the angle
-            // `t θ` is recorded too.
-            if let Some((a, halve)) = angle_arg {
                 if let Some(m) = angle_coefficients(a, env, 0) {
                     record(&m, halve);
                 }
@@ -330,21 +338,10 @@ fn scan_dens(e: &Expr, env: &Env, out: &mut dyn FnMut(&str, &BigRational), half:
                     record(&m, halve);
                 }
             }
-            // The angles of an Euler sequence; halved for its quaternion.
-            if matches!(func, Func::Euler | Func::EulerQuat) {
-                for a in args.iter().skip(1) {
-                    if let Some(m) = angle_coefficients(a, env, 0) {
-                        record(&m, half || *func == Func::EulerQuat);
-                    }
-                    if let Some(m) = coefficients(a, env, 0, true) {
-                        record(&m, half || *func == Func::EulerQuat);
-                    }
-                }
-            }
             // A slerp at a parameter t = p/q that the halving of the arc does not reach turns
             // by t times the relative angle of its ends, a multiple of the ends' bases: their
             // angles with q times the denominator.
-            if matches!(func, Func::Slerp | Func::SlerpShortest) {
+            if spec.turns_arc {
                 if let (Some(q), [q0, q1, ..]) =
                     (slerp_turn_denominator(args.get(2), env), &args[..])
                 {
@@ -360,7 +357,7 @@ fn scan_dens(e: &Expr, env: &Env, out: &mut dyn FnMut(&str, &BigRational), half:
             // A slerp at a declared scalar t turns by t ψ, ψ the half angle of its ends'
             // relative rotation, a combination of the ends' angles (and π) with their
             // denominators: the angles `t·θ` and `t·π` with those denominators.
-            if matches!(func, Func::Slerp | Func::SlerpShortest) {
+            if spec.turns_arc {
                 if let (Some(ExprKind::Name(t)), [q0, q1, ..]) =
                     (args.get(2).map(|a| &a.kind), &args[..])
                 {
@@ -376,11 +373,7 @@ fn scan_dens(e: &Expr, env: &Env, out: &mut dyn FnMut(&str, &BigRational), half:
                     }
                 }
             }
-            let inner_half = half
-                || matches!(
-                    func,
-                    Func::Sqrt | Func::QuatFromMatrix | Func::QuatFromMatrixRobust | Func::Norm
-                );
+            let inner_half = half || spec.roots == Roots::OfArguments;
             for a in args {
                 scan_dens(a, env, out, inner_half, depth);
             }
@@ -462,33 +455,4 @@ pub fn collect_names(e: &Expr, out: &mut Vec<String>) {
         }
     }
     for_each_child(e, &mut |c| collect_names(c, out));
-}
-
-/// Calls `f` on each direct subexpression.
-pub fn for_each_child(e: &Expr, f: &mut dyn FnMut(&Expr)) {
-    match &e.kind {
-        ExprKind::Number(_) | ExprKind::Pi | ExprKind::Unit(_) | ExprKind::Name(_) => {}
-        ExprKind::Neg(x) | ExprKind::Conj(x) | ExprKind::Transpose(x) | ExprKind::Degrees(x) => {
-            f(x)
-        }
-        ExprKind::Pow { base, .. } => f(base),
-        ExprKind::Norm { arg, .. } => f(arg),
-        ExprKind::Binary { lhs, rhs, .. } => {
-            f(lhs);
-            f(rhs);
-        }
-        ExprKind::Index { base, indices } => {
-            f(base);
-            indices.iter().for_each(f);
-        }
-        ExprKind::Call { args, .. } => args.iter().for_each(f),
-        ExprKind::Quat(parts) => parts.iter().for_each(f),
-        ExprKind::QuatParts { vector, scalar } => {
-            f(vector);
-            f(scalar);
-        }
-        ExprKind::Vector(items) => items.iter().for_each(f),
-        ExprKind::Matrix(rows) => rows.iter().flatten().for_each(f),
-        ExprKind::Str(_) => {}
-    }
 }

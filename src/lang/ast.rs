@@ -378,10 +378,54 @@ impl Rel {
         }
     }
 
+    /// What the relation asserts about its two sides.
+    pub fn kind(self) -> RelKind {
+        match self {
+            Rel::Eq => RelKind::Equation,
+            Rel::Ne => RelKind::Disequation,
+            Rel::Sim => RelKind::UpToSign,
+            Rel::Lt => RelKind::Order {
+                strict: true,
+                greater: false,
+            },
+            Rel::Le => RelKind::Order {
+                strict: false,
+                greater: false,
+            },
+            Rel::Gt => RelKind::Order {
+                strict: true,
+                greater: true,
+            },
+            Rel::Ge => RelKind::Order {
+                strict: false,
+                greater: true,
+            },
+        }
+    }
+
     /// Whether this is an order relation (`<`, `≤`, `>`, `≥`).
     pub fn is_order(self) -> bool {
-        matches!(self, Rel::Lt | Rel::Le | Rel::Gt | Rel::Ge)
+        matches!(self.kind(), RelKind::Order { .. })
     }
+}
+
+/// What a relation asserts about the two sides of a step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum RelKind {
+    /// `=`: the sides are identically equal.
+    Equation,
+    /// `≠`: the sides are not identically equal (they differ at some point).
+    Disequation,
+    /// `~`: the sides are identically equal, or identically opposite.
+    UpToSign,
+    /// `<`, `≤`, `>`, `≥`: an inequality between real numbers, everywhere on the assumption
+    /// set.
+    Order {
+        /// `<` or `>`.
+        strict: bool,
+        /// `>` or `≥`: the left side is the larger.
+        greater: bool,
+    },
 }
 
 /// A claim: a first expression followed by steps and `with` lines, in source order.
@@ -491,6 +535,36 @@ impl PartialEq for Expr {
     /// Equal kinds and spans; [`Expr::grouped`] is left out.
     fn eq(&self, other: &Expr) -> bool {
         self.kind == other.kind && self.span == other.span
+    }
+}
+
+/// Calls `f` on each direct subexpression of `e`, in source order: the one generic walk of the
+/// syntax tree that the static analyses and the checker build on.
+pub fn for_each_child(e: &Expr, f: &mut dyn FnMut(&Expr)) {
+    match &e.kind {
+        ExprKind::Number(_) | ExprKind::Pi | ExprKind::Unit(_) | ExprKind::Name(_) => {}
+        ExprKind::Neg(x) | ExprKind::Conj(x) | ExprKind::Transpose(x) | ExprKind::Degrees(x) => {
+            f(x)
+        }
+        ExprKind::Pow { base, .. } => f(base),
+        ExprKind::Norm { arg, .. } => f(arg),
+        ExprKind::Binary { lhs, rhs, .. } => {
+            f(lhs);
+            f(rhs);
+        }
+        ExprKind::Index { base, indices } => {
+            f(base);
+            indices.iter().for_each(f);
+        }
+        ExprKind::Call { args, .. } => args.iter().for_each(f),
+        ExprKind::Quat(parts) => parts.iter().for_each(f),
+        ExprKind::QuatParts { vector, scalar } => {
+            f(vector);
+            f(scalar);
+        }
+        ExprKind::Vector(items) => items.iter().for_each(f),
+        ExprKind::Matrix(rows) => rows.iter().flatten().for_each(f),
+        ExprKind::Str(_) => {}
     }
 }
 
@@ -616,9 +690,26 @@ pub enum NormStyle {
     Double,
 }
 
-/// The builtin functions. Their names are reserved.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Func {
+/// Declares [`Func`] and [`Func::ALL`] from one list, so that a builtin cannot be left out
+/// of `ALL` (and so unparseable and undocumented); [`Func::spec`] matches every variant, so a
+/// new one does not build without its spec.
+macro_rules! builtin_functions {
+    ($($(#[$doc:meta])* $variant:ident,)*) => {
+        /// The builtin functions. Their names are reserved; what each takes and does is its
+        /// [`BuiltinSpec`](super::spec::BuiltinSpec) ([`Func::spec`]).
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        pub enum Func {
+            $($(#[$doc])* $variant,)*
+        }
+
+        impl Func {
+            /// Every builtin function, in declaration order.
+            pub const ALL: [Func; 0 $(+ { let _ = Func::$variant; 1 })*] = [$(Func::$variant,)*];
+        }
+    };
+}
+
+builtin_functions! {
     /// `sin`.
     Sin,
     /// `cos`.
@@ -690,118 +781,4 @@ pub enum Func {
     Skew,
     /// `outer(a, b)`: the outer product `a bᵀ` of two vectors.
     Outer,
-}
-
-impl Func {
-    /// Every builtin function.
-    pub const ALL: [Func; 35] = [
-        Func::Sin,
-        Func::Cos,
-        Func::Tan,
-        Func::Sqrt,
-        Func::Conj,
-        Func::Dot,
-        Func::Cross,
-        Func::Vector,
-        Func::Scalar,
-        Func::Trace,
-        Func::Det,
-        Func::Transpose,
-        Func::RotX,
-        Func::RotY,
-        Func::RotZ,
-        Func::Homogeneous,
-        Func::AxisAngle,
-        Func::Matrix,
-        Func::QuatFromMatrix,
-        Func::QuatFromMatrixRobust,
-        Func::Lerp,
-        Func::Slerp,
-        Func::SlerpShortest,
-        Func::Inverse,
-        Func::Norm,
-        Func::Diff,
-        Func::Jacobian,
-        Func::Rank,
-        Func::Euler,
-        Func::EulerQuat,
-        Func::ToEuler,
-        Func::CatmullRom,
-        Func::Squad,
-        Func::Skew,
-        Func::Outer,
-    ];
-
-    /// The function's name as written in source.
-    pub fn name(self) -> &'static str {
-        match self {
-            Func::Sin => "sin",
-            Func::Cos => "cos",
-            Func::Tan => "tan",
-            Func::Sqrt => "sqrt",
-            Func::Conj => "conj",
-            Func::Dot => "dot",
-            Func::Cross => "cross",
-            Func::Vector => "vector",
-            Func::Scalar => "scalar",
-            Func::Trace => "trace",
-            Func::Det => "det",
-            Func::Transpose => "transpose",
-            Func::RotX => "R_x",
-            Func::RotY => "R_y",
-            Func::RotZ => "R_z",
-            Func::Homogeneous => "homogeneous",
-            Func::AxisAngle => "axis_angle",
-            Func::Matrix => "matrix",
-            Func::QuatFromMatrix => "quat_from_matrix",
-            Func::QuatFromMatrixRobust => "quat_from_matrix_robust",
-            Func::Lerp => "lerp",
-            Func::Slerp => "slerp",
-            Func::SlerpShortest => "slerp_shortest",
-            Func::Inverse => "inverse",
-            Func::Norm => "norm",
-            Func::Diff => "diff",
-            Func::Jacobian => "jacobian",
-            Func::Rank => "rank",
-            Func::Euler => "euler",
-            Func::EulerQuat => "euler_quat",
-            Func::ToEuler => "to_euler",
-            Func::CatmullRom => "catmull_rom",
-            Func::Squad => "squad",
-            Func::Skew => "skew",
-            Func::Outer => "outer",
-        }
-    }
-
-    /// The builtin function called `name`, if any.
-    pub fn from_name(name: &str) -> Option<Func> {
-        Func::ALL.into_iter().find(|f| f.name() == name)
-    }
-
-    /// The number of arguments the function takes.
-    pub fn arity(self) -> usize {
-        match self {
-            Func::Dot
-            | Func::Cross
-            | Func::AxisAngle
-            | Func::ToEuler
-            | Func::Diff
-            | Func::Jacobian
-            | Func::Outer => 2,
-            Func::Euler | Func::EulerQuat => 4,
-            Func::CatmullRom | Func::Squad => 5,
-            Func::Lerp | Func::Slerp | Func::SlerpShortest => 3,
-            _ => 1,
-        }
-    }
-
-    /// Whether the function's first argument is an Euler sequence, a string such as `"ZYX"`.
-    pub fn takes_sequence(self) -> bool {
-        matches!(self, Func::Euler | Func::EulerQuat | Func::ToEuler)
-    }
-
-    /// Whether the function is `sin`, `cos` or `tan` (printed `sin θ`, `sin²θ`).
-    pub fn is_trig(self) -> bool {
-        matches!(self, Func::Sin | Func::Cos | Func::Tan)
-    }
 }

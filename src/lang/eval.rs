@@ -1,10 +1,10 @@
 //! Evaluation of expressions, written once over a [`Domain`]: the exact domain (generators in a
 //! context) and the `f64` domain (values at a point) run the same code.
 
-pub use super::angles::for_each_child;
 pub(crate) use super::angles::{
     angle_coefficients, collect_names, scan_angle_denominators, scan_constant_angles, PI_KEY,
 };
+pub use super::ast::for_each_child;
 use super::ast::{BinOp, DeclKind, Expr, ExprKind, NormStyle, QuatUnit};
 use super::diag::Span;
 pub use calculus::{DiffMode, DiffVar};
@@ -13,7 +13,7 @@ mod builtins;
 mod calculus;
 pub use super::env::Env;
 use super::value::{index, map_branches, neg, to_quat, transpose};
-pub use super::value::{kind_name, visit_scalars, AngleVal, Value};
+pub use super::value::{kind_name, visit_scalars, AngleVal, ListAngle, Value};
 use crate::exact::ctx::ExactError;
 use crate::geom::{self, GeomError, Mat, Quat, Vec3};
 use crate::scalar::Scalar;
@@ -63,12 +63,12 @@ fn literal_rational(e: &Expr) -> Option<BigRational> {
 /// enough that the candidates proposed by the `f64` value are few.
 const RATIONAL_CONST_MAX_DEN: i64 = 1_000_000;
 
-mod error;
+pub(super) mod error;
 mod euler;
 mod smooth;
 pub(super) use error::err;
 pub use error::{DomainError, ErrorKind, EvalError};
-pub use euler::{angle_text, ListAngle};
+pub use euler::angle_text;
 
 /// Where values of symbols come from.
 pub trait Domain {

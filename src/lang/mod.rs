@@ -25,6 +25,7 @@ pub mod letters;
 pub(crate) mod lexer;
 mod parser;
 mod print;
+pub mod spec;
 pub mod suggest;
 mod value;
 
@@ -34,7 +35,7 @@ mod tests;
 pub use ast::{
     Assume, BinOp, ChainItem, Claim, Decl, DeclKind, Expr, ExprKind, FigureArg, FigureKind,
     FigureRange, FigureStmt, File, Formula, Func, Ident, Let, Meta, MetaKey, NormStyle, Note,
-    QuatUnit, Rel, Step, Stmt, StmtKind, Subst, With,
+    QuatUnit, Rel, RelKind, Step, Stmt, StmtKind, Subst, With,
 };
 pub use diag::{render_diagnostic, Diagnostic, LineCol, SourceMap, Span};
 pub use lexer::{lex, Keyword, Token, TokenKind};
@@ -43,3 +44,4 @@ pub use parser::{parse, parse_expr, parse_formula, MAX_DEPTH, MAX_LINE_TOKENS};
 pub(crate) use print::number_text;
 pub use print::to_source;
 pub(crate) use print::{precedence, Prec};
+pub use spec::{ArgKind, Arity, BuiltinSpec, Notation, Roots};

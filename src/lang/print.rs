@@ -9,6 +9,7 @@
 //! operator (`sin(θ)/2`, not `sin θ/2`).
 
 use super::ast::{BinOp, Expr, ExprKind, Func, NormStyle};
+use super::spec::Notation;
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_rational::BigRational;
@@ -333,7 +334,7 @@ fn go(e: &Expr, ctx: Ctx) -> String {
 }
 
 fn call(func: Func, args: &[Expr], ctx: Ctx) -> String {
-    let sqrt = func == Func::Sqrt;
+    let sqrt = func.spec().notation == Notation::Root;
     if let [arg] = args {
         if (sqrt || func.is_trig()) && simple(arg) {
             let bare = if sqrt {

@@ -991,7 +991,7 @@ fn arb_expr() -> impl Strategy<Value = Expr> {
                 prop::collection::vec(inner.clone(), 3)
             )
                 .prop_map(move |(func, mut args)| {
-                    args.truncate(func.arity());
+                    args.truncate(func.arity().max);
                     Expr::new(ExprKind::Call { func, args }, sp)
                 }),
             prop::collection::vec(inner.clone(), 4).prop_map(move |v| {
@@ -1124,4 +1124,37 @@ fn grouping_is_recorded_and_takes_no_part_in_equality() {
     let b = a.clone();
     a.grouped = true;
     assert_eq!(a, b);
+}
+
+#[test]
+fn every_relation_has_its_kind() {
+    let all = [
+        Rel::Eq,
+        Rel::Ne,
+        Rel::Sim,
+        Rel::Lt,
+        Rel::Le,
+        Rel::Gt,
+        Rel::Ge,
+    ];
+    for (i, r) in all.iter().enumerate() {
+        // Distinct relations mean distinct things.
+        assert!(
+            all[..i].iter().all(|o| o.kind() != r.kind()),
+            "{}",
+            r.as_str()
+        );
+        let text = r.as_str();
+        match r.kind() {
+            RelKind::Order { strict, greater } => {
+                assert!(r.is_order());
+                assert_eq!(strict, !text.contains('≤') && !text.contains('≥'), "{text}");
+                assert_eq!(greater, text.contains('>') || text.contains('≥'), "{text}");
+            }
+            RelKind::Equation => assert_eq!(text, "="),
+            RelKind::Disequation => assert_eq!(text, "≠"),
+            RelKind::UpToSign => assert_eq!(text, "~"),
+        }
+        assert_eq!(r.is_order(), matches!(r.kind(), RelKind::Order { .. }));
+    }
 }

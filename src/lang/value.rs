@@ -3,11 +3,11 @@
 //! transposition, indexing, mapping over branches).
 
 use super::diag::Span;
-use super::eval::{err, rat, ErrorKind, EvalError, ListAngle};
+use super::eval::error::{err, ErrorKind, EvalError};
 use crate::geom::{Mat, Quat, Vec3};
 use crate::scalar::Scalar;
 use num_rational::BigRational;
-use num_traits::Zero;
+use num_traits::{One, Zero};
 use std::collections::BTreeMap;
 
 /// A value of the language.
@@ -31,6 +31,18 @@ pub enum Value<T> {
     /// list of angles such as `[60°, 30°, 45°]`. Two lists are equal when their cosines and
     /// sines are.
     Angles(Vec<ListAngle<T>>),
+}
+
+/// One angle of an angle list: its cosine and sine, and the exact number of degrees when it is
+/// recognised (for display only; angles compare by cosine and sine).
+#[derive(Clone, Debug)]
+pub struct ListAngle<T> {
+    /// `cos θ`.
+    pub cos: T,
+    /// `sin θ`.
+    pub sin: T,
+    /// `θ` in degrees, when known exactly.
+    pub degrees: Option<BigRational>,
 }
 
 /// `Σ cᵢ θᵢ + r π`.
@@ -141,7 +153,7 @@ pub(super) fn neg<T: Scalar>(v: Value<T>) -> Result<Value<T>, EvalError> {
         Value::Vector(v) => Value::Vector(-v),
         Value::Quat(q) => Value::Quat(-q),
         Value::Matrix(m) => Value::Matrix(m.neg()),
-        Value::Angle(a) => Value::Angle(a.scale(&rat(-1))),
+        Value::Angle(a) => Value::Angle(a.scale(&-BigRational::one())),
         Value::Branches(bs) => return map_branches(bs, neg),
         Value::Angles(l) => Value::Angles(
             l.into_iter()

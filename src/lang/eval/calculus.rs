@@ -320,25 +320,4 @@ impl<D: Domain> Evaluator<'_, D> {
             .map(Value::Matrix)
             .map_err(|e| err(span, ErrorKind::Type, e.to_string()))
     }
-
-    /// `rank(M)`.
-    pub(super) fn rank_call(&mut self, arg: &Expr, span: Span) -> Result<Value<D::S>, EvalError> {
-        let v = self.eval(arg)?;
-        let m = match v {
-            Value::Matrix(m) => m,
-            Value::Vector(v) => Mat::column(&v),
-            other => {
-                return Err(err(
-                    arg.span,
-                    ErrorKind::Type,
-                    format!(
-                        "type error: `rank` needs a matrix, not {}",
-                        super::super::value::kind_name(&other)
-                    ),
-                ))
-            }
-        };
-        let r = self.dom.rank(&m).map_err(|e| e.at(span))?;
-        Ok(Value::Scalar(r))
-    }
 }

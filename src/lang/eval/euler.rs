@@ -2,42 +2,14 @@
 //! of angles. Each is a thin call into [`crate::geom`]'s Euler module; this file only turns
 //! arguments into cosines and sines and results into values and messages.
 
-use super::{err, kind_name, AngleVal, Domain, ErrorKind, EvalError, Evaluator, Value};
+use super::{err, AngleVal, Domain, ErrorKind, EvalError, Evaluator, ListAngle, Value};
 use crate::geom::{self, Angle, EulerError, EulerSeq, GimbalLock};
-use crate::lang::ast::{Expr, ExprKind, Func};
+use crate::lang::ast::{Expr, Func};
 use crate::lang::diag::Span;
 use crate::scalar::Scalar;
 use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::{ToPrimitive, Zero};
-
-/// One angle of an angle list: its cosine and sine, and the exact number of degrees when it is
-/// recognised (for display only; angles compare by cosine and sine).
-#[derive(Clone, Debug)]
-pub struct ListAngle<T> {
-    /// `cos θ`.
-    pub cos: T,
-    /// `sin θ`.
-    pub sin: T,
-    /// `θ` in degrees, when known exactly.
-    pub degrees: Option<BigRational>,
-}
-
-/// The Euler sequence written as the first argument (the parser has checked it; a sequence
-/// built another way is still checked here).
-fn sequence(args: &[Expr], span: Span) -> Result<EulerSeq, EvalError> {
-    match args.first().map(|a| (&a.kind, a.span)) {
-        Some((ExprKind::Str(s), sp)) => {
-            EulerSeq::parse(s).map_err(|m| err(sp, ErrorKind::Type, m))
-        }
-        Some((_, sp)) => Err(err(
-            sp,
-            ErrorKind::Type,
-            "the first argument is the Euler sequence, a string such as \"ZYX\" (intrinsic) or \"zyx\" (extrinsic)",
-        )),
-        None => Err(err(span, ErrorKind::Type, "missing Euler sequence")),
-    }
-}
 
 /// The gimbal-lock message: the lost degree of freedom and the family of solutions.
 fn lock_message<T: Scalar>(g: &GimbalLock<T>, middle: &str, first: &str) -> String {
@@ -55,84 +27,58 @@ fn lock_message<T: Scalar>(g: &GimbalLock<T>, middle: &str, first: &str) -> Stri
 }
 
 impl<D: Domain> Evaluator<'_, D> {
-    /// `euler(SEQ, a, b, c)`, `euler_quat(SEQ, a, b, c)` and `to_euler(SEQ, M or q)`.
-    pub(super) fn euler_call(
+    /// `euler(SEQ, a, b, c)` and `euler_quat(SEQ, a, b, c)` of the checked angles (halved
+    /// already for `euler_quat`), written at `spans`.
+    pub(super) fn euler_angles(
         &mut self,
         f: Func,
-        args: &[Expr],
-        span: Span,
+        seq: EulerSeq,
+        angles: [&AngleVal; 3],
+        spans: [Span; 3],
     ) -> Result<Value<D::S>, EvalError> {
-        let seq = sequence(args, span)?;
-        if f == Func::ToEuler {
-            let Some(a) = args.get(1) else {
-                return Err(err(
-                    span,
-                    ErrorKind::Type,
-                    "`to_euler` takes a sequence and a rotation",
-                ));
-            };
-            let r = match self.eval(a)? {
-                Value::Matrix(m) => geom::to_euler(seq, &m),
-                Value::Quat(q) => geom::to_euler_quat(seq, &q),
-                other => {
-                    return Err(err(
-                        a.span,
-                        ErrorKind::Type,
-                        format!(
-                            "type error: `to_euler` needs a rotation matrix or a unit quaternion, not {}",
-                            kind_name(&other)
-                        ),
-                    ))
-                }
-            };
-            return match r {
-                Ok(t) => Ok(Value::Angles(t.into_iter().map(|x| self.label(x)).collect())),
-                Err(EulerError::Shape((r, c))) => Err(err(
-                    a.span,
-                    ErrorKind::Type,
-                    format!("type error: `to_euler` needs a 3×3 rotation matrix, not a {r}×{c} matrix"),
-                )),
-                Err(EulerError::NotRotation) => Err(err(
-                    a.span,
-                    ErrorKind::SideCondition,
-                    "`to_euler` needs a rotation: this is not a rotation matrix (M Mᵀ ≠ I or det M ≠ 1) or not a unit quaternion",
-                )),
-                Err(EulerError::GimbalLock(g)) => {
-                    let middle = self.label(g.middle.clone());
-                    let first = self.label(g.first.clone());
-                    Err(err(
-                        span,
-                        ErrorKind::SideCondition,
-                        lock_message(&g, &angle_text(&middle), &angle_text(&first)),
-                    ))
-                }
-            };
-        }
-        let quat = f == Func::EulerQuat;
-        let mut t = Vec::with_capacity(3);
-        for a in args.iter().skip(1) {
-            let v = self.eval(a)?;
-            let ang = self.as_angle(v, a.span, f.name())?;
-            let ang = if quat {
-                ang.scale(&BigRational::new(BigInt::from(1), BigInt::from(2)))
-            } else {
-                ang
-            };
-            let (cos, sin) = self.dom.trig(&ang).map_err(|e| e.at(a.span))?;
-            t.push(Angle { cos, sin });
-        }
-        let Ok(t) = <[Angle<D::S>; 3]>::try_from(t) else {
-            return Err(err(
-                span,
-                ErrorKind::Type,
-                format!("`{}` takes a sequence and three angles", f.name()),
-            ));
+        let mut one = |ang: &AngleVal, sp: Span| -> Result<Angle<D::S>, EvalError> {
+            let (cos, sin) = self.dom.trig(ang).map_err(|e| e.at(sp))?;
+            Ok(Angle { cos, sin })
         };
-        Ok(if quat {
+        let ([a, b, c], [sa, sb, sc]) = (angles, spans);
+        let t = [one(a, sa)?, one(b, sb)?, one(c, sc)?];
+        Ok(if f == Func::EulerQuat {
             Value::Quat(geom::euler_quat(seq, &t))
         } else {
             Value::Matrix(geom::euler(seq, &t))
         })
+    }
+
+    /// The value of `to_euler(SEQ, R)` from the extraction's result `r`, with the rotation
+    /// written at `arg` and the call at `span`.
+    pub(super) fn euler_of(
+        &mut self,
+        r: Result<[Angle<D::S>; 3], EulerError<D::S>>,
+        arg: Span,
+        span: Span,
+    ) -> Result<Value<D::S>, EvalError> {
+        match r {
+            Ok(t) => Ok(Value::Angles(t.into_iter().map(|x| self.label(x)).collect())),
+            Err(EulerError::Shape((r, c))) => Err(err(
+                arg,
+                ErrorKind::Type,
+                format!("type error: `to_euler` needs a 3×3 rotation matrix, not a {r}×{c} matrix"),
+            )),
+            Err(EulerError::NotRotation) => Err(err(
+                arg,
+                ErrorKind::SideCondition,
+                "`to_euler` needs a rotation: this is not a rotation matrix (M Mᵀ ≠ I or det M ≠ 1) or not a unit quaternion",
+            )),
+            Err(EulerError::GimbalLock(g)) => {
+                let middle = self.label(g.middle.clone());
+                let first = self.label(g.first.clone());
+                Err(err(
+                    span,
+                    ErrorKind::SideCondition,
+                    lock_message(&g, &angle_text(&middle), &angle_text(&first)),
+                ))
+            }
+        }
     }
 
     /// A bracket list whose entries are all angles, at least one of them constant (`[60°, 30°,

@@ -5,6 +5,7 @@ use super::*;
 use crate::lang::ast::*;
 use crate::lang::diag::{Diagnostic, Span};
 use crate::lang::lexer::{Token, TokenKind};
+use crate::lang::spec::ArgKind;
 use num_traits::ToPrimitive;
 
 pub(super) fn unit_of(name: &str) -> Option<QuatUnit> {
@@ -527,7 +528,7 @@ impl LineParser<'_> {
     /// The arguments of `euler`, `euler_quat` and `to_euler` after `(`: the Euler sequence (a
     /// string, checked here) and the rest of the list.
     fn sequence_args(&mut self, func: Func, shown: &str, open: Span) -> PResult<(Vec<Expr>, Span)> {
-        let example = if func == Func::ToEuler {
+        let example = if func.spec().arg(1) == Some(ArgKind::Rotation) {
             "(\"ZYX\", M)"
         } else {
             "(\"ZYX\", a, b, c)"
@@ -603,32 +604,30 @@ impl LineParser<'_> {
             } else {
                 self.list(Delim::Paren, open.span)?
             }
-        } else if arity == 1 {
+        } else if arity.is_one() {
             let arg = self.signed_postfix()?;
             let end = arg.span;
             (vec![arg], end)
         } else {
             let names = ["a", "b", "c"];
-            let example = names.get(..arity).unwrap_or(&names).join(", ");
+            let example = names.get(..arity.min).unwrap_or(&names).join(", ");
+            let (count, noun) = (arity.count_text(), arity.noun());
             return Err(Diagnostic::new(
                 name_span,
-                format!("`{shown}` takes {arity} arguments: write `{shown}({example})`"),
+                format!("`{shown}` takes {count} {noun}: write `{shown}({example})`"),
             ));
         };
         let span = name_span.to(end);
-        if args.len() != arity {
-            let plural = if arity == 1 { "argument" } else { "arguments" };
-            let hint = if arity == 1 && (args.len() == 2 || args.len() == 4) {
+        if !arity.accepts(args.len()) {
+            let (count, noun) = (arity.count_text(), arity.noun());
+            let hint = if arity.is_one() && (args.len() == 2 || args.len() == 4) {
                 format!("; for a quaternion argument write `{shown}((…))`")
             } else {
                 String::new()
             };
             return Err(Diagnostic::new(
                 span,
-                format!(
-                    "`{shown}` takes {arity} {plural}, found {}{hint}",
-                    args.len()
-                ),
+                format!("`{shown}` takes {count} {noun}, found {}{hint}", args.len()),
             ));
         }
         let mut e = Expr::new(ExprKind::Call { func, args }, span);

@@ -385,7 +385,7 @@ impl LineParser<'_> {
             ));
         };
         let rel = match rel_of(&rel_tok.kind) {
-            Some(Rel::Sim) => {
+            Some(rel) if rel.kind() == RelKind::UpToSign => {
                 return Err(Diagnostic::new(
                     rel_tok.span,
                     "an assumption uses `=`, `≠`, `<`, `≤`, `>` or `≥`, not `~`",
@@ -409,14 +409,9 @@ impl LineParser<'_> {
         let rhs = self.finish(rhs)?;
         let span = lhs.span.to(rhs.span);
         let is_num = |e: &Expr, v: i64| matches!(&e.kind, ExprKind::Number(n) if *n == BigRational::from_integer(v.into()));
-        match rel {
-            Rel::Lt | Rel::Le | Rel::Gt | Rel::Ge => {
-                let (pos, neg) = if matches!(rel, Rel::Gt | Rel::Ge) {
-                    (lhs, rhs)
-                } else {
-                    (rhs, lhs)
-                };
-                let strict = matches!(rel, Rel::Lt | Rel::Gt);
+        match rel.kind() {
+            RelKind::Order { strict, greater } => {
+                let (pos, neg) = if greater { (lhs, rhs) } else { (rhs, lhs) };
                 if is_num(&neg, 0) {
                     return Ok(Assume::Order { expr: pos, strict });
                 }
@@ -430,7 +425,7 @@ impl LineParser<'_> {
                 );
                 Ok(Assume::Order { expr, strict })
             }
-            Rel::Ne => {
+            RelKind::Disequation => {
                 if is_num(&rhs, 0) {
                     Ok(Assume::NonZero { expr: lhs })
                 } else {
@@ -445,7 +440,7 @@ impl LineParser<'_> {
                     Ok(Assume::NonZero { expr })
                 }
             }
-            _ => {
+            RelKind::Equation | RelKind::UpToSign => {
                 if let ExprKind::Name(name) = lhs.kind {
                     return Ok(Assume::Subst(Subst {
                         target: Ident {
@@ -474,8 +469,8 @@ impl LineParser<'_> {
     /// The rest of a range `a ≤ θ ≤ b` (or `b ≥ θ ≥ a`), after its first relation and middle.
     fn range(&mut self, first: Expr, rel: Rel, middle: Expr, second: &Token) -> PResult<Assume> {
         let rel2 = rel_of(&second.kind);
-        let up = |r: Rel| matches!(r, Rel::Lt | Rel::Le);
-        let down = |r: Rel| matches!(r, Rel::Gt | Rel::Ge);
+        let up = |r: Rel| matches!(r.kind(), RelKind::Order { greater: false, .. });
+        let down = |r: Rel| matches!(r.kind(), RelKind::Order { greater: true, .. });
         let Some(rel2) = rel2.filter(|r| (up(rel) && up(*r)) || (down(rel) && down(*r))) else {
             return Err(Diagnostic::new(
                 second.span,
@@ -495,7 +490,7 @@ impl LineParser<'_> {
             name: name.clone(),
             span: middle.span,
         };
-        let strict = |r: Rel| matches!(r, Rel::Lt | Rel::Gt);
+        let strict = |r: Rel| matches!(r.kind(), RelKind::Order { strict: true, .. });
         let (lo, hi) = if up(rel) {
             (
                 Bound {
