@@ -7,6 +7,7 @@
 //! set [`Expr::grouped`] on the grouped expression, whose span then includes them.
 
 use super::diag::Span;
+pub use super::spec::Func;
 use num_rational::BigRational;
 
 /// A parsed proof file: its statements in source order.
@@ -688,97 +689,4 @@ pub enum NormStyle {
     Single,
     /// `‖x‖` or `||x||`.
     Double,
-}
-
-/// Declares [`Func`] and [`Func::ALL`] from one list, so that a builtin cannot be left out
-/// of `ALL` (and so unparseable and undocumented); [`Func::spec`] matches every variant, so a
-/// new one does not build without its spec.
-macro_rules! builtin_functions {
-    ($($(#[$doc:meta])* $variant:ident,)*) => {
-        /// The builtin functions. Their names are reserved; what each takes and does is its
-        /// [`BuiltinSpec`](super::spec::BuiltinSpec) ([`Func::spec`]).
-        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-        pub enum Func {
-            $($(#[$doc])* $variant,)*
-        }
-
-        impl Func {
-            /// Every builtin function, in declaration order.
-            pub const ALL: [Func; 0 $(+ { let _ = Func::$variant; 1 })*] = [$(Func::$variant,)*];
-        }
-    };
-}
-
-builtin_functions! {
-    /// `sin`.
-    Sin,
-    /// `cos`.
-    Cos,
-    /// `tan`.
-    Tan,
-    /// `sqrt` or `√`.
-    Sqrt,
-    /// `conj`.
-    Conj,
-    /// `dot(a, b)`.
-    Dot,
-    /// `cross(a, b)`.
-    Cross,
-    /// `vector(q)`: the vector part.
-    Vector,
-    /// `scalar(q)`: the scalar part.
-    Scalar,
-    /// `trace(M)`.
-    Trace,
-    /// `det(M)`.
-    Det,
-    /// `transpose(M)`.
-    Transpose,
-    /// `R_x(θ)`.
-    RotX,
-    /// `R_y(θ)`.
-    RotY,
-    /// `R_z(θ)`.
-    RotZ,
-    /// `homogeneous(M)`.
-    Homogeneous,
-    /// `axis_angle(u, θ)`.
-    AxisAngle,
-    /// `matrix(q)`.
-    Matrix,
-    /// `quat_from_matrix(M)`.
-    QuatFromMatrix,
-    /// `quat_from_matrix_robust(M)`.
-    QuatFromMatrixRobust,
-    /// `lerp(a, b, t)`.
-    Lerp,
-    /// `slerp(q0, q1, t)`: Shoemake's `q0 (q0* q1)^t`.
-    Slerp,
-    /// `slerp_shortest(q0, q1, t)`: `slerp` to `±q1`, with the sign that makes the dot product
-    /// with `q0` non-negative.
-    SlerpShortest,
-    /// `inverse(q)`.
-    Inverse,
-    /// `norm(x)`.
-    Norm,
-    /// `diff(E, x)`: the derivative with respect to a declared scalar or angle (radians).
-    Diff,
-    /// `jacobian(V, [x1, …])`: the matrix of partial derivatives.
-    Jacobian,
-    /// `rank(M)`: the rank of a matrix on the assumption set.
-    Rank,
-    /// `euler("ZYX", a, b, c)`: the rotation matrix of an Euler sequence.
-    Euler,
-    /// `euler_quat("ZYX", a, b, c)`: the unit quaternion of an Euler sequence.
-    EulerQuat,
-    /// `to_euler("ZYX", M)` or `to_euler("ZYX", q)`: the Euler angles of a rotation.
-    ToEuler,
-    /// `catmull_rom(p0, p1, p2, p3, t)`: the Catmull–Rom segment from `p1` to `p2`.
-    CatmullRom,
-    /// `squad(q1, q2, s1, s2, t)`: Shoemake's spherical quadrangle interpolation.
-    Squad,
-    /// `skew(v)`: the cross-product matrix `[v]×`, with `skew(v) w = v × w`.
-    Skew,
-    /// `outer(a, b)`: the outer product `a bᵀ` of two vectors.
-    Outer,
 }

@@ -3,10 +3,103 @@
 //! where it takes square roots (which decides whether a step may be refuted at a rational
 //! point, and which angles the static scan halves), whether it takes the cosine and sine of half
 //! its angles, and how it is written. The parser, the evaluator's argument check, the static
-//! angle scan, the checker and the suggestions read this table; nothing else lists builtins by
-//! hand.
+//! angle scan, the checker's choice of point refutation and the suggestions read this table
+//! rather than lists of their own. A new builtin is a variant in the list below, its spec in
+//! [`Func::spec`] (and its example in this file's tests), its evaluation arm
+//! (`eval/builtins.rs`) and its entry in `docs/reference.md`.
 
-use super::ast::Func;
+/// Declares [`Func`] and [`Func::ALL`] from one list, so that a builtin cannot be left out
+/// of `ALL` (and so unparseable and undocumented); [`Func::spec`] matches every variant, so a
+/// new one does not build without its spec.
+macro_rules! builtin_functions {
+    ($($(#[$doc:meta])* $variant:ident,)*) => {
+        /// The builtin functions. Their names are reserved; what each takes and does is its
+        /// [`BuiltinSpec`] ([`Func::spec`]).
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        pub enum Func {
+            $($(#[$doc])* $variant,)*
+        }
+
+        impl Func {
+            /// Every builtin function, in declaration order.
+            pub const ALL: [Func; 0 $(+ { let _ = Func::$variant; 1 })*] = [$(Func::$variant,)*];
+        }
+    };
+}
+
+builtin_functions! {
+    /// `sin`.
+    Sin,
+    /// `cos`.
+    Cos,
+    /// `tan`.
+    Tan,
+    /// `sqrt` or `√`.
+    Sqrt,
+    /// `conj`.
+    Conj,
+    /// `dot(a, b)`.
+    Dot,
+    /// `cross(a, b)`.
+    Cross,
+    /// `vector(q)`: the vector part.
+    Vector,
+    /// `scalar(q)`: the scalar part.
+    Scalar,
+    /// `trace(M)`.
+    Trace,
+    /// `det(M)`.
+    Det,
+    /// `transpose(M)`.
+    Transpose,
+    /// `R_x(θ)`.
+    RotX,
+    /// `R_y(θ)`.
+    RotY,
+    /// `R_z(θ)`.
+    RotZ,
+    /// `homogeneous(M)`.
+    Homogeneous,
+    /// `axis_angle(u, θ)`.
+    AxisAngle,
+    /// `matrix(q)`.
+    Matrix,
+    /// `quat_from_matrix(M)`.
+    QuatFromMatrix,
+    /// `quat_from_matrix_robust(M)`.
+    QuatFromMatrixRobust,
+    /// `lerp(a, b, t)`.
+    Lerp,
+    /// `slerp(q0, q1, t)`: Shoemake's `q0 (q0* q1)^t`.
+    Slerp,
+    /// `slerp_shortest(q0, q1, t)`: `slerp` to `±q1`, with the sign that makes the dot product
+    /// with `q0` non-negative.
+    SlerpShortest,
+    /// `inverse(q)`.
+    Inverse,
+    /// `norm(x)`.
+    Norm,
+    /// `diff(E, x)`: the derivative with respect to a declared scalar or angle (radians).
+    Diff,
+    /// `jacobian(V, [x1, …])`: the matrix of partial derivatives.
+    Jacobian,
+    /// `rank(M)`: the rank of a matrix on the assumption set.
+    Rank,
+    /// `euler("ZYX", a, b, c)`: the rotation matrix of an Euler sequence.
+    Euler,
+    /// `euler_quat("ZYX", a, b, c)`: the unit quaternion of an Euler sequence.
+    EulerQuat,
+    /// `to_euler("ZYX", M)` or `to_euler("ZYX", q)`: the Euler angles of a rotation.
+    ToEuler,
+    /// `catmull_rom(p0, p1, p2, p3, t)`: the Catmull–Rom segment from `p1` to `p2`.
+    CatmullRom,
+    /// `squad(q1, q2, s1, s2, t)`: Shoemake's spherical quadrangle interpolation.
+    Squad,
+    /// `skew(v)`: the cross-product matrix `[v]×`, with `skew(v) w = v × w`.
+    Skew,
+    /// `outer(a, b)`: the outer product `a bᵀ` of two vectors.
+    Outer,
+}
 
 /// Everything that is known about one builtin function, except how it computes its value.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -417,7 +510,6 @@ mod tests {
 
     #[test]
     fn every_builtin_round_trips_through_its_name_and_its_spec_is_consistent() {
-        assert_eq!(Func::ALL.len(), 35);
         for (i, f) in Func::ALL.into_iter().enumerate() {
             let spec = f.spec();
             assert_eq!(Func::from_name(spec.name), Some(f), "{}", spec.name);
