@@ -20,6 +20,9 @@ time kept. The ratio column is quatlab time / peer time (below 1 means quatlab i
     python3 benches/peers.py --quick         # W1 n <= 6, W2 n <= 8, shorter timeouts
     python3 benches/peers.py --timeout 300   # per-measurement timeout in seconds
     python3 benches/peers.py --cyclo         # SymPy on the cyclotomic values of W6–W9
+    python3 benches/peers.py --laws          # the shapes the laws of the algebra decide (W1, W2
+                                             # large n, W11 matrix of 8, W12 rotation by 16),
+                                             # each true one and a one-letter mutation
 """
 
 import argparse
@@ -62,15 +65,47 @@ def product(qs):
     return acc
 
 
-def names(n):
-    return [f"q{i}_{c}" for i in range(1, n + 1) for c in "xyzw"]
+def names(n, work=None):
+    out = [f"q{i}_{c}" for i in range(1, n + 1) for c in "xyzw"]
+    if work == "rot":
+        out += ["v_x", "v_y", "v_z"]
+    return out
 
 
 def quats(gens):
     return [tuple(gens[4 * i: 4 * i + 4]) for i in range(len(gens) // 4)]
 
 
-def sides(work, qs):
+def hmatrix(q):
+    """The rotation matrix of a quaternion in its homogeneous form (equal to the lecture's on
+    unit quaternions, and multiplicative everywhere: no reduction modulo |q| = 1 needed)."""
+    x, y, z, w = q
+    return [
+        [w * w + x * x - y * y - z * z, 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), w * w - x * x + y * y - z * z, 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), w * w - x * x - y * y + z * z],
+    ]
+
+
+def matmul(a, b):
+    return [[sum((a[i][k] * b[k][j] for k in range(1, 3)), a[i][0] * b[0][j]) for j in range(3)] for i in range(3)]
+
+
+def sides(work, qs, extra=None):
+    if work == "mat":
+        lhs = hmatrix(product(qs))
+        rhs = hmatrix(qs[0])
+        for q in qs[1:]:
+            rhs = matmul(rhs, hmatrix(q))
+        return tuple(c for row in lhs for c in row), tuple(c for row in rhs for c in row)
+    if work == "rot":
+        v = (extra[0], extra[1], extra[2], extra[0] - extra[0])
+        p = product(qs)
+        lhs = hamilton(hamilton(p, v), conj(p))
+        rhs = v
+        for q in reversed(qs):
+            rhs = hamilton(hamilton(q, rhs), conj(q))
+        return lhs, rhs
     if work == "w1":
         lhs = norm2(product(qs))
         rhs = norm2(qs[0])
@@ -94,8 +129,9 @@ def run_flint(work, n):
     import flint
 
     t0 = time.perf_counter()
-    ctx = flint.fmpq_mpoly_ctx.get(tuple(names(n)), "lex")
-    lhs, rhs = sides(work, quats(list(ctx.gens())))
+    ctx = flint.fmpq_mpoly_ctx.get(tuple(names(n, work)), "lex")
+    gens = list(ctx.gens())
+    lhs, rhs = sides(work, quats(gens[: 4 * n]), gens[4 * n:])
     ok = lhs == rhs
     t = time.perf_counter() - t0
     return t, ok, terms_of(lhs)
@@ -106,8 +142,8 @@ def run_ring(work, n):
     from sympy.polys.rings import ring
 
     t0 = time.perf_counter()
-    _, *gens = ring(",".join(names(n)), QQ)
-    lhs, rhs = sides(work, quats(gens))
+    _, *gens = ring(",".join(names(n, work)), QQ)
+    lhs, rhs = sides(work, quats(gens[: 4 * n]), gens[4 * n:])
     ok = lhs == rhs
     t = time.perf_counter() - t0
     return t, ok, terms_of(lhs)
@@ -138,6 +174,48 @@ def run_quatlab(work, n):
     t = time.perf_counter() - t0
     ok = out.returncode == 0 and "1 verified, 0 refuted" in out.stdout
     return t, ok, None
+
+
+LAWS_FILES = {"mat": "w11-matrix-8", "rot": "w12-rotate-16"}
+
+
+def run_quatlab_laws(work, n, mutation):
+    """The whole process on a workload of the laws table: the true claim must be verified, the
+    mutation refuted (at a point)."""
+    base = LAWS_FILES.get(work, f"{work}-n{n}")
+    path = os.path.join(WORKLOADS, base + ("-mut.proof" if mutation else ".proof"))
+    t0 = time.perf_counter()
+    out = subprocess.run([QUATLAB, "check", path], capture_output=True, text=True)
+    t = time.perf_counter() - t0
+    want = "0 verified, 1 refuted" if mutation else "1 verified, 0 refuted"
+    return t, want in out.stdout, out.stdout
+
+
+def laws_table(timeout):
+    rows = [("w2", n) for n in (8, 16, 32, 64)] + [("w1", n) for n in (6, 12, 16, 32)]
+    rows += [("mat", 8), ("rot", 16)]
+    label = {"w1": "W1", "w2": "W2", "mat": "W11 matrix", "rot": "W12 q v q*"}
+    header = ("work", "n", "quatlab true", "quatlab mutation", "sympy ring", "flint")
+    print("  ".join(f"{h:>16}" for h in header), flush=True)
+    for work, n in rows:
+        cells = []
+        for mutation in (False, True):
+            best, note = None, None
+            for _ in range(5):
+                t, ok, out = run_quatlab_laws(work, n, mutation)
+                if not ok:
+                    last = [l for l in out.splitlines() if "|     " in l][:1]
+                    note = "not decided: " + (last[0].strip(" |") if last else "?")
+                    break
+                best = t if best is None else min(best, t)
+            cells.append(fmt_t(best, note) if note is None else note)
+        r, _, rn = measure("ring", work, n, timeout, 3)
+        f, _, fn = measure("flint", work, n, timeout, 3)
+        row = (label[work], str(n), cells[0], cells[1], fmt_t(r, rn), fmt_t(f, fn))
+        print("  ".join(f"{c:>16}" for c in row), flush=True)
+    print()
+    print("quatlab: the whole `quatlab check FILE` process (best of five), the true claim verified and")
+    print("the mutation refuted; peers: expanding and comparing the true identity in-process.")
 
 
 RUNNERS = {"quatlab": run_quatlab, "flint": run_flint, "ring": run_ring, "expand": run_expand}
@@ -250,6 +328,12 @@ def cyclo_peers():
 def main():
     if "--cyclo" in sys.argv:
         cyclo_peers()
+        return
+    if "--laws" in sys.argv:
+        if not os.path.exists(QUATLAB):
+            sys.exit("build first: cargo build --release")
+        t = [a for a in sys.argv if a.startswith("--timeout=")]
+        laws_table(float(t[0].split("=")[1]) if t else 60.0)
         return
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--one", nargs=3, metavar=("PEER", "WORK", "N"), help=argparse.SUPPRESS)

@@ -82,6 +82,7 @@ pub mod figure;
 pub mod geom;
 pub mod handout;
 pub mod lang;
+pub mod laws;
 pub mod literate;
 pub(crate) mod num;
 pub mod order;

@@ -257,7 +257,8 @@ fn huge_powers_of_products_end_within_the_limits() {
         // True, so that no evaluation at a point can end it early.
         (
             "power-16-true",
-            "quaternion p, q\nclaim (p q)^16 = p (q p)^15 q\n",
+            // (`p` by its parts, which the laws of the algebra do not model: it is expanded.)
+            "quaternion p, q\nclaim ((p_v, p_w) q)^16 = (p_v, p_w) (q (p_v, p_w))^15 q\n",
         ),
         (
             "power-rational",
@@ -585,8 +586,9 @@ fn the_memory_limit_holds_in_process() {
         rev.join(" ")
     );
     let start = budget::thread_heap_bytes().unwrap_or(0);
+    // Decided by expansion: the laws of the algebra would decide it without expanding.
     let t = budget::with_limits(limits, || {
-        quatlab::check::check_source("conjugate-12", &src)
+        quatlab::laws::without_laws(|| quatlab::check::check_source("conjugate-12", &src))
     });
     let steps: Vec<_> = t.steps().collect();
     assert_eq!(steps.len(), 2);

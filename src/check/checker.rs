@@ -963,18 +963,21 @@ impl<'a> Checker<'a> {
         self.sec
             .ctx
             .set_work_used(used.max(WORK_LIMIT.saturating_sub(FIRST_TRY_WORK)));
-        let first = self.eval_exact(&c.first);
+        // One that the laws of the algebra model (its names and types resolved) is left to the
+        // steps, which do not expand what the laws decide.
+        let first = (!self.laws_model(&c.first)).then(|| self.eval_exact(&c.first));
         // The limit was reached: the error says so, or carries an error the limit caused.
         let limited = self.sec.ctx.work_used() > WORK_LIMIT;
         self.sec.ctx.set_work_used(used);
         match first {
-            Ok(v) => {
+            None => self.last_eval = None,
+            Some(Ok(v)) => {
                 self.last_eval = Some((c.first.clone(), self.env.substs.len(), gens_before, v))
             }
-            Err(e) if e.kind == crate::lang::eval::ErrorKind::WorkLimit || limited => {
+            Some(Err(e)) if e.kind == crate::lang::eval::ErrorKind::WorkLimit || limited => {
                 self.last_eval = None
             }
-            Err(e) => {
+            Some(Err(e)) => {
                 self.error_item(st.line, Statement::Claim, &e, self.text(c.first.span));
                 // `cos(60)` for `cos(60°)`: the hints that make the first step hold.
                 let first_step = c.items.iter().find_map(|i| match i {

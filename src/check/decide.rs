@@ -127,6 +127,20 @@ impl Checker<'_> {
             return tr;
         }
         self.read_lists_as_angles(lhs_e, rhs_e);
+        // The laws of the algebra first: equal normal forms verify the step; sides the laws
+        // bring to different normal forms and whose expansion would be large are tried at
+        // points before they are expanded (the first attempt could not expand them).
+        match self.decide_by_laws(lhs_e, rhs_e, rel, line) {
+            LawsOutcome::Verified(tr) => return *tr,
+            LawsOutcome::Large => {
+                self.last_eval = None;
+                if let Some(tr) = self.refute_at_points(lhs_e, rhs_e, rel, line) {
+                    return tr;
+                }
+                return self.decide_expanded(lhs_e, rhs_e, rel, line);
+            }
+            LawsOutcome::Nothing => {}
+        }
         let ctx = self.sec.ctx.clone();
         let used = ctx.work_used();
         let start = used.max(WORK_LIMIT.saturating_sub(FIRST_TRY_WORK));
@@ -891,4 +905,103 @@ fn vector_against_quaternion(a: &Value<Ex>, b: &Value<Ex>) -> Option<String> {
         return None;
     }
     Some(format!("type error: the two sides are {first}: a vector is the pure quaternion `(v, 0)`, but the scalar part of the quaternion side is not zero; compare the vector part (`vector(…)` or `q_v`) or write the quaternion as `(v, w)`"))
+}
+
+/// What the structural pass (`crate::laws`) decided about a step.
+enum LawsOutcome {
+    /// Verified by the laws.
+    Verified(Box<StepTrace>),
+    /// Not decided; expanding the sides would form products of more than [`LAWS_LARGE`] terms.
+    Large,
+    /// Not decided.
+    Nothing,
+}
+
+/// The estimated largest product of an expansion (term operations) from which a step the laws
+/// do not decide is tried at points before it is expanded: a product of eight quaternions.
+const LAWS_LARGE: u64 = 1 << 16;
+
+/// The estimated largest product from which equal normal forms decide a step: below it the
+/// expansion is cheap (a few milliseconds) and decides the step as it always has; from it on
+/// (the squared norm of a product of six quaternions, the conjugate of a product of ten) the
+/// laws decide it without expanding.
+const LAWS_EXPANSIVE: u64 = 1 << 20;
+
+impl Checker<'_> {
+    /// Whether the laws of the algebra bring `e` to a normal form without opaque atoms and
+    /// with little nesting: then its names and types are resolved and it evaluates.
+    pub(super) fn laws_model(&self, e: &Expr) -> bool {
+        let units: Vec<Vec<String>> = self.sec.units.iter().map(|(_, g)| g.clone()).collect();
+        let scope = crate::laws::Scope {
+            env: &self.env,
+            units: &units,
+        };
+        crate::laws::models(&scope, e).is_some_and(|n| n >= LAWS_EXPANSIVE)
+    }
+
+    /// The structural decision of an `=` step by the laws of the algebra (`crate::laws`).
+    fn decide_by_laws(&mut self, lhs_e: &Expr, rhs_e: &Expr, rel: Rel, line: usize) -> LawsOutcome {
+        if rel != Rel::Eq || self.unit_conflict().is_some() {
+            return LawsOutcome::Nothing;
+        }
+        let units: Vec<Vec<String>> = self.sec.units.iter().map(|(_, g)| g.clone()).collect();
+        let scope = crate::laws::Scope {
+            env: &self.env,
+            units: &units,
+        };
+        let (laws, divided, atoms) = match crate::laws::decide(&scope, lhs_e, rhs_e) {
+            crate::laws::Outcome::Equal {
+                laws,
+                divided,
+                atoms,
+                expansion,
+            } if expansion >= LAWS_EXPANSIVE => (laws, divided, atoms),
+            crate::laws::Outcome::Differ { expansion } if expansion >= LAWS_LARGE => {
+                return LawsOutcome::Large
+            }
+            _ => return LawsOutcome::Nothing,
+        };
+        // Each opaque atom must be a scalar that needs no side condition.
+        for a in &atoms {
+            match self.eval_exact(a) {
+                Ok(Value::Scalar(x)) if x.err().is_none() && x.conds().is_empty() => {}
+                _ => return LawsOutcome::Nothing,
+            }
+        }
+        // Each letter divided by is a side condition `|x|² ≠ 0`, as the expansion states it.
+        let mut conds: Vec<(String, Poly)> = Vec::new();
+        for n in &divided {
+            let name = Expr::new(ExprKind::Name(n.clone()), Span::new(0, 0));
+            let norm = Expr::new(
+                ExprKind::Norm {
+                    arg: Box::new(name),
+                    style: crate::lang::ast::NormStyle::Single,
+                },
+                Span::new(0, 0),
+            );
+            let sq = Expr::new(
+                ExprKind::Pow {
+                    base: Box::new(norm),
+                    exp: 2,
+                },
+                Span::new(0, 0),
+            );
+            match self.eval_exact(&sq) {
+                Ok(Value::Scalar(x)) => match x.num() {
+                    Some(p) if x.err().is_none() && !p.is_zero() => {
+                        conds.push((String::new(), p.clone()))
+                    }
+                    _ => return LawsOutcome::Nothing,
+                },
+                _ => return LawsOutcome::Nothing,
+            }
+        }
+        self.last_eval = None;
+        let mut tr = self.empty_trace(line, rel, lhs_e, rhs_e);
+        tr.verdict = Verdict::Verified;
+        tr.message = "identically equal, by the laws of the algebra (without expanding)".into();
+        tr.side_conditions = self.side_conditions(&conds);
+        tr.laws = laws;
+        LawsOutcome::Verified(Box::new(tr))
+    }
 }

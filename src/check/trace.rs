@@ -311,6 +311,10 @@ pub struct StepTrace {
     /// What the independent audit (`crate::audit`) concluded, for the steps it reviews.
     #[serde(skip)]
     pub audit: Option<crate::audit::Audit>,
+    /// For a step decided by the laws of the algebra (`crate::laws`): the laws applied and how
+    /// often; empty for every other step.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub laws: Vec<crate::laws::LawUse>,
 }
 
 impl StepTrace {
@@ -339,6 +343,7 @@ impl StepTrace {
             diagnostic: None,
             work_limit: false,
             audit: None,
+            laws: Vec::new(),
         }
     }
 }

@@ -987,6 +987,7 @@ impl FileLayout<'_> {
             reason.push(text("by "));
             reason.extend(note_inlines(b));
         }
+        laws_reason(&mut reason, s);
         let mut notes = Vec::new();
         if let Some(e) = &s.erratum {
             let mut n = vec![text("Erratum: ")];
@@ -1192,6 +1193,21 @@ fn with_sentence(substitutions: &[String], formulas: &[Formula]) -> Vec<Inline> 
 }
 
 /// The text of a note (`by`, `erratum`, `mistake`) as inline content, its `$…$` typeset.
+/// The laws of the algebra a step was decided by (`crate::laws`), after the author's `by`:
+/// "by the laws: conjugation reverses products, applied 15 times".
+fn laws_reason(reason: &mut Vec<Inline>, s: &StepTrace) {
+    if s.laws.is_empty() {
+        return;
+    }
+    let laws: Vec<String> = s.laws.iter().map(|l| l.text()).collect();
+    let lead = if reason.is_empty() {
+        "by the laws: "
+    } else {
+        "; by the laws: "
+    };
+    reason.push(text(format!("{lead}{}", laws.join("; "))));
+}
+
 fn note_inlines(note: &str) -> Vec<Inline> {
     prose_inlines(&literate::note_inlines(note).0)
 }

@@ -3,7 +3,8 @@
 //! The shape is a contract: `{"files": [{"path", "title", "steps": [{"line", "relation",
 //! "verdict", "message", …}]}], "summary": {"verified", "refuted", "erratum",
 //! "erratum_holds", "error"}}`. Fields beyond those are additions (witnesses, hints and their
-//! rewritten steps, floats, side conditions, syntax errors, shows, warnings, figures, and the independent audit's
+//! rewritten steps, floats, side conditions, the `laws` of a step decided by the laws of the
+//! algebra, syntax errors, shows, warnings, figures, and the independent audit's
 //! outcome `audit`: `confirmed`, `probed`, `not-audited` with its `audit_note`, or
 //! `disagreement`, which makes the step an `error`).
 
@@ -37,6 +38,9 @@ fn file(f: &FileTrace) -> Value {
                 }
                 if let Some(b) = &s.by {
                     m.insert("by".into(), json!(b));
+                }
+                if !s.laws.is_empty() {
+                    m.insert("laws".into(), json!(s.laws));
                 }
                 if let Some(e) = &s.erratum {
                     m.insert("erratum".into(), json!(e));

@@ -260,6 +260,9 @@ fn step(out: &mut String, s: &StepTrace) {
     if let Some(b) = &s.by {
         let _ = writeln!(out, "     |     by: {b}");
     }
+    for l in &s.laws {
+        let _ = writeln!(out, "     |     law: {}", l.text());
+    }
     if let Some(e) = &s.erratum {
         let _ = writeln!(out, "     |     erratum: {e}");
     }
