@@ -298,12 +298,31 @@ fn true_explosive_identities_end_within_the_limits() {
             norms.join(" ")
         )
     };
+    // The laws of the algebra decide the conjugate and the norm without expanding them; written
+    // with the first factor by its parts (which the laws do not model), they are expanded and
+    // end at a limit.
+    let parts = |t: String| {
+        t.replacen("claim (q1 ", "claim ((q1_v, q1_w) ", 1)
+            .replacen("claim |q1 ", "claim |(q1_v, q1_w) ", 1)
+    };
     for (name, text) in [
         ("product-40", product40),
-        ("conjugate-14", conj(14)),
-        ("norm-12", norm(12)),
+        ("conjugate-14-parts", parts(conj(14))),
+        ("norm-12-parts", parts(norm(12))),
     ] {
+        assert!(text.contains("q1_v") || name == "product-40", "{text}");
         check_explosive(&write(&format!("{name}.proof"), &text), SLOW);
+    }
+    for (name, text) in [("conjugate-14", conj(14)), ("norm-12", norm(12))] {
+        let run = quatlab(
+            name,
+            &[
+                "check",
+                &write(&format!("{name}.proof"), &text).display().to_string(),
+            ],
+        );
+        assert_eq!(run.code, Some(0), "{}", run.describe());
+        assert!(run.wall < Duration::from_secs(2), "{}", run.describe());
     }
 }
 
