@@ -355,3 +355,28 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn the_handout_shows_the_laws_in_the_justification() {
+    let dir = std::env::temp_dir().join(format!("quatlab-laws-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a scratch directory");
+    let src = dir.join("conj16.proof");
+    std::fs::write(&src, conj_chain(16)).expect("the proof is written");
+    let out = dir.join("conj16.html");
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_quatlab"))
+        .args(["handout", "--no-figures", "-o"])
+        .arg(&out)
+        .arg(&src)
+        .output()
+        .expect("the binary runs");
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let html = std::fs::read_to_string(&out).expect("the handout is written");
+    assert!(
+        html.contains("by the laws: conjugation reverses products, applied 15 times"),
+        "{html}"
+    );
+}
