@@ -257,7 +257,8 @@ fn huge_powers_of_products_end_within_the_limits() {
         // True, so that no evaluation at a point can end it early.
         (
             "power-16-true",
-            "quaternion p, q\nclaim (p q)^16 = p (q p)^15 q\n",
+            // (`p` by its parts, which the laws of the algebra do not model: it is expanded.)
+            "quaternion p, q\nclaim ((p_v, p_w) q)^16 = (p_v, p_w) (q (p_v, p_w))^15 q\n",
         ),
         (
             "power-rational",
@@ -297,12 +298,31 @@ fn true_explosive_identities_end_within_the_limits() {
             norms.join(" ")
         )
     };
+    // The laws of the algebra decide the conjugate and the norm without expanding them; written
+    // with the first factor by its parts (which the laws do not model), they are expanded and
+    // end at a limit.
+    let parts = |t: String| {
+        t.replacen("claim (q1 ", "claim ((q1_v, q1_w) ", 1)
+            .replacen("claim |q1 ", "claim |(q1_v, q1_w) ", 1)
+    };
     for (name, text) in [
         ("product-40", product40),
-        ("conjugate-14", conj(14)),
-        ("norm-12", norm(12)),
+        ("conjugate-14-parts", parts(conj(14))),
+        ("norm-12-parts", parts(norm(12))),
     ] {
+        assert!(text.contains("q1_v") || name == "product-40", "{text}");
         check_explosive(&write(&format!("{name}.proof"), &text), SLOW);
+    }
+    for (name, text) in [("conjugate-14", conj(14)), ("norm-12", norm(12))] {
+        let run = quatlab(
+            name,
+            &[
+                "check",
+                &write(&format!("{name}.proof"), &text).display().to_string(),
+            ],
+        );
+        assert_eq!(run.code, Some(0), "{}", run.describe());
+        assert!(run.wall < Duration::from_secs(2), "{}", run.describe());
     }
 }
 
@@ -585,8 +605,9 @@ fn the_memory_limit_holds_in_process() {
         rev.join(" ")
     );
     let start = budget::thread_heap_bytes().unwrap_or(0);
+    // Decided by expansion: the laws of the algebra would decide it without expanding.
     let t = budget::with_limits(limits, || {
-        quatlab::check::check_source("conjugate-12", &src)
+        quatlab::laws::without_laws(|| quatlab::check::check_source("conjugate-12", &src))
     });
     let steps: Vec<_> = t.steps().collect();
     assert_eq!(steps.len(), 2);
