@@ -7,6 +7,7 @@ pub mod ex;
 pub mod point;
 pub mod poly;
 pub mod trig;
+pub mod upoly;
 
 // The correctly rounded conversion lives below both scalars, in `crate::num`.
 use crate::num as float;

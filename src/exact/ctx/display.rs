@@ -83,7 +83,7 @@ fn trig_name(deg: &num_rational::BigRational, k: i64) -> String {
 /// rewritten in the basis `1, cos θ, cos 2θ, …` (so `2c² - 1` is shown as `cos(2θ)`).
 fn display_terms_cyclo(
     gens: &[Gen],
-    cyc: Option<&(Var, u64, std::rc::Rc<cyclo::UPoly>)>,
+    cyc: Option<&(Var, u64, std::rc::Rc<UPoly>)>,
     p: &Poly,
 ) -> Vec<(Q, String)> {
     let Some((cv, n, _)) = cyc else {
@@ -94,7 +94,7 @@ fn display_terms_cyclo(
         return display_terms(gens, p);
     }
     // Group the terms by the rest of their monomial.
-    let mut groups: Vec<(Vec<(Var, u32)>, cyclo::UPoly)> = Vec::new();
+    let mut groups: Vec<(Vec<(Var, u32)>, UPoly)> = Vec::new();
     for t in p.terms().take(MAX_SHOWN_TERMS) {
         let e = t.exp(cv) as usize;
         let rest: Vec<(Var, u32)> = t.vars().into_iter().filter(|(v, _)| *v != cv).collect();
@@ -122,8 +122,8 @@ fn display_terms_cyclo(
                 None => None,
             };
             if let Some(m) = m {
-                let b = cyclo::to_chebyshev(u);
-                let nb: cyclo::UPoly = b.iter().map(|x| x.neg()).collect();
+                let b = upoly::to_chebyshev(u);
+                let nb: UPoly = b.iter().map(|x| x.neg()).collect();
                 let table = cyclo::cos_table(*n, &m);
                 for (k, t) in table.iter().enumerate() {
                     let sign = if *t == b {
@@ -147,7 +147,7 @@ fn display_terms_cyclo(
                 .unwrap_or((Q::ONE, String::new())),
             _ => (Q::ONE, String::new()),
         };
-        for (j, b) in cyclo::to_chebyshev(&u).into_iter().enumerate() {
+        for (j, b) in upoly::to_chebyshev(&u).into_iter().enumerate() {
             if b.is_zero() {
                 continue;
             }
@@ -166,9 +166,9 @@ fn display_terms_cyclo(
 
 /// `p` (power basis in `c`) in the basis `U_0, U_1, …` of the Chebyshev polynomials of the
 /// second kind (`s U_{k-1}(c) = sin kγ`), by `c U_k = (U_{k+1} + U_{k-1})/2`.
-pub(super) fn to_chebyshev_u(p: &[Q]) -> cyclo::UPoly {
-    let mut out: cyclo::UPoly = Vec::new();
-    let mut pow: cyclo::UPoly = vec![Q::ONE];
+pub(super) fn to_chebyshev_u(p: &[Q]) -> UPoly {
+    let mut out: UPoly = Vec::new();
+    let mut pow: UPoly = vec![Q::ONE];
     let half = Q::ratio(1, 2);
     for (e, a) in p.iter().enumerate() {
         if e > 0 {
@@ -190,7 +190,7 @@ pub(super) fn to_chebyshev_u(p: &[Q]) -> cyclo::UPoly {
             }
         }
     }
-    cyclo::trim(out)
+    upoly::trim(out)
 }
 
 /// The terms of `p` as shown, with the powers of the fixed base angle's `c = cos γ` and
@@ -205,7 +205,7 @@ fn display_terms_fixed(gens: &[Gen], cs: (Var, Var), p: &Poly) -> Vec<(Q, String
         _ => return display_terms(gens, p),
     };
     // Group the terms by the rest of their monomial and the power of s (0 or 1).
-    let mut groups: Vec<(crate::exact::poly::VarPowers, u32, cyclo::UPoly)> = Vec::new();
+    let mut groups: Vec<(crate::exact::poly::VarPowers, u32, UPoly)> = Vec::new();
     for t in p.terms().take(MAX_SHOWN_TERMS) {
         let e = t.exp(cv) as usize;
         let es = t.exp(sv);
@@ -242,7 +242,7 @@ fn display_terms_fixed(gens: &[Gen], cs: (Var, Var), p: &Poly) -> Vec<(Q, String
             _ => (Q::ONE, String::new()),
         };
         let basis = if es == 0 {
-            cyclo::to_chebyshev(&u)
+            upoly::to_chebyshev(&u)
         } else {
             to_chebyshev_u(&u)
         };

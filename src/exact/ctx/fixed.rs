@@ -19,7 +19,7 @@
 //! nonzero number**. Otherwise a certified enclosure that excludes zero still proves it
 //! nonzero; failing both, the zero test is undecided, which is an error, never a verdict.
 //! Signs of nonzero values come from interval refinement with certified enclosures of
-//! `cos γ` and `sin γ` (`cyclo::cos_sin_turn_interval`), which ends because the value is
+//! `cos γ` and `sin γ` (`upoly::cos_sin_turn_interval`), which ends because the value is
 //! nonzero.
 //!
 //! Square roots of values that involve `c` and `s` are taken only when the radicand is a
@@ -367,7 +367,7 @@ impl Ctx {
             Some(q) => poly_to_upoly(q, b.cos)?,
             None => Vec::new(),
         };
-        let ca = cyclo::to_chebyshev(&a);
+        let ca = upoly::to_chebyshev(&a);
         let cb = display::to_chebyshev_u(&bs);
         let nonconst: Vec<(bool, usize)> = ca
             .iter()

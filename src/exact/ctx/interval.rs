@@ -262,13 +262,13 @@ fn radical_interval(
         return Err(ExactError::Other("internal: unknown generator".into()));
     };
     if let GenKind::FixedCos { j, m, .. } = g.kind {
-        let ((lo, hi), _) = cyclo::cos_sin_turn_interval(j, m, prec);
+        let ((lo, hi), _) = upoly::cos_sin_turn_interval(j, m, prec);
         cache.insert((v, prec), Interval { lo, hi });
         return Ok(());
     }
     if let GenKind::FixedSin { cos } = g.kind {
         if let Some(GenKind::FixedCos { j, m, .. }) = gens.get(cos as usize).map(|g| &g.kind) {
-            let (_, (lo, hi)) = cyclo::cos_sin_turn_interval(*j, *m, prec);
+            let (_, (lo, hi)) = upoly::cos_sin_turn_interval(*j, *m, prec);
             cache.insert((v, prec), Interval { lo, hi });
             return Ok(());
         }
@@ -277,12 +277,12 @@ fn radical_interval(
         ));
     }
     if let GenKind::Cyclo { n, .. } = g.kind {
-        let (lo, hi) = cyclo::cos_interval(n, prec);
+        let (lo, hi) = upoly::cos_interval(n, prec);
         cache.insert((v, prec), Interval { lo, hi });
         return Ok(());
     }
     if matches!(&g.kind, GenKind::AngleValue { angle } if angle == PI_NAME) {
-        let (lo, hi) = cyclo::pi_interval(prec);
+        let (lo, hi) = upoly::pi_interval(prec);
         cache.insert((v, prec), Interval { lo, hi });
         return Ok(());
     }

@@ -10,6 +10,7 @@
 //! root whose radicand is already a square in the current ring never creates a generator.
 
 mod display;
+mod field;
 mod fixed;
 mod interval;
 mod tower;
@@ -17,6 +18,7 @@ mod tower;
 use super::coeff::Q;
 use super::cyclo;
 use super::poly::{Poly, PolyError, Var};
+use super::upoly::{self, UPoly};
 use crate::budget::{self, Exceeded};
 use num_bigint::BigInt;
 use num_traits::{One, Signed, Zero};
@@ -337,7 +339,7 @@ struct CtxData {
     /// the principal root it stands for is `|r / d|`, so that σ = sign(r / d) at a point.
     sign_roots: HashMap<Var, (Poly, Option<Poly>)>,
     /// The cyclotomic generator, its `N` and the minimal polynomial of `cos(2π/N)`.
-    cyclo: Option<(Var, u64, std::rc::Rc<cyclo::UPoly>)>,
+    cyclo: Option<(Var, u64, std::rc::Rc<UPoly>)>,
     /// The fixed base angle of a statement whose angles lie in a field too large for the
     /// cyclotomic generator: its cosine and sine generators (see `fixed.rs`).
     fixed: Option<(Var, Var)>,
@@ -485,7 +487,7 @@ impl Ctx {
 
     /// The cyclotomic generator `c = cos(2π/N)`, its `N` and the minimal polynomial of `c`,
     /// if the context has one.
-    pub fn cyclo(&self) -> Option<(Var, u64, std::rc::Rc<cyclo::UPoly>)> {
+    pub fn cyclo(&self) -> Option<(Var, u64, std::rc::Rc<UPoly>)> {
         self.data.borrow().cyclo.clone()
     }
 
@@ -563,7 +565,7 @@ impl Ctx {
             k = n - k;
         }
         self.charge(m.len() as u64 * k as u64)?;
-        upoly_to_poly(&cyclo::chebyshev(k as u64, &m), v)
+        upoly_to_poly(&upoly::chebyshev(k as u64, &m), v)
     }
 
     /// The minimal polynomial over ℚ of a number of the cyclotomic field, written in `x`;
@@ -574,7 +576,7 @@ impl Ctx {
             return None;
         }
         let u = poly_to_upoly(p, v)?;
-        let mp = cyclo::element_min_poly(&u, &m);
+        let mp = upoly::element_min_poly(&u, &m);
         if mp.is_empty() {
             return None;
         }
@@ -1024,7 +1026,7 @@ fn reduce_with(d: &CtxData, p: Poly) -> XResult<Poly> {
 fn reduce_cyclo(v: Var, deg: u32, rel: &Poly, parts: &[Poly]) -> XResult<Poly> {
     let d = deg as usize;
     // rel as a dense polynomial in c; the minimal polynomial is c^d - rel.
-    let mut m: cyclo::UPoly = vec![Q::ZERO; d + 1];
+    let mut m: UPoly = vec![Q::ZERO; d + 1];
     for t in rel.terms() {
         let e = t.exp(v) as usize;
         if let Some(slot) = m.get_mut(e) {
@@ -1034,7 +1036,7 @@ fn reduce_cyclo(v: Var, deg: u32, rel: &Poly, parts: &[Poly]) -> XResult<Poly> {
     m[d] = Q::ONE;
     let mut acc = Poly::zero();
     // c^k mod m, for k from d on.
-    let mut pow: cyclo::UPoly = Vec::new();
+    let mut pow: UPoly = Vec::new();
     for (k, c) in parts.iter().enumerate() {
         if k < d {
             if !c.is_zero() {
@@ -1043,7 +1045,7 @@ fn reduce_cyclo(v: Var, deg: u32, rel: &Poly, parts: &[Poly]) -> XResult<Poly> {
             continue;
         }
         pow = if k == d {
-            cyclo::urem(
+            upoly::urem(
                 &{
                     let mut x = vec![Q::ZERO; d];
                     x.push(Q::ONE);
@@ -1054,7 +1056,7 @@ fn reduce_cyclo(v: Var, deg: u32, rel: &Poly, parts: &[Poly]) -> XResult<Poly> {
         } else {
             let mut x = vec![Q::ZERO];
             x.extend(pow.iter().cloned());
-            cyclo::urem(&x, &m)
+            upoly::urem(&x, &m)
         };
         if c.is_zero() {
             continue;
@@ -1076,8 +1078,8 @@ pub(crate) fn upoly_to_poly(p: &[Q], v: Var) -> XResult<Poly> {
 }
 
 /// `p` as a dense polynomial in `v`, if `v` is its only generator.
-pub(crate) fn poly_to_upoly(p: &Poly, v: Var) -> Option<cyclo::UPoly> {
-    let mut out: cyclo::UPoly = Vec::new();
+pub(crate) fn poly_to_upoly(p: &Poly, v: Var) -> Option<UPoly> {
+    let mut out: UPoly = Vec::new();
     for t in p.terms() {
         let vars = t.vars();
         if vars.iter().any(|(w, _)| *w != v) {
@@ -1089,7 +1091,7 @@ pub(crate) fn poly_to_upoly(p: &Poly, v: Var) -> Option<cyclo::UPoly> {
         }
         out[e] = out[e].add(t.coeff);
     }
-    Some(cyclo::trim(out))
+    Some(upoly::trim(out))
 }
 
 #[cfg(test)]

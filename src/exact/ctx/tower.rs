@@ -25,7 +25,7 @@ impl Ctx {
             if cv == beta {
                 let u = poly_to_upoly(x, cv).ok_or(ExactError::DivisionByZero)?;
                 self.charge((m.len() * m.len()) as u64)?;
-                let inv = cyclo::uinv(&u, &m).ok_or(ExactError::DivisionByZero)?;
+                let inv = upoly::uinv(&u, &m).ok_or(ExactError::DivisionByZero)?;
                 return upoly_to_poly(&inv, cv);
             }
         }
@@ -238,7 +238,7 @@ impl Ctx {
         }
         if let Some(u) = poly_to_upoly(x, cv) {
             // A number of the field.
-            let norm = cyclo::resultant(&m, &u);
+            let norm = upoly::resultant(&m, &u);
             if norm.signum() < 0 || norm.sqrt_exact().is_none() {
                 return Ok(None);
             }
