@@ -176,3 +176,61 @@ fn the_reference_is_accurate() {
     assert!(d.abs() <= err);
     assert!(err < BigInt::from(10).pow(10) && err > BigInt::one());
 }
+
+/// slerp from 20° to 80° at t = 1/4 turns by 7.5° about the axis, whose half angles lie
+/// outside the statement's field ℚ(cos 2π/36): the evaluation fails with a request for the
+/// field holding both, and the checker's second pass in that field decides the claim.
+#[test]
+fn a_failure_asks_for_the_field_it_needs_and_the_retry_uses_it() {
+    use quatlab::check::{check_source, Item, Verdict};
+    use quatlab::exact::ctx::ExactError;
+    use quatlab::exact::ex::with_ctx;
+    use quatlab::lang::domain::ExactDomain;
+    use quatlab::lang::eval::{Env, ErrorKind, Evaluator};
+    use std::collections::HashMap;
+    use std::rc::Rc;
+
+    let arc = "slerp(axis_angle([0, 0, 1], 20°), axis_angle([0, 0, 1], 80°), 1/4)";
+    let (Some(e), _) = quatlab::lang::parse_expr(arc) else {
+        panic!("{arc} does not parse");
+    };
+    // The statement's field, as the checker prepares it: 20°, 80° and their halves.
+    let ctx = Rc::new(Ctx::new());
+    quatlab::exact::trig::prepare_field(&ctx, 18, &[]);
+    let dens = HashMap::from([("π".to_string(), 18u32)]);
+    let mut dom = ExactDomain::new(ctx.clone(), dens.clone());
+    let env = Env::default();
+    let err = with_ctx(&ctx, || Evaluator::new(&env, &mut dom).eval(&e))
+        .expect_err("the arc needs a larger field");
+    assert_eq!(err.kind, ErrorKind::NeedsField(144), "{}", err.message);
+    assert!(err.message.contains("ℚ(cos(2π/36))"), "{}", err.message);
+    assert_eq!(
+        ErrorKind::of_exact(&ExactError::WorkLimit),
+        ErrorKind::WorkLimit
+    );
+    // In the field it asked for, the arc evaluates.
+    let ctx = Rc::new(Ctx::new());
+    quatlab::exact::trig::prepare_field_containing(&ctx, 18, 144);
+    let mut dom = ExactDomain::new(ctx.clone(), dens);
+    assert!(with_ctx(&ctx, || Evaluator::new(&env, &mut dom).eval(&e)).is_ok());
+    // The checker retries in it: a quarter of the arc is 35°, not 40°.
+    let src = format!(
+        "claim {arc} = axis_angle([0, 0, 1], 35°)\nclaim {arc} = axis_angle([0, 0, 1], 40°)\n"
+    );
+    let t = check_source("arc.proof", &src);
+    let verdicts: Vec<(Verdict, String)> = t
+        .items
+        .iter()
+        .filter_map(|it| match it {
+            Item::Step(s) => Some((s.verdict, s.message.clone())),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(verdicts.len(), 2, "{verdicts:?}");
+    assert_eq!(verdicts[0].0, Verdict::Verified, "{verdicts:?}");
+    assert_eq!(verdicts[1].0, Verdict::Refuted, "{verdicts:?}");
+    assert!(t.items.iter().all(|it| match it {
+        Item::Step(s) => s.needs_field.is_none(),
+        _ => true,
+    }));
+}

@@ -262,6 +262,7 @@ impl<'a> Checker<'a> {
         let mut tr = StepTrace::undecided(st_line, Relation::Failed(statement), lhs, String::new());
         tr.message = e.message.clone();
         tr.diagnostic = Some(self.render(e.span, &e.message));
+        tr.needs_field = e.kind.needed_field();
         self.items.push(Item::Step(tr));
     }
 
@@ -342,10 +343,11 @@ impl<'a> Checker<'a> {
         exprs
     }
 
-    /// Checks one statement. A claim, `show` or `let` whose values turn out to need a
-    /// cyclotomic field that could not be adjoined where the need arose (an angle computed
-    /// along the way, such as slerp's `t Ω`, after square roots of numbers were taken) is
-    /// checked once more from the start, with that field adjoined before anything else.
+    /// Checks one statement. A claim, `show` or `let` whose failures ask for a cyclotomic field
+    /// that could not be adjoined where the need arose (an angle computed along the way, such
+    /// as slerp's `t Ω`, after square roots of numbers were taken: `ExactError::NeedsField`,
+    /// carried to the step as its `needs_field`) is checked once more from the start, with
+    /// that field adjoined before anything else.
     pub(super) fn stmt(&mut self, st: &Stmt) {
         let retryable = matches!(
             st.kind,
@@ -355,24 +357,19 @@ impl<'a> Checker<'a> {
         let failed = self.failed.clone();
         let context = self.context.len();
         let warnings = self.rotation_warnings.len();
-        crate::exact::trig::take_wanted_field();
         self.stmt_in_field(st, None);
-        let Some(n) = crate::exact::trig::take_wanted_field() else {
-            return;
-        };
-        let errored = self.items[items..]
-            .iter()
-            .any(|it| matches!(it, Item::Step(t) if t.verdict == Verdict::Error));
-        if !retryable || !errored {
+        if !retryable {
             return;
         }
+        let Some(n) = needed_field(&self.items[items..]) else {
+            return;
+        };
         self.items.truncate(items);
         self.failed = failed;
         self.context.truncate(context);
         self.rotation_warnings.truncate(warnings);
         self.last_eval = None;
         self.stmt_in_field(st, Some(n));
-        crate::exact::trig::take_wanted_field();
     }
 
     fn stmt_in_field(&mut self, st: &Stmt, wanted: Option<u64>) {
@@ -1248,6 +1245,18 @@ impl<'a> Checker<'a> {
             float_error,
         }));
     }
+}
+
+/// The cyclotomic field that the failed steps among `items` ask for: the least common multiple
+/// of their orders, if any asks.
+fn needed_field(items: &[Item]) -> Option<u64> {
+    items
+        .iter()
+        .filter_map(|it| match it {
+            Item::Step(t) if t.verdict == Verdict::Error => t.needs_field,
+            _ => None,
+        })
+        .reduce(num_integer::lcm)
 }
 
 /// A long polynomial shown by its degree, its first terms and its last ones (the minimal

@@ -591,6 +591,7 @@ impl Checker<'_> {
         tr.message = e.message.clone();
         tr.diagnostic = Some(self.render(e.span, &e.message));
         tr.work_limit = e.kind == crate::lang::eval::ErrorKind::WorkLimit;
+        tr.needs_field = e.kind.needed_field();
         tr
     }
 

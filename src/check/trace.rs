@@ -308,6 +308,10 @@ pub struct StepTrace {
     /// reported: the checker retries such a step at rational points and with the full budget).
     #[serde(skip)]
     pub work_limit: bool,
+    /// The order of the cyclotomic field the step's failure asks for (not reported: the
+    /// checker checks the statement again with that field adjoined first).
+    #[serde(skip)]
+    pub needs_field: Option<u64>,
     /// What the independent audit (`crate::audit`) concluded, for the steps it reviews.
     #[serde(skip)]
     pub audit: Option<crate::audit::Audit>,
@@ -338,6 +342,7 @@ impl StepTrace {
             float: None,
             diagnostic: None,
             work_limit: false,
+            needs_field: None,
             audit: None,
         }
     }

@@ -117,6 +117,18 @@ impl Ex {
         }
     }
 
+    /// The value with its error, if it is one, replaced by `f` of it (a failure that turns out
+    /// to have been for want of a larger field: [`Ctx::needing_field`]).
+    pub fn map_error(self, f: impl FnOnce(ExactError) -> ExactError) -> Ex {
+        match self.val {
+            Err(e) => Ex {
+                ctx: self.ctx,
+                val: Err(Rc::new(f((*e).clone()))),
+            },
+            val => Ex { ctx: self.ctx, val },
+        }
+    }
+
     fn error_in(ctx: Option<Rc<Ctx>>, e: ExactError) -> Ex {
         Ex {
             ctx,

@@ -225,36 +225,18 @@ fn fixed_cos_sin(ctx: &Ctx, deg: &BigRational, a: &BigRational) -> XResult<(Poly
     Ok(unfold(f, c, s))
 }
 
-thread_local! {
-    /// The cyclotomic field `N` that a statement needed where it could no longer be adjoined
-    /// (see [`take_wanted_field`]).
-    static WANTED_FIELD: std::cell::Cell<Option<u64>> = const { std::cell::Cell::new(None) };
-}
-
-/// Records that the statement being checked needs the field `ℚ(cos 2π/n)` (joined with any it
-/// already has), which could not be adjoined where the need arose.
-pub(crate) fn want_field(n: u64) {
-    WANTED_FIELD.with(|w| {
-        let m = w.get().map_or(n, |m| m.lcm(&n));
-        w.set(Some(m));
-    });
-}
-
-/// The field recorded by `want_field` since the last call, if any; the checker runs such a
-/// statement again with the field adjoined first.
-pub fn take_wanted_field() -> Option<u64> {
-    WANTED_FIELD.with(|w| w.take())
-}
-
-/// Like [`prepare_field`], but adjoins a field that contains `ℚ(cos 2π/n)` and every angle
-/// the statement writes out, with its halves (axis–angle quaternions use `θ/2`), even those
-/// that have a radical form: square roots of numbers are not taken over the field.
+/// Like [`prepare_field`], for a statement whose failures asked for `ℚ(cos 2π/n)`
+/// ([`ExactError::NeedsField`]): adjoins a field that contains it and every angle the
+/// statement writes out, with its halves (axis–angle quaternions use `θ/2`), even those that
+/// have a radical form: square roots of numbers are not taken over the field. The context's
+/// failures then ask for no other field ([`Ctx::set_field_requested`]).
 pub fn prepare_field_containing(ctx: &Ctx, den: u64, n: u64) {
     let mut m = n;
     if den != 0 && den <= MAX_ORDER {
         m = m.lcm(&super::cyclo::field_for(4 * den));
     }
     let _ = ctx.adjoin_cyclo(super::cyclo::field_for(m));
+    ctx.set_field_requested();
 }
 
 /// Exact `(cos, sin)` of an angle given in degrees.
@@ -273,32 +255,52 @@ pub fn cos_sin_degrees(ctx: &Ctx, deg: &BigRational) -> XResult<(Poly, Poly)> {
             return cyclo_cos_sin(ctx, &turn, n);
         }
         // Outside the statement's field, a halving of the 3° family takes square roots that
-        // the field may not hold (7.5° beside 20°): the field holding both is recorded, so a
-        // statement that fails here is checked again in it.
-        want_field(num_integer::Integer::lcm(&n, &super::cyclo::field_for(m)));
+        // the field may not hold (7.5° beside 20°): a failure here asks for the field holding
+        // both, so the statement is checked again in it.
+        let both = num_integer::Integer::lcm(&n, &super::cyclo::field_for(m));
+        return cos_sin_outside_field(ctx, deg, &a, &turn, Some(m))
+            .map_err(|e| ctx.needing_field(e, both));
     }
-    if !in_radical_family(&a) {
+    cos_sin_outside_field(ctx, deg, &a, &turn, m)
+}
+
+/// `(cos, sin)` of `deg` degrees (`a` in `[0, 360)`, `turn` its fraction of a turn with
+/// denominator `m` when that is at most [`MAX_ORDER`]) where the statement's field, if any,
+/// does not hold it: in radicals, in a cyclotomic field of its own, or as a multiple of the
+/// fixed base angle.
+fn cos_sin_outside_field(
+    ctx: &Ctx,
+    deg: &BigRational,
+    a: &BigRational,
+    turn: &BigRational,
+    m: Option<u64>,
+) -> XResult<(Poly, Poly)> {
+    if !in_radical_family(a) {
         let Some(m) = m else {
             return Err(ExactError::UnsupportedAngle(format!(
                 "the angle {}° is {} of a turn; angles with a denominator above {MAX_ORDER} are not supported",
                 show_deg(deg),
-                show_deg(&turn)
+                show_deg(turn)
             )));
         };
         if ctx.fixed_base().is_some() {
-            return fixed_cos_sin(ctx, deg, &a);
+            return fixed_cos_sin(ctx, deg, a);
         }
         let n = super::cyclo::field_for(m);
         // A field of degree above the limit, or one that cannot be adjoined below the
-        // numeric radicals already taken: the angle as a multiple of a fixed base angle.
+        // numeric radicals already taken: the angle as a multiple of a fixed base angle (and
+        // should that fail, the failure asks for the field that could not be adjoined).
         let dense_fits = super::cyclo::euler_phi(n) / 2 <= super::cyclo::MAX_DEGREE;
         return match ctx.adjoin_cyclo(n) {
-            Ok(_) => cyclo_cos_sin(ctx, &turn, n),
+            Ok(_) => cyclo_cos_sin(ctx, turn, n),
             Err(e) if ctx.cyclo().is_some() || (dense_fits && !ctx.has_num_radicals()) => Err(e),
-            Err(_) => fixed_cos_sin(ctx, deg, &a),
+            Err(e) => fixed_cos_sin(ctx, deg, a).map_err(|f| match e.needed_field() {
+                Some(n) => ctx.needing_field(f, n),
+                None => f,
+            }),
         };
     }
-    radical_cos_sin(ctx, deg, &a)
+    radical_cos_sin(ctx, deg, a)
 }
 
 /// Whether `a` degrees is a multiple of 3° halved at most [`MAX_HALVINGS`] times.
@@ -600,5 +602,66 @@ mod tests {
         let r7 = ctx.sqrt_numeric(&Poly::int(7)).unwrap();
         assert_eq!(ctx.sign(&r7.sub(&c20)).unwrap(), 1);
         assert_eq!(ctx.mul(&r7, &r7).unwrap(), Poly::int(7));
+    }
+
+    #[test]
+    fn an_angle_outside_the_statements_field_asks_for_the_field_holding_both() {
+        // 20° (π/9, with its half 10°) puts the statement in ℚ(cos 2π/36); 7.5° lies outside it
+        // and its radicals need √2, which that field does not hold (8 ∤ 36).
+        let ctx = Ctx::new();
+        prepare_field(&ctx, 18, &[deg(20, 1)]);
+        assert_eq!(ctx.cyclo().map(|(_, n, _)| n), Some(36));
+        let e = cos_sin_degrees(&ctx, &deg(15, 2)).unwrap_err();
+        // 7.5° is 1/48 of a turn: the field holding both is ℚ(cos 2π/144).
+        assert_eq!(e.needed_field(), Some(144));
+        let ExactError::NeedsField { error, .. } = &e else {
+            panic!("{e:?}");
+        };
+        assert!(error.needed_field().is_none());
+        assert_eq!(e.to_string(), error.to_string());
+        assert!(e.to_string().contains("ℚ(cos(2π/36))"), "{e}");
+        // Another field than the statement's own: both joined.
+        let e = ctx.adjoin_cyclo(40).unwrap_err();
+        assert_eq!(e.needed_field(), Some(360));
+        assert!(
+            matches!(&e, ExactError::NeedsField { error, .. } if matches!(**error, ExactError::UnsupportedAngle(_)))
+        );
+        // In the field asked for, 7.5° is a number of the field.
+        let ctx = Ctx::new();
+        prepare_field_containing(&ctx, 18, 144);
+        assert_eq!(ctx.cyclo().map(|(_, n, _)| n), Some(144));
+        let (c, s) = cos_sin_degrees(&ctx, &deg(15, 2)).unwrap();
+        check_unit(&ctx, &c, &s);
+        let x = 7.5f64.to_radians();
+        assert!((ctx.to_f64(&c) - x.cos()).abs() < 1e-15);
+        assert!((ctx.to_f64(&s) - x.sin()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_statement_asks_for_a_field_once() {
+        // Prepared with the field it asked for (here one that still lacks 7.5°), a statement's
+        // failures are final: they ask for nothing.
+        let ctx = Ctx::new();
+        prepare_field_containing(&ctx, 0, 36);
+        assert_eq!(ctx.cyclo().map(|(_, n, _)| n), Some(36));
+        let e = cos_sin_degrees(&ctx, &deg(15, 2)).unwrap_err();
+        assert_eq!(e.needed_field(), None, "{e:?}");
+        assert!(e.to_string().contains("ℚ(cos(2π/36))"), "{e}");
+        // Its forks (witness points) inherit that.
+        let f = ctx.fork();
+        assert_eq!(f.adjoin_cyclo(40).unwrap_err().needed_field(), None);
+    }
+
+    #[test]
+    fn a_field_after_square_roots_of_numbers_is_asked_for() {
+        // √2 first, then 20°: the field cannot go below the radical, so the angle is a
+        // multiple of a fixed base angle; were that to fail, the failure would ask for the field.
+        let ctx = Ctx::new();
+        ctx.sqrt_numeric(&Poly::int(2)).unwrap();
+        let e = ctx.adjoin_cyclo(36).unwrap_err();
+        assert_eq!(e.needed_field(), Some(36));
+        let (c, s) = cos_sin_degrees(&ctx, &deg(20, 1)).unwrap();
+        check_unit(&ctx, &c, &s);
+        assert!(ctx.fixed_base().is_some());
     }
 }

@@ -1001,6 +1001,9 @@ impl Domain for ExactDomain {
         let several_halvings = t
             .as_rational()
             .is_some_and(|r| r.denom() > num_bigint::BigInt::from(2));
+        // An attempt that fails for want of a larger field passes the request on to what the
+        // halving gives (`ExactError::NeedsField`), so the statement is checked again in it.
+        let mut asked = None;
         if interior && several_halvings {
             let end =
                 if shortest && q0.dot(q1).compare(&Ex::zero()) == Some(std::cmp::Ordering::Less) {
@@ -1008,8 +1011,9 @@ impl Domain for ExactDomain {
                 } else {
                     q1.clone()
                 };
-            if let Ok(v) = self.slerp_exact_angle(q0, &end, t, fname) {
-                return Ok(v);
+            match self.slerp_exact_angle(q0, &end, t, fname) {
+                Ok(v) => return Ok(v),
+                Err(e) => asked = e.needed_field(),
             }
         }
         let r = if shortest {
@@ -1017,7 +1021,7 @@ impl Domain for ExactDomain {
         } else {
             geom::slerp(q0, q1, t)
         };
-        match r {
+        let out = match r {
             // Not a dyadic t: between numeric ends whose relative angle is an exact angle, the
             // arc is turned by t times that angle.
             Err(GeomError::SlerpParameter { .. }) if interior => {
@@ -1031,6 +1035,15 @@ impl Domain for ExactDomain {
                 self.slerp_exact_angle(q0, &end, t, fname)
             }
             r => r.map_err(DomainError::Geom),
+        };
+        let Some(n) = asked else {
+            return out;
+        };
+        let ctx = self.ctx.clone();
+        match out {
+            Ok(q) => Ok(q.map(|x| x.clone().map_error(|e| ctx.needing_field(e, n)))),
+            Err(DomainError::Exact(e)) => Err(DomainError::Exact(ctx.needing_field(e, n))),
+            Err(e) => Err(e),
         }
     }
 

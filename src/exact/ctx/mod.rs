@@ -205,8 +205,29 @@ pub enum ExactError {
     MemoryLimit(u64),
     /// The statement exceeds its time limit.
     TimeLimit(std::time::Duration),
+    /// A failure (`error`) for want of the cyclotomic field `ℚ(cos 2π/field)`, joined with the
+    /// statement's own, which could not be adjoined where the need arose (an angle computed
+    /// along the way, such as slerp's `t Ω`, after square roots of numbers were taken): the
+    /// checker checks the statement once more from the start, with that field adjoined before
+    /// anything else. Made by [`Ctx::needing_field`].
+    NeedsField {
+        /// The order `N` of the field asked for.
+        field: u64,
+        /// What failed for want of it.
+        error: Box<ExactError>,
+    },
     /// Anything else, with a message.
     Other(String),
+}
+
+impl ExactError {
+    /// The order `N` of the cyclotomic field this failure asks for, if it asks for one.
+    pub fn needed_field(&self) -> Option<u64> {
+        match self {
+            ExactError::NeedsField { field, .. } => Some(*field),
+            _ => None,
+        }
+    }
 }
 
 impl fmt::Display for ExactError {
@@ -232,6 +253,7 @@ impl fmt::Display for ExactError {
             ),
             ExactError::MemoryLimit(b) => write!(f, "{}", Exceeded::Memory(*b)),
             ExactError::TimeLimit(t) => write!(f, "{}", Exceeded::Time(*t)),
+            ExactError::NeedsField { error, .. } => write!(f, "{error}"),
             ExactError::Other(s) => write!(f, "{s}"),
         }
     }
@@ -353,6 +375,9 @@ struct CtxData {
     /// Polynomials known to be non-negative besides the visible sums of squares: the order
     /// assumptions in force ([`Ctx::set_nonneg`]).
     nonneg: Vec<Poly>,
+    /// Whether the statement's cyclotomic field is the one its failures asked for
+    /// ([`Ctx::set_field_requested`]): then they ask for no other.
+    field_requested: bool,
 }
 
 impl fmt::Debug for Ctx {
@@ -500,10 +525,10 @@ impl Ctx {
             if m == n {
                 return Ok(v);
             }
-            super::trig::want_field(num_integer::Integer::lcm(&m, &n));
-            return Err(ExactError::UnsupportedAngle(format!(
+            let e = ExactError::UnsupportedAngle(format!(
                 "this statement's exact numbers lie in ℚ(cos(2π/{m})), which does not hold the cosines of the angles of one {n}-th of a turn; write every angle of the statement out in it"
-            )));
+            ));
+            return Err(self.needing_field(e, num_integer::Integer::lcm(&m, &n)));
         }
         if n < 4 || !n.is_multiple_of(4) {
             return Err(ExactError::Other(format!(
@@ -524,10 +549,10 @@ impl Ctx {
             .iter()
             .any(|g| g.kind == GenKind::NumRadical)
         {
-            super::trig::want_field(n);
-            return Err(ExactError::UnsupportedAngle(
+            let e = ExactError::UnsupportedAngle(
                 "this angle needs the cyclotomic field, but square roots of numbers were taken before it in the statement; write the angle out in the statement".into(),
-            ));
+            );
+            return Err(self.needing_field(e, n));
         }
         let m = cyclo::cos_min_poly(n);
         let d = m.len() - 1;
@@ -543,6 +568,34 @@ impl Ctx {
         })?;
         self.data.borrow_mut().cyclo = Some((v, n, std::rc::Rc::new(m)));
         Ok(v)
+    }
+
+    /// `e` as a failure for want of the field `ℚ(cos 2π/n)` ([`ExactError::NeedsField`]):
+    /// requests join (the least common multiple of their orders). A statement asks once: in a
+    /// context whose field it asked for ([`Ctx::set_field_requested`]) the failure stays
+    /// itself, and so does the work limit, which the checker answers with a larger budget,
+    /// not a larger field.
+    pub fn needing_field(&self, e: ExactError, n: u64) -> ExactError {
+        if self.data.borrow().field_requested {
+            return e;
+        }
+        match e {
+            ExactError::NeedsField { field, error } => ExactError::NeedsField {
+                field: num_integer::Integer::lcm(&field, &n),
+                error,
+            },
+            ExactError::WorkLimit => ExactError::WorkLimit,
+            e => ExactError::NeedsField {
+                field: n,
+                error: Box::new(e),
+            },
+        }
+    }
+
+    /// Marks the statement's cyclotomic field as the one its failures asked for: the check
+    /// run in it is the last, so its failures ask for no other field.
+    pub fn set_field_requested(&self) {
+        self.data.borrow_mut().field_requested = true;
     }
 
     /// Whether the context holds a numeric radical.
@@ -1121,5 +1174,39 @@ mod tests {
         let (r, exact) = ctx.sqrt_symbolic(&x).unwrap();
         assert!(!exact);
         assert_eq!(ctx.mul(&r, &r).unwrap(), x);
+    }
+
+    #[test]
+    fn requests_for_a_field_join_and_spare_the_work_limit() {
+        let ctx = Ctx::new();
+        let e = ctx.needing_field(ExactError::DivisionByZero, 36);
+        assert_eq!(e.needed_field(), Some(36));
+        assert_eq!(e.to_string(), "division by zero");
+        // A second request joins the first: the least common multiple of the orders.
+        let e = ctx.needing_field(e, 48);
+        assert_eq!(
+            e,
+            ExactError::NeedsField {
+                field: 144,
+                error: Box::new(ExactError::DivisionByZero)
+            }
+        );
+        // The work limit is answered with a larger budget, not a larger field.
+        assert_eq!(
+            ctx.needing_field(ExactError::WorkLimit, 36),
+            ExactError::WorkLimit
+        );
+        // A context whose field was asked for asks for no other.
+        ctx.set_field_requested();
+        assert_eq!(
+            ctx.needing_field(ExactError::DivisionByZero, 36),
+            ExactError::DivisionByZero
+        );
+        assert_eq!(
+            ctx.child()
+                .needing_field(ExactError::SignUndecided, 4)
+                .needed_field(),
+            None
+        );
     }
 }

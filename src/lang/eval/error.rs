@@ -35,6 +35,9 @@ pub enum ErrorKind {
     /// The deterministic work limit of the exact engine: a step that reaches it within a
     /// small first budget is tried again at rational points and with the full budget.
     WorkLimit,
+    /// A failure for want of the cyclotomic field `ℚ(cos 2π/N)` of this order, which could not
+    /// be adjoined where the need arose: the checker checks the statement again with it.
+    NeedsField(u64),
 }
 
 pub(in crate::lang) fn err(span: Span, kind: ErrorKind, message: impl Into<String>) -> EvalError {
@@ -75,6 +78,15 @@ impl DomainError {
         }
     }
 
+    /// The order of the cyclotomic field this failure asks for
+    /// ([`ExactError::NeedsField`]), if it asks for one.
+    pub fn needed_field(&self) -> Option<u64> {
+        match self {
+            DomainError::Exact(e) => e.needed_field(),
+            _ => None,
+        }
+    }
+
     /// The evaluation error at `span`: this error's message and kind.
     pub fn at(self, span: Span) -> EvalError {
         EvalError {
@@ -86,13 +98,22 @@ impl DomainError {
 }
 
 impl ErrorKind {
+    /// The order of the cyclotomic field a [`ErrorKind::NeedsField`] failure asks for.
+    pub fn needed_field(self) -> Option<u64> {
+        match self {
+            ErrorKind::NeedsField(n) => Some(n),
+            _ => None,
+        }
+    }
+
     /// The kind of an exact-arithmetic failure: an angle outside the exact fields is an
-    /// unsupported angle, the work limit its own kind, every other failure (the other limits
-    /// included) arithmetic.
+    /// unsupported angle, the work limit its own kind, a failure that asks for a larger field
+    /// its own, every other failure (the other limits included) arithmetic.
     pub fn of_exact(e: &ExactError) -> ErrorKind {
         match e {
             ExactError::UnsupportedAngle(_) => ErrorKind::UnsupportedAngle,
             ExactError::WorkLimit => ErrorKind::WorkLimit,
+            ExactError::NeedsField { field, .. } => ErrorKind::NeedsField(*field),
             _ => ErrorKind::Arithmetic,
         }
     }
