@@ -459,9 +459,7 @@ fn build(base: &Rc<Ctx>, slots: &[Slot], choice: &[usize]) -> XResult<Point> {
                     let r = g.rel.clone().unwrap_or_default();
                     let val = ctx.reduce(&r.substitute(&|w| pt.images.get(&w).cloned())?)?;
                     if ctx.sign(&val)? < 0 {
-                        return Err(crate::exact::ctx::ExactError::Other(
-                            "a radicand is negative at this point".into(),
-                        ));
+                        return Err(crate::exact::ctx::ExactError::NegativeRadicandAtPoint);
                     }
                     let root = ctx.sqrt_numeric(&val)?;
                     pt.images.insert(v, root);

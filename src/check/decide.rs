@@ -763,7 +763,9 @@ impl Checker<'_> {
         let zero_under = |xs: &[Ex], asg: &[(Var, i64)]| -> Result<bool, DomainError> {
             for x in xs {
                 let Some(n) = x.num() else {
-                    return Err(ExactError::Other("internal: error value".into()).into());
+                    return Err(
+                        ExactError::Internal(crate::exact::ctx::InternalError::ErrorValue).into(),
+                    );
                 };
                 let p = if asg.is_empty() {
                     n.clone()

@@ -13,7 +13,7 @@
 //! into the ideal as for every base.
 
 use super::coeff::Q;
-use super::ctx::{split_scaled_angle, Ctx, ExactError, GenKind};
+use super::ctx::{split_scaled_angle, Ctx, ExactError, GenKind, InternalError};
 use super::ex::Ex;
 use super::poly::{Poly, Var};
 use crate::scalar::Scalar;
@@ -61,9 +61,7 @@ impl Derivation<'_> {
                     scaled_inner(angle, self.wrt),
                     self.ctx.angle_base(angle, *den),
                 ) else {
-                    return Ex::error(ExactError::Other(
-                        "internal: a scaled angle without its base".into(),
-                    ));
+                    return Ex::error(ExactError::Internal(InternalError::ScaledAngleWithoutBase));
                 };
                 match inner(&self.ctx) {
                     Ok(k) => -(k * Ex::gen(&self.ctx, s)).div(Ex::from_int(i64::from(*den))),
@@ -113,9 +111,7 @@ impl Derivation<'_> {
                         dr.div(Ex::from_int(2) * Ex::gen(&self.ctx, v))
                     }
                 }
-                None => Ex::error(ExactError::Other(
-                    "a square root without its radicand cannot be differentiated".into(),
-                )),
+                None => Ex::error(ExactError::UndifferentiableRoot),
             },
             _ => Ex::zero(),
         }

@@ -6,7 +6,7 @@
 //! operation with a contextual value adopts its context.
 
 use super::coeff::Q;
-use super::ctx::{Ctx, ExactError, GenKind, XResult};
+use super::ctx::{Ctx, ExactError, GenKind, InternalError, XResult};
 use super::poly::{Poly, Var};
 use crate::scalar::Scalar;
 use num_rational::BigRational;
@@ -256,9 +256,7 @@ impl Ex {
             loop {
                 guard += 1;
                 if guard > 64 {
-                    return Err(ExactError::Other(
-                        "denominator could not be rationalised".into(),
-                    ));
+                    return Err(ExactError::DenominatorNotRationalised);
                 }
                 let elim = den
                     .vars()
@@ -275,9 +273,7 @@ impl Ex {
                     // The cyclotomic generator has a relation of higher degree: a denominator
                     // in the field alone is inverted there.
                     if !c.is_numeric(&den) {
-                        return Err(ExactError::Other(
-                            "a denominator that mixes the cosine of an angle that is not a multiple of 3° with symbols is not supported".into(),
-                        ));
+                        return Err(ExactError::CyclotomicDenominatorWithSymbols);
                     }
                     let inv = c.inv_numeric(&den)?;
                     num = c.mul(&num, &inv)?;
@@ -343,10 +339,7 @@ impl Ex {
     ) -> Ex {
         let ctx = Ex::pick_ctx(&self, &o);
         if !Ex::same_ctx(&self, &o) {
-            return Ex::error_in(
-                ctx,
-                ExactError::Other("internal: values from different contexts".into()),
-            );
+            return Ex::error_in(ctx, ExactError::Internal(InternalError::DifferentContexts));
         }
         match (self.val, o.val) {
             (Err(e), _) | (_, Err(e)) => Ex { ctx, val: Err(e) },
@@ -380,7 +373,7 @@ impl Ex {
             return Ok(ZeroDecision::NonZero);
         }
         if signs.len() > 12 {
-            return Err(ExactError::Other("too many unknown signs".into()));
+            return Err(ExactError::TooManySigns);
         }
         let mut zero_for = Vec::new();
         let mut nonzero_for = Vec::new();
@@ -443,9 +436,7 @@ impl Ex {
             }
         }
         if !self.is_numeric() {
-            return Err(ExactError::Other(
-                "the sign of a symbolic value is not decided".into(),
-            ));
+            return Err(ExactError::SymbolicSignUndecided);
         }
         let n = match &self.ctx {
             Some(c) => c.sign(&f.num)?,

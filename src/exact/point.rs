@@ -8,7 +8,7 @@
 //! (Schwartz–Zippel), so a handful of tries finds a witness, which is then checked exactly.
 
 use super::coeff::Q;
-use super::ctx::{split_scaled_angle, Ctx, ExactError, GenKind, XResult, PI_NAME};
+use super::ctx::{split_scaled_angle, Ctx, ExactError, GenKind, InternalError, XResult, PI_NAME};
 use super::ex::Ex;
 use super::poly::{Poly, Var};
 use num_rational::BigRational;
@@ -375,9 +375,7 @@ fn choose_in(
                 };
                 let base = &deg / BigRational::from_integer((*den).into());
                 if !super::trig::in_radical_family(&base) {
-                    return Err(ExactError::Other(
-                        "this point's angle is not a multiple of 3° or one of its halvings".into(),
-                    ));
+                    return Err(ExactError::PointAngleNotRadical);
                 }
                 let (c, s) = super::trig::cos_sin_degrees(ctx, &base)?;
                 pt.images.insert(v, c);
@@ -416,16 +414,12 @@ fn choose_in(
             }
             GenKind::Sin { .. } => {
                 // Reached only if the cosine was not created first, which cannot happen.
-                return Err(ExactError::Other(
-                    "internal: sine without its cosine".into(),
-                ));
+                return Err(ExactError::Internal(InternalError::SineWithoutCosine));
             }
             GenKind::Unit { others } if fixed.units.contains_key(&v) => {
                 let vals = fixed.units.get(&v).cloned().unwrap_or_default();
                 if vals.len() != others.len() + 1 {
-                    return Err(ExactError::Other(
-                        "internal: a unit point of the wrong length".into(),
-                    ));
+                    return Err(ExactError::Internal(InternalError::UnitPointLength));
                 }
                 for (o, x) in others.iter().chain(std::iter::once(&v)).zip(vals) {
                     pt.images.insert(*o, Poly::constant(x));
@@ -459,9 +453,7 @@ fn choose_in(
                 let val = r.substitute(&|w| pt.images.get(&w).cloned())?;
                 let val = ctx.reduce(&val)?;
                 if ctx.sign(&val)? < 0 {
-                    return Err(ExactError::Other(
-                        "a radicand is negative at this point".into(),
-                    ));
+                    return Err(ExactError::NegativeRadicandAtPoint);
                 }
                 let root = ctx.sqrt_numeric(&val)?;
                 pt.images.insert(v, root);

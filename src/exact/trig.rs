@@ -7,7 +7,7 @@
 //! it needs it, with `N` covering all of its angles ([`prepare_field`]).
 
 use super::coeff::Q;
-use super::ctx::{Ctx, ExactError, XResult};
+use super::ctx::{Ctx, ExactError, InternalError, XResult};
 use super::poly::Poly;
 use num_bigint::BigInt;
 use num_integer::Integer;
@@ -322,7 +322,7 @@ fn cyclo_cos_sin(ctx: &Ctx, turn: &BigRational, n: u64) -> XResult<(Poly, Poly)>
     let k = k
         .to_integer()
         .to_i64()
-        .ok_or_else(|| ExactError::Other("internal: angle index".into()))?;
+        .ok_or(ExactError::Internal(InternalError::AngleIndex))?;
     let q = (n / 4) as i64;
     Ok((ctx.cyclo_cos(k)?, ctx.cyclo_cos(q - k)?))
 }

@@ -804,8 +804,8 @@ fn gram_search(
             return Ok(None);
         }
         if !identity_holds(ctx, f, &parts)? {
-            return Err(ExactError::Other(
-                "internal: a certificate's identity does not hold".into(),
+            return Err(ExactError::Internal(
+                crate::exact::ctx::InternalError::CertificateIdentity,
             ));
         }
         Ok(Some(Certificate {

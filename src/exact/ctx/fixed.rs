@@ -95,9 +95,7 @@ impl Ctx {
         let g = num_integer::Integer::gcd(&j, &m);
         let (j, m) = if g > 1 { (j / g, m / g) } else { (j, m) };
         if j == 0 || 8 * j > m {
-            return Err(ExactError::Other(format!(
-                "internal: fixed base angle {j}/{m} of a turn"
-            )));
+            return Err(InternalError::FixedBaseAngle { j, m }.into());
         }
         let gamma = num_rational::BigRational::new(BigInt::from(360 * j), BigInt::from(m));
         if let Some(b) = self.fixed_base() {
@@ -149,7 +147,7 @@ impl Ctx {
     /// `(cos kγ, sin kγ) = (T_k(c), s U_{k-1}(c))` of the fixed base angle, in normal form.
     pub fn fixed_cos_sin(&self, k: u64) -> XResult<(Poly, Poly)> {
         let Some(b) = self.fixed_base() else {
-            return Err(ExactError::Other("internal: no fixed base angle".into()));
+            return Err(ExactError::Internal(InternalError::NoFixedBase));
         };
         if k > MAX_FIXED_MULTIPLE {
             return Err(ExactError::UnsupportedAngle(format!(
@@ -246,16 +244,20 @@ impl Ctx {
         }
         let b = self.fixed_base();
         let k = self.tower_degree_bound(p).unwrap_or(u64::MAX).max(1);
-        Err(ExactError::Other(format!(
-            "undecided: this number is a polynomial of degree {} in cos γ and sin γ (γ = {}) that does not reduce to zero, but it lies within 2^-{ZERO_TEST_PRECISION} of zero, and a nonzero normal form is certainly a nonzero number only below degree {} (the degree {} of ℚ(cos γ) over twice the degree {k} of the radicals beside it); it may be zero",
-            p.terms()
+        Err(ExactError::FixedZeroUndecided {
+            degree: p
+                .terms()
                 .map(|t| b.as_ref().map_or(0, |b| t.exp(b.cos) + t.exp(b.sin)))
                 .max()
                 .unwrap_or(0),
-            b.as_ref().map_or_else(String::new, |b| show_turn(&b.degrees(), 1)),
-            b.as_ref().map_or(0, |b| b.field_degree.div_ceil(2 * k)),
-            b.as_ref().map_or(0, |b| b.field_degree),
-        )))
+            base: b
+                .as_ref()
+                .map_or_else(String::new, |b| show_turn(&b.degrees(), 1)),
+            below: b.as_ref().map_or(0, |b| b.field_degree.div_ceil(2 * k)),
+            field_degree: b.as_ref().map_or(0, |b| b.field_degree),
+            radical_degree: k,
+            precision: ZERO_TEST_PRECISION,
+        })
     }
 
     /// Whether a number `p` (normal form) is zero; an error when that cannot be decided.
@@ -312,7 +314,7 @@ impl Ctx {
     /// `s` would escape the degree bound of the zero test).
     pub fn sqrt_fixed(&self, x: &Poly) -> XResult<Poly> {
         let Some(b) = self.fixed_base() else {
-            return Err(ExactError::Other("internal: no fixed base angle".into()));
+            return Err(ExactError::Internal(InternalError::NoFixedBase));
         };
         let sg = self.sign(x)?;
         if sg < 0 {

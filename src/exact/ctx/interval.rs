@@ -9,9 +9,7 @@ impl Ctx {
             return Ok(c.signum());
         }
         if !self.is_numeric(x) {
-            return Err(ExactError::Other(
-                "internal: sign of a symbolic value".into(),
-            ));
+            return Err(ExactError::Internal(InternalError::SymbolicSign));
         }
         // A number in the cosine and sine of the fixed base angle is first shown to be
         // nonzero (or zero) by the zero test, so that the refinement below ends.
@@ -85,9 +83,7 @@ impl Ctx {
             return self.sign(x);
         }
         if !self.is_pi_numeric(x) {
-            return Err(ExactError::Other(
-                "internal: sign of a symbolic value".into(),
-            ));
+            return Err(ExactError::Internal(InternalError::SymbolicSign));
         }
         if x.is_zero() {
             return Ok(0);
@@ -259,7 +255,7 @@ fn radical_interval(
         return Ok(());
     }
     let Some(g) = gens.get(v as usize) else {
-        return Err(ExactError::Other("internal: unknown generator".into()));
+        return Err(ExactError::Internal(InternalError::UnknownGenerator));
     };
     if let GenKind::FixedCos { j, m, .. } = g.kind {
         let ((lo, hi), _) = upoly::cos_sin_turn_interval(j, m, prec);
@@ -272,9 +268,7 @@ fn radical_interval(
             cache.insert((v, prec), Interval { lo, hi });
             return Ok(());
         }
-        return Err(ExactError::Other(
-            "internal: sine without its cosine".into(),
-        ));
+        return Err(ExactError::Internal(InternalError::SineWithoutCosine));
     }
     if let GenKind::Cyclo { n, .. } = g.kind {
         let (lo, hi) = upoly::cos_interval(n, prec);
@@ -287,9 +281,7 @@ fn radical_interval(
         return Ok(());
     }
     let Some(rel) = &g.rel else {
-        return Err(ExactError::Other(
-            "internal: radical without radicand".into(),
-        ));
+        return Err(ExactError::Internal(InternalError::RadicalWithoutRadicand));
     };
     // Evaluate the radicand a little more precisely, then take integer square roots. The
     // cache is keyed by precision too, so a radical shared by several radicands is computed

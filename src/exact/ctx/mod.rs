@@ -216,8 +216,146 @@ pub enum ExactError {
         /// What failed for want of it.
         error: Box<ExactError>,
     },
-    /// Anything else, with a message.
-    Other(String),
+    /// A denominator that the tower could not rationalise.
+    DenominatorNotRationalised,
+    /// A denominator in which the cyclotomic generator meets other generators.
+    CyclotomicDenominatorWithSymbols,
+    /// More unknown signs than a decision splits on.
+    TooManySigns,
+    /// The sign of a value that is not a number.
+    SymbolicSignUndecided,
+    /// A nonzero normal form over the fixed base angle that the degree bound does not prove a
+    /// nonzero number and no enclosure up to `precision` bits separates from zero.
+    FixedZeroUndecided {
+        /// Its degree in `cos γ` and `sin γ`.
+        degree: u32,
+        /// The base angle `γ`, as shown.
+        base: String,
+        /// The degree below which a nonzero normal form is a nonzero number.
+        below: u64,
+        /// The degree of `ℚ(cos γ)`.
+        field_degree: u64,
+        /// The degree of the radicals beside it.
+        radical_degree: u64,
+        /// The precision of the last enclosure, in bits.
+        precision: u32,
+    },
+    /// A radicand with more terms than a square root is searched for.
+    SqrtTooManyTerms(usize),
+    /// A square-root search that spent its budget of steps.
+    SqrtSearchLimit,
+    /// A square root of a number of the cyclotomic field `ℚ(cos 2π/field)` (`radicand`, as
+    /// shown) that the field's methods do not find.
+    SqrtNotInField {
+        /// The radicand, as shown.
+        radicand: String,
+        /// The order `N` of the field.
+        field: u64,
+    },
+    /// More independent symbolic square roots than the subset test takes.
+    TooManySymbolicRoots,
+    /// A new symbolic root (`root`, as shown) that the roots in use (`roots`) determine.
+    DependentRoot {
+        /// The root, as shown.
+        root: String,
+        /// The roots in use that determine it.
+        roots: Vec<String>,
+    },
+    /// A point whose angle has no radical form.
+    PointAngleNotRadical,
+    /// A radicand that is negative at the point of an evaluation.
+    NegativeRadicandAtPoint,
+    /// The derivative of a square root whose radicand is not known.
+    UndifferentiableRoot,
+    /// A broken invariant of the engine: a bug, never a property of the input.
+    Internal(InternalError),
+}
+
+/// The invariants of the exact engine that a failure can show broken: each is a bug, reported
+/// as an error of its statement (never a verdict, never a panic).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum InternalError {
+    /// An angle's index in the cyclotomic field does not fit.
+    AngleIndex,
+    /// An operation on values of different contexts.
+    DifferentContexts,
+    /// The interval sign of a value that is not a number.
+    SymbolicSign,
+    /// A generator the context does not hold.
+    UnknownGenerator,
+    /// A sine generator without its cosine.
+    SineWithoutCosine,
+    /// A radical generator without its radicand.
+    RadicalWithoutRadicand,
+    /// A cyclotomic field of an order that is not a multiple of 4 from 4 on.
+    CyclotomicOrder(u64),
+    /// The cyclotomic field used where the context has none.
+    NoCyclotomicField,
+    /// The values of retired square roots refer to each other without end.
+    RetiredRootsDoNotEnd,
+    /// A fixed base angle `j/m` of a turn outside `(0, 1/8]`.
+    FixedBaseAngle {
+        /// The numerator.
+        j: u64,
+        /// The denominator.
+        m: u64,
+    },
+    /// The fixed base angle used where the context has none.
+    NoFixedBase,
+    /// The inverse of a number over the fixed base angle (which has no field inverse).
+    FixedInverse,
+    /// A generator without the relation it should have.
+    GeneratorWithoutRelation,
+    /// A polynomial gcd that does not divide.
+    GcdDoesNotDivide,
+    /// A rational point of a unit sphere of the wrong length.
+    UnitPointLength,
+    /// A scaled angle `t·θ` without its base angle.
+    ScaledAngleWithoutBase,
+    /// A certificate whose identity does not hold.
+    CertificateIdentity,
+    /// An error value where a value was checked.
+    ErrorValue,
+}
+
+impl fmt::Display for InternalError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("internal: ")?;
+        match self {
+            InternalError::AngleIndex => f.write_str("angle index"),
+            InternalError::DifferentContexts => f.write_str("values from different contexts"),
+            InternalError::SymbolicSign => f.write_str("sign of a symbolic value"),
+            InternalError::UnknownGenerator => f.write_str("unknown generator"),
+            InternalError::SineWithoutCosine => f.write_str("sine without its cosine"),
+            InternalError::RadicalWithoutRadicand => f.write_str("radical without radicand"),
+            InternalError::CyclotomicOrder(n) => write!(f, "cyclotomic field of order {n}"),
+            InternalError::NoCyclotomicField => f.write_str("no cyclotomic field"),
+            InternalError::RetiredRootsDoNotEnd => {
+                f.write_str("the values of retired square roots do not end")
+            }
+            InternalError::FixedBaseAngle { j, m } => {
+                write!(f, "fixed base angle {j}/{m} of a turn")
+            }
+            InternalError::NoFixedBase => f.write_str("no fixed base angle"),
+            InternalError::FixedInverse => {
+                f.write_str("the inverse of a number in the fixed base angle")
+            }
+            InternalError::GeneratorWithoutRelation => f.write_str("generator without relation"),
+            InternalError::GcdDoesNotDivide => f.write_str("a polynomial gcd does not divide"),
+            InternalError::UnitPointLength => f.write_str("a unit point of the wrong length"),
+            InternalError::ScaledAngleWithoutBase => f.write_str("a scaled angle without its base"),
+            InternalError::CertificateIdentity => {
+                f.write_str("a certificate's identity does not hold")
+            }
+            InternalError::ErrorValue => f.write_str("error value"),
+        }
+    }
+}
+
+impl From<InternalError> for ExactError {
+    fn from(e: InternalError) -> Self {
+        ExactError::Internal(e)
+    }
 }
 
 impl ExactError {
@@ -254,7 +392,59 @@ impl fmt::Display for ExactError {
             ExactError::MemoryLimit(b) => write!(f, "{}", Exceeded::Memory(*b)),
             ExactError::TimeLimit(t) => write!(f, "{}", Exceeded::Time(*t)),
             ExactError::NeedsField { error, .. } => write!(f, "{error}"),
-            ExactError::Other(s) => write!(f, "{s}"),
+            ExactError::DenominatorNotRationalised => {
+                write!(f, "denominator could not be rationalised")
+            }
+            ExactError::CyclotomicDenominatorWithSymbols => write!(
+                f,
+                "a denominator that mixes the cosine of an angle that is not a multiple of 3° with symbols is not supported"
+            ),
+            ExactError::TooManySigns => write!(f, "too many unknown signs"),
+            ExactError::SymbolicSignUndecided => {
+                write!(f, "the sign of a symbolic value is not decided")
+            }
+            ExactError::FixedZeroUndecided {
+                degree,
+                base,
+                below,
+                field_degree,
+                radical_degree,
+                precision,
+            } => write!(
+                f,
+                "undecided: this number is a polynomial of degree {degree} in cos γ and sin γ (γ = {base}) that does not reduce to zero, but it lies within 2^-{precision} of zero, and a nonzero normal form is certainly a nonzero number only below degree {below} (the degree {field_degree} of ℚ(cos γ) over twice the degree {radical_degree} of the radicals beside it); it may be zero"
+            ),
+            ExactError::SqrtTooManyTerms(n) => write!(
+                f,
+                "the square root of a polynomial with {n} terms exceeds the limit of {MAX_SQRT_TERMS} terms"
+            ),
+            ExactError::SqrtSearchLimit => write!(
+                f,
+                "the square-root search exceeds its limit of {SQRT_SEARCH_BUDGET} steps (too many independent square roots in one section)"
+            ),
+            ExactError::SqrtNotInField { radicand, field } => write!(
+                f,
+                "the square root of {radicand} in ℚ(cos(2π/{field})) is not supported (it is not a rational multiple of the square of a cosine of the field)"
+            ),
+            ExactError::TooManySymbolicRoots => write!(
+                f,
+                "too many independent symbolic square roots in one statement (at most 11 whose radicands are not pairwise coprime square-free polynomials in the free symbols)"
+            ),
+            ExactError::DependentRoot { root, roots } => write!(
+                f,
+                "{root} is determined by the square roots already in use ({}); write it in terms of them",
+                roots.join(", ")
+            ),
+            ExactError::PointAngleNotRadical => write!(
+                f,
+                "this point's angle is not a multiple of 3° or one of its halvings"
+            ),
+            ExactError::NegativeRadicandAtPoint => write!(f, "a radicand is negative at this point"),
+            ExactError::UndifferentiableRoot => write!(
+                f,
+                "a square root without its radicand cannot be differentiated"
+            ),
+            ExactError::Internal(e) => write!(f, "{e}"),
         }
     }
 }
@@ -531,9 +721,7 @@ impl Ctx {
             return Err(self.needing_field(e, num_integer::Integer::lcm(&m, &n)));
         }
         if n < 4 || !n.is_multiple_of(4) {
-            return Err(ExactError::Other(format!(
-                "internal: cyclotomic field of order {n}"
-            )));
+            return Err(InternalError::CyclotomicOrder(n).into());
         }
         let deg = cyclo::euler_phi(n) / 2;
         if deg > cyclo::MAX_DEGREE {
@@ -610,7 +798,7 @@ impl Ctx {
     /// `cos(2πk/N)` in the cyclotomic field (`T_k(c)`).
     pub fn cyclo_cos(&self, k: i64) -> XResult<Poly> {
         let Some((v, n, m)) = self.cyclo() else {
-            return Err(ExactError::Other("internal: no cyclotomic field".into()));
+            return Err(ExactError::Internal(InternalError::NoCyclotomicField));
         };
         let n = n as i64;
         let mut k = k.rem_euclid(n);
@@ -1024,9 +1212,7 @@ fn substitute_retired(rewrites: &HashMap<Var, Poly>, p: Poly) -> XResult<Poly> {
         }
         cur = cur.substitute(&|v| rewrites.get(&v).cloned())?;
     }
-    Err(ExactError::Other(
-        "internal: the values of retired square roots do not end".into(),
-    ))
+    Err(ExactError::Internal(InternalError::RetiredRootsDoNotEnd))
 }
 
 fn reduce_with(d: &CtxData, p: Poly) -> XResult<Poly> {
@@ -1207,6 +1393,138 @@ mod tests {
                 .needing_field(ExactError::SignUndecided, 4)
                 .needed_field(),
             None
+        );
+    }
+
+    #[test]
+    fn typed_errors_say_what_they_said_as_text() {
+        // The reports print these messages: each variant keeps its wording.
+        let cases: Vec<(ExactError, &str)> = vec![
+            (ExactError::DenominatorNotRationalised, "denominator could not be rationalised"),
+            (
+                ExactError::CyclotomicDenominatorWithSymbols,
+                "a denominator that mixes the cosine of an angle that is not a multiple of 3° with symbols is not supported",
+            ),
+            (ExactError::TooManySigns, "too many unknown signs"),
+            (
+                ExactError::SymbolicSignUndecided,
+                "the sign of a symbolic value is not decided",
+            ),
+            (
+                ExactError::FixedZeroUndecided {
+                    degree: 40,
+                    base: "1/7°".into(),
+                    below: 144,
+                    field_degree: 288,
+                    radical_degree: 1,
+                    precision: 2048,
+                },
+                "undecided: this number is a polynomial of degree 40 in cos γ and sin γ (γ = 1/7°) that does not reduce to zero, but it lies within 2^-2048 of zero, and a nonzero normal form is certainly a nonzero number only below degree 144 (the degree 288 of ℚ(cos γ) over twice the degree 1 of the radicals beside it); it may be zero",
+            ),
+            (
+                ExactError::SqrtTooManyTerms(2001),
+                "the square root of a polynomial with 2001 terms exceeds the limit of 2000 terms",
+            ),
+            (
+                ExactError::SqrtSearchLimit,
+                "the square-root search exceeds its limit of 32768 steps (too many independent square roots in one section)",
+            ),
+            (
+                ExactError::SqrtNotInField {
+                    radicand: "2 + 2 cos(30°)".into(),
+                    field: 36,
+                },
+                "the square root of 2 + 2 cos(30°) in ℚ(cos(2π/36)) is not supported (it is not a rational multiple of the square of a cosine of the field)",
+            ),
+            (
+                ExactError::TooManySymbolicRoots,
+                "too many independent symbolic square roots in one statement (at most 11 whose radicands are not pairwise coprime square-free polynomials in the free symbols)",
+            ),
+            (
+                ExactError::DependentRoot {
+                    root: "√(y z)".into(),
+                    roots: vec!["√y".into(), "√z".into()],
+                },
+                "√(y z) is determined by the square roots already in use (√y, √z); write it in terms of them",
+            ),
+            (
+                ExactError::PointAngleNotRadical,
+                "this point's angle is not a multiple of 3° or one of its halvings",
+            ),
+            (ExactError::NegativeRadicandAtPoint, "a radicand is negative at this point"),
+            (
+                ExactError::UndifferentiableRoot,
+                "a square root without its radicand cannot be differentiated",
+            ),
+        ];
+        for (e, text) in cases {
+            assert_eq!(e.to_string(), text, "{e:?}");
+        }
+        let internal = [
+            (InternalError::AngleIndex, "angle index"),
+            (
+                InternalError::DifferentContexts,
+                "values from different contexts",
+            ),
+            (InternalError::SymbolicSign, "sign of a symbolic value"),
+            (InternalError::UnknownGenerator, "unknown generator"),
+            (InternalError::SineWithoutCosine, "sine without its cosine"),
+            (
+                InternalError::RadicalWithoutRadicand,
+                "radical without radicand",
+            ),
+            (
+                InternalError::CyclotomicOrder(6),
+                "cyclotomic field of order 6",
+            ),
+            (InternalError::NoCyclotomicField, "no cyclotomic field"),
+            (
+                InternalError::RetiredRootsDoNotEnd,
+                "the values of retired square roots do not end",
+            ),
+            (
+                InternalError::FixedBaseAngle { j: 1, m: 4 },
+                "fixed base angle 1/4 of a turn",
+            ),
+            (InternalError::NoFixedBase, "no fixed base angle"),
+            (
+                InternalError::FixedInverse,
+                "the inverse of a number in the fixed base angle",
+            ),
+            (
+                InternalError::GeneratorWithoutRelation,
+                "generator without relation",
+            ),
+            (
+                InternalError::GcdDoesNotDivide,
+                "a polynomial gcd does not divide",
+            ),
+            (
+                InternalError::UnitPointLength,
+                "a unit point of the wrong length",
+            ),
+            (
+                InternalError::ScaledAngleWithoutBase,
+                "a scaled angle without its base",
+            ),
+            (
+                InternalError::CertificateIdentity,
+                "a certificate's identity does not hold",
+            ),
+            (InternalError::ErrorValue, "error value"),
+        ];
+        for (e, text) in internal {
+            assert_eq!(ExactError::from(e).to_string(), format!("internal: {text}"));
+        }
+        // The engine's own failures come out typed.
+        let ctx = Ctx::new();
+        assert_eq!(
+            ctx.adjoin_cyclo(6),
+            Err(ExactError::Internal(InternalError::CyclotomicOrder(6)))
+        );
+        assert_eq!(
+            ctx.cyclo_cos(1),
+            Err(ExactError::Internal(InternalError::NoCyclotomicField))
         );
     }
 }

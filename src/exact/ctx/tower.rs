@@ -8,9 +8,7 @@ impl Ctx {
     /// The inverse of a nonzero number in the tower.
     pub fn inv_numeric(&self, x: &Poly) -> XResult<Poly> {
         if self.has_fixed(x) {
-            return Err(ExactError::Other(
-                "internal: the inverse of a number in the fixed base angle".into(),
-            ));
+            return Err(ExactError::Internal(InternalError::FixedInverse));
         }
         if let Some(c) = x.as_constant() {
             return c
@@ -44,9 +42,9 @@ impl Ctx {
     }
 
     fn rel_of(&self, v: Var) -> XResult<Poly> {
-        self.gen(v)
-            .and_then(|g| g.rel)
-            .ok_or_else(|| ExactError::Other("internal: generator without relation".into()))
+        self.gen(v).and_then(|g| g.rel).ok_or(ExactError::Internal(
+            InternalError::GeneratorWithoutRelation,
+        ))
     }
 
     /// Exact quotient `u / b` in the ring, when it can be found.
@@ -94,10 +92,7 @@ impl Ctx {
         // beyond the limit the root is an error, never a guess (a missed square would make
         // zero tests unsound).
         if x.len() > MAX_SQRT_TERMS {
-            return Err(ExactError::Other(format!(
-                "the square root of a polynomial with {} terms exceeds the limit of {MAX_SQRT_TERMS} terms",
-                x.len()
-            )));
+            return Err(ExactError::SqrtTooManyTerms(x.len()));
         }
         self.charge((x.len() as u64).saturating_mul(x.len() as u64))?;
         let numeric = self.is_numeric(x);
@@ -133,9 +128,7 @@ impl Ctx {
         if *budget == 0 {
             // Giving up must not read as "not a square": that would let a new radical make the
             // ring a non-domain and zero tests unsound.
-            return Err(ExactError::Other(format!(
-                "the square-root search exceeds its limit of {SQRT_SEARCH_BUDGET} steps (too many independent square roots in one section)"
-            )));
+            return Err(ExactError::SqrtSearchLimit);
         }
         *budget -= 1;
         if x.is_zero() {
@@ -264,10 +257,10 @@ impl Ctx {
                 }
             }
         }
-        Err(ExactError::Other(format!(
-            "the square root of {} in ℚ(cos(2π/{n})) is not supported (it is not a rational multiple of the square of a cosine of the field)",
-            self.display(x)
-        )))
+        Err(ExactError::SqrtNotInField {
+            radicand: self.display(x),
+            field: n,
+        })
     }
 
     /// `√q` in `ℚ(cos 2π/n)`, if it lies there (up to sign).
@@ -324,9 +317,7 @@ impl Ctx {
             return Ok(());
         }
         if existing.len() > 10 {
-            return Err(ExactError::Other(
-                "too many independent symbolic square roots in one statement (at most 11 whose radicands are not pairwise coprime square-free polynomials in the free symbols)".into(),
-            ));
+            return Err(ExactError::TooManySymbolicRoots);
         }
         for mask in 1u32..(1 << existing.len()) {
             let mut p = y.clone();
@@ -344,10 +335,7 @@ impl Ctx {
                 } else {
                     format!("√{shown}")
                 };
-                return Err(ExactError::Other(format!(
-                    "{root} is determined by the square roots already in use ({}); write it in terms of them",
-                    names.join(", ")
-                )));
+                return Err(ExactError::DependentRoot { root, roots: names });
             }
         }
         Ok(())
@@ -672,9 +660,7 @@ impl Ctx {
             }
             self.charge(mul_cost(y, &g).saturating_add(mul_cost(b, &g)))?;
             let (Some(b1), Some(y1)) = (b.try_div_exact(&g)?, y.try_div_exact(&g)?) else {
-                return Err(ExactError::Other(
-                    "internal: a polynomial gcd does not divide".into(),
-                ));
+                return Err(ExactError::Internal(InternalError::GcdDoesNotDivide));
             };
             let signed = |p: &Poly| -> XResult<bool> {
                 Ok(self.known_nonneg(p) || self.sqrt_in_ring(p)?.is_some())
