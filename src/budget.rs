@@ -458,9 +458,51 @@ pub(crate) fn check_time() -> Result<(), Exceeded> {
 
 // ----- sizes and durations for people -----
 
+/// Why a command-line limit does not parse; each variant holds the text as written, and its
+/// `Display` is the message for the user.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum LimitError {
+    /// Neither bytes nor a number with a unit.
+    NotASize(String),
+    /// A size beyond `u64`.
+    SizeTooLarge(String),
+    /// A memory limit below [`MIN_MAX_MEMORY`].
+    SizeTooSmall(String),
+    /// Not a number.
+    NotSeconds(String),
+    /// Zero, negative or NaN.
+    SecondsNotPositive(String),
+    /// Beyond what a duration holds.
+    SecondsTooLarge(String),
+}
+
+impl fmt::Display for LimitError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            LimitError::NotASize(s) => write!(
+                f,
+                "`{s}` is not a size: write bytes, or a number with K, M, G or T (512M, 2G)"
+            ),
+            LimitError::SizeTooLarge(s) => write!(f, "`{s}` is too large a size"),
+            LimitError::SizeTooSmall(s) => write!(
+                f,
+                "`{s}` is too small a memory limit: the least is {}",
+                format_size(MIN_MAX_MEMORY)
+            ),
+            LimitError::NotSeconds(s) => write!(f, "`{s}` is not a number of seconds"),
+            LimitError::SecondsNotPositive(s) => {
+                write!(f, "the time limit must be positive, not `{s}`")
+            }
+            LimitError::SecondsTooLarge(s) => write!(f, "`{s}` is too large a time limit"),
+        }
+    }
+}
+
+impl std::error::Error for LimitError {}
+
 /// Parses a size: bytes (`1073741824`), or a number with a binary suffix `K`, `M`, `G`, `T`
 /// (`512M`, `1.5G`; `KiB`, `MB` and lower case are accepted too, all meaning powers of 1024).
-pub fn parse_size(s: &str) -> Result<u64, String> {
+pub fn parse_size(s: &str) -> Result<u64, LimitError> {
     let t = s.trim();
     let split = t
         .find(|c: char| !(c.is_ascii_digit() || c == '.'))
@@ -473,39 +515,32 @@ pub fn parse_size(s: &str) -> Result<u64, String> {
         "m" | "mb" | "mib" => 20,
         "g" | "gb" | "gib" => 30,
         "t" | "tb" | "tib" => 40,
-        _ => {
-            return Err(format!(
-                "`{s}` is not a size: write bytes, or a number with K, M, G or T (512M, 2G)"
-            ))
-        }
+        _ => return Err(LimitError::NotASize(s.to_string())),
     };
-    let x: f64 = num.parse().map_err(|_| {
-        format!("`{s}` is not a size: write bytes, or a number with K, M, G or T (512M, 2G)")
-    })?;
+    let x: f64 = num
+        .parse()
+        .map_err(|_| LimitError::NotASize(s.to_string()))?;
     let bytes = x * (1u64 << shift) as f64;
     if !bytes.is_finite() || bytes >= u64::MAX as f64 {
-        return Err(format!("`{s}` is too large a size"));
+        return Err(LimitError::SizeTooLarge(s.to_string()));
     }
     let bytes = bytes.round() as u64;
     if bytes < MIN_MAX_MEMORY {
-        return Err(format!(
-            "`{s}` is too small a memory limit: the least is {}",
-            format_size(MIN_MAX_MEMORY)
-        ));
+        return Err(LimitError::SizeTooSmall(s.to_string()));
     }
     Ok(bytes)
 }
 
 /// Parses a positive number of seconds (`10`, `2.5`).
-pub fn parse_seconds(s: &str) -> Result<Duration, String> {
+pub fn parse_seconds(s: &str) -> Result<Duration, LimitError> {
     let x: f64 = s
         .trim()
         .parse()
-        .map_err(|_| format!("`{s}` is not a number of seconds"))?;
+        .map_err(|_| LimitError::NotSeconds(s.to_string()))?;
     if x.is_nan() || x <= 0.0 {
-        return Err(format!("the time limit must be positive, not `{s}`"));
+        return Err(LimitError::SecondsNotPositive(s.to_string()));
     }
-    Duration::try_from_secs_f64(x).map_err(|_| format!("`{s}` is too large a time limit"))
+    Duration::try_from_secs_f64(x).map_err(|_| LimitError::SecondsTooLarge(s.to_string()))
 }
 
 /// A size as people write it: `1 GiB`, `512 MiB`, `1536 KiB`, `1000 bytes`.
@@ -561,6 +596,44 @@ mod tests {
         assert_eq!(format_size(3 << 29), "1536 MiB");
         assert_eq!(format_size((1 << 30) + 1), "1.0 GiB");
         assert_eq!(format_size(1000), "1000 bytes");
+    }
+
+    #[test]
+    fn a_limit_that_does_not_parse_says_why() {
+        let msg = |r: Result<u64, LimitError>| r.map_err(|e| e.to_string()).unwrap_err();
+        assert_eq!(
+            parse_size("12 parsecs"),
+            Err(LimitError::NotASize("12 parsecs".into()))
+        );
+        assert_eq!(
+            msg(parse_size("1.2.3G")),
+            "`1.2.3G` is not a size: write bytes, or a number with K, M, G or T (512M, 2G)"
+        );
+        assert_eq!(
+            msg(parse_size("1e30")),
+            "`1e30` is not a size: write bytes, or a number with K, M, G or T (512M, 2G)"
+        );
+        assert_eq!(
+            msg(parse_size("99999999T")),
+            "`99999999T` is too large a size"
+        );
+        assert_eq!(
+            msg(parse_size("1K")),
+            format!(
+                "`1K` is too small a memory limit: the least is {}",
+                format_size(MIN_MAX_MEMORY)
+            )
+        );
+        let msg = |r: Result<Duration, LimitError>| r.map_err(|e| e.to_string()).unwrap_err();
+        assert_eq!(
+            msg(parse_seconds("soon")),
+            "`soon` is not a number of seconds"
+        );
+        assert_eq!(
+            msg(parse_seconds("-3")),
+            "the time limit must be positive, not `-3`"
+        );
+        assert_eq!(msg(parse_seconds("inf")), "`inf` is too large a time limit");
     }
 
     #[test]

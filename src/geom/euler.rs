@@ -104,24 +104,77 @@ impl fmt::Display for EulerSeq {
     }
 }
 
+/// Why a text is not an Euler sequence; its `Display` is the message for the user (lowercase,
+/// no final period), each variant holding the text as written.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum EulerSeqError {
+    /// Not three characters (`len` of them).
+    Length {
+        /// The text.
+        text: String,
+        /// Its number of characters.
+        len: usize,
+    },
+    /// Upper and lower case mixed.
+    MixedCase(String),
+    /// A character that is not an axis.
+    UnknownAxis {
+        /// The text.
+        text: String,
+        /// The character, in lower case.
+        axis: char,
+    },
+    /// Two neighbouring axes equal.
+    RepeatedAxis(String),
+}
+
+impl fmt::Display for EulerSeqError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            EulerSeqError::Length { text, len } => write!(
+                f,
+                "an Euler sequence has three axes, such as \"zyx\" or \"ZXZ\", not {len} character{} \"{text}\"",
+                if *len == 1 { "" } else { "s" }
+            ),
+            EulerSeqError::MixedCase(s) => write!(
+                f,
+                "the Euler sequence \"{s}\" mixes cases: all upper case is intrinsic (about the moving axes), all lower case extrinsic (about the fixed axes)"
+            ),
+            EulerSeqError::UnknownAxis { text, axis } => write!(
+                f,
+                "the Euler sequence \"{text}\" has the axis `{axis}`: the axes are x, y and z"
+            ),
+            EulerSeqError::RepeatedAxis(s) => write!(
+                f,
+                "the Euler sequence \"{s}\" turns twice in a row about the same axis: no two neighbouring axes may be equal"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for EulerSeqError {}
+
+/// The message, for diagnostics.
+impl From<EulerSeqError> for String {
+    fn from(e: EulerSeqError) -> String {
+        e.to_string()
+    }
+}
+
 impl EulerSeq {
-    /// Reads a sequence such as `"zyx"` (extrinsic) or `"ZYX"` (intrinsic). The error is a
-    /// message (lowercase, no final period) for the user.
-    pub fn parse(s: &str) -> Result<EulerSeq, String> {
+    /// Reads a sequence such as `"zyx"` (extrinsic) or `"ZYX"` (intrinsic).
+    pub fn parse(s: &str) -> Result<EulerSeq, EulerSeqError> {
         let chars: Vec<char> = s.chars().collect();
         if chars.len() != 3 {
-            return Err(format!(
-                "an Euler sequence has three axes, such as \"zyx\" or \"ZXZ\", not {} character{} \"{s}\"",
-                chars.len(),
-                if chars.len() == 1 { "" } else { "s" }
-            ));
+            return Err(EulerSeqError::Length {
+                text: s.to_string(),
+                len: chars.len(),
+            });
         }
         let upper = chars.iter().all(|c| c.is_ascii_uppercase());
         let lower = chars.iter().all(|c| c.is_ascii_lowercase());
         if !upper && !lower {
-            return Err(format!(
-                "the Euler sequence \"{s}\" mixes cases: all upper case is intrinsic (about the moving axes), all lower case extrinsic (about the fixed axes)"
-            ));
+            return Err(EulerSeqError::MixedCase(s.to_string()));
         }
         let mut axes = [Axis::X; 3];
         for (slot, c) in axes.iter_mut().zip(&chars) {
@@ -130,16 +183,15 @@ impl EulerSeq {
                 'y' => Axis::Y,
                 'z' => Axis::Z,
                 other => {
-                    return Err(format!(
-                        "the Euler sequence \"{s}\" has the axis `{other}`: the axes are x, y and z"
-                    ))
+                    return Err(EulerSeqError::UnknownAxis {
+                        text: s.to_string(),
+                        axis: other,
+                    })
                 }
             };
         }
         if axes[0] == axes[1] || axes[1] == axes[2] {
-            return Err(format!(
-                "the Euler sequence \"{s}\" turns twice in a row about the same axis: no two neighbouring axes may be equal"
-            ));
+            return Err(EulerSeqError::RepeatedAxis(s.to_string()));
         }
         Ok(EulerSeq {
             axes,
@@ -470,4 +522,45 @@ pub fn to_euler_quat<T: Scalar>(
         return Err(EulerError::NotRotation);
     }
     to_euler(seq, &super::extract::matrix(q))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_sequence_that_does_not_parse_says_why() {
+        let msg = |s: &str| EulerSeq::parse(s).map(|_| ()).unwrap_err().to_string();
+        assert_eq!(
+            msg("zy"),
+            "an Euler sequence has three axes, such as \"zyx\" or \"ZXZ\", not 2 characters \"zy\""
+        );
+        assert_eq!(
+            msg("z"),
+            "an Euler sequence has three axes, such as \"zyx\" or \"ZXZ\", not 1 character \"z\""
+        );
+        assert_eq!(
+            msg("zYx"),
+            "the Euler sequence \"zYx\" mixes cases: all upper case is intrinsic (about the moving axes), all lower case extrinsic (about the fixed axes)"
+        );
+        assert_eq!(
+            EulerSeq::parse("ZWX"),
+            Err(EulerSeqError::UnknownAxis {
+                text: "ZWX".into(),
+                axis: 'w'
+            })
+        );
+        assert_eq!(
+            msg("ZWX"),
+            "the Euler sequence \"ZWX\" has the axis `w`: the axes are x, y and z"
+        );
+        assert_eq!(
+            msg("zzx"),
+            "the Euler sequence \"zzx\" turns twice in a row about the same axis: no two neighbouring axes may be equal"
+        );
+        assert!(EulerSeq::parse("ZXZ").is_ok());
+        // As a diagnostic's message.
+        let m: String = EulerSeqError::RepeatedAxis("xxy".into()).into();
+        assert_eq!(m, msg("xxy"));
+    }
 }

@@ -28,7 +28,7 @@ mod vec3;
 pub use error::GeomError;
 pub use euler::{
     euler, euler_quat, quat_axis, rot_axis, to_euler, to_euler_quat, Angle, Axis, EulerError,
-    EulerSeq, GimbalLock,
+    EulerSeq, EulerSeqError, GimbalLock,
 };
 pub use extract::{
     matrix, quat_from_matrix, quat_from_matrix_robust, robust_branches, robust_choice, Branch,

@@ -10,7 +10,7 @@ use plotters_backend::{
     text_anchor::{HPos, VPos},
     BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind, FontTransform,
 };
-use std::fmt::Write;
+use std::fmt::{self, Write};
 
 /// The height of every figure, and the width of one panel, in pixels.
 const HEIGHT: u32 = 420;
@@ -42,23 +42,57 @@ fn size(f: &Figure) -> (u32, u32) {
     }
 }
 
+/// Why a figure could not be drawn; its `Display` is the message the handout shows in its
+/// place.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum DrawError {
+    /// The drawing backend failed (its own message, which depends on the backend).
+    Backend {
+        /// The figure's line.
+        line: usize,
+        /// What the backend said.
+        message: String,
+    },
+}
+
+impl fmt::Display for DrawError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            DrawError::Backend { line, message } => {
+                write!(f, "cannot draw the figure on line {line}: {message}")
+            }
+        }
+    }
+}
+
+impl std::error::Error for DrawError {}
+
+impl DrawError {
+    fn backend(f: &Figure, e: impl fmt::Display) -> DrawError {
+        DrawError::Backend {
+            line: f.line,
+            message: e.to_string(),
+        }
+    }
+}
+
 /// The figure as a standalone SVG document without an XML declaration (so that it can be
 /// embedded inline in HTML).
-pub fn svg(f: &Figure) -> Result<String, String> {
+pub fn svg(f: &Figure) -> Result<String, DrawError> {
     let mut out = String::new();
     draw(
         SVGBackend::with_string(&mut out, size(f)).into_drawing_area(),
         f,
     )
-    .map_err(|e| format!("cannot draw the figure on line {}: {e}", f.line))?;
+    .map_err(|e| DrawError::backend(f, e))?;
     Ok(strip_xml_decl(out))
 }
 
 /// The figure as a `tikzpicture` environment.
-pub fn tikz(f: &Figure) -> Result<String, String> {
+pub fn tikz(f: &Figure) -> Result<String, DrawError> {
     let mut out = String::new();
     draw(TikzBackend::new(&mut out, size(f)).into_drawing_area(), f)
-        .map_err(|e| format!("cannot draw the figure on line {}: {e}", f.line))?;
+        .map_err(|e| DrawError::backend(f, e))?;
     Ok(out)
 }
 
@@ -698,6 +732,16 @@ fn width<S: BackendStyle>(style: &S) -> String {
 mod tests {
     use super::*;
     use crate::figure::{Curve, Plot};
+
+    #[test]
+    fn a_figure_that_cannot_be_drawn_says_where() {
+        let e = DrawError::backend(&two_curves(), "the backend gave up");
+        assert_eq!(
+            e.to_string(),
+            "cannot draw the figure on line 3: the backend gave up"
+        );
+        assert!(svg(&two_curves()).is_ok() && tikz(&two_curves()).is_ok());
+    }
 
     fn two_curves() -> Figure {
         Figure {

@@ -202,7 +202,7 @@ fn block(out: &mut String, b: &Block) {
         Block::Figure { id, figure } => {
             let drawing = match super::figures::svg(figure) {
                 Ok(svg) => svg.trim().to_string(),
-                Err(e) => format!("<pre class=\"error\">{}</pre>", esc(&e)),
+                Err(e) => format!("<pre class=\"error\">{}</pre>", esc(&e.to_string())),
             };
             let _ = writeln!(
                 out,

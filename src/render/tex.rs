@@ -270,7 +270,7 @@ fn block(out: &mut String, b: &Block, depth: usize) {
             Err(e) => block(
                 out,
                 &Block::Code {
-                    text: e,
+                    text: e.to_string(),
                     error: true,
                 },
                 depth,

@@ -646,21 +646,52 @@ impl LineParser<'_> {
     }
 }
 
+/// Why an integer power of an exponent tower is not an integer that fits; its `Display` is
+/// the diagnostic's message.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum PowerError {
+    /// `0^exp` with `exp < 0`.
+    ZeroToNegative { exp: i64 },
+    /// `base^exp` with `exp < 0`: a fraction.
+    NotInteger { base: i64, exp: i64 },
+    /// Beyond `i64`.
+    TooLarge { base: i64, exp: i64 },
+}
+
+impl std::fmt::Display for PowerError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            PowerError::ZeroToNegative { exp } => write!(f, "the exponent 0^{exp} divides by zero"),
+            PowerError::NotInteger { base, exp } => {
+                write!(f, "an exponent must be an integer, but {base}^{exp} is not")
+            }
+            PowerError::TooLarge { base, exp } => {
+                write!(f, "the exponent {base}^{exp} is too large")
+            }
+        }
+    }
+}
+
+/// The message, for diagnostics.
+impl From<PowerError> for String {
+    fn from(e: PowerError) -> String {
+        e.to_string()
+    }
+}
+
 /// `base^exp` for the integers of an exponent tower, or why it is not an integer that fits.
 /// `0^0` is 1, as for integer powers everywhere.
-pub(super) fn fold_power(base: i64, exp: i64) -> Result<i64, String> {
+pub(super) fn fold_power(base: i64, exp: i64) -> Result<i64, PowerError> {
     match (base, exp) {
         (_, 0) | (1, _) => Ok(1),
         (-1, e) => Ok(if e % 2 == 0 { 1 } else { -1 }),
         (0, e) if e > 0 => Ok(0),
-        (0, _) => Err(format!("the exponent 0^{exp} divides by zero")),
-        (_, e) if e < 0 => Err(format!(
-            "an exponent must be an integer, but {base}^{exp} is not"
-        )),
+        (0, _) => Err(PowerError::ZeroToNegative { exp }),
+        (_, e) if e < 0 => Err(PowerError::NotInteger { base, exp }),
         _ => u32::try_from(exp)
             .ok()
             .and_then(|e| base.checked_pow(e))
-            .ok_or_else(|| format!("the exponent {base}^{exp} is too large")),
+            .ok_or(PowerError::TooLarge { base, exp }),
     }
 }
 
