@@ -244,7 +244,7 @@ impl Ctx {
         }
         let b = self.fixed_base();
         let k = self.tower_degree_bound(p).unwrap_or(u64::MAX).max(1);
-        Err(ExactError::FixedZeroUndecided {
+        Err(ExactError::FixedZeroUndecided(Box::new(UndecidedZero {
             degree: p
                 .terms()
                 .map(|t| b.as_ref().map_or(0, |b| t.exp(b.cos) + t.exp(b.sin)))
@@ -257,7 +257,7 @@ impl Ctx {
             field_degree: b.as_ref().map_or(0, |b| b.field_degree),
             radical_degree: k,
             precision: ZERO_TEST_PRECISION,
-        })
+        })))
     }
 
     /// Whether a number `p` (normal form) is zero; an error when that cannot be decided.

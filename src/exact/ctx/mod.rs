@@ -225,42 +225,18 @@ pub enum ExactError {
     /// The sign of a value that is not a number.
     SymbolicSignUndecided,
     /// A nonzero normal form over the fixed base angle that the degree bound does not prove a
-    /// nonzero number and no enclosure up to `precision` bits separates from zero.
-    FixedZeroUndecided {
-        /// Its degree in `cos γ` and `sin γ`.
-        degree: u32,
-        /// The base angle `γ`, as shown.
-        base: String,
-        /// The degree below which a nonzero normal form is a nonzero number.
-        below: u64,
-        /// The degree of `ℚ(cos γ)`.
-        field_degree: u64,
-        /// The degree of the radicals beside it.
-        radical_degree: u64,
-        /// The precision of the last enclosure, in bits.
-        precision: u32,
-    },
+    /// nonzero number and no enclosure separates from zero.
+    FixedZeroUndecided(Box<UndecidedZero>),
     /// A radicand with more terms than a square root is searched for.
     SqrtTooManyTerms(usize),
     /// A square-root search that spent its budget of steps.
     SqrtSearchLimit,
-    /// A square root of a number of the cyclotomic field `ℚ(cos 2π/field)` (`radicand`, as
-    /// shown) that the field's methods do not find.
-    SqrtNotInField {
-        /// The radicand, as shown.
-        radicand: String,
-        /// The order `N` of the field.
-        field: u64,
-    },
+    /// A square root of a number of a cyclotomic field that the field's methods do not find.
+    SqrtNotInField(Box<RootNotInField>),
     /// More independent symbolic square roots than the subset test takes.
     TooManySymbolicRoots,
-    /// A new symbolic root (`root`, as shown) that the roots in use (`roots`) determine.
-    DependentRoot {
-        /// The root, as shown.
-        root: String,
-        /// The roots in use that determine it.
-        roots: Vec<String>,
-    },
+    /// A new symbolic root that the roots in use determine.
+    DependentRoot(Box<DependentRoot>),
     /// A point whose angle has no radical form.
     PointAngleNotRadical,
     /// A radicand that is negative at the point of an evaluation.
@@ -269,6 +245,42 @@ pub enum ExactError {
     UndifferentiableRoot,
     /// A broken invariant of the engine: a bug, never a property of the input.
     Internal(InternalError),
+}
+
+/// The details of [`ExactError::FixedZeroUndecided`] (boxed, so that every [`XResult`] stays
+/// small).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct UndecidedZero {
+    /// The number's degree in `cos γ` and `sin γ`.
+    pub degree: u32,
+    /// The base angle `γ`, as shown.
+    pub base: String,
+    /// The degree below which a nonzero normal form is a nonzero number.
+    pub below: u64,
+    /// The degree of `ℚ(cos γ)`.
+    pub field_degree: u64,
+    /// The degree of the radicals beside it.
+    pub radical_degree: u64,
+    /// The precision of the last enclosure, in bits.
+    pub precision: u32,
+}
+
+/// The details of [`ExactError::SqrtNotInField`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RootNotInField {
+    /// The radicand, as shown.
+    pub radicand: String,
+    /// The order `N` of the field `ℚ(cos 2π/N)`.
+    pub field: u64,
+}
+
+/// The details of [`ExactError::DependentRoot`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct DependentRoot {
+    /// The new root, as shown.
+    pub root: String,
+    /// The roots in use that determine it, as shown.
+    pub roots: Vec<String>,
 }
 
 /// The invariants of the exact engine that a failure can show broken: each is a bug, reported
@@ -403,17 +415,20 @@ impl fmt::Display for ExactError {
             ExactError::SymbolicSignUndecided => {
                 write!(f, "the sign of a symbolic value is not decided")
             }
-            ExactError::FixedZeroUndecided {
-                degree,
-                base,
-                below,
-                field_degree,
-                radical_degree,
-                precision,
-            } => write!(
+            ExactError::FixedZeroUndecided(u) => {
+                let UndecidedZero {
+                    degree,
+                    base,
+                    below,
+                    field_degree,
+                    radical_degree,
+                    precision,
+                } = &**u;
+                write!(
                 f,
                 "undecided: this number is a polynomial of degree {degree} in cos γ and sin γ (γ = {base}) that does not reduce to zero, but it lies within 2^-{precision} of zero, and a nonzero normal form is certainly a nonzero number only below degree {below} (the degree {field_degree} of ℚ(cos γ) over twice the degree {radical_degree} of the radicals beside it); it may be zero"
-            ),
+                )
+            }
             ExactError::SqrtTooManyTerms(n) => write!(
                 f,
                 "the square root of a polynomial with {n} terms exceeds the limit of {MAX_SQRT_TERMS} terms"
@@ -422,18 +437,20 @@ impl fmt::Display for ExactError {
                 f,
                 "the square-root search exceeds its limit of {SQRT_SEARCH_BUDGET} steps (too many independent square roots in one section)"
             ),
-            ExactError::SqrtNotInField { radicand, field } => write!(
+            ExactError::SqrtNotInField(r) => write!(
                 f,
-                "the square root of {radicand} in ℚ(cos(2π/{field})) is not supported (it is not a rational multiple of the square of a cosine of the field)"
+                "the square root of {} in ℚ(cos(2π/{})) is not supported (it is not a rational multiple of the square of a cosine of the field)",
+                r.radicand, r.field
             ),
             ExactError::TooManySymbolicRoots => write!(
                 f,
                 "too many independent symbolic square roots in one statement (at most 11 whose radicands are not pairwise coprime square-free polynomials in the free symbols)"
             ),
-            ExactError::DependentRoot { root, roots } => write!(
+            ExactError::DependentRoot(d) => write!(
                 f,
-                "{root} is determined by the square roots already in use ({}); write it in terms of them",
-                roots.join(", ")
+                "{} is determined by the square roots already in use ({}); write it in terms of them",
+                d.root,
+                d.roots.join(", ")
             ),
             ExactError::PointAngleNotRadical => write!(
                 f,
@@ -1411,14 +1428,14 @@ mod tests {
                 "the sign of a symbolic value is not decided",
             ),
             (
-                ExactError::FixedZeroUndecided {
+                ExactError::FixedZeroUndecided(Box::new(UndecidedZero {
                     degree: 40,
                     base: "1/7°".into(),
                     below: 144,
                     field_degree: 288,
                     radical_degree: 1,
                     precision: 2048,
-                },
+                })),
                 "undecided: this number is a polynomial of degree 40 in cos γ and sin γ (γ = 1/7°) that does not reduce to zero, but it lies within 2^-2048 of zero, and a nonzero normal form is certainly a nonzero number only below degree 144 (the degree 288 of ℚ(cos γ) over twice the degree 1 of the radicals beside it); it may be zero",
             ),
             (
@@ -1430,10 +1447,10 @@ mod tests {
                 "the square-root search exceeds its limit of 32768 steps (too many independent square roots in one section)",
             ),
             (
-                ExactError::SqrtNotInField {
+                ExactError::SqrtNotInField(Box::new(RootNotInField {
                     radicand: "2 + 2 cos(30°)".into(),
                     field: 36,
-                },
+                })),
                 "the square root of 2 + 2 cos(30°) in ℚ(cos(2π/36)) is not supported (it is not a rational multiple of the square of a cosine of the field)",
             ),
             (
@@ -1441,10 +1458,10 @@ mod tests {
                 "too many independent symbolic square roots in one statement (at most 11 whose radicands are not pairwise coprime square-free polynomials in the free symbols)",
             ),
             (
-                ExactError::DependentRoot {
+                ExactError::DependentRoot(Box::new(DependentRoot {
                     root: "√(y z)".into(),
                     roots: vec!["√y".into(), "√z".into()],
-                },
+                })),
                 "√(y z) is determined by the square roots already in use (√y, √z); write it in terms of them",
             ),
             (
@@ -1460,6 +1477,13 @@ mod tests {
         for (e, text) in cases {
             assert_eq!(e.to_string(), text, "{e:?}");
         }
+        // Errors ride in every `XResult` of the hot paths: the details are boxed, so an error
+        // is no larger than a message (a `String` and the variant).
+        assert!(
+            std::mem::size_of::<ExactError>() <= 32,
+            "{}",
+            std::mem::size_of::<ExactError>()
+        );
         let internal = [
             (InternalError::AngleIndex, "angle index"),
             (

@@ -257,10 +257,10 @@ impl Ctx {
                 }
             }
         }
-        Err(ExactError::SqrtNotInField {
+        Err(ExactError::SqrtNotInField(Box::new(RootNotInField {
             radicand: self.display(x),
             field: n,
-        })
+        })))
     }
 
     /// `√q` in `ℚ(cos 2π/n)`, if it lies there (up to sign).
@@ -335,7 +335,10 @@ impl Ctx {
                 } else {
                     format!("√{shown}")
                 };
-                return Err(ExactError::DependentRoot { root, roots: names });
+                return Err(ExactError::DependentRoot(Box::new(DependentRoot {
+                    root,
+                    roots: names,
+                })));
             }
         }
         Ok(())
