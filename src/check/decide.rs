@@ -570,6 +570,7 @@ impl Checker<'_> {
         tr.message = e.message.clone();
         tr.diagnostic = Some(self.render(e.span, &e.message));
         tr.work_limit = e.kind == crate::lang::eval::ErrorKind::WorkLimit;
+        tr.needs_field = e.kind.needed_field();
         tr
     }
 
@@ -738,7 +739,9 @@ impl Checker<'_> {
         let zero_under = |xs: &[Ex], asg: &[(Var, i64)]| -> Result<bool, DomainError> {
             for x in xs {
                 let Some(n) = x.num() else {
-                    return Err(ExactError::Other("internal: error value".into()).into());
+                    return Err(
+                        ExactError::Internal(crate::exact::ctx::InternalError::ErrorValue).into(),
+                    );
                 };
                 let p = if asg.is_empty() {
                     n.clone()

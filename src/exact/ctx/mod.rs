@@ -10,6 +10,7 @@
 //! root whose radicand is already a square in the current ring never creates a generator.
 
 mod display;
+mod field;
 mod fixed;
 mod interval;
 mod tower;
@@ -17,6 +18,7 @@ mod tower;
 use super::coeff::Q;
 use super::cyclo;
 use super::poly::{Poly, PolyError, Var};
+use super::upoly::{self, UPoly};
 use crate::budget::{self, Exceeded};
 use num_bigint::BigInt;
 use num_traits::{One, Signed, Zero};
@@ -203,8 +205,179 @@ pub enum ExactError {
     MemoryLimit(u64),
     /// The statement exceeds its time limit.
     TimeLimit(std::time::Duration),
-    /// Anything else, with a message.
-    Other(String),
+    /// A failure (`error`) for want of the cyclotomic field `ℚ(cos 2π/field)`, joined with the
+    /// statement's own, which could not be adjoined where the need arose (an angle computed
+    /// along the way, such as slerp's `t Ω`, after square roots of numbers were taken): the
+    /// checker checks the statement once more from the start, with that field adjoined before
+    /// anything else. Made by [`Ctx::needing_field`].
+    NeedsField {
+        /// The order `N` of the field asked for.
+        field: u64,
+        /// What failed for want of it.
+        error: Box<ExactError>,
+    },
+    /// A denominator that the tower could not rationalise.
+    DenominatorNotRationalised,
+    /// A denominator in which the cyclotomic generator meets other generators.
+    CyclotomicDenominatorWithSymbols,
+    /// More unknown signs than a decision splits on.
+    TooManySigns,
+    /// The sign of a value that is not a number.
+    SymbolicSignUndecided,
+    /// A nonzero normal form over the fixed base angle that the degree bound does not prove a
+    /// nonzero number and no enclosure separates from zero.
+    FixedZeroUndecided(Box<UndecidedZero>),
+    /// A radicand with more terms than a square root is searched for.
+    SqrtTooManyTerms(usize),
+    /// A square-root search that spent its budget of steps.
+    SqrtSearchLimit,
+    /// A square root of a number of a cyclotomic field that the field's methods do not find.
+    SqrtNotInField(Box<RootNotInField>),
+    /// More independent symbolic square roots than the subset test takes.
+    TooManySymbolicRoots,
+    /// A new symbolic root that the roots in use determine.
+    DependentRoot(Box<DependentRoot>),
+    /// A point whose angle has no radical form.
+    PointAngleNotRadical,
+    /// A radicand that is negative at the point of an evaluation.
+    NegativeRadicandAtPoint,
+    /// The derivative of a square root whose radicand is not known.
+    UndifferentiableRoot,
+    /// A broken invariant of the engine: a bug, never a property of the input.
+    Internal(InternalError),
+}
+
+/// The details of [`ExactError::FixedZeroUndecided`] (boxed, so that every [`XResult`] stays
+/// small).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct UndecidedZero {
+    /// The number's degree in `cos γ` and `sin γ`.
+    pub degree: u32,
+    /// The base angle `γ`, as shown.
+    pub base: String,
+    /// The degree below which a nonzero normal form is a nonzero number.
+    pub below: u64,
+    /// The degree of `ℚ(cos γ)`.
+    pub field_degree: u64,
+    /// The degree of the radicals beside it.
+    pub radical_degree: u64,
+    /// The precision of the last enclosure, in bits.
+    pub precision: u32,
+}
+
+/// The details of [`ExactError::SqrtNotInField`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RootNotInField {
+    /// The radicand, as shown.
+    pub radicand: String,
+    /// The order `N` of the field `ℚ(cos 2π/N)`.
+    pub field: u64,
+}
+
+/// The details of [`ExactError::DependentRoot`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct DependentRoot {
+    /// The new root, as shown.
+    pub root: String,
+    /// The roots in use that determine it, as shown.
+    pub roots: Vec<String>,
+}
+
+/// The invariants of the exact engine that a failure can show broken: each is a bug, reported
+/// as an error of its statement (never a verdict, never a panic).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum InternalError {
+    /// An angle's index in the cyclotomic field does not fit.
+    AngleIndex,
+    /// An operation on values of different contexts.
+    DifferentContexts,
+    /// The interval sign of a value that is not a number.
+    SymbolicSign,
+    /// A generator the context does not hold.
+    UnknownGenerator,
+    /// A sine generator without its cosine.
+    SineWithoutCosine,
+    /// A radical generator without its radicand.
+    RadicalWithoutRadicand,
+    /// A cyclotomic field of an order that is not a multiple of 4 from 4 on.
+    CyclotomicOrder(u64),
+    /// The cyclotomic field used where the context has none.
+    NoCyclotomicField,
+    /// The values of retired square roots refer to each other without end.
+    RetiredRootsDoNotEnd,
+    /// A fixed base angle `j/m` of a turn outside `(0, 1/8]`.
+    FixedBaseAngle {
+        /// The numerator.
+        j: u64,
+        /// The denominator.
+        m: u64,
+    },
+    /// The fixed base angle used where the context has none.
+    NoFixedBase,
+    /// The inverse of a number over the fixed base angle (which has no field inverse).
+    FixedInverse,
+    /// A generator without the relation it should have.
+    GeneratorWithoutRelation,
+    /// A polynomial gcd that does not divide.
+    GcdDoesNotDivide,
+    /// A rational point of a unit sphere of the wrong length.
+    UnitPointLength,
+    /// A scaled angle `t·θ` without its base angle.
+    ScaledAngleWithoutBase,
+    /// A certificate whose identity does not hold.
+    CertificateIdentity,
+    /// An error value where a value was checked.
+    ErrorValue,
+}
+
+impl fmt::Display for InternalError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("internal: ")?;
+        match self {
+            InternalError::AngleIndex => f.write_str("angle index"),
+            InternalError::DifferentContexts => f.write_str("values from different contexts"),
+            InternalError::SymbolicSign => f.write_str("sign of a symbolic value"),
+            InternalError::UnknownGenerator => f.write_str("unknown generator"),
+            InternalError::SineWithoutCosine => f.write_str("sine without its cosine"),
+            InternalError::RadicalWithoutRadicand => f.write_str("radical without radicand"),
+            InternalError::CyclotomicOrder(n) => write!(f, "cyclotomic field of order {n}"),
+            InternalError::NoCyclotomicField => f.write_str("no cyclotomic field"),
+            InternalError::RetiredRootsDoNotEnd => {
+                f.write_str("the values of retired square roots do not end")
+            }
+            InternalError::FixedBaseAngle { j, m } => {
+                write!(f, "fixed base angle {j}/{m} of a turn")
+            }
+            InternalError::NoFixedBase => f.write_str("no fixed base angle"),
+            InternalError::FixedInverse => {
+                f.write_str("the inverse of a number in the fixed base angle")
+            }
+            InternalError::GeneratorWithoutRelation => f.write_str("generator without relation"),
+            InternalError::GcdDoesNotDivide => f.write_str("a polynomial gcd does not divide"),
+            InternalError::UnitPointLength => f.write_str("a unit point of the wrong length"),
+            InternalError::ScaledAngleWithoutBase => f.write_str("a scaled angle without its base"),
+            InternalError::CertificateIdentity => {
+                f.write_str("a certificate's identity does not hold")
+            }
+            InternalError::ErrorValue => f.write_str("error value"),
+        }
+    }
+}
+
+impl From<InternalError> for ExactError {
+    fn from(e: InternalError) -> Self {
+        ExactError::Internal(e)
+    }
+}
+
+impl ExactError {
+    /// The order `N` of the cyclotomic field this failure asks for, if it asks for one.
+    pub fn needed_field(&self) -> Option<u64> {
+        match self {
+            ExactError::NeedsField { field, .. } => Some(*field),
+            _ => None,
+        }
+    }
 }
 
 impl fmt::Display for ExactError {
@@ -230,7 +403,65 @@ impl fmt::Display for ExactError {
             ),
             ExactError::MemoryLimit(b) => write!(f, "{}", Exceeded::Memory(*b)),
             ExactError::TimeLimit(t) => write!(f, "{}", Exceeded::Time(*t)),
-            ExactError::Other(s) => write!(f, "{s}"),
+            ExactError::NeedsField { error, .. } => write!(f, "{error}"),
+            ExactError::DenominatorNotRationalised => {
+                write!(f, "denominator could not be rationalised")
+            }
+            ExactError::CyclotomicDenominatorWithSymbols => write!(
+                f,
+                "a denominator that mixes the cosine of an angle that is not a multiple of 3° with symbols is not supported"
+            ),
+            ExactError::TooManySigns => write!(f, "too many unknown signs"),
+            ExactError::SymbolicSignUndecided => {
+                write!(f, "the sign of a symbolic value is not decided")
+            }
+            ExactError::FixedZeroUndecided(u) => {
+                let UndecidedZero {
+                    degree,
+                    base,
+                    below,
+                    field_degree,
+                    radical_degree,
+                    precision,
+                } = &**u;
+                write!(
+                f,
+                "undecided: this number is a polynomial of degree {degree} in cos γ and sin γ (γ = {base}) that does not reduce to zero, but it lies within 2^-{precision} of zero, and a nonzero normal form is certainly a nonzero number only below degree {below} (the degree {field_degree} of ℚ(cos γ) over twice the degree {radical_degree} of the radicals beside it); it may be zero"
+                )
+            }
+            ExactError::SqrtTooManyTerms(n) => write!(
+                f,
+                "the square root of a polynomial with {n} terms exceeds the limit of {MAX_SQRT_TERMS} terms"
+            ),
+            ExactError::SqrtSearchLimit => write!(
+                f,
+                "the square-root search exceeds its limit of {SQRT_SEARCH_BUDGET} steps (too many independent square roots in one section)"
+            ),
+            ExactError::SqrtNotInField(r) => write!(
+                f,
+                "the square root of {} in ℚ(cos(2π/{})) is not supported (it is not a rational multiple of the square of a cosine of the field)",
+                r.radicand, r.field
+            ),
+            ExactError::TooManySymbolicRoots => write!(
+                f,
+                "too many independent symbolic square roots in one statement (at most 11 whose radicands are not pairwise coprime square-free polynomials in the free symbols)"
+            ),
+            ExactError::DependentRoot(d) => write!(
+                f,
+                "{} is determined by the square roots already in use ({}); write it in terms of them",
+                d.root,
+                d.roots.join(", ")
+            ),
+            ExactError::PointAngleNotRadical => write!(
+                f,
+                "this point's angle is not a multiple of 3° or one of its halvings"
+            ),
+            ExactError::NegativeRadicandAtPoint => write!(f, "a radicand is negative at this point"),
+            ExactError::UndifferentiableRoot => write!(
+                f,
+                "a square root without its radicand cannot be differentiated"
+            ),
+            ExactError::Internal(e) => write!(f, "{e}"),
         }
     }
 }
@@ -337,7 +568,7 @@ struct CtxData {
     /// the principal root it stands for is `|r / d|`, so that σ = sign(r / d) at a point.
     sign_roots: HashMap<Var, (Poly, Option<Poly>)>,
     /// The cyclotomic generator, its `N` and the minimal polynomial of `cos(2π/N)`.
-    cyclo: Option<(Var, u64, std::rc::Rc<cyclo::UPoly>)>,
+    cyclo: Option<(Var, u64, std::rc::Rc<UPoly>)>,
     /// The fixed base angle of a statement whose angles lie in a field too large for the
     /// cyclotomic generator: its cosine and sine generators (see `fixed.rs`).
     fixed: Option<(Var, Var)>,
@@ -351,6 +582,9 @@ struct CtxData {
     /// Polynomials known to be non-negative besides the visible sums of squares: the order
     /// assumptions in force ([`Ctx::set_nonneg`]).
     nonneg: Vec<Poly>,
+    /// Whether the statement's cyclotomic field is the one its failures asked for
+    /// ([`Ctx::set_field_requested`]): then they ask for no other.
+    field_requested: bool,
 }
 
 impl fmt::Debug for Ctx {
@@ -485,7 +719,7 @@ impl Ctx {
 
     /// The cyclotomic generator `c = cos(2π/N)`, its `N` and the minimal polynomial of `c`,
     /// if the context has one.
-    pub fn cyclo(&self) -> Option<(Var, u64, std::rc::Rc<cyclo::UPoly>)> {
+    pub fn cyclo(&self) -> Option<(Var, u64, std::rc::Rc<UPoly>)> {
         self.data.borrow().cyclo.clone()
     }
 
@@ -498,15 +732,13 @@ impl Ctx {
             if m == n {
                 return Ok(v);
             }
-            super::trig::want_field(num_integer::Integer::lcm(&m, &n));
-            return Err(ExactError::UnsupportedAngle(format!(
+            let e = ExactError::UnsupportedAngle(format!(
                 "this statement's exact numbers lie in ℚ(cos(2π/{m})), which does not hold the cosines of the angles of one {n}-th of a turn; write every angle of the statement out in it"
-            )));
+            ));
+            return Err(self.needing_field(e, num_integer::Integer::lcm(&m, &n)));
         }
         if n < 4 || !n.is_multiple_of(4) {
-            return Err(ExactError::Other(format!(
-                "internal: cyclotomic field of order {n}"
-            )));
+            return Err(InternalError::CyclotomicOrder(n).into());
         }
         let deg = cyclo::euler_phi(n) / 2;
         if deg > cyclo::MAX_DEGREE {
@@ -522,10 +754,10 @@ impl Ctx {
             .iter()
             .any(|g| g.kind == GenKind::NumRadical)
         {
-            super::trig::want_field(n);
-            return Err(ExactError::UnsupportedAngle(
+            let e = ExactError::UnsupportedAngle(
                 "this angle needs the cyclotomic field, but square roots of numbers were taken before it in the statement; write the angle out in the statement".into(),
-            ));
+            );
+            return Err(self.needing_field(e, n));
         }
         let m = cyclo::cos_min_poly(n);
         let d = m.len() - 1;
@@ -543,6 +775,34 @@ impl Ctx {
         Ok(v)
     }
 
+    /// `e` as a failure for want of the field `ℚ(cos 2π/n)` ([`ExactError::NeedsField`]):
+    /// requests join (the least common multiple of their orders). A statement asks once: in a
+    /// context whose field it asked for ([`Ctx::set_field_requested`]) the failure stays
+    /// itself, and so does the work limit, which the checker answers with a larger budget,
+    /// not a larger field.
+    pub fn needing_field(&self, e: ExactError, n: u64) -> ExactError {
+        if self.data.borrow().field_requested {
+            return e;
+        }
+        match e {
+            ExactError::NeedsField { field, error } => ExactError::NeedsField {
+                field: num_integer::Integer::lcm(&field, &n),
+                error,
+            },
+            ExactError::WorkLimit => ExactError::WorkLimit,
+            e => ExactError::NeedsField {
+                field: n,
+                error: Box::new(e),
+            },
+        }
+    }
+
+    /// Marks the statement's cyclotomic field as the one its failures asked for: the check
+    /// run in it is the last, so its failures ask for no other field.
+    pub fn set_field_requested(&self) {
+        self.data.borrow_mut().field_requested = true;
+    }
+
     /// Whether the context holds a numeric radical.
     pub fn has_num_radicals(&self) -> bool {
         self.data
@@ -555,7 +815,7 @@ impl Ctx {
     /// `cos(2πk/N)` in the cyclotomic field (`T_k(c)`).
     pub fn cyclo_cos(&self, k: i64) -> XResult<Poly> {
         let Some((v, n, m)) = self.cyclo() else {
-            return Err(ExactError::Other("internal: no cyclotomic field".into()));
+            return Err(ExactError::Internal(InternalError::NoCyclotomicField));
         };
         let n = n as i64;
         let mut k = k.rem_euclid(n);
@@ -563,7 +823,7 @@ impl Ctx {
             k = n - k;
         }
         self.charge(m.len() as u64 * k as u64)?;
-        upoly_to_poly(&cyclo::chebyshev(k as u64, &m), v)
+        upoly_to_poly(&upoly::chebyshev(k as u64, &m), v)
     }
 
     /// The minimal polynomial over ℚ of a number of the cyclotomic field, written in `x`;
@@ -574,7 +834,7 @@ impl Ctx {
             return None;
         }
         let u = poly_to_upoly(p, v)?;
-        let mp = cyclo::element_min_poly(&u, &m);
+        let mp = upoly::element_min_poly(&u, &m);
         if mp.is_empty() {
             return None;
         }
@@ -969,9 +1229,7 @@ fn substitute_retired(rewrites: &HashMap<Var, Poly>, p: Poly) -> XResult<Poly> {
         }
         cur = cur.substitute(&|v| rewrites.get(&v).cloned())?;
     }
-    Err(ExactError::Other(
-        "internal: the values of retired square roots do not end".into(),
-    ))
+    Err(ExactError::Internal(InternalError::RetiredRootsDoNotEnd))
 }
 
 fn reduce_with(d: &CtxData, p: Poly) -> XResult<Poly> {
@@ -1024,7 +1282,7 @@ fn reduce_with(d: &CtxData, p: Poly) -> XResult<Poly> {
 fn reduce_cyclo(v: Var, deg: u32, rel: &Poly, parts: &[Poly]) -> XResult<Poly> {
     let d = deg as usize;
     // rel as a dense polynomial in c; the minimal polynomial is c^d - rel.
-    let mut m: cyclo::UPoly = vec![Q::ZERO; d + 1];
+    let mut m: UPoly = vec![Q::ZERO; d + 1];
     for t in rel.terms() {
         let e = t.exp(v) as usize;
         if let Some(slot) = m.get_mut(e) {
@@ -1034,7 +1292,7 @@ fn reduce_cyclo(v: Var, deg: u32, rel: &Poly, parts: &[Poly]) -> XResult<Poly> {
     m[d] = Q::ONE;
     let mut acc = Poly::zero();
     // c^k mod m, for k from d on.
-    let mut pow: cyclo::UPoly = Vec::new();
+    let mut pow: UPoly = Vec::new();
     for (k, c) in parts.iter().enumerate() {
         if k < d {
             if !c.is_zero() {
@@ -1043,7 +1301,7 @@ fn reduce_cyclo(v: Var, deg: u32, rel: &Poly, parts: &[Poly]) -> XResult<Poly> {
             continue;
         }
         pow = if k == d {
-            cyclo::urem(
+            upoly::urem(
                 &{
                     let mut x = vec![Q::ZERO; d];
                     x.push(Q::ONE);
@@ -1054,7 +1312,7 @@ fn reduce_cyclo(v: Var, deg: u32, rel: &Poly, parts: &[Poly]) -> XResult<Poly> {
         } else {
             let mut x = vec![Q::ZERO];
             x.extend(pow.iter().cloned());
-            cyclo::urem(&x, &m)
+            upoly::urem(&x, &m)
         };
         if c.is_zero() {
             continue;
@@ -1076,8 +1334,8 @@ pub(crate) fn upoly_to_poly(p: &[Q], v: Var) -> XResult<Poly> {
 }
 
 /// `p` as a dense polynomial in `v`, if `v` is its only generator.
-pub(crate) fn poly_to_upoly(p: &Poly, v: Var) -> Option<cyclo::UPoly> {
-    let mut out: cyclo::UPoly = Vec::new();
+pub(crate) fn poly_to_upoly(p: &Poly, v: Var) -> Option<UPoly> {
+    let mut out: UPoly = Vec::new();
     for t in p.terms() {
         let vars = t.vars();
         if vars.iter().any(|(w, _)| *w != v) {
@@ -1089,7 +1347,7 @@ pub(crate) fn poly_to_upoly(p: &Poly, v: Var) -> Option<cyclo::UPoly> {
         }
         out[e] = out[e].add(t.coeff);
     }
-    Some(cyclo::trim(out))
+    Some(upoly::trim(out))
 }
 
 #[cfg(test)]
@@ -1119,5 +1377,178 @@ mod tests {
         let (r, exact) = ctx.sqrt_symbolic(&x).unwrap();
         assert!(!exact);
         assert_eq!(ctx.mul(&r, &r).unwrap(), x);
+    }
+
+    #[test]
+    fn requests_for_a_field_join_and_spare_the_work_limit() {
+        let ctx = Ctx::new();
+        let e = ctx.needing_field(ExactError::DivisionByZero, 36);
+        assert_eq!(e.needed_field(), Some(36));
+        assert_eq!(e.to_string(), "division by zero");
+        // A second request joins the first: the least common multiple of the orders.
+        let e = ctx.needing_field(e, 48);
+        assert_eq!(
+            e,
+            ExactError::NeedsField {
+                field: 144,
+                error: Box::new(ExactError::DivisionByZero)
+            }
+        );
+        // The work limit is answered with a larger budget, not a larger field.
+        assert_eq!(
+            ctx.needing_field(ExactError::WorkLimit, 36),
+            ExactError::WorkLimit
+        );
+        // A context whose field was asked for asks for no other.
+        ctx.set_field_requested();
+        assert_eq!(
+            ctx.needing_field(ExactError::DivisionByZero, 36),
+            ExactError::DivisionByZero
+        );
+        assert_eq!(
+            ctx.child()
+                .needing_field(ExactError::SignUndecided, 4)
+                .needed_field(),
+            None
+        );
+    }
+
+    #[test]
+    fn typed_errors_say_what_they_said_as_text() {
+        // The reports print these messages: each variant keeps its wording.
+        let cases: Vec<(ExactError, &str)> = vec![
+            (ExactError::DenominatorNotRationalised, "denominator could not be rationalised"),
+            (
+                ExactError::CyclotomicDenominatorWithSymbols,
+                "a denominator that mixes the cosine of an angle that is not a multiple of 3° with symbols is not supported",
+            ),
+            (ExactError::TooManySigns, "too many unknown signs"),
+            (
+                ExactError::SymbolicSignUndecided,
+                "the sign of a symbolic value is not decided",
+            ),
+            (
+                ExactError::FixedZeroUndecided(Box::new(UndecidedZero {
+                    degree: 40,
+                    base: "1/7°".into(),
+                    below: 144,
+                    field_degree: 288,
+                    radical_degree: 1,
+                    precision: 2048,
+                })),
+                "undecided: this number is a polynomial of degree 40 in cos γ and sin γ (γ = 1/7°) that does not reduce to zero, but it lies within 2^-2048 of zero, and a nonzero normal form is certainly a nonzero number only below degree 144 (the degree 288 of ℚ(cos γ) over twice the degree 1 of the radicals beside it); it may be zero",
+            ),
+            (
+                ExactError::SqrtTooManyTerms(2001),
+                "the square root of a polynomial with 2001 terms exceeds the limit of 2000 terms",
+            ),
+            (
+                ExactError::SqrtSearchLimit,
+                "the square-root search exceeds its limit of 32768 steps (too many independent square roots in one section)",
+            ),
+            (
+                ExactError::SqrtNotInField(Box::new(RootNotInField {
+                    radicand: "2 + 2 cos(30°)".into(),
+                    field: 36,
+                })),
+                "the square root of 2 + 2 cos(30°) in ℚ(cos(2π/36)) is not supported (it is not a rational multiple of the square of a cosine of the field)",
+            ),
+            (
+                ExactError::TooManySymbolicRoots,
+                "too many independent symbolic square roots in one statement (at most 11 whose radicands are not pairwise coprime square-free polynomials in the free symbols)",
+            ),
+            (
+                ExactError::DependentRoot(Box::new(DependentRoot {
+                    root: "√(y z)".into(),
+                    roots: vec!["√y".into(), "√z".into()],
+                })),
+                "√(y z) is determined by the square roots already in use (√y, √z); write it in terms of them",
+            ),
+            (
+                ExactError::PointAngleNotRadical,
+                "this point's angle is not a multiple of 3° or one of its halvings",
+            ),
+            (ExactError::NegativeRadicandAtPoint, "a radicand is negative at this point"),
+            (
+                ExactError::UndifferentiableRoot,
+                "a square root without its radicand cannot be differentiated",
+            ),
+        ];
+        for (e, text) in cases {
+            assert_eq!(e.to_string(), text, "{e:?}");
+        }
+        // Errors ride in every `XResult` of the hot paths: the details are boxed, so an error
+        // is no larger than a message (a `String` and the variant).
+        assert!(
+            std::mem::size_of::<ExactError>() <= 32,
+            "{}",
+            std::mem::size_of::<ExactError>()
+        );
+        let internal = [
+            (InternalError::AngleIndex, "angle index"),
+            (
+                InternalError::DifferentContexts,
+                "values from different contexts",
+            ),
+            (InternalError::SymbolicSign, "sign of a symbolic value"),
+            (InternalError::UnknownGenerator, "unknown generator"),
+            (InternalError::SineWithoutCosine, "sine without its cosine"),
+            (
+                InternalError::RadicalWithoutRadicand,
+                "radical without radicand",
+            ),
+            (
+                InternalError::CyclotomicOrder(6),
+                "cyclotomic field of order 6",
+            ),
+            (InternalError::NoCyclotomicField, "no cyclotomic field"),
+            (
+                InternalError::RetiredRootsDoNotEnd,
+                "the values of retired square roots do not end",
+            ),
+            (
+                InternalError::FixedBaseAngle { j: 1, m: 4 },
+                "fixed base angle 1/4 of a turn",
+            ),
+            (InternalError::NoFixedBase, "no fixed base angle"),
+            (
+                InternalError::FixedInverse,
+                "the inverse of a number in the fixed base angle",
+            ),
+            (
+                InternalError::GeneratorWithoutRelation,
+                "generator without relation",
+            ),
+            (
+                InternalError::GcdDoesNotDivide,
+                "a polynomial gcd does not divide",
+            ),
+            (
+                InternalError::UnitPointLength,
+                "a unit point of the wrong length",
+            ),
+            (
+                InternalError::ScaledAngleWithoutBase,
+                "a scaled angle without its base",
+            ),
+            (
+                InternalError::CertificateIdentity,
+                "a certificate's identity does not hold",
+            ),
+            (InternalError::ErrorValue, "error value"),
+        ];
+        for (e, text) in internal {
+            assert_eq!(ExactError::from(e).to_string(), format!("internal: {text}"));
+        }
+        // The engine's own failures come out typed.
+        let ctx = Ctx::new();
+        assert_eq!(
+            ctx.adjoin_cyclo(6),
+            Err(ExactError::Internal(InternalError::CyclotomicOrder(6)))
+        );
+        assert_eq!(
+            ctx.cyclo_cos(1),
+            Err(ExactError::Internal(InternalError::NoCyclotomicField))
+        );
     }
 }
