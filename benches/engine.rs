@@ -33,7 +33,7 @@ fn workload(name: &str) -> (String, String) {
 /// count as checked).
 fn check_ok(path: &str, src: &str) -> usize {
     let tr = if path.ends_with(".md") {
-        quatlab::literate::check(path, src)
+        quatlab::driver::check_literate(path, src)
     } else {
         check_source(path, src)
     };

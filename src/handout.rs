@@ -56,7 +56,7 @@ fn write(d: &crate::doc::Document, format: Format) -> String {
 /// among them, parses its prose for the handout; a plain proof file's full-line comments are
 /// its prose ([`Document::of_proof`]).
 pub fn check_documents(paths: &[PathBuf]) -> (Vec<FileTrace>, Vec<Option<Document>>) {
-    let files = crate::check::check_paths(paths);
+    let files = crate::driver::check_paths(paths);
     let documents = files
         .iter()
         .map(|f| {

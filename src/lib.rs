@@ -19,6 +19,8 @@
 //! - [`exact`] is the exact scalar [`Ex`]: fractions of polynomials in normal form modulo the
 //!   relations of the radicals, angle bases and unit constraints in a context;
 //! - [`check`] decides each step and builds the [`FileTrace`] every renderer reads;
+//! - [`driver`] finds the files, reads each by its kind (a proof file, or a literate
+//!   document through [`literate`]) and hands the proof text to [`check`];
 //! - [`render`], [`handout`] and [`exercises`] turn traces into reports, handouts and sheets.
 //!
 //! # Checking a proof
@@ -76,6 +78,7 @@ pub mod budget;
 pub mod check;
 pub mod cli;
 pub mod doc;
+pub mod driver;
 pub mod exact;
 pub mod exercises;
 pub mod figure;
@@ -88,9 +91,8 @@ pub mod order;
 pub mod render;
 pub mod scalar;
 
-pub use check::{
-    check_path, check_paths, check_source, exit_code, FileTrace, Item, StepTrace, Summary, Verdict,
-};
+pub use check::{check_source, exit_code, FileTrace, Item, StepTrace, Summary, Verdict};
+pub use driver::{check_path, check_paths};
 pub use exact::ex::Ex;
 pub use geom::{Mat, Quat, Vec3};
 pub use lang::{parse, Diagnostic};

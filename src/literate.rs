@@ -1,7 +1,7 @@
 //! Literate proof documents: Markdown files whose ```` ```quatlab ```` blocks are a proof.
 //!
 //! A Markdown file is a proof document when it has at least one fenced code block whose info
-//! string starts with the word `quatlab` ([`is_proof_document`]). [`Document::parse`] reads
+//! string starts with the word `quatlab` ([`is_proof_document`]). [`parse`] reads
 //! one with `pulldown-cmark` (CommonMark with tables and `$…$` math) and produces:
 //!
 //! - the **proof text** ([`Document::proof`]): the `.md` byte for byte, with every byte that
@@ -53,8 +53,7 @@
 //! assert!(doc.errors.is_empty());
 //! ```
 
-use crate::check::{check_source_with_sections, FileTrace};
-use crate::lang::{parse_formula, render_diagnostic, Diagnostic, Formula, SourceMap, Span};
+use crate::lang::{parse_formula, Diagnostic, Formula, Span};
 use pulldown_cmark::{
     Alignment, CodeBlockKind, CowStr, Event, HeadingLevel, Options, Parser, Tag, TagEnd,
 };
@@ -100,6 +99,12 @@ pub fn is_proof_document_file(path: &std::path::Path) -> bool {
 /// Whether a path names a Markdown file (by its `.md` extension).
 pub fn is_markdown_path(path: &std::path::Path) -> bool {
     path.extension().is_some_and(|e| e == "md")
+}
+
+/// Reads a Markdown text into its proof text and its prose model: [`Document::parse`]. The
+/// reader checks nothing: the driver hands the proof text to the checker.
+pub fn parse(src: &str) -> Document {
+    Document::parse(src)
 }
 
 /// A parsed literate document.
@@ -1224,76 +1229,10 @@ fn fill_formulas(blocks: &mut [Block], formulas: &[(Span, Option<Formula>, Arrow
     }
 }
 
-/// Checks a literate document: its `quatlab` blocks as one proof file, its prose math for
-/// syntax errors. The trace's line numbers are the `.md` file's; its title is the document's
-/// heading (else a `title:` in a block), its source the `source:` line after the heading
-/// (else a `source:` in a block). A Markdown text without a `quatlab` block is reported as
-/// not a proof document.
-pub fn check(path: &str, src: &str) -> FileTrace {
-    let src = src.strip_prefix('\u{feff}').unwrap_or(src);
-    let doc = Document::parse(src);
-    if doc.proof_blocks == 0 {
-        return FileTrace {
-            path: path.to_string(),
-            title: None,
-            source: None,
-            syntax_errors: Vec::new(),
-            unreadable: Some(format!(
-                "not a proof document: the file has no ```{INFO} block"
-            )),
-            items: Vec::new(),
-            context: Vec::new(),
-            warnings: Vec::new(),
-        };
-    }
-    let mut t = check_source_with_sections(path, &doc.proof, &doc.sections);
-    let map = SourceMap::new(src);
-    // A syntax error in a block was rendered from the proof text, where the markers of an
-    // enclosing block quote or list are blanked; show the `.md` line itself.
-    for e in &mut t.syntax_errors {
-        e.rendered = with_source_line(&e.rendered, map.line_text(e.line));
-    }
-    for w in &mut t.warnings {
-        w.rendered = with_source_line(&w.rendered, map.line_text(w.line));
-    }
-    // Prose math is typeset, not checked: what it cannot read is shown as written, with a
-    // warning, and the file is not failed for it.
-    for d in &doc.errors {
-        let lc = map.line_col(d.span.start);
-        let shown = Diagnostic::new(
-            d.span,
-            format!("this math is shown as written: {}", d.message),
-        );
-        t.warnings.push(crate::check::Warning {
-            line: lc.line,
-            column: lc.col,
-            message: shown.message.clone(),
-            rendered: render_diagnostic(path, src, &shown),
-        });
-    }
-    t.warnings.sort_by_key(|w| (w.line, w.column));
-    t.syntax_errors.sort_by_key(|e| (e.line, e.column));
-    if let Some(title) = doc.title {
-        t.title = Some(title.text);
-    }
-    if doc.source.is_some() {
-        t.source = doc.source;
-    }
-    t
-}
-
-/// Replaces the source line (the second line) of a rendered diagnostic.
-fn with_source_line(rendered: &str, line: &str) -> String {
-    let mut parts = rendered.splitn(3, '\n');
-    match (parts.next(), parts.next(), parts.next()) {
-        (Some(head), Some(_), Some(carets)) => format!("{head}\n  {line}\n{carets}"),
-        _ => rendered.to_string(),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::lang::SourceMap;
 
     fn lines(s: &str) -> Vec<&str> {
         s.split('\n').collect()

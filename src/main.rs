@@ -1,7 +1,8 @@
 //! The `quatlab` command line: `check`, `show`, `handout`, `exercises`, `reference`.
 
 use clap::{Parser, Subcommand, ValueEnum};
-use quatlab::check::{check_paths, exit_code};
+use quatlab::check::exit_code;
+use quatlab::driver::check_paths;
 use quatlab::render::{json_report, text_report_with, View};
 use std::path::PathBuf;
 use std::process::ExitCode;

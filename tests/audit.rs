@@ -5,7 +5,8 @@
 
 use quatlab::audit::testing::{corrupt_decisions, Corruption};
 use quatlab::audit::Audit;
-use quatlab::check::{check_paths, check_source, FileTrace, Verdict};
+use quatlab::check::{check_source, FileTrace, Verdict};
+use quatlab::driver::check_paths;
 use quatlab::lang::Rel;
 use std::path::{Path, PathBuf};
 

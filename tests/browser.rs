@@ -86,7 +86,7 @@ claim matrix(q)
 "#;
 
 fn literate() -> String {
-    let f = quatlab::literate::check("euler-and-norms.md", LITERATE);
+    let f = quatlab::driver::check_literate("euler-and-norms.md", LITERATE);
     assert!(f.syntax_errors.is_empty(), "{:?}", f.syntax_errors);
     let h = Handout::new(vec![f], &Options::default());
     assert_eq!(

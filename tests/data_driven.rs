@@ -4,7 +4,8 @@
 //! file the HTML comment `<!-- expect: … -->` (which a Markdown viewer does not show). Its
 //! whole text report is pinned by a snapshot.
 
-use quatlab::check::{check_path, exit_code, Verdict};
+use quatlab::check::{exit_code, Verdict};
+use quatlab::driver::check_path;
 use quatlab::render::text_file;
 use std::path::Path;
 

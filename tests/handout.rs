@@ -7,7 +7,8 @@
 
 mod common;
 
-use quatlab::check::{check_paths, check_source};
+use quatlab::check::check_source;
+use quatlab::driver::check_paths;
 use quatlab::handout::{check_documents, render, Edition, Format, Handout, Options};
 use std::path::{Path, PathBuf};
 use std::process::Command;

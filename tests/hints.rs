@@ -3,9 +3,9 @@
 //! again, exactly, by the ordinary checker. And each slip the checker knows has a case whose
 //! hint names it.
 
-use quatlab::check::{check_path, check_source, StepTrace, Verdict};
+use quatlab::check::{check_source, StepTrace, Verdict};
+use quatlab::driver::check_path;
 use quatlab::lang::ast::Rel;
-use quatlab::literate;
 use std::path::{Path, PathBuf};
 
 fn files(dir: &str) -> Vec<PathBuf> {
@@ -54,7 +54,7 @@ fn rewritten(
 fn recheck(path: &Path, src: &str) -> Vec<StepTrace> {
     let name = path.to_string_lossy().to_string();
     let t = if name.ends_with(".md") {
-        literate::check(&name, src)
+        quatlab::driver::check_literate(&name, src)
     } else {
         check_source(&name, src)
     };

@@ -3,7 +3,8 @@
 //! and the student edition of their handout keeps the checker's vocabulary out and sets each
 //! mistake apart, never among the errata.
 
-use quatlab::check::{check_path, exit_code, Verdict};
+use quatlab::check::{exit_code, Verdict};
+use quatlab::driver::check_path;
 use quatlab::handout::{check_documents, render, Format, Handout, Options};
 use std::path::PathBuf;
 

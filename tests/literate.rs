@@ -2,7 +2,8 @@
 //! `.md` file's everywhere, prose math is parsed but not checked, and a directory scan takes
 //! only the Markdown files that have a `quatlab` block.
 
-use quatlab::check::{check_path, check_paths, exit_code, FileTrace, Item, Verdict};
+use quatlab::check::{exit_code, FileTrace, Item, Verdict};
+use quatlab::driver::{check_path, check_paths};
 use quatlab::literate::{self, Block, Document};
 use quatlab::render::json_report;
 use std::path::{Path, PathBuf};
@@ -111,7 +112,7 @@ fn prose_math_that_does_not_parse_is_a_warning_with_md_line_column_and_caret() {
     assert!(t.warnings[1].message.contains("juxtaposition"));
     // Without the block's error the file passes: prose math never fails it.
     let src = std::fs::read_to_string(&path).unwrap_or_default();
-    let fixed = literate::check(
+    let fixed = quatlab::driver::check_literate(
         "fixed.md",
         &src.replace("claim p q = = q p", "claim p q ≠ q p"),
     );
@@ -194,7 +195,7 @@ fn blocks_read_as_one_file_even_across_prose() {
     // Declarations, lets and assumptions carry over, and even a chain may go on in the next
     // block, exactly as if the blocks were concatenated.
     let md = "# Carry over\n\n```quatlab\nquaternion p, q\nlet r = p q\nclaim r*\n```\n\nThe chain goes on:\n\n```quatlab\n  = q* p*\n  = (p q)*\n```\n";
-    let t = literate::check("carry.md", md);
+    let t = quatlab::driver::check_literate("carry.md", md);
     assert_eq!(step_lines(&t), [12, 13]);
     assert!(t.steps().all(|s| s.verdict == Verdict::Verified));
     assert!(t.syntax_errors.is_empty());
@@ -203,7 +204,7 @@ fn blocks_read_as_one_file_even_across_prose() {
 #[test]
 fn prose_math_need_not_use_declared_names_and_is_not_checked() {
     let md = "# Prose\n\nWith $x y + z$ and $a = b$ (false, but not checked) and $R_x(45°)$.\n\n```quatlab\nclaim 1 = 1\n```\n";
-    let t = literate::check("prose.md", md);
+    let t = quatlab::driver::check_literate("prose.md", md);
     assert!(t.syntax_errors.is_empty(), "{:?}", t.syntax_errors);
     assert_eq!(step_lines(&t), [6]);
     assert_eq!(exit_code(std::slice::from_ref(&t)), 0);
@@ -212,7 +213,7 @@ fn prose_math_need_not_use_declared_names_and_is_not_checked() {
 #[test]
 fn crlf_and_a_byte_order_mark_keep_the_lines() {
     let md = "\u{feff}# Windows\r\n\r\nBad $(x$ math.\r\n\r\n```quatlab\r\nquaternion p\r\nclaim p** = p\r\n```\r\n";
-    let t = literate::check("crlf.md", md);
+    let t = quatlab::driver::check_literate("crlf.md", md);
     assert_eq!(step_lines(&t), [7]);
     assert!(t.steps().all(|s| s.verdict == Verdict::Verified));
     let at: Vec<(usize, usize)> = t.warnings.iter().map(|e| (e.line, e.column)).collect();
@@ -224,7 +225,7 @@ fn crlf_and_a_byte_order_mark_keep_the_lines() {
 #[test]
 fn an_unclosed_fence_runs_to_the_end() {
     let md = "# Open\n\n```quatlab\nclaim 2 = 2\n\nclaim 3 ≠ 4\n";
-    let t = literate::check("open.md", md);
+    let t = quatlab::driver::check_literate("open.md", md);
     assert_eq!(step_lines(&t), [4, 6]);
     let doc = Document::parse(md);
     let blocks = doc.proof_blocks();
@@ -405,7 +406,7 @@ mod robustness {
         #[test]
         fn checking_never_fails_and_reports_md_positions(pieces in prop::collection::vec(piece(), 0..30)) {
             let md: String = pieces.concat();
-            let t = literate::check("fuzz.md", &md);
+            let t = quatlab::driver::check_literate("fuzz.md", &md);
             let n = md.split('\n').count();
             for e in &t.syntax_errors {
                 prop_assert!(e.line >= 1 && e.line <= n, "{:?}", e);
@@ -421,7 +422,7 @@ mod robustness {
 #[test]
 fn prose_math_reads_fractions_and_arrows_and_shows_the_rest_as_written() {
     let md = "# T\n\nThe cycle $x → y → z → x$, $θ \\mapsto R_z(θ)$, $\\frac{θ}{2}$ and $\\top$.\n\n```quatlab\nclaim 1 = 1\n```\n";
-    let t = literate::check("arrows.md", md);
+    let t = quatlab::driver::check_literate("arrows.md", md);
     assert!(t.syntax_errors.is_empty(), "{:?}", t.syntax_errors);
     // Only `\top` is not read: a warning at its column, and the file passes.
     let at: Vec<(usize, usize)> = t.warnings.iter().map(|w| (w.line, w.column)).collect();

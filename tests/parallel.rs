@@ -1,7 +1,8 @@
 //! `check_paths` checks files in parallel; its traces must be those of checking the files one
 //! by one, in the sorted order, and the exit status that of the worst file.
 
-use quatlab::check::{check_path, check_paths, exit_code};
+use quatlab::check::exit_code;
+use quatlab::driver::{check_path, check_paths};
 use std::path::{Path, PathBuf};
 
 fn root() -> PathBuf {

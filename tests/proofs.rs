@@ -2,7 +2,8 @@
 //! exit status 0, every step marked `erratum` is refuted and every other step verified, and the
 //! text trace of each file is pinned by a snapshot in the top-level `snapshots/`.
 
-use quatlab::check::{check_path, exit_code, Verdict};
+use quatlab::check::{exit_code, Verdict};
+use quatlab::driver::check_path;
 use quatlab::render::text_file;
 use std::path::Path;
 

@@ -2,7 +2,8 @@
 //! exit status 0, its examples use and its text names every builtin function and every
 //! statement keyword, and `quatlab reference` prints it.
 
-use quatlab::check::{check_path, exit_code, FileTrace, Summary, Verdict};
+use quatlab::check::{exit_code, FileTrace, Summary, Verdict};
+use quatlab::driver::check_path;
 use quatlab::lang::ast::{ChainItem, DeclKind, Expr, ExprKind, Func, MetaKey, StmtKind};
 use quatlab::lang::{lex, Assume, Keyword, TokenKind};
 use quatlab::literate::Document;

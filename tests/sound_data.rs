@@ -7,7 +7,7 @@
 //! contradictions, budgets), each verdict decided independently of the checker (by hand or by
 //! a high-precision evaluation), so a wrong verdict fails here whatever the snapshot says.
 
-use quatlab::check::check_path;
+use quatlab::driver::check_path;
 use quatlab::render::text_file;
 use std::collections::BTreeMap;
 use std::path::Path;

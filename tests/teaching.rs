@@ -194,7 +194,7 @@ fn erratum_and_mistake_on_one_step_is_an_error_with_its_position() {
 #[test]
 fn a_mistake_in_a_literate_document() {
     let md = "# Conjugates\n\nA common slip:\n\n```quatlab\nquaternion p, q\nclaim (p q)*\n  = p* q*   mistake \"the order must be reversed\"\n  = q* p*\n```\n";
-    let t = quatlab::literate::check("c.md", md);
+    let t = quatlab::driver::check_literate("c.md", md);
     assert!(t.syntax_errors.is_empty(), "{}", text_file(&t));
     assert_eq!(exit_code(std::slice::from_ref(&t)), 0, "{}", text_file(&t));
     let steps: Vec<_> = t.steps().collect();
@@ -210,14 +210,14 @@ fn a_mistake_in_a_literate_document() {
         "mistake \"the order must be reversed\"",
         "mistake \"x\" erratum \"y\"",
     );
-    let t = quatlab::literate::check("c.md", &bad);
+    let t = quatlab::driver::check_literate("c.md", &bad);
     let e = t
         .syntax_errors
         .first()
         .unwrap_or_else(|| panic!("no error: {}", text_file(&t)));
     assert_eq!((e.line, e.column), (8, 25), "{}", e.rendered);
     // The handout of the document sets it apart.
-    let (files, docs) = (vec![quatlab::literate::check("c.md", md)], {
+    let (files, docs) = (vec![quatlab::driver::check_literate("c.md", md)], {
         vec![Some(quatlab::literate::Document::parse(md))]
     });
     let h = Handout::with_prose(files, docs, &opts(Edition::Student));
@@ -436,7 +436,7 @@ fn note_math_that_does_not_parse_is_shown_as_written_with_a_warning() {
     assert!(md.contains("{by see \\$q +\\$ above"), "{md}");
     // In a literate document the warning has the `.md`'s line.
     let doc = format!("# W\n\n```quatlab\n{src}```\n");
-    let t = quatlab::literate::check("w.md", &doc);
+    let t = quatlab::driver::check_literate("w.md", &doc);
     assert_eq!(exit_code(std::slice::from_ref(&t)), 0, "{}", text_file(&t));
     assert_eq!(t.warnings.len(), 1, "{:?}", t.warnings);
     assert_eq!(t.warnings[0].line, 5);
