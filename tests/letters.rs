@@ -428,7 +428,8 @@ fn the_reference_lists_every_greek_letter_with_its_latex_form() {
 
 #[test]
 fn every_letter_as_a_name_a_subscript_and_a_prime_in_latex() {
-    use quatlab::render::math::{latex, parse_node};
+    use quatlab::doc::formula::parse_node;
+    use quatlab::render::math::latex;
     let tex = |s: &str| latex(&parse_node(s).unwrap_or_else(|| panic!("{s} does not parse")));
     for c in accepted_letters() {
         // The quaternion units are bold, not names.

@@ -348,7 +348,7 @@ fn math_in_a_justification_is_typeset_in_every_format() {
 
     // LaTeX: the machinery's own LaTeX of the formula, between dollars.
     let want =
-        quatlab::render::math::latex(&quatlab::render::math::formula("q q* = q_w² + |q_v|²"));
+        quatlab::render::math::latex(&quatlab::doc::formula::formula("q q* = q_w² + |q_v|²"));
     assert!(want.contains("^{2}"), "{want}");
     let tex = handout(&t, Format::Tex, Edition::Student);
     assert!(tex.contains(&format!("}}by ${want}$")), "{want} in {tex}");
@@ -369,14 +369,14 @@ claim (p q)*\n  \
 claim p q = q p  erratum \"$p q ≠ q p$ in general\"\n";
     let t = check_source("notes.proof", src);
     assert_eq!(exit_code(std::slice::from_ref(&t)), 0, "{}", text_file(&t));
-    let want = quatlab::render::math::latex(&quatlab::render::math::formula("q* p*"));
+    let want = quatlab::render::math::latex(&quatlab::doc::formula::formula("q* p*"));
     let tex = handout(&t, Format::Tex, Edition::Student);
     let block = between(&tex, "\\textbf{A common mistake}", "\\end{quote}");
     assert!(
         block.contains(&format!("The order must be ${want}$.")),
         "{block}"
     );
-    let ne = quatlab::render::math::latex(&quatlab::render::math::formula("p q ≠ q p"));
+    let ne = quatlab::render::math::latex(&quatlab::doc::formula::formula("p q ≠ q p"));
     let errata = between(&tex, "Errata found in the source", "\\end{itemize}");
     assert!(errata.contains(&format!("${ne}$ in general.")), "{errata}");
     assert!(

@@ -6,6 +6,7 @@
 //! rest of this section."), each claim a group of steps. A literate document is its prose with
 //! the entries of each `quatlab` block in the block's place.
 
+use super::formula::{node, node_or_text, Node};
 use super::{Block, Detail, Document, Edition, GroupKind, Inline, ListStyle, Step, Tone};
 use crate::check::{
     elide_long_numbers, fmt_diff, AssumeKind, Context, ContextKind, FileTrace, Item, StepTrace,
@@ -14,7 +15,6 @@ use crate::check::{ShowTrace, Summary, Verdict};
 use crate::lang::ast::{Expr, ExprKind, Formula, Rel};
 use crate::lang::{parse_formula, Span};
 use crate::literate::{self, ProofBlock};
-use crate::render::math::{node, node_or_text, Node};
 
 /// How a handout is built.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]

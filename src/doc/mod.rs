@@ -5,8 +5,8 @@
 //! [`layout`] turns checked files (their traces, and for a literate document its prose) into a
 //! tree, stating the context of every step in words (declarations, `let`s, assumptions with
 //! their scope, `with` substitutions, side conditions); [`sheet`] does the same for an exercise
-//! sheet. Formulas in the tree are [`Node`]s of [`crate::render::math`], so every back end
-//! typesets the same mathematics.
+//! sheet. Formulas in the tree are [`Node`]s of [`formula`], the one typesetting of
+//! expressions, so every back end writes the same mathematics.
 //!
 //! ```
 //! use quatlab::check::check_source;
@@ -18,12 +18,13 @@
 //! assert!(d.blocks.iter().any(|b| matches!(b, Block::Group { .. })));
 //! ```
 
+pub mod formula;
 pub mod layout;
 pub mod sheet;
 
 pub use layout::{ErratumEntry, Handout, Options};
 
-use crate::render::math::Node;
+use formula::Node;
 
 /// The output formats.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -1,8 +1,8 @@
 //! The layout of an exercise sheet: the questions, then the answer key on a new page.
 
+use super::formula::formula;
 use super::{Block, Document, GroupKind, Inline, ListStyle};
 use crate::exercises::{Piece, Sheet};
-use crate::render::math::formula;
 
 /// Running text with displayed formulas: paragraphs and display blocks in order.
 fn pieces(ps: &[Piece]) -> Vec<Block> {

@@ -22,7 +22,7 @@ const LHS_EM: f32 = 13.0;
 const WIDE_EM: f32 = 30.0;
 
 /// A displayed formula: display style (full-size fractions), broken to `max_em`.
-fn display_math(n: &super::math::Node, max_em: f32) -> String {
+fn display_math(n: &crate::doc::formula::Node, max_em: f32) -> String {
     mathml_broken(n, max_em).replacen("<math", "<math displaystyle=\"true\"", 1)
 }
 
