@@ -1,12 +1,11 @@
 //! The driver: the files to check, read from disk and handed to the reader of their kind.
 //!
 //! [`check_paths`] walks directories for proof files, [`check_path`] reads one file and
-//! dispatches it by its [`FileKind`]: a plain proof file goes to
-//! [`check_source`](crate::check::check_source), a Markdown file is read by
-//! [`crate::literate::parse`] (the proof text and the prose model) and its proof text goes to
-//! [`check_source_with_sections`](crate::check::check_source_with_sections). The readers know
-//! nothing of the checker: the driver is where the two meet, and where what a reader found
-//! (the prose math it could not read) becomes the trace's warnings.
+//! dispatches it by its [`FileKind`]: a plain proof file goes to [`check_source`], a Markdown
+//! file is read by [`crate::literate::parse`] (the proof text and the prose model) and its
+//! proof text goes to [`check_source_with_sections`]. The readers know nothing of the checker:
+//! the driver is where the two meet, and where what a reader found (the prose math it could
+//! not read) becomes the trace's warnings.
 
 use crate::check::{check_source, check_source_with_sections, FileTrace, Warning};
 use crate::lang::{render_diagnostic, Diagnostic, SourceMap};
