@@ -9,49 +9,6 @@ use quatlab::driver::check_path;
 use quatlab::render::{json_report, Report};
 use std::path::{Path, PathBuf};
 
-/// Files whose report is not the same on every run, each with why and what must be done to
-/// remove it. Their reports are compared with the text of every certificate masked, every
-/// other byte as pinned.
-const UNSTABLE: &[(&str, &str)] = &[(
-    "tests/data/sound/angnum-half-open.proof",
-    "the certificate of `θ > -2` (line 11) is one of two sums of squares from run to run \
-     (the verdict is the same): a Gram-matrix search in `order/sos.rs` whose linear system \
-     comes out of a `HashMap` in the order of the process's hash seed. Build the system in \
-     a fixed order and remove this entry",
-)];
-
-/// `v` with the text of every certificate (a string that starts with `certificate:`) masked.
-fn mask_certificates(v: &mut serde_json::Value) {
-    match v {
-        serde_json::Value::String(t) if t.starts_with("certificate:") => {
-            *t = "certificate: …".to_string();
-        }
-        serde_json::Value::Array(a) => a.iter_mut().for_each(mask_certificates),
-        serde_json::Value::Object(o) => o.values_mut().for_each(mask_certificates),
-        _ => {}
-    }
-}
-
-/// Whether `got` is the pinned `want`: byte for byte, or for an unstable file, byte for byte
-/// once the certificates of both are masked.
-fn agrees(input: &str, want: &str, got: &str) -> bool {
-    if want == got {
-        return true;
-    }
-    if !UNSTABLE.iter().any(|(f, _)| *f == input) {
-        return false;
-    }
-    let masked = |s: &str| {
-        serde_json::from_str::<serde_json::Value>(s)
-            .ok()
-            .map(|mut v| {
-                mask_certificates(&mut v);
-                v.to_string()
-            })
-    };
-    masked(want).is_some() && masked(want) == masked(got)
-}
-
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
@@ -157,9 +114,6 @@ fn the_json_report_of_every_test_file_and_proof_is_as_pinned() {
     let mut files = inputs("tests/data");
     files.extend(inputs("proofs"));
     assert!(files.len() > 200, "only {} inputs found", files.len());
-    for (f, _) in UNSTABLE {
-        assert!(files.iter().any(|i| i == f), "{f} is no input");
-    }
     let write = std::env::var_os("QUATLAB_WRITE_JSON").is_some();
 
     // Each file on its own thread of a few workers (the limits are per thread, so each worker
@@ -200,7 +154,7 @@ fn the_json_report_of_every_test_file_and_proof_is_as_pinned() {
             continue;
         }
         match std::fs::read_to_string(&path) {
-            Ok(want) if agrees(input, &want, got) => {}
+            Ok(want) if want == *got => {}
             Ok(want) => problems.push(format!(
                 "{input}: the JSON report differs from {}\n{}",
                 path.strip_prefix(root()).unwrap_or(&path).display(),
@@ -264,16 +218,4 @@ fn a_difference_is_named_by_its_line_and_byte() {
         d.contains(&format!("byte {}", want.find("verified").unwrap_or(0))),
         "{d}"
     );
-}
-
-/// Only the certificates of an unstable file are masked, and only there.
-#[test]
-fn an_unstable_file_differs_only_in_its_certificates() {
-    let (unstable, _) = UNSTABLE[0];
-    let a = r#"{"steps":[{"line":11,"message":"certificate: lhs - rhs > 0 is 1/2 (θ)²"}]}"#;
-    let b = r#"{"steps":[{"line":11,"message":"certificate: lhs - rhs > 0 is 3 (π)²"}]}"#;
-    let c = r#"{"steps":[{"line":12,"message":"certificate: lhs - rhs > 0 is 3 (π)²"}]}"#;
-    assert!(agrees(unstable, a, b));
-    assert!(!agrees(unstable, a, c));
-    assert!(!agrees("tests/data/ok/other.proof", a, b));
 }

@@ -202,14 +202,18 @@ impl<'a> Checker<'a> {
                     continue;
                 }
             }
+            let before = self.items.len();
             self.stmt(st);
+            // A `let` is judged where it is used, under the assumptions in force there.
             if matches!(
                 st.kind,
-                StmtKind::Claim(_) | StmtKind::Show(_) | StmtKind::Let(_) | StmtKind::Figure(_)
+                StmtKind::Claim(_) | StmtKind::Show(_) | StmtKind::Figure(_)
             ) {
+                let holds = matches!(st.kind, StmtKind::Claim(_))
+                    && super::warnings::all_verified(self.items.get(before..).unwrap_or(&[]));
                 for e in Self::stmt_exprs(st) {
                     let mut found = std::mem::take(&mut self.rotation_warnings);
-                    super::warnings::rotations(self, e, &mut found);
+                    super::warnings::rotations(self, e, holds, &mut found);
                     self.rotation_warnings = found;
                 }
             }
@@ -1117,6 +1121,7 @@ impl<'a> Checker<'a> {
                     line: st.line,
                     expr: self.text(e.span),
                     parsed: Some(e.clone()),
+                    exact_math: ValueMath::of(&txt),
                     exact: txt,
                     float: None,
                     float_error: None,
@@ -1147,6 +1152,7 @@ impl<'a> Checker<'a> {
                     line: st.line,
                     expr: self.text(e.span),
                     parsed: Some(e.clone()),
+                    exact_math: ValueMath::of(&exact),
                     exact,
                     float: Some(format!("[{}]", float.join(", "))),
                     float_error: None,
@@ -1172,6 +1178,7 @@ impl<'a> Checker<'a> {
                     line: st.line,
                     expr: self.text(e.span),
                     parsed: Some(e.clone()),
+                    exact_math: ValueMath(None),
                     exact: parts.join("; "),
                     float: None,
                     float_error: None,
@@ -1243,6 +1250,7 @@ impl<'a> Checker<'a> {
             line: st.line,
             expr: self.text(e.span),
             parsed: Some(e.clone()),
+            exact_math: ValueMath::of(&exact),
             exact,
             float,
             float_error,

@@ -16,7 +16,7 @@
 
 use crate::audit::Audit;
 use crate::check::{
-    FileTrace, FloatEval, HintStep, Item, ShowTrace, SideCondition, StepTrace, Summary,
+    FileTrace, FloatEval, Hint, HintStep, Item, ShowTrace, SideCondition, StepTrace, Summary,
     SyntaxError, Warning, Witness,
 };
 use crate::figure::Figure;
@@ -261,12 +261,12 @@ pub struct StepView<'a> {
     /// Both sides in `f64`.
     #[serde(rename = "f64", skip_serializing_if = "Option::is_none")]
     pub float: Option<FloatView<'a>>,
-    /// The rewritten steps of the hints, in the order of `hints`.
+    /// The rewritten steps of the hints in source form, in the order of `hints`.
     #[serde(skip_serializing_if = "Vec::is_empty")]
-    pub hint_steps: Vec<HintStepView<'a>>,
-    /// The hints' texts.
+    pub hint_steps: Vec<HintStepView>,
+    /// The hints' wording.
     #[serde(skip_serializing_if = "Vec::is_empty")]
-    pub hints: Vec<&'a str>,
+    pub hints: Vec<String>,
     /// The left side, in source form.
     pub lhs: &'a str,
     /// The line.
@@ -307,8 +307,8 @@ impl<'a> StepView<'a> {
             diagnostic: s.diagnostic.as_deref(),
             erratum: s.erratum.as_deref(),
             float: s.float.as_ref().map(FloatView::of),
-            hint_steps: s.hints.iter().map(|h| HintStepView::of(&h.step)).collect(),
-            hints: s.hints.iter().map(|h| h.text.as_str()).collect(),
+            hint_steps: s.hints.iter().map(|h| HintStepView::of(h.step())).collect(),
+            hints: s.hints.iter().map(Hint::text).collect(),
             lhs: &s.lhs,
             line: s.line,
             message: &s.message,
@@ -346,24 +346,25 @@ impl<'a> SideConditionView<'a> {
     }
 }
 
-/// The step a hint rewrites a refuted one into.
+/// The step a hint rewrites a refuted one into, in source form (a hint carries it as
+/// syntax, so the view owns its text).
 #[derive(Serialize)]
-pub struct HintStepView<'a> {
+pub struct HintStepView {
     /// The assumption the rewritten step needs (`null` when none).
-    pub assume: Option<&'a str>,
+    pub assume: Option<String>,
     /// The rewritten left side.
-    pub lhs: &'a str,
+    pub lhs: String,
     /// The rewritten right side.
-    pub rhs: &'a str,
+    pub rhs: String,
 }
 
-impl<'a> HintStepView<'a> {
+impl HintStepView {
     /// The view of a hint's step.
-    pub fn of(h: &'a HintStep) -> HintStepView<'a> {
+    pub fn of(h: HintStep) -> HintStepView {
         HintStepView {
-            assume: h.assume.as_deref(),
-            lhs: &h.lhs,
-            rhs: &h.rhs,
+            assume: h.assume,
+            lhs: h.lhs,
+            rhs: h.rhs,
         }
     }
 }

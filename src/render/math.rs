@@ -3,8 +3,7 @@
 //! the writers need. Nothing here decides how an expression is typeset (its parentheses, its
 //! notation): that is the tree's, built once in `doc::formula`.
 
-use crate::doc::formula::{step_node, Node};
-use crate::lang::ast::Rel;
+use crate::doc::formula::Node;
 use crate::lang::letters;
 
 // ---------------------------------------------------------------------------------------------
@@ -634,16 +633,6 @@ pub fn latex_broken(n: &Node, max_em: f32) -> String {
     out
 }
 
-/// A step of a chain, `REL rhs` (the left side is the line before), as [`latex_broken`].
-pub fn step_latex(rel: Rel, rhs: &str, max_em: f32) -> String {
-    latex_broken(&step_node(rel, rhs), max_em)
-}
-
-/// A step of a chain, `REL rhs` (the left side is the line before), as [`mathml_broken`].
-pub fn step_mathml(rel: Rel, rhs: &str, max_em: f32) -> String {
-    mathml_broken(&step_node(rel, rhs), max_em)
-}
-
 // ---------------------------------------------------------------------------------------------
 // LaTeX.
 
@@ -929,6 +918,7 @@ fn tex(n: &Node, out: &mut String) {
 mod tests {
     use super::*;
     use crate::doc::formula::*;
+    use crate::lang::ast::Rel;
 
     fn tex_of(s: &str) -> String {
         latex(&node_or_text(s))
@@ -1104,7 +1094,7 @@ mod tests {
         assert_eq!(texts.len(), 2, "{texts:?}");
         assert!(texts[1].starts_with("= x y z w"), "{texts:?}");
         // The step form `= rhs`: the leading relation is never a line by itself.
-        let m = step_mathml(Rel::Eq, LONG[1], 24.0);
+        let m = mathml_broken(&step_node(Rel::Eq, LONG[1]), 24.0);
         assert!(!m.contains("<mtd columnalign=\"left\" style=\"text-align: left; padding: 0.1em 0\"><mrow><mo>=</mo></mrow></mtd>"), "{m}");
         assert!(m.contains("<mo form=\"infix\">+</mo>"), "{m}");
     }
