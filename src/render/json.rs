@@ -9,7 +9,7 @@
 //!
 //! The contract is the view structs of this module ([`Report`] and what it holds), and
 //! nothing else: each borrows the trace and names every field it writes, so a field added to
-//! a trace type (a [`Hint`](crate::check::Hint), a [`SideCondition`], a [`StepTrace`]) stays
+//! a trace type (a [`Hint`], a [`SideCondition`], a [`StepTrace`]) stays
 //! out of the report until a view here names it. The trace types' own `Serialize` is not the
 //! report. Fields are declared in the order of their names, the order in which
 //! [`json_report`]'s map keeps them, so the views serialize to the same text either way.
