@@ -15,7 +15,8 @@
 //! test never compares a claim that was not the mirror image). Files are checked whole, so
 //! assumptions, `let`s and sections are the same in both.
 
-use quatlab::check::{check_path, StepTrace, Verdict};
+use quatlab::check::{StepTrace, Verdict};
+use quatlab::driver::check_path;
 use quatlab::lang::ast::{ChainItem, Rel, StmtKind};
 use quatlab::lang::{parse, to_source};
 use std::path::{Path, PathBuf};

@@ -5,9 +5,9 @@
 mod common;
 
 use quatlab::check::{check_source, HintKind, Item};
+use quatlab::doc::formula::Node;
 use quatlab::doc::{layout, Block, Edition, Inline};
 use quatlab::handout::{render, Format, Handout, Options};
-use quatlab::render::math::Node;
 use std::path::{Path, PathBuf};
 
 fn root() -> PathBuf {
@@ -349,9 +349,9 @@ fn no_handout_code_parses_trace_text() {
             .display()
             .to_string();
         let code = code_of(path);
-        // `render/math.rs` defines the one text entry point (`parse_node`, for exercise
+        // `doc/formula.rs` defines the one text entry point (`parse_node`, for exercise
         // sheets, whose questions are text); it is called nowhere else.
-        if name.ends_with("render/math.rs") {
+        if name.ends_with("doc/formula.rs") {
             assert_eq!(code.matches("parse_expr(").count(), 1, "{name}");
             continue;
         }
@@ -359,7 +359,7 @@ fn no_handout_code_parses_trace_text() {
             assert!(!calls(&code, p), "{name} calls `{p}`");
         }
         // An exercise sheet's formulas are the generator's text, not a trace's: the one
-        // caller of the text typesetter `render::math::formula`.
+        // caller of the text typesetter `doc::formula::formula`.
         if !name.ends_with("doc/sheet.rs") {
             assert!(!calls(&code, "formula"), "{name} calls `formula`");
             assert!(!calls(&code, "relation"), "{name} calls `relation`");

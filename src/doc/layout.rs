@@ -6,6 +6,7 @@
 //! rest of this section."), each claim a group of steps. A literate document is its prose with
 //! the entries of each `quatlab` block in the block's place.
 
+use super::formula::{node, Node};
 use super::{Block, Detail, Document, Edition, GroupKind, Inline, ListStyle, Step, Tone};
 use crate::check::{
     elide_long_numbers, fmt_diff, AssumeKind, Context, ContextKind, FileTrace, Hint, Item, Phrase,
@@ -15,7 +16,6 @@ use crate::check::{ShowTrace, Summary, Verdict};
 use crate::lang::ast::{Expr, ExprKind, Formula, Rel};
 use crate::lang::Span;
 use crate::literate::{self, ProofBlock};
-use crate::render::math::{node, Node};
 
 /// How a handout is built.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
