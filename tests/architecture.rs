@@ -3,7 +3,8 @@
 //! Every `src/**/*.rs` file of the library (the binary's `src/main.rs` is a crate of its own)
 //! is one node of a graph. Its edges are the paths it names: `crate::…`, `super::…` and
 //! `self::…` paths anywhere in its code (comments and string literals aside), the items of
-//! grouped `use a::{b, c::{d, e}}` trees, and `use child::…` of a module's own children. Each
+//! grouped `use a::{b, c::{d, e}}` trees, and `use child::…` of a module's own children. A
+//! `#[cfg(test)]` module is skipped whole: unit tests may use whatever they test with. Each
 //! path resolves to the file of the longest module prefix it names. A module file (`mod.rs`,
 //! `lib.rs`, or `a.rs` beside an `a/` directory) owns its subtree: its edges into its own
 //! descendants (declarations and re-exports) are not dependencies between peers, and are left
@@ -19,43 +20,23 @@ use std::path::{Path, PathBuf};
 
 /// The import cycles that remain, each the exact set of files of one strongly connected
 /// component, with what must be done to remove it.
-const ALLOWED_CYCLES: &[(&[&str], &str)] = &[
-    (
-        &[
-            "src/check/candidates.rs",
-            "src/check/checker.rs",
-            "src/check/convention.rs",
-            "src/check/decide.rs",
-            "src/check/fmt.rs",
-            "src/check/hints.rs",
-            "src/check/order.rs",
-            "src/check/signs.rs",
-            "src/check/warnings.rs",
-            "src/check/witness.rs",
-        ],
-        "check/ is one object (`Checker`) spread over these files: split it into passes over a \
+const ALLOWED_CYCLES: &[(&[&str], &str)] = &[(
+    &[
+        "src/check/candidates.rs",
+        "src/check/checker.rs",
+        "src/check/convention.rs",
+        "src/check/decide.rs",
+        "src/check/fmt.rs",
+        "src/check/hints.rs",
+        "src/check/order.rs",
+        "src/check/signs.rs",
+        "src/check/warnings.rs",
+        "src/check/witness.rs",
+    ],
+    "check/ is one object (`Checker`) spread over these files: split it into passes over a \
          `Scope` and a per-statement input, so that the statement machine calls decide, order \
          and figure, which call witness, hints and candidates, which call trace and fmt",
-    ),
-    (
-        &[
-            "src/exact/ctx/mod.rs",
-            "src/exact/cyclo.rs",
-            "src/exact/trig.rs",
-        ],
-        "cyclo.rs adds `impl Ctx` from outside ctx/: split it into univariate arithmetic and \
-         the cyclotomic field, and move the field products into ctx/",
-    ),
-    (
-        &[
-            "src/lang/angles.rs",
-            "src/lang/eval.rs",
-            "src/lang/value.rs",
-        ],
-        "value.rs imports `err`, `rat` and `EvalError` from eval, and the AST walker lives in \
-         angles.rs: move the shared errors and helpers below all three",
-    ),
-];
+)];
 
 /// Layers that must not name others: `(files under this prefix, a module path from `crate::`
 /// they must not name, why)`. Each row is an "Architecture invariant" of `ARCHITECTURE.md`.
@@ -476,6 +457,33 @@ fn named_paths(s: &Source, children: &BTreeSet<Vec<String>>) -> Vec<Vec<String>>
                 if let (Some(Tok::Ident(name)), Some(Tok::Open)) =
                     (toks.get(i + 1), toks.get(i + 2))
                 {
+                    // A test module (`#[cfg(test)] mod tests { … }`) is not part of the
+                    // library: its imports are the tests' own, so it is skipped whole.
+                    let cfg_test = toks.get(i.saturating_sub(6)..i).is_some_and(|w| {
+                        w.windows(4).any(|p| {
+                            matches!(p, [Tok::Ident(c), Tok::Other, Tok::Ident(t), Tok::Other]
+                                if c == "cfg" && t == "test")
+                        })
+                    });
+                    if cfg_test {
+                        let mut level = 0usize;
+                        i += 2;
+                        while let Some(t) = toks.get(i) {
+                            match t {
+                                Tok::Open => level += 1,
+                                Tok::Close => {
+                                    level = level.saturating_sub(1);
+                                    if level == 0 {
+                                        i += 1;
+                                        break;
+                                    }
+                                }
+                                _ => {}
+                            }
+                            i += 1;
+                        }
+                        continue;
+                    }
                     inline.push((name.clone(), depth));
                     depth += 1;
                     i += 3;
@@ -736,6 +744,8 @@ fn the_reader_resolves_every_form_of_path() {
             const R: &str = r#"crate::in_raw "# ;
             fn f<'a>(x: &'a str) -> char { let _ = crate::e::f(x); '"' }
             mod tests { use super::*; fn g() { super::super::h::i(); } }
+            #[cfg(test)]
+            mod unit { use crate::only_in_tests::t; fn u() { crate::nor_this(); } }
             fn after() { crate::j::k(); }
         "##
         .into(),
