@@ -466,6 +466,30 @@ impl<'s> Builder<'s> {
 
     /// Adds a block to the innermost frame kept. A block inside inline content (which
     /// CommonMark does not produce) is dropped.
+    /// A paragraph of `content`, without the line breaks at its ends; nothing when it is empty.
+    fn text_block(&mut self, mut content: Vec<Inline>, line: usize) {
+        let blank = |i: &Inline| match i {
+            Inline::SoftBreak | Inline::HardBreak => true,
+            Inline::Text(t) => t.trim().is_empty(),
+            _ => false,
+        };
+        while content.first().is_some_and(blank) {
+            content.remove(0);
+        }
+        while content.last().is_some_and(blank) {
+            content.pop();
+        }
+        if let Some(Inline::Text(t)) = content.first_mut() {
+            *t = t.trim_start().to_string();
+        }
+        if let Some(Inline::Text(t)) = content.last_mut() {
+            *t = t.trim_end().to_string();
+        }
+        if !content.is_empty() {
+            self.block(Block::Paragraph { content, line });
+        }
+    }
+
     fn block(&mut self, b: Block) {
         match self.top() {
             Some(Frame::Root(v) | Frame::Quote(v, _)) => v.push(b),
@@ -572,11 +596,20 @@ impl<'s> Builder<'s> {
                         *loose = true;
                     }
                 }
-                let b = match content.as_slice() {
-                    [Inline::Math(m)] if m.display => Block::DisplayMath(m.clone()),
-                    _ => Block::Paragraph { content, line },
-                };
-                self.block(b);
+                // `$$…$$` is displayed wherever it stands, as in TeX: a paragraph that holds one
+                // is the text before it, the display, and the text after it.
+                let mut run: Vec<Inline> = Vec::new();
+                for inline in content {
+                    match inline {
+                        Inline::Math(m) if m.display => {
+                            let text = std::mem::take(&mut run);
+                            self.text_block(text, line);
+                            self.block(Block::DisplayMath(m));
+                        }
+                        other => run.push(other),
+                    }
+                }
+                self.text_block(run, line);
             }
             Frame::List {
                 start,
@@ -1323,6 +1356,38 @@ mod tests {
         };
         assert_eq!(*line, 3);
         assert_eq!(plain_text(content), "more prose");
+    }
+
+    #[test]
+    fn display_math_inside_a_paragraph_is_displayed() {
+        // On its own line within a paragraph, and in the middle of a line: displayed, as in TeX.
+        let md = "# T\n\nThe norm\n$$\n|p q|² = |p|² |q|²\n$$\nis multiplicative, and $$q q* = |q|²$$ too.\n";
+        let d = Document::parse(md);
+        let kinds: Vec<&str> = d
+            .blocks
+            .iter()
+            .map(|b| match b {
+                Block::Paragraph { .. } => "p",
+                Block::DisplayMath(_) => "display",
+                _ => "other",
+            })
+            .collect();
+        assert_eq!(
+            kinds,
+            ["p", "display", "p", "display", "p"],
+            "{:?}",
+            d.blocks
+        );
+        let texts: Vec<String> = d
+            .blocks
+            .iter()
+            .filter_map(|b| match b {
+                Block::Paragraph { content, .. } => Some(plain_text(content)),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(texts, ["The norm", "is multiplicative, and", "too."]);
+        assert!(d.errors.is_empty(), "{:?}", d.errors);
     }
 
     #[test]

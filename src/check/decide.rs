@@ -886,34 +886,6 @@ pub(super) fn verdict_of(rel: Rel, agree: bool) -> Verdict {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::verdict_of;
-    use crate::check::Verdict;
-    use crate::lang::ast::{Rel, RelKind};
-
-    #[test]
-    fn a_decided_outcome_turns_into_the_verdict_the_relation_means() {
-        let all = [
-            Rel::Eq,
-            Rel::Ne,
-            Rel::Sim,
-            Rel::Lt,
-            Rel::Le,
-            Rel::Gt,
-            Rel::Ge,
-        ];
-        for rel in all {
-            let (agree, differ) = (verdict_of(rel, true), verdict_of(rel, false));
-            assert_ne!(agree, differ, "{}", rel.as_str());
-            // Only `≠` holds where the sides differ.
-            let ne = rel.kind() == RelKind::Disequation;
-            assert_eq!(differ == Verdict::Verified, ne, "{}", rel.as_str());
-            assert_eq!(agree == Verdict::Refuted, ne, "{}", rel.as_str());
-        }
-    }
-}
-
 /// What the structural pass (`crate::laws`) decided about a step.
 enum LawsOutcome {
     /// Verified by the laws.
@@ -1010,5 +982,33 @@ impl Checker<'_> {
         tr.side_conditions = self.side_conditions(&conds);
         tr.laws = laws;
         LawsOutcome::Verified(Box::new(tr))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::verdict_of;
+    use crate::check::Verdict;
+    use crate::lang::ast::{Rel, RelKind};
+
+    #[test]
+    fn a_decided_outcome_turns_into_the_verdict_the_relation_means() {
+        let all = [
+            Rel::Eq,
+            Rel::Ne,
+            Rel::Sim,
+            Rel::Lt,
+            Rel::Le,
+            Rel::Gt,
+            Rel::Ge,
+        ];
+        for rel in all {
+            let (agree, differ) = (verdict_of(rel, true), verdict_of(rel, false));
+            assert_ne!(agree, differ, "{}", rel.as_str());
+            // Only `≠` holds where the sides differ.
+            let ne = rel.kind() == RelKind::Disequation;
+            assert_eq!(differ == Verdict::Verified, ne, "{}", rel.as_str());
+            assert_eq!(agree == Verdict::Refuted, ne, "{}", rel.as_str());
+        }
     }
 }

@@ -2,7 +2,7 @@
 //! figures as inline SVG. There are no scripts and nothing is fetched. The instructor detail
 //! of a step sits in a collapsed `<details>`.
 
-use super::math::{chain_fit, mathml_broken, xml_escape as esc};
+use super::math::{chain_fit, mathml_broken, reason_fits, xml_escape as esc};
 use crate::doc::layout::capitalise;
 use crate::doc::{Block, Detail, Document, GroupKind, Inline, ListStyle, Step, Tone};
 use std::fmt::Write;
@@ -264,20 +264,32 @@ fn chain(out: &mut String, run: &[&Step]) {
                 other => verdict.push(other.clone()),
             }
         }
+        // A reason with a formula wider than its column is said under the row.
+        let beside = reason_fits(&s.reason, REASON_EM);
         let _ = write!(
             out,
             "</div><div class=\"why {tone}\">{}</div><p class=\"verdict {tone}\">{}",
-            inlines(&s.reason),
+            if beside {
+                inlines(&s.reason)
+            } else {
+                String::new()
+            },
             inlines(&verdict)
         );
         if let Some(l) = s.line {
             let _ = write!(out, " <span class=\"line num\">{l}</span>");
         }
         out.push_str("</p>\n");
-        let below =
-            !said.is_empty() || !s.notes.is_empty() || s.diagnostic.is_some() || s.detail.is_some();
+        let below = !beside
+            || !said.is_empty()
+            || !s.notes.is_empty()
+            || s.diagnostic.is_some()
+            || s.detail.is_some();
         if below {
             let _ = write!(out, "<div class=\"below {tone}\">");
+            if !beside {
+                let _ = writeln!(out, "<p class=\"why\">{}</p>", inlines(&s.reason));
+            }
             for w in &said {
                 let _ = writeln!(out, "<p class=\"said\">{}</p>", esc(&capitalise(w)));
             }

@@ -342,6 +342,16 @@ pub(crate) fn chain_fit(
     (wide, row_em, rhs_em)
 }
 
+/// Whether a step's reason can stand beside its row, in a column `em` wide: no formula in it
+/// is wider than the column (a formula does not break across lines there, so a wider one goes
+/// under the row instead).
+pub(crate) fn reason_fits(reason: &[crate::doc::Inline], em: f32) -> bool {
+    reason.iter().all(|i| match i {
+        crate::doc::Inline::Math(n) => width_em(n) <= em,
+        _ => true,
+    })
+}
+
 /// An estimate of the width of a formula in em of its font, from the widths of Latin Modern
 /// Math's glyphs (letters about half an em, operators 0.78 em) and MathML Core's operator
 /// spacing (a binary operator 2 × 0.22 em, a relation 2 × 0.28 em); fractions in running math

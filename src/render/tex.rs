@@ -2,7 +2,7 @@
 //! Live's `latex-base`, `latex-recommended` and `pictures` collections), with the figures as
 //! TikZ pictures drawn by the same code as the SVG ones.
 
-use super::math::{chain_fit, latex, latex_broken, tex_escape};
+use super::math::{chain_fit, latex, latex_broken, reason_fits, tex_escape};
 
 /// The width (in em) at which a displayed formula breaks into aligned lines.
 const TEX_EM: f32 = 34.0;
@@ -320,7 +320,7 @@ fn chain(out: &mut String, run: &[&Step]) {
                     None => row.push('&'),
                 }
                 row.push_str(&latex_broken(n, rhs_em));
-                if !s.reason.is_empty() {
+                if !s.reason.is_empty() && reason_fits(&s.reason, REASON_EM) {
                     let _ = write!(
                         row,
                         " &&\\parbox[t]{{{REASON_EM}em}}{{\\raggedright\\small\\color{{muted}}{}}}",
@@ -338,8 +338,17 @@ fn chain(out: &mut String, run: &[&Step]) {
                 let _ = writeln!(out, "\\hspace*{{1em}}{mark}\\par");
             }
         }
-        if !s.notes.is_empty() || s.diagnostic.is_some() || s.detail.is_some() {
+        // A reason with a formula wider than its column is said under the row.
+        let under = s.formula.is_some() && !reason_fits(&s.reason, REASON_EM);
+        if under || !s.notes.is_empty() || s.diagnostic.is_some() || s.detail.is_some() {
             end(out, &mut rows);
+        }
+        if under {
+            let _ = writeln!(
+                out,
+                "\\stepnote{{\\small\\color{{muted}}{}}}",
+                inlines(&s.reason)
+            );
         }
         for n in &s.notes {
             let _ = writeln!(out, "\\stepnote{{{}}}", inlines(n));
