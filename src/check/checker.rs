@@ -94,24 +94,7 @@ pub(super) struct Failed {
 /// it in its section depends on it.
 pub(super) const EVERY_NAME: &str = "*";
 
-/// Whether two substitution targets overlap: the same symbol, or one a part of the other
-/// (`q` and `q_w`, `q_v` and `q_x`).
-pub(super) fn overlaps(a: &str, b: &str) -> bool {
-    if a == b {
-        return true;
-    }
-    let part = |p: &str, whole: &str| p.rsplit_once('_').is_some_and(|(base, _)| base == whole);
-    if part(a, b) || part(b, a) {
-        return true;
-    }
-    match (a.rsplit_once('_'), b.rsplit_once('_')) {
-        (Some((ba, ca)), Some((bb, cb))) if ba == bb => {
-            let in_v = |c: &str| matches!(c, "x" | "y" | "z");
-            (ca == "v" && in_v(cb)) || (cb == "v" && in_v(ca))
-        }
-        _ => false,
-    }
-}
+pub(super) use crate::lang::overlaps;
 
 pub(super) struct Checker<'a> {
     pub(super) path: &'a str,

@@ -38,6 +38,7 @@ pub use ast::{
     QuatUnit, Rel, RelKind, Step, Stmt, StmtKind, Subst, With,
 };
 pub use diag::{render_diagnostic, Diagnostic, LineCol, SourceMap, Span};
+pub(crate) use env::overlaps;
 pub use lexer::{lex, Keyword, Token, TokenKind};
 pub(crate) use parser::suggest_split;
 pub use parser::{parse, parse_expr, parse_formula, MAX_DEPTH, MAX_LINE_TOKENS};

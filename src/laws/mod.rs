@@ -128,23 +128,7 @@ pub struct Scope<'a> {
     pub units: &'a [Vec<String>],
 }
 
-/// Whether two substitution targets overlap (`q` and `q_w`, `q_v` and `q_x`).
-fn overlaps(a: &str, b: &str) -> bool {
-    if a == b {
-        return true;
-    }
-    let part = |p: &str, whole: &str| p.rsplit_once('_').is_some_and(|(base, _)| base == whole);
-    if part(a, b) || part(b, a) {
-        return true;
-    }
-    match (a.rsplit_once('_'), b.rsplit_once('_')) {
-        (Some((ba, ca)), Some((bb, cb))) if ba == bb => {
-            let in_v = |c: &str| matches!(c, "x" | "y" | "z");
-            (ca == "v" && in_v(cb)) || (cb == "v" && in_v(ca))
-        }
-        _ => false,
-    }
-}
+use crate::lang::overlaps;
 
 struct Pass<'a> {
     scope: &'a Scope<'a>,
