@@ -184,9 +184,15 @@ fn corpus() -> Vec<PathBuf> {
     files
 }
 
+/// Writes a scratch file atomically: tests run in parallel and several of them write (and
+/// read) the same file, so it is written under a name private to this thread and renamed into
+/// place; a reader never sees it truncated.
 fn write(name: &str, text: &str) -> PathBuf {
-    let p = scratch_dir().join(name);
-    std::fs::write(&p, text).expect("a scratch file");
+    let dir = scratch_dir();
+    let p = dir.join(name);
+    let private = dir.join(format!("{name}.{:?}.tmp", std::thread::current().id()));
+    std::fs::write(&private, text).expect("a scratch file");
+    std::fs::rename(&private, &p).expect("a scratch file renamed into place");
     p
 }
 
