@@ -831,13 +831,32 @@ fn a_handout_shows_no_absolute_path() {
     let lecture = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("proofs");
     let Some(at) = lecture.to_str() else { return };
     for format in ["html", "md", "tex"] {
-        let out = d.join(format!("lecture.{format}"));
-        let Some(o) = out.to_str() else { return };
-        let r = common::quatlab(&["handout", at, "--format", format, "-o", o], &d);
-        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
-        let text = std::fs::read_to_string(&out).unwrap_or_default();
-        assert!(text.contains("01-euler-transforms.md"), "{format}");
-        assert!(!text.contains(at), "the {format} handout shows {at}");
+        for edition in ["instructor", "student"] {
+            let out = d.join(format!("lecture-{edition}.{format}"));
+            let Some(o) = out.to_str() else { return };
+            let r = common::quatlab(
+                &[
+                    "handout",
+                    at,
+                    "--format",
+                    format,
+                    "--edition",
+                    edition,
+                    "-o",
+                    o,
+                ],
+                &d,
+            );
+            assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+            let text = std::fs::read_to_string(&out).unwrap_or_default();
+            // The instructor sees which file each part comes from; a student sees no file.
+            assert_eq!(
+                text.contains("01-euler-transforms.md"),
+                edition == "instructor",
+                "{edition} {format}"
+            );
+            assert!(!text.contains(at), "the {format} handout shows {at}");
+        }
     }
 }
 

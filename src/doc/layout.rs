@@ -375,6 +375,11 @@ fn mark_in(v: Verdict, edition: Edition) -> Inline {
     }
 }
 
+/// `n` with the noun that agrees with it: "1 step", "2 steps", "0 steps".
+fn count_of(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
 /// Lays out a handout.
 pub fn handout(h: &Handout, edition: Edition) -> Document {
     let s = h.summary();
@@ -388,9 +393,10 @@ pub fn handout(h: &Handout, edition: Edition) -> Document {
         .count();
     let confirmed = s.erratum.saturating_sub(mistakes);
     let mut sub = format!(
-        "Every step below was checked exactly by quatlab: {} steps verified",
-        s.verified
+        "Every step below was checked exactly by quatlab: {}",
+        count_of(s.verified, "step", "steps")
     );
+    sub.push_str(" verified");
     // A count of none is left out, and one erratum is not "errata".
     match confirmed {
         0 => {}
@@ -404,7 +410,7 @@ pub fn handout(h: &Handout, edition: Edition) -> Document {
         ));
     }
     if failing > 0 {
-        sub.push_str(&format!(", {failing} steps failing"));
+        sub.push_str(&format!(", {} failing", count_of(failing, "step", "steps")));
     }
     sub.push('.');
     if edition == Edition::Instructor {
@@ -669,12 +675,20 @@ fn article(h: &Handout, i: usize, edition: Edition) -> Block {
             content: file_heading(h, i),
         });
     }
+    // The source the author names; the file's path only for the instructor (a student has
+    // no use for the name of the file the handout was made from).
     let mut note = Vec::new();
-    if let Some(src) = &f.source {
-        note.push(text(format!("{src} · ")));
+    match (&f.source, edition) {
+        (Some(src), Edition::Instructor) => note.push(text(format!("{src} · "))),
+        (Some(src), Edition::Student) => note.push(text(src.clone())),
+        (None, _) => {}
     }
-    note.push(Inline::Code(shown_path(&f.path)));
-    blocks.push(Block::Note(note));
+    if edition == Edition::Instructor {
+        note.push(Inline::Code(shown_path(&f.path)));
+    }
+    if !note.is_empty() {
+        blocks.push(Block::Note(note));
+    }
     if let Some(u) = &f.unreadable {
         blocks.push(Block::Code {
             text: u.clone(),
