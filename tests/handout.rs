@@ -936,3 +936,28 @@ fn a_claim_is_one_displayed_equation_and_a_chain_one_aligned_display() {
         "{md}"
     );
 }
+
+/// Prose math that quatlab does not read is the author's TeX: LaTeX and Markdown set it as
+/// written where that is safe, and as text where it could break the document.
+#[test]
+fn prose_tex_quatlab_does_not_read_is_set_as_written_where_safe() {
+    let d = common::scratch("prose-tex");
+    let doc = d.join("space.md");
+    std::fs::write(
+        &doc,
+        "# Space\n\nLet $\\mathbb{R}^3$ be space, $\\|v\\|$ a length and $\\input{x}$ a trap.\n\n```quatlab\nclaim 1 + 1 = 2\n```\n",
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let Some(path) = doc.to_str() else { return };
+    for format in [Format::Tex, Format::Md] {
+        let out = literate_of(path, format, Edition::Student);
+        assert!(out.contains("${\\mathbb{R}^3}$"), "{out}");
+        assert!(out.contains("${\\|v\\|}$"), "{out}");
+        assert!(
+            !out.contains("\\input{x}"),
+            "an unsafe command is text:\n{out}"
+        );
+    }
+    let html = literate_of(path, Format::Html, Edition::Student);
+    assert!(html.contains("<mtext>\\mathbb{R}^3</mtext>"), "{html}");
+}

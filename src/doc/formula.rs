@@ -65,6 +65,10 @@ pub enum Node {
     Sub(Box<Node>, Box<Node>),
     /// A matrix, row by row, in square brackets.
     Matrix(Vec<Vec<Node>>),
+    /// The author's own TeX that quatlab does not read (prose math such as `\mathbb{R}^3`):
+    /// LaTeX and Markdown set it as written where it is safe to
+    /// ([`crate::render::math::tex_passes_through`]), MathML and elsewhere as upright text.
+    Tex(String),
 }
 
 /// The layout of `text` if it parses as one expression.

@@ -1353,7 +1353,7 @@ fn prose_math(m: &literate::Math) -> Node {
             }
             Node::Row(row)
         }
-        None => Node::Text(m.text.clone()),
+        None => Node::Tex(m.text.clone()),
     }
 }
 

@@ -89,6 +89,7 @@ fn tall(n: &Node) -> bool {
         | Node::Rel(_)
         | Node::Func(_)
         | Node::Text(_)
+        | Node::Tex(_)
         | Node::Times => false,
     }
 }
@@ -216,7 +217,9 @@ fn mml(n: &Node, out: &mut String) {
             mml(arg, out);
             out.push_str("</mrow>");
         }
-        Node::Text(s) => out.push_str(&format!("<mtext>{}</mtext>", xml_escape(s))),
+        Node::Text(s) | Node::Tex(s) => {
+            out.push_str(&format!("<mtext>{}</mtext>", xml_escape(s)));
+        }
         Node::Times => out.push_str("<mo>&#x2062;</mo>"),
         Node::Row(items) => {
             out.push_str("<mrow>");
@@ -380,6 +383,7 @@ pub fn width_em(n: &Node) -> f32 {
                 }
         }
         Node::Text(s) => text_em(s),
+        Node::Tex(s) => tex_em(s),
         Node::Times => 0.17,
         Node::Row(items) => items.iter().map(width_em).sum(),
         Node::Fenced { inner, .. } => width_em(inner) + 0.8,
@@ -784,6 +788,291 @@ fn tex_name_chars(s: &str) -> String {
 
 /// Text inside a formula: `\text{…}`, its symbols and letters in `$…$` (which LaTeX, MathJax
 /// and KaTeX all read inside `\text`, where `\ensuremath` is LaTeX's alone).
+/// The width of the author's TeX, roughly: its text without the control words' names.
+fn tex_em(s: &str) -> f32 {
+    let mut shown = String::new();
+    let mut chars = s.chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '\\' => {
+                let mut word = String::new();
+                while let Some(&d) = chars.peek().filter(|d| d.is_ascii_alphabetic()) {
+                    word.push(d);
+                    chars.next();
+                }
+                // A command is about one symbol wide (`\alpha`, `\mathbb`'s letter follows).
+                if !word.is_empty() && !TEX_FONT_COMMANDS.contains(&word.as_str()) {
+                    shown.push('x');
+                }
+            }
+            '{' | '}' | '^' | '_' => {}
+            c => shown.push(c),
+        }
+    }
+    text_em(&shown)
+}
+
+/// The font commands of math, which draw their argument and nothing themselves.
+const TEX_FONT_COMMANDS: &[&str] = &[
+    "mathbb",
+    "mathbf",
+    "mathcal",
+    "mathfrak",
+    "mathit",
+    "mathrm",
+    "mathsf",
+    "mathtt",
+    "boldsymbol",
+    "operatorname",
+    "text",
+    "textrm",
+    "textit",
+    "textbf",
+    "left",
+    "right",
+];
+
+/// The control words a LaTeX or Markdown handout passes through as the author wrote them: the
+/// commands of math mode that the preamble's packages (amsmath, amssymb) define and that
+/// cannot change anything outside the formula.
+const TEX_MATH_COMMANDS: &[&str] = &[
+    "alpha",
+    "beta",
+    "gamma",
+    "delta",
+    "epsilon",
+    "varepsilon",
+    "zeta",
+    "eta",
+    "theta",
+    "vartheta",
+    "iota",
+    "kappa",
+    "lambda",
+    "mu",
+    "nu",
+    "xi",
+    "pi",
+    "varpi",
+    "rho",
+    "varrho",
+    "sigma",
+    "varsigma",
+    "tau",
+    "upsilon",
+    "phi",
+    "varphi",
+    "chi",
+    "psi",
+    "omega",
+    "Gamma",
+    "Delta",
+    "Theta",
+    "Lambda",
+    "Xi",
+    "Pi",
+    "Sigma",
+    "Upsilon",
+    "Phi",
+    "Psi",
+    "Omega",
+    "frac",
+    "dfrac",
+    "tfrac",
+    "sqrt",
+    "cdot",
+    "cdots",
+    "ldots",
+    "dots",
+    "vdots",
+    "ddots",
+    "times",
+    "div",
+    "pm",
+    "mp",
+    "circ",
+    "ast",
+    "star",
+    "le",
+    "leq",
+    "ge",
+    "geq",
+    "ne",
+    "neq",
+    "approx",
+    "sim",
+    "simeq",
+    "cong",
+    "equiv",
+    "propto",
+    "to",
+    "mapsto",
+    "rightarrow",
+    "leftarrow",
+    "leftrightarrow",
+    "Rightarrow",
+    "Leftarrow",
+    "Leftrightarrow",
+    "iff",
+    "implies",
+    "in",
+    "notin",
+    "ni",
+    "subset",
+    "subseteq",
+    "supset",
+    "supseteq",
+    "cup",
+    "cap",
+    "setminus",
+    "emptyset",
+    "varnothing",
+    "forall",
+    "exists",
+    "neg",
+    "land",
+    "lor",
+    "wedge",
+    "vee",
+    "partial",
+    "nabla",
+    "infty",
+    "sum",
+    "prod",
+    "int",
+    "oint",
+    "lim",
+    "sup",
+    "inf",
+    "sin",
+    "cos",
+    "tan",
+    "cot",
+    "sec",
+    "csc",
+    "arcsin",
+    "arccos",
+    "arctan",
+    "sinh",
+    "cosh",
+    "tanh",
+    "exp",
+    "log",
+    "ln",
+    "det",
+    "dim",
+    "ker",
+    "min",
+    "max",
+    "arg",
+    "deg",
+    "left",
+    "right",
+    "big",
+    "Big",
+    "bigl",
+    "bigr",
+    "Bigl",
+    "Bigr",
+    "langle",
+    "rangle",
+    "lvert",
+    "rvert",
+    "lVert",
+    "rVert",
+    "vert",
+    "Vert",
+    "lfloor",
+    "rfloor",
+    "lceil",
+    "rceil",
+    "quad",
+    "qquad",
+    "hat",
+    "bar",
+    "vec",
+    "dot",
+    "ddot",
+    "tilde",
+    "widehat",
+    "widetilde",
+    "overline",
+    "underline",
+    "overrightarrow",
+    "prime",
+    "dagger",
+    "top",
+    "perp",
+    "parallel",
+    "angle",
+    "degree",
+    "ell",
+    "hbar",
+    "Re",
+    "Im",
+    "mathbb",
+    "mathbf",
+    "mathcal",
+    "mathfrak",
+    "mathit",
+    "mathrm",
+    "mathsf",
+    "mathtt",
+    "boldsymbol",
+    "operatorname",
+    "text",
+    "textrm",
+    "textit",
+    "textbf",
+    "binom",
+    "otimes",
+    "oplus",
+    "wedge",
+    "times",
+    "colon",
+    "mid",
+    "nmid",
+];
+
+/// Whether the author's TeX can be set as written in a LaTeX (and Markdown) handout: its braces
+/// balance, it holds no character that ends math or an alignment cell or starts a comment or a
+/// parameter (`$`, `&`, `%`, `#`, `\\`), and every control word is one of math mode's
+/// ([`TEX_MATH_COMMANDS`]). Anything else is set as upright text, so that a handout always
+/// compiles.
+pub fn tex_passes_through(s: &str) -> bool {
+    let mut depth = 0usize;
+    let mut chars = s.chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '$' | '&' | '%' | '#' => return false,
+            '{' => depth += 1,
+            '}' => match depth.checked_sub(1) {
+                Some(d) => depth = d,
+                None => return false,
+            },
+            '\\' => {
+                let mut word = String::new();
+                while let Some(&d) = chars.peek().filter(|d| d.is_ascii_alphabetic()) {
+                    word.push(d);
+                    chars.next();
+                }
+                if word.is_empty() {
+                    // A control symbol: spacing, a bar, a brace; not a line break.
+                    match chars.next() {
+                        Some(',' | ';' | ':' | '!' | ' ' | '|' | '{' | '}') => {}
+                        _ => return false,
+                    }
+                } else if !TEX_MATH_COMMANDS.contains(&word.as_str()) {
+                    return false;
+                }
+            }
+            c if c.is_control() => return false,
+            _ => {}
+        }
+    }
+    depth == 0
+}
+
 fn tex_text_in_math(s: &str) -> String {
     format!("\\text{{{}}}", escape_text(s, "$", "$"))
 }
@@ -838,6 +1127,12 @@ fn tex(n: &Node, out: &mut String) {
             out.push(' ');
         }
         Node::Text(s) => out.push_str(&tex_text_in_math(s)),
+        Node::Tex(s) if tex_passes_through(s) => {
+            out.push('{');
+            out.push_str(s);
+            out.push('}');
+        }
+        Node::Tex(s) => out.push_str(&tex_text_in_math(s)),
         Node::Times => out.push(' '),
         Node::Row(items) => {
             for (i, item) in items.iter().enumerate() {
@@ -1178,5 +1473,42 @@ mod grouping_tests {
         );
         let m = mathml(&node_or_text("p (q r)"), false);
         assert!(m.starts_with("<math><mrow><mi>p</mi>"), "{m}");
+    }
+
+    #[test]
+    fn the_authors_tex_passes_through_where_it_is_safe() {
+        for safe in [
+            "\\mathbb{R}^3",
+            "\\|v\\|",
+            "\\operatorname{SO}(3)",
+            "a \\, b",
+        ] {
+            assert!(tex_passes_through(safe), "{safe}");
+            assert_eq!(latex(&Node::Tex(safe.into())), format!("{{{safe}}}"));
+            // HTML has no TeX: the text as written.
+            assert!(
+                mathml(&Node::Tex(safe.into()), false).contains("<mtext>"),
+                "{safe}"
+            );
+        }
+        // What could break the document, or reach outside the formula, is set as text.
+        for unsafe_ in [
+            "\\input{x}",
+            "\\def\\a{b}",
+            "a}{",
+            "{a",
+            "a & b",
+            "50%",
+            "#1",
+            "a \\\\ b",
+            "$x$",
+            "\\end{document}",
+        ] {
+            assert!(!tex_passes_through(unsafe_), "{unsafe_}");
+            assert!(
+                latex(&Node::Tex(unsafe_.into())).starts_with("\\text{"),
+                "{unsafe_}"
+            );
+        }
     }
 }
