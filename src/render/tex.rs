@@ -2,7 +2,7 @@
 //! Live's `latex-base`, `latex-recommended` and `pictures` collections), with the figures as
 //! TikZ pictures drawn by the same code as the SVG ones.
 
-use super::math::{chain_fit, latex, latex_broken, reason_fits, tex_escape};
+use super::math::{chain_fit, latex, latex_broken, reason_fits, tex_escape, width_em};
 
 /// The width (in em) at which a displayed formula breaks into aligned lines.
 const TEX_EM: f32 = 34.0;
@@ -15,6 +15,49 @@ use std::fmt::Write;
 
 /// The preamble (`preamble.tex`): packages, colours and the few macros the writer uses.
 const PREAMBLE: &str = include_str!("preamble.tex");
+
+/// Running text: [`t`], with a line break allowed after an underscore that a word of three or
+/// more letters follows, so that a long identifier (`quat_from_matrix_robust`) cannot overflow
+/// the line while a subscript (`q_w`, `R_x`) never breaks.
+fn prose(s: &str) -> String {
+    let escaped = t(s);
+    let mut out = String::with_capacity(escaped.len());
+    let mut rest = escaped.as_str();
+    while let Some(at) = rest.find("\\_") {
+        let (before, after) = rest.split_at(at + 2);
+        out.push_str(before);
+        if after
+            .chars()
+            .take(3)
+            .filter(char::is_ascii_alphanumeric)
+            .count()
+            == 3
+        {
+            out.push_str("\\allowbreak{}");
+        }
+        rest = after;
+    }
+    out.push_str(rest);
+    out
+}
+
+/// The width of a table column (in em of the text font) above which the table's columns wrap.
+const TABLE_EM: f32 = 40.0;
+
+/// A rough width (in em) of inline content set on one line: letters about half an em.
+fn inlines_em(content: &[Inline]) -> f32 {
+    content
+        .iter()
+        .map(|i| match i {
+            Inline::Text(s) | Inline::Num(s) | Inline::Code(s) => 0.5 * s.chars().count() as f32,
+            Inline::Math(n) => width_em(n),
+            Inline::Emph(c) | Inline::Strong(c) | Inline::Link { content: c, .. } => inlines_em(c),
+            Inline::Mark { mark, .. } => 0.5 * mark.chars().count() as f32,
+            Inline::Image { alt, .. } => 0.5 * alt.chars().count() as f32,
+            Inline::Break | Inline::Html(_) => 0.0,
+        })
+        .sum()
+}
 
 /// Text, with straight double quotes as opening and closing quotes.
 fn t(s: &str) -> String {
@@ -87,12 +130,19 @@ fn inlines(content: &[Inline]) -> String {
     let mut out = String::new();
     for i in content {
         match i {
-            Inline::Text(s) => out.push_str(&t(s)),
+            Inline::Text(s) => out.push_str(&prose(s)),
             Inline::Math(n) => {
                 let _ = write!(out, "${}$", latex(n));
             }
-            Inline::Num(s) | Inline::Code(s) => {
+            // A number never breaks; code breaks at its spaces and after its underscores.
+            Inline::Num(s) => {
                 let _ = write!(out, "\\mbox{{\\texttt{{{}}}}}", t(s));
+            }
+            Inline::Code(s) if !s.contains(' ') && s.chars().count() <= 24 => {
+                let _ = write!(out, "\\mbox{{\\texttt{{{}}}}}", t(s));
+            }
+            Inline::Code(s) => {
+                let _ = write!(out, "\\texttt{{{}}}", prose(s));
             }
             Inline::Emph(c) => {
                 let _ = write!(out, "\\emph{{{}}}", inlines(c));
@@ -206,11 +256,38 @@ fn block(out: &mut String, b: &Block, depth: usize) {
         }
         Block::Quote(bs) => blocks(out, bs, depth),
         Block::Table { align, head, rows } => {
+            // Each column's natural width; a table wider than the line wraps its columns, each
+            // given a share of the line in proportion to its natural width.
+            let natural: Vec<f32> = (0..head.len())
+                .map(|k| {
+                    std::iter::once(head)
+                        .chain(rows.iter())
+                        .filter_map(|r| r.get(k))
+                        .map(|c| inlines_em(c))
+                        .fold(1.0, f32::max)
+                })
+                .collect();
+            let total: f32 = natural.iter().sum();
             let cols: String = (0..head.len())
-                .map(|k| match align.get(k) {
-                    Some(crate::doc::Align::Center) => 'c',
-                    Some(crate::doc::Align::Right) => 'r',
-                    _ => 'l',
+                .map(|k| {
+                    if total > TABLE_EM {
+                        let share = 0.95 * natural.get(k).copied().unwrap_or(1.0) / total;
+                        let wrap = match align.get(k) {
+                            Some(crate::doc::Align::Center) => "\\centering",
+                            Some(crate::doc::Align::Right) => "\\raggedleft",
+                            _ => "\\raggedright",
+                        };
+                        format!(
+                            ">{{{wrap}\\arraybackslash}}p{{\\dimexpr{share:.3}\\linewidth-2\\tabcolsep\\relax}}"
+                        )
+                    } else {
+                        match align.get(k) {
+                            Some(crate::doc::Align::Center) => "c",
+                            Some(crate::doc::Align::Right) => "r",
+                            _ => "l",
+                        }
+                        .to_string()
+                    }
                 })
                 .collect();
             let row = |cells: &[Vec<Inline>]| {
@@ -264,7 +341,7 @@ fn block(out: &mut String, b: &Block, depth: usize) {
                 let _ = writeln!(
                     out,
                     "\\phantomsection\\label{{{id}}}\n\\begin{{center}}\n\\resizebox{{\\linewidth}}{{!}}{{%\n{tikz}}}\n\\end{{center}}\n{{\\small {}}}\\par\\medskip",
-                    t(&figure.caption)
+                    prose(&figure.caption)
                 );
             }
             Err(e) => block(
@@ -398,5 +475,31 @@ mod tests {
             pdf_string("x^2 ~ {y}"),
             "x\\textasciicircum{}2 \\textasciitilde{} \\{y\\}"
         );
+    }
+
+    #[test]
+    fn long_identifiers_break_after_their_underscores_and_subscripts_never() {
+        assert_eq!(
+            super::prose("quat_from_matrix and q_w"),
+            "quat\\_\\allowbreak{}from\\_\\allowbreak{}matrix and q\\_w"
+        );
+    }
+
+    #[test]
+    fn a_table_wider_than_the_line_wraps_its_columns() {
+        use crate::doc::{Align, Block, Inline};
+        let cell = |s: &str| vec![Inline::Text(s.to_string())];
+        let table = |width: usize| Block::Table {
+            align: vec![Align::Left, Align::Left],
+            head: vec![cell("slip"), cell("why")],
+            rows: vec![vec![cell("a"), cell(&"word ".repeat(width))]],
+        };
+        let mut narrow = String::new();
+        super::blocks(&mut narrow, &[table(2)], 0);
+        assert!(narrow.contains("\\begin{tabular}{ll}"), "{narrow}");
+        let mut wide = String::new();
+        super::blocks(&mut wide, &[table(40)], 0);
+        assert!(wide.contains("p{\\dimexpr0."), "{wide}");
+        assert!(!wide.contains("{tabular}{ll}"), "{wide}");
     }
 }
