@@ -175,7 +175,9 @@ impl<D: Domain> Evaluator<'_, D> {
         args: &[Expr],
         span: Span,
     ) -> Result<Value<D::S>, EvalError> {
-        let vals = self.checked_args(f, args, span)?;
+        let vals = self
+            .checked_args(f, args, span)
+            .map_err(|e| bare_number_hint(f, args, span, e))?;
         let mismatch = || spec_mismatch(f, span);
         // Where each argument is written (for the errors of the arms).
         let at = |i: usize| args.get(i).map_or(span, |a| a.span);
@@ -443,4 +445,20 @@ fn sequence(a: &Expr) -> Result<EulerSeq, EvalError> {
             "the first argument is the Euler sequence, a string such as \"ZYX\" (intrinsic) or \"zyx\" (extrinsic)",
         )),
     }
+}
+
+/// `sin 2 θ` is `(sin 2) θ`: a bare number after a function of an angle is a number of
+/// radians, which has no exact sine. The error says what the author most likely meant.
+fn bare_number_hint(f: Func, args: &[Expr], span: Span, mut e: EvalError) -> EvalError {
+    if let [arg] = args {
+        let bare = arg.span.end == span.end;
+        if let (true, ExprKind::Number(n), ErrorKind::UnsupportedAngle) = (bare, &arg.kind, e.kind)
+        {
+            let name = f.spec().name;
+            e.message.push_str(&format!(
+                "; `{name} {n} θ` is `({name} {n}) θ`: for the {name} of {n} times an angle write `{name}({n}θ)`, or `{name} {n}θ` without the space"
+            ));
+        }
+    }
+    e
 }

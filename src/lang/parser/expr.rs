@@ -605,7 +605,19 @@ impl LineParser<'_> {
                 self.list(Delim::Paren, open.span)?
             }
         } else if arity.is_one() {
-            let arg = self.signed_postfix()?;
+            let mut arg = self.signed_postfix()?;
+            // `sin 2θ` is the sine of 2θ, as in a textbook: a number written against the name
+            // (or π) that follows it, with no space, is one factor of the bare argument.
+            let glued = matches!(arg.kind, ExprKind::Number(_))
+                && func.spec().arg(0) == Some(ArgKind::Angle)
+                && self.peek().is_some_and(|t| {
+                    t.span.start == arg.span.end
+                        && matches!(t.kind, TokenKind::Name(_) | TokenKind::Pi)
+                });
+            if glued {
+                let factor = self.postfix()?;
+                arg = binary(BinOp::Mul, arg, factor);
+            }
             let end = arg.span;
             (vec![arg], end)
         } else {

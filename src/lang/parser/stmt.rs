@@ -153,9 +153,19 @@ impl FileParser<'_> {
     }
 }
 
+/// Whether the `#` at byte `i` of a title's text starts a comment: it stands alone, with a
+/// space (or the start of the text) before it and a space (or the end of the line) after it.
+/// So `section: #65 r2q` and `title: Bug #3` keep their `#`, and `section: Slerp  # draft`
+/// has a comment.
+fn is_comment_mark(value: &str, i: usize) -> bool {
+    let before = value.get(..i).and_then(|b| b.chars().next_back());
+    let after = value.get(i + 1..).and_then(|a| a.chars().next());
+    before.is_none_or(char::is_whitespace) && after.is_none_or(char::is_whitespace)
+}
+
 /// Recognises `title: TEXT`, `source: TEXT` and `section: TEXT`. The text runs to the end of
-/// the line or to a `#` outside double quotes; it is trimmed, and a text that is one quoted
-/// string is unquoted.
+/// the line or to a comment: a `#` outside double quotes that stands alone
+/// ([`is_comment_mark`]); it is trimmed, and a text that is one quoted string is unquoted.
 pub(super) fn meta_line(text: &str, start: usize, line: usize) -> Option<PResult<Stmt>> {
     let indent = text.len() - text.trim_start().len();
     let t = text.get(indent..)?;
@@ -175,7 +185,7 @@ pub(super) fn meta_line(text: &str, start: usize, line: usize) -> Option<PResult
         for (i, c) in value.char_indices() {
             if c == '"' {
                 in_quote = !in_quote;
-            } else if c == '#' && !in_quote {
+            } else if c == '#' && !in_quote && is_comment_mark(value, i) {
                 cut = i;
                 break;
             }
