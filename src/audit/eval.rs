@@ -567,6 +567,31 @@ impl<'a> Ev<'a> {
                 }
                 _ => skip("skew of something that is not a 3-vector"),
             },
+            // The inverse functions through the audit's own atan2, in radians.
+            Func::Atan2 | Func::Asin | Func::Acos | Func::Atan => {
+                let xs: Vec<Num> = args
+                    .iter()
+                    .map(|a| self.real(a))
+                    .collect::<Result<_, _>>()?;
+                let root = |x: &Num| {
+                    Num::rat(Q::one(), p)
+                        .sub(&x.mul(x, p), p)
+                        .sqrt(p)
+                        .ok_or_else(|| {
+                            Fail::Skip("an inverse sine or cosine outside [-1, 1]".into())
+                        })
+                };
+                let (s, c) = match (func, &xs[..]) {
+                    (Func::Atan2, [y, x]) => (y.clone(), x.clone()),
+                    (Func::Asin, [x]) => (x.clone(), root(x)?),
+                    (Func::Acos, [x]) => (root(x)?, x.clone()),
+                    (Func::Atan, [x]) => (x.clone(), Num::rat(Q::one(), p)),
+                    _ => return skip("a call with the wrong number of arguments"),
+                };
+                super::atan2_num(&s, &c, p)
+                    .map(Val::Real)
+                    .ok_or(Fail::Imprecise)
+            }
             _ => skip("a builtin the audit does not evaluate"),
         }
     }

@@ -325,7 +325,9 @@ fn degree_slots(ctx: &Ctx, hyps: &[Poly], ranges: &Ranges) -> Vec<Slot> {
                 Some((_, th)) => add(th, &mut angles),
                 None => add(angle, &mut angles),
             },
-            GenKind::AngleValue { angle } => add(angle, &mut angles),
+            GenKind::AngleValue { angle } if !crate::exact::inverse::is_inverse_name(angle) => {
+                add(angle, &mut angles)
+            }
             GenKind::Free if !in_unit.contains(&v) => {
                 out.push(Slot::Free(v, free_values(v, hyps, ctx.lookup(PI_NAME))));
             }

@@ -257,6 +257,7 @@ impl<'a> Checker<'a> {
         let mut dom = ExactDomain::new(self.sec.ctx.clone(), self.dens.clone());
         dom.order = Some(self.sec.facts.clone());
         dom.ranges = self.range_bounds();
+        dom.range_open = self.range_open(&dom.ranges);
         let env = &self.env;
         with_ctx(&self.sec.ctx, || Evaluator::new(env, &mut dom).eval(e))
     }
@@ -1095,6 +1096,7 @@ impl<'a> Checker<'a> {
         };
         let (vals, shape) = match &v {
             Value::Angle(a) => {
+                let a = crate::lang::domain::fold_exact(a);
                 let deg = &a.pi * num_rational::BigRational::from_integer(BigInt::from(180));
                 let txt = if a.terms.is_empty() {
                     format!("{}°", deg)

@@ -822,10 +822,13 @@ impl Checker<'_> {
             a.terms
                 .keys()
                 .any(|k| crate::exact::ctx::split_scaled_angle(k).is_some())
+                || a.terms
+                    .keys()
+                    .any(|k| crate::exact::inverse::is_inverse_name(k))
         };
         match (a, b) {
             // Two angles are compared as numbers where one is scaled by a scalar (`t θ` was
-            // always a number in radians).
+            // always a number in radians) or is the value of an inverse function.
             (Value::Angle(x), Value::Angle(y)) if scaled(&x) || scaled(&y) => {
                 let s = with_ctx(&ctx, || dom.angle_scalar(&x))?;
                 let r = with_ctx(&ctx, || dom.angle_scalar(&y))?;

@@ -599,6 +599,31 @@ impl Checker<'_> {
     /// (modulo the period of the statement's functions of the angle), so of several for one
     /// angle the narrowest is a sound enclosure. A one-sided range (`θ > 0°`) encloses no
     /// turn of the angle and is left out.
+    /// Which ends of the bounds `bounds` ([`Self::range_bounds`]) a range in force makes strict.
+    pub(super) fn range_open(
+        &self,
+        bounds: &HashMap<String, (BigRational, BigRational)>,
+    ) -> HashMap<String, (bool, bool)> {
+        let mut out = HashMap::new();
+        for (a, (lo, hi)) in bounds {
+            let of = |r: &&RangeSrc| &r.angle == a;
+            let lo_open = self
+                .sec
+                .ranges
+                .iter()
+                .filter(of)
+                .any(|r| r.lo_strict && &r.lo == lo);
+            let hi_open = self
+                .sec
+                .ranges
+                .iter()
+                .filter(of)
+                .any(|r| r.hi_strict && &r.hi == hi);
+            out.insert(a.clone(), (lo_open, hi_open));
+        }
+        out
+    }
+
     pub(super) fn range_bounds(&self) -> HashMap<String, (BigRational, BigRational)> {
         let mut out: HashMap<String, (BigRational, BigRational)> = HashMap::new();
         for r in self

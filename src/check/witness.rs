@@ -188,6 +188,19 @@ impl Checker<'_> {
                         }
                     }
                 }
+                // The value of an inverse function at an angle follows from the angle: the angle
+                // is shown instead.
+                if let GenKind::AngleValue { angle } = &g.kind {
+                    if let Some(crate::exact::inverse::Named::Wrapped { angle: th, .. }) =
+                        crate::exact::inverse::parse_name(angle)
+                    {
+                        for (j, h) in gens.iter().enumerate() {
+                            if matches!(&h.kind, GenKind::Cos { angle, .. } if *angle == th) {
+                                more.push(j as Var);
+                            }
+                        }
+                    }
+                }
                 if g.kind == GenKind::SymRadical {
                     if let Some(r) = &g.rel {
                         more.extend(r.vars());
@@ -330,6 +343,9 @@ impl Checker<'_> {
             a.terms
                 .keys()
                 .any(|k| crate::exact::ctx::split_scaled_angle(k).is_some())
+                || a.terms
+                    .keys()
+                    .any(|k| crate::exact::inverse::is_inverse_name(k))
         };
         let (l, r) = match (l, r) {
             (Value::Angle(a), Value::Angle(b)) if scaled(&a) || scaled(&b) => (

@@ -52,6 +52,11 @@ impl Derivation<'_> {
             return Ex::zero();
         };
         match (&g.kind, self.wrt) {
+            (GenKind::AngleValue { angle }, _) if crate::exact::inverse::is_inverse_name(angle) => {
+                Ex::error(ExactError::UnsupportedAngle(
+                    "the derivative of an inverse trigonometric function used as a number is not taken".into(),
+                ))
+            }
             (GenKind::Free, Wrt::Symbol(x)) if g.name == x => Ex::one(),
             (GenKind::AngleValue { angle }, Wrt::Angle(a)) if angle == a => Ex::one(),
             // The angle `t θ` (or `t π`): `D cos(tθ/d) = -D(tθ)/d sin(tθ/d)` with

@@ -4,6 +4,7 @@ pub mod ctx;
 pub mod cyclo;
 pub mod diff;
 pub mod ex;
+pub mod inverse;
 pub mod point;
 pub mod poly;
 pub mod trig;

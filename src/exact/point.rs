@@ -292,12 +292,40 @@ fn choose_in(
                 }
             }
             if let GenKind::AngleValue { angle } = &g.kind {
-                if angle != PI_NAME && !deg_of.contains_key(angle) {
+                if angle != PI_NAME
+                    && !deg_of.contains_key(angle)
+                    && !super::inverse::is_inverse_name(angle)
+                {
                     let b = match fixed.degrees.get(angle) {
                         Some(b) => b.clone(),
                         None => draw.degrees(),
                     };
                     deg_of.insert(angle.clone(), b);
+                }
+            }
+        }
+    }
+    // An angle that an inverse function's value depends on (`atan2(sin θ, cos θ)`) is also
+    // drawn a turn away, so that points outside the principal range are met (and, moved into a
+    // closed range below, its lower end).
+    if degrees {
+        let turns = |k: u64| [0i64, -360, 360][(k % 3) as usize];
+        let shift = match sample {
+            Sample::Random(a) => turns(a),
+            Sample::Grid(k) => turns(k) * i64::from(k > 0),
+            Sample::Fine(k) => turns(k + 1),
+        };
+        for g in &gens {
+            let GenKind::AngleValue { angle } = &g.kind else {
+                continue;
+            };
+            if let Some(super::inverse::Named::Wrapped { angle: th, .. }) =
+                super::inverse::parse_name(angle)
+            {
+                if !fixed.degrees.contains_key(&th) {
+                    if let Some(d) = deg_of.get_mut(&th) {
+                        *d += BigRational::from_integer(shift.into());
+                    }
                 }
             }
         }
@@ -350,7 +378,24 @@ fn choose_in(
                 // θ in radians: its degrees times π/180, with π the (transcendental) π
                 // generator, left as it is.
                 if angle != PI_NAME {
-                    let d = deg_of.get(angle).cloned().unwrap_or_default();
+                    // The principal value of an inverse function at `c θ + o π` follows from
+                    // θ's degrees.
+                    let d = if super::inverse::is_inverse_name(angle) {
+                        match super::inverse::parse_name(angle) {
+                            Some(super::inverse::Named::Wrapped {
+                                rule,
+                                coef,
+                                offset,
+                                angle: th,
+                            }) => match deg_of.get(&th) {
+                                Some(t) => super::inverse::wrapped_degrees(rule, &coef, &offset, t),
+                                None => return Err(ExactError::PointAngleNotRadical),
+                            },
+                            _ => return Err(ExactError::PointAngleNotRadical),
+                        }
+                    } else {
+                        deg_of.get(angle).cloned().unwrap_or_default()
+                    };
                     let k = Q::from_big(d.clone() / BigRational::from_integer(180.into()));
                     let p = match pi_var {
                         Some(pv) => Poly::var(pv).scale(&k),
@@ -496,6 +541,11 @@ impl Point {
         for (i, g) in gens.iter().enumerate() {
             if let Some(p) = self.images.get(&(i as Var)) {
                 if matches!(g.kind, GenKind::Sign | GenKind::SymRadical) {
+                    continue;
+                }
+                // The value of an inverse function follows from its angle's.
+                if matches!(&g.kind, GenKind::AngleValue { angle } if super::inverse::is_inverse_name(angle))
+                {
                     continue;
                 }
                 self.shown.push((g.name.clone(), ctx.display(p)));

@@ -338,6 +338,21 @@ fn scan_dens(e: &Expr, env: &Env, out: &mut dyn FnMut(&str, &BigRational), half:
                     record(&m, halve);
                 }
             }
+            // `exp(φ u)` takes the cosine and sine of the angle factor φ.
+            if *func == super::ast::Func::Exp {
+                if let Some(ExprKind::Binary {
+                    op: super::ast::BinOp::Mul,
+                    lhs,
+                    rhs,
+                }) = args.first().map(|a| &a.kind)
+                {
+                    for f in [lhs, rhs] {
+                        if let Some(m) = angle_coefficients(f, env, 0) {
+                            record(&m, halve);
+                        }
+                    }
+                }
+            }
             // A slerp at a parameter t = p/q that the halving of the arc does not reach turns
             // by t times the relative angle of its ends, a multiple of the ends' bases: their
             // angles with q times the denominator.

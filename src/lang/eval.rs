@@ -11,12 +11,14 @@ pub use calculus::{DiffMode, DiffVar};
 
 mod builtins;
 mod calculus;
+mod inverse;
 pub use super::env::Env;
 use super::value::{index, map_branches, neg, to_quat, transpose};
 pub use super::value::{kind_name, visit_scalars, AngleVal, ListAngle, Value};
 use crate::exact::ctx::ExactError;
 use crate::geom::{self, GeomError, Mat, Quat, Vec3};
 use crate::scalar::Scalar;
+pub use inverse::{Fixes, Inverse};
 use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::{One, ToPrimitive, Zero};
@@ -128,6 +130,23 @@ pub trait Domain {
         Err(DomainError::Unsupported(
             "the rank is not computed in this domain",
         ))
+    }
+    /// The angle an inverse trigonometric function gives, from its cosine and sine
+    /// (`cos² + sin² = 1`): an exact number of degrees, an angle of the statement in the
+    /// principal range, or an angle known by the pair (`crate::exact::inverse`).
+    fn inverse_angle(
+        &mut self,
+        _cos: &Self::S,
+        _sin: &Self::S,
+        _f: Inverse,
+    ) -> Result<AngleVal, DomainError> {
+        Err(DomainError::Unsupported(
+            "inverse trigonometric functions are not evaluated in this domain",
+        ))
+    }
+    /// Whether values are approximations (`f64`): a unit check then allows rounding.
+    fn approximate(&self) -> bool {
+        false
     }
 }
 

@@ -99,6 +99,19 @@ builtin_functions! {
     Skew,
     /// `outer(a, b)`: the outer product `a bᵀ` of two vectors.
     Outer,
+    /// `atan2(y, x)`: the angle of `(x, y)`, in `(-180°, 180°]`.
+    Atan2,
+    /// `asin(x)`: in `[-90°, 90°]`.
+    Asin,
+    /// `acos(x)`: in `[0°, 180°]`.
+    Acos,
+    /// `atan(x)`: in `(-90°, 90°)`.
+    Atan,
+    /// `exp(q)`: the quaternion exponential of a pure quaternion `φ u` (`φ` an angle used as a
+    /// number, `u` a unit vector).
+    Exp,
+    /// `log(q)`: the principal logarithm of a unit quaternion.
+    Log,
 }
 
 /// Everything that is known about one builtin function, except how it computes its value.
@@ -353,6 +366,12 @@ impl Func {
             .roots(Roots::Internal),
             Func::Skew => plain("skew", &[Vector]),
             Func::Outer => plain("outer", &[Vector, Vector]),
+            Func::Atan2 => plain("atan2", &[Scalar, Scalar]).roots(Roots::Internal),
+            Func::Asin => plain("asin", &[Scalar]).roots(Roots::Internal),
+            Func::Acos => plain("acos", &[Scalar]).roots(Roots::Internal),
+            Func::Atan => plain("atan", &[Scalar]).roots(Roots::Internal),
+            Func::Exp => plain("exp", &[Syntax]),
+            Func::Log => plain("log", &[QuatLike]).roots(Roots::Internal),
         }
     }
 
@@ -465,6 +484,12 @@ mod tests {
             Func::Squad => "squad(1, axis_angle([0, 0, 1], θ), 1, axis_angle([0, 0, 1], θ), 1/2)",
             Func::Skew => "skew(u)",
             Func::Outer => "outer(u, v)",
+            Func::Atan2 => "atan2(y, x)",
+            Func::Asin => "asin(x)",
+            Func::Acos => "acos(x)",
+            Func::Atan => "atan(x)",
+            Func::Exp => "exp((θ/2) [0, 0, 1])",
+            Func::Log => "log(axis_angle([0, 0, 1], θ))",
         }
     }
 

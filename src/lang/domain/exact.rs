@@ -29,6 +29,12 @@ pub struct ExactDomain {
     /// The angle ranges in force, `lo ≤ θ ≤ hi` with the bounds as multiples of π: they fix
     /// the arc angle of `slerp` between ends with a symbolic relative angle.
     pub ranges: HashMap<String, (BigRational, BigRational)>,
+    /// Which ends of the ranges in `ranges` are strict (`-180° < θ`), by angle: they decide
+    /// the principal value of an inverse function at an end.
+    pub range_open: HashMap<String, (bool, bool)>,
+    /// The angles of the inverse functions of this evaluation that are known by their cosine
+    /// and sine (`crate::exact::inverse`'s names), with that pair.
+    pub derived: Vec<(String, (Ex, Ex))>,
 }
 
 impl ExactDomain {
@@ -39,6 +45,8 @@ impl ExactDomain {
             dens,
             order: None,
             ranges: HashMap::new(),
+            range_open: HashMap::new(),
+            derived: Vec::new(),
         }
     }
 
@@ -298,13 +306,44 @@ impl Domain for ExactDomain {
 
     fn trig(&mut self, a: &AngleVal) -> Result<(Ex, Ex), DomainError> {
         let ctx = self.ctx.clone();
-        trig_of(a, &self.dens, &ctx, &mut |name, d| {
+        let (a, extra) = super::inverse::split(a);
+        let mut z = trig_of(&a, &self.dens, &ctx, &mut |name, d| {
             let (cv, sv) = ctx.angle_base(name, d)?;
             Ok((Ex::gen(&ctx, cv), Ex::gen(&ctx, sv)))
-        })
+        })?;
+        for (name, k) in extra {
+            let pair = match self.derived.iter().find(|(n, _)| *n == name) {
+                Some((_, p)) => p.clone(),
+                None => match super::inverse::expansion(&name) {
+                    Some(b) => self.trig(&b)?,
+                    None => {
+                        return Err(DomainError::Angle(
+                            "the cosine and sine of this inverse trigonometric function are known only where it is evaluated (write it out in the statement)".into(),
+                        ))
+                    }
+                },
+            };
+            z = super::inverse::times_power(z, pair, &k)?;
+        }
+        Ok(z)
+    }
+
+    fn inverse_angle(
+        &mut self,
+        cos: &Ex,
+        sin: &Ex,
+        f: crate::lang::eval::Inverse,
+    ) -> Result<AngleVal, DomainError> {
+        self.inverse_exact(cos, sin, f)
     }
 
     fn angle_scalar(&mut self, a: &AngleVal) -> Result<Ex, DomainError> {
+        let a = &super::inverse::fold_exact(a);
+        if a.terms.keys().any(|k| {
+            crate::exact::inverse::parse_name(k) == Some(crate::exact::inverse::Named::Symbolic)
+        }) {
+            return Err(DomainError::Angle(super::inverse::NOT_A_NUMBER.into()));
+        }
         // In radians: each angle θ is a real number independent of its cosine and sine, π is
         // the π generator (transcendental, so an indeterminate for zero tests), and the angle
         // `t·θ` is the product of the two.

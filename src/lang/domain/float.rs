@@ -121,7 +121,21 @@ impl Domain for F64Domain {
         Ok(self.values.get(name).copied().unwrap_or(0.0))
     }
 
+    fn inverse_angle(
+        &mut self,
+        cos: &f64,
+        sin: &f64,
+        _f: crate::lang::eval::Inverse,
+    ) -> Result<AngleVal, DomainError> {
+        Ok(super::inverse::inverse_f64(*cos, *sin))
+    }
+
+    fn approximate(&self) -> bool {
+        true
+    }
+
     fn trig(&mut self, a: &AngleVal) -> Result<(f64, f64), DomainError> {
+        let a = &super::inverse::fold_exact(a);
         let mut v = a.pi.to_f64().unwrap_or(f64::NAN) * std::f64::consts::PI;
         for (name, c) in &a.terms {
             v += c.to_f64().unwrap_or(f64::NAN) * self.angle_f64(name);
@@ -130,6 +144,7 @@ impl Domain for F64Domain {
     }
 
     fn angle_scalar(&mut self, a: &AngleVal) -> Result<f64, DomainError> {
+        let a = &super::inverse::fold_exact(a);
         let mut v = a.pi.to_f64().unwrap_or(f64::NAN) * std::f64::consts::PI;
         for (name, c) in &a.terms {
             let x = match split_scaled_angle(name) {

@@ -17,11 +17,13 @@ use std::rc::Rc;
 
 mod exact;
 mod float;
+mod inverse;
 mod point;
 mod slerp;
 
 pub use exact::ExactDomain;
 pub use float::F64Domain;
+pub(crate) use inverse::fold_exact;
 pub use point::PointDomain;
 
 fn cmul(a: (Ex, Ex), b: (Ex, Ex)) -> (Ex, Ex) {

@@ -179,6 +179,13 @@ impl Domain for PointDomain {
     }
 
     fn trig(&mut self, a: &AngleVal) -> Result<(Ex, Ex), DomainError> {
+        let (a, extra) = super::inverse::split(a);
+        let a = &a;
+        if !extra.is_empty() {
+            return Err(DomainError::Unsupported(
+                "an inverse trigonometric function whose value is not a rational number of degrees is not evaluated at rational points",
+            ));
+        }
         // t·θ is not independent of t and θ at a point: left to the normal forms.
         if a.terms.keys().any(|k| split_scaled_angle(k).is_some()) {
             return Err(DomainError::Unsupported(
@@ -193,7 +200,25 @@ impl Domain for PointDomain {
         })
     }
 
+    fn inverse_angle(
+        &mut self,
+        cos: &Ex,
+        sin: &Ex,
+        _f: crate::lang::eval::Inverse,
+    ) -> Result<AngleVal, DomainError> {
+        super::inverse::inverse_at_point(&self.ctx, cos, sin)
+    }
+
     fn angle_scalar(&mut self, a: &AngleVal) -> Result<Ex, DomainError> {
+        let a = &super::inverse::fold_exact(a);
+        if a.terms
+            .keys()
+            .any(|k| crate::exact::inverse::is_inverse_name(k))
+        {
+            return Err(DomainError::Unsupported(
+                "angles used as numbers are not evaluated at rational points",
+            ));
+        }
         // A rational value of θ beside a rational point of its base's circle is no real angle,
         // so such a point is no witness: for refutations, angles used as numbers are left to
         // the normal forms, whose witnesses put angles at rational numbers of degrees.

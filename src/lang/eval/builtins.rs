@@ -406,6 +406,28 @@ impl<D: Domain> Evaluator<'_, D> {
                 let n2 = self.norm2(v.clone(), at(0))?;
                 Ok(Value::Scalar(self.scalar_checked(n2.sqrt(), span)?))
             }
+            Func::Atan2 | Func::Asin | Func::Acos | Func::Atan => {
+                let mut xs = Vec::new();
+                for v in &vals {
+                    let Arg::Scalar(x) = v else {
+                        return Err(mismatch());
+                    };
+                    xs.push(x.clone());
+                }
+                self.inverse_trig(f, &xs, span)
+            }
+            Func::Exp => {
+                let [Arg::Syntax(a)] = &vals[..] else {
+                    return Err(mismatch());
+                };
+                self.quat_exp(a, span)
+            }
+            Func::Log => {
+                let [Arg::Quat(q)] = &vals[..] else {
+                    return Err(mismatch());
+                };
+                self.quat_log(q, span)
+            }
         }
     }
 
