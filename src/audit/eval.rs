@@ -592,6 +592,48 @@ impl<'a> Ev<'a> {
                     .map(Val::Real)
                     .ok_or(Fail::Imprecise)
             }
+            // exp(v) = (sin|v| v/|v|, cos|v|) of a pure quaternion v; exp(0) = 1.
+            Func::Exp => {
+                let v = match one(self)? {
+                    Val::Vector(v) if v.len() == 3 => v,
+                    Val::Quat(q) if q[3].sign() == Some(0) => q[..3].to_vec(),
+                    Val::Real(x) if x.sign() == Some(0) => {
+                        let o = Num::rat(Q::zero(), p);
+                        return Ok(Val::Quat([o.clone(), o.clone(), o, Num::rat(Q::one(), p)]));
+                    }
+                    _ => return skip("exp of something that is not a pure quaternion"),
+                };
+                let n2 = v
+                    .iter()
+                    .fold(Num::rat(Q::zero(), p), |acc, x| acc.add(&x.mul(x, p), p));
+                let n = n2.sqrt(p).ok_or(Fail::Imprecise)?;
+                let k = n.cos_sin(false, p).div(&n, p)?;
+                Ok(Val::Quat([
+                    v[0].mul(&k, p),
+                    v[1].mul(&k, p),
+                    v[2].mul(&k, p),
+                    n.cos_sin(true, p),
+                ]))
+            }
+            // log(q) = atan2(|v|, w) v/|v| of a unit quaternion (v, w).
+            Func::Log => {
+                let q = match one(self)? {
+                    Val::Quat(q) => q,
+                    _ => return skip("log of something that is not a quaternion"),
+                };
+                let n2 = q[..3]
+                    .iter()
+                    .fold(Num::rat(Q::zero(), p), |acc, x| acc.add(&x.mul(x, p), p));
+                let n = n2.sqrt(p).ok_or(Fail::Imprecise)?;
+                let phi = super::atan2_num(&n, &q[3], p).ok_or(Fail::Imprecise)?;
+                let k = phi.div(&n, p)?;
+                Ok(Val::Quat([
+                    q[0].mul(&k, p),
+                    q[1].mul(&k, p),
+                    q[2].mul(&k, p),
+                    Num::rat(Q::zero(), p),
+                ]))
+            }
             _ => skip("a builtin the audit does not evaluate"),
         }
     }
