@@ -35,6 +35,32 @@ impl Val {
     }
 }
 
+/// The matrix of the quaternion `(x, y, z, w)`: `1 - 2(y² + z²)`, `2(x y - w z)`, … (the
+/// Hamilton convention of the lecture).
+fn rotation_matrix(c: &[Num], p: Prec) -> Vec<Vec<Num>> {
+    let m = |a: &Num, b: &Num| a.mul(b, p);
+    let two = |a: Num| a.add(&a, p);
+    let one = Num::rat(Q::one(), p);
+    let (x, y, z, w) = (&c[0], &c[1], &c[2], &c[3]);
+    vec![
+        vec![
+            one.sub(&two(m(y, y).add(&m(z, z), p)), p),
+            two(m(x, y).sub(&m(w, z), p)),
+            two(m(x, z).add(&m(w, y), p)),
+        ],
+        vec![
+            two(m(x, y).add(&m(w, z), p)),
+            one.sub(&two(m(x, x).add(&m(z, z), p)), p),
+            two(m(y, z).sub(&m(w, x), p)),
+        ],
+        vec![
+            two(m(x, z).sub(&m(w, y), p)),
+            two(m(y, z).add(&m(w, x), p)),
+            one.sub(&two(m(x, x).add(&m(y, y), p)), p),
+        ],
+    ]
+}
+
 fn skip<T>(why: &str) -> Result<T, Fail> {
     Err(Fail::Skip(why.to_string()))
 }
@@ -60,6 +86,10 @@ pub struct Ev<'a> {
     numeric_only: bool,
     /// The angles whose values the evaluation used.
     pub used_angles: Vec<String>,
+    /// The parameters of the user functions being applied, innermost call last: each bound
+    /// to its argument's syntax tree, evaluated where the parameter is used, in the scope of
+    /// the call (the frames below).
+    locals: Vec<Vec<(String, Expr)>>,
 }
 
 impl<'a> Ev<'a> {
@@ -74,6 +104,7 @@ impl<'a> Ev<'a> {
             blocked: Vec::new(),
             numeric_only: false,
             used_angles: Vec::new(),
+            locals: Vec::new(),
         }
     }
 
@@ -175,6 +206,7 @@ impl<'a> Ev<'a> {
                 }
             },
             ExprKind::Call { func, args } => self.call(*func, args),
+            ExprKind::Apply { name, args, .. } => self.apply(&name.name, args),
             ExprKind::Quat(parts) => {
                 let mut c = Vec::with_capacity(4);
                 for x in parts.iter() {
@@ -577,6 +609,18 @@ impl<'a> Ev<'a> {
         if self.numeric_only {
             return skip("a coordinate of the point that is not a number");
         }
+        // A parameter of the innermost function applied: its argument, in the caller's scope.
+        let bound = self
+            .locals
+            .last()
+            .and_then(|f| f.iter().find(|(m, _)| m == n))
+            .map(|(_, e)| e.clone());
+        if let Some(arg) = bound {
+            let frame = self.locals.pop();
+            let v = self.eval(&arg);
+            self.locals.extend(frame);
+            return v;
+        }
         if let Some(v) = self.subst(n) {
             return v;
         }
@@ -605,6 +649,15 @@ impl<'a> Ev<'a> {
                     Ok(Val::Vector(c))
                 }
                 DeclKind::Matrix => skip("a matrix"),
+                // A declared rotation: the matrix of the unit quaternion the point gives its
+                // hidden components `R·x … R·w`, by the audit's own formula.
+                DeclKind::Rotation => {
+                    let mut c = Vec::with_capacity(4);
+                    for s in ["x", "y", "z", "w"] {
+                        c.push(self.point_scalar(&format!("{n}·{s}"))?);
+                    }
+                    Ok(Val::Mat(rotation_matrix(&c, self.p)))
+                }
             };
         }
         if let Some((base, part)) = n.rsplit_once('_') {
@@ -624,7 +677,10 @@ impl<'a> Ev<'a> {
             }
         }
         if let Some(def) = self.input.env.lets.get(n) {
-            return self.eval(def);
+            return self.global(def);
+        }
+        if self.input.env.fns.contains_key(n) {
+            return skip("a function's name without its arguments");
         }
         skip(&format!("the name `{n}` is not known to the audit"))
     }
@@ -643,9 +699,41 @@ impl<'a> Ev<'a> {
             .find(|(m, _)| m == n)
             .map(|(_, e)| e)?;
         self.blocked.push(n.to_string());
-        let v = self.eval(e);
+        let v = self.global(e);
         self.blocked.pop();
         Some(v)
+    }
+
+    /// A definition of the file's scope (a `let`, a substitution), where no parameter of a
+    /// function being applied is visible.
+    fn global(&mut self, e: &Expr) -> Result<Val, Fail> {
+        let frames = std::mem::take(&mut self.locals);
+        let v = self.eval(e);
+        self.locals = frames;
+        v
+    }
+
+    /// `f(args)` for a user function: its body with each parameter bound to its argument.
+    fn apply(&mut self, f: &str, args: &[Expr]) -> Result<Val, Fail> {
+        let Some(def) = self.input.env.fns.get(f) else {
+            return skip(&format!("the function `{f}` is not known to the audit"));
+        };
+        if def.params.len() != args.len() {
+            return skip("a call with the wrong number of arguments");
+        }
+        let frame = def
+            .params
+            .iter()
+            .zip(args)
+            .map(|(p, a)| (p.name.clone(), a.clone()))
+            .collect();
+        // The body sees its own parameters (only the innermost frame is searched) and the
+        // file's names; a parameter's argument is evaluated with the frame popped, in the
+        // caller's scope.
+        self.locals.push(frame);
+        let v = self.eval(&def.body);
+        self.locals.pop();
+        v
     }
 
     /// The component `part` of the quaternion or vector `base`: through a substitution for

@@ -60,6 +60,8 @@ pub struct Scope<'a> {
     pub lets: &'a HashMap<String, Expr>,
     /// The substitutions in force, later ones first in priority.
     pub substs: &'a [(String, Expr)],
+    /// The user functions (`let f(x) = …`), applied by the audit's own evaluator.
+    pub fns: &'a HashMap<String, crate::lang::user_fn::UserFn>,
 }
 
 /// An angle range in force: `lo ≤ angle ≤ hi`, the bounds multiples of π.
@@ -607,6 +609,21 @@ fn symbols(e: &Expr, env: &Scope, out: &mut Vec<String>, seen: &mut Vec<String>,
                 stack.extend(indices.iter());
             }
             ExprKind::Call { args, .. } => stack.extend(args.iter()),
+            ExprKind::Apply { name, args, .. } => {
+                stack.extend(args.iter());
+                // The body's own names, its parameters left out (they are the arguments).
+                if let Some(f) = env.fns.get(&name.name) {
+                    let params: Vec<String> = f
+                        .params
+                        .iter()
+                        .map(|p| p.name.clone())
+                        .filter(|p| !seen.contains(p))
+                        .collect();
+                    seen.extend(params.iter().cloned());
+                    symbols(&f.body, env, out, seen, depth + 1);
+                    seen.retain(|s| !params.contains(s));
+                }
+            }
             ExprKind::Quat(parts) => stack.extend(parts.iter()),
             ExprKind::QuatParts { vector, scalar } => {
                 stack.push(vector);

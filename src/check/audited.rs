@@ -19,6 +19,7 @@ impl Checker<'_> {
                 decls: &self.env.decls,
                 lets: &self.env.lets,
                 substs: &self.env.substs,
+                fns: &self.env.fns,
             },
             orders: self
                 .sec

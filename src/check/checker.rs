@@ -186,6 +186,8 @@ impl<'a> Checker<'a> {
                 }
             }
             let before = self.items.len();
+            let expanded = self.expand_stmt(st);
+            let st = expanded.as_ref().unwrap_or(st);
             self.stmt(st);
             // A `let` is judged where it is used, under the assumptions in force there.
             if matches!(
@@ -393,6 +395,7 @@ impl<'a> Checker<'a> {
                     self.subst_lines.clear();
                     self.failed.retain(|f| !f.scoped);
                     self.sec = Section::new();
+                    self.constrain_rotations();
                     self.items.push(Item::Section {
                         title: m.text.clone(),
                     });
@@ -401,10 +404,19 @@ impl<'a> Checker<'a> {
             StmtKind::Decl(d) => {
                 for n in &d.names {
                     self.env.declare(&n.name, d.kind);
+                    self.env.fns.remove(&n.name);
+                    if d.kind == DeclKind::Rotation {
+                        self.constrain_rotation(&n.name);
+                    }
                 }
+            }
+            StmtKind::Let(l) if l.params.is_some() => {
+                let ps = l.params.clone().unwrap_or_default();
+                self.define_fn(st.line, l, &ps, self.text(st.span));
             }
             StmtKind::Let(l) => {
                 let name = l.name.name.clone();
+                self.env.fns.remove(&name);
                 if let Some(other) = self.assumption_using(&name) {
                     // An assumption keeps the meaning it had at its line: the name it uses is
                     // not given another value while it is in force.
@@ -436,8 +448,8 @@ impl<'a> Checker<'a> {
 
     /// The line of an assumption in force (an order assumption, a side condition or a
     /// substitution) that uses the `let` named `name`, directly or through other `let`s.
-    fn assumption_using(&self, name: &str) -> Option<usize> {
-        if !self.env.lets.contains_key(name) {
+    pub(super) fn assumption_using(&self, name: &str) -> Option<usize> {
+        if !self.env.lets.contains_key(name) && !self.env.fns.contains_key(name) {
             return None;
         }
         let uses = |e: &Expr| self.reachable_names(&[e]).iter().any(|n| n == name);
@@ -600,7 +612,11 @@ impl<'a> Checker<'a> {
             StmtKind::Let(l) => {
                 self.error_item(st.line, Statement::Let, &e, self.text(st.span));
                 let name = l.name.name.clone();
-                self.env.lets.insert(name.clone(), l.value.clone());
+                if l.params.is_some() {
+                    self.env.fns.remove(&name);
+                } else {
+                    self.env.lets.insert(name.clone(), l.value.clone());
+                }
                 self.fail_name(&name, st.line, "let", false);
             }
             StmtKind::Assume(a) => {

@@ -10,8 +10,10 @@ mod figure;
 mod fmt;
 mod hints;
 mod order;
+mod rotation;
 mod signs;
 mod trace;
+mod user_fns;
 mod warnings;
 mod witness;
 
@@ -54,6 +56,7 @@ pub fn check_source_with_sections(
     let broken = unreadable_assumptions(src, &diags, &map);
     let mut ck = Checker::new(path, src);
     ck.run(&file, diags.is_empty(), &broken);
+    ck.show_rotations();
     let warnings = ck.warnings(&file, &map);
     FileTrace {
         path: path.to_string(),

@@ -1315,7 +1315,10 @@ impl Context {
             StmtKind::Let(l) => ContextKind::Let {
                 name: l.name.name.clone(),
                 value: text(l.value.span).to_string(),
-                formula: equation(&l.name, &l.value),
+                formula: match &l.params {
+                    Some(ps) => definition(&l.name, ps, &l.value),
+                    None => equation(&l.name, &l.value),
+                },
             },
             StmtKind::Assume(a) => {
                 let what = match a {
@@ -1377,6 +1380,32 @@ fn equation(name: &crate::lang::ast::Ident, value: &Expr) -> Formula {
     use crate::lang::ast::ExprKind;
     Formula {
         first: Expr::new(ExprKind::Name(name.name.clone()), name.span),
+        rest: vec![(Rel::Eq, value.clone())],
+    }
+}
+
+/// `f(x, y) = body`: a function's definition as a formula, the left side a call of the
+/// function on its parameters.
+fn definition(
+    name: &crate::lang::ast::Ident,
+    params: &[crate::lang::ast::Ident],
+    value: &Expr,
+) -> Formula {
+    use crate::lang::ast::ExprKind;
+    let args = params
+        .iter()
+        .map(|p| Expr::new(ExprKind::Name(p.name.clone()), p.span))
+        .collect();
+    let span = params.last().map_or(name.span, |p| name.span.to(p.span));
+    Formula {
+        first: Expr::new(
+            ExprKind::Apply {
+                name: name.clone(),
+                args,
+                expansion: None,
+            },
+            span,
+        ),
         rest: vec![(Rel::Eq, value.clone())],
     }
 }

@@ -427,6 +427,17 @@ fn build(e: &Expr) -> Node {
                 .collect(),
         ),
         ExprKind::Str(t) => Node::Text(format!("\"{t}\"")),
+        ExprKind::Apply { name, args, .. } => {
+            // A user function as written: `f(x, y)` with an italic one-letter name (or a
+            // subscripted one), an upright name of several letters as the builtins are.
+            let n = &name.name;
+            let head = if n.chars().count() > 1 && !n.contains('_') {
+                Node::Func(n.clone())
+            } else {
+                ident(n)
+            };
+            apply(head, paren(list(args)))
+        }
     }
 }
 

@@ -244,6 +244,11 @@ fn coefficients(
             angle_coefficients(lhs, env, depth + 1)
                 .map(|m| m.into_iter().map(|(n, v)| (n, v / &k)).collect())
         }
+        // A user function's value is its body after substitution.
+        ExprKind::Apply {
+            expansion: Some(body),
+            ..
+        } => angle_coefficients(body, env, depth + 1),
         _ => None,
     }
 }
@@ -452,6 +457,13 @@ pub fn collect_names(e: &Expr, out: &mut Vec<String>) {
     if let ExprKind::Name(n) = &e.kind {
         if !out.contains(n) {
             out.push(n.clone());
+        }
+    }
+    // A call names its function (so a statement depends on its definition) and is walked as
+    // its expansion.
+    if let ExprKind::Apply { name, .. } = &e.kind {
+        if !out.contains(&name.name) {
+            out.push(name.name.clone());
         }
     }
     for_each_child(e, &mut |c| collect_names(c, out));

@@ -222,6 +222,9 @@ pub enum DeclKind {
     Angle,
     /// `matrix` (an extension: a free matrix; its size is for the evaluator to decide).
     Matrix,
+    /// `rotation`: a symbolic rotation matrix (`Rᵀ R = I`, `det R = 1`), every rotation of
+    /// SO(3); modelled as the matrix of a hidden unit quaternion (see `Env::components`).
+    Rotation,
 }
 
 impl DeclKind {
@@ -233,6 +236,7 @@ impl DeclKind {
             DeclKind::Quaternion => "quaternion",
             DeclKind::Angle => "angle",
             DeclKind::Matrix => "matrix",
+            DeclKind::Rotation => "rotation",
         }
     }
 
@@ -244,6 +248,7 @@ impl DeclKind {
             "quaternion" => DeclKind::Quaternion,
             "angle" => DeclKind::Angle,
             "matrix" => DeclKind::Matrix,
+            "rotation" => DeclKind::Rotation,
             _ => return None,
         })
     }
@@ -258,13 +263,15 @@ pub struct Ident {
     pub span: Span,
 }
 
-/// `let NAME = EXPR`.
+/// `let NAME = EXPR`, or `let NAME(X, Y) = EXPR` (a function).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Let {
     /// The defined name.
     pub name: Ident,
     /// Its definition.
     pub value: Expr,
+    /// The parameters of a function (`let f(x, y) = …`), in order; `None` for a plain `let`.
+    pub params: Option<Vec<Ident>>,
 }
 
 /// The three forms of `assume`.
@@ -566,6 +573,14 @@ pub fn for_each_child(e: &Expr, f: &mut dyn FnMut(&Expr)) {
         ExprKind::Vector(items) => items.iter().for_each(f),
         ExprKind::Matrix(rows) => rows.iter().flatten().for_each(f),
         ExprKind::Str(_) => {}
+        // A call of a user function is walked as its body after substitution, once the
+        // checker has expanded it (see `lang::user_fn`); before that, as its arguments.
+        ExprKind::Apply {
+            args, expansion, ..
+        } => match expansion {
+            Some(body) => f(body),
+            None => args.iter().for_each(f),
+        },
     }
 }
 
@@ -641,6 +656,17 @@ pub enum ExprKind {
     /// `"ZYX"`: a string, only as the Euler sequence of `euler`, `euler_quat` and `to_euler`
     /// (the parser accepts it nowhere else and checks the sequence).
     Str(String),
+    /// `f(a, b)`: a function defined with `let f(x, y) = …`, applied to its arguments (their
+    /// number is the function's arity, checked by the parser).
+    Apply {
+        /// The function's name, where it is written.
+        name: Ident,
+        /// The arguments, in order.
+        args: Vec<Expr>,
+        /// The body with the parameters replaced by the arguments, as the checker expands it
+        /// with the functions in force (`lang::user_fn::expand_calls`); `None` until then.
+        expansion: Option<Box<Expr>>,
+    },
 }
 
 /// The quaternion units.

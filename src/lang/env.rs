@@ -1,8 +1,20 @@
 //! The environment of an evaluation: declared symbols, `let` definitions and the
 //! substitutions in force.
 
-use super::ast::{DeclKind, Expr};
+use super::ast::{DeclKind, Expr, Ident};
 use std::collections::HashMap;
+
+/// A function defined with `let f(x, y) = EXPR` (applied by `lang::user_fn`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct UserFn {
+    /// The parameters, in order.
+    pub params: Vec<Ident>,
+    /// The body, as written (its own calls expanded with the functions in force where it was
+    /// defined; they are expanded again where it is used).
+    pub body: Expr,
+    /// The 1-based line of the definition.
+    pub line: usize,
+}
 
 /// The symbols of a file and the substitutions in force.
 #[derive(Clone, Debug, Default)]
@@ -18,6 +30,8 @@ pub struct Env {
     /// The bracket lists (by their spans) of declared angles only that are read as angle
     /// lists rather than vectors of numbers, because they are compared with an angle list.
     pub angle_lists: std::collections::HashSet<crate::lang::diag::Span>,
+    /// Functions defined with `let f(x, y) = …` (see `lang::user_fn`).
+    pub fns: HashMap<String, UserFn>,
 }
 
 impl Env {
@@ -39,6 +53,12 @@ impl Env {
             Some(DeclKind::Quaternion) => ["x", "y", "z", "w"]
                 .iter()
                 .map(|c| format!("{base}_{c}"))
+                .collect(),
+            // The hidden unit quaternion `(x, y, z, w)` whose matrix a declared rotation is;
+            // `·` is an operator, so no name a user writes is one of these.
+            Some(DeclKind::Rotation) => ["x", "y", "z", "w"]
+                .iter()
+                .map(|c| format!("{base}·{c}"))
                 .collect(),
             Some(DeclKind::Matrix) => {
                 let mut v = Vec::new();
@@ -76,6 +96,9 @@ impl Env {
             }
         }
         out.extend(self.lets.keys().cloned());
+        let mut fns: Vec<String> = self.fns.keys().cloned().collect();
+        fns.sort_unstable();
+        out.extend(fns);
         out
     }
 }

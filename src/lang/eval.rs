@@ -11,6 +11,8 @@ pub use calculus::{DiffMode, DiffVar};
 
 mod builtins;
 mod calculus;
+mod rotation;
+mod user_fn_eval;
 pub use super::env::Env;
 use super::value::{index, map_branches, neg, to_quat, transpose};
 pub use super::value::{kind_name, visit_scalars, AngleVal, ListAngle, Value};
@@ -550,6 +552,11 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                 ErrorKind::Type,
                 "a string is only the Euler sequence of `euler`, `euler_quat` and `to_euler`",
             )),
+            ExprKind::Apply {
+                name,
+                args,
+                expansion,
+            } => self.apply(name, args, expansion.as_deref(), span),
         }
     }
 
@@ -629,6 +636,15 @@ impl<'a, D: Domain> Evaluator<'a, D> {
     }
 
     fn name(&mut self, n: &str, span: Span) -> Result<Value<D::S>, EvalError> {
+        if let Some(f) = self.env.fns.get(n) {
+            if !self.env.lets.contains_key(n) {
+                return Err(err(
+                    span,
+                    ErrorKind::Type,
+                    user_fn_eval::used_without_arguments(n, f),
+                ));
+            }
+        }
         if let Some(e) = self.env.lets.get(n).cloned() {
             if !self.blocked.iter().any(|b| b == n) {
                 let key = (n.to_string(), self.blocked.clone());
@@ -639,6 +655,9 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                 self.lets_seen.insert(key, v.clone());
                 return v;
             }
+        }
+        if self.env.decls.get(n) == Some(&DeclKind::Rotation) {
+            return self.rotation(n, span);
         }
         if let Some(kind) = self.env.decls.get(n).copied() {
             if let Some(v) = self.subst_value(n, span) {
@@ -690,6 +709,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                     let w = self.scalar_component(n, "w", span)?;
                     Ok(Value::Quat(Quat::from_parts(v, w)))
                 }
+                DeclKind::Rotation => self.rotation(n, span),
                 DeclKind::Matrix => {
                     let mut rows = Vec::new();
                     for r in 1..=3 {

@@ -27,6 +27,7 @@ mod parser;
 mod print;
 pub mod spec;
 pub mod suggest;
+pub mod user_fn;
 mod value;
 
 #[cfg(test)]

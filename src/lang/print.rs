@@ -330,6 +330,7 @@ fn go(e: &Expr, ctx: Ctx) -> String {
             let rows: Vec<String> = rows.iter().map(|r| format!("[{}]", list(r))).collect();
             format!("[{}]", rows.join(", "))
         }
+        ExprKind::Apply { name, args, .. } => format!("{}({})", name.name, list(args)),
     }
 }
 
@@ -406,6 +407,7 @@ impl fmt::Display for Expr {
                 let rows: Vec<String> = rows.iter().map(|r| format!("[{}]", join(r))).collect();
                 write!(f, "[{}]", rows.join(" "))
             }
+            ExprKind::Apply { name, args, .. } => write!(f, "(apply {} {})", name.name, join(args)),
         }
     }
 }

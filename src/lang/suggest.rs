@@ -168,6 +168,7 @@ pub fn undeclared_hint(
             }
             Some(DeclKind::Vector) => Some("the components `_x`, `_y` and `_z`"),
             Some(DeclKind::Matrix) => Some("the entries `M[r, c]`"),
+            Some(DeclKind::Rotation) => Some("the entries `R[r, c]`"),
             Some(DeclKind::Scalar) | Some(DeclKind::Angle) => Some("no components"),
             None => None,
         };

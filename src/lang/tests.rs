@@ -1053,7 +1053,7 @@ fn visit(e: &Expr, f: &mut dyn FnMut(&Expr)) {
             visit(base, f);
             indices.iter().for_each(|x| visit(x, f));
         }
-        ExprKind::Call { args, .. } | ExprKind::Vector(args) => {
+        ExprKind::Call { args, .. } | ExprKind::Vector(args) | ExprKind::Apply { args, .. } => {
             args.iter().for_each(|x| visit(x, f))
         }
         ExprKind::Quat(parts) => parts.iter().for_each(|x| visit(x, f)),

@@ -295,6 +295,11 @@ impl Pass<'_> {
                 self.norm(a, false)
             }
             ExprKind::Call { func, args } => self.call(e, *func, args),
+            // A user function is inlined as the checker expanded it.
+            ExprKind::Apply {
+                expansion: Some(body),
+                ..
+            } => self.nf(body),
             _ => Err(Decline),
         }
     }
@@ -435,7 +440,7 @@ impl Pass<'_> {
                     cost: 4,
                 }),
                 DeclKind::Vector => Ok(self.vector_letter(n)),
-                DeclKind::Angle | DeclKind::Matrix => Err(Decline),
+                DeclKind::Angle | DeclKind::Matrix | DeclKind::Rotation => Err(Decline),
             };
         }
         if n == "I" {

@@ -345,6 +345,8 @@ impl LineParser<'_> {
                     Ok(Expr::new(ExprKind::Unit(u), tok.span))
                 } else if let Some(f) = Func::from_name(name) {
                     self.call(f, tok.span)
+                } else if let Some(arity) = self.fns.get(name).copied() {
+                    self.apply(name, arity, tok.span)
                 } else {
                     Ok(Expr::new(ExprKind::Name(name.clone()), tok.span))
                 }
@@ -562,6 +564,38 @@ impl LineParser<'_> {
                 self.found()
             ))),
         }
+    }
+
+    /// A user function applied to its parenthesised arguments; without parentheses, the
+    /// name alone (the evaluator says it is a function). The name has been consumed.
+    fn apply(&mut self, name: &str, arity: usize, name_span: Span) -> PResult<Expr> {
+        let ident = Ident {
+            name: name.to_string(),
+            span: name_span,
+        };
+        let Some(open) = self.peek().filter(|t| t.kind == TokenKind::LParen) else {
+            return Ok(Expr::new(ExprKind::Name(name.to_string()), name_span));
+        };
+        self.bump();
+        self.enter()?;
+        let (args, close) = self.list(Delim::Paren, open.span)?;
+        self.leave();
+        let span = name_span.to(close);
+        if args.len() != arity {
+            let s = if arity == 1 { "" } else { "s" };
+            return Err(Diagnostic::new(
+                span,
+                format!("`{name}` takes {arity} argument{s}, found {}", args.len()),
+            ));
+        }
+        Ok(Expr::new(
+            ExprKind::Apply {
+                name: ident,
+                args,
+                expansion: None,
+            },
+            span,
+        ))
     }
 
     /// A builtin function applied to parenthesised arguments or, for a one-argument function,

@@ -40,6 +40,7 @@ pub fn parse(src: &str) -> (File, Vec<Diagnostic>) {
         stmts: Vec::new(),
         diags: Vec::new(),
         chain: Chain::None,
+        fns: Default::default(),
     };
     let mut offset = 0;
     for (i, raw) in src.split('\n').enumerate() {
@@ -244,6 +245,8 @@ pub(super) struct LineParser<'t> {
     pub(super) delims: Vec<Delim>,
     /// Errors that do not stop the line (an infix `*`, parsed as a product).
     pub(super) soft: Vec<Diagnostic>,
+    /// The user functions defined before the line, with their arities.
+    pub(super) fns: std::collections::HashMap<String, usize>,
 }
 
 impl<'t> LineParser<'t> {
@@ -255,6 +258,7 @@ impl<'t> LineParser<'t> {
             depth: 0,
             delims: Vec::new(),
             soft: Vec::new(),
+            fns: Default::default(),
         }
     }
 

@@ -28,6 +28,9 @@ pub(super) struct FileParser<'s> {
     pub(super) stmts: Vec<Stmt>,
     pub(super) diags: Vec<Diagnostic>,
     pub(super) chain: Chain,
+    /// The functions defined so far (`let f(x, y) = …`) and their arities: `f(` is a call of
+    /// one of them, and nowhere else.
+    pub(super) fns: std::collections::HashMap<String, usize>,
 }
 
 /// What a non-step line parsed to.
@@ -108,6 +111,7 @@ impl FileParser<'_> {
             return;
         }
         let mut lp = LineParser::new(self.src, &toks);
+        lp.fns = self.fns.clone();
         if chain_line {
             if matches!(self.chain, Chain::None) {
                 let msg = if first_kind == TokenKind::Keyword(Keyword::With) {
@@ -139,7 +143,25 @@ impl FileParser<'_> {
         let parsed = lp.statement(line, line_span);
         self.diags.append(&mut lp.soft);
         match parsed {
-            Ok(Parsed::Stmt(stmt)) => self.stmts.push(stmt),
+            Ok(Parsed::Stmt(stmt)) => {
+                // A name defined with parameters is called from here on; one defined or
+                // declared again without them is not.
+                match &stmt.kind {
+                    StmtKind::Let(l) => match &l.params {
+                        Some(ps) => {
+                            self.fns.insert(l.name.name.clone(), ps.len());
+                        }
+                        None => {
+                            self.fns.remove(&l.name.name);
+                        }
+                    },
+                    StmtKind::Decl(d) => d.names.iter().for_each(|n| {
+                        self.fns.remove(&n.name);
+                    }),
+                    _ => {}
+                }
+                self.stmts.push(stmt)
+            }
             Ok(Parsed::Claim(claim, span)) => {
                 self.chain = Chain::Open { claim, span, line };
             }
@@ -222,6 +244,15 @@ impl LineParser<'_> {
             TokenKind::Keyword(Keyword::Let) => {
                 self.bump();
                 let name = self.ident("defined with `let`")?;
+                let params = match self.peek() {
+                    Some(open) if open.kind == TokenKind::LParen => {
+                        let ps = self.params(&name)?;
+                        // The body may name the function only to be told it cannot.
+                        self.fns.insert(name.name.clone(), ps.len());
+                        Some(ps)
+                    }
+                    _ => None,
+                };
                 if !self.at(&TokenKind::Eq) {
                     return Err(self.error_here(format!(
                         "expected `=` after `let {}`, found {}",
@@ -232,7 +263,11 @@ impl LineParser<'_> {
                 self.bump();
                 let value = self.expr()?;
                 let value = self.finish(value)?;
-                stmt(StmtKind::Let(Let { name, value }))
+                stmt(StmtKind::Let(Let {
+                    name,
+                    value,
+                    params,
+                }))
             }
             TokenKind::Keyword(Keyword::Assume) => {
                 self.bump();
@@ -301,6 +336,7 @@ impl LineParser<'_> {
                     "quaternion",
                     "angle",
                     "matrix",
+                    "rotation",
                     "title",
                     "source",
                     "section",
@@ -350,6 +386,31 @@ impl LineParser<'_> {
     }
 
     /// A name that a statement introduces; builtin and reserved names are rejected.
+    /// The parameters of `let NAME(X, Y) = …`, from the open parenthesis to the closing one.
+    fn params(&mut self, name: &Ident) -> PResult<Vec<Ident>> {
+        self.bump();
+        let mut ps = Vec::new();
+        loop {
+            ps.push(self.ident(&format!("a parameter of `{}`", name.name))?);
+            match self.peek_kind() {
+                Some(TokenKind::Comma) => {
+                    self.bump();
+                }
+                Some(TokenKind::RParen) => {
+                    self.bump();
+                    return Ok(ps);
+                }
+                _ => {
+                    return Err(self.error_here(format!(
+                        "expected `,` or `)` in the parameters of `{}`, found {}",
+                        name.name,
+                        self.found()
+                    )))
+                }
+            }
+        }
+    }
+
     pub(super) fn ident(&mut self, what: &str) -> PResult<Ident> {
         let Some(tok) = self.peek() else {
             return Err(self.error_here(format!("expected a name to be {what}")));
