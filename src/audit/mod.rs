@@ -203,6 +203,14 @@ impl AuditPoint {
                 Some(DeclKind::Angle) => {
                     pt.angles.insert(name.clone(), AngleAt::Radians(e));
                 }
+                // A declared rotation's hidden components `R·x … R·w` are coordinates of
+                // the point; other names with `·` are scaled angles.
+                _ if name
+                    .split_once('·')
+                    .is_some_and(|(b, _)| decls.get(b) == Some(&DeclKind::Rotation)) =>
+                {
+                    pt.scalars.insert(name.clone(), e);
+                }
                 _ if name.contains('·') || name == "π" || name.starts_with('σ') => {}
                 _ => {
                     pt.scalars.insert(name.clone(), e);

@@ -750,6 +750,8 @@ impl<'a, D: Domain> Evaluator<'a, D> {
             Some(s) => format!("; write a product with a space: `{s}`"),
             None => {
                 let mut lets: Vec<&str> = self.env.lets.keys().map(|s| s.as_str()).collect();
+                // Functions are suggested as definitions are.
+                lets.extend(self.env.fns.keys().map(|s| s.as_str()));
                 lets.sort_unstable();
                 super::suggest::undeclared_hint(n, &self.env.decls, &self.env.order, &lets)
             }

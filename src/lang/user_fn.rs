@@ -454,7 +454,30 @@ mod tests {
         let s = show_expansion(
             "quaternion q\nvector v\nlet rot(q, v) = q v q*\nlet twice(p, u) = rot(p, rot(p, u))\nshow twice(q, v)\n",
         );
-        assert_eq!(s, "q (q v q*) q*");
+        // The body is a call of `rot`, itself expanded: `q rot(q, v) q*`.
+        assert_eq!(s, "rot(q, rot(q, v))");
+        let (env, rest) = env_with(
+            "quaternion q\nvector v\nlet rot(q, v) = q v q*\nlet twice(p, u) = rot(p, rot(p, u))\nshow twice(q, v)\n",
+        );
+        let Some(StmtKind::Show(e)) = rest.last().map(|s| &s.kind) else {
+            panic!("no show")
+        };
+        let e = expand_calls(&env, e);
+        let ExprKind::Apply {
+            expansion: Some(outer),
+            ..
+        } = &e.kind
+        else {
+            panic!("not expanded")
+        };
+        let ExprKind::Apply {
+            expansion: Some(inner),
+            ..
+        } = &outer.kind
+        else {
+            panic!("the inner call is not expanded")
+        };
+        assert_eq!(crate::lang::to_source(inner), "q rot(q, v) q*");
     }
 
     #[test]
