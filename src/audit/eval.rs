@@ -243,6 +243,7 @@ impl<'a> Ev<'a> {
                     _ => skip("an index of something that is not a vector"),
                 }
             }
+            ExprKind::If { cond, then, els } => self.if_value(cond, then, els),
             _ => skip("an expression the audit does not evaluate (a matrix, a string)"),
         }
     }
@@ -383,6 +384,9 @@ impl<'a> Ev<'a> {
     }
 
     fn call(&mut self, func: Func, args: &[Expr]) -> Result<Val, Fail> {
+        if let Some(v) = self.piecewise(func, args) {
+            return v;
+        }
         let p = self.p;
         let one = |this: &mut Self| -> Result<Val, Fail> {
             match args {

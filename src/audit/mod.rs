@@ -24,6 +24,7 @@
 pub mod eval;
 pub mod interval;
 pub mod num;
+mod piecewise;
 #[doc(hidden)]
 pub mod testing;
 

@@ -422,7 +422,14 @@ impl<'a> Checker<'a> {
                 }
                 self.env.lets.insert(name.clone(), l.value.clone());
                 self.failed.retain(|f| f.name != name);
-                if let Err(e) = self.eval_exact(&l.value) {
+                // A value with branches is decided where it is used, branch by branch.
+                let branches = self.has_branches(&[&l.value], super::branches::Split::Branches);
+                if let Err(e) = self.eval_exact(&l.value).or_else(|e| match branches {
+                    true if e.kind == crate::lang::eval::ErrorKind::SideCondition => {
+                        Ok(Value::Scalar(Ex::zero()))
+                    }
+                    _ => Err(e),
+                }) {
                     self.error_item(st.line, Statement::Let, &e, self.text(st.span));
                     self.fail_name(&name, st.line, "let", false);
                 }
@@ -949,7 +956,10 @@ impl<'a> Checker<'a> {
             .set_work_used(used.max(WORK_LIMIT.saturating_sub(FIRST_TRY_WORK)));
         // One that the laws of the algebra model (its names and types resolved) is left to the
         // steps, which do not expand what the laws decide.
-        let first = (!self.laws_model(&c.first)).then(|| self.eval_exact(&c.first));
+        // One with branches is evaluated branch by branch, in its steps.
+        let first = (!self.laws_model(&c.first)
+            && !self.has_branches(&[&c.first], super::branches::Split::Branches))
+        .then(|| self.eval_exact(&c.first));
         // The limit was reached: the error says so, or carries an error the limit caused.
         let limited = self.sec.ctx.work_used() > WORK_LIMIT;
         self.sec.ctx.set_work_used(used);

@@ -109,11 +109,36 @@ pub(super) fn align<T: Scalar>(
 }
 
 impl Checker<'_> {
-    /// Decides `lhs REL rhs`: first with a small work budget; a step that needs more is first
-    /// evaluated at rational points of the assumption set, so that a false claim is refuted
-    /// there without expanding it, and only a claim that agrees at the points is expanded with
-    /// the full budget.
+    /// Decides `lhs REL rhs`: a step with branches branch by branch (`check/branches.rs`),
+    /// and one that `|x|` of a real scalar leaves undecided once more with `|x|` as `abs(x)`;
+    /// every other step as [`Checker::decide_plain`] does.
     pub(super) fn decide(
+        &mut self,
+        lhs_e: &Expr,
+        rhs_e: &Expr,
+        rel: Rel,
+        line: usize,
+    ) -> StepTrace {
+        use super::branches::Split;
+        if let Some(tr) = self.decide_branches(lhs_e, rhs_e, rel, line, Split::Branches) {
+            return tr;
+        }
+        let tr = self.decide_plain(lhs_e, rhs_e, rel, line);
+        if tr.verdict == Verdict::Error {
+            if let Some(t) = self.decide_branches(lhs_e, rhs_e, rel, line, Split::WithAbs) {
+                if t.verdict != Verdict::Error {
+                    return t;
+                }
+            }
+        }
+        tr
+    }
+
+    /// Decides `lhs REL rhs` without branches: first with a small work budget; a step that
+    /// needs more is first evaluated at rational points of the assumption set, so that a false
+    /// claim is refuted there without expanding it, and only a claim that agrees at the points
+    /// is expanded with the full budget.
+    pub(super) fn decide_plain(
         &mut self,
         lhs_e: &Expr,
         rhs_e: &Expr,

@@ -2,6 +2,7 @@
 //! slips, evaluates in `f64` beside the exact verdict, and builds the [`FileTrace`].
 
 mod audited;
+mod branches;
 mod candidates;
 mod checker;
 mod convention;

@@ -1114,6 +1114,10 @@ pub struct StepTrace {
     /// often; empty for every other step.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub laws: Vec<crate::laws::LawUse>,
+    /// For a step decided branch by branch (`check/branches.rs`) and refuted: the conditions
+    /// of the branch its witness lies in (`x ≤ 0 and x ≥ 0`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub branch: Option<String>,
 }
 
 impl StepTrace {
@@ -1144,6 +1148,7 @@ impl StepTrace {
             needs_field: None,
             audit: None,
             laws: Vec::new(),
+            branch: None,
         }
     }
 }

@@ -9,7 +9,7 @@
 //! matrices as matrices, and quotients as fractions. Text that does not parse (a float
 //! column, `±` in a normal form) is upright text, so every string has a formula.
 
-use crate::lang::ast::{BinOp, Expr, ExprKind, Func, NormStyle, Rel};
+use crate::lang::ast::{BinOp, Cond, CondKind, Expr, ExprKind, Func, NormStyle, Rel};
 use crate::lang::{number_text, parse_expr, precedence, Prec};
 use num_traits::Signed;
 
@@ -65,6 +65,9 @@ pub enum Node {
     Sub(Box<Node>, Box<Node>),
     /// A matrix, row by row, in square brackets.
     Matrix(Vec<Vec<Node>>),
+    /// Cases, one row per branch of an `if`: the value, then its condition (`if x > 0`) or
+    /// `otherwise`; a brace on the left.
+    Cases(Vec<Vec<Node>>),
 }
 
 /// The layout of `text` if it parses as one expression.
@@ -427,6 +430,57 @@ fn build(e: &Expr) -> Node {
                 .collect(),
         ),
         ExprKind::Str(t) => Node::Text(format!("\"{t}\"")),
+        ExprKind::If { .. } => cases(e),
+    }
+}
+
+/// `if C then A else B` (and its `else if` chain) as cases: one row per branch, its value and
+/// `if C`, the last `otherwise`. An `if` the author parenthesised inside an `else` stays one
+/// row of its own.
+fn cases(e: &Expr) -> Node {
+    let mut rows = Vec::new();
+    let mut at = e;
+    while let ExprKind::If { cond, then, els } = &at.kind {
+        rows.push(vec![
+            go(then, Prec::Top),
+            Node::Row(vec![Node::Text("if ".to_string()), condition(cond)]),
+        ]);
+        at = els;
+        if at.grouped {
+            break;
+        }
+    }
+    rows.push(vec![go(at, Prec::Top), Node::Text("otherwise".to_string())]);
+    Node::Cases(rows)
+}
+
+/// A condition of `if`: its relations typeset, `and`, `or` and `not` as words, parentheses
+/// where `not` binds tighter than `and`, and `and` than `or`.
+fn condition(c: &Cond) -> Node {
+    fn level(c: &Cond) -> u8 {
+        match c.kind {
+            CondKind::Or(..) => 0,
+            CondKind::And(..) => 1,
+            _ => 2,
+        }
+    }
+    let at = |c: &Cond, min: u8| {
+        if level(c) < min {
+            paren(condition(c))
+        } else {
+            condition(c)
+        }
+    };
+    let word = |w: &str| Node::Text(format!(" {w} "));
+    match &c.kind {
+        CondKind::Rel { rel, lhs, rhs } => Node::Row(vec![
+            go(lhs, Prec::Sum),
+            Node::Rel(*rel),
+            go(rhs, Prec::Sum),
+        ]),
+        CondKind::And(a, b) => Node::Row(vec![at(a, 1), word("and"), at(b, 2)]),
+        CondKind::Or(a, b) => Node::Row(vec![at(a, 0), word("or"), at(b, 1)]),
+        CondKind::Not(a) => Node::Row(vec![Node::Text("not ".to_string()), at(a, 2)]),
     }
 }
 

@@ -566,6 +566,11 @@ pub fn for_each_child(e: &Expr, f: &mut dyn FnMut(&Expr)) {
         ExprKind::Vector(items) => items.iter().for_each(f),
         ExprKind::Matrix(rows) => rows.iter().flatten().for_each(f),
         ExprKind::Str(_) => {}
+        ExprKind::If { cond, then, els } => {
+            cond.for_each_expr(f);
+            f(then);
+            f(els);
+        }
     }
 }
 
@@ -641,6 +646,63 @@ pub enum ExprKind {
     /// `"ZYX"`: a string, only as the Euler sequence of `euler`, `euler_quat` and `to_euler`
     /// (the parser accepts it nowhere else and checks the sequence).
     Str(String),
+    /// `if C then A else B`: the value of `A` where the condition holds, of `B` elsewhere (an
+    /// `else if` chain is an `If` in `els`).
+    If {
+        /// The condition.
+        cond: Box<Cond>,
+        /// The value where it holds.
+        then: Box<Expr>,
+        /// The value elsewhere.
+        els: Box<Expr>,
+    },
+}
+
+/// The condition of an `if`: relations between real expressions combined with `and`, `or`,
+/// `not` and parentheses.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cond {
+    /// What the condition is.
+    pub kind: CondKind,
+    /// Its text (for a parenthesised condition, including the parentheses).
+    pub span: Span,
+}
+
+/// The kinds of condition.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CondKind {
+    /// `A REL B`, REL one of `<`, `≤`, `>`, `≥`, `=`, `≠`.
+    Rel {
+        /// The relation.
+        rel: Rel,
+        /// The left side.
+        lhs: Expr,
+        /// The right side.
+        rhs: Expr,
+    },
+    /// `C and D`.
+    And(Box<Cond>, Box<Cond>),
+    /// `C or D`.
+    Or(Box<Cond>, Box<Cond>),
+    /// `not C`.
+    Not(Box<Cond>),
+}
+
+impl Cond {
+    /// Calls `f` on each expression of the condition's relations, in source order.
+    pub fn for_each_expr(&self, f: &mut dyn FnMut(&Expr)) {
+        match &self.kind {
+            CondKind::Rel { lhs, rhs, .. } => {
+                f(lhs);
+                f(rhs);
+            }
+            CondKind::And(a, b) | CondKind::Or(a, b) => {
+                a.for_each_expr(f);
+                b.for_each_expr(f);
+            }
+            CondKind::Not(a) => a.for_each_expr(f),
+        }
+    }
 }
 
 /// The quaternion units.

@@ -65,10 +65,12 @@ const RATIONAL_CONST_MAX_DEN: i64 = 1_000_000;
 
 pub(super) mod error;
 mod euler;
+mod piecewise;
 mod smooth;
 pub(super) use error::err;
 pub use error::{DomainError, ErrorKind, EvalError};
 pub use euler::angle_text;
+pub use piecewise::{expand as expand_piecewise, has_piecewise, is_piecewise};
 
 /// Where values of symbols come from.
 pub trait Domain {
@@ -550,6 +552,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                 ErrorKind::Type,
                 "a string is only the Euler sequence of `euler`, `euler_quat` and `to_euler`",
             )),
+            ExprKind::If { cond, then, els } => self.eval_if(cond, then, els),
         }
     }
 

@@ -41,6 +41,18 @@ pub enum Keyword {
     Erratum,
     /// `mistake`.
     Mistake,
+    /// `if` (of `if C then A else B`).
+    If,
+    /// `then`.
+    Then,
+    /// `else`.
+    Else,
+    /// `and` (of a condition).
+    And,
+    /// `or` (of a condition).
+    Or,
+    /// `not` (of a condition).
+    Not,
 }
 
 impl Keyword {
@@ -55,6 +67,12 @@ impl Keyword {
             Keyword::By => "by",
             Keyword::Erratum => "erratum",
             Keyword::Mistake => "mistake",
+            Keyword::If => "if",
+            Keyword::Then => "then",
+            Keyword::Else => "else",
+            Keyword::And => "and",
+            Keyword::Or => "or",
+            Keyword::Not => "not",
         }
     }
 
@@ -68,6 +86,12 @@ impl Keyword {
             "by" => Keyword::By,
             "erratum" => Keyword::Erratum,
             "mistake" => Keyword::Mistake,
+            "if" => Keyword::If,
+            "then" => Keyword::Then,
+            "else" => Keyword::Else,
+            "and" => Keyword::And,
+            "or" => Keyword::Or,
+            "not" => Keyword::Not,
             _ => return None,
         })
     }

@@ -8,7 +8,7 @@
 //! function written without parentheses is not used before `/`, `·`, `×` or a postfix
 //! operator (`sin(θ)/2`, not `sin θ/2`).
 
-use super::ast::{BinOp, Expr, ExprKind, Func, NormStyle};
+use super::ast::{BinOp, Cond, CondKind, Expr, ExprKind, Func, NormStyle};
 use super::spec::Notation;
 use num_bigint::BigInt;
 use num_integer::Integer;
@@ -162,6 +162,7 @@ pub(crate) fn precedence(e: &Expr) -> Prec {
         | ExprKind::Transpose(_)
         | ExprKind::Degrees(_)
         | ExprKind::Index { .. } => Prec::Post,
+        ExprKind::If { .. } => Prec::Top,
         _ => Prec::Atom,
     }
 }
@@ -330,6 +331,45 @@ fn go(e: &Expr, ctx: Ctx) -> String {
             let rows: Vec<String> = rows.iter().map(|r| format!("[{}]", list(r))).collect();
             format!("[{}]", rows.join(", "))
         }
+        ExprKind::If { cond, then, els } => format!(
+            "if {} then {} else {}",
+            cond_to_source(cond),
+            go(then, TOP),
+            go(els, TOP)
+        ),
+    }
+}
+
+/// Prints a condition of `if` in source notation: `not` binds tightest, then `and`, then `or`;
+/// a side that is itself an `if` is parenthesised.
+pub fn cond_to_source(c: &Cond) -> String {
+    // 0: an `or`, 1: an `and`, 2: `not` or a relation.
+    fn level(c: &Cond) -> u8 {
+        match c.kind {
+            CondKind::Or(..) => 0,
+            CondKind::And(..) => 1,
+            _ => 2,
+        }
+    }
+    fn at(c: &Cond, min: u8) -> String {
+        if level(c) < min {
+            format!("({})", cond_to_source(c))
+        } else {
+            cond_to_source(c)
+        }
+    }
+    let side = |e: &Expr| {
+        if matches!(e.kind, ExprKind::If { .. }) {
+            format!("({})", go(e, TOP))
+        } else {
+            go(e, TOP)
+        }
+    };
+    match &c.kind {
+        CondKind::Rel { rel, lhs, rhs } => format!("{} {} {}", side(lhs), rel.as_str(), side(rhs)),
+        CondKind::And(a, b) => format!("{} and {}", at(a, 1), at(b, 2)),
+        CondKind::Or(a, b) => format!("{} or {}", at(a, 0), at(b, 1)),
+        CondKind::Not(a) => format!("not {}", at(a, 2)),
     }
 }
 
@@ -406,6 +446,19 @@ impl fmt::Display for Expr {
                 let rows: Vec<String> = rows.iter().map(|r| format!("[{}]", join(r))).collect();
                 write!(f, "[{}]", rows.join(" "))
             }
+            ExprKind::If { cond, then, els } => {
+                write!(f, "(if {} {then} {els})", cond_sexpr(cond))
+            }
         }
+    }
+}
+
+/// A condition as a fully parenthesised S-expression: `(and (> x 0) (not (= y 1)))`.
+fn cond_sexpr(c: &Cond) -> String {
+    match &c.kind {
+        CondKind::Rel { rel, lhs, rhs } => format!("({} {lhs} {rhs})", rel.as_str()),
+        CondKind::And(a, b) => format!("(and {} {})", cond_sexpr(a), cond_sexpr(b)),
+        CondKind::Or(a, b) => format!("(or {} {})", cond_sexpr(a), cond_sexpr(b)),
+        CondKind::Not(a) => format!("(not {})", cond_sexpr(a)),
     }
 }

@@ -99,6 +99,35 @@ builtin_functions! {
     Skew,
     /// `outer(a, b)`: the outer product `a bᵀ` of two vectors.
     Outer,
+    /// `sign(x)`: −1, 0 or 1, a piecewise value (`lang/eval/piecewise.rs`).
+    Sign,
+    /// `copysign(a, b)`: `|a|` where `b ≥ 0`, `-|a|` where `b < 0`.
+    Copysign,
+    /// `abs(x)`: `|x|` of a real number, a piecewise value.
+    Abs,
+    /// `min(a, b, …)`: the least argument.
+    Min,
+    /// `max(a, b, …)`: the largest argument.
+    Max,
+    /// `argmax(a, b, …)`: the index of the largest argument from 0, the first on ties.
+    Argmax,
+}
+
+/// The most arguments of `min`, `max` and `argmax`.
+pub const MAX_PIECEWISE_ARGS: usize = 16;
+
+/// The argument kinds of `min`, `max` and `argmax`: scalars, as many as they take.
+const PIECEWISE_ARGS: [ArgKind; MAX_PIECEWISE_ARGS] = [ArgKind::Scalar; MAX_PIECEWISE_ARGS];
+
+/// A builtin of `1` to [`MAX_PIECEWISE_ARGS`] scalar arguments, written as a call.
+const fn variadic(name: &'static str) -> BuiltinSpec {
+    BuiltinSpec {
+        arity: Arity {
+            min: 1,
+            max: MAX_PIECEWISE_ARGS,
+        },
+        ..plain(name, &PIECEWISE_ARGS)
+    }
 }
 
 /// Everything that is known about one builtin function, except how it computes its value.
@@ -353,6 +382,12 @@ impl Func {
             .roots(Roots::Internal),
             Func::Skew => plain("skew", &[Vector]),
             Func::Outer => plain("outer", &[Vector, Vector]),
+            Func::Sign => plain("sign", &[Scalar]),
+            Func::Copysign => plain("copysign", &[Scalar, Scalar]),
+            Func::Abs => plain("abs", &[Scalar]),
+            Func::Min => variadic("min"),
+            Func::Max => variadic("max"),
+            Func::Argmax => variadic("argmax"),
         }
     }
 
@@ -465,6 +500,12 @@ mod tests {
             Func::Squad => "squad(1, axis_angle([0, 0, 1], θ), 1, axis_angle([0, 0, 1], θ), 1/2)",
             Func::Skew => "skew(u)",
             Func::Outer => "outer(u, v)",
+            Func::Sign => "sign(-2)",
+            Func::Copysign => "copysign(3, -1/2)",
+            Func::Abs => "abs(-2)",
+            Func::Min => "min(3, 1, 2)",
+            Func::Max => "max(1, 3)",
+            Func::Argmax => "argmax(1, 3, 3)",
         }
     }
 

@@ -1062,6 +1062,7 @@ fn visit(e: &Expr, f: &mut dyn FnMut(&Expr)) {
             visit(scalar, f);
         }
         ExprKind::Matrix(rows) => rows.iter().flatten().for_each(|x| visit(x, f)),
+        ExprKind::If { .. } => crate::lang::ast::for_each_child(e, &mut |x| visit(x, f)),
         ExprKind::Number(_)
         | ExprKind::Pi
         | ExprKind::Unit(_)

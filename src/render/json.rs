@@ -249,6 +249,10 @@ pub struct StepView<'a> {
     /// Why the audit left the step unaudited.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub audit_note: Option<&'a str>,
+    /// For a step decided branch by branch and refuted: the conditions of the branch its
+    /// witness lies in (`x ≤ 0 and x ≥ 0`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub branch: Option<&'a str>,
     /// The step's `by` justification.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub by: Option<&'a str>,
@@ -306,6 +310,7 @@ impl<'a> StepView<'a> {
                 Some(Audit::NotAudited(why)) => Some(why.as_str()),
                 _ => None,
             },
+            branch: s.branch.as_deref(),
             by: s.by.as_deref(),
             diagnostic: s.diagnostic.as_deref(),
             erratum: s.erratum.as_deref(),

@@ -77,7 +77,7 @@ fn mml_sub_text(s: &str, out: &mut String) {
 /// would leave wide gaps around it.)
 fn tall(n: &Node) -> bool {
     match n {
-        Node::Matrix(_) => true,
+        Node::Matrix(_) | Node::Cases(_) => true,
         Node::Frac(a, b) => tall(a) || tall(b) || has_frac(a) || has_frac(b),
         Node::Sqrt(a) | Node::Sup(a, _) | Node::Sub(a, _) => tall(a),
         Node::Fenced { inner, .. } => tall(inner),
@@ -290,6 +290,19 @@ fn mml(n: &Node, out: &mut String) {
                 "</mtable><mo fence=\"true\" stretchy=\"true\" symmetric=\"true\">]</mo></mrow>",
             );
         }
+        Node::Cases(rows) => {
+            out.push_str("<mrow><mo fence=\"true\" stretchy=\"true\" symmetric=\"true\">{</mo><mtable columnalign=\"left left\">");
+            for r in rows {
+                out.push_str("<mtr>");
+                for c in r {
+                    out.push_str("<mtd>");
+                    mml(c, out);
+                    out.push_str("</mtd>");
+                }
+                out.push_str("</mtr>");
+            }
+            out.push_str("</mtable></mrow>");
+        }
     }
 }
 
@@ -395,6 +408,15 @@ pub fn width_em(n: &Node) -> f32 {
                     .fold(0.0f32, f32::max)
             };
             (0..cols).map(|j| col_width(j) + 0.8).sum::<f32>() + 1.0
+        }
+        Node::Cases(rows) => {
+            let col = |j: usize| {
+                rows.iter()
+                    .filter_map(|r| r.get(j))
+                    .map(width_em)
+                    .fold(0.0f32, f32::max)
+            };
+            col(0) + col(1) + 1.6
         }
     }
 }
@@ -920,6 +942,21 @@ fn tex(n: &Node, out: &mut String) {
                 }
             }
             out.push_str("\\end{bmatrix}");
+        }
+        Node::Cases(rows) => {
+            out.push_str("\\begin{cases}");
+            for (i, r) in rows.iter().enumerate() {
+                if i > 0 {
+                    out.push_str(" \\\\ ");
+                }
+                for (j, c) in r.iter().enumerate() {
+                    if j > 0 {
+                        out.push_str(" & ");
+                    }
+                    tex(c, out);
+                }
+            }
+            out.push_str("\\end{cases}");
         }
     }
 }

@@ -263,6 +263,26 @@ impl<D: Domain> Evaluator<'_, D> {
                     a.map(|ai| b.clone().map(|bj| ai.clone() * bj)),
                 )))
             }
+            Func::Sign | Func::Copysign | Func::Abs | Func::Min | Func::Max | Func::Argmax => {
+                let mut xs = Vec::with_capacity(vals.len());
+                for v in vals {
+                    let Arg::Scalar(x) = v else {
+                        return Err(mismatch());
+                    };
+                    xs.push(x);
+                }
+                match super::piecewise::piecewise_value(f, &xs) {
+                    Some(x) => Ok(Value::Scalar(self.scalar_checked(x, span)?)),
+                    None => Err(err(
+                        span,
+                        ErrorKind::SideCondition,
+                        super::piecewise::undecided(&format!(
+                            "which case of `{}` applies",
+                            f.name()
+                        )),
+                    )),
+                }
+            }
             Func::Euler | Func::EulerQuat => {
                 let [Arg::Sequence(seq), Arg::Angle(a), Arg::Angle(b), Arg::Angle(c)] = &vals[..]
                 else {

@@ -418,6 +418,7 @@ impl LineParser<'_> {
             }
             TokenKind::Bar => self.norm(Delim::Bar),
             TokenKind::DoubleBar => self.norm(Delim::DoubleBar),
+            TokenKind::Keyword(crate::lang::lexer::Keyword::If) => self.if_expr(),
             _ => Err(self.expected_expr()),
         }
     }

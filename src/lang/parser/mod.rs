@@ -12,6 +12,7 @@
 //! next atom with its postfix operators (`cos θ p_v` is `(cos θ) p_v`, `sin 45°` is
 //! `sin(45°)`, `sin θ/2` is `(sin θ)/2`).
 
+mod cond;
 mod expr;
 mod figure;
 mod stmt;

@@ -1,0 +1,274 @@
+//! Piecewise values: `if C then A else B` and the builtins defined by cases, `sign`,
+//! `copysign`, `abs`, `min`, `max` and `argmax`.
+//!
+//! Each piecewise builtin is, by definition, an `if` chain over its arguments ([`expand`]): the
+//! checker splits a step on those chains, branch by branch (`check/branches.rs`). The evaluator
+//! itself takes a branch only where its condition is decided by the values (numbers, a rational
+//! point, `f64`); a condition that depends on free symbols is an error that says the step
+//! decides it.
+
+use super::{err, Domain, ErrorKind, EvalError, Evaluator, Value};
+use crate::lang::ast::{Cond, CondKind, Expr, ExprKind, Func, Rel};
+use crate::lang::diag::Span;
+use crate::lang::print::cond_to_source;
+use crate::scalar::Scalar;
+use num_rational::BigRational;
+use std::cmp::Ordering;
+
+/// Whether `f` is defined by cases ([`expand`] gives its `if` chain).
+pub fn is_piecewise(f: Func) -> bool {
+    matches!(
+        f,
+        Func::Sign | Func::Copysign | Func::Abs | Func::Min | Func::Max | Func::Argmax
+    )
+}
+
+/// Whether `e` contains an `if` or a call of a piecewise builtin.
+pub fn has_piecewise(e: &Expr) -> bool {
+    match &e.kind {
+        ExprKind::If { .. } => true,
+        ExprKind::Call { func, .. } if is_piecewise(*func) => true,
+        _ => {
+            let mut found = false;
+            crate::lang::ast::for_each_child(e, &mut |c| found = found || has_piecewise(c));
+            found
+        }
+    }
+}
+
+fn num(n: i64, span: Span) -> Expr {
+    let e = Expr::new(
+        ExprKind::Number(BigRational::from_integer(n.abs().into())),
+        span,
+    );
+    if n < 0 {
+        Expr::new(ExprKind::Neg(Box::new(e)), span)
+    } else {
+        e
+    }
+}
+
+fn rel(rel: Rel, lhs: &Expr, rhs: Expr, span: Span) -> Cond {
+    Cond {
+        kind: CondKind::Rel {
+            rel,
+            lhs: lhs.clone(),
+            rhs,
+        },
+        span,
+    }
+}
+
+fn all(conds: Vec<Cond>) -> Option<Cond> {
+    conds.into_iter().reduce(|a, b| {
+        let span = a.span.to(b.span);
+        Cond {
+            kind: CondKind::And(Box::new(a), Box::new(b)),
+            span,
+        }
+    })
+}
+
+fn if_expr(cond: Cond, then: Expr, els: Expr, span: Span) -> Expr {
+    Expr::new(
+        ExprKind::If {
+            cond: Box::new(cond),
+            then: Box::new(then),
+            els: Box::new(els),
+        },
+        span,
+    )
+}
+
+/// The `if` chain that defines a piecewise builtin applied to `args` (`None` for any other
+/// builtin, or a wrong number of arguments):
+///
+/// - `sign(x)` is `if x > 0 then 1 else if x < 0 then -1 else 0`;
+/// - `abs(x)` is `if x ≥ 0 then x else -x`;
+/// - `copysign(a, b)` is `if b ≥ 0 then abs(a) else -abs(a)`;
+/// - `min(a, b, …)` is `if a ≤ b and a ≤ … then a else min(b, …)`, `max` with `≥`;
+/// - `argmax(a, b, …)` is `if a ≥ b and a ≥ … then 0 else 1 + argmax(b, …)` (the first index
+///   on ties), written with the indices as numbers.
+///
+/// The synthesised nodes carry the call's span.
+pub fn expand(f: Func, args: &[Expr], span: Span) -> Option<Expr> {
+    let zero = || num(0, span);
+    match (f, args) {
+        (Func::Sign, [x]) => Some(if_expr(
+            rel(Rel::Gt, x, zero(), span),
+            num(1, span),
+            if_expr(rel(Rel::Lt, x, zero(), span), num(-1, span), zero(), span),
+            span,
+        )),
+        (Func::Abs, [x]) => Some(if_expr(
+            rel(Rel::Ge, x, zero(), span),
+            x.clone(),
+            Expr::new(ExprKind::Neg(Box::new(x.clone())), span),
+            span,
+        )),
+        (Func::Copysign, [a, b]) => {
+            let abs = Expr::new(
+                ExprKind::Call {
+                    func: Func::Abs,
+                    args: vec![a.clone()],
+                },
+                span,
+            );
+            Some(if_expr(
+                rel(Rel::Ge, b, zero(), span),
+                abs.clone(),
+                Expr::new(ExprKind::Neg(Box::new(abs)), span),
+                span,
+            ))
+        }
+        (Func::Min | Func::Max | Func::Argmax, [_, ..]) => {
+            let op = if f == Func::Min { Rel::Le } else { Rel::Ge };
+            // From the last argument back: the chain's tail first.
+            let n = args.len();
+            let last = if f == Func::Argmax {
+                num(n as i64 - 1, span)
+            } else {
+                args[n - 1].clone()
+            };
+            let mut out = last;
+            for i in (0..n - 1).rev() {
+                let a = &args[i];
+                let conds: Vec<Cond> = args[i + 1..]
+                    .iter()
+                    .map(|b| rel(op, a, b.clone(), span))
+                    .collect();
+                let value = if f == Func::Argmax {
+                    num(i as i64, span)
+                } else {
+                    a.clone()
+                };
+                out = if_expr(all(conds)?, value, out, span);
+            }
+            Some(out)
+        }
+        _ => None,
+    }
+}
+
+/// The order of two scalars where their values decide it.
+fn order<S: Scalar>(a: &S, b: &S) -> Option<Ordering> {
+    a.compare(b)
+}
+
+/// Whether `a REL b` holds, where the values decide it.
+fn rel_holds<S: Scalar>(r: Rel, a: &S, b: &S) -> Option<bool> {
+    let o = order(a, b)?;
+    Some(match r {
+        Rel::Lt => o == Ordering::Less,
+        Rel::Le => o != Ordering::Greater,
+        Rel::Gt => o == Ordering::Greater,
+        Rel::Ge => o != Ordering::Less,
+        Rel::Eq => o == Ordering::Equal,
+        Rel::Ne | Rel::Sim => o != Ordering::Equal,
+    })
+}
+
+/// The value of a piecewise builtin at scalar arguments whose order is decided (numbers, a
+/// point); `None` where a comparison is not.
+pub(super) fn piecewise_value<S: Scalar>(f: Func, xs: &[S]) -> Option<S> {
+    let zero = S::zero();
+    match (f, xs) {
+        (Func::Sign, [x]) => Some(S::from_int(match order(x, &zero)? {
+            Ordering::Greater => 1,
+            Ordering::Less => -1,
+            Ordering::Equal => 0,
+        })),
+        (Func::Abs, [x]) => Some(if rel_holds(Rel::Ge, x, &zero)? {
+            x.clone()
+        } else {
+            -x.clone()
+        }),
+        (Func::Copysign, [a, b]) => {
+            let abs = piecewise_value(Func::Abs, std::slice::from_ref(a))?;
+            Some(if rel_holds(Rel::Ge, b, &zero)? {
+                abs
+            } else {
+                -abs
+            })
+        }
+        (Func::Min | Func::Max | Func::Argmax, [first, rest @ ..]) => {
+            let better = if f == Func::Min { Rel::Lt } else { Rel::Gt };
+            let (mut best, mut at) = (first.clone(), 0usize);
+            for (i, x) in rest.iter().enumerate() {
+                // Strictly better replaces: the first of equal values stays (argmax's rule).
+                if rel_holds(better, x, &best)? {
+                    best = x.clone();
+                    at = i + 1;
+                }
+            }
+            if f == Func::Argmax {
+                i64::try_from(at).ok().map(S::from_int)
+            } else {
+                Some(best)
+            }
+        }
+        _ => None,
+    }
+}
+
+/// The message of a piecewise value whose branch the values here do not decide.
+pub(super) fn undecided(what: &str) -> String {
+    format!("{what} depends on the values of the free symbols here; a step decides it branch by branch (each branch under its condition as an order assumption), but a `let` value, `show` or a claim's first expression on its own takes one branch only where the values decide it")
+}
+
+impl<D: Domain> Evaluator<'_, D> {
+    /// `if C then A else B`: the branch whose condition the values decide.
+    pub(super) fn eval_if(
+        &mut self,
+        cond: &Cond,
+        then: &Expr,
+        els: &Expr,
+    ) -> Result<Value<D::S>, EvalError> {
+        match self.holds(cond)? {
+            Some(true) => self.eval(then),
+            Some(false) => self.eval(els),
+            None => Err(err(
+                cond.span,
+                ErrorKind::SideCondition,
+                undecided(&format!("the condition `{}`", cond_to_source(cond))),
+            )),
+        }
+    }
+
+    /// Whether a condition holds, where the values decide it (`None` where they do not).
+    fn holds(&mut self, c: &Cond) -> Result<Option<bool>, EvalError> {
+        Ok(match &c.kind {
+            CondKind::Rel { rel, lhs, rhs } => {
+                let a = self.eval(lhs)?;
+                let a = self.as_scalar(a, lhs.span, "a side of a condition")?;
+                let b = self.eval(rhs)?;
+                let b = self.as_scalar(b, rhs.span, "a side of a condition")?;
+                if *rel == Rel::Sim {
+                    return Err(err(
+                        c.span,
+                        ErrorKind::Type,
+                        "`~` is not a condition: a condition compares real numbers",
+                    ));
+                }
+                rel_holds(*rel, &a, &b)
+            }
+            CondKind::Not(a) => self.holds(a)?.map(|x| !x),
+            CondKind::And(a, b) => match self.holds(a)? {
+                Some(false) => Some(false),
+                Some(true) => self.holds(b)?,
+                None => match self.holds(b)? {
+                    Some(false) => Some(false),
+                    _ => None,
+                },
+            },
+            CondKind::Or(a, b) => match self.holds(a)? {
+                Some(true) => Some(true),
+                Some(false) => self.holds(b)?,
+                None => match self.holds(b)? {
+                    Some(true) => Some(true),
+                    _ => None,
+                },
+            },
+        })
+    }
+}
