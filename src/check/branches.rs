@@ -323,6 +323,19 @@ impl Splitting<'_, '_> {
                 Ok(out)
             }
             ExprKind::Call { func, args } if is_piecewise(*func) => {
+                // The arguments are real numbers (what the evaluator's check would say).
+                for a in args {
+                    match self.checker.eval_exact(a) {
+                        Ok(Value::Scalar(_) | Value::Angle(_)) | Err(_) => {}
+                        Ok(v) => {
+                            return Err(format!(
+                                "type error: the argument of {} must be a scalar, not {}",
+                                func.name(),
+                                crate::lang::eval::kind_name(&v)
+                            ))
+                        }
+                    }
+                }
                 match expand_piecewise(*func, args, e.span) {
                     Some(x) => self.alts(&x, blocked),
                     None => Ok(vec![Alt {
@@ -456,6 +469,32 @@ impl Splitting<'_, '_> {
     }
 }
 
+/// Whether relations contradict each other as written: `P > Q` (or `P ≥ Q`) beside `Q > P`
+/// (or `Q ≥ P`), one of them strict.
+fn visibly_contradictory(atoms: &[&Atom]) -> bool {
+    // Each relation as `(P, Q, strict)` for `P > Q` or `P ≥ Q`.
+    let mut ge: Vec<(String, String, bool)> = Vec::new();
+    for a in atoms {
+        let (l, r) = (to_source(&a.lhs), to_source(&a.rhs));
+        match a.rel {
+            Rel::Gt => ge.push((l, r, true)),
+            Rel::Ge => ge.push((l, r, false)),
+            Rel::Lt => ge.push((r, l, true)),
+            Rel::Le => ge.push((r, l, false)),
+            _ => {
+                ge.push((l.clone(), r.clone(), false));
+                ge.push((r, l, false));
+            }
+        }
+    }
+    ge.iter().any(|(p, q, s)| {
+        (p == q && *s)
+            || ge
+                .iter()
+                .any(|(p2, q2, s2)| p2 == q && q2 == p && (*s || *s2))
+    })
+}
+
 /// One combination of both sides.
 struct Combination {
     atoms: Vec<Atom>,
@@ -511,13 +550,28 @@ impl Checker<'_> {
             base.message = message;
             return Some(base);
         }
+        if !ifs.is_empty() {
+            if let Some(message) = self.mixed_kinds(&combos) {
+                base.diagnostic = Some(self.render(lhs_e.span.to(rhs_e.span), &message));
+                base.message = message;
+                return Some(base);
+            }
+        }
         let mut verified: Vec<(StepTrace, String)> = Vec::new();
         let mut refuted: Vec<(StepTrace, String)> = Vec::new();
         let mut errors: Vec<(StepTrace, String)> = Vec::new();
         let mut reached_branches: Vec<(Span, usize)> = Vec::new();
         let mut reachable = 0usize;
+        let mut dirty = false;
+        // Every combination's relations are first read in the step's own context.
+        let mut prepared: Vec<(&Combination, Vec<&Atom>)> = Vec::new();
         for c in &combos {
-            match self.decide_combination(c, rel, line) {
+            if let Some(open) = self.open_atoms(c) {
+                prepared.push((c, open));
+            }
+        }
+        for (c, open) in &prepared {
+            match self.decide_combination(c, open, rel, line, &mut dirty) {
                 Reached::Never => {}
                 Reached::Decided(tr, label) => {
                     reachable += 1;
@@ -543,6 +597,10 @@ impl Checker<'_> {
             }
         }
         self.last_eval = None;
+        if dirty {
+            self.refresh_nonzero();
+            self.refresh_order();
+        }
         let done_early = match rel {
             Rel::Ne => !verified.is_empty(),
             _ => !refuted.is_empty(),
@@ -664,6 +722,40 @@ impl Checker<'_> {
         Ok((out, s.ifs))
     }
 
+    /// Where the branches of a side have values of different kinds (a quaternion in one, a
+    /// scalar in another), the error that says so.
+    fn mixed_kinds(&mut self, combos: &[Combination]) -> Option<String> {
+        for left in [true, false] {
+            let mut seen: Option<(String, String)> = None;
+            for c in combos {
+                let e = if left { &c.lhs } else { &c.rhs };
+                let Ok(v) = self.eval_exact(e) else {
+                    continue;
+                };
+                let kind = crate::lang::eval::kind_name(&v);
+                let label = c
+                    .atoms
+                    .iter()
+                    .map(Atom::text)
+                    .collect::<Vec<_>>()
+                    .join(" and ");
+                match &seen {
+                    None => seen = Some((kind, label)),
+                    Some((k, l)) if *k != kind => {
+                        self.last_eval = None;
+                        return Some(format!(
+                            "type error: the branches of an `if` must all have the same kind, but the {} side is {k} in the branch where {l} and {kind} in the branch where {label}",
+                            if left { "left" } else { "right" }
+                        ));
+                    }
+                    Some(_) => {}
+                }
+            }
+        }
+        self.last_eval = None;
+        None
+    }
+
     /// The sign of `lhs - rhs` where it is a number.
     fn numeric_order(&mut self, a: &Atom) -> Option<Ordering> {
         let (l, r) = (self.eval_exact(&a.lhs).ok()?, self.eval_exact(&a.rhs).ok()?);
@@ -676,10 +768,11 @@ impl Checker<'_> {
         })
     }
 
-    /// Decides one combination under its relations.
-    fn decide_combination(&mut self, c: &Combination, rel: Rel, line: usize) -> Reached {
-        // Relations between numbers are decided here: a false one makes the combination
-        // unreachable, a true one is no assumption.
+    /// The relations of a combination that are left as assumptions, in the step's own
+    /// context: relations between numbers are decided here (a false one makes the combination
+    /// unreachable, a true one is no assumption), and relations that contradict each other as
+    /// written make it unreachable (`None`).
+    fn open_atoms<'c>(&mut self, c: &'c Combination) -> Option<Vec<&'c Atom>> {
         let mut open: Vec<&Atom> = Vec::new();
         for a in &c.atoms {
             match self.numeric_order(a) {
@@ -692,7 +785,7 @@ impl Checker<'_> {
                         _ => o == Ordering::Equal,
                     };
                     if !holds {
-                        return Reached::Never;
+                        return None;
                     }
                 }
                 None => {
@@ -702,14 +795,42 @@ impl Checker<'_> {
                 }
             }
         }
+        self.last_eval = None;
+        (!visibly_contradictory(&open)).then_some(open)
+    }
+
+    /// Decides one combination under its relations `open` (from [`Checker::open_atoms`]).
+    /// Each combination is decided in a copy of the step's context, so that what it adjoins
+    /// under its conditions (a square root split where a factor is known non-negative) never
+    /// reaches another; `dirty` says that the assumptions in force must be evaluated again in
+    /// the step's context before it is used.
+    fn decide_combination(
+        &mut self,
+        c: &Combination,
+        open: &[&Atom],
+        rel: Rel,
+        line: usize,
+        dirty: &mut bool,
+    ) -> Reached {
         let label = open
             .iter()
             .map(|a| a.text())
             .collect::<Vec<_>>()
             .join(" and ");
+        if open.is_empty() {
+            if *dirty {
+                self.refresh_nonzero();
+                self.refresh_order();
+                *dirty = false;
+            }
+            let tr = self.decide_plain(&c.lhs, &c.rhs, rel, line);
+            return Reached::Decided(Box::new(tr), label);
+        }
+        let parent = self.sec.ctx.clone();
+        self.sec.ctx = std::rc::Rc::new(parent.child());
+        *dirty = true;
         let saved = self.sec.order_src.len();
-        let failed_before = self.sec.order_failed.len();
-        for a in &open {
+        for a in open {
             for (expr, strict) in a.orders() {
                 self.sec.order_src.push(OrderSrc {
                     expr,
@@ -719,33 +840,26 @@ impl Checker<'_> {
                 });
             }
         }
-        let restore = |me: &mut Self| {
-            me.sec.order_src.truncate(saved);
-            me.refresh_order();
-        };
-        if open.is_empty() {
-            let tr = self.decide_plain(&c.lhs, &c.rhs, rel, line);
-            return Reached::Decided(Box::new(tr), label);
-        }
         // A tie `P = Q` (an equation, or `P ≤ Q` beside `P ≥ Q`) whose side is a declared
         // scalar is substituted, so the branch is decided on the tie itself.
         let substs_before = self.env.substs.len();
-        let ties = self.tie_substitutions(&open, line);
+        let ties = self.tie_substitutions(open, line);
         self.refresh_nonzero();
         self.refresh_order();
         let restore = |me: &mut Self| {
             me.env.substs.truncate(substs_before);
             me.subst_lines.truncate(substs_before);
-            me.refresh_nonzero();
-            restore(me);
+            me.sec.order_src.truncate(saved);
+            me.sec.ctx = parent.clone();
+            me.last_eval = None;
         };
-        if self.sec.order_failed.len() > failed_before {
-            let why = self
-                .sec
-                .order_failed
-                .last()
-                .map(|(_, m)| m.clone())
-                .unwrap_or_default();
+        let failed = self
+            .sec
+            .order_failed
+            .iter()
+            .find(|(l, _)| *l == line)
+            .map(|(_, m)| m.clone());
+        if let Some(why) = failed {
             restore(self);
             let mut tr = self.empty_trace(line, rel, &c.lhs, &c.rhs);
             tr.message =
@@ -760,11 +874,50 @@ impl Checker<'_> {
         self.last_eval = None;
         let mut tr = self.decide_plain(&c.lhs, &c.rhs, rel, line);
         self.last_eval = None;
+        // Sides that differ as polynomials may still agree wherever the branch's conditions
+        // hold (`x y ≥ 0, x ≥ 0, y < 0` leaves `x = 0`): certificates of `d ≥ 0` and `d ≤ 0`.
+        if rel == Rel::Eq && tr.verdict == Verdict::Error && tr.message == super::decide::NO_WITNESS
+        {
+            if let Some(how) = self.equal_on_branch(&c.lhs, &c.rhs) {
+                tr.verdict = Verdict::Verified;
+                tr.message = how;
+                tr.diagnostic = None;
+            }
+        }
         if let Some(w) = tr.witness.as_mut() {
-            self.complete_witness(w, &open, &ties);
+            self.complete_witness(w, open, &ties);
         }
         restore(self);
         Reached::Decided(Box::new(tr), label)
+    }
+
+    /// Whether the sides are equal wherever the order assumptions in force hold, by
+    /// certificates that each component of their difference is both `≥ 0` and `≤ 0`.
+    fn equal_on_branch(&mut self, lhs: &Expr, rhs: &Expr) -> Option<String> {
+        let l = self.eval_exact(lhs).ok()?;
+        let r = self.eval_exact(rhs).ok()?;
+        self.last_eval = None;
+        let (x, y, _) = super::decide::align(l, r).ok()?;
+        let ctx = self.sec.ctx.clone();
+        let hyps = self.sec.order.clone();
+        let budget = crate::order::sos::Budget::new(super::order::STEP_WORK);
+        for (a, b) in x.iter().zip(&y) {
+            let d: Ex = crate::exact::ex::with_ctx(&ctx, || a.clone() - b.clone());
+            d.err().is_none().then_some(())?;
+            let n = d.num()?.clone();
+            if n.is_zero() {
+                continue;
+            }
+            if !ctx.signs_in(&n).is_empty() || ctx.has_fixed(&n) {
+                return None;
+            }
+            for q in [n.clone(), n.neg()] {
+                if !super::signs::certify_zero_side(&ctx, &q, &hyps, &budget).ok()? {
+                    return None;
+                }
+            }
+        }
+        Some("equal wherever the branch's conditions hold: certificates show that the difference is both ≥ 0 and ≤ 0 there".to_string())
     }
 
     /// The ties among a combination's relations that are substituted: `x = Q` for a declared

@@ -169,7 +169,12 @@ impl Checker<'_> {
 
 /// Whether `q ≥ 0` is certified from `hyps`: the cheap certificates, then Gram matrices up to
 /// the largest degree, within `budget`.
-fn certify_zero_side(ctx: &Rc<Ctx>, q: &Poly, hyps: &[Hyp], budget: &Budget) -> XResult<bool> {
+pub(super) fn certify_zero_side(
+    ctx: &Rc<Ctx>,
+    q: &Poly,
+    hyps: &[Hyp],
+    budget: &Budget,
+) -> XResult<bool> {
     let first = q.total_degree().div_ceil(2).max(1);
     for (gram, degree) in [(false, first), (true, first), (true, MAX_CERT_DEGREE)] {
         if budget.exhausted() || degree > MAX_CERT_DEGREE {
