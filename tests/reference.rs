@@ -210,3 +210,20 @@ fn quatlab_reference_prints_the_reference() {
     assert!(out.stderr.is_empty());
     assert_eq!(String::from_utf8_lossy(&out.stdout), reference_text());
 }
+
+#[test]
+fn every_branch_keyword_is_documented() {
+    let text = reference_text();
+    let branches = chapter(&text, "Branches and piecewise functions");
+    for k in ["if", "then", "else", "and", "or", "not"] {
+        let toks = lex(k);
+        assert!(
+            matches!(toks.first().map(|t| &t.kind), Some(TokenKind::Keyword(kw)) if kw.as_str() == k),
+            "`{k}` is not a keyword"
+        );
+        assert!(
+            branches.contains(&format!("`{k}`")),
+            "the chapter on branches does not document `{k}`"
+        );
+    }
+}

@@ -1,6 +1,5 @@
 //! Steps with branches: `if C then A else B` and the piecewise builtins (`sign`, `copysign`,
-//! `abs`, `min`, `max`, `argmax`, each its `if` chain, `lang::eval::expand_piecewise`), and
-//! `|x|` of a real scalar where the step cannot be decided without it.
+//! `abs`, `min`, `max`, `argmax`, each its `if` chain, `lang::eval::expand_piecewise`).
 //!
 //! A step whose sides contain piecewise values is split into the combinations of their
 //! branches. Each combination is a conjunction of relations (`not` pushed inward, so that
@@ -17,7 +16,7 @@ use super::checker::Checker;
 use super::order::OrderSrc;
 use super::trace::*;
 use crate::exact::ex::Ex;
-use crate::lang::ast::{for_each_child, BinOp, Cond, CondKind, Expr, ExprKind, NormStyle, Rel};
+use crate::lang::ast::{for_each_child, BinOp, Cond, CondKind, Expr, ExprKind, Rel};
 use crate::lang::diag::Span;
 use crate::lang::eval::{expand_piecewise, is_piecewise, Value};
 use crate::lang::to_source;
@@ -222,19 +221,9 @@ fn with_children(e: &Expr, new: Vec<Expr>) -> Expr {
     }
 }
 
-/// How a step's sides are split: with `|x|` of real scalars read as `abs(x)` or not.
-#[derive(Clone, Copy, PartialEq, Eq)]
-pub(super) enum Split {
-    /// `if`s and piecewise builtins only.
-    Branches,
-    /// Also `|x|` of a real scalar, as `abs(x)`.
-    WithAbs,
-}
-
 /// What the splitting of one step gives.
 struct Splitting<'c, 'a> {
     checker: &'c mut Checker<'a>,
-    mode: Split,
     /// The user-written `if`s met: (span, branches), for the warnings.
     ifs: Vec<Span>,
 }
@@ -253,10 +242,6 @@ impl Splitting<'_, '_> {
         match &e.kind {
             ExprKind::If { .. } => return true,
             ExprKind::Call { func, .. } if is_piecewise(*func) => return true,
-            ExprKind::Norm {
-                arg,
-                style: NormStyle::Single,
-            } if self.mode == Split::WithAbs && self.is_real(arg) => return true,
             ExprKind::Name(n) if blocked.len() < MAX_INLINE => {
                 if let Some(body) = self.let_body(n, blocked).cloned() {
                     blocked.push(n.clone());
@@ -270,11 +255,6 @@ impl Splitting<'_, '_> {
         let mut found = false;
         for_each_child(e, &mut |c| found = found || self.splits(c, blocked));
         found
-    }
-
-    /// Whether `e` evaluates to a real scalar in the current context.
-    fn is_real(&mut self, e: &Expr) -> bool {
-        matches!(self.checker.eval_exact(e), Ok(Value::Scalar(_)))
     }
 
     /// The combinations of branches of `e`.
@@ -344,19 +324,6 @@ impl Splitting<'_, '_> {
                         value: e.clone(),
                     }]),
                 }
-            }
-            ExprKind::Norm {
-                arg,
-                style: NormStyle::Single,
-            } if self.mode == Split::WithAbs && self.is_real(arg) => {
-                let abs = Expr::new(
-                    ExprKind::Call {
-                        func: crate::lang::ast::Func::Abs,
-                        args: vec![arg.as_ref().clone()],
-                    },
-                    e.span,
-                );
-                self.alts(&abs, blocked)
             }
             ExprKind::Name(n) => match self.let_body(n, blocked).cloned() {
                 Some(body) => {
@@ -512,31 +479,28 @@ enum Reached {
 }
 
 impl Checker<'_> {
-    /// Whether a step's sides hold anything to split in `mode`.
-    pub(super) fn has_branches(&mut self, exprs: &[&Expr], mode: Split) -> bool {
+    /// Whether a step's sides hold anything to split.
+    pub(super) fn has_branches(&mut self, exprs: &[&Expr]) -> bool {
         let mut s = Splitting {
             checker: self,
-            mode,
             ifs: Vec::new(),
         };
         exprs.iter().any(|e| s.splits(e, &mut Vec::new()))
     }
 
-    /// Decides `lhs REL rhs` branch by branch, or `None` when there are no branches to split
-    /// (in `mode`).
+    /// Decides `lhs REL rhs` branch by branch, or `None` when there are no branches to split.
     pub(super) fn decide_branches(
         &mut self,
         lhs_e: &Expr,
         rhs_e: &Expr,
         rel: Rel,
         line: usize,
-        mode: Split,
     ) -> Option<StepTrace> {
-        if !self.has_branches(&[lhs_e, rhs_e], mode) {
+        if !self.has_branches(&[lhs_e, rhs_e]) {
             return None;
         }
         let mut base = self.empty_trace(line, rel, lhs_e, rhs_e);
-        let (combos, ifs) = match self.combinations(lhs_e, rhs_e, mode) {
+        let (combos, ifs) = match self.combinations(lhs_e, rhs_e) {
             Ok(c) => c,
             Err(message) => {
                 base.message = message.clone();
@@ -692,11 +656,9 @@ impl Checker<'_> {
         &mut self,
         lhs_e: &Expr,
         rhs_e: &Expr,
-        mode: Split,
     ) -> Result<(Vec<Combination>, Vec<Span>), String> {
         let mut s = Splitting {
             checker: self,
-            mode,
             ifs: Vec::new(),
         };
         let ls = s.alts(lhs_e, &mut Vec::new())?;

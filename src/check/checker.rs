@@ -423,7 +423,7 @@ impl<'a> Checker<'a> {
                 self.env.lets.insert(name.clone(), l.value.clone());
                 self.failed.retain(|f| f.name != name);
                 // A value with branches is decided where it is used, branch by branch.
-                let branches = self.has_branches(&[&l.value], super::branches::Split::Branches);
+                let branches = self.has_branches(&[&l.value]);
                 if let Err(e) = self.eval_exact(&l.value).or_else(|e| match branches {
                     true if e.kind == crate::lang::eval::ErrorKind::SideCondition => {
                         Ok(Value::Scalar(Ex::zero()))
@@ -957,9 +957,8 @@ impl<'a> Checker<'a> {
         // One that the laws of the algebra model (its names and types resolved) is left to the
         // steps, which do not expand what the laws decide.
         // One with branches is evaluated branch by branch, in its steps.
-        let first = (!self.laws_model(&c.first)
-            && !self.has_branches(&[&c.first], super::branches::Split::Branches))
-        .then(|| self.eval_exact(&c.first));
+        let first = (!self.laws_model(&c.first) && !self.has_branches(&[&c.first]))
+            .then(|| self.eval_exact(&c.first));
         // The limit was reached: the error says so, or carries an error the limit caused.
         let limited = self.sec.ctx.work_used() > WORK_LIMIT;
         self.sec.ctx.set_work_used(used);

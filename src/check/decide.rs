@@ -110,7 +110,6 @@ pub(super) fn align<T: Scalar>(
 
 impl Checker<'_> {
     /// Decides `lhs REL rhs`: a step with branches branch by branch (`check/branches.rs`),
-    /// and one that `|x|` of a real scalar leaves undecided once more with `|x|` as `abs(x)`;
     /// every other step as [`Checker::decide_plain`] does.
     pub(super) fn decide(
         &mut self,
@@ -119,19 +118,10 @@ impl Checker<'_> {
         rel: Rel,
         line: usize,
     ) -> StepTrace {
-        use super::branches::Split;
-        if let Some(tr) = self.decide_branches(lhs_e, rhs_e, rel, line, Split::Branches) {
+        if let Some(tr) = self.decide_branches(lhs_e, rhs_e, rel, line) {
             return tr;
         }
-        let tr = self.decide_plain(lhs_e, rhs_e, rel, line);
-        if tr.verdict == Verdict::Error {
-            if let Some(t) = self.decide_branches(lhs_e, rhs_e, rel, line, Split::WithAbs) {
-                if t.verdict != Verdict::Error {
-                    return t;
-                }
-            }
-        }
-        tr
+        self.decide_plain(lhs_e, rhs_e, rel, line)
     }
 
     /// Decides `lhs REL rhs` without branches: first with a small work budget; a step that

@@ -272,3 +272,120 @@ impl<D: Domain> Evaluator<'_, D> {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lang::{parse_expr, to_source};
+
+    fn call(src: &str) -> (Func, Vec<Expr>, Span) {
+        let (e, diags) = parse_expr(src);
+        assert!(diags.is_empty(), "{diags:?}");
+        match e.map(|e| (e.kind, e.span)) {
+            Some((ExprKind::Call { func, args }, span)) => (func, args, span),
+            other => panic!("{other:?}"),
+        }
+    }
+
+    fn expanded(src: &str) -> String {
+        let (f, args, span) = call(src);
+        to_source(&expand(f, &args, span).expect("piecewise"))
+    }
+
+    #[test]
+    fn each_piecewise_builtin_is_its_if_chain() {
+        assert_eq!(
+            expanded("sign(x)"),
+            "if x > 0 then 1 else if x < 0 then -1 else 0"
+        );
+        assert_eq!(expanded("abs(x)"), "if x ≥ 0 then x else -x");
+        assert_eq!(
+            expanded("copysign(a, b)"),
+            "if b ≥ 0 then abs(a) else -abs(a)"
+        );
+        assert_eq!(expanded("min(a)"), "a");
+        assert_eq!(
+            expanded("max(a, b, c)"),
+            "if a ≥ b and a ≥ c then a else if b ≥ c then b else c"
+        );
+        assert_eq!(
+            expanded("argmax(a, b, c)"),
+            "if a ≥ b and a ≥ c then 0 else if b ≥ c then 1 else 2"
+        );
+        assert!(expand(Func::Sin, &call("sin(x)").1, Span::point(0)).is_none());
+        assert!(is_piecewise(Func::Argmax) && !is_piecewise(Func::Sqrt));
+    }
+
+    #[test]
+    fn the_values_at_numbers_follow_the_definitions_ties_included() {
+        let v = |f: Func, xs: &[f64]| piecewise_value(f, xs);
+        assert_eq!(v(Func::Sign, &[0.0]), Some(0.0));
+        assert_eq!(v(Func::Sign, &[-2.5]), Some(-1.0));
+        assert_eq!(v(Func::Abs, &[-2.5]), Some(2.5));
+        assert_eq!(v(Func::Copysign, &[-3.0, 0.0]), Some(3.0));
+        assert_eq!(v(Func::Copysign, &[3.0, -1.0]), Some(-3.0));
+        assert_eq!(v(Func::Min, &[3.0, 1.0, 2.0]), Some(1.0));
+        assert_eq!(v(Func::Max, &[1.0, 3.0, 3.0]), Some(3.0));
+        // numpy's rule: the first of equal largest values.
+        assert_eq!(v(Func::Argmax, &[1.0, 3.0, 3.0]), Some(1.0));
+        assert_eq!(v(Func::Argmax, &[2.0, 2.0]), Some(0.0));
+        // An undecided comparison (NaN) decides nothing.
+        assert_eq!(v(Func::Sign, &[f64::NAN]), None);
+        assert_eq!(v(Func::Max, &[1.0, f64::NAN]), None);
+    }
+
+    #[test]
+    fn conditions_parse_with_not_tightest_and_or_loosest_and_print_back() {
+        for (src, want) in [
+            (
+                "if x > 0 and not y = 1 or x < -1 then 1 else 0",
+                "(if (or (and (> x 0) (not (= y 1))) (< x (neg 1))) 1 0)",
+            ),
+            (
+                "if (x + 1) > 0 and (x > 0 or x < -5) then 1 else 2",
+                "(if (and (> (+ x 1) 0) (or (> x 0) (< x (neg 5)))) 1 2)",
+            ),
+            (
+                "if 0 < x ≤ 1 then x else if x ≠ 2 then 0 else 1",
+                "(if (and (< 0 x) (≤ x 1)) x (if (≠ x 2) 0 1))",
+            ),
+            ("if x > 0 then 1 else x + 1", "(if (> x 0) 1 (+ x 1))"),
+        ] {
+            let (e, diags) = parse_expr(src);
+            assert!(diags.is_empty(), "{src}: {diags:?}");
+            let e = e.expect("parsed");
+            assert_eq!(e.to_string(), want, "{src}");
+            // The source printer reads back as the same tree.
+            let printed = to_source(&e);
+            let (again, _) = parse_expr(&printed);
+            assert_eq!(
+                again.map(|a| a.to_string()),
+                Some(want.to_string()),
+                "{printed}"
+            );
+        }
+        // Inside a larger expression an `if` is parenthesised.
+        let (e, _) = parse_expr("2 (if x > 0 then x else 0) + 1");
+        assert_eq!(
+            e.map(|e| to_source(&e)),
+            Some("2 (if x > 0 then x else 0) + 1".to_string())
+        );
+    }
+
+    #[test]
+    fn a_wrong_if_is_a_syntax_error_that_says_what_is_missing() {
+        for (src, want) in [
+            ("if x > 0 then 1", "expected `else` after the `then` branch"),
+            (
+                "if x > 0 else 1",
+                "expected `then` after the condition of `if`",
+            ),
+            ("if x then 1 else 0", "expected a relation"),
+            ("if x ~ 1 then 1 else 0", "`~` is not a condition"),
+        ] {
+            let (_, diags) = parse_expr(src);
+            let m = diags.first().map(|d| d.message.clone()).unwrap_or_default();
+            assert!(m.starts_with(want), "{src}: {m}");
+        }
+    }
+}
