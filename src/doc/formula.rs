@@ -480,7 +480,14 @@ fn condition(c: &Cond) -> Node {
         ]),
         CondKind::And(a, b) => Node::Row(vec![at(a, 1), word("and"), at(b, 2)]),
         CondKind::Or(a, b) => Node::Row(vec![at(a, 0), word("or"), at(b, 1)]),
-        CondKind::Not(a) => Node::Row(vec![Node::Text("not ".to_string()), at(a, 2)]),
+        // `not (x = 0)`: a negated relation keeps parentheses, for the reader.
+        CondKind::Not(a) => {
+            let inner = match a.kind {
+                CondKind::Not(_) => condition(a),
+                _ => paren(condition(a)),
+            };
+            Node::Row(vec![Node::Text("not ".to_string()), inner])
+        }
     }
 }
 
@@ -531,5 +538,31 @@ fn apply(head: Node, arg: Node) -> Node {
     Node::Apply {
         head: bx(head),
         arg: bx(arg),
+    }
+}
+
+#[cfg(test)]
+mod branch_tests {
+    use super::*;
+
+    #[test]
+    fn an_if_chain_is_typeset_as_cases_with_its_conditions() {
+        let (e, diags) = parse_expr("if x > 0 then 1 else if not (x = 0) then -1 else 0");
+        assert!(diags.is_empty(), "{diags:?}");
+        let Node::Cases(rows) = build(&e.expect("parsed")) else {
+            panic!("not cases");
+        };
+        assert_eq!(rows.len(), 3);
+        assert_eq!(rows[2][1], Node::Text("otherwise".to_string()));
+        let Node::Row(first) = &rows[0][1] else {
+            panic!("{:?}", rows[0][1]);
+        };
+        assert_eq!(first[0], Node::Text("if ".to_string()));
+        assert!(matches!(&first[1], Node::Row(r) if r.contains(&Node::Rel(Rel::Gt))));
+        // The negated relation keeps its parentheses.
+        let Node::Row(second) = &rows[1][1] else {
+            panic!("{:?}", rows[1][1]);
+        };
+        assert!(matches!(&second[1], Node::Row(r) if r.contains(&Node::Text("not ".to_string()))));
     }
 }
