@@ -224,8 +224,10 @@ fn with_children(e: &Expr, new: Vec<Expr>) -> Expr {
 /// What the splitting of one step gives.
 struct Splitting<'c, 'a> {
     checker: &'c mut Checker<'a>,
-    /// The user-written `if`s met: (span, branches), for the warnings.
+    /// The user-written `if`s met, for the warnings.
     ifs: Vec<Span>,
+    /// Whether each `let` holds branches, found once (a chain of doublings is walked once).
+    lets_split: std::collections::HashMap<String, bool>,
 }
 
 impl Splitting<'_, '_> {
@@ -244,9 +246,13 @@ impl Splitting<'_, '_> {
             ExprKind::Call { func, .. } if is_piecewise(*func) => return true,
             ExprKind::Name(n) if blocked.len() < MAX_INLINE => {
                 if let Some(body) = self.let_body(n, blocked).cloned() {
+                    if let Some(found) = self.lets_split.get(n) {
+                        return *found;
+                    }
                     blocked.push(n.clone());
                     let found = self.splits(&body, blocked);
                     blocked.pop();
+                    self.lets_split.insert(n.clone(), found);
                     return found;
                 }
             }
@@ -484,6 +490,7 @@ impl Checker<'_> {
         let mut s = Splitting {
             checker: self,
             ifs: Vec::new(),
+            lets_split: std::collections::HashMap::new(),
         };
         exprs.iter().any(|e| s.splits(e, &mut Vec::new()))
     }
@@ -660,6 +667,7 @@ impl Checker<'_> {
         let mut s = Splitting {
             checker: self,
             ifs: Vec::new(),
+            lets_split: std::collections::HashMap::new(),
         };
         let ls = s.alts(lhs_e, &mut Vec::new())?;
         let rs = s.alts(rhs_e, &mut Vec::new())?;
