@@ -88,10 +88,19 @@ impl Checker<'_> {
                     if cond.starts_with("1 + ") {
                         "the half turns, where 1 + trace = 0, as diag(1, -1, -1)"
                     } else {
-                        "as the identity I"
+                        "those where it is 0"
                     }
                 );
                 tr.diagnostic = None;
+            }
+            // A certificate is a polynomial identity in the hidden components: say what they are.
+            for r in &rotations {
+                let hidden = format!("{r}·");
+                if tr.message.contains(&hidden) {
+                    tr.message.push_str(&format!(
+                        " (where {r}·x, {r}·y, {r}·z, {r}·w are the components of a unit quaternion whose matrix is {r})"
+                    ));
+                }
             }
             if let Some(f) = &mut tr.float {
                 if let FloatPoint::Sample(p) = &f.at {

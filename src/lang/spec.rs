@@ -112,6 +112,35 @@ builtin_functions! {
     Exp,
     /// `log(q)`: the principal logarithm of a unit quaternion.
     Log,
+    /// `sign(x)`: −1, 0 or 1, a piecewise value (`lang/eval/piecewise.rs`).
+    Sign,
+    /// `copysign(a, b)`: `|a|` where `b ≥ 0`, `-|a|` where `b < 0`.
+    Copysign,
+    /// `abs(x)`: `|x|` of a real number, a piecewise value.
+    Abs,
+    /// `min(a, b, …)`: the least argument.
+    Min,
+    /// `max(a, b, …)`: the largest argument.
+    Max,
+    /// `argmax(a, b, …)`: the index of the largest argument from 0, the first on ties.
+    Argmax,
+}
+
+/// The most arguments of `min`, `max` and `argmax`.
+pub const MAX_PIECEWISE_ARGS: usize = 16;
+
+/// The argument kinds of `min`, `max` and `argmax`: scalars, as many as they take.
+const PIECEWISE_ARGS: [ArgKind; MAX_PIECEWISE_ARGS] = [ArgKind::Scalar; MAX_PIECEWISE_ARGS];
+
+/// A builtin of `1` to [`MAX_PIECEWISE_ARGS`] scalar arguments, written as a call.
+const fn variadic(name: &'static str) -> BuiltinSpec {
+    BuiltinSpec {
+        arity: Arity {
+            min: 1,
+            max: MAX_PIECEWISE_ARGS,
+        },
+        ..plain(name, &PIECEWISE_ARGS)
+    }
 }
 
 /// Everything that is known about one builtin function, except how it computes its value.
@@ -372,6 +401,12 @@ impl Func {
             Func::Atan => plain("atan", &[Scalar]).roots(Roots::Internal),
             Func::Exp => plain("exp", &[Syntax]),
             Func::Log => plain("log", &[QuatLike]).roots(Roots::Internal),
+            Func::Sign => plain("sign", &[Scalar]),
+            Func::Copysign => plain("copysign", &[Scalar, Scalar]),
+            Func::Abs => plain("abs", &[Scalar]),
+            Func::Min => variadic("min"),
+            Func::Max => variadic("max"),
+            Func::Argmax => variadic("argmax"),
         }
     }
 
@@ -490,6 +525,12 @@ mod tests {
             Func::Atan => "atan(x)",
             Func::Exp => "exp((θ/2) [0, 0, 1])",
             Func::Log => "log(axis_angle([0, 0, 1], θ))",
+            Func::Sign => "sign(-2)",
+            Func::Copysign => "copysign(3, -1/2)",
+            Func::Abs => "abs(-2)",
+            Func::Min => "min(3, 1, 2)",
+            Func::Max => "max(1, 3)",
+            Func::Argmax => "argmax(1, 3, 3)",
         }
     }
 

@@ -14,7 +14,7 @@
 //! ([`check_definition`]), so expansions end; their size is bounded ([`MAX_EXPANSION_NODES`]).
 //! This module knows nothing of evaluation (the audit has its own way of applying a function).
 
-use super::ast::{for_each_child, DeclKind, Expr, ExprKind, Ident};
+use super::ast::{for_each_child, Cond, CondKind, DeclKind, Expr, ExprKind, Ident};
 use super::env::Env;
 pub use super::env::UserFn;
 
@@ -84,12 +84,32 @@ fn map_children(e: &Expr, f: &mut dyn FnMut(&Expr) -> Expr) -> Expr {
             args: args.iter().map(&mut *f).collect(),
             expansion: None,
         },
+        ExprKind::If { cond, then, els } => ExprKind::If {
+            cond: Box::new(map_cond(cond, f)),
+            then: bx(then, f),
+            els: bx(els, f),
+        },
     };
     Expr {
         kind,
         span: e.span,
         grouped: e.grouped,
     }
+}
+
+/// Rebuilds a condition of `if` with `f` applied to the sides of its relations.
+fn map_cond(c: &Cond, f: &mut dyn FnMut(&Expr) -> Expr) -> Cond {
+    let kind = match &c.kind {
+        CondKind::Rel { rel, lhs, rhs } => CondKind::Rel {
+            rel: *rel,
+            lhs: f(lhs),
+            rhs: f(rhs),
+        },
+        CondKind::And(a, b) => CondKind::And(Box::new(map_cond(a, f)), Box::new(map_cond(b, f))),
+        CondKind::Or(a, b) => CondKind::Or(Box::new(map_cond(a, f)), Box::new(map_cond(b, f))),
+        CondKind::Not(a) => CondKind::Not(Box::new(map_cond(a, f))),
+    };
+    Cond { kind, span: c.span }
 }
 
 /// `body` with each parameter replaced by its argument (simultaneously: the arguments are not
