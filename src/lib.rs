@@ -21,7 +21,8 @@
 //! - [`check`] decides each step and builds the [`FileTrace`] every renderer reads;
 //! - [`driver`] finds the files, reads each by its kind (a proof file, or a literate
 //!   document through [`literate`]) and hands the proof text to [`check`];
-//! - [`render`], [`handout`] and [`exercises`] turn traces into reports, handouts and sheets.
+//! - [`render`], [`handout`] and [`exercises`] turn traces into reports, handouts and sheets;
+//!   [`lsp`] serves the same checks to an editor (`quatlab lsp`).
 //!
 //! # Checking a proof
 //!
@@ -87,6 +88,7 @@ pub mod handout;
 pub mod lang;
 pub mod laws;
 pub mod literate;
+pub mod lsp;
 pub(crate) mod num;
 pub mod order;
 pub mod render;

@@ -127,6 +127,12 @@ enum Cmd {
     },
     /// Print the language reference (Markdown; itself a checked proof document).
     Reference,
+    /// Serve *.proof files and literate *.md documents to an editor: a Language Server
+    /// Protocol server over standard input and output (diagnostics, hover, quick fixes).
+    Lsp {
+        #[command(flatten)]
+        limits: LimitArgs,
+    },
 }
 
 /// The language reference, `docs/reference.md`.
@@ -256,6 +262,10 @@ fn main() -> ExitCode {
             format.into(),
             output.as_deref(),
         )),
+        Cmd::Lsp { limits } => {
+            limits.apply();
+            ExitCode::from(quatlab::lsp::run() as u8)
+        }
         Cmd::Reference => {
             use std::io::Write;
             // A closed pipe (`quatlab reference | head`) ends the output with status 2, not a panic.

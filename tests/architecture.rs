@@ -187,6 +187,20 @@ const FORBIDDEN: &[(&str, &str, &str)] = &[
         "driver",
         "renderers read traces and check nothing",
     ),
+    // The language server is a client of the driver and the checker, as the renderers are.
+    ("src/check", "lsp", "the checker knows nothing of editors"),
+    ("src/lang", "lsp", "the language knows nothing of editors"),
+    (
+        "src/driver.rs",
+        "lsp",
+        "the driver knows nothing of editors",
+    ),
+    ("src/render", "lsp", "the renderers know nothing of editors"),
+    (
+        "src/lsp",
+        "render",
+        "the server reads traces beside the renderers, not through them",
+    ),
 ];
 
 /// One library source file.

@@ -118,6 +118,9 @@ pub(super) struct Checker<'a> {
     pub(super) failed: Vec<Failed>,
     /// The scene-setting statements, for handouts.
     pub(super) context: Vec<Context>,
+    /// The kind of each value a `show` evaluated (`a quaternion`, `a 3×3 matrix`), with its
+    /// line: what [`super::show_last`] tells an editor beside the value.
+    pub(super) shown_kinds: Vec<(usize, String)>,
 }
 
 impl<'a> Checker<'a> {
@@ -136,6 +139,7 @@ impl<'a> Checker<'a> {
             subst_lines: Vec::new(),
             failed: Vec::new(),
             context: Vec::new(),
+            shown_kinds: Vec::new(),
         }
     }
 
@@ -1093,6 +1097,8 @@ impl<'a> Checker<'a> {
                 return;
             }
         };
+        self.shown_kinds
+            .push((st.line, crate::lang::eval::kind_name(&v)));
         let (vals, shape) = match &v {
             Value::Angle(a) => {
                 let deg = &a.pi * num_rational::BigRational::from_integer(BigInt::from(180));

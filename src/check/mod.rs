@@ -34,6 +34,42 @@ pub fn check_source_with_sections(
     src: &str,
     headings: &[(usize, String)],
 ) -> FileTrace {
+    run_checker(path, src, headings).0
+}
+
+/// The value of the last `show` of `src` (checked as [`check_source_with_sections`] checks
+/// it) with the kind of that value (`a scalar`, `a quaternion`, `a 3×3 matrix`): how an editor
+/// evaluates an expression in the context of the statements above it, by writing it as a
+/// `show` there. `None` if there is no `show`; a `show` that fails to evaluate gives its
+/// error step instead.
+pub fn show_last(
+    path: &str,
+    src: &str,
+    headings: &[(usize, String)],
+) -> Option<Result<(ShowTrace, String), StepTrace>> {
+    let (trace, kinds) = run_checker(path, src, headings);
+    match trace.items.into_iter().last()? {
+        Item::Show(s) => {
+            let kind = kinds
+                .into_iter()
+                .rev()
+                .find(|(l, _)| *l == s.line)
+                .map(|(_, k)| k)
+                .unwrap_or_default();
+            Some(Ok((s, kind)))
+        }
+        Item::Step(t) if t.relation == Relation::Failed(Statement::Show) => Some(Err(t)),
+        _ => None,
+    }
+}
+
+/// Checks proof text as [`check_source_with_sections`] does, also giving the kind of each
+/// value a `show` evaluated, with its line.
+fn run_checker(
+    path: &str,
+    src: &str,
+    headings: &[(usize, String)],
+) -> (FileTrace, Vec<(usize, String)>) {
     // A byte-order mark is not part of the text.
     let src = src.strip_prefix('\u{feff}').unwrap_or(src);
     let (mut file, diags) = crate::lang::parse(src);
@@ -55,7 +91,7 @@ pub fn check_source_with_sections(
     let mut ck = Checker::new(path, src);
     ck.run(&file, diags.is_empty(), &broken);
     let warnings = ck.warnings(&file, &map);
-    FileTrace {
+    let trace = FileTrace {
         path: path.to_string(),
         title: ck.title,
         source: ck.source,
@@ -64,7 +100,8 @@ pub fn check_source_with_sections(
         items: ck.items,
         context: ck.context,
         warnings,
-    }
+    };
+    (trace, ck.shown_kinds)
 }
 
 /// Puts a `section:` statement for each heading among the statements, in line order.
