@@ -219,7 +219,7 @@ mod tests {
         let off = d.proof.find(" = ").unwrap();
         assert_eq!(d.position(off, Encoding::Utf16), Position::new(1, 11));
         assert_eq!(d.position(off, Encoding::Utf8), Position::new(1, 13));
-        let after = d.proof.find(" θ\n").unwrap();
+        let after = d.proof.rfind(" θ\n").unwrap();
         assert_eq!(d.position(after, Encoding::Utf16), Position::new(1, 16));
         assert_eq!(d.position(after, Encoding::Utf8), Position::new(1, 20));
         for enc in [Encoding::Utf8, Encoding::Utf16] {
