@@ -304,6 +304,61 @@ pub fn run_exercises(
     }
 }
 
+/// `quatlab check --emit-tests`: writes, for each checked file with a step refuted at a
+/// witness, its regression tests into `dir` ([`crate::emit::Target::file_name`]). Returns one
+/// line for standard error per file: what was written, or why nothing was.
+pub fn run_emit_tests(
+    files: &[crate::check::FileTrace],
+    target: crate::emit::Target,
+    dir: &Path,
+    inputs: &[PathBuf],
+) -> Result<Vec<String>, WriteError> {
+    use crate::emit::{cases, pytest, rust, Target};
+    let mut notes = Vec::new();
+    let mut written: Vec<PathBuf> = Vec::new();
+    for f in files {
+        let (cs, skipped) = cases(f);
+        if cs.is_empty() {
+            if !skipped.is_empty() {
+                notes.push(format!(
+                    "{}: no regression test written: {}",
+                    f.path,
+                    skipped
+                        .iter()
+                        .map(|k| format!("line {}: {}", k.line, k.why))
+                        .collect::<Vec<_>>()
+                        .join("; ")
+                ));
+            }
+            continue;
+        }
+        let path = dir.join(target.file_name(&f.path));
+        if written.contains(&path) {
+            return Err(WriteError::Io(
+                format!("cannot write {}", path.display()),
+                std::io::Error::other(
+                    "two checked files have the same name; emit them one at a time",
+                ),
+            ));
+        }
+        let text = match target {
+            Target::Pytest => pytest(&f.path, &cs, &skipped),
+            Target::Rust => rust(&f.path, &cs, &skipped),
+        };
+        write_atomic(&path, &text, inputs)?;
+        let lines: Vec<String> = cs.iter().map(|c| c.line.to_string()).collect();
+        notes.push(format!(
+            "wrote {}: {} regression test(s), from line(s) {} of {}",
+            path.display(),
+            cs.len(),
+            lines.join(", "),
+            f.path
+        ));
+        written.push(path);
+    }
+    Ok(notes)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
