@@ -172,7 +172,7 @@ pub fn check_paths(paths: &[PathBuf]) -> Vec<FileTrace> {
 
 /// Collects the `*.proof` files under `dir`, and the `*.md` files that are proof documents
 /// (other Markdown files are skipped).
-fn collect_proofs(dir: &Path, out: &mut Vec<PathBuf>) {
+pub fn collect_proofs(dir: &Path, out: &mut Vec<PathBuf>) {
     let Ok(rd) = std::fs::read_dir(dir) else {
         return;
     };

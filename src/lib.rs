@@ -79,6 +79,7 @@ pub mod check;
 pub mod cli;
 pub mod doc;
 pub mod driver;
+pub mod emit;
 pub mod exact;
 pub mod exercises;
 pub mod figure;
@@ -91,6 +92,7 @@ pub(crate) mod num;
 pub mod order;
 pub mod render;
 pub mod scalar;
+pub mod watch;
 
 pub use check::{check_source, exit_code, FileTrace, Item, StepTrace, Summary, Verdict};
 pub use driver::{check_path, check_paths};

@@ -1,4 +1,4 @@
-//! The `quatlab` command line: `check`, `show`, `handout`, `exercises`, `reference`.
+//! The `quatlab` command line: `check`, `watch`, `show`, `handout`, `exercises`, `reference`.
 
 use clap::{Parser, Subcommand, ValueEnum};
 use quatlab::check::exit_code;
@@ -65,6 +65,33 @@ enum Cmd {
         /// Show only the summary, and each unreadable file and syntax error on one line.
         #[arg(short, long)]
         quiet: bool,
+        /// Also write a regression test for each step refuted at a witness (refuted, or a
+        /// confirmed erratum or mistake): pytest writes test_<stem>_witnesses.py, rust
+        /// <stem>_witnesses.rs, one per checked file, in the current directory (or
+        /// --emit-tests-dir). The test calls the function under test (the claim's left side) on
+        /// the witness and expects the right side's value there. The report is unchanged; one
+        /// line on standard error names each file written.
+        #[arg(long, value_enum, value_name = "LANG")]
+        emit_tests: Option<EmitLang>,
+        /// The directory --emit-tests writes into.
+        #[arg(long, value_name = "DIR", requires = "emit_tests", default_value = ".")]
+        emit_tests_dir: PathBuf,
+        #[command(flatten)]
+        limits: LimitArgs,
+    },
+    /// Check files, then check them again whenever they change and print only what changed
+    /// (Ctrl-C ends it).
+    Watch {
+        /// Files or directories: *.proof files, and *.md documents with ```quatlab blocks.
+        #[arg(required = true)]
+        paths: Vec<PathBuf>,
+        /// Re-write this HTML handout after each change (failures marked); the page reloads
+        /// itself in the browser when it changes.
+        #[arg(long, value_name = "OUT.html")]
+        handout: Option<PathBuf>,
+        /// The handout's edition.
+        #[arg(long, value_enum, default_value_t = EditionArg::Student)]
+        edition: EditionArg,
         #[command(flatten)]
         limits: LimitArgs,
     },
@@ -165,6 +192,12 @@ impl From<DocFormat> for quatlab::doc::Format {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
+enum EmitLang {
+    Pytest,
+    Rust,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
 enum Format {
     Text,
     Json,
@@ -184,6 +217,8 @@ fn main() -> ExitCode {
             format,
             failures,
             quiet,
+            emit_tests,
+            emit_tests_dir,
             limits,
         } => {
             let view = match (failures, quiet) {
@@ -203,7 +238,56 @@ fn main() -> ExitCode {
                 Format::Text => out(&text_report_with(&files, view)),
                 Format::Json => out(&format!("{}\n", json_report(&files))),
             }
+            if let Some(lang) = emit_tests {
+                let target = match lang {
+                    EmitLang::Pytest => quatlab::emit::Target::Pytest,
+                    EmitLang::Rust => quatlab::emit::Target::Rust,
+                };
+                match quatlab::cli::run_emit_tests(&files, target, &emit_tests_dir, &paths) {
+                    Ok(notes) => notes.iter().for_each(|n| eprintln!("{n}")),
+                    Err(e) => {
+                        eprintln!("error: {e}");
+                        return ExitCode::from(2);
+                    }
+                }
+            }
             ExitCode::from(exit_code(&files) as u8)
+        }
+        Cmd::Watch {
+            paths,
+            handout,
+            edition,
+            limits,
+        } => {
+            limits.apply();
+            let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+            let flag = stop.clone();
+            if let Err(e) =
+                ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::SeqCst))
+            {
+                eprintln!("error: cannot handle Ctrl-C: {e}");
+                return ExitCode::from(2);
+            }
+            let opts = quatlab::doc::Options {
+                edition: edition.into(),
+                ..Default::default()
+            };
+            let mut print = |s: &str| {
+                use std::io::Write;
+                let mut o = std::io::stdout().lock();
+                let _ = o.write_all(s.as_bytes());
+                let _ = o.flush();
+            };
+            match quatlab::watch::run(&paths, handout.as_deref(), &opts, stop, &mut print) {
+                Ok(()) => {
+                    eprintln!("watch: stopped");
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(2)
+                }
+            }
         }
         Cmd::Show { expr, decl, limits } => {
             limits.apply();
