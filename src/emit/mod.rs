@@ -523,7 +523,9 @@ mod tests {
         let nums = v.flat();
         assert_eq!(nums.len(), 4);
         assert_eq!(nums[2].exact, "(1 - √3)/2");
-        assert_eq!(nums[2].f64, (1.0 - 3f64.sqrt()) / 2.0);
+        // Correctly rounded: the f64 formula (1.0 - 3f64.sqrt()) / 2.0 is one unit off.
+        assert_eq!(nums[2].f64, -0.36602540378443865);
+        assert_ne!(nums[2].f64, (1.0 - 3f64.sqrt()) / 2.0);
         assert_eq!(nums[3].f64, std::f64::consts::FRAC_1_SQRT_2);
         let m = parse_val("[[1, -3/25], [0, 1/3]]").unwrap();
         assert_eq!(m.flat()[3].f64, 1.0 / 3.0);
