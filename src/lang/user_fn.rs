@@ -14,7 +14,7 @@
 //! ([`check_definition`]), so expansions end; their size is bounded ([`MAX_EXPANSION_NODES`]).
 //! This module knows nothing of evaluation (the audit has its own way of applying a function).
 
-use super::ast::{for_each_child, Cond, CondKind, DeclKind, Expr, ExprKind, Ident};
+use super::ast::{for_each_child, Cond, CondKind, DeclKind, Expr, ExprKind, Func, Ident};
 use super::env::Env;
 pub use super::env::UserFn;
 
@@ -112,8 +112,24 @@ fn map_cond(c: &Cond, f: &mut dyn FnMut(&Expr) -> Expr) -> Cond {
     Cond { kind, span: c.span }
 }
 
+/// The part `q_x`, `q_y`, `q_z`, `q_w` or `q_v` of a parameter, as the operations that take it
+/// from any argument: `vector(A)[1]` … `vector(A)[3]`, `scalar(A)`, `vector(A)` (`vector` and
+/// `scalar` take a quaternion or a vector, as the parts of a declared name do). `None` for a
+/// name that is not such a part.
+fn part_of(_base: &str, part: &str) -> Option<(Func, Option<u32>)> {
+    match part {
+        "x" => Some((Func::Vector, Some(1))),
+        "y" => Some((Func::Vector, Some(2))),
+        "z" => Some((Func::Vector, Some(3))),
+        "w" => Some((Func::Scalar, None)),
+        "v" => Some((Func::Vector, None)),
+        _ => None,
+    }
+}
+
 /// `body` with each parameter replaced by its argument (simultaneously: the arguments are not
-/// searched for parameters).
+/// searched for parameters), and each part of a parameter (`q_x`, `q_w`, `q_v`) by that part
+/// of its argument.
 fn substitute(body: &Expr, params: &[Ident], args: &[Expr]) -> Expr {
     if let ExprKind::Name(n) = &body.kind {
         if let Some(a) = params.iter().position(|p| &p.name == n) {
@@ -122,6 +138,36 @@ fn substitute(body: &Expr, params: &[Ident], args: &[Expr]) -> Expr {
                 // The argument keeps its own grouping; it stands where the parameter stood.
                 arg.grouped = true;
                 return arg;
+            }
+        }
+        if let Some((base, part)) = n.rsplit_once('_') {
+            let at = params.iter().position(|p| p.name == base);
+            if let (Some(arg), Some((func, index))) =
+                (at.and_then(|a| args.get(a)), part_of(base, part))
+            {
+                let span = body.span;
+                let mut arg = arg.clone();
+                arg.grouped = true;
+                let call = Expr::new(
+                    ExprKind::Call {
+                        func,
+                        args: vec![arg],
+                    },
+                    span,
+                );
+                return match index {
+                    Some(i) => Expr::new(
+                        ExprKind::Index {
+                            base: Box::new(call),
+                            indices: vec![Expr::new(
+                                ExprKind::Number(num_rational::BigRational::from_integer(i.into())),
+                                span,
+                            )],
+                        },
+                        span,
+                    ),
+                    None => call,
+                };
             }
         }
     }
@@ -366,12 +412,12 @@ pub fn check_definition(
         if params.iter().any(|p| p.name == *n) {
             continue;
         }
-        if let Some((base, _)) = n.rsplit_once('_') {
-            if params.iter().any(|p| p.name == base) {
+        if let Some((base, part)) = n.rsplit_once('_') {
+            if params.iter().any(|p| p.name == base) && part_of(base, part).is_none() {
                 return Err((
                     *span,
                     format!(
-                        "`{n}` is a part of the parameter `{base}`, which stands for any expression; write the part with the argument's operations instead (the parameter shadows a declared `{base}`)"
+                        "`{n}` is not a part of the parameter `{base}`: the parts of a parameter are `{base}_x`, `{base}_y`, `{base}_z`, `{base}_w` and `{base}_v`, those of its argument (the parameter shadows a declared `{base}`)"
                     ),
                 ));
             }
@@ -510,14 +556,38 @@ mod tests {
         let (_, m) = check_definition(&env, &l.name, l.params.as_deref().unwrap_or(&[]), &l.value)
             .expect_err("recursive");
         assert!(m.contains("recursion"), "{m}");
-        let (file, _) = parse("quaternion q\nlet w(q) = q_w\n");
+        // A component of a parameter is that component of the argument; any other `q_…` is not.
+        let env = env_with("quaternion q\n").0;
+        for (src, ok) in [
+            ("let w(q) = q_w q_x + q_v", true),
+            ("let w(q) = q_t", false),
+        ] {
+            let (file, _) = parse(&format!("quaternion q\n{src}\n"));
+            let StmtKind::Let(l) = &file.stmts[1].kind else {
+                panic!()
+            };
+            let r = check_definition(&env, &l.name, l.params.as_deref().unwrap_or(&[]), &l.value);
+            match r {
+                Ok(_) => assert!(ok, "{src} is refused"),
+                Err((_, m)) => {
+                    assert!(!ok, "{src}: {m}");
+                    assert!(m.contains("not a part of the parameter"), "{m}");
+                }
+            }
+        }
+        let (file, _) = parse("quaternion q\nlet w(q) = q_x + q_w\n");
         let StmtKind::Let(l) = &file.stmts[1].kind else {
             panic!()
         };
-        let env = env_with("quaternion q\n").0;
-        let (_, m) = check_definition(&env, &l.name, l.params.as_deref().unwrap_or(&[]), &l.value)
-            .expect_err("part");
-        assert!(m.contains("part of the parameter"), "{m}");
+        let params = l.params.as_deref().unwrap_or(&[]);
+        let Some(arg) = crate::lang::parser::parse_expr("(1, 2, 3, 4)").0 else {
+            panic!("an expression")
+        };
+        let e = substitute(&l.value, params, &[arg]);
+        assert_eq!(
+            crate::lang::to_source(&e),
+            "vector((1, 2, 3, 4))[1] + scalar((1, 2, 3, 4))"
+        );
     }
 
     #[test]
