@@ -1,5 +1,5 @@
 //! `quatlab lsp`: a Language Server Protocol server over standard input and output for
-//! `*.proof` files and literate `*.md` documents (PROOF-FORMAT §17).
+//! `*.proof` files and literate `*.md` documents.
 //!
 //! The main thread reads the protocol (`lsp-server`, with `lsp-types`): it keeps each open
 //! document's text (full-document sync), answers hovers ([`hover`]) and code actions (the quick
