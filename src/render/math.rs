@@ -1059,7 +1059,7 @@ const TEX_MATH_COMMANDS: &[&str] = &[
 /// Whether the author's TeX can be set as written in a LaTeX (and Markdown) handout: its braces
 /// balance, it holds no character that ends math or an alignment cell or starts a comment or a
 /// parameter (`$`, `&`, `%`, `#`, `\\`), and every control word is one of math mode's
-/// ([`TEX_MATH_COMMANDS`]). Anything else is set as upright text, so that a handout always
+/// (`TEX_MATH_COMMANDS`). Anything else is set as upright text, so that a handout always
 /// compiles.
 pub fn tex_passes_through(s: &str) -> bool {
     let mut depth = 0usize;
