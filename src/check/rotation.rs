@@ -28,15 +28,19 @@ impl Checker<'_> {
         }
     }
 
-    /// Imposes the unit constraints of every declared rotation (at the start of a section).
-    pub(super) fn constrain_rotations(&mut self) {
-        let names: Vec<String> = self
-            .env
+    /// The declared rotations, in declaration order.
+    fn rotation_names(&self) -> Vec<String> {
+        self.env
             .order
             .iter()
             .filter(|n| self.env.decls.get(*n) == Some(&DeclKind::Rotation))
             .cloned()
-            .collect();
+            .collect()
+    }
+
+    /// Imposes the unit constraints of every declared rotation (at the start of a section).
+    pub(super) fn constrain_rotations(&mut self) {
+        let names = self.rotation_names();
         for n in names {
             self.constrain_rotation(&n);
         }
@@ -44,13 +48,7 @@ impl Checker<'_> {
 
     /// Rewrites every reported point: each rotation's hidden components become its entries.
     pub(super) fn show_rotations(&mut self) {
-        let rotations: Vec<String> = self
-            .env
-            .order
-            .iter()
-            .filter(|n| self.env.decls.get(*n) == Some(&DeclKind::Rotation))
-            .cloned()
-            .collect();
+        let rotations = self.rotation_names();
         if rotations.is_empty() {
             return;
         }

@@ -817,11 +817,7 @@ fn tex_em(s: &str) -> f32 {
     while let Some(c) = chars.next() {
         match c {
             '\\' => {
-                let mut word = String::new();
-                while let Some(&d) = chars.peek().filter(|d| d.is_ascii_alphabetic()) {
-                    word.push(d);
-                    chars.next();
-                }
+                let word = control_word(&mut chars);
                 // A command is about one symbol wide (`\alpha`, `\mathbb`'s letter follows).
                 if !word.is_empty() && !TEX_FONT_COMMANDS.contains(&word.as_str()) {
                     shown.push('x');
@@ -832,6 +828,17 @@ fn tex_em(s: &str) -> f32 {
         }
     }
     text_em(&shown)
+}
+
+/// The name of the control word whose backslash `chars` has just passed (empty for a control
+/// symbol such as `\,`), consumed.
+fn control_word(chars: &mut std::iter::Peekable<std::str::Chars<'_>>) -> String {
+    let mut word = String::new();
+    while let Some(&d) = chars.peek().filter(|d| d.is_ascii_alphabetic()) {
+        word.push(d);
+        chars.next();
+    }
+    word
 }
 
 /// The font commands of math, which draw their argument and nothing themselves.
@@ -854,8 +861,8 @@ const TEX_FONT_COMMANDS: &[&str] = &[
     "right",
 ];
 
-/// The control words a LaTeX or Markdown handout passes through as the author wrote them: the
-/// commands of math mode that the preamble's packages (amsmath, amssymb) define and that
+/// The control words a LaTeX or Markdown handout passes through as the author wrote them,
+/// beside [`TEX_FONT_COMMANDS`]: the commands of math mode that the preamble's packages (amsmath, amssymb) define and that
 /// cannot change anything outside the formula.
 const TEX_MATH_COMMANDS: &[&str] = &[
     "alpha",
@@ -988,8 +995,6 @@ const TEX_MATH_COMMANDS: &[&str] = &[
     "max",
     "arg",
     "deg",
-    "left",
-    "right",
     "big",
     "Big",
     "bigl",
@@ -1032,25 +1037,9 @@ const TEX_MATH_COMMANDS: &[&str] = &[
     "hbar",
     "Re",
     "Im",
-    "mathbb",
-    "mathbf",
-    "mathcal",
-    "mathfrak",
-    "mathit",
-    "mathrm",
-    "mathsf",
-    "mathtt",
-    "boldsymbol",
-    "operatorname",
-    "text",
-    "textrm",
-    "textit",
-    "textbf",
     "binom",
     "otimes",
     "oplus",
-    "wedge",
-    "times",
     "colon",
     "mid",
     "nmid",
@@ -1073,18 +1062,16 @@ pub fn tex_passes_through(s: &str) -> bool {
                 None => return false,
             },
             '\\' => {
-                let mut word = String::new();
-                while let Some(&d) = chars.peek().filter(|d| d.is_ascii_alphabetic()) {
-                    word.push(d);
-                    chars.next();
-                }
+                let word = control_word(&mut chars);
                 if word.is_empty() {
                     // A control symbol: spacing, a bar, a brace; not a line break.
                     match chars.next() {
                         Some(',' | ';' | ':' | '!' | ' ' | '|' | '{' | '}') => {}
                         _ => return false,
                     }
-                } else if !TEX_MATH_COMMANDS.contains(&word.as_str()) {
+                } else if !TEX_MATH_COMMANDS.contains(&word.as_str())
+                    && !TEX_FONT_COMMANDS.contains(&word.as_str())
+                {
                     return false;
                 }
             }
