@@ -228,9 +228,36 @@ struct Splitting<'c, 'a> {
     ifs: Vec<Span>,
     /// Whether each `let` holds branches, found once (a chain of doublings is walked once).
     lets_split: std::collections::HashMap<String, bool>,
+    /// Each relation between numbers met, by its text, and whether it holds.
+    numeric: std::collections::HashMap<String, Option<bool>>,
 }
 
 impl Splitting<'_, '_> {
+    /// Whether a combination's relations may hold together: none false between numbers, none
+    /// contradicting another as written. A combination that may not is never enumerated (it is
+    /// unreachable, as [`Checker::open_atoms`] would find), so relations between numbers never
+    /// count towards the limit of combinations.
+    fn feasible(&mut self, atoms: &[Atom]) -> bool {
+        let mut open: Vec<&Atom> = Vec::new();
+        for a in atoms {
+            let t = a.text();
+            let holds = match self.numeric.get(&t) {
+                Some(h) => *h,
+                None => {
+                    let h = self.checker.numeric_holds(a);
+                    self.numeric.insert(t, h);
+                    h
+                }
+            };
+            match holds {
+                Some(false) => return false,
+                Some(true) => {}
+                None => open.push(a),
+            }
+        }
+        !visibly_contradictory(&open)
+    }
+
     /// The definition of a `let` name that holds branches, where the evaluator would use it.
     fn let_body(&self, n: &str, blocked: &[String]) -> Option<&Expr> {
         if blocked.iter().any(|b| b == n) {
@@ -286,13 +313,16 @@ impl Splitting<'_, '_> {
                 for (branch, (positive, value)) in [(true, then), (false, els)].iter().enumerate() {
                     let conds = self.split_conds(&dnf(cond, *positive)?, blocked)?;
                     let values = self.alts(value, blocked)?;
-                    if conds.len().saturating_mul(values.len()) + out.len() > MAX_COMBINATIONS {
-                        return Err(too_many());
-                    }
                     for c in &conds {
                         for v in &values {
                             let mut atoms = c.atoms.clone();
                             atoms.extend(v.atoms.iter().cloned());
+                            if !self.feasible(&atoms) {
+                                continue;
+                            }
+                            if out.len() >= MAX_COMBINATIONS {
+                                return Err(too_many());
+                            }
                             let mut taken = c.taken.clone();
                             if user {
                                 taken.push((e.span, branch));
@@ -372,15 +402,18 @@ impl Splitting<'_, '_> {
                 let mut lists: Vec<Vec<Expr>> = vec![Vec::new()];
                 for k in &kids {
                     let ks = self.alts(k, blocked)?;
-                    if acc.len().saturating_mul(ks.len()) > MAX_COMBINATIONS {
-                        return Err(too_many());
-                    }
                     let mut next_acc = Vec::new();
                     let mut next_lists = Vec::new();
                     for (a, l) in acc.iter().zip(&lists) {
                         for x in &ks {
                             let mut atoms = a.atoms.clone();
                             atoms.extend(x.atoms.iter().cloned());
+                            if !self.feasible(&atoms) {
+                                continue;
+                            }
+                            if next_acc.len() >= MAX_COMBINATIONS {
+                                return Err(too_many());
+                            }
                             let mut taken = a.taken.clone();
                             taken.extend(x.taken.iter().cloned());
                             next_acc.push(Alt {
@@ -429,6 +462,9 @@ impl Splitting<'_, '_> {
                                 rel: atom.rel,
                                 rhs: r.value.clone(),
                             });
+                            if !self.feasible(&atoms) {
+                                continue;
+                            }
                             let mut taken = a.taken.clone();
                             taken.extend(l.taken.iter().cloned());
                             taken.extend(r.taken.iter().cloned());
@@ -503,6 +539,7 @@ impl Checker<'_> {
             checker: self,
             ifs: Vec::new(),
             lets_split: std::collections::HashMap::new(),
+            numeric: std::collections::HashMap::new(),
         };
         exprs.iter().any(|e| s.splits(e, &mut Vec::new()))
     }
@@ -680,17 +717,21 @@ impl Checker<'_> {
             checker: self,
             ifs: Vec::new(),
             lets_split: std::collections::HashMap::new(),
+            numeric: std::collections::HashMap::new(),
         };
         let ls = s.alts(lhs_e, &mut Vec::new())?;
         let rs = s.alts(rhs_e, &mut Vec::new())?;
-        if ls.len().saturating_mul(rs.len()) > MAX_COMBINATIONS {
-            return Err(too_many());
-        }
         let mut out = Vec::new();
         for l in &ls {
             for r in &rs {
                 let mut atoms = l.atoms.clone();
                 atoms.extend(r.atoms.iter().cloned());
+                if !s.feasible(&atoms) {
+                    continue;
+                }
+                if out.len() >= MAX_COMBINATIONS {
+                    return Err(too_many());
+                }
                 let mut taken = l.taken.clone();
                 taken.extend(r.taken.iter().cloned());
                 out.push(Combination {
@@ -736,6 +777,19 @@ impl Checker<'_> {
         }
         self.last_eval = None;
         None
+    }
+
+    /// Whether a relation between numbers holds (`None` where a side is not a number).
+    fn numeric_holds(&mut self, a: &Atom) -> Option<bool> {
+        let o = self.numeric_order(a);
+        self.last_eval = None;
+        Some(match a.rel {
+            Rel::Lt => o? == Ordering::Less,
+            Rel::Le => o? != Ordering::Greater,
+            Rel::Gt => o? == Ordering::Greater,
+            Rel::Ge => o? != Ordering::Less,
+            _ => o? == Ordering::Equal,
+        })
     }
 
     /// The sign of `lhs - rhs` where it is a number.
