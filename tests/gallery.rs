@@ -72,7 +72,10 @@ fn skip_or_fail(what: &str) {
 
 /// The JSON report of the whole gallery.
 fn report() -> (String, serde_json::Value) {
-    let (code, json, err) = quatlab(&["check", "--format", "json", GALLERY]);
+    // The clock is not deterministic (a loaded machine reaches 10 s first), so the time limit
+    // of a statement is raised, as in tests/data_driven.rs.
+    let (code, json, err) =
+        quatlab(&["check", "--max-seconds", "120", "--format", "json", GALLERY]);
     assert_eq!(code, 0, "every gallery file checks: {err}");
     let v = serde_json::from_str(&json).expect("the JSON report");
     (json, v)
@@ -173,6 +176,8 @@ fn the_emitted_pytest_file_passes_against_the_fix_and_fails_against_the_bug() {
     let (code, _, err) = quatlab(&[
         "check",
         "-q",
+        "--max-seconds",
+        "120",
         &source,
         "--emit-tests",
         "pytest",
