@@ -128,6 +128,36 @@ impl<'a> Ev<'a> {
         r
     }
 
+    /// A binary operation with the left-associated run of operations of its precedence below
+    /// it (`q1 q2 … qn`): one level of nesting, its operands evaluated left to right.
+    fn chain(&mut self, top: &Expr) -> Result<Val, Fail> {
+        fn level(op: BinOp) -> u8 {
+            match op {
+                BinOp::Add | BinOp::Sub => 0,
+                BinOp::Mul | BinOp::Div => 1,
+                BinOp::Dot | BinOp::Cross => 2,
+            }
+        }
+        let mut rest: Vec<(BinOp, &Expr)> = Vec::new();
+        let mut cur = top;
+        while let ExprKind::Binary { op, lhs, rhs } = &cur.kind {
+            rest.push((*op, rhs));
+            match &lhs.kind {
+                ExprKind::Binary { op: inner, .. } if level(*inner) == level(*op) => cur = lhs,
+                _ => {
+                    cur = lhs;
+                    break;
+                }
+            }
+        }
+        let mut acc = self.eval(cur)?;
+        for (op, rhs) in rest.into_iter().rev() {
+            let b = self.eval(rhs)?;
+            acc = self.binary(op, acc, b)?;
+        }
+        Ok(acc)
+    }
+
     fn eval_inner(&mut self, e: &Expr) -> Result<Val, Fail> {
         let p = self.p;
         let rat = |x: Q| Num::rat(x, p);
@@ -144,11 +174,7 @@ impl<'a> Ev<'a> {
             }
             ExprKind::Name(n) => self.name(n),
             ExprKind::Neg(a) => Ok(map(&self.eval(a)?, |x| x.neg())),
-            ExprKind::Binary { op, lhs, rhs } => {
-                let a = self.eval(lhs)?;
-                let b = self.eval(rhs)?;
-                self.binary(*op, a, b)
-            }
+            ExprKind::Binary { .. } => self.chain(e),
             ExprKind::Pow { base, exp } => match self.eval(base)? {
                 Val::Real(x) => Ok(Val::Real(x.powi(*exp, p)?)),
                 Val::Quat(q) if *exp >= 0 && *exp <= 64 => {

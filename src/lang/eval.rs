@@ -206,6 +206,16 @@ fn power_size(
     Ok(())
 }
 
+/// Whether two operators are of one precedence level (`+ -`, juxtaposition and `/`, `· ×`):
+/// a left-associated run of them is a chain, evaluated as one level of nesting.
+pub fn same_precedence(a: BinOp, b: BinOp) -> bool {
+    use BinOp::*;
+    matches!(
+        (a, b),
+        (Add | Sub, Add | Sub) | (Mul | Div, Mul | Div) | (Dot | Cross, Dot | Cross)
+    )
+}
+
 pub(super) fn rat(n: i64) -> BigRational {
     BigRational::from_integer(BigInt::from(n))
 }
@@ -247,11 +257,52 @@ impl<'a, D: Domain> Evaluator<'a, D> {
         self.depth += 1;
         if self.depth > MAX_DEPTH {
             self.depth -= 1;
-            return Err(err(e.span, ErrorKind::Type, "the expression nests too deeply: more than 64 levels of operators and definitions (split a long sum or product into `let`s)"));
+            return Err(err(e.span, ErrorKind::Type, "the expression nests too deeply: more than 64 levels of nested operations, calls and definitions (a chain such as `q1 q2 … qn` or `a + b + … + z` is one level)"));
         }
         let r = self.eval_inner(e).and_then(|v| self.check_value(v, e.span));
         self.depth -= 1;
         r
+    }
+
+    /// A binary operation and the left-associated chain of operations of its precedence below
+    /// it (`q1 q2 … qn`, `a + b - c`): one level of nesting, however long the chain. The
+    /// operands are evaluated one after another at the chain's depth, in the order and with
+    /// the checks of the nested evaluation (each node's reading as a scaled angle first, each
+    /// inner node's value checked at its span), so only real nesting (parentheses, calls,
+    /// definitions) counts against [`MAX_DEPTH`] and the stack stays shallow.
+    fn chain(&mut self, top: &Expr) -> Result<Value<D::S>, EvalError> {
+        let mut nodes: Vec<&Expr> = Vec::new();
+        let mut cur = top;
+        let mut acc = loop {
+            let ExprKind::Binary { op, lhs, rhs } = &cur.kind else {
+                return Err(err(cur.span, ErrorKind::Type, "not an operation"));
+            };
+            if *op == BinOp::Mul {
+                if let Some(v) = self.scaled_angle(lhs, rhs, cur.span)? {
+                    break if std::ptr::eq(cur, top) {
+                        v
+                    } else {
+                        self.check_value(v, cur.span)?
+                    };
+                }
+            }
+            nodes.push(cur);
+            match &lhs.kind {
+                ExprKind::Binary { op: inner, .. } if same_precedence(*inner, *op) => cur = lhs,
+                _ => break self.eval(lhs)?,
+            }
+        };
+        for node in nodes.into_iter().rev() {
+            let ExprKind::Binary { op, lhs, rhs } = &node.kind else {
+                continue;
+            };
+            let b = self.eval(rhs)?;
+            acc = self.binary(*op, acc, b, node.span, lhs.span, rhs.span)?;
+            if !std::ptr::eq(node, top) {
+                acc = self.check_value(acc, node.span)?;
+            }
+        }
+        Ok(acc)
     }
 
     fn as_scalar(&mut self, v: Value<D::S>, span: Span, what: &str) -> Result<D::S, EvalError> {
@@ -401,16 +452,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                 let v = self.eval(x)?;
                 neg(v)
             }
-            ExprKind::Binary { op, lhs, rhs } => {
-                if *op == BinOp::Mul {
-                    if let Some(v) = self.scaled_angle(lhs, rhs, span)? {
-                        return Ok(v);
-                    }
-                }
-                let a = self.eval(lhs)?;
-                let b = self.eval(rhs)?;
-                self.binary(*op, a, b, span, lhs.span, rhs.span)
-            }
+            ExprKind::Binary { .. } => self.chain(e),
             ExprKind::Pow { base, exp } => {
                 // |x|² is the squared norm, a polynomial, not the square of a square root.
                 if *exp == 2 {
