@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """quatlab against SymPy and python-flint on W1 and W2, in one run.
 
-W1: |q1 q2 ... qn|^2 = |q1|^2 |q2|^2 ... |qn|^2       (n = 3 ... 7)
+W1: |q1 q2 ... qn|^2 = |q1|^2 |q2|^2 ... |qn|^2       (n = 3 ... 9)
 W2: (q1 q2 ... qn)*  = qn* ... q1*                     (n = 4 ... 9)
 
 Every peer builds the quaternion product component by component with its own polynomials
@@ -254,7 +254,11 @@ def fmt_t(t, note):
     return f"{t:.3f} s"
 
 
-def fmt_r(q, p):
+def fmt_r(q, p, note=None):
+    if q is not None and p is None and note and note.startswith(">") and note.endswith("s"):
+        # The peer timed out: the ratio is below quatlab's time over the time-out.
+        r = q / float(note[1:-1])
+        return f"<{r:.3g}" if r >= 0.01 else f"<{r:.2e}"
     if q is None or p is None:
         return "-"
     r = q / p
@@ -351,7 +355,7 @@ def main():
     if not os.path.exists(QUATLAB):
         sys.exit("build first: cargo build --release")
     timeout = args.timeout or (60.0 if args.quick else 180.0)
-    w1 = range(3, 7 if args.quick else 8)
+    w1 = range(3, 7 if args.quick else 10)
     w2 = range(4, 9 if args.quick else 10)
     header = ("work", "n", "terms", "quatlab", "sympy expand", "q/expand", "sympy ring", "q/ring", "flint", "q/flint")
     rows = []
@@ -368,7 +372,7 @@ def main():
                 e, _, en = measure("expand", work, n, timeout, 1)
             else:
                 e, en = None, "skipped"
-            row = (work, str(n), str(terms or "?"), fmt_t(q, qn), fmt_t(e, en), fmt_r(q, e), fmt_t(r, rn), fmt_r(q, r), fmt_t(f, fn), fmt_r(q, f))
+            row = (work, str(n), str(terms or "?"), fmt_t(q, qn), fmt_t(e, en), fmt_r(q, e, en), fmt_t(r, rn), fmt_r(q, r, rn), fmt_t(f, fn), fmt_r(q, f, fn))
             rows.append(row)
             print("  ".join(f"{c:>12}" for c in row), flush=True)
     print()

@@ -133,7 +133,8 @@ fn unreadable(path: &str, why: &str) -> FileTrace {
 /// (sorted by path). The traces come in that order, the paths in the order given.
 ///
 /// Files are checked in parallel, one whole file per task, on as many threads as the process
-/// may use (`RAYON_NUM_THREADS` overrides it). Every exact value of a file (its contexts are
+/// may use (`RAYON_NUM_THREADS` overrides it); a single file on the main thread is checked on
+/// it, without a pool. Every exact value of a file (its contexts are
 /// `Rc`s, and constants use a thread-local default context) lives and dies on the thread that
 /// checks it; only the finished [`FileTrace`], plain data, crosses threads.
 pub fn check_paths(paths: &[PathBuf]) -> Vec<FileTrace> {
@@ -161,6 +162,11 @@ pub fn check_paths(paths: &[PathBuf]) -> Vec<FileTrace> {
         Job::File(f) => check_path(f),
         Job::Empty(d) => unreadable(d, "the directory holds no *.proof files"),
     };
+    // One file on the program's main thread is checked right there: starting a pool's threads
+    // costs more than checking most single files does.
+    if jobs.len() == 1 && std::thread::current().name() == Some("main") {
+        return jobs.iter().map(run).collect();
+    }
     // The workers get the stack of a main thread, since checking recurses as deep as the
     // expressions nest. An indexed parallel iterator collects in the order of `jobs`, whichever
     // thread finishes first. Without a pool the files are checked here, one after another.

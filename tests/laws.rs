@@ -322,37 +322,182 @@ fn case() -> impl Strategy<Value = (usize, usize, Vec<Lt>, usize, usize)> {
     })
 }
 
-proptest! {
+/// The number of cases of the property test.
+const CASES: u32 = 40;
+
+#[test]
+fn true_shapes_are_verified_and_their_mutations_never_are() {
+    use proptest::test_runner::{RngSeed, TestRunner};
+    use std::cell::Cell;
     // 40 cases, each a true claim and (where the word allows one) a false mutation of it.
-    #![proptest_config(Config {
-        cases: 40,
+    let mut runner = TestRunner::new(Config {
+        cases: CASES,
         failure_persistence: Some(Box::new(FileFailurePersistence::Off)),
         // A fixed seed: the same cases on every run, so that CI does not depend on luck.
-        rng_seed: proptest::test_runner::RngSeed::Fixed(20261224),
+        rng_seed: RngSeed::Fixed(20261224),
         ..Config::default()
-    })]
-
-    #[test]
-    fn true_shapes_are_verified_and_their_mutations_never_are(
-        (shape, k, w, kind, at) in case()
-    ) {
+    });
+    let (cases, by_laws, mutations, refuted, errors) = (
+        Cell::new(0u32),
+        Cell::new(0u32),
+        Cell::new(0u32),
+        Cell::new(0u32),
+        Cell::new(0u32),
+    );
+    let longest = Cell::new(0usize);
+    let bump = |c: &Cell<u32>| c.set(c.get() + 1);
+    let result = runner.run(&case(), |(shape, k, w, kind, at)| {
+        bump(&cases);
+        longest.set(longest.get().max(w.len()));
         let src = source(shape, k, &claim(shape, &w, &w));
         let st = steps(&src);
         prop_assert_eq!(st.len(), 1);
-        prop_assert_eq!(st[0].verdict, Verdict::Verified, "{}\n{}", src, st[0].message);
+        prop_assert_eq!(
+            st[0].verdict,
+            Verdict::Verified,
+            "{}\n{}",
+            src,
+            st[0].message
+        );
+        if !st[0].laws.is_empty() {
+            bump(&by_laws);
+        }
         if let Some(m) = mutate(shape, &w, kind, at, k) {
+            bump(&mutations);
             let src = source(shape, k, &claim(shape, &w, &m));
             let st = steps(&src);
             prop_assert_eq!(st.len(), 1);
             prop_assert!(
                 matches!(st[0].verdict, Verdict::Refuted | Verdict::Error),
-                "{}\n{:?}: {}", src, st[0].verdict, st[0].message
+                "{}\n{:?}: {}",
+                src,
+                st[0].verdict,
+                st[0].message
             );
             prop_assert!(st[0].laws.is_empty());
             if st[0].verdict == Verdict::Refuted {
+                bump(&refuted);
                 prop_assert!(st[0].witness.is_some());
+            } else {
+                bump(&errors);
             }
         }
+        Ok(())
+    });
+    println!(
+        "structural pass property test: {} cases (words of up to {} letters), {} true claims verified ({} by the laws), {} mutations: {} refuted at a witness, {} errors, none verified",
+        cases.get(),
+        longest.get(),
+        cases.get(),
+        by_laws.get(),
+        mutations.get(),
+        refuted.get(),
+        errors.get()
+    );
+    if let Err(e) = result {
+        panic!("{e}");
+    }
+    assert_eq!(cases.get(), CASES);
+    assert!(by_laws.get() > 0 && refuted.get() > 0);
+}
+
+/// The conjugate of a product of `n` factors with the conjugates of the first two swapped.
+fn conj_chain_swapped(n: usize) -> String {
+    let q = names(n);
+    let mut rev: Vec<String> = q.iter().rev().map(|x| format!("{x}*")).collect();
+    rev.swap(n - 2, n - 1);
+    format!(
+        "quaternion {}\nclaim ({})* = {}\n",
+        q.join(", "),
+        q.join(" "),
+        rev.join(" ")
+    )
+}
+
+#[test]
+fn a_long_flat_product_is_one_level_of_nesting_and_its_mutation_is_refuted() {
+    // 64 and 100 factors under a conjugate: the chain of products is evaluated as one level,
+    // so the points refute the mutation (with a witness the audit confirms) where the
+    // evaluator's nesting limit of 64 stopped it before.
+    for n in [64, 100] {
+        let st = steps(&conj_chain_swapped(n));
+        assert_eq!(st.len(), 1);
+        assert_eq!(
+            st[0].verdict,
+            Verdict::Refuted,
+            "n = {n}: {}",
+            st[0].message
+        );
+        assert!(st[0].witness.is_some(), "n = {n}");
+        assert!(st[0].laws.is_empty(), "n = {n}");
+        assert_eq!(
+            st[0].audit,
+            Some(quatlab::audit::Audit::Confirmed),
+            "n = {n}: {:?}",
+            st[0].audit
+        );
+        let st = steps(&conj_chain(n));
+        assert_eq!(
+            st[0].verdict,
+            Verdict::Verified,
+            "n = {n}: {}",
+            st[0].message
+        );
+    }
+    // A long sum is a chain too: evaluated, not an error.
+    let terms: Vec<String> = (1..=100).map(|i| format!("{i} a")).collect();
+    let st = steps(&format!("scalar a\nclaim {} = 5050 a\n", terms.join(" + ")));
+    assert_eq!(st[0].verdict, Verdict::Verified, "{}", st[0].message);
+}
+
+#[test]
+fn real_nesting_still_meets_the_nesting_limit() {
+    // Definitions in terms of one another nest: each `let` is a level of its own (two with its
+    // product), so the 33rd of them is beyond the limit of 64 levels, an error that says so.
+    let mut src = String::from("scalar a, b\nlet d0 = a\n");
+    for i in 1..=40 {
+        src.push_str(&format!("let d{i} = b d{}\n", i - 1));
+    }
+    src.push_str("claim d40 = a b^40\nclaim d20 = a b^20\n");
+    let t = check_source("deep.proof", &src);
+    let text = quatlab::render::text_file(&t);
+    assert!(
+        text.contains("the expression nests too deeply: more than 64 levels"),
+        "{text}"
+    );
+    let st: Vec<StepTrace> = t.steps().cloned().collect();
+    assert_eq!(st.len(), 2, "{text}");
+    assert_eq!(st[0].verdict, Verdict::Error, "{text}");
+    assert_eq!(st[1].verdict, Verdict::Verified, "{text}");
+}
+
+#[test]
+fn the_named_sizes_are_decided_by_the_laws_and_smaller_ones_by_expansion() {
+    // From the conjugate of a product of seven and the squared norm of a product of four, the
+    // laws decide (their pass is far cheaper than the expansion); below, the expansion does,
+    // with its f64 sample, as it always has.
+    let norm = |n: usize| {
+        let q = names(n);
+        let rhs: Vec<String> = q.iter().map(|x| format!("|{x}|²")).collect();
+        format!(
+            "quaternion {}\nclaim |{}|² = {}\n",
+            q.join(", "),
+            q.join(" "),
+            rhs.join(" ")
+        )
+    };
+    for (src, laws) in [
+        (conj_chain(7), true),
+        (conj_chain(9), true),
+        (norm(4), true),
+        (norm(5), true),
+        (conj_chain(6), false),
+        (norm(3), false),
+    ] {
+        let st = steps(&src);
+        assert_eq!(st[0].verdict, Verdict::Verified, "{src}{}", st[0].message);
+        assert_eq!(!st[0].laws.is_empty(), laws, "{src}");
+        assert_eq!(st[0].float.is_none(), laws, "{src}");
     }
 }
 
@@ -360,23 +505,32 @@ proptest! {
 fn the_handout_shows_the_laws_in_the_justification() {
     let dir = std::env::temp_dir().join(format!("quatlab-laws-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("a scratch directory");
-    let src = dir.join("conj16.proof");
-    std::fs::write(&src, conj_chain(16)).expect("the proof is written");
-    let out = dir.join("conj16.html");
-    let run = std::process::Command::new(env!("CARGO_BIN_EXE_quatlab"))
-        .args(["handout", "--no-figures", "-o"])
-        .arg(&out)
-        .arg(&src)
-        .output()
-        .expect("the binary runs");
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
-    let html = std::fs::read_to_string(&out).expect("the handout is written");
-    assert!(
-        html.contains("by the laws: conjugation reverses products, applied 15 times"),
-        "{html}"
-    );
+    // The conjugate of a product of seven (the smallest size the laws decide) and of sixteen.
+    for (n, want) in [
+        (
+            7,
+            "by the laws: conjugation reverses products, applied 6 times",
+        ),
+        (
+            16,
+            "by the laws: conjugation reverses products, applied 15 times",
+        ),
+    ] {
+        let src = dir.join(format!("conj{n}.proof"));
+        std::fs::write(&src, conj_chain(n)).expect("the proof is written");
+        let out = dir.join(format!("conj{n}.html"));
+        let run = std::process::Command::new(env!("CARGO_BIN_EXE_quatlab"))
+            .args(["handout", "--no-figures", "-o"])
+            .arg(&out)
+            .arg(&src)
+            .output()
+            .expect("the binary runs");
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        let html = std::fs::read_to_string(&out).expect("the handout is written");
+        assert!(html.contains(want), "n = {n}: {html}");
+    }
 }

@@ -713,6 +713,11 @@ impl Checker<'_> {
     /// Decides the relation on flattened sides: `=` (and `≠`) need every difference to vanish,
     /// `~` every difference or every sum, for each choice of the unknown signs.
     pub(super) fn compare(&self, s: &Sides, rel: Rel) -> Result<Outcome, DomainError> {
+        // Sides that are the same normal forms component by component hold for every choice of
+        // the signs, without forming their differences (which would copy both).
+        if s.lhs.len() == s.rhs.len() && s.lhs.iter().zip(&s.rhs).all(|(a, b)| a.same_as(b)) {
+            return Ok(Outcome::Holds);
+        }
         let ctx = &self.sec.ctx;
         let diffs: Vec<Ex> = s
             .lhs
@@ -919,10 +924,12 @@ enum LawsOutcome {
 const LAWS_LARGE: u64 = 1 << 16;
 
 /// The estimated largest product from which equal normal forms decide a step: below it the
-/// expansion is cheap (a few milliseconds) and decides the step as it always has; from it on
-/// (the squared norm of a product of six quaternions, the conjugate of a product of ten) the
-/// laws decide it without expanding.
-const LAWS_EXPANSIVE: u64 = 1 << 20;
+/// expansion takes well under a millisecond and decides the step as it always has (with its
+/// `f64` sample); from it on (the conjugate of a product of seven quaternions, the squared norm
+/// of a product of four) the laws decide it without expanding, since their pass costs a small
+/// fraction of the expansion (a few hundred units of [`crate::laws::FUEL`] against 2¹⁴ term
+/// operations and more).
+const LAWS_EXPANSIVE: u64 = 1 << 14;
 
 impl Checker<'_> {
     /// Whether the laws of the algebra bring `e` to a normal form without opaque atoms and

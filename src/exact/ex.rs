@@ -718,6 +718,21 @@ impl fmt::Debug for Ex {
     }
 }
 
+impl Ex {
+    /// Whether `self` and `other` are, as they stand, one fraction of normal forms of one
+    /// context (neither an error): then their difference is exactly zero, and comparing them
+    /// needs no subtraction.
+    pub fn same_as(&self, other: &Ex) -> bool {
+        let one_ctx = match (&self.ctx, &other.ctx) {
+            (Some(a), Some(b)) => Rc::ptr_eq(a, b),
+            (None, None) => true,
+            _ => false,
+        };
+        one_ctx
+            && matches!((&self.val, &other.val), (Ok(a), Ok(b)) if a.num == b.num && a.den == b.den)
+    }
+}
+
 impl PartialEq for Ex {
     fn eq(&self, other: &Self) -> bool {
         match (&self.val, &other.val) {
