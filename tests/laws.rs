@@ -465,10 +465,10 @@ fn real_nesting_still_meets_the_nesting_limit() {
         text.contains("the expression nests too deeply: more than 64 levels"),
         "{text}"
     );
-    let st: Vec<StepTrace> = t.steps().cloned().collect();
-    assert_eq!(st.len(), 2, "{text}");
-    assert_eq!(st[0].verdict, Verdict::Error, "{text}");
-    assert_eq!(st[1].verdict, Verdict::Verified, "{text}");
+    // The two claims are on lines 43 and 44 (the `let`s that fail are error steps of their own).
+    let at = |line: usize| t.steps().find(|s| s.line == line).map(|s| s.verdict);
+    assert_eq!(at(43), Some(Verdict::Error), "{text}");
+    assert_eq!(at(44), Some(Verdict::Verified), "{text}");
 }
 
 #[test]
