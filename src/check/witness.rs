@@ -371,7 +371,16 @@ impl Checker<'_> {
             .zip(&y)
             .map(|(a, b)| (a + b).abs())
             .fold(0.0, f64::max);
-        let diff = if rel == Rel::Sim { dm.min(dp) } else { dm };
+        // A side that is not a finite number (`NaN`, an infinity) has no difference to report:
+        // `f64::max` would pass over a `NaN` and report the other components' difference.
+        let finite = x.iter().chain(&y).all(|v| v.is_finite());
+        let diff = if !finite {
+            f64::NAN
+        } else if rel == Rel::Sim {
+            dm.min(dp)
+        } else {
+            dm
+        };
         Some(FloatEval {
             at: FloatPoint::Witness,
             lhs: show_components(&x.iter().map(|v| fmt_f64(*v)).collect::<Vec<_>>(), shape),

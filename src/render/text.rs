@@ -311,13 +311,18 @@ fn step(out: &mut String, s: &StepTrace) {
         let _ = writeln!(out, "     |     {r}");
     }
     if let Some(f) = s.float.as_ref().filter(|_| shows_float(s)) {
+        // A side that is not a finite number has no difference (`diff` is `NaN`).
+        let diff = if f.diff.is_nan() {
+            String::new()
+        } else {
+            format!(", |difference| {}", fmt_diff(f.diff))
+        };
         let _ = writeln!(
             out,
-            "     |     f64 at the {} point: lhs {}, rhs {}, |difference| {}",
+            "     |     f64 at the {} point: lhs {}, rhs {}{diff}",
             f.at.name(),
             f.lhs,
             f.rhs,
-            fmt_diff(f.diff)
         );
         if !f.at.coordinates().is_empty() {
             let pt: Vec<String> =
