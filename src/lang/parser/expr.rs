@@ -267,8 +267,14 @@ impl LineParser<'_> {
             self.bump();
             let (v, _) = self.int_exponent()?;
             if !self.at(&TokenKind::RParen) {
+                // `x^(1/2)`, `q^(t/2)`: an exponent that is not an integer.
+                let advice = if self.at(&TokenKind::Slash) {
+                    format!(": {FRACTIONAL_POWER}")
+                } else {
+                    String::new()
+                };
                 return Err(self.error_here(format!(
-                    "expected `)` after the exponent, found {}",
+                    "expected `)` after the exponent, found {}{advice}",
                     self.found()
                 )));
             }
@@ -280,14 +286,26 @@ impl LineParser<'_> {
                 span,
             }) = self.peek()
             else {
+                // `q^t`: a name (or any expression) as the exponent.
+                let advice = if self
+                    .peek()
+                    .is_some_and(|t| matches!(t.kind, TokenKind::Name(_) | TokenKind::Slash))
+                {
+                    format!(": {FRACTIONAL_POWER}")
+                } else {
+                    String::new()
+                };
                 return Err(self.error_here(format!(
-                    "expected an integer exponent, `T` or `*` after `^`, found {}",
+                    "expected an integer exponent, `T` or `*` after `^`, found {}{advice}",
                     self.found()
                 )));
             };
             self.bump();
             if !n.is_integer() {
-                return Err(Diagnostic::new(*span, "an exponent must be an integer"));
+                return Err(Diagnostic::new(
+                    *span,
+                    format!("an exponent must be an integer: {FRACTIONAL_POWER}"),
+                ));
             }
             let Some(v) = n.to_integer().to_i64() else {
                 return Err(Diagnostic::new(*span, "exponent is too large"));
@@ -691,6 +709,13 @@ impl LineParser<'_> {
         Ok(e)
     }
 }
+
+/// What to write for a power whose exponent is not an integer (`q^(1/2)`, `q^t`, `x^0.5`):
+/// the forms quatlab evaluates exactly.
+const FRACTIONAL_POWER: &str = "powers have integer exponents; for a unit quaternion \
+    `q = axis_angle(u, θ)`, `q^t = exp(t log q)` is written `axis_angle(u, t θ)`, and its \
+    square root `q^(1/2)` is `(q + 1)/|q + 1|` (for `q ≠ -1`); for a scalar `x ≥ 0`, `x^(1/2)` \
+    is `√x`";
 
 /// Why an integer power of an exponent tower is not an integer that fits; its `Display` is
 /// the diagnostic's message.
