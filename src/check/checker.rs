@@ -121,6 +121,9 @@ pub(super) struct Checker<'a> {
     /// The kind of each value a `show` evaluated (`a quaternion`, `a 3×3 matrix`), with its
     /// line: what [`super::show_last`] tells an editor beside the value.
     pub(super) shown_kinds: Vec<(usize, String)>,
+    /// The roots of the unknown signs the file's `show`s have printed, in order: the sign of
+    /// the `k`-th is `σₖ` in every `show`.
+    pub(super) sign_names: Vec<String>,
 }
 
 impl<'a> Checker<'a> {
@@ -140,6 +143,7 @@ impl<'a> Checker<'a> {
             failed: Vec::new(),
             context: Vec::new(),
             shown_kinds: Vec::new(),
+            sign_names: Vec::new(),
         }
     }
 
@@ -193,6 +197,9 @@ impl<'a> Checker<'a> {
             let expanded = self.expand_stmt(st);
             let st = expanded.as_ref().unwrap_or(st);
             self.stmt(st);
+            if matches!(st.kind, StmtKind::Claim(_)) {
+                self.author_conditions(before);
+            }
             // A `let` is judged where it is used, under the assumptions in force there.
             if matches!(
                 st.kind,
@@ -200,11 +207,9 @@ impl<'a> Checker<'a> {
             ) {
                 let holds = matches!(st.kind, StmtKind::Claim(_))
                     && super::warnings::all_verified(self.items.get(before..).unwrap_or(&[]));
-                for e in Self::stmt_exprs(st) {
-                    let mut found = std::mem::take(&mut self.rotation_warnings);
-                    super::warnings::rotations(self, e, holds, &mut found);
-                    self.rotation_warnings = found;
-                }
+                let mut found = std::mem::take(&mut self.rotation_warnings);
+                super::warnings::rotations(self, &Self::stmt_exprs(st), holds, &mut found);
+                self.rotation_warnings = found;
             }
         }
         // A file with nothing to check must not pass: an emptied file is an error.
@@ -1215,9 +1220,14 @@ impl<'a> Checker<'a> {
                 }
             },
         };
+        // The unknown signs that the order assumptions decide are replaced by their values
+        // (`assume x ≥ 0`: `√(x²)` is `x`), and the others named once for the file.
+        let vals = self.resolve_signs(vals);
+        let names = self.file_sign_names(&vals);
         let mut exact = with_ctx(&self.sec.ctx, || {
             show_components(&vals.iter().map(|x| x.display()).collect::<Vec<_>>(), shape)
         });
+        exact = rename_signs(&exact, &names);
         // A number of a cyclotomic field is also given by its minimal polynomial.
         if let [x] = vals.as_slice() {
             if let Some(mp) = x.minimal_polynomial() {
@@ -1240,7 +1250,9 @@ impl<'a> Checker<'a> {
         let (float, float_error) = match fl {
             Some((fs, _)) => {
                 let f = show_components(&fs.iter().map(|v| fmt_f64(*v)).collect::<Vec<_>>(), shape);
-                let err = if numeric {
+                // A value that is not a finite number (`NaN`, an infinity) has no rounding
+                // error to report.
+                let err = if numeric && fs.iter().all(|v| v.is_finite()) {
                     // f64 − exact, computed exactly (the f64 value is a rational) and then
                     // rounded: the signed rounding error of the largest magnitude.
                     let mut worst = 0.0f64;
@@ -1273,6 +1285,159 @@ impl<'a> Checker<'a> {
             float_error,
         }));
     }
+}
+
+impl Checker<'_> {
+    /// The assumed side conditions of the steps from `items[from..]` written as the author
+    /// wrote them: a condition that an `assume E ≠ 0` in force states is shown as `E ≠ 0`
+    /// (`χ ≠ 0`, `‖p‖ ≠ 0`), not as the normal form of `E` (`√(p_x² + …) ≠ 0`). A condition
+    /// that is only a multiple of the assumed one keeps its normal form.
+    fn author_conditions(&mut self, from: usize) {
+        if self.sec.nonzero.is_empty() {
+            return;
+        }
+        let written: Vec<(String, String)> = self
+            .sec
+            .nonzero
+            .iter()
+            .map(|(e, p)| {
+                let normal = self.sec.ctx.display(&self.simplify_condition(p));
+                (
+                    format!("{normal} ≠ 0"),
+                    format!("{} ≠ 0", self.text(e.span)),
+                )
+            })
+            .collect();
+        for it in self.items.iter_mut().skip(from) {
+            let Item::Step(tr) = it else {
+                continue;
+            };
+            for c in tr.side_conditions.iter_mut().filter(|c| c.assumed) {
+                let found = written.iter().find_map(|(normal, author)| {
+                    let rest = c.text.strip_prefix(normal.as_str())?;
+                    (rest.is_empty() || rest.starts_with(", ")).then(|| format!("{author}{rest}"))
+                });
+                if let Some(text) = found {
+                    *c = SideCondition::new(text, true);
+                }
+            }
+        }
+    }
+
+    /// The unknown signs of `vals` (numerators and denominators) in the statement's context.
+    fn signs_of(&self, vals: &[Ex]) -> Vec<Var> {
+        let mut signs: Vec<Var> = Vec::new();
+        for x in vals {
+            for p in [x.num(), x.den()].into_iter().flatten() {
+                for v in self.sec.ctx.signs_in(p) {
+                    if !signs.contains(&v) {
+                        signs.push(v);
+                    }
+                }
+            }
+        }
+        signs
+    }
+
+    /// `vals` with each unknown sign `σ` that the order assumptions in force decide (a
+    /// certificate of `r ≥ 0` or of `-r ≥ 0` for its root `r`) replaced by that sign; a value
+    /// whose signs none decides, or that cannot be rewritten, is kept as it is.
+    fn resolve_signs(&self, vals: Vec<Ex>) -> Vec<Ex> {
+        let signs = self.signs_of(&vals);
+        if signs.is_empty() {
+            return vals;
+        }
+        let decided = self.decided_signs(&signs);
+        if decided.is_empty() {
+            return vals;
+        }
+        let ctx = self.sec.ctx.clone();
+        vals.into_iter()
+            .map(|x| {
+                let (Some(n), Some(d)) = (x.num(), x.den()) else {
+                    return x;
+                };
+                let (Ok(n), Ok(d)) = (ctx.assign_signs(n, &decided), ctx.assign_signs(d, &decided))
+                else {
+                    return x;
+                };
+                // The denominator was one already: its condition is among `x`'s.
+                let y = with_ctx(&ctx, || Ex::poly(&ctx, n).div_nonzero(Ex::poly(&ctx, d)));
+                if y.err().is_some() {
+                    return x;
+                }
+                y.with_conds(x.conds())
+            })
+            .collect()
+    }
+
+    /// The file's names of the unknown signs of `vals`, as pairs (the statement's name, the
+    /// file's): a sign is named by its root, so the same root's sign is the same `σₖ` in every
+    /// `show` of the file, numbered in the order of first appearance.
+    fn file_sign_names(&mut self, vals: &[Ex]) -> Vec<(String, String)> {
+        let ctx = self.sec.ctx.clone();
+        let gens = ctx.gens();
+        let mut out = Vec::new();
+        for v in self.signs_of(vals) {
+            let (Some(g), Some((r, d))) = (gens.get(v as usize), ctx.sign_root(v)) else {
+                continue;
+            };
+            let key = match d {
+                Some(d) => format!("{} / {}", ctx.display(&r), ctx.display(&d)),
+                None => ctx.display(&r),
+            };
+            let at = match self.sign_names.iter().position(|k| *k == key) {
+                Some(i) => i,
+                None => {
+                    self.sign_names.push(key);
+                    self.sign_names.len() - 1
+                }
+            };
+            out.push((g.name.clone(), format!("σ{}", subscript(at + 1))));
+        }
+        out
+    }
+}
+
+/// `n` in subscript digits: `12` is `₁₂`.
+fn subscript(n: usize) -> String {
+    n.to_string()
+        .chars()
+        .map(|c| {
+            c.to_digit(10)
+                .and_then(|d| char::from_u32('₀' as u32 + d))
+                .unwrap_or(c)
+        })
+        .collect()
+}
+
+/// `text` with each sign name `σₖ` (σ and its whole run of subscript digits) renamed by
+/// `names` (from, to); other names are kept.
+fn rename_signs(text: &str, names: &[(String, String)]) -> String {
+    if names.iter().all(|(a, b)| a == b) {
+        return text.to_string();
+    }
+    let mut out = String::with_capacity(text.len());
+    let mut chars = text.chars().peekable();
+    while let Some(c) = chars.next() {
+        if c != 'σ' {
+            out.push(c);
+            continue;
+        }
+        let mut name = String::from(c);
+        while let Some(&d) = chars.peek() {
+            if !('₀'..='₉').contains(&d) {
+                break;
+            }
+            name.push(d);
+            chars.next();
+        }
+        match names.iter().find(|(from, _)| *from == name) {
+            Some((_, to)) => out.push_str(to),
+            None => out.push_str(&name),
+        }
+    }
+    out
 }
 
 /// The cyclotomic field that the failed steps among `items` ask for: the least common multiple

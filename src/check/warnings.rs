@@ -76,33 +76,47 @@ pub(super) fn all_verified(items: &[Item]) -> bool {
     }) && any
 }
 
-/// Warnings about the rotations in `e` (and in the `let`s it uses, judged under the
-/// assumptions in force here): an `axis_angle` whose axis is not a unit vector, a `matrix(q)`
-/// whose quaternion is not a unit quaternion. Each is `(span, message)`.
+/// Warnings about the rotations in the expressions `es` of one statement (and in the `let`s
+/// they use, judged under the assumptions in force here): an `axis_angle` whose axis is not a
+/// unit vector, a `matrix(q)` whose quaternion is not a unit quaternion. Each is
+/// `(span, message)`.
 ///
 /// A warning must be one the author can act on. So where the quaternion or axis is symbolic
 /// ("not known to be unit") and `holds` says that every step of the claim was verified, there
 /// is none: the identity holds for every value, unit or not (`matrix(-q) = matrix(q)`), and
-/// no assumption would change its verdict. A numeric axis or quaternion that is not unit is
-/// always a warning: it is a slip in the numbers whatever the verdict.
+/// no assumption would change its verdict. A statement gets at most one warning that a
+/// symbolic quaternion is not known to be unit (`matrix(-q) = matrix(q)` names `q` once, at a
+/// call whose argument is a name where there is one, since that is where `assume |q| = 1`
+/// can be written). A numeric axis or quaternion that is not unit is always a warning: it is
+/// a slip in the numbers whatever the verdict.
 pub(super) fn rotations(
     ck: &mut Checker<'_>,
-    e: &Expr,
+    es: &[&Expr],
     holds: bool,
     out: &mut Vec<(Span, String)>,
 ) {
     let mut calls: Vec<(Func, Expr)> = Vec::new();
     let mut seen = Vec::new();
-    collect_calls(e, &ck.env.lets, &mut seen, &mut calls);
+    for e in es {
+        collect_calls(e, &ck.env.lets, &mut seen, &mut calls);
+    }
+    // The one symbolic `matrix` warning is written at a name's call where there is one.
+    calls.sort_by_key(|(f, a)| {
+        *f == Func::Matrix && has_names(a) && !matches!(a.kind, ExprKind::Name(_))
+    });
     // One warning a statement for each quaternion or axis, at its first call.
     let mut warned: Vec<(Func, String)> = Vec::new();
+    let mut symbolic_matrix = false;
     for (func, arg) in calls {
         if out.iter().any(|(s, _)| *s == arg.span) {
             continue;
         }
         let shown = crate::lang::to_source(&arg);
         let symbolic = has_names(&arg);
-        if (symbolic && holds) || warned.contains(&(func, shown.clone())) {
+        if (symbolic && holds)
+            || warned.contains(&(func, shown.clone()))
+            || (symbolic && func == Func::Matrix && symbolic_matrix)
+        {
             continue;
         }
         warned.push((func, shown.clone()));
@@ -121,10 +135,13 @@ pub(super) fn rotations(
                 arg.span,
                 format!("the axis `{shown}` is not a unit vector, so `axis_angle` does not build a unit quaternion (the rotation by θ about it is `axis_angle({shown}/|{shown}|, θ)`)"),
             )),
-            (Func::Matrix, Unit::No) if symbolic => out.push((
-                arg.span,
-                format!("`matrix({shown})` is a rotation matrix only for a unit quaternion, and `{shown}` is not known to be one{assume}"),
-            )),
+            (Func::Matrix, Unit::No) if symbolic => {
+                symbolic_matrix = true;
+                out.push((
+                    arg.span,
+                    format!("`matrix({shown})` is a rotation matrix only for a unit quaternion, and `{shown}` is not known to be one{assume}"),
+                ))
+            }
             (Func::Matrix, Unit::No) => out.push((
                 arg.span,
                 format!("`{shown}` is not a unit quaternion, so `matrix({shown})` is not a rotation matrix"),
@@ -234,6 +251,24 @@ pub(super) fn unused_assumptions(file: &File) -> Vec<(Span, String)> {
                 substs.push((s.target.name.clone(), s.value.clone()));
             }
         }
+        // The order assumptions of the section with the names they relate (through `let`s).
+        let mut orders: Vec<(usize, Vec<String>)> = Vec::new();
+        for &i in &sec {
+            if let Some(StmtKind::Assume(a @ (Assume::Order { .. } | Assume::Range { .. }))) =
+                file.stmts.get(i).map(|s| &s.kind)
+            {
+                let mut names = assumed_names(a);
+                let mut k = 0;
+                while k < names.len() && names.len() < 10_000 {
+                    let n = names.get(k).cloned().unwrap_or_default();
+                    if let Some(body) = lets.get(&n) {
+                        collect_names(body, &mut names);
+                    }
+                    k += 1;
+                }
+                orders.push((i, names));
+            }
+        }
         for (pos, &i) in sec.iter().enumerate() {
             let Some(st) = file.stmts.get(i) else {
                 continue;
@@ -245,6 +280,18 @@ pub(super) fn unused_assumptions(file: &File) -> Vec<(Span, String)> {
             if about.is_empty() {
                 continue;
             }
+            // What the assumption is about, through the `let`s it names: `assume u > 0` with
+            // `let u = 2 t`, `let t = x + 1` is about `x`, which `claim x > -1` uses (and its
+            // certificate cites the assumption).
+            let mut reach = about.clone();
+            let mut k = 0;
+            while k < reach.len() && reach.len() < 10_000 {
+                let n = reach.get(k).cloned().unwrap_or_default();
+                if let Some(body) = lets.get(&n) {
+                    collect_names(body, &mut reach);
+                }
+                k += 1;
+            }
             let mut used: Vec<String> = Vec::new();
             for &j in sec.iter().skip(pos + 1) {
                 if let Some(later) = file.stmts.get(j) {
@@ -253,7 +300,10 @@ pub(super) fn unused_assumptions(file: &File) -> Vec<(Span, String)> {
                     }
                 }
             }
-            // Through `let`s and substitutions, to a fixed point.
+            // Through `let`s, substitutions and the section's other order assumptions, to a
+            // fixed point: an order assumption about a name a statement uses brings in the
+            // names it relates it to (`assume x > y`, `assume y > 1`: a certificate of
+            // `x > 1` cites both).
             let mut k = 0;
             while k < used.len() && used.len() < 10_000 {
                 let n = used.get(k).cloned().unwrap_or_default();
@@ -265,9 +315,18 @@ pub(super) fn unused_assumptions(file: &File) -> Vec<(Span, String)> {
                         collect_names(v, &mut used);
                     }
                 }
+                for (j, other) in &orders {
+                    if *j != i && other.iter().any(|o| touches(&n, o)) {
+                        for o in other {
+                            if !used.contains(o) {
+                                used.push(o.clone());
+                            }
+                        }
+                    }
+                }
                 k += 1;
             }
-            let mentioned = about.iter().any(|a| used.iter().any(|u| touches(u, a)));
+            let mentioned = reach.iter().any(|a| used.iter().any(|u| touches(u, a)));
             if !mentioned {
                 let list: Vec<String> = about.iter().map(|n| format!("`{n}`")).collect();
                 out.push((
