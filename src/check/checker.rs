@@ -1302,10 +1302,14 @@ impl Checker<'_> {
             .iter()
             .map(|(e, p)| {
                 let normal = self.sec.ctx.display(&self.simplify_condition(p));
-                (
-                    format!("{normal} ≠ 0"),
-                    format!("{} ≠ 0", self.text(e.span)),
-                )
+                // `assume a ≠ b` is kept as the relation (its expression `a - b` spans it).
+                let text = self.text(e.span);
+                let author = if text.contains('≠') || text.contains("!=") {
+                    text
+                } else {
+                    format!("{text} ≠ 0")
+                };
+                (format!("{normal} ≠ 0"), author)
             })
             .collect();
         for it in self.items.iter_mut().skip(from) {
