@@ -808,24 +808,66 @@ impl Ctx {
     }
 }
 
-/// The largest `s` with `s² | n` found by trial division up to 10⁴, and `n / s²`.
+/// The primes below this bound are the ones [`square_part`] divides out.
+const SQUARE_PART_BOUND: u32 = 10_000;
+
+/// The primes below [`SQUARE_PART_BOUND`] and their product, computed once.
+fn small_primes() -> &'static (Vec<u32>, num_bigint::BigUint) {
+    static PRIMES: std::sync::OnceLock<(Vec<u32>, num_bigint::BigUint)> =
+        std::sync::OnceLock::new();
+    PRIMES.get_or_init(|| {
+        let n = SQUARE_PART_BOUND as usize;
+        let mut composite = vec![false; n];
+        let mut primes = Vec::new();
+        for i in 2..n {
+            if !composite[i] {
+                primes.push(i as u32);
+                for j in (i * i..n).step_by(i) {
+                    composite[j] = true;
+                }
+            }
+        }
+        let product = primes
+            .iter()
+            .fold(num_bigint::BigUint::one(), |acc, p| acc * *p);
+        (primes, product)
+    })
+}
+
+/// `n mod m` for a small modulus, without allocating.
+fn rem_small(n: &num_bigint::BigUint, m: u32) -> u32 {
+    let m = u64::from(m);
+    n.iter_u32_digits()
+        .rev()
+        .fold(0u64, |r, d| ((r << 32) | u64::from(d)) % m) as u32
+}
+
+/// The largest `s` with `s² | n` found by trial division up to 10⁴, and `n / s²`: `s` is the
+/// product of `p^⌊v_p(n)/2⌋` over the primes `p < 10⁴` (for `n ≤ 0`, `s = 1`). The primes that
+/// divide `n` are read off `gcd(n, ∏ p)`, so only they are tried.
 pub(super) fn square_part(n: &BigInt) -> (BigInt, BigInt) {
     let mut s = BigInt::one();
     let mut rest = n.clone();
-    if rest.is_zero() {
+    if rest.sign() != num_bigint::Sign::Plus {
         return (s, rest);
     }
-    let mut p = 2u32;
-    while p < 10_000 {
-        let pp = BigInt::from(p) * BigInt::from(p);
-        if pp > rest {
+    let (primes, product) = small_primes();
+    // The square-free product of the small primes dividing `n` (the product reduced modulo
+    // `n` first: a gcd of two numbers of `n`'s size).
+    let mut g = num_integer::Integer::gcd(n.magnitude(), &(product % n.magnitude()));
+    for &p in primes {
+        if g.is_one() {
             break;
         }
+        if rem_small(&g, p) != 0 {
+            continue;
+        }
+        g /= p;
+        let pp = BigInt::from(u64::from(p) * u64::from(p));
         while (&rest % &pp).is_zero() {
             rest /= &pp;
             s *= p;
         }
-        p += if p == 2 { 1 } else { 2 };
     }
     (s, rest)
 }
@@ -837,6 +879,54 @@ mod tests {
     fn num(ctx: &Ctx, n: i64) -> Poly {
         let _ = ctx;
         Poly::int(n)
+    }
+
+    /// The trial division `square_part` replaced, as the reference.
+    fn square_part_by_trial(n: &BigInt) -> (BigInt, BigInt) {
+        let mut s = BigInt::one();
+        let mut rest = n.clone();
+        if rest.is_zero() {
+            return (s, rest);
+        }
+        let mut p = 2u32;
+        while p < 10_000 {
+            let pp = BigInt::from(p) * BigInt::from(p);
+            if pp > rest {
+                break;
+            }
+            while (&rest % &pp).is_zero() {
+                rest /= &pp;
+                s *= p;
+            }
+            p += if p == 2 { 1 } else { 2 };
+        }
+        (s, rest)
+    }
+
+    #[test]
+    fn square_part_is_the_trial_division() {
+        let mut cases: Vec<BigInt> = (-20i64..=2000).map(BigInt::from).collect();
+        // Large numbers with repeated small and large prime factors, and with factors near and
+        // above the bound.
+        let mut x = BigInt::from(1u64 << 40) * BigInt::from(3u32).pow(7u32);
+        for f in [
+            9973u64, 9973, 10_007, 10_007, 7919, 2, 5, 5, 5, 99_991, 1_000_003,
+        ] {
+            x *= f;
+            cases.push(x.clone());
+            cases.push(&x + 1u32);
+            cases.push(-x.clone());
+        }
+        let mut y = BigInt::from(0x9e37_79b9_7f4a_7c15u64);
+        for k in 0..200u64 {
+            y = (&y * &y + BigInt::from(k)) % (BigInt::one() << 250u32);
+            cases.push(y.clone() * BigInt::from(k * k + 1));
+        }
+        let factorial: BigInt = (1..=300u32).map(BigInt::from).product();
+        cases.push(factorial);
+        for n in cases {
+            assert_eq!(square_part(&n), square_part_by_trial(&n), "{n}");
+        }
     }
 
     #[test]
