@@ -17,9 +17,11 @@ use crate::lang::ast::{
 use crate::lang::diag::Span;
 use crate::lang::domain::PointDomain;
 use crate::lang::eval::{kind_name, Env, ErrorKind, EvalError, Evaluator, Value};
+use crate::num::ratio_to_f64;
 use crate::scalar::Scalar;
+use num_bigint::BigInt;
 use num_rational::BigRational;
-use num_traits::{ToPrimitive, Zero};
+use num_traits::{One, ToPrimitive, Zero};
 use std::f64::consts::PI;
 
 /// Errors of exactly zero are drawn at this value on the log scale.
@@ -221,6 +223,14 @@ impl Checker<'_> {
             };
             let x = x_of(at);
             let pctx = dom.ctx.clone();
+            // A rational unit quaternion (every path without radicals): the same exact values
+            // in integers over one denominator. Anything else, and a path that is not unit
+            // (whose error is reported below), takes the general exact path.
+            if let Some(errs) = with_ctx(&pctx, || RationalQuat::of(&q)).and_then(|r| r.errors()) {
+                lecture.push((x, errs.0));
+                robust.push((x, errs.1));
+                continue;
+            }
             let errs = with_ctx(&pctx, || -> FResult<(Option<f64>, Option<f64>)> {
                 let n2 = q.norm2() - Ex::one();
                 if n2.zero_status() != Some(true) {
@@ -234,16 +244,7 @@ impl Checker<'_> {
                         ),
                     ));
                 }
-                // The exact matrix, correctly rounded to f64: what each extraction is given.
-                let m: Mat<f64> = geom::matrix(&q).map(|e| e.to_f64());
-                let exact = [q.x.clone(), q.y.clone(), q.z.clone(), q.w.clone()];
-                let lec = geom::quat_from_matrix(&m)
-                    .ok()
-                    .and_then(|x| component_error(&x.q, &exact));
-                let rob = geom::quat_from_matrix_robust(&m)
-                    .ok()
-                    .and_then(|x| component_error(&x, &exact));
-                Ok((lec, rob))
+                Ok(extraction_errors(&q))
             })?;
             lecture.push((x, errs.0));
             robust.push((x, errs.1));
@@ -969,6 +970,21 @@ fn circle_point(phi: f64) -> (Q, Q) {
     }
 }
 
+/// The errors of the lecture's and of the robust extraction given the exact `matrix(q)`
+/// correctly rounded to `f64` (`None` where an extraction gives no number), in the current
+/// context.
+fn extraction_errors(q: &Quat<Ex>) -> (Option<f64>, Option<f64>) {
+    let m: Mat<f64> = geom::matrix(q).map(|e| e.to_f64());
+    let exact = [q.x.clone(), q.y.clone(), q.z.clone(), q.w.clone()];
+    let lec = geom::quat_from_matrix(&m)
+        .ok()
+        .and_then(|x| component_error(&x.q, &exact));
+    let rob = geom::quat_from_matrix_robust(&m)
+        .ok()
+        .and_then(|x| component_error(&x, &exact));
+    (lec, rob)
+}
+
 /// The largest component error `max_i |a_i − q_i|` of an `f64` quaternion against the exact
 /// one, minimised over the sign of `q`: computed exactly and rounded to the nearest `f64`.
 fn component_error(a: &Quat<f64>, q: &[Ex; 4]) -> Option<f64> {
@@ -984,6 +1000,89 @@ fn component_error(a: &Quat<f64>, q: &[Ex; 4]) -> Option<f64> {
             .fold(0.0, f64::max)
     };
     Some(worst(1).min(worst(-1)))
+}
+
+/// A quaternion with rational components, written `(X, Y, Z, W) / D` with integers and
+/// `D > 0`: the extraction figure's exact arithmetic at a sample without rationals' gcds.
+struct RationalQuat {
+    /// `X, Y, Z, W`.
+    num: [BigInt; 4],
+    /// `D`.
+    den: BigInt,
+}
+
+impl RationalQuat {
+    /// The quaternion's components as integers over their common denominator, when each is a
+    /// rational number.
+    fn of(q: &Quat<Ex>) -> Option<RationalQuat> {
+        let parts: Vec<BigRational> = q
+            .to_array()
+            .iter()
+            .map(|c| c.as_rational().map(|r| r.to_big()))
+            .collect::<Option<_>>()?;
+        let den = parts.iter().fold(BigInt::one(), |d, r| {
+            num_integer::Integer::lcm(&d, r.denom())
+        });
+        let num = std::array::from_fn(|i| parts[i].numer() * (&den / parts[i].denom()));
+        Some(RationalQuat { num, den })
+    }
+
+    /// The errors of the two extractions given `matrix(q)` correctly rounded to `f64`, as the
+    /// general path computes them; `None` when `q` is not a unit quaternion.
+    fn errors(&self) -> Option<(Option<f64>, Option<f64>)> {
+        let [x, y, z, w] = &self.num;
+        let d2 = &self.den * &self.den;
+        if x * x + y * y + z * z + w * w != d2 {
+            return None;
+        }
+        // `geom::matrix` as written, every entry times `D²`.
+        let two = |a: BigInt| a * 2u32;
+        let m2 = [
+            [
+                &d2 - two(y * y + z * z),
+                two(x * y - w * z),
+                two(x * z + w * y),
+            ],
+            [
+                two(x * y + w * z),
+                &d2 - two(x * x + z * z),
+                two(y * z - w * x),
+            ],
+            [
+                two(x * z - w * y),
+                two(y * z + w * x),
+                &d2 - two(x * x + y * y),
+            ],
+        ];
+        let m: Mat<f64> = Mat::from_rows3(m2.map(|row| row.map(|e| ratio_to_f64(&e, &d2))));
+        let lec = geom::quat_from_matrix(&m)
+            .ok()
+            .and_then(|a| self.component_error(&a.q));
+        let rob = geom::quat_from_matrix_robust(&m)
+            .ok()
+            .and_then(|a| self.component_error(&a));
+        Some((lec, rob))
+    }
+
+    /// [`component_error`] against this quaternion.
+    fn component_error(&self, a: &Quat<f64>) -> Option<f64> {
+        let got: Vec<BigRational> = a
+            .to_array()
+            .iter()
+            .map(|x| BigRational::from_float(*x))
+            .collect::<Option<_>>()?;
+        let worst = |sign: i32| {
+            got.iter()
+                .zip(&self.num)
+                .map(|(g, e)| {
+                    // g − sign·e/D = (g_n D − sign·e g_d) / (g_d D)
+                    let n = g.numer() * &self.den - e * g.denom() * sign;
+                    ratio_to_f64(&n, &(g.denom() * &self.den)).abs()
+                })
+                .fold(0.0, f64::max)
+        };
+        Some(worst(1).min(worst(-1)))
+    }
 }
 
 /// The angle of the rotation from `a` to `b`, in radians, in `[0, π]`.
@@ -1007,6 +1106,47 @@ mod tests {
             let d = (got - phi).rem_euclid(2.0 * PI);
             assert!(d.min(2.0 * PI - d) < 1e-12, "{phi} {got}");
         }
+    }
+
+    /// The unit quaternion `(sin(φ/2) u, cos(φ/2))` at the rational point `(c, s)` of the
+    /// circle for `φ/2`, `u` a rational unit vector.
+    fn rational_rotation(phi: f64, u: [i64; 4]) -> Quat<Ex> {
+        let (c, s) = circle_point(phi / 2.0);
+        let n = Q::int(u[3]);
+        let part = |k: usize| Ex::rational(s.mul(&Q::int(u[k])).div(&n).unwrap_or(Q::ZERO));
+        Quat::new(part(0), part(1), part(2), Ex::rational(c))
+    }
+
+    #[test]
+    fn integer_extraction_errors_are_the_exact_ones() {
+        // The lecture's path towards a half turn (the lecture's extraction refuses near the
+        // end), a path about a coordinate axis, and one through the identity.
+        let (mut compared, mut refused) = (0, 0);
+        for (u, from, to) in [
+            ([2, 3, 6, 7], 90.0, 180.0),
+            ([0, 0, 1, 1], -180.0, 180.0),
+            ([1, 4, 8, 9], 0.0, 360.0),
+        ] {
+            for k in 0..=64 {
+                let phi = (from + (to - from) * f64::from(k) / 64.0f64).to_radians();
+                let q = rational_rotation(phi, u);
+                let fast = RationalQuat::of(&q).and_then(|r| r.errors());
+                assert_eq!(fast, Some(extraction_errors(&q)), "{u:?} at {phi}");
+                compared += 1;
+                refused += usize::from(fast.is_some_and(|e| e.0.is_none()));
+            }
+        }
+        assert_eq!(compared, 195);
+        assert!(refused > 0, "some sample near a half turn is refused");
+        // Not a unit quaternion: the general path reports it.
+        let half = Ex::rational(Q::ratio(1, 2));
+        let q = Quat::new(
+            half.clone(),
+            half.clone(),
+            half.clone(),
+            half.clone() + Ex::one(),
+        );
+        assert!(RationalQuat::of(&q).is_some_and(|r| r.errors().is_none()));
     }
 
     #[test]
