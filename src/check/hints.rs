@@ -5,7 +5,7 @@
 use super::checker::Checker;
 use super::decide::{align, Outcome, Sides};
 pub(super) use super::trace::Hint;
-use super::trace::{HintKind, Side, SignSlip};
+use super::trace::{HintKind, Side, SignSlip, TermPlace};
 use crate::lang::ast::{BinOp, Expr, ExprKind, Formula, Func, Rel};
 use crate::lang::eval::Value;
 
@@ -13,6 +13,11 @@ use crate::lang::eval::Value;
 const MAX_VARIANTS: usize = 40;
 /// The most variable-slip variants tried for one step.
 const MAX_SLIP_VARIANTS: usize = 48;
+/// The most sign flips tried for one step (a 3×3 matrix written out has some thirty terms).
+const MAX_SIGN_VARIANTS: usize = 48;
+/// How deep `let`s and user functions are inlined for the sign slips (definitions are
+/// acyclic; this bounds the size of what is searched).
+const MAX_INLINE_DEPTH: usize = 16;
 
 /// What a rewrite did, for the hint's wording.
 struct Variant {
@@ -50,19 +55,33 @@ impl Variant {
 pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
     let mut variants: Vec<Variant> = Vec::new();
     let src = |e: &Expr| ck.text(e.span);
-    // The right side as a whole.
+    // Which side deviates from the textbook: the one that is not a builtin rotation where the
+    // other is (`claim <a library's formula> = R_z(θ)` blames the left side).
+    let (lt, rt) = (textbook(ck, lhs, 0), textbook(ck, rhs, 0));
+    let blamed = match (lt, rt) {
+        (false, true) => Some(Side::Left),
+        (true, false) => Some(Side::Right),
+        _ => None,
+    };
+    // A side as a whole transposed: the one blamed, else the right side.
+    let (t_side, t_left) = if blamed == Some(Side::Left) {
+        (lhs, true)
+    } else {
+        (rhs, false)
+    };
     variants.push(Variant {
         expr: wrap(
             ExprKind::Call {
                 func: Func::Transpose,
-                args: vec![rhs.clone()],
+                args: vec![t_side.clone()],
             },
-            rhs,
+            t_side,
         ),
-        on_left: false,
+        on_left: t_left,
         hint: HintKind::Transpose {
-            written: placeless(rhs),
-            source: src(rhs),
+            written: placeless(t_side),
+            source: src(t_side),
+            blamed,
         },
     });
     variants.push(Variant {
@@ -162,62 +181,15 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
             }
         }
     }
-    // A flipped sign of one term of the right side.
-    let is_sign = |e: &Expr| {
-        matches!(
-            &e.kind,
-            ExprKind::Neg(_)
-                | ExprKind::Binary {
-                    op: BinOp::Sub | BinOp::Add,
-                    ..
-                }
-        )
-    };
-    let n = count(rhs, &is_sign);
-    for k in 0..n.min(16) {
-        let mut desc = None;
-        let e = rewrite_nth(rhs, k, &is_sign, &mut |e| match &e.kind {
-            ExprKind::Neg(x) => {
-                desc = Some(HintKind::Sign {
-                    term: placeless(x),
-                    written: SignSlip::Negation,
-                });
-                (**x).clone()
-            }
-            ExprKind::Binary { op, lhs: a, rhs: b } => {
-                let flipped = if *op == BinOp::Sub {
-                    BinOp::Add
-                } else {
-                    BinOp::Sub
-                };
-                desc = Some(HintKind::Sign {
-                    term: placeless(b),
-                    written: if *op == BinOp::Sub {
-                        SignSlip::Minus
-                    } else {
-                        SignSlip::Plus
-                    },
-                });
-                wrap(
-                    ExprKind::Binary {
-                        op: flipped,
-                        lhs: a.clone(),
-                        rhs: b.clone(),
-                    },
-                    e,
-                )
-            }
-            _ => e.clone(),
-        });
-        if let Some(hint) = desc {
-            variants.push(Variant {
-                expr: e,
-                on_left: false,
-                hint,
-            });
-        }
-    }
     variants.truncate(MAX_VARIANTS);
+    // A flipped sign of one term: of the right side, or of the left side when the right side
+    // is the textbook form and the left side is not.
+    let signs = if blamed == Some(Side::Left) {
+        sign_slips(ck, lhs, Side::Left)
+    } else {
+        sign_slips(ck, rhs, Side::Right)
+    };
+    variants.extend(signs);
     // A variable slip: one occurrence of a symbol in the right side written for another
     // symbol of the step (`(q_v · p_v) p_v` for `(q_v · q_v) p_v`). Tried only when no other
     // slip explains the step, since it has the most variants.
@@ -263,6 +235,7 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
     // a teaching assistant would give, and a generic sign slip that is the same rewrite is not
     // repeated.
     tried.extend(half_angle(lhs, rhs));
+    tried.extend(missing_conjugate(lhs, rhs));
     tried.extend(conjugate_side(lhs, rhs));
     tried.extend(angle_sum(rhs).into_iter().map(|v| v.sides(lhs, rhs)));
     tried.extend(
@@ -285,12 +258,62 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
             }
         }
     }
+    // A negated angle in the textbook side, when the other side is the one in the row-vector
+    // convention, blames the side that is right: the transpose of the other side says it.
+    if blamed == Some(Side::Left) && transposed {
+        out.retain(|h| {
+            !matches!(
+                h.kind,
+                HintKind::NegatedAngle {
+                    convention: true,
+                    ..
+                }
+            )
+        });
+    }
     out.extend(inverse_unit(ck, lhs, rhs));
     // The convention detector: the step under another rotation convention.
     for h in super::convention::hints(ck, lhs, rhs) {
         if !out.iter().any(|x| x.kind == h.kind) {
             out.push(h);
         }
+    }
+    // A sandwich `q p q*` repaired is the slip: the factors in another order, a quaternion
+    // read scalar first, a conjugated or negated side that also make the step hold do so by the
+    // coincidence of special numbers (`c c (1, 0, 0, 0)` for `c (1, 0, 0, 0) c` where
+    // `c (1, 0, 0, 0) c*` was meant).
+    if out.iter().any(|h| {
+        matches!(
+            h.kind,
+            HintKind::MissingConjugate { .. } | HintKind::ConjugateSide { .. }
+        )
+    }) {
+        out.retain(|h| {
+            !matches!(
+                h.kind,
+                HintKind::ProductOrder { .. }
+                    | HintKind::ComponentOrder { .. }
+                    | HintKind::ConjugatedSide
+                    | HintKind::NegatedSide
+            )
+        });
+    }
+    if out.is_empty() {
+        // Nothing in the right side explains the step: a sign of the left side (the first
+        // expression of a claim, `2 x y + 2 x y = 0`), then a variable slip.
+        let mut last: Vec<Rewrite> = Vec::new();
+        // Only where the left side is written on the step's line: a left side on an earlier
+        // line is a step of the chain that held, not the slip.
+        let map = crate::lang::SourceMap::new(ck.src);
+        let same_line = map.line_col(lhs.span.start).line == map.line_col(rhs.span.start).line;
+        if blamed != Some(Side::Left) && same_line {
+            last.extend(
+                sign_slips(ck, lhs, Side::Left)
+                    .into_iter()
+                    .map(|v| v.sides(lhs, rhs)),
+            );
+        }
+        out = accept(ck, last);
     }
     if out.is_empty() {
         let slips: Vec<Rewrite> = slips.into_iter().map(|v| v.sides(lhs, rhs)).collect();
@@ -535,9 +558,323 @@ fn factors<'e>(e: &'e Expr, out: &mut Vec<&'e Expr>) {
     }
 }
 
-/// Whether `a` is `b*` (as written).
+/// Whether `a` is `b*`, `b⁻¹` or `inverse(b)` (as written).
 fn is_conj_of(a: &Expr, b: &Expr) -> bool {
-    matches!(&a.kind, ExprKind::Conj(x) if crate::lang::to_source(x) == crate::lang::to_source(b))
+    let same = |x: &Expr| crate::lang::to_source(x) == crate::lang::to_source(b);
+    match &a.kind {
+        ExprKind::Conj(x) => same(x),
+        ExprKind::Pow { base, exp } => *exp == -1 && same(base),
+        ExprKind::Call {
+            func: Func::Inverse,
+            args,
+        } => args.len() == 1 && args.first().is_some_and(same),
+        _ => false,
+    }
+}
+
+/// Whether `e` is written as a conjugate or an inverse (`q*`, `q⁻¹`, `inverse(q)`).
+fn is_conj_like(e: &Expr) -> bool {
+    matches!(
+        &e.kind,
+        ExprKind::Conj(_)
+            | ExprKind::Pow { exp: -1, .. }
+            | ExprKind::Call {
+                func: Func::Inverse,
+                ..
+            }
+    )
+}
+
+/// A product of at least three factors from `fs`, left to right, at the place of `like`.
+fn product_of(fs: Vec<Expr>, like: &Expr) -> Option<Expr> {
+    let mut it = fs.into_iter();
+    let mut acc = it.next()?;
+    for f in it {
+        acc = wrap(
+            ExprKind::Binary {
+                op: BinOp::Mul,
+                lhs: Box::new(acc),
+                rhs: Box::new(f),
+            },
+            like,
+        );
+    }
+    Some(Expr {
+        kind: acc.kind,
+        span: like.span,
+        grouped: like.grouped,
+    })
+}
+
+/// A product `q … q` whose ends are the same factor, written plainly (no conjugate, no
+/// inverse): a sandwich with its conjugate missing.
+fn bare_sandwich(e: &Expr) -> bool {
+    if !matches!(e.kind, ExprKind::Binary { op: BinOp::Mul, .. }) {
+        return false;
+    }
+    let mut fs = Vec::new();
+    factors(e, &mut fs);
+    match (fs.first(), fs.last()) {
+        (Some(a), Some(b)) if fs.len() >= 3 => {
+            !is_conj_like(a)
+                && !matches!(a.kind, ExprKind::Number(_))
+                && crate::lang::to_source(a) == crate::lang::to_source(b)
+        }
+        _ => false,
+    }
+}
+
+/// The conjugate missing from a sandwich: `q p q` for `q p q*` (the rotation), and for
+/// `q* p q` (the inverse rotation), on either side, the right side first.
+fn missing_conjugate(lhs: &Expr, rhs: &Expr) -> Vec<Rewrite> {
+    let mut out = Vec::new();
+    for (side, on_left) in [(rhs, false), (lhs, true)] {
+        let n = count(side, &bare_sandwich);
+        for k in 0..n.min(4) {
+            for inverse in [false, true] {
+                let mut desc = None;
+                let e = rewrite_nth(side, k, &bare_sandwich, &mut |e| {
+                    let mut fs = Vec::new();
+                    factors(e, &mut fs);
+                    let mut fs: Vec<Expr> = fs.into_iter().cloned().collect();
+                    let at = if inverse { 0 } else { fs.len() - 1 };
+                    if let Some(f) = fs.get_mut(at) {
+                        *f = wrap(ExprKind::Conj(Box::new(f.clone())), f);
+                    }
+                    let Some(meant) = product_of(fs, e) else {
+                        return e.clone();
+                    };
+                    desc = Some(HintKind::MissingConjugate {
+                        written: placeless(e),
+                        meant: placeless(&meant),
+                        inverse,
+                    });
+                    meant
+                });
+                if let Some(hint) = desc {
+                    out.push(
+                        Variant {
+                            expr: e,
+                            on_left,
+                            hint,
+                        }
+                        .sides(lhs, rhs),
+                    );
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Whether `e` is a textbook form of a rotation: a builtin rotation (`R_x`, `R_y`, `R_z`,
+/// `matrix`, `euler`, `euler_quat`, `axis_angle`, `slerp`, `quat_from_matrix`, `homogeneous`
+/// of one), a declared
+/// `rotation`, a product, transpose, conjugate or inverse of such, or a `let` that is one.
+fn textbook(ck: &Checker<'_>, e: &Expr, depth: usize) -> bool {
+    if depth > MAX_INLINE_DEPTH {
+        return false;
+    }
+    let go = |x: &Expr| textbook(ck, x, depth + 1);
+    match &e.kind {
+        ExprKind::Call { func, args } => match func {
+            Func::RotX
+            | Func::RotY
+            | Func::RotZ
+            | Func::Matrix
+            | Func::Euler
+            | Func::EulerQuat
+            | Func::AxisAngle
+            | Func::Slerp
+            | Func::SlerpShortest
+            | Func::QuatFromMatrix
+            | Func::QuatFromMatrixRobust => true,
+            Func::Homogeneous | Func::Transpose | Func::Conj | Func::Inverse => {
+                args.first().is_some_and(go)
+            }
+            _ => false,
+        },
+        ExprKind::Binary {
+            op: BinOp::Mul,
+            lhs,
+            rhs,
+        } => go(lhs) && go(rhs),
+        ExprKind::Conj(x) | ExprKind::Transpose(x) => go(x),
+        ExprKind::Pow { base, exp } => *exp == -1 && go(base),
+        ExprKind::Name(n) => {
+            ck.env.decls.get(n) == Some(&crate::lang::DeclKind::Rotation)
+                || ck.env.lets.get(n).is_some_and(go)
+        }
+        _ => false,
+    }
+}
+
+/// `e` with every `let` it names and every user function it calls replaced by its definition
+/// (grouped, as written), to the depth [`MAX_INLINE_DEPTH`]: a slip inside a definition is a
+/// slip of the step.
+fn inline(ck: &Checker<'_>, e: &Expr, depth: usize) -> Expr {
+    if depth > MAX_INLINE_DEPTH {
+        return e.clone();
+    }
+    let grouped = |x: Expr| Expr {
+        kind: x.kind,
+        span: x.span,
+        grouped: true,
+    };
+    match &e.kind {
+        ExprKind::Name(n) if !ck.env.decls.contains_key(n) => match ck.env.lets.get(n) {
+            Some(def) => grouped(inline(ck, def, depth + 1)),
+            None => e.clone(),
+        },
+        ExprKind::Apply {
+            expansion: Some(body),
+            ..
+        } => grouped(inline(ck, body, depth + 1)),
+        _ => Expr {
+            kind: map_children(e, &mut |x| inline(ck, x, depth)),
+            span: e.span,
+            grouped: e.grouped,
+        },
+    }
+}
+
+/// The node of `e` at `span`, if any.
+fn find_span(e: &Expr, span: crate::lang::Span) -> Option<Expr> {
+    if e.span == span {
+        return Some(e.clone());
+    }
+    let mut found = None;
+    crate::lang::eval::for_each_child(e, &mut |c| {
+        if found.is_none() && c.span.start <= span.start && span.end <= c.span.end {
+            found = find_span(c, span);
+        }
+    });
+    found
+}
+
+/// The sign flips of one term of `side` (with its `let`s and user functions inlined), each
+/// naming the term's place when the side has it more than once or a definition holds it.
+fn sign_slips(ck: &Checker<'_>, side: &Expr, which: Side) -> Vec<Variant> {
+    let is_sign = |e: &Expr| {
+        matches!(
+            &e.kind,
+            ExprKind::Neg(_)
+                | ExprKind::Binary {
+                    op: BinOp::Sub | BinOp::Add,
+                    ..
+                }
+        )
+    };
+    let inlined = inline(ck, side, 0);
+    // Every sign-carrying term of the side: (how it is written, its source, its span).
+    let mut terms: Vec<(SignSlip, String, crate::lang::Span)> = Vec::new();
+    visit(&inlined, &mut |e| match &e.kind {
+        ExprKind::Neg(x) => terms.push((SignSlip::Negation, crate::lang::to_source(x), x.span)),
+        ExprKind::Binary { op, rhs: b, .. } if matches!(op, BinOp::Add | BinOp::Sub) => {
+            let how = if *op == BinOp::Sub {
+                SignSlip::Minus
+            } else {
+                SignSlip::Plus
+            };
+            terms.push((how, crate::lang::to_source(b), b.span));
+        }
+        _ => {}
+    });
+    let map = crate::lang::SourceMap::new(ck.src);
+    let within = |at: crate::lang::Span| -> Option<String> {
+        if at.start >= side.span.start && at.end <= side.span.end {
+            return None;
+        }
+        let mut best: Option<(usize, String)> = None;
+        let lets = ck.env.lets.iter().map(|(n, d)| (n, d.span));
+        let fns = ck.env.fns.iter().map(|(n, f)| (n, f.body.span));
+        for (name, span) in lets.chain(fns) {
+            let len = span.end.saturating_sub(span.start);
+            if span.start <= at.start
+                && at.end <= span.end
+                && best.as_ref().is_none_or(|b| len < b.0)
+            {
+                best = Some((len, name.clone()));
+            }
+        }
+        best.map(|b| b.1)
+    };
+    let mut out = Vec::new();
+    let n = count(&inlined, &is_sign);
+    for k in 0..n.min(MAX_SIGN_VARIANTS) {
+        let mut desc = None;
+        let e = rewrite_nth(&inlined, k, &is_sign, &mut |e| {
+            let (term, how, flipped) = match &e.kind {
+                ExprKind::Neg(x) => (&**x, SignSlip::Negation, (**x).clone()),
+                ExprKind::Binary { op, lhs: a, rhs: b } => {
+                    let (how, other) = if *op == BinOp::Sub {
+                        (SignSlip::Minus, BinOp::Add)
+                    } else {
+                        (SignSlip::Plus, BinOp::Sub)
+                    };
+                    let f = wrap(
+                        ExprKind::Binary {
+                            op: other,
+                            lhs: a.clone(),
+                            rhs: b.clone(),
+                        },
+                        e,
+                    );
+                    (&**b, how, f)
+                }
+                _ => return e.clone(),
+            };
+            let text = crate::lang::to_source(term);
+            // A term that a substitution copied (a function's argument used twice) is written
+            // once: flipping one copy is no slip an author can make.
+            if terms.iter().filter(|(_, _, s)| *s == term.span).count() > 1 {
+                return e.clone();
+            }
+            let mut same: Vec<crate::lang::Span> = terms
+                .iter()
+                .filter(|(h, t, _)| *h == how && *t == text)
+                .map(|(_, _, s)| *s)
+                .collect();
+            same.sort_by_key(|s| (s.start, s.end));
+            let nth = same
+                .iter()
+                .position(|s| *s == term.span)
+                .map_or(1, |i| i + 1);
+            let def = within(term.span);
+            // In a function's body, the term as written there (its parameters, not the
+            // arguments of this call).
+            let shown = def
+                .as_ref()
+                .and_then(|d| ck.env.fns.get(d))
+                .and_then(|f| find_span(&f.body, term.span))
+                .unwrap_or_else(|| term.clone());
+            let place = (same.len() > 1 || def.is_some()).then(|| {
+                let lc = map.line_col(term.span.start);
+                TermPlace {
+                    nth,
+                    of: same.len(),
+                    within: def,
+                    line: lc.line,
+                    column: lc.col,
+                }
+            });
+            desc = Some(HintKind::Sign {
+                term: placeless(&shown),
+                written: how,
+                side: which,
+                place,
+            });
+            flipped
+        });
+        if let Some(hint) = desc {
+            out.push(Variant {
+                expr: e,
+                on_left: which == Side::Left,
+                hint,
+            });
+        }
+    }
+    out
 }
 
 /// A product `q* p q` with its ends exchanged: `q p q*`.

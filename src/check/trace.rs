@@ -383,6 +383,35 @@ impl Side {
     }
 }
 
+/// Where the term of a sign slip is written: which of the equal terms of its side it is, and
+/// the definition it is in when it is not in the step's own text.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TermPlace {
+    /// Its 1-based rank among the terms of the side written the same way (with the same sign),
+    /// left to right.
+    pub nth: usize,
+    /// How many such terms the side has.
+    pub of: usize,
+    /// The `let` or function whose definition holds the term, when the step's text does not.
+    pub within: Option<String>,
+    /// The 1-based line of the term.
+    pub line: usize,
+    /// Its 1-based column, in characters.
+    pub column: usize,
+}
+
+/// An ordinal in words: `first`, `second`, … (`11th` from eleven on).
+fn ordinal(n: usize) -> String {
+    const WORDS: [&str; 10] = [
+        "first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth", "ninth",
+        "tenth",
+    ];
+    match n.checked_sub(1).and_then(|i| WORDS.get(i)) {
+        Some(w) => (*w).to_string(),
+        None => format!("{n}th"),
+    }
+}
+
 /// How a sign slip was written.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SignSlip {
@@ -399,13 +428,17 @@ pub enum SignSlip {
 /// (their spans are zero), so two hints that name the same expressions are equal.
 #[derive(Clone, Debug, PartialEq)]
 pub enum HintKind {
-    /// The right side is the transpose of the left side: a matrix written in the row-vector
-    /// convention. `source` is the right side as written in the file.
+    /// One side is the transpose of the other: a matrix written in the row-vector convention.
+    /// `source` is the side as written in the file.
     Transpose {
-        /// The right side.
+        /// The side that is transposed in the rewritten step.
         written: Expr,
         /// Its source text, as written.
         source: String,
+        /// Which side deviates from the textbook form, when one does: the side that is not a
+        /// builtin rotation (`R_z(θ)`, `matrix(q)`, `euler(…)`) where the other is. `None` when
+        /// both or neither are, and the hint is said of the two sides alike.
+        blamed: Option<Side>,
     },
     /// The step holds with the right side conjugated.
     ConjugatedSide,
@@ -430,12 +463,18 @@ pub enum HintKind {
         /// the transpose explains the step too).
         convention: bool,
     },
-    /// A flipped sign of one term of the right side.
+    /// A flipped sign of one term of a side (the right side, or the left side when only the
+    /// right side is a builtin rotation).
     Sign {
         /// The term.
         term: Expr,
         /// How it was written.
         written: SignSlip,
+        /// The side the term is on.
+        side: Side,
+        /// Where the term is, when the wording needs it: when the same term is written with
+        /// the same sign more than once in the side, or in a definition the step uses.
+        place: Option<TermPlace>,
     },
     /// One occurrence of a symbol written for another symbol of the step.
     VariableSlip {
@@ -475,6 +514,16 @@ pub enum HintKind {
         written: Expr,
         /// With its ends exchanged.
         meant: Expr,
+    },
+    /// The conjugate missing from a sandwich: `q p q` for `q p q*` (or `q* p q`, the inverse
+    /// rotation).
+    MissingConjugate {
+        /// The product as written.
+        written: Expr,
+        /// With one end conjugated.
+        meant: Expr,
+        /// Whether the first factor is the one conjugated (the inverse rotation `q* p q`).
+        inverse: bool,
     },
     /// The sum of two angles written for their difference, or the difference for the sum.
     AngleSum {
@@ -737,13 +786,39 @@ impl HintKind {
         };
         let on = |side: &Side| w(format!(" on the {} side", side.name()));
         match self {
-            HintKind::Transpose { written, source } => vec![
-                w("the right side is the transpose of the left side: "),
+            HintKind::Transpose {
+                written,
+                source,
+                blamed: Some(side),
+            } => {
+                let other = match side {
+                    Side::Left => Side::Right,
+                    Side::Right => Side::Left,
+                };
+                vec![
+                    w(format!(
+                        "the {} side is the transpose of the {} side: ",
+                        side.name(),
+                        other.name()
+                    )),
+                    P::Expr {
+                        expr: written.clone(),
+                        source: source.clone(),
+                    },
+                    w(" is written in the row-vector convention (transpose it)"),
+                ]
+            }
+            HintKind::Transpose {
+                written,
+                source,
+                blamed: None,
+            } => vec![
+                w("the two sides differ by a transpose: the step holds with the right side "),
                 P::Expr {
                     expr: written.clone(),
                     source: source.clone(),
                 },
-                w(" is written in the row-vector convention (transpose it)"),
+                w(" transposed (one of the two sides is in the row-vector convention)"),
             ],
             HintKind::ConjugatedSide => vec![w("the step holds with the right side conjugated")],
             HintKind::NegatedSide => vec![w(
@@ -786,7 +861,12 @@ impl HintKind {
                 }
                 out
             }
-            HintKind::Sign { term, written } => {
+            HintKind::Sign {
+                term,
+                written,
+                side,
+                place,
+            } => {
                 let (meant, was) = match written {
                     SignSlip::Negation => (
                         x(term),
@@ -816,12 +896,24 @@ impl HintKind {
                         },
                     ),
                 };
-                vec![
-                    w("a sign slip: the step holds with "),
-                    meant,
-                    w(" in place of "),
-                    was,
-                ]
+                let mut out = vec![w("a sign slip: the step holds with "), meant, w(" in place of ")];
+                if let Some(p) = place.as_ref().filter(|p| p.of > 1) {
+                    out.push(w(format!("the {} ", ordinal(p.nth))));
+                }
+                out.push(was);
+                if *side == Side::Left {
+                    out.push(on(side));
+                }
+                if let Some(p) = place {
+                    if let Some(def) = &p.within {
+                        out.push(w(format!(", in the definition of `{def}`")));
+                    }
+                    out.push(P::Location {
+                        line: p.line,
+                        column: p.column,
+                    });
+                }
+                out
             }
             HintKind::VariableSlip {
                 written,
@@ -909,6 +1001,27 @@ impl HintKind {
                 formula("`q* p q`", fixed::inverse_rotation()),
                 w(" is the inverse rotation)"),
             ],
+            HintKind::MissingConjugate {
+                written,
+                meant,
+                inverse,
+            } => {
+                let mut out = vec![
+                    w("the conjugate is missing from the sandwich: the step holds with "),
+                    x(meant),
+                    w(" in place of "),
+                    x(written),
+                    w(" (a rotation is "),
+                    formula("`q p q*`", fixed::rotation()),
+                ];
+                if *inverse {
+                    out.push(w("; "));
+                    out.push(formula("`q* p q`", fixed::inverse_rotation()));
+                    out.push(w(" is the inverse rotation"));
+                }
+                out.push(w(")"));
+                out
+            }
             HintKind::AngleSum {
                 written,
                 meant,
@@ -1548,10 +1661,29 @@ mod tests {
         let s = HintKind::Sign {
             term: at(0),
             written: SignSlip::Minus,
+            side: Side::Right,
+            place: None,
         };
         assert_eq!(
             text(&s),
             "a sign slip: the step holds with `+ q` in place of `- q`"
+        );
+        // One of two equal terms, in a definition, on the left side: the wording says which.
+        let s = HintKind::Sign {
+            term: at(0),
+            written: SignSlip::Plus,
+            side: Side::Left,
+            place: Some(TermPlace {
+                nth: 2,
+                of: 2,
+                within: Some("M".into()),
+                line: 4,
+                column: 17,
+            }),
+        };
+        assert_eq!(
+            text(&s),
+            "a sign slip: the step holds with `- q` in place of the second `+ q` on the left side, in the definition of `M` (line 4, column 17)"
         );
     }
 
