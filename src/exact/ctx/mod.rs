@@ -582,6 +582,11 @@ struct CtxData {
     /// Polynomials known to be non-negative besides the visible sums of squares: the order
     /// assumptions in force ([`Ctx::set_nonneg`]).
     nonneg: Vec<Poly>,
+    /// The radicands whose principal roots have been taken (primitive parts, as
+    /// [`Ctx::sqrt_symbolic`] meets them): each is non-negative wherever the values are real,
+    /// since every point of the assumption set where a radicand of a generator is negative is
+    /// outside the domain ([`Ctx::domain_nonneg`]).
+    taken: Vec<Poly>,
     /// Whether the statement's cyclotomic field is the one its failures asked for
     /// ([`Ctx::set_field_requested`]): then they ask for no other.
     field_requested: bool,
@@ -1076,6 +1081,47 @@ impl Ctx {
         };
         let d = self.data.borrow();
         d.nonneg.iter().any(|h| monic(h).is_some_and(|hm| hm == pm))
+    }
+
+    /// Whether `p ≥ 0` holds wherever the values are real: [`Ctx::known_nonneg`], or a
+    /// positive multiple of a radicand whose principal root has been taken (being taken).
+    /// A point where such a radicand is negative is no point of the statement: there its
+    /// root is not a real number (the radicands of the symbolic radicals, from which every
+    /// taken root is built, are checked at every point). So a refinement that adjoins `√p`
+    /// for such a `p` adds no condition the statement did not already have.
+    pub fn domain_nonneg(&self, p: &Poly) -> bool {
+        if self.known_nonneg(p) {
+            return true;
+        }
+        let Some(lc) = p.leading().map(|t| t.coeff.clone()) else {
+            return true;
+        };
+        let Some(inv) = lc.inv() else {
+            return false;
+        };
+        let pm = p.scale(&inv);
+        let d = self.data.borrow();
+        d.taken.iter().any(|h| {
+            h.leading().is_some_and(|t| {
+                t.coeff.signum() == lc.signum() && t.coeff.inv().is_some_and(|i| h.scale(&i) == pm)
+            })
+        })
+    }
+
+    /// Records that the principal root of `y` is being taken ([`Ctx::domain_nonneg`]);
+    /// returns the length to restore if the root cannot be taken after all.
+    pub(super) fn mark_taken(&self, y: &Poly) -> usize {
+        let mut d = self.data.borrow_mut();
+        let n = d.taken.len();
+        if !d.taken.contains(y) {
+            d.taken.push(y.clone());
+        }
+        n
+    }
+
+    /// Forgets the radicands recorded after `mark` ([`Ctx::mark_taken`]).
+    pub(super) fn unmark_taken(&self, mark: usize) {
+        self.data.borrow_mut().taken.truncate(mark);
     }
 
     /// Whether every term of `p` is non-negative for every real value of its generators: a

@@ -486,6 +486,19 @@ impl Ctx {
         if let Some(g) = known {
             return Ok((self.reduce(&Poly::var(g))?.scale(&a), true));
         }
+        // From here on the statement has `y ≥ 0` wherever its values are real, which the
+        // refinement below may use (`Ctx::domain_nonneg`); forgotten if the root fails.
+        let mark = self.mark_taken(&y);
+        let root = self.sqrt_symbolic_taken(x, &a, &y);
+        if root.is_err() {
+            self.unmark_taken(mark);
+        }
+        root
+    }
+
+    /// [`Ctx::sqrt_symbolic`] of `x = a² y` once `y` is recorded as taken.
+    fn sqrt_symbolic_taken(&self, x: &Poly, a: &Q, y: &Poly) -> XResult<(Poly, bool)> {
+        let (a, y) = (a.clone(), y.clone());
         if let Some(r) = self.sqrt_in_ring(x)? {
             if self.is_numeric(&r) {
                 let r = if self.sign(&r)? < 0 { r.neg() } else { r };
@@ -614,7 +627,7 @@ impl Ctx {
             }
             self.charge(mul_cost(y, &b).saturating_mul(2))?;
             if let Some(y1) = y.try_div_exact(&b)? {
-                if !self.known_nonneg(&b) {
+                if !self.domain_nonneg(&b) {
                     continue;
                 }
                 if let Some(r1) = self.nonneg_root(&y1)? {
@@ -628,9 +641,8 @@ impl Ctx {
                 }
                 continue;
             };
-            if b1.as_constant().is_some()
-                || !self.known_nonneg(y)
-                || !(self.known_nonneg(&b1) || self.sqrt_in_ring(&b1)?.is_some())
+            if !self.domain_nonneg(y)
+                || !(self.domain_nonneg(&b1) || self.sqrt_in_ring(&b1)?.is_some())
                 || self.is_mentioned(beta)
             {
                 continue;
@@ -658,7 +670,7 @@ impl Ctx {
             return Ok(None);
         }
         for g in [g.clone(), g.neg()] {
-            if !self.known_nonneg(&g) {
+            if !self.domain_nonneg(&g) {
                 continue;
             }
             self.charge(mul_cost(y, &g).saturating_add(mul_cost(b, &g)))?;
@@ -666,7 +678,7 @@ impl Ctx {
                 return Err(ExactError::Internal(InternalError::GcdDoesNotDivide));
             };
             let signed = |p: &Poly| -> XResult<bool> {
-                Ok(self.known_nonneg(p) || self.sqrt_in_ring(p)?.is_some())
+                Ok(self.domain_nonneg(p) || self.sqrt_in_ring(p)?.is_some())
             };
             if !signed(&b1)? || !signed(&y1)? {
                 continue;
@@ -726,18 +738,18 @@ impl Ctx {
             return Ok(Some(self.sqrt_numeric(p)?));
         }
         if let Some(r) = self.sqrt_in_ring(p)? {
-            if self.known_nonneg(&r) {
+            if self.domain_nonneg(&r) {
                 return Ok(Some(r));
             }
             let n = r.neg();
-            if self.known_nonneg(&n) {
+            if self.domain_nonneg(&n) {
                 return Ok(Some(n));
             }
             return Ok(self
                 .monomial_sign(&r)
                 .map(|s| if s < 0 { r.neg() } else { r }));
         }
-        if !self.known_nonneg(p) {
+        if !self.domain_nonneg(p) {
             return Ok(None);
         }
         let (root, exact) = self.sqrt_symbolic(p)?;
@@ -1074,6 +1086,35 @@ mod tests {
     }
 
     #[test]
+    fn a_root_and_its_rational_multiple_share_one_radical() {
+        // √(2 y) = √2 √y wherever √y is real, so in every order the three roots satisfy it
+        // (`√y` after `√(2 y)` retires that radical for `√2 √y`) and none is "determined by
+        // the roots in use".
+        for order in [[0, 1, 2], [2, 1, 0], [1, 0, 2]] {
+            let ctx = Ctx::new();
+            let y = Poly::var(ctx.free("y").unwrap());
+            let rads = [y.scale(&Q::int(2)), y.clone(), Poly::int(2)];
+            let mut roots: Vec<Option<Poly>> = vec![None; 3];
+            for k in order {
+                let r = &rads[k];
+                let root = if k == 2 {
+                    ctx.sqrt_numeric(r).unwrap()
+                } else {
+                    let (root, exact) = ctx.sqrt_symbolic(r).unwrap();
+                    assert!(exact);
+                    root
+                };
+                assert_eq!(ctx.mul(&root, &root).unwrap(), *r);
+                roots[k] = Some(ctx.reduce(&root).unwrap());
+            }
+            let [Some(a), Some(b), Some(c)] = &roots[..] else {
+                panic!("a root is missing");
+            };
+            assert_eq!(*a, ctx.mul(c, b).unwrap(), "order {order:?}");
+        }
+    }
+
+    #[test]
     fn factors_of_unknown_sign_are_not_split() {
         let ctx = Ctx::new();
         let x = Poly::var(ctx.free("x").unwrap());
@@ -1085,9 +1126,26 @@ mod tests {
         assert!(!ctx.is_retired(g.max_var().unwrap()));
         assert_ne!(rx.max_var(), g.max_var());
         assert_eq!(in_use(&ctx), 2);
-        // √y = √(x y)/√x would be a zero divisor: an error, never a guess.
-        let e = ctx.sqrt_symbolic(&y).unwrap_err();
-        assert!(e.to_string().contains("determined by"), "{e}");
+        // Taking √y as well makes x, y ≥ 0 wherever the values are real (√x and √y are real
+        // only there), and there √(x y) = √x √y: it is retired for that product, as it is when
+        // √x and √y come first.
+        let (ry, _) = ctx.sqrt_symbolic(&y).unwrap();
+        assert!(ctx.is_retired(g.max_var().unwrap()));
+        assert_eq!(ctx.reduce(&g).unwrap(), ctx.mul(&rx, &ry).unwrap());
+        let ctx2 = Ctx::new();
+        let x2 = Poly::var(ctx2.free("x").unwrap());
+        let y2 = Poly::var(ctx2.free("y").unwrap());
+        let (rx2, _) = ctx2.sqrt_symbolic(&x2).unwrap();
+        let (ry2, _) = ctx2.sqrt_symbolic(&y2).unwrap();
+        let (g2, _) = ctx2.sqrt_symbolic(&x2.mul(&y2).unwrap()).unwrap();
+        assert_eq!(g2, ctx2.mul(&rx2, &ry2).unwrap());
+        // A radicand whose root failed is not taken: it proves nothing about the domain.
+        let ctx3 = Ctx::new();
+        let x3 = Poly::var(ctx3.free("x").unwrap());
+        assert!(!ctx3.domain_nonneg(&x3));
+        ctx3.sqrt_symbolic(&x3).unwrap();
+        assert!(ctx3.domain_nonneg(&x3) && ctx3.domain_nonneg(&x3.scale(&Q::int(3))));
+        assert!(!ctx3.domain_nonneg(&x3.neg()));
         // Once x, y ≥ 0 are known (the order assumptions), the roots split.
         let ctx = Ctx::new();
         let x = Poly::var(ctx.free("x").unwrap());
