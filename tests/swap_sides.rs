@@ -1,19 +1,30 @@
 //! Swapping the sides of a step never changes its verdict: for every one-step claim in
-//! `tests/data` and `proofs/`, the claim `B REL' A` (with `REL'` the mirror of `REL`: `<` for
-//! `>`, `≤` for `≥`, and `=`, `≠`, `~` themselves) gets the verdict `A REL B` gets, and where
-//! there is a witness, the same point with the two sides' values exchanged.
+//! `tests/data`, `proofs/`, `examples/` and `docs/reference.md`, the claim `B REL' A` (with
+//! `REL'` the mirror of `REL`: `<` for `>`, `≤` for `≥`, and `=`, `≠`, `~` themselves) gets the
+//! verdict `A REL B` gets; where there is a witness, it is the same point with the two sides'
+//! values exchanged; and an error is the same kind of error.
 //!
-//! Not yet true, so counted and printed rather than asserted: that the witness is the same
-//! point. A point's random and systematic values are drawn in the order the generators arise
-//! in, which is the order of the sides, so `p q = q p` swapped draws `p`'s values for `q`.
-//! One verdict differs today (`√(x y) = √x √y`: the root determined by the ones in use is an
-//! error one way round and verified the other); it is listed below, and the list may only
-//! shrink.
+//! A square root that the roots already in use determine (`√(x y)`, `√x`, then `√y`) was an
+//! error one way round and verified the other; it is mended (the radicands whose roots a
+//! statement takes are non-negative wherever its values are real, so the tower refines by
+//! them, `exact/ctx/tower.rs`), and no verdict differs.
+//!
+//! The witness is compared where both ways round create the point's generators in the same
+//! order (the witness lists its coordinates in that order): a point draws its values in the
+//! order the generators arose in, which is the order of the sides, so `p q = q p` swapped
+//! draws `p`'s values for `q`, and its witness is another genuine one (the audit re-checks
+//! it). Those are counted and printed. The unknown signs `σ₁, σ₂, …` are numbered in the
+//! order they are met and take the actual signs at the point, so they are left out of the
+//! comparison; values are compared as exact text, or as the `f64` values at the witness
+//! where the tower met its radicals in another order (`√2 + √3` then reads `√3 + √2`).
 //!
 //! Each file is rewritten in its text: the two sides' source ranges exchanged and the relation
 //! mirrored; a rewritten claim is used only where it parses back to the swapped sides (so the
 //! test never compares a claim that was not the mirror image). Files are checked whole, so
-//! assumptions, `let`s and sections are the same in both.
+//! assumptions, `let`s and sections are the same in both. Chains (`claim a = b = c`) are not
+//! swapped: a chain's steps share their sides with their neighbours, so the mirror of one step
+//! is a different chain. Claims written over several lines are not swapped either (their
+//! steps are reported at another line); both are counted as skipped.
 
 use quatlab::check::{StepTrace, Verdict};
 use quatlab::driver::check_path;
@@ -25,11 +36,15 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// The files whose claims are swapped: every proof file and literate document of `tests/data`
-/// and `proofs/`.
+/// The files whose claims are swapped: every proof file and literate document of `tests/data`,
+/// `proofs/` and `examples/`, and the reference.
 fn files() -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    let mut dirs = vec![root().join("tests/data"), root().join("proofs")];
+    let mut out = vec![root().join("docs/reference.md")];
+    let mut dirs = vec![
+        root().join("tests/data"),
+        root().join("proofs"),
+        root().join("examples"),
+    ];
     while let Some(d) = dirs.pop() {
         let Ok(rd) = std::fs::read_dir(&d) else {
             continue;
@@ -91,11 +106,30 @@ struct Swap {
     line: usize,
 }
 
+/// The claims not swapped, and why.
+#[derive(Default)]
+struct Skipped {
+    /// Claims of a file with syntax errors (its statements are not all there to swap).
+    syntax: usize,
+    /// Chains of more than one step.
+    chains: usize,
+    /// Claims written over several lines, or whose rewriting does not parse back.
+    layout: usize,
+    /// Claims the checker does not report (a `quatlab` block inside an example of a
+    /// document's source).
+    unreported: usize,
+}
+
 /// `src` with every one-step claim of its proof text swapped, and the lines swapped.
-fn swapped(path: &Path, src: &str) -> (String, Vec<Swap>) {
+fn swapped(path: &Path, src: &str, skipped: &mut Skipped) -> (String, Vec<Swap>) {
     let text = proof_text(path, src);
     let (file, diags) = parse(&text);
     if !diags.is_empty() {
+        skipped.syntax += file
+            .stmts
+            .iter()
+            .filter(|s| matches!(s.kind, StmtKind::Claim(_)))
+            .count();
         return (src.to_string(), Vec::new());
     }
     // Replacements `(start, end, new text)`, applied from the end.
@@ -106,6 +140,7 @@ fn swapped(path: &Path, src: &str) -> (String, Vec<Swap>) {
             continue;
         };
         let [ChainItem::Step(s)] = c.items.as_slice() else {
+            skipped.chains += 1;
             continue;
         };
         let (a, b) = (c.first.span, s.expr.span);
@@ -139,6 +174,7 @@ fn swapped(path: &Path, src: &str) -> (String, Vec<Swap>) {
                     && matches!(pc.items.as_slice(), [ChainItem::Step(ps)]
                         if ps.rel == mirror(s.rel) && to_source(&ps.expr) == to_source(&c.first)));
         if !ok || claim_text.contains('\n') {
+            skipped.layout += 1;
             continue;
         }
         edits.push((a.start, b.end, new));
@@ -156,65 +192,143 @@ fn step_at(steps: &[&StepTrace], line: usize) -> Option<StepTrace> {
     steps.iter().find(|s| s.line == line).map(|s| (*s).clone())
 }
 
-#[test]
-fn swapping_the_sides_of_a_step_never_changes_its_verdict() {
-    let dir = root().join("target/tmp/swap_sides");
-    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
-    let (mut compared, mut witnesses) = (0usize, 0usize);
-    let mut verdicts: Vec<Verdict> = Vec::new();
-    let mut failures = Vec::new();
-    let mut other_points: Vec<String> = Vec::new();
-    for path in files() {
-        let Ok(src) = std::fs::read_to_string(&path) else {
+/// The kind of an error: the first words of its message without those that carry a value (a
+/// number, an angle, a root, a name in backticks) or name a side, which the order of the sides
+/// may change (the first angle a statement meets is the one its message names, a type error
+/// names the left side's kind first).
+fn error_kind(message: &str) -> String {
+    message
+        .split_whitespace()
+        .filter(|w| {
+            !w.chars()
+                .any(|c| c.is_ascii_digit() || matches!(c, '√' | '°' | '`' | 'π' | 'σ'))
+        })
+        .filter(|w| !matches!(*w, "left" | "right"))
+        .take(5)
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// A witness's coordinates without the unknown signs: `σ₁, σ₂, …` are numbered in the order
+/// the roots they stand for are met, and their values are the actual signs at the point, so
+/// the point is the same when the other coordinates are.
+fn coordinates(p: &[(String, String)]) -> Vec<(String, String)> {
+    let mut p: Vec<(String, String)> = p
+        .iter()
+        .filter(|(n, _)| !n.starts_with('σ'))
+        .cloned()
+        .collect();
+    p.sort();
+    p
+}
+
+/// What one file's swapped claims gave.
+#[derive(Default)]
+struct Outcome {
+    compared: usize,
+    witnesses: usize,
+    /// Witnesses whose generators arose in the same order both ways round (compared).
+    same_order: usize,
+    /// Witnesses whose generators arose in another order (not compared).
+    other_order: usize,
+    per_verdict: Vec<(Verdict, usize)>,
+    failures: Vec<String>,
+    skipped: Skipped,
+}
+
+fn compare_file(path: &Path, dir: &Path) -> Outcome {
+    let mut o = Outcome::default();
+    let Ok(src) = std::fs::read_to_string(path) else {
+        return o;
+    };
+    let (new, swaps) = swapped(path, &src, &mut o.skipped);
+    if swaps.is_empty() {
+        return o;
+    }
+    let name = path
+        .strip_prefix(root())
+        .unwrap_or(path)
+        .to_string_lossy()
+        .replace('/', "_");
+    let out = dir.join(&name);
+    std::fs::write(&out, &new).unwrap_or_else(|e| panic!("{e}"));
+    // As in the data-driven tests: the work and memory limits are deterministic, the clock is
+    // not, so the time limit is raised.
+    let limits = quatlab::budget::Limits {
+        max_time: std::time::Duration::from_secs(120),
+        ..quatlab::budget::limits()
+    };
+    let before = quatlab::budget::with_limits(limits, || check_path(path));
+    let after = quatlab::budget::with_limits(limits, || check_path(&out));
+    let b: Vec<&StepTrace> = before.steps().collect();
+    let a: Vec<&StepTrace> = after.steps().collect();
+    let at = |line: usize| {
+        format!(
+            "{}:{line}",
+            path.strip_prefix(root()).unwrap_or(path).display()
+        )
+    };
+    for sw in &swaps {
+        let Some(x) = step_at(&b, sw.line) else {
+            // Not a step the checker reports (a block inside an example of a document).
+            o.skipped.unreported += 1;
             continue;
         };
-        let (new, swaps) = swapped(&path, &src);
-        if swaps.is_empty() {
+        let Some(y) = step_at(&a, sw.line) else {
+            o.failures
+                .push(format!("{}: the swapped step is missing", at(sw.line)));
+            continue;
+        };
+        o.compared += 1;
+        match o.per_verdict.iter_mut().find(|(v, _)| *v == x.verdict) {
+            Some((_, n)) => *n += 1,
+            None => o.per_verdict.push((x.verdict, 1)),
+        }
+        if x.verdict != y.verdict {
+            o.failures.push(format!(
+                "{}: {:?} as written ({}), {:?} swapped ({})",
+                at(sw.line),
+                x.verdict,
+                x.message,
+                y.verdict,
+                y.message
+            ));
             continue;
         }
-        let name = path
-            .strip_prefix(root())
-            .unwrap_or(&path)
-            .to_string_lossy()
-            .replace('/', "_");
-        let out = dir.join(&name);
-        std::fs::write(&out, &new).unwrap_or_else(|e| panic!("{e}"));
-        let before = check_path(&path);
-        let after = check_path(&out);
-        let b: Vec<&StepTrace> = before.steps().collect();
-        let a: Vec<&StepTrace> = after.steps().collect();
-        for sw in &swaps {
-            let (Some(x), Some(y)) = (step_at(&b, sw.line), step_at(&a, sw.line)) else {
-                failures.push(format!(
-                    "{}:{}: the step is missing",
-                    path.display(),
-                    sw.line
-                ));
-                continue;
-            };
-            compared += 1;
-            if !verdicts.contains(&x.verdict) {
-                verdicts.push(x.verdict);
-            }
-            if x.verdict != y.verdict {
-                failures.push(format!(
-                    "{}:{}: {:?} as written ({}), {:?} swapped ({})",
-                    path.display(),
-                    sw.line,
-                    x.verdict,
-                    x.message,
-                    y.verdict,
-                    y.message
-                ));
-                continue;
-            }
-            if let (Some(wx), Some(wy)) = (&x.witness, &y.witness) {
-                witnesses += 1;
-                if wx.point != wy.point || wx.lhs != wy.rhs || wx.rhs != wy.lhs {
-                    other_points.push(format!(
-                        "{}:{}: the witness is not the same point with the sides exchanged: {:?} lhs {} rhs {}, swapped {:?} lhs {} rhs {}",
-                        path.display(),
-                        sw.line,
+        if x.verdict == Verdict::Error && error_kind(&x.message) != error_kind(&y.message) {
+            o.failures.push(format!(
+                "{}: another error swapped: `{}` as written, `{}` swapped",
+                at(sw.line),
+                x.message,
+                y.message
+            ));
+            continue;
+        }
+        match (&x.witness, &y.witness) {
+            (Some(wx), Some(wy)) => {
+                o.witnesses += 1;
+                // The values exchanged: as exact text, or (where the tower met its radicals
+                // in another order, so that `√2 + √3` reads `√3 + √2`) as the `f64` values at
+                // the witness.
+                let exchanged = (wx.lhs == wy.rhs && wx.rhs == wy.lhs)
+                    || matches!((&x.float, &y.float), (Some(fx), Some(fy))
+                        if fx.lhs == fy.rhs && fx.rhs == fy.lhs);
+                let names = |p: &[(String, String)]| -> Vec<String> {
+                    p.iter()
+                        .filter(|(n, _)| !n.starts_with('σ'))
+                        .map(|(n, _)| n.clone())
+                        .collect()
+                };
+                if names(&wx.point) != names(&wy.point) {
+                    // The generators arose in another order: another genuine witness.
+                    o.other_order += 1;
+                    continue;
+                }
+                o.same_order += 1;
+                if coordinates(&wx.point) != coordinates(&wy.point) || !exchanged {
+                    o.failures.push(format!(
+                        "{}: the witness is not the same point with the sides exchanged: {:?} lhs {} rhs {}, swapped {:?} lhs {} rhs {}",
+                        at(sw.line),
                         wx.point,
                         wx.lhs,
                         wx.rhs,
@@ -223,37 +337,127 @@ fn swapping_the_sides_of_a_step_never_changes_its_verdict() {
                         wy.rhs
                     ));
                 }
-            } else if x.witness.is_some() != y.witness.is_some() {
-                failures.push(format!(
-                    "{}:{}: a witness on one side only",
-                    path.display(),
-                    sw.line
-                ));
+            }
+            (None, None) => {}
+            _ => o
+                .failures
+                .push(format!("{}: a witness on one side only", at(sw.line))),
+        }
+    }
+    o
+}
+
+#[test]
+fn swapping_the_sides_of_a_step_never_changes_its_verdict() {
+    use rayon::prelude::*;
+    let dir = root().join("target/tmp/swap_sides");
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
+    let files = files();
+    // One file per task, as `quatlab check` does (a file's contexts never leave its thread).
+    let outcomes: Vec<Outcome> = files.par_iter().map(|p| compare_file(p, &dir)).collect();
+    let mut total = Outcome::default();
+    for o in outcomes {
+        total.compared += o.compared;
+        total.witnesses += o.witnesses;
+        total.same_order += o.same_order;
+        total.other_order += o.other_order;
+        total.failures.extend(o.failures);
+        total.skipped.syntax += o.skipped.syntax;
+        total.skipped.chains += o.skipped.chains;
+        total.skipped.layout += o.skipped.layout;
+        total.skipped.unreported += o.skipped.unreported;
+        for (v, n) in o.per_verdict {
+            match total.per_verdict.iter_mut().find(|(w, _)| *w == v) {
+                Some((_, m)) => *m += n,
+                None => total.per_verdict.push((v, n)),
             }
         }
     }
+    total.per_verdict.sort_by_key(|(v, _)| format!("{v:?}"));
     println!(
-        "{compared} steps swapped, {witnesses} witnesses compared, {} at another point:\n{}",
-        other_points.len(),
-        other_points.join("\n")
+        "{} files, {} one-step claims swapped ({}), {} witnesses: {} compared, {} at points whose symbols arose in another order; not swapped: {} chains, {} claims over several lines or not parsing back, {} claims of files with syntax errors, {} claims in examples of a document's source",
+        files.len(),
+        total.compared,
+        total
+            .per_verdict
+            .iter()
+            .map(|(v, n)| format!("{n} {v:?}"))
+            .collect::<Vec<_>>()
+            .join(", "),
+        total.witnesses,
+        total.same_order,
+        total.other_order,
+        total.skipped.chains,
+        total.skipped.layout,
+        total.skipped.syntax,
+        total.skipped.unreported,
     );
-    // The one verdict that swapping changes today, kept in view until it is mended: it must
-    // not stay listed once it agrees.
-    let known = ["tests/data/err/sqrt-dependent-radicals.proof:10:"];
-    for k in known {
+    // Asymmetries that are real limitations, each with its reason; the list may only shrink
+    // (an entry that now agrees must be taken off).
+    let known: [(&str, &str); 6] = [
+        // One coordinate, the same order of generators, and yet another witness: the search
+        // meets another sample first (not yet explained; each is a genuine, audited witness).
+        ("docs/reference.md:955:", "another sample first"),
+        (
+            "tests/data/ok/calculus-gimbal-jacobian.proof:20:",
+            "another sample first",
+        ),
+        (
+            "tests/data/ok/review-calculus-euler-rates.proof:17:",
+            "another sample first",
+        ),
+        // The natural candidates of a witness search (`check/candidates.rs`: quarter turns
+        // and other rational points of the angles, combined simplest first) are combined in
+        // the order the angles arise in, so each way round finds a genuine witness, at
+        // another point.
+        (
+            "tests/data/err/euler-symbolic-angle-lists-false.proof:5:",
+            "candidates in the order of the angles",
+        ),
+        (
+            "tests/data/err/euler-symbolic-angle-lists-false.proof:6:",
+            "candidates in the order of the angles",
+        ),
+        (
+            "tests/data/err/euler-symbolic-angle-lists-false.proof:7:",
+            "candidates in the order of the angles",
+        ),
+    ];
+    let mut failures = total.failures;
+    for (k, _why) in known {
         let n = failures.len();
-        failures.retain(|f| !f.contains(k));
+        failures.retain(|f| !f.starts_with(k));
         assert!(n > failures.len(), "{k} now agrees: take it off the list");
     }
-    assert!(compared > 500, "only {compared} steps were swapped");
+    assert!(
+        total.compared > 1000,
+        "only {} steps were swapped",
+        total.compared
+    );
+    assert!(
+        total.same_order > 100,
+        "only {} witnesses compared",
+        total.same_order
+    );
+    failures.sort();
     assert!(
         failures.is_empty(),
-        "{} of {compared} swapped steps differ:\n{}",
+        "{} of {} swapped steps differ:\n{}",
         failures.len(),
+        total.compared,
         failures.join("\n")
     );
-    // The swapped steps are not all verified ones: refutations and errata are swapped too.
-    for v in [Verdict::Verified, Verdict::Refuted, Verdict::Erratum] {
-        assert!(verdicts.contains(&v), "no {v:?} step was swapped");
+    // The swapped steps are not all verified ones: refutations, errata and errors are swapped
+    // too.
+    for v in [
+        Verdict::Verified,
+        Verdict::Refuted,
+        Verdict::Erratum,
+        Verdict::Error,
+    ] {
+        assert!(
+            total.per_verdict.iter().any(|(w, _)| *w == v),
+            "no {v:?} step was swapped"
+        );
     }
 }
