@@ -696,7 +696,9 @@ window.addEventListener('load', function () {
     assert_eq!(v["broken"].as_u64(), Some(0), "{v}");
 }
 
-fn pdflatex(bin: &Path, dir: &Path, name: &str, tex: &str) {
+/// Compiles `tex` as `name.tex` in `dir` with pdflatex, which must succeed without errors;
+/// returns the overfull boxes the log reports (`Overfull \hbox (4.3pt too wide) …`).
+fn pdflatex(bin: &Path, dir: &Path, name: &str, tex: &str) -> Vec<String> {
     let file = dir.join(format!("{name}.tex"));
     std::fs::write(&file, tex).unwrap_or_else(|e| panic!("{e}"));
     let out = Command::new(bin)
@@ -723,6 +725,10 @@ fn pdflatex(bin: &Path, dir: &Path, name: &str, tex: &str) {
         "no PDF"
     );
     println!("pdf: {}", pdf.display());
+    log.lines()
+        .filter(|l| l.starts_with("Overfull \\hbox"))
+        .map(str::to_string)
+        .collect()
 }
 
 #[test]
@@ -736,12 +742,19 @@ fn the_latex_handout_and_sheet_compile_with_pdflatex() {
     let d = common::scratch("pdflatex");
     // Both editions of the lecture, and a literate document with its prose (headings with
     // math, a table, quotes).
-    pdflatex(&bin, &d, "lecture", &lecture(Format::Tex));
-    pdflatex(
+    // Neither edition of the lecture runs a line into the margin: chains whose left side and
+    // right sides do not fit beside their reasons break, and the instructor's details wrap.
+    let overfull = pdflatex(&bin, &d, "lecture", &lecture(Format::Tex));
+    assert!(overfull.is_empty(), "the lecture: {overfull:#?}");
+    let overfull = pdflatex(
         &bin,
         &d,
         "lecture-instructor",
         &lecture_edition(Format::Tex, Edition::Instructor),
+    );
+    assert!(
+        overfull.is_empty(),
+        "the lecture, instructor: {overfull:#?}"
     );
     for edition in [Edition::Student, Edition::Instructor] {
         pdflatex(

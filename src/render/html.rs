@@ -2,7 +2,7 @@
 //! figures as inline SVG. There are no scripts and nothing is fetched. The instructor detail
 //! of a step sits in a collapsed `<details>`.
 
-use super::math::{chain_fit, mathml_broken, reason_fits, xml_escape as esc};
+use super::math::{chain_fit, mathml_broken, reason_fits, width_em, xml_escape as esc};
 use crate::doc::layout::capitalise;
 use crate::doc::{Block, Detail, Document, GroupKind, Inline, ListStyle, Step, Tone};
 use std::fmt::Write;
@@ -220,7 +220,7 @@ fn block(out: &mut String, b: &Block) {
 /// detail under their row.
 fn chain(out: &mut String, run: &[&Step]) {
     // A long left side has a row of its own when the rows would not fit beside it.
-    let (wide, row_em, rhs_em) = chain_fit(run, ROW_EM, REASON_EM, LHS_EM);
+    let (wide, row_em, rhs_em) = chain_fit(run, ROW_EM, REASON_EM, LHS_EM, width_em);
     out.push_str(if wide {
         "<div class=\"chain wide\">\n"
     } else {

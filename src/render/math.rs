@@ -337,16 +337,19 @@ fn text_em(s: &str) -> f32 {
 /// `reason_em` wide (when a step has a reason): whether its left side takes a row of its own
 /// (it is longer than `lhs_em_max` and the rows would not fit beside it), the width of a row
 /// beside the reasons, and the width left there for the right sides, in em.
+/// `width` estimates a formula's width as the writer sets it ([`width_em`], or
+/// [`display_width_em`] where the rows are in display style).
 pub(crate) fn chain_fit(
     run: &[&crate::doc::Step],
     line_em: f32,
     reason_em: f32,
     lhs_em_max: f32,
+    width: fn(&Node) -> f32,
 ) -> (bool, f32, f32) {
     let widest = |f: fn(&crate::doc::Step) -> Option<&Node>| {
         run.iter()
             .filter_map(|s| f(s))
-            .map(width_em)
+            .map(width)
             .fold(0.0, f32::max)
     };
     let lhs_em = widest(|s| s.lhs.as_ref());
@@ -422,6 +425,30 @@ pub fn width_em(n: &Node) -> f32 {
             };
             col(0) + col(1) + 1.6
         }
+    }
+}
+
+/// An estimate of the width of a formula set in display style, as the rows of LaTeX's
+/// `align*` are: a fraction at the top level (or inside parentheses, roots and applications)
+/// has its parts at full size, their own fractions as [`width_em`] has them; scripts, matrix
+/// entries and everything else as [`width_em`].
+pub(crate) fn display_width_em(n: &Node) -> f32 {
+    match n {
+        Node::Frac(a, b) => width_em(a).max(width_em(b)) + 0.3,
+        Node::Row(items) => items.iter().map(display_width_em).sum(),
+        Node::Fenced { inner, .. } => display_width_em(inner) + 0.8,
+        Node::Apply { head, arg } => {
+            display_width_em(head)
+                + display_width_em(arg)
+                + if matches!(arg.as_ref(), Node::Fenced { .. }) {
+                    0.0
+                } else {
+                    0.17
+                }
+        }
+        Node::Sqrt(a) => display_width_em(a) + 0.9,
+        Node::Sup(a, b) | Node::Sub(a, b) => display_width_em(a) + SCRIPT * width_em(b) + 0.05,
+        other => width_em(other),
     }
 }
 
@@ -756,6 +783,8 @@ fn tex_symbol(c: char) -> Option<&'static str> {
         '°' => "^\\circ",
         '‖' => "\\|",
         '∈' => "\\in",
+        // The engine writes an angle as `∠(cos c, sin s)` (an Euler angle list at a witness).
+        '∠' => "\\angle",
         '∘' => "\\circ",
         '✓' => "\\checkmark",
         '✗' => "\\times",
@@ -769,6 +798,10 @@ fn tex_symbol(c: char) -> Option<&'static str> {
         '⁰' => "^0",
         '⁴' => "^4",
         '⁵' => "^5",
+        '⁶' => "^6",
+        '⁷' => "^7",
+        '⁸' => "^8",
+        '⁹' => "^9",
         'ℝ' => "\\mathbb{R}",
         _ => return None,
     })
@@ -1426,6 +1459,19 @@ mod tests {
         let m = mathml_broken(&step_node(Rel::Eq, LONG[1]), 24.0);
         assert!(!m.contains("<mtd columnalign=\"left\" style=\"text-align: left; padding: 0.1em 0\"><mrow><mo>=</mo></mrow></mtd>"), "{m}");
         assert!(m.contains("<mo form=\"infix\">+</mo>"), "{m}");
+    }
+
+    #[test]
+    fn the_symbols_the_engine_prints_have_latex_forms() {
+        // An Euler angle list at a witness, and a figure's caption with a power of ten.
+        for s in [
+            "[∠(cos 1/2, sin √3/2), ∠(cos -√2/2, sin √2/2)]",
+            "10⁻¹⁸, 10⁰ … 10⁹ and 10⁴⁵⁶⁷",
+        ] {
+            let e = tex_escape(s);
+            assert!(!e.contains("[U+"), "{s}: {e}");
+        }
+        assert!(tex_escape("∠(cos 0, sin 1)").contains("\\angle"));
     }
 
     #[test]

@@ -2,7 +2,9 @@
 //! Live's `latex-base`, `latex-recommended` and `pictures` collections), with the figures as
 //! TikZ pictures drawn by the same code as the SVG ones.
 
-use super::math::{chain_fit, latex, latex_broken, reason_fits, tex_escape, width_em};
+use super::math::{
+    chain_fit, display_width_em, latex, latex_broken, reason_fits, tex_escape, width_em,
+};
 
 /// The width (in em) at which a displayed formula breaks into aligned lines.
 const TEX_EM: f32 = 34.0;
@@ -10,6 +12,7 @@ const TEX_EM: f32 = 34.0;
 const REASON_EM: f32 = 11.0;
 /// A left side wider than this (in em) has a row of its own, the chain below it.
 const LHS_EM: f32 = 14.0;
+use crate::doc::formula::Node;
 use crate::doc::{Block, Detail, Document, GroupKind, Inline, ListStyle, Step, Tone};
 use std::fmt::Write;
 
@@ -134,9 +137,15 @@ fn inlines(content: &[Inline]) -> String {
             Inline::Math(n) => {
                 let _ = write!(out, "${}$", latex(n));
             }
-            // A number never breaks; code breaks at its spaces and after its underscores.
+            // A number never breaks (a list of numbers, as an f64 matrix, only after its
+            // commas); code breaks at its spaces and after its underscores.
             Inline::Num(s) => {
-                let _ = write!(out, "\\mbox{{\\texttt{{{}}}}}", t(s));
+                let parts: Vec<&str> = s.split(", ").collect();
+                for (k, p) in parts.iter().enumerate() {
+                    let comma = if k + 1 < parts.len() { "," } else { "" };
+                    let space = if k > 0 { " " } else { "" };
+                    let _ = write!(out, "{space}\\mbox{{\\texttt{{{}{comma}}}}}", t(p));
+                }
             }
             Inline::Code(s) if !s.contains(' ') && s.chars().count() <= 24 => {
                 let _ = write!(out, "\\mbox{{\\texttt{{{}}}}}", t(s));
@@ -362,8 +371,9 @@ fn block(out: &mut String, b: &Block, depth: usize) {
 /// notes, a diagnostic or instructor detail ends its display; the notes follow it, and the
 /// next step opens a new one.
 fn chain(out: &mut String, run: &[&Step]) {
-    // A long left side has a row of its own when the rows would not fit beside it.
-    let (wide, row_em, rhs_em) = chain_fit(run, TEX_EM, REASON_EM, LHS_EM);
+    // A long left side has a row of its own when the rows would not fit beside it; the rows of
+    // `align*` are in display style, so their fractions are measured at full size.
+    let (wide, row_em, rhs_em) = chain_fit(run, TEX_EM, REASON_EM, LHS_EM, display_width_em);
     let mut rows: Vec<String> = Vec::new();
     let end = |out: &mut String, rows: &mut Vec<String>| {
         if !rows.is_empty() {
@@ -447,16 +457,39 @@ fn chain(out: &mut String, run: &[&Step]) {
     end(out, &mut rows);
 }
 
+/// The instructor's detail of a step: a table of labels and values as wide as the line, the
+/// values wrapping in their column (a witness after the commas between its coordinates, a list
+/// of numbers after its commas), so that a long value never runs into the margin.
 fn detail(out: &mut String, d: &Detail) {
     let _ = writeln!(
         out,
-        "{{\\small\\color{{muted}}\\hspace*{{2em}}{}:\\par\n\\hspace*{{2em}}\\begin{{tabular}}{{@{{}}ll@{{}}}}",
+        "{{\\small\\color{{muted}}\\hspace*{{2em}}{}:\\par\n\\hspace*{{2em}}\\begin{{tabularx}}{{\\dimexpr\\linewidth-2em\\relax}}{{@{{}}l>{{\\raggedright\\arraybackslash}}X@{{}}}}",
         t(&d.summary)
     );
     for (label, value) in &d.rows {
-        let _ = writeln!(out, "{} & {} \\\\", t(label), inlines(value));
+        let _ = writeln!(out, "{} & {} \\\\", t(label), detail_value(value));
     }
-    out.push_str("\\end{tabular}}\\par\n");
+    out.push_str("\\end{tabularx}}\\par\n");
+}
+
+/// The width (in em) at which a formula in the instructor's detail breaks into lines.
+const DETAIL_EM: f32 = 26.0;
+
+/// A value of the instructor's detail: text the engine printed that is not a formula (an
+/// angle list `[∠(cos c, sin s), …]`) as running text, which breaks at its spaces; a formula
+/// wider than the column broken into aligned lines; anything else as [`inlines`] has it.
+fn detail_value(value: &[Inline]) -> String {
+    let mut out = String::new();
+    for i in value {
+        match i {
+            Inline::Math(Node::Text(s)) => out.push_str(&prose(s)),
+            Inline::Math(n) if width_em(n) > DETAIL_EM => {
+                let _ = write!(out, "${}$", latex_broken(n, DETAIL_EM));
+            }
+            other => out.push_str(&inlines(std::slice::from_ref(other))),
+        }
+    }
+    out
 }
 
 #[cfg(test)]
