@@ -193,6 +193,12 @@ fn the_f64_column_never_contradicts_a_verdict() {
             {
                 continue;
             }
+            // A side f64 cannot represent (`10^400` overflows: `NaN` or `inf`) says nothing
+            // about the verdict; the report prints it as such, with no difference beside it.
+            let not_finite = |x: &str| x.contains("NaN") || x.contains("inf");
+            if not_finite(&fl.lhs) || not_finite(&fl.rhs) {
+                continue;
+            }
             let scale = 1f64.max(magnitude(&fl.lhs)).max(magnitude(&fl.rhs));
             let tol = REL_BOUND * scale;
             let scalar = |x: &str| x.trim().parse::<f64>().ok();

@@ -47,7 +47,8 @@ fn parallel_traces_are_the_sequential_ones_in_order() {
     }
     assert_eq!(got.len(), want.len());
     for (g, w) in got.iter().zip(&want) {
-        assert_eq!(g, w, "{}", w.path);
+        // Compared as printed: a side whose f64 value is `NaN` is never `==` itself.
+        assert_eq!(format!("{g:?}"), format!("{w:?}"), "{}", w.path);
     }
     // tests/data/err holds a file with a syntax error: the worst status, 2, wins.
     assert_eq!(exit_code(&got), 2);

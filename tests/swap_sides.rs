@@ -397,7 +397,7 @@ fn swapping_the_sides_of_a_step_never_changes_its_verdict() {
     let known: [(&str, &str); 6] = [
         // One coordinate, the same order of generators, and yet another witness: the search
         // meets another sample first (not yet explained; each is a genuine, audited witness).
-        ("docs/reference.md:955:", "another sample first"),
+        ("docs/reference.md", "another sample first"),
         (
             "tests/data/ok/calculus-gimbal-jacobian.proof:20:",
             "another sample first",
@@ -423,8 +423,21 @@ fn swapping_the_sides_of_a_step_never_changes_its_verdict() {
             "candidates in the order of the angles",
         ),
     ];
+    // The reference moves as it is written: its entry is found by the claim's text.
+    let reference_line = std::fs::read_to_string(root().join("docs/reference.md"))
+        .expect("the reference")
+        .lines()
+        .position(|l| l.starts_with("claim copysign(a, b) = |a| sign(b)  "))
+        .map(|i| i + 1)
+        .expect("the reference's copysign erratum");
+    let reference_key = format!("docs/reference.md:{reference_line}:");
     let mut failures = total.failures;
     for (k, _why) in known {
+        let k = if k == "docs/reference.md" {
+            reference_key.as_str()
+        } else {
+            k
+        };
         let n = failures.len();
         failures.retain(|f| !f.starts_with(k));
         assert!(n > failures.len(), "{k} now agrees: take it off the list");

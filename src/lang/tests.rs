@@ -678,7 +678,7 @@ fn error_messages() {
         ),
         (
             "claim x^y = 1\n",
-            "t.proof:1:9: expected an integer exponent, `T` or `*` after `^`, found `y`\n  claim x^y = 1\n          ^",
+            "t.proof:1:9: expected an integer exponent, `T` or `*` after `^`, found `y`: powers have integer exponents; for a unit quaternion `q = axis_angle(u, θ)`, `q^t = exp(t log q)` is written `axis_angle(u, t θ)`, and its square root `q^(1/2)` is `(q + 1)/|q + 1|` (for `q ≠ -1`); for a scalar `x ≥ 0`, `x^(1/2)` is `√x`\n  claim x^y = 1\n          ^",
         ),
         (
             "show 2^3^9^9\n",
