@@ -7,35 +7,13 @@
 //! Without python3 and pytest (or rustc) the test in question is skipped with a message, and
 //! fails when `CI=true`, where `.ci/run` installs pytest.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
+mod common;
+use common::{run, scratch};
+
 const PROOF: &str = "tests/data/err/emit-matrix-sign-slip.proof";
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn tempdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("quatlab-emit-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).expect("a temporary directory");
-    d
-}
-
-/// Runs `quatlab ARGS` in the crate's root: (status, stdout, stderr).
-fn quatlab(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_quatlab"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("the binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 fn skip_or_fail(what: &str) {
     if std::env::var("CI").is_ok_and(|v| v == "true") {
@@ -63,9 +41,9 @@ def buggy(q):
 
 #[test]
 fn the_report_is_unchanged_and_one_line_names_the_file_written() {
-    let dir = tempdir("report");
-    let (code, plain, _) = quatlab(&["check", "--format", "json", PROOF]);
-    let (code2, with, err) = quatlab(&[
+    let dir = scratch("emit-report");
+    let (code, plain, _) = run(&["check", "--format", "json", PROOF]);
+    let (code2, with, err) = run(&[
         "check",
         "--format",
         "json",
@@ -101,7 +79,7 @@ fn the_report_is_unchanged_and_one_line_names_the_file_written() {
     // The verified step has no test.
     assert!(!py.contains("test_line_10"));
     // A file without a refuted step: nothing written, nothing said.
-    let (_, _, err) = quatlab(&[
+    let (_, _, err) = run(&[
         "check",
         "-q",
         "tests/data/ok/basics.proof",
@@ -141,8 +119,8 @@ fn the_pytest_file_passes_against_the_fix_and_fails_against_the_bug() {
     if !has_pytest {
         return skip_or_fail("python3 -m pytest");
     }
-    let dir = tempdir("pytest");
-    let (code, _, err) = quatlab(&[
+    let dir = scratch("emit-pytest");
+    let (code, _, err) = run(&[
         "check",
         "-q",
         PROOF,
@@ -225,8 +203,8 @@ fn the_rust_test_passes_against_the_fix_and_fails_against_the_bug() {
     if Command::new(&rustc).arg("--version").output().is_err() {
         return skip_or_fail("rustc");
     }
-    let dir = tempdir("rust");
-    let (code, _, err) = quatlab(&[
+    let dir = scratch("emit-rust");
+    let (code, _, err) = run(&[
         "check",
         "-q",
         PROOF,

@@ -10,8 +10,11 @@
 //! brings numpy, and pytest).
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
+
+mod common;
+use common::{root, run, scratch};
 
 const GALLERY: &str = "examples/gallery";
 
@@ -29,31 +32,6 @@ const EXPECTED: &[(&str, usize, usize)] = &[
     ("10-shvdn-slerp-sign-zero.md", 10, 3),
     ("11-sympy-rot-axis3-convention.md", 9, 3),
 ];
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn tempdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("quatlab-gallery-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).expect("a temporary directory");
-    d
-}
-
-/// Runs `quatlab ARGS` in the crate's root: (status, stdout, stderr).
-fn quatlab(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_quatlab"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("the binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 fn python_has(modules: &str) -> bool {
     Command::new("python3")
@@ -74,8 +52,7 @@ fn skip_or_fail(what: &str) {
 fn report() -> (String, serde_json::Value) {
     // The clock is not deterministic (a loaded machine reaches 10 s first), so the time limit
     // of a statement is raised, as in tests/data_driven.rs.
-    let (code, json, err) =
-        quatlab(&["check", "--max-seconds", "120", "--format", "json", GALLERY]);
+    let (code, json, err) = run(&["check", "--max-seconds", "120", "--format", "json", GALLERY]);
     assert_eq!(code, 0, "every gallery file checks: {err}");
     let v = serde_json::from_str(&json).expect("the JSON report");
     (json, v)
@@ -125,7 +102,7 @@ fn each_witness_reproduces_the_bug_in_float_and_the_fix_is_right_there() {
         return skip_or_fail("python3 with numpy");
     }
     let (json, _) = report();
-    let dir = tempdir("float");
+    let dir = scratch("gallery-float");
     let path = dir.join("gallery.json");
     std::fs::write(&path, json).expect("the report is written");
     let out = Command::new("python3")
@@ -171,9 +148,9 @@ fn the_emitted_pytest_file_passes_against_the_fix_and_fails_against_the_bug() {
     if !python_has("numpy, pytest") {
         return skip_or_fail("python3 with numpy and pytest");
     }
-    let dir = tempdir("pytest");
+    let dir = scratch("gallery-pytest");
     let source = format!("{GALLERY}/01-sympy-to-rotation-matrix.md");
-    let (code, _, err) = quatlab(&[
+    let (code, _, err) = run(&[
         "check",
         "-q",
         "--max-seconds",

@@ -22,6 +22,21 @@ pub fn snapshot_settings() -> insta::Settings {
     settings
 }
 
+/// The crate's root.
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Runs `quatlab ARGS` in the crate's root: (status, stdout, stderr).
+pub fn run(args: &[&str]) -> (i32, String, String) {
+    let out = quatlab(args, &root());
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
 /// Runs the `quatlab` binary with `args` in the directory `dir`.
 pub fn quatlab(args: &[&str], dir: &Path) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_quatlab"))
