@@ -280,32 +280,29 @@ fn mml(n: &Node, out: &mut String) {
             out.push_str(
                 "<mrow><mo fence=\"true\" stretchy=\"true\" symmetric=\"true\">[</mo><mtable>",
             );
-            for r in rows {
-                out.push_str("<mtr>");
-                for c in r {
-                    out.push_str("<mtd>");
-                    mml(c, out);
-                    out.push_str("</mtd>");
-                }
-                out.push_str("</mtr>");
-            }
+            mml_rows(rows, out);
             out.push_str(
                 "</mtable><mo fence=\"true\" stretchy=\"true\" symmetric=\"true\">]</mo></mrow>",
             );
         }
         Node::Cases(rows) => {
             out.push_str("<mrow><mo fence=\"true\" stretchy=\"true\" symmetric=\"true\">{</mo><mtable columnalign=\"left left\">");
-            for r in rows {
-                out.push_str("<mtr>");
-                for c in r {
-                    out.push_str("<mtd>");
-                    mml(c, out);
-                    out.push_str("</mtd>");
-                }
-                out.push_str("</mtr>");
-            }
+            mml_rows(rows, out);
             out.push_str("</mtable></mrow>");
         }
+    }
+}
+
+/// The rows of a table (a matrix or the branches of `cases`) as MathML `mtr`s.
+fn mml_rows(rows: &[Vec<Node>], out: &mut String) {
+    for r in rows {
+        out.push_str("<mtr>");
+        for c in r {
+            out.push_str("<mtd>");
+            mml(c, out);
+            out.push_str("</mtd>");
+        }
+        out.push_str("</mtr>");
     }
 }
 
@@ -408,24 +405,18 @@ pub fn width_em(n: &Node) -> f32 {
         Node::Sup(a, b) | Node::Sub(a, b) => width_em(a) + SCRIPT * width_em(b) + 0.05,
         Node::Matrix(rows) => {
             let cols = rows.iter().map(Vec::len).max().unwrap_or(0);
-            let col_width = |j: usize| {
-                rows.iter()
-                    .filter_map(|r| r.get(j))
-                    .map(width_em)
-                    .fold(0.0f32, f32::max)
-            };
-            (0..cols).map(|j| col_width(j) + 0.8).sum::<f32>() + 1.0
+            (0..cols).map(|j| column_em(rows, j) + 0.8).sum::<f32>() + 1.0
         }
-        Node::Cases(rows) => {
-            let col = |j: usize| {
-                rows.iter()
-                    .filter_map(|r| r.get(j))
-                    .map(width_em)
-                    .fold(0.0f32, f32::max)
-            };
-            col(0) + col(1) + 1.6
-        }
+        Node::Cases(rows) => column_em(rows, 0) + column_em(rows, 1) + 1.6,
     }
+}
+
+/// The width of column `j` of a table: its widest entry ([`width_em`]).
+fn column_em(rows: &[Vec<Node>], j: usize) -> f32 {
+    rows.iter()
+        .filter_map(|r| r.get(j))
+        .map(width_em)
+        .fold(0.0f32, f32::max)
 }
 
 /// An estimate of the width of a formula set in display style, as the rows of LaTeX's
@@ -1245,33 +1236,29 @@ fn tex(n: &Node, out: &mut String) {
         }
         Node::Matrix(rows) => {
             out.push_str("\\begin{bmatrix}");
-            for (i, r) in rows.iter().enumerate() {
-                if i > 0 {
-                    out.push_str(" \\\\ ");
-                }
-                for (j, c) in r.iter().enumerate() {
-                    if j > 0 {
-                        out.push_str(" & ");
-                    }
-                    tex(c, out);
-                }
-            }
+            tex_rows(rows, out);
             out.push_str("\\end{bmatrix}");
         }
         Node::Cases(rows) => {
             out.push_str("\\begin{cases}");
-            for (i, r) in rows.iter().enumerate() {
-                if i > 0 {
-                    out.push_str(" \\\\ ");
-                }
-                for (j, c) in r.iter().enumerate() {
-                    if j > 0 {
-                        out.push_str(" & ");
-                    }
-                    tex(c, out);
-                }
-            }
+            tex_rows(rows, out);
             out.push_str("\\end{cases}");
+        }
+    }
+}
+
+/// The rows of a table (a matrix or the branches of `cases`) in LaTeX: entries apart by `&`,
+/// rows by `\\`.
+fn tex_rows(rows: &[Vec<Node>], out: &mut String) {
+    for (i, r) in rows.iter().enumerate() {
+        if i > 0 {
+            out.push_str(" \\\\ ");
+        }
+        for (j, c) in r.iter().enumerate() {
+            if j > 0 {
+                out.push_str(" & ");
+            }
+            tex(c, out);
         }
     }
 }
