@@ -891,19 +891,7 @@ fn swap_ends(e: &Expr) -> Option<Expr> {
     let mut fs: Vec<Expr> = fs.into_iter().cloned().collect();
     let n = fs.len();
     fs.swap(0, n - 1);
-    let mut it = fs.into_iter();
-    let mut acc = it.next()?;
-    for f in it {
-        acc = wrap(
-            ExprKind::Binary {
-                op: BinOp::Mul,
-                lhs: Box::new(acc),
-                rhs: Box::new(f),
-            },
-            e,
-        );
-    }
-    Some(Expr::new(acc.kind, e.span))
+    product_of(fs, e).map(|p| Expr::new(p.kind, e.span))
 }
 
 /// The conjugate on the wrong side of a rotation: `q* p q` for `q p q*`.
