@@ -1228,15 +1228,6 @@ impl<'a> Checker<'a> {
             show_components(&vals.iter().map(|x| x.display()).collect::<Vec<_>>(), shape)
         });
         exact = rename_signs(&exact, &names);
-        // A number of a cyclotomic field is also given by its minimal polynomial.
-        if let [x] = vals.as_slice() {
-            if let Some(mp) = x.minimal_polynomial() {
-                exact = format!("{exact}, a root of {}", abbreviate_polynomial(&mp));
-            } else if let Some(d) = x.algebraic_degree() {
-                // Beyond the cyclotomic fields: the degree of the minimal polynomial.
-                exact = format!("{exact}, an algebraic number of degree {d}");
-            }
-        }
         let numeric = vals.iter().all(|x| x.is_numeric());
         let mut conds = Vec::new();
         for x in &vals {
@@ -1275,6 +1266,18 @@ impl<'a> Checker<'a> {
             }
             None => (None, None),
         };
+        // A number of a cyclotomic field is also given by its minimal polynomial. It is computed
+        // after the f64 value and its rounding error, which are cheap: a minimal polynomial of
+        // high degree takes seconds, and what is computed after it would meet the statement's
+        // time limit on a loaded machine, so the report would depend on the load.
+        if let [x] = vals.as_slice() {
+            if let Some(mp) = x.minimal_polynomial() {
+                exact = format!("{exact}, a root of {}", abbreviate_polynomial(&mp));
+            } else if let Some(d) = x.algebraic_degree() {
+                // Beyond the cyclotomic fields: the degree of the minimal polynomial.
+                exact = format!("{exact}, an algebraic number of degree {d}");
+            }
+        }
         self.items.push(Item::Show(ShowTrace {
             line: st.line,
             expr: self.text(e.span),
