@@ -6,7 +6,10 @@ measures it, for a machine where the Rust bench is slow to build:
 
 Each document is opened, then one step line is edited ROUNDS times (a comment naming the round
 appended, so every text is new and nothing comes from the cache of an earlier text), and each
-change is timed until the diagnostics of its version arrive."""
+change is timed until the diagnostics of its version arrive. Then, as pressing Enter does, lines
+are inserted above that step ROUNDS times (1, 2 or 3 comment lines, a different number each
+round, so every statement below is at other lines than in the text before; the step keeps the
+last edit's text), each timed the same way."""
 import json, subprocess, sys, time
 
 ROUNDS = 21
@@ -61,8 +64,19 @@ class Server:
                     and m["params"].get("version") == version:
                 return m["params"]["diagnostics"]
 
-print(f"didChange → publishDiagnostics after a one-line edit of a step ({ROUNDS} edits each)")
-print(f"{'file':<40} {'lines':>6} {'edit':>6} {'open':>10} {'median':>10} {'worst':>10}")
+def timed(s, uri, texts, first):
+    times = []
+    for k, new in enumerate(texts, first):
+        t = time.perf_counter()
+        s.notify("textDocument/didChange", {"textDocument": {"uri": uri, "version": k}, "contentChanges": [{"text": new}]})
+        s.diagnostics(uri, k)
+        times.append(time.perf_counter() - t)
+    times.sort()
+    return times[len(times) // 2], times[-1]
+
+ms = lambda x: f"{x*1e3:>8.1f}ms"
+print(f"didChange → publishDiagnostics ({ROUNDS} changes each): a one-line edit of a step, and lines inserted above it")
+print(f"{'file':<40} {'lines':>6} {'edit':>6} {'open':>10} {'edit med':>10} {'worst':>10} {'ins med':>10} {'worst':>10}")
 for f in FILES:
     text = open(f).read()
     lines = step_lines(text)
@@ -78,16 +92,15 @@ for f in FILES:
     s.notify("textDocument/didOpen", {"textDocument": {"uri": uri, "languageId": "quatlab", "version": 0, "text": text}})
     s.diagnostics(uri, 0)
     opened = time.perf_counter() - t0
-    times = []
     src = text.split("\n")
-    for k in range(1, ROUNDS + 1):
-        new = "\n".join(l + f"  # edit {k}" if i == line else l for i, l in enumerate(src))
-        t = time.perf_counter()
-        s.notify("textDocument/didChange", {"textDocument": {"uri": uri, "version": k}, "contentChanges": [{"text": new}]})
-        s.diagnostics(uri, k)
-        times.append(time.perf_counter() - t)
+    edits = ["\n".join(l + f"  # edit {k}" if i == line else l for i, l in enumerate(src))
+             for k in range(1, ROUNDS + 1)]
+    edit = timed(s, uri, edits, 1)
+    last = edits[-1].split("\n")
+    inserts = ["\n".join(last[:line] + [f"# note {k}.{j}" for j in range(k % 3 + 1)] + last[line:])
+               for k in range(1, ROUNDS + 1)]
+    insert = timed(s, uri, inserts, ROUNDS + 1)
     s.request("shutdown", None)
     s.notify("exit", None)
     s.p.wait()
-    times.sort()
-    print(f"{f:<40} {len(src):>6} {line + 1:>6} {opened*1e3:>8.1f}ms {times[len(times)//2]*1e3:>8.1f}ms {times[-1]*1e3:>8.1f}ms")
+    print(f"{f:<40} {len(src):>6} {line + 1:>6} {ms(opened)} {ms(edit[0])} {ms(edit[1])} {ms(insert[0])} {ms(insert[1])}")

@@ -4,8 +4,11 @@
 //! `cargo bench --bench lsp_latency` (a release build). For each document: open it, wait for
 //! its first diagnostics, then edit one step line `ROUNDS` times (each edit a new text, so
 //! nothing comes from the cache of an earlier text) and time each change until the
-//! diagnostics of its version arrive. Prints the median and the worst. Files may be given as
-//! arguments after `--`; the default is the lecture's largest documents and a small file.
+//! diagnostics of its version arrive; then insert lines above that step `ROUNDS` times (1, 2 or
+//! 3 comment lines, a different number each round, so every statement below sits at other
+//! lines than in the text before), timed the same way. Prints the median and the worst of
+//! each. Files may be given as arguments after `--`; the default is the lecture's largest
+//! documents and a small file.
 
 #[path = "../tests/lsp/client.rs"]
 mod client;
@@ -50,7 +53,39 @@ fn edited(text: &str, line: usize, k: usize) -> String {
         + "\n"
 }
 
-fn measure(path: &str) -> Option<(Duration, Duration, Duration, usize, usize)> {
+/// `lines` with `n` comment lines naming round `k` inserted before line `line`.
+fn inserted(lines: &[&str], line: usize, k: usize, n: usize) -> String {
+    let mut out: Vec<String> = lines[..line].iter().map(|l| l.to_string()).collect();
+    out.extend((0..n).map(|j| format!("# note {k}.{j}")));
+    out.extend(lines[line..].iter().map(|l| l.to_string()));
+    out.join("\n") + "\n"
+}
+
+/// The median and the worst time from each change to its diagnostics; the versions start at
+/// `first`.
+fn timed(c: &mut Client, uri: &str, texts: &[String], first: usize) -> (Duration, Duration) {
+    let mut times = Vec::new();
+    for (k, new) in texts.iter().enumerate() {
+        let v = (first + k) as i64;
+        let t = Instant::now();
+        c.change(uri, v, new);
+        let _ = c.diagnostics(uri, v);
+        times.push(t.elapsed());
+    }
+    times.sort();
+    (times[times.len() / 2], times[times.len() - 1])
+}
+
+/// What one document measured.
+struct Measured {
+    open: Duration,
+    edit: (Duration, Duration),
+    insert: (Duration, Duration),
+    line: usize,
+    lines: usize,
+}
+
+fn measure(path: &str) -> Option<Measured> {
     let text = std::fs::read_to_string(path).ok()?;
     let lines = step_lines(&text);
     let line = *lines.get(lines.len() / 2)?;
@@ -61,23 +96,22 @@ fn measure(path: &str) -> Option<(Duration, Duration, Duration, usize, usize)> {
     c.open(&uri, 0, &text);
     let _ = c.diagnostics(&uri, 0);
     let open = t0.elapsed();
-    let mut times = Vec::new();
-    for k in 1..=ROUNDS {
-        let new = edited(&text, line, k);
-        let t = Instant::now();
-        c.change(&uri, k as i64, &new);
-        let _ = c.diagnostics(&uri, k as i64);
-        times.push(t.elapsed());
-    }
+    let edits: Vec<String> = (1..=ROUNDS).map(|k| edited(&text, line, k)).collect();
+    let edit = timed(&mut c, &uri, &edits, 1);
+    // The step keeps the last edit's text: only the lines' places change.
+    let last: Vec<&str> = edits.last()?.lines().collect();
+    let inserts: Vec<String> = (1..=ROUNDS)
+        .map(|k| inserted(&last, line, k, k % 3 + 1))
+        .collect();
+    let insert = timed(&mut c, &uri, &inserts, ROUNDS + 1);
     let _ = c.shutdown();
-    times.sort();
-    Some((
+    Some(Measured {
         open,
-        times[times.len() / 2],
-        *times.last()?,
-        line + 1,
-        text.lines().count(),
-    ))
+        edit,
+        insert,
+        line: line + 1,
+        lines: text.lines().count(),
+    })
 }
 
 fn main() {
@@ -101,22 +135,25 @@ fn main() {
         args
     };
     println!(
-        "didChange → publishDiagnostics after a one-line edit of a step ({ROUNDS} edits each)"
+        "didChange → publishDiagnostics ({ROUNDS} changes each): a one-line edit of a step, and lines inserted above it"
     );
     println!(
-        "{:<40} {:>6} {:>6} {:>10} {:>10} {:>10}",
-        "file", "lines", "edit", "open", "median", "worst"
+        "{:<40} {:>6} {:>6} {:>10} {:>10} {:>10} {:>10} {:>10}",
+        "file", "lines", "edit", "open", "edit med", "worst", "ins med", "worst"
     );
+    let ms = |d: Duration| format!("{:>8.1}ms", d.as_secs_f64() * 1e3);
     for f in &files {
         match measure(f) {
-            Some((open, med, worst, line, n)) => println!(
-                "{:<40} {:>6} {:>6} {:>8.1}ms {:>8.1}ms {:>8.1}ms",
+            Some(m) => println!(
+                "{:<40} {:>6} {:>6} {} {} {} {} {}",
                 f,
-                n,
-                line,
-                open.as_secs_f64() * 1e3,
-                med.as_secs_f64() * 1e3,
-                worst.as_secs_f64() * 1e3
+                m.lines,
+                m.line,
+                ms(m.open),
+                ms(m.edit.0),
+                ms(m.edit.1),
+                ms(m.insert.0),
+                ms(m.insert.1)
             ),
             None => println!("{f:<40} (no step line to edit, or unreadable)"),
         }

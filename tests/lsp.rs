@@ -351,12 +351,20 @@ impl Rng {
 }
 
 /// One random edit of a line: a relation or a number changed, a line deleted, duplicated or
-/// swapped with the next, a character typed.
+/// swapped with the next, a character typed; a blank line or a comment line inserted, a blank
+/// line deleted (each above the statements below it, which then sit at other lines).
 fn random_edit(text: &str, rng: &mut Rng) -> String {
     let mut lines: Vec<String> = text.split('\n').map(String::from).collect();
     let n = lines.len();
     let i = rng.next(n);
-    match rng.next(6) {
+    match rng.next(9) {
+        6 => lines.insert(i, String::new()),
+        7 => lines.insert(i, "# a comment".to_string()),
+        8 => {
+            if let Some(j) = (i..n).find(|&j| lines[j].trim().is_empty()) {
+                lines.remove(j);
+            }
+        }
         0 => {
             lines.remove(i);
         }
@@ -389,12 +397,14 @@ fn the_incremental_check_agrees_with_the_full_check_after_random_edits() {
     files.sort();
     let mut rng = Rng(0x9E3779B97F4A7C15);
     let mut compared = 0;
+    let mut moved = 0;
     for f in &files {
         let mut text = std::fs::read_to_string(f).unwrap();
         let uri = format!("file:///work/{}", f.display());
         let mut inc = Incremental::default();
-        for _ in 0..4 {
+        for _ in 0..5 {
             let (d, _) = incremental_diagnostics(&mut inc, &uri, &text);
+            moved += inc.last_moved;
             let full = full_diagnostics(&uri, &text);
             assert_eq!(
                 d,
@@ -406,5 +416,88 @@ fn the_incremental_check_agrees_with_the_full_check_after_random_edits() {
             text = random_edit(&text, &mut rng);
         }
     }
-    assert!(compared >= 40);
+    assert!(compared >= 50);
+    // The edits moved statements, and their cached results were moved with them.
+    assert!(moved > 0);
+}
+
+/// `text` with `line` inserted above its first statement: at the top of a proof file, after
+/// the opening of a literate document's first `quatlab` block.
+fn insert_at_top(text: &str, line: &str) -> String {
+    match text.find("```quatlab\n") {
+        Some(i) => {
+            let at = i + "```quatlab\n".len();
+            format!("{}{line}\n{}", &text[..at], &text[at..])
+        }
+        None => format!("{line}\n{text}"),
+    }
+}
+
+#[test]
+fn a_blank_or_comment_line_inserted_at_the_top_rechecks_nothing() {
+    // The lecture, and files whose messages name other lines (`the assumption of line 12`,
+    // `the substitution on line 6`, `defined on line 3`).
+    let mut files: Vec<std::path::PathBuf> = std::fs::read_dir("proofs")
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    files.sort();
+    for f in [
+        "err/assume-second-substitution.proof",
+        "err/functions-errors.proof",
+        "err/order-contradictory-assumptions.proof",
+        "err/type-error-with.proof",
+        "err/unreadable-assumption.proof",
+        "err/order-review-contradictions.proof",
+        "sound/range-with.proof",
+        "sound/angnum-contradiction.proof",
+    ] {
+        files.push(std::path::Path::new("tests/data").join(f));
+    }
+    let mut named_lines = 0;
+    for f in &files {
+        let original = std::fs::read_to_string(f).unwrap();
+        let uri = format!("file:///work/{}", f.display());
+        let mut inc = Incremental::default();
+        let (before, _) = incremental_diagnostics(&mut inc, &uri, &original);
+        let mut text = original.clone();
+        for line in ["", "# a comment", "", "   "] {
+            text = insert_at_top(&text, line);
+            let (d, _) = incremental_diagnostics(&mut inc, &uri, &text);
+            assert_eq!(
+                (inc.last_checked, inc.last_moved),
+                (0, inc.last_units),
+                "{}: inserting {line:?} checked statements again",
+                f.display()
+            );
+            assert_eq!(d, full_diagnostics(&uri, &text), "{}", f.display());
+            assert_eq!(d.len(), before.len());
+        }
+        // And back: the lines deleted again, every result in its first place.
+        let (d, _) = incremental_diagnostics(&mut inc, &uri, &original);
+        assert_eq!((inc.last_checked, inc.last_moved), (0, inc.last_units));
+        assert_eq!(d, before, "{}", f.display());
+        named_lines += before
+            .iter()
+            .filter(|d| d["message"].as_str().unwrap_or("").contains(" line "))
+            .count();
+    }
+    // Messages that name lines were among those moved.
+    assert!(named_lines > 0);
+}
+
+#[test]
+fn a_line_inserted_between_a_let_and_its_claims_moves_the_claims_alone() {
+    let text =
+        "scalar a, b\nlet c = a + b\nclaim c = a + b\nclaim c c = c³\nclaim 2 c = c + a + b\n";
+    let uri = "file:///work/move.proof";
+    let mut inc = Incremental::default();
+    incremental_diagnostics(&mut inc, uri, text);
+    let moved = text.replace("claim c c", "\n# c squared\nclaim c c");
+    let (d, _) = incremental_diagnostics(&mut inc, uri, &moved);
+    // The scene and the first claim stay where they were; the two claims below are moved.
+    assert_eq!((inc.last_checked, inc.last_moved), (0, 2));
+    assert_eq!(d.len(), 1);
+    assert_eq!(d[0]["range"]["start"]["line"], 5);
+    assert_eq!(d, full_diagnostics(uri, &moved));
 }

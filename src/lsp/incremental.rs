@@ -5,17 +5,23 @@
 //! sections (`with` lines belong to their claim). So each unit is checked alone, in a reduced
 //! text that keeps the scene-setting lines above it and the unit's own lines, every other line
 //! left empty (so lines and columns are the document's); the scene-setting statements are
-//! checked once more in a text of their own, every unit's lines empty. Each check is cached
-//! under its whole reduced text and headings: an edit inside one unit changes that unit's text
-//! alone, an edit of a `let` or an assumption the text of every unit below it.
+//! checked once more in a text of their own, every unit's lines empty. Blank lines and comment
+//! lines say nothing (the parser skips them, inside a chain too), so they are left empty as well.
+//!
+//! Each check is cached under what it says, not where: the kept lines above the unit, the
+//! unit's kept lines and the headings (each with the number of kept lines above it). An edit
+//! inside one unit changes that unit's key alone, an edit of a `let` or an assumption the key of
+//! every unit below it; a line inserted or deleted above a unit changes no key, and the unit's
+//! cached result is moved to the lines' new places (`shift.rs`), not checked again.
 //!
 //! The pieces are put together as the full check would have them: each check contributes the
 //! steps, syntax errors and warnings of its own lines; a warning that an assumption is unused
 //! holds when no check that sees the assumption finds it used. A document without a claim or
 //! `show` is checked whole. `tests/lsp.rs` compares the result with the full check after random
-//! edits of the lecture's files.
+//! edits of the lecture's files (lines inserted and deleted above checked statements among them).
 
 use super::document::Doc;
+use super::shift::LineMap;
 use crate::check::{
     check_source_with_sections, Context, FileTrace, Item, Relation, Statement, StepTrace,
     SyntaxError, Warning,
@@ -40,10 +46,35 @@ struct Part {
     above: Vec<Warning>,
     /// The scene-setting statements (of the check of those alone).
     context: Vec<Context>,
+    /// The lines of the document it was checked at: its kept lines and headings, ascending
+    /// (those of the key, in its order).
+    at: Vec<usize>,
 }
 
-/// The key of a reduced check: its text and headings.
-type Key = (String, Vec<(usize, String)>);
+/// The key of a reduced check, which says nothing of where its lines are: the kept lines above
+/// the unit and the unit's kept lines, each set joined by newlines (a line holds none), and
+/// the headings, each with the number of kept lines above it.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+struct Key {
+    scene: String,
+    unit: String,
+    headings: Vec<(usize, String)>,
+}
+
+/// A key with the places of its lines in the document: its kept lines and headings, ascending,
+/// and the headings with their lines, as the checker takes them.
+struct Keyed {
+    key: Key,
+    at: Vec<usize>,
+    headings: Vec<(usize, String)>,
+}
+
+/// Whether a line says nothing to the checker: blank, or a comment (the lexer skips a `#` to
+/// the end of the line, and a line without tokens neither opens nor closes a statement).
+fn transparent(line: &str) -> bool {
+    let t = line.trim();
+    t.is_empty() || t.starts_with('#')
+}
 
 /// The cache of one document's reduced checks.
 #[derive(Default)]
@@ -54,6 +85,9 @@ pub struct Incremental {
     pub last_checked: usize,
     /// How many reduced checks the last [`Incremental::check`] needed in all.
     pub last_units: usize,
+    /// How many of those came from the cache moved to other lines (lines were inserted or
+    /// deleted above them).
+    pub last_moved: usize,
 }
 
 /// The checker on a whole document, as `quatlab check` runs it; a panic becomes an internal
@@ -122,10 +156,11 @@ fn units(doc: &Doc) -> (Vec<(usize, usize)>, bool) {
 }
 
 impl Incremental {
-    /// Checks `doc`, re-using the reduced checks whose text did not change. `cancelled` is
+    /// Checks `doc`, re-using the reduced checks whose key did not change. `cancelled` is
     /// asked before each reduced check: when it says so, the work stops and `None` is returned.
     pub fn check(&mut self, doc: &Doc, cancelled: &dyn Fn() -> bool) -> Option<FileTrace> {
         self.last_checked = 0;
+        self.last_moved = 0;
         self.last_units = 1;
         let (units, checked) = units(doc);
         if !doc.has_proof || !checked {
@@ -141,44 +176,73 @@ impl Incremental {
             }
         }
         let unit_of = |line: usize| in_unit.get(line).copied().flatten();
-        // The scene-setting lines alone.
-        let reduced = |keep: &dyn Fn(usize) -> bool| -> String {
-            let mut s = String::with_capacity(doc.proof.len());
-            for (i, l) in lines.iter().enumerate() {
-                if i > 0 {
-                    s.push('\n');
+        let said: Vec<bool> = lines.iter().map(|l| !transparent(l)).collect();
+        let kept = |line: usize| line >= 1 && said.get(line - 1).copied().unwrap_or(false);
+        // The key and the places of the lines `keep` keeps (those `unit` says are the unit's
+        // after the others), with the headings above `below`.
+        let key_of =
+            |keep: &dyn Fn(usize) -> bool, unit: &dyn Fn(usize) -> bool, below: usize| -> Keyed {
+                let (mut scene, mut own) = (String::new(), String::new());
+                let mut at = Vec::new();
+                let mut heads = doc.headings.iter().filter(|(l, _)| *l < below).peekable();
+                let mut headings = Vec::new();
+                let mut placed = Vec::new();
+                let mut count = 0;
+                for (i, l) in lines.iter().enumerate() {
+                    let line = i + 1;
+                    while let Some((h, title)) = heads.next_if(|(h, _)| *h <= line) {
+                        headings.push((count, title.clone()));
+                        placed.push((*h, title.clone()));
+                        at.push(*h);
+                    }
+                    if !kept(line) || !keep(line) {
+                        continue;
+                    }
+                    let set = if unit(line) { &mut own } else { &mut scene };
+                    if !set.is_empty() {
+                        set.push('\n');
+                    }
+                    set.push_str(l);
+                    at.push(line);
+                    count += 1;
                 }
-                if keep(i + 1) {
-                    s.push_str(l);
+                for (h, title) in heads {
+                    headings.push((count, title.clone()));
+                    placed.push((*h, title.clone()));
+                    at.push(*h);
                 }
-            }
-            s
-        };
+                let key = Key {
+                    scene,
+                    unit: own,
+                    headings,
+                };
+                Keyed {
+                    key,
+                    at,
+                    headings: placed,
+                }
+            };
         let mut used: HashSet<Key> = HashSet::new();
-        let ctx_key: Key = (reduced(&|l| unit_of(l).is_none()), doc.headings.clone());
+        let ctx_keep = |l: usize| unit_of(l).is_none();
         let ctx = self.part(
             doc,
-            ctx_key,
+            key_of(&ctx_keep, &|_| false, usize::MAX),
             &mut used,
             cancelled,
+            &|l| kept(l) && ctx_keep(l),
             |l| unit_of(l).is_none(),
             0,
         )?;
         let mut parts = Vec::with_capacity(units.len());
         for (k, &(a, _)) in units.iter().enumerate() {
             // The scene above the unit, and the unit.
-            let text = reduced(&|l| (l < a && unit_of(l).is_none()) || unit_of(l) == Some(k));
-            let heads: Vec<(usize, String)> = doc
-                .headings
-                .iter()
-                .filter(|(l, _)| *l < a)
-                .cloned()
-                .collect();
+            let keep = |l: usize| (l < a && unit_of(l).is_none()) || unit_of(l) == Some(k);
             let part = self.part(
                 doc,
-                (text, heads),
+                key_of(&keep, &|l| unit_of(l) == Some(k), a),
                 &mut used,
                 cancelled,
+                &|l| kept(l) && keep(l),
                 |l| unit_of(l) == Some(k),
                 a,
             )?;
@@ -231,31 +295,54 @@ impl Incremental {
     }
 
     /// The part of one reduced check, from the cache or checked now: what it says about the
-    /// lines `own` says are its own, and about the lines above `start`.
+    /// lines `own` says are its own, and about the lines above `start`. `keyed` is its key and
+    /// the places of the key's lines in `doc`; `keep` says which lines of `doc` its text keeps.
+    /// A cached part checked at other places is moved to these (`shift.rs`).
+    #[allow(clippy::too_many_arguments)]
     fn part(
         &mut self,
         doc: &Doc,
-        key: Key,
+        keyed: Keyed,
         used: &mut HashSet<Key>,
         cancelled: &dyn Fn() -> bool,
+        keep: &dyn Fn(usize) -> bool,
         own: impl Fn(usize) -> bool,
         start: usize,
     ) -> Option<Part> {
+        let Keyed { key, at, headings } = keyed;
         if let Some(p) = self.cache.get(&key) {
-            used.insert(key);
-            return Some(p.clone());
+            if p.at == at {
+                used.insert(key);
+                return Some(p.clone());
+            }
+            if let Some(moved) = moved(p, &LineMap::new(&p.at, &at), &doc.path) {
+                self.last_moved += 1;
+                self.cache.insert(key.clone(), moved.clone());
+                used.insert(key);
+                return Some(moved);
+            }
         }
         if cancelled() {
             return None;
         }
         self.last_checked += 1;
+        let mut text = String::with_capacity(doc.proof.len());
+        for (i, l) in doc.proof.split('\n').enumerate() {
+            if i > 0 {
+                text.push('\n');
+            }
+            if keep(i + 1) {
+                text.push_str(l);
+            }
+        }
         let t = guarded(
             start.max(1),
-            || check_source_with_sections(&doc.path, &key.0, &key.1),
+            || check_source_with_sections(&doc.path, &text, &headings),
             &doc.path,
         );
         let mut p = Part {
             context: t.context,
+            at,
             ..Part::default()
         };
         for it in t.items {
@@ -283,4 +370,36 @@ impl Incremental {
         used.insert(key);
         Some(p)
     }
+}
+
+/// A cached part moved by `map`; `None` when a line number in it is not one of the map's.
+fn moved(p: &Part, map: &LineMap, path: &str) -> Option<Part> {
+    Some(Part {
+        steps: p
+            .steps
+            .iter()
+            .map(|t| map.step(path, t))
+            .collect::<Option<_>>()?,
+        syntax: p
+            .syntax
+            .iter()
+            .map(|e| map.syntax(path, e))
+            .collect::<Option<_>>()?,
+        warnings: p
+            .warnings
+            .iter()
+            .map(|w| map.warning(path, w))
+            .collect::<Option<_>>()?,
+        above: p
+            .above
+            .iter()
+            .map(|w| map.warning(path, w))
+            .collect::<Option<_>>()?,
+        context: p
+            .context
+            .iter()
+            .map(|c| map.context(c))
+            .collect::<Option<_>>()?,
+        at: map.new_lines(),
+    })
 }

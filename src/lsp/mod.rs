@@ -17,6 +17,7 @@ pub mod diagnostics;
 pub mod document;
 pub mod hover;
 pub mod incremental;
+pub mod shift;
 
 use document::{Doc, Encoding};
 use lsp_server::{Connection, ErrorCode, Message, Notification, Request, Response};
