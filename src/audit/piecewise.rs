@@ -1,5 +1,5 @@
 //! The audit's own reading of branches: `if C then A else B` and `sign`, `copysign`, `abs`,
-//! `min`, `max`, `argmax`, evaluated at the audit's point. A condition is decided by the sign
+//! `min`, `max`, `argmax`, `clamp`, evaluated at the audit's point. A condition is decided by the sign
 //! of the difference of its sides (exact for `a + b π`, else by the enclosure); one the numbers
 //! do not decide makes the audit abstain.
 
@@ -59,7 +59,13 @@ impl Ev<'_> {
     /// A piecewise builtin at the point; `None` for any other builtin.
     pub(super) fn piecewise(&mut self, func: Func, args: &[Expr]) -> Option<Result<Val, Fail>> {
         let f = match func {
-            Func::Sign | Func::Copysign | Func::Abs | Func::Min | Func::Max | Func::Argmax => func,
+            Func::Sign
+            | Func::Copysign
+            | Func::Abs
+            | Func::Min
+            | Func::Max
+            | Func::Argmax
+            | Func::Clamp => func,
             _ => return None,
         };
         Some(self.piecewise_value(f, args))
@@ -106,6 +112,19 @@ impl Ev<'_> {
                     int(at)
                 } else {
                     best
+                }
+            }
+            // `min(max(x, lo), hi)`: raised to `lo`, then lowered to `hi`.
+            (Func::Clamp, [x, lo, hi]) => {
+                let raised = if self.sign_of_difference(x, lo)? < 0 {
+                    lo.clone()
+                } else {
+                    x.clone()
+                };
+                if self.sign_of_difference(&raised, hi)? > 0 {
+                    hi.clone()
+                } else {
+                    raised
                 }
             }
             _ => {

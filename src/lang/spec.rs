@@ -124,6 +124,8 @@ builtin_functions! {
     Max,
     /// `argmax(a, b, …)`: the index of the largest argument from 0, the first on ties.
     Argmax,
+    /// `clamp(x, lo, hi)`: `min(max(x, lo), hi)`, so `hi` wherever `lo > hi`.
+    Clamp,
 }
 
 /// The most arguments of `min`, `max` and `argmax`.
@@ -407,6 +409,7 @@ impl Func {
             Func::Min => variadic("min"),
             Func::Max => variadic("max"),
             Func::Argmax => variadic("argmax"),
+            Func::Clamp => plain("clamp", &[Scalar, Scalar, Scalar]),
         }
     }
 
@@ -531,6 +534,7 @@ mod tests {
             Func::Min => "min(3, 1, 2)",
             Func::Max => "max(1, 3)",
             Func::Argmax => "argmax(1, 3, 3)",
+            Func::Clamp => "clamp(2, -1, 1)",
         }
     }
 

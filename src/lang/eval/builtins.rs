@@ -265,7 +265,13 @@ impl<D: Domain> Evaluator<'_, D> {
                     a.map(|ai| b.clone().map(|bj| ai.clone() * bj)),
                 )))
             }
-            Func::Sign | Func::Copysign | Func::Abs | Func::Min | Func::Max | Func::Argmax => {
+            Func::Sign
+            | Func::Copysign
+            | Func::Abs
+            | Func::Min
+            | Func::Max
+            | Func::Argmax
+            | Func::Clamp => {
                 let mut xs = Vec::with_capacity(vals.len());
                 for v in vals {
                     let Arg::Scalar(x) = v else {

@@ -1,5 +1,5 @@
 //! Piecewise values: `if C then A else B` and the builtins defined by cases, `sign`,
-//! `copysign`, `abs`, `min`, `max` and `argmax`.
+//! `copysign`, `abs`, `min`, `max`, `argmax` and `clamp`.
 //!
 //! Each piecewise builtin is, by definition, an `if` chain over its arguments ([`expand`]): the
 //! checker splits a step on those chains, branch by branch (`check/branches.rs`). The evaluator
@@ -19,7 +19,13 @@ use std::cmp::Ordering;
 pub fn is_piecewise(f: Func) -> bool {
     matches!(
         f,
-        Func::Sign | Func::Copysign | Func::Abs | Func::Min | Func::Max | Func::Argmax
+        Func::Sign
+            | Func::Copysign
+            | Func::Abs
+            | Func::Min
+            | Func::Max
+            | Func::Argmax
+            | Func::Clamp
     )
 }
 
@@ -88,7 +94,9 @@ fn if_expr(cond: Cond, then: Expr, els: Expr, span: Span) -> Expr {
 /// - `copysign(a, b)` is `if b ≥ 0 then abs(a) else -abs(a)`;
 /// - `min(a, b, …)` is `if a ≤ b and a ≤ … then a else min(b, …)`, `max` with `≥`;
 /// - `argmax(a, b, …)` is `if a ≥ b and a ≥ … then 0 else 1 + argmax(b, …)` (the first index
-///   on ties), written with the indices as numbers.
+///   on ties), written with the indices as numbers;
+/// - `clamp(x, lo, hi)` is `if lo ≤ x and x ≤ hi then x else if x < lo and lo ≤ hi then lo else
+///   hi`, which is `min(max(x, lo), hi)` case by case, so `hi` wherever `lo > hi`.
 ///
 /// The synthesised nodes carry the call's span.
 pub fn expand(f: Func, args: &[Expr], span: Span) -> Option<Expr> {
@@ -145,6 +153,23 @@ pub fn expand(f: Func, args: &[Expr], span: Span) -> Option<Expr> {
                 out = if_expr(all(conds)?, value, out, span);
             }
             Some(out)
+        }
+        (Func::Clamp, [x, lo, hi]) => {
+            let both = |a: Cond, b: Cond| all(vec![a, b]);
+            let inside = both(
+                rel(Rel::Le, lo, x.clone(), span),
+                rel(Rel::Le, x, hi.clone(), span),
+            )?;
+            let below = both(
+                rel(Rel::Lt, x, lo.clone(), span),
+                rel(Rel::Le, lo, hi.clone(), span),
+            )?;
+            Some(if_expr(
+                inside,
+                x.clone(),
+                if_expr(below, lo.clone(), hi.clone(), span),
+                span,
+            ))
         }
         _ => None,
     }
@@ -206,6 +231,10 @@ pub(super) fn piecewise_value<S: Scalar>(f: Func, xs: &[S]) -> Option<S> {
             } else {
                 Some(best)
             }
+        }
+        (Func::Clamp, [x, lo, hi]) => {
+            let at_least_lo = piecewise_value(Func::Max, &[x.clone(), lo.clone()])?;
+            piecewise_value(Func::Min, &[at_least_lo, hi.clone()])
         }
         _ => None,
     }
@@ -312,6 +341,10 @@ mod tests {
             expanded("argmax(a, b, c)"),
             "if a ≥ b and a ≥ c then 0 else if b ≥ c then 1 else 2"
         );
+        assert_eq!(
+            expanded("clamp(x, a, b)"),
+            "if a ≤ x and x ≤ b then x else if x < a and a ≤ b then a else b"
+        );
         assert!(expand(Func::Sin, &call("sin(x)").1, Span::point(0)).is_none());
         assert!(is_piecewise(Func::Argmax) && !is_piecewise(Func::Sqrt));
     }
@@ -329,9 +362,16 @@ mod tests {
         // numpy's rule: the first of equal largest values.
         assert_eq!(v(Func::Argmax, &[1.0, 3.0, 3.0]), Some(1.0));
         assert_eq!(v(Func::Argmax, &[2.0, 2.0]), Some(0.0));
+        assert_eq!(v(Func::Clamp, &[2.0, -1.0, 1.0]), Some(1.0));
+        assert_eq!(v(Func::Clamp, &[-2.0, -1.0, 1.0]), Some(-1.0));
+        assert_eq!(v(Func::Clamp, &[0.5, -1.0, 1.0]), Some(0.5));
+        // `min(max(x, lo), hi)` where the bounds are the wrong way round: `hi`.
+        assert_eq!(v(Func::Clamp, &[0.0, 1.0, -1.0]), Some(-1.0));
+        assert_eq!(v(Func::Clamp, &[5.0, 1.0, -1.0]), Some(-1.0));
         // An undecided comparison (NaN) decides nothing.
         assert_eq!(v(Func::Sign, &[f64::NAN]), None);
         assert_eq!(v(Func::Max, &[1.0, f64::NAN]), None);
+        assert_eq!(v(Func::Clamp, &[f64::NAN, -1.0, 1.0]), None);
     }
 
     #[test]
