@@ -487,6 +487,29 @@ pub fn write_handout(
     Ok(format!("wrote {}", out.display()))
 }
 
+/// Why the watch cannot run: the file system cannot be watched.
+#[derive(Debug)]
+pub enum WatchError {
+    /// No watcher could be made.
+    Watcher(notify::Error),
+    /// A directory of the watched files cannot be watched.
+    Directory(PathBuf, notify::Error),
+    /// The file system's events stopped coming.
+    Ended,
+}
+
+impl std::fmt::Display for WatchError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            WatchError::Watcher(e) => write!(f, "cannot watch the files: {e}"),
+            WatchError::Directory(d, e) => write!(f, "cannot watch {}: {e}", d.display()),
+            WatchError::Ended => write!(f, "the file watch ended"),
+        }
+    }
+}
+
+impl std::error::Error for WatchError {}
+
 /// `quatlab watch`: prints the full report of `paths`, then, each time a file changes, what
 /// changed; with `handout`, re-writes it after each round. Ends when `stop` is set (Ctrl-C).
 /// Errors of the watch itself (the file system cannot be watched) end it with a message.
@@ -496,7 +519,7 @@ pub fn run(
     opts: &crate::doc::Options,
     stop: Arc<AtomicBool>,
     print: &mut dyn FnMut(&str),
-) -> Result<(), String> {
+) -> Result<(), WatchError> {
     use notify::{RecursiveMode, Watcher};
     let (w, files) = Watch::start(paths);
     let mut w = w;
@@ -516,7 +539,7 @@ pub fn run(
             let _ = tx.send(ev.paths);
         }
     })
-    .map_err(|e| format!("cannot watch the files: {e}"))?;
+    .map_err(WatchError::Watcher)?;
     // Directories are watched, never a file's inode: an editor's atomic save replaces the
     // file by a rename, and the new file must be seen.
     let mut dirs: Vec<(PathBuf, RecursiveMode)> = Vec::new();
@@ -537,7 +560,7 @@ pub fn run(
     for (d, mode) in &dirs {
         watcher
             .watch(d, *mode)
-            .map_err(|e| format!("cannot watch {}: {e}", d.display()))?;
+            .map_err(|e| WatchError::Directory(d.clone(), e))?;
     }
     let ignored: Vec<PathBuf> = handout
         .map(|h| vec![h.to_path_buf(), reload_js_path(h)])
@@ -567,9 +590,7 @@ pub fn run(
                 }
             }
             Err(mpsc::RecvTimeoutError::Timeout) => {}
-            Err(mpsc::RecvTimeoutError::Disconnected) => {
-                return Err("the file watch ended".to_string())
-            }
+            Err(mpsc::RecvTimeoutError::Disconnected) => return Err(WatchError::Ended),
         }
     }
     Ok(())

@@ -168,19 +168,69 @@ pub fn cases(f: &FileTrace) -> (Vec<Case>, Vec<Skipped>) {
         }
         match case(st, rel) {
             Ok(c) => out.push(c),
-            Err(why) => skipped.push(Skipped { line: st.line, why }),
+            Err(why) => skipped.push(Skipped {
+                line: st.line,
+                why: why.to_string(),
+            }),
         }
     }
     (out, skipped)
 }
 
-fn case(st: &StepTrace, rel: Rel) -> Result<Case, String> {
-    let w = st.witness.as_ref().ok_or("no witness")?;
+/// Why no test can be written from a witness: a value or coordinate it cannot read.
+#[derive(Clone, Debug, PartialEq, Eq)]
+enum NoTest {
+    /// The step has no witness.
+    NoWitness,
+    /// A side's value (`left` or `right`) is not a number or a list of numbers.
+    Side(&'static str, String),
+    /// A coordinate (`q_x`, `cos θ`) of the witness, with its value, is not a number.
+    NotANumber(String, String),
+    /// A witness coordinate that is no symbol (`cos(2θ)`, `x y`).
+    NotAnInput(String),
+    /// An angle shown in degrees, with its value, that is not an exact number of them.
+    NotDegrees(String, String),
+    /// A scalar symbol, with its value, that is not a number.
+    NotAValue(String, String),
+    /// The witness gives neither the sine nor a reading of the angle whose cosine is named.
+    NoSine(String),
+    /// An angle, with its reading in degrees, that cannot be read.
+    Unreadable(String, String),
+    /// A cosine, with its value, that is not a rational number.
+    NotRational(String, String),
+    /// The sine of this base is not rational at the witness.
+    IrrationalSine(String),
+}
+
+impl std::fmt::Display for NoTest {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            NoTest::NoWitness => write!(f, "no witness"),
+            NoTest::Side(which, text) => write!(
+                f,
+                "the {which} side's value `{text}` is not a number or a list of numbers"
+            ),
+            NoTest::NotANumber(key, v) => write!(f, "{key} = {v} is not a number"),
+            NoTest::NotAnInput(key) => write!(f, "its witness coordinate `{key}` is not an input"),
+            NoTest::NotDegrees(key, v) => {
+                write!(f, "the angle {key} = {v} is not an exact number of degrees")
+            }
+            NoTest::NotAValue(key, v) => write!(f, "the value {key} = {v} is not a number"),
+            NoTest::NoSine(cos_key) => write!(f, "the witness gives no sine for {cos_key}"),
+            NoTest::Unreadable(name, reading) => {
+                write!(f, "the angle {name} = {reading} cannot be read")
+            }
+            NoTest::NotRational(key, v) => write!(f, "{key} = {v} is not a rational number"),
+            NoTest::IrrationalSine(base) => write!(f, "sin{base} is not rational at the witness"),
+        }
+    }
+}
+
+fn case(st: &StepTrace, rel: Rel) -> Result<Case, NoTest> {
+    let w = st.witness.as_ref().ok_or(NoTest::NoWitness)?;
     let inputs = inputs(w)?;
-    let side = |text: &str, which: &str| {
-        parse_val(text).ok_or_else(|| {
-            format!("the {which} side's value `{text}` is not a number or a list of numbers")
-        })
+    let side = |text: &str, which: &'static str| {
+        parse_val(text).ok_or_else(|| NoTest::Side(which, text.to_string()))
     };
     let lhs = side(&w.lhs, "left")?;
     let rhs = side(&w.rhs, "right")?;
@@ -197,7 +247,7 @@ fn case(st: &StepTrace, rel: Rel) -> Result<Case, String> {
 }
 
 /// The inputs of a witness: its coordinates grouped into the symbols they belong to.
-fn inputs(w: &crate::check::Witness) -> Result<Vec<Input>, String> {
+fn inputs(w: &crate::check::Witness) -> Result<Vec<Input>, NoTest> {
     let whole = &w.exact_point.shown;
     let lookup = |key: &str| {
         w.point
@@ -228,7 +278,7 @@ fn inputs(w: &crate::check::Witness) -> Result<Vec<Input>, String> {
                 // point gives one.
                 let v = lookup(&format!("{base}_{c}")).unwrap_or_else(|| "0".to_string());
                 comps.push(Val::Num(number(&v).ok_or_else(|| {
-                    format!("the component {base}_{c} = {v} is not a number")
+                    NoTest::NotANumber(format!("the component {base}_{c}"), v.clone())
                 })?));
             }
             out.push(Input {
@@ -249,12 +299,11 @@ fn inputs(w: &crate::check::Witness) -> Result<Vec<Input>, String> {
             // Read with its cosine.
             continue;
         } else if key.contains(['(', ' ', '·']) {
-            return Err(format!("its witness coordinate `{key}` is not an input"));
+            return Err(NoTest::NotAnInput(key.clone()));
         } else if let Some(deg) = value.strip_suffix('°') {
             // An angle shown in degrees.
-            let d = parse_rational(deg).ok_or_else(|| {
-                format!("the angle {key} = {value} is not an exact number of degrees")
-            })?;
+            let d = parse_rational(deg)
+                .ok_or_else(|| NoTest::NotDegrees(key.clone(), value.clone()))?;
             let rad = crate::num::rational_to_f64(&d) * std::f64::consts::PI / 180.0;
             out.push(Input {
                 name: key.clone(),
@@ -269,8 +318,7 @@ fn inputs(w: &crate::check::Witness) -> Result<Vec<Input>, String> {
                 name: key.clone(),
                 kind: InputKind::Scalar,
                 value: Val::Num(
-                    number(value)
-                        .ok_or_else(|| format!("the value {key} = {value} is not a number"))?,
+                    number(value).ok_or_else(|| NoTest::NotAValue(key.clone(), value.clone()))?,
                 ),
             });
         }
@@ -305,7 +353,7 @@ fn angle_input(
     name: &str,
     den: u32,
     cos: &str,
-) -> Result<Input, String> {
+) -> Result<Input, NoTest> {
     let base = if den == 1 {
         name.to_string()
     } else {
@@ -321,7 +369,7 @@ fn angle_input(
     } else {
         format!("sin{base}")
     };
-    let c = number(cos).ok_or_else(|| format!("{cos_key} = {cos} is not a number"))?;
+    let c = number(cos).ok_or_else(|| NoTest::NotANumber(cos_key.clone(), cos.to_string()))?;
     let shown_sin = w
         .point
         .iter()
@@ -329,7 +377,7 @@ fn angle_input(
         .find(|(k, _)| *k == sin_key)
         .map(|(_, v)| v.clone());
     let s = match shown_sin {
-        Some(v) => number(&v).ok_or_else(|| format!("{sin_key} = {v} is not a number"))?,
+        Some(v) => number(&v).ok_or_else(|| NoTest::NotANumber(sin_key.clone(), v.clone()))?,
         None => {
             // sin² = 1 - cos², with the sign of the angle's reading in degrees.
             let reading = w
@@ -337,18 +385,18 @@ fn angle_input(
                 .iter()
                 .find(|(k, _)| k == name)
                 .map(|(_, v)| v.clone())
-                .ok_or_else(|| format!("the witness gives no sine for {cos_key}"))?;
+                .ok_or_else(|| NoTest::NoSine(cos_key.clone()))?;
             let deg: f64 = reading
                 .trim_end_matches('…')
                 .trim_end_matches('°')
                 .parse()
-                .map_err(|_| format!("the angle {name} = {reading} cannot be read"))?;
+                .map_err(|_| NoTest::Unreadable(name.to_string(), reading.clone()))?;
             let negative = (deg / f64::from(den)).to_radians().sin() < 0.0;
             let c_exact = parse_rational(cos)
-                .ok_or_else(|| format!("{cos_key} = {cos} is not a rational number"))?;
+                .ok_or_else(|| NoTest::NotRational(cos_key.clone(), cos.to_string()))?;
             let one_minus = BigRational::from_integer(1.into()) - &c_exact * &c_exact;
             let root = rational_sqrt(&one_minus)
-                .ok_or_else(|| format!("sin{} is not rational at the witness", &cos_key[3..]))?;
+                .ok_or_else(|| NoTest::IrrationalSine(cos_key[3..].to_string()))?;
             let root = if negative { -root } else { root };
             Num {
                 exact: show_rational(&root),

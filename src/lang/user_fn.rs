@@ -181,10 +181,62 @@ fn count_nodes(e: &Expr, budget: &mut usize) {
     }
 }
 
+/// Why a call has no expansion.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ExpandError {
+    /// The name is not a function where the call is (it was redefined without parameters).
+    NotAFunction(String),
+    /// The call has the wrong number of arguments: the function's signature, how many it
+    /// takes and how many it was given.
+    Arity {
+        /// `f(x, y)`.
+        signature: String,
+        /// The number of parameters.
+        takes: usize,
+        /// The number of arguments.
+        found: usize,
+    },
+    /// The calls inside the named function nest more than 64 deep.
+    TooDeep(String),
+    /// The expansion of a call of the named function has more than [`MAX_EXPANSION_NODES`]
+    /// nodes.
+    TooLarge(String),
+}
+
+impl std::fmt::Display for ExpandError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ExpandError::NotAFunction(name) => write!(
+                f,
+                "`{name}` is not a function here (it was redefined without parameters)"
+            ),
+            ExpandError::Arity {
+                signature,
+                takes,
+                found,
+            } => write!(
+                f,
+                "`{signature}` takes {takes} argument{}, found {found}",
+                if *takes == 1 { "" } else { "s" }
+            ),
+            ExpandError::TooDeep(name) => write!(
+                f,
+                "the calls inside `{name}` nest more than {MAX_CALL_DEPTH} deep"
+            ),
+            ExpandError::TooLarge(name) => write!(
+                f,
+                "the expansion of `{name}(…)` has more than {MAX_EXPANSION_NODES} nodes; define a `let` for a repeated argument or split the function"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for ExpandError {}
+
 /// The expansion of the call `name(args)` with the functions of `env`: the body with the
 /// parameters replaced by the arguments, its own calls expanded. The error says why there is
 /// none: an unknown function, a wrong number of arguments, an expansion too deep or too large.
-pub fn expand_call(env: &Env, name: &str, args: &[Expr]) -> Result<Expr, String> {
+pub fn expand_call(env: &Env, name: &str, args: &[Expr]) -> Result<Expr, ExpandError> {
     let mut budget = MAX_EXPANSION_NODES;
     expand_at(env, name, args, 0, &mut budget)
 }
@@ -197,25 +249,19 @@ fn expand_at(
     args: &[Expr],
     depth: usize,
     budget: &mut usize,
-) -> Result<Expr, String> {
+) -> Result<Expr, ExpandError> {
     let Some(def) = env.fns.get(name) else {
-        return Err(format!(
-            "`{name}` is not a function here (it was redefined without parameters)"
-        ));
+        return Err(ExpandError::NotAFunction(name.to_string()));
     };
     if def.params.len() != args.len() {
-        let n = def.params.len();
-        return Err(format!(
-            "`{}` takes {n} argument{}, found {}",
-            signature(name, &def.params),
-            if n == 1 { "" } else { "s" },
-            args.len()
-        ));
+        return Err(ExpandError::Arity {
+            signature: signature(name, &def.params),
+            takes: def.params.len(),
+            found: args.len(),
+        });
     }
     if depth >= MAX_CALL_DEPTH {
-        return Err(format!(
-            "the calls inside `{name}` nest more than {MAX_CALL_DEPTH} deep"
-        ));
+        return Err(ExpandError::TooDeep(name.to_string()));
     }
     let body = substitute(&def.body, &def.params, args);
     let out = expand_inner(env, &body, depth + 1, budget)?;
@@ -223,14 +269,17 @@ fn expand_at(
     count_nodes(&out, &mut left);
     *budget = left;
     if left == 0 {
-        return Err(format!(
-            "the expansion of `{name}(…)` has more than {MAX_EXPANSION_NODES} nodes; define a `let` for a repeated argument or split the function"
-        ));
+        return Err(ExpandError::TooLarge(name.to_string()));
     }
     Ok(out)
 }
 
-fn expand_inner(env: &Env, e: &Expr, depth: usize, budget: &mut usize) -> Result<Expr, String> {
+fn expand_inner(
+    env: &Env,
+    e: &Expr,
+    depth: usize,
+    budget: &mut usize,
+) -> Result<Expr, ExpandError> {
     if let ExprKind::Apply { name, args, .. } = &e.kind {
         let args: Vec<Expr> = args
             .iter()
@@ -600,6 +649,7 @@ mod tests {
         let (arg, _) = crate::lang::parse_expr("x");
         let arg = arg.expect("arg");
         let e = expand_call(&env, "f20", &[arg]).expect_err("too large");
-        assert!(e.contains("nodes"), "{e}");
+        assert!(matches!(e, ExpandError::TooLarge(_)), "{e:?}");
+        assert!(e.to_string().contains("nodes"), "{e}");
     }
 }

@@ -31,7 +31,7 @@ impl<D: Domain> Evaluator<'_, D> {
             Some(b) => b,
             None => {
                 made = expand_call(self.env, &name.name, args)
-                    .map_err(|m| err(span, ErrorKind::Type, m))?;
+                    .map_err(|m| err(span, ErrorKind::Type, m.to_string()))?;
                 &made
             }
         };
