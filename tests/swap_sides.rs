@@ -9,14 +9,15 @@
 //! statement takes are non-negative wherever its values are real, so the tower refines by
 //! them, `exact/ctx/tower.rs`), and no verdict differs.
 //!
-//! The witness is compared where both ways round create the point's generators in the same
-//! order (the witness lists its coordinates in that order): a point draws its values in the
-//! order the generators arose in, which is the order of the sides, so `p q = q p` swapped
-//! draws `p`'s values for `q`, and its witness is another genuine one (the audit re-checks
-//! it). Those are counted and printed. The unknown signs `σ₁, σ₂, …` are numbered in the
-//! order they are met and take the actual signs at the point, so they are left out of the
-//! comparison; values are compared as exact text, or as the `f64` values at the witness
-//! where the tower met its radicals in another order (`√2 + √3` then reads `√3 + √2`).
+//! The witness is compared for every step that has one: a point draws its values in an order
+//! of names (`exact/point.rs`, and the natural candidates of `check/candidates.rs` are combined
+//! in that order), never in the order its generators arose in, which is the order of the
+//! sides; so `p q = q p` swapped is refuted at the same point. The witness lists its
+//! coordinates in the order the generators arose, so coordinates are compared as a set. The
+//! unknown signs `σ₁, σ₂, …` are numbered in the order they are met and take the actual signs
+//! at the point, so they are left out of the comparison; values are compared as exact text, or
+//! as the `f64` values at the witness where the tower met its radicals in another order
+//! (`√2 + √3` then reads `√3 + √2`).
 //!
 //! Each file is rewritten in its text: the two sides' source ranges exchanged and the relation
 //! mirrored; a rewritten claim is used only where it parses back to the swapped sides (so the
@@ -227,10 +228,6 @@ fn coordinates(p: &[(String, String)]) -> Vec<(String, String)> {
 struct Outcome {
     compared: usize,
     witnesses: usize,
-    /// Witnesses whose generators arose in the same order both ways round (compared).
-    same_order: usize,
-    /// Witnesses whose generators arose in another order (not compared).
-    other_order: usize,
     per_verdict: Vec<(Verdict, usize)>,
     failures: Vec<String>,
     skipped: Skipped,
@@ -313,18 +310,6 @@ fn compare_file(path: &Path, dir: &Path) -> Outcome {
                 let exchanged = (wx.lhs == wy.rhs && wx.rhs == wy.lhs)
                     || matches!((&x.float, &y.float), (Some(fx), Some(fy))
                         if fx.lhs == fy.rhs && fx.rhs == fy.lhs);
-                let names = |p: &[(String, String)]| -> Vec<String> {
-                    p.iter()
-                        .filter(|(n, _)| !n.starts_with('σ'))
-                        .map(|(n, _)| n.clone())
-                        .collect()
-                };
-                if names(&wx.point) != names(&wy.point) {
-                    // The generators arose in another order: another genuine witness.
-                    o.other_order += 1;
-                    continue;
-                }
-                o.same_order += 1;
                 if coordinates(&wx.point) != coordinates(&wy.point) || !exchanged {
                     o.failures.push(format!(
                         "{}: the witness is not the same point with the sides exchanged: {:?} lhs {} rhs {}, swapped {:?} lhs {} rhs {}",
@@ -359,8 +344,6 @@ fn swapping_the_sides_of_a_step_never_changes_its_verdict() {
     for o in outcomes {
         total.compared += o.compared;
         total.witnesses += o.witnesses;
-        total.same_order += o.same_order;
-        total.other_order += o.other_order;
         total.failures.extend(o.failures);
         total.skipped.syntax += o.skipped.syntax;
         total.skipped.chains += o.skipped.chains;
@@ -375,7 +358,7 @@ fn swapping_the_sides_of_a_step_never_changes_its_verdict() {
     }
     total.per_verdict.sort_by_key(|(v, _)| format!("{v:?}"));
     println!(
-        "{} files, {} one-step claims swapped ({}), {} witnesses: {} compared, {} at points whose symbols arose in another order; not swapped: {} chains, {} claims over several lines or not parsing back, {} claims of files with syntax errors, {} claims in examples of a document's source",
+        "{} files, {} one-step claims swapped ({}), {} witnesses compared; not swapped: {} chains, {} claims over several lines or not parsing back, {} claims of files with syntax errors, {} claims in examples of a document's source",
         files.len(),
         total.compared,
         total
@@ -385,72 +368,21 @@ fn swapping_the_sides_of_a_step_never_changes_its_verdict() {
             .collect::<Vec<_>>()
             .join(", "),
         total.witnesses,
-        total.same_order,
-        total.other_order,
         total.skipped.chains,
         total.skipped.layout,
         total.skipped.syntax,
         total.skipped.unreported,
     );
-    // Asymmetries that are real limitations, each with its reason; the list may only shrink
-    // (an entry that now agrees must be taken off).
-    let known: [(&str, &str); 6] = [
-        // One coordinate, the same order of generators, and yet another witness: the search
-        // meets another sample first (not yet explained; each is a genuine, audited witness).
-        ("docs/reference.md", "another sample first"),
-        (
-            "tests/data/ok/calculus-gimbal-jacobian.proof:20:",
-            "another sample first",
-        ),
-        (
-            "tests/data/ok/review-calculus-euler-rates.proof:17:",
-            "another sample first",
-        ),
-        // The natural candidates of a witness search (`check/candidates.rs`: quarter turns
-        // and other rational points of the angles, combined simplest first) are combined in
-        // the order the angles arise in, so each way round finds a genuine witness, at
-        // another point.
-        (
-            "tests/data/err/euler-symbolic-angle-lists-false.proof:5:",
-            "candidates in the order of the angles",
-        ),
-        (
-            "tests/data/err/euler-symbolic-angle-lists-false.proof:6:",
-            "candidates in the order of the angles",
-        ),
-        (
-            "tests/data/err/euler-symbolic-angle-lists-false.proof:7:",
-            "candidates in the order of the angles",
-        ),
-    ];
-    // The reference moves as it is written: its entry is found by the claim's text.
-    let reference_line = std::fs::read_to_string(root().join("docs/reference.md"))
-        .expect("the reference")
-        .lines()
-        .position(|l| l.starts_with("claim copysign(a, b) = |a| sign(b)  "))
-        .map(|i| i + 1)
-        .expect("the reference's copysign erratum");
-    let reference_key = format!("docs/reference.md:{reference_line}:");
     let mut failures = total.failures;
-    for (k, _why) in known {
-        let k = if k == "docs/reference.md" {
-            reference_key.as_str()
-        } else {
-            k
-        };
-        let n = failures.len();
-        failures.retain(|f| !f.starts_with(k));
-        assert!(n > failures.len(), "{k} now agrees: take it off the list");
-    }
     assert!(
         total.compared > 1000,
         "only {} steps were swapped",
         total.compared
     );
     assert!(
-        total.same_order > 100,
+        total.witnesses > 100,
         "only {} witnesses compared",
-        total.same_order
+        total.witnesses
     );
     failures.sort();
     assert!(

@@ -16,7 +16,9 @@ use crate::exact::coeff::Q;
 use crate::exact::ctx::{split_scaled_angle, PI_NAME};
 use crate::exact::ctx::{Ctx, GenKind, XResult};
 use crate::exact::ex::{with_ctx, Ex};
-use crate::exact::point::{choose_point_with, needs_degrees, Fixed, Point, Ranges, Sample};
+use crate::exact::point::{
+    choose_point_with, draw_key, needs_degrees, Fixed, Point, Ranges, Sample,
+};
 use crate::exact::poly::{Poly, Var};
 use num_rational::BigRational;
 use std::collections::HashSet;
@@ -340,6 +342,8 @@ fn degree_slots(ctx: &Ctx, hyps: &[Poly], ranges: &Ranges) -> Vec<Slot> {
             _ => {}
         }
     }
+    sort_slots(&mut out, &gens);
+    angles.sort_by(|a, b| draw_key(a).cmp(&draw_key(b)));
     for a in angles {
         let vals = degree_values(ranges.get(&a));
         out.push(Slot::Degrees(a, vals));
@@ -415,7 +419,31 @@ fn slots(ctx: &Ctx, hyps: &[Poly]) -> Vec<Slot> {
             _ => {}
         }
     }
+    sort_slots(&mut out, &gens);
     out
+}
+
+/// Puts `slots` in the order of their names ([`draw_key`]), so that the combinations are
+/// enumerated in an order that does not depend on the order in which the generators arose
+/// (the order of a step's sides).
+fn sort_slots(slots: &mut [Slot], gens: &[crate::exact::ctx::Gen]) {
+    let name = |s: &Slot| -> String {
+        let of = |v: &Var| {
+            gens.get(*v as usize)
+                .map(|g| g.name.clone())
+                .unwrap_or_default()
+        };
+        match s {
+            Slot::Free(v, _) => of(v),
+            Slot::Unit(comps, _) => comps.last().map(of).unwrap_or_default(),
+            Slot::Circle { angle, .. } | Slot::Degrees(angle, _) => angle.clone(),
+        }
+    };
+    slots.sort_by_cached_key(|s| {
+        let n = name(s);
+        let (base, k) = draw_key(&n);
+        (base.to_string(), k)
+    });
 }
 
 /// The point with the values `choice` of `slots`, in a fork of `base`.

@@ -983,7 +983,14 @@ impl<'a> Checker<'a> {
         // One that the laws of the algebra model (its names and types resolved) is left to the
         // steps, which do not expand what the laws decide.
         // One with branches is evaluated branch by branch, in its steps.
-        let first = (!self.laws_model(&c.first) && !self.has_branches(&[&c.first]))
+        // A bracket list of angles (`[c, b, a]`) is left to its steps too: a step that compares
+        // it with an angle list reads it as one (`check/decide.rs`), and evaluated first as a
+        // vector of numbers it would adjoin its angles as numbers to the statement's context,
+        // whose witnesses would then be points in degrees one way round and not the other.
+        let angle_list = matches!(&c.first.kind, ExprKind::Vector(items)
+            if !items.is_empty()
+                && items.iter().all(|e| matches!(self.eval_exact(e), Ok(Value::Angle(_)))));
+        let first = (!self.laws_model(&c.first) && !self.has_branches(&[&c.first]) && !angle_list)
             .then(|| self.eval_exact(&c.first));
         // The limit was reached: the error says so, or carries an error the limit caused.
         let limited = self.sec.ctx.work_used() > WORK_LIMIT;

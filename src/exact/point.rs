@@ -230,6 +230,61 @@ pub fn needs_degrees(gens: &[super::ctx::Gen]) -> bool {
     })
 }
 
+/// Where a value drawn for `name` (a symbol's component, an angle) stands in the order in which
+/// a point draws its values: by name, the components of one symbol in their order `x, y, z, w`
+/// and a matrix's entries row by row. The order in which the generators arose is the order of a
+/// step's sides, so drawing in it would give `p q = q p` swapped another point; drawing in this
+/// order gives both ways round the same one.
+pub fn draw_key(name: &str) -> (&str, u8) {
+    for sep in ['_', '·'] {
+        if let Some((base, c)) = name.rsplit_once(sep) {
+            if let Some(k) = ["x", "y", "z", "w"].iter().position(|x| *x == c) {
+                return (base, k as u8);
+            }
+        }
+    }
+    (name, 0)
+}
+
+/// The name a generator's value is drawn under: its own, or its angle's (a scaled angle
+/// `t·θ` is drawn with θ).
+pub fn drawn_name(g: &super::ctx::Gen) -> &str {
+    match &g.kind {
+        GenKind::Cos { angle, .. } | GenKind::Sin { angle, .. } | GenKind::AngleValue { angle } => {
+            split_scaled_angle(angle).map_or(angle.as_str(), |(_, th)| th)
+        }
+        _ => &g.name,
+    }
+}
+
+/// The generators of `gens` in the order a point assigns them: those whose values are drawn
+/// (free symbols, unit constraints, angle bases, angles as numbers) by [`draw_key`] of
+/// [`drawn_name`], then the others (numbers, sines, square roots, unknown signs), whose values
+/// follow from earlier generators, in the order they arose.
+fn draw_order(gens: &[super::ctx::Gen]) -> Vec<usize> {
+    let drawn = |g: &super::ctx::Gen| {
+        matches!(
+            g.kind,
+            GenKind::Free | GenKind::Unit { .. } | GenKind::Cos { .. } | GenKind::AngleValue { .. }
+        )
+    };
+    let mut first: Vec<usize> = (0..gens.len()).filter(|&i| drawn(&gens[i])).collect();
+    // Generators with one key (an angle's base, the scaled angles of it, its value as a
+    // number) in that order.
+    first.sort_by(|&a, &b| {
+        let rank = |g: &super::ctx::Gen| match &g.kind {
+            GenKind::Cos { angle, .. } if split_scaled_angle(angle).is_none() => 0,
+            GenKind::Cos { .. } => 1,
+            _ => 2,
+        };
+        draw_key(drawn_name(&gens[a]))
+            .cmp(&draw_key(drawn_name(&gens[b])))
+            .then(rank(&gens[a]).cmp(&rank(&gens[b])))
+    });
+    first.extend((0..gens.len()).filter(|&i| !drawn(&gens[i])));
+    first
+}
+
 fn deg_to_rad(d: &BigRational) -> f64 {
     super::float::rational_to_f64(d).to_radians()
 }
@@ -255,13 +310,33 @@ fn choose_in(
     let mut pt = Point::default();
     let mut done: Vec<bool> = vec![false; gens.len()];
     let degrees = needs_degrees(&gens);
+    // Values are drawn in an order of names, not of the generators' creation (`draw_order`).
+    let order = draw_order(&gens);
+    let in_unit: std::collections::HashSet<Var> = gens
+        .iter()
+        .filter_map(|g| match &g.kind {
+            GenKind::Unit { others } => Some(others.iter().copied()),
+            _ => None,
+        })
+        .flatten()
+        .collect();
     // In degrees: every angle at a rational number of degrees (its base a multiple of 3°
     // and its halvings, so the values are radicals), the scalars of scaled angles drawn
     // first, so that `t·θ` is `t` times `θ`.
     let mut deg_of: HashMap<String, BigRational> = HashMap::new();
     let mut pre: HashMap<String, Q> = HashMap::new();
+    // An angle with a base `θ/d` is drawn as `d` times a multiple of the grid, so that its
+    // base is on the grid, whichever of its generators draws it.
+    let den_of = |th: &str| -> i64 {
+        gens.iter()
+            .find_map(|g| match &g.kind {
+                GenKind::Cos { angle, den } if angle == th => Some(i64::from(*den)),
+                _ => None,
+            })
+            .unwrap_or(1)
+    };
     if degrees {
-        for g in &gens {
+        for g in order.iter().map(|&i| &gens[i]) {
             if let GenKind::Cos { angle, den } = &g.kind {
                 match split_scaled_angle(angle) {
                     Some((t, th)) => {
@@ -275,7 +350,9 @@ fn choose_in(
                         if th != PI_NAME && !deg_of.contains_key(th) {
                             let b = match fixed.degrees.get(th) {
                                 Some(b) => b.clone(),
-                                None => draw.degrees(),
+                                None => {
+                                    draw.degrees() * BigRational::from_integer(den_of(th).into())
+                                }
                             };
                             deg_of.insert(th.to_string(), b);
                         }
@@ -298,7 +375,7 @@ fn choose_in(
                 {
                     let b = match fixed.degrees.get(angle) {
                         Some(b) => b.clone(),
-                        None => draw.degrees(),
+                        None => draw.degrees() * BigRational::from_integer(den_of(angle).into()),
                     };
                     deg_of.insert(angle.clone(), b);
                 }
@@ -364,7 +441,8 @@ fn choose_in(
     } else {
         None
     };
-    for (i, g) in gens.iter().enumerate() {
+    for &i in &order {
+        let g = &gens[i];
         let v = i as Var;
         if done[i] {
             continue;
@@ -438,7 +516,11 @@ fn choose_in(
                     Some(q) => q.clone(),
                     None => draw.value(),
                 };
-                pt.images.insert(v, Poly::constant(q));
+                // A component of a unit constraint takes its value with the constraint's
+                // point; the value drawn for it is spent, so those drawn after it stay.
+                if !in_unit.contains(&v) {
+                    pt.images.insert(v, Poly::constant(q));
+                }
             }
             GenKind::Cos { angle, den } => {
                 let t = draw.circle();
