@@ -13,6 +13,7 @@ use num_integer::Integer;
 use num_rational::BigRational;
 use num_traits::{One, Signed, ToPrimitive, Zero};
 use std::cell::RefCell;
+use std::cmp::Ordering;
 use std::collections::HashMap;
 
 /// A rational number.
@@ -34,6 +35,108 @@ fn floor_q(x: &Q) -> BigInt {
 /// `ceil(x)` as an integer.
 fn ceil_q(x: &Q) -> BigInt {
     -((-x.numer()).div_floor(x.denom()))
+}
+
+// Rational arithmetic on the reduced form. The interval ends are mostly dyadic (rounded to a
+// grid `2^-p`), and `BigRational`'s own operations find their gcds by the binary algorithm,
+// which costs a shift per bit when one side is a power of two; comparisons of different
+// denominators go through continued fractions. The functions below give the same reduced
+// numbers: dyadic operands are combined by shifts and reduced by their trailing zeros, other
+// operands by `BigRational` itself, and comparisons cross-multiply.
+
+/// `k` when the (positive) denominator `d` is `2^k`.
+fn pow2_exp(d: &BigInt) -> Option<u64> {
+    let k = d.trailing_zeros()?;
+    (d.bits() == k + 1).then_some(k)
+}
+
+/// `n / 2^k`, reduced.
+fn dyadic(n: BigInt, k: u64) -> Q {
+    match n.trailing_zeros() {
+        None => Q::zero(),
+        Some(tz) => {
+            let t = tz.min(k);
+            Q::new_raw(n >> t, BigInt::one() << (k - t))
+        }
+    }
+}
+
+/// `a b`.
+pub(super) fn qmul(a: &Q, b: &Q) -> Q {
+    if a.is_zero() || b.is_zero() {
+        return Q::zero();
+    }
+    match (pow2_exp(a.denom()), pow2_exp(b.denom())) {
+        (Some(ka), Some(kb)) => dyadic(a.numer() * b.numer(), ka + kb),
+        _ => a * b,
+    }
+}
+
+/// `a + b`.
+pub(super) fn qadd(a: &Q, b: &Q) -> Q {
+    match (pow2_exp(a.denom()), pow2_exp(b.denom())) {
+        (Some(ka), Some(kb)) => {
+            let k = ka.max(kb);
+            dyadic((a.numer() << (k - ka)) + (b.numer() << (k - kb)), k)
+        }
+        _ => a + b,
+    }
+}
+
+/// `a - b`.
+pub(super) fn qsub(a: &Q, b: &Q) -> Q {
+    match (pow2_exp(a.denom()), pow2_exp(b.denom())) {
+        (Some(ka), Some(kb)) => {
+            let k = ka.max(kb);
+            dyadic((a.numer() << (k - ka)) - (b.numer() << (k - kb)), k)
+        }
+        _ => a - b,
+    }
+}
+
+/// The order of `a` and `b`.
+pub(super) fn qcmp(a: &Q, b: &Q) -> Ordering {
+    let (sa, sb) = (a.numer().sign(), b.numer().sign());
+    if sa != sb {
+        return sa.cmp(&sb);
+    }
+    if a.denom() == b.denom() {
+        return a.numer().cmp(b.numer());
+    }
+    (a.numer() * b.denom()).cmp(&(b.numer() * a.denom()))
+}
+
+/// `a = b`.
+fn qeq(a: &Q, b: &Q) -> bool {
+    qcmp(a, b) == Ordering::Equal
+}
+
+/// The smaller of `a` and `b`.
+fn qmin(a: Q, b: Q) -> Q {
+    if qcmp(&b, &a) == Ordering::Less {
+        b
+    } else {
+        a
+    }
+}
+
+/// The larger of `a` and `b`.
+fn qmax(a: Q, b: Q) -> Q {
+    if qcmp(&b, &a) == Ordering::Greater {
+        b
+    } else {
+        a
+    }
+}
+
+/// `floor(x 2^p) / 2^p`.
+fn floor_grid(x: &Q, p: u32) -> Q {
+    dyadic((x.numer() << p).div_floor(x.denom()), u64::from(p))
+}
+
+/// `ceil(x 2^p) / 2^p`.
+fn ceil_grid(x: &Q, p: u32) -> Q {
+    dyadic(-((-(x.numer() << p)).div_floor(x.denom())), u64::from(p))
 }
 
 /// A closed interval `[lo, hi]` of reals.
@@ -65,21 +168,20 @@ impl Iv {
 
     /// Whether the interval is one number.
     pub fn is_point(&self) -> bool {
-        self.lo == self.hi
+        qeq(&self.lo, &self.hi)
     }
 
     /// The endpoints rounded outward to the grid `2^-p` when they have grown long (exact
     /// rationals of moderate size are kept as they are).
     pub fn round(self, p: Prec) -> Iv {
         let long = |x: &Q| x.numer().bits() + x.denom().bits() > u64::from(p.0) + 32;
-        let s = Q::from_integer(pow2(p.0));
         let lo = if long(&self.lo) {
-            Q::new(floor_q(&(&self.lo * &s)), pow2(p.0))
+            floor_grid(&self.lo, p.0)
         } else {
             self.lo
         };
         let hi = if long(&self.hi) {
-            Q::new(ceil_q(&(&self.hi * &s)), pow2(p.0))
+            ceil_grid(&self.hi, p.0)
         } else {
             self.hi
         };
@@ -107,12 +209,12 @@ impl Iv {
 
     /// `x + y`.
     pub fn add(&self, o: &Iv, p: Prec) -> Iv {
-        Iv::new(&self.lo + &o.lo, &self.hi + &o.hi).round(p)
+        Iv::new(qadd(&self.lo, &o.lo), qadd(&self.hi, &o.hi)).round(p)
     }
 
     /// `x - y`.
     pub fn sub(&self, o: &Iv, p: Prec) -> Iv {
-        Iv::new(&self.lo - &o.hi, &self.hi - &o.lo).round(p)
+        Iv::new(qsub(&self.lo, &o.hi), qsub(&self.hi, &o.lo)).round(p)
     }
 
     /// `x y`.
@@ -120,17 +222,17 @@ impl Iv {
         // The ends by the signs, two products where the signs decide them (four otherwise).
         let nonneg = |x: &Iv| !x.lo.is_negative();
         let nonpos = |x: &Iv| !x.hi.is_positive();
-        let (lo, hi) = if self.lo == self.hi && o.lo == o.hi {
-            let v = &self.lo * &o.lo;
+        let (lo, hi) = if self.is_point() && o.is_point() {
+            let v = qmul(&self.lo, &o.lo);
             (v.clone(), v)
         } else if nonneg(self) && nonneg(o) {
-            (&self.lo * &o.lo, &self.hi * &o.hi)
+            (qmul(&self.lo, &o.lo), qmul(&self.hi, &o.hi))
         } else if nonpos(self) && nonpos(o) {
-            (&self.hi * &o.hi, &self.lo * &o.lo)
+            (qmul(&self.hi, &o.hi), qmul(&self.lo, &o.lo))
         } else if nonneg(self) && nonpos(o) {
-            (&self.hi * &o.lo, &self.lo * &o.hi)
+            (qmul(&self.hi, &o.lo), qmul(&self.lo, &o.hi))
         } else if nonpos(self) && nonneg(o) {
-            (&self.lo * &o.hi, &self.hi * &o.lo)
+            (qmul(&self.lo, &o.hi), qmul(&self.hi, &o.lo))
         } else {
             return self.mul_by_corners(o, p);
         };
@@ -140,18 +242,18 @@ impl Iv {
     /// `x y` from the four products of the ends.
     fn mul_by_corners(&self, o: &Iv, p: Prec) -> Iv {
         let c = [
-            &self.lo * &o.lo,
-            &self.lo * &o.hi,
-            &self.hi * &o.lo,
-            &self.hi * &o.hi,
+            qmul(&self.lo, &o.lo),
+            qmul(&self.lo, &o.hi),
+            qmul(&self.hi, &o.lo),
+            qmul(&self.hi, &o.hi),
         ];
         let mut lo = c[0].clone();
         let mut hi = c[0].clone();
         for x in &c[1..] {
-            if *x < lo {
+            if qcmp(x, &lo) == Ordering::Less {
                 lo = x.clone();
             }
-            if *x > hi {
+            if qcmp(x, &hi) == Ordering::Greater {
                 hi = x.clone();
             }
         }
@@ -174,13 +276,13 @@ impl Iv {
         } else if !self.hi.is_positive() {
             self.neg()
         } else {
-            Iv::new(Q::zero(), self.hi.clone().max(-&self.lo))
+            Iv::new(Q::zero(), qmax(self.hi.clone(), -&self.lo))
         }
     }
 
     /// The largest absolute value in the interval.
     pub fn mag(&self) -> Q {
-        self.hi.abs().max(self.lo.abs())
+        qmax(self.hi.abs(), self.lo.abs())
     }
 
     /// `x^n` for `n ≥ 0` (an even power of an interval around 0 starts at 0).
@@ -208,15 +310,15 @@ impl Iv {
     /// The hull of two intervals.
     pub fn hull(&self, o: &Iv) -> Iv {
         Iv::new(
-            self.lo.clone().min(o.lo.clone()),
-            self.hi.clone().max(o.hi.clone()),
+            qmin(self.lo.clone(), o.lo.clone()),
+            qmax(self.hi.clone(), o.hi.clone()),
         )
     }
 
     /// The intersection with `[-1, 1]` (for cosines and sines).
     fn clamp_unit(self) -> Iv {
         let one = Q::one();
-        Iv::new(self.lo.max(-&one), self.hi.min(one))
+        Iv::new(qmax(self.lo, -&one), qmin(self.hi, one))
     }
 
     /// The midpoint, as an `f64` (only to choose a reduction, never to decide).
@@ -308,8 +410,13 @@ thread_local! {
     static PI: RefCell<HashMap<u32, Iv>> = RefCell::new(HashMap::new());
     /// `cos_sin` of the intervals met so far: a matrix of one angle asks for the same cosine
     /// and sine entry after entry, and every precision of a judgement asks again.
-    static COS_SIN: RefCell<HashMap<(Q, Q, bool, u32), Iv>> = RefCell::new(HashMap::new());
+    /// The key is the reduced form's integers: hashing a `BigRational` expands it as a
+    /// continued fraction.
+    static COS_SIN: RefCell<HashMap<CosSinKey, Iv>> = RefCell::new(HashMap::new());
 }
+
+/// The ends of an interval as numerators and denominators, which function and precision.
+type CosSinKey = ([BigInt; 4], bool, u32);
 
 /// How many `cos_sin` results the cache keeps before it starts afresh.
 const COS_SIN_CACHE: usize = 4096;
@@ -337,8 +444,7 @@ fn dyadic_up(x: &Q) -> Q {
 
 /// An upper bound of `x` on the grid `2^-bits`.
 fn grid_up(x: &Q, bits: u32) -> Q {
-    let s = Q::from_integer(pow2(bits));
-    Q::new(ceil_q(&(x * &s)), pow2(bits))
+    ceil_grid(x, bits)
 }
 
 /// `sin r` or `cos r` for a small interval `r` (`|r| ≤ 2`): the Taylor polynomial evaluated in
@@ -367,11 +473,12 @@ fn taylor(r: &Iv, cos: bool, p: Prec) -> Iv {
         k += 2;
         // m^k / k!, from the one before.
         mk = grid_up(
-            &(&mk * &m * &m / Q::from_integer(BigInt::from(u64::from(k) * u64::from(k - 1)))),
+            &(qmul(&qmul(&mk, &m), &m)
+                / Q::from_integer(BigInt::from(u64::from(k) * u64::from(k - 1)))),
             p.0 + 40,
         );
         let bound = mk.clone();
-        if bound < target || k > 4 * p.0 + 40 {
+        if qcmp(&bound, &target) == Ordering::Less || k > 4 * p.0 + 40 {
             return acc.add(&Iv::new(-&bound, bound.clone()), p);
         }
     }
@@ -379,7 +486,16 @@ fn taylor(r: &Iv, cos: bool, p: Prec) -> Iv {
 
 /// `cos x` (`cos = true`) or `sin x` of an interval.
 pub fn cos_sin(x: &Iv, cos: bool, p: Prec) -> Iv {
-    let key = (x.lo.clone(), x.hi.clone(), cos, p.0);
+    let key = (
+        [
+            x.lo.numer().clone(),
+            x.lo.denom().clone(),
+            x.hi.numer().clone(),
+            x.hi.denom().clone(),
+        ],
+        cos,
+        p.0,
+    );
     if let Some(v) = COS_SIN.with(|c| c.borrow().get(&key).cloned()) {
         return v;
     }
@@ -444,9 +560,9 @@ fn atan_small(t: &Iv, p: Prec) -> Option<Iv> {
         };
         sign = -sign;
         k += 2;
-        mk = grid_up(&(&mk * &m * &m), p.0 + 40);
+        mk = grid_up(&qmul(&qmul(&mk, &m), &m), p.0 + 40);
         let bound = &mk / q(i64::from(k));
-        if bound < target || k > 8 * p.0 + 40 {
+        if qcmp(&bound, &target) == Ordering::Less || k > 8 * p.0 + 40 {
             break bound;
         }
     };

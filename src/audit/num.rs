@@ -3,7 +3,7 @@
 //! rational cosines and sines of multiples of 30°), so that zero and signs of such values are
 //! decided exactly.
 
-use super::interval::{self, Iv, Prec, Q};
+use super::interval::{self, qadd, qmul, Iv, Prec, Q};
 use num_bigint::BigInt;
 use num_traits::{One, Signed, Zero};
 
@@ -95,7 +95,7 @@ impl Num {
     /// `x + y`.
     pub fn add(&self, o: &Num, p: Prec) -> Num {
         match (&self.ex, &o.ex) {
-            (Some((a, b)), Some((c, d))) => Num::exact(a + c, b + d, p),
+            (Some((a, b)), Some((c, d))) => Num::exact(qadd(a, c), qadd(b, d), p),
             _ => Num::inexact(self.iv.add(&o.iv, p)),
         }
     }
@@ -109,7 +109,7 @@ impl Num {
     pub fn mul(&self, o: &Num, p: Prec) -> Num {
         match (&self.ex, &o.ex) {
             (Some((a, b)), Some((c, d))) if b.is_zero() || d.is_zero() => {
-                Num::exact(a * c, a * d + b * c, p)
+                Num::exact(qmul(a, c), qadd(&qmul(a, d), &qmul(b, c)), p)
             }
             _ => Num::inexact(self.iv.mul(&o.iv, p)),
         }

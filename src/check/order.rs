@@ -972,7 +972,46 @@ impl Checker<'_> {
         self.sec
             .ctx
             .set_nonneg(out.iter().map(|h| h.poly.clone()).collect());
-        // A few points of the assumption set, for the searches' quick refutations.
+        // A few points of the assumption set, for the searches' quick refutations. Every
+        // statement starts from the section's context and evaluates the same assumptions
+        // again, so the points are usually the ones the statement before drew: they are a
+        // function of the context's generators, the angle bases, the ranges, the order
+        // assumptions and side conditions (their values and their sources, under the
+        // substitutions in force), and are drawn again only when one of these changed. A point
+        // keeps its own fork of the context it was drawn in, identical to a fork of this one.
+        thread_local! {
+            static LAST_POINTS: std::cell::RefCell<Option<(String, Vec<Point>)>> =
+                const { std::cell::RefCell::new(None) };
+        }
+        let key = if out.is_empty() {
+            String::new()
+        } else {
+            let mut dens: Vec<(&String, &u32)> = self.dens.iter().collect();
+            dens.sort();
+            let gens: Vec<String> = self
+                .sec
+                .ctx
+                .gens()
+                .iter()
+                .map(|g| format!("{} {:?} {:?}", g.name, g.kind, g.rel))
+                .collect();
+            format!(
+                "{gens:?}|{dens:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
+                self.sec.ranges,
+                out.iter().map(|h| (&h.poly, h.strict)).collect::<Vec<_>>(),
+                self.sec.nonzero.iter().map(|(_, p)| p).collect::<Vec<_>>(),
+                self.sec.order_src,
+                self.sec.nonzero_src,
+                self.env.substs
+            )
+        };
+        if let Some(points) = LAST_POINTS.with(|c| match &*c.borrow() {
+            Some((k, pts)) if !key.is_empty() && *k == key => Some(pts.clone()),
+            _ => None,
+        }) {
+            self.sec.facts = crate::order::Facts::new(out, points);
+            return;
+        }
         let mut points = Vec::new();
         if !out.is_empty() {
             let nonzero: Vec<Poly> = self.sec.nonzero.iter().map(|(_, p)| p.clone()).collect();
@@ -986,6 +1025,10 @@ impl Checker<'_> {
             if points.is_empty() {
                 points.extend(self.candidate_point(&nonzero, &|_| true));
             }
+        }
+        // A search cut short by the time or memory limit is not kept.
+        if !key.is_empty() && crate::budget::check().is_ok() {
+            LAST_POINTS.with(|c| *c.borrow_mut() = Some((key, points.clone())));
         }
         self.sec.facts = crate::order::Facts::new(out, points);
     }
