@@ -19,24 +19,9 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 /// The import cycles that remain, each the exact set of files of one strongly connected
-/// component, with what must be done to remove it.
-const ALLOWED_CYCLES: &[(&[&str], &str)] = &[(
-    &[
-        "src/check/candidates.rs",
-        "src/check/checker.rs",
-        "src/check/convention.rs",
-        "src/check/decide.rs",
-        "src/check/fmt.rs",
-        "src/check/hints.rs",
-        "src/check/order.rs",
-        "src/check/signs.rs",
-        "src/check/warnings.rs",
-        "src/check/witness.rs",
-    ],
-    "check/ is one object (`Checker`) spread over these files: split it into passes over a \
-         `Scope` and a per-statement input, so that the statement machine calls decide, order \
-         and figure, which call witness, hints and candidates, which call trace and fmt",
-)];
+/// component, with what must be done to remove it. There are none: a new cycle fails the
+/// test, and an entry here would have to name the files of a cycle that exists.
+const ALLOWED_CYCLES: &[(&[&str], &str)] = &[];
 
 /// Layers that must not name others: `(files under this prefix, a module path from `crate::`
 /// they must not name, why)`. Each row is an "Architecture invariant" of `ARCHITECTURE.md`.

@@ -2,7 +2,7 @@
 //! needs (the sides' syntax trees, the names and the assumptions in force) and lets it take
 //! away a verdict it finds wrong. Nothing of the decision is shared with it.
 
-use super::checker::Checker;
+use super::scope::Checker;
 use super::trace::StepTrace;
 use crate::audit::{Input, Range, Scope};
 use crate::lang::ast::{Expr, Rel};

@@ -12,8 +12,8 @@
 //! refuted when one is, naming the branch its witness lies in; otherwise an error that says
 //! what was not decided.
 
-use super::checker::Checker;
-use super::order::OrderSrc;
+use super::scope::Checker;
+use super::scope::OrderSrc;
 use super::trace::*;
 use crate::exact::ex::Ex;
 use crate::lang::ast::{for_each_child, BinOp, Cond, CondKind, Expr, ExprKind, Rel};
@@ -533,6 +533,21 @@ enum Reached {
 }
 
 impl Checker<'_> {
+    /// Decides `lhs REL rhs`: a step with branches branch by branch (`check/branches.rs`),
+    /// every other step as [`Checker::decide_plain`] does.
+    pub(super) fn decide(
+        &mut self,
+        lhs_e: &Expr,
+        rhs_e: &Expr,
+        rel: Rel,
+        line: usize,
+    ) -> StepTrace {
+        if let Some(tr) = self.decide_branches(lhs_e, rhs_e, rel, line) {
+            return tr;
+        }
+        self.decide_plain(lhs_e, rhs_e, rel, line)
+    }
+
     /// Whether a step's sides hold anything to split.
     pub(super) fn has_branches(&mut self, exprs: &[&Expr]) -> bool {
         let mut s = Splitting {
@@ -933,10 +948,10 @@ impl Checker<'_> {
         let l = self.eval_exact(lhs).ok()?;
         let r = self.eval_exact(rhs).ok()?;
         self.last_eval = None;
-        let (x, y, _) = super::decide::align(l, r).ok()?;
+        let (x, y, _) = super::sides::align(l, r).ok()?;
         let ctx = self.sec.ctx.clone();
         let hyps = self.sec.order.clone();
-        let budget = crate::order::sos::Budget::new(super::order::STEP_WORK);
+        let budget = crate::order::sos::Budget::new(super::certify::STEP_WORK);
         for (a, b) in x.iter().zip(&y) {
             let d: Ex = crate::exact::ex::with_ctx(&ctx, || a.clone() - b.clone());
             d.err().is_none().then_some(())?;

@@ -11,7 +11,7 @@
 //! number of points is bounded. Square roots and unknown signs take their values at the
 //! point, as in [`crate::exact::point`].
 
-use super::checker::Checker;
+use super::scope::Checker;
 use crate::exact::coeff::Q;
 use crate::exact::ctx::{split_scaled_angle, PI_NAME};
 use crate::exact::ctx::{Ctx, GenKind, XResult};

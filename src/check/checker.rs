@@ -1,164 +1,25 @@
 //! The statement machine: sections, assumptions and substitutions, failed definitions and
 //! what depends on them, claims and `show`s, each turned into trace items.
 
-use super::decide::{flatten, FIRST_TRY_WORK};
+use super::decide::FIRST_TRY_WORK;
 use super::fmt::{fmt_diff, fmt_f64, show_components};
+use super::scope::{overlaps, Checker, Scope, EVERY_NAME};
+use super::sides::flatten;
 use super::trace::*;
 use crate::exact::ctx::WORK_LIMIT;
-use crate::exact::ctx::{Ctx, GenKind};
 use crate::exact::ex::{with_ctx, Ex};
-use crate::exact::point::Point;
-use crate::exact::poly::{Poly, Var};
+use crate::exact::poly::Var;
 use crate::lang::ast::{
     Assume, BinOp, ChainItem, Claim, DeclKind, Expr, ExprKind, File, MetaKey, Rel, RelKind, Stmt,
-    StmtKind, Subst,
+    StmtKind,
 };
-use crate::lang::diag::{render_diagnostic, Diagnostic, Span};
-use crate::lang::domain::{ExactDomain, F64Domain};
-use crate::lang::eval::{kind_name, scan_angle_denominators, Env, EvalError, Evaluator, Value};
+use crate::lang::diag::Span;
+use crate::lang::eval::{kind_name, EvalError, Value};
 use crate::scalar::Scalar;
 use num_bigint::BigInt;
-use num_traits::ToPrimitive;
-use std::collections::HashMap;
 use std::rc::Rc;
 
-/// The state of one section: its context and assumptions.
-pub(super) struct Section {
-    /// The section's context: the unit constraints in force and nothing else.
-    pub(super) base: Rc<Ctx>,
-    /// The context of the statement being checked, a [`Ctx::child`] of `base`: the radicals,
-    /// signs and angle bases one statement adjoins are gone before the next one, so that every
-    /// statement is decided as if it were alone in its section.
-    pub(super) ctx: Rc<Ctx>,
-    /// The side conditions `e ≠ 0` assumed in this section, with their lines.
-    pub(super) nonzero_src: Vec<(Expr, usize)>,
-    /// The side conditions as polynomials in the current statement's context.
-    pub(super) nonzero: Vec<(Expr, Poly)>,
-    /// Unit constraints in force: the constrained symbol and its components.
-    pub(super) units: Vec<(String, Vec<String>)>,
-    /// The order assumptions of this section and their lines (see `check/order.rs`).
-    pub(super) order_src: Vec<super::order::OrderSrc>,
-    /// The order assumptions as known non-negative values in the current statement's context.
-    pub(super) order: Vec<crate::order::sos::Hyp>,
-    /// For each of `order`: the line it comes from and how it reads (`cos θ < 0`,
-    /// `sin(θ) ≥ 0` for a range).
-    pub(super) order_info: Vec<(usize, String)>,
-    /// The order assumptions that could not be evaluated in the current statement's context,
-    /// with their lines and why: a statement that meets them is not judged without them.
-    pub(super) order_failed: Vec<(usize, String)>,
-    /// The outcomes of the searches for a contradiction among the order assumptions, keyed
-    /// by their polynomials and the generators they are written in.
-    #[allow(clippy::type_complexity)]
-    pub(super) contradictions: Vec<((Vec<Poly>, Vec<String>), Option<(Vec<usize>, String)>)>,
-    /// The angle ranges of this section (see `check/order.rs`).
-    pub(super) ranges: Vec<super::order::RangeSrc>,
-    /// `order` with the outcomes of the certificate searches made in the current statement.
-    pub(super) facts: Rc<crate::order::Facts>,
-}
-
-impl Section {
-    pub(super) fn new() -> Section {
-        let base = Rc::new(Ctx::new());
-        Section {
-            ctx: Rc::new(base.child()),
-            base,
-            nonzero_src: Vec::new(),
-            nonzero: Vec::new(),
-            units: Vec::new(),
-            order_src: Vec::new(),
-            order: Vec::new(),
-            order_info: Vec::new(),
-            order_failed: Vec::new(),
-            contradictions: Vec::new(),
-            ranges: Vec::new(),
-            facts: Rc::default(),
-        }
-    }
-}
-
-/// A definition or assumption that could not be used: the statements after it that depend on
-/// `name` are not judged as if it were absent, but reported as depending on it.
-#[derive(Clone)]
-pub(super) struct Failed {
-    /// The name it defines or substitutes.
-    pub(super) name: String,
-    /// Its line.
-    pub(super) line: usize,
-    /// What it was (`let`, `assume`, `with`).
-    pub(super) what: &'static str,
-    /// Whether it ends with the section (assumptions) or persists (definitions).
-    pub(super) scoped: bool,
-}
-
-/// The name a failed assumption about numbers alone is recorded under: every statement after
-/// it in its section depends on it.
-pub(super) const EVERY_NAME: &str = "*";
-
-pub(super) use crate::lang::overlaps;
-
-pub(super) struct Checker<'a> {
-    pub(super) path: &'a str,
-    pub(super) src: &'a str,
-    pub(super) env: Env,
-    pub(super) dens: HashMap<String, u32>,
-    pub(super) sec: Section,
-    pub(super) title: Option<String>,
-    pub(super) source: Option<String>,
-    pub(super) items: Vec<Item>,
-    /// Within one claim: the last expression of the chain that was evaluated (the first
-    /// expression, then each step's right side), the number of substitutions in force and the
-    /// number of generators before it was evaluated, and its value, so that the next step's
-    /// left side is not evaluated again when that would give the same value.
-    pub(super) last_eval: Option<(Expr, usize, usize, Value<Ex>)>,
-    /// Warnings about rotations (a non-unit axis or quaternion), with their spans.
-    pub(super) rotation_warnings: Vec<(Span, String)>,
-    /// The line of each substitution in `env.substs`.
-    pub(super) subst_lines: Vec<usize>,
-    /// Definitions and assumptions that failed.
-    pub(super) failed: Vec<Failed>,
-    /// The scene-setting statements, for handouts.
-    pub(super) context: Vec<Context>,
-    /// The kind of each value a `show` evaluated (`a quaternion`, `a 3×3 matrix`), with its
-    /// line: what [`super::show_last`] tells an editor beside the value.
-    pub(super) shown_kinds: Vec<(usize, String)>,
-    /// The roots of the unknown signs the file's `show`s have printed, in order: the sign of
-    /// the `k`-th is `σₖ` in every `show`.
-    pub(super) sign_names: Vec<String>,
-}
-
-impl<'a> Checker<'a> {
-    pub(super) fn new(path: &'a str, src: &'a str) -> Self {
-        Checker {
-            path,
-            src,
-            env: Env::default(),
-            dens: HashMap::new(),
-            sec: Section::new(),
-            title: None,
-            source: None,
-            items: Vec::new(),
-            last_eval: None,
-            rotation_warnings: Vec::new(),
-            subst_lines: Vec::new(),
-            failed: Vec::new(),
-            context: Vec::new(),
-            shown_kinds: Vec::new(),
-            sign_names: Vec::new(),
-        }
-    }
-
-    pub(super) fn text(&self, span: Span) -> String {
-        self.src
-            .get(span.start..span.end)
-            .unwrap_or("")
-            .trim()
-            .to_string()
-    }
-
-    pub(super) fn render(&self, span: Span, message: &str) -> String {
-        render_diagnostic(self.path, self.src, &Diagnostic::new(span, message))
-    }
-
+impl Checker<'_> {
     /// Checks every statement; `complete` says whether the file parsed without errors (a file
     /// whose statements were all lost to syntax errors already fails); `broken` lists the `assume` lines that did not parse
     /// with the names on them (see `unreadable_assumptions` in `check/mod.rs`), which fail
@@ -250,63 +111,6 @@ impl<'a> Checker<'a> {
             .collect()
     }
 
-    pub(super) fn error_item(
-        &mut self,
-        st_line: usize,
-        statement: Statement,
-        e: &EvalError,
-        lhs: String,
-    ) {
-        let mut tr = StepTrace::undecided(st_line, Relation::Failed(statement), lhs, String::new());
-        tr.message = e.message.clone();
-        tr.diagnostic = Some(self.render(e.span, &e.message));
-        tr.needs_field = e.kind.needed_field();
-        self.items.push(Item::Step(tr));
-    }
-
-    pub(super) fn eval_exact(&mut self, e: &Expr) -> Result<Value<Ex>, EvalError> {
-        let mut dom = ExactDomain::new(self.sec.ctx.clone(), self.dens.clone());
-        dom.order = Some(self.sec.facts.clone());
-        dom.ranges = self.range_bounds();
-        dom.range_open = self.range_open(&dom.ranges);
-        let env = &self.env;
-        with_ctx(&self.sec.ctx, || Evaluator::new(env, &mut dom).eval(e))
-    }
-
-    /// Whether every generator created after the first `n` is a free symbol.
-    pub(super) fn only_free_since(&self, n: usize) -> bool {
-        let ctx = &self.sec.ctx;
-        (n..ctx.len()).all(|v| ctx.gen(v as Var).is_some_and(|g| g.kind == GenKind::Free))
-    }
-
-    pub(super) fn eval_f64(&self, e: &Expr, pt: &Point) -> Result<Value<f64>, EvalError> {
-        let mut dom = F64Domain::at(&self.sec.ctx, pt);
-        dom.dens = self.dens.clone();
-        Evaluator::new(&self.env, &mut dom).eval(e)
-    }
-
-    /// The base denominator of every angle for one statement: the least common multiple of
-    /// the denominators its trigonometric arguments use, through the `let`s it refers to and
-    /// the substitutions in force. Each statement is decided on its own, so one statement's
-    /// `θ/64` does not make another's `cos θ` a polynomial of degree 64.
-    pub(super) fn dens_for(&self, st: &Stmt) -> HashMap<String, u32> {
-        let exprs = self.reachable_exprs(st);
-        let mut out: HashMap<String, BigInt> = HashMap::new();
-        for e in exprs {
-            scan_angle_denominators(e, &self.env, &mut out);
-        }
-        // The order assumptions in force are evaluated in every statement: their angles'
-        // denominators too (`assume cos(θ/2) > 0` beside `claim cos θ ≤ 1`).
-        for o in &self.sec.order_src {
-            scan_angle_denominators(&o.expr, &self.env, &mut out);
-        }
-        // The constant angles of the ranges in force, at the bases the statement uses.
-        self.range_constant_dens(&mut out);
-        out.into_iter()
-            .map(|(k, v)| (k, v.to_u32().unwrap_or(u32::MAX).max(1)))
-            .collect()
-    }
-
     /// The numeric angles (in degrees) of a statement's trigonometric arguments, through the
     /// `let`s it refers to and the substitutions in force.
     pub(super) fn constant_angles_for(&self, st: &Stmt) -> Vec<num_rational::BigRational> {
@@ -317,29 +121,6 @@ impl<'a> Checker<'a> {
         out.iter()
             .map(crate::exact::trig::pi_multiple_to_degrees)
             .collect()
-    }
-
-    /// A statement's expressions, the substitutions in force and the `let`s they reach.
-    fn reachable_exprs<'e>(&'e self, st: &'e Stmt) -> Vec<&'e Expr> {
-        let mut exprs = Self::stmt_exprs(st);
-        exprs.extend(self.env.substs.iter().map(|(_, e)| e));
-        // The `let`s reachable from these expressions.
-        let mut seen: Vec<String> = Vec::new();
-        let mut i = 0;
-        while i < exprs.len() {
-            let mut names = Vec::new();
-            crate::lang::eval::collect_names(exprs[i], &mut names);
-            for n in names {
-                if !seen.contains(&n) {
-                    if let Some(e) = self.env.lets.get(&n) {
-                        exprs.push(e);
-                    }
-                    seen.push(n);
-                }
-            }
-            i += 1;
-        }
-        exprs
     }
 
     /// Checks one statement. A claim, `show` or `let` whose failures ask for a cyclotomic field
@@ -404,7 +185,7 @@ impl<'a> Checker<'a> {
                     self.env.substs.clear();
                     self.subst_lines.clear();
                     self.failed.retain(|f| !f.scoped);
-                    self.sec = Section::new();
+                    self.sec = Scope::new();
                     self.constrain_rotations();
                     self.items.push(Item::Section {
                         title: m.text.clone(),
@@ -461,106 +242,6 @@ impl<'a> Checker<'a> {
             StmtKind::Show(e) => self.show(st, e),
             StmtKind::Figure(f) => self.figure(st, f),
         }
-    }
-
-    /// The line of an assumption in force (an order assumption, a side condition or a
-    /// substitution) that uses the `let` named `name`, directly or through other `let`s.
-    pub(super) fn assumption_using(&self, name: &str) -> Option<usize> {
-        if !self.env.lets.contains_key(name) && !self.env.fns.contains_key(name) {
-            return None;
-        }
-        let uses = |e: &Expr| self.reachable_names(&[e]).iter().any(|n| n == name);
-        let mut lines: Vec<usize> = Vec::new();
-        lines.extend(
-            self.sec
-                .order_src
-                .iter()
-                .filter(|o| uses(&o.expr))
-                .map(|o| o.line),
-        );
-        lines.extend(
-            self.sec
-                .nonzero_src
-                .iter()
-                .filter(|(e, _)| uses(e))
-                .map(|(_, l)| *l),
-        );
-        lines.extend(
-            self.env
-                .substs
-                .iter()
-                .zip(&self.subst_lines)
-                .filter(|((_, v), _)| uses(v))
-                .map(|(_, l)| *l),
-        );
-        lines.into_iter().min()
-    }
-
-    pub(super) fn fail_name(&mut self, name: &str, line: usize, what: &'static str, scoped: bool) {
-        self.failed.push(Failed {
-            name: name.to_string(),
-            line,
-            what,
-            scoped,
-        });
-    }
-
-    /// Every name `e` refers to, directly or through the `let`s and substitutions in force.
-    pub(super) fn reachable_names(&self, exprs: &[&Expr]) -> Vec<String> {
-        let mut names: Vec<String> = Vec::new();
-        for e in exprs {
-            crate::lang::eval::collect_names(e, &mut names);
-        }
-        let mut i = 0;
-        while i < names.len() && names.len() < 10_000 {
-            let n = names[i].clone();
-            let mut more = Vec::new();
-            if let Some(le) = self.env.lets.get(&n) {
-                crate::lang::eval::collect_names(le, &mut more);
-            }
-            for (t, v) in &self.env.substs {
-                if overlaps(t, &n) {
-                    crate::lang::eval::collect_names(v, &mut more);
-                }
-            }
-            for m in more {
-                if !names.contains(&m) {
-                    names.push(m);
-                }
-            }
-            i += 1;
-        }
-        names
-    }
-
-    /// The expressions a statement evaluates.
-    pub(super) fn stmt_exprs(st: &Stmt) -> Vec<&Expr> {
-        let mut exprs: Vec<&Expr> = Vec::new();
-        match &st.kind {
-            StmtKind::Let(l) => exprs.push(&l.value),
-            StmtKind::Assume(Assume::Subst(s)) => exprs.push(&s.value),
-            StmtKind::Assume(Assume::NonZero { expr }) => exprs.push(expr),
-            StmtKind::Assume(Assume::Order { expr, .. }) => exprs.push(expr),
-            StmtKind::Assume(Assume::Unit { arg }) => exprs.push(arg),
-            StmtKind::Assume(Assume::Range { lo, hi, .. }) => {
-                exprs.push(&lo.value);
-                exprs.push(&hi.value);
-            }
-            StmtKind::Show(e) => exprs.push(e),
-            StmtKind::Figure(f) => exprs.extend(f.exprs()),
-            StmtKind::Claim(c) => {
-                exprs.push(&c.first);
-                for it in &c.items {
-                    match it {
-                        ChainItem::Step(s) => exprs.push(&s.expr),
-                        ChainItem::With(w) => exprs.extend(w.substs.iter().map(|s| &s.value)),
-                        ChainItem::Invalid { .. } => {}
-                    }
-                }
-            }
-            _ => {}
-        }
-        exprs
     }
 
     /// When a statement uses a name whose definition or assumption failed, reports each of its
@@ -649,159 +330,6 @@ impl<'a> Checker<'a> {
             _ => {}
         }
         true
-    }
-
-    /// A trace for a step that has not been decided yet.
-    pub(super) fn empty_trace(&self, line: usize, rel: Rel, lhs: &Expr, rhs: &Expr) -> StepTrace {
-        let mut tr = StepTrace::undecided(
-            line,
-            Relation::Rel(rel),
-            self.text(lhs.span),
-            self.text(rhs.span),
-        );
-        tr.lhs_expr = Some(lhs.clone());
-        tr.rhs_expr = Some(rhs.clone());
-        tr
-    }
-
-    /// Evaluates the side conditions in force in the current statement's context (after the
-    /// substitutions in force).
-    pub(super) fn refresh_nonzero(&mut self) {
-        let src = self.sec.nonzero_src.clone();
-        let mut out = Vec::new();
-        for (e, _) in src {
-            if let Ok(Value::Scalar(x)) = self.eval_exact(&e) {
-                if let Some(n) = x.num() {
-                    if !n.is_zero() {
-                        out.push((e.clone(), n.clone()));
-                    }
-                }
-            }
-        }
-        self.sec.nonzero = out;
-        self.refresh_order();
-    }
-
-    /// A side condition in force that the substitutions in force make identically zero.
-    pub(super) fn vanishing_condition(&mut self) -> Option<(String, usize)> {
-        let src = self.sec.nonzero_src.clone();
-        for (e, line) in src {
-            if let Ok(Value::Scalar(x)) = self.eval_exact(&e) {
-                if x.num().is_some_and(|n| n.is_zero()) {
-                    return Some((self.text(e.span), line));
-                }
-            }
-        }
-        None
-    }
-
-    pub(super) fn check_target(&self, s: &Subst) -> Result<(), EvalError> {
-        let n = &s.target.name;
-        let declared = self.env.decls.contains_key(n)
-            || n.rsplit_once('_')
-                .is_some_and(|(b, c)| match self.env.decls.get(b) {
-                    Some(DeclKind::Quaternion) => matches!(c, "x" | "y" | "z" | "w" | "v"),
-                    Some(DeclKind::Vector) => matches!(c, "x" | "y" | "z"),
-                    _ => false,
-                });
-        if !declared {
-            return Err(EvalError {
-                span: s.target.span,
-                message: format!("`{n}` is not a declared symbol or part of one; only declared scalars, components and vector parts can be substituted"),
-                kind: crate::lang::eval::ErrorKind::Undeclared,
-            });
-        }
-        Ok(())
-    }
-
-    /// Pushes a substitution after checking that its value has the kind of its target, that it
-    /// is a substitution at all (its right side does not mention its own symbol), that no
-    /// substitution for the same symbol is in force, and that it does not make a side condition
-    /// in force identically zero.
-    pub(super) fn push_subst(&mut self, s: &Subst, line: usize) -> Result<(), EvalError> {
-        self.check_target(s)?;
-        let n = s.target.name.clone();
-        if let Some(i) = self.env.substs.iter().rposition(|(t, _)| overlaps(t, &n)) {
-            let (t, _) = &self.env.substs[i];
-            let other = self.subst_lines.get(i).copied().unwrap_or(line);
-            let same = if *t == n {
-                format!("`{n}`")
-            } else {
-                format!("`{t}`, which overlaps `{n}`")
-            };
-            return Err(EvalError {
-                span: s.target.span,
-                message: format!(
-                    "a second substitution: line {other} already substitutes {same}; assumptions hold together, so one symbol has one substitution (start a new `section:` for another)"
-                ),
-                kind: crate::lang::eval::ErrorKind::Type,
-            });
-        }
-        let mut direct = Vec::new();
-        crate::lang::eval::collect_names(&s.value, &mut direct);
-        let through = |me: &Self, d: &str| {
-            let e = Expr::new(ExprKind::Name(d.to_string()), s.value.span);
-            me.reachable_names(&[&e]).iter().any(|m| overlaps(m, &n))
-        };
-        if let Some(m) = direct.iter().find(|m| through(self, m)) {
-            let via = if overlaps(m, &n) {
-                String::new()
-            } else {
-                format!(" (through `{m}`)")
-            };
-            return Err(EvalError {
-                span: s.value.span,
-                message: format!(
-                    "the right side mentions `{n}` itself{via}: this is an equation, not a substitution; solve it for `{n}` and substitute the solution"
-                ),
-                kind: crate::lang::eval::ErrorKind::Type,
-            });
-        }
-        // The target's kind without the substitution, and the value's kind.
-        let target_expr = Expr::new(ExprKind::Name(s.target.name.clone()), s.target.span);
-        let before = self.eval_exact(&target_expr)?;
-        let value = self.eval_exact(&s.value)?;
-        let fits = matches!(
-            (&before, &value),
-            (Value::Scalar(_), Value::Scalar(_))
-                | (Value::Vector(_), Value::Vector(_))
-                | (
-                    Value::Quat(_),
-                    Value::Quat(_) | Value::Vector(_) | Value::Scalar(_)
-                )
-                | (Value::Angle(_), Value::Angle(_) | Value::Scalar(_))
-                | (Value::Matrix(_), Value::Matrix(_))
-        );
-        if !fits {
-            return Err(EvalError {
-                span: s.value.span,
-                message: format!(
-                    "type error: `{}` is {}, but `{}` is {}",
-                    s.target.name,
-                    kind_name(&before),
-                    self.text(s.value.span),
-                    kind_name(&value)
-                ),
-                kind: crate::lang::eval::ErrorKind::Type,
-            });
-        }
-        self.env
-            .substs
-            .push((s.target.name.clone(), s.value.clone()));
-        self.subst_lines.push(line);
-        if let Some((cond, cline)) = self.vanishing_condition() {
-            self.env.substs.pop();
-            self.subst_lines.pop();
-            return Err(EvalError {
-                span: s.span,
-                message: format!(
-                    "the assumptions contradict each other: with this substitution the side condition `{cond} ≠ 0` of line {cline} is identically zero"
-                ),
-                kind: crate::lang::eval::ErrorKind::Arithmetic,
-            });
-        }
-        self.refresh_nonzero();
-        Ok(())
     }
 
     pub(super) fn assume(&mut self, st: &Stmt, a: &Assume) {
@@ -1490,4 +1018,79 @@ fn mentions_angle(e: &Expr) -> bool {
     let mut found = false;
     crate::lang::eval::for_each_child(e, &mut |c| found = found || mentions_angle(c));
     found
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::check::scope::Checker;
+    use crate::check::testing;
+    use crate::check::{Item, StepTrace, Verdict};
+
+    /// Every statement of `src` through the statement machine, one at a time.
+    fn run(src: &str) -> Checker<'_> {
+        let file = testing::parse(src);
+        let mut ck = Checker::new("unit.proof", src);
+        for st in &file.stmts {
+            ck.stmt(st);
+        }
+        ck
+    }
+
+    fn steps<'c>(ck: &'c Checker<'_>) -> Vec<&'c StepTrace> {
+        ck.items
+            .iter()
+            .filter_map(|i| match i {
+                Item::Step(t) => Some(t),
+                _ => None,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_let_is_committed_and_a_claim_on_a_failed_let_is_not_judged() {
+        let ck = run("scalar x\nlet a = x + 1\nlet b = 1/0\nclaim a = x + 1\nclaim b = 0\n");
+        assert!(ck.env.lets.contains_key("a"));
+        assert!(ck.failed.iter().any(|f| f.name == "b" && f.line == 3));
+        assert!(!ck.failed.iter().any(|f| f.name == "a"));
+        let s = steps(&ck);
+        // The failed `let`, the claim on `a`, and the claim on `b`.
+        assert_eq!(s.len(), 3, "{s:?}");
+        assert_eq!(s[0].verdict, Verdict::Error);
+        assert_eq!((s[1].line, s[1].verdict), (4, Verdict::Verified));
+        assert_eq!((s[2].line, s[2].verdict), (5, Verdict::Error));
+        assert!(s[2].message.contains("depends on `b`"), "{}", s[2].message);
+    }
+
+    #[test]
+    fn a_section_ends_its_substitutions_and_keeps_its_lets() {
+        let ck =
+            run("scalar x\nlet a = x\nassume x = 2\nclaim a = 2\nsection: next\nclaim a = 2\n");
+        let s = steps(&ck);
+        assert_eq!(s.len(), 2, "{s:?}");
+        assert_eq!(s[0].verdict, Verdict::Verified, "{}", s[0].message);
+        assert_eq!(s[1].verdict, Verdict::Refuted, "{}", s[1].message);
+        assert!(ck.env.substs.is_empty());
+        assert!(ck.env.lets.contains_key("a"));
+    }
+
+    #[test]
+    fn a_chain_continues_from_the_last_step_that_held() {
+        let ck =
+            run("scalar x\nclaim (x + 1)^2\n  = x^2 + 2 x + 1\n  = x^2 + 1\n  = x^2 + 2 x + 1\n");
+        let s = steps(&ck);
+        let got: Vec<(usize, Verdict, usize)> = s
+            .iter()
+            .map(|t| (t.line, t.verdict, t.against_line))
+            .collect();
+        // The refuted step on line 4 does not become the left side of the step on line 5.
+        assert_eq!(
+            got,
+            [
+                (3, Verdict::Verified, 2),
+                (4, Verdict::Refuted, 3),
+                (5, Verdict::Verified, 3)
+            ]
+        );
+        assert_eq!(s[2].across, [4]);
+    }
 }

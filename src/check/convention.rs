@@ -13,9 +13,9 @@
 //! Each candidate is decided exactly like the step itself; a hint is given only when the step
 //! holds under it.
 
-use super::checker::Checker;
-use super::hints::{count, holds, placeless, rewrite_nth, Hint};
-use super::trace::{HintKind, Side};
+use super::rewrite::{count, holds, placeless, rewrite_nth};
+use super::scope::Checker;
+use super::trace::{Hint, HintKind, Side};
 use crate::geom::EulerSeq;
 use crate::lang::ast::{BinOp, Expr, ExprKind, Func};
 use crate::lang::to_source;

@@ -1,19 +1,19 @@
 //! Deciding one step exactly: the first attempt with a small budget, refutation at rational
 //! points before expansion, the comparison of normal forms and the side conditions of a verdict.
 
-use super::checker::{overlaps, Checker};
 use super::fmt::show_components;
 use super::hints;
+use super::scope::{overlaps, Checker};
+use super::sides::{align, Failing, Outcome, Sides};
 use super::trace::*;
+use crate::exact::ctx::GenKind;
 use crate::exact::ctx::WORK_LIMIT;
-use crate::exact::ctx::{ExactError, GenKind};
 use crate::exact::ex::{with_ctx, Ex};
 use crate::exact::poly::{Poly, Var};
-use crate::geom::Quat;
 use crate::lang::ast::{DeclKind, Expr, ExprKind, Rel, RelKind};
 use crate::lang::diag::Span;
 use crate::lang::domain::{ExactDomain, PointDomain};
-use crate::lang::eval::{kind_name, DomainError, EvalError, Evaluator, Value};
+use crate::lang::eval::{DomainError, EvalError, Evaluator, Value};
 use crate::scalar::Scalar;
 
 /// The work budget of the first attempt at a step; a step that needs more is first evaluated
@@ -26,104 +26,7 @@ pub(super) const POINT_TRIES: u64 = 6;
 /// assumption set separating them was found: it is not refuted without a witness.
 pub(super) const NO_WITNESS: &str = "undecided: the two sides differ as normal forms, but no point satisfying every assumption where they differ was found (small integers, halves and random rationals were tried); no verdict is given without a witness";
 
-/// The outcome of comparing two exact values.
-pub(super) enum Outcome {
-    Holds,
-    Fails { signs: Vec<(Var, i64)> },
-    SignAmbiguous,
-}
-
-/// A failing branch: its label, its sides and the sign assignment under which it fails.
-pub(super) type Failing = (String, Sides, Vec<(Var, i64)>);
-
-/// Both sides flattened to components, with their shape for display.
-#[derive(Clone)]
-pub(super) struct Sides {
-    pub(super) lhs: Vec<Ex>,
-    pub(super) rhs: Vec<Ex>,
-    pub(super) shape: Shape,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(super) enum Shape {
-    Scalar,
-    Vector,
-    Quat,
-    Matrix(usize, usize),
-    /// A list of angles, flattened to the cosine and sine of each.
-    Angles(usize),
-}
-
-pub(super) fn flatten<T: Scalar>(v: &Value<T>) -> Option<(Vec<T>, Shape)> {
-    match v {
-        Value::Scalar(s) => Some((vec![s.clone()], Shape::Scalar)),
-        Value::Vector(v) => Some((vec![v.x.clone(), v.y.clone(), v.z.clone()], Shape::Vector)),
-        Value::Quat(q) => Some((
-            vec![q.x.clone(), q.y.clone(), q.z.clone(), q.w.clone()],
-            Shape::Quat,
-        )),
-        Value::Matrix(m) => Some((m.entries().to_vec(), Shape::Matrix(m.rows(), m.cols()))),
-        Value::Angles(l) => Some((
-            l.iter()
-                .flat_map(|a| [a.cos.clone(), a.sin.clone()])
-                .collect(),
-            Shape::Angles(l.len()),
-        )),
-        _ => None,
-    }
-}
-
-/// Brings two values to a common kind: a scalar or vector meeting a quaternion is embedded.
-pub(super) fn align<T: Scalar>(
-    a: Value<T>,
-    b: Value<T>,
-) -> Result<(Vec<T>, Vec<T>, Shape), String> {
-    let embed = |v: Value<T>| -> Value<T> {
-        match v {
-            Value::Scalar(s) => Value::Quat(Quat::from_scalar(s)),
-            Value::Vector(x) => Value::Quat(Quat::from_vector(x)),
-            o => o,
-        }
-    };
-    let (a, b) = match (&a, &b) {
-        (Value::Quat(_), Value::Scalar(_) | Value::Vector(_)) => (a, embed(b)),
-        (Value::Scalar(_) | Value::Vector(_), Value::Quat(_)) => (embed(a), b),
-        _ => (a, b),
-    };
-    let (x, sa) = flatten(&a).ok_or_else(|| cannot_compare(&a))?;
-    let (y, sb) = flatten(&b).ok_or_else(|| cannot_compare(&b))?;
-    if sa != sb {
-        let angles = matches!(sa, Shape::Angles(_)) || matches!(sb, Shape::Angles(_));
-        return Err(format!(
-            "type error: the two sides are {} and {}{}",
-            kind_name(&a),
-            kind_name(&b),
-            if angles {
-                " (a bracket list is a list of angles when every entry is an angle and one of them is a constant such as `0°`; a list of declared angles only is a vector of numbers)"
-            } else {
-                ""
-            }
-        ));
-    }
-    Ok((x, y, sa))
-}
-
 impl Checker<'_> {
-    /// Decides `lhs REL rhs`: a step with branches branch by branch (`check/branches.rs`),
-    /// every other step as [`Checker::decide_plain`] does.
-    pub(super) fn decide(
-        &mut self,
-        lhs_e: &Expr,
-        rhs_e: &Expr,
-        rel: Rel,
-        line: usize,
-    ) -> StepTrace {
-        if let Some(tr) = self.decide_branches(lhs_e, rhs_e, rel, line) {
-            return tr;
-        }
-        self.decide_plain(lhs_e, rhs_e, rel, line)
-    }
-
     /// Decides `lhs REL rhs` without branches: first with a small work budget; a step that
     /// needs more is first evaluated at rational points of the assumption set, so that a false
     /// claim is refuted there without expanding it, and only a claim that agrees at the points
@@ -580,15 +483,6 @@ impl Checker<'_> {
         tr
     }
 
-    pub(super) fn fail(&self, mut tr: StepTrace, e: &EvalError) -> StepTrace {
-        tr.verdict = Verdict::Error;
-        tr.message = e.message.clone();
-        tr.diagnostic = Some(self.render(e.span, &e.message));
-        tr.work_limit = e.kind == crate::lang::eval::ErrorKind::WorkLimit;
-        tr.needs_field = e.kind.needed_field();
-        tr
-    }
-
     pub(super) fn side_conditions(&self, conds: &[(String, Poly)]) -> Vec<SideCondition> {
         let mut out: Vec<SideCondition> = conds
             .iter()
@@ -709,107 +603,6 @@ impl Checker<'_> {
         }
         c
     }
-
-    /// Decides the relation on flattened sides: `=` (and `≠`) need every difference to vanish,
-    /// `~` every difference or every sum, for each choice of the unknown signs.
-    pub(super) fn compare(&self, s: &Sides, rel: Rel) -> Result<Outcome, DomainError> {
-        // Sides that are the same normal forms component by component hold for every choice of
-        // the signs, without forming their differences (which would copy both).
-        if s.lhs.len() == s.rhs.len() && s.lhs.iter().zip(&s.rhs).all(|(a, b)| a.same_as(b)) {
-            return Ok(Outcome::Holds);
-        }
-        let ctx = &self.sec.ctx;
-        let diffs: Vec<Ex> = s
-            .lhs
-            .iter()
-            .zip(&s.rhs)
-            .map(|(a, b)| a.clone() - b.clone())
-            .collect();
-        // The sums are needed only for `~`; `=` and `≠` depend on the differences alone.
-        let sums: Vec<Ex> = if rel.kind() == RelKind::UpToSign {
-            s.lhs
-                .iter()
-                .zip(&s.rhs)
-                .map(|(a, b)| a.clone() + b.clone())
-                .collect()
-        } else {
-            Vec::new()
-        };
-        let mut signs: Vec<Var> = Vec::new();
-        for d in diffs.iter().chain(sums.iter()) {
-            if let Some(e) = d.err() {
-                return Err(e.clone().into());
-            }
-            if let Some(n) = d.num() {
-                for v in ctx.signs_in(n) {
-                    if !signs.contains(&v) {
-                        signs.push(v);
-                    }
-                }
-            }
-        }
-        // Signs that the order assumptions decide (`√(x²) = x` under `x ≥ 0`) are fixed.
-        let fixed = self.decided_signs(&signs);
-        signs.retain(|v| !fixed.iter().any(|(w, _)| w == v));
-        if signs.len() > 10 {
-            return Err(DomainError::Argument(
-                "too many unknown signs in one step".into(),
-            ));
-        }
-        let zero_under = |xs: &[Ex], asg: &[(Var, i64)]| -> Result<bool, DomainError> {
-            for x in xs {
-                let Some(n) = x.num() else {
-                    return Err(
-                        ExactError::Internal(crate::exact::ctx::InternalError::ErrorValue).into(),
-                    );
-                };
-                let p = if asg.is_empty() {
-                    n.clone()
-                } else {
-                    ctx.assign_signs(n, asg)?
-                };
-                if !p.is_zero() {
-                    // A number in the fixed base angle whose normal form is not zero is
-                    // nonzero only when its zero test says so; undecided is an error.
-                    if ctx.has_fixed(&p) && ctx.is_numeric(&p) {
-                        ctx.numeric_is_zero(&p)?;
-                    }
-                    return Ok(false);
-                }
-            }
-            Ok(true)
-        };
-        let mut holds_for = 0usize;
-        let mut first_fail: Option<Vec<(Var, i64)>> = None;
-        let total = 1usize << signs.len();
-        for mask in 0..total {
-            let asg: Vec<(Var, i64)> = signs
-                .iter()
-                .enumerate()
-                .map(|(i, v)| (*v, if mask >> i & 1 == 1 { -1 } else { 1 }))
-                .chain(fixed.iter().cloned())
-                .collect();
-            let eq = zero_under(&diffs, &asg)?;
-            let ok = match rel.kind() {
-                RelKind::UpToSign => eq || zero_under(&sums, &asg)?,
-                _ => eq,
-            };
-            if ok {
-                holds_for += 1;
-            } else if first_fail.is_none() {
-                first_fail = Some(asg);
-            }
-        }
-        Ok(if holds_for == total {
-            Outcome::Holds
-        } else if holds_for == 0 {
-            Outcome::Fails {
-                signs: first_fail.unwrap_or_default(),
-            }
-        } else {
-            Outcome::SignAmbiguous
-        })
-    }
 }
 
 /// Pairs up the branches of a case split (or the single values).
@@ -870,14 +663,6 @@ impl Checker<'_> {
 /// Records the hints of a step with their rewritten steps.
 pub(super) fn set_hints(tr: &mut StepTrace, found: Vec<Hint>) {
     tr.hints.extend(found);
-}
-
-/// Why a value cannot be one side of a relation.
-fn cannot_compare<T: Scalar>(v: &Value<T>) -> String {
-    if matches!(v, Value::Angle(_)) {
-        return "cannot compare angles as numbers: an angle is exact only inside `sin`, `cos` and `R_x`, `R_y`, `R_z`; compare the cosines and the sines of the two sides (`cos(A) = cos(B)` and `sin(A) = sin(B)`)".into();
-    }
-    format!("cannot compare {}", kind_name(v))
 }
 
 /// A vector against a quaternion whose scalar part is not exactly zero: different kinds, an
@@ -1013,6 +798,7 @@ impl Checker<'_> {
 #[cfg(test)]
 mod tests {
     use super::verdict_of;
+    use crate::check::testing;
     use crate::check::Verdict;
     use crate::lang::ast::{Rel, RelKind};
 
@@ -1035,5 +821,56 @@ mod tests {
             assert_eq!(differ == Verdict::Verified, ne, "{}", rel.as_str());
             assert_eq!(agree == Verdict::Refuted, ne, "{}", rel.as_str());
         }
+    }
+
+    /// Decides the first step of the `k`-th claim of `src` in its own statement context.
+    fn decide_claim(src: &str, k: usize) -> crate::check::StepTrace {
+        let file = testing::parse(src);
+        let mut ck = testing::declared(src, &file);
+        let s = testing::claim(&file, k);
+        testing::enter(&mut ck, s.st);
+        ck.decide_plain(s.lhs, s.rhs, s.rel, s.line)
+    }
+
+    #[test]
+    fn the_conjugate_of_a_product_is_the_product_of_the_conjugates_reversed() {
+        let tr = decide_claim("quaternion p, q\nclaim (p q)* = q* p*\n", 0);
+        assert_eq!(tr.verdict, Verdict::Verified, "{}", tr.message);
+        assert!(tr.witness.is_none());
+    }
+
+    #[test]
+    fn quaternions_do_not_commute_and_the_witness_shows_it() {
+        let tr = decide_claim("quaternion p, q\nclaim p q = q p\n", 0);
+        assert_eq!(tr.verdict, Verdict::Refuted, "{}", tr.message);
+        let w = tr.witness.expect("a refutation has a witness");
+        // The point names components of both quaternions, and the residual is not zero.
+        assert!(
+            w.point.iter().any(|(n, _)| n.starts_with("p_")),
+            "{:?}",
+            w.point
+        );
+        assert!(
+            w.point.iter().any(|(n, _)| n.starts_with("q_")),
+            "{:?}",
+            w.point
+        );
+        assert_ne!(w.residual.trim_matches(|c| "()0, ".contains(c)), "");
+    }
+
+    #[test]
+    fn a_disequation_holds_where_the_sides_differ_and_fails_where_they_agree() {
+        let tr = decide_claim("scalar x\nclaim x^2 ≠ x\n", 0);
+        assert_eq!(tr.verdict, Verdict::Verified, "{}", tr.message);
+        let tr = decide_claim("scalar x\nclaim (x + 1)^2 ≠ x^2 + 2 x + 1\n", 0);
+        assert_eq!(tr.verdict, Verdict::Refuted, "{}", tr.message);
+    }
+
+    #[test]
+    fn a_division_states_its_side_condition() {
+        let tr = decide_claim("scalar x\nclaim x / x = 1\n", 0);
+        assert_eq!(tr.verdict, Verdict::Verified, "{}", tr.message);
+        let conds: Vec<&str> = tr.side_conditions.iter().map(|c| c.text.as_str()).collect();
+        assert_eq!(conds, ["x ≠ 0"]);
     }
 }

@@ -3,8 +3,8 @@
 //! [`Figure`]. A figure decides nothing; a figure that cannot be computed is an `error` step
 //! whose relation is `figure`.
 
-use super::checker::Checker;
 use super::fmt::fmt_f64;
+use super::scope::Checker;
 use super::trace::{Item, Statement};
 use crate::exact::coeff::Q;
 use crate::exact::ex::{with_ctx, Ex};
@@ -353,7 +353,7 @@ impl Checker<'_> {
             .env
             .substs
             .iter()
-            .position(|(t, _)| super::checker::overlaps(t, &name))
+            .position(|(t, _)| super::scope::overlaps(t, &name))
         {
             let line = self.subst_lines.get(i).copied().unwrap_or(0);
             return Err(ferr(

@@ -1,6 +1,6 @@
 //! Number formatting of the trace: components of a value and `f64` values.
 
-use super::decide::Shape;
+use super::sides::Shape;
 
 pub(super) fn show_components(parts: &[String], shape: Shape) -> String {
     match shape {

@@ -2,12 +2,11 @@
 //! make the step hold (factors in the other order, a transposed matrix, a conjugated or negated
 //! side, a negated angle, a flipped sign).
 
-use super::checker::Checker;
-use super::decide::{align, Outcome, Sides};
+use super::rewrite::{count, holds, map_children, placeless, rewrite_nth};
+use super::scope::Checker;
 pub(super) use super::trace::Hint;
 use super::trace::{HintKind, Side, SignSlip, TermPlace};
-use crate::lang::ast::{BinOp, Expr, ExprKind, Formula, Func, Rel};
-use crate::lang::eval::Value;
+use crate::lang::ast::{BinOp, Expr, ExprKind, Formula, Func};
 
 /// The most rewritten forms tried for one step.
 const MAX_VARIANTS: usize = 40;
@@ -1165,140 +1164,66 @@ fn rewrite_all(e: &Expr, pred: &dyn Fn(&Expr) -> bool, f: &mut dyn FnMut(&Expr) 
     out
 }
 
-pub(super) fn holds(ck: &mut Checker<'_>, l: &Expr, r: &Expr) -> bool {
-    let (Ok(a), Ok(b)) = (ck.eval_exact(l), ck.eval_exact(r)) else {
-        return false;
-    };
-    if matches!(a, Value::Branches(_)) || matches!(b, Value::Branches(_)) {
-        return false;
-    }
-    let Ok((x, y, shape)) = align(a, b) else {
-        return false;
-    };
-    if x.iter().chain(y.iter()).any(|v| v.err().is_some()) {
-        return false;
-    }
-    matches!(
-        ck.compare(
-            &Sides {
-                lhs: x,
-                rhs: y,
-                shape
-            },
-            Rel::Eq
-        ),
-        Ok(Outcome::Holds)
-    )
-}
-
 fn wrap(kind: ExprKind, like: &Expr) -> Expr {
     Expr::new(kind, like.span)
 }
 
-pub(super) fn count(e: &Expr, pred: &dyn Fn(&Expr) -> bool) -> usize {
-    let mut n = usize::from(pred(e));
-    crate::lang::eval::for_each_child(e, &mut |c| n += count(c, pred));
-    n
-}
+#[cfg(test)]
+mod tests {
+    use super::{find, holds};
+    use crate::check::testing;
+    use crate::check::trace::{HintKind, Side};
 
-/// A copy of `e` with the `k`-th node (in preorder) that satisfies `pred` replaced by `f(node)`.
-pub(super) fn rewrite_nth(
-    e: &Expr,
-    k: usize,
-    pred: &dyn Fn(&Expr) -> bool,
-    f: &mut dyn FnMut(&Expr) -> Expr,
-) -> Expr {
-    let mut seen = 0usize;
-    rewrite(e, k, &mut seen, pred, f)
-}
-
-fn rewrite(
-    e: &Expr,
-    k: usize,
-    seen: &mut usize,
-    pred: &dyn Fn(&Expr) -> bool,
-    f: &mut dyn FnMut(&Expr) -> Expr,
-) -> Expr {
-    if pred(e) {
-        if *seen == k {
-            *seen += 1;
-            return f(e);
-        }
-        *seen += 1;
+    #[test]
+    fn a_product_in_the_other_order_is_found_and_its_rewrite_holds() {
+        let src = "quaternion p, q\nclaim (p q)* = p* q*\n";
+        let file = testing::parse(src);
+        let mut ck = testing::declared(src, &file);
+        let s = testing::claim(&file, 0);
+        testing::enter(&mut ck, s.st);
+        assert!(!holds(&mut ck, s.lhs, s.rhs));
+        let found = find(&mut ck, s.lhs, s.rhs);
+        let h = found
+            .iter()
+            .find(|h| matches!(h.kind, HintKind::ProductOrder { .. }))
+            .unwrap_or_else(|| panic!("no product-order hint among {found:?}"));
+        let HintKind::ProductOrder { a, b, side } = &h.kind else {
+            unreachable!()
+        };
+        assert_eq!(*side, Side::Right);
+        assert_eq!(
+            (crate::lang::to_source(a), crate::lang::to_source(b)),
+            ("p*".to_string(), "q*".to_string())
+        );
+        assert_eq!(crate::lang::to_source(&h.rewrite.rhs), "q* p*");
+        assert!(holds(&mut ck, &h.rewrite.lhs, &h.rewrite.rhs));
     }
-    let kind = map_children(e, &mut |x| rewrite(x, k, seen, pred, f));
-    // The author's parentheses stay: the handouts typeset the rewritten step.
-    Expr {
-        kind,
-        span: e.span,
-        grouped: e.grouped,
-    }
-}
 
-/// A copy of `e` with no position (every span zero), as a hint names it: two hints that name
-/// the same expression at two places are the same hint.
-pub(super) fn placeless(e: &Expr) -> Expr {
-    Expr {
-        kind: map_children(e, &mut placeless),
-        span: crate::lang::Span::point(0),
-        grouped: e.grouped,
-    }
-}
-
-/// The kind of `e` with each child `c` replaced by `go(c)`, children in preorder.
-fn map_children(e: &Expr, go: &mut dyn FnMut(&Expr) -> Expr) -> ExprKind {
-    let mut go = |x: &Expr| Box::new(go(x));
-    match &e.kind {
-        ExprKind::Neg(x) => ExprKind::Neg(go(x)),
-        ExprKind::Conj(x) => ExprKind::Conj(go(x)),
-        ExprKind::Transpose(x) => ExprKind::Transpose(go(x)),
-        ExprKind::Degrees(x) => ExprKind::Degrees(go(x)),
-        ExprKind::Pow { base, exp } => ExprKind::Pow {
-            base: go(base),
-            exp: *exp,
-        },
-        ExprKind::Norm { arg, style } => ExprKind::Norm {
-            arg: go(arg),
-            style: *style,
-        },
-        ExprKind::Binary { op, lhs, rhs } => {
-            let l = go(lhs);
-            let r = go(rhs);
-            ExprKind::Binary {
-                op: *op,
-                lhs: l,
-                rhs: r,
+    #[test]
+    fn every_hint_found_is_a_step_that_holds() {
+        let src = "quaternion q\nvector v\nangle θ\nclaim q v q* = q* v q\nclaim R_z(θ) = R_z(-θ)\nclaim sin(2 θ) = sin(θ) cos(θ)\nclaim cos(θ/2)^2 = (1 - cos(θ))/2\n";
+        let file = testing::parse(src);
+        let mut ck = testing::declared(src, &file);
+        for k in 0..4 {
+            let s = testing::claim(&file, k);
+            testing::enter(&mut ck, s.st);
+            let found = find(&mut ck, s.lhs, s.rhs);
+            assert!(!found.is_empty(), "no hint for claim {k}");
+            for h in &found {
+                if h.rewrite.assume.is_none() {
+                    assert!(holds(&mut ck, &h.rewrite.lhs, &h.rewrite.rhs), "{h:?}");
+                }
             }
         }
-        ExprKind::Index { base, indices } => {
-            let b = go(base);
-            ExprKind::Index {
-                base: b,
-                indices: indices.iter().map(|i| *go(i)).collect(),
-            }
-        }
-        ExprKind::Call { func, args } => ExprKind::Call {
-            func: *func,
-            args: args.iter().map(|a| *go(a)).collect(),
-        },
-        ExprKind::Quat(parts) => {
-            let [a, b, c, d] = &**parts;
-            ExprKind::Quat(Box::new([*go(a), *go(b), *go(c), *go(d)]))
-        }
-        ExprKind::QuatParts { vector, scalar } => {
-            let v = go(vector);
-            let s = go(scalar);
-            ExprKind::QuatParts {
-                vector: v,
-                scalar: s,
-            }
-        }
-        ExprKind::Vector(items) => ExprKind::Vector(items.iter().map(|i| *go(i)).collect()),
-        ExprKind::Matrix(rows) => ExprKind::Matrix(
-            rows.iter()
-                .map(|r| r.iter().map(|i| *go(i)).collect())
-                .collect(),
-        ),
-        other => other.clone(),
+    }
+
+    #[test]
+    fn no_hint_is_made_up_for_an_unrelated_claim() {
+        let src = "scalar x, y\nclaim x + y = 3 x y + 7\n";
+        let file = testing::parse(src);
+        let mut ck = testing::declared(src, &file);
+        let s = testing::claim(&file, 0);
+        testing::enter(&mut ck, s.st);
+        assert_eq!(find(&mut ck, s.lhs, s.rhs), []);
     }
 }

@@ -4,23 +4,32 @@
 mod audited;
 mod branches;
 mod candidates;
+mod certify;
 mod checker;
+mod compare;
 mod convention;
 mod decide;
 mod figure;
 mod fmt;
 mod hints;
 mod order;
+mod ranges;
+mod rewrite;
 mod rotation;
+mod scope;
+mod sides;
 mod signs;
+mod substs;
+#[cfg(test)]
+mod testing;
 mod trace;
 mod user_fns;
 mod warnings;
 mod witness;
 
 use crate::lang::diag::{render_diagnostic, SourceMap};
-use checker::Checker;
 pub(crate) use fmt::{elide_long_numbers, fmt_diff};
+use scope::Checker;
 pub use trace::*;
 
 /// Checks the source of one proof file.
@@ -185,7 +194,7 @@ fn unreadable_assumptions(
             }
         }
         if names.is_empty() {
-            names.push(checker::EVERY_NAME.to_string());
+            names.push(scope::EVERY_NAME.to_string());
         }
         out.push((line, names));
     }

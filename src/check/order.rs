@@ -2,8 +2,11 @@
 //! decided by exact certificates ([`crate::order::sos`]) or refuted at a witness point that
 //! satisfies every assumption, and contradictory assumptions.
 
-use super::checker::Checker;
+use super::certify::{Outcome, MAX_CERT_DEGREE, STEP_WORK};
 use super::fmt::show_components;
+use super::ranges::{degrees_text, CondKind, RangeSrc};
+use super::scope::Checker;
+use super::scope::OrderSrc;
 use super::trace::*;
 use crate::exact::ctx::{split_scaled_angle, GenKind, PI_NAME};
 use crate::exact::ex::{with_ctx, Ex};
@@ -15,329 +18,16 @@ use crate::lang::eval::{
     angle_coefficients, kind_name, AngleVal, Domain, DomainError, ErrorKind, EvalError, Value,
     PI_KEY,
 };
-use crate::order::sos::{certify_with, Budget, Certificate, Hyp, Opts, Search};
+use crate::order::sos::{certify_with, Budget, Hyp, Opts, Search};
 use num_bigint::BigInt;
 use num_rational::BigRational;
-use num_traits::{One, Signed, ToPrimitive, Zero};
-use std::collections::HashMap;
+use num_traits::{One, Signed, Zero};
 use std::rc::Rc;
 
-/// The largest half degree of the monomial bases a certificate search tries.
-pub(super) const MAX_CERT_DEGREE: u32 = 3;
 /// How many points of the assumption set are kept to refute certificate searches quickly.
 const SAMPLE_POINTS: u64 = 6;
-/// The work budget of deciding one inequality step: every certificate search it makes (the
-/// cheap ones, the Gram matrices of growing degree, the proof that a strict inequality is
-/// never an equality) shares it, so a step ends in bounded time, the same on every machine.
-pub(super) const STEP_WORK: u64 = 1_500_000_000;
 /// The work budget of the search for a contradiction among the order assumptions.
 pub(super) const CONTRADICTION_WORK: u64 = 1_000_000_000;
-
-/// An order assumption: `expr > 0` (`strict`) or `expr ≥ 0`, its line and its source text.
-#[derive(Clone, Debug)]
-pub(super) struct OrderSrc {
-    pub(super) expr: Expr,
-    pub(super) strict: bool,
-    pub(super) line: usize,
-    pub(super) text: String,
-}
-
-/// An angle range `lo ≤ θ ≤ hi` in force, its bounds as multiples of π (`hi - lo ≤ 2`).
-#[derive(Clone, Debug)]
-pub(super) struct RangeSrc {
-    pub(super) angle: String,
-    pub(super) lo: BigRational,
-    pub(super) lo_strict: bool,
-    pub(super) hi: BigRational,
-    pub(super) hi_strict: bool,
-    /// The lower bound was not written (`assume θ ≤ 90°`): `lo` is only the end of a made-up
-    /// window of a full turn, and bounds nothing.
-    pub(super) lo_unbounded: bool,
-    /// The upper bound was not written (`assume θ > 0°`): `hi` is only the end of a made-up
-    /// window of a full turn, and bounds nothing.
-    pub(super) hi_unbounded: bool,
-    /// The line of the range.
-    pub(super) line: usize,
-}
-
-/// What a [`RangeCond`] says is non-negative (positive when strict).
-#[derive(Clone, Debug, PartialEq)]
-enum CondKind {
-    /// `sin(angle)`.
-    Sin,
-    /// `cos(angle) - cos(k π)`.
-    CosAbove(BigRational),
-    /// `1 - cos(angle)`: strict, it removes the single point `angle = 0` (modulo 360°).
-    OneMinusCos,
-}
-
-/// One sign condition of a range at a base `θ/d`: `sin(angle) ≥ 0`; for an arc wider than a
-/// half turn, `cos(angle) - cos(k π) ≥ 0`; and `1 - cos(angle) > 0` for a strict end that the
-/// others cannot exclude alone.
-#[derive(Clone, Debug)]
-struct RangeCond {
-    angle: AngleVal,
-    kind: CondKind,
-    strict: bool,
-    label: String,
-}
-
-/// A multiple of π in degrees, as text (`45°`, `22.5°`, `100/3°`).
-fn degrees_text(r: &BigRational) -> String {
-    let d = r * BigRational::from_integer(BigInt::from(180));
-    if d.is_integer() {
-        return format!("{}°", d.numer());
-    }
-    // A terminating decimal with at most four digits after the point.
-    for k in 1..=4u32 {
-        let s = &d * BigRational::from_integer(BigInt::from(10u32.pow(k)));
-        if s.is_integer() {
-            let n = s.numer().abs();
-            let p = 10u64.pow(k);
-            let (i, f) = (&n / BigInt::from(p), &n % BigInt::from(p));
-            let sign = if d.is_negative() { "-" } else { "" };
-            return format!("{sign}{i}.{:0w$}°", f, w = k as usize);
-        }
-    }
-    format!("{}/{}°", d.numer(), d.denom())
-}
-
-impl RangeSrc {
-    /// The sign conditions on the base `φ = θ/d`: the range fixes `θ` within `[lo, hi]`
-    /// modulo `360° · d` (the period of the statement's functions of `θ`), that is
-    /// `φ ∈ [a, b] = [lo/d, hi/d]` modulo 360°. The closed arc: one of at most a half turn is
-    /// the intersection of two half circles, `sin(φ - a) ≥ 0` and `sin(b - φ) ≥ 0`; a wider
-    /// one (only at `d = 1`) is `cos(φ - m) ≥ cos(w/2)` about its midpoint `m`, `w` its
-    /// width. A strict end `e` removes the one point `φ = e`: where making a condition strict
-    /// removes that point and no other of the arc (the ends of a narrower arc, both ends of a
-    /// half turn or of a wider arc together), the condition is made strict; otherwise the
-    /// strict condition `1 - cos(φ - e) > 0` is added. Of a full turn, whose ends are the same
-    /// point, that point is removed only when both ends are strict. A one-sided range (a
-    /// bound not written) gives no condition: a real `θ > 0°` takes every angle.
-    fn conditions(&self, d: u32) -> Vec<RangeCond> {
-        // Wider than a full turn (two ranges of one angle together, `θ > 0°` and
-        // `θ < 720°`): no condition, as for a one-sided range.
-        let wide = &self.hi - &self.lo > BigRational::from_integer(BigInt::from(2));
-        if self.lo_unbounded || self.hi_unbounded || d == 0 || wide {
-            return Vec::new();
-        }
-        let dd = BigRational::from_integer(BigInt::from(d));
-        let a = &self.lo / &dd;
-        let b = &self.hi / &dd;
-        let w = &b - &a;
-        let coef = BigRational::one() / &dd;
-        let base = if d == 1 {
-            self.angle.clone()
-        } else {
-            format!("{}/{d}", self.angle)
-        };
-        let term = |k: BigRational| -> std::collections::BTreeMap<String, BigRational> {
-            [(self.angle.clone(), k)].into_iter().collect()
-        };
-        // `φ - c` as text.
-        let shifted = |c: &BigRational| {
-            if c.is_zero() {
-                base.clone()
-            } else if c.is_negative() {
-                format!("{base} + {}", degrees_text(&-c.clone()))
-            } else {
-                format!("{base} - {}", degrees_text(c))
-            }
-        };
-        // `1 - cos(φ - e) > 0`: φ is not the end `e`.
-        let not_at = |e: &BigRational| RangeCond {
-            angle: AngleVal {
-                terms: term(coef.clone()),
-                pi: -e.clone(),
-            },
-            kind: CondKind::OneMinusCos,
-            strict: true,
-            label: format!("1 - cos({})", shifted(e)),
-        };
-        let half = BigRational::new(1.into(), 2.into());
-        let one = BigRational::one();
-        let two = BigRational::from_integer(BigInt::from(2));
-        if w <= one {
-            // Exactly a half turn: both conditions are `sin(φ - a)`, whose strict form removes
-            // both ends; with one strict end, the closed arc and that end removed alone.
-            let mixed = w == one && self.lo_strict != self.hi_strict;
-            let lo_label = if a.is_zero() {
-                format!("sin({base})")
-            } else if a == -half.clone() {
-                format!("cos({base})")
-            } else if a.is_negative() {
-                format!("sin({base} + {})", degrees_text(&-a.clone()))
-            } else {
-                format!("sin({base} - {})", degrees_text(&a))
-            };
-            let hi_label = if b == half {
-                format!("cos({base})")
-            } else if b.is_zero() {
-                format!("-sin({base})")
-            } else {
-                format!("sin({} - {base})", degrees_text(&b))
-            };
-            let mut out = vec![
-                RangeCond {
-                    angle: AngleVal {
-                        terms: term(coef.clone()),
-                        pi: -a.clone(),
-                    },
-                    kind: CondKind::Sin,
-                    strict: self.lo_strict && !mixed,
-                    label: lo_label,
-                },
-                RangeCond {
-                    angle: AngleVal {
-                        terms: term(-coef.clone()),
-                        pi: b.clone(),
-                    },
-                    kind: CondKind::Sin,
-                    strict: self.hi_strict && !mixed,
-                    label: hi_label,
-                },
-            ];
-            if mixed {
-                out.push(not_at(if self.lo_strict { &a } else { &b }));
-            }
-            out
-        } else if w >= two {
-            // A full turn: its two ends are one point, removed only when both are strict.
-            if self.lo_strict && self.hi_strict {
-                vec![not_at(&a)]
-            } else {
-                Vec::new()
-            }
-        } else {
-            let m = (&a + &b) * &half;
-            let hw = &w * &half;
-            let both = self.lo_strict && self.hi_strict;
-            let mut out = vec![RangeCond {
-                angle: AngleVal {
-                    terms: term(coef.clone()),
-                    pi: -m.clone(),
-                },
-                label: format!("cos({}) - cos({})", shifted(&m), degrees_text(&hw)),
-                kind: CondKind::CosAbove(hw),
-                strict: both,
-            }];
-            if !both && self.lo_strict {
-                out.push(not_at(&a));
-            }
-            if !both && self.hi_strict {
-                out.push(not_at(&b));
-            }
-            out
-        }
-    }
-
-    /// The constant angles (multiples of π) that [`RangeSrc::conditions`] uses at base `θ/d`.
-    fn constants(&self, d: u32) -> Vec<BigRational> {
-        self.conditions(d)
-            .into_iter()
-            .flat_map(|c| {
-                let k = match c.kind {
-                    CondKind::CosAbove(k) => Some(k),
-                    _ => None,
-                };
-                std::iter::once(c.angle.pi).chain(k)
-            })
-            .collect()
-    }
-
-    /// The ranges `self` and `o` of one angle together, as real numbers: the greater lower
-    /// bound and the smaller upper bound; `None` when no real number lies in both. Its line is
-    /// the later one.
-    fn meet(&self, o: &RangeSrc) -> Option<RangeSrc> {
-        let two = BigRational::from_integer(BigInt::from(2));
-        let pick = |a: (&BigRational, bool, bool), b: (&BigRational, bool, bool), upper: bool| {
-            // (value, strict, unbounded)
-            match (a.2, b.2) {
-                (true, true) => (a.0.clone(), false, true),
-                (false, true) => (a.0.clone(), a.1, false),
-                (true, false) => (b.0.clone(), b.1, false),
-                (false, false) => {
-                    let a_wins = if upper { a.0 < b.0 } else { a.0 > b.0 };
-                    if a.0 == b.0 {
-                        (a.0.clone(), a.1 || b.1, false)
-                    } else if a_wins {
-                        (a.0.clone(), a.1, false)
-                    } else {
-                        (b.0.clone(), b.1, false)
-                    }
-                }
-            }
-        };
-        let (mut lo, lo_strict, lo_unbounded) = pick(
-            (&self.lo, self.lo_strict, self.lo_unbounded),
-            (&o.lo, o.lo_strict, o.lo_unbounded),
-            false,
-        );
-        let (mut hi, hi_strict, hi_unbounded) = pick(
-            (&self.hi, self.hi_strict, self.hi_unbounded),
-            (&o.hi, o.hi_strict, o.hi_unbounded),
-            true,
-        );
-        match (lo_unbounded, hi_unbounded) {
-            (false, false) => {
-                if lo > hi || (lo == hi && (lo_strict || hi_strict)) {
-                    return None;
-                }
-            }
-            // The made-up end of a one-sided range: a full turn from the bound.
-            (true, false) => lo = &hi - &two,
-            (false, true) => hi = &lo + &two,
-            (true, true) => {}
-        }
-        Some(RangeSrc {
-            angle: self.angle.clone(),
-            lo,
-            lo_strict: lo_strict && !lo_unbounded,
-            hi,
-            hi_strict: hi_strict && !hi_unbounded,
-            lo_unbounded,
-            hi_unbounded,
-            line: self.line.max(o.line),
-        })
-    }
-
-    /// Whether the angle `v` (a multiple of π) lies in the range as a real number.
-    pub(super) fn contains(&self, v: &BigRational) -> bool {
-        let above = self.lo_unbounded
-            || (if self.lo_strict {
-                v > &self.lo
-            } else {
-                v >= &self.lo
-            });
-        let below = self.hi_unbounded
-            || (if self.hi_strict {
-                v < &self.hi
-            } else {
-                v <= &self.hi
-            });
-        above && below
-    }
-
-    /// The range as written (`0° < θ ≤ 180°`, `θ > 0°`).
-    pub(super) fn text(&self) -> String {
-        let lo = degrees_text(&self.lo);
-        let hi = degrees_text(&self.hi);
-        let (l, h) = (
-            if self.lo_strict { "<" } else { "≤" },
-            if self.hi_strict { "<" } else { "≤" },
-        );
-        match (self.lo_unbounded, self.hi_unbounded) {
-            (false, false) => format!("{lo} {l} {} {h} {hi}", self.angle),
-            (false, true) => format!(
-                "{} {} {lo}",
-                self.angle,
-                if self.lo_strict { ">" } else { "≥" }
-            ),
-            (true, false) => format!("{} {h} {hi}", self.angle),
-            (true, true) => format!("{} is an angle", self.angle),
-        }
-    }
-}
 
 /// `p` times a positive numeric radical `r` that every term of `p` has to the first power
 /// (`(√2/2)(cos φ - sin φ)` becomes `cos φ - sin φ`): the same sign, and a certificate no
@@ -386,27 +76,6 @@ fn is_zero_literal(e: &Expr) -> bool {
 }
 
 impl Checker<'_> {
-    /// The denominators of the constant angles of the ranges in force, at the bases in `out`
-    /// (the statement's), joined into the statement's π key so that the cyclotomic field
-    /// holding them is prepared.
-    pub(super) fn range_constant_dens(&self, out: &mut HashMap<String, BigInt>) {
-        for r in &self.sec.ranges {
-            let Some(d) = out.get(&r.angle).and_then(|d| d.to_u32()) else {
-                continue;
-            };
-            if d == 0 || d > 64 {
-                continue;
-            }
-            for k in r.constants(d) {
-                if k.is_zero() {
-                    continue;
-                }
-                let e = out.entry(PI_KEY.to_string()).or_insert_with(BigInt::one);
-                *e = num_integer::Integer::lcm(&*e, k.denom());
-            }
-        }
-    }
-
     /// `assume θ > 0`, `assume θ ≥ a` or `assume θ ≤ b` for a declared angle `θ` and a
     /// constant `a`: the one-sided ranges, as `(angle, lower, upper)`.
     fn one_sided_range(
@@ -593,69 +262,6 @@ impl Checker<'_> {
             self.refresh_order();
             fail(self, span, why);
         }
-    }
-
-    /// The ranges in force as `(lo, hi)` per angle, multiples of π. Each range alone holds
-    /// (modulo the period of the statement's functions of the angle), so of several for one
-    /// angle the narrowest is a sound enclosure. A one-sided range (`θ > 0°`) encloses no
-    /// turn of the angle and is left out.
-    /// Which ends of the bounds `bounds` ([`Self::range_bounds`]) a range in force makes strict.
-    pub(super) fn range_open(
-        &self,
-        bounds: &HashMap<String, (BigRational, BigRational)>,
-    ) -> HashMap<String, (bool, bool)> {
-        let mut out = HashMap::new();
-        for (a, (lo, hi)) in bounds {
-            let of = |r: &&RangeSrc| &r.angle == a;
-            let lo_open = self
-                .sec
-                .ranges
-                .iter()
-                .filter(of)
-                .any(|r| r.lo_strict && &r.lo == lo);
-            let hi_open = self
-                .sec
-                .ranges
-                .iter()
-                .filter(of)
-                .any(|r| r.hi_strict && &r.hi == hi);
-            out.insert(a.clone(), (lo_open, hi_open));
-        }
-        out
-    }
-
-    pub(super) fn range_bounds(&self) -> HashMap<String, (BigRational, BigRational)> {
-        let mut out: HashMap<String, (BigRational, BigRational)> = HashMap::new();
-        for r in self
-            .sec
-            .ranges
-            .iter()
-            .filter(|r| !r.lo_unbounded && !r.hi_unbounded)
-        {
-            let narrower = out
-                .get(&r.angle)
-                .is_none_or(|(lo, hi)| &r.hi - &r.lo < hi - lo);
-            if narrower {
-                out.insert(r.angle.clone(), (r.lo.clone(), r.hi.clone()));
-            }
-        }
-        // Where the ranges of an angle together are narrower still, their common part.
-        for (a, b) in out.iter_mut() {
-            if let Some(m) = self.range_meet(a) {
-                if !m.lo_unbounded && !m.hi_unbounded && &m.hi - &m.lo < &b.1 - &b.0 {
-                    *b = (m.lo, m.hi);
-                }
-            }
-        }
-        out
-    }
-
-    /// All the ranges of `angle` in force together ([`RangeSrc::meet`]); `None` when it has
-    /// none (or, which [`Checker::assume_range`] does not let happen, they do not meet).
-    pub(super) fn range_meet(&self, angle: &str) -> Option<RangeSrc> {
-        let mut it = self.sec.ranges.iter().filter(|r| r.angle == angle);
-        let first = it.next()?.clone();
-        it.try_fold(first, |acc, r| acc.meet(r))
     }
 
     /// The sign conditions of the ranges in force at the statement's bases, with the line of
@@ -927,7 +533,7 @@ impl Checker<'_> {
         // An assumption about numbers alone (`assume 1 < 0`) concerns every later statement of
         // its section.
         if names.is_empty() {
-            names.push(super::checker::EVERY_NAME.to_string());
+            names.push(super::scope::EVERY_NAME.to_string());
         }
         for m in names {
             self.fail_name(&m, line, "assume", true);
@@ -1046,18 +652,6 @@ impl Checker<'_> {
             "the assumptions contradict each other: no point satisfies the order assumptions of {} ({why})",
             super::fmt::lines_text(&lines)
         ))
-    }
-
-    /// Whether the order assumptions in force hold at a point (strict ones strictly).
-    pub(super) fn order_holds_at(&self, pt: &Point) -> bool {
-        let ctx = &self.sec.ctx;
-        self.sec.order.iter().all(|h| {
-            let v = with_ctx(ctx, || pt.eval(&Ex::poly(ctx, h.poly.clone())));
-            match v.sign() {
-                Ok(s) => s > 0 || (!h.strict && s == 0),
-                Err(_) => false,
-            }
-        })
     }
 
     /// The error step for a statement that meets order assumptions which contradict each
@@ -1325,10 +919,10 @@ impl Checker<'_> {
         if let Some(pt) = witness {
             let (l, r) = with_ctx(&ctx, || (pt.eval(&lv), pt.eval(&rv)));
             let dv = with_ctx(&ctx, || l.clone() - r.clone());
-            let sides = super::decide::Sides {
+            let sides = super::sides::Sides {
                 lhs: vec![lv.clone()],
                 rhs: vec![rv.clone()],
-                shape: super::decide::Shape::Scalar,
+                shape: super::sides::Shape::Scalar,
             };
             // The symbols the values depend on, and those written in the step (which the
             // equations in force may reduce away: `|q|² - 2` for a unit `q`).
@@ -1661,121 +1255,6 @@ impl Checker<'_> {
             _ => None,
         }
     }
-
-    /// The unknown signs among `signs` that the order assumptions in force decide: `σ = 1`
-    /// where a certificate shows its root non-negative, `σ = -1` where non-positive.
-    pub(super) fn decided_signs(&self, signs: &[Var]) -> Vec<(Var, i64)> {
-        if self.sec.order.is_empty() {
-            return Vec::new();
-        }
-        let ctx = self.sec.ctx.clone();
-        let facts = self.sec.facts.clone();
-        let mut out = Vec::new();
-        for &v in signs {
-            let Some((r, d)) = ctx.sign_root(v) else {
-                continue;
-            };
-            let p = match d {
-                Some(d) => match ctx.mul(&r, &d) {
-                    Ok(p) => p,
-                    Err(_) => continue,
-                },
-                None => r,
-            };
-            if !ctx.signs_in(&p).is_empty() {
-                continue;
-            }
-            let proves = |q: &Poly| facts.proves_poly(&ctx, q, false, MAX_CERT_DEGREE);
-            if proves(&p) {
-                out.push((v, 1));
-            } else if proves(&p.neg()) {
-                out.push((v, -1));
-            }
-        }
-        out
-    }
-}
-
-/// The outcome of [`prove`]: a certificate (with, for a strict inequality proved from its
-/// non-strict certificate, why the difference is never zero), or the largest degree tried.
-pub(super) enum Outcome {
-    Proved(Certificate, Option<String>),
-    /// Proved in every case of the unknown signs (`check/signs.rs`): how, and the largest
-    /// degree used.
-    Cases(String, u32),
-    Undecided(u32),
-}
-
-/// Proves `f ≥ 0` (`f > 0` when `strict`) from `hyps`. A strict inequality is proved by a
-/// strict certificate, or by a certificate of `f ≥ 0` together with one that `f = 0` is
-/// impossible where the assumptions hold ([`never_zero`]). `names` names `f` and `-f`.
-pub(super) fn prove(
-    ctx: &Rc<crate::exact::ctx::Ctx>,
-    f: &Poly,
-    hyps: &[Hyp],
-    strict: bool,
-    degree: u32,
-    opts: Opts<'_>,
-    names: (&str, &str),
-) -> crate::exact::ctx::XResult<Outcome> {
-    let tried = match certify_with(ctx, f, hyps, strict, degree, opts)? {
-        Search::Proved(c) => return Ok(Outcome::Proved(c, None)),
-        Search::Undecided { degree } => degree,
-    };
-    if strict {
-        if let Search::Proved(c) = certify_with(ctx, f, hyps, false, degree, opts)? {
-            if let Some(why) = never_zero(ctx, f, hyps, degree, opts, names)? {
-                return Ok(Outcome::Proved(c, Some(why)));
-            }
-        }
-    }
-    Ok(Outcome::Undecided(tried))
-}
-
-/// Why `f = 0` is impossible where `hyps` hold: with `f ≥ 0` and `-f ≥ 0` added (so `f`
-/// times anything is available), a certificate that a strict assumption `g > 0` fails
-/// (`-g ≥ 0`, or `-g² ≥ 0`), or of `-1 ≥ 0`.
-fn never_zero(
-    ctx: &Rc<crate::exact::ctx::Ctx>,
-    f: &Poly,
-    hyps: &[Hyp],
-    degree: u32,
-    opts: Opts<'_>,
-    names: (&str, &str),
-) -> crate::exact::ctx::XResult<Option<String>> {
-    let mut with_zero = hyps.to_vec();
-    with_zero.push(Hyp {
-        poly: f.neg(),
-        strict: false,
-        label: names.1.to_string(),
-    });
-    with_zero.push(Hyp {
-        poly: f.clone(),
-        strict: false,
-        label: names.0.to_string(),
-    });
-    let mut targets: Vec<(Poly, String)> = Vec::new();
-    for h in hyps.iter().filter(|h| h.strict) {
-        let shown = ctx.display(&h.poly);
-        targets.push((h.poly.neg(), format!("against {shown} > 0")));
-        let sq = ctx.mul(&h.poly, &h.poly)?;
-        targets.push((sq.neg(), format!("against ({shown})² > 0")));
-    }
-    targets.push((Poly::int(-1), "which is false".to_string()));
-    for (t, against) in targets {
-        if opts.budget.exhausted() {
-            break;
-        }
-        if let Search::Proved(c) = certify_with(ctx, &t, &with_zero, false, degree, opts)? {
-            return Ok(Some(format!(
-                "where {} = 0, {} = {} ≥ 0, {against}",
-                names.0,
-                ctx.display(&t),
-                c.describe(ctx)
-            )));
-        }
-    }
-    Ok(None)
 }
 
 /// A contradiction among the order assumptions `hyps` (`info`: their lines and how they
@@ -1850,109 +1329,81 @@ fn find_contradiction(
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use crate::check::testing;
+    use crate::check::Verdict;
+    use crate::lang::ast::{Assume, StmtKind};
 
-    fn deg(d: i64) -> BigRational {
-        BigRational::new(BigInt::from(d), BigInt::from(180))
-    }
-
-    /// `lo ≤ θ ≤ hi` in degrees, `None` for a bound not written.
-    fn range(lo: Option<(i64, bool)>, hi: Option<(i64, bool)>) -> RangeSrc {
-        let (l, ls) = lo.unwrap_or((hi.map_or(0, |h| h.0) - 360, false));
-        let (h, hs) = hi.unwrap_or((l + 360, false));
-        RangeSrc {
-            angle: "θ".into(),
-            lo: deg(l),
-            lo_strict: ls,
-            hi: deg(h),
-            hi_strict: hs,
-            lo_unbounded: lo.is_none(),
-            hi_unbounded: hi.is_none(),
-            line: 1,
-        }
-    }
-
-    /// The value of a condition where the base `θ/d` is `phi` degrees (a multiple of 15°, so
-    /// the value is 0 or at least about 0.03 away from it: a tolerance tells them apart).
-    fn value(c: &RangeCond, d: u32, phi: i64) -> f64 {
-        let coef = c.angle.terms.get("θ").cloned().unwrap_or_default();
-        let theta = BigRational::from_integer(BigInt::from(phi * i64::from(d)));
-        let a = crate::num::rational_to_f64(
-            &(coef * theta + &c.angle.pi * BigRational::from_integer(BigInt::from(180))),
-        )
-        .to_radians();
-        match &c.kind {
-            CondKind::Sin => a.sin(),
-            CondKind::OneMinusCos => 1.0 - a.cos(),
-            CondKind::CosAbove(k) => {
-                a.cos() - (crate::num::rational_to_f64(k) * std::f64::consts::PI).cos()
+    /// Decides the first step of each claim of `src` after its order assumptions, each made
+    /// through [`Checker::assume_order`](crate::check::scope::Checker) in its own context.
+    fn decide_all(src: &str) -> Vec<crate::check::StepTrace> {
+        let file = testing::parse(src);
+        let mut ck = testing::declared(src, &file);
+        let mut out = Vec::new();
+        let mut k = 0;
+        for st in &file.stmts {
+            match &st.kind {
+                StmtKind::Assume(Assume::Order { expr, strict }) => {
+                    testing::enter(&mut ck, st);
+                    ck.assume_order(st, expr, *strict);
+                }
+                StmtKind::Claim(_) => {
+                    let s = testing::claim(&file, k);
+                    k += 1;
+                    testing::enter(&mut ck, s.st);
+                    out.push(ck.decide_order(s.lhs, s.rhs, s.rel, s.line));
+                }
+                _ => {}
             }
         }
+        out
     }
 
-    /// Whether some real θ in the range has the base `θ/d = phi` modulo 360°.
-    fn member(r: &RangeSrc, d: u32, phi: i64) -> bool {
-        let lo = crate::num::rational_to_f64(&r.lo) * 180.0;
-        let hi = crate::num::rational_to_f64(&r.hi) * 180.0;
-        (-4..=4).any(|k: i64| {
-            let t = ((phi + 360 * k) * i64::from(d)) as f64;
-            let above = r.lo_unbounded || if r.lo_strict { t > lo } else { t >= lo };
-            let below = r.hi_unbounded || if r.hi_strict { t < hi } else { t <= hi };
-            above && below
-        })
-    }
-
-    /// Every kind of arc (narrower than a half turn, a half turn, wider, a full turn, one-sided)
-    /// with every kind of end: at every multiple of 15° of the base, the conditions hold exactly
-    /// where an angle of the range has that base.
     #[test]
-    fn conditions_are_the_range_at_every_base() {
-        let ends = [(false, false), (true, false), (false, true), (true, true)];
-        let arcs = [
-            (0, 90),
-            (0, 180),
-            (-90, 90),
-            (90, 270),
-            (0, 270),
-            (-45, 225),
-            (0, 360),
-        ];
-        let mut cases = Vec::new();
-        for (l, h) in arcs {
-            for (ls, hs) in ends {
-                cases.push(range(Some((l, ls)), Some((h, hs))));
-            }
+    fn a_square_is_certified_non_negative_and_x_is_not() {
+        let tr = decide_all("scalar x\nclaim x^2 ≥ 0\nclaim x ≥ 0\n");
+        assert_eq!(tr[0].verdict, Verdict::Verified, "{}", tr[0].message);
+        // Without an assumption `x ≥ 0` has no certificate: a negative `x` refutes it.
+        assert_eq!(tr[1].verdict, Verdict::Refuted, "{}", tr[1].message);
+        let w = tr[1].witness.as_ref().expect("a witness");
+        let x = &w.point.iter().find(|(n, _)| n == "x").expect("x").1;
+        assert!(x.starts_with('-'), "x = {x}");
+    }
+
+    #[test]
+    fn an_order_assumption_is_a_hypothesis_of_the_certificate() {
+        let tr = decide_all("scalar x\nassume x ≥ 1\nclaim x ≥ 0\nclaim x^2 ≥ x\nclaim x ≥ 2\n");
+        assert_eq!(tr[0].verdict, Verdict::Verified, "{}", tr[0].message);
+        assert_eq!(tr[1].verdict, Verdict::Verified, "{}", tr[1].message);
+        // A witness of a refutation satisfies the assumption: `1 ≤ x < 2`.
+        assert_eq!(tr[2].verdict, Verdict::Refuted, "{}", tr[2].message);
+        let w = tr[2].witness.as_ref().expect("a witness");
+        let x = &w.point.iter().find(|(n, _)| n == "x").expect("x").1;
+        assert!(!x.starts_with('-') && x != "0", "x = {x}");
+    }
+
+    #[test]
+    fn an_assumption_that_contradicts_the_others_is_not_used() {
+        let src = "scalar x\nassume x ≥ 1\nassume x ≤ 0\n";
+        let file = testing::parse(src);
+        let mut ck = testing::declared(src, &file);
+        for st in &file.stmts[1..] {
+            let StmtKind::Assume(Assume::Order { expr, strict }) = &st.kind else {
+                panic!("an order assumption");
+            };
+            testing::enter(&mut ck, st);
+            ck.assume_order(st, expr, *strict);
         }
-        for b in [0, 90] {
-            for s in [false, true] {
-                cases.push(range(Some((b, s)), None));
-                cases.push(range(None, Some((b, s))));
-            }
-        }
-        for r in &cases {
-            for d in [1u32, 2, 3] {
-                let conds = r.conditions(d);
-                if r.lo_unbounded || r.hi_unbounded {
-                    assert!(conds.is_empty(), "a one-sided range gives no condition");
-                }
-                for phi in (-24..24).map(|k| 15 * k) {
-                    let holds = conds.iter().all(|c| {
-                        let v = value(c, d, phi);
-                        if c.strict {
-                            v > 1e-9
-                        } else {
-                            v > -1e-9
-                        }
-                    });
-                    assert_eq!(
-                        holds,
-                        member(r, d, phi),
-                        "{} at base θ/{d} = {phi}°: conditions {:?}",
-                        r.text(),
-                        conds.iter().map(|c| &c.label).collect::<Vec<_>>()
-                    );
-                }
-            }
-        }
+        // The second is reported where it is made, naming the first, and is not in force.
+        let [crate::check::Item::Step(tr)] = &ck.items[..] else {
+            panic!("one error step: {:?}", ck.items);
+        };
+        assert_eq!((tr.line, tr.verdict), (3, Verdict::Error));
+        assert!(
+            tr.message.contains("contradict") && tr.message.contains("2"),
+            "{}",
+            tr.message
+        );
+        assert_eq!(ck.sec.order_src.len(), 1);
+        assert!(ck.failed.iter().any(|f| f.name == "x" && f.line == 3));
     }
 }

@@ -3,7 +3,7 @@
 //! (a rotation matrix with rational entries) wherever a point would show that quaternion's
 //! components, which never reach a report.
 
-use super::checker::Checker;
+use super::scope::Checker;
 use super::trace::{FloatPoint, Item, SideCondition, Verdict, WitnessMath};
 use crate::lang::ast::DeclKind;
 use num_rational::BigRational;

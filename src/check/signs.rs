@@ -6,9 +6,9 @@
 //! cover every point. Each case is proved by a certificate with `s · r ≥ 0` among the
 //! hypotheses; a refutation is always a point where the principal roots make the step fail.
 
-use super::checker::Checker;
-use super::decide::Sides;
-use super::order::{prove, Outcome, MAX_CERT_DEGREE, STEP_WORK};
+use super::certify::{prove, Outcome, MAX_CERT_DEGREE, STEP_WORK};
+use super::scope::Checker;
+use super::sides::Sides;
 use crate::exact::ctx::{Ctx, XResult};
 use crate::exact::ex::{with_ctx, Ex};
 use crate::exact::poly::{Poly, Var};

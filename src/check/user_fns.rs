@@ -2,7 +2,7 @@
 //! evaluated only where it is called), and every statement's calls are expanded with the
 //! functions in force before it is checked (`lang::user_fn`).
 
-use super::checker::Checker;
+use super::scope::Checker;
 use super::trace::Statement;
 use crate::lang::ast::{Assume, ChainItem, Expr, FigureArg, Ident, Let, Stmt, StmtKind};
 use crate::lang::eval::Env;

@@ -6,7 +6,7 @@
 //! handout shows it as written). The first two are decided exactly, in the statement's own
 //! context.
 
-use super::checker::Checker;
+use super::scope::Checker;
 use super::{Item, Verdict};
 use crate::lang::ast::{
     Assume, BinOp, ChainItem, Expr, ExprKind, File, Func, MetaKey, NormStyle, StmtKind,
@@ -186,7 +186,7 @@ fn collect_calls(
 /// name, a part of it (`q_w` for `q`), the whole of a part (`q` for `q_w`), or an overlapping
 /// part (`q_x` and `q_v`).
 fn touches(name: &str, target: &str) -> bool {
-    super::checker::overlaps(name, target)
+    super::scope::overlaps(name, target)
 }
 
 /// The expressions a statement uses.

@@ -1,9 +1,9 @@
 //! Witnesses and floats: points of the assumption set, the exact witness of a refutation with
 //! its residual, and the `f64` evaluation reported beside every verdict.
 
-use super::checker::Checker;
-use super::decide::{align, Sides};
 use super::fmt::{fmt_f64, show_components};
+use super::scope::Checker;
+use super::sides::{align, Sides};
 use super::trace::*;
 use crate::exact::ctx::GenKind;
 use crate::exact::ex::{with_ctx, Ex};
@@ -394,7 +394,7 @@ impl Checker<'_> {
 pub(super) fn angles_of(
     pt: &Point,
     shown: &[(String, String)],
-    ranges: &[super::order::RangeSrc],
+    ranges: &[super::ranges::RangeSrc],
 ) -> Vec<(String, String)> {
     let mut out: Vec<(String, String)> = Vec::new();
     for (key, _) in shown {
@@ -427,9 +427,9 @@ pub(super) fn angles_of(
 /// of its base into the ranges of `name` where it lies outside them (the base's values stay:
 /// `-90°` under `0° ≤ θ < 270°` is shown as `270°`, `0°` under `θ > 0°` as `360°`). Only for
 /// display.
-fn in_ranges(deg: f64, den: u32, name: &str, ranges: &[super::order::RangeSrc]) -> f64 {
+fn in_ranges(deg: f64, den: u32, name: &str, ranges: &[super::ranges::RangeSrc]) -> f64 {
     const TOL: f64 = 1e-7;
-    let mine: Vec<&super::order::RangeSrc> = ranges.iter().filter(|r| r.angle == name).collect();
+    let mine: Vec<&super::ranges::RangeSrc> = ranges.iter().filter(|r| r.angle == name).collect();
     let to_deg = |r: &num_rational::BigRational| crate::num::rational_to_f64(r) * 180.0;
     let inside = |x: f64| {
         mine.iter().all(|r| {
@@ -475,4 +475,105 @@ fn in_ranges(deg: f64, den: u32, name: &str, ranges: &[super::order::RangeSrc]) 
         .into_iter()
         .find(|x| inside(*x))
         .unwrap_or(deg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::in_ranges;
+    use crate::check::ranges::RangeSrc;
+    use crate::check::testing;
+    use crate::exact::ex::with_ctx;
+    use crate::lang::ast::Rel;
+    use num_rational::BigRational;
+
+    #[test]
+    fn a_witness_is_a_point_where_the_sides_differ() {
+        let src = "scalar x, y\nclaim x^2 = x\n";
+        let file = testing::parse(src);
+        let mut ck = testing::declared(src, &file);
+        let s = testing::claim(&file, 0);
+        testing::enter(&mut ck, s.st);
+        let sides = testing::sides(&mut ck, s.lhs, s.rhs);
+        let (w, pt) = ck
+            .witness(&sides, &[], &[], Rel::Eq)
+            .expect("x² ≠ x at most points");
+        let ctx = ck.sec.ctx.clone();
+        let differ = with_ctx(&ctx, || {
+            pt.nonzero(&(sides.lhs[0].clone() - sides.rhs[0].clone()))
+        });
+        assert!(
+            differ,
+            "the witness {:?} is not a point where they differ",
+            w.point
+        );
+        // The reported point names only the symbols that occur.
+        assert!(
+            !w.point.is_empty() && w.point.iter().all(|(n, _)| n == "x"),
+            "{:?}",
+            w.point
+        );
+        assert_ne!(w.residual, "0");
+    }
+
+    #[test]
+    fn no_witness_is_found_where_the_sides_agree() {
+        let src = "scalar x, y\nclaim (x + y)^2 = x^2 + 2 x y + y^2\n";
+        let file = testing::parse(src);
+        let mut ck = testing::declared(src, &file);
+        let s = testing::claim(&file, 0);
+        testing::enter(&mut ck, s.st);
+        let sides = testing::sides(&mut ck, s.lhs, s.rhs);
+        assert!(ck.witness(&sides, &[], &[], Rel::Eq).is_none());
+        // Their floats agree at a sample point up to rounding.
+        let f = ck
+            .float_at(s.lhs, s.rhs, &[], Rel::Eq, Some(&sides))
+            .expect("a sample point");
+        assert!(f.diff.is_finite() && f.diff < 1e-9, "{}", f.diff);
+    }
+
+    #[test]
+    fn a_witness_satisfies_the_assumptions_in_force() {
+        let src = "scalar x\nassume x ≥ 3\nclaim x^2 = 9\n";
+        let file = testing::parse(src);
+        let mut ck = testing::declared(src, &file);
+        let assume = &file.stmts[1];
+        testing::enter(&mut ck, assume);
+        let crate::lang::ast::StmtKind::Assume(crate::lang::ast::Assume::Order { expr, strict }) =
+            &assume.kind
+        else {
+            panic!("an order assumption");
+        };
+        ck.assume_order(assume, expr, *strict);
+        let s = testing::claim(&file, 0);
+        testing::enter(&mut ck, s.st);
+        let sides = testing::sides(&mut ck, s.lhs, s.rhs);
+        let (w, pt) = ck
+            .witness(&sides, &[], &[], Rel::Eq)
+            .expect("x² ≠ 9 for x > 3");
+        assert!(ck.order_holds_at(&pt), "{:?} breaks x ≥ 3", w.point);
+    }
+
+    #[test]
+    fn an_angle_is_shown_inside_its_range() {
+        let deg = |d: i64| BigRational::new(d.into(), 180.into());
+        let range = RangeSrc {
+            angle: "θ".into(),
+            lo: deg(0),
+            lo_strict: false,
+            hi: deg(270),
+            hi_strict: false,
+            lo_unbounded: false,
+            hi_unbounded: false,
+            line: 1,
+        };
+        let ranges = [range];
+        assert_eq!(in_ranges(-90.0, 1, "θ", &ranges), 270.0);
+        assert_eq!(in_ranges(45.0, 1, "θ", &ranges), 45.0);
+        // Where no period of the base lies in the range, the angle stays as it is.
+        let mut open = ranges[0].clone();
+        open.hi_strict = true;
+        assert_eq!(in_ranges(-90.0, 1, "θ", &[open]), -90.0);
+        // Another angle's ranges do not move it.
+        assert_eq!(in_ranges(-90.0, 1, "φ", &ranges), -90.0);
+    }
 }

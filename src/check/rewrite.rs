@@ -1,0 +1,177 @@
+//! The vocabulary of hints: counting and rewriting the nodes of an expression that match,
+//! a copy without positions, and whether a rewritten step holds. Both the slips
+//! (`hints.rs`) and the convention detector (`convention.rs`) use it.
+
+use super::scope::Checker;
+use super::sides::{align, Outcome, Sides};
+use crate::lang::ast::{Expr, ExprKind, Rel};
+use crate::lang::eval::Value;
+
+pub(super) fn holds(ck: &mut Checker<'_>, l: &Expr, r: &Expr) -> bool {
+    let (Ok(a), Ok(b)) = (ck.eval_exact(l), ck.eval_exact(r)) else {
+        return false;
+    };
+    if matches!(a, Value::Branches(_)) || matches!(b, Value::Branches(_)) {
+        return false;
+    }
+    let Ok((x, y, shape)) = align(a, b) else {
+        return false;
+    };
+    if x.iter().chain(y.iter()).any(|v| v.err().is_some()) {
+        return false;
+    }
+    matches!(
+        ck.compare(
+            &Sides {
+                lhs: x,
+                rhs: y,
+                shape
+            },
+            Rel::Eq
+        ),
+        Ok(Outcome::Holds)
+    )
+}
+
+pub(super) fn count(e: &Expr, pred: &dyn Fn(&Expr) -> bool) -> usize {
+    let mut n = usize::from(pred(e));
+    crate::lang::eval::for_each_child(e, &mut |c| n += count(c, pred));
+    n
+}
+
+/// A copy of `e` with the `k`-th node (in preorder) that satisfies `pred` replaced by `f(node)`.
+pub(super) fn rewrite_nth(
+    e: &Expr,
+    k: usize,
+    pred: &dyn Fn(&Expr) -> bool,
+    f: &mut dyn FnMut(&Expr) -> Expr,
+) -> Expr {
+    let mut seen = 0usize;
+    rewrite(e, k, &mut seen, pred, f)
+}
+
+fn rewrite(
+    e: &Expr,
+    k: usize,
+    seen: &mut usize,
+    pred: &dyn Fn(&Expr) -> bool,
+    f: &mut dyn FnMut(&Expr) -> Expr,
+) -> Expr {
+    if pred(e) {
+        if *seen == k {
+            *seen += 1;
+            return f(e);
+        }
+        *seen += 1;
+    }
+    let kind = map_children(e, &mut |x| rewrite(x, k, seen, pred, f));
+    // The author's parentheses stay: the handouts typeset the rewritten step.
+    Expr {
+        kind,
+        span: e.span,
+        grouped: e.grouped,
+    }
+}
+
+/// A copy of `e` with no position (every span zero), as a hint names it: two hints that name
+/// the same expression at two places are the same hint.
+pub(super) fn placeless(e: &Expr) -> Expr {
+    Expr {
+        kind: map_children(e, &mut placeless),
+        span: crate::lang::Span::point(0),
+        grouped: e.grouped,
+    }
+}
+
+/// The kind of `e` with each child `c` replaced by `go(c)`, children in preorder.
+pub(super) fn map_children(e: &Expr, go: &mut dyn FnMut(&Expr) -> Expr) -> ExprKind {
+    let mut go = |x: &Expr| Box::new(go(x));
+    match &e.kind {
+        ExprKind::Neg(x) => ExprKind::Neg(go(x)),
+        ExprKind::Conj(x) => ExprKind::Conj(go(x)),
+        ExprKind::Transpose(x) => ExprKind::Transpose(go(x)),
+        ExprKind::Degrees(x) => ExprKind::Degrees(go(x)),
+        ExprKind::Pow { base, exp } => ExprKind::Pow {
+            base: go(base),
+            exp: *exp,
+        },
+        ExprKind::Norm { arg, style } => ExprKind::Norm {
+            arg: go(arg),
+            style: *style,
+        },
+        ExprKind::Binary { op, lhs, rhs } => {
+            let l = go(lhs);
+            let r = go(rhs);
+            ExprKind::Binary {
+                op: *op,
+                lhs: l,
+                rhs: r,
+            }
+        }
+        ExprKind::Index { base, indices } => {
+            let b = go(base);
+            ExprKind::Index {
+                base: b,
+                indices: indices.iter().map(|i| *go(i)).collect(),
+            }
+        }
+        ExprKind::Call { func, args } => ExprKind::Call {
+            func: *func,
+            args: args.iter().map(|a| *go(a)).collect(),
+        },
+        ExprKind::Quat(parts) => {
+            let [a, b, c, d] = &**parts;
+            ExprKind::Quat(Box::new([*go(a), *go(b), *go(c), *go(d)]))
+        }
+        ExprKind::QuatParts { vector, scalar } => {
+            let v = go(vector);
+            let s = go(scalar);
+            ExprKind::QuatParts {
+                vector: v,
+                scalar: s,
+            }
+        }
+        ExprKind::Vector(items) => ExprKind::Vector(items.iter().map(|i| *go(i)).collect()),
+        ExprKind::Matrix(rows) => ExprKind::Matrix(
+            rows.iter()
+                .map(|r| r.iter().map(|i| *go(i)).collect())
+                .collect(),
+        ),
+        other => other.clone(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{count, placeless, rewrite_nth};
+    use crate::lang::ast::{Expr, ExprKind};
+
+    fn expr(src: &str) -> Expr {
+        crate::lang::parse_expr(src).0.expect("an expression")
+    }
+
+    fn is_a(e: &Expr) -> bool {
+        matches!(&e.kind, ExprKind::Name(n) if n == "a")
+    }
+
+    #[test]
+    fn the_kth_match_in_preorder_is_rewritten_and_no_other() {
+        let e = expr("a + b a + a^2");
+        assert_eq!(count(&e, &is_a), 3);
+        let b = |x: &Expr| Expr::new(ExprKind::Name("c".into()), x.span);
+        let r = rewrite_nth(&e, 1, &is_a, &mut b.clone());
+        assert_eq!(crate::lang::to_source(&r), "a + b c + a²");
+        assert_eq!(count(&r, &is_a), 2);
+        // Past the last match nothing changes.
+        let r = rewrite_nth(&e, 3, &is_a, &mut b.clone());
+        assert_eq!(placeless(&r), placeless(&e));
+    }
+
+    #[test]
+    fn a_placeless_copy_forgets_only_positions() {
+        let (x, y) = (expr("p q*"), expr("   p   q*"));
+        assert_ne!(x, y);
+        assert_eq!(placeless(&x), placeless(&y));
+        assert_ne!(placeless(&x), placeless(&expr("q p*")));
+    }
+}
