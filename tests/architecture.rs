@@ -259,6 +259,7 @@ enum Tok {
     Comma,
     Semi,
     Star,
+    Dot,
     Other,
 }
 
@@ -360,6 +361,7 @@ fn tokens(src: &str) -> Vec<Tok> {
                 ',' => Tok::Comma,
                 ';' => Tok::Semi,
                 '*' => Tok::Star,
+                '.' => Tok::Dot,
                 c if c.is_whitespace() => continue,
                 _ => Tok::Other,
             });
@@ -798,4 +800,134 @@ fn components_are_the_cycles() {
     edge("x", "y");
     edge("y", "x");
     assert_eq!(cycles(&g), [vec!["a", "b", "c"], vec!["x", "y"]]);
+}
+
+/// The `impl Checker` methods of `src/check/` that each file calls, as a file-level graph:
+/// for each file, the files whose `impl Checker` blocks define a method it calls on the
+/// checker (`self.m(…)` inside an `impl Checker` block, `ck.m(…)`, `me.m(…)` or
+/// `checker.m(…)` anywhere). Test modules are left out.
+fn method_graph(srcs: &[Source]) -> BTreeMap<String, BTreeSet<String>> {
+    let check: Vec<&Source> = srcs
+        .iter()
+        .filter(|s| s.file.starts_with("src/check/"))
+        .collect();
+    // The library tokens of each file, with the `impl Checker` block each token is in.
+    let mut toks_of: Vec<(String, Vec<(Tok, bool)>)> = Vec::new();
+    for s in &check {
+        let toks = tokens(&s.text);
+        let mut out = Vec::new();
+        let mut depth = 0usize;
+        let mut impl_at: Option<usize> = None;
+        let mut i = 0;
+        while i < toks.len() {
+            let t = &toks[i];
+            // `#[cfg(test)] mod name { … }` is skipped whole.
+            if let (Tok::Ident(m), Some(Tok::Ident(_)), Some(Tok::Open)) =
+                (t, toks.get(i + 1), toks.get(i + 2))
+            {
+                let cfg_test = m == "mod"
+                    && toks.get(i.saturating_sub(6)..i).is_some_and(|w| {
+                        w.windows(4).any(|p| {
+                            matches!(p, [Tok::Ident(c), Tok::Other, Tok::Ident(t), Tok::Other]
+                                if c == "cfg" && t == "test")
+                        })
+                    });
+                if cfg_test {
+                    let mut level = 0usize;
+                    i += 2;
+                    while let Some(t) = toks.get(i) {
+                        match t {
+                            Tok::Open => level += 1,
+                            Tok::Close => {
+                                level = level.saturating_sub(1);
+                                if level == 0 {
+                                    break;
+                                }
+                            }
+                            _ => {}
+                        }
+                        i += 1;
+                    }
+                    i += 1;
+                    continue;
+                }
+            }
+            match t {
+                Tok::Ident(k) if k == "impl" && depth == 0 => {
+                    let header: Vec<&Tok> =
+                        toks[i..].iter().take_while(|t| **t != Tok::Open).collect();
+                    let checker = header.contains(&&Tok::Ident("Checker".into()))
+                        && !header.contains(&&Tok::Ident("for".into()));
+                    if checker {
+                        impl_at = Some(depth);
+                    }
+                }
+                Tok::Open => depth += 1,
+                Tok::Close => {
+                    depth = depth.saturating_sub(1);
+                    if impl_at == Some(depth) {
+                        impl_at = None;
+                    }
+                }
+                _ => {}
+            }
+            out.push((t.clone(), impl_at.is_some() && depth > 0));
+            i += 1;
+        }
+        toks_of.push((s.file.clone(), out));
+    }
+    // Where each method is defined: `fn name` directly inside an `impl Checker` block.
+    let mut defined: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    for (file, toks) in &toks_of {
+        for w in toks.windows(2) {
+            if let [(Tok::Ident(f), true), (Tok::Ident(name), true)] = w {
+                if f == "fn" {
+                    defined
+                        .entry(name.clone())
+                        .or_default()
+                        .insert(file.clone());
+                }
+            }
+        }
+    }
+    let mut g: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    for (file, toks) in &toks_of {
+        let deps = g.entry(file.clone()).or_default();
+        for w in toks.windows(3) {
+            let [(Tok::Ident(recv), in_impl), (Tok::Dot, _), (Tok::Ident(name), _)] = w else {
+                continue;
+            };
+            let on_checker =
+                (recv == "self" && *in_impl) || ["ck", "me", "checker"].contains(&recv.as_str());
+            if !on_checker {
+                continue;
+            }
+            for d in defined.get(name).into_iter().flatten() {
+                if d != file {
+                    deps.insert(d.clone());
+                }
+            }
+        }
+    }
+    g
+}
+
+/// The passes of `check/` call each other's `impl Checker` methods in one direction: a
+/// method call names no path, so the import test cannot see it, and this one does.
+#[test]
+fn the_checker_methods_of_check_are_called_in_one_direction() {
+    let g = method_graph(&sources());
+    // The reader sees the calls it must: the statement machine calls the passes.
+    assert!(g["src/check/checker.rs"].contains("src/check/branches.rs"));
+    assert!(g["src/check/decide.rs"].contains("src/check/witness.rs"));
+    let found = cycles(&g);
+    assert!(
+        found.is_empty(),
+        "the checker methods of check/ are called in a cycle:\n{}",
+        found
+            .iter()
+            .map(|c| format!("  {}\n{}", c.join(", "), edges_within(&g, c)))
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
 }
