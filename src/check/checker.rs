@@ -17,6 +17,7 @@ use crate::lang::diag::Span;
 use crate::lang::eval::{kind_name, EvalError, Value};
 use crate::scalar::Scalar;
 use num_bigint::BigInt;
+use std::collections::HashMap;
 use std::rc::Rc;
 
 impl Checker<'_> {
