@@ -366,6 +366,7 @@ fn no_handout_code_parses_trace_text() {
         }
     }
     // The layout reads the typed trace: the hint kinds' phrases and the carried values.
-    let layout = code_of(&root().join("src/doc/layout.rs"));
+    let mut layout = code_of(&root().join("src/doc/layout.rs"));
+    layout.push_str(&code_of(&root().join("src/doc/layout/steps.rs")));
     assert!(layout.contains("phrases()") && layout.contains("ValueMath"));
 }
