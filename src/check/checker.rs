@@ -67,10 +67,9 @@ impl Checker<'_> {
                 st.kind,
                 StmtKind::Claim(_) | StmtKind::Show(_) | StmtKind::Figure(_)
             ) {
-                let holds = matches!(st.kind, StmtKind::Claim(_))
-                    && super::warnings::all_verified(self.items.get(before..).unwrap_or(&[]));
+                let claim = matches!(st.kind, StmtKind::Claim(_)).then_some((st, before));
                 let mut found = std::mem::take(&mut self.rotation_warnings);
-                super::warnings::rotations(self, &Self::stmt_exprs(st), holds, &mut found);
+                super::warnings::rotations(self, &Self::stmt_exprs(st), claim, &mut found);
                 self.rotation_warnings = found;
             }
         }
@@ -151,6 +150,70 @@ impl Checker<'_> {
         self.rotation_warnings.truncate(warnings);
         self.last_eval = None;
         self.stmt_in_field(st, Some(n));
+    }
+
+    /// Whether assuming `|n| = 1` for each of `names` in this section changes the verdicts of
+    /// the claim `st`, just checked (its steps are the items from `before` on). The claim is
+    /// checked once more in a copy of the section that has those unit constraints; everything
+    /// the trial adds or changes is then dropped, so the report is what it would be without
+    /// it. Names that are not declared vectors or quaternions (nothing to assume) are left
+    /// out; with none left, or a constraint that cannot be imposed, it counts as a change.
+    pub(super) fn unit_changes_verdicts(
+        &mut self,
+        st: &Stmt,
+        names: &[String],
+        before: usize,
+    ) -> bool {
+        let verdicts = step_verdicts(self.items.get(before..).unwrap_or(&[]));
+        let groups: Vec<(String, Vec<String>)> = names
+            .iter()
+            .filter(|n| {
+                matches!(
+                    self.env.decls.get(*n),
+                    Some(DeclKind::Vector | DeclKind::Quaternion)
+                )
+            })
+            .map(|n| (n.clone(), self.env.components(n)))
+            .collect();
+        if groups.is_empty() {
+            return true;
+        }
+        let items = self.items.len();
+        let failed = self.failed.clone();
+        let context = self.context.len();
+        let warnings = self.rotation_warnings.len();
+        let signs = self.sign_names.clone();
+        let kinds = self.shown_kinds.clone();
+        let last_eval = self.last_eval.take();
+        let dens = self.dens.clone();
+        let env = self.env.clone();
+        let scope = self.sec.clone();
+        // The constraint goes into a copy of the section's context: `impose_unit` changes the
+        // context it is given.
+        self.sec.base = Rc::new(scope.base.child());
+        let mut imposed = true;
+        for (name, group) in groups {
+            let vars: Option<Vec<_>> = group.iter().map(|g| self.sec.base.free(g).ok()).collect();
+            imposed &= vars.is_some_and(|v| matches!(self.sec.base.impose_unit(&v), Ok(true)));
+            self.sec.units.push((name, group));
+        }
+        let changed = if imposed {
+            self.stmt(st);
+            step_verdicts(self.items.get(items..).unwrap_or(&[])) != verdicts
+        } else {
+            true
+        };
+        self.items.truncate(items);
+        self.failed = failed;
+        self.context.truncate(context);
+        self.rotation_warnings.truncate(warnings);
+        self.sign_names = signs;
+        self.shown_kinds = kinds;
+        self.last_eval = last_eval;
+        self.dens = dens;
+        self.env = env;
+        self.sec = scope;
+        changed
     }
 
     fn stmt_in_field(&mut self, st: &Stmt, wanted: Option<u64>) {
@@ -1142,6 +1205,17 @@ fn mentions_angle(e: &Expr) -> bool {
     found
 }
 
+/// The verdicts of the steps among `items`, in order.
+fn step_verdicts(items: &[Item]) -> Vec<super::Verdict> {
+    items
+        .iter()
+        .filter_map(|it| match it {
+            Item::Step(s) => Some(s.verdict),
+            _ => None,
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use crate::check::scope::Checker;
@@ -1181,6 +1255,35 @@ mod tests {
         assert_eq!((s[1].line, s[1].verdict), (4, Verdict::Verified));
         assert_eq!((s[2].line, s[2].verdict), (5, Verdict::Error));
         assert!(s[2].message.contains("depends on `b`"), "{}", s[2].message);
+    }
+
+    #[test]
+    fn a_unit_trial_says_whether_the_constraint_changes_a_verdict_and_leaves_nothing_behind() {
+        let src = "vector u\nangle θ\nclaim |axis_angle(u, θ)| = 1\nclaim axis_angle(u, θ + 360°) = axis_angle(u, θ)\n";
+        let file = testing::parse(src);
+        let mut ck = Checker::new("unit.proof", src);
+        let names = vec!["u".to_string()];
+        let mut changed = Vec::new();
+        for st in &file.stmts {
+            let before = ck.items.len();
+            ck.stmt(st);
+            if matches!(st.kind, crate::lang::ast::StmtKind::Claim(_)) {
+                let items = ck.items.len();
+                let units = ck.sec.units.len();
+                changed.push(ck.unit_changes_verdicts(st, &names, before));
+                // The trial's steps and constraint are gone.
+                assert_eq!((ck.items.len(), ck.sec.units.len()), (items, units));
+            }
+        }
+        // `|axis_angle(u, θ)| = 1` holds for a unit axis only; a full turn negates the
+        // quaternion whatever the axis.
+        assert_eq!(changed, [true, false]);
+        let s = steps(&ck);
+        assert_eq!(s[0].verdict, Verdict::Refuted, "{}", s[0].message);
+        assert_eq!(s[1].verdict, Verdict::Refuted, "{}", s[1].message);
+        // A name that is not a declared vector or quaternion has no constraint to try.
+        let st = &file.stmts[3];
+        assert!(ck.unit_changes_verdicts(st, &["θ".to_string()], 1));
     }
 
     #[test]

@@ -297,6 +297,10 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
             )
         });
     }
+    // A named slip (the factors of a product in the other order, a negated angle) comes
+    // before a whole side conjugated or negated that also makes the step hold: `j i = k` is
+    // `i j = k` with its factors swapped, and that is the hint a teacher gives first.
+    out.sort_by_key(|h| matches!(h.kind, HintKind::ConjugatedSide | HintKind::NegatedSide));
     if out.is_empty() {
         // Nothing in the right side explains the step: a sign of the left side (the first
         // expression of a claim, `2 x y + 2 x y = 0`), then a variable slip.

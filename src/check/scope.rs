@@ -22,6 +22,7 @@ use std::collections::HashMap;
 use std::rc::Rc;
 
 /// The state of one section: its context and assumptions.
+#[derive(Clone)]
 pub(super) struct Scope {
     /// The section's context: the unit constraints in force and nothing else.
     pub(super) base: Rc<Ctx>,

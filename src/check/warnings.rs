@@ -64,7 +64,7 @@ fn is_unit(ck: &mut Checker<'_>, e: &Expr) -> Unit {
 }
 
 /// Whether the steps a statement added (`items`) are all verified, and there is one.
-pub(super) fn all_verified(items: &[Item]) -> bool {
+fn all_verified(items: &[Item]) -> bool {
     let mut steps = items.iter().filter_map(|it| match it {
         Item::Step(s) => Some(s.verdict),
         _ => None,
@@ -82,9 +82,14 @@ pub(super) fn all_verified(items: &[Item]) -> bool {
 /// `(span, message)`.
 ///
 /// A warning must be one the author can act on. So where the quaternion or axis is symbolic
-/// ("not known to be unit") and `holds` says that every step of the claim was verified, there
-/// is none: the identity holds for every value, unit or not (`matrix(-q) = matrix(q)`), and
-/// no assumption would change its verdict. A statement gets at most one warning that a
+/// ("not known to be unit") and every step of the claim (`claim`: the statement and the index
+/// of its first item) was verified, there is none: the identity holds for every value, unit or
+/// not (`matrix(-q) = matrix(q)`), and no assumption would change its verdict. Where a step
+/// failed, the claim is checked once more with `assume |u| = 1` in force for the declared
+/// vectors and quaternions the call names, and the warning stays only if that changes a
+/// verdict: a refutation that
+/// holds for unit values too (`axis_angle(u, θ + 2π) = axis_angle(u, θ)` is off by a sign
+/// whatever `u` is) is not about the unit constraint. A statement gets at most one warning that a
 /// symbolic quaternion is not known to be unit (`matrix(-q) = matrix(q)` names `q` once, at a
 /// call whose argument is a name where there is one, since that is where `assume |q| = 1`
 /// can be written). A numeric axis or quaternion that is not unit is always a warning: it is
@@ -92,9 +97,11 @@ pub(super) fn all_verified(items: &[Item]) -> bool {
 pub(super) fn rotations(
     ck: &mut Checker<'_>,
     es: &[&Expr],
-    holds: bool,
+    claim: Option<(&crate::lang::ast::Stmt, usize)>,
     out: &mut Vec<(Span, String)>,
 ) {
+    let holds =
+        claim.is_some_and(|(_, before)| all_verified(ck.items.get(before..).unwrap_or(&[])));
     let mut calls: Vec<(Func, Expr)> = Vec::new();
     let mut seen = Vec::new();
     for e in es {
@@ -107,6 +114,8 @@ pub(super) fn rotations(
     // One warning a statement for each quaternion or axis, at its first call.
     let mut warned: Vec<(Func, String)> = Vec::new();
     let mut symbolic_matrix = false;
+    // The names whose unit constraint would change no verdict of the claim.
+    let mut quiet: Vec<Vec<String>> = Vec::new();
     for (func, arg) in calls {
         if out.iter().any(|(s, _)| *s == arg.span) {
             continue;
@@ -119,6 +128,17 @@ pub(super) fn rotations(
         {
             continue;
         }
+        let unit = is_unit(ck, &arg);
+        if let (Some((st, before)), true, Unit::No) = (claim, symbolic, &unit) {
+            let mut names = Vec::new();
+            collect_names(&arg, &mut names);
+            names.sort();
+            names.dedup();
+            if quiet.contains(&names) || !ck.unit_changes_verdicts(st, &names, before) {
+                quiet.push(names);
+                continue;
+            }
+        }
         warned.push((func, shown.clone()));
         // Only a declared name can be assumed to be unit.
         let assume = if matches!(arg.kind, ExprKind::Name(_)) {
@@ -126,7 +146,7 @@ pub(super) fn rotations(
         } else {
             String::new()
         };
-        match (func, is_unit(ck, &arg)) {
+        match (func, unit) {
             (Func::AxisAngle, Unit::No) if symbolic => out.push((
                 arg.span,
                 format!("the axis `{shown}` is not known to be a unit vector, so `axis_angle` may not build a unit quaternion{assume}"),
