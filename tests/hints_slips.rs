@@ -259,6 +259,15 @@ fn products(out: &mut Vec<Case>) {
             slip: Slip::ProductOrder(Side::Right),
         });
     }
+    // The units' products swapped: the right side conjugated or negated holds as well
+    // (`k* = -k`), but the first hint is the order of the factors.
+    for claim in ["j i = k", "k j = i", "i k = j"] {
+        out.push(Case {
+            prelude: String::new(),
+            claim: claim.to_string(),
+            slip: Slip::ProductOrder(Side::Left),
+        });
+    }
     let prelude = "quaternion a, b, c\n".to_string();
     for claim in ["(a b)* = a* b*", "(a b) c = a (c b)", "(a b) c = (b a) c"] {
         out.push(Case {
