@@ -641,9 +641,16 @@ impl Checker<'_> {
             _ => !refuted.is_empty(),
         };
         // A user-written branch that no combination reached is never taken (only known when
-        // every combination was looked at).
+        // every combination was looked at). Only an `if` written in the step itself is warned
+        // about: one in a `let` or a function the step uses is a definition, which other uses
+        // (other arguments, other assumptions) may take either way, so that a branch not taken
+        // at this use is nothing to act on.
+        let own = lhs_e.span.to(rhs_e.span);
         if !done_early {
-            for span in &ifs {
+            for span in ifs
+                .iter()
+                .filter(|s| s.start >= own.start && s.end <= own.end)
+            {
                 for branch in [0usize, 1] {
                     if !reached_branches.contains(&(*span, branch)) {
                         let which = if branch == 0 { "`then`" } else { "`else`" };
