@@ -2,69 +2,31 @@
 //! decided by exact certificates ([`crate::order::sos`]) or refuted at a witness point that
 //! satisfies every assumption, and contradictory assumptions.
 
+mod contradiction;
+mod hyps;
+
 use super::certify::{Outcome, MAX_CERT_DEGREE, STEP_WORK};
 use super::fmt::show_components;
-use super::ranges::{degrees_text, CondKind, RangeSrc};
+use super::ranges::{degrees_text, RangeSrc};
 use super::scope::Checker;
 use super::scope::OrderSrc;
 use super::trace::*;
-use crate::exact::ctx::{split_scaled_angle, GenKind, PI_NAME};
+use crate::exact::ctx::{split_scaled_angle, GenKind};
 use crate::exact::ex::{with_ctx, Ex};
 use crate::exact::point::Point;
-use crate::exact::poly::{Poly, Var};
+use crate::exact::poly::Poly;
 use crate::lang::ast::{BinOp, Bound, DeclKind, Expr, ExprKind, Ident, Rel, RelKind, Stmt};
 use crate::lang::domain::ExactDomain;
 use crate::lang::eval::{
-    angle_coefficients, kind_name, AngleVal, Domain, DomainError, ErrorKind, EvalError, Value,
-    PI_KEY,
+    angle_coefficients, kind_name, Domain, DomainError, ErrorKind, EvalError, Value, PI_KEY,
 };
-use crate::order::sos::{certify_with, Budget, Hyp, Opts, Search};
+use crate::order::sos::{Budget, Hyp, Opts};
 use num_bigint::BigInt;
 use num_rational::BigRational;
-use num_traits::{One, Signed, Zero};
-use std::rc::Rc;
+use num_traits::{Signed, Zero};
 
 /// How many points of the assumption set are kept to refute certificate searches quickly.
 const SAMPLE_POINTS: u64 = 6;
-/// The work budget of the search for a contradiction among the order assumptions.
-pub(super) const CONTRADICTION_WORK: u64 = 1_000_000_000;
-
-/// `p` times a positive numeric radical `r` that every term of `p` has to the first power
-/// (`(√2/2)(cos φ - sin φ)` becomes `cos φ - sin φ`): the same sign, and a certificate no
-/// longer needs the radical as a coefficient.
-fn without_common_radical(ctx: &crate::exact::ctx::Ctx, p: Poly) -> Poly {
-    for v in p.vars() {
-        let radical = ctx
-            .gen(v)
-            .is_some_and(|g| g.kind == crate::exact::ctx::GenKind::NumRadical);
-        if radical && p.terms().all(|t| t.exp(v) == 1) {
-            if let Ok(q) = ctx.mul(&p, &Poly::var(v)) {
-                return q;
-            }
-        }
-    }
-    p
-}
-
-/// A multiple of π as text (`π/2`, `π`, `2π/3`, `0`).
-fn pi_text(r: &BigRational) -> String {
-    if r.is_zero() {
-        return "0".into();
-    }
-    let (n, d) = (r.numer(), r.denom());
-    let num = if n.is_one() {
-        "π".to_string()
-    } else if *n == -BigInt::one() {
-        "-π".to_string()
-    } else {
-        format!("{n}π")
-    };
-    if d.is_one() {
-        num
-    } else {
-        format!("{num}/{d}")
-    }
-}
 
 /// Whether `e` is a literal zero (`0`, `-0`, `0°`).
 fn is_zero_literal(e: &Expr) -> bool {
@@ -264,166 +226,6 @@ impl Checker<'_> {
         }
     }
 
-    /// The sign conditions of the ranges in force at the statement's bases, with the line of
-    /// each range and how the condition reads; and the ranges that cannot be evaluated in the
-    /// statement (their line and why). Under a substitution for the angle, a constant angle is
-    /// compared with the range's bounds as a number (the condition `1 ≥ 0` inside, `-1 ≥ 0`
-    /// outside), and an angle expression is put into the conditions.
-    #[allow(clippy::type_complexity)]
-    fn range_hyps(&mut self) -> (Vec<(Hyp, (usize, String))>, Vec<(usize, String)>) {
-        let mut out = Vec::new();
-        let mut failed = Vec::new();
-        // Each range, and where an angle has several, all of them together: on the circle
-        // of a base their arcs may meet in more than the angles that lie in all of them
-        // (`0° ≤ θ ≤ 270°` and `180° ≤ θ ≤ 450°` both hold at the base of 45° only for
-        // different θ), so their common part is a condition too.
-        let mut ranges = self.sec.ranges.clone();
-        let mut angles: Vec<String> = ranges.iter().map(|r| r.angle.clone()).collect();
-        angles.sort();
-        angles.dedup();
-        for a in angles {
-            if self.sec.ranges.iter().filter(|r| r.angle == a).count() > 1 {
-                ranges.extend(self.range_meet(&a));
-            }
-        }
-        for r in ranges {
-            let (o, f) = self.hyps_of_range(&r);
-            out.extend(o);
-            failed.extend(f);
-        }
-        (out, failed)
-    }
-
-    /// The sign conditions of one range at the statement's base of its angle (as
-    /// [`Checker::range_hyps`]), and why it cannot be evaluated where it cannot.
-    #[allow(clippy::type_complexity)]
-    fn hyps_of_range(
-        &mut self,
-        r: &RangeSrc,
-    ) -> (Vec<(Hyp, (usize, String))>, Vec<(usize, String)>) {
-        let ctx = self.sec.ctx.clone();
-        let mut out = Vec::new();
-        let mut failed = Vec::new();
-        {
-            let substituted = self.env.substs.iter().any(|(t, _)| *t == r.angle);
-            // The angle's value under the substitutions in force.
-            let image = if substituted {
-                let e = Expr::new(
-                    ExprKind::Name(r.angle.clone()),
-                    crate::lang::diag::Span::default(),
-                );
-                match self.eval_exact(&e) {
-                    Ok(Value::Angle(a)) => Some(a),
-                    _ => {
-                        failed.push((
-                            r.line,
-                            format!(
-                                "the range `{}` does not evaluate under the substitution for {}, which is not an angle there",
-                                r.text(),
-                                r.angle
-                            ),
-                        ));
-                        return (out, failed);
-                    }
-                }
-            } else {
-                None
-            };
-            if let Some(a) = image.as_ref().filter(|a| a.terms.is_empty()) {
-                let inside = r.contains(&a.pi);
-                let label = r.text();
-                out.push((
-                    Hyp {
-                        poly: Poly::int(if inside { 1 } else { -1 }),
-                        strict: false,
-                        label: label.clone(),
-                    },
-                    (r.line, label),
-                ));
-                return (out, failed);
-            }
-            let d = match self.dens.get(&r.angle) {
-                Some(&d) => d,
-                None if substituted => 1,
-                None => return (out, failed),
-            };
-            for c in r.conditions(d) {
-                // The condition's angle `k θ + c π`, with θ's image put in.
-                let angle = match &image {
-                    None => c.angle.clone(),
-                    Some(v) => {
-                        let k = c.angle.terms.get(&r.angle).cloned().unwrap_or_default();
-                        let mut terms = std::collections::BTreeMap::new();
-                        for (n, x) in &v.terms {
-                            let e = terms.entry(n.clone()).or_insert_with(BigRational::zero);
-                            *e += x * &k;
-                        }
-                        terms.retain(|_, x: &mut BigRational| !x.is_zero());
-                        AngleVal {
-                            terms,
-                            pi: &c.angle.pi + &v.pi * &k,
-                        }
-                    }
-                };
-                let mut dom = ExactDomain::new(ctx.clone(), self.dens.clone());
-                let value = with_ctx(&ctx, || -> Option<Ex> {
-                    let (cos, sin) = dom.trig(&angle).ok()?;
-                    Some(match &c.kind {
-                        CondKind::Sin => sin,
-                        CondKind::OneMinusCos => <Ex as crate::scalar::Scalar>::one() - cos,
-                        CondKind::CosAbove(k) => {
-                            let (ck, _) = dom
-                                .trig(&AngleVal {
-                                    terms: Default::default(),
-                                    pi: k.clone(),
-                                })
-                                .ok()?;
-                            cos - ck
-                        }
-                    })
-                });
-                // Under a substitution the condition is named with it.
-                let label = match &image {
-                    None => c.label.clone(),
-                    Some(_) => {
-                        let value = self
-                            .env
-                            .substs
-                            .iter()
-                            .rev()
-                            .find(|(t, _)| *t == r.angle)
-                            .map(|(_, v)| crate::lang::to_source(v))
-                            .unwrap_or_default();
-                        format!("{} with {} = {value}", c.label, r.angle)
-                    }
-                };
-                match value.and_then(|v| crate::order::sign_poly(&ctx, &v)) {
-                    Some(p) => {
-                        let p = without_common_radical(&ctx, p);
-                        let reads = format!("{label} {} 0", if c.strict { ">" } else { "≥" });
-                        out.push((
-                            Hyp {
-                                poly: p,
-                                strict: c.strict,
-                                label,
-                            },
-                            (r.line, reads),
-                        ));
-                    }
-                    // A condition left out would let a point outside the range refute a step.
-                    None => failed.push((
-                        r.line,
-                        format!(
-                            "the condition {label} of the range `{}` does not evaluate here",
-                            r.text()
-                        ),
-                    )),
-                }
-            }
-        }
-        (out, failed)
-    }
-
     /// `num · den` of a scalar: it has the sign of the value wherever the value is defined.
     fn sign_poly_of(&mut self, e: &Expr) -> Result<Poly, EvalError> {
         let v = self.eval_exact(e)?;
@@ -594,91 +396,6 @@ impl Checker<'_> {
             }
         }
         self.sec.facts = crate::order::Facts::new(out, points);
-    }
-
-    /// When the order assumptions in force contradict each other (and no point is known to
-    /// satisfy them), why, naming the lines involved; `line` is the statement that meets them.
-    pub(super) fn assumptions_contradict(&mut self, line: usize) -> Option<String> {
-        self.contradiction_at(line, false)
-    }
-
-    /// [`Checker::assumptions_contradict`] for the statement of `line`; `subst` when it is a
-    /// substitution (named beside the order assumptions).
-    pub(super) fn contradiction_at(&mut self, line: usize, subst: bool) -> Option<String> {
-        if !self.sec.order_failed.is_empty()
-            || self.sec.order.is_empty()
-            || !self.sec.facts.points.is_empty()
-        {
-            return None;
-        }
-        let ctx = self.sec.ctx.clone();
-        // The same assumptions in the same generators: the search is made once.
-        let key: (Vec<Poly>, Vec<String>) = (
-            self.sec.order.iter().map(|h| h.poly.clone()).collect(),
-            ctx.gens()
-                .iter()
-                .map(|g| format!("{} {:?}", g.name, g.kind))
-                .collect(),
-        );
-        let cached = self
-            .sec
-            .contradictions
-            .iter()
-            .find(|(k, _)| *k == key)
-            .map(|(_, r)| r.clone());
-        let found = match cached {
-            Some(r) => r,
-            None => {
-                let budget = Budget::new(CONTRADICTION_WORK);
-                let r = with_ctx(&ctx, || {
-                    find_contradiction(&ctx, &self.sec.order, &self.sec.order_info, &budget)
-                });
-                self.sec.contradictions.push((key, r.clone()));
-                r
-            }
-        };
-        let (mut lines, why) = found?;
-        if subst {
-            lines.retain(|l| *l != line);
-            return Some(format!(
-                "the assumptions contradict each other: under the substitution of line {line}, no point satisfies the order assumptions of {} ({why})",
-                super::fmt::lines_text(&lines)
-            ));
-        }
-        if lines.is_empty() {
-            lines.push(line);
-        }
-        Some(format!(
-            "the assumptions contradict each other: no point satisfies the order assumptions of {} ({why})",
-            super::fmt::lines_text(&lines)
-        ))
-    }
-
-    /// The error step for a statement that meets order assumptions which contradict each
-    /// other (a certificate that one of them fails where the others hold, or of `-1 ≥ 0`), or
-    /// an order assumption that cannot be evaluated in its context: no verdict is given from
-    /// such a set.
-    pub(super) fn order_contradiction(
-        &mut self,
-        lhs_e: &Expr,
-        rhs_e: &Expr,
-        rel: Rel,
-        line: usize,
-    ) -> Option<StepTrace> {
-        let message = if let Some((l, why)) = self.sec.order_failed.first().cloned() {
-            format!(
-                "the order assumption of line {l} cannot be evaluated here ({why}); the step is not judged without it"
-            )
-        } else {
-            self.assumptions_contradict(line)?
-        };
-        let tr = self.empty_trace(line, rel, lhs_e, rhs_e);
-        let e = EvalError {
-            span: rhs_e.span,
-            message,
-            kind: ErrorKind::Arithmetic,
-        };
-        Some(self.fail(tr, &e))
     }
 
     /// Decides `lhs REL rhs` for an order relation.
@@ -1006,173 +723,6 @@ impl Checker<'_> {
         }
     }
 
-    /// Adds to the order hypotheses of the statement the true facts about numbers that its
-    /// context uses: for each angle θ used as a number (its `AngleValue` generator) and each
-    /// range in force for it, `θ - lo·π ≥ 0` and `hi·π - θ ≥ 0` (strict where the end is, a
-    /// side that was not written left out); and where π is used as a number (directly, by an
-    /// angle as a number or a bound), `π - 333/106 > 0` and `355/113 - π > 0`.
-    fn number_hyps(&mut self) {
-        let ctx = self.sec.ctx.clone();
-        let gens = ctx.gens();
-        let used: Vec<(Var, String)> = gens
-            .iter()
-            .enumerate()
-            .filter_map(|(i, g)| match &g.kind {
-                GenKind::AngleValue { angle } if angle != PI_NAME => {
-                    Some((i as Var, angle.clone()))
-                }
-                _ => None,
-            })
-            .collect();
-        let mut new: Vec<(Hyp, (usize, String))> = Vec::new();
-        for (v, a) in &used {
-            for r in self.sec.ranges.iter().filter(|r| &r.angle == a) {
-                let Ok(pi) = ctx.angle_value(PI_NAME) else {
-                    continue;
-                };
-                let pi = Poly::var(pi);
-                let th = Poly::var(*v);
-                let q = |k: &BigRational| crate::exact::coeff::Q::from_big(k.clone());
-                let mut push = |poly: Poly, strict: bool, label: String| {
-                    let reads = format!("{label} {} 0", if strict { ">" } else { "≥" });
-                    new.push((
-                        Hyp {
-                            poly,
-                            strict,
-                            label,
-                        },
-                        (r.line, reads),
-                    ));
-                };
-                if !r.lo_unbounded {
-                    let label = if r.lo.is_zero() {
-                        a.clone()
-                    } else if r.lo.is_negative() {
-                        format!("{a} + {}", pi_text(&-r.lo.clone()))
-                    } else {
-                        format!("{a} - {}", pi_text(&r.lo))
-                    };
-                    push(th.sub(&pi.scale(&q(&r.lo))), r.lo_strict, label);
-                }
-                if !r.hi_unbounded {
-                    let label = format!("{} - {a}", pi_text(&r.hi));
-                    push(pi.scale(&q(&r.hi)).sub(&th), r.hi_strict, label);
-                }
-            }
-        }
-        // A scaled angle `t·θ` whose scalar is bounded by the order assumptions (linear in
-        // `t` alone) and whose angle is π or has a range with both ends: `t·θ` lies between
-        // the products of the bounds, a range of its own (at most a full turn wide), whose
-        // sign conditions on the base of `t·θ` are true facts.
-        let scaled: Vec<String> = gens
-            .iter()
-            .filter_map(|g| match &g.kind {
-                GenKind::Cos { angle, .. } if split_scaled_angle(angle).is_some() => {
-                    Some(angle.clone())
-                }
-                _ => None,
-            })
-            .collect();
-        for name in scaled {
-            if let Some(r) = self.scaled_range(&name) {
-                new.extend(self.hyps_of_range(&r).0);
-            }
-        }
-        if let Some(pi) = ctx.lookup(PI_NAME) {
-            let pi = Poly::var(pi);
-            let c = |n: i64, d: i64| Poly::constant(crate::exact::coeff::Q::ratio(n, d));
-            new.push((
-                Hyp {
-                    poly: pi.sub(&c(333, 106)),
-                    strict: true,
-                    label: "π - 333/106".into(),
-                },
-                (0, "π > 333/106".into()),
-            ));
-            new.push((
-                Hyp {
-                    poly: c(355, 113).sub(&pi),
-                    strict: true,
-                    label: "355/113 - π".into(),
-                },
-                (0, "π < 355/113".into()),
-            ));
-        }
-        for (h, info) in new {
-            if !self.sec.order.iter().any(|o| o.poly == h.poly) {
-                self.sec.order.push(h);
-                self.sec.order_info.push(info);
-            }
-        }
-    }
-
-    /// The range of a scaled angle `t·θ` that the bounds of `t` and the range of `θ` give.
-    fn scaled_range(&self, name: &str) -> Option<RangeSrc> {
-        let (t, th) = split_scaled_angle(name)?;
-        let ctx = &self.sec.ctx;
-        let tv = ctx.lookup(t)?;
-        // The bounds of t from the order assumptions linear in t alone.
-        let mut lo: Option<(BigRational, bool, usize)> = None;
-        let mut hi: Option<(BigRational, bool, usize)> = None;
-        for (h, info) in self.sec.order.iter().zip(&self.sec.order_info) {
-            if h.poly.vars() != vec![tv] || h.poly.total_degree() != 1 {
-                continue;
-            }
-            let (mut a, mut b) = (BigRational::zero(), BigRational::zero());
-            for term in h.poly.terms() {
-                if term.is_constant() {
-                    b = term.coeff.to_big();
-                } else {
-                    a = term.coeff.to_big();
-                }
-            }
-            if a.is_zero() {
-                continue;
-            }
-            // a t + b ≥ 0: t ≥ -b/a for a > 0, t ≤ -b/a for a < 0.
-            let root = -b / &a;
-            let entry = (root.clone(), h.strict, info.0);
-            if a.is_positive() {
-                if lo.as_ref().is_none_or(|(l, _, _)| root > *l) {
-                    lo = Some(entry);
-                }
-            } else if hi.as_ref().is_none_or(|(u, _, _)| root < *u) {
-                hi = Some(entry);
-            }
-        }
-        let ((tl, _, line), (th_, _, _)) = (lo?, hi?);
-        let (al, ah) = if th == PI_NAME {
-            (BigRational::one(), BigRational::one())
-        } else {
-            let r = self
-                .sec
-                .ranges
-                .iter()
-                .filter(|r| r.angle == th && !r.lo_unbounded && !r.hi_unbounded)
-                .min_by(|a, b| (&a.hi - &a.lo).cmp(&(&b.hi - &b.lo)))?;
-            (r.lo.clone(), r.hi.clone())
-        };
-        // The extremes of t·θ over the closed box: closed ends (the closure of the set, so the
-        // facts hold whether or not the ends of t and θ are strict).
-        let corners = [&tl * &al, &tl * &ah, &th_ * &al, &th_ * &ah];
-        let min = corners.iter().min()?.clone();
-        let max = corners.iter().max()?.clone();
-        let (lo_strict, hi_strict) = (false, false);
-        if &max - &min > BigRational::from_integer(BigInt::from(2)) || max == min {
-            return None;
-        }
-        Some(RangeSrc {
-            angle: name.to_string(),
-            lo: min,
-            lo_strict,
-            hi: max,
-            hi_strict,
-            lo_unbounded: false,
-            hi_unbounded: false,
-            line,
-        })
-    }
-
     /// The angle that `f` uses both as a number and in its trigonometry (its cosine or sine,
     /// or a scaled angle of it), if any.
     fn mixed_angle(&self, f: &Poly) -> Option<String> {
@@ -1255,76 +805,6 @@ impl Checker<'_> {
             _ => None,
         }
     }
-}
-
-/// A contradiction among the order assumptions `hyps` (`info`: their lines and how they
-/// read): a certificate that one of them fails wherever all of them hold (`-g ≥ 0` against
-/// `g > 0`, `-g² ≥ 0` against `g > 0`, `-g > 0` against `g ≥ 0`), or of `-1 ≥ 0`; the cheap
-/// certificates first, then Gram matrices, within `budget`. The lines involved and why.
-fn find_contradiction(
-    ctx: &Rc<crate::exact::ctx::Ctx>,
-    hyps: &[Hyp],
-    info: &[(usize, String)],
-    budget: &Budget,
-) -> Option<(Vec<usize>, String)> {
-    // The latest assumptions first: the one just made is blamed when it is the culprit.
-    let mut targets: Vec<(Poly, bool, Option<usize>)> = Vec::new();
-    for (i, h) in hyps.iter().enumerate().rev() {
-        // A true fact of numbers (line 0: the bounds of π) is never the one blamed.
-        if info.get(i).is_some_and(|x| x.0 == 0) {
-            continue;
-        }
-        targets.push((h.poly.neg(), !h.strict, Some(i)));
-        if h.strict {
-            if let Ok(sq) = ctx.mul(&h.poly, &h.poly) {
-                targets.push((sq.neg(), false, Some(i)));
-            }
-        }
-    }
-    targets.push((Poly::int(-1), false, None));
-    // The cheap certificates of every target, then Gram matrices of each degree for every
-    // target before the next degree.
-    let rounds = [(false, 1)]
-        .into_iter()
-        .chain((1..=MAX_CERT_DEGREE).map(|d| (true, d)));
-    for (gram, degree) in rounds {
-        for (t, strict, which) in &targets {
-            if budget.exhausted() {
-                return None;
-            }
-            let opts = Opts { gram, budget };
-            let Ok(Search::Proved(cert)) = certify_with(ctx, t, hyps, *strict, degree, opts) else {
-                continue;
-            };
-            let mut lines: Vec<usize> = cert
-                .uses()
-                .iter()
-                .filter_map(|&u| info.get(u).map(|x| x.0))
-                .filter(|&l| l != 0)
-                .collect();
-            let rel = if *strict { ">" } else { "≥" };
-            let proof = format!("{} = {} {rel} 0", ctx.display(t), cert.describe(ctx));
-            let why = match which.and_then(|i| info.get(i).map(|x| (i, x))) {
-                Some((i, (line, reads))) => {
-                    if *line != 0 {
-                        lines.push(*line);
-                    }
-                    match hyps[i].poly.as_constant() {
-                        // The substitutions in force make it a number of the wrong sign.
-                        Some(_) => format!(
-                            "`{reads}` becomes {} {} 0 under the substitutions in force",
-                            ctx.display(&hyps[i].poly),
-                            if hyps[i].strict { ">" } else { "≥" }
-                        ),
-                        None => format!("`{reads}` fails wherever the others hold: {proof}"),
-                    }
-                }
-                None => proof,
-            };
-            return Some((lines, why));
-        }
-    }
-    None
 }
 
 #[cfg(test)]
