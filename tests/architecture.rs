@@ -199,7 +199,8 @@ struct Source {
     text: String,
 }
 
-fn sources() -> Vec<Source> {
+/// The `.rs` files under `dir`, in sorted order.
+fn rust_files(dir: &Path) -> Vec<PathBuf> {
     fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
         let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
             .unwrap_or_else(|e| panic!("cannot read {}: {e}", dir.display()))
@@ -214,12 +215,16 @@ fn sources() -> Vec<Source> {
             }
         }
     }
+    let mut files = Vec::new();
+    walk(dir, &mut files);
+    files
+}
+
+fn sources() -> Vec<Source> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let src = root.join("src");
-    let mut files = Vec::new();
-    walk(&src, &mut files);
     let mut out = Vec::new();
-    for p in files {
+    for p in rust_files(&src) {
         let rel = p.strip_prefix(&src).expect("under src");
         let parts: Vec<String> = rel
             .iter()
@@ -929,5 +934,54 @@ fn the_checker_methods_of_check_are_called_in_one_direction() {
             .map(|c| format!("  {}\n{}", c.join(", "), edges_within(&g, c)))
             .collect::<Vec<_>>()
             .join("\n")
+    );
+}
+
+/// The most lines of code a file of `src/` may have: a file that grows past it is split by
+/// meaning into submodules.
+const MAX_LINES_OF_CODE: usize = 1000;
+
+/// The lines of code of a source text: its non-blank lines that are not `//` comments (doc
+/// comments are comments too), up to the first `#[cfg(test)]`, after which the unit tests
+/// are.
+fn lines_of_code(text: &str) -> usize {
+    text.lines()
+        .map(str::trim)
+        .take_while(|l| !l.starts_with("#[cfg(test)]"))
+        .filter(|l| !l.is_empty() && !l.starts_with("//"))
+        .count()
+}
+
+#[test]
+fn lines_of_code_leave_out_blank_lines_comments_and_unit_tests() {
+    let text = "//! A module.\n\nuse std::fmt;\n/// An item.\nfn f() {\n    // a remark\n    let _ = 1; // a tail\n}\n\n#[cfg(test)]\nmod tests {\n    fn g() {}\n}\n";
+    assert_eq!(lines_of_code(text), 4);
+    assert_eq!(lines_of_code(""), 0);
+}
+
+#[test]
+fn no_file_of_src_has_more_than_the_most_lines_of_code() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut counted = 0;
+    let mut over = Vec::new();
+    for p in rust_files(&root.join("src")) {
+        if p.file_name().is_some_and(|n| n == "tests.rs") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&p)
+            .unwrap_or_else(|e| panic!("cannot read {}: {e}", p.display()));
+        let n = lines_of_code(&text);
+        counted += 1;
+        if n > MAX_LINES_OF_CODE {
+            let rel = p.strip_prefix(root).unwrap_or(&p);
+            over.push(format!("  {}: {n}", rel.display()));
+        }
+    }
+    assert!(counted > 0, "no file under src/");
+    assert!(
+        over.is_empty(),
+        "these files of src/ have more than {MAX_LINES_OF_CODE} lines of code (split them by \
+         meaning into submodules):\n{}",
+        over.join("\n")
     );
 }
