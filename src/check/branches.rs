@@ -92,13 +92,38 @@ struct Alt {
 /// A condition in disjunctive normal form: the conjunctions of relations, any of which holds.
 type Dnf = Vec<Vec<Atom>>;
 
-fn too_many() -> String {
-    format!("the step has more than {MAX_COMBINATIONS} combinations of branches, more than are decided one by one; split it into steps (or state the order of the values as assumptions)")
+/// Why the branches of a step are not split into their combinations.
+#[derive(Clone, Debug, PartialEq, Eq)]
+enum SplitError {
+    /// More than [`MAX_COMBINATIONS`] combinations, more than are decided one by one.
+    TooManyCombinations,
+    /// An argument of a piecewise builtin that is not a real number.
+    NotAScalar {
+        /// The builtin.
+        func: &'static str,
+        /// The kind of the argument's value (`a quaternion`).
+        kind: String,
+    },
 }
 
-fn product<T: Clone>(a: &[Vec<T>], b: &[Vec<T>]) -> Result<Vec<Vec<T>>, String> {
+impl std::fmt::Display for SplitError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SplitError::TooManyCombinations => write!(
+                f,
+                "the step has more than {MAX_COMBINATIONS} combinations of branches, more than are decided one by one; split it into steps (or state the order of the values as assumptions)"
+            ),
+            SplitError::NotAScalar { func, kind } => write!(
+                f,
+                "type error: the argument of {func} must be a scalar, not {kind}"
+            ),
+        }
+    }
+}
+
+fn product<T: Clone>(a: &[Vec<T>], b: &[Vec<T>]) -> Result<Vec<Vec<T>>, SplitError> {
     if a.len().saturating_mul(b.len()) > MAX_COMBINATIONS {
-        return Err(too_many());
+        return Err(SplitError::TooManyCombinations);
     }
     let mut out = Vec::new();
     for x in a {
@@ -112,7 +137,7 @@ fn product<T: Clone>(a: &[Vec<T>], b: &[Vec<T>]) -> Result<Vec<Vec<T>>, String> 
 }
 
 /// `c` (or `not c` where `positive` is false) in disjunctive normal form.
-fn dnf(c: &Cond, positive: bool) -> Result<Dnf, String> {
+fn dnf(c: &Cond, positive: bool) -> Result<Dnf, SplitError> {
     let atom = |lhs: &Expr, rel: Rel, rhs: &Expr| Atom {
         lhs: lhs.clone(),
         rel,
@@ -148,7 +173,7 @@ fn dnf(c: &Cond, positive: bool) -> Result<Dnf, String> {
         }
     };
     if out.len() > MAX_COMBINATIONS {
-        return Err(too_many());
+        return Err(SplitError::TooManyCombinations);
     }
     Ok(out)
 }
@@ -291,7 +316,7 @@ impl Splitting<'_, '_> {
     }
 
     /// The combinations of branches of `e`.
-    fn alts(&mut self, e: &Expr, blocked: &mut Vec<String>) -> Result<Vec<Alt>, String> {
+    fn alts(&mut self, e: &Expr, blocked: &mut Vec<String>) -> Result<Vec<Alt>, SplitError> {
         if !self.splits(e, blocked) {
             return Ok(vec![Alt {
                 atoms: Vec::new(),
@@ -321,7 +346,7 @@ impl Splitting<'_, '_> {
                                 continue;
                             }
                             if out.len() >= MAX_COMBINATIONS {
-                                return Err(too_many());
+                                return Err(SplitError::TooManyCombinations);
                             }
                             let mut taken = c.taken.clone();
                             if user {
@@ -344,11 +369,10 @@ impl Splitting<'_, '_> {
                     match self.checker.eval_exact(a) {
                         Ok(Value::Scalar(_) | Value::Angle(_)) | Err(_) => {}
                         Ok(v) => {
-                            return Err(format!(
-                                "type error: the argument of {} must be a scalar, not {}",
-                                func.name(),
-                                crate::lang::eval::kind_name(&v)
-                            ))
+                            return Err(SplitError::NotAScalar {
+                                func: func.name(),
+                                kind: crate::lang::eval::kind_name(&v),
+                            })
                         }
                     }
                 }
@@ -412,7 +436,7 @@ impl Splitting<'_, '_> {
                                 continue;
                             }
                             if next_acc.len() >= MAX_COMBINATIONS {
-                                return Err(too_many());
+                                return Err(SplitError::TooManyCombinations);
                             }
                             let mut taken = a.taken.clone();
                             taken.extend(x.taken.iter().cloned());
@@ -438,7 +462,7 @@ impl Splitting<'_, '_> {
     }
 
     /// The conjunctions of a condition with the branches of their own sides split.
-    fn split_conds(&mut self, d: &Dnf, blocked: &mut Vec<String>) -> Result<Vec<Alt>, String> {
+    fn split_conds(&mut self, d: &Dnf, blocked: &mut Vec<String>) -> Result<Vec<Alt>, SplitError> {
         let unit = Alt {
             atoms: Vec::new(),
             taken: Vec::new(),
@@ -476,14 +500,14 @@ impl Splitting<'_, '_> {
                         }
                     }
                     if next.len() > MAX_COMBINATIONS {
-                        return Err(too_many());
+                        return Err(SplitError::TooManyCombinations);
                     }
                 }
                 acc = next;
             }
             out.extend(acc);
             if out.len() > MAX_COMBINATIONS {
-                return Err(too_many());
+                return Err(SplitError::TooManyCombinations);
             }
         }
         Ok(out)
@@ -573,7 +597,8 @@ impl Checker<'_> {
         let mut base = self.empty_trace(line, rel, lhs_e, rhs_e);
         let (combos, ifs) = match self.combinations(lhs_e, rhs_e) {
             Ok(c) => c,
-            Err(message) => {
+            Err(e) => {
+                let message = e.to_string();
                 base.message = message.clone();
                 base.diagnostic = Some(self.render(lhs_e.span.to(rhs_e.span), &message));
                 return Some(base);
@@ -727,7 +752,7 @@ impl Checker<'_> {
         &mut self,
         lhs_e: &Expr,
         rhs_e: &Expr,
-    ) -> Result<(Vec<Combination>, Vec<Span>), String> {
+    ) -> Result<(Vec<Combination>, Vec<Span>), SplitError> {
         let mut s = Splitting {
             checker: self,
             ifs: Vec::new(),
@@ -745,7 +770,7 @@ impl Checker<'_> {
                     continue;
                 }
                 if out.len() >= MAX_COMBINATIONS {
-                    return Err(too_many());
+                    return Err(SplitError::TooManyCombinations);
                 }
                 let mut taken = l.taken.clone();
                 taken.extend(r.taken.iter().cloned());
@@ -1148,6 +1173,9 @@ mod tests {
         assert_eq!(dnf(&cond_of(&src), true).unwrap().len(), 8);
         assert_eq!(dnf(&cond_of(&src), false).unwrap().len(), 1);
         let wide = format!("({src}) and ({src}) and ({src})");
-        assert!(dnf(&cond_of(&wide), true).is_err());
+        assert_eq!(
+            dnf(&cond_of(&wide), true).map(|d| d.len()),
+            Err(SplitError::TooManyCombinations)
+        );
     }
 }
