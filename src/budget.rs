@@ -28,9 +28,9 @@ use std::sync::atomic::{AtomicBool, AtomicIsize, AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 /// The default memory limit of a statement: 1 GiB.
-pub const DEFAULT_MAX_MEMORY: u64 = 1 << 30;
+const DEFAULT_MAX_MEMORY: u64 = 1 << 30;
 /// The default time limit of a statement: 10 s.
-pub const DEFAULT_MAX_TIME: Duration = Duration::from_secs(10);
+const DEFAULT_MAX_TIME: Duration = Duration::from_secs(10);
 /// The smallest memory limit accepted: 1 MiB.
 pub const MIN_MAX_MEMORY: u64 = 1 << 20;
 
@@ -143,7 +143,7 @@ pub fn set_default_file_limit(t: Duration) {
 }
 
 /// The time one file may take on this thread.
-pub fn file_limit() -> Duration {
+fn file_limit() -> Duration {
     FILE_OVERRIDE
         .with(|o| o.get())
         .unwrap_or_else(|| Duration::from_nanos(FILE_NANOS.load(Ordering::Relaxed)))
@@ -312,7 +312,7 @@ pub(crate) fn note_poly(delta: isize) {
 }
 
 /// The bytes of polynomial storage this thread holds.
-pub(crate) fn thread_poly_bytes() -> isize {
+fn thread_poly_bytes() -> isize {
     POLY.with(|p| p.get())
 }
 
@@ -544,7 +544,7 @@ pub fn parse_seconds(s: &str) -> Result<Duration, LimitError> {
 }
 
 /// A size as people write it: `1 GiB`, `512 MiB`, `1536 KiB`, `1000 bytes`.
-pub fn format_size(b: u64) -> String {
+fn format_size(b: u64) -> String {
     for (shift, unit) in [(40, "TiB"), (30, "GiB"), (20, "MiB"), (10, "KiB")] {
         let u = 1u64 << shift;
         if b >= u && b.is_multiple_of(u) {
@@ -561,7 +561,7 @@ pub fn format_size(b: u64) -> String {
 }
 
 /// A duration as people write it: `10 s`, `2.5 s`, `0.25 s`.
-pub fn format_seconds(t: Duration) -> String {
+fn format_seconds(t: Duration) -> String {
     let s = t.as_secs_f64();
     if t.subsec_nanos() == 0 {
         format!("{} s", t.as_secs())

@@ -5,7 +5,7 @@
 //! computed by the exact engine (a generated proof file with `show`) and then checked by a
 //! second generated proof (`claim QUESTION = ANSWER` and a few identities around it), which must
 //! verify step by step; a question whose check fails is never put on a sheet. The generator is
-//! a seeded splitmix64 ([`Rng`]), so the same seed gives the same sheet on every machine.
+//! a seeded splitmix64 (`exact::point::Rng`), so the same seed gives the same sheet on every machine.
 //!
 //! ```
 //! use quatlab::exercises::{generate, SheetOptions, Topic};

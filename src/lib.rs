@@ -91,7 +91,7 @@ pub mod laws;
 pub mod literate;
 pub mod lsp;
 pub(crate) mod num;
-pub mod order;
+pub(crate) mod order;
 pub mod render;
 pub mod scalar;
 pub mod watch;

@@ -67,7 +67,7 @@ pub const INFO: &str = "quatlab";
 pub const MAX_NESTING: usize = 64;
 
 /// The Markdown extensions a proof document is read with: tables and math.
-pub(crate) fn markdown_options() -> Options {
+fn markdown_options() -> Options {
     Options::ENABLE_TABLES | Options::ENABLE_MATH
 }
 

@@ -32,7 +32,7 @@ use std::time::Duration;
 pub const DEBOUNCE: Duration = Duration::from_millis(100);
 
 /// How often the reloading page asks whether the handout has changed, in milliseconds.
-pub const RELOAD_POLL_MS: u32 = 500;
+const RELOAD_POLL_MS: u32 = 500;
 
 /// One change of a file's steps between two rounds.
 #[derive(Clone, Debug, PartialEq)]
@@ -187,7 +187,7 @@ pub fn counts(f: &FileTrace) -> String {
 
 /// The lines that report the changes of a file from `old` to `new` (ending in a newline), or
 /// nothing when the report would be the same.
-pub fn report_changes(old: &FileTrace, new: &FileTrace) -> String {
+fn report_changes(old: &FileTrace, new: &FileTrace) -> String {
     let path = &new.path;
     let mut out = String::new();
     let cs = changes(old, new);
@@ -429,7 +429,7 @@ fn reload_script(version: &str, js_name: &str) -> String {
 }
 
 /// The name of the version script beside the handout `out`: `OUT.reload.js`.
-pub fn reload_js_path(out: &Path) -> PathBuf {
+fn reload_js_path(out: &Path) -> PathBuf {
     let name = out
         .file_name()
         .map_or("handout.html".into(), |n| n.to_string_lossy().into_owned());
@@ -448,7 +448,7 @@ fn version_of(text: &str) -> String {
 
 /// Adds the reload script to an HTML handout (before `</body>`, else at the end) and returns
 /// the page with its version.
-pub fn with_reload(html: &str, js_name: &str) -> (String, String) {
+fn with_reload(html: &str, js_name: &str) -> (String, String) {
     let version = version_of(html);
     let script = reload_script(&version, js_name);
     let page = match html.rfind("</body>") {
@@ -461,7 +461,7 @@ pub fn with_reload(html: &str, js_name: &str) -> (String, String) {
 /// Writes the handout of `files` to `out` in watch mode: the HTML handout (failures marked, as
 /// with `--allow-failures`), with the reload script, and its version script beside it.
 /// Returns the note to print.
-pub fn write_handout(
+fn write_handout(
     paths: &[PathBuf],
     out: &Path,
     opts: &crate::doc::Options,

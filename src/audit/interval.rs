@@ -84,7 +84,7 @@ pub(super) fn qadd(a: &Q, b: &Q) -> Q {
 }
 
 /// `a - b`.
-pub(super) fn qsub(a: &Q, b: &Q) -> Q {
+fn qsub(a: &Q, b: &Q) -> Q {
     match (pow2_exp(a.denom()), pow2_exp(b.denom())) {
         (Some(ka), Some(kb)) => {
             let k = ka.max(kb);
@@ -95,7 +95,7 @@ pub(super) fn qsub(a: &Q, b: &Q) -> Q {
 }
 
 /// The order of `a` and `b`.
-pub(super) fn qcmp(a: &Q, b: &Q) -> Ordering {
+fn qcmp(a: &Q, b: &Q) -> Ordering {
     let (sa, sb) = (a.numer().sign(), b.numer().sign());
     if sa != sb {
         return sa.cmp(&sb);
@@ -167,7 +167,7 @@ impl Iv {
     }
 
     /// Whether the interval is one number.
-    pub fn is_point(&self) -> bool {
+    fn is_point(&self) -> bool {
         qeq(&self.lo, &self.hi)
     }
 
@@ -305,14 +305,6 @@ impl Iv {
             }
         }
         acc
-    }
-
-    /// The hull of two intervals.
-    pub fn hull(&self, o: &Iv) -> Iv {
-        Iv::new(
-            qmin(self.lo.clone(), o.lo.clone()),
-            qmax(self.hi.clone(), o.hi.clone()),
-        )
     }
 
     /// The intersection with `[-1, 1]` (for cosines and sines).

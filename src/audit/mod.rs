@@ -1,8 +1,8 @@
 //! The audit: a second judge of every verdict, sharing no code with the decision procedure.
 //!
 //! The decision (`check/`, `exact/`, `order/`) is exact; the audit is rigorous in another way:
-//! it evaluates the step's syntax tree itself ([`eval`]) in interval arithmetic of its own
-//! ([`interval`]; exact `a + b π` where values are known in that form), at points it reads
+//! it evaluates the step's syntax tree itself (`eval`) in interval arithmetic of its own
+//! (`interval`; exact `a + b π` where values are known in that form), at points it reads
 //! from the report's own text. It never makes a verdict; it can only take one away:
 //!
 //! - a `refuted` step (and an `erratum`, a refutation the file expects) is confirmed at its
@@ -21,9 +21,9 @@
 //! cannot evaluate something (a matrix, an elided number) or cannot decide a sign at 1024
 //! bits, the verdict stands and the step is recorded as not audited.
 
-pub mod eval;
-pub mod interval;
-pub mod num;
+pub(crate) mod eval;
+pub(crate) mod interval;
+pub(crate) mod num;
 mod piecewise;
 #[doc(hidden)]
 pub mod testing;
@@ -171,7 +171,7 @@ impl AuditPoint {
     /// `θ = π/6`) and the exact degrees of its angles. Names the audit does not use (the π
     /// generator, sign generators, scaled angles `t·θ`, which the audit computes from `t` and
     /// `θ`) are left out.
-    pub fn from_shown(
+    fn from_shown(
         shown: &[(String, String)],
         degrees: &[(String, Q)],
         decls: &HashMap<String, DeclKind>,

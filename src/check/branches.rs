@@ -24,7 +24,7 @@ use crate::scalar::Scalar;
 use std::cmp::Ordering;
 
 /// The most combinations of branches a step is split into.
-pub(super) const MAX_COMBINATIONS: usize = 64;
+const MAX_COMBINATIONS: usize = 64;
 
 /// How deep `let`s are inlined to find the branches they hold.
 const MAX_INLINE: usize = 32;
@@ -584,7 +584,7 @@ impl Checker<'_> {
     }
 
     /// Decides `lhs REL rhs` branch by branch, or `None` when there are no branches to split.
-    pub(super) fn decide_branches(
+    fn decide_branches(
         &mut self,
         lhs_e: &Expr,
         rhs_e: &Expr,

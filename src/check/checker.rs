@@ -112,7 +112,7 @@ impl Checker<'_> {
 
     /// The numeric angles (in degrees) of a statement's trigonometric arguments, through the
     /// `let`s it refers to and the substitutions in force.
-    pub(super) fn constant_angles_for(&self, st: &Stmt) -> Vec<num_rational::BigRational> {
+    fn constant_angles_for(&self, st: &Stmt) -> Vec<num_rational::BigRational> {
         let mut out = Vec::new();
         for e in self.reachable_exprs(st) {
             crate::lang::eval::scan_constant_angles(e, &self.env, &mut out);
@@ -246,7 +246,7 @@ impl Checker<'_> {
     /// When a statement uses a name whose definition or assumption failed, reports each of its
     /// steps as an error that says so (rather than judging it without that line) and returns
     /// true.
-    pub(super) fn depends_on_failure(&mut self, st: &Stmt) -> bool {
+    fn depends_on_failure(&mut self, st: &Stmt) -> bool {
         if self.failed.is_empty() {
             return false;
         }

@@ -20,7 +20,7 @@ use crate::scalar::Scalar;
 /// at rational points (see `Checker::decide`).
 pub(super) const FIRST_TRY_WORK: u64 = 1_000_000;
 /// How many rational points are tried before a large step is expanded.
-pub(super) const POINT_TRIES: u64 = 6;
+const POINT_TRIES: u64 = 6;
 
 /// The message of a step whose sides differ as normal forms but for which no point of the
 /// assumption set separating them was found: it is not refuted without a witness.
@@ -105,7 +105,7 @@ impl Checker<'_> {
     /// them there without normal forms. A refuted `=` or `~` (or a verified `≠`) with that point
     /// as its witness, or `None`. A `=` whose sides take square roots is left to the normal
     /// forms, which tell a sign ambiguity from a refutation.
-    pub(super) fn refute_at_points(
+    fn refute_at_points(
         &mut self,
         lhs_e: &Expr,
         rhs_e: &Expr,
@@ -261,13 +261,7 @@ impl Checker<'_> {
     }
 
     /// Decides `lhs REL rhs` by normal forms.
-    pub(super) fn decide_expanded(
-        &mut self,
-        lhs_e: &Expr,
-        rhs_e: &Expr,
-        rel: Rel,
-        line: usize,
-    ) -> StepTrace {
+    fn decide_expanded(&mut self, lhs_e: &Expr, rhs_e: &Expr, rel: Rel, line: usize) -> StepTrace {
         let mut tr = self.empty_trace(line, rel, lhs_e, rhs_e);
         if let Some(m) = self.unit_conflict() {
             let e = EvalError {
@@ -509,7 +503,7 @@ impl Checker<'_> {
     /// A substitution that replaces some but not all components of a unit-constrained symbol
     /// would leave the others constrained by a relation that mentions the replaced one, which
     /// the normal form cannot see; such a step is an error rather than a wrong verdict.
-    pub(super) fn unit_conflict(&mut self) -> Option<String> {
+    fn unit_conflict(&mut self) -> Option<String> {
         let units = self.sec.units.clone();
         let active = |n: &str| self.env.substs.iter().any(|(k, _)| k == n);
         let mut full: Vec<(String, Vec<String>)> = Vec::new();
@@ -606,7 +600,7 @@ impl Checker<'_> {
 }
 
 /// Pairs up the branches of a case split (or the single values).
-pub(super) fn branch_pairs(a: Value<Ex>, b: Value<Ex>) -> Vec<(String, Value<Ex>, Value<Ex>)> {
+fn branch_pairs(a: Value<Ex>, b: Value<Ex>) -> Vec<(String, Value<Ex>, Value<Ex>)> {
     match (a, b) {
         (Value::Branches(xs), Value::Branches(ys)) if xs.len() == ys.len() => xs
             .into_iter()
@@ -685,7 +679,7 @@ fn vector_against_quaternion(a: &Value<Ex>, b: &Value<Ex>) -> Option<String> {
 /// certified) or found a point where they do not: what the relation means, for every kind of
 /// relation. The steps decided here (`=`, `≠`, `~`) take their verdict from it; `check/order.rs`
 /// verifies order relations by certificates and refutes them by witnesses.
-pub(super) fn verdict_of(rel: Rel, agree: bool) -> Verdict {
+fn verdict_of(rel: Rel, agree: bool) -> Verdict {
     match (rel.kind(), agree) {
         (RelKind::Equation | RelKind::UpToSign | RelKind::Order { .. }, true) => Verdict::Verified,
         (RelKind::Equation | RelKind::UpToSign | RelKind::Order { .. }, false) => Verdict::Refuted,

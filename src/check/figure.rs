@@ -25,7 +25,7 @@ use num_traits::{One, ToPrimitive, Zero};
 use std::f64::consts::PI;
 
 /// Errors of exactly zero are drawn at this value on the log scale.
-pub const ERROR_FLOOR: f64 = 1e-18;
+const ERROR_FLOOR: f64 = 1e-18;
 
 /// Samples of a range without `in N steps`: intervals of an evenly spaced range, and halvings
 /// of the distance (two samples per halving) of a `towards` range.

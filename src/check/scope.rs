@@ -374,7 +374,7 @@ impl Checker<'_> {
     /// The denominators of the constant angles of the ranges in force, at the bases in `out`
     /// (the statement's), joined into the statement's π key so that the cyclotomic field
     /// holding them is prepared.
-    pub(super) fn range_constant_dens(&self, out: &mut HashMap<String, BigInt>) {
+    fn range_constant_dens(&self, out: &mut HashMap<String, BigInt>) {
         for r in &self.sec.ranges {
             let Some(d) = out.get(&r.angle).and_then(|d| d.to_u32()) else {
                 continue;

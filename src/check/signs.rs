@@ -18,7 +18,7 @@ use crate::order::sos::{certify_with, Budget, Hyp, Opts, Search};
 use std::rc::Rc;
 
 /// The most unknown signs split in one step (`2⁴ = 16` cases).
-pub(super) const MAX_SPLIT_SIGNS: usize = 4;
+const MAX_SPLIT_SIGNS: usize = 4;
 
 /// One choice of the unknown signs, with the hypotheses `s · r ≥ 0` that it stands for.
 #[derive(Clone, Debug)]

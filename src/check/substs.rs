@@ -26,7 +26,7 @@ impl Checker<'_> {
     }
 
     /// A side condition in force that the substitutions in force make identically zero.
-    pub(super) fn vanishing_condition(&mut self) -> Option<(String, usize)> {
+    fn vanishing_condition(&mut self) -> Option<(String, usize)> {
         let src = self.sec.nonzero_src.clone();
         for (e, line) in src {
             if let Ok(Value::Scalar(x)) = self.eval_exact(&e) {
@@ -38,7 +38,7 @@ impl Checker<'_> {
         None
     }
 
-    pub(super) fn check_target(&self, s: &Subst) -> Result<(), EvalError> {
+    fn check_target(&self, s: &Subst) -> Result<(), EvalError> {
         let n = &s.target.name;
         let declared = self.env.decls.contains_key(n)
             || n.rsplit_once('_')

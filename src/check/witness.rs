@@ -14,13 +14,13 @@ use crate::lang::domain::F64Domain;
 use crate::lang::eval::{Domain, Evaluator, Value};
 
 /// How many random points are tried for a witness before the systematic search.
-pub(super) const WITNESS_TRIES: u64 = 40;
+const WITNESS_TRIES: u64 = 40;
 /// How many points of the systematic search (small integers and halves, zero first) follow.
-pub(super) const GRID_TRIES: u64 = 80;
+const GRID_TRIES: u64 = 80;
 /// How many further random points, with larger values, follow the systematic search.
-pub(super) const WIDE_TRIES: u64 = 40;
+const WIDE_TRIES: u64 = 40;
 /// How many points with angle bases on a finer grid of the circle come last.
-pub(super) const FINE_TRIES: u64 = 40;
+const FINE_TRIES: u64 = 40;
 
 impl Checker<'_> {
     /// A point satisfying the assumptions (and the nonzero conditions), with its attempt.

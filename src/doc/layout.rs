@@ -145,7 +145,7 @@ pub(crate) fn anchor(file: usize, line: usize) -> String {
 }
 
 /// The anchor of a file.
-pub(crate) fn file_anchor(file: usize) -> String {
+fn file_anchor(file: usize) -> String {
     format!("f{}", file + 1)
 }
 
@@ -926,7 +926,7 @@ fn prose_math(m: &literate::Math) -> Node {
 }
 
 /// Inline prose of a literate document.
-pub(crate) fn prose_inlines(content: &[literate::Inline]) -> Vec<Inline> {
+fn prose_inlines(content: &[literate::Inline]) -> Vec<Inline> {
     use literate::Inline as I;
     content
         .iter()

@@ -4,7 +4,7 @@
 //!
 //! [`layout`] turns checked files (their traces, and for a literate document its prose) into a
 //! tree, stating the context of every step in words (declarations, `let`s, assumptions with
-//! their scope, `with` substitutions, side conditions); [`sheet`] does the same for an exercise
+//! their scope, `with` substitutions, side conditions); `sheet` does the same for an exercise
 //! sheet. Formulas in the tree are [`Node`]s of [`formula`], the one typesetting of
 //! expressions, so every back end writes the same mathematics.
 //!
@@ -20,7 +20,7 @@
 
 pub mod formula;
 pub mod layout;
-pub mod sheet;
+pub(crate) mod sheet;
 
 pub use layout::{ErratumEntry, Handout, Options};
 

@@ -417,7 +417,7 @@ fn angle_input(
 
 /// Parses a value as the report writes it: a number, `[a, b, c]` (a vector or a row),
 /// `[[…], …]` (a matrix) or `(x, y, z, w)` (a quaternion).
-pub fn parse_val(text: &str) -> Option<Val> {
+fn parse_val(text: &str) -> Option<Val> {
     let t = text.trim();
     for (open, close) in [('[', ']'), ('(', ')')] {
         if t.starts_with(open) && matching_close(t) == Some(t.len() - close.len_utf8()) {

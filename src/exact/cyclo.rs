@@ -6,7 +6,7 @@
 //! field and reducing modulo `Ψ_N` is an exact zero test. `Ψ_N` comes from the cyclotomic
 //! polynomial: `Φ_N(z) = z^{φ(N)/2} Ψ(z + 1/z)` up to the scaling `z + 1/z = 2c`.
 //!
-//! This module holds the field itself over the univariate arithmetic of [`super::upoly`]: the
+//! This module holds the field itself over the univariate arithmetic of `exact::upoly`: the
 //! minimal polynomial, the product of two numbers of the field reduced as it is formed
 //! (`field_mul`, which `Ctx::field_product` uses), the cosines of the field in the Chebyshev
 //! basis used for display, and the square roots of rationals that lie in the field.

@@ -412,7 +412,7 @@ impl Ex {
     }
 
     /// For a number in the fixed base angle whose zero test is undecided, that error.
-    pub fn undecided_zero(&self) -> Option<ExactError> {
+    fn undecided_zero(&self) -> Option<ExactError> {
         let f = self.val.as_ref().ok()?;
         let c = self.ctx.as_ref()?;
         if !c.has_fixed(&f.num) || !self.is_numeric() {
@@ -569,7 +569,7 @@ impl Ex {
 
     /// The square root: principal for numbers, `±` (a new sign generator) for symbolic perfect
     /// squares, and a new non-negative radical otherwise.
-    pub fn sqrt_ex(self) -> Ex {
+    fn sqrt_ex(self) -> Ex {
         let ctx = self.ctx.clone();
         let f = match self.val {
             Ok(f) => f,

@@ -16,7 +16,7 @@ use num_rational::BigRational;
 use num_traits::Signed;
 
 /// The first character of every inverse-function angle name.
-pub const MARK: char = '∠';
+const MARK: char = '∠';
 
 /// Whether `name` is an angle term made by an inverse trigonometric function.
 pub fn is_inverse_name(name: &str) -> bool {

@@ -2,13 +2,13 @@
 pub mod coeff;
 pub mod ctx;
 pub mod cyclo;
-pub mod diff;
+pub(crate) mod diff;
 pub mod ex;
-pub mod inverse;
-pub mod point;
-pub mod poly;
+pub(crate) mod inverse;
+pub(crate) mod point;
+pub(crate) mod poly;
 pub mod trig;
-pub mod upoly;
+pub(crate) mod upoly;
 
 // The correctly rounded conversion lives below both scalars, in `crate::num`.
 use crate::num as float;

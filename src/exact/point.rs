@@ -43,7 +43,7 @@ impl Rng {
     }
 
     /// The next raw value.
-    pub fn next_u64(&mut self) -> u64 {
+    fn next_u64(&mut self) -> u64 {
         // splitmix64
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.0;
@@ -103,6 +103,7 @@ const GRID: [(i64, i64); 9] = [
 
 /// Chooses a point for every generator of `ctx` (unknown signs take the actual sign of their
 /// root at the point, else `signs`, default `+1`). `Sample::Random(0)` uses small values.
+#[cfg(test)]
 pub fn choose_point(base: &Rc<Ctx>, sample: Sample, signs: &[(Var, i64)]) -> XResult<Point> {
     choose_point_in_ranges(base, sample, signs, &HashMap::new())
 }

@@ -453,7 +453,7 @@ fn first_octant(ctx: &Ctx, r: i64) -> XResult<(Poly, Poly)> {
 }
 
 /// `(a + b i)(c + d i)` on pairs of polynomials, reduced.
-pub fn complex_mul(ctx: &Ctx, x: &(Poly, Poly), y: &(Poly, Poly)) -> XResult<(Poly, Poly)> {
+fn complex_mul(ctx: &Ctx, x: &(Poly, Poly), y: &(Poly, Poly)) -> XResult<(Poly, Poly)> {
     let re = ctx.mul(&x.0, &y.0)?.sub(&ctx.mul(&x.1, &y.1)?);
     let im = ctx.mul(&x.0, &y.1)?.add(&ctx.mul(&x.1, &y.0)?);
     Ok((re, im))

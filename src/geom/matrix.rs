@@ -79,7 +79,7 @@ impl<T> Mat<T> {
     }
 
     /// Whether the matrix is square.
-    pub fn is_square(&self) -> bool {
+    fn is_square(&self) -> bool {
         self.rows == self.cols
     }
 

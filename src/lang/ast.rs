@@ -716,7 +716,7 @@ pub enum CondKind {
 
 impl Cond {
     /// Calls `f` on each expression of the condition's relations, in source order.
-    pub fn for_each_expr(&self, f: &mut dyn FnMut(&Expr)) {
+    fn for_each_expr(&self, f: &mut dyn FnMut(&Expr)) {
         match &self.kind {
             CondKind::Rel { lhs, rhs, .. } => {
                 f(lhs);

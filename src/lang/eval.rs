@@ -182,7 +182,7 @@ const MAX_POWER_BITS: f64 = 4_194_304.0;
 
 /// Whether two operators are of one precedence level (`+ -`, juxtaposition and `/`, `· ×`):
 /// a left-associated run of them is a chain, evaluated as one level of nesting.
-pub fn same_precedence(a: BinOp, b: BinOp) -> bool {
+fn same_precedence(a: BinOp, b: BinOp) -> bool {
     use BinOp::*;
     matches!(
         (a, b),

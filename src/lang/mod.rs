@@ -17,7 +17,7 @@
 
 mod angles;
 pub mod ast;
-pub mod diag;
+pub(crate) mod diag;
 pub mod domain;
 mod env;
 pub mod eval;
@@ -25,9 +25,9 @@ pub mod letters;
 pub(crate) mod lexer;
 mod parser;
 mod print;
-pub mod spec;
-pub mod suggest;
-pub mod user_fn;
+pub(crate) mod spec;
+pub(crate) mod suggest;
+pub(crate) mod user_fn;
 mod value;
 
 #[cfg(test)]

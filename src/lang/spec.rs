@@ -129,7 +129,7 @@ builtin_functions! {
 }
 
 /// The most arguments of `min`, `max` and `argmax`.
-pub const MAX_PIECEWISE_ARGS: usize = 16;
+const MAX_PIECEWISE_ARGS: usize = 16;
 
 /// The argument kinds of `min`, `max` and `argmax`: scalars, as many as they take.
 const PIECEWISE_ARGS: [ArgKind; MAX_PIECEWISE_ARGS] = [ArgKind::Scalar; MAX_PIECEWISE_ARGS];

@@ -19,7 +19,7 @@ use super::env::Env;
 pub use super::env::UserFn;
 
 /// The most nodes the expansion of one call may have.
-pub const MAX_EXPANSION_NODES: usize = 100_000;
+const MAX_EXPANSION_NODES: usize = 100_000;
 
 /// The deepest nesting of calls inside calls an expansion follows.
 const MAX_CALL_DEPTH: usize = 64;
@@ -494,18 +494,6 @@ pub fn check_definition(
         ));
     }
     Ok(())
-}
-
-/// The names a function's body uses other than its parameters (for the dependencies of a
-/// statement on failed definitions).
-pub fn body_names(f: &UserFn) -> Vec<String> {
-    let mut names = Vec::new();
-    written_names(&f.body, &mut names);
-    names
-        .into_iter()
-        .map(|(n, _, _)| n)
-        .filter(|n| !f.params.iter().any(|p| &p.name == n))
-        .collect()
 }
 
 #[cfg(test)]

@@ -18,7 +18,7 @@
 //! budgeted ([`FUEL`]), so that it is cheap when it fails.
 
 pub mod law;
-pub mod normal;
+pub(crate) mod normal;
 
 use crate::lang::ast::{BinOp, DeclKind, Expr, ExprKind, Func};
 use crate::lang::eval::Env;
@@ -67,7 +67,7 @@ pub fn without_laws<R>(f: impl FnOnce() -> R) -> R {
 }
 
 /// Whether the structural pass runs on this thread.
-pub fn enabled() -> bool {
+fn enabled() -> bool {
     ENABLED.with(|e| e.get())
 }
 

@@ -48,7 +48,7 @@ pub enum Letter {
 /// A monomial of atoms with nonzero exponents, sorted.
 pub type Mono = BTreeMap<Atom, i64>;
 /// A word of letters.
-pub type Word = Vec<Letter>;
+type Word = Vec<Letter>;
 
 /// A sum of terms `coefficient · monomial · word`, no coefficient zero.
 #[derive(Clone, Debug, PartialEq, Eq, Default)]
@@ -100,7 +100,7 @@ impl Rewriter {
     }
 
     /// `m · |name|^e`, where a unit letter's norm is 1.
-    pub fn mul_norm(&mut self, m: &mut Mono, name: &str, e: i64) {
+    fn mul_norm(&mut self, m: &mut Mono, name: &str, e: i64) {
         if self.is_unit(name) {
             self.tally.add(Law::Unit, 1);
             return;
@@ -419,7 +419,7 @@ impl Poly {
     }
 
     /// Adds `c · m · w`.
-    pub fn add_term(&mut self, m: Mono, w: Word, c: BigRational) {
+    fn add_term(&mut self, m: Mono, w: Word, c: BigRational) {
         if c.is_zero() {
             return;
         }
@@ -437,25 +437,6 @@ impl Poly {
     pub fn add_scaled(&mut self, other: &Poly, k: &BigRational) {
         for ((m, w), c) in &other.terms {
             self.add_term(m.clone(), w.clone(), c * k);
-        }
-    }
-
-    /// Whether every term is a scalar (no letters).
-    pub fn is_scalar(&self) -> bool {
-        self.terms.keys().all(|(_, w)| w.is_empty())
-    }
-
-    /// The rational constant, if the form is one.
-    pub fn as_rational(&self) -> Option<BigRational> {
-        match self.terms.len() {
-            0 => Some(BigRational::zero()),
-            1 => self
-                .terms
-                .iter()
-                .next()
-                .filter(|((m, w), _)| m.is_empty() && w.is_empty())
-                .map(|(_, c)| c.clone()),
-            _ => None,
         }
     }
 }

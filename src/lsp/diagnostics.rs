@@ -98,7 +98,7 @@ fn code(t: &StepTrace) -> &'static str {
 
 /// The message of a step that is not verified: its verdict and summary, the witness and the
 /// hints, worded as the text report words them.
-pub fn step_message(t: &StepTrace) -> String {
+fn step_message(t: &StepTrace) -> String {
     let verdict = match t.verdict {
         Verdict::Erratum if t.mistake.is_some() => "mistake (refuted, as the file says)",
         Verdict::Erratum => "erratum (refuted, as the file says)",
@@ -170,7 +170,7 @@ fn col_range(doc: &Doc, line: usize, col: usize, n: usize, enc: Encoding) -> Ran
 /// The range of a step: a chain step from its relation to its end, a one-line claim its
 /// relation `A = B`; a statement that failed to evaluate at the expression the error names
 /// (its rendered diagnostic's column and carets); else the line.
-pub fn step_range(doc: &Doc, t: &StepTrace, enc: Encoding) -> Range {
+fn step_range(doc: &Doc, t: &StepTrace, enc: Encoding) -> Range {
     if let Relation::Rel(_) = t.relation {
         if let Some((start, end)) = step_span(doc, t.line) {
             return doc.range(start, end, enc);
@@ -188,7 +188,7 @@ pub fn step_range(doc: &Doc, t: &StepTrace, enc: Encoding) -> Range {
 
 /// The byte span of the step on `line`: from its relation to its end, and for the step of a
 /// one-line claim from the claim's first expression.
-pub fn step_span(doc: &Doc, line: usize) -> Option<(usize, usize)> {
+fn step_span(doc: &Doc, line: usize) -> Option<(usize, usize)> {
     for st in &doc.file.stmts {
         let StmtKind::Claim(c) = &st.kind else {
             continue;

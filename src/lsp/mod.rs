@@ -2,7 +2,7 @@
 //! `*.proof` files and literate `*.md` documents.
 //!
 //! The main thread reads the protocol (`lsp-server`, with `lsp-types`): it keeps each open
-//! document's text (full-document sync), answers hovers ([`hover`]) and code actions (the quick
+//! document's text (full-document sync), answers hovers (`hover`) and code actions (the quick
 //! fixes [`actions`] made with the last diagnostics), and hands every new version of a
 //! document to one worker thread. The worker checks it ([`incremental`]: only what the edit
 //! can affect), turns the trace into diagnostics ([`diagnostics`]) and publishes them unless a
@@ -15,9 +15,9 @@
 pub mod actions;
 pub mod diagnostics;
 pub mod document;
-pub mod hover;
+pub(crate) mod hover;
 pub mod incremental;
-pub mod shift;
+pub(crate) mod shift;
 
 use document::{Doc, Encoding};
 use lsp_server::{Connection, ErrorCode, Message, Notification, Request, Response};

@@ -34,7 +34,8 @@ impl LineMap {
     }
 
     /// Whether every line stays where it is.
-    pub fn is_identity(&self) -> bool {
+    #[cfg(test)]
+    fn is_identity(&self) -> bool {
         self.pairs.iter().all(|(a, b)| a == b)
     }
 

@@ -20,12 +20,12 @@ pub struct Affine {
 /// The cost of one exact operation relative to one floating-point operation: a rational
 /// product or sum reduces its result by a greatest common divisor, which even for one-word
 /// numbers costs dozens of machine operations.
-pub const EXACT_OP: u64 = 8;
+const EXACT_OP: u64 = 8;
 
 /// The cost of one product (with its reduction) of rationals of `bits` binary digits
 /// together, in the units of a search's work budget: [`EXACT_OP`] times the square of the
 /// size in words.
-pub fn op_cost(bits: u64) -> u64 {
+fn op_cost(bits: u64) -> u64 {
     let words = bits / 64 + 1;
     EXACT_OP.saturating_mul(words).saturating_mul(words)
 }
@@ -140,11 +140,12 @@ pub fn solve(n: usize, rows: Vec<(BTreeMap<usize, Q>, Q)>) -> Option<Affine> {
 }
 
 /// A factorisation `L D Lᵀ`: each pivot with its column of `L`.
-pub type Ldl = Vec<(Q, Vec<Q>)>;
+type Ldl = Vec<(Q, Vec<Q>)>;
 
 /// `A = L D Lᵀ` for a symmetric rational matrix, when `A` is positive semidefinite: the pivots
 /// `d_k ≥ 0` and the columns of the unit lower triangular `L`. `None` when `A` is not
 /// positive semidefinite.
+#[cfg(test)]
 pub fn ldl(a: &[Vec<Q>]) -> Option<Ldl> {
     ldl_within(a, &mut |_| true).ok().flatten()
 }

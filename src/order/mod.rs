@@ -4,9 +4,9 @@
 //! relations of a context, with a certificate whose identity the exact engine checks;
 //! [`sdp`] is the floating-point search that proposes candidates, [`linalg`] the exact
 //! elimination and `L D Lᵀ` that decide them.
-pub mod linalg;
-pub mod sdp;
-pub mod sos;
+pub(crate) mod linalg;
+pub(crate) mod sdp;
+pub(crate) mod sos;
 
 use crate::exact::ctx::Ctx;
 use crate::exact::ex::{with_ctx, Ex};

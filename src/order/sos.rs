@@ -26,7 +26,7 @@ pub struct Budget {
 }
 
 /// The budget of one search made through [`certify`] (a branch of the evaluator, a sign).
-pub const SEARCH_WORK: u64 = 400_000_000;
+const SEARCH_WORK: u64 = 400_000_000;
 
 impl Budget {
     /// A budget of `units` operations.
@@ -58,11 +58,6 @@ impl Budget {
     /// Whether the budget ran out.
     pub fn exhausted(&self) -> bool {
         self.exhausted.get()
-    }
-
-    /// The operations left.
-    pub fn left(&self) -> u64 {
-        self.left.get()
     }
 }
 

@@ -18,7 +18,7 @@ const PANEL_WIDTH: u32 = 480;
 const SINGLE_WIDTH: u32 = 720;
 
 /// The colours of the series, in order.
-pub const PALETTE: [RGBColor; 6] = [
+const PALETTE: [RGBColor; 6] = [
     RGBColor(200, 30, 30),
     RGBColor(30, 70, 200),
     RGBColor(20, 110, 40),
@@ -493,7 +493,7 @@ fn strip_xml_decl(svg: String) -> String {
 
 /// A `plotters` backend writing a `tikzpicture`, one pixel being 0.018 cm (a 720-pixel figure is
 /// about 13 cm wide).
-pub struct TikzBackend<'a> {
+struct TikzBackend<'a> {
     out: &'a mut String,
     size: (u32, u32),
     body: String,
@@ -514,7 +514,7 @@ impl<'a> TikzBackend<'a> {
 
 /// The error type of [`TikzBackend`] (it never fails).
 #[derive(Debug)]
-pub struct TikzError;
+struct TikzError;
 
 impl std::fmt::Display for TikzError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {

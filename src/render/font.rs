@@ -8,10 +8,10 @@
 use std::sync::OnceLock;
 
 /// The font family name the handouts' CSS uses.
-pub const FAMILY: &str = "Quatlab Math";
+const FAMILY: &str = "Quatlab Math";
 
 /// The subset font (WOFF2).
-pub const WOFF2: &[u8] = include_bytes!("../../assets/fonts/quatlab-math.woff2");
+const WOFF2: &[u8] = include_bytes!("../../assets/fonts/quatlab-math.woff2");
 
 /// The CSS that embeds the font and sets every `<math>` element in it: an `@font-face` rule
 /// with the font as a base64 `data:` URI, and the `math { font-family: … }` rule (falling back

@@ -9,7 +9,7 @@ use std::fmt::Write;
 
 /// The style sheet (`handout.css`), the one place for the document's CSS; the embedded math
 /// font's `@font-face` follows it.
-pub const STYLE: &str = include_str!("handout.css");
+const STYLE: &str = include_str!("handout.css");
 
 /// The width (in em) of a chain's rows at a 1000 px window: left side, relation and right
 /// side, reason and mark; a right side breaks where the row would be wider.

@@ -1,6 +1,6 @@
 //! Renderers: a [`FileTrace`](crate::check::FileTrace) to text (the snapshot format) and JSON.
 
-pub mod json;
+pub(crate) mod json;
 mod text;
 
 pub use json::{json_report, Report};
@@ -10,7 +10,7 @@ pub use text::{
 };
 pub mod figures;
 pub(crate) mod font;
-pub mod html;
+pub(crate) mod html;
 pub mod math;
-pub mod md;
-pub mod tex;
+pub(crate) mod md;
+pub(crate) mod tex;

@@ -344,7 +344,7 @@ fn step(out: &mut String, s: &StepTrace) {
 }
 
 /// `summary: N verified, …`.
-pub fn summary_line(s: &Summary) -> String {
+fn summary_line(s: &Summary) -> String {
     format!(
         "summary: {} verified, {} refuted, {} erratum, {} erratum-holds, {} error",
         s.verified, s.refuted, s.erratum, s.erratum_holds, s.error

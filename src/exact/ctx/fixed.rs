@@ -208,7 +208,7 @@ impl Ctx {
 
     /// Whether a nonzero normal form `p` (a number) is a nonzero number by the degree bound
     /// `2 · deg_{c,s} p · [K : ℚ] < D`.
-    pub fn fixed_degree_bound_holds(&self, p: &Poly) -> bool {
+    fn fixed_degree_bound_holds(&self, p: &Poly) -> bool {
         let Some(b) = self.fixed_base() else {
             return true;
         };

@@ -32,7 +32,7 @@ pub use fixed::{FixedBase, FixedZero, MAX_FIXED_MULTIPLE};
 use tower::square_part;
 
 /// The most generators one context may hold.
-pub const MAX_GENERATORS: usize = 128;
+const MAX_GENERATORS: usize = 128;
 /// The most numeric radicals a tower may hold.
 pub const MAX_RADICALS: usize = 16;
 /// The most recursive steps of one square-root search in a tower.
@@ -154,11 +154,6 @@ impl GenKind {
                 | GenKind::FixedCos { .. }
                 | GenKind::FixedSin { .. }
         )
-    }
-
-    /// Whether the generator is the cosine or sine of the fixed base angle.
-    pub fn is_fixed(&self) -> bool {
-        matches!(self, GenKind::FixedCos { .. } | GenKind::FixedSin { .. })
     }
 }
 
@@ -761,7 +756,7 @@ impl Ctx {
     }
 
     /// A new unknown sign `σ`.
-    pub fn new_sign(&self) -> XResult<Var> {
+    fn new_sign(&self) -> XResult<Var> {
         let n = self
             .data
             .borrow()

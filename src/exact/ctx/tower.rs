@@ -87,7 +87,7 @@ impl Ctx {
 
     /// A square root of `x` (normal form) in the current ring, up to sign, if one exists.
     /// Every root returned has been verified by squaring.
-    pub fn sqrt_in_ring(&self, x: &Poly) -> XResult<Option<Poly>> {
+    fn sqrt_in_ring(&self, x: &Poly) -> XResult<Option<Poly>> {
         // Deciding whether a large polynomial is a square costs about the square of its size;
         // beyond the limit the root is an error, never a guess (a missed square would make
         // zero tests unsound).

@@ -24,7 +24,7 @@ pub const GCD_WORK_LIMIT: u64 = 50_000_000;
 
 /// A work account: called with the cost of each product (in term operations) before it is
 /// formed; an error stops the gcd.
-pub type Charge<'a, E> = &'a mut dyn FnMut(u64) -> Result<(), E>;
+type Charge<'a, E> = &'a mut dyn FnMut(u64) -> Result<(), E>;
 
 fn cost(a: &Poly, b: &Poly) -> u64 {
     (a.len() as u64).saturating_mul(b.len() as u64).max(1)
@@ -32,7 +32,7 @@ fn cost(a: &Poly, b: &Poly) -> u64 {
 
 /// `p` scaled by a nonzero rational to integer coefficients without a common factor and a
 /// positive leading coefficient (zero stays zero).
-pub fn integer_primitive(p: &Poly) -> Poly {
+fn integer_primitive(p: &Poly) -> Poly {
     if p.is_zero() {
         return Poly::zero();
     }
@@ -159,11 +159,7 @@ pub fn gcd_with<E: From<PolyError>>(a: &Poly, b: &Poly, charge: Charge<'_, E>) -
 }
 
 /// The content of `p` in `v`: the gcd of its coefficients as a polynomial in `v`.
-pub fn content_with<E: From<PolyError>>(
-    p: &Poly,
-    v: Var,
-    charge: Charge<'_, E>,
-) -> Result<Poly, E> {
+fn content_with<E: From<PolyError>>(p: &Poly, v: Var, charge: Charge<'_, E>) -> Result<Poly, E> {
     let mut parts: Vec<Poly> = p
         .split_var(v)
         .into_iter()

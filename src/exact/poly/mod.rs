@@ -16,7 +16,7 @@ mod mul;
 
 use super::coeff::Q;
 use crate::budget::{self, Exceeded};
-pub use gcd::{content_with, gcd_with, integer_primitive, Charge, GCD_WORK_LIMIT};
+pub use gcd::gcd_with;
 use mul::{mul_by_term, mul_compressed, mul_generic, mul_keyed};
 use std::cmp::Ordering;
 use std::collections::HashMap;
@@ -238,7 +238,7 @@ impl<'a> Term<'a> {
 }
 
 /// Packs an exponent list into words.
-pub(crate) fn pack(vars: &[(Var, u32)]) -> Result<Vec<u64>, PolyError> {
+fn pack(vars: &[(Var, u32)]) -> Result<Vec<u64>, PolyError> {
     let nw = vars
         .iter()
         .filter(|(_, e)| *e > 0)
@@ -943,7 +943,7 @@ impl Poly {
     }
 
     /// The leading term as a polynomial.
-    pub fn leading_poly(&self) -> Poly {
+    fn leading_poly(&self) -> Poly {
         match self.leading() {
             Some(t) => Poly::raw(self.nw, t.words.to_vec(), vec![t.coeff.clone()]).trimmed(),
             None => Poly::zero(),
@@ -966,15 +966,6 @@ impl Poly {
             Some(t) if t.is_constant() => t.coeff.clone(),
             _ => Q::ZERO,
         }
-    }
-
-    /// Maps every coefficient.
-    pub fn map_coeffs(&self, f: impl Fn(&Q) -> Q) -> Poly {
-        let items: Vec<(Vec<u64>, Q)> = self
-            .terms()
-            .map(|t| (t.words.to_vec(), f(t.coeff)))
-            .collect();
-        Poly::from_raw(self.nw, items)
     }
 }
 

@@ -19,7 +19,7 @@ use std::hash::{BuildHasherDefault, Hasher};
 
 /// A small fast hasher for packed monomials.
 #[derive(Default, Clone, Copy)]
-pub(super) struct MonoHasher(u64);
+struct MonoHasher(u64);
 
 impl Hasher for MonoHasher {
     fn finish(&self) -> u64 {
@@ -38,7 +38,7 @@ impl Hasher for MonoHasher {
     }
 }
 
-pub(super) type MonoMap<K, V> = HashMap<K, V, BuildHasherDefault<MonoHasher>>;
+type MonoMap<K, V> = HashMap<K, V, BuildHasherDefault<MonoHasher>>;
 
 /// A fixed-width monomial key for the multiplication accumulator.
 pub(super) trait Key: Copy + Eq + std::hash::Hash + Ord {
@@ -75,14 +75,14 @@ impl<const N: usize> Key for [u64; N] {
 }
 
 /// The bytes one entry of a hash map takes (its key, its value and a control byte).
-pub(super) fn map_entry<K, V>() -> usize {
+fn map_entry<K, V>() -> usize {
     std::mem::size_of::<(K, V)>() + 1
 }
 
 /// Whether a hash-map accumulator of `len` entries (room for `cap`) may take the `row` entries
 /// of the next row: the table doubled if it must grow, and the polynomial it becomes; and
 /// whether the statement has time left.
-pub(super) fn table_fits(
+fn table_fits(
     len: usize,
     cap: usize,
     row: usize,
@@ -202,7 +202,7 @@ pub(super) fn mul_keyed<K: Key>(a: &Poly, b: &Poly, nw: usize) -> Result<Poly, P
 }
 
 /// An unsigned integer holding a compressed monomial.
-pub(super) trait CKey: Copy + Ord + Eq + std::ops::Add<Output = Self> {
+trait CKey: Copy + Ord + Eq + std::ops::Add<Output = Self> {
     const BITS: u32;
     const ZERO: Self;
     fn from_field(e: u64, shift: u32) -> Self;
@@ -237,7 +237,7 @@ impl CKey for u128 {
 
 /// One variable's place in the packed words and in the compressed key.
 #[derive(Clone, Copy)]
-pub(super) struct Field {
+struct Field {
     word: usize,
     byte_shift: u32,
     key_shift: u32,
@@ -245,7 +245,7 @@ pub(super) struct Field {
 }
 
 /// The largest exponent of each variable (`nw * 8` entries).
-pub(super) fn degree_bounds(p: &Poly, nw: usize) -> Vec<u8> {
+fn degree_bounds(p: &Poly, nw: usize) -> Vec<u8> {
     let mut out = vec![0u8; nw * 8];
     for i in 0..p.len() {
         for (wi, w) in p.exps[i * p.nw..(i + 1) * p.nw].iter().enumerate() {
@@ -265,7 +265,7 @@ pub(super) fn degree_bounds(p: &Poly, nw: usize) -> Vec<u8> {
 /// The fields for the product of polynomials with these degree bounds, and the number of
 /// key bits, or `None` when an exponent could pass [`MAX_EXPONENT`] (the general path then
 /// reports it exactly).
-pub(super) fn plan_fields(da: &[u8], db: &[u8]) -> Option<(Vec<Field>, u32)> {
+fn plan_fields(da: &[u8], db: &[u8]) -> Option<(Vec<Field>, u32)> {
     let mut widths = Vec::new();
     let mut total = 0u32;
     for (v, (x, y)) in da.iter().zip(db).enumerate() {
@@ -294,7 +294,7 @@ pub(super) fn plan_fields(da: &[u8], db: &[u8]) -> Option<(Vec<Field>, u32)> {
     Some((fields, total))
 }
 
-pub(super) fn compress<K: CKey>(p: &Poly, fields: &[Field]) -> Vec<K> {
+fn compress<K: CKey>(p: &Poly, fields: &[Field]) -> Vec<K> {
     let mut out = Vec::with_capacity(p.len());
     for i in 0..p.len() {
         let t = &p.exps[i * p.nw..(i + 1) * p.nw];
@@ -312,7 +312,7 @@ pub(super) fn compress<K: CKey>(p: &Poly, fields: &[Field]) -> Vec<K> {
 
 /// A heap entry: the product of term `i` of the row polynomial and term `j` of the other.
 #[derive(Clone, Copy)]
-pub(super) struct HeapEntry<K> {
+struct HeapEntry<K> {
     key: K,
     i: u32,
     j: u32,
@@ -337,7 +337,7 @@ impl<K: Ord> Ord for HeapEntry<K> {
 }
 
 /// Receives the products grouped by monomial, in descending order.
-pub(super) trait Sink<K> {
+trait Sink<K> {
     /// Adds `c_i c_j` (twice that when `double`).
     fn term(&mut self, i: usize, j: usize, double: bool);
     /// Ends the group of monomial `k`; `false` stops the multiplication.
@@ -347,7 +347,7 @@ pub(super) trait Sink<K> {
 }
 
 /// How many monomials of a product are produced between two checks of the budget.
-pub(super) const POLL_EVERY: usize = 1 << 12;
+const POLL_EVERY: usize = 1 << 12;
 
 /// Whether the storage of a product may grow from `cap` terms to twice that: the sink's
 /// buffers (`sink_bytes` a term) and the polynomial they become.
@@ -361,12 +361,7 @@ pub(super) fn grow_fits(cap: usize, sink_bytes: usize, nw: usize) -> Result<(), 
 
 /// Runs the heap merge of `a · b` (`square`: `a · a` over the pairs `i ≤ j`, each off-diagonal
 /// pair counted twice). Returns `false` when the sink stopped it.
-pub(super) fn heap_mul<K: CKey, S: Sink<K>>(
-    ka: &[K],
-    kb: &[K],
-    square: bool,
-    sink: &mut S,
-) -> bool {
+fn heap_mul<K: CKey, S: Sink<K>>(ka: &[K], kb: &[K], square: bool, sink: &mut S) -> bool {
     let n = ka.len();
     let m = kb.len();
     if n == 0 || m == 0 {
@@ -429,7 +424,7 @@ pub(super) fn heap_mul<K: CKey, S: Sink<K>>(
 
 /// Why a sink stopped.
 #[derive(Clone, Copy, PartialEq, Eq)]
-pub(super) enum Stop {
+enum Stop {
     None,
     Overflow,
     Terms,
@@ -437,7 +432,7 @@ pub(super) enum Stop {
 }
 
 /// Integer coefficients accumulated exactly in `i128`.
-pub(super) struct IntSink<'a, K> {
+struct IntSink<'a, K> {
     ca: &'a [i64],
     cb: &'a [i64],
     sum: i128,
@@ -490,7 +485,7 @@ impl<K: CKey> Sink<K> for IntSink<'_, K> {
 }
 
 /// General rational coefficients.
-pub(super) struct QSink<'a, K> {
+struct QSink<'a, K> {
     ca: &'a [Q],
     cb: &'a [Q],
     sum: Q,
@@ -535,7 +530,7 @@ impl<K: CKey> Sink<K> for QSink<'_, K> {
 }
 
 /// `p = P / d` with integer `P` in `i64` and `d` in `i64`, when the coefficients are small.
-pub(super) fn integer_form(p: &Poly) -> Option<(Vec<i64>, i64)> {
+fn integer_form(p: &Poly) -> Option<(Vec<i64>, i64)> {
     let mut den: i64 = 1;
     for c in p.coeffs.iter() {
         let Q::Small(_, d) = c else { return None };
@@ -552,7 +547,7 @@ pub(super) fn integer_form(p: &Poly) -> Option<(Vec<i64>, i64)> {
     Some((out, den))
 }
 
-pub(super) fn expand_keys<K: CKey>(keys: &[K], fields: &[Field], nw: usize) -> Vec<u64> {
+fn expand_keys<K: CKey>(keys: &[K], fields: &[Field], nw: usize) -> Vec<u64> {
     let mut exps = vec![0u64; keys.len() * nw];
     for (k, dst) in keys.iter().zip(exps.chunks_exact_mut(nw.max(1))) {
         for f in fields {
@@ -581,7 +576,7 @@ pub(super) fn mul_compressed(a: &Poly, b: &Poly, nw: usize) -> Option<Result<Pol
     }
 }
 
-pub(super) fn mul_compressed_k<K: CKey>(
+fn mul_compressed_k<K: CKey>(
     a: &Poly,
     b: &Poly,
     nw: usize,

@@ -112,11 +112,7 @@ fn is_zero(x: &Ex) -> bool {
 /// The number of degrees in `(-180°, 180°]` whose exact cosine and sine are `cos` and `sin`
 /// (numbers), among the multiples of 3° halved up to four times and the whole degrees: the
 /// `f64` angle proposes each candidate, the exact zero test accepts it.
-pub(super) fn recognise(
-    ctx: &std::rc::Rc<crate::exact::ctx::Ctx>,
-    cos: &Ex,
-    sin: &Ex,
-) -> Option<BigRational> {
+fn recognise(ctx: &std::rc::Rc<crate::exact::ctx::Ctx>, cos: &Ex, sin: &Ex) -> Option<BigRational> {
     let mut f = sin.to_f64().atan2(cos.to_f64()).to_degrees();
     if !f.is_finite() {
         return None;

@@ -33,7 +33,7 @@ fn cmul(a: (Ex, Ex), b: (Ex, Ex)) -> (Ex, Ex) {
 }
 
 /// The cosine and sine of an angle's base `θ/d`.
-pub(super) type BaseOf<'a> = dyn FnMut(&str, u32) -> Result<(Ex, Ex), DomainError> + 'a;
+type BaseOf<'a> = dyn FnMut(&str, u32) -> Result<(Ex, Ex), DomainError> + 'a;
 
 /// `(cos, sin)` of an angle `Σ cᵢ θᵢ + r π` exactly: each declared angle through its base
 /// `θ/d` (`base(θ, d)` gives the base's cosine and sine), `cos(kθ/d) + i sin(kθ/d) = (c + i s)^k`,

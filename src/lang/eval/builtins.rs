@@ -16,7 +16,7 @@ use num_bigint::BigInt;
 use num_rational::BigRational;
 
 /// An argument of a builtin, checked against its [`ArgKind`].
-pub(super) enum Arg<'e, T> {
+enum Arg<'e, T> {
     /// An [`ArgKind::Operand`], as evaluated.
     Value(Value<T>),
     /// A scalar (an angle as its number of radians).
@@ -53,7 +53,7 @@ fn spec_mismatch(f: Func, span: Span) -> EvalError {
 impl<D: Domain> Evaluator<'_, D> {
     /// The arguments of a call of `f`, checked against its spec: their number, then each
     /// argument evaluated (except [`ArgKind::Syntax`]) and checked in order.
-    pub(super) fn checked_args<'e>(
+    fn checked_args<'e>(
         &mut self,
         f: Func,
         args: &'e [Expr],

@@ -122,7 +122,7 @@ impl ErrorKind {
     /// the lecture's extraction, antipodal `slerp` ends, the axis of the identity) is a side
     /// condition; an undecided sign, a singular matrix or a parameter the exact `slerp` cannot
     /// reach is arithmetic; a shape that does not fit is a type error.
-    pub fn of_geom(g: &GeomError) -> ErrorKind {
+    fn of_geom(g: &GeomError) -> ErrorKind {
         match g {
             GeomError::HalfTurn | GeomError::SlerpAntipodal | GeomError::NoAxis => {
                 ErrorKind::SideCondition

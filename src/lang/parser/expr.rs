@@ -89,7 +89,7 @@ impl LineParser<'_> {
 
     /// The infix `·`/`dot` or `×`/`cross` at the current token, if any. A `dot` or `cross`
     /// immediately followed by `(` is a function call, not an operator.
-    pub(super) fn infix_dotcross(&self) -> Option<BinOp> {
+    fn infix_dotcross(&self) -> Option<BinOp> {
         let tok = self.peek()?;
         let name_op = |op| {
             let call = matches!(self.nth(1), Some(n) if n.kind == TokenKind::LParen && n.span.start == tok.span.end);
@@ -106,7 +106,7 @@ impl LineParser<'_> {
 
     /// `·` and `×`, left-associative. The right operand may carry a unary minus
     /// (`a × -b` is `a × (-b)`).
-    pub(super) fn dotcross(&mut self) -> PResult<Expr> {
+    fn dotcross(&mut self) -> PResult<Expr> {
         let mut lhs = self.postfix()?;
         while let Some(op) = self.infix_dotcross() {
             self.bump();
@@ -117,7 +117,7 @@ impl LineParser<'_> {
     }
 
     /// A postfix-level operand with an optional leading minus.
-    pub(super) fn signed_postfix(&mut self) -> PResult<Expr> {
+    fn signed_postfix(&mut self) -> PResult<Expr> {
         match self.peek() {
             Some(tok) if tok.kind == TokenKind::Minus => {
                 self.enter()?;
@@ -245,14 +245,14 @@ impl LineParser<'_> {
     /// the right, so `2^3^2` is `2^(3^2) = 2^9`, and the exponent of an exponent is folded to
     /// its integer value here (`3^2` is 9); a unary minus is looser than `^`, so `x^-1^2` is
     /// `x^(-(1^2))`. Superscripts continue a tower like `^` does: `x^3²` is `x^9`.
-    pub(super) fn int_exponent(&mut self) -> PResult<(i64, Span)> {
+    fn int_exponent(&mut self) -> PResult<(i64, Span)> {
         self.enter()?;
         let r = self.int_exponent_inner();
         self.leave();
         r
     }
 
-    pub(super) fn int_exponent_inner(&mut self) -> PResult<(i64, Span)> {
+    fn int_exponent_inner(&mut self) -> PResult<(i64, Span)> {
         let start = self.peek().map_or(self.missing_span(), |t| t.span);
         if self.at(&TokenKind::Minus) {
             self.bump();
@@ -318,7 +318,7 @@ impl LineParser<'_> {
     /// The rest of a tower of exponents after a base `base` written at `span`: `^e` (not
     /// `^T`) or a superscript raises `base` to the power of everything after it (`^` groups
     /// from the right), folded to an integer. Without either, `base` itself.
-    pub(super) fn exponent_tail(&mut self, base: i64, span: Span) -> PResult<(i64, Span)> {
+    fn exponent_tail(&mut self, base: i64, span: Span) -> PResult<(i64, Span)> {
         let (e, end) = match self.peek() {
             Some(Token {
                 kind: TokenKind::Caret,
@@ -344,7 +344,7 @@ impl LineParser<'_> {
         Ok((v, span))
     }
 
-    pub(super) fn primary(&mut self) -> PResult<Expr> {
+    fn primary(&mut self) -> PResult<Expr> {
         let Some(tok) = self.peek() else {
             return Err(self.expected_expr());
         };
@@ -720,7 +720,7 @@ const FRACTIONAL_POWER: &str = "powers have integer exponents; for a unit quater
 /// Why an integer power of an exponent tower is not an integer that fits; its `Display` is
 /// the diagnostic's message.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum PowerError {
+enum PowerError {
     /// `0^exp` with `exp < 0`.
     ZeroToNegative { exp: i64 },
     /// `base^exp` with `exp < 0`: a fraction.
@@ -752,7 +752,7 @@ impl From<PowerError> for String {
 
 /// `base^exp` for the integers of an exponent tower, or why it is not an integer that fits.
 /// `0^0` is 1, as for integer powers everywhere.
-pub(super) fn fold_power(base: i64, exp: i64) -> Result<i64, PowerError> {
+fn fold_power(base: i64, exp: i64) -> Result<i64, PowerError> {
     match (base, exp) {
         (_, 0) | (1, _) => Ok(1),
         (-1, e) => Ok(if e % 2 == 0 { 1 } else { -1 }),

@@ -5,7 +5,7 @@ use super::*;
 use crate::lang::lexer::TokenKind;
 
 /// The most steps a figure's range may ask for.
-pub const MAX_FIGURE_STEPS: u32 = 400;
+const MAX_FIGURE_STEPS: u32 = 400;
 
 impl LineParser<'_> {
     /// Parses what follows the word `figure`.

@@ -188,7 +188,7 @@ fn is_comment_mark(value: &str, i: usize) -> bool {
 /// Recognises `title: TEXT`, `source: TEXT` and `section: TEXT`. The text runs to the end of
 /// the line or to a comment: a `#` outside double quotes that stands alone
 /// ([`is_comment_mark`]); it is trimmed, and a text that is one quoted string is unquoted.
-pub(super) fn meta_line(text: &str, start: usize, line: usize) -> Option<PResult<Stmt>> {
+fn meta_line(text: &str, start: usize, line: usize) -> Option<PResult<Stmt>> {
     let indent = text.len() - text.trim_start().len();
     let t = text.get(indent..)?;
     for key in [MetaKey::Title, MetaKey::Source, MetaKey::Section] {
@@ -589,7 +589,7 @@ impl LineParser<'_> {
     }
 
     /// A step line or a `with` line.
-    pub(super) fn chain_item(&mut self, line: usize, line_span: Span) -> PResult<ChainItem> {
+    fn chain_item(&mut self, line: usize, line_span: Span) -> PResult<ChainItem> {
         if self.at(&TokenKind::Keyword(Keyword::With)) {
             self.bump();
             let mut substs = vec![self.subst()?];
@@ -727,7 +727,7 @@ impl LineParser<'_> {
     }
 
     /// Rejects `by`/`erratum`/`mistake` where no step precedes them.
-    pub(super) fn reject_notes(&self) -> PResult<()> {
+    fn reject_notes(&self) -> PResult<()> {
         if let Some(Token {
             kind: TokenKind::Keyword(kw @ (Keyword::By | Keyword::Erratum | Keyword::Mistake)),
             span,
