@@ -335,7 +335,7 @@ impl Checker<'_> {
                 Err(m) => {
                     let e = EvalError {
                         span: rhs_e.span,
-                        message: m,
+                        message: m.to_string(),
                         kind: crate::lang::eval::ErrorKind::Type,
                     };
                     return self.fail(tr, &e);

@@ -527,7 +527,7 @@ impl Checker<'_> {
         // Unknown signs (`|x| = σ x`) are split into cases (`check/signs.rs`).
         let cases = match self.sign_cases(&ctx.signs_in(&f)) {
             Ok(c) => c,
-            Err(m) => return self.fail(tr, &arith(m)),
+            Err(e) => return self.fail(tr, &arith(e.to_string())),
         };
         let hyps = self.sec.order.clone();
         let mut nonzero: Vec<Poly> = self.sec.nonzero.iter().map(|(_, p)| p.clone()).collect();

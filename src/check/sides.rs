@@ -55,11 +55,47 @@ pub(super) fn flatten<T: Scalar>(v: &Value<T>) -> Option<(Vec<T>, Shape)> {
     }
 }
 
+/// Why two values cannot be the two sides of a relation.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(super) enum AlignError {
+    /// A side is an angle, which is exact only inside `sin`, `cos` and the rotations.
+    Angle,
+    /// A side is a value of this kind, which is no side of a relation.
+    CannotCompare(String),
+    /// The sides are of two kinds; `angles` when one of them is a list of angles.
+    Kinds {
+        /// The kind of the left side.
+        lhs: String,
+        /// The kind of the right side.
+        rhs: String,
+        /// Whether either side is a list of angles.
+        angles: bool,
+    },
+}
+
+impl std::fmt::Display for AlignError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            AlignError::Angle => write!(f, "cannot compare angles as numbers: an angle is exact only inside `sin`, `cos` and `R_x`, `R_y`, `R_z`; compare the cosines and the sines of the two sides (`cos(A) = cos(B)` and `sin(A) = sin(B)`)"),
+            AlignError::CannotCompare(kind) => write!(f, "cannot compare {kind}"),
+            AlignError::Kinds { lhs, rhs, angles } => write!(
+                f,
+                "type error: the two sides are {lhs} and {rhs}{}",
+                if *angles {
+                    " (a bracket list is a list of angles when every entry is an angle and one of them is a constant such as `0°`; a list of declared angles only is a vector of numbers)"
+                } else {
+                    ""
+                }
+            ),
+        }
+    }
+}
+
 /// Brings two values to a common kind: a scalar or vector meeting a quaternion is embedded.
 pub(super) fn align<T: Scalar>(
     a: Value<T>,
     b: Value<T>,
-) -> Result<(Vec<T>, Vec<T>, Shape), String> {
+) -> Result<(Vec<T>, Vec<T>, Shape), AlignError> {
     let embed = |v: Value<T>| -> Value<T> {
         match v {
             Value::Scalar(s) => Value::Quat(Quat::from_scalar(s)),
@@ -76,24 +112,19 @@ pub(super) fn align<T: Scalar>(
     let (y, sb) = flatten(&b).ok_or_else(|| cannot_compare(&b))?;
     if sa != sb {
         let angles = matches!(sa, Shape::Angles(_)) || matches!(sb, Shape::Angles(_));
-        return Err(format!(
-            "type error: the two sides are {} and {}{}",
-            kind_name(&a),
-            kind_name(&b),
-            if angles {
-                " (a bracket list is a list of angles when every entry is an angle and one of them is a constant such as `0°`; a list of declared angles only is a vector of numbers)"
-            } else {
-                ""
-            }
-        ));
+        return Err(AlignError::Kinds {
+            lhs: kind_name(&a),
+            rhs: kind_name(&b),
+            angles,
+        });
     }
     Ok((x, y, sa))
 }
 
 /// Why a value cannot be one side of a relation.
-fn cannot_compare<T: Scalar>(v: &Value<T>) -> String {
+fn cannot_compare<T: Scalar>(v: &Value<T>) -> AlignError {
     if matches!(v, Value::Angle(_)) {
-        return "cannot compare angles as numbers: an angle is exact only inside `sin`, `cos` and `R_x`, `R_y`, `R_z`; compare the cosines and the sines of the two sides (`cos(A) = cos(B)` and `sin(A) = sin(B)`)".into();
+        return AlignError::Angle;
     }
-    format!("cannot compare {}", kind_name(v))
+    AlignError::CannotCompare(kind_name(v))
 }

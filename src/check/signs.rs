@@ -9,7 +9,7 @@
 use super::certify::{prove, Outcome, MAX_CERT_DEGREE, STEP_WORK};
 use super::scope::Checker;
 use super::sides::Sides;
-use crate::exact::ctx::{Ctx, XResult};
+use crate::exact::ctx::{Ctx, ExactError, XResult};
 use crate::exact::ex::{with_ctx, Ex};
 use crate::exact::poly::{Poly, Var};
 use crate::lang::ast::{Expr, Rel, RelKind};
@@ -19,6 +19,38 @@ use std::rc::Rc;
 
 /// The most unknown signs split in one step (`2⁴ = 16` cases).
 const MAX_SPLIT_SIGNS: usize = 4;
+
+/// Why the unknown signs of a step are not split into cases.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(super) enum SignCaseError {
+    /// More signs left open by the order assumptions than [`MAX_SPLIT_SIGNS`]: how many.
+    TooManySigns(usize),
+    /// A sign whose root the context does not know.
+    UnknownRoot,
+    /// A root that itself contains an unknown sign.
+    NestedSign,
+    /// The root with the sign of its fraction could not be formed exactly.
+    Exact(ExactError),
+}
+
+impl std::fmt::Display for SignCaseError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SignCaseError::TooManySigns(n) => write!(
+                f,
+                "sign ambiguity: the difference depends on the unknown signs of {n} square roots, more than the {MAX_SPLIT_SIGNS} that are split into cases; state their signs as order assumptions"
+            ),
+            SignCaseError::UnknownRoot => {
+                write!(f, "sign ambiguity: the root of an unknown sign is not known")
+            }
+            SignCaseError::NestedSign => write!(
+                f,
+                "sign ambiguity: the root of an unknown sign contains another unknown sign"
+            ),
+            SignCaseError::Exact(e) => write!(f, "{e}"),
+        }
+    }
+}
 
 /// One choice of the unknown signs, with the hypotheses `s · r ≥ 0` that it stands for.
 #[derive(Clone, Debug)]
@@ -34,8 +66,8 @@ pub(super) struct SignCase {
 impl Checker<'_> {
     /// The cases of the unknown signs `signs`: the signs that the order assumptions decide are
     /// fixed, the others split into every combination. `Ok(vec![])` when there is no sign;
-    /// an error message when there are too many to split, or a root that cannot be stated.
-    pub(super) fn sign_cases(&self, signs: &[Var]) -> Result<Vec<SignCase>, String> {
+    /// an error when there are too many to split, or a root that cannot be stated.
+    pub(super) fn sign_cases(&self, signs: &[Var]) -> Result<Vec<SignCase>, SignCaseError> {
         if signs.is_empty() {
             return Ok(Vec::new());
         }
@@ -47,20 +79,17 @@ impl Checker<'_> {
             .filter(|v| !fixed.iter().any(|(w, _)| w == v))
             .collect();
         if open.len() > MAX_SPLIT_SIGNS {
-            return Err(format!(
-                "sign ambiguity: the difference depends on the unknown signs of {} square roots, more than the {MAX_SPLIT_SIGNS} that are split into cases; state their signs as order assumptions",
-                open.len()
-            ));
+            return Err(SignCaseError::TooManySigns(open.len()));
         }
         // Each open sign's root, as a polynomial with the sign of the root (`r · d` for `r/d`).
         let mut roots: Vec<(Var, Poly, String)> = Vec::new();
         let gens = ctx.gens();
         for &v in &open {
             let Some((r, d)) = ctx.sign_root(v) else {
-                return Err("sign ambiguity: the root of an unknown sign is not known".into());
+                return Err(SignCaseError::UnknownRoot);
             };
             let p = match d {
-                Some(d) => ctx.mul(&r, &d).map_err(|e| e.to_string())?,
+                Some(d) => ctx.mul(&r, &d).map_err(SignCaseError::Exact)?,
                 None => r,
             };
             let name = gens
@@ -83,13 +112,10 @@ impl Checker<'_> {
                 // A root may itself contain signs (a root of a product with `|x|`).
                 let p = ctx
                     .assign_signs(p, &assignment)
-                    .map_err(|e| e.to_string())?;
+                    .map_err(SignCaseError::Exact)?;
                 let p = if s < 0 { p.neg() } else { p };
                 if !ctx.signs_in(&p).is_empty() {
-                    return Err(
-                        "sign ambiguity: the root of an unknown sign contains another unknown sign"
-                            .into(),
-                    );
+                    return Err(SignCaseError::NestedSign);
                 }
                 let shown = ctx.display(&p);
                 reads.push(format!("{name} = {s} ({shown} ≥ 0)"));
