@@ -578,22 +578,38 @@ impl Checker<'_> {
         self.sec
             .ctx
             .set_nonneg(out.iter().map(|h| h.poly.clone()).collect());
-        // A few points of the assumption set, for the searches' quick refutations.
+        // A few points of the assumption set, for the searches' quick refutations: drawn
+        // when a search first asks for them, from a copy of what they are drawn from now.
+        if out.is_empty() {
+            self.sec.facts = crate::order::Facts::new(out, Vec::new());
+            return;
+        }
+        let mut snapshot = Checker::new("", "");
+        snapshot.dens = self.dens.clone();
+        snapshot.sec.ctx = self.sec.ctx.clone();
+        snapshot.sec.order = out.clone();
+        snapshot.sec.ranges = self.sec.ranges.clone();
+        snapshot.sec.nonzero = self.sec.nonzero.clone();
+        self.sec.facts =
+            crate::order::Facts::drawn_by(out, Box::new(move || snapshot.order_points()));
+    }
+
+    /// A few points of the order assumptions in force (and of the side conditions): the first
+    /// [`SAMPLE_POINTS`] the searches find, else one of the natural candidates.
+    fn order_points(&self) -> Vec<Point> {
         let mut points = Vec::new();
-        if !out.is_empty() {
-            let nonzero: Vec<Poly> = self.sec.nonzero.iter().map(|(_, p)| p.clone()).collect();
-            for k in 0..SAMPLE_POINTS {
-                match self.good_point(&[], &nonzero, 1000 * k, &|_| true) {
-                    Some(pt) => points.push(pt),
-                    None => break,
-                }
-            }
-            // Narrow sets (`x > 5`, `0° < θ < 1°` seen by a base): the natural candidates.
-            if points.is_empty() {
-                points.extend(self.candidate_point(&nonzero, &|_| true));
+        let nonzero: Vec<Poly> = self.sec.nonzero.iter().map(|(_, p)| p.clone()).collect();
+        for k in 0..SAMPLE_POINTS {
+            match self.good_point(&[], &nonzero, 1000 * k, &|_| true) {
+                Some(pt) => points.push(pt),
+                None => break,
             }
         }
-        self.sec.facts = crate::order::Facts::new(out, points);
+        // Narrow sets (`x > 5`, `0° < θ < 1°` seen by a base): the natural candidates.
+        if points.is_empty() {
+            points.extend(self.candidate_point(&nonzero, &|_| true));
+        }
+        points
     }
 
     /// When the order assumptions in force contradict each other (and no point is known to
@@ -607,7 +623,7 @@ impl Checker<'_> {
     pub(super) fn contradiction_at(&mut self, line: usize, subst: bool) -> Option<String> {
         if !self.sec.order_failed.is_empty()
             || self.sec.order.is_empty()
-            || !self.sec.facts.points.is_empty()
+            || !self.sec.facts.points().is_empty()
         {
             return None;
         }

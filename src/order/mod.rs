@@ -13,7 +13,7 @@ use crate::exact::ex::{with_ctx, Ex};
 use crate::exact::point::Point;
 use crate::exact::poly::Poly;
 use sos::{certify, Hyp, Search};
-use std::cell::RefCell;
+use std::cell::{OnceCell, RefCell};
 use std::collections::HashMap;
 use std::rc::Rc;
 
@@ -34,29 +34,62 @@ pub fn sign_poly(ctx: &Ctx, x: &Ex) -> Option<Poly> {
 /// The order assumptions in force in one statement's context, as known non-negative values,
 /// with the outcomes of the searches made so far: a statement evaluates its sides several
 /// times (the decision, its sample points, the hints), and each search is made once.
-#[derive(Debug, Default)]
+///
+/// The points of the assumption set are drawn when a search first asks for them, by the
+/// function the facts were made with, from its own copy of what they are drawn from: most
+/// statements make no search, and drawing them costs more than deciding most steps.
+#[derive(Default)]
 pub struct Facts {
     /// The known non-negative values.
     pub hyps: Vec<Hyp>,
-    /// Points of the assumption set: a value negative at one of them has no certificate, and
-    /// no search is made for it.
-    pub points: Vec<Point>,
+    /// Points of the assumption set, once drawn: a value negative at one of them has no
+    /// certificate, and no search is made for it.
+    points: OnceCell<Vec<Point>>,
+    /// Draws the points.
+    draw: Option<Box<dyn Fn() -> Vec<Point>>>,
     cache: RefCell<HashMap<(Poly, bool, u32), bool>>,
 }
 
+impl std::fmt::Debug for Facts {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Facts")
+            .field("hyps", &self.hyps)
+            .field("points", &self.points.get())
+            .finish_non_exhaustive()
+    }
+}
+
 impl Facts {
-    /// The facts `hyps`, with an empty cache.
+    /// The facts `hyps` with the points `points`, and an empty cache.
     pub fn new(hyps: Vec<Hyp>, points: Vec<Point>) -> Rc<Facts> {
         Rc::new(Facts {
             hyps,
-            points,
+            points: OnceCell::from(points),
+            draw: None,
             cache: RefCell::new(HashMap::new()),
         })
     }
 
+    /// The facts `hyps` whose points `draw` gives when they are first asked for, with an
+    /// empty cache.
+    pub fn drawn_by(hyps: Vec<Hyp>, draw: Box<dyn Fn() -> Vec<Point>>) -> Rc<Facts> {
+        Rc::new(Facts {
+            hyps,
+            points: OnceCell::new(),
+            draw: Some(draw),
+            cache: RefCell::new(HashMap::new()),
+        })
+    }
+
+    /// The points of the assumption set (drawn now if they were not yet).
+    pub fn points(&self) -> &[Point] {
+        self.points
+            .get_or_init(|| self.draw.as_ref().map_or_else(Vec::new, |d| d()))
+    }
+
     /// Whether `p` is negative (or zero, when `strict`) at one of the points.
     fn fails_at_a_point(&self, ctx: &Rc<Ctx>, p: &Poly, strict: bool) -> bool {
-        self.points.iter().any(|pt| {
+        self.points().iter().any(|pt| {
             let v = with_ctx(ctx, || pt.eval(&Ex::poly(ctx, p.clone())));
             // A value the point does not determine (a generator adjoined after it) tells
             // nothing.
