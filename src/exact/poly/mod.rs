@@ -769,13 +769,43 @@ impl Poly {
         if images.is_empty() {
             return Ok(self.clone());
         }
+        // The images that are numbers (a rational point) multiply each term's coefficient in
+        // ℚ; only the others are multiplied as polynomials.
+        let numbers: HashMap<Var, Q> = images
+            .iter()
+            .filter_map(|(v, p)| p.as_constant().map(|c| (*v, c)))
+            .collect();
+        let mut number_powers: HashMap<(Var, u32), Q> = HashMap::new();
+        let mut number_power = |v: Var, e: u32, c: &Q| -> Q {
+            number_powers
+                .entry((v, e))
+                .or_insert_with(|| c.pow(e))
+                .clone()
+        };
+        if numbers.len() == vars.len() {
+            // Every variable is replaced by a number: the value, summed in ℚ.
+            let mut value = Q::int(0);
+            for t in self.terms() {
+                let mut c = t.coeff.clone();
+                for (v, e) in t.vars() {
+                    if let Some(x) = numbers.get(&v) {
+                        c = c.mul(&number_power(v, e, x));
+                    }
+                }
+                value = value.add(&c);
+            }
+            return Ok(Poly::constant(value));
+        }
         let mut cache: HashMap<(Var, u32), Poly> = HashMap::new();
         let mut acc = Poly::zero();
         for t in self.terms() {
             let mut keep = Vec::new();
-            let mut factor = Poly::constant(t.coeff.clone());
+            let mut c = t.coeff.clone();
+            let mut factor: Option<Poly> = None;
             for (v, e) in t.vars() {
-                if let Some(p) = images.get(&v) {
+                if let Some(x) = numbers.get(&v) {
+                    c = c.mul(&number_power(v, e, x));
+                } else if let Some(p) = images.get(&v) {
                     let pe = match cache.get(&(v, e)) {
                         Some(x) => x.clone(),
                         None => {
@@ -784,11 +814,21 @@ impl Poly {
                             x
                         }
                     };
-                    factor = factor.mul(&pe)?;
+                    factor = Some(match factor {
+                        Some(f) => f.mul(&pe)?,
+                        None => pe,
+                    });
                 } else {
                     keep.push((v, e));
                 }
             }
+            if c.is_zero() {
+                continue;
+            }
+            let factor = match factor {
+                Some(f) => f.scale(&c),
+                None => Poly::constant(c),
+            };
             acc = acc.try_add(&factor.mul_monomial(&keep)?)?;
             if acc.len() > MAX_TERMS {
                 return Err(PolyError::TermLimit);
