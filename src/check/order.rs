@@ -25,7 +25,7 @@ use num_traits::{One, Signed, Zero};
 use std::rc::Rc;
 
 /// How many points of the assumption set are kept to refute certificate searches quickly.
-const SAMPLE_POINTS: u64 = 6;
+const SAMPLE_POINTS: usize = 6;
 /// The work budget of the search for a contradiction among the order assumptions.
 pub(super) const CONTRADICTION_WORK: u64 = 1_000_000_000;
 
@@ -590,26 +590,28 @@ impl Checker<'_> {
         snapshot.sec.order = out.clone();
         snapshot.sec.ranges = self.sec.ranges.clone();
         snapshot.sec.nonzero = self.sec.nonzero.clone();
-        self.sec.facts =
-            crate::order::Facts::drawn_by(out, Box::new(move || snapshot.order_points()));
+        self.sec.facts = crate::order::Facts::drawn_by(
+            out,
+            SAMPLE_POINTS,
+            Box::new(move |k| snapshot.order_point(k)),
+        );
     }
 
-    /// A few points of the order assumptions in force (and of the side conditions): the first
-    /// [`SAMPLE_POINTS`] the searches find, else one of the natural candidates.
-    fn order_points(&self) -> Vec<Point> {
-        let mut points = Vec::new();
+    /// The `k`-th of the points of the order assumptions in force (and of the side
+    /// conditions) that the searches find, and whether the next may be looked for; where the
+    /// first search finds none, one of the natural candidates, and no other.
+    fn order_point(&self, k: usize) -> Option<(Point, bool)> {
         let nonzero: Vec<Poly> = self.sec.nonzero.iter().map(|(_, p)| p.clone()).collect();
-        for k in 0..SAMPLE_POINTS {
-            match self.good_point(&[], &nonzero, 1000 * k, &|_| true) {
-                Some(pt) => points.push(pt),
-                None => break,
-            }
+        if let Some(pt) = self.good_point(&[], &nonzero, 1000 * k as u64, &|_| true) {
+            return Some((pt, true));
         }
         // Narrow sets (`x > 5`, `0° < θ < 1°` seen by a base): the natural candidates.
-        if points.is_empty() {
-            points.extend(self.candidate_point(&nonzero, &|_| true));
+        if k == 0 {
+            return self
+                .candidate_point(&nonzero, &|_| true)
+                .map(|pt| (pt, false));
         }
-        points
+        None
     }
 
     /// When the order assumptions in force contradict each other (and no point is known to
@@ -623,7 +625,7 @@ impl Checker<'_> {
     pub(super) fn contradiction_at(&mut self, line: usize, subst: bool) -> Option<String> {
         if !self.sec.order_failed.is_empty()
             || self.sec.order.is_empty()
-            || !self.sec.facts.points().is_empty()
+            || self.sec.facts.has_point()
         {
             return None;
         }

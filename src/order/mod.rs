@@ -37,18 +37,27 @@ pub fn sign_poly(ctx: &Ctx, x: &Ex) -> Option<Poly> {
 ///
 /// The points of the assumption set are drawn when a search first asks for them, by the
 /// function the facts were made with, from its own copy of what they are drawn from: most
-/// statements make no search, and drawing them costs more than deciding most steps.
+/// statements make no search, and drawing them costs more than deciding most steps. Whether
+/// there is a point at all asks only for the first.
 #[derive(Default)]
 pub struct Facts {
     /// The known non-negative values.
     pub hyps: Vec<Hyp>,
+    /// The first point, once drawn, and whether more may follow it.
+    first: OnceCell<Option<(Point, bool)>>,
     /// Points of the assumption set, once drawn: a value negative at one of them has no
     /// certificate, and no search is made for it.
     points: OnceCell<Vec<Point>>,
-    /// Draws the points.
-    draw: Option<Box<dyn Fn() -> Vec<Point>>>,
+    /// How many points are drawn at most.
+    most: usize,
+    /// Draws the `k`-th point: the point, and whether the `k + 1`-th may be looked for.
+    draw: Option<PointDraw>,
     cache: RefCell<HashMap<(Poly, bool, u32), bool>>,
 }
+
+/// The function that draws the `k`-th point of an assumption set: the point, and whether the
+/// next may be looked for; `None` when there is none.
+pub type PointDraw = Box<dyn Fn(usize) -> Option<(Point, bool)>>;
 
 impl std::fmt::Debug for Facts {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -64,27 +73,59 @@ impl Facts {
     pub fn new(hyps: Vec<Hyp>, points: Vec<Point>) -> Rc<Facts> {
         Rc::new(Facts {
             hyps,
+            first: OnceCell::from(points.first().cloned().map(|p| (p, false))),
+            most: points.len(),
             points: OnceCell::from(points),
             draw: None,
             cache: RefCell::new(HashMap::new()),
         })
     }
 
-    /// The facts `hyps` whose points `draw` gives when they are first asked for, with an
-    /// empty cache.
-    pub fn drawn_by(hyps: Vec<Hyp>, draw: Box<dyn Fn() -> Vec<Point>>) -> Rc<Facts> {
+    /// The facts `hyps` whose points, at most `most` of them, `draw` gives when they are first
+    /// asked for, with an empty cache.
+    pub fn drawn_by(hyps: Vec<Hyp>, most: usize, draw: PointDraw) -> Rc<Facts> {
         Rc::new(Facts {
             hyps,
+            first: OnceCell::new(),
             points: OnceCell::new(),
+            most,
             draw: Some(draw),
             cache: RefCell::new(HashMap::new()),
         })
     }
 
+    fn first(&self) -> Option<&(Point, bool)> {
+        self.first
+            .get_or_init(|| match (&self.draw, self.most) {
+                (Some(d), 1..) => d(0),
+                _ => None,
+            })
+            .as_ref()
+    }
+
+    /// Whether the assumption set has a known point (drawing only the first).
+    pub fn has_point(&self) -> bool {
+        self.first().is_some()
+    }
+
     /// The points of the assumption set (drawn now if they were not yet).
     pub fn points(&self) -> &[Point] {
-        self.points
-            .get_or_init(|| self.draw.as_ref().map_or_else(Vec::new, |d| d()))
+        self.points.get_or_init(|| {
+            let Some((p, mut more)) = self.first().cloned() else {
+                return Vec::new();
+            };
+            let mut out = vec![p];
+            while more && out.len() < self.most {
+                match self.draw.as_ref().and_then(|d| d(out.len())) {
+                    Some((p, m)) => {
+                        out.push(p);
+                        more = m;
+                    }
+                    None => break,
+                }
+            }
+            out
+        })
     }
 
     /// Whether `p` is negative (or zero, when `strict`) at one of the points.
