@@ -356,3 +356,52 @@ fn a_byte_order_mark_is_not_text() {
         [Verdict::Verified]
     );
 }
+
+/// `Poly::substitute` at numbers: the value summed in ℚ is the value computed by hand, the
+/// same as substituting one variable at a time (numbers beside kept variables), and the same
+/// as going through an image that is a polynomial.
+#[test]
+fn substituting_numbers_gives_the_polynomials_value() {
+    use quatlab::exact::poly::Poly;
+    let c = |n: i64, d: i64| Poly::constant(Q::ratio(n, d));
+    let (x, y, z) = (Poly::var(0), Poly::var(1), Poly::var(2));
+    let mul = |a: &Poly, b: &Poly| a.mul(b).expect("a small product");
+    // p = 3 x² y - x y³/2 + 5 z - 7/3
+    let p = mul(&mul(&mul(&c(3, 1), &x), &x), &y)
+        .add(&mul(&mul(&mul(&mul(&c(-1, 2), &x), &y), &y), &y))
+        .add(&mul(&c(5, 1), &z))
+        .add(&c(-7, 3));
+    let vals = [Q::ratio(2, 3), Q::ratio(-5, 4), Q::ratio(7, 2)];
+    let all = p
+        .substitute(&|v| vals.get(v as usize).map(|q| Poly::constant(q.clone())))
+        .expect("a substitution");
+    let (xv, yv, zv) = (&vals[0], &vals[1], &vals[2]);
+    let want = Q::int(3)
+        .mul(&xv.pow(2))
+        .mul(yv)
+        .sub(&xv.mul(&yv.pow(3)).mul(&Q::ratio(1, 2)))
+        .add(&Q::int(5).mul(zv))
+        .sub(&Q::ratio(7, 3));
+    assert_eq!(all, Poly::constant(want));
+    let mut step = p.clone();
+    for (k, q) in vals.iter().enumerate() {
+        step = step
+            .substitute(&|v| (v as usize == k).then(|| Poly::constant(q.clone())))
+            .expect("a substitution");
+    }
+    assert_eq!(step, all);
+    // y through the polynomial image w - 5/4 (w the variable 3), then w = 0.
+    let mixed = p
+        .substitute(&|v| match v {
+            0 => Some(c(2, 3)),
+            1 => Some(Poly::var(3).add(&c(-5, 4))),
+            2 => Some(c(7, 2)),
+            _ => None,
+        })
+        .expect("a substitution");
+    assert!(mixed.as_constant().is_none());
+    let back = mixed
+        .substitute(&|v| (v == 3).then(Poly::zero))
+        .expect("a substitution");
+    assert_eq!(back, all);
+}
