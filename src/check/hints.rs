@@ -2,7 +2,7 @@
 //! make the step hold (factors in the other order, a transposed matrix, a conjugated or negated
 //! side, a negated angle, a flipped sign).
 
-use super::rewrite::{count, holds, map_children, placeless, rewrite_nth};
+use super::rewrite::{count, holds, holds_in, map_children, placeless, rewrite_nth, Evaluated};
 use super::scope::Checker;
 pub(super) use super::trace::Hint;
 use super::trace::{HintKind, Side, SignSlip, TermPlace};
@@ -325,6 +325,7 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
 fn accept(ck: &mut Checker<'_>, tried: Vec<Rewrite>) -> Vec<Hint> {
     let mut out: Vec<Hint> = Vec::new();
     let src = crate::lang::to_source;
+    let mut memo = Evaluated::default();
     for r in tried {
         // The same slip, or the same rewritten step (compared as source, spans aside).
         if out.iter().any(|h| {
@@ -335,7 +336,7 @@ fn accept(ck: &mut Checker<'_>, tried: Vec<Rewrite>) -> Vec<Hint> {
         }) {
             continue;
         }
-        if holds(ck, &r.lhs, &r.rhs) {
+        if holds_in(ck, &r.lhs, &r.rhs, &mut memo) {
             out.push(Hint::new(r.hint, r.assume, r.lhs, r.rhs));
         }
     }

@@ -4,11 +4,41 @@
 
 use super::scope::Checker;
 use super::sides::{align, Outcome, Sides};
+use crate::exact::ex::Ex;
 use crate::lang::ast::{Expr, ExprKind, Rel};
 use crate::lang::eval::Value;
 
 pub(super) fn holds(ck: &mut Checker<'_>, l: &Expr, r: &Expr) -> bool {
-    let (Ok(a), Ok(b)) = (ck.eval_exact(l), ck.eval_exact(r)) else {
+    holds_in(ck, l, r, &mut Evaluated::default())
+}
+
+/// The sides [`holds_in`] has evaluated in one statement's context, each with the number of
+/// substitutions in force and of generators before it was evaluated: a side asked for again is
+/// not evaluated again when that would give the same value, as the chain's left side is reused
+/// in `decide.rs` (the same substitutions, and no generator but free symbols created since).
+#[derive(Default)]
+pub(super) struct Evaluated(Vec<(Expr, usize, usize, Value<Ex>)>);
+
+fn eval_side(ck: &mut Checker<'_>, e: &Expr, memo: &mut Evaluated) -> Option<Value<Ex>> {
+    let substs = ck.env.substs.len();
+    if let Some((_, _, _, v)) = memo
+        .0
+        .iter()
+        .find(|(x, n, g, _)| x == e && *n == substs && ck.only_free_since(*g))
+    {
+        return Some(v.clone());
+    }
+    let gens_before = ck.sec.ctx.len();
+    let v = ck.eval_exact(e).ok()?;
+    memo.0.push((e.clone(), substs, gens_before, v.clone()));
+    Some(v)
+}
+
+/// [`holds`], with the sides evaluated so far in `memo`.
+pub(super) fn holds_in(ck: &mut Checker<'_>, l: &Expr, r: &Expr, memo: &mut Evaluated) -> bool {
+    let a = eval_side(ck, l, memo);
+    let b = eval_side(ck, r, memo);
+    let (Some(a), Some(b)) = (a, b) else {
         return false;
     };
     if matches!(a, Value::Branches(_)) || matches!(b, Value::Branches(_)) {
