@@ -26,7 +26,7 @@ use num_rational::BigRational;
 use num_traits::{Signed, Zero};
 
 /// How many points of the assumption set are kept to refute certificate searches quickly.
-const SAMPLE_POINTS: u64 = 6;
+const SAMPLE_POINTS: usize = 6;
 
 /// Whether `e` is a literal zero (`0`, `-0`, `0°`).
 fn is_zero_literal(e: &Expr) -> bool {
@@ -380,22 +380,40 @@ impl Checker<'_> {
         self.sec
             .ctx
             .set_nonneg(out.iter().map(|h| h.poly.clone()).collect());
-        // A few points of the assumption set, for the searches' quick refutations.
-        let mut points = Vec::new();
-        if !out.is_empty() {
-            let nonzero: Vec<Poly> = self.sec.nonzero.iter().map(|(_, p)| p.clone()).collect();
-            for k in 0..SAMPLE_POINTS {
-                match self.good_point(&[], &nonzero, 1000 * k, &|_| true) {
-                    Some(pt) => points.push(pt),
-                    None => break,
-                }
-            }
-            // Narrow sets (`x > 5`, `0° < θ < 1°` seen by a base): the natural candidates.
-            if points.is_empty() {
-                points.extend(self.candidate_point(&nonzero, &|_| true));
-            }
+        // A few points of the assumption set, for the searches' quick refutations: drawn
+        // when a search first asks for them, from a copy of what they are drawn from now.
+        if out.is_empty() {
+            self.sec.facts = crate::order::Facts::new(out, Vec::new());
+            return;
         }
-        self.sec.facts = crate::order::Facts::new(out, points);
+        let mut snapshot = Checker::new("", "");
+        snapshot.dens = self.dens.clone();
+        snapshot.sec.ctx = self.sec.ctx.clone();
+        snapshot.sec.order = out.clone();
+        snapshot.sec.ranges = self.sec.ranges.clone();
+        snapshot.sec.nonzero = self.sec.nonzero.clone();
+        self.sec.facts = crate::order::Facts::drawn_by(
+            out,
+            SAMPLE_POINTS,
+            Box::new(move |k| snapshot.order_point(k)),
+        );
+    }
+
+    /// The `k`-th of the points of the order assumptions in force (and of the side
+    /// conditions) that the searches find, and whether the next may be looked for; where the
+    /// first search finds none, one of the natural candidates, and no other.
+    fn order_point(&self, k: usize) -> Option<(Point, bool)> {
+        let nonzero: Vec<Poly> = self.sec.nonzero.iter().map(|(_, p)| p.clone()).collect();
+        if let Some(pt) = self.good_point(&[], &nonzero, 1000 * k as u64, &|_| true) {
+            return Some((pt, true));
+        }
+        // Narrow sets (`x > 5`, `0° < θ < 1°` seen by a base): the natural candidates.
+        if k == 0 {
+            return self
+                .candidate_point(&nonzero, &|_| true)
+                .map(|pt| (pt, false));
+        }
+        None
     }
 
     /// Decides `lhs REL rhs` for an order relation.

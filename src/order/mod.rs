@@ -13,7 +13,7 @@ use crate::exact::ex::{with_ctx, Ex};
 use crate::exact::point::Point;
 use crate::exact::poly::Poly;
 use sos::{certify, Hyp, Search};
-use std::cell::RefCell;
+use std::cell::{OnceCell, RefCell};
 use std::collections::HashMap;
 use std::rc::Rc;
 
@@ -34,29 +34,103 @@ pub fn sign_poly(ctx: &Ctx, x: &Ex) -> Option<Poly> {
 /// The order assumptions in force in one statement's context, as known non-negative values,
 /// with the outcomes of the searches made so far: a statement evaluates its sides several
 /// times (the decision, its sample points, the hints), and each search is made once.
-#[derive(Debug, Default)]
+///
+/// The points of the assumption set are drawn when a search first asks for them, by the
+/// function the facts were made with, from its own copy of what they are drawn from: most
+/// statements make no search, and drawing them costs more than deciding most steps. Whether
+/// there is a point at all asks only for the first.
+#[derive(Default)]
 pub struct Facts {
     /// The known non-negative values.
     pub hyps: Vec<Hyp>,
-    /// Points of the assumption set: a value negative at one of them has no certificate, and
-    /// no search is made for it.
-    pub points: Vec<Point>,
+    /// The first point, once drawn, and whether more may follow it.
+    first: OnceCell<Option<(Point, bool)>>,
+    /// Points of the assumption set, once drawn: a value negative at one of them has no
+    /// certificate, and no search is made for it.
+    points: OnceCell<Vec<Point>>,
+    /// How many points are drawn at most.
+    most: usize,
+    /// Draws the `k`-th point: the point, and whether the `k + 1`-th may be looked for.
+    draw: Option<PointDraw>,
     cache: RefCell<HashMap<(Poly, bool, u32), bool>>,
 }
 
+/// The function that draws the `k`-th point of an assumption set: the point, and whether the
+/// next may be looked for; `None` when there is none.
+pub type PointDraw = Box<dyn Fn(usize) -> Option<(Point, bool)>>;
+
+impl std::fmt::Debug for Facts {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Facts")
+            .field("hyps", &self.hyps)
+            .field("points", &self.points.get())
+            .finish_non_exhaustive()
+    }
+}
+
 impl Facts {
-    /// The facts `hyps`, with an empty cache.
+    /// The facts `hyps` with the points `points`, and an empty cache.
     pub fn new(hyps: Vec<Hyp>, points: Vec<Point>) -> Rc<Facts> {
         Rc::new(Facts {
             hyps,
-            points,
+            first: OnceCell::from(points.first().cloned().map(|p| (p, false))),
+            most: points.len(),
+            points: OnceCell::from(points),
+            draw: None,
             cache: RefCell::new(HashMap::new()),
+        })
+    }
+
+    /// The facts `hyps` whose points, at most `most` of them, `draw` gives when they are first
+    /// asked for, with an empty cache.
+    pub fn drawn_by(hyps: Vec<Hyp>, most: usize, draw: PointDraw) -> Rc<Facts> {
+        Rc::new(Facts {
+            hyps,
+            first: OnceCell::new(),
+            points: OnceCell::new(),
+            most,
+            draw: Some(draw),
+            cache: RefCell::new(HashMap::new()),
+        })
+    }
+
+    fn first(&self) -> Option<&(Point, bool)> {
+        self.first
+            .get_or_init(|| match (&self.draw, self.most) {
+                (Some(d), 1..) => d(0),
+                _ => None,
+            })
+            .as_ref()
+    }
+
+    /// Whether the assumption set has a known point (drawing only the first).
+    pub fn has_point(&self) -> bool {
+        self.first().is_some()
+    }
+
+    /// The points of the assumption set (drawn now if they were not yet).
+    pub fn points(&self) -> &[Point] {
+        self.points.get_or_init(|| {
+            let Some((p, mut more)) = self.first().cloned() else {
+                return Vec::new();
+            };
+            let mut out = vec![p];
+            while more && out.len() < self.most {
+                match self.draw.as_ref().and_then(|d| d(out.len())) {
+                    Some((p, m)) => {
+                        out.push(p);
+                        more = m;
+                    }
+                    None => break,
+                }
+            }
+            out
         })
     }
 
     /// Whether `p` is negative (or zero, when `strict`) at one of the points.
     fn fails_at_a_point(&self, ctx: &Rc<Ctx>, p: &Poly, strict: bool) -> bool {
-        self.points.iter().any(|pt| {
+        self.points().iter().any(|pt| {
             let v = with_ctx(ctx, || pt.eval(&Ex::poly(ctx, p.clone())));
             // A value the point does not determine (a generator adjoined after it) tells
             // nothing.

@@ -102,7 +102,7 @@ impl Checker<'_> {
     ) -> Option<String> {
         if !self.sec.order_failed.is_empty()
             || self.sec.order.is_empty()
-            || !self.sec.facts.points.is_empty()
+            || self.sec.facts.has_point()
         {
             return None;
         }

@@ -769,13 +769,43 @@ impl Poly {
         if images.is_empty() {
             return Ok(self.clone());
         }
+        // The images that are numbers (a rational point) multiply each term's coefficient in
+        // ℚ; only the others are multiplied as polynomials.
+        let numbers: HashMap<Var, Q> = images
+            .iter()
+            .filter_map(|(v, p)| p.as_constant().map(|c| (*v, c)))
+            .collect();
+        let mut number_powers: HashMap<(Var, u32), Q> = HashMap::new();
+        let mut number_power = |v: Var, e: u32, c: &Q| -> Q {
+            number_powers
+                .entry((v, e))
+                .or_insert_with(|| c.pow(e))
+                .clone()
+        };
+        if numbers.len() == vars.len() {
+            // Every variable is replaced by a number: the value, summed in ℚ.
+            let mut value = Q::int(0);
+            for t in self.terms() {
+                let mut c = t.coeff.clone();
+                for (v, e) in t.vars() {
+                    if let Some(x) = numbers.get(&v) {
+                        c = c.mul(&number_power(v, e, x));
+                    }
+                }
+                value = value.add(&c);
+            }
+            return Ok(Poly::constant(value));
+        }
         let mut cache: HashMap<(Var, u32), Poly> = HashMap::new();
         let mut acc = Poly::zero();
         for t in self.terms() {
             let mut keep = Vec::new();
-            let mut factor = Poly::constant(t.coeff.clone());
+            let mut c = t.coeff.clone();
+            let mut factor: Option<Poly> = None;
             for (v, e) in t.vars() {
-                if let Some(p) = images.get(&v) {
+                if let Some(x) = numbers.get(&v) {
+                    c = c.mul(&number_power(v, e, x));
+                } else if let Some(p) = images.get(&v) {
                     let pe = match cache.get(&(v, e)) {
                         Some(x) => x.clone(),
                         None => {
@@ -784,11 +814,21 @@ impl Poly {
                             x
                         }
                     };
-                    factor = factor.mul(&pe)?;
+                    factor = Some(match factor {
+                        Some(f) => f.mul(&pe)?,
+                        None => pe,
+                    });
                 } else {
                     keep.push((v, e));
                 }
             }
+            if c.is_zero() {
+                continue;
+            }
+            let factor = match factor {
+                Some(f) => f.scale(&c),
+                None => Poly::constant(c),
+            };
             acc = acc.try_add(&factor.mul_monomial(&keep)?)?;
             if acc.len() > MAX_TERMS {
                 return Err(PolyError::TermLimit);
@@ -997,6 +1037,55 @@ mod tests {
 
     fn x(v: Var) -> Poly {
         Poly::var(v)
+    }
+
+    /// `Poly::substitute` at numbers: the value summed in ℚ is the value computed by hand, the
+    /// same as substituting one variable at a time (numbers beside kept variables), and the same
+    /// as going through an image that is a polynomial.
+    #[test]
+    fn substituting_numbers_gives_the_polynomials_value() {
+        use crate::exact::coeff::Q;
+        let c = |n: i64, d: i64| Poly::constant(Q::ratio(n, d));
+        let (x, y, z) = (Poly::var(0), Poly::var(1), Poly::var(2));
+        let mul = |a: &Poly, b: &Poly| a.mul(b).expect("a small product");
+        // p = 3 x² y - x y³/2 + 5 z - 7/3
+        let p = mul(&mul(&mul(&c(3, 1), &x), &x), &y)
+            .add(&mul(&mul(&mul(&mul(&c(-1, 2), &x), &y), &y), &y))
+            .add(&mul(&c(5, 1), &z))
+            .add(&c(-7, 3));
+        let vals = [Q::ratio(2, 3), Q::ratio(-5, 4), Q::ratio(7, 2)];
+        let all = p
+            .substitute(&|v| vals.get(v as usize).map(|q| Poly::constant(q.clone())))
+            .expect("a substitution");
+        let (xv, yv, zv) = (&vals[0], &vals[1], &vals[2]);
+        let want = Q::int(3)
+            .mul(&xv.pow(2))
+            .mul(yv)
+            .sub(&xv.mul(&yv.pow(3)).mul(&Q::ratio(1, 2)))
+            .add(&Q::int(5).mul(zv))
+            .sub(&Q::ratio(7, 3));
+        assert_eq!(all, Poly::constant(want));
+        let mut step = p.clone();
+        for (k, q) in vals.iter().enumerate() {
+            step = step
+                .substitute(&|v| (v as usize == k).then(|| Poly::constant(q.clone())))
+                .expect("a substitution");
+        }
+        assert_eq!(step, all);
+        // y through the polynomial image w - 5/4 (w the variable 3), then w = 0.
+        let mixed = p
+            .substitute(&|v| match v {
+                0 => Some(c(2, 3)),
+                1 => Some(Poly::var(3).add(&c(-5, 4))),
+                2 => Some(c(7, 2)),
+                _ => None,
+            })
+            .expect("a substitution");
+        assert!(mixed.as_constant().is_none());
+        let back = mixed
+            .substitute(&|v| (v == 3).then(Poly::zero))
+            .expect("a substitution");
+        assert_eq!(back, all);
     }
 
     #[test]
