@@ -131,23 +131,48 @@ impl Checker<'_> {
             st.kind,
             StmtKind::Claim(_) | StmtKind::Show(_) | StmtKind::Let(_)
         );
-        let items = self.items.len();
-        let failed = self.failed.clone();
-        let context = self.context.len();
-        let warnings = self.rotation_warnings.len();
+        let mark = self.mark();
         self.stmt_in_field(st, None);
         if !retryable {
             return;
         }
-        let Some(n) = needed_field(&self.items[items..]) else {
+        let Some(n) = needed_field(&self.items[mark.items..]) else {
             return;
         };
-        self.items.truncate(items);
-        self.failed = failed;
-        self.context.truncate(context);
-        self.rotation_warnings.truncate(warnings);
-        self.last_eval = None;
+        self.rollback(mark);
         self.stmt_in_field(st, Some(n));
+    }
+
+    /// Where the report stands before a statement is checked, for [`Checker::rollback`].
+    fn mark(&self) -> Mark {
+        Mark {
+            items: self.items.len(),
+            failed: self.failed.clone(),
+            context: self.context.len(),
+            warnings: self.rotation_warnings.len(),
+        }
+    }
+
+    /// Drops what the statements checked since `mark` added to the report: their items,
+    /// failed names, context lines and warnings, and the last evaluation kept for a chain.
+    fn rollback(&mut self, mark: Mark) {
+        self.items.truncate(mark.items);
+        self.failed = mark.failed;
+        self.context.truncate(mark.context);
+        self.rotation_warnings.truncate(mark.warnings);
+        self.last_eval = None;
+    }
+
+    /// Imposes `|c| = 1` on the components `group` in the section's context and records it
+    /// as `text`: `None` when a component cannot be named in it, `Some(false)` when the
+    /// constraint cannot be imposed (a component already has one).
+    fn impose_unit_group(&mut self, text: String, group: Vec<String>) -> Option<bool> {
+        let vars: Option<Vec<_>> = group.iter().map(|g| self.sec.base.free(g).ok()).collect();
+        let imposed = matches!(self.sec.base.impose_unit(&vars?), Ok(true));
+        if imposed {
+            self.sec.units.push((text, group));
+        }
+        Some(imposed)
     }
 
     /// Whether assuming `|n| = 1` for each of `names` in this section changes the verdicts of
@@ -162,7 +187,7 @@ impl Checker<'_> {
         names: &[String],
         before: usize,
     ) -> bool {
-        let verdicts = step_verdicts(self.items.get(before..).unwrap_or(&[]));
+        let verdicts = Item::verdicts(self.items.get(before..).unwrap_or(&[]));
         let groups: Vec<(String, Vec<String>)> = names
             .iter()
             .filter(|n| {
@@ -176,10 +201,7 @@ impl Checker<'_> {
         if groups.is_empty() {
             return true;
         }
-        let items = self.items.len();
-        let failed = self.failed.clone();
-        let context = self.context.len();
-        let warnings = self.rotation_warnings.len();
+        let mark = self.mark();
         let signs = self.sign_names.clone();
         let kinds = self.shown_kinds.clone();
         let last_eval = self.last_eval.take();
@@ -189,22 +211,16 @@ impl Checker<'_> {
         // The constraint goes into a copy of the section's context: `impose_unit` changes the
         // context it is given.
         self.sec.base = Rc::new(scope.base.child());
-        let mut imposed = true;
-        for (name, group) in groups {
-            let vars: Option<Vec<_>> = group.iter().map(|g| self.sec.base.free(g).ok()).collect();
-            imposed &= vars.is_some_and(|v| matches!(self.sec.base.impose_unit(&v), Ok(true)));
-            self.sec.units.push((name, group));
-        }
+        let imposed = groups
+            .into_iter()
+            .all(|(name, group)| self.impose_unit_group(name, group) == Some(true));
         let changed = if imposed {
             self.stmt(st);
-            step_verdicts(self.items.get(items..).unwrap_or(&[])) != verdicts
+            Item::verdicts(self.items.get(mark.items..).unwrap_or(&[])) != verdicts
         } else {
             true
         };
-        self.items.truncate(items);
-        self.failed = failed;
-        self.context.truncate(context);
-        self.rotation_warnings.truncate(warnings);
+        self.rollback(mark);
         self.sign_names = signs;
         self.shown_kinds = kinds;
         self.last_eval = last_eval;
@@ -441,18 +457,9 @@ impl Checker<'_> {
                     self.error_item(st.line, Statement::Assume, &e, self.text(st.span));
                     return;
                 };
-                let mut vars = Vec::new();
-                for g in &group {
-                    match self.sec.base.free(g) {
-                        Ok(v) => vars.push(v),
-                        Err(_) => return,
-                    }
-                }
-                match self.sec.base.impose_unit(&vars) {
-                    Ok(true) => {
-                        self.sec.units.push((self.text(arg.span), group.clone()));
-                    }
-                    _ => {
+                match self.impose_unit_group(self.text(arg.span), group.clone()) {
+                    None | Some(true) => {}
+                    Some(false) => {
                         let e = EvalError {
                             span: arg.span,
                             message: "this unit constraint cannot be imposed: a component already has a constraint".into(),
@@ -740,15 +747,12 @@ fn mentions_angle(e: &Expr) -> bool {
     found
 }
 
-/// The verdicts of the steps among `items`, in order.
-fn step_verdicts(items: &[Item]) -> Vec<super::Verdict> {
-    items
-        .iter()
-        .filter_map(|it| match it {
-            Item::Step(s) => Some(s.verdict),
-            _ => None,
-        })
-        .collect()
+/// What a statement is checked from, to drop what it added (see [`Checker::rollback`]).
+struct Mark {
+    items: usize,
+    failed: Vec<super::scope::Failed>,
+    context: usize,
+    warnings: usize,
 }
 
 #[cfg(test)]

@@ -481,6 +481,19 @@ pub enum Item {
     Figure(crate::figure::Figure),
 }
 
+impl Item {
+    /// The verdicts of the steps among `items`, in order.
+    pub(crate) fn verdicts(items: &[Item]) -> Vec<Verdict> {
+        items
+            .iter()
+            .filter_map(|it| match it {
+                Item::Step(s) => Some(s.verdict),
+                _ => None,
+            })
+            .collect()
+    }
+}
+
 /// The trace of one file.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct FileTrace {

@@ -65,15 +65,8 @@ fn is_unit(ck: &mut Checker<'_>, e: &Expr) -> Unit {
 
 /// Whether the steps a statement added (`items`) are all verified, and there is one.
 fn all_verified(items: &[Item]) -> bool {
-    let mut steps = items.iter().filter_map(|it| match it {
-        Item::Step(s) => Some(s.verdict),
-        _ => None,
-    });
-    let mut any = false;
-    steps.all(|v| {
-        any = true;
-        v == Verdict::Verified
-    }) && any
+    let verdicts = Item::verdicts(items);
+    !verdicts.is_empty() && verdicts.iter().all(|v| *v == Verdict::Verified)
 }
 
 /// Warnings about the rotations in the expressions `es` of one statement (and in the `let`s
