@@ -381,9 +381,13 @@ impl Checker<'_> {
             .ctx
             .set_nonneg(out.iter().map(|h| h.poly.clone()).collect());
         // A few points of the assumption set, for the searches' quick refutations: drawn
-        // when a search first asks for them, from a copy of what they are drawn from now.
+        // when a search first asks for them, from a copy of the assumptions, ranges, side
+        // conditions and angle bases as they are now. The statement's context is shared, not
+        // copied: a point drawn later sees the generators the statement has added since, so
+        // its values may differ from a point drawn now; every point is checked against the
+        // assumptions, side conditions and ranges when it is drawn, and a point only spares a
+        // search whose outcome it knows. No assumptions: no points (the default facts).
         if out.is_empty() {
-            self.sec.facts = crate::order::Facts::new(out, Vec::new());
             return;
         }
         let mut snapshot = Checker::new("", "");

@@ -36,9 +36,9 @@ pub fn sign_poly(ctx: &Ctx, x: &Ex) -> Option<Poly> {
 /// times (the decision, its sample points, the hints), and each search is made once.
 ///
 /// The points of the assumption set are drawn when a search first asks for them, by the
-/// function the facts were made with, from its own copy of what they are drawn from: most
-/// statements make no search, and drawing them costs more than deciding most steps. Whether
-/// there is a point at all asks only for the first.
+/// function the facts were made with (which keeps what they are drawn from): most statements
+/// make no search, and drawing them costs more than deciding most steps. Whether there is a
+/// point at all asks only for the first. The default facts have no hypotheses and no points.
 #[derive(Default)]
 pub struct Facts {
     /// The known non-negative values.
@@ -69,18 +69,6 @@ impl std::fmt::Debug for Facts {
 }
 
 impl Facts {
-    /// The facts `hyps` with the points `points`, and an empty cache.
-    pub fn new(hyps: Vec<Hyp>, points: Vec<Point>) -> Rc<Facts> {
-        Rc::new(Facts {
-            hyps,
-            first: OnceCell::from(points.first().cloned().map(|p| (p, false))),
-            most: points.len(),
-            points: OnceCell::from(points),
-            draw: None,
-            cache: RefCell::new(HashMap::new()),
-        })
-    }
-
     /// The facts `hyps` whose points, at most `most` of them, `draw` gives when they are first
     /// asked for, with an empty cache.
     pub fn drawn_by(hyps: Vec<Hyp>, most: usize, draw: PointDraw) -> Rc<Facts> {
