@@ -272,14 +272,9 @@ impl Checker<'_> {
             return self.fail(tr, &e);
         }
         // The left side is the previous expression of the chain: reuse its value when nothing
-        // it depends on has changed since: the same substitutions, and no generator but free
-        // symbols created since (a new radical or sign would change what a square root gives).
+        // it depends on has changed since.
         let cached = match self.last_eval.take() {
-            Some((e, n, g, v))
-                if e == *lhs_e && n == self.env.substs.len() && self.only_free_since(g) =>
-            {
-                Some(v)
-            }
+            Some((e, n, g, v)) if self.still_valid(&e, n, g, lhs_e) => Some(v),
             _ => None,
         };
         let lv = match cached {

@@ -24,7 +24,7 @@ fn eval_side(ck: &mut Checker<'_>, e: &Expr, memo: &mut Evaluated) -> Option<Val
     if let Some((_, _, _, v)) = memo
         .0
         .iter()
-        .find(|(x, n, g, _)| x == e && *n == substs && ck.only_free_since(*g))
+        .find(|(x, n, g, _)| ck.still_valid(x, *n, *g, e))
     {
         return Some(v.clone());
     }

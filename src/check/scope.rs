@@ -199,6 +199,14 @@ impl Checker<'_> {
         (n..ctx.len()).all(|v| ctx.gen(v as Var).is_some_and(|g| g.kind == GenKind::Free))
     }
 
+    /// Whether a value of `kept` evaluated with `substs` substitutions and `gens` generators in
+    /// force is still the value of `e`: the same expression, the same substitutions, and no
+    /// generator but free symbols created since (a new radical or sign would change what a
+    /// square root gives).
+    pub(super) fn still_valid(&self, kept: &Expr, substs: usize, gens: usize, e: &Expr) -> bool {
+        kept == e && substs == self.env.substs.len() && self.only_free_since(gens)
+    }
+
     pub(super) fn eval_f64(&self, e: &Expr, pt: &Point) -> Result<Value<f64>, EvalError> {
         let mut dom = F64Domain::at(&self.sec.ctx, pt);
         dom.dens = self.dens.clone();
