@@ -431,12 +431,7 @@ pub fn pi(p: Prec) -> Iv {
 
 /// An upper bound of `x ≥ 0` on the grid `2^-20` (short, for remainder bounds).
 fn dyadic_up(x: &Q) -> Q {
-    grid_up(x, 20)
-}
-
-/// An upper bound of `x` on the grid `2^-bits`.
-fn grid_up(x: &Q, bits: u32) -> Q {
-    ceil_grid(x, bits)
+    ceil_grid(x, 20)
 }
 
 /// `sin r` or `cos r` for a small interval `r` (`|r| ≤ 2`): the Taylor polynomial evaluated in
@@ -464,7 +459,7 @@ fn taylor(r: &Iv, cos: bool, p: Prec) -> Iv {
         sign = -sign;
         k += 2;
         // m^k / k!, from the one before.
-        mk = grid_up(
+        mk = ceil_grid(
             &(qmul(&qmul(&mk, &m), &m)
                 / Q::from_integer(BigInt::from(u64::from(k) * u64::from(k - 1)))),
             p.0 + 40,
@@ -552,7 +547,7 @@ fn atan_small(t: &Iv, p: Prec) -> Option<Iv> {
         };
         sign = -sign;
         k += 2;
-        mk = grid_up(&qmul(&qmul(&mk, &m), &m), p.0 + 40);
+        mk = ceil_grid(&qmul(&qmul(&mk, &m), &m), p.0 + 40);
         let bound = &mk / q(i64::from(k));
         if qcmp(&bound, &target) == Ordering::Less || k > 8 * p.0 + 40 {
             break bound;
