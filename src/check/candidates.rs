@@ -486,32 +486,12 @@ fn build(base: &Rc<Ctx>, slots: &[Slot], choice: &[usize]) -> XResult<Point> {
             match &g.kind {
                 GenKind::SymRadical if g.rel.as_ref().is_some_and(|r| ctx.is_pi_numeric(r)) => {}
                 GenKind::SymRadical => {
-                    let r = g.rel.clone().unwrap_or_default();
-                    let val = ctx.reduce(&r.substitute(&|w| pt.images.get(&w).cloned())?)?;
-                    if ctx.sign(&val)? < 0 {
-                        return Err(crate::exact::ctx::ExactError::NegativeRadicandAtPoint);
-                    }
-                    let root = ctx.sqrt_numeric(&val)?;
+                    let root = pt.root_image(&ctx, g.rel.as_ref())?;
                     pt.images.insert(v, root);
                 }
                 GenKind::Sign => {
-                    // The sign of the root it was written for, at the point: principal roots.
-                    let mut s = 1;
-                    if let Some((root, den)) = ctx.sign_root(v) {
-                        let at = |p: &Poly| -> XResult<i32> {
-                            let val =
-                                ctx.reduce(&p.substitute(&|w| pt.images.get(&w).cloned())?)?;
-                            ctx.sign(&val)
-                        };
-                        let sr = at(&root)?;
-                        let sd = match &den {
-                            Some(d) => at(d)?,
-                            None => 1,
-                        };
-                        if sr * sd < 0 {
-                            s = -1;
-                        }
-                    }
+                    // Principal roots, as at every point; a sign tied to no root is `+1`.
+                    let s = pt.sign_of(&ctx, v)?.unwrap_or(1);
                     pt.images.insert(v, Poly::int(s));
                 }
                 _ => {}

@@ -577,35 +577,12 @@ fn choose_in(
             // A root of a number in π (`√π`) is a number: it keeps its value.
             GenKind::SymRadical if g.rel.as_ref().is_some_and(|r| ctx.is_pi_numeric(r)) => {}
             GenKind::SymRadical => {
-                let r = g.rel.clone().unwrap_or_default();
-                let val = r.substitute(&|w| pt.images.get(&w).cloned())?;
-                let val = ctx.reduce(&val)?;
-                if ctx.sign(&val)? < 0 {
-                    return Err(ExactError::NegativeRadicandAtPoint);
-                }
-                let root = ctx.sqrt_numeric(&val)?;
+                let root = pt.root_image(ctx, g.rel.as_ref())?;
                 pt.images.insert(v, root);
             }
             GenKind::Sign => {
-                // An unknown sign is the sign of the root it was written for, evaluated at the
-                // point, so the exact values at a witness are the principal roots (as in f64).
-                let actual = match ctx.sign_root(v) {
-                    Some((root, den)) => {
-                        let at = |p: &Poly| -> XResult<i32> {
-                            let val =
-                                ctx.reduce(&p.substitute(&|w| pt.images.get(&w).cloned())?)?;
-                            ctx.sign(&val)
-                        };
-                        let sr = at(&root)?;
-                        let sd = match &den {
-                            Some(d) => at(d)?,
-                            None => 1,
-                        };
-                        Some(if sr * sd < 0 { -1 } else { 1 })
-                    }
-                    None => None,
-                };
-                let s = actual
+                let s = pt
+                    .sign_of(ctx, v)?
                     .unwrap_or_else(|| signs.iter().find(|(w, _)| *w == v).map_or(1, |(_, s)| *s));
                 pt.images.insert(v, Poly::int(s));
             }
@@ -617,6 +594,41 @@ fn choose_in(
 }
 
 impl Point {
+    /// The value of `p` at this point, reduced in `ctx`.
+    fn value_of(&self, ctx: &Ctx, p: &Poly) -> XResult<Poly> {
+        ctx.reduce(&p.substitute(&|w| self.images.get(&w).cloned())?)
+    }
+
+    /// The image at this point of the square root of a symbolic `radicand` (`None` for the
+    /// root of 0): the principal root of its value there, an error where the value is
+    /// negative.
+    pub(crate) fn root_image(&self, ctx: &Ctx, radicand: Option<&Poly>) -> XResult<Poly> {
+        let val = match radicand {
+            Some(r) => self.value_of(ctx, r)?,
+            None => Poly::zero(),
+        };
+        if ctx.sign(&val)? < 0 {
+            return Err(ExactError::NegativeRadicandAtPoint);
+        }
+        ctx.sqrt_numeric(&val)
+    }
+
+    /// The value at this point of the unknown sign `v`: the sign of the root it was written
+    /// for (over its denominator, if any), evaluated at the point, so that the exact values at
+    /// a witness are the principal roots, as in `f64`. `None` for a sign tied to no root.
+    /// Every point, drawn or a natural candidate, takes an unknown sign's value from here.
+    pub(crate) fn sign_of(&self, ctx: &Ctx, v: Var) -> XResult<Option<i64>> {
+        let Some((root, den)) = ctx.sign_root(v) else {
+            return Ok(None);
+        };
+        let sr = ctx.sign(&self.value_of(ctx, &root)?)?;
+        let sd = match &den {
+            Some(d) => ctx.sign(&self.value_of(ctx, d)?)?,
+            None => 1,
+        };
+        Ok(Some(if sr * sd < 0 { -1 } else { 1 }))
+    }
+
     /// Records the readable assignments of the images, in generator order (unknown signs and
     /// symbolic radicals are not shown: they follow from the others), and the context the
     /// images live in.
@@ -693,6 +705,7 @@ impl Point {
 mod tests {
     use super::*;
     use crate::scalar::Scalar;
+    use std::collections::HashSet;
 
     #[test]
     fn points_in_degrees_are_real_angles() {
@@ -725,6 +738,31 @@ mod tests {
             checked += 1;
         }
         assert!(checked > 5, "{checked}");
+    }
+
+    #[test]
+    fn an_unknown_sign_is_the_sign_of_its_factor_at_the_point() {
+        // sign(x - y) is an unknown sign σ; at every point σ is the sign of x - y there.
+        let ctx = Rc::new(Ctx::new());
+        let x = ctx.free("x").unwrap();
+        let y = ctx.free("y").unwrap();
+        let f = Poly::var(x).sub(&Poly::var(y));
+        let sign = ctx.sign_poly(&f).unwrap();
+        let sigma = ctx.signs_in(&sign)[0];
+        let mut seen = HashSet::new();
+        for attempt in 0..20 {
+            let pt = choose_point(&ctx, Sample::Random(attempt), &[]).unwrap();
+            let pctx = pt.ctx.clone().unwrap();
+            let d = pctx.to_f64(&pt.images[&x]) - pctx.to_f64(&pt.images[&y]);
+            if d == 0.0 {
+                continue;
+            }
+            let s = pt.sign_of(&pctx, sigma).unwrap();
+            assert_eq!(s, Some(if d < 0.0 { -1 } else { 1 }), "attempt {attempt}");
+            assert_eq!(pt.images[&sigma], Poly::int(s.unwrap()));
+            seen.insert(s);
+        }
+        assert_eq!(seen.len(), 2, "both signs occur: {seen:?}");
     }
 
     #[test]
