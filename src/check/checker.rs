@@ -131,7 +131,7 @@ impl Checker<'_> {
             st.kind,
             StmtKind::Claim(_) | StmtKind::Show(_) | StmtKind::Let(_)
         );
-        let mark = self.mark();
+        let mark = self.mark(false);
         self.stmt_in_field(st, None);
         if !retryable {
             return;
@@ -143,24 +143,70 @@ impl Checker<'_> {
         self.stmt_in_field(st, Some(n));
     }
 
-    /// Where the report stands before a statement is checked, for [`Checker::rollback`].
-    fn mark(&self) -> Mark {
+    /// Where the checker stands before a statement is checked, for [`Checker::rollback`]:
+    /// with `scope`, the section's state too (the names bound, the denominators and the
+    /// section's contexts), for a trial that changes them. A retry leaves it out: every
+    /// statement starts from the section's context ([`Checker::stmt_in_field`]).
+    fn mark(&self, scope: bool) -> Mark {
+        // Every field is named, so that a field added to `Checker` is placed here: restored
+        // by a rollback, or kept with the reason why a statement's check leaves it as it was.
+        let Checker {
+            // Fixed for the file.
+            path: _,
+            src: _,
+            // Set only by statements that are never checked again (`title:`, `source:`).
+            title: _,
+            source: _,
+            // Pushed and popped within the one statement that uses a substitution.
+            subst_lines: _,
+            // A cache: a rollback clears it.
+            last_eval: _,
+            env,
+            dens,
+            sec,
+            items,
+            rotation_warnings,
+            failed,
+            context,
+            shown_kinds,
+            sign_names,
+        } = self;
         Mark {
-            items: self.items.len(),
-            failed: self.failed.clone(),
-            context: self.context.len(),
-            warnings: self.rotation_warnings.len(),
+            items: items.len(),
+            failed: failed.clone(),
+            context: context.len(),
+            warnings: rotation_warnings.len(),
+            shown_kinds: shown_kinds.len(),
+            sign_names: sign_names.len(),
+            scope: scope.then(|| (env.clone(), dens.clone(), sec.clone())),
         }
     }
 
-    /// Drops what the statements checked since `mark` added to the report: their items,
-    /// failed names, context lines and warnings, and the last evaluation kept for a chain.
+    /// Drops what the statements checked since `mark` added: their items, failed names,
+    /// context lines, warnings, shown kinds and sign names, the last evaluation kept for a
+    /// chain, and with a mark of the scope, what they changed in the section.
     fn rollback(&mut self, mark: Mark) {
-        self.items.truncate(mark.items);
-        self.failed = mark.failed;
-        self.context.truncate(mark.context);
-        self.rotation_warnings.truncate(mark.warnings);
+        let Mark {
+            items,
+            failed,
+            context,
+            warnings,
+            shown_kinds,
+            sign_names,
+            scope,
+        } = mark;
+        self.items.truncate(items);
+        self.failed = failed;
+        self.context.truncate(context);
+        self.rotation_warnings.truncate(warnings);
+        self.shown_kinds.truncate(shown_kinds);
+        self.sign_names.truncate(sign_names);
         self.last_eval = None;
+        if let Some((env, dens, sec)) = scope {
+            self.env = env;
+            self.dens = dens;
+            self.sec = sec;
+        }
     }
 
     /// Imposes `|c| = 1` on the components `group` in the section's context and records it
@@ -201,16 +247,10 @@ impl Checker<'_> {
         if groups.is_empty() {
             return true;
         }
-        let mark = self.mark();
-        let signs = self.sign_names.clone();
-        let kinds = self.shown_kinds.clone();
-        let last_eval = self.last_eval.take();
-        let dens = self.dens.clone();
-        let env = self.env.clone();
-        let scope = self.sec.clone();
+        let mark = self.mark(true);
         // The constraint goes into a copy of the section's context: `impose_unit` changes the
         // context it is given.
-        self.sec.base = Rc::new(scope.base.child());
+        self.sec.base = Rc::new(self.sec.base.child());
         let imposed = groups
             .into_iter()
             .all(|(name, group)| self.impose_unit_group(name, group) == Some(true));
@@ -221,17 +261,13 @@ impl Checker<'_> {
             true
         };
         self.rollback(mark);
-        self.sign_names = signs;
-        self.shown_kinds = kinds;
-        self.last_eval = last_eval;
-        self.dens = dens;
-        self.env = env;
-        self.sec = scope;
         changed
     }
 
     fn stmt_in_field(&mut self, st: &Stmt, wanted: Option<u64>) {
         self.dens = self.dens_for(st);
+        // A chain's kept value lives within one statement (and one attempt at it).
+        self.last_eval = None;
         // Every statement starts from the section's context alone.
         self.sec.ctx = Rc::new(self.sec.base.child());
         self.sec.ctx.reset_work();
@@ -753,6 +789,13 @@ struct Mark {
     failed: Vec<super::scope::Failed>,
     context: usize,
     warnings: usize,
+    shown_kinds: usize,
+    sign_names: usize,
+    scope: Option<(
+        crate::lang::eval::Env,
+        std::collections::HashMap<String, u32>,
+        Scope,
+    )>,
 }
 
 #[cfg(test)]
