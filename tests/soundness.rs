@@ -2275,7 +2275,7 @@ fn describe(step: &StepTrace) -> String {
         step.verdict.as_str(),
         step.message,
         step.diagnostic
-            .as_deref()
+            .as_ref()
             .map(|d| format!("\n{d}"))
             .unwrap_or_default(),
         step.witness

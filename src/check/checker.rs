@@ -102,7 +102,7 @@ impl Checker<'_> {
                 Warning {
                     line: lc.line,
                     column: lc.col,
-                    rendered: self.render(span, &message),
+                    rendered: self.render(span, &message).to_string(),
                     message,
                 }
             })

@@ -12,7 +12,7 @@ use crate::exact::ex::{with_ctx, Ex};
 use crate::exact::point::Point;
 use crate::exact::poly::{Poly, Var};
 use crate::lang::ast::{Assume, ChainItem, Expr, Rel, Stmt, StmtKind};
-use crate::lang::diag::{render_diagnostic, Diagnostic, Span};
+use crate::lang::diag::{Diagnostic, SourceDiagnostic, Span};
 use crate::lang::domain::{ExactDomain, F64Domain};
 use crate::lang::eval::{scan_angle_denominators, Env, EvalError, Evaluator, Value, PI_KEY};
 use num_bigint::BigInt;
@@ -164,8 +164,8 @@ impl<'a> Checker<'a> {
             .to_string()
     }
 
-    pub(super) fn render(&self, span: Span, message: &str) -> String {
-        render_diagnostic(self.path, self.src, &Diagnostic::new(span, message))
+    pub(super) fn render(&self, span: Span, message: &str) -> SourceDiagnostic {
+        SourceDiagnostic::new(self.path, self.src, &Diagnostic::new(span, message))
     }
 }
 

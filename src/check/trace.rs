@@ -363,8 +363,9 @@ pub struct StepTrace {
     pub recovery: Option<String>,
     /// The `f64` evaluation beside the exact verdict.
     pub float: Option<FloatEval>,
-    /// For an error: the diagnostic, rendered with the source line and a caret.
-    pub diagnostic: Option<String>,
+    /// For an error: the diagnostic, placed in the file (reported rendered, with the source
+    /// line and a caret).
+    pub diagnostic: Option<crate::lang::SourceDiagnostic>,
     /// Whether the step is an error because it reached the exact engine's work limit (not
     /// reported: the checker retries such a step at rational points and with the full budget).
     #[serde(skip)]

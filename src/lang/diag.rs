@@ -161,7 +161,9 @@ impl<'a> SourceMap<'a> {
     }
 }
 
-/// Renders a diagnostic as three lines (no final newline):
+/// A diagnostic placed in its file, as the reports show it: the path, the line and column where
+/// its span starts, the source line and the carets under the span. It is data; rendering it
+/// (its [`Display`](fmt::Display)) gives three lines (no final newline):
 ///
 /// ```text
 /// FILE:LINE:COL: message
@@ -171,22 +173,76 @@ impl<'a> SourceMap<'a> {
 ///
 /// The carets cover the part of the span that lies on its first line, at least one caret.
 /// Tabs before the span are kept as tabs so the caret stays aligned.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SourceDiagnostic {
+    /// The path as given.
+    pub path: String,
+    /// Where the span starts.
+    pub at: LineCol,
+    /// What is wrong.
+    pub message: String,
+    /// The text of the line [`SourceDiagnostic::at`] is on, without its line terminator.
+    pub source: String,
+    /// What stands before the carets: a space for each character of the line before the
+    /// span, a tab for a tab.
+    pub indent: String,
+    /// How many carets: the characters of the span on its first line, at least 1.
+    pub carets: usize,
+}
+
+impl SourceDiagnostic {
+    /// The diagnostic `d` of the text `src` of the file `path`, placed.
+    pub fn new(path: &str, src: &str, d: &Diagnostic) -> SourceDiagnostic {
+        let map = SourceMap::new(src);
+        let lc = map.line_col(d.span.start);
+        let line_span = map.line_span(lc.line);
+        let start = map.clamp(d.span.start).max(line_span.start);
+        let end = map.clamp(d.span.end).min(line_span.end).max(start);
+        let before = src.get(line_span.start..start).unwrap_or("");
+        let under = src.get(start..end).unwrap_or("");
+        SourceDiagnostic {
+            path: path.to_string(),
+            at: lc,
+            message: d.message.clone(),
+            source: map.line_text(lc.line).to_string(),
+            indent: before
+                .chars()
+                .map(|c| if c == '\t' { '\t' } else { ' ' })
+                .collect(),
+            carets: under.chars().count().max(1),
+        }
+    }
+
+    /// The head line, `FILE:LINE:COL: message`.
+    pub fn head(&self) -> String {
+        format!(
+            "{}:{}:{}: {}",
+            self.path, self.at.line, self.at.col, self.message
+        )
+    }
+}
+
+impl fmt::Display for SourceDiagnostic {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{}\n  {}\n  {}{}",
+            self.head(),
+            self.source,
+            self.indent,
+            "^".repeat(self.carets)
+        )
+    }
+}
+
+impl serde::Serialize for SourceDiagnostic {
+    /// As its rendering.
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
+/// Renders a diagnostic as [`SourceDiagnostic`] shows it.
 pub fn render_diagnostic(path: &str, src: &str, d: &Diagnostic) -> String {
-    let map = SourceMap::new(src);
-    let lc = map.line_col(d.span.start);
-    let line_span = map.line_span(lc.line);
-    let text = map.line_text(lc.line);
-    let start = map.clamp(d.span.start).max(line_span.start);
-    let end = map.clamp(d.span.end).min(line_span.end).max(start);
-    let before = src.get(line_span.start..start).unwrap_or("");
-    let under = src.get(start..end).unwrap_or("");
-    let pad: String = before
-        .chars()
-        .map(|c| if c == '\t' { '\t' } else { ' ' })
-        .collect();
-    let carets = "^".repeat(under.chars().count().max(1));
-    format!(
-        "{path}:{}:{}: {}\n  {text}\n  {pad}{carets}",
-        lc.line, lc.col, d.message
-    )
+    SourceDiagnostic::new(path, src, d).to_string()
 }

@@ -143,11 +143,9 @@ fn step_message(t: &StepTrace) -> String {
         lines.push(r.clone());
     }
     if let Some(d) = &t.diagnostic {
-        if let Some(head) = d.lines().next() {
-            // `FILE:LINE:COL: message`: the message is already the summary.
-            if !head.ends_with(&t.message) {
-                lines.push(el(head).into_owned());
-            }
+        // `FILE:LINE:COL: message`, unless the message is already the summary.
+        if !d.message.ends_with(t.message.as_str()) {
+            lines.push(el(&d.head()).into_owned());
         }
     }
     lines.join("\n")
@@ -169,7 +167,7 @@ fn col_range(doc: &Doc, line: usize, col: usize, n: usize, enc: Encoding) -> Ran
 
 /// The range of a step: a chain step from its relation to its end, a one-line claim its
 /// relation `A = B`; a statement that failed to evaluate at the expression the error names
-/// (its rendered diagnostic's column and carets); else the line.
+/// (its diagnostic's column and carets); else the line.
 fn step_range(doc: &Doc, t: &StepTrace, enc: Encoding) -> Range {
     if let Relation::Rel(_) = t.relation {
         if let Some((start, end)) = step_span(doc, t.line) {
@@ -177,10 +175,8 @@ fn step_range(doc: &Doc, t: &StepTrace, enc: Encoding) -> Range {
         }
     }
     if let Some(d) = &t.diagnostic {
-        if let Some((line, col)) = head_position(&doc.path, d) {
-            if line == t.line || t.relation != Relation::Failed(Statement::File) {
-                return col_range(doc, line, col, carets(d), enc);
-            }
+        if d.at.line == t.line || t.relation != Relation::Failed(Statement::File) {
+            return col_range(doc, d.at.line, d.at.col, d.carets, enc);
         }
     }
     doc.line_range(t.line, enc)
@@ -207,15 +203,6 @@ fn step_span(doc: &Doc, line: usize) -> Option<(usize, usize)> {
         }
     }
     None
-}
-
-/// The line and column of a rendered diagnostic `PATH:LINE:COL: message`.
-fn head_position(path: &str, rendered: &str) -> Option<(usize, usize)> {
-    let rest = rendered.strip_prefix(path)?.strip_prefix(':')?;
-    let mut parts = rest.splitn(3, ':');
-    let line = parts.next()?.parse().ok()?;
-    let col = parts.next()?.parse().ok()?;
-    Some((line, col))
 }
 
 /// The lines a step involves: the line it is checked against, the refuted lines it was

@@ -375,11 +375,7 @@ impl Incremental {
 /// A cached part moved by `map`; `None` when a line number in it is not one of the map's.
 fn moved(p: &Part, map: &LineMap, path: &str) -> Option<Part> {
     Some(Part {
-        steps: p
-            .steps
-            .iter()
-            .map(|t| map.step(path, t))
-            .collect::<Option<_>>()?,
+        steps: p.steps.iter().map(|t| map.step(t)).collect::<Option<_>>()?,
         syntax: p
             .syntax
             .iter()

@@ -144,7 +144,7 @@ impl LineMap {
     }
 
     /// A step moved.
-    pub fn step(&self, path: &str, t: &StepTrace) -> Option<StepTrace> {
+    pub fn step(&self, t: &StepTrace) -> Option<StepTrace> {
         let mut t = t.clone();
         t.line = self.line(t.line)?;
         t.against_line = self.line(t.against_line)?;
@@ -155,8 +155,9 @@ impl LineMap {
         if let Some(r) = &t.recovery {
             t.recovery = Some(self.words(r)?);
         }
-        if let Some(d) = &t.diagnostic {
-            t.diagnostic = Some(self.rendered(path, d)?);
+        if let Some(d) = &mut t.diagnostic {
+            d.at.line = self.line(d.at.line)?;
+            d.message = self.words(&d.message)?;
         }
         for h in &mut t.hints {
             match &mut h.kind {

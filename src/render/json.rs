@@ -258,7 +258,7 @@ pub struct StepView<'a> {
     pub by: Option<&'a str>,
     /// The diagnostic of an error.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub diagnostic: Option<&'a str>,
+    pub diagnostic: Option<String>,
     /// The step's `erratum` note.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub erratum: Option<&'a str>,
@@ -312,7 +312,7 @@ impl<'a> StepView<'a> {
             },
             branch: s.branch.as_deref(),
             by: s.by.as_deref(),
-            diagnostic: s.diagnostic.as_deref(),
+            diagnostic: s.diagnostic.as_ref().map(ToString::to_string),
             erratum: s.erratum.as_deref(),
             float: s.float.as_ref().map(FloatView::of),
             hint_steps: s.hints.iter().map(|h| HintStepView::of(h.step())).collect(),

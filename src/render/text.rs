@@ -336,7 +336,7 @@ fn step(out: &mut String, s: &StepTrace) {
     if let Some(d) = &s.diagnostic {
         // The first line is `FILE:LINE:COL: message`; the source line and the caret below it
         // stay as written, so that the caret stays under its column.
-        for (i, l) in d.trim_end().lines().enumerate() {
+        for (i, l) in d.to_string().trim_end().lines().enumerate() {
             let l = if i == 0 { el(l) } else { l.into() };
             let _ = writeln!(out, "     |     {l}");
         }

@@ -249,7 +249,10 @@ impl FileLayout<'_> {
             verdict,
             reason,
             notes,
-            diagnostic: s.diagnostic.as_ref().map(|d| d.trim_end().to_string()),
+            diagnostic: s
+                .diagnostic
+                .as_ref()
+                .map(|d| d.to_string().trim_end().to_string()),
             detail,
         }
     }
