@@ -228,7 +228,7 @@ pub fn run_handout(
         .chain(files.iter().flat_map(|f| {
             f.syntax_errors
                 .iter()
-                .map(|e| e.rendered.trim_end().to_string())
+                .map(|e| e.rendered.to_string().trim_end().to_string())
         }))
         .collect();
     let h = Handout::with_prose(files, documents, opts);

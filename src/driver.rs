@@ -8,7 +8,7 @@
 //! not read) becomes the trace's warnings.
 
 use crate::check::{check_source, check_source_with_sections, FileTrace, Warning};
-use crate::lang::{render_diagnostic, Diagnostic, SourceMap};
+use crate::lang::{Diagnostic, SourceDiagnostic, SourceMap};
 use crate::literate;
 use std::path::{Path, PathBuf};
 
@@ -62,10 +62,10 @@ pub fn check_literate(path: &str, src: &str) -> FileTrace {
     // A syntax error in a block was rendered from the proof text, where the markers of an
     // enclosing block quote or list are blanked; show the `.md` line itself.
     for e in &mut t.syntax_errors {
-        e.rendered = with_source_line(&e.rendered, map.line_text(e.line));
+        e.rendered.source = map.line_text(e.rendered.at.line).to_string();
     }
     for w in &mut t.warnings {
-        w.rendered = with_source_line(&w.rendered, map.line_text(w.line));
+        w.rendered.source = map.line_text(w.rendered.at.line).to_string();
     }
     // Prose math is typeset, not checked: what it cannot read is shown as written, with a
     // warning, and the file is not failed for it.
@@ -78,8 +78,8 @@ pub fn check_literate(path: &str, src: &str) -> FileTrace {
         t.warnings.push(Warning {
             line: lc.line,
             column: lc.col,
-            message: shown.message.clone(),
-            rendered: render_diagnostic(path, src, &shown),
+            message: shown.message.clone().into(),
+            rendered: SourceDiagnostic::new(path, src, &shown),
         });
     }
     t.warnings.sort_by_key(|w| (w.line, w.column));
@@ -91,15 +91,6 @@ pub fn check_literate(path: &str, src: &str) -> FileTrace {
         t.source = doc.source;
     }
     t
-}
-
-/// Replaces the source line (the second line) of a rendered diagnostic.
-fn with_source_line(rendered: &str, line: &str) -> String {
-    let mut parts = rendered.splitn(3, '\n');
-    match (parts.next(), parts.next(), parts.next()) {
-        (Some(head), Some(_), Some(carets)) => format!("{head}\n  {line}\n{carets}"),
-        _ => rendered.to_string(),
-    }
 }
 
 /// Checks a file on disk: a `*.md` file as a literate document (see [`crate::literate`]),

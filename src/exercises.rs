@@ -353,7 +353,7 @@ fn values(pre: &str, exprs: &[&str]) -> Result<Vec<String>, CheckFailure> {
     }
     let f = check_source("<exercise>", &src);
     if let Some(e) = f.syntax_errors.first() {
-        return Err(CheckFailure::Syntax(e.rendered.clone()));
+        return Err(CheckFailure::Syntax(e.rendered.to_string()));
     }
     let mut shows = Vec::new();
     for i in &f.items {
@@ -364,7 +364,7 @@ fn values(pre: &str, exprs: &[&str]) -> Result<Vec<String>, CheckFailure> {
                 return Err(CheckFailure::NoValue {
                     line: s.line,
                     expr: s.lhs.clone(),
-                    message: s.message.clone(),
+                    message: s.message.to_string(),
                 })
             }
             _ => {}
@@ -391,7 +391,7 @@ fn verify(pre: &str, claims: &[String]) -> Result<Vec<String>, CheckFailure> {
     }
     let f = check_source("<exercise check>", &src);
     if let Some(e) = f.syntax_errors.first() {
-        return Err(CheckFailure::Syntax(e.rendered.clone()));
+        return Err(CheckFailure::Syntax(e.rendered.to_string()));
     }
     let steps: Vec<_> = f.steps().collect();
     if steps.len() != claims.len() {
@@ -405,7 +405,7 @@ fn verify(pre: &str, claims: &[String]) -> Result<Vec<String>, CheckFailure> {
             line: s.line,
             step: format!("{} {} {}", s.lhs, s.relation, s.rhs),
             verdict: s.verdict,
-            message: s.message.clone(),
+            message: s.message.to_string(),
         });
     }
     Ok(claims.to_vec())

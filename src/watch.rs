@@ -134,7 +134,7 @@ pub fn changes(old: &FileTrace, new: &FileTrace) -> Vec<Change> {
                         text,
                         was: o.1.verdict,
                         now: s.verdict,
-                        message: s.message.clone(),
+                        message: s.message.to_string(),
                         witness: witness_text(s),
                     });
                 }
@@ -143,7 +143,7 @@ pub fn changes(old: &FileTrace, new: &FileTrace) -> Vec<Change> {
                 line: s.line,
                 text,
                 now: s.verdict,
-                message: s.message.clone(),
+                message: s.message.to_string(),
                 witness: witness_text(s),
             }),
         }
@@ -241,15 +241,12 @@ fn report_changes(old: &FileTrace, new: &FileTrace) -> String {
         }
     }
     // Syntax errors are reported whole when they change.
-    let old_errors: Vec<&str> = old
-        .syntax_errors
-        .iter()
-        .map(|e| e.rendered.as_str())
-        .collect();
+    let old_errors: Vec<&crate::lang::SourceDiagnostic> =
+        old.syntax_errors.iter().map(|e| &e.rendered).collect();
     let mut syntax_changed = false;
     for e in &new.syntax_errors {
-        if !old_errors.contains(&e.rendered.as_str()) {
-            let _ = writeln!(out, "syntax error:\n{}", e.rendered.trim_end());
+        if !old_errors.contains(&&e.rendered) {
+            let _ = writeln!(out, "syntax error:\n{}", e.rendered.to_string().trim_end());
             syntax_changed = true;
         }
     }

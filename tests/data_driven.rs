@@ -47,11 +47,13 @@ fn check_one(path: &Path) -> String {
             assert!(!t.warnings.is_empty(), "{}", text_file(&t));
             for w in &t.warnings {
                 assert!(
-                    w.rendered.contains(&format!(":{}:{}: ", w.line, w.column)),
+                    w.rendered
+                        .to_string()
+                        .contains(&format!(":{}:{}: ", w.line, w.column)),
                     "{}",
                     w.rendered
                 );
-                assert!(w.rendered.contains('^'), "{}", w.rendered);
+                assert!(w.rendered.to_string().contains('^'), "{}", w.rendered);
             }
         }
         "syntax" => {
@@ -59,11 +61,13 @@ fn check_one(path: &Path) -> String {
             assert!(!t.syntax_errors.is_empty());
             for e in &t.syntax_errors {
                 assert!(
-                    e.rendered.contains(&format!(":{}:{}: ", e.line, e.column)),
+                    e.rendered
+                        .to_string()
+                        .contains(&format!(":{}:{}: ", e.line, e.column)),
                     "{}",
                     e.rendered
                 );
-                assert!(e.rendered.contains('^'), "{}", e.rendered);
+                assert!(e.rendered.to_string().contains('^'), "{}", e.rendered);
             }
         }
         "refuted" => {

@@ -178,7 +178,7 @@ fn error_message(src: &str) -> String {
     let s = steps(&t);
     assert_eq!(s.len(), 1, "{s:#?}");
     assert_eq!(s[0].verdict, Verdict::Error, "{}", s[0].message);
-    s[0].message.clone()
+    s[0].message.to_string()
 }
 
 #[test]

@@ -9,7 +9,7 @@ fn verdicts(src: &str) -> Vec<(usize, Verdict, String)> {
     let t = check_source("smoothing-test.proof", src);
     assert!(t.syntax_errors.is_empty(), "{:?}", t.syntax_errors);
     t.steps()
-        .map(|s| (s.line, s.verdict, s.message.clone()))
+        .map(|s| (s.line, s.verdict, s.message.to_string()))
         .collect()
 }
 

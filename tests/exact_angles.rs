@@ -222,7 +222,7 @@ fn a_failure_asks_for_the_field_it_needs_and_the_retry_uses_it() {
         .items
         .iter()
         .filter_map(|it| match it {
-            Item::Step(s) => Some((s.verdict, s.message.clone())),
+            Item::Step(s) => Some((s.verdict, s.message.to_string())),
             _ => None,
         })
         .collect();

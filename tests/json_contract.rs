@@ -6,6 +6,7 @@
 //! `QUATLAB_WRITE_JSON=1 cargo test --test json_contract` and reading their diff.
 
 use quatlab::driver::check_path;
+use quatlab::lang::{Message, Part};
 use quatlab::render::{json_report, Report};
 use std::path::{Path, PathBuf};
 
@@ -56,12 +57,53 @@ fn report(input: &str) -> String {
         ..quatlab::budget::limits()
     };
     let t = quatlab::budget::with_limits(limits, || check_path(Path::new(input)));
+    lines_are_typed(input, &t);
     let files = std::slice::from_ref(&t);
     let text = json_report(files).to_string();
     // The view structs are the contract: written directly, they give the same text.
     let direct = serde_json::to_string(&Report::of(files)).unwrap_or_default();
     assert_eq!(direct, text, "{input}: the views and the value differ");
     format!("{text}\n")
+}
+
+/// The messages of a trace cite lines only as typed parts ([`Part::Line`], [`Part::Lines`]):
+/// the language server moves a cached result by them, so a line written in the words would
+/// stay where it was. Words in backticks quote the file and may say anything.
+fn lines_are_typed(input: &str, t: &quatlab::check::FileTrace) {
+    let cites = |words: &str| {
+        let outside: String = words.split('`').step_by(2).collect::<Vec<_>>().join(" ");
+        ["line ", "lines "].iter().any(|w| {
+            outside.match_indices(w).any(|(i, _)| {
+                let boundary = !outside[..i]
+                    .chars()
+                    .next_back()
+                    .is_some_and(char::is_alphanumeric);
+                boundary && outside[i + w.len()..].starts_with(|c: char| c.is_ascii_digit())
+            })
+        })
+    };
+    let check = |what: &str, m: &Message| {
+        for p in m.parts() {
+            if let Part::Text(words) = p {
+                assert!(
+                    !cites(words),
+                    "{input}: {what} cites a line in its words: {m}"
+                );
+            }
+        }
+    };
+    for s in t.steps() {
+        check("a step's message", &s.message);
+        if let Some(r) = &s.recovery {
+            check("a recovery", r);
+        }
+        if let Some(d) = &s.diagnostic {
+            check("a diagnostic", &d.message);
+        }
+    }
+    for w in &t.warnings {
+        check("a warning", &w.message);
+    }
 }
 
 /// Where two texts first differ: the line of their pretty-printed JSON (the reports are one

@@ -91,7 +91,8 @@ fn prose_math_that_does_not_parse_is_a_warning_with_md_line_column_and_caret() {
     assert_eq!(at, [(4, 38), (5, 17)]);
     for e in &t.warnings {
         let text = md_line(&path, e.line);
-        let mut lines = e.rendered.lines();
+        let rendered = e.rendered.to_string();
+        let mut lines = rendered.lines();
         let head = lines.next().unwrap_or("");
         assert!(
             head.contains(&format!("literate-prose-math.md:{}:{}: ", e.line, e.column)),
@@ -410,7 +411,7 @@ mod robustness {
             let n = md.split('\n').count();
             for e in &t.syntax_errors {
                 prop_assert!(e.line >= 1 && e.line <= n, "{:?}", e);
-                prop_assert!(e.rendered.contains('^'));
+                prop_assert!(e.rendered.to_string().contains('^'));
             }
             for s in t.steps() {
                 prop_assert!(s.line >= 1 && s.line <= n);

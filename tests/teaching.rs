@@ -158,8 +158,12 @@ fn erratum_and_mistake_on_one_step_is_an_error_with_its_position() {
             .unwrap_or_else(|| panic!("no syntax error: {}", text_file(&t)));
         assert_eq!((e.line, e.column), (2, col), "{}", e.rendered);
         assert!(e.message.contains("not both"), "{}", e.message);
-        assert!(e.rendered.contains("both.proof:2:30: "), "{}", e.rendered);
-        assert!(e.rendered.contains('^'), "{}", e.rendered);
+        assert!(
+            e.rendered.to_string().contains("both.proof:2:30: "),
+            "{}",
+            e.rendered
+        );
+        assert!(e.rendered.to_string().contains('^'), "{}", e.rendered);
     }
     // Twice the same is the usual error; a note with no step is one too.
     let t = check_source(
@@ -420,11 +424,13 @@ fn note_math_that_does_not_parse_is_shown_as_written_with_a_warning() {
         w.message
     );
     assert!(
-        w.rendered.contains(&format!("w.proof:2:{}: ", w.column)),
+        w.rendered
+            .to_string()
+            .contains(&format!("w.proof:2:{}: ", w.column)),
         "{}",
         w.rendered
     );
-    assert!(w.rendered.contains('^'), "{}", w.rendered);
+    assert!(w.rendered.to_string().contains('^'), "{}", w.rendered);
     let j = json_report(std::slice::from_ref(&t));
     assert_eq!(j["files"][0]["warnings"][0]["line"], 2);
     // The handout shows it as written.
@@ -441,7 +447,7 @@ fn note_math_that_does_not_parse_is_shown_as_written_with_a_warning() {
     assert_eq!(t.warnings.len(), 1, "{:?}", t.warnings);
     assert_eq!(t.warnings[0].line, 5);
     assert!(
-        t.warnings[0].rendered.contains("claim q q*"),
+        t.warnings[0].rendered.to_string().contains("claim q q*"),
         "{}",
         t.warnings[0].rendered
     );

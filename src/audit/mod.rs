@@ -975,10 +975,13 @@ pub fn review(input: &Input, tr: &mut StepTrace) {
     };
     if let Audit::Disagreement(what) = &audit {
         let was = tr.verdict.as_str();
-        tr.message = format!(
-            "internal disagreement: the decision was `{was}` ({}), but the independent audit finds that {what}; the step is not judged",
-            tr.message
-        );
+        tr.message = crate::lang::Message::text(format!(
+            "internal disagreement: the decision was `{was}` ("
+        ))
+        .then(&tr.message)
+        .and(format!(
+            "), but the independent audit finds that {what}; the step is not judged"
+        ));
         tr.verdict = Verdict::Error;
     }
     tr.audit = Some(audit);

@@ -17,7 +17,7 @@ use super::scope::OrderSrc;
 use super::trace::*;
 use crate::exact::ex::Ex;
 use crate::lang::ast::{for_each_child, BinOp, Cond, CondKind, Expr, ExprKind, Rel};
-use crate::lang::diag::Span;
+use crate::lang::diag::{Message, Span};
 use crate::lang::eval::{expand_piecewise, is_piecewise, Value};
 use crate::lang::to_source;
 use crate::scalar::Scalar;
@@ -598,20 +598,20 @@ impl Checker<'_> {
         let (combos, ifs) = match self.combinations(lhs_e, rhs_e) {
             Ok(c) => c,
             Err(e) => {
-                let message = e.to_string();
+                let message = Message::text(e.to_string());
                 base.message = message.clone();
                 base.diagnostic = Some(self.render(lhs_e.span.to(rhs_e.span), &message));
                 return Some(base);
             }
         };
         if rel == Rel::Sim {
-            let message = "`~` is not decided branch by branch (the sides could be equal in one branch and opposite in another): compare them with `=`, or with `=` against the negated side".to_string();
+            let message = Message::text("`~` is not decided branch by branch (the sides could be equal in one branch and opposite in another): compare them with `=`, or with `=` against the negated side");
             base.diagnostic = Some(self.render(lhs_e.span.to(rhs_e.span), &message));
             base.message = message;
             return Some(base);
         }
         if !ifs.is_empty() {
-            if let Some(message) = self.mixed_kinds(&combos) {
+            if let Some(message) = self.mixed_kinds(&combos).map(Message::text) {
                 base.diagnostic = Some(self.render(lhs_e.span.to(rhs_e.span), &message));
                 base.message = message;
                 return Some(base);
@@ -700,7 +700,8 @@ impl Checker<'_> {
         if let Some((tr, label)) = decisive {
             let mut tr = finish(tr, &base);
             if !label.is_empty() {
-                tr.message = format!("{} (in the branch where {label})", tr.message);
+                tr.message
+                    .push_str(&format!(" (in the branch where {label})"));
                 tr.branch = Some(label);
             }
             return Some(tr);
@@ -708,13 +709,14 @@ impl Checker<'_> {
         if let Some((tr, label)) = errors.into_iter().next() {
             let mut tr = finish(tr, &base);
             if !label.is_empty() {
-                tr.message = format!("undecided in the branch where {label}: {}", tr.message);
+                tr.message = Message::text(format!("undecided in the branch where {label}: "))
+                    .then(&tr.message);
                 tr.branch = Some(label);
             }
             return Some(tr);
         }
         if reachable == 0 {
-            let message = "no combination of the branches can be taken: every one contradicts the assumptions in force".to_string();
+            let message = Message::text("no combination of the branches can be taken: every one contradicts the assumptions in force");
             base.diagnostic = Some(self.render(lhs_e.span.to(rhs_e.span), &message));
             base.message = message;
             return Some(base);
@@ -745,7 +747,7 @@ impl Checker<'_> {
         } else {
             format!("in each of the {n} combinations of branches that can be taken")
         };
-        tr.message = format!("{} ({branches})", tr.message);
+        tr.message.push_str(&format!(" ({branches})"));
         if rel != Rel::Ne {
             let nonzero: Vec<crate::exact::poly::Poly> =
                 self.sec.nonzero.iter().map(|(_, p)| p.clone()).collect();
@@ -945,8 +947,10 @@ impl Checker<'_> {
         if let Some(why) = failed {
             restore(self);
             let mut tr = self.empty_trace(line, rel, &c.lhs, &c.rhs);
-            tr.message =
-                format!("a condition of the branch where {label} could not be used: {why}");
+            tr.message = Message::text(format!(
+                "a condition of the branch where {label} could not be used: "
+            ))
+            .then(&why);
             tr.diagnostic = Some(self.render(c.lhs.span.to(c.rhs.span), &tr.message));
             return Reached::Decided(Box::new(tr), String::new());
         }
@@ -963,7 +967,7 @@ impl Checker<'_> {
         {
             if let Some(how) = self.equal_on_branch(&c.lhs, &c.rhs) {
                 tr.verdict = Verdict::Verified;
-                tr.message = how;
+                tr.message = how.into();
                 tr.diagnostic = None;
             }
         }

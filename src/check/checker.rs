@@ -13,7 +13,7 @@ use crate::lang::ast::{
     Assume, BinOp, ChainItem, Claim, DeclKind, Expr, ExprKind, File, MetaKey, Rel, RelKind, Stmt,
     StmtKind,
 };
-use crate::lang::diag::Span;
+use crate::lang::diag::{Message, Span};
 use crate::lang::eval::{kind_name, EvalError, Value};
 use crate::scalar::Scalar;
 use std::rc::Rc;
@@ -46,7 +46,7 @@ impl Checker<'_> {
                 if let Some(statement) = statement {
                     let e = EvalError {
                         span: st.span,
-                        message: crate::budget::file_limit_message(limit),
+                        message: crate::budget::file_limit_message(limit).into(),
                         kind: crate::lang::eval::ErrorKind::Arithmetic,
                     };
                     self.error_item(st.line, statement, &e, self.text(st.span));
@@ -82,8 +82,9 @@ impl Checker<'_> {
             let span = file.stmts.first().map_or(Span::point(0), |st| st.span);
             let file = Relation::Failed(Statement::File);
             let mut tr = StepTrace::undecided(line, file, String::new(), String::new());
-            tr.diagnostic = Some(self.render(span, message));
-            tr.message = message.into();
+            let message = Message::text(message);
+            tr.diagnostic = Some(self.render(span, &message));
+            tr.message = message;
             self.items.push(Item::Step(tr));
         }
     }
@@ -99,10 +100,11 @@ impl Checker<'_> {
         all.into_iter()
             .map(|(span, message)| {
                 let lc = map.line_col(span.start);
+                let message = Message::text(message);
                 Warning {
                     line: lc.line,
                     column: lc.col,
-                    rendered: self.render(span, &message).to_string(),
+                    rendered: self.render(span, &message),
                     message,
                 }
             })
@@ -291,10 +293,11 @@ impl Checker<'_> {
                     // not given another value while it is in force.
                     let e = EvalError {
                         span: l.name.span,
-                        message: format!(
-                            "`{name}` is used by the assumption of line {other}, which is in force: redefining it on line {} would change what that assumption says; use a new name (or start a new `section:`)",
-                            st.line
-                        ),
+                        message: Message::text(format!("`{name}` is used by the assumption of "))
+                            .line(other)
+                            .and(", which is in force: redefining it on ")
+                            .line(st.line)
+                            .and(" would change what that assumption says; use a new name (or start a new `section:`)"),
                         kind: crate::lang::eval::ErrorKind::Type,
                     };
                     self.error_item(st.line, Statement::Let, &e, self.text(st.span));
@@ -347,15 +350,16 @@ impl Checker<'_> {
             return false;
         };
         let message = if f.name == EVERY_NAME {
-            format!(
-                "this is stated under the {} on line {}, which could not be used; it is not judged without it",
-                f.what, f.line
-            )
+            Message::text(format!("this is stated under the {} on ", f.what))
+                .line(f.line)
+                .and(", which could not be used; it is not judged without it")
         } else {
-            format!(
-                "this depends on `{}`, whose {} on line {} could not be used; it is not judged without it",
-                f.name, f.what, f.line
-            )
+            Message::text(format!(
+                "this depends on `{}`, whose {} on ",
+                f.name, f.what
+            ))
+            .line(f.line)
+            .and(" could not be used; it is not judged without it")
         };
         let span = exprs.first().map_or(st.span, |e| e.span);
         let e = EvalError {
@@ -524,9 +528,9 @@ impl Checker<'_> {
                             .map(|(_, l)| *l)
                             .collect();
                         let message = match by.as_slice() {
-                                [] => "this side condition is false: the expression is identically zero".to_string(),
-                                [_] => format!("the assumptions contradict each other: under the substitution of {} this side condition is identically zero", super::fmt::lines_text(&by)),
-                                _ => format!("the assumptions contradict each other: under the substitutions of {} this side condition is identically zero", super::fmt::lines_text(&by)),
+                                [] => Message::text("this side condition is false: the expression is identically zero"),
+                                [_] => Message::text("the assumptions contradict each other: under the substitution of ").lines(&by).and(" this side condition is identically zero"),
+                                _ => Message::text("the assumptions contradict each other: under the substitutions of ").lines(&by).and(" this side condition is identically zero"),
                             };
                         let e = EvalError {
                             span: expr.span,
@@ -550,7 +554,8 @@ impl Checker<'_> {
                         message: format!(
                             "type error: a side condition is a scalar, not {}",
                             kind_name(&other)
-                        ),
+                        )
+                        .into(),
                         kind: crate::lang::eval::ErrorKind::Type,
                     };
                     self.error_item(st.line, Statement::Assume, &e, self.text(st.span));
@@ -645,7 +650,11 @@ impl Checker<'_> {
                     tr.against_line = base.1;
                     let e = EvalError {
                         span: step.expr.span,
-                        message: format!("this step depends on the substitution for `{wn}` on line {wl}, which could not be used; it is not judged without it"),
+                        message: Message::text(format!(
+                            "this step depends on the substitution for `{wn}` on "
+                        ))
+                        .line(wl)
+                        .and(", which could not be used; it is not judged without it"),
                         kind: crate::lang::eval::ErrorKind::Undeclared,
                     };
                     let tr = self.fail(tr, &e);
@@ -675,7 +684,8 @@ impl Checker<'_> {
                                 "erratum"
                             };
                             tr.message =
-                                format!("marked {marked}, but the step holds: {}", tr.message);
+                                Message::text(format!("marked {marked}, but the step holds: "))
+                                    .then(&tr.message);
                         }
                     }
                     let holds = tr.verdict == Verdict::Verified;
@@ -715,9 +725,9 @@ impl Checker<'_> {
                     .iter()
                     .find(|(_, v, acr)| *v == Verdict::Verified && acr.contains(&s.line));
                 s.recovery = Some(match rec {
-                    Some((l, _, _)) => {
-                        format!("the chain recovers at line {l}: the failure is local to this step")
-                    }
+                    Some((l, _, _)) => Message::text("the chain recovers at ")
+                        .line(*l)
+                        .and(": the failure is local to this step"),
                     None => "the chain does not recover after this step".into(),
                 });
             }

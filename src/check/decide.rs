@@ -266,7 +266,7 @@ impl Checker<'_> {
         if let Some(m) = self.unit_conflict() {
             let e = EvalError {
                 span: rhs_e.span,
-                message: m,
+                message: m.into(),
                 kind: crate::lang::eval::ErrorKind::Type,
             };
             return self.fail(tr, &e);
@@ -311,7 +311,7 @@ impl Checker<'_> {
                 Err(e) => {
                     let e = EvalError {
                         span: rhs_e.span,
-                        message: e.to_string(),
+                        message: e.to_string().into(),
                         kind: crate::lang::eval::ErrorKind::Arithmetic,
                     };
                     return self.fail(tr, &e);
@@ -320,7 +320,7 @@ impl Checker<'_> {
             if let Some(m) = vector_against_quaternion(&a, &b) {
                 let e = EvalError {
                     span: rhs_e.span,
-                    message: m,
+                    message: m.into(),
                     kind: crate::lang::eval::ErrorKind::Type,
                 };
                 return self.fail(tr, &e);
@@ -330,7 +330,7 @@ impl Checker<'_> {
                 Err(m) => {
                     let e = EvalError {
                         span: rhs_e.span,
-                        message: m.to_string(),
+                        message: m.to_string().into(),
                         kind: crate::lang::eval::ErrorKind::Type,
                     };
                     return self.fail(tr, &e);
@@ -418,7 +418,7 @@ impl Checker<'_> {
                 tr.message = match (rel.kind(), split_how) {
                     (RelKind::Disequation, _) => "the two sides are identically equal".into(),
                     (RelKind::UpToSign, _) => "equal up to sign, identically".into(),
-                    (_, Some(how)) => how,
+                    (_, Some(how)) => how.into(),
                     _ => "identically equal".into(),
                 };
                 if let Some(s) = &sides_for_float {
@@ -438,7 +438,7 @@ impl Checker<'_> {
                     (None, _) => NO_WITNESS.into(),
                 };
                 if !label.is_empty() {
-                    tr.message = format!("{} ({label})", tr.message);
+                    tr.message.push_str(&format!(" ({label})"));
                 }
                 if let Some((w, pt)) = w {
                     tr.float = self.float_at_point(lhs_e, rhs_e, &pt, rel);

@@ -37,7 +37,7 @@ const ARC_STEPS: usize = 32;
 
 type FResult<T> = Result<T, EvalError>;
 
-fn ferr(span: Span, message: impl Into<String>) -> EvalError {
+fn ferr(span: Span, message: impl Into<crate::lang::Message>) -> EvalError {
     EvalError {
         span,
         message: message.into(),
@@ -132,7 +132,7 @@ impl Checker<'_> {
         if let Some(x) = first_failure(&v) {
             return Err(EvalError {
                 span: e.span,
-                message: x,
+                message: x.into(),
                 kind: ErrorKind::Arithmetic,
             });
         }
@@ -358,7 +358,9 @@ impl Checker<'_> {
             let line = self.subst_lines.get(i).copied().unwrap_or(0);
             return Err(ferr(
                 r.param.span,
-                format!("`{name}` has a substitution in force (line {line}); a range's parameter must be free"),
+                crate::lang::Message::text(format!("`{name}` has a substitution in force ("))
+                    .line(line)
+                    .and("); a range's parameter must be free"),
             ));
         }
         let mut env = self.env.clone();
@@ -500,7 +502,7 @@ impl Checker<'_> {
             }
         };
         let seq_span = seq.as_ref().map_or(f.name.span, |(_, s)| *s);
-        let es = EulerSeq::parse(&seq_text).map_err(|m| ferr(seq_span, m))?;
+        let es = EulerSeq::parse(&seq_text).map_err(|m| ferr(seq_span, m.to_string()))?;
         let env = self.env.clone();
         let (q0, a0) = self.keyframe(&env, k0, es, &seq_text)?;
         let (q1, a1) = self.keyframe(&env, k1, es, &seq_text)?;

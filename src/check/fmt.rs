@@ -23,19 +23,6 @@ pub(super) fn show_components(parts: &[String], shape: Shape) -> String {
     }
 }
 
-/// Lines as words: `line 16`, `lines 14 and 16`, `lines 3, 5 and 9` (sorted, each once).
-pub(super) fn lines_text(lines: &[usize]) -> String {
-    let mut ls = lines.to_vec();
-    ls.sort_unstable();
-    ls.dedup();
-    let s: Vec<String> = ls.iter().map(|l| l.to_string()).collect();
-    match s.as_slice() {
-        [] => "no line".into(),
-        [one] => format!("line {one}"),
-        [init @ .., last] => format!("lines {} and {last}", init.join(", ")),
-    }
-}
-
 pub(super) fn fmt_f64(x: f64) -> String {
     if x == 0.0 {
         return "0".into();

@@ -27,7 +27,7 @@ mod user_fns;
 mod warnings;
 mod witness;
 
-use crate::lang::diag::{render_diagnostic, SourceMap};
+use crate::lang::diag::{SourceDiagnostic, SourceMap};
 pub(crate) use fmt::{elide_long_numbers, fmt_diff};
 use scope::Checker;
 pub use trace::*;
@@ -95,7 +95,7 @@ fn run_checker(
                 line: lc.line,
                 column: lc.col,
                 message: d.message.clone(),
-                rendered: render_diagnostic(path, src, d),
+                rendered: SourceDiagnostic::new(path, src, d),
             }
         })
         .collect();

@@ -20,6 +20,7 @@ use crate::lang::domain::ExactDomain;
 use crate::lang::eval::{
     angle_coefficients, kind_name, Domain, DomainError, ErrorKind, EvalError, Value, PI_KEY,
 };
+use crate::lang::Message;
 use crate::order::sos::{Budget, Hyp, Opts};
 use num_bigint::BigInt;
 use num_rational::BigRational;
@@ -86,7 +87,7 @@ impl Checker<'_> {
     fn range_bound(&self, b: &Expr) -> Result<BigRational, EvalError> {
         let err = |m: String| EvalError {
             span: b.span,
-            message: m,
+            message: m.into(),
             kind: ErrorKind::Type,
         };
         let not_exact = || {
@@ -119,7 +120,7 @@ impl Checker<'_> {
             (Some(b), None) | (None, Some(b)) => angle.span.to(b.value.span),
             (None, None) => angle.span,
         };
-        let fail = |this: &mut Self, span, message: String| {
+        let fail = |this: &mut Self, span, message: Message| {
             let e = EvalError {
                 span,
                 message,
@@ -137,14 +138,14 @@ impl Checker<'_> {
                     k.keyword(),
                     angle.name
                 );
-                return fail(self, angle.span, msg);
+                return fail(self, angle.span, msg.into());
             }
             None => {
                 let msg = format!(
                     "{} is not declared; a range is for a declared angle (`angle {}`)",
                     angle.name, angle.name
                 );
-                return fail(self, angle.span, msg);
+                return fail(self, angle.span, msg.into());
             }
         }
         let value =
@@ -179,14 +180,14 @@ impl Checker<'_> {
                 if lo == hi { "equal to" } else { "above" },
                 degrees_text(&hi)
             );
-            return fail(self, span, msg);
+            return fail(self, span, msg.into());
         }
         if &hi - &lo > turn {
             let msg = format!(
                 "this range is {} wide; an angle is determined by its cosine and sine only up to a full turn, so a range is at most 360° wide",
                 degrees_text(&(&hi - &lo))
             );
-            return fail(self, span, msg);
+            return fail(self, span, msg.into());
         }
         let range = RangeSrc {
             angle: angle.name.clone(),
@@ -208,12 +209,12 @@ impl Checker<'_> {
                     .filter(|r| r.angle == angle.name)
                     .map(|r| r.line)
                     .collect();
-                let msg = format!(
-                    "the assumptions contradict each other: no angle {} lies both in `{}` and in the range of {}",
+                let msg = Message::text(format!(
+                    "the assumptions contradict each other: no angle {} lies both in `{}` and in the range of ",
                     angle.name,
                     range.text(),
-                    super::fmt::lines_text(&lines)
-                );
+                ))
+                .lines(&lines);
                 return fail(self, span, msg);
             }
         }
@@ -238,14 +239,15 @@ impl Checker<'_> {
                     message: format!(
                         "type error: an order relation compares real numbers, not {}",
                         kind_name(&other)
-                    ),
+                    )
+                    .into(),
                     kind: ErrorKind::Type,
                 })
             }
         };
         let arith = |m: String| EvalError {
             span: e.span,
-            message: m,
+            message: m.into(),
             kind: ErrorKind::Arithmetic,
         };
         if let Some(err) = x.err() {
@@ -351,7 +353,10 @@ impl Checker<'_> {
         self.sec.facts = std::rc::Rc::default();
         let src = self.sec.order_src.clone();
         let (range_hyps, range_failed) = self.range_hyps();
-        self.sec.order_failed = range_failed;
+        self.sec.order_failed = range_failed
+            .into_iter()
+            .map(|(l, m)| (l, Message::text(m)))
+            .collect();
         let (mut out, mut info): (Vec<Hyp>, Vec<(usize, String)>) = range_hyps.into_iter().unzip();
         for o in src {
             let label = o.text.trim_start_matches("assume").trim().to_string();
@@ -460,7 +465,8 @@ impl Checker<'_> {
                         "type error: an order relation compares real numbers, not {} and {}",
                         kind_name(&a),
                         kind_name(&b)
-                    ),
+                    )
+                    .into(),
                     kind: ErrorKind::Type,
                 };
                 return self.fail(tr, &e);
@@ -475,7 +481,7 @@ impl Checker<'_> {
         let diff = with_ctx(&ctx, || pos.clone() - neg.clone());
         let arith = |m: String| EvalError {
             span: rhs_e.span,
-            message: m,
+            message: m.into(),
             kind: ErrorKind::Arithmetic,
         };
         if let Some(err) = diff.err() {
@@ -507,7 +513,7 @@ impl Checker<'_> {
                             "rhs - lhs"
                         },
                         if s > 0 { "> 0" } else { "= 0" }
-                    );
+                    ).into();
                     tr.float = self.float_at(lhs_e, rhs_e, &[], rel, None);
                     return tr;
                 }
@@ -536,7 +542,7 @@ impl Checker<'_> {
                             if positive { "positive" } else { "non-negative" },
                             if matches!(rel.kind(), RelKind::Order { greater: true, .. }) { "rhs" } else { "lhs" },
                             if ns < 0 { "< 0" } else { "= 0" },
-                        );
+                        ).into();
                         tr.float = self.float_at(lhs_e, rhs_e, &[], rel, None);
                         return tr;
                     }
@@ -562,7 +568,7 @@ impl Checker<'_> {
         if numeric_sign.is_none() {
             if let Some(how) = self.square_against_number(lhs_e, rhs_e, rel, (&f, &cases)) {
                 tr.verdict = Verdict::Verified;
-                tr.message = how;
+                tr.message = how.into();
                 tr.float = self.float_at(lhs_e, rhs_e, &nonzero, rel, None);
                 return tr;
             }
@@ -626,7 +632,8 @@ impl Checker<'_> {
                 } else {
                     "≥ 0"
                 };
-                tr.message = format!("certificate: {diff_name} {what} is {}", cert.describe(&ctx));
+                tr.message =
+                    format!("certificate: {diff_name} {what} is {}", cert.describe(&ctx)).into();
                 if cert.degree > 0 {
                     tr.message
                         .push_str(&format!(" (sums of squares of degree ≤ {})", cert.degree));
@@ -642,7 +649,8 @@ impl Checker<'_> {
             Ok(Outcome::Cases(how, degree)) => {
                 tr.verdict = Verdict::Verified;
                 tr.message =
-                    format!("certificates in each case of the signs of the square roots: {how}");
+                    format!("certificates in each case of the signs of the square roots: {how}")
+                        .into();
                 if degree > 0 {
                     tr.message
                         .push_str(&format!(" (sums of squares of degree ≤ {degree})"));
@@ -701,12 +709,13 @@ impl Checker<'_> {
                     "the inequality fails: {diff_name} is a number {} (its exact sign)",
                     if s < 0 { "< 0" } else { "= 0" }
                 )
+                .into()
             } else if degree == 0 {
-                "the inequality fails at the witness point, which satisfies every assumption (no cheap certificate)".to_string()
+                "the inequality fails at the witness point, which satisfies every assumption (no cheap certificate)".into()
             } else {
                 format!(
                     "the inequality fails at the witness point, which satisfies every assumption (no certificate up to degree {degree})"
-                )
+                ).into()
             };
             return tr;
         }
@@ -714,7 +723,7 @@ impl Checker<'_> {
         if let Some(a) = self.mixed_angle(&f) {
             tr.message = format!(
                 "undecided: this inequality mixes the angle {a} as a number (radians) with its trigonometry; no certificate was found treating {a}, its cosine and its sine as independent (with the ranges and rational bounds of π), and no point of one real angle (every angle a rational number of degrees, in its range) where it fails; no verdict is given without one"
-            );
+            ).into();
             tr.float = self.float_at(lhs_e, rhs_e, &nonzero, rel, None);
             return tr;
         }
@@ -727,7 +736,7 @@ impl Checker<'_> {
         tr.message = format!(
             "undecided: no certificate was found ({tried}) and no point satisfying every assumption where the inequality fails (the natural candidates — the bounds of the order assumptions, 0, 1, 1/2, -1, 2, …, quarter turns and other rational points of the angles, the axes of unit vectors and quaternions, in every combination up to {} points — then random and systematic rational points); no verdict is given without one",
             super::candidates::CANDIDATE_POINTS
-        );
+        ).into();
         tr.float = self.float_at(lhs_e, rhs_e, &nonzero, rel, None);
         tr
     }

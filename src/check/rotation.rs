@@ -88,7 +88,7 @@ impl Checker<'_> {
                     } else {
                         "those where it is 0"
                     }
-                );
+                ).into();
                 tr.diagnostic = None;
             }
             // A certificate is a polynomial identity in the hidden components: say what they are.

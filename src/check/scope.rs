@@ -12,7 +12,7 @@ use crate::exact::ex::{with_ctx, Ex};
 use crate::exact::point::Point;
 use crate::exact::poly::{Poly, Var};
 use crate::lang::ast::{Assume, ChainItem, Expr, Rel, Stmt, StmtKind};
-use crate::lang::diag::{Diagnostic, SourceDiagnostic, Span};
+use crate::lang::diag::{Message, SourceDiagnostic, Span};
 use crate::lang::domain::{ExactDomain, F64Domain};
 use crate::lang::eval::{scan_angle_denominators, Env, EvalError, Evaluator, Value, PI_KEY};
 use num_bigint::BigInt;
@@ -45,7 +45,7 @@ pub(super) struct Scope {
     pub(super) order_info: Vec<(usize, String)>,
     /// The order assumptions that could not be evaluated in the current statement's context,
     /// with their lines and why: a statement that meets them is not judged without them.
-    pub(super) order_failed: Vec<(usize, String)>,
+    pub(super) order_failed: Vec<(usize, Message)>,
     /// The outcomes of the searches for a contradiction among the order assumptions, keyed
     /// by their polynomials and the generators they are written in.
     #[allow(clippy::type_complexity)]
@@ -164,8 +164,8 @@ impl<'a> Checker<'a> {
             .to_string()
     }
 
-    pub(super) fn render(&self, span: Span, message: &str) -> SourceDiagnostic {
-        SourceDiagnostic::new(self.path, self.src, &Diagnostic::new(span, message))
+    pub(super) fn render(&self, span: Span, message: &Message) -> SourceDiagnostic {
+        SourceDiagnostic::at(self.path, self.src, span, message.clone())
     }
 }
 

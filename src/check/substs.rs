@@ -50,7 +50,7 @@ impl Checker<'_> {
         if !declared {
             return Err(EvalError {
                 span: s.target.span,
-                message: format!("`{n}` is not a declared symbol or part of one; only declared scalars, components and vector parts can be substituted"),
+                message: format!("`{n}` is not a declared symbol or part of one; only declared scalars, components and vector parts can be substituted").into(),
                 kind: crate::lang::eval::ErrorKind::Undeclared,
             });
         }
@@ -74,9 +74,9 @@ impl Checker<'_> {
             };
             return Err(EvalError {
                 span: s.target.span,
-                message: format!(
-                    "a second substitution: line {other} already substitutes {same}; assumptions hold together, so one symbol has one substitution (start a new `section:` for another)"
-                ),
+                message: crate::lang::Message::text("a second substitution: ")
+                    .line(other)
+                    .and(format!(" already substitutes {same}; assumptions hold together, so one symbol has one substitution (start a new `section:` for another)")),
                 kind: crate::lang::eval::ErrorKind::Type,
             });
         }
@@ -96,7 +96,7 @@ impl Checker<'_> {
                 span: s.value.span,
                 message: format!(
                     "the right side mentions `{n}` itself{via}: this is an equation, not a substitution; solve it for `{n}` and substitute the solution"
-                ),
+                ).into(),
                 kind: crate::lang::eval::ErrorKind::Type,
             });
         }
@@ -124,7 +124,8 @@ impl Checker<'_> {
                     kind_name(&before),
                     self.text(s.value.span),
                     kind_name(&value)
-                ),
+                )
+                .into(),
                 kind: crate::lang::eval::ErrorKind::Type,
             });
         }
@@ -137,9 +138,11 @@ impl Checker<'_> {
             self.subst_lines.pop();
             return Err(EvalError {
                 span: s.span,
-                message: format!(
-                    "the assumptions contradict each other: with this substitution the side condition `{cond} ≠ 0` of line {cline} is identically zero"
-                ),
+                message: crate::lang::Message::text(format!(
+                    "the assumptions contradict each other: with this substitution the side condition `{cond} ≠ 0` of "
+                ))
+                .line(cline)
+                .and(" is identically zero"),
                 kind: crate::lang::eval::ErrorKind::Arithmetic,
             });
         }

@@ -314,9 +314,10 @@ pub struct Warning {
     /// The 1-based column, in characters.
     pub column: usize,
     /// What is probably not meant.
-    pub message: String,
-    /// The warning rendered as `FILE:LINE:COL: message` with the line and a caret.
-    pub rendered: String,
+    pub message: crate::lang::Message,
+    /// The warning placed in the file, rendered as `FILE:LINE:COL: message` with the line and
+    /// a caret.
+    pub rendered: crate::lang::SourceDiagnostic,
 }
 
 /// One checked step (or a statement that failed to evaluate).
@@ -329,7 +330,7 @@ pub struct StepTrace {
     /// The verdict.
     pub verdict: Verdict,
     /// A one-line summary.
-    pub message: String,
+    pub message: crate::lang::Message,
     /// The left side's source (the last step that held).
     pub lhs: String,
     /// The right side's source.
@@ -360,7 +361,7 @@ pub struct StepTrace {
     /// The usual slips that would make a refuted step hold, each with its rewritten step.
     pub hints: Vec<Hint>,
     /// For a refuted step: whether the chain recovers after it.
-    pub recovery: Option<String>,
+    pub recovery: Option<crate::lang::Message>,
     /// The `f64` evaluation beside the exact verdict.
     pub float: Option<FloatEval>,
     /// For an error: the diagnostic, placed in the file (reported rendered, with the source
@@ -395,7 +396,7 @@ impl StepTrace {
             line,
             relation,
             verdict: Verdict::Error,
-            message: String::new(),
+            message: crate::lang::Message::new(),
             lhs,
             rhs,
             lhs_expr: None,
@@ -450,8 +451,8 @@ pub struct SyntaxError {
     pub column: usize,
     /// The message.
     pub message: String,
-    /// `FILE:LINE:COL: message` with the source line and a caret.
-    pub rendered: String,
+    /// The error placed in the file: `FILE:LINE:COL: message` with the source line and a caret.
+    pub rendered: crate::lang::SourceDiagnostic,
 }
 
 /// An entry of a file's trace, in source order.

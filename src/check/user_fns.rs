@@ -69,7 +69,7 @@ impl Checker<'_> {
     /// the function in force.
     pub(super) fn define_fn(&mut self, line: usize, l: &Let, params: &[Ident], text: String) {
         let name = l.name.name.clone();
-        let fail = |me: &mut Self, span, message: String| {
+        let fail = |me: &mut Self, span, message: crate::lang::Message| {
             let e = EvalError {
                 span,
                 message,
@@ -80,14 +80,16 @@ impl Checker<'_> {
             me.fail_name(&name, line, "let", false);
         };
         if let Some(other) = self.assumption_using(&name) {
-            let message = format!(
-                "`{name}` is used by the assumption of line {other}, which is in force: redefining it on line {line} would change what that assumption says; use a new name (or start a new `section:`)"
-            );
+            let message = crate::lang::Message::text(format!("`{name}` is used by the assumption of "))
+                .line(other)
+                .and(", which is in force: redefining it on ")
+                .line(line)
+                .and(" would change what that assumption says; use a new name (or start a new `section:`)");
             fail(self, l.name.span, message);
             return;
         }
         if let Err((span, message)) = check_definition(&self.env, &l.name, params, &l.value) {
-            fail(self, span, message);
+            fail(self, span, message.into());
             return;
         }
         self.env.lets.remove(&name);

@@ -571,7 +571,7 @@ fn article(h: &Handout, i: usize, edition: Edition) -> Block {
     }
     for e in &f.syntax_errors {
         blocks.push(Block::Code {
-            text: e.rendered.trim_end().to_string(),
+            text: e.rendered.to_string().trim_end().to_string(),
             error: true,
         });
     }

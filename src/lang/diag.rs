@@ -161,6 +161,207 @@ impl<'a> SourceMap<'a> {
     }
 }
 
+/// A part of a [`Message`]: words, or a reference to lines of the file.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Part {
+    /// Words (which may quote the file in backticks).
+    Text(String),
+    /// A line: `line 12`.
+    Line(usize),
+    /// Lines, ascending and each once: `line 16`, `lines 14 and 16`, `lines 3, 5 and 9`
+    /// (`no line` when there are none).
+    Lines(Vec<usize>),
+}
+
+impl fmt::Display for Part {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Part::Text(t) => f.write_str(t),
+            Part::Line(l) => write!(f, "line {l}"),
+            Part::Lines(ls) => match ls.as_slice() {
+                [] => f.write_str("no line"),
+                [one] => write!(f, "line {one}"),
+                [init @ .., last] => {
+                    f.write_str("lines ")?;
+                    for (i, l) in init.iter().enumerate() {
+                        if i > 0 {
+                            f.write_str(", ")?;
+                        }
+                        write!(f, "{l}")?;
+                    }
+                    write!(f, " and {last}")
+                }
+            },
+        }
+    }
+}
+
+/// A message of the checker whose references to lines are data: a sequence of [`Part`]s, and
+/// the text they make (its `Display`, which the reports print). A message's lines can be
+/// moved ([`Message::map_lines`]) without reading its words.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Message {
+    parts: Vec<Part>,
+    text: String,
+}
+
+impl Message {
+    /// The empty message.
+    pub fn new() -> Message {
+        Message::default()
+    }
+
+    /// The message of words `t`, which cite no line.
+    pub fn text(t: impl Into<String>) -> Message {
+        Message::new().and(t.into())
+    }
+
+    /// The message followed by the words `t`.
+    pub fn and(mut self, t: impl AsRef<str>) -> Message {
+        self.push_str(t.as_ref());
+        self
+    }
+
+    /// The message followed by a reference to `line`.
+    pub fn line(self, line: usize) -> Message {
+        self.part(Part::Line(line))
+    }
+
+    /// The message followed by a reference to `lines` (sorted, each once).
+    pub fn lines(self, lines: &[usize]) -> Message {
+        let mut ls = lines.to_vec();
+        ls.sort_unstable();
+        ls.dedup();
+        self.part(Part::Lines(ls))
+    }
+
+    /// The message followed by the message `m`.
+    pub fn then(mut self, m: &Message) -> Message {
+        for p in &m.parts {
+            self = self.part(p.clone());
+        }
+        self
+    }
+
+    /// The words `t` appended.
+    pub fn push_str(&mut self, t: &str) {
+        if t.is_empty() {
+            return;
+        }
+        self.text.push_str(t);
+        match self.parts.last_mut() {
+            Some(Part::Text(last)) => last.push_str(t),
+            _ => self.parts.push(Part::Text(t.to_string())),
+        }
+    }
+
+    fn part(mut self, p: Part) -> Message {
+        match p {
+            Part::Text(t) => self.push_str(&t),
+            p => {
+                self.text.push_str(&p.to_string());
+                self.parts.push(p);
+            }
+        }
+        self
+    }
+
+    /// The parts.
+    pub fn parts(&self) -> &[Part] {
+        &self.parts
+    }
+
+    /// The text.
+    pub fn as_str(&self) -> &str {
+        &self.text
+    }
+
+    /// The message with every line it cites sent through `f`; `None` if `f` gives `None`
+    /// for one.
+    pub fn map_lines(&self, mut f: impl FnMut(usize) -> Option<usize>) -> Option<Message> {
+        let mut out = Message::new();
+        for p in &self.parts {
+            out = match p {
+                Part::Text(t) => out.and(t),
+                Part::Line(l) => out.line(f(*l)?),
+                Part::Lines(ls) => {
+                    let ls: Option<Vec<usize>> = ls.iter().map(|&l| f(l)).collect();
+                    out.lines(&ls?)
+                }
+            };
+        }
+        Some(out)
+    }
+}
+
+impl std::ops::Deref for Message {
+    type Target = str;
+    fn deref(&self) -> &str {
+        &self.text
+    }
+}
+
+impl fmt::Display for Message {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.text)
+    }
+}
+
+impl From<String> for Message {
+    fn from(t: String) -> Message {
+        Message::text(t)
+    }
+}
+
+impl From<&str> for Message {
+    fn from(t: &str) -> Message {
+        Message::text(t)
+    }
+}
+
+impl PartialEq<str> for Message {
+    fn eq(&self, other: &str) -> bool {
+        self.text == other
+    }
+}
+
+impl PartialEq<&str> for Message {
+    fn eq(&self, other: &&str) -> bool {
+        self.text == *other
+    }
+}
+
+impl PartialEq<String> for Message {
+    fn eq(&self, other: &String) -> bool {
+        self.text == *other
+    }
+}
+
+impl PartialEq<Message> for str {
+    fn eq(&self, other: &Message) -> bool {
+        self == other.text
+    }
+}
+
+impl PartialEq<Message> for &str {
+    fn eq(&self, other: &Message) -> bool {
+        *self == other.text
+    }
+}
+
+impl PartialEq<Message> for String {
+    fn eq(&self, other: &Message) -> bool {
+        *self == other.text
+    }
+}
+
+impl serde::Serialize for Message {
+    /// As its text.
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&self.text)
+    }
+}
+
 /// A diagnostic placed in its file, as the reports show it: the path, the line and column where
 /// its span starts, the source line and the carets under the span. It is data; rendering it
 /// (its [`Display`](fmt::Display)) gives three lines (no final newline):
@@ -180,7 +381,7 @@ pub struct SourceDiagnostic {
     /// Where the span starts.
     pub at: LineCol,
     /// What is wrong.
-    pub message: String,
+    pub message: Message,
     /// The text of the line [`SourceDiagnostic::at`] is on, without its line terminator.
     pub source: String,
     /// What stands before the carets: a space for each character of the line before the
@@ -193,6 +394,15 @@ pub struct SourceDiagnostic {
 impl SourceDiagnostic {
     /// The diagnostic `d` of the text `src` of the file `path`, placed.
     pub fn new(path: &str, src: &str, d: &Diagnostic) -> SourceDiagnostic {
+        SourceDiagnostic::at(path, src, d.span, Message::text(d.message.clone()))
+    }
+
+    /// The diagnostic `message` at `span` of the text `src` of the file `path`, placed.
+    pub fn at(path: &str, src: &str, span: Span, message: Message) -> SourceDiagnostic {
+        let d = Diagnostic {
+            span,
+            message: String::new(),
+        };
         let map = SourceMap::new(src);
         let lc = map.line_col(d.span.start);
         let line_span = map.line_span(lc.line);
@@ -203,7 +413,7 @@ impl SourceDiagnostic {
         SourceDiagnostic {
             path: path.to_string(),
             at: lc,
-            message: d.message.clone(),
+            message,
             source: map.line_text(lc.line).to_string(),
             indent: before
                 .chars()

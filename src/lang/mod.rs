@@ -38,7 +38,9 @@ pub use ast::{
     FigureRange, FigureStmt, File, Formula, Func, Ident, Let, Meta, MetaKey, NormStyle, Note,
     QuatUnit, Rel, RelKind, Step, Stmt, StmtKind, Subst, With,
 };
-pub use diag::{render_diagnostic, Diagnostic, LineCol, SourceDiagnostic, SourceMap, Span};
+pub use diag::{
+    render_diagnostic, Diagnostic, LineCol, Message, Part, SourceDiagnostic, SourceMap, Span,
+};
 pub(crate) use env::overlaps;
 pub use lexer::{lex, Keyword, Token, TokenKind};
 pub(crate) use parser::suggest_split;

@@ -574,7 +574,7 @@ mod tests {
         };
         match Evaluator::new(&env, &mut dom).eval(e) {
             Ok(_) => panic!("{e} evaluated"),
-            Err(err) => (err.message, err.span),
+            Err(err) => (err.message.to_string(), err.span),
         }
     }
 

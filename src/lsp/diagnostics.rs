@@ -55,7 +55,7 @@ pub fn of_trace(trace: &FileTrace, doc: &Doc, uri: &Uri, enc: Encoding) -> Publi
         out.diagnostics.push(d);
     }
     for e in &trace.syntax_errors {
-        let range = col_range(doc, e.line, e.column, carets(&e.rendered), enc);
+        let range = col_range(doc, e.line, e.column, e.rendered.carets, enc);
         out.diagnostics.push(Diagnostic {
             range,
             severity: Some(DiagnosticSeverity::ERROR),
@@ -66,13 +66,13 @@ pub fn of_trace(trace: &FileTrace, doc: &Doc, uri: &Uri, enc: Encoding) -> Publi
         });
     }
     for w in &trace.warnings {
-        let range = col_range(doc, w.line, w.column, carets(&w.rendered), enc);
+        let range = col_range(doc, w.line, w.column, w.rendered.carets, enc);
         out.diagnostics.push(Diagnostic {
             range,
             severity: Some(DiagnosticSeverity::WARNING),
             code: Some(NumberOrString::String("warning".to_string())),
             source: Some("quatlab".to_string()),
-            message: w.message.clone(),
+            message: w.message.to_string(),
             ..Default::default()
         });
     }
@@ -140,7 +140,7 @@ fn step_message(t: &StepTrace) -> String {
         lines.push(format!("hint: {}", el(&h.text())));
     }
     if let Some(r) = &t.recovery {
-        lines.push(r.clone());
+        lines.push(r.to_string());
     }
     if let Some(d) = &t.diagnostic {
         // `FILE:LINE:COL: message`, unless the message is already the summary.
@@ -149,14 +149,6 @@ fn step_message(t: &StepTrace) -> String {
         }
     }
     lines.join("\n")
-}
-
-/// The number of carets under a rendered diagnostic's line (its last line), at least 1.
-fn carets(rendered: &str) -> usize {
-    rendered
-        .lines()
-        .nth(2)
-        .map_or(1, |l| l.chars().filter(|&c| c == '^').count().max(1))
 }
 
 /// The range of `n` characters from the 1-based character column `col` of `line`.

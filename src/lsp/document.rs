@@ -5,7 +5,7 @@
 
 use crate::check::Warning;
 use crate::driver::FileKind;
-use crate::lang::{render_diagnostic, Diagnostic, SourceMap};
+use crate::lang::{Diagnostic, SourceDiagnostic, SourceMap};
 use crate::literate;
 use lsp_types::{Position, Range};
 
@@ -78,8 +78,8 @@ impl Doc {
                         Warning {
                             line: lc.line,
                             column: lc.col,
-                            message: shown.message.clone(),
-                            rendered: render_diagnostic(path, body, &shown),
+                            message: shown.message.clone().into(),
+                            rendered: SourceDiagnostic::new(path, body, &shown),
                         }
                     })
                     .collect();

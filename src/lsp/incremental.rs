@@ -113,7 +113,7 @@ fn guarded(line: usize, f: impl FnOnce() -> FileTrace, path: &str) -> FileTrace 
                 String::new(),
                 String::new(),
             );
-            t.message = message.to_string();
+            t.message = message.to_string().into();
             FileTrace {
                 path: path.to_string(),
                 title: None,
@@ -315,7 +315,7 @@ impl Incremental {
                 used.insert(key);
                 return Some(p.clone());
             }
-            if let Some(moved) = moved(p, &LineMap::new(&p.at, &at), &doc.path) {
+            if let Some(moved) = moved(p, &LineMap::new(&p.at, &at)) {
                 self.last_moved += 1;
                 self.cache.insert(key.clone(), moved.clone());
                 used.insert(key);
@@ -373,23 +373,23 @@ impl Incremental {
 }
 
 /// A cached part moved by `map`; `None` when a line number in it is not one of the map's.
-fn moved(p: &Part, map: &LineMap, path: &str) -> Option<Part> {
+fn moved(p: &Part, map: &LineMap) -> Option<Part> {
     Some(Part {
         steps: p.steps.iter().map(|t| map.step(t)).collect::<Option<_>>()?,
         syntax: p
             .syntax
             .iter()
-            .map(|e| map.syntax(path, e))
+            .map(|e| map.syntax(e))
             .collect::<Option<_>>()?,
         warnings: p
             .warnings
             .iter()
-            .map(|w| map.warning(path, w))
+            .map(|w| map.warning(w))
             .collect::<Option<_>>()?,
         above: p
             .above
             .iter()
-            .map(|w| map.warning(path, w))
+            .map(|w| map.warning(w))
             .collect::<Option<_>>()?,
         context: p
             .context

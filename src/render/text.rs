@@ -139,10 +139,14 @@ pub fn text_file_with(f: &FileTrace, view: View) -> String {
         let _ = writeln!(out, "error: {u}");
     }
     for e in &f.syntax_errors {
-        let _ = writeln!(out, "\nsyntax error:\n{}", e.rendered.trim_end());
+        let _ = writeln!(
+            out,
+            "\nsyntax error:\n{}",
+            e.rendered.to_string().trim_end()
+        );
     }
     for w in &f.warnings {
-        let _ = writeln!(out, "\nwarning: {}", w.rendered.trim_end());
+        let _ = writeln!(out, "\nwarning: {}", w.rendered.to_string().trim_end());
     }
     if view == View::Failures {
         failures(&mut out, f);

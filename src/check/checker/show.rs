@@ -173,7 +173,7 @@ impl Checker<'_> {
                 None => {
                     let err = EvalError {
                         span: e.span,
-                        message: format!("cannot show {}", kind_name(other)),
+                        message: format!("cannot show {}", kind_name(other)).into(),
                         kind: crate::lang::eval::ErrorKind::Type,
                     };
                     self.error_item(st.line, Statement::Show, &err, self.text(e.span));

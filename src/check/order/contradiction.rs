@@ -10,6 +10,7 @@ use crate::exact::ex::with_ctx;
 use crate::exact::poly::Poly;
 use crate::lang::ast::{Expr, Rel};
 use crate::lang::eval::{ErrorKind, EvalError};
+use crate::lang::Message;
 use crate::order::sos::{certify_with, Budget, Hyp, Opts, Search};
 use std::rc::Rc;
 
@@ -89,7 +90,7 @@ fn find_contradiction(
 impl Checker<'_> {
     /// When the order assumptions in force contradict each other (and no point is known to
     /// satisfy them), why, naming the lines involved; `line` is the statement that meets them.
-    pub(super) fn assumptions_contradict(&mut self, line: usize) -> Option<String> {
+    pub(super) fn assumptions_contradict(&mut self, line: usize) -> Option<Message> {
         self.contradiction_at(line, false)
     }
 
@@ -99,7 +100,7 @@ impl Checker<'_> {
         &mut self,
         line: usize,
         subst: bool,
-    ) -> Option<String> {
+    ) -> Option<Message> {
         if !self.sec.order_failed.is_empty()
             || self.sec.order.is_empty()
             || self.sec.facts.has_point()
@@ -135,18 +136,24 @@ impl Checker<'_> {
         let (mut lines, why) = found?;
         if subst {
             lines.retain(|l| *l != line);
-            return Some(format!(
-                "the assumptions contradict each other: under the substitution of line {line}, no point satisfies the order assumptions of {} ({why})",
-                crate::check::fmt::lines_text(&lines)
-            ));
+            return Some(
+                Message::text("the assumptions contradict each other: under the substitution of ")
+                    .line(line)
+                    .and(", no point satisfies the order assumptions of ")
+                    .lines(&lines)
+                    .and(format!(" ({why})")),
+            );
         }
         if lines.is_empty() {
             lines.push(line);
         }
-        Some(format!(
-            "the assumptions contradict each other: no point satisfies the order assumptions of {} ({why})",
-            crate::check::fmt::lines_text(&lines)
-        ))
+        Some(
+            Message::text(
+                "the assumptions contradict each other: no point satisfies the order assumptions of ",
+            )
+            .lines(&lines)
+            .and(format!(" ({why})")),
+        )
     }
 
     /// The error step for a statement that meets order assumptions which contradict each
@@ -161,9 +168,11 @@ impl Checker<'_> {
         line: usize,
     ) -> Option<StepTrace> {
         let message = if let Some((l, why)) = self.sec.order_failed.first().cloned() {
-            format!(
-                "the order assumption of line {l} cannot be evaluated here ({why}); the step is not judged without it"
-            )
+            Message::text("the order assumption of ")
+                .line(l)
+                .and(" cannot be evaluated here (")
+                .then(&why)
+                .and("); the step is not judged without it")
         } else {
             self.assumptions_contradict(line)?
         };

@@ -486,7 +486,7 @@ impl<D: Domain> Evaluator<'_, D> {
 /// another way is still checked here).
 fn sequence(a: &Expr) -> Result<EulerSeq, EvalError> {
     match &a.kind {
-        ExprKind::Str(s) => EulerSeq::parse(s).map_err(|m| err(a.span, ErrorKind::Type, m)),
+        ExprKind::Str(s) => EulerSeq::parse(s).map_err(|m| err(a.span, ErrorKind::Type, m.to_string())),
         _ => Err(err(
             a.span,
             ErrorKind::Type,

@@ -14,7 +14,7 @@ pub struct EvalError {
     /// Where.
     pub span: Span,
     /// What (lowercase, no final period).
-    pub message: String,
+    pub message: crate::lang::diag::Message,
     /// What kind of failure.
     pub kind: ErrorKind,
 }
@@ -40,7 +40,11 @@ pub enum ErrorKind {
     NeedsField(u64),
 }
 
-pub(in crate::lang) fn err(span: Span, kind: ErrorKind, message: impl Into<String>) -> EvalError {
+pub(in crate::lang) fn err(
+    span: Span,
+    kind: ErrorKind,
+    message: impl Into<crate::lang::diag::Message>,
+) -> EvalError {
     EvalError {
         span,
         message: message.into(),
@@ -92,7 +96,7 @@ impl DomainError {
         EvalError {
             span,
             kind: self.kind(),
-            message: self.to_string(),
+            message: self.to_string().into(),
         }
     }
 }

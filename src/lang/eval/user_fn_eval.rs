@@ -3,16 +3,15 @@
 
 use super::{err, kind_name, Domain, ErrorKind, EvalError, Evaluator, Value};
 use crate::lang::ast::{Expr, Ident};
-use crate::lang::diag::Span;
+use crate::lang::diag::{Message, Span};
 use crate::lang::user_fn::{expand_call, signature, UserFn};
 
 /// The message for a function's name written without its arguments.
-pub(super) fn used_without_arguments(n: &str, f: &UserFn) -> String {
+pub(super) fn used_without_arguments(n: &str, f: &UserFn) -> Message {
     let s = signature(n, &f.params);
-    format!(
-        "`{n}` is a function (defined on line {}): call it with its arguments, as `{s}`",
-        f.line
-    )
+    Message::text(format!("`{n}` is a function (defined on "))
+        .line(f.line)
+        .and(format!("): call it with its arguments, as `{s}`"))
 }
 
 impl<D: Domain> Evaluator<'_, D> {
@@ -58,13 +57,13 @@ impl<D: Domain> Evaluator<'_, D> {
         }
         Err(EvalError {
             span,
-            message: format!(
-                "in this call of `{}` (defined on line {}), where {}: {}",
-                signature(&name.name, &def.params),
-                def.line,
-                kinds.join(", "),
-                e.message
-            ),
+            message: Message::text(format!(
+                "in this call of `{}` (defined on ",
+                signature(&name.name, &def.params)
+            ))
+            .line(def.line)
+            .and(format!("), where {}: ", kinds.join(", ")))
+            .then(&e.message),
             kind: e.kind,
         })
     }
