@@ -363,7 +363,7 @@ fn values(pre: &str, exprs: &[&str]) -> Result<Vec<String>, CheckFailure> {
             Item::Step(s) if s.verdict == Verdict::Error => {
                 return Err(CheckFailure::NoValue {
                     line: s.line,
-                    expr: s.lhs.clone(),
+                    expr: s.lhs.to_string(),
                     message: s.message.to_string(),
                 })
             }

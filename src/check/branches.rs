@@ -688,8 +688,6 @@ impl Checker<'_> {
         let finish = |mut tr: StepTrace, base: &StepTrace| {
             tr.lhs = base.lhs.clone();
             tr.rhs = base.rhs.clone();
-            tr.lhs_expr = base.lhs_expr.clone();
-            tr.rhs_expr = base.rhs_expr.clone();
             tr
         };
         // The decisive combination: a refutation (for `≠`, a witness that the sides differ).

@@ -360,14 +360,9 @@ impl Checker<'_> {
 
     /// A trace for a step that has not been decided yet.
     pub(super) fn empty_trace(&self, line: usize, rel: Rel, lhs: &Expr, rhs: &Expr) -> StepTrace {
-        let mut tr = StepTrace::undecided(
-            line,
-            Relation::Rel(rel),
-            self.text(lhs.span),
-            self.text(rhs.span),
-        );
-        tr.lhs_expr = Some(lhs.clone());
-        tr.rhs_expr = Some(rhs.clone());
+        let mut tr = StepTrace::undecided(line, Relation::Rel(rel), String::new(), String::new());
+        tr.lhs = StepSide::parsed(self.text(lhs.span), lhs.clone());
+        tr.rhs = StepSide::parsed(self.text(rhs.span), rhs.clone());
         tr
     }
 

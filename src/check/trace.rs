@@ -320,6 +320,57 @@ pub struct Warning {
     pub rendered: crate::lang::SourceDiagnostic,
 }
 
+/// A side of a step: its source text and the expression it parses to, grouping included, for
+/// the handouts to typeset. Reported as its source; `None` for the expression of a statement
+/// that failed.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct StepSide {
+    /// The source, trimmed.
+    pub source: String,
+    /// The expression as parsed.
+    pub expr: Option<Expr>,
+}
+
+impl StepSide {
+    /// A side known only by its text.
+    pub fn text(source: String) -> StepSide {
+        StepSide { source, expr: None }
+    }
+
+    /// The source.
+    pub fn as_str(&self) -> &str {
+        &self.source
+    }
+
+    /// A side's source and expression.
+    pub fn parsed(source: String, expr: Expr) -> StepSide {
+        StepSide {
+            source,
+            expr: Some(expr),
+        }
+    }
+}
+
+impl std::ops::Deref for StepSide {
+    type Target = str;
+    fn deref(&self) -> &str {
+        &self.source
+    }
+}
+
+impl std::fmt::Display for StepSide {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.source)
+    }
+}
+
+impl Serialize for StepSide {
+    /// As its source.
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&self.source)
+    }
+}
+
 /// One checked step (or a statement that failed to evaluate).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct StepTrace {
@@ -331,17 +382,10 @@ pub struct StepTrace {
     pub verdict: Verdict,
     /// A one-line summary.
     pub message: crate::lang::Message,
-    /// The left side's source (the last step that held).
-    pub lhs: String,
-    /// The right side's source.
-    pub rhs: String,
-    /// The left side as parsed, grouping included, for the handouts to typeset (not
-    /// reported; `None` for a statement that failed).
-    #[serde(skip)]
-    pub lhs_expr: Option<Expr>,
-    /// The right side as parsed (not reported).
-    #[serde(skip)]
-    pub rhs_expr: Option<Expr>,
+    /// The left side (the last step that held).
+    pub lhs: StepSide,
+    /// The right side.
+    pub rhs: StepSide,
     /// The line of the left side.
     pub against_line: usize,
     /// Refuted lines between the left side and this step (the step was checked across them).
@@ -397,10 +441,8 @@ impl StepTrace {
             relation,
             verdict: Verdict::Error,
             message: crate::lang::Message::new(),
-            lhs,
-            rhs,
-            lhs_expr: None,
-            rhs_expr: None,
+            lhs: StepSide::text(lhs),
+            rhs: StepSide::text(rhs),
             against_line: line,
             across: Vec::new(),
             by: None,

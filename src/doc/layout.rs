@@ -380,9 +380,9 @@ fn errata(h: &Handout) -> Block {
             Block::Step(Step {
                 id: format!("errata-{}-{n}", items.len() + 1),
                 line: None,
-                lhs: Some(side(&s.lhs_expr, &s.lhs)),
+                lhs: Some(side(&s.lhs.expr, &s.lhs)),
                 tone: tone(s.verdict),
-                formula: Some(Node::Row(vec![Node::Rel(rel), side(&s.rhs_expr, &s.rhs)])),
+                formula: Some(Node::Row(vec![Node::Rel(rel), side(&s.rhs.expr, &s.rhs)])),
                 code: None,
                 verdict: vec![mark_in(s.verdict, h.edition)],
                 reason: vec![text(what)],
@@ -818,7 +818,7 @@ impl FileLayout<'_> {
                             } else {
                                 let mut st = self.step(s);
                                 if !continues {
-                                    st.lhs = Some(side(&s.lhs_expr, &s.lhs));
+                                    st.lhs = Some(side(&s.lhs.expr, &s.lhs));
                                 }
                                 Block::Step(st)
                             };

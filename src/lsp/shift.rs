@@ -6,7 +6,7 @@
 //! messages ([`Message`]'s parts `line 12`, `lines 3, 5 and 9`); no text is read. A line number
 //! the map does not know makes the move fail, and the statement is checked again.
 //!
-//! The byte spans of parsed expressions (`StepTrace::lhs_expr`, a context's formulas) are the
+//! The byte spans of parsed expressions (a step side's `StepSide::expr`, a context's formulas) are the
 //! first check's: the server reads none of them.
 
 use crate::check::{Context, HintKind, StepTrace, SyntaxError, Warning};

@@ -70,7 +70,7 @@ impl Checker<'_> {
             if tr.side_conditions.iter().all(|c| c.assumed) {
                 continue;
             }
-            roots.extend(tr.lhs_expr.iter().chain(tr.rhs_expr.iter()).cloned());
+            roots.extend(tr.lhs.expr.iter().chain(tr.rhs.expr.iter()).cloned());
         }
         if roots.is_empty() {
             return;

@@ -72,7 +72,7 @@ impl FileLayout<'_> {
             "A common mistake",
         )])])];
         let mut st = self.step(s);
-        st.lhs = Some(side(&s.lhs_expr, &s.lhs));
+        st.lhs = Some(side(&s.lhs.expr, &s.lhs));
         blocks.push(Block::Step(st));
         if let Some(c) = correction(self.trace, s) {
             if let Some(rel) = c.relation.rel() {
@@ -230,7 +230,7 @@ impl FileLayout<'_> {
         });
         let (formula, code) = match s.relation.rel() {
             Some(rel) => (
-                Some(Node::Row(vec![Node::Rel(rel), side(&s.rhs_expr, &s.rhs)])),
+                Some(Node::Row(vec![Node::Rel(rel), side(&s.rhs.expr, &s.rhs)])),
                 None,
             ),
             None => (None, Some(format!("{} {}", s.relation, s.lhs))),
@@ -407,9 +407,9 @@ fn hint_step(h: &Hint) -> Vec<Inline> {
 /// A step's relation `lhs REL rhs`, from the sides' syntax.
 fn step_relation(s: &StepTrace, rel: Rel) -> Node {
     Node::Row(vec![
-        side(&s.lhs_expr, &s.lhs),
+        side(&s.lhs.expr, &s.lhs),
         Node::Rel(rel),
-        side(&s.rhs_expr, &s.rhs),
+        side(&s.rhs.expr, &s.rhs),
     ])
 }
 
