@@ -314,9 +314,61 @@ pub struct Warning {
     /// The 1-based column, in characters.
     pub column: usize,
     /// What is probably not meant.
-    pub message: String,
-    /// The warning rendered as `FILE:LINE:COL: message` with the line and a caret.
-    pub rendered: String,
+    pub message: crate::lang::Message,
+    /// The warning placed in the file, rendered as `FILE:LINE:COL: message` with the line and
+    /// a caret.
+    pub rendered: crate::lang::SourceDiagnostic,
+}
+
+/// A side of a step: its source text and the expression it parses to, grouping included, for
+/// the handouts to typeset. Reported as its source; `None` for the expression of a statement
+/// that failed.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct StepSide {
+    /// The source, trimmed.
+    pub source: String,
+    /// The expression as parsed.
+    pub expr: Option<Expr>,
+}
+
+impl StepSide {
+    /// A side known only by its text.
+    pub fn text(source: String) -> StepSide {
+        StepSide { source, expr: None }
+    }
+
+    /// The source.
+    pub fn as_str(&self) -> &str {
+        &self.source
+    }
+
+    /// A side's source and expression.
+    pub fn parsed(source: String, expr: Expr) -> StepSide {
+        StepSide {
+            source,
+            expr: Some(expr),
+        }
+    }
+}
+
+impl std::ops::Deref for StepSide {
+    type Target = str;
+    fn deref(&self) -> &str {
+        &self.source
+    }
+}
+
+impl std::fmt::Display for StepSide {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.source)
+    }
+}
+
+impl Serialize for StepSide {
+    /// As its source.
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&self.source)
+    }
 }
 
 /// One checked step (or a statement that failed to evaluate).
@@ -329,18 +381,11 @@ pub struct StepTrace {
     /// The verdict.
     pub verdict: Verdict,
     /// A one-line summary.
-    pub message: String,
-    /// The left side's source (the last step that held).
-    pub lhs: String,
-    /// The right side's source.
-    pub rhs: String,
-    /// The left side as parsed, grouping included, for the handouts to typeset (not
-    /// reported; `None` for a statement that failed).
-    #[serde(skip)]
-    pub lhs_expr: Option<Expr>,
-    /// The right side as parsed (not reported).
-    #[serde(skip)]
-    pub rhs_expr: Option<Expr>,
+    pub message: crate::lang::Message,
+    /// The left side (the last step that held).
+    pub lhs: StepSide,
+    /// The right side.
+    pub rhs: StepSide,
     /// The line of the left side.
     pub against_line: usize,
     /// Refuted lines between the left side and this step (the step was checked across them).
@@ -360,11 +405,12 @@ pub struct StepTrace {
     /// The usual slips that would make a refuted step hold, each with its rewritten step.
     pub hints: Vec<Hint>,
     /// For a refuted step: whether the chain recovers after it.
-    pub recovery: Option<String>,
+    pub recovery: Option<crate::lang::Message>,
     /// The `f64` evaluation beside the exact verdict.
     pub float: Option<FloatEval>,
-    /// For an error: the diagnostic, rendered with the source line and a caret.
-    pub diagnostic: Option<String>,
+    /// For an error: the diagnostic, placed in the file (reported rendered, with the source
+    /// line and a caret).
+    pub diagnostic: Option<crate::lang::SourceDiagnostic>,
     /// Whether the step is an error because it reached the exact engine's work limit (not
     /// reported: the checker retries such a step at rational points and with the full budget).
     #[serde(skip)]
@@ -394,11 +440,9 @@ impl StepTrace {
             line,
             relation,
             verdict: Verdict::Error,
-            message: String::new(),
-            lhs,
-            rhs,
-            lhs_expr: None,
-            rhs_expr: None,
+            message: crate::lang::Message::new(),
+            lhs: StepSide::text(lhs),
+            rhs: StepSide::text(rhs),
             against_line: line,
             across: Vec::new(),
             by: None,
@@ -449,8 +493,8 @@ pub struct SyntaxError {
     pub column: usize,
     /// The message.
     pub message: String,
-    /// `FILE:LINE:COL: message` with the source line and a caret.
-    pub rendered: String,
+    /// The error placed in the file: `FILE:LINE:COL: message` with the source line and a caret.
+    pub rendered: crate::lang::SourceDiagnostic,
 }
 
 /// An entry of a file's trace, in source order.

@@ -55,7 +55,7 @@ pub fn of_trace(trace: &FileTrace, doc: &Doc, uri: &Uri, enc: Encoding) -> Publi
         out.diagnostics.push(d);
     }
     for e in &trace.syntax_errors {
-        let range = col_range(doc, e.line, e.column, carets(&e.rendered), enc);
+        let range = col_range(doc, e.line, e.column, e.rendered.carets, enc);
         out.diagnostics.push(Diagnostic {
             range,
             severity: Some(DiagnosticSeverity::ERROR),
@@ -66,13 +66,13 @@ pub fn of_trace(trace: &FileTrace, doc: &Doc, uri: &Uri, enc: Encoding) -> Publi
         });
     }
     for w in &trace.warnings {
-        let range = col_range(doc, w.line, w.column, carets(&w.rendered), enc);
+        let range = col_range(doc, w.line, w.column, w.rendered.carets, enc);
         out.diagnostics.push(Diagnostic {
             range,
             severity: Some(DiagnosticSeverity::WARNING),
             code: Some(NumberOrString::String("warning".to_string())),
             source: Some("quatlab".to_string()),
-            message: w.message.clone(),
+            message: w.message.to_string(),
             ..Default::default()
         });
     }
@@ -140,25 +140,15 @@ fn step_message(t: &StepTrace) -> String {
         lines.push(format!("hint: {}", el(&h.text())));
     }
     if let Some(r) = &t.recovery {
-        lines.push(r.clone());
+        lines.push(r.to_string());
     }
     if let Some(d) = &t.diagnostic {
-        if let Some(head) = d.lines().next() {
-            // `FILE:LINE:COL: message`: the message is already the summary.
-            if !head.ends_with(&t.message) {
-                lines.push(el(head).into_owned());
-            }
+        // `FILE:LINE:COL: message`, unless the message is already the summary.
+        if !d.message.ends_with(t.message.as_str()) {
+            lines.push(el(&d.head()).into_owned());
         }
     }
     lines.join("\n")
-}
-
-/// The number of carets under a rendered diagnostic's line (its last line), at least 1.
-fn carets(rendered: &str) -> usize {
-    rendered
-        .lines()
-        .nth(2)
-        .map_or(1, |l| l.chars().filter(|&c| c == '^').count().max(1))
 }
 
 /// The range of `n` characters from the 1-based character column `col` of `line`.
@@ -169,7 +159,7 @@ fn col_range(doc: &Doc, line: usize, col: usize, n: usize, enc: Encoding) -> Ran
 
 /// The range of a step: a chain step from its relation to its end, a one-line claim its
 /// relation `A = B`; a statement that failed to evaluate at the expression the error names
-/// (its rendered diagnostic's column and carets); else the line.
+/// (its diagnostic's column and carets); else the line.
 fn step_range(doc: &Doc, t: &StepTrace, enc: Encoding) -> Range {
     if let Relation::Rel(_) = t.relation {
         if let Some((start, end)) = step_span(doc, t.line) {
@@ -177,10 +167,8 @@ fn step_range(doc: &Doc, t: &StepTrace, enc: Encoding) -> Range {
         }
     }
     if let Some(d) = &t.diagnostic {
-        if let Some((line, col)) = head_position(&doc.path, d) {
-            if line == t.line || t.relation != Relation::Failed(Statement::File) {
-                return col_range(doc, line, col, carets(d), enc);
-            }
+        if d.at.line == t.line || t.relation != Relation::Failed(Statement::File) {
+            return col_range(doc, d.at.line, d.at.col, d.carets, enc);
         }
     }
     doc.line_range(t.line, enc)
@@ -207,15 +195,6 @@ fn step_span(doc: &Doc, line: usize) -> Option<(usize, usize)> {
         }
     }
     None
-}
-
-/// The line and column of a rendered diagnostic `PATH:LINE:COL: message`.
-fn head_position(path: &str, rendered: &str) -> Option<(usize, usize)> {
-    let rest = rendered.strip_prefix(path)?.strip_prefix(':')?;
-    let mut parts = rest.splitn(3, ':');
-    let line = parts.next()?.parse().ok()?;
-    let col = parts.next()?.parse().ok()?;
-    Some((line, col))
 }
 
 /// The lines a step involves: the line it is checked against, the refuted lines it was

@@ -139,10 +139,14 @@ pub fn text_file_with(f: &FileTrace, view: View) -> String {
         let _ = writeln!(out, "error: {u}");
     }
     for e in &f.syntax_errors {
-        let _ = writeln!(out, "\nsyntax error:\n{}", e.rendered.trim_end());
+        let _ = writeln!(
+            out,
+            "\nsyntax error:\n{}",
+            e.rendered.to_string().trim_end()
+        );
     }
     for w in &f.warnings {
-        let _ = writeln!(out, "\nwarning: {}", w.rendered.trim_end());
+        let _ = writeln!(out, "\nwarning: {}", w.rendered.to_string().trim_end());
     }
     if view == View::Failures {
         failures(&mut out, f);
@@ -336,7 +340,7 @@ fn step(out: &mut String, s: &StepTrace) {
     if let Some(d) = &s.diagnostic {
         // The first line is `FILE:LINE:COL: message`; the source line and the caret below it
         // stay as written, so that the caret stays under its column.
-        for (i, l) in d.trim_end().lines().enumerate() {
+        for (i, l) in d.to_string().trim_end().lines().enumerate() {
             let l = if i == 0 { el(l) } else { l.into() };
             let _ = writeln!(out, "     |     {l}");
         }
