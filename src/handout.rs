@@ -73,7 +73,7 @@ pub fn check_documents(paths: &[PathBuf]) -> (Vec<FileTrace>, Vec<Option<Documen
             let d = Document::of_proof(src);
             d.blocks
                 .iter()
-                .any(|b| !matches!(b, crate::literate::Block::Proof(_)))
+                .any(|b| !matches!(b, crate::doc::Block::ProofSlot(_)))
                 .then_some(d)
         })
         .collect();

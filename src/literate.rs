@@ -9,16 +9,18 @@
 //!   fence lines, the prose and the markers of an enclosing block quote or list are blanked,
 //!   so the blocks in order read as one proof file whose lines, columns and byte offsets are
 //!   those of the `.md` file;
-//! - the **document model** ([`Document::blocks`]): the prose as a small owned tree of
-//!   [`Block`]s and [`Inline`]s, with each `quatlab` block in its place as a
-//!   [`Block::Proof`] (its line range), so a handout can interleave the prose with the
-//!   checked steps of each block;
+//! - the **prose** ([`Document::blocks`]): the document model the writers read
+//!   ([`crate::doc::Block`]s and [`crate::doc::Inline`]s, prose math typeset), with each
+//!   `quatlab` block in its place as a [`Block::ProofSlot`] that indexes
+//!   [`Document::proof_blocks`] (where the block stands in the `.md`), so a handout can
+//!   interleave the prose with the checked steps of each block;
 //! - the **title** (the first top-level `# heading`) and the **source** (a paragraph right
 //!   after it that starts with `source:`);
 //! - the **syntax errors of prose math** ([`Document::errors`]): every `$EXPR$` and
 //!   `$$EXPR$$` is parsed as an expression (or a chain of relations such as `|u| = 1`) of the
-//!   proof language with [`crate::lang::parse_formula`]; names need not be declared and
-//!   nothing is checked.
+//!   proof language with [`crate::lang::parse_formula`], once, and typeset with
+//!   [`crate::doc::formula`]; names need not be declared and nothing is checked. Math that
+//!   does not parse is shown as written.
 //!
 //! Choices where Markdown allows several readings:
 //!
@@ -42,21 +44,23 @@
 //!   the deepest container kept, so no input can exhaust the stack.
 //!
 //! ```
-//! use quatlab::literate::{Block, Document};
+//! use quatlab::doc::Block;
+//! use quatlab::literate::Document;
 //!
 //! let md = "# Conjugates\n\nThe conjugate reverses $p q$:\n\n```quatlab\nquaternion p, q\nclaim (p q)* = q* p*\n```\n";
 //! let doc = Document::parse(md);
 //! assert_eq!(doc.title.as_ref().map(|t| t.text.as_str()), Some("Conjugates"));
 //! assert_eq!(doc.proof.lines().nth(5), Some("quaternion p, q"));
 //! assert!(doc.proof.lines().nth(4).is_some_and(|l| l.trim().is_empty()));
-//! assert!(matches!(doc.blocks.last(), Some(Block::Proof(b)) if b.start_line == 5));
+//! assert!(matches!(doc.blocks.last(), Some(Block::ProofSlot(0))));
+//! assert_eq!(doc.proof_blocks()[0].start_line, 5);
 //! assert!(doc.errors.is_empty());
 //! ```
 
+use crate::doc::formula::{formula_node, Node};
+use crate::doc::{Align, Block, Inline, ListStyle};
 use crate::lang::{parse_formula, Diagnostic, Formula, Span};
-use pulldown_cmark::{
-    Alignment, CodeBlockKind, CowStr, Event, HeadingLevel, Options, Parser, Tag, TagEnd,
-};
+use pulldown_cmark::{Alignment, CodeBlockKind, CowStr, Event, HeadingLevel, Options, Parser, Tag};
 use std::ops::Range;
 
 /// The info string (its first word) that marks a block of proof.
@@ -101,8 +105,8 @@ pub fn is_markdown_path(path: &std::path::Path) -> bool {
     path.extension().is_some_and(|e| e == "md")
 }
 
-/// Reads a Markdown text into its proof text and its prose model: [`Document::parse`]. The
-/// reader checks nothing: the driver hands the proof text to the checker.
+/// Reads a Markdown text into its proof text and its prose: [`Document::parse`]. The reader
+/// checks nothing: the driver hands the proof text to the checker.
 pub fn parse(src: &str) -> Document {
     Document::parse(src)
 }
@@ -119,8 +123,12 @@ pub struct Document {
     pub title: Option<Title>,
     /// The text of a `source:` line right after the title (without `source:`).
     pub source: Option<String>,
-    /// The document's blocks in order, without the title heading and its `source:` line.
+    /// The prose in order, without the title heading and its `source:` line, with each
+    /// `quatlab` block in its place as a [`Block::ProofSlot`]. Headings keep their Markdown
+    /// level; the layout moves them under the handout's own.
     pub blocks: Vec<Block>,
+    /// The `quatlab` blocks in order, which the slots of `blocks` index.
+    proofs: Vec<ProofBlock>,
     /// The syntax errors of prose math, in order; spans are byte offsets into the `.md`.
     pub errors: Vec<Diagnostic>,
     /// The headings that start sections, as `(line, plain text)`: the top-level headings of
@@ -131,7 +139,7 @@ pub struct Document {
 /// The document's title: the first top-level `# heading`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Title {
-    /// The heading's content, which may hold math.
+    /// The heading's content, its math typeset.
     pub content: Vec<Inline>,
     /// The content as plain text (math as written, without the dollars).
     pub text: String,
@@ -160,211 +168,96 @@ impl ProofBlock {
     }
 }
 
-/// The alignment of a table column.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Align {
-    /// No alignment given.
-    None,
-    /// `:---`.
-    Left,
-    /// `:---:`.
-    Center,
-    /// `---:`.
-    Right,
+/// An inline being read, with what only the reader needs of it: its plain text (math as
+/// written, without dollars; breaks as spaces; HTML left out), and its kind.
+struct Piece {
+    inline: Inline,
+    plain: String,
+    kind: Kind,
 }
 
-/// A block of the document.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Block {
-    /// A heading of level 1 to 6.
-    Heading {
-        /// 1 for `#`, 2 for `##`, …
-        level: u8,
-        /// Its content.
-        content: Vec<Inline>,
-        /// Its line.
-        line: usize,
-    },
-    /// A paragraph (also the text of a tight list item).
-    Paragraph {
-        /// Its content.
-        content: Vec<Inline>,
-        /// Its first line.
-        line: usize,
-    },
-    /// A paragraph that is a single `$$EXPR$$`: displayed math.
-    DisplayMath(Math),
-    /// A bulleted or numbered list.
-    List {
-        /// The first number of a numbered list; `None` for a bulleted one.
-        start: Option<u64>,
-        /// Whether no item holds a paragraph of its own (items are single lines of text).
-        tight: bool,
-        /// Each item's blocks.
-        items: Vec<Vec<Block>>,
-        /// Its first line.
-        line: usize,
-    },
-    /// A block quote.
-    Quote {
-        /// Its blocks.
-        blocks: Vec<Block>,
-        /// Its first line.
-        line: usize,
-    },
-    /// A table.
-    Table {
-        /// Each column's alignment.
-        align: Vec<Align>,
-        /// The header cells.
-        head: Vec<Vec<Inline>>,
-        /// The body rows' cells.
-        rows: Vec<Vec<Vec<Inline>>>,
-        /// Its first line.
-        line: usize,
-    },
-    /// A code block that is not proof.
-    Code {
-        /// Its info string (empty for an indented block).
-        info: String,
-        /// Its text.
-        text: String,
-        /// Its first line.
-        line: usize,
-    },
-    /// Raw HTML (an HTML block, a comment).
-    Html {
-        /// The HTML.
-        html: String,
-        /// Its first line.
-        line: usize,
-    },
-    /// A thematic break (`---`).
-    Rule {
-        /// Its line.
-        line: usize,
-    },
-    /// A `quatlab` block.
-    Proof(ProofBlock),
+/// What a [`Piece`] is to the reader.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    /// Anything else.
+    Other,
+    /// A line break, where a `source:` line ends.
+    Break,
+    /// `$$…$$`, which a paragraph sets apart as displayed math.
+    Display,
 }
 
-/// Inline content of a block.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Inline {
-    /// Text.
-    Text(String),
-    /// A code span.
-    Code(String),
-    /// `*emphasis*`.
-    Emphasis(Vec<Inline>),
-    /// `**strong**`.
-    Strong(Vec<Inline>),
-    /// A link.
-    Link {
-        /// Where it points.
-        url: String,
-        /// Its title (often empty).
-        title: String,
-        /// Its text.
-        content: Vec<Inline>,
-    },
-    /// An image.
-    Image {
-        /// Its address.
-        url: String,
-        /// Its title (often empty).
-        title: String,
-        /// Its alternative text.
-        alt: Vec<Inline>,
-    },
-    /// `$EXPR$`, or a `$$EXPR$$` within a line of text.
-    Math(Math),
-    /// A line break within a paragraph.
-    SoftBreak,
-    /// A hard line break (two spaces or `\` at the end of a line).
-    HardBreak,
-    /// Inline HTML.
-    Html(String),
-}
-
-/// Prose math: `$EXPR$` or `$$EXPR$$`.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Math {
-    /// The text between the dollars, as CommonMark gives it.
-    pub text: String,
-    /// Whether it was written `$$…$$`.
-    pub display: bool,
-    /// The whole `$…$` in the `.md`, in bytes.
-    pub span: Span,
-    /// The line it starts on.
-    pub line: usize,
-    /// The parsed formula; `None` when it has a syntax error (in [`Document::errors`]).
-    pub formula: Option<Formula>,
-    /// The formulas after arrows (`x → y → z`), each with its arrow as it is typeset (`→`,
-    /// `↦`, `⇒`); the formula before the first arrow is `formula`.
-    pub arrows: Vec<(&'static str, Formula)>,
-}
-
-/// The plain text of some inline content: math as written (without dollars), breaks as
-/// spaces, HTML left out.
-pub fn plain_text(content: &[Inline]) -> String {
-    let mut out = String::new();
-    push_plain(content, &mut out);
-    out
-}
-
-fn push_plain(content: &[Inline], out: &mut String) {
-    for i in content {
-        match i {
-            Inline::Text(t) | Inline::Code(t) => out.push_str(t),
-            Inline::Math(m) => out.push_str(m.text.trim()),
-            Inline::Emphasis(c) | Inline::Strong(c) => push_plain(c, out),
-            Inline::Link { content, .. } => push_plain(content, out),
-            Inline::Image { alt, .. } => push_plain(alt, out),
-            Inline::SoftBreak | Inline::HardBreak => out.push(' '),
-            Inline::Html(_) => {}
+impl Piece {
+    fn new(inline: Inline, plain: impl Into<String>) -> Piece {
+        let plain = plain.into();
+        Piece {
+            inline,
+            plain,
+            kind: Kind::Other,
         }
     }
+
+    fn text(t: &str) -> Piece {
+        Piece::new(Inline::Text(t.to_string()), t)
+    }
+
+    fn line_break(inline: Inline) -> Piece {
+        Piece {
+            kind: Kind::Break,
+            ..Piece::new(inline, " ")
+        }
+    }
+
+    /// A blank piece: a line break, or text of white space only.
+    fn is_blank(&self) -> bool {
+        self.kind == Kind::Break || matches!(&self.inline, Inline::Text(t) if t.trim().is_empty())
+    }
+}
+
+/// The model's inlines of some pieces.
+fn inlines(run: Vec<Piece>) -> Vec<Inline> {
+    run.into_iter().map(|p| p.inline).collect()
+}
+
+/// The plain text of some pieces.
+fn plain(run: &[Piece]) -> String {
+    run.iter().map(|p| p.plain.as_str()).collect()
 }
 
 /// A container being built.
 enum Frame {
     /// The whole document.
     Root(Vec<Block>),
-    Heading(u8, Vec<Inline>, usize),
-    Paragraph(Vec<Inline>, usize),
+    Heading(u8, Vec<Piece>, usize),
+    Paragraph(Vec<Piece>),
     List {
         start: Option<u64>,
         items: Vec<Vec<Block>>,
-        loose: bool,
-        line: usize,
     },
     /// A list item: blocks, and the inline run not yet closed into a paragraph (tight items
     /// hold text directly).
-    Item(Vec<Block>, Vec<Inline>, usize),
-    Quote(Vec<Block>, usize),
+    Item(Vec<Block>, Vec<Piece>),
+    Quote(Vec<Block>),
     Table {
         align: Vec<Align>,
         head: Vec<Vec<Inline>>,
         rows: Vec<Vec<Vec<Inline>>>,
-        line: usize,
     },
     Head(Vec<Vec<Inline>>),
     Row(Vec<Vec<Inline>>),
-    Cell(Vec<Inline>),
+    Cell(Vec<Piece>),
     Code {
-        info: String,
         proof: bool,
         text: String,
         first: Option<usize>,
         last: usize,
         line: usize,
     },
-    Html(String, usize),
-    Emphasis(Vec<Inline>),
-    Strong(Vec<Inline>),
-    Link(String, String, Vec<Inline>),
-    Image(String, String, Vec<Inline>),
+    Html(String),
+    Emphasis(Vec<Piece>),
+    Strong(Vec<Piece>),
+    Link(String, Vec<Piece>),
+    Image(String, Vec<Piece>),
     /// A container this model does not keep (or one past the nesting limit): its content goes
     /// to the enclosing frame.
     Transparent,
@@ -398,15 +291,22 @@ struct Builder<'s> {
     stack: Vec<Frame>,
     /// How many frames of the stack are transparent.
     transparent: usize,
-    /// Where the current event starts.
-    offset: usize,
     /// The proof text, as bytes.
     proof: Vec<u8>,
     proof_blocks: usize,
+    proofs: Vec<ProofBlock>,
     /// The math text: like the proof text, but keeping the inside of prose math instead.
-    math: Option<Vec<u8>>,
-    /// Prose math waiting to be parsed once the math text is complete.
-    pending: Vec<Math>,
+    math: Option<String>,
+    errors: Vec<Diagnostic>,
+    title: Option<Title>,
+    /// Whether the title is the last block of the document read so far (so a paragraph now
+    /// may be its `source:` line).
+    after_title: bool,
+    source: Option<String>,
+    /// The top-level headings after the title, as `(level, line, plain text)`.
+    headings: Vec<(u8, usize, String)>,
+    /// The plain text of the last paragraph.
+    last_plain: String,
 }
 
 /// The 1-based line of a byte offset, given the offsets where lines start (a binary search:
@@ -441,65 +341,88 @@ impl<'s> Builder<'s> {
     /// Adds an inline to the innermost frame kept. Inline content directly in a block
     /// container (which happens only past the nesting limit) becomes a paragraph of its own;
     /// inline content elsewhere (inside an HTML block) is dropped.
-    fn inline(&mut self, i: Inline) {
+    fn inline(&mut self, p: Piece) {
         match self.top() {
             Some(
                 Frame::Heading(_, c, _)
-                | Frame::Paragraph(c, _)
-                | Frame::Item(_, c, _)
+                | Frame::Paragraph(c)
+                | Frame::Item(_, c)
                 | Frame::Cell(c)
                 | Frame::Emphasis(c)
                 | Frame::Strong(c)
-                | Frame::Link(_, _, c)
-                | Frame::Image(_, _, c),
-            ) => c.push(i),
+                | Frame::Link(_, c)
+                | Frame::Image(_, c),
+            ) => c.push(p),
             Some(Frame::Root(_) | Frame::Quote(..) | Frame::List { .. }) => {
-                let line = self.line(self.offset);
-                self.block(Block::Paragraph {
-                    content: vec![i],
-                    line,
-                });
+                self.last_plain = p.plain;
+                self.block(Block::Para(vec![p.inline]));
             }
             _ => {}
         }
     }
 
-    /// Adds a block to the innermost frame kept. A block inside inline content (which
-    /// CommonMark does not produce) is dropped.
-    /// A paragraph of `content`, without the line breaks at its ends; nothing when it is empty.
-    fn text_block(&mut self, mut content: Vec<Inline>, line: usize) {
-        let blank = |i: &Inline| match i {
-            Inline::SoftBreak | Inline::HardBreak => true,
-            Inline::Text(t) => t.trim().is_empty(),
-            _ => false,
-        };
-        while content.first().is_some_and(blank) {
+    /// A paragraph of `content`, without the line breaks at its ends; nothing when it is
+    /// empty. Right after the title, a paragraph whose first line starts with `source:` gives
+    /// the source, and only the lines after it stay.
+    fn text_block(&mut self, mut content: Vec<Piece>) {
+        while content.first().is_some_and(Piece::is_blank) {
             content.remove(0);
         }
-        while content.last().is_some_and(blank) {
+        while content.last().is_some_and(Piece::is_blank) {
             content.pop();
         }
-        if let Some(Inline::Text(t)) = content.first_mut() {
+        if let Some(Piece {
+            inline: Inline::Text(t),
+            plain,
+            ..
+        }) = content.first_mut()
+        {
             *t = t.trim_start().to_string();
+            plain.clone_from(t);
         }
-        if let Some(Inline::Text(t)) = content.last_mut() {
+        if let Some(Piece {
+            inline: Inline::Text(t),
+            plain,
+            ..
+        }) = content.last_mut()
+        {
             *t = t.trim_end().to_string();
+            plain.clone_from(t);
         }
-        if !content.is_empty() {
-            self.block(Block::Paragraph { content, line });
+        if content.is_empty() {
+            return;
         }
+        if self.after_title && matches!(self.top(), Some(Frame::Root(_))) {
+            self.after_title = false;
+            let cut = content
+                .iter()
+                .position(|p| p.kind == Kind::Break)
+                .unwrap_or(content.len());
+            let first = plain(content.get(..cut).unwrap_or(&[]));
+            if let Some(rest) = first.trim_start().strip_prefix("source:") {
+                self.source = Some(rest.trim().to_string()).filter(|s| !s.is_empty());
+                content = content.into_iter().skip(cut + 1).collect();
+                if content.is_empty() {
+                    return;
+                }
+            }
+        }
+        self.last_plain = plain(&content);
+        self.block(Block::Para(inlines(content)));
     }
 
+    /// Adds a block to the innermost frame kept. A block inside inline content (which
+    /// CommonMark does not produce) is dropped.
     fn block(&mut self, b: Block) {
         match self.top() {
-            Some(Frame::Root(v) | Frame::Quote(v, _)) => v.push(b),
-            Some(Frame::Item(v, run, line)) => {
+            Some(Frame::Root(v)) => {
+                v.push(b);
+                self.after_title = false;
+            }
+            Some(Frame::Quote(v)) => v.push(b),
+            Some(Frame::Item(v, run)) => {
                 if !run.is_empty() {
-                    let content = std::mem::take(run);
-                    v.push(Block::Paragraph {
-                        content,
-                        line: *line,
-                    });
+                    v.push(Block::Para(inlines(std::mem::take(run))));
                 }
                 v.push(b);
             }
@@ -512,15 +435,11 @@ impl<'s> Builder<'s> {
         let line = self.line(range.start);
         let frame = match tag {
             Tag::CodeBlock(kind) => {
-                let (info, proof) = match &kind {
-                    CodeBlockKind::Fenced(info) => (info.to_string(), is_quatlab_info(info)),
-                    CodeBlockKind::Indented => (String::new(), false),
-                };
+                let proof = matches!(&kind, CodeBlockKind::Fenced(info) if is_quatlab_info(info));
                 if proof {
                     self.proof_blocks += 1;
                 }
                 Frame::Code {
-                    info,
                     proof,
                     text: String::new(),
                     first: None,
@@ -539,34 +458,27 @@ impl<'s> Builder<'s> {
             {
                 Frame::Transparent
             }
-            Tag::Paragraph => Frame::Paragraph(Vec::new(), line),
+            Tag::Paragraph => Frame::Paragraph(Vec::new()),
             Tag::Heading { level, .. } => Frame::Heading(level_of(level), Vec::new(), line),
-            Tag::BlockQuote(_) => Frame::Quote(Vec::new(), line),
-            Tag::HtmlBlock => Frame::Html(String::new(), line),
+            Tag::BlockQuote(_) => Frame::Quote(Vec::new()),
+            Tag::HtmlBlock => Frame::Html(String::new()),
             Tag::List(start) => Frame::List {
                 start,
                 items: Vec::new(),
-                loose: false,
-                line,
             },
-            Tag::Item => Frame::Item(Vec::new(), Vec::new(), line),
+            Tag::Item => Frame::Item(Vec::new(), Vec::new()),
             Tag::Table(aligns) => Frame::Table {
                 align: aligns.into_iter().map(align_of).collect(),
                 head: Vec::new(),
                 rows: Vec::new(),
-                line,
             },
             Tag::TableHead => Frame::Head(Vec::new()),
             Tag::TableRow => Frame::Row(Vec::new()),
             Tag::TableCell => Frame::Cell(Vec::new()),
             Tag::Emphasis => Frame::Emphasis(Vec::new()),
             Tag::Strong => Frame::Strong(Vec::new()),
-            Tag::Link {
-                dest_url, title, ..
-            } => Frame::Link(dest_url.to_string(), title.to_string(), Vec::new()),
-            Tag::Image {
-                dest_url, title, ..
-            } => Frame::Image(dest_url.to_string(), title.to_string(), Vec::new()),
+            Tag::Link { dest_url, .. } => Frame::Link(dest_url.to_string(), Vec::new()),
+            Tag::Image { dest_url, .. } => Frame::Image(dest_url.to_string(), Vec::new()),
             _ => Frame::Transparent,
         };
         if matches!(frame, Frame::Transparent) {
@@ -575,7 +487,7 @@ impl<'s> Builder<'s> {
         self.stack.push(frame);
     }
 
-    fn end(&mut self, _tag: TagEnd, range: &Range<usize>) {
+    fn end(&mut self, range: &Range<usize>) {
         if self.stack.len() <= 1 {
             return;
         }
@@ -585,46 +497,50 @@ impl<'s> Builder<'s> {
         match frame {
             Frame::Root(_) => {}
             Frame::Transparent => self.transparent = self.transparent.saturating_sub(1),
-            Frame::Heading(level, content, line) => self.block(Block::Heading {
-                level,
-                content,
-                line,
-            }),
-            Frame::Paragraph(content, line) => {
-                if let Some(Frame::Item(..)) = self.stack.last() {
-                    if let Some(Frame::List { loose, .. }) = self.stack.iter_mut().rev().nth(1) {
-                        *loose = true;
+            Frame::Heading(level, run, line) => {
+                let text = plain(&run).trim().to_string();
+                let content = inlines(run);
+                if matches!(self.top(), Some(Frame::Root(_))) {
+                    if level == 1 && self.title.is_none() {
+                        self.title = Some(Title {
+                            content,
+                            text,
+                            line,
+                        });
+                        self.after_title = true;
+                        return;
                     }
+                    self.headings.push((level, line, text));
                 }
+                self.block(Block::Heading { level, content });
+            }
+            Frame::Paragraph(content) => {
                 // `$$…$$` is displayed wherever it stands, as in TeX: a paragraph that holds one
                 // is the text before it, the display, and the text after it.
-                let mut run: Vec<Inline> = Vec::new();
-                for inline in content {
-                    match inline {
-                        Inline::Math(m) if m.display => {
+                let mut run: Vec<Piece> = Vec::new();
+                for p in content {
+                    match p {
+                        Piece {
+                            inline: Inline::Math(m),
+                            kind: Kind::Display,
+                            ..
+                        } => {
                             let text = std::mem::take(&mut run);
-                            self.text_block(text, line);
-                            self.block(Block::DisplayMath(m));
+                            self.text_block(text);
+                            self.block(Block::Display(m));
                         }
                         other => run.push(other),
                     }
                 }
-                self.text_block(run, line);
+                self.text_block(run);
             }
-            Frame::List {
-                start,
+            Frame::List { start, items } => self.block(Block::List {
+                style: start.map_or(ListStyle::Bullet, ListStyle::Numbered),
                 items,
-                loose,
-                line,
-            } => self.block(Block::List {
-                start,
-                tight: !loose,
-                items,
-                line,
             }),
-            Frame::Item(mut blocks, run, line) => {
+            Frame::Item(mut blocks, run) => {
                 if !run.is_empty() {
-                    blocks.push(Block::Paragraph { content: run, line });
+                    blocks.push(Block::Para(inlines(run)));
                 }
                 match self.stack.last_mut() {
                     Some(Frame::List { items, .. }) => items.push(blocks),
@@ -635,18 +551,8 @@ impl<'s> Builder<'s> {
                     }
                 }
             }
-            Frame::Quote(blocks, line) => self.block(Block::Quote { blocks, line }),
-            Frame::Table {
-                align,
-                head,
-                rows,
-                line,
-            } => self.block(Block::Table {
-                align,
-                head,
-                rows,
-                line,
-            }),
+            Frame::Quote(blocks) => self.block(Block::Quote(blocks)),
+            Frame::Table { align, head, rows } => self.block(Block::Table { align, head, rows }),
             Frame::Head(cells) => {
                 if let Some(Frame::Table { head, .. }) = self.stack.last_mut() {
                     *head = cells;
@@ -658,15 +564,14 @@ impl<'s> Builder<'s> {
                 }
             }
             Frame::Cell(content) => match self.stack.last_mut() {
-                Some(Frame::Head(cells) | Frame::Row(cells)) => cells.push(content),
+                Some(Frame::Head(cells) | Frame::Row(cells)) => cells.push(inlines(content)),
                 _ => {
-                    for i in content {
-                        self.inline(i);
+                    for p in content {
+                        self.inline(p);
                     }
                 }
             },
             Frame::Code {
-                info,
                 proof,
                 text,
                 first,
@@ -679,26 +584,42 @@ impl<'s> Builder<'s> {
                         Some(f) => f..last + 1,
                         None => line + 1..line + 1,
                     };
-                    Block::Proof(ProofBlock {
+                    self.proofs.push(ProofBlock {
                         start_line: line,
                         end_line: end_line.max(line),
                         lines,
                         text,
-                    })
+                    });
+                    Block::ProofSlot(self.proofs.len() - 1)
                 } else {
-                    Block::Code { info, text, line }
+                    Block::Code { text, error: false }
                 };
                 self.block(b);
             }
-            Frame::Html(html, line) => self.block(Block::Html { html, line }),
-            Frame::Emphasis(c) => self.inline(Inline::Emphasis(c)),
-            Frame::Strong(c) => self.inline(Inline::Strong(c)),
-            Frame::Link(url, title, content) => self.inline(Inline::Link {
-                url,
-                title,
-                content,
-            }),
-            Frame::Image(url, title, alt) => self.inline(Inline::Image { url, title, alt }),
+            Frame::Html(html) => self.block(Block::Html(html)),
+            Frame::Emphasis(c) => {
+                let text = plain(&c);
+                self.inline(Piece::new(Inline::Emph(inlines(c)), text));
+            }
+            Frame::Strong(c) => {
+                let text = plain(&c);
+                self.inline(Piece::new(Inline::Strong(inlines(c)), text));
+            }
+            Frame::Link(url, c) => {
+                let text = plain(&c);
+                let content = inlines(c);
+                self.inline(Piece::new(Inline::Link { url, content }, text));
+            }
+            Frame::Image(url, c) => {
+                let alt = plain(&c);
+                self.inline(Piece::new(
+                    Inline::Image {
+                        url,
+                        alt: alt.clone(),
+                    },
+                    alt,
+                ));
+            }
         }
     }
 
@@ -736,7 +657,8 @@ impl<'s> Builder<'s> {
     }
 
     /// Prose math: its inside is copied to the math text (with the markers of an enclosing
-    /// block quote blanked on continuation lines), and it is parsed at the end.
+    /// block quote blanked on continuation lines), where it is parsed and typeset; what does
+    /// not parse is an error of the document and is shown as written.
     fn math(&mut self, text: CowStr<'s>, display: bool, range: &Range<usize>) {
         let delim = if display { 2 } else { 1 };
         let whole = self.src.get(range.clone()).unwrap_or("");
@@ -746,8 +668,11 @@ impl<'s> Builder<'s> {
         } else {
             range.clone()
         };
-        let buf = self.math.get_or_insert_with(|| blank(self.src));
-        let inner_src = self.src.get(inner.clone()).unwrap_or("");
+        let src = self.src;
+        let buf = self
+            .math
+            .get_or_insert_with(|| String::from_utf8(blank(src)).unwrap_or_default());
+        let inner_src = src.get(inner.clone()).unwrap_or("");
         let mut offset = inner.start;
         let mut text_lines = text.split('\n');
         for (k, src_line) in inner_src.split('\n').enumerate() {
@@ -762,23 +687,43 @@ impl<'s> Builder<'s> {
             };
             let from = offset + keep_from;
             let to = offset + src_trim.len();
-            if let (Some(dst), Some(bytes)) =
-                (buf.get_mut(from..to), self.src.as_bytes().get(from..to))
-            {
-                dst.copy_from_slice(bytes);
+            // The blanked text is spaces where the math goes, so both ends are characters'.
+            if let Some(s) = src.get(from..to) {
+                if buf.is_char_boundary(from) && buf.is_char_boundary(to) && to <= buf.len() {
+                    buf.replace_range(from..to, s);
+                }
             }
             offset += src_line.len() + 1;
         }
-        let m = Math {
-            text: text.to_string(),
-            display,
-            span: Span::new(range.start, range.end),
-            line: self.line(range.start),
-            formula: None,
-            arrows: Vec::new(),
+        let span = if range.len() >= 2 * delim {
+            Span::new(range.start + delim, range.end - delim)
+        } else {
+            Span::new(range.start, range.end)
         };
-        self.pending.push(m.clone());
-        self.inline(Inline::Math(m));
+        let (f, arrows, mut diags) = parse_with_arrows(buf.as_str(), span);
+        self.errors.append(&mut diags);
+        let node = math_node(f, &arrows, &text);
+        self.inline(Piece {
+            kind: if display { Kind::Display } else { Kind::Other },
+            ..Piece::new(Inline::Math(node), text.trim())
+        });
+    }
+}
+
+/// Prose math typeset: the parsed formula (its arrows between the formulas they join), or
+/// the text as written when it did not parse.
+fn math_node(f: Option<Formula>, arrows: &Arrows, text: &str) -> Node {
+    match f {
+        Some(f) if arrows.is_empty() => formula_node(&f),
+        Some(f) => {
+            let mut row = vec![formula_node(&f)];
+            for (arrow, g) in arrows {
+                row.push(Node::Op((*arrow).to_string()));
+                row.push(formula_node(g));
+            }
+            Node::Row(row)
+        }
+        None => Node::Tex(text.to_string()),
     }
 }
 
@@ -786,155 +731,13 @@ impl Document {
     /// Reads a Markdown text (see the module documentation). Never fails: a text without a
     /// `quatlab` block is a document with [`Document::proof_blocks`] zero.
     pub fn parse(src: &str) -> Document {
-        let mut b = Builder {
-            src,
-            line_starts: std::iter::once(0)
-                .chain(src.match_indices('\n').map(|(i, _)| i + 1))
-                .collect(),
-            stack: vec![Frame::Root(Vec::new())],
-            transparent: 0,
-            offset: 0,
-            proof: blank(src),
-            proof_blocks: 0,
-            math: None,
-            pending: Vec::new(),
-        };
-        for (ev, range) in Parser::new_ext(src, markdown_options()).into_offset_iter() {
-            b.offset = range.start;
-            match ev {
-                Event::Start(tag) => b.start(tag, &range),
-                Event::End(tag) => b.end(tag, &range),
-                Event::Text(t) => {
-                    if !b.code_text(&t, &range) {
-                        if let Some(Frame::Html(h, _)) = b.stack.last_mut() {
-                            h.push_str(&t);
-                        } else {
-                            b.inline(Inline::Text(t.to_string()));
-                        }
-                    }
-                }
-                Event::Code(t) => b.inline(Inline::Code(t.to_string())),
-                Event::InlineMath(t) => b.math(t, false, &range),
-                Event::DisplayMath(t) => b.math(t, true, &range),
-                Event::Html(h) => match b.stack.last_mut() {
-                    Some(Frame::Html(s, _)) => s.push_str(&h),
-                    _ => {
-                        let line = b.line(range.start);
-                        b.block(Block::Html {
-                            html: h.to_string(),
-                            line,
-                        });
-                    }
-                },
-                Event::InlineHtml(h) => b.inline(Inline::Html(h.to_string())),
-                Event::SoftBreak => b.inline(Inline::SoftBreak),
-                Event::HardBreak => b.inline(Inline::HardBreak),
-                Event::Rule => {
-                    let line = b.line(range.start);
-                    b.block(Block::Rule { line });
-                }
-                Event::FootnoteReference(_) | Event::TaskListMarker(_) => {}
-            }
-        }
-        // Close anything left open (pulldown-cmark closes every container, so this is only a
-        // safeguard).
-        while b.stack.len() > 1 {
-            b.end(TagEnd::Paragraph, &(src.len()..src.len()));
-        }
-        let mut blocks = match b.stack.pop() {
-            Some(Frame::Root(v)) => v,
-            _ => Vec::new(),
-        };
+        read(src).0
+    }
 
-        // Parse the prose math against the math text.
-        let math_src = b
-            .math
-            .take()
-            .map(|v| String::from_utf8(v).unwrap_or_default())
-            .unwrap_or_default();
-        let mut errors = Vec::new();
-        let mut formulas = Vec::with_capacity(b.pending.len());
-        for m in &b.pending {
-            let inner = if m.display { 2 } else { 1 };
-            let span = if m.span.len() >= 2 * inner {
-                Span::new(m.span.start + inner, m.span.end - inner)
-            } else {
-                m.span
-            };
-            let (f, arrows, mut diags) = parse_with_arrows(&math_src, span);
-            errors.append(&mut diags);
-            formulas.push((m.span, f, arrows));
-        }
-        errors.sort_by_key(|d| (d.span.start, d.span.end));
-        fill_formulas(&mut blocks, &formulas);
-
-        // The title: the first top-level level-1 heading, and a `source:` line right after it.
-        let mut title = None;
-        let mut source = None;
-        if let Some(i) = blocks
-            .iter()
-            .position(|bl| matches!(bl, Block::Heading { level: 1, .. }))
-        {
-            if let Block::Heading { content, line, .. } = blocks.remove(i) {
-                let text = plain_text(&content).trim().to_string();
-                title = Some(Title {
-                    content,
-                    text,
-                    line,
-                });
-            }
-            if let Some(Block::Paragraph { content, line }) = blocks.get_mut(i) {
-                let cut = content
-                    .iter()
-                    .position(|x| matches!(x, Inline::SoftBreak | Inline::HardBreak))
-                    .unwrap_or(content.len());
-                let first = plain_text(content.get(..cut).unwrap_or(&[]));
-                if let Some(rest) = first.trim_start().strip_prefix("source:") {
-                    source = Some(rest.trim().to_string()).filter(|s| !s.is_empty());
-                    let remainder: Vec<Inline> = content.drain(..).skip(cut + 1).collect();
-                    if remainder.is_empty() {
-                        blocks.remove(i);
-                    } else {
-                        *content = remainder;
-                        *line += 1;
-                    }
-                }
-            }
-        }
-
-        let level = blocks
-            .iter()
-            .filter_map(|bl| match bl {
-                Block::Heading { level, .. } => Some(*level),
-                _ => None,
-            })
-            .min();
-        let sections = blocks
-            .iter()
-            .filter_map(|bl| match bl {
-                Block::Heading {
-                    level: l,
-                    content,
-                    line,
-                } if Some(*l) == level => Some((*line, plain_text(content).trim().to_string())),
-                _ => None,
-            })
-            .collect();
-
-        let proof = String::from_utf8(b.proof).unwrap_or_else(|e| {
-            // Only whole characters are copied, so this cannot happen; blank the text rather
-            // than fail.
-            String::from_utf8_lossy(e.as_bytes()).into_owned()
-        });
-        Document {
-            proof,
-            proof_blocks: b.proof_blocks,
-            title,
-            source,
-            blocks,
-            errors,
-            sections,
-        }
+    /// The `quatlab` blocks in order (also those inside lists and block quotes); the
+    /// [`Block::ProofSlot`]s of [`Document::blocks`] index them.
+    pub fn proof_blocks(&self) -> &[ProofBlock] {
+        &self.proofs
     }
 
     /// The document a plain `.proof` file makes for a handout: its full-line comments as
@@ -957,31 +760,38 @@ impl Document {
                             .any(|r| l.starts_with(r))
                 })
         };
-        let mut blocks = Vec::new();
+        let mut out = Document {
+            proof: src.to_string(),
+            proof_blocks: 0,
+            title: None,
+            source: None,
+            blocks: Vec::new(),
+            proofs: Vec::new(),
+            errors: Vec::new(),
+            sections: Vec::new(),
+        };
         let mut para: Vec<&str> = Vec::new();
-        let mut para_line = 0;
         let mut proof: Option<(usize, usize)> = None;
-        let flush_para = |para: &mut Vec<&str>, line: usize, blocks: &mut Vec<Block>| {
+        let flush_para = |para: &mut Vec<&str>, out: &mut Document| {
             if para.is_empty() {
                 return;
             }
             let text = para.join("\n");
             para.clear();
-            for b in Document::parse(&text).blocks {
-                blocks.push(match b {
-                    Block::Paragraph { content, .. } => Block::Paragraph { content, line },
-                    other => other,
-                });
-            }
+            let mut d = Document::parse(&text);
+            renumber_slots(&mut d.blocks, out.proofs.len());
+            out.blocks.append(&mut d.blocks);
+            out.proofs.append(&mut d.proofs);
         };
-        let flush_proof = |proof: &mut Option<(usize, usize)>, blocks: &mut Vec<Block>| {
+        let flush_proof = |proof: &mut Option<(usize, usize)>, out: &mut Document| {
             if let Some((a, b)) = proof.take() {
-                blocks.push(Block::Proof(ProofBlock {
+                out.blocks.push(Block::ProofSlot(out.proofs.len()));
+                out.proofs.push(ProofBlock {
                     start_line: a,
                     end_line: b,
                     lines: a..b + 1,
                     text: lines[a - 1..b].join("\n"),
-                }));
+                });
             }
         };
         for (k, l) in lines.iter().enumerate() {
@@ -994,66 +804,133 @@ impl Document {
                 Some(t) if !continues_chain(k + 1) => {
                     let text_like = t.chars().any(char::is_alphanumeric);
                     if !text_like {
-                        flush_para(&mut para, para_line, &mut blocks);
+                        flush_para(&mut para, &mut out);
                         continue;
                     }
-                    flush_proof(&mut proof, &mut blocks);
-                    if para.is_empty() {
-                        para_line = n;
-                    }
+                    flush_proof(&mut proof, &mut out);
                     para.push(t);
                 }
-                _ if l.trim().is_empty() => flush_para(&mut para, para_line, &mut blocks),
+                _ if l.trim().is_empty() => flush_para(&mut para, &mut out),
                 _ => {
-                    flush_para(&mut para, para_line, &mut blocks);
+                    flush_para(&mut para, &mut out);
                     proof = Some(proof.map_or((n, n), |(a, _)| (a, n)));
                 }
             }
         }
-        flush_para(&mut para, para_line, &mut blocks);
-        flush_proof(&mut proof, &mut blocks);
-        let proof_blocks = blocks
-            .iter()
-            .filter(|b| matches!(b, Block::Proof(_)))
-            .count();
-        Document {
-            proof: src.to_string(),
-            proof_blocks,
-            title: None,
-            source: None,
-            blocks,
-            errors: Vec::new(),
-            sections: Vec::new(),
-        }
-    }
-
-    /// Every `quatlab` block, in order (also those inside lists and block quotes).
-    pub fn proof_blocks(&self) -> Vec<&ProofBlock> {
-        let mut out = Vec::new();
-        let mut todo: Vec<&Block> = self.blocks.iter().rev().collect();
-        while let Some(b) = todo.pop() {
-            match b {
-                Block::Proof(p) => out.push(p),
-                Block::Quote { blocks, .. } => todo.extend(blocks.iter().rev()),
-                Block::List { items, .. } => {
-                    todo.extend(items.iter().rev().flat_map(|i| i.iter().rev()));
-                }
-                _ => {}
-            }
-        }
+        flush_para(&mut para, &mut out);
+        flush_proof(&mut proof, &mut out);
+        out.proof_blocks = out.proofs.len();
         out
     }
 }
 
-/// A one-line text of a plain proof file (a `title:`, a `section:`) as inline content: a text
-/// with `$…$` is read as CommonMark, so its math is typeset; any other text stays as it is.
-pub fn inline_markup(s: &str) -> Vec<Inline> {
-    if s.contains('$') {
-        if let [Block::Paragraph { content, .. }] = &Document::parse(s).blocks[..] {
-            return content.clone();
+/// Adds `by` to the index of every proof slot in `blocks` (in lists and quotes too).
+fn renumber_slots(blocks: &mut [Block], by: usize) {
+    let mut todo: Vec<&mut Block> = blocks.iter_mut().collect();
+    while let Some(b) = todo.pop() {
+        match b {
+            Block::ProofSlot(n) => *n += by,
+            Block::Quote(bs) => todo.extend(bs.iter_mut()),
+            Block::List { items, .. } => todo.extend(items.iter_mut().flatten()),
+            _ => {}
         }
     }
-    vec![Inline::Text(s.to_string())]
+}
+
+/// Reads a Markdown text: the document, and the plain text of its last paragraph.
+fn read(src: &str) -> (Document, String) {
+    let mut b = Builder {
+        src,
+        line_starts: std::iter::once(0)
+            .chain(src.match_indices('\n').map(|(i, _)| i + 1))
+            .collect(),
+        stack: vec![Frame::Root(Vec::new())],
+        transparent: 0,
+        proof: blank(src),
+        proof_blocks: 0,
+        proofs: Vec::new(),
+        math: None,
+        errors: Vec::new(),
+        title: None,
+        after_title: false,
+        source: None,
+        headings: Vec::new(),
+        last_plain: String::new(),
+    };
+    for (ev, range) in Parser::new_ext(src, markdown_options()).into_offset_iter() {
+        match ev {
+            Event::Start(tag) => b.start(tag, &range),
+            Event::End(_) => b.end(&range),
+            Event::Text(t) => {
+                if !b.code_text(&t, &range) {
+                    if let Some(Frame::Html(h)) = b.stack.last_mut() {
+                        h.push_str(&t);
+                    } else {
+                        b.inline(Piece::text(&t));
+                    }
+                }
+            }
+            Event::Code(t) => b.inline(Piece::new(Inline::Code(t.to_string()), t.as_ref())),
+            Event::InlineMath(t) => b.math(t, false, &range),
+            Event::DisplayMath(t) => b.math(t, true, &range),
+            Event::Html(h) => match b.stack.last_mut() {
+                Some(Frame::Html(s)) => s.push_str(&h),
+                _ => b.block(Block::Html(h.to_string())),
+            },
+            Event::InlineHtml(h) => b.inline(Piece::new(Inline::Html(h.to_string()), "")),
+            Event::SoftBreak => b.inline(Piece::line_break(Inline::Text(" ".to_string()))),
+            Event::HardBreak => b.inline(Piece::line_break(Inline::Break)),
+            Event::Rule => b.block(Block::Rule),
+            Event::FootnoteReference(_) | Event::TaskListMarker(_) => {}
+        }
+    }
+    // Close anything left open (pulldown-cmark closes every container, so this is only a
+    // safeguard).
+    while b.stack.len() > 1 {
+        b.end(&(src.len()..src.len()));
+    }
+    let blocks = match b.stack.pop() {
+        Some(Frame::Root(v)) => v,
+        _ => Vec::new(),
+    };
+    let mut errors = b.errors;
+    errors.sort_by_key(|d| (d.span.start, d.span.end));
+    let level = b.headings.iter().map(|(l, _, _)| *l).min();
+    let sections = b
+        .headings
+        .into_iter()
+        .filter(|(l, _, _)| Some(*l) == level)
+        .map(|(_, line, text)| (line, text))
+        .collect();
+    let proof = String::from_utf8(b.proof).unwrap_or_else(|e| {
+        // Only whole characters are copied, so this cannot happen; blank the text rather
+        // than fail.
+        String::from_utf8_lossy(e.as_bytes()).into_owned()
+    });
+    let doc = Document {
+        proof,
+        proof_blocks: b.proof_blocks,
+        title: b.title,
+        source: b.source,
+        blocks,
+        proofs: b.proofs,
+        errors,
+        sections,
+    };
+    (doc, b.last_plain)
+}
+
+/// A one-line text of a plain proof file (a `title:`, a `section:`) as inline content, and as
+/// plain text (math as written, markup left out): a text with `$…$` is read as CommonMark, so
+/// its math is typeset; any other text stays as it is.
+pub fn inline_markup(s: &str) -> (Vec<Inline>, String) {
+    if s.contains('$') {
+        let (d, plain) = read(s);
+        if let [Block::Para(content)] = &d.blocks[..] {
+            return (content.clone(), plain);
+        }
+    }
+    (vec![Inline::Text(s.to_string())], s.to_string())
 }
 
 /// The text of a note (a justification `by "…"`, an `erratum "…"`, a `mistake "…"`) as inline
@@ -1089,14 +966,7 @@ pub fn note_inlines(note: &str) -> (Vec<Inline>, Vec<Diagnostic>) {
                         if !buf.is_empty() {
                             out.push(Inline::Text(std::mem::take(&mut buf)));
                         }
-                        out.push(Inline::Math(Math {
-                            text: note.get(inner.start..inner.end).unwrap_or("").to_string(),
-                            display: false,
-                            span: Span::new(i, end),
-                            line: 0,
-                            formula: Some(f),
-                            arrows: Vec::new(),
-                        }))
+                        out.push(Inline::Math(formula_node(&f)))
                     }
                     _ => {
                         // The whole `$…$` is what stays text.
@@ -1220,52 +1090,33 @@ fn parse_with_arrows(src: &str, span: Span) -> ProseFormula {
     (first, arrows, Vec::new())
 }
 
-/// Puts each parsed formula into its [`Math`] node (matched by span).
-fn fill_formulas(blocks: &mut [Block], formulas: &[(Span, Option<Formula>, Arrows)]) {
-    let find = |span: Span| {
-        formulas
-            .binary_search_by_key(&span.start, |(s, _, _)| s.start)
-            .ok()
-            .and_then(|i| formulas.get(i))
-            .map(|(_, f, a)| (f.clone(), a.clone()))
-            .unwrap_or_default()
-    };
-    let mut inl: Vec<&mut Inline> = Vec::new();
-    let mut todo: Vec<&mut Block> = blocks.iter_mut().collect();
-    while let Some(b) = todo.pop() {
-        match b {
-            Block::Heading { content, .. } | Block::Paragraph { content, .. } => {
-                inl.extend(content.iter_mut());
-            }
-            Block::DisplayMath(m) => (m.formula, m.arrows) = find(m.span),
-            Block::List { items, .. } => todo.extend(items.iter_mut().flat_map(|i| i.iter_mut())),
-            Block::Quote { blocks, .. } => todo.extend(blocks.iter_mut()),
-            Block::Table { head, rows, .. } => {
-                for c in head
-                    .iter_mut()
-                    .chain(rows.iter_mut().flat_map(|r| r.iter_mut()))
-                {
-                    inl.extend(c.iter_mut());
-                }
-            }
-            _ => {}
-        }
-    }
-    while let Some(i) = inl.pop() {
-        match i {
-            Inline::Math(m) => (m.formula, m.arrows) = find(m.span),
-            Inline::Emphasis(c) | Inline::Strong(c) => inl.extend(c.iter_mut()),
-            Inline::Link { content, .. } => inl.extend(content.iter_mut()),
-            Inline::Image { alt, .. } => inl.extend(alt.iter_mut()),
-            _ => {}
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::doc::formula::formula;
     use crate::lang::SourceMap;
+
+    /// The math of some inline content (not inside emphasis or links).
+    fn maths(content: &[Inline]) -> Vec<&Node> {
+        content
+            .iter()
+            .filter_map(|i| match i {
+                Inline::Math(m) => Some(m),
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// The text of some inline content without math or markup.
+    fn text_of(content: &[Inline]) -> String {
+        content
+            .iter()
+            .filter_map(|i| match i {
+                Inline::Text(t) => Some(t.as_str()),
+                _ => None,
+            })
+            .collect()
+    }
 
     fn lines(s: &str) -> Vec<&str> {
         s.split('\n').collect()
@@ -1335,27 +1186,27 @@ mod tests {
         let t = d.title.as_ref().map(|t| (t.text.as_str(), t.line));
         assert_eq!(t, Some(("The conjugate q* reverses products", 3)));
         assert_eq!(d.source.as_deref(), Some("Lecture 10, \"Conjugation\""));
-        assert!(matches!(&d.blocks[0], Block::Paragraph { line: 1, .. }));
+        assert!(matches!(&d.blocks[0], Block::Para(_)));
         assert!(matches!(&d.blocks[1], Block::Heading { level: 2, .. }));
         assert!(matches!(&d.blocks[2], Block::Heading { level: 1, .. }));
-        // The title's math is parsed.
-        let has_formula = d.title.as_ref().is_some_and(|t| {
-            t.content
-                .iter()
-                .any(|i| matches!(i, Inline::Math(m) if m.formula.is_some()))
-        });
-        assert!(has_formula);
+        assert_eq!(d.sections, [(8, "Not the title".to_string())]);
+        // The title's math is parsed and typeset.
+        let math: Vec<&Node> = d.title.iter().flat_map(|t| maths(&t.content)).collect();
+        assert_eq!(math, [&formula("q*")]);
     }
 
     #[test]
     fn source_line_with_more_prose_after_it() {
         let d = Document::parse("# T\nsource: S\nmore prose\n");
         assert_eq!(d.source.as_deref(), Some("S"));
-        let [Block::Paragraph { content, line }] = d.blocks.as_slice() else {
-            panic!("{:?}", d.blocks)
-        };
-        assert_eq!(*line, 3);
-        assert_eq!(plain_text(content), "more prose");
+        assert_eq!(
+            d.blocks,
+            [Block::Para(vec![Inline::Text("more prose".into())])]
+        );
+        // The source line may hold markup; its plain text is the source.
+        let d = Document::parse("# T\nsource: *Lecture* $q$\n\nText.\n");
+        assert_eq!(d.source.as_deref(), Some("Lecture q"));
+        assert_eq!(d.blocks.len(), 1);
     }
 
     #[test]
@@ -1367,8 +1218,8 @@ mod tests {
             .blocks
             .iter()
             .map(|b| match b {
-                Block::Paragraph { .. } => "p",
-                Block::DisplayMath(_) => "display",
+                Block::Para(_) => "p",
+                Block::Display(_) => "display",
                 _ => "other",
             })
             .collect();
@@ -1382,7 +1233,7 @@ mod tests {
             .blocks
             .iter()
             .filter_map(|b| match b {
-                Block::Paragraph { content, .. } => Some(plain_text(content)),
+                Block::Para(content) => Some(text_of(content)),
                 _ => None,
             })
             .collect();
@@ -1398,23 +1249,21 @@ mod tests {
         let map = SourceMap::new(md);
         let lc = map.line_col(d.errors[0].span.start);
         assert_eq!((lc.line, lc.col), (5, 6));
-        assert!(
-            matches!(&d.blocks[1], Block::DisplayMath(m) if m.formula.as_ref().is_some_and(|f| f.rest.len() == 1))
-        );
-        let Block::Paragraph { content, .. } = &d.blocks[0] else {
+        assert_eq!(d.blocks[1], Block::Display(formula("|p q|² = |p|² |q|²")));
+        let Block::Para(content) = &d.blocks[0] else {
             panic!()
         };
-        let maths: Vec<&Math> = content
-            .iter()
-            .filter_map(|i| match i {
-                Inline::Math(m) => Some(m),
-                _ => None,
-            })
-            .collect();
-        assert_eq!(maths.len(), 3);
-        assert!(maths.iter().all(|m| m.formula.is_some()));
-        assert_eq!(maths[1].formula.as_ref().map(|f| f.rest.len()), Some(1));
-        assert_eq!(&md[maths[0].span.start..maths[0].span.end], "$q p q*$");
+        let want = [
+            formula("q p q*"),
+            formula("|u| = 1"),
+            formula("(p q)* = q* p*"),
+        ];
+        assert_eq!(maths(content), want.iter().collect::<Vec<_>>());
+        // The one that does not parse is shown as written.
+        let Block::Para(content) = &d.blocks[2] else {
+            panic!()
+        };
+        assert_eq!(maths(content), [&Node::Tex("(a + b".into())]);
     }
 
     #[test]
@@ -1435,35 +1284,33 @@ mod tests {
         let md = "- one $a$\n- **two** and *three*\n\n1. x\n\n2. y\n\n| a | b |\n|:--|--:|\n| $x$ | `y` |\n\n[link $p$](http://example.org)\n\n---\n";
         let d = Document::parse(md);
         let Block::List {
-            start: None,
-            tight: true,
+            style: ListStyle::Bullet,
             items,
-            ..
         } = &d.blocks[0]
         else {
             panic!("{:?}", d.blocks[0])
         };
         assert_eq!(items.len(), 2);
         assert!(matches!(
+            &items[1][..],
+            [Block::Para(c)] if matches!(&c[..], [Inline::Strong(_), Inline::Text(_), Inline::Emph(_)])
+        ));
+        assert!(matches!(
             &d.blocks[1],
             Block::List {
-                start: Some(1),
-                tight: false,
+                style: ListStyle::Numbered(1),
                 ..
             }
         ));
-        let Block::Table {
-            align, head, rows, ..
-        } = &d.blocks[2]
-        else {
+        let Block::Table { align, head, rows } = &d.blocks[2] else {
             panic!("{:?}", d.blocks[2])
         };
         assert_eq!(align, &[Align::Left, Align::Right]);
         assert_eq!(head.len(), 2);
-        assert!(matches!(rows[0][0].as_slice(), [Inline::Math(m)] if m.formula.is_some()));
-        assert!(matches!(&d.blocks[3], Block::Paragraph { content, .. }
+        assert_eq!(rows[0][0], [Inline::Math(formula("x"))]);
+        assert!(matches!(&d.blocks[3], Block::Para(content)
             if matches!(content.as_slice(), [Inline::Link { url, .. }] if url == "http://example.org")));
-        assert!(matches!(&d.blocks[4], Block::Rule { .. }));
+        assert!(matches!(&d.blocks[4], Block::Rule));
     }
 
     #[test]

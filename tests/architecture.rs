@@ -99,7 +99,17 @@ const FORBIDDEN: &[(&str, &str, &str)] = &[
     ),
     (
         "src/literate.rs",
-        "doc",
+        "doc::layout",
+        "the Markdown reader writes prose in the document model; the layout makes handouts",
+    ),
+    (
+        "src/literate.rs",
+        "doc::sheet",
+        "the Markdown reader writes prose in the document model; the layout makes handouts",
+    ),
+    (
+        "src/literate.rs",
+        "handout",
         "the Markdown reader knows nothing of handouts",
     ),
     (

@@ -3,8 +3,10 @@
 //! only the Markdown files that have a `quatlab` block.
 
 use quatlab::check::{exit_code, FileTrace, Item, Verdict};
+use quatlab::doc::formula::{formula, Node};
+use quatlab::doc::{Block, Inline};
 use quatlab::driver::{check_path, check_paths};
-use quatlab::literate::{self, Block, Document};
+use quatlab::literate::{self, Document};
 use quatlab::render::json_report;
 use std::path::{Path, PathBuf};
 mod common;
@@ -242,9 +244,9 @@ fn the_document_model_interleaves_prose_and_blocks() {
         .blocks
         .iter()
         .map(|b| match b {
-            Block::Html { .. } => "html",
-            Block::Paragraph { .. } => "paragraph",
-            Block::Proof(_) => "proof",
+            Block::Html(_) => "html",
+            Block::Para(_) => "paragraph",
+            Block::ProofSlot(_) => "proof",
             _ => "other",
         })
         .collect();
@@ -429,22 +431,35 @@ fn prose_math_reads_fractions_and_arrows_and_shows_the_rest_as_written() {
     assert_eq!(at, [(3, 67)], "{:?}", t.warnings);
     assert_eq!(exit_code(std::slice::from_ref(&t)), 0);
     let doc = Document::parse(md);
-    let maths: Vec<&literate::Math> = match &doc.blocks[0] {
-        Block::Paragraph { content, .. } => content
+    let maths: Vec<&Node> = match &doc.blocks[0] {
+        Block::Para(content) => content
             .iter()
             .filter_map(|i| match i {
-                literate::Inline::Math(m) => Some(m),
+                Inline::Math(m) => Some(m),
                 _ => None,
             })
             .collect(),
         other => panic!("{other:?}"),
     };
-    assert_eq!(maths.len(), 4);
-    assert!(maths[0].formula.is_some());
-    let arrows: Vec<&str> = maths[0].arrows.iter().map(|(a, _)| *a).collect();
-    assert_eq!(arrows, ["→", "→", "→"]);
-    assert_eq!(maths[1].arrows.len(), 1);
-    assert_eq!(maths[1].arrows[0].0, "↦");
-    assert!(maths[2].formula.is_some() && maths[2].arrows.is_empty());
-    assert!(maths[3].formula.is_none());
+    // The formulas between arrows are read, and the arrows set between them.
+    let arrow = |a: &str| Node::Op(a.to_string());
+    let cycle = Node::Row(vec![
+        formula("x"),
+        arrow("→"),
+        formula("y"),
+        arrow("→"),
+        formula("z"),
+        arrow("→"),
+        formula("x"),
+    ]);
+    let maps = Node::Row(vec![formula("θ"), arrow("↦"), formula("R_z(θ)")]);
+    assert_eq!(
+        maths,
+        [
+            &cycle,
+            &maps,
+            &formula("\\frac{θ}{2}"),
+            &Node::Tex("\\top".into())
+        ]
+    );
 }

@@ -6,8 +6,10 @@
 mod common;
 
 use quatlab::check::{check_source, exit_code, FileTrace, Summary, Verdict};
+use quatlab::doc::formula::formula;
+use quatlab::doc::Inline;
 use quatlab::handout::{render, Edition, Format, Handout, Options};
-use quatlab::literate::{note_inlines, Inline};
+use quatlab::literate::note_inlines;
 use quatlab::render::{json_report, text_file};
 
 fn opts(edition: Edition) -> Options {
@@ -473,7 +475,14 @@ fn notes_split_into_prose_and_math_as_prose_does() {
             .iter()
             .map(|i| match i {
                 Inline::Text(t) => format!("text {t}"),
-                Inline::Math(m) => format!("math {}", m.text),
+                // The math of a note is parsed as prose math is.
+                Inline::Math(m) => match ["q q*", "|q|²", "q p", "p"]
+                    .iter()
+                    .find(|t| formula(t) == *m)
+                {
+                    Some(t) => format!("math {t}"),
+                    None => format!("math {m:?}"),
+                },
                 other => format!("{other:?}"),
             })
             .collect()
@@ -495,7 +504,7 @@ fn notes_split_into_prose_and_math_as_prose_does() {
     let (inl, diags) = note_inlines("see $q +$ and $p$");
     assert_eq!(diags.len(), 1);
     assert!(matches!(&inl[0], Inline::Text(t) if t == "see $q +$ and "));
-    assert!(matches!(&inl[1], Inline::Math(m) if m.formula.is_some()));
+    assert_eq!(inl[1], Inline::Math(formula("p")));
     let (_, diags) = note_inlines("a $#$ b");
     assert_eq!(diags.len(), 1);
 }

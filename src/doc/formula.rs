@@ -9,7 +9,7 @@
 //! matrices as matrices, and quotients as fractions. Text that does not parse (a float
 //! column, `±` in a normal form) is upright text, so every string has a formula.
 
-use crate::lang::ast::{BinOp, Cond, CondKind, Expr, ExprKind, Func, NormStyle, Rel};
+use crate::lang::ast::{BinOp, Cond, CondKind, Expr, ExprKind, Formula, Func, NormStyle, Rel};
 use crate::lang::{number_text, parse_expr, precedence, Prec};
 use num_traits::Signed;
 
@@ -132,6 +132,19 @@ pub fn formula(text: &str) -> Node {
 /// The layout of an expression.
 pub fn node(e: &Expr) -> Node {
     go(e, Prec::Top)
+}
+
+/// The layout of a formula: an expression, or a chain of relations (`|u| = 1`).
+pub fn formula_node(f: &Formula) -> Node {
+    if f.rest.is_empty() {
+        return node(&f.first);
+    }
+    let mut row = vec![node(&f.first)];
+    for (r, e) in &f.rest {
+        row.push(Node::Rel(*r));
+        row.push(node(e));
+    }
+    Node::Row(row)
 }
 
 /// The precedence of `e` as drawn: the grammar's ([`precedence`]), except that an expression

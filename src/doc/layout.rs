@@ -6,7 +6,7 @@
 //! rest of this section."), each claim a group of steps. A literate document is its prose with
 //! the entries of each `quatlab` block in the block's place.
 
-use super::formula::{node, Node};
+use super::formula::{formula_node, node, Node};
 use super::{Block, Detail, Document, Edition, GroupKind, Inline, ListStyle, Step, Tone};
 use crate::check::{
     elide_long_numbers, fmt_diff, AssumeKind, Context, ContextKind, FileTrace, Hint, Item, Phrase,
@@ -214,18 +214,6 @@ fn name_node(name: &str) -> Node {
     node(&Expr::new(ExprKind::Name(name.to_string()), Span::point(0)))
 }
 
-fn formula_node(f: &Formula) -> Node {
-    if f.rest.is_empty() {
-        return node(&f.first);
-    }
-    let mut row = vec![node(&f.first)];
-    for (r, e) in &f.rest {
-        row.push(Node::Rel(*r));
-        row.push(node(e));
-    }
-    Node::Row(row)
-}
-
 /// A verdict's mark in an edition: the student edition says what the step is in plain words
 /// (a misprint is "wrong as printed"), the instructor edition in the checker's.
 fn mark_in(v: Verdict, edition: Edition) -> Inline {
@@ -293,11 +281,11 @@ pub fn handout(h: &Handout, edition: Edition) -> Document {
     let heading = match (&h.documents[..], &h.files[..]) {
         ([Some(d)], [f]) if f.title.as_deref() == Some(h.title.as_str()) => {
             d.title.as_ref().map_or_else(
-                || prose_inlines(&literate::inline_markup(&h.title)),
-                |t| prose_inlines(&t.content),
+                || literate::inline_markup(&h.title).0,
+                |t| t.content.clone(),
             )
         }
-        _ => prose_inlines(&literate::inline_markup(&h.title)),
+        _ => literate::inline_markup(&h.title).0,
     };
     let mut blocks = Vec::new();
     if h.files.len() > 1 {
@@ -325,7 +313,7 @@ pub fn handout(h: &Handout, edition: Edition) -> Document {
         blocks.push(article(h, i, edition));
     }
     Document {
-        title: literate::plain_text(&literate::inline_markup(&h.title)),
+        title: literate::inline_markup(&h.title).1,
         heading,
         subtitle: vec![text(sub)],
         blocks,
@@ -335,11 +323,11 @@ pub fn handout(h: &Handout, edition: Edition) -> Document {
 /// A file's heading: a literate document's typeset title, else its title or path.
 fn file_heading(h: &Handout, i: usize) -> Vec<Inline> {
     match h.documents.get(i).and_then(|d| d.as_ref()?.title.as_ref()) {
-        Some(t) => prose_inlines(&t.content),
+        Some(t) => t.content.clone(),
         None => {
             let f = &h.files[i];
             match &f.title {
-                Some(t) => prose_inlines(&literate::inline_markup(t)),
+                Some(t) => literate::inline_markup(t).0,
                 None => vec![text(&f.path)],
             }
         }
@@ -583,11 +571,9 @@ fn article(h: &Handout, i: usize, edition: Edition) -> Block {
         edition,
         // In a literate document a `section:` sits under the prose headings around it (a
         // plain proof file's prose, its comments, has no headings).
-        section_level: if prose.is_some_and(|d| {
-            d.blocks
-                .iter()
-                .any(|b| matches!(b, literate::Block::Heading { .. }))
-        }) {
+        section_level: if prose
+            .is_some_and(|d| d.blocks.iter().any(|b| matches!(b, Block::Heading { .. })))
+        {
             top + 1
         } else {
             top
@@ -609,7 +595,7 @@ fn article(h: &Handout, i: usize, edition: Edition) -> Block {
     match prose {
         Some(d) => {
             let mut used = vec![false; all.len()];
-            blocks.extend(fl.prose(&d.blocks, &all, &mut used, top - 2));
+            blocks.extend(fl.prose(&d.blocks, d.proof_blocks(), &all, &mut used, top - 2));
             let rest: Vec<&(usize, Entry)> = all
                 .iter()
                 .zip(&used)
@@ -628,52 +614,39 @@ fn article(h: &Handout, i: usize, edition: Edition) -> Block {
 }
 
 impl FileLayout<'_> {
-    /// The prose of a literate document with each proof block's entries in its place;
+    /// The prose of a literate document with each proof block's entries in its slot;
     /// headings move down by `shift` levels.
     fn prose(
         &self,
-        blocks: &[literate::Block],
+        blocks: &[Block],
+        proofs: &[ProofBlock],
         all: &[(usize, Entry)],
         used: &mut [bool],
         shift: u8,
     ) -> Vec<Block> {
-        use literate::Block as B;
         let mut out = Vec::new();
         for b in blocks {
             match b {
-                B::Heading { level, content, .. } => out.push(Block::Heading {
+                Block::Heading { level, content } => out.push(Block::Heading {
                     level: level.saturating_add(shift).clamp(2, 6),
-                    content: prose_inlines(content),
+                    content: content.clone(),
                 }),
-                B::Paragraph { content, .. } => out.push(Block::Para(prose_inlines(content))),
-                B::DisplayMath(m) => out.push(Block::Display(prose_math(m))),
-                B::List { start, items, .. } => out.push(Block::List {
-                    style: start.map_or(ListStyle::Bullet, ListStyle::Numbered),
+                Block::List { style, items } => out.push(Block::List {
+                    style: *style,
                     items: items
                         .iter()
-                        .map(|it| self.prose(it, all, used, shift))
+                        .map(|it| self.prose(it, proofs, all, used, shift))
                         .collect(),
                 }),
-                B::Quote { blocks, .. } => {
-                    out.push(Block::Quote(self.prose(blocks, all, used, shift)))
+                Block::Quote(blocks) => {
+                    out.push(Block::Quote(self.prose(blocks, proofs, all, used, shift)))
                 }
-                B::Table {
-                    align, head, rows, ..
-                } => out.push(Block::Table {
-                    align: align.clone(),
-                    head: head.iter().map(|c| prose_inlines(c)).collect(),
-                    rows: rows
-                        .iter()
-                        .map(|r| r.iter().map(|c| prose_inlines(c)).collect())
-                        .collect(),
-                }),
-                B::Code { text, .. } => out.push(Block::Code {
-                    text: text.clone(),
-                    error: false,
-                }),
-                B::Html { html, .. } => out.push(Block::Html(html.clone())),
-                B::Rule { .. } => out.push(Block::Rule),
-                B::Proof(pb) => out.extend(self.proof_block(pb, all, used)),
+                Block::ProofSlot(n) => {
+                    if let Some(pb) = proofs.get(*n) {
+                        out.extend(self.proof_block(pb, all, used));
+                    }
+                }
+                other => out.push(other.clone()),
             }
         }
         out
@@ -791,7 +764,7 @@ impl FileLayout<'_> {
                             close(&mut out, &mut claim, &mut claim_head);
                             out.push(Block::Heading {
                                 level: self.section_level,
-                                content: prose_inlines(&literate::inline_markup(title)),
+                                content: literate::inline_markup(title).0,
                             });
                         }
                         Item::Claim { expr, parsed, .. } => {
@@ -891,7 +864,7 @@ fn with_sentence(substitutions: &[String], formulas: &[Formula]) -> Vec<Inline> 
 }
 
 fn note_inlines(note: &str) -> Vec<Inline> {
-    prose_inlines(&literate::note_inlines(note).0)
+    literate::note_inlines(note).0
 }
 
 /// A note as a sentence (see [`sentence`]), its `$…$` typeset.
@@ -907,46 +880,4 @@ fn note_sentence(note: &str) -> Vec<Inline> {
         None => {}
     }
     out
-}
-
-/// Prose math: the parsed formula, or the text as written when it did not parse.
-fn prose_math(m: &literate::Math) -> Node {
-    match &m.formula {
-        Some(f) if m.arrows.is_empty() => formula_node(f),
-        Some(f) => {
-            let mut row = vec![formula_node(f)];
-            for (arrow, g) in &m.arrows {
-                row.push(Node::Op((*arrow).to_string()));
-                row.push(formula_node(g));
-            }
-            Node::Row(row)
-        }
-        None => Node::Tex(m.text.clone()),
-    }
-}
-
-/// Inline prose of a literate document.
-fn prose_inlines(content: &[literate::Inline]) -> Vec<Inline> {
-    use literate::Inline as I;
-    content
-        .iter()
-        .map(|i| match i {
-            I::Text(t) => text(t),
-            I::Code(c) => Inline::Code(c.clone()),
-            I::Emphasis(c) => Inline::Emph(prose_inlines(c)),
-            I::Strong(c) => Inline::Strong(prose_inlines(c)),
-            I::Link { url, content, .. } => Inline::Link {
-                url: url.clone(),
-                content: prose_inlines(content),
-            },
-            I::Image { url, alt, .. } => Inline::Image {
-                url: url.clone(),
-                alt: literate::plain_text(alt),
-            },
-            I::Math(m) => Inline::Math(prose_math(m)),
-            I::SoftBreak => text(" "),
-            I::HardBreak => Inline::Break,
-            I::Html(h) => Inline::Html(h.clone()),
-        })
-        .collect()
 }

@@ -142,7 +142,17 @@ pub enum Inline {
 }
 
 /// The alignment of a table column.
-pub use crate::literate::Align;
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Align {
+    /// No alignment given.
+    None,
+    /// `:---`.
+    Left,
+    /// `:---:`.
+    Center,
+    /// `---:`.
+    Right,
+}
 
 /// How a list is numbered.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -240,6 +250,11 @@ pub enum Block {
     },
     /// Instructor detail: labelled values, collapsed in HTML.
     Detail(Detail),
+    /// Where the `n`-th `quatlab` block of a literate document's prose stands (its index in
+    /// [`crate::literate::Document::proof_blocks`]): the layout puts the block's checked
+    /// steps in its place, so a laid-out document holds none, and the writers write nothing
+    /// for one.
+    ProofSlot(usize),
 }
 
 /// A checked step of a chain: one row of an aligned display, `lhs REL rhs`, its reason to the

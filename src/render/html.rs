@@ -212,6 +212,7 @@ fn block(out: &mut String, b: &Block) {
             );
         }
         Block::Detail(d) => detail(out, d),
+        Block::ProofSlot(_) => {}
     }
 }
 

@@ -197,6 +197,7 @@ fn block(out: &mut String, b: &Block) {
         }
         Block::Figure { id, figure } => figure_block(out, id, figure),
         Block::Detail(d) => detail(out, d),
+        Block::ProofSlot(_) => {}
     }
 }
 

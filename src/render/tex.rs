@@ -363,6 +363,7 @@ fn block(out: &mut String, b: &Block, depth: usize) {
             ),
         },
         Block::Detail(d) => detail(out, d),
+        Block::ProofSlot(_) => {}
     }
 }
 
