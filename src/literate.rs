@@ -189,10 +189,9 @@ enum Kind {
 
 impl Piece {
     fn new(inline: Inline, plain: impl Into<String>) -> Piece {
-        let plain = plain.into();
         Piece {
             inline,
-            plain,
+            plain: plain.into(),
             kind: Kind::Other,
         }
     }
@@ -1311,6 +1310,46 @@ mod tests {
         assert!(matches!(&d.blocks[3], Block::Para(content)
             if matches!(content.as_slice(), [Inline::Link { url, .. }] if url == "http://example.org")));
         assert!(matches!(&d.blocks[4], Block::Rule));
+    }
+
+    #[test]
+    fn a_proof_files_comments_are_prose_between_its_blocks() {
+        let src = "# The $q q*$ product.\n# Second line.\n\nquaternion q\n# ----\n# Now a claim:\nclaim q** = q\n# within the chain\n  = q\n# ```quatlab\n# claim 1 = 1\n# ```\nclaim 1 = 1\n";
+        let d = Document::of_proof(src);
+        let slots: Vec<Option<usize>> = d
+            .blocks
+            .iter()
+            .map(|b| match b {
+                Block::ProofSlot(n) => Some(*n),
+                _ => None,
+            })
+            .collect();
+        // A fence written in comments is a block of its own, numbered after the ones before.
+        assert_eq!(slots, [None, Some(0), None, Some(1), Some(2), Some(3)]);
+        assert_eq!(d.proof_blocks, 4);
+        let at: Vec<(usize, usize)> = d
+            .proof_blocks()
+            .iter()
+            .map(|b| (b.start_line, b.end_line))
+            .collect();
+        assert_eq!(at[..2], [(4, 4), (7, 9)]);
+        assert_eq!(at[3], (13, 13));
+        assert_eq!(d.proof_blocks()[2].text, "claim 1 = 1");
+        let Block::Para(first) = &d.blocks[0] else {
+            panic!("{:?}", d.blocks)
+        };
+        assert_eq!(maths(first), [&formula("q q*")]);
+        assert_eq!(text_of(first), "The  product. Second line.");
+    }
+
+    #[test]
+    fn one_line_markup_is_inlines_and_plain_text() {
+        let (content, plain) = inline_markup("The *conjugate* $q*$");
+        assert_eq!(plain, "The conjugate q*");
+        assert_eq!(maths(&content), [&formula("q*")]);
+        let (content, plain) = inline_markup("No *math* here");
+        assert_eq!(content, [Inline::Text("No *math* here".into())]);
+        assert_eq!(plain, "No *math* here");
     }
 
     #[test]
