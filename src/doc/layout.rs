@@ -7,7 +7,7 @@
 //! the entries of each `quatlab` block in the block's place.
 
 use super::formula::{formula_node, node, Node};
-use super::{Block, Detail, Document, Edition, GroupKind, Inline, ListStyle, Step, Tone};
+use super::{Block, Detail, Document, Edition, GroupKind, Inline, ListStyle, StepRow, Tone};
 use crate::check::{
     elide_long_numbers, fmt_diff, AssumeKind, Context, ContextKind, FileTrace, Hint, Item, Phrase,
     StepTrace, ValueMath,
@@ -365,7 +365,7 @@ fn errata(h: &Handout) -> Block {
         // The step as written and its correction: two rows of one display, each with what it
         // is to its right and its mark at the margin.
         let row = |s: &StepTrace, rel: Rel, what: String, n: usize| {
-            Block::Step(Step {
+            Block::Step(StepRow {
                 id: format!("errata-{}-{n}", items.len() + 1),
                 line: None,
                 lhs: Some(side(&s.lhs.expr, &s.lhs)),

@@ -231,7 +231,7 @@ pub enum Block {
     /// A thematic break.
     Rule,
     /// A checked step.
-    Step(Step),
+    Step(StepRow),
     /// Blocks that belong together.
     Group {
         /// What they are.
@@ -261,7 +261,7 @@ pub enum Block {
 /// right and its mark at the margin. Consecutive steps in a list of blocks are one display,
 /// aligned at the relation; the first row of a display carries the left side.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Step {
+pub struct StepRow {
     /// Its anchor.
     pub id: String,
     /// Its source line, shown in the instructor edition.

@@ -4,7 +4,7 @@
 
 use super::math::{chain_fit, mathml_broken, reason_fits, width_em, xml_escape as esc};
 use crate::doc::layout::capitalise;
-use crate::doc::{Block, Detail, Document, GroupKind, Inline, ListStyle, Step, Tone};
+use crate::doc::{Block, Detail, Document, GroupKind, Inline, ListStyle, StepRow, Tone};
 use std::fmt::Write;
 
 /// The style sheet (`handout.css`), the one place for the document's CSS; the embedded math
@@ -219,7 +219,7 @@ fn block(out: &mut String, b: &Block) {
 /// Steps as one aligned display, a grid of rows: the left side (on the first row), the
 /// relation and right side, the reason, and the mark at the margin; notes and instructor
 /// detail under their row.
-fn chain(out: &mut String, run: &[&Step]) {
+fn chain(out: &mut String, run: &[&StepRow]) {
     // A long left side has a row of its own when the rows would not fit beside it.
     let (wide, row_em, rhs_em) = chain_fit(run, ROW_EM, REASON_EM, LHS_EM, width_em);
     out.push_str(if wide {

@@ -342,13 +342,13 @@ fn text_em(s: &str) -> f32 {
 /// `width` estimates a formula's width as the writer sets it ([`width_em`], or
 /// [`display_width_em`] where the rows are in display style).
 pub(crate) fn chain_fit(
-    run: &[&crate::doc::Step],
+    run: &[&crate::doc::StepRow],
     line_em: f32,
     reason_em: f32,
     lhs_em_max: f32,
     width: fn(&Node) -> f32,
 ) -> (bool, f32, f32) {
-    let widest = |f: fn(&crate::doc::Step) -> Option<&Node>| {
+    let widest = |f: fn(&crate::doc::StepRow) -> Option<&Node>| {
         run.iter()
             .filter_map(|s| f(s))
             .map(width)

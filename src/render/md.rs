@@ -3,7 +3,7 @@
 //! ([`write_with_files`]), or `data:` URLs when there is no file to put them beside.
 
 use super::math::latex;
-use crate::doc::{Block, Detail, Document, GroupKind, Inline, ListStyle, Step, Tone};
+use crate::doc::{Block, Detail, Document, GroupKind, Inline, ListStyle, StepRow, Tone};
 use std::fmt::Write;
 
 /// Escapes the characters Markdown would read as markup in running text.
@@ -290,7 +290,7 @@ fn text_mode(content: &[Inline]) -> String {
 /// Steps as one `$$\begin{aligned}…\end{aligned}$$` display: the left side on the first row,
 /// the relations aligned, the reason and the mark to the right of each row. A step with notes,
 /// a diagnostic or instructor detail ends its display; its notes follow as a list.
-fn chain(out: &mut String, run: &[&Step]) {
+fn chain(out: &mut String, run: &[&StepRow]) {
     let mut rows: Vec<String> = Vec::new();
     let end = |out: &mut String, rows: &mut Vec<String>| {
         if !rows.is_empty() {

@@ -13,7 +13,7 @@ const REASON_EM: f32 = 11.0;
 /// A left side wider than this (in em) has a row of its own, the chain below it.
 const LHS_EM: f32 = 14.0;
 use crate::doc::formula::Node;
-use crate::doc::{Block, Detail, Document, GroupKind, Inline, ListStyle, Step, Tone};
+use crate::doc::{Block, Detail, Document, GroupKind, Inline, ListStyle, StepRow, Tone};
 use std::fmt::Write;
 
 /// The preamble (`preamble.tex`): packages, colours and the few macros the writer uses.
@@ -371,7 +371,7 @@ fn block(out: &mut String, b: &Block, depth: usize) {
 /// reason to the right of its row and the mark as the row's tag at the margin. A step with
 /// notes, a diagnostic or instructor detail ends its display; the notes follow it, and the
 /// next step opens a new one.
-fn chain(out: &mut String, run: &[&Step]) {
+fn chain(out: &mut String, run: &[&StepRow]) {
     // A long left side has a row of its own when the rows would not fit beside it; the rows of
     // `align*` are in display style, so their fractions are measured at full size.
     let (wide, row_em, rhs_em) = chain_fit(run, TEX_EM, REASON_EM, LHS_EM, display_width_em);

@@ -92,7 +92,7 @@ impl FileLayout<'_> {
         }
     }
 
-    pub(super) fn step(&self, s: &StepTrace) -> Step {
+    pub(super) fn step(&self, s: &StepTrace) -> StepRow {
         let instructor = self.edition == Edition::Instructor;
         let mistake = is_mistake(s);
         let verdict = vec![match (mistake, instructor) {
@@ -235,7 +235,7 @@ impl FileLayout<'_> {
             ),
             None => (None, Some(format!("{} {}", s.relation, s.lhs))),
         };
-        Step {
+        StepRow {
             id: anchor(self.file, s.line),
             line: instructor.then_some(s.line),
             lhs: None,
