@@ -451,7 +451,10 @@ pub(crate) fn reserve(bytes: usize) -> Result<(), Exceeded> {
         let heap = HEAP.with(|h| h.get()) as i128 - st.heap_base as i128;
         used = used.max(heap);
         let total = TOTAL.load(Ordering::Relaxed) as i128;
-        if total + want > process_limit(max) as i128 {
+        // The backstop is at least the one-thread limit, so the number of threads (read from
+        // the system, a few files under `/proc` and `/sys`) is only asked for above it.
+        if total + want > one_thread_limit(max) as i128 && total + want > process_limit(max) as i128
+        {
             return Err(Exceeded::Memory(max));
         }
     }
@@ -469,6 +472,11 @@ fn process_limit(max: u64) -> u64 {
     let threads =
         *THREADS.get_or_init(|| std::thread::available_parallelism().map_or(1, |n| n.get() as u64));
     max.saturating_mul(threads.max(1)).saturating_add(256 << 20)
+}
+
+/// [`process_limit`] for one thread, its least value.
+fn one_thread_limit(max: u64) -> u64 {
+    max.saturating_add(256 << 20)
 }
 
 /// Whether the statement is still within its limits (memory and time).
