@@ -414,14 +414,7 @@ fn choose_in(
         let Some((lo, hi)) = ranges.get(a) else {
             continue;
         };
-        let den = gens
-            .iter()
-            .find_map(|g| match &g.kind {
-                GenKind::Cos { angle, den } if angle == a => Some(*den),
-                _ => None,
-            })
-            .unwrap_or(1);
-        let period = BigRational::from_integer((360 * i64::from(den)).into());
+        let period = BigRational::from_integer((360 * den_of(a)).into());
         let deg180 = BigRational::from_integer(180.into());
         let (l, h) = (lo * &deg180, hi * &deg180);
         if l <= *d && *d <= h {
