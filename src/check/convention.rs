@@ -13,7 +13,7 @@
 //! Each candidate is decided exactly like the step itself; a hint is given only when the step
 //! holds under it.
 
-use super::rewrite::{count, holds, placeless, rewrite_nth};
+use super::rewrite::{count, holds_in, placeless, rewrite_nth, Evaluated};
 use super::scope::Checker;
 use super::trace::{Hint, HintKind, Side};
 use crate::geom::EulerSeq;
@@ -84,8 +84,14 @@ fn product(fs: &[Expr], like: &Expr) -> Option<Expr> {
     }))
 }
 
-/// Hints for a refuted `lhs = rhs`: each convention under which it holds.
-pub(super) fn hints(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
+/// Hints for a refuted `lhs = rhs`: each convention under which it holds. Each candidate
+/// rewrites one side; the sides already evaluated (the other side, once) are in `memo`.
+pub(super) fn hints(
+    ck: &mut Checker<'_>,
+    lhs: &Expr,
+    rhs: &Expr,
+    memo: &mut Evaluated,
+) -> Vec<Hint> {
     // (the rewritten side, whether it is the left side, the hint)
     let mut cands: Vec<(Expr, bool, HintKind)> = Vec::new();
     for (side, on_left) in [(rhs, false), (lhs, true)] {
@@ -236,9 +242,9 @@ pub(super) fn hints(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
             continue;
         }
         let ok = if on_left {
-            holds(ck, &e, rhs)
+            holds_in(ck, &e, rhs, memo)
         } else {
-            holds(ck, lhs, &e)
+            holds_in(ck, lhs, &e, memo)
         };
         if ok && !out.iter().any(|h: &Hint| h.kind == hint) {
             orders += usize::from(order);

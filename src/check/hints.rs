@@ -249,7 +249,11 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
             .map(|v| v.sides(lhs, rhs)),
     );
     tried.extend(variants.into_iter().map(|v| v.sides(lhs, rhs)));
-    let mut out = accept(ck, tried);
+    // One memo for every rewrite tried here and by the convention detector: most rewrites keep
+    // one side of the step as written, which is then evaluated once (the right side not at
+    // all when it is the value the step was just decided with).
+    let mut memo = Evaluated::with_last(ck);
+    let mut out = accept(ck, tried, &mut memo);
     // A negated angle in a product of rotations (`R_z(α) R_x(0) R_z(-γ)`) is not a matrix
     // written in the other convention: the remark stays only when the transpose explains the
     // step too.
@@ -278,7 +282,7 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
     }
     out.extend(inverse_unit(ck, lhs, rhs));
     // The convention detector: the step under another rotation convention.
-    for h in super::convention::hints(ck, lhs, rhs) {
+    for h in super::convention::hints(ck, lhs, rhs, &mut memo) {
         if !out.iter().any(|x| x.kind == h.kind) {
             out.push(h);
         }
@@ -322,20 +326,20 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
                     .map(|v| v.sides(lhs, rhs)),
             );
         }
-        out = accept(ck, last);
+        out = accept(ck, last, &mut memo);
     }
     if out.is_empty() {
         let slips: Vec<Rewrite> = slips.into_iter().map(|v| v.sides(lhs, rhs)).collect();
-        out = accept(ck, slips);
+        out = accept(ck, slips, &mut memo);
     }
     out
 }
 
-/// The rewrites that make the step hold, each hint once and each rewritten step once.
-fn accept(ck: &mut Checker<'_>, tried: Vec<Rewrite>) -> Vec<Hint> {
+/// The rewrites that make the step hold, each hint once and each rewritten step once; the
+/// sides evaluated so far are in `memo`.
+fn accept(ck: &mut Checker<'_>, tried: Vec<Rewrite>, memo: &mut Evaluated) -> Vec<Hint> {
     let mut out: Vec<Hint> = Vec::new();
     let src = crate::lang::to_source;
-    let mut memo = Evaluated::default();
     for r in tried {
         // The same slip, or the same rewritten step (compared as source, spans aside).
         if out.iter().any(|h| {
@@ -346,7 +350,7 @@ fn accept(ck: &mut Checker<'_>, tried: Vec<Rewrite>) -> Vec<Hint> {
         }) {
             continue;
         }
-        if holds_in(ck, &r.lhs, &r.rhs, &mut memo) {
+        if holds_in(ck, &r.lhs, &r.rhs, memo) {
             out.push(Hint::new(r.hint, r.assume, r.lhs, r.rhs));
         }
     }
@@ -391,6 +395,7 @@ pub(super) fn find_for_error(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Ve
             assume: None,
             hint,
         }],
+        &mut Evaluated::default(),
     )
 }
 

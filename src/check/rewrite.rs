@@ -19,6 +19,14 @@ pub(super) fn holds(ck: &mut Checker<'_>, l: &Expr, r: &Expr) -> bool {
 #[derive(Default)]
 pub(super) struct Evaluated(Vec<(Expr, usize, usize, Value<Ex>)>);
 
+impl Evaluated {
+    /// A memo that starts with the value the statement machine keeps for the chain
+    /// (`Checker::last_eval`, the last step's right side), under the same rule of reuse.
+    pub(super) fn with_last(ck: &Checker<'_>) -> Evaluated {
+        Evaluated(ck.last_eval.iter().cloned().collect())
+    }
+}
+
 fn eval_side(ck: &mut Checker<'_>, e: &Expr, memo: &mut Evaluated) -> Option<Value<Ex>> {
     let substs = ck.env.substs.len();
     if let Some((_, _, _, v)) = memo
