@@ -958,16 +958,35 @@ fn circle_point(phi: f64) -> (Q, Q) {
         (a, false)
     };
     let t = BigRational::from_float((psi / 2.0).tan()).unwrap_or_else(BigRational::zero);
-    let t = Q::from_big(t);
-    let t2 = t.mul(&t);
-    let d = Q::ONE.add(&t2);
-    let c = Q::ONE.sub(&t2).div(&d).unwrap_or(Q::ONE);
-    let s = Q::int(2).mul(&t).div(&d).unwrap_or(Q::ZERO);
+    let (c, s) = circle_of_dyadic(&t).unwrap_or_else(|| {
+        let t = Q::from_big(t);
+        let t2 = t.mul(&t);
+        let d = Q::ONE.add(&t2);
+        let c = Q::ONE.sub(&t2).div(&d).unwrap_or(Q::ONE);
+        let s = Q::int(2).mul(&t).div(&d).unwrap_or(Q::ZERO);
+        (c, s)
+    });
     if flip {
         (c.neg(), s)
     } else {
         (c, s)
     }
+}
+
+/// `((1 − t²)/(1 + t²), 2t/(1 + t²))` in lowest terms, formed in integers, for `t = p/2^k` with
+/// `k ≥ 1` (`p` odd, as an `f64` is in lowest terms): with `D = 2^k`, the point is
+/// `((D² − p²)/(D² + p²), 2pD/(D² + p²))`, and `D² + p²` is odd and shares no prime with `p` or
+/// `D`, so neither fraction can be reduced. `None` for an integer `t`.
+fn circle_of_dyadic(t: &BigRational) -> Option<(Q, Q)> {
+    let (p, d) = (t.numer(), t.denom());
+    if d.is_one() || d.trailing_zeros() != Some(d.bits() - 1) {
+        return None;
+    }
+    let (p2, d2) = (p * p, d * d);
+    let den = &d2 + &p2;
+    let c = BigRational::new_raw(&d2 - &p2, den.clone());
+    let s = BigRational::new_raw(BigInt::from(2) * p * d, den);
+    Some((Q::from_big(c), Q::from_big(s)))
 }
 
 /// The errors of the lecture's and of the robust extraction given the exact `matrix(q)`
@@ -1095,6 +1114,36 @@ fn rotation_angle(a: &Quat<f64>, b: &Quat<f64>) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn circle_points_in_integers_are_those_of_rational_arithmetic() {
+        let general = |t: &BigRational| {
+            let t = Q::from_big(t.clone());
+            let t2 = t.mul(&t);
+            let d = Q::ONE.add(&t2);
+            (
+                Q::ONE.sub(&t2).div(&d).unwrap_or(Q::ONE),
+                Q::int(2).mul(&t).div(&d).unwrap_or(Q::ZERO),
+            )
+        };
+        let mut compared = 0;
+        for k in -400..=400 {
+            let x = (f64::from(k) * 0.0039).tan().clamp(-1.0, 1.0);
+            for x in [x, x / 3.0, x * 1e-9] {
+                let t = BigRational::from_float(x).unwrap_or_else(BigRational::zero);
+                if let Some(fast) = circle_of_dyadic(&t) {
+                    assert_eq!(fast, general(&t), "{x}");
+                    compared += 1;
+                }
+            }
+        }
+        // Integers (0 and ±1) take the general path.
+        for x in [0.0, 1.0, -1.0] {
+            let t = BigRational::from_float(x).unwrap_or_else(BigRational::zero);
+            assert!(circle_of_dyadic(&t).is_none());
+        }
+        assert!(compared > 2000, "{compared}");
+    }
 
     #[test]
     fn circle_points_are_on_the_circle_and_near_the_angle() {
