@@ -133,15 +133,12 @@ fn unreadable(path: &str, why: &str) -> FileTrace {
 /// (sorted by path). The traces come in that order, the paths in the order given.
 ///
 /// Files are checked in parallel, one whole file per task, on as many threads as the process
-/// may use (`RAYON_NUM_THREADS` overrides it), each thread taking the largest file not yet
-/// taken (by its size on disk, an estimate of its work), so that no large file is started
-/// last while the other threads have run out of files; a single file on the main thread is
-/// checked on it, without a pool. Every exact value of a file (its contexts are
+/// may use (`RAYON_NUM_THREADS` overrides it); a single file on the main thread is checked on
+/// it, without a pool. Every exact value of a file (its contexts are
 /// `Rc`s, and constants use a thread-local default context) lives and dies on the thread that
 /// checks it; only the finished [`FileTrace`], plain data, crosses threads.
 pub fn check_paths(paths: &[PathBuf]) -> Vec<FileTrace> {
-    use std::sync::atomic::{AtomicUsize, Ordering};
-    use std::sync::{Mutex, PoisonError};
+    use rayon::prelude::*;
     /// One entry of the report: a file to check, or a directory without proof files.
     enum Job {
         File(PathBuf),
@@ -171,36 +168,12 @@ pub fn check_paths(paths: &[PathBuf]) -> Vec<FileTrace> {
         return jobs.iter().map(run).collect();
     }
     // The workers get the stack of a main thread, since checking recurses as deep as the
-    // expressions nest. Each trace is put in the place of its job, whichever thread finishes
-    // first. Without a pool the files are checked here, one after another.
-    let pool = match rayon::ThreadPoolBuilder::new().stack_size(8 << 20).build() {
-        Ok(pool) => pool,
-        Err(_) => return jobs.iter().map(run).collect(),
-    };
-    let size = |j: &Job| match j {
-        Job::File(f) => std::fs::metadata(f).map_or(0, |m| m.len()),
-        Job::Empty(_) => 0,
-    };
-    let mut order: Vec<(u64, usize)> = jobs.iter().map(size).zip(0..).collect();
-    order.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
-    let next = AtomicUsize::new(0);
-    let done: Mutex<Vec<(usize, FileTrace)>> = Mutex::new(Vec::with_capacity(jobs.len()));
-    let workers = pool.current_num_threads();
-    pool.scope(|s| {
-        for _ in 0..workers {
-            s.spawn(|_| {
-                while let Some(&(_, i)) = order.get(next.fetch_add(1, Ordering::Relaxed)) {
-                    let t = run(&jobs[i]);
-                    done.lock()
-                        .unwrap_or_else(PoisonError::into_inner)
-                        .push((i, t));
-                }
-            });
-        }
-    });
-    let mut done = done.into_inner().unwrap_or_else(PoisonError::into_inner);
-    done.sort_by_key(|(i, _)| *i);
-    done.into_iter().map(|(_, t)| t).collect()
+    // expressions nest. An indexed parallel iterator collects in the order of `jobs`, whichever
+    // thread finishes first. Without a pool the files are checked here, one after another.
+    match rayon::ThreadPoolBuilder::new().stack_size(8 << 20).build() {
+        Ok(pool) => pool.install(|| jobs.par_iter().map(run).collect()),
+        Err(_) => jobs.iter().map(run).collect(),
+    }
 }
 
 /// Collects the `*.proof` files under `dir`, and the `*.md` files that are proof documents
