@@ -21,7 +21,7 @@
 //! thread may override ([`with_limits`]). Every count is per thread: files checked in parallel,
 //! one per thread, each get their own budget.
 
-use std::alloc::{GlobalAlloc, Layout};
+use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::fmt;
 use std::sync::atomic::{AtomicBool, AtomicIsize, AtomicU64, Ordering};
@@ -201,10 +201,8 @@ pub fn file_limit_message(limit: Duration) -> String {
 
 // ----- the counting allocator -----
 
-/// A global allocator over mimalloc that counts the bytes each thread holds, and the process
-/// as a whole. Checking allocates and frees many small values (polynomial terms, rationals,
-/// syntax trees); mimalloc's thread-local free lists take fewer instructions for them than the
-/// C library's `malloc`. Install it in a binary with
+/// A global allocator over the system allocator that counts the bytes each thread holds, and
+/// the process as a whole. Install it in a binary with
 /// `#[global_allocator] static ALLOC: quatlab::budget::CountingAlloc = quatlab::budget::CountingAlloc;`
 /// to let the memory limit see every allocation, not only polynomial storage.
 pub struct CountingAlloc;
@@ -250,63 +248,12 @@ fn mark_counting() {
     }
 }
 
-/// mimalloc's entry points: its plain ones for an alignment its every block has (a word), its
-/// aligned ones (which take a slower path) for larger alignments.
-mod mi {
-    use libmimalloc_sys as sys;
-    use std::alloc::Layout;
-    use std::ffi::c_void;
-
-    /// The alignment of every block `mi_malloc` returns.
-    const WORD: usize = std::mem::size_of::<usize>();
-
-    /// # Safety
-    /// As [`std::alloc::GlobalAlloc::alloc`].
-    #[inline]
-    pub(super) unsafe fn alloc(layout: Layout) -> *mut u8 {
-        if layout.align() <= WORD {
-            sys::mi_malloc(layout.size()) as *mut u8
-        } else {
-            sys::mi_malloc_aligned(layout.size(), layout.align()) as *mut u8
-        }
-    }
-
-    /// # Safety
-    /// As [`std::alloc::GlobalAlloc::alloc_zeroed`].
-    #[inline]
-    pub(super) unsafe fn alloc_zeroed(layout: Layout) -> *mut u8 {
-        if layout.align() <= WORD {
-            sys::mi_zalloc(layout.size()) as *mut u8
-        } else {
-            sys::mi_zalloc_aligned(layout.size(), layout.align()) as *mut u8
-        }
-    }
-
-    /// # Safety
-    /// As [`std::alloc::GlobalAlloc::dealloc`].
-    #[inline]
-    pub(super) unsafe fn dealloc(ptr: *mut u8) {
-        sys::mi_free(ptr as *mut c_void)
-    }
-
-    /// # Safety
-    /// As [`std::alloc::GlobalAlloc::realloc`].
-    #[inline]
-    pub(super) unsafe fn realloc(ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        if layout.align() <= WORD {
-            sys::mi_realloc(ptr as *mut c_void, new_size) as *mut u8
-        } else {
-            sys::mi_realloc_aligned(ptr as *mut c_void, new_size, layout.align()) as *mut u8
-        }
-    }
-}
-
-// SAFETY: every method forwards to mimalloc with the same arguments and only adds counting,
+// SAFETY: every method forwards to `System` with the same arguments and only adds counting,
 // which neither allocates nor touches the memory handed out.
 unsafe impl GlobalAlloc for CountingAlloc {
     #[inline]
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let p = mi::alloc(layout);
+        let p = System.alloc(layout);
         if !p.is_null() {
             mark_counting();
             note_heap(layout.size() as isize);
@@ -316,7 +263,7 @@ unsafe impl GlobalAlloc for CountingAlloc {
 
     #[inline]
     unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        let p = mi::alloc_zeroed(layout);
+        let p = System.alloc_zeroed(layout);
         if !p.is_null() {
             mark_counting();
             note_heap(layout.size() as isize);
@@ -326,13 +273,13 @@ unsafe impl GlobalAlloc for CountingAlloc {
 
     #[inline]
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        mi::dealloc(ptr);
+        System.dealloc(ptr, layout);
         note_heap(-(layout.size() as isize));
     }
 
     #[inline]
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        let p = mi::realloc(ptr, layout, new_size);
+        let p = System.realloc(ptr, layout, new_size);
         if !p.is_null() {
             note_heap(new_size as isize - layout.size() as isize);
         }
