@@ -5,7 +5,7 @@ mod conditions;
 mod show;
 
 use super::decide::FIRST_TRY_WORK;
-use super::scope::{overlaps, Checker, Scope, EVERY_NAME};
+use super::scope::{overlaps, Checker, Kept, Scope, EVERY_NAME};
 use super::trace::*;
 use crate::exact::ctx::WORK_LIMIT;
 use crate::exact::ex::Ex;
@@ -635,8 +635,13 @@ impl Checker<'_> {
         self.sec.ctx.set_work_used(used);
         match first {
             None => self.last_eval = None,
-            Some(Ok(v)) => {
-                self.last_eval = Some((c.first.clone(), self.env.substs.len(), gens_before, v))
+            Some(Ok(value)) => {
+                self.last_eval = Some(Kept {
+                    expr: c.first.clone(),
+                    substs: self.env.substs.len(),
+                    gens: gens_before,
+                    value,
+                })
             }
             Some(Err(e)) if e.kind == crate::lang::eval::ErrorKind::WorkLimit || limited => {
                 self.last_eval = None

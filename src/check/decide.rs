@@ -274,7 +274,7 @@ impl Checker<'_> {
         // The left side is the previous expression of the chain: reuse its value when nothing
         // it depends on has changed since.
         let cached = match self.last_eval.take() {
-            Some((e, n, g, v)) if self.still_valid(&e, n, g, lhs_e) => Some(v),
+            Some(k) if self.still_valid(&k, lhs_e) => Some(k.value),
             _ => None,
         };
         let lv = match cached {
@@ -284,17 +284,12 @@ impl Checker<'_> {
                 Err(e) => return self.fail_with_hints(tr, &e, lhs_e, rhs_e, rel),
             },
         };
-        let gens_before = self.sec.ctx.len();
-        let rv = match self.eval_exact(rhs_e) {
-            Ok(v) => v,
+        let kept = match self.eval_kept(rhs_e) {
+            Ok(k) => k,
             Err(e) => return self.fail_with_hints(tr, &e, lhs_e, rhs_e, rel),
         };
-        self.last_eval = Some((
-            rhs_e.clone(),
-            self.env.substs.len(),
-            gens_before,
-            rv.clone(),
-        ));
+        let rv = kept.value.clone();
+        self.last_eval = Some(kept);
         // A case split holds when every branch does.
         let pairs = branch_pairs(lv, rv);
         let mut all_conds: Vec<Poly> = Vec::new();

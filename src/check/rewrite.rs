@@ -2,7 +2,7 @@
 //! a copy without positions, and whether a rewritten step holds. Both the slips
 //! (`hints.rs`) and the convention detector (`convention.rs`) use it.
 
-use super::scope::Checker;
+use super::scope::{Checker, Kept};
 use super::sides::{align, Outcome, Sides};
 use crate::exact::ex::Ex;
 use crate::lang::ast::{Expr, ExprKind, Rel};
@@ -17,7 +17,7 @@ pub(super) fn holds(ck: &mut Checker<'_>, l: &Expr, r: &Expr) -> bool {
 /// not evaluated again when that would give the same value, as the chain's left side is reused
 /// in `decide.rs` (the same substitutions, and no generator but free symbols created since).
 #[derive(Default)]
-pub(super) struct Evaluated(Vec<(Expr, usize, usize, Value<Ex>)>);
+pub(super) struct Evaluated(Vec<Kept>);
 
 impl Evaluated {
     /// A memo that starts with the value the statement machine keeps for the chain
@@ -28,17 +28,12 @@ impl Evaluated {
 }
 
 fn eval_side(ck: &mut Checker<'_>, e: &Expr, memo: &mut Evaluated) -> Option<Value<Ex>> {
-    let substs = ck.env.substs.len();
-    if let Some((_, _, _, v)) = memo
-        .0
-        .iter()
-        .find(|(x, n, g, _)| ck.still_valid(x, *n, *g, e))
-    {
-        return Some(v.clone());
+    if let Some(k) = memo.0.iter().find(|k| ck.still_valid(k, e)) {
+        return Some(k.value.clone());
     }
-    let gens_before = ck.sec.ctx.len();
-    let v = ck.eval_exact(e).ok()?;
-    memo.0.push((e.clone(), substs, gens_before, v.clone()));
+    let k = ck.eval_kept(e).ok()?;
+    let v = k.value.clone();
+    memo.0.push(k);
     Some(v)
 }
 

@@ -105,6 +105,16 @@ pub(super) struct OrderSrc {
     pub(super) text: String,
 }
 
+/// A value kept for reuse within one statement: the expression, the number of substitutions
+/// in force and of generators before it was evaluated, and its value.
+#[derive(Clone)]
+pub(super) struct Kept {
+    pub(super) expr: Expr,
+    pub(super) substs: usize,
+    pub(super) gens: usize,
+    pub(super) value: Value<Ex>,
+}
+
 pub(super) struct Checker<'a> {
     pub(super) path: &'a str,
     pub(super) src: &'a str,
@@ -115,10 +125,9 @@ pub(super) struct Checker<'a> {
     pub(super) source: Option<String>,
     pub(super) items: Vec<Item>,
     /// Within one claim: the last expression of the chain that was evaluated (the first
-    /// expression, then each step's right side), the number of substitutions in force and the
-    /// number of generators before it was evaluated, and its value, so that the next step's
-    /// left side is not evaluated again when that would give the same value.
-    pub(super) last_eval: Option<(Expr, usize, usize, Value<Ex>)>,
+    /// expression, then each step's right side), kept so that the next step's left side is
+    /// not evaluated again when that would give the same value.
+    pub(super) last_eval: Option<Kept>,
     /// Warnings about rotations (a non-unit axis or quaternion), with their spans.
     pub(super) rotation_warnings: Vec<(Span, String)>,
     /// The line of each substitution in `env.substs`.
@@ -199,12 +208,23 @@ impl Checker<'_> {
         (n..ctx.len()).all(|v| ctx.gen(v as Var).is_some_and(|g| g.kind == GenKind::Free))
     }
 
-    /// Whether a value of `kept` evaluated with `substs` substitutions and `gens` generators in
-    /// force is still the value of `e`: the same expression, the same substitutions, and no
-    /// generator but free symbols created since (a new radical or sign would change what a
-    /// square root gives).
-    pub(super) fn still_valid(&self, kept: &Expr, substs: usize, gens: usize, e: &Expr) -> bool {
-        kept == e && substs == self.env.substs.len() && self.only_free_since(gens)
+    /// `e` evaluated exactly, kept with what its reuse depends on ([`Checker::still_valid`]).
+    pub(super) fn eval_kept(&mut self, e: &Expr) -> Result<Kept, EvalError> {
+        let gens = self.sec.ctx.len();
+        let value = self.eval_exact(e)?;
+        Ok(Kept {
+            expr: e.clone(),
+            substs: self.env.substs.len(),
+            gens,
+            value,
+        })
+    }
+
+    /// Whether the kept value is still the value of `e`: the same expression, the same
+    /// substitutions, and no generator but free symbols created since (a new radical or sign
+    /// would change what a square root gives).
+    pub(super) fn still_valid(&self, kept: &Kept, e: &Expr) -> bool {
+        kept.expr == *e && kept.substs == self.env.substs.len() && self.only_free_since(kept.gens)
     }
 
     pub(super) fn eval_f64(&self, e: &Expr, pt: &Point) -> Result<Value<f64>, EvalError> {
