@@ -11,9 +11,10 @@ use super::ranges::{degrees_text, RangeSrc};
 use super::scope::Checker;
 use super::scope::OrderSrc;
 use super::trace::*;
+use super::witness::witness_samples;
 use crate::exact::ctx::{split_scaled_angle, GenKind};
 use crate::exact::ex::{with_ctx, Ex};
-use crate::exact::point::Point;
+use crate::exact::point::{Point, Sample};
 use crate::exact::poly::Poly;
 use crate::lang::ast::{BinOp, Bound, DeclKind, Expr, ExprKind, Ident, Rel, RelKind, Stmt};
 use crate::lang::domain::ExactDomain;
@@ -25,9 +26,12 @@ use crate::order::sos::{Budget, Hyp, Opts};
 use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::{Signed, Zero};
+use std::cell::RefCell;
 
 /// How many points of the assumption set are kept to refute certificate searches quickly.
 const SAMPLE_POINTS: usize = 6;
+/// How many samples with unit constraints from either pole open the search for those points.
+const POLE_TRIES: u64 = 40;
 
 /// Whether `e` is a literal zero (`0`, `-0`, `0°`).
 fn is_zero_literal(e: &Expr) -> bool {
@@ -401,19 +405,27 @@ impl Checker<'_> {
         snapshot.sec.order = out.clone();
         snapshot.sec.ranges = self.sec.ranges.clone();
         snapshot.sec.nonzero = self.sec.nonzero.clone();
+        // The points are drawn one after another from one stream of samples, each search
+        // going on where the last point was found.
+        let samples: RefCell<Box<dyn Iterator<Item = Sample>>> =
+            RefCell::new(Box::new(order_samples()));
         self.sec.facts = crate::order::Facts::drawn_by(
             out,
             SAMPLE_POINTS,
-            Box::new(move |k| snapshot.order_point(k)),
+            Box::new(move |k| snapshot.order_point(k, &mut **samples.borrow_mut())),
         );
     }
 
     /// The `k`-th of the points of the order assumptions in force (and of the side
-    /// conditions) that the searches find, and whether the next may be looked for; where the
-    /// first search finds none, one of the natural candidates, and no other.
-    fn order_point(&self, k: usize) -> Option<(Point, bool)> {
+    /// conditions) that the searches find among `samples`, and whether the next may be looked
+    /// for; where the first search finds none, one of the natural candidates, and no other.
+    fn order_point(
+        &self,
+        k: usize,
+        samples: &mut dyn Iterator<Item = Sample>,
+    ) -> Option<(Point, bool)> {
         let nonzero: Vec<Poly> = self.sec.nonzero.iter().map(|(_, p)| p.clone()).collect();
-        if let Some(pt) = self.good_point(&[], &nonzero, 1000 * k as u64, &|_| true) {
+        if let Some(pt) = self.good_point_among(samples, &[], &nonzero, &|_| true) {
             return Some((pt, true));
         }
         // Narrow sets (`x > 5`, `0° < θ < 1°` seen by a base): the natural candidates.
@@ -836,6 +848,21 @@ impl Checker<'_> {
             _ => None,
         }
     }
+}
+
+/// The samples the points of an assumption set are drawn from, in order: random samples with
+/// unit vectors and quaternions projected from either pole, then every sample a witness is
+/// looked for among (so that an assumption set with a witness point has a drawn point), then
+/// further random and finer samples; each point is drawn where the last one was found.
+fn order_samples() -> impl Iterator<Item = Sample> {
+    let poles = (0..POLE_TRIES).map(Sample::Poles);
+    let later = (1..SAMPLE_POINTS as u64).flat_map(|k| {
+        let start = 1000 * k;
+        let random = (start..start + 80).map(Sample::Poles);
+        let fine = (start..start + 40).map(Sample::Fine);
+        random.chain(fine)
+    });
+    poles.chain(witness_samples(0)).chain(later)
 }
 
 #[cfg(test)]

@@ -22,6 +22,19 @@ const WIDE_TRIES: u64 = 40;
 /// How many points with angle bases on a finer grid of the circle come last.
 const FINE_TRIES: u64 = 40;
 
+/// The samples a witness is looked for among, from attempt `start`: random small rationals
+/// first (the points traces have always shown), then a systematic search over small integers
+/// and halves with zero first (a trivial witness such as `u = 0` is found there), then random
+/// rationals of growing size, and last angle bases on a finer grid of the circle, for ranges
+/// that leave a base only a narrow window.
+pub(super) fn witness_samples(start: u64) -> impl Iterator<Item = Sample> {
+    let random = (start..start + WITNESS_TRIES).map(Sample::Random);
+    let grid = (0..GRID_TRIES).map(Sample::Grid);
+    let wide = (start + WITNESS_TRIES..start + WITNESS_TRIES + WIDE_TRIES).map(Sample::Random);
+    let fine = (start..start + FINE_TRIES).map(Sample::Fine);
+    random.chain(grid).chain(wide).chain(fine)
+}
+
 impl Checker<'_> {
     /// A point satisfying the assumptions (and the nonzero conditions), with its attempt.
     pub(super) fn good_point(
@@ -31,16 +44,20 @@ impl Checker<'_> {
         start: u64,
         accept: &dyn Fn(&Point) -> bool,
     ) -> Option<Point> {
+        self.good_point_among(&mut witness_samples(start), signs, nonzero, accept)
+    }
+
+    /// The first point of `samples` that satisfies the assumptions (and the nonzero
+    /// conditions) and `accept`; the samples tried are consumed, so that a caller drawing
+    /// several points goes on where the last one was found.
+    pub(super) fn good_point_among(
+        &self,
+        samples: &mut dyn Iterator<Item = Sample>,
+        signs: &[(Var, i64)],
+        nonzero: &[Poly],
+        accept: &dyn Fn(&Point) -> bool,
+    ) -> Option<Point> {
         let ctx = &self.sec.ctx;
-        // Random small rationals first (the points traces have always shown), then a
-        // systematic search over small integers and halves with zero first (a trivial witness
-        // such as `u = 0` is found there), then random rationals of growing size.
-        let random = (start..start + WITNESS_TRIES).map(Sample::Random);
-        let grid = (0..GRID_TRIES).map(Sample::Grid);
-        let wide = (start + WITNESS_TRIES..start + WITNESS_TRIES + WIDE_TRIES).map(Sample::Random);
-        // Last, angle bases on a finer grid of the circle, for ranges that leave a base only a
-        // narrow window.
-        let fine = (start..start + FINE_TRIES).map(Sample::Fine);
         // Where a point in degrees puts each angle: into its narrowest two-sided range, else
         // into one period of its base past the bound of a one-sided range (a window only for
         // placing the point; the ranges themselves are checked below).
@@ -58,7 +75,7 @@ impl Checker<'_> {
             };
             ranges.insert(r.angle.clone(), window);
         }
-        for sample in random.chain(grid).chain(wide).chain(fine) {
+        for sample in samples {
             let Ok(pt) = with_ctx(ctx, || choose_point_in_ranges(ctx, sample, signs, &ranges))
             else {
                 continue;

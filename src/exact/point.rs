@@ -86,6 +86,11 @@ pub enum Sample {
     /// windows, such as the range `0° ≤ θ ≤ 180°` seen by the base `θ/6`, which small
     /// rationals of denominator 3 miss.
     Fine(u64),
+    /// The values of `Random` with the same attempt, except that each unit vector or
+    /// quaternion is projected from either pole (its constrained component negated at random):
+    /// from one pole alone, the constrained component is negative wherever the other values
+    /// are large, so an assumption such as `q_w > 0` is met by few random samples.
+    Poles(u64),
 }
 
 /// The values of the systematic search, zero first.
@@ -159,7 +164,9 @@ struct Draw {
 impl Draw {
     fn value(&mut self) -> Q {
         match self.sample {
-            Sample::Random(_) | Sample::Fine(_) => self.rng.small_rational(self.spread),
+            Sample::Random(_) | Sample::Poles(_) | Sample::Fine(_) => {
+                self.rng.small_rational(self.spread)
+            }
             Sample::Grid(0) => Q::ZERO,
             Sample::Grid(k) => {
                 // Mostly small values, with zero often, so that few coordinates are nonzero.
@@ -177,7 +184,7 @@ impl Draw {
     fn degrees(&mut self) -> BigRational {
         const GRID_DEG: [i64; 9] = [0, 90, -90, 45, -45, 30, 60, 180, 120];
         let k = match self.sample {
-            Sample::Random(_) => 15 * self.rng.range(-11, 12),
+            Sample::Random(_) | Sample::Poles(_) => 15 * self.rng.range(-11, 12),
             Sample::Grid(0) => 0,
             Sample::Grid(k) => {
                 let i = self
@@ -194,7 +201,7 @@ impl Draw {
     /// the base, avoided in random samples; the systematic search takes it too).
     fn circle(&mut self) -> Q {
         match self.sample {
-            Sample::Random(_) => {
+            Sample::Random(_) | Sample::Poles(_) => {
                 let mut t = self.value();
                 while t.mul(&t).is_one() {
                     t = self.value();
@@ -298,7 +305,7 @@ fn choose_in(
     fixed: &Fixed,
 ) -> XResult<Point> {
     let (seed, spread) = match sample {
-        Sample::Random(a) => (a.wrapping_add(1), 2 + (a as i64) / 3),
+        Sample::Random(a) | Sample::Poles(a) => (a.wrapping_add(1), 2 + (a as i64) / 3),
         Sample::Grid(k) => (k.wrapping_add(1) ^ 0x6772_6964, 1),
         Sample::Fine(k) => (k.wrapping_add(1) ^ 0x6669_6e65, 2),
     };
@@ -307,6 +314,9 @@ fn choose_in(
         sample,
         spread,
     };
+    // The poles of `Sample::Poles`, drawn apart so that its other values are those of
+    // `Sample::Random`.
+    let mut poles = Rng::new(seed ^ 0x706f_6c65);
     let gens = ctx.gens();
     let mut pt = Point::default();
     let mut done: Vec<bool> = vec![false; gens.len()];
@@ -389,7 +399,7 @@ fn choose_in(
     if degrees {
         let turns = |k: u64| [0i64, -360, 360][(k % 3) as usize];
         let shift = match sample {
-            Sample::Random(a) => turns(a),
+            Sample::Random(a) | Sample::Poles(a) => turns(a),
             Sample::Grid(k) => turns(k) * i64::from(k > 0),
             Sample::Fine(k) => turns(k + 1),
         };
@@ -559,7 +569,10 @@ fn choose_in(
                     let val = Q::int(2).mul(&a[k]).div(&d).unwrap_or(Q::ZERO);
                     pt.images.insert(*o, Poly::constant(val));
                 }
-                let last = Q::ONE.sub(&s2).div(&d).unwrap_or(Q::ZERO);
+                let mut last = Q::ONE.sub(&s2).div(&d).unwrap_or(Q::ZERO);
+                if matches!(sample, Sample::Poles(_)) && poles.range(0, 1) == 1 {
+                    last = Q::ZERO.sub(&last);
+                }
                 pt.images.insert(v, Poly::constant(last));
             }
             // Numbers: never sampled (the fixed base angle's cosine and sine included).
@@ -779,5 +792,43 @@ mod tests {
             }
             assert_eq!(n.as_rational(), Some(Q::ONE));
         }
+    }
+
+    #[test]
+    fn points_from_either_pole_are_on_the_sphere_and_give_the_constrained_component_both_signs() {
+        let ctx = Rc::new(Ctx::new());
+        let q: Vec<Var> = ["q_x", "q_y", "q_z", "q_w"]
+            .iter()
+            .map(|n| ctx.free(n).unwrap())
+            .collect();
+        assert!(ctx.impose_unit(&q).unwrap());
+        let (mut random, mut poles) = (HashSet::new(), HashSet::new());
+        for attempt in 0..40 {
+            for (sample, signs) in [
+                (Sample::Random(attempt), &mut random),
+                (Sample::Poles(attempt), &mut poles),
+            ] {
+                let pt = choose_point(&ctx, sample, &[]).unwrap();
+                let mut n = Ex::zero();
+                for v in &q {
+                    let x = Ex::poly(&ctx, pt.images[v].clone());
+                    n = n + x.clone() * x;
+                }
+                assert_eq!(n.as_rational(), Some(Q::ONE), "{sample:?}");
+                // The constrained component: the generator of the unit constraint.
+                let gens = ctx.gens();
+                let c = q
+                    .iter()
+                    .copied()
+                    .find(|v| matches!(gens[*v as usize].kind, GenKind::Unit { .. }))
+                    .unwrap();
+                let w = pt.eval(&Ex::gen(&ctx, c)).sign().unwrap();
+                signs.insert(w);
+            }
+        }
+        // From one pole the constrained component is negative wherever the others are large;
+        // from either pole it takes both signs.
+        assert!(poles.contains(&1) && poles.contains(&-1), "{poles:?}");
+        assert!(random.len() <= poles.len(), "{random:?} {poles:?}");
     }
 }
