@@ -55,6 +55,13 @@ pub trait Scalar:
         }
     }
 
+    /// `± a₀ b₀ ± a₁ b₁ ± …` (`true`: the product is subtracted), summed in that order
+    /// (`((±a₀ b₀ ± a₁ b₁) ± a₂ b₂) ± …`, so that `f64` rounds as the sum written out does);
+    /// zero for no terms. The exact scalar forms the sum of the products before reducing it
+    /// once.
+    fn sum_of_products(terms: Vec<(bool, Self, Self)>) -> Self {
+        sum_of_products_in_order(terms)
+    }
     /// `self²`.
     fn square(&self) -> Self {
         self.clone() * self.clone()
@@ -63,6 +70,22 @@ pub trait Scalar:
     fn scale(&self, n: i64) -> Self {
         Self::from_int(n) * self.clone()
     }
+}
+
+/// `± a₀ b₀ ± a₁ b₁ ± …`, each product formed and added or subtracted in turn:
+/// [`Scalar::sum_of_products`] as its operations compute it.
+pub fn sum_of_products_in_order<T: Scalar>(terms: Vec<(bool, T, T)>) -> T {
+    let mut acc: Option<T> = None;
+    for (minus, a, b) in terms {
+        let p = a * b;
+        acc = Some(match (acc, minus) {
+            (None, false) => p,
+            (None, true) => -p,
+            (Some(s), false) => s + p,
+            (Some(s), true) => s - p,
+        });
+    }
+    acc.unwrap_or_else(T::zero)
 }
 
 impl Scalar for f64 {

@@ -799,7 +799,66 @@ impl Mul for Ex {
     }
 }
 
+impl Ex {
+    /// `Σ ± aᵢ bᵢ` with the products summed before the sum is reduced once, where every value
+    /// is a polynomial (denominator one) of one context and none is an error: the reduction
+    /// modulo the relations is linear, so this is the value the products and sums give one by
+    /// one. The terms back where that does not apply.
+    fn fused_sum_of_products(terms: Vec<(bool, Ex, Ex)>) -> Result<Ex, Vec<(bool, Ex, Ex)>> {
+        // The one context of the values, if they are all polynomials of one context.
+        let common = |terms: &[(bool, Ex, Ex)]| -> Option<Option<Rc<Ctx>>> {
+            let mut ctx: Option<Rc<Ctx>> = None;
+            for x in terms.iter().flat_map(|(_, a, b)| [a, b]) {
+                match (&ctx, &x.ctx) {
+                    (Some(c), Some(d)) if !Rc::ptr_eq(c, d) => return None,
+                    (None, Some(d)) => ctx = Some(d.clone()),
+                    _ => {}
+                }
+                let f = x.val.as_ref().ok()?;
+                if !f.den.as_constant().is_some_and(|k| k.is_one()) {
+                    return None;
+                }
+            }
+            Some(ctx)
+        };
+        let Some(ctx) = common(&terms) else {
+            return Err(terms);
+        };
+        let mut acc = Poly::zero();
+        let mut conds: Vec<Poly> = Vec::new();
+        for (minus, a, b) in terms {
+            let (Ok(fa), Ok(fb)) = (a.val, b.val) else {
+                continue;
+            };
+            conds = merge_conds(&merge_conds(&conds, &fa.conds), &fb.conds);
+            // The product is not reduced: the sum is, once.
+            let p = match &ctx {
+                Some(c) => c.product_owned(fa.num, fb.num),
+                None => fa.num.mul_owned(fb.num).map_err(ExactError::from),
+            };
+            let next = |p: Poly| {
+                if minus {
+                    acc.try_sub(&p)
+                } else {
+                    acc.try_add(&p)
+                }
+            };
+            match p.and_then(|p| Ok(next(p)?)) {
+                Ok(p) => acc = p,
+                Err(e) => return Ok(Ex::error_in(ctx, e)),
+            }
+        }
+        Ok(match Ex::reduce_in(&ctx, acc) {
+            Ok(num) => Ex::make(ctx, num, Poly::one(), conds),
+            Err(e) => Ex::error_in(ctx, e),
+        })
+    }
+}
+
 impl Scalar for Ex {
+    fn sum_of_products(terms: Vec<(bool, Ex, Ex)>) -> Ex {
+        Ex::fused_sum_of_products(terms).unwrap_or_else(crate::scalar::sum_of_products_in_order)
+    }
     fn zero() -> Self {
         Ex::rational(Q::ZERO)
     }
@@ -896,6 +955,42 @@ mod tests {
     const PRIMES: [i64; 24] = [
         2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53, 59, 61, 67, 71, 73, 79, 83, 89,
     ];
+
+    #[test]
+    fn a_sum_of_products_reduced_once_is_the_sum_formed_product_by_product() {
+        let ctx = Rc::new(Ctx::new());
+        let (c, s) = ctx.angle_base("θ", 1).unwrap();
+        let x = Ex::poly(&ctx, Poly::var(ctx.free("x").unwrap()));
+        let (c, s) = (Ex::gen(&ctx, c), Ex::gen(&ctx, s));
+        let r2 = with_ctx(&ctx, || Ex::from_int(2).sqrt());
+        let terms = vec![
+            (false, c.clone(), c.clone() * x.clone()),
+            (true, s.clone(), -s.clone()),
+            (true, r2.clone(), r2.clone() * c.clone()),
+            (false, x.clone() + Ex::from_int(3), s.clone()),
+        ];
+        let fused = Ex::sum_of_products(terms.clone());
+        assert!(Ex::fused_sum_of_products(terms.clone()).is_ok());
+        let in_order = crate::scalar::sum_of_products_in_order(terms);
+        assert_eq!(fused.val, in_order.val);
+        // c² x + s² - 2c + (x + 3) s, with s² = 1 - c²: the relation was used.
+        let expected = c.clone() * c.clone() * x.clone() + Ex::from_int(1)
+            - c.clone() * c.clone()
+            - Ex::from_int(2) * c
+            + (x + Ex::from_int(3)) * s;
+        assert_eq!(fused.val, expected.val);
+    }
+
+    #[test]
+    fn a_sum_of_products_with_a_fraction_is_formed_product_by_product() {
+        let ctx = Rc::new(Ctx::new());
+        let x = Ex::poly(&ctx, Poly::var(ctx.free("x").unwrap()));
+        let inv = Ex::from_int(1).div(x.clone());
+        let terms = vec![(false, inv.clone(), x.clone()), (false, x.clone(), x)];
+        assert!(Ex::fused_sum_of_products(terms.clone()).is_err());
+        let sum = Ex::sum_of_products(terms.clone());
+        assert_eq!(sum.val, crate::scalar::sum_of_products_in_order(terms).val);
+    }
 
     /// `√p · √p` built from constants, so in the current (here: default) context.
     fn root_squared(p: i64) -> Ex {

@@ -25,7 +25,12 @@ fn sum<T: Scalar>(items: impl Iterator<Item = T>) -> T {
 
 /// The dot product of two equally long rows.
 fn dot<T: Scalar>(a: &[T], b: &[T]) -> T {
-    sum(a.iter().zip(b).map(|(x, y)| x.clone() * y.clone()))
+    T::sum_of_products(
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (false, x.clone(), y.clone()))
+            .collect(),
+    )
 }
 
 impl<T> Mat<T> {

@@ -172,16 +172,32 @@ impl<T: Scalar> Mul for Quat<T> {
         let p = self;
         let (px, py, pz, pw) = (p.x, p.y, p.z, p.w);
         let (qx, qy, qz, qw) = (q.x, q.y, q.z, q.w);
-        let x = px.clone() * qw.clone() + py.clone() * qz.clone() - pz.clone() * qy.clone()
-            + pw.clone() * qx.clone();
-        let y = -(px.clone() * qz.clone())
-            + py.clone() * qw.clone()
-            + pz.clone() * qx.clone()
-            + pw.clone() * qy.clone();
-        let z = px.clone() * qy.clone() - py.clone() * qx.clone()
-            + pz.clone() * qw.clone()
-            + pw.clone() * qz.clone();
-        let w = -(px * qx) - py * qy - pz * qz + pw * qw;
+        // Each component a signed sum of four products, in the order written out.
+        let (sub, add) = (true, false);
+        let x = T::sum_of_products(vec![
+            (add, px.clone(), qw.clone()),
+            (add, py.clone(), qz.clone()),
+            (sub, pz.clone(), qy.clone()),
+            (add, pw.clone(), qx.clone()),
+        ]);
+        let y = T::sum_of_products(vec![
+            (sub, px.clone(), qz.clone()),
+            (add, py.clone(), qw.clone()),
+            (add, pz.clone(), qx.clone()),
+            (add, pw.clone(), qy.clone()),
+        ]);
+        let z = T::sum_of_products(vec![
+            (add, px.clone(), qy.clone()),
+            (sub, py.clone(), qx.clone()),
+            (add, pz.clone(), qw.clone()),
+            (add, pw.clone(), qz.clone()),
+        ]);
+        let w = T::sum_of_products(vec![
+            (sub, px, qx),
+            (sub, py, qy),
+            (sub, pz, qz),
+            (add, pw, qw),
+        ]);
         Quat::new(x, y, z, w)
     }
 }
