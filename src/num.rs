@@ -3,7 +3,7 @@
 
 use num_bigint::{BigInt, Sign};
 use num_rational::BigRational;
-use num_traits::{Signed, Zero};
+use num_traits::{Signed, ToPrimitive, Zero};
 
 /// The `f64` nearest to `n / d` (ties to even), for `d > 0`. Overflow gives ±∞, underflow
 /// rounds into the subnormal range or to ±0.
@@ -14,6 +14,20 @@ pub fn ratio_to_f64(n: &BigInt, d: &BigInt) -> f64 {
     if n.is_zero() {
         return 0.0;
     }
+    // Both below 2^53 in magnitude: each is an `f64` exactly, and IEEE division rounds their
+    // exact quotient to the nearest `f64`, ties to even (the quotient lies between 2^-53 and
+    // 2^53, far from overflow and the subnormal range).
+    if n.bits() <= 53 && d.bits() <= 53 {
+        if let (Some(a), Some(b)) = (n.to_i64(), d.to_i64()) {
+            return a as f64 / b as f64;
+        }
+    }
+    ratio_to_f64_wide(n, d)
+}
+
+/// [`ratio_to_f64`] by integer division: `n / d` scaled by a power of two to a quotient of 53
+/// bits, rounded on the remainder. `n` and `d` are nonzero.
+fn ratio_to_f64_wide(n: &BigInt, d: &BigInt) -> f64 {
     let neg = (n.sign() == Sign::Minus) != (d.sign() == Sign::Minus);
     let n = n.abs();
     let d = d.abs();
@@ -56,7 +70,12 @@ pub fn ratio_to_f64(n: &BigInt, d: &BigInt) -> f64 {
     if twice > den || (twice == den && q.bit(0)) {
         q += 1;
     }
-    let qf = q.to_string().parse::<f64>().unwrap_or(f64::NAN);
+    // `q` has at most 53 bits (2^53 after rounding up): exact as an `f64`; a wider one (no
+    // convergence above) is rounded to nearest as its decimal digits would be.
+    let qf = match q.to_u64() {
+        Some(v) => v as f64,
+        None => q.to_string().parse::<f64>().unwrap_or(f64::NAN),
+    };
     let v = scale_pow2(qf, e);
     if neg {
         -v
@@ -109,6 +128,54 @@ mod tests {
         // 2^53 + 1 is a tie between 2^53 and 2^53 + 2: ties to even gives 2^53.
         assert_eq!(r((1 << 53) + 1, 1), 9007199254740992.0);
         assert_eq!(r((1 << 53) + 3, 1), 9007199254740996.0);
+    }
+
+    #[test]
+    fn the_division_of_small_integers_rounds_as_the_wide_conversion() {
+        // Quotients of integers below 2^53 (the fast path) against the conversion by integer
+        // division, bit for bit: ties, powers of two, the largest numerators and denominators.
+        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        let edges: [i64; 8] = [
+            1,
+            3,
+            (1 << 52) - 1,
+            1 << 52,
+            (1 << 52) + 1,
+            (1 << 53) - 1,
+            1 << 53 >> 1,
+            10_000_000_000_000_000 >> 11,
+        ];
+        let mut pairs: Vec<(i64, i64)> = Vec::new();
+        for &a in &edges {
+            for &b in &edges {
+                pairs.push((a, b));
+                pairs.push((-a, b));
+            }
+        }
+        for _ in 0..20_000 {
+            let bits_a = next() % 54;
+            let bits_b = next() % 54;
+            let a = (next() >> (64 - bits_a.max(1))) as i64;
+            let b = ((next() >> (64 - bits_b.max(1))) as i64).max(1);
+            pairs.push((if next() % 2 == 0 { a } else { -a }, b));
+        }
+        for (a, b) in pairs {
+            let (n, d) = (BigInt::from(a), BigInt::from(b));
+            if a == 0 {
+                continue;
+            }
+            assert_eq!(
+                ratio_to_f64(&n, &d).to_bits(),
+                ratio_to_f64_wide(&n, &d).to_bits(),
+                "{a}/{b}"
+            );
+        }
     }
 
     #[test]
