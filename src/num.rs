@@ -2,6 +2,7 @@
 //! the `f64` scalar ([`crate::scalar`]) and the exact one ([`crate::exact`]) both use.
 
 use num_bigint::{BigInt, Sign};
+use num_integer::Integer;
 use num_rational::BigRational;
 use num_traits::{Signed, ToPrimitive, Zero};
 
@@ -39,32 +40,28 @@ fn ratio_to_f64_wide(n: &BigInt, d: &BigInt) -> f64 {
         } else {
             (&n << ((-e) as usize), d.clone())
         };
-        let q = &num / &den;
-        let r = &num - &q * &den;
+        let (q, r) = num.div_rem(&den);
         (q, r, den)
     };
-    let (mut q, mut r, mut den) = split(e.max(-1074));
-    for _ in 0..4 {
-        if e < -1074 {
-            e = -1074;
-            let t = split(e);
-            q = t.0;
-            r = t.1;
-            den = t.2;
-            break;
+    // The first quotient has 53 or 54 bits (`2^52 < n / (d 2^e) < 2^54`); one of 54 bits is
+    // taken again one power of two higher. Below the subnormal exponent it is final.
+    let (mut q, r, den) = if e < -1074 {
+        e = -1074;
+        split(e)
+    } else {
+        let mut t = split(e);
+        for _ in 0..4 {
+            if t.0.bits() > 53 {
+                e += 1;
+            } else if t.0.bits() < 53 && e > -1074 {
+                e -= 1;
+            } else {
+                break;
+            }
+            t = split(e);
         }
-        let t = split(e);
-        if t.0.bits() > 53 {
-            e += 1;
-        } else if t.0.bits() < 53 && e > -1074 {
-            e -= 1;
-        } else {
-            q = t.0;
-            r = t.1;
-            den = t.2;
-            break;
-        }
-    }
+        t
+    };
     // Round half to even on the remainder.
     let twice = &r << 1usize;
     if twice > den || (twice == den && q.bit(0)) {
@@ -176,6 +173,55 @@ mod tests {
                 "{a}/{b}"
             );
         }
+    }
+
+    /// Whether `f` is the `f64` nearest to `n / d` (ties to even), checked against both of its
+    /// neighbours in exact rationals.
+    fn nearest(n: &BigInt, d: &BigInt, f: f64) -> bool {
+        let x = BigRational::new(n.clone(), d.clone());
+        let Some(fx) = BigRational::from_float(f) else {
+            return false;
+        };
+        let err = (&x - &fx).abs();
+        [f.next_up(), f.next_down()].iter().all(|g| {
+            let Some(gx) = BigRational::from_float(*g) else {
+                return true;
+            };
+            let other = (&x - &gx).abs();
+            err < other || (err == other && f.to_bits().is_multiple_of(2))
+        })
+    }
+
+    #[test]
+    fn wide_quotients_round_to_the_nearest() {
+        let mut x: u64 = 0x2545_F491_4F6C_DD1D;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        let mut big = |words: u64| -> BigInt {
+            let mut v = BigInt::from(0);
+            for _ in 0..words {
+                v = (v << 64usize) + BigInt::from(next());
+            }
+            v
+        };
+        for k in 0..2_000u64 {
+            let n = big(1 + k % 5) >> (k % 61) as usize;
+            let d = big(1 + (k / 5) % 5) >> (k % 37) as usize;
+            if n.is_zero() || d.is_zero() {
+                continue;
+            }
+            let f = ratio_to_f64(&n, &d);
+            assert!(nearest(&n, &d, f), "{n}/{d} gave {f:e}");
+            assert_eq!(ratio_to_f64(&-&n, &d).to_bits(), (-f).to_bits());
+        }
+        // An exact tie between two neighbours: (2^53 + 1) 2^70 / 2^70 goes to the even 2^53.
+        let n = (BigInt::from((1u64 << 53) + 1)) << 70usize;
+        let d = BigInt::from(1) << 70usize;
+        assert_eq!(ratio_to_f64(&n, &d), 9007199254740992.0);
     }
 
     #[test]
