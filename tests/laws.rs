@@ -473,9 +473,10 @@ fn real_nesting_still_meets_the_nesting_limit() {
 
 #[test]
 fn the_named_sizes_are_decided_by_the_laws_and_smaller_ones_by_expansion() {
-    // From the conjugate of a product of seven and the squared norm of a product of four, the
-    // laws decide (their pass is far cheaper than the expansion); below, the expansion does,
-    // with its f64 sample, as it always has.
+    // From the conjugate of a product of four and the squared norm of a product of three, the
+    // laws decide (their pass is far cheaper than the expansion); below, the expansion does, as
+    // it always has. Either way the step has the f64 sample the expansion gives it: the same
+    // point and the same numbers.
     let norm = |n: usize| {
         let q = names(n);
         let rhs: Vec<String> = q.iter().map(|x| format!("|{x}|²")).collect();
@@ -487,17 +488,21 @@ fn the_named_sizes_are_decided_by_the_laws_and_smaller_ones_by_expansion() {
         )
     };
     for (src, laws) in [
+        (conj_chain(4), true),
         (conj_chain(7), true),
-        (conj_chain(9), true),
+        (norm(3), true),
         (norm(4), true),
-        (norm(5), true),
-        (conj_chain(6), false),
-        (norm(3), false),
+        (conj_chain(3), false),
+        (norm(2), false),
     ] {
         let st = steps(&src);
         assert_eq!(st[0].verdict, Verdict::Verified, "{src}{}", st[0].message);
         assert_eq!(!st[0].laws.is_empty(), laws, "{src}");
-        assert_eq!(st[0].float.is_none(), laws, "{src}");
+        let expanded = without_laws(|| steps(&src));
+        assert!(expanded[0].laws.is_empty(), "{src}");
+        let (f, g) = (st[0].float.as_ref(), expanded[0].float.as_ref());
+        assert!(f.is_some(), "{src}");
+        assert_eq!(f, g, "{src}");
     }
 }
 
@@ -505,11 +510,11 @@ fn the_named_sizes_are_decided_by_the_laws_and_smaller_ones_by_expansion() {
 fn the_handout_shows_the_laws_in_the_justification() {
     let dir = std::env::temp_dir().join(format!("quatlab-laws-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("a scratch directory");
-    // The conjugate of a product of seven (the smallest size the laws decide) and of sixteen.
+    // The conjugate of a product of four (the smallest size the laws decide) and of sixteen.
     for (n, want) in [
         (
-            7,
-            "by the laws: conjugation reverses products, applied 6 times",
+            4,
+            "by the laws: conjugation reverses products, applied 3 times",
         ),
         (
             16,

@@ -4,7 +4,7 @@
 use super::fmt::show_components;
 use super::hints;
 use super::scope::{overlaps, Checker};
-use super::sides::{align, Failing, Outcome, Sides};
+use super::sides::{align, flatten, Failing, Outcome, Sides};
 use super::trace::*;
 use crate::exact::ctx::GenKind;
 use crate::exact::ctx::WORK_LIMIT;
@@ -417,7 +417,7 @@ impl Checker<'_> {
                     _ => "identically equal".into(),
                 };
                 if let Some(s) = &sides_for_float {
-                    tr.float = self.float_at(lhs_e, rhs_e, &nonzero, rel, Some(s));
+                    tr.float = self.float_at(lhs_e, rhs_e, &nonzero, rel, Some(&s.values()));
                 }
             }
             Some((label, sides, signs)) => {
@@ -692,13 +692,13 @@ enum LawsOutcome {
 /// do not decide is tried at points before it is expanded: a product of eight quaternions.
 const LAWS_LARGE: u64 = 1 << 16;
 
-/// The estimated largest product from which equal normal forms decide a step: below it the
-/// expansion takes well under a millisecond and decides the step as it always has (with its
-/// `f64` sample); from it on (the conjugate of a product of seven quaternions, the squared norm
-/// of a product of four) the laws decide it without expanding, since their pass costs a small
-/// fraction of the expansion (a few hundred units of [`crate::laws::FUEL`] against 2¹⁴ term
-/// operations and more).
-const LAWS_EXPANSIVE: u64 = 1 << 14;
+/// The estimated largest product from which equal normal forms decide a step: the conjugate
+/// of a product of four quaternions, the squared norm of a product of three (2⁸ term
+/// operations). From it on the laws decide without expanding, with the same `f64` sample, at a
+/// fraction of the expansion's cost; below it (products of at most three quaternions, the
+/// squared norm of a product of two, most scalar identities, whose normal form is their
+/// expansion) the expansion takes a few microseconds and decides the step as it always has.
+const LAWS_EXPANSIVE: u64 = 1 << 8;
 
 impl Checker<'_> {
     /// Whether the laws of the algebra bring `e` to a normal form without opaque atoms and
@@ -722,18 +722,21 @@ impl Checker<'_> {
             env: &self.env,
             units: &units,
         };
-        let (laws, divided, atoms) = match crate::laws::decide(&scope, lhs_e, rhs_e) {
-            crate::laws::Outcome::Equal {
-                laws,
-                divided,
-                atoms,
-                expansion,
-            } if expansion >= LAWS_EXPANSIVE => (laws, divided, atoms),
-            crate::laws::Outcome::Differ { expansion } if expansion >= LAWS_LARGE => {
-                return LawsOutcome::Large
-            }
-            _ => return LawsOutcome::Nothing,
-        };
+        let (laws, divided, divided_norm, reads, atoms) =
+            match crate::laws::decide(&scope, lhs_e, rhs_e) {
+                crate::laws::Outcome::Equal {
+                    laws,
+                    divided,
+                    divided_norm,
+                    reads,
+                    atoms,
+                    expansion,
+                } if expansion >= LAWS_EXPANSIVE => (laws, divided, divided_norm, reads, atoms),
+                crate::laws::Outcome::Differ { expansion } if expansion >= LAWS_LARGE => {
+                    return LawsOutcome::Large
+                }
+                _ => return LawsOutcome::Nothing,
+            };
         // Each opaque atom must be a scalar that needs no side condition.
         for a in &atoms {
             match self.eval_exact(a) {
@@ -741,25 +744,32 @@ impl Checker<'_> {
                 _ => return LawsOutcome::Nothing,
             }
         }
-        // Each letter divided by is a side condition `|x|² ≠ 0`, as the expansion states it.
+        // Each letter divided by is a side condition, as the expansion states it: `|x|² ≠ 0`
+        // for its squared norm (`q⁻¹`), `|x| ≠ 0` for its norm (`p / |p|`).
         let mut conds: Vec<(String, Poly)> = Vec::new();
-        for n in &divided {
+        let divisors = divided
+            .iter()
+            .map(|n| (n, true))
+            .chain(divided_norm.iter().map(|n| (n, false)));
+        for (n, squared) in divisors {
             let name = Expr::new(ExprKind::Name(n.clone()), Span::new(0, 0));
-            let norm = Expr::new(
+            let mut norm = Expr::new(
                 ExprKind::Norm {
                     arg: Box::new(name),
                     style: crate::lang::ast::NormStyle::Single,
                 },
                 Span::new(0, 0),
             );
-            let sq = Expr::new(
-                ExprKind::Pow {
-                    base: Box::new(norm),
-                    exp: 2,
-                },
-                Span::new(0, 0),
-            );
-            match self.eval_exact(&sq) {
+            if squared {
+                norm = Expr::new(
+                    ExprKind::Pow {
+                        base: Box::new(norm),
+                        exp: 2,
+                    },
+                    Span::new(0, 0),
+                );
+            }
+            match self.eval_exact(&norm) {
                 Ok(Value::Scalar(x)) => match x.num() {
                     Some(p) if x.err().is_none() && !p.is_zero() => {
                         conds.push((String::new(), p.clone()))
@@ -775,7 +785,48 @@ impl Checker<'_> {
         tr.message = "identically equal, by the laws of the algebra (without expanding)".into();
         tr.side_conditions = self.side_conditions(&conds);
         tr.laws = laws;
+        tr.float = self.laws_float(lhs_e, rhs_e, rel, &reads, &conds);
         LawsOutcome::Verified(Box::new(tr))
+    }
+
+    /// The `f64` sample of a step the laws verified, as an expanded step's (`float_at`): both
+    /// sides in `f64` at the first point of the assumption set where the side conditions hold,
+    /// shown on the coordinates of `reads`, what the normal form reads (as an expanded step's
+    /// are those of its exact sides). The symbols the sides read (through their `let`s and
+    /// substitutions) are evaluated exactly first, which is cheap and gives their components
+    /// the generators the expansion would, so that the point is the expansion's.
+    fn laws_float(
+        &mut self,
+        lhs_e: &Expr,
+        rhs_e: &Expr,
+        rel: Rel,
+        reads: &[Expr],
+        conds: &[(String, Poly)],
+    ) -> Option<FloatEval> {
+        for n in self.reachable_names(&[lhs_e, rhs_e]) {
+            // A definition or a substituted symbol is read through what it names.
+            let declared = self.env.decls.contains_key(&n)
+                || n.rsplit_once('_')
+                    .is_some_and(|(b, _)| self.env.decls.contains_key(b));
+            let through = self.env.lets.contains_key(&n)
+                || self.env.substs.iter().any(|(t, _)| overlaps(t, &n));
+            if declared && !through {
+                let _ = self.eval_exact(&Expr::new(ExprKind::Name(n), Span::new(0, 0)));
+            }
+        }
+        let mut on: Vec<Ex> = Vec::new();
+        for e in reads {
+            if let Some((xs, _)) = self.eval_exact(e).ok().as_ref().and_then(flatten) {
+                on.extend(xs);
+            }
+        }
+        let nonzero: Vec<Poly> = conds
+            .iter()
+            .map(|(_, p)| p.clone())
+            .chain(self.sec.nonzero.iter().map(|(_, p)| p.clone()))
+            .collect();
+        let on: Vec<&Ex> = on.iter().collect();
+        self.float_at(lhs_e, rhs_e, &nonzero, rel, Some(&on))
     }
 }
 

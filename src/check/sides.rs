@@ -26,6 +26,13 @@ pub(super) struct Sides {
     pub(super) shape: Shape,
 }
 
+impl Sides {
+    /// The components of both sides, the left side's first.
+    pub(super) fn values(&self) -> Vec<&Ex> {
+        self.lhs.iter().chain(&self.rhs).collect()
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) enum Shape {
     Scalar,

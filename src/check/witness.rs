@@ -153,8 +153,15 @@ impl Checker<'_> {
 
     /// The point's assignments restricted to the generators that occur in the two sides.
     pub(super) fn relevant_point(&self, pt: &Point, s: &Sides) -> Vec<(String, String)> {
+        self.point_on(pt, &s.values())
+    }
+
+    /// The point's assignments restricted to the generators that occur in `values` (with
+    /// those they bring along: the symbols under a square root, the other components of a unit
+    /// constraint, an angle beside its scaled multiples).
+    pub(super) fn point_on(&self, pt: &Point, values: &[&Ex]) -> Vec<(String, String)> {
         let mut used: Vec<Var> = Vec::new();
-        for v in s.lhs.iter().chain(s.rhs.iter()) {
+        for v in values {
             for p in [v.num(), v.den()].into_iter().flatten() {
                 for x in p.vars() {
                     if !used.contains(&x) {
@@ -295,14 +302,15 @@ impl Checker<'_> {
         rhs_e: &Expr,
         nonzero: &[Poly],
         rel: Rel,
-        sides: Option<&Sides>,
+        on: Option<&[&Ex]>,
     ) -> Option<FloatEval> {
         let pt = self.good_point(&[], nonzero, 0, &|_| true)?;
         let mut f = self.float_at_point(lhs_e, rhs_e, &pt, rel)?;
-        // The point behind the numbers: the coordinates the exact sides depend on (all the
-        // point's coordinates when the sides are not at hand).
-        f.at = FloatPoint::Sample(match sides {
-            Some(s) => self.relevant_point(&pt, s),
+        // The point behind the numbers: the coordinates the exact values `on` depend on (the
+        // sides, or the symbols a step decided without expanding reads; all the point's
+        // coordinates when neither is at hand).
+        f.at = FloatPoint::Sample(match on {
+            Some(v) => self.point_on(&pt, v),
             None => pt.shown.clone(),
         });
         Some(f)
@@ -526,7 +534,7 @@ mod tests {
         assert!(ck.witness(&sides, &[], &[], Rel::Eq).is_none());
         // Their floats agree at a sample point up to rounding.
         let f = ck
-            .float_at(s.lhs, s.rhs, &[], Rel::Eq, Some(&sides))
+            .float_at(s.lhs, s.rhs, &[], Rel::Eq, Some(&sides.values()))
             .expect("a sample point");
         assert!(f.diff.is_finite() && f.diff < 1e-9, "{}", f.diff);
     }

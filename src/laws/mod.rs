@@ -102,8 +102,15 @@ pub enum Outcome {
     Equal {
         /// The laws applied, with their counts, in the order of [`Law::ALL`].
         laws: Vec<LawUse>,
-        /// The letters whose norm was divided by: `|x|² ≠ 0` for each is a side condition.
+        /// The letters whose squared norm was divided by: `|x|² ≠ 0` for each is a side
+        /// condition.
         divided: Vec<String>,
+        /// The letters whose norm was divided by (an odd power of it): `|x| ≠ 0` for each is a
+        /// side condition.
+        divided_norm: Vec<String>,
+        /// What the normal form reads: the names of its symbols and letters, and its opaque
+        /// atoms (the value of the step depends on these alone).
+        reads: Vec<Expr>,
         /// The opaque scalar atoms, one expression for each.
         atoms: Vec<Expr>,
         /// The largest product expanding the sides would form, estimated (term operations).
@@ -179,9 +186,22 @@ pub fn decide(scope: &Scope<'_>, lhs: &Expr, rhs: &Expr) -> Outcome {
             })
         })
         .collect();
+    let (names, opaque) = a.poly.reads();
+    let mut reads: Vec<Expr> = names
+        .into_iter()
+        .map(|n| Expr::new(ExprKind::Name(n), lhs.span))
+        .collect();
+    reads.extend(
+        pass.atoms
+            .iter()
+            .filter(|(k, _)| opaque.contains(k))
+            .map(|(_, e)| e.clone()),
+    );
     Outcome::Equal {
         laws,
         divided: pass.rw.divided,
+        divided_norm: pass.rw.divided_norm,
+        reads,
         atoms: pass.atoms.into_iter().map(|(_, e)| e).collect(),
         expansion: a.cost.max(b.cost),
     }

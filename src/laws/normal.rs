@@ -58,7 +58,7 @@ pub struct Poly {
 }
 
 /// The rewriter's state: the unit letters, the laws applied so far, the work left and the
-/// letters divided by (each a side condition `|x|² ≠ 0`).
+/// letters divided by (each a side condition `|x|² ≠ 0`, or `|x| ≠ 0`).
 pub struct Rewriter {
     /// The names of the letters with `|x| = 1` in force.
     pub units: Vec<String>,
@@ -66,8 +66,39 @@ pub struct Rewriter {
     pub tally: Tally,
     /// Work units left; a pass that spends them declines.
     pub fuel: u64,
-    /// Letters whose norm was divided by.
+    /// Letters whose squared norm was divided by (`q⁻¹ = q*/|q|²`, an even power of `|q|`).
     pub divided: Vec<String>,
+    /// Letters whose norm was divided by an odd power of it (`p / |p|`).
+    pub divided_norm: Vec<String>,
+}
+
+impl Poly {
+    /// The names the terms read: the free scalars and components, the letters (also under a
+    /// norm or a matrix), and the keys of the opaque atoms, each once.
+    pub fn reads(&self) -> (Vec<String>, Vec<String>) {
+        let (mut names, mut opaque) = (Vec::new(), Vec::new());
+        let add = |list: &mut Vec<String>, n: &str| {
+            if !list.iter().any(|m| m == n) {
+                list.push(n.to_string());
+            }
+        };
+        for (m, w) in self.terms.keys() {
+            for a in m.keys() {
+                match a {
+                    Atom::Sym(n) | Atom::Norm(n) => add(&mut names, n),
+                    Atom::Opaque(k) => add(&mut opaque, k),
+                }
+            }
+            for l in w {
+                match l {
+                    Letter::Quat { name, .. }
+                    | Letter::Vector { name }
+                    | Letter::Matrix { name, .. } => add(&mut names, name),
+                }
+            }
+        }
+        (names, opaque)
+    }
 }
 
 /// The pass gives up (it decides nothing).
@@ -82,6 +113,7 @@ impl Rewriter {
             tally: Tally::default(),
             fuel,
             divided: Vec::new(),
+            divided_norm: Vec::new(),
         }
     }
 
@@ -249,8 +281,13 @@ impl Rewriter {
         self.spend(w.len() as u64 + 1)?;
         for (x, e) in m {
             if let (Atom::Norm(n), true) = (x, *e > 0) {
-                if !self.divided.iter().any(|d| d == n) {
-                    self.divided.push(n.clone());
+                let list = if e % 2 == 1 {
+                    &mut self.divided_norm
+                } else {
+                    &mut self.divided
+                };
+                if !list.iter().any(|d| d == n) {
+                    list.push(n.clone());
                 }
             }
         }
