@@ -258,11 +258,14 @@ impl Ex {
                 if guard > 64 {
                     return Err(ExactError::DenominatorNotRationalised);
                 }
-                let elim = den
-                    .vars()
-                    .into_iter()
-                    .rev()
-                    .find(|v| c.gen(*v).is_some_and(|g| g.rel.is_some()));
+                // The last such generator.
+                let mut elim = None;
+                den.any_var(|v| {
+                    if c.gen(v).is_some_and(|g| g.rel.is_some()) {
+                        elim = Some(v);
+                    }
+                    false
+                });
                 let Some(beta) = elim else { break };
                 let Some(b) = c.gen(beta).and_then(|g| g.rel) else {
                     break;

@@ -1073,9 +1073,7 @@ impl Ctx {
     /// Whether every generator of `p` is a numeric radical (so `p` is a number).
     pub fn is_numeric(&self, p: &Poly) -> bool {
         let d = self.data.borrow();
-        p.vars()
-            .iter()
-            .all(|v| matches!(d.gens.get(*v as usize), Some(g) if g.kind.is_number()))
+        !p.any_var(|v| !matches!(d.gens.get(v as usize), Some(g) if g.kind.is_number()))
     }
 
     /// The sign generators that occur in `p`.
@@ -1106,7 +1104,7 @@ fn needs_reduction(d: &CtxData, p: &Poly) -> bool {
     if p.len() <= 1 && p.as_constant().is_some() || !gens.iter().any(|g| g.rel.is_some()) {
         return false;
     }
-    p.vars().into_iter().any(|v| {
+    p.any_var(|v| {
         d.rewrites.contains_key(&v)
             || gens
                 .get(v as usize)
@@ -1120,7 +1118,7 @@ fn needs_reduction(d: &CtxData, p: &Poly) -> bool {
 fn substitute_retired(rewrites: &HashMap<Var, Poly>, p: Poly) -> XResult<Poly> {
     let mut cur = p;
     for _ in 0..=rewrites.len() {
-        if !cur.vars().iter().any(|v| rewrites.contains_key(v)) {
+        if !cur.any_var(|v| rewrites.contains_key(&v)) {
             return Ok(cur);
         }
         cur = cur.substitute(&|v| rewrites.get(&v).cloned())?;

@@ -78,7 +78,7 @@ impl std::fmt::Display for PolyError {
 }
 
 /// A polynomial with rational coefficients in canonical form.
-#[derive(Clone, PartialEq, Eq, Hash, Default)]
+#[derive(Clone, PartialEq, Eq, Hash)]
 pub struct Poly {
     nw: usize,
     // Shared storage: a clone is two reference-count increments, and `neg`/`scale` keep the
@@ -146,9 +146,66 @@ fn store<T: Weigh>(v: Vec<T>) -> Arc<Store<T>> {
     Arc::new(Store::new(v))
 }
 
+// The storage of the commonest polynomials, shared by all of them on a thread: the empty
+// exponents (every constant), the empty coefficients (zero) and the coefficient list `[1]`
+// (one). A constant then takes one allocation (its coefficients), and zero and one none.
+// They are never mutated in place: `Arc::make_mut` copies a shared store first.
+thread_local! {
+    static NO_EXPS: Arc<Store<u64>> = uncounted(Vec::new());
+    static NO_COEFFS: Arc<Store<Q>> = uncounted(Vec::new());
+    static ONE_COEFFS: Arc<Store<Q>> = uncounted(vec![Q::ONE]);
+}
+
+/// A shared store, counted against no statement (it outlives them all).
+fn uncounted<T: Weigh>(v: Vec<T>) -> Arc<Store<T>> {
+    Arc::new(Store { v, counted: 0 })
+}
+
+fn shared<T: Weigh>(
+    key: &'static std::thread::LocalKey<Arc<Store<T>>>,
+    make: fn() -> Vec<T>,
+) -> Arc<Store<T>> {
+    // After the thread's locals are gone (a value dropped late in the thread's exit), a store
+    // of its own does the same.
+    key.try_with(Arc::clone).unwrap_or_else(|_| store(make()))
+}
+
+fn no_exps() -> Arc<Store<u64>> {
+    shared(&NO_EXPS, Vec::new)
+}
+
+fn no_coeffs() -> Arc<Store<Q>> {
+    shared(&NO_COEFFS, Vec::new)
+}
+
+fn one_coeffs() -> Arc<Store<Q>> {
+    shared(&ONE_COEFFS, || vec![Q::ONE])
+}
+
+/// The exponent storage of `exps`: the shared empty one when there are none.
+fn exps_store(exps: Vec<u64>) -> Arc<Store<u64>> {
+    if exps.is_empty() {
+        no_exps()
+    } else {
+        store(exps)
+    }
+}
+
+impl Default for Poly {
+    fn default() -> Poly {
+        Poly {
+            nw: 0,
+            exps: no_exps(),
+            coeffs: no_coeffs(),
+        }
+    }
+}
+
 impl<T: Weigh> Drop for Store<T> {
     fn drop(&mut self) {
-        crate::budget::note_poly(-(self.counted as isize));
+        if self.counted != 0 {
+            crate::budget::note_poly(-(self.counted as isize));
+        }
     }
 }
 
@@ -279,7 +336,7 @@ impl Poly {
     fn raw(nw: usize, exps: Vec<u64>, coeffs: Vec<Q>) -> Poly {
         Poly {
             nw,
-            exps: store(exps),
+            exps: exps_store(exps),
             coeffs: store(coeffs),
         }
     }
@@ -294,7 +351,16 @@ impl Poly {
         if c.is_zero() {
             return Poly::zero();
         }
-        Poly::raw(0, Vec::new(), vec![c])
+        let coeffs = if c == Q::ONE {
+            one_coeffs()
+        } else {
+            store(vec![c])
+        };
+        Poly {
+            nw: 0,
+            exps: no_exps(),
+            coeffs,
+        }
     }
 
     /// The constant one.
@@ -378,12 +444,12 @@ impl Poly {
             for i in 0..self.coeffs.len() {
                 out.extend_from_slice(&self.exps[i * nw..i * nw + nw - 1]);
             }
-            self.exps = store(out);
+            self.exps = exps_store(out);
             self.nw -= 1;
         }
         if self.coeffs.is_empty() {
             self.nw = 0;
-            self.exps = Arc::default();
+            self.exps = no_exps();
         }
     }
 
@@ -447,24 +513,27 @@ impl Poly {
 
     /// The set of variables that occur, ascending.
     pub fn vars(&self) -> Vec<Var> {
-        let mut mask = vec![0u64; self.nw];
-        for i in 0..self.coeffs.len() {
-            for (m, w) in mask
-                .iter_mut()
-                .zip(&self.exps[i * self.nw..(i + 1) * self.nw])
-            {
-                *m |= *w;
-            }
-        }
         let mut out = Vec::new();
-        for (wi, w) in mask.iter().enumerate() {
+        self.any_var(|v| {
+            out.push(v);
+            false
+        });
+        out
+    }
+
+    /// Whether `f` holds for some variable that occurs, asked in increasing order up to the
+    /// first that it holds for; without allocating.
+    pub fn any_var(&self, mut f: impl FnMut(Var) -> bool) -> bool {
+        let nw = self.nw;
+        for wi in 0..nw {
+            let mask = self.exps.chunks_exact(nw).fold(0u64, |m, t| m | t[wi]);
             for b in 0..8u32 {
-                if (w >> (8 * (7 - b))) & 0x7f != 0 {
-                    out.push(wi as Var * 8 + b);
+                if (mask >> (8 * (7 - b))) & 0x7f != 0 && f(wi as Var * 8 + b) {
+                    return true;
                 }
             }
         }
-        out
+        false
     }
 
     /// The degree in variable `v`.
@@ -516,28 +585,34 @@ impl Poly {
     }
 
     fn merge(&self, o: &Poly, negate: bool) -> Poly {
-        if self.nw < o.nw {
-            return self.widened(o.nw).merge(o, negate);
+        if o.is_zero() {
+            return self.clone();
         }
-        if o.nw < self.nw {
-            return self.merge(&o.widened(self.nw), negate);
+        if self.is_zero() {
+            return if negate { o.neg() } else { o.clone() };
         }
-        let nw = self.nw;
+        // Monomials of fewer words are padded with zero words as they are copied.
+        let (wa, wb) = (self.nw, o.nw);
+        let nw = wa.max(wb);
         let (na, nb) = (self.len(), o.len());
         let mut exps = Vec::with_capacity((na + nb) * nw);
         let mut coeffs = Vec::with_capacity(na + nb);
+        let push = |exps: &mut Vec<u64>, m: &[u64]| {
+            exps.extend_from_slice(m);
+            exps.extend(std::iter::repeat_n(0u64, nw - m.len()));
+        };
         let (mut i, mut j) = (0, 0);
         while i < na && j < nb {
-            let a = &self.exps[i * nw..(i + 1) * nw];
-            let b = &o.exps[j * nw..(j + 1) * nw];
-            match a.cmp(b) {
+            let a = &self.exps[i * wa..(i + 1) * wa];
+            let b = &o.exps[j * wb..(j + 1) * wb];
+            match cmp_words(a, b) {
                 Ordering::Greater => {
-                    exps.extend_from_slice(a);
+                    push(&mut exps, a);
                     coeffs.push(self.coeffs[i].clone());
                     i += 1;
                 }
                 Ordering::Less => {
-                    exps.extend_from_slice(b);
+                    push(&mut exps, b);
                     let c = &o.coeffs[j];
                     coeffs.push(if negate { c.neg() } else { c.clone() });
                     j += 1;
@@ -549,7 +624,7 @@ impl Poly {
                         self.coeffs[i].add(&o.coeffs[j])
                     };
                     if !c.is_zero() {
-                        exps.extend_from_slice(a);
+                        push(&mut exps, a);
                         coeffs.push(c);
                     }
                     i += 1;
@@ -557,35 +632,21 @@ impl Poly {
                 }
             }
         }
-        if i < na {
-            exps.extend_from_slice(&self.exps[i * nw..]);
-            coeffs.extend_from_slice(&self.coeffs[i..]);
+        for k in i..na {
+            push(&mut exps, &self.exps[k * wa..(k + 1) * wa]);
         }
-        if j < nb {
-            exps.extend_from_slice(&o.exps[j * nw..]);
-            if negate {
-                coeffs.extend(o.coeffs[j..].iter().map(Q::neg));
-            } else {
-                coeffs.extend_from_slice(&o.coeffs[j..]);
-            }
+        coeffs.extend_from_slice(&self.coeffs[i..]);
+        for k in j..nb {
+            push(&mut exps, &o.exps[k * wb..(k + 1) * wb]);
+        }
+        if negate {
+            coeffs.extend(o.coeffs[j..].iter().map(Q::neg));
+        } else {
+            coeffs.extend_from_slice(&o.coeffs[j..]);
         }
         let mut p = Poly::raw(nw, exps, coeffs);
         p.trim();
         p
-    }
-
-    /// The same terms with `nw` words per monomial (not canonical unless `nw` is the least).
-    fn widened(&self, nw: usize) -> Poly {
-        let mut exps = Vec::with_capacity(self.len() * nw);
-        for i in 0..self.len() {
-            exps.extend_from_slice(&self.exps[i * self.nw..(i + 1) * self.nw]);
-            exps.extend(std::iter::repeat_n(0u64, nw - self.nw));
-        }
-        Poly {
-            nw,
-            exps: store(exps),
-            coeffs: self.coeffs.clone(),
-        }
     }
 
     /// The negation.
@@ -601,6 +662,9 @@ impl Poly {
     pub fn scale(&self, c: &Q) -> Poly {
         if c.is_zero() {
             return Poly::zero();
+        }
+        if c.is_one() {
+            return self.clone();
         }
         Poly {
             nw: self.nw,
@@ -1037,6 +1101,36 @@ mod tests {
 
     fn x(v: Var) -> Poly {
         Poly::var(v)
+    }
+
+    /// Sums and differences of polynomials whose monomials take different numbers of words
+    /// (variables 0 and 9 are in the first and second word), with zero and one on either side:
+    /// each is the polynomial built term by term from its terms, and the shared storage of the
+    /// constants and of zero is never changed by an operation on a copy.
+    #[test]
+    fn sums_across_word_widths_and_with_shared_constants() {
+        let a = x(0).add(&Poly::int(3)); // x0 + 3: one word
+        let b = x(9).mul(&x(0)).unwrap().add(&Poly::int(-3)); // x0·x9 − 3: two words
+        let terms = |t: &[(&[(Var, u32)], i64)]| {
+            Poly::from_terms(t.iter().map(|(m, c)| (m.to_vec(), Q::int(*c))).collect()).unwrap()
+        };
+        let sum = terms(&[(&[(0, 1), (9, 1)], 1), (&[(0, 1)], 1)]);
+        assert_eq!(a.add(&b), sum);
+        assert_eq!(b.add(&a), sum);
+        let diff = terms(&[(&[(0, 1), (9, 1)], -1), (&[(0, 1)], 1), (&[], 6)]);
+        assert_eq!(a.sub(&b), diff);
+        assert_eq!(b.sub(&a), diff.neg());
+        assert_eq!(a.sub(&a), Poly::zero());
+        assert_eq!(Poly::zero().sub(&b), b.neg());
+        assert_eq!(b.add(&Poly::zero()), b);
+        assert_eq!(Poly::one().add(&Poly::one()), Poly::int(2));
+        assert_eq!(Poly::one().sub(&Poly::one()), Poly::zero());
+        let mut n = Poly::one();
+        n = n.negated();
+        assert_eq!(n, Poly::int(-1));
+        assert_eq!(Poly::one().as_constant(), Some(Q::ONE));
+        assert!(Poly::zero().is_zero() && Poly::zero().coeffs().is_empty());
+        assert_eq!(b.scale(&Q::ONE), b);
     }
 
     /// `Poly::substitute` at numbers: the value summed in ℚ is the value computed by hand, the

@@ -682,7 +682,7 @@ pub(super) fn mul_by_term(p: &Poly, t: &Poly, nw: usize) -> Result<Poly, PolyErr
     };
     let mut out = Poly {
         nw,
-        exps: store(exps),
+        exps: exps_store(exps),
         coeffs,
     };
     out.trim();
