@@ -247,21 +247,28 @@ pub fn cos_sin_degrees(ctx: &Ctx, deg: &BigRational) -> XResult<(Poly, Poly)> {
     if a.is_negative() {
         a += &full;
     }
+    if let Some(v) = ctx.cached_cos_sin(&a) {
+        return Ok(v);
+    }
     let turn = &a / &full;
     let m = turn.denom().to_u64().filter(|m| *m <= MAX_ORDER);
-    // In the statement's cyclotomic field when it holds the angle.
-    if let (Some((_, n, _)), Some(m)) = (ctx.cyclo(), m) {
-        if n % m == 0 {
-            return cyclo_cos_sin(ctx, &turn, n);
+    let v = match (ctx.cyclo(), m) {
+        // In the statement's cyclotomic field when it holds the angle.
+        (Some((_, n, _)), Some(m)) if n % m == 0 => cyclo_cos_sin(ctx, &turn, n),
+        (Some((_, n, _)), Some(m)) => {
+            // Outside the statement's field, a halving of the 3° family takes square roots
+            // that the field may not hold (7.5° beside 20°): a failure here asks for the field
+            // holding both, so the statement is checked again in it.
+            let both = num_integer::Integer::lcm(&n, &super::cyclo::field_for(m));
+            cos_sin_outside_field(ctx, deg, &a, &turn, Some(m))
+                .map_err(|e| ctx.needing_field(e, both))
         }
-        // Outside the statement's field, a halving of the 3° family takes square roots that
-        // the field may not hold (7.5° beside 20°): a failure here asks for the field holding
-        // both, so the statement is checked again in it.
-        let both = num_integer::Integer::lcm(&n, &super::cyclo::field_for(m));
-        return cos_sin_outside_field(ctx, deg, &a, &turn, Some(m))
-            .map_err(|e| ctx.needing_field(e, both));
-    }
-    cos_sin_outside_field(ctx, deg, &a, &turn, m)
+        _ => cos_sin_outside_field(ctx, deg, &a, &turn, m),
+    }?;
+    // Keyed by the field in force after the computation: where it adjoined the cyclotomic
+    // field or the fixed base angle, the same computation in the field it made gives these.
+    ctx.cache_cos_sin(&a, &v);
+    Ok(v)
 }
 
 /// `(cos, sin)` of `deg` degrees (`a` in `[0, 360)`, `turn` its fraction of a turn with
@@ -576,6 +583,40 @@ mod tests {
         let (c, s) = cos_sin_degrees(&ctx, &deg(1, 3)).unwrap();
         check_unit(&ctx, &c, &s);
         assert!(ctx.cyclo().is_none() && ctx.fixed_base().is_some());
+    }
+
+    /// The cosines and sines a context remembers are what computing them again gives: the
+    /// same polynomials, with no generator adjoined the second time; in another context the
+    /// same angle is computed afresh; and once a cyclotomic field is adjoined, angles are
+    /// computed in it as in a context that had the field from the start.
+    #[test]
+    fn remembered_cosines_are_those_computed_again() {
+        let ctx = Ctx::new();
+        let first = cos_sin_degrees(&ctx, &deg(75, 1)).unwrap();
+        let n = ctx.len();
+        assert!(n > 0, "cos 75° takes square roots");
+        assert_eq!(cos_sin_degrees(&ctx, &deg(75, 1)).unwrap(), first);
+        assert_eq!(cos_sin_degrees(&ctx, &deg(-285, 1)).unwrap(), first);
+        assert_eq!(ctx.len(), n);
+        let other = Ctx::new();
+        let again = cos_sin_degrees(&other, &deg(75, 1)).unwrap();
+        assert_eq!(other.display(&again.0), ctx.display(&first.0));
+        assert_eq!(other.len(), n);
+        // 90° remembered before the field of 20° (of one 18th of a turn) is adjoined; 30° after
+        // it is the field's value, as in a context that had the field first.
+        let a = Ctx::new();
+        let (c90, s90) = cos_sin_degrees(&a, &deg(90, 1)).unwrap();
+        assert_eq!((c90.clone(), s90), (Poly::zero(), Poly::one()));
+        let _ = cos_sin_degrees(&a, &deg(20, 1)).unwrap();
+        assert!(a.cyclo().is_some());
+        let (c20, s20) = cos_sin_degrees(&a, &deg(20, 1)).unwrap();
+        check_unit(&a, &c20, &s20);
+        assert_eq!(cos_sin_degrees(&a, &deg(90, 1)).unwrap().0, c90);
+        let b = Ctx::new();
+        let _ = cos_sin_degrees(&b, &deg(20, 1)).unwrap();
+        let (c30a, _) = cos_sin_degrees(&a, &deg(30, 1)).unwrap();
+        let (c30b, _) = cos_sin_degrees(&b, &deg(30, 1)).unwrap();
+        assert_eq!(c30a, c30b);
     }
 
     #[test]

@@ -585,7 +585,15 @@ struct CtxData {
     /// Whether the statement's cyclotomic field is the one its failures asked for
     /// ([`Ctx::set_field_requested`]): then they ask for no other.
     field_requested: bool,
+    /// The exact cosines and sines of angles in degrees computed so far, by the angle in
+    /// `[0, 360)` and the field they were computed in (the cyclotomic field's `N` and the
+    /// fixed base angle's generators): see [`Ctx::cached_cos_sin`].
+    trig: HashMap<TrigKey, (Poly, Poly)>,
 }
+
+/// An angle in degrees in `[0, 360)`, the `N` of the cyclotomic field and the fixed base
+/// angle's generators in force.
+type TrigKey = (num_rational::BigRational, Option<u64>, Option<(Var, Var)>);
 
 impl fmt::Debug for Ctx {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -625,6 +633,34 @@ impl Ctx {
             products: self.products.clone(),
             statement: std::cell::Cell::new(0),
         }
+    }
+
+    /// The key of an angle `a` in `[0, 360)` degrees in the field in force.
+    fn trig_key(&self, a: &num_rational::BigRational) -> TrigKey {
+        let d = self.data.borrow();
+        (a.clone(), d.cyclo.as_ref().map(|c| c.1), d.fixed)
+    }
+
+    /// The cosine and sine of `a` degrees (in `[0, 360)`) computed before in this context (or
+    /// the one it was copied from), in the field now in force. The generators they mention
+    /// are still those of the context, and the same computation again would find the same
+    /// radicals and field and give the same polynomials; so this only spares the work. A
+    /// point context ([`Ctx::fork`]) takes square roots differently and uses none.
+    pub(crate) fn cached_cos_sin(&self, a: &num_rational::BigRational) -> Option<(Poly, Poly)> {
+        if self.point_mode {
+            return None;
+        }
+        let key = self.trig_key(a);
+        self.data.borrow().trig.get(&key).cloned()
+    }
+
+    /// Remembers the cosine and sine of `a` degrees (see [`Ctx::cached_cos_sin`]).
+    pub(crate) fn cache_cos_sin(&self, a: &num_rational::BigRational, v: &(Poly, Poly)) {
+        if self.point_mode {
+            return;
+        }
+        let key = self.trig_key(a);
+        self.data.borrow_mut().trig.insert(key, v.clone());
     }
 
     /// The number of generators.
