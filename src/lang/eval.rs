@@ -81,9 +81,14 @@ pub use piecewise::{expand as expand_piecewise, has_piecewise, is_piecewise};
 pub trait Domain {
     /// The scalar type.
     type S: Scalar;
-    /// The value of a free scalar generator, such as `q_x` or `a`. `group` lists every
-    /// component of the same declared symbol, in order, so they can be created together.
-    fn component(&mut self, name: &str, group: &[String]) -> Result<Self::S, DomainError>;
+    /// The value of a free scalar generator, such as `q_x` or `a`. `group` gives every
+    /// component of the same declared symbol, in order, so they can be created together
+    /// (asked only where they are created).
+    fn component(
+        &mut self,
+        name: &str,
+        group: &dyn Fn() -> Vec<String>,
+    ) -> Result<Self::S, DomainError>;
     /// `(cos a, sin a)`.
     fn trig(&mut self, a: &AngleVal) -> Result<(Self::S, Self::S), DomainError>;
     /// An angle used as a plain real number.
@@ -612,12 +617,37 @@ impl<'a, D: Domain> Evaluator<'a, D> {
         Some(self.with_blocked(name, |me| me.eval(&e)))
     }
 
+    /// Whether a substitution in force may replace `base` or one of its parts (`base_x`,
+    /// `base_v`): some substitution's name begins with it.
+    fn may_be_substituted(&self, base: &str) -> bool {
+        self.env.substs.iter().any(|(n, _)| n.starts_with(base))
+    }
+
     fn scalar_component(&mut self, base: &str, comp: &str, span: Span) -> Result<D::S, EvalError> {
         let full = format!("{base}_{comp}");
-        if let Some(v) = self.subst_value(&full, span) {
-            let v = v?;
-            return match v {
-                Value::Scalar(s) => Ok(s),
+        if self.may_be_substituted(base) {
+            if let Some(v) = self.substituted_component(base, comp, &full, span)? {
+                return Ok(v);
+            }
+        }
+        let env = self.env;
+        self.dom
+            .component(&full, &|| env.components(base))
+            .map_err(|e| e.at(span))
+    }
+
+    /// The component `full` (`base_comp`) where a substitution replaces it, its vector part
+    /// or `base` itself.
+    fn substituted_component(
+        &mut self,
+        base: &str,
+        comp: &str,
+        full: &str,
+        span: Span,
+    ) -> Result<Option<D::S>, EvalError> {
+        if let Some(v) = self.subst_value(full, span) {
+            return match v? {
+                Value::Scalar(s) => Ok(Some(s)),
                 other => Err(err(
                     span,
                     ErrorKind::Type,
@@ -633,11 +663,11 @@ impl<'a, D: Domain> Evaluator<'a, D> {
             let vname = format!("{base}_v");
             if let Some(v) = self.subst_value(&vname, span) {
                 return match v? {
-                    Value::Vector(v) => Ok(match comp {
+                    Value::Vector(v) => Ok(Some(match comp {
                         "x" => v.x,
                         "y" => v.y,
                         _ => v.z,
-                    }),
+                    })),
                     other => Err(err(
                         span,
                         ErrorKind::Type,
@@ -661,7 +691,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                 (Value::Vector(q), "z") => Some(q.z.clone()),
                 _ => None,
             };
-            return got.ok_or_else(|| {
+            return got.map(Some).ok_or_else(|| {
                 err(
                     span,
                     ErrorKind::Type,
@@ -669,8 +699,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                 )
             });
         }
-        let group = self.env.components(base);
-        self.dom.component(&full, &group).map_err(|e| e.at(span))
+        Ok(None)
     }
 
     fn name(&mut self, n: &str, span: Span) -> Result<Value<D::S>, EvalError> {
@@ -726,7 +755,7 @@ impl<'a, D: Domain> Evaluator<'a, D> {
             }
             return match kind {
                 DeclKind::Scalar => {
-                    let g = vec![n.to_string()];
+                    let g = || vec![n.to_string()];
                     self.dom
                         .component(n, &g)
                         .map(Value::Scalar)
@@ -803,7 +832,12 @@ impl<'a, D: Domain> Evaluator<'a, D> {
 
     fn vector_part(&mut self, base: &str, span: Span) -> Result<Vec3<D::S>, EvalError> {
         let vname = format!("{base}_v");
-        if let Some(v) = self.subst_value(&vname, span) {
+        let sub = if self.may_be_substituted(base) {
+            self.subst_value(&vname, span)
+        } else {
+            None
+        };
+        if let Some(v) = sub {
             return match v? {
                 Value::Vector(v) => Ok(v),
                 Value::Scalar(s) if s.zero_status() == Some(true) => Ok(Vec3::zero()),

@@ -296,8 +296,16 @@ impl Domain for ExactDomain {
         Ok(r.with_conds(&conds))
     }
 
-    fn component(&mut self, name: &str, group: &[String]) -> Result<Ex, DomainError> {
-        for g in group {
+    fn component(
+        &mut self,
+        name: &str,
+        group: &dyn Fn() -> Vec<String>,
+    ) -> Result<Ex, DomainError> {
+        // A component is created with its whole group, so one that exists has its group.
+        if let Some(v) = self.ctx.lookup(name) {
+            return Ok(Ex::gen(&self.ctx, v));
+        }
+        for g in &group() {
             self.ctx.free(g)?;
         }
         let v = self.ctx.free(name)?;

@@ -115,7 +115,11 @@ impl Domain for F64Domain {
         Ok(a.rank(1e-9 * scale) as f64)
     }
 
-    fn component(&mut self, name: &str, _group: &[String]) -> Result<f64, DomainError> {
+    fn component(
+        &mut self,
+        name: &str,
+        _group: &dyn Fn() -> Vec<String>,
+    ) -> Result<f64, DomainError> {
         // A symbol the exact evaluation never created has no value at the point: it does not
         // occur in the exact values, so any value serves; zero is used.
         Ok(self.values.get(name).copied().unwrap_or(0.0))

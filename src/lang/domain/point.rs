@@ -174,7 +174,11 @@ impl PointDomain {
 impl Domain for PointDomain {
     type S = Ex;
 
-    fn component(&mut self, name: &str, _group: &[String]) -> Result<Ex, DomainError> {
+    fn component(
+        &mut self,
+        name: &str,
+        _group: &dyn Fn() -> Vec<String>,
+    ) -> Result<Ex, DomainError> {
         Ok(Ex::rational(self.value_of(name)))
     }
 

@@ -21,7 +21,11 @@ impl<D: Domain> Evaluator<'_, D> {
         let group = self.env.components(n);
         let mut c = Vec::with_capacity(4);
         for g in &group {
-            c.push(self.dom.component(g, &group).map_err(|e| e.at(span))?);
+            c.push(
+                self.dom
+                    .component(g, &|| group.clone())
+                    .map_err(|e| e.at(span))?,
+            );
         }
         let mut it = c.into_iter();
         let (Some(x), Some(y), Some(z), Some(w)) = (it.next(), it.next(), it.next(), it.next())
