@@ -129,15 +129,42 @@ fn qmax(a: Q, b: Q) -> Q {
     }
 }
 
-/// `floor(x 2^p) / 2^p`.
+/// `floor(x 2^p) / 2^p`. A dyadic `x` is shifted (a shift of a `BigInt` rounds towards
+/// negative infinity, as `div_floor` does).
 fn floor_grid(x: &Q, p: u32) -> Q {
-    dyadic((x.numer() << p).div_floor(x.denom()), u64::from(p))
+    let p64 = u64::from(p);
+    match pow2_exp(x.denom()) {
+        Some(k) if k <= p64 => x.clone(),
+        Some(k) => dyadic(x.numer() >> (k - p64), p64),
+        None => dyadic((x.numer() << p).div_floor(x.denom()), p64),
+    }
 }
 
 /// `ceil(x 2^p) / 2^p`.
 fn ceil_grid(x: &Q, p: u32) -> Q {
-    dyadic(-((-(x.numer() << p)).div_floor(x.denom())), u64::from(p))
+    let p64 = u64::from(p);
+    match pow2_exp(x.denom()) {
+        Some(k) if k <= p64 => x.clone(),
+        Some(k) => dyadic(-((-x.numer()) >> (k - p64)), p64),
+        None => dyadic(-((-(x.numer() << p)).div_floor(x.denom())), p64),
+    }
 }
+
+/// `floor(x 2^g / n) / 2^g` for an integer `n > 0`: one integer division, no gcd.
+fn floor_grid_div(x: &Q, n: u64, g: u32) -> Q {
+    let d = x.denom() * BigInt::from(n);
+    dyadic((x.numer() << g).div_floor(&d), u64::from(g))
+}
+
+/// `ceil(x 2^g / n) / 2^g` for an integer `n > 0`.
+fn ceil_grid_div(x: &Q, n: u64, g: u32) -> Q {
+    let d = x.denom() * BigInt::from(n);
+    dyadic(-((-(x.numer() << g)).div_floor(&d)), u64::from(g))
+}
+
+/// The guard bits of a quotient by an integer inside a series: its ends are rounded outward
+/// to the grid `2^-(p + GUARD)`, finer than the `2^-p` that long ends are rounded to.
+const GUARD: u32 = 16;
 
 /// A closed interval `[lo, hi]` of reals.
 #[derive(Clone, Debug, PartialEq)]
@@ -313,9 +340,22 @@ impl Iv {
         Iv::new(qmax(self.lo, -&one), qmin(self.hi, one))
     }
 
-    /// The midpoint, as an `f64` (only to choose a reduction, never to decide).
+    /// The midpoint, as an `f64` (only to choose a reduction, never to decide). Halving is
+    /// exact in `f64`, so this is the midpoint rounded once.
     pub fn mid_f64(&self) -> f64 {
-        ((&self.lo + &self.hi) / q(2)).to_f64().unwrap_or(f64::NAN)
+        qadd(&self.lo, &self.hi)
+            .to_f64()
+            .map_or(f64::NAN, |s| s / 2.0)
+    }
+
+    /// `x / n` for an integer `n > 0`, the ends rounded outward to the grid `2^-(p + GUARD)`:
+    /// the ends stay dyadic, so the series that divide by their term's index find no gcd.
+    fn div_int(&self, n: u64, p: Prec) -> Iv {
+        let g = p.0 + GUARD;
+        Iv::new(
+            floor_grid_div(&self.lo, n, g),
+            ceil_grid_div(&self.hi, n, g),
+        )
     }
 }
 
@@ -448,8 +488,7 @@ fn taylor(r: &Iv, cos: bool, p: Prec) -> Iv {
     let mut term = if cos { Iv::point(Q::one()) } else { r.clone() };
     loop {
         if k > 1 {
-            let f = Q::new(BigInt::one(), BigInt::from(u64::from(k) * u64::from(k - 1)));
-            term = term.mul(&r2, p).mul(&Iv::point(f), p);
+            term = term.mul(&r2, p).div_int(u64::from(k) * u64::from(k - 1), p);
         }
         acc = if sign > 0 {
             acc.add(&term, p)
@@ -459,9 +498,9 @@ fn taylor(r: &Iv, cos: bool, p: Prec) -> Iv {
         sign = -sign;
         k += 2;
         // m^k / k!, from the one before.
-        mk = ceil_grid(
-            &(qmul(&qmul(&mk, &m), &m)
-                / Q::from_integer(BigInt::from(u64::from(k) * u64::from(k - 1)))),
+        mk = ceil_grid_div(
+            &qmul(&qmul(&mk, &m), &m),
+            u64::from(k) * u64::from(k - 1),
             p.0 + 40,
         );
         let bound = mk.clone();
@@ -539,7 +578,7 @@ fn atan_small(t: &Iv, p: Prec) -> Option<Iv> {
         if k > 1 {
             power = power.mul(&u2, p);
         }
-        let term = power.mul(&Iv::point(Q::new(BigInt::one(), BigInt::from(k))), p);
+        let term = power.div_int(u64::from(k), p);
         acc = if sign > 0 {
             acc.add(&term, p)
         } else {
@@ -548,7 +587,7 @@ fn atan_small(t: &Iv, p: Prec) -> Option<Iv> {
         sign = -sign;
         k += 2;
         mk = ceil_grid(&qmul(&qmul(&mk, &m), &m), p.0 + 40);
-        let bound = &mk / q(i64::from(k));
+        let bound = ceil_grid_div(&mk, u64::from(k), p.0 + 40);
         if qcmp(&bound, &target) == Ordering::Less || k > 8 * p.0 + 40 {
             break bound;
         }
@@ -632,6 +671,42 @@ mod tests {
         } else {
             v
         }
+    }
+
+    /// The grid roundings and the quotients by an integer are their definitions by integer
+    /// division, for dyadic and other rationals of both signs, on and off the grid.
+    #[test]
+    fn grid_roundings_are_their_definitions() {
+        let by_div = |x: &Q, p: u32, up: bool| {
+            let n = x.numer() << p;
+            let f = if up {
+                -((-n).div_floor(x.denom()))
+            } else {
+                n.div_floor(x.denom())
+            };
+            Q::new(f, pow2(p))
+        };
+        let mut xs = Vec::new();
+        for num in [-1_000_003_i64, -77, -5, -1, 0, 1, 3, 64, 1_000_003] {
+            for den in [1_i64, 2, 3, 8, 1 << 20, 1 << 40, 7 << 30] {
+                xs.push(Q::new(BigInt::from(num), BigInt::from(den)));
+            }
+        }
+        for x in &xs {
+            for p in [0, 1, 5, 20, 64] {
+                assert_eq!(floor_grid(x, p), by_div(x, p, false), "floor {x} at {p}");
+                assert_eq!(ceil_grid(x, p), by_div(x, p, true), "ceil {x} at {p}");
+                for n in [1_u64, 3, 12, 1 << 10] {
+                    let q = x / Q::from_integer(BigInt::from(n));
+                    assert_eq!(floor_grid_div(x, n, p), by_div(&q, p, false));
+                    assert_eq!(ceil_grid_div(x, n, p), by_div(&q, p, true));
+                    let iv = Iv::new(x.clone(), x.clone()).div_int(n, Prec(p));
+                    assert!(iv.lo <= q && q <= iv.hi);
+                }
+            }
+        }
+        let iv = Iv::new(q(-3), Q::new(BigInt::from(5), BigInt::from(3)));
+        assert_eq!(iv.mid_f64(), -2.0 / 3.0);
     }
 
     /// `iv` contains the decimal `s` (given to 40 digits, so within 1e-39 of the truth) and is
