@@ -1,10 +1,12 @@
 //! Numbers below both scalars: the correctly rounded conversion of rationals to `f64`, which
-//! the `f64` scalar ([`crate::scalar`]) and the exact one ([`crate::exact`]) both use.
+//! the `f64` scalar ([`crate::scalar`]) and the exact one ([`crate::exact`]) both use; and
+//! the greatest common divisor of big integers with the products and sums of rationals built
+//! on it ([`gcd`], [`rat_mul`], [`rat_add`]).
 
-use num_bigint::{BigInt, Sign};
+use num_bigint::{BigInt, BigUint, Sign};
 use num_integer::Integer;
 use num_rational::BigRational;
-use num_traits::{Signed, ToPrimitive, Zero};
+use num_traits::{One, Signed, ToPrimitive, Zero};
 
 /// The `f64` nearest to `n / d` (ties to even), for `d > 0`. Overflow gives ±∞, underflow
 /// rounds into the subnormal range or to ±0.
@@ -103,6 +105,155 @@ fn scale_pow2(x: f64, e: i64) -> f64 {
 /// The `f64` nearest to a rational.
 pub fn rational_to_f64(q: &BigRational) -> f64 {
     ratio_to_f64(q.numer(), q.denom())
+}
+
+// ----- greatest common divisors -----
+
+/// The greatest common divisor of two `u128`s (binary: shifts and subtractions).
+fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
+    if a == 0 {
+        return b;
+    }
+    if b == 0 {
+        return a;
+    }
+    let shift = (a | b).trailing_zeros();
+    a >>= a.trailing_zeros();
+    loop {
+        b >>= b.trailing_zeros();
+        if a > b {
+            std::mem::swap(&mut a, &mut b);
+        }
+        b -= a;
+        if b == 0 {
+            return a << shift;
+        }
+    }
+}
+
+/// The greatest common divisor of `a` and `b` (non-negative; `gcd(0, 0) = 0`), by Lehmer's
+/// algorithm (Knuth, TAOCP 4.5.2, Algorithm L): Euclid's quotients are found from the leading
+/// 63 bits of both numbers, as long as both ends of the interval that the full quotient lies
+/// in give the same one, and applied to the full numbers at once, a few multiplications by
+/// single words in place of a long division each; below 128 bits it finishes in `u128`.
+/// `num-bigint`'s own gcd (binary, a shift of the whole number per step) is the reference in
+/// the tests.
+pub fn gcd(a: &BigInt, b: &BigInt) -> BigInt {
+    BigInt::from(gcd_uint(a.magnitude().clone(), b.magnitude().clone()))
+}
+
+fn gcd_uint(mut u: BigUint, mut v: BigUint) -> BigUint {
+    if u < v {
+        std::mem::swap(&mut u, &mut v);
+    }
+    loop {
+        if v.is_zero() {
+            return u;
+        }
+        if u.bits() <= 128 {
+            let (x, y) = (u.to_u128().unwrap_or(0), v.to_u128().unwrap_or(0));
+            return BigUint::from(gcd_u128(x, y));
+        }
+        let k = u.bits() - 63;
+        let uh = (&u >> k).to_i128().unwrap_or(0);
+        let vh = (&v >> k).to_i128().unwrap_or(0);
+        let (a, b, c, d) = lehmer_cofactors(uh, vh);
+        if b == 0 {
+            let r = &u % &v;
+            u = v;
+            v = r;
+            continue;
+        }
+        // (u, v) ← (a u + b v, c u + d v): two consecutive remainders of Euclid's sequence,
+        // by the Lehmer condition; the matrix is unimodular, so the gcd is kept whatever.
+        let (bu, bv) = (BigInt::from(u.clone()), BigInt::from(v.clone()));
+        let nu = &bu * a + &bv * b;
+        let nv = &bu * c + &bv * d;
+        match (nu.to_biguint(), nv.to_biguint()) {
+            (Some(x), Some(y)) if x > y && x < u => {
+                u = x;
+                v = y;
+            }
+            // Never for the true quotients; a division step instead.
+            _ => {
+                let r = &u % &v;
+                u = v;
+                v = r;
+            }
+        }
+    }
+}
+
+/// The cofactors `(a, b, c, d)` of as many Euclid steps on the leading parts `uh ≥ vh` (below
+/// 2^63) as are certainly the steps on the full numbers: each quotient is taken only where
+/// `(uh + a) / (vh + c)` and `(uh + b) / (vh + d)`, between which the full quotient lies, agree.
+/// `b = 0` when no step was certain.
+fn lehmer_cofactors(mut uh: i128, mut vh: i128) -> (i128, i128, i128, i128) {
+    let (mut a, mut b, mut c, mut d) = (1i128, 0i128, 0i128, 1i128);
+    loop {
+        let (n1, d1, n2, d2) = (uh + a, vh + c, uh + b, vh + d);
+        if d1 <= 0 || d2 <= 0 || n1 < 0 || n2 < 0 {
+            break;
+        }
+        let q = n1 / d1;
+        if q != n2 / d2 {
+            break;
+        }
+        let (Some(qc), Some(qd), Some(qv)) =
+            (q.checked_mul(c), q.checked_mul(d), q.checked_mul(vh))
+        else {
+            break;
+        };
+        (a, c) = (c, a - qc);
+        (b, d) = (d, b - qd);
+        (uh, vh) = (vh, uh - qv);
+    }
+    (a, b, c, d)
+}
+
+/// `x / y` for `y > 0` and `x` a multiple of `y` (`x` itself when `y` is one).
+fn div_exact(x: &BigInt, y: &BigInt) -> BigInt {
+    if y.is_one() {
+        x.clone()
+    } else {
+        x / y
+    }
+}
+
+/// `x · y` of two rationals in lowest terms, in lowest terms: each numerator is divided by
+/// its gcd with the other's denominator first (Knuth 4.5.1), so the product needs no gcd of
+/// its own.
+pub fn rat_mul(x: &BigRational, y: &BigRational) -> BigRational {
+    if x.is_zero() || y.is_zero() {
+        return BigRational::zero();
+    }
+    let (a, b, c, d) = (x.numer(), x.denom(), y.numer(), y.denom());
+    let g1 = gcd(a, d);
+    let g2 = gcd(c, b);
+    let num = div_exact(a, &g1) * div_exact(c, &g2);
+    let den = div_exact(b, &g2) * div_exact(d, &g1);
+    BigRational::new_raw(num, den)
+}
+
+/// `x + y` of two rationals in lowest terms, in lowest terms (Knuth 4.5.1): with
+/// `g = gcd(b, d)`, the sum `(a (d/g) + c (b/g)) / ((b/g) d)` shares with its denominator
+/// only factors of `g`.
+pub fn rat_add(x: &BigRational, y: &BigRational) -> BigRational {
+    let (a, b, c, d) = (x.numer(), x.denom(), y.numer(), y.denom());
+    if b.is_one() && d.is_one() {
+        return BigRational::from_integer(a + c);
+    }
+    let g = gcd(b, d);
+    if g.is_one() {
+        return BigRational::new_raw(a * d + c * b, b * d);
+    }
+    let (bg, dg) = (b / &g, d / &g);
+    let t = a * &dg + c * &bg;
+    if t.is_zero() {
+        return BigRational::zero();
+    }
+    let g2 = gcd(&t, &g);
+    BigRational::new_raw(div_exact(&t, &g2), bg * div_exact(d, &g2))
 }
 
 #[cfg(test)]
@@ -230,5 +381,68 @@ mod tests {
         assert_eq!(rational_to_f64(&tiny), f64::from_bits(1));
         let huge = BigRational::from_integer(BigInt::from(1) << 2000usize);
         assert!(rational_to_f64(&huge).is_infinite());
+    }
+
+    /// A random big integer of up to `words` 64-bit words, from a xorshift stream.
+    fn big(next: &mut impl FnMut() -> u64, words: usize) -> BigInt {
+        let n = (next() as usize) % (words + 1);
+        let digits: Vec<u64> = (0..n).map(|_| next()).collect();
+        let mut x = BigInt::from(BigUint::new(
+            digits
+                .iter()
+                .flat_map(|d| [*d as u32, (*d >> 32) as u32])
+                .collect(),
+        ));
+        // Some short numbers, and some with few bits set.
+        if next() % 4 == 0 {
+            x >>= (next() % 200) as usize;
+        }
+        if next() % 2 == 0 {
+            -x
+        } else {
+            x
+        }
+    }
+
+    /// Lehmer's gcd against `num-bigint`'s on random numbers of up to 640 bits, with common
+    /// factors of up to 320 bits and powers of two, and on the edge cases; the products and
+    /// sums of rationals against `BigRational`'s.
+    #[test]
+    fn gcd_and_rational_arithmetic_agree_with_num_bigint() {
+        let mut x: u64 = 0x2545_F491_4F6C_DD1D;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        let edge = [
+            BigInt::zero(),
+            BigInt::one(),
+            BigInt::from(u64::MAX),
+            BigInt::one() << 127,
+            (BigInt::one() << 128) - 1,
+            BigInt::one() << 200,
+        ];
+        for a in &edge {
+            for b in &edge {
+                assert_eq!(gcd(a, b), a.gcd(b), "gcd({a}, {b})");
+            }
+        }
+        for _ in 0..3000 {
+            let g = big(&mut next, 5);
+            let a = big(&mut next, 5) * &g;
+            let b = big(&mut next, 5) * &g << ((next() % 70) as usize);
+            assert_eq!(gcd(&a, &b), a.gcd(&b), "gcd({a}, {b})");
+            assert_eq!(gcd(&b, &a), a.gcd(&b));
+            let d1 = big(&mut next, 3).abs() + 1;
+            let d2 = (big(&mut next, 3).abs() + 1) * &g.abs().max(BigInt::one());
+            let r1 = BigRational::new(a.clone(), d1);
+            let r2 = BigRational::new(b.clone(), d2);
+            assert_eq!(rat_mul(&r1, &r2), &r1 * &r2);
+            assert_eq!(rat_add(&r1, &r2), &r1 + &r2);
+            assert_eq!(rat_add(&r1, &-&r1), BigRational::zero());
+            assert_eq!(rat_add(&r1, &r1), &r1 + &r1);
+        }
     }
 }

@@ -127,14 +127,14 @@ impl Q {
                 let (a, b, c, d) = (*a as i128, *b as i128, *c as i128, *d as i128);
                 match (a * d).checked_add(c * b) {
                     Some(n) => Q::from_i128(n, b * d),
-                    None => Q::from_big(self.to_big() + o.to_big()),
+                    None => Q::from_big(crate::num::rat_add(&self.to_big(), &o.to_big())),
                 }
             }
             // Integers need no greatest common divisor (which `BigRational` would compute).
             _ if self.is_integer() && o.is_integer() => {
                 Q::from_big(BigRational::from_integer(self.numer() + o.numer()))
             }
-            _ => Q::from_big(self.to_big() + o.to_big()),
+            _ => Q::from_big(crate::num::rat_add(&self.to_big(), &o.to_big())),
         }
     }
 
@@ -172,7 +172,7 @@ impl Q {
             _ if self.is_integer() && o.is_integer() => {
                 Q::from_big(BigRational::from_integer(self.numer() * o.numer()))
             }
-            _ => Q::from_big(self.to_big() * o.to_big()),
+            _ => Q::from_big(crate::num::rat_mul(&self.to_big(), &o.to_big())),
         }
     }
 
