@@ -311,7 +311,7 @@ mod tests {
             let bits_b = next() % 54;
             let a = (next() >> (64 - bits_a.max(1))) as i64;
             let b = ((next() >> (64 - bits_b.max(1))) as i64).max(1);
-            pairs.push((if next() % 2 == 0 { a } else { -a }, b));
+            pairs.push((if next().is_multiple_of(2) { a } else { -a }, b));
         }
         for (a, b) in pairs {
             let (n, d) = (BigInt::from(a), BigInt::from(b));
@@ -394,10 +394,10 @@ mod tests {
                 .collect(),
         ));
         // Some short numbers, and some with few bits set.
-        if next() % 4 == 0 {
+        if next().is_multiple_of(4) {
             x >>= (next() % 200) as usize;
         }
-        if next() % 2 == 0 {
+        if next().is_multiple_of(2) {
             -x
         } else {
             x
@@ -432,7 +432,7 @@ mod tests {
         for _ in 0..3000 {
             let g = big(&mut next, 5);
             let a = big(&mut next, 5) * &g;
-            let b = big(&mut next, 5) * &g << ((next() % 70) as usize);
+            let b = (big(&mut next, 5) * &g) << ((next() % 70) as usize);
             assert_eq!(gcd(&a, &b), a.gcd(&b), "gcd({a}, {b})");
             assert_eq!(gcd(&b, &a), a.gcd(&b));
             let d1 = big(&mut next, 3).abs() + 1;
