@@ -435,12 +435,13 @@ impl Checker<'_> {
                 if !label.is_empty() {
                     tr.message.push_str(&format!(" ({label})"));
                 }
-                if let Some((w, pt)) = w {
+                let pt = w.map(|(w, pt)| {
                     tr.float = self.float_at_point(lhs_e, rhs_e, &pt, rel);
                     tr.witness = Some(w);
-                }
+                    pt
+                });
                 if rel.kind() == RelKind::Equation && tr.verdict == Verdict::Refuted {
-                    set_hints(&mut tr, hints::find(self, lhs_e, rhs_e));
+                    set_hints(&mut tr, hints::find(self, lhs_e, rhs_e, pt.as_ref()));
                 }
             }
         }

@@ -57,7 +57,15 @@ impl Variant {
 }
 
 /// Hints for a refuted `lhs = rhs`, with their rewritten steps.
-pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
+///
+/// `witness` is the point the step was refuted at: rewritten steps whose sides clearly differ
+/// there in `f64` are not decided (see [`Evaluated`]).
+pub(super) fn find(
+    ck: &mut Checker<'_>,
+    lhs: &Expr,
+    rhs: &Expr,
+    witness: Option<&crate::exact::point::Point>,
+) -> Vec<Hint> {
     let mut variants: Vec<Variant> = Vec::new();
     let src = |e: &Expr| ck.text(e.span);
     // Which side deviates from the textbook: the one that is not a builtin rotation where the
@@ -252,7 +260,10 @@ pub(super) fn find(ck: &mut Checker<'_>, lhs: &Expr, rhs: &Expr) -> Vec<Hint> {
     // One memo for every rewrite tried here and by the convention detector: most rewrites keep
     // one side of the step as written, which is then evaluated once (the right side not at
     // all when it is the value the step was just decided with).
-    let mut memo = Evaluated::with_last(ck);
+    let mut memo = match witness {
+        Some(pt) => Evaluated::with_witness(ck, pt),
+        None => Evaluated::with_last(ck),
+    };
     let mut out = accept(ck, tried, &mut memo);
     // A negated angle in a product of rotations (`R_z(α) R_x(0) R_z(-γ)`) is not a matrix
     // written in the other convention: the remark stays only when the transpose explains the

@@ -5,8 +5,15 @@
 use super::scope::{Checker, Kept};
 use super::sides::{align, Outcome, Sides};
 use crate::exact::ex::Ex;
+use crate::exact::point::Point;
 use crate::lang::ast::{Expr, ExprKind, Rel};
-use crate::lang::eval::Value;
+use crate::lang::domain::F64Domain;
+use crate::lang::eval::{Evaluator, Value};
+
+/// The relative difference of two `f64` components above which the screen of [`Evaluated`]
+/// takes them for different numbers: far above the rounding of an evaluation at a point of
+/// moderate size (about 1e-15), so that a rewritten step that holds is not rejected.
+const SCREEN_TOLERANCE: f64 = 1e-6;
 
 pub(super) fn holds(ck: &mut Checker<'_>, l: &Expr, r: &Expr) -> bool {
     holds_in(ck, l, r, &mut Evaluated::default())
@@ -16,29 +23,97 @@ pub(super) fn holds(ck: &mut Checker<'_>, l: &Expr, r: &Expr) -> bool {
 /// substitutions in force and of generators before it was evaluated: a side asked for again is
 /// not evaluated again when that would give the same value, as the chain's left side is reused
 /// in `decide.rs` (the same substitutions, and no generator but free symbols created since).
+///
+/// With a witness point of the refuted step ([`Evaluated::with_witness`]), the sides are also
+/// evaluated there in `f64` first: every assumption in force holds at the witness, so a
+/// rewritten step that holds has sides equal there, and one whose sides clearly differ there
+/// (every component finite, every symbol valued, a difference above [`SCREEN_TOLERANCE`]
+/// relative) is rejected without its exact decision. The screen only spares work: a step it
+/// lets through is decided exactly, and it never accepts one.
 #[derive(Default)]
-pub(super) struct Evaluated(Vec<Kept>);
+pub(super) struct Evaluated {
+    kept: Vec<Kept>,
+    screen: Option<Screen>,
+}
+
+/// The `f64` domain at a witness point, and the sides evaluated there so far (`None` where a
+/// side does not evaluate, reads a symbol without a value at the point, or is not numbers).
+struct Screen {
+    dom: F64Domain,
+    sides: Vec<(Expr, Option<Value<f64>>)>,
+}
 
 impl Evaluated {
     /// A memo that starts with the value the statement machine keeps for the chain
     /// (`Checker::last_eval`, the last step's right side), under the same rule of reuse.
     pub(super) fn with_last(ck: &Checker<'_>) -> Evaluated {
-        Evaluated(ck.last_eval.iter().cloned().collect())
+        Evaluated {
+            kept: ck.last_eval.iter().cloned().collect(),
+            screen: None,
+        }
+    }
+
+    /// [`Evaluated::with_last`], screened at the witness point `pt` of the refuted step.
+    pub(super) fn with_witness(ck: &Checker<'_>, pt: &Point) -> Evaluated {
+        let mut dom = F64Domain::at(&ck.sec.ctx, pt);
+        dom.dens = ck.dens.clone();
+        Evaluated {
+            screen: Some(Screen {
+                dom,
+                sides: Vec::new(),
+            }),
+            ..Evaluated::with_last(ck)
+        }
     }
 }
 
 fn eval_side(ck: &mut Checker<'_>, e: &Expr, memo: &mut Evaluated) -> Option<Value<Ex>> {
-    if let Some(k) = memo.0.iter().find(|k| ck.still_valid(k, e)) {
+    if let Some(k) = memo.kept.iter().find(|k| ck.still_valid(k, e)) {
         return Some(k.value.clone());
     }
     let k = ck.eval_kept(e).ok()?;
     let v = k.value.clone();
-    memo.0.push(k);
+    memo.kept.push(k);
     Some(v)
+}
+
+impl Screen {
+    fn side(&mut self, ck: &Checker<'_>, e: &Expr) -> Option<Value<f64>> {
+        if let Some((_, v)) = self.sides.iter().find(|(x, _)| x == e) {
+            return v.clone();
+        }
+        let mut dom = self.dom.clone();
+        let v = Evaluator::new(&ck.env, &mut dom)
+            .eval(e)
+            .ok()
+            .filter(|_| !dom.read_a_missing_value())
+            .filter(|v| !matches!(v, Value::Angle(_) | Value::Angles(_) | Value::Branches(_)));
+        self.sides.push((e.clone(), v.clone()));
+        v
+    }
+
+    /// Whether the sides clearly differ at the point.
+    fn differ(&mut self, ck: &Checker<'_>, l: &Expr, r: &Expr) -> bool {
+        let (Some(a), Some(b)) = (self.side(ck, l), self.side(ck, r)) else {
+            return false;
+        };
+        let Ok((x, y, _)) = align(a, b) else {
+            return false;
+        };
+        x.iter().chain(&y).all(|v| v.is_finite())
+            && x.iter()
+                .zip(&y)
+                .any(|(a, b)| (a - b).abs() > SCREEN_TOLERANCE * (1.0 + a.abs().max(b.abs())))
+    }
 }
 
 /// [`holds`], with the sides evaluated so far in `memo`.
 pub(super) fn holds_in(ck: &mut Checker<'_>, l: &Expr, r: &Expr, memo: &mut Evaluated) -> bool {
+    if let Some(s) = memo.screen.as_mut() {
+        if s.differ(ck, l, r) {
+            return false;
+        }
+    }
     let a = eval_side(ck, l, memo);
     let b = eval_side(ck, r, memo);
     let (Some(a), Some(b)) = (a, b) else {

@@ -567,11 +567,7 @@ mod tests {
     /// The error of evaluating `e` in `f64` (the argument checks come before any value).
     fn f64_error(e: &Expr) -> (String, Span) {
         let env = env();
-        let mut dom = F64Domain {
-            values: HashMap::new(),
-            angles: HashMap::new(),
-            dens: HashMap::new(),
-        };
+        let mut dom = F64Domain::new(HashMap::new(), HashMap::new(), HashMap::new());
         match Evaluator::new(&env, &mut dom).eval(e) {
             Ok(_) => panic!("{e} evaluated"),
             Err(err) => (err.message.to_string(), err.span),
@@ -617,11 +613,7 @@ mod tests {
             let (r, _) = exact(&e, scanned(&e));
             assert!(r.is_ok(), "{}: {r:?}", example(f));
             let env = env();
-            let mut dom = F64Domain {
-                values: HashMap::new(),
-                angles: HashMap::new(),
-                dens: scanned(&e),
-            };
+            let mut dom = F64Domain::new(HashMap::new(), HashMap::new(), scanned(&e));
             let r = Evaluator::new(&env, &mut dom).eval(&e);
             assert!(r.is_ok(), "{} in f64: {:?}", example(f), r.err());
         }

@@ -9,6 +9,7 @@ use num_traits::ToPrimitive;
 use std::collections::HashMap;
 
 /// `f64` evaluation at a point.
+#[derive(Clone)]
 pub struct F64Domain {
     /// Component values by generator name.
     pub values: HashMap<String, f64>,
@@ -16,9 +17,26 @@ pub struct F64Domain {
     pub angles: HashMap<(String, u32), f64>,
     /// The base denominator of each angle in the statement being evaluated.
     pub dens: HashMap<String, u32>,
+    /// Whether a symbol or angle without a value at the point was read (and taken as zero).
+    missing: std::cell::Cell<bool>,
 }
 
 impl F64Domain {
+    /// The domain with these values of the symbols and the angles (in radians) and these base
+    /// denominators.
+    pub fn new(
+        values: HashMap<String, f64>,
+        angles: HashMap<(String, u32), f64>,
+        dens: HashMap<String, u32>,
+    ) -> F64Domain {
+        F64Domain {
+            values,
+            angles,
+            dens,
+            missing: std::cell::Cell::new(false),
+        }
+    }
+
     /// The domain at an exact point of `ctx`.
     pub fn at(ctx: &Ctx, pt: &Point) -> F64Domain {
         // The point's images live in its own scratch context when it has one.
@@ -35,11 +53,12 @@ impl F64Domain {
                 }
             }
         }
-        F64Domain {
-            values,
-            angles: pt.angles.clone(),
-            dens: HashMap::new(),
-        }
+        F64Domain::new(values, pt.angles.clone(), HashMap::new())
+    }
+
+    /// Whether some symbol or angle read so far has no value at the point (zero was used).
+    pub fn read_a_missing_value(&self) -> bool {
+        self.missing.get()
     }
 }
 
@@ -66,7 +85,10 @@ impl F64Domain {
                     .map(|(_, v)| *v)
             })
             .or_else(|| self.values.get(name).copied())
-            .unwrap_or(0.0)
+            .unwrap_or_else(|| {
+                self.missing.set(true);
+                0.0
+            })
     }
 }
 
@@ -122,7 +144,10 @@ impl Domain for F64Domain {
     ) -> Result<f64, DomainError> {
         // A symbol the exact evaluation never created has no value at the point: it does not
         // occur in the exact values, so any value serves; zero is used.
-        Ok(self.values.get(name).copied().unwrap_or(0.0))
+        Ok(self.values.get(name).copied().unwrap_or_else(|| {
+            self.missing.set(true);
+            0.0
+        }))
     }
 
     fn inverse_angle(

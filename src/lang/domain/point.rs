@@ -163,11 +163,7 @@ impl PointDomain {
             .iter()
             .map(|((a, d), (c, s))| ((a.clone(), *d), to(s).atan2(to(c)) * f64::from(*d)))
             .collect();
-        F64Domain {
-            values,
-            angles,
-            dens: self.dens.clone(),
-        }
+        F64Domain::new(values, angles, self.dens.clone())
     }
 }
 
