@@ -786,7 +786,7 @@ mod tests {
         let s = testing::claim(&file, 0);
         testing::enter(&mut ck, s.st);
         assert!(!holds(&mut ck, s.lhs, s.rhs));
-        let found = find(&mut ck, s.lhs, s.rhs);
+        let found = find(&mut ck, s.lhs, s.rhs, None);
         let h = found
             .iter()
             .find(|h| matches!(h.kind, HintKind::ProductOrder { .. }))
@@ -811,7 +811,7 @@ mod tests {
         for k in 0..4 {
             let s = testing::claim(&file, k);
             testing::enter(&mut ck, s.st);
-            let found = find(&mut ck, s.lhs, s.rhs);
+            let found = find(&mut ck, s.lhs, s.rhs, None);
             assert!(!found.is_empty(), "no hint for claim {k}");
             for h in &found {
                 if h.rewrite.assume.is_none() {
@@ -828,6 +828,6 @@ mod tests {
         let mut ck = testing::declared(src, &file);
         let s = testing::claim(&file, 0);
         testing::enter(&mut ck, s.st);
-        assert_eq!(find(&mut ck, s.lhs, s.rhs), []);
+        assert_eq!(find(&mut ck, s.lhs, s.rhs, None), []);
     }
 }
