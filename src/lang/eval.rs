@@ -611,10 +611,11 @@ impl<'a, D: Domain> Evaluator<'a, D> {
     }
 
     fn subst_value(&mut self, name: &str, span: Span) -> Option<Result<Value<D::S>, EvalError>> {
-        let e = self.env.subst(name, &self.blocked)?.clone();
+        let env = self.env;
+        let e = env.subst(name, &self.blocked)?;
         // Errors keep the span inside the substituted expression: that is the offending text.
         let _ = span;
-        Some(self.with_blocked(name, |me| me.eval(&e)))
+        Some(self.with_blocked(name, |me| me.eval(e)))
     }
 
     /// Whether a substitution in force may replace `base` or one of its parts (`base_x`,
@@ -624,7 +625,10 @@ impl<'a, D: Domain> Evaluator<'a, D> {
     }
 
     fn scalar_component(&mut self, base: &str, comp: &str, span: Span) -> Result<D::S, EvalError> {
-        let full = format!("{base}_{comp}");
+        let mut full = String::with_capacity(base.len() + 1 + comp.len());
+        full.push_str(base);
+        full.push('_');
+        full.push_str(comp);
         if self.may_be_substituted(base) {
             if let Some(v) = self.substituted_component(base, comp, &full, span)? {
                 return Ok(v);
@@ -712,13 +716,14 @@ impl<'a, D: Domain> Evaluator<'a, D> {
                 ));
             }
         }
-        if let Some(e) = self.env.lets.get(n).cloned() {
+        let env = self.env;
+        if let Some(e) = env.lets.get(n) {
             if !self.blocked.iter().any(|b| b == n) {
                 let key = (n.to_string(), self.blocked.clone());
                 if let Some(v) = self.lets_seen.get(&key) {
                     return v.clone();
                 }
-                let v = self.with_blocked(n, |me| me.eval(&e));
+                let v = self.with_blocked(n, |me| me.eval(e));
                 self.lets_seen.insert(key, v.clone());
                 return v;
             }
