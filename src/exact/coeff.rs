@@ -82,6 +82,14 @@ impl Q {
         }
     }
 
+    /// The value as a `BigRational`, borrowed where it is one.
+    fn big(&self) -> std::borrow::Cow<'_, BigRational> {
+        match self {
+            Q::Small(..) => std::borrow::Cow::Owned(self.to_big()),
+            Q::Big(b) => std::borrow::Cow::Borrowed(b),
+        }
+    }
+
     /// Whether the value is zero.
     pub fn is_zero(&self) -> bool {
         matches!(self, Q::Small(0, _))
@@ -127,14 +135,14 @@ impl Q {
                 let (a, b, c, d) = (*a as i128, *b as i128, *c as i128, *d as i128);
                 match (a * d).checked_add(c * b) {
                     Some(n) => Q::from_i128(n, b * d),
-                    None => Q::from_big(crate::num::rat_add(&self.to_big(), &o.to_big())),
+                    None => Q::from_big(crate::num::rat_add(&self.big(), &o.big())),
                 }
             }
             // Integers need no greatest common divisor (which `BigRational` would compute).
             _ if self.is_integer() && o.is_integer() => {
                 Q::from_big(BigRational::from_integer(self.numer() + o.numer()))
             }
-            _ => Q::from_big(crate::num::rat_add(&self.to_big(), &o.to_big())),
+            _ => Q::from_big(crate::num::rat_add(&self.big(), &o.big())),
         }
     }
 
@@ -172,7 +180,7 @@ impl Q {
             _ if self.is_integer() && o.is_integer() => {
                 Q::from_big(BigRational::from_integer(self.numer() * o.numer()))
             }
-            _ => Q::from_big(crate::num::rat_mul(&self.to_big(), &o.to_big())),
+            _ => Q::from_big(crate::num::rat_mul(&self.big(), &o.big())),
         }
     }
 
@@ -271,7 +279,7 @@ impl Ord for Q {
             (Q::Small(a, b), Q::Small(c, d)) => {
                 (*a as i128 * *d as i128).cmp(&(*c as i128 * *b as i128))
             }
-            _ => self.to_big().cmp(&other.to_big()),
+            _ => self.big().cmp(&other.big()),
         }
     }
 }
