@@ -109,26 +109,12 @@ pub fn rational_to_f64(q: &BigRational) -> f64 {
 
 // ----- greatest common divisors -----
 
-/// The greatest common divisor of two `u128`s (binary: shifts and subtractions).
-fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
-    if a == 0 {
-        return b;
+/// The greatest common divisor of two `u128`s (Euclid's); `gcd(0, b) = b`.
+pub(crate) fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
+    while b != 0 {
+        (a, b) = (b, a % b);
     }
-    if b == 0 {
-        return a;
-    }
-    let shift = (a | b).trailing_zeros();
-    a >>= a.trailing_zeros();
-    loop {
-        b >>= b.trailing_zeros();
-        if a > b {
-            std::mem::swap(&mut a, &mut b);
-        }
-        b -= a;
-        if b == 0 {
-            return a << shift;
-        }
-    }
+    a
 }
 
 /// The greatest common divisor of `a` and `b` (non-negative; `gcd(0, 0) = 0`), by Lehmer's
@@ -278,17 +264,21 @@ mod tests {
         assert_eq!(r((1 << 53) + 3, 1), 9007199254740996.0);
     }
 
-    #[test]
-    fn the_division_of_small_integers_rounds_as_the_wide_conversion() {
-        // Quotients of integers below 2^53 (the fast path) against the conversion by integer
-        // division, bit for bit: ties, powers of two, the largest numerators and denominators.
-        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
-        let mut next = move || {
+    /// A xorshift stream of `u64`s from the seed `x`: the tests' fixed random inputs.
+    fn xorshift(mut x: u64) -> impl FnMut() -> u64 {
+        move || {
             x ^= x << 13;
             x ^= x >> 7;
             x ^= x << 17;
             x
-        };
+        }
+    }
+
+    #[test]
+    fn the_division_of_small_integers_rounds_as_the_wide_conversion() {
+        // Quotients of integers below 2^53 (the fast path) against the conversion by integer
+        // division, bit for bit: ties, powers of two, the largest numerators and denominators.
+        let mut next = xorshift(0x9E37_79B9_7F4A_7C15);
         let edges: [i64; 8] = [
             1,
             3,
@@ -345,13 +335,7 @@ mod tests {
 
     #[test]
     fn wide_quotients_round_to_the_nearest() {
-        let mut x: u64 = 0x2545_F491_4F6C_DD1D;
-        let mut next = move || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            x
-        };
+        let mut next = xorshift(0x2545_F491_4F6C_DD1D);
         let mut big = |words: u64| -> BigInt {
             let mut v = BigInt::from(0);
             for _ in 0..words {
@@ -409,13 +393,7 @@ mod tests {
     /// sums of rationals against `BigRational`'s.
     #[test]
     fn gcd_and_rational_arithmetic_agree_with_num_bigint() {
-        let mut x: u64 = 0x2545_F491_4F6C_DD1D;
-        let mut next = move || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            x
-        };
+        let mut next = xorshift(0x2545_F491_4F6C_DD1D);
         let edge = [
             BigInt::zero(),
             BigInt::one(),

@@ -4,6 +4,7 @@
 //! `i64` are always stored inline (`Small`); anything larger is a boxed `BigRational`. The
 //! representation is canonical, so `Eq` and `Hash` are structural.
 
+use crate::num::gcd_u128;
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_rational::BigRational;
@@ -18,15 +19,6 @@ pub enum Q {
     Small(i64, i64),
     /// A rational that does not fit the small form.
     Big(Box<BigRational>),
-}
-
-fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
-    while b != 0 {
-        let t = a % b;
-        a = b;
-        b = t;
-    }
-    a
 }
 
 impl Q {
