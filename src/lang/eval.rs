@@ -836,25 +836,22 @@ impl<'a, D: Domain> Evaluator<'a, D> {
     }
 
     fn vector_part(&mut self, base: &str, span: Span) -> Result<Vec3<D::S>, EvalError> {
-        let vname = format!("{base}_v");
-        let sub = if self.may_be_substituted(base) {
-            self.subst_value(&vname, span)
-        } else {
-            None
-        };
-        if let Some(v) = sub {
-            return match v? {
-                Value::Vector(v) => Ok(v),
-                Value::Scalar(s) if s.zero_status() == Some(true) => Ok(Vec3::zero()),
-                other => Err(err(
-                    span,
-                    ErrorKind::Type,
-                    format!(
-                        "type error: `{vname}` is a vector, but it is replaced by {}",
-                        kind_name(&other)
-                    ),
-                )),
-            };
+        if self.may_be_substituted(base) {
+            let vname = format!("{base}_v");
+            if let Some(v) = self.subst_value(&vname, span) {
+                return match v? {
+                    Value::Vector(v) => Ok(v),
+                    Value::Scalar(s) if s.zero_status() == Some(true) => Ok(Vec3::zero()),
+                    other => Err(err(
+                        span,
+                        ErrorKind::Type,
+                        format!(
+                            "type error: `{vname}` is a vector, but it is replaced by {}",
+                            kind_name(&other)
+                        ),
+                    )),
+                };
+            }
         }
         let x = self.scalar_component(base, "x", span)?;
         let y = self.scalar_component(base, "y", span)?;
