@@ -571,7 +571,7 @@ fn choose_in(
                 }
                 let mut last = Q::ONE.sub(&s2).div(&d).unwrap_or(Q::ZERO);
                 if matches!(sample, Sample::Poles(_)) && poles.range(0, 1) == 1 {
-                    last = Q::ZERO.sub(&last);
+                    last = last.neg();
                 }
                 pt.images.insert(v, Poly::constant(last));
             }
